@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(hppm-studio VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Collision-free path planning for planar arms by homotopy continuation (HPPM-PRA)")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HPPM_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(HPPM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HPPM_BUILD_TESTS "Build the test suite" ON)
+option(HPPM_BUILD_GUI "Build the Qt Widgets studio (hppm-studio)" ON)
+
+# Warnings for our own targets only (never for Qt or Eigen headers, which are included as system headers).
+add_library(hppm_warnings INTERFACE)
+target_compile_options(hppm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       -Wold-style-cast -Wcast-align -Woverloaded-virtual -Wnull-dereference
+                       $<$<BOOL:${HPPM_WERROR}>:-Werror>)
+if(HPPM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+if(HPPM_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Gui Widgets SerialPort Concurrent Svg PrintSupport)
+  find_package(QCustomPlotQt6 REQUIRED)
+endif()
+qt_standard_project_setup()
+
+add_subdirectory(core)
+if(HPPM_BUILD_GUI)
+  # add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(HPPM_BUILD_TESTS)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+  enable_testing()
+  # add_subdirectory(tests)
+endif()

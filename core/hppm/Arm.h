@@ -1,0 +1,51 @@
+#pragma once
+// Planar arm model: a tree of rigid links whose configuration is given by absolute link angles.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace hppm {
+
+using Vec = Eigen::VectorXd;
+using Vec2 = Eigen::Vector2d;
+
+struct Link {
+    std::string name;
+    double length = 1.0;  // scenario units, > 0
+    int parent = -1;      // index of the link whose tip is this link's base; -1 = the arm's base
+};
+
+/// Immutable description of a planar arm. Angles w (dim size()) are absolute link angles in radians from +x,
+/// in the order the links are listed (the unknowns w_1..w_v of the paper).
+class Arm {
+public:
+    Arm() = default;
+    /// Links must form a forest rooted at the base (validated by validateScenario); order() is topological.
+    Arm(Vec2 base, std::vector<Link> links);
+
+    int size() const { return static_cast<int>(m_links.size()); }
+    const Vec2& base() const { return m_base; }
+    const std::vector<Link>& links() const { return m_links; }
+    const Link& link(int i) const { return m_links[static_cast<size_t>(i)]; }
+    /// Link indices with every parent before its children.
+    const std::vector<int>& order() const { return m_order; }
+    /// Indices j such that link j's angle moves link t's base (strict ancestors of t), nearest first.
+    const std::vector<int>& ancestors(int t) const { return m_ancestors[static_cast<size_t>(t)]; }
+    /// Sum of all link lengths (an upper bound on the reach from the base).
+    double totalLength() const;
+
+    /// Base and tip of every link for configuration w (dim size()). Vectors are resized to size().
+    void linkEnds(const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& tips) const;
+
+private:
+    Vec2 m_base = Vec2::Zero();
+    std::vector<Link> m_links;
+    std::vector<int> m_order;
+    std::vector<std::vector<int>> m_ancestors;
+};
+
+/// Absolute link angles from joint positions: atan2 of each link's vector (never arccos, which loses the sign).
+Vec anglesFromPoints(const std::vector<Vec2>& from, const std::vector<Vec2>& to);
+
+}  // namespace hppm

@@ -1,0 +1,99 @@
+#include "hppm/Planner.h"
+
+#include <chrono>
+#include <sstream>
+
+namespace hppm {
+
+TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o) {
+    TrackOptions t;
+    t.radius = o.radius.value_or(s.sphereRadius);
+    t.maxRadius = std::max(10 * t.radius, 0.2);
+    t.minRadius = std::min(1e-6, t.radius * 1e-3);
+    t.adaptive = o.adaptive.value_or(s.adaptiveRadius);
+    t.corrector = o.corrector.value_or(s.corrector);
+    t.maxSteps = o.maxSteps.value_or(s.maxSteps);
+    t.stepGuard = o.stepGuard.value_or(s.stepGuard);
+    t.firstCrossing = o.firstCrossing.value_or(s.firstCrossing);
+    t.maxCrossings = s.maxCrossings;
+    return t;
+}
+
+Mat effectiveAux(const Scenario& s) { return s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal); }
+
+Homotopy segmentHomotopy(const Scenario& s, int k) {
+    const auto wp = s.waypoints();
+    return Homotopy(s.arm, s.obstacles, s.planner.pointsPerLink, s.planner.safetyMargin, effectiveAux(s),
+                    wp[static_cast<size_t>(k)], wp[static_cast<size_t>(k) + 1]);
+}
+
+PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanResult res;
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    if (auto issue = validateScenario(s)) {
+        res.status = Status::InvalidInput;
+        res.reason = issue->text();
+        res.seconds = elapsed();
+        return res;
+    }
+    const int v = s.dof();
+    const auto wp = s.waypoints();
+    const TrackOptions topt = trackOptions(s.planner, o);
+    const int nseg = static_cast<int>(wp.size()) - 1;
+    res.status = Status::ReachedGoal;
+    for (int k = 0; k < nseg; ++k) {
+        const Homotopy h = segmentHomotopy(s, k);
+        TrackResult tr = track(h, topt, stop, progress, k);
+        SegmentResult seg;
+        seg.status = tr.status;
+        seg.reason = tr.reason;
+        seg.stats = tr.stats;
+        seg.crossings = static_cast<int>(tr.crossings.size());
+        seg.plane = h.plane();
+        seg.firstRow = static_cast<int>(res.path.size());
+        // Join: the first row of a later segment repeats the previous segment's last row; drop it.
+        for (size_t i = (k > 0 && !res.path.empty()) ? 1 : 0; i < tr.points.size(); ++i) {
+            res.path.push_back(tr.points[i].head(v));
+            res.lambda.push_back(tr.points[i][v]);
+            res.segment.push_back(k);
+        }
+        res.totals.steps += tr.stats.steps;
+        res.totals.rejected += tr.stats.rejected;
+        res.totals.guardRejections += tr.stats.guardRejections;
+        res.totals.correctorIterations += tr.stats.correctorIterations;
+        res.totals.hEvaluations += tr.stats.hEvaluations;
+        res.totals.jacobianEvaluations += tr.stats.jacobianEvaluations;
+        res.crossings += seg.crossings;
+        res.segments.push_back(seg);
+        if (tr.status != Status::ReachedGoal) {
+            res.status = tr.status;
+            std::ostringstream why;
+            if (nseg > 1) why << "segment " << k + 1 << " of " << nseg << ": ";
+            why << tr.reason;
+            res.reason = why.str();
+            break;
+        }
+    }
+    VerifyOptions vo;
+    vo.margin = s.planner.safetyMargin;
+    vo.maxJointStep = std::max(0.1, 2.0 * topt.maxRadius);
+    if (!topt.adaptive) vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
+    res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
+    if (res.status == Status::ReachedGoal) {
+        if (!res.verify.ok) {
+            res.status = Status::Unsafe;
+            res.reason = "the curve reached the goal but the exact verifier rejects the path: " + res.verify.reason;
+        } else {
+            std::ostringstream why;
+            why << "reached the goal in " << res.totals.steps << " spheres, " << res.crossings
+                << " lambda = 1 crossing(s); verified, min clearance " << res.verify.minClearance.clearance;
+            res.reason = why.str();
+        }
+    }
+    res.pathBytes = res.path.size() * (static_cast<size_t>(v) + 2) * sizeof(double);
+    res.seconds = elapsed();
+    return res;
+}
+
+}  // namespace hppm

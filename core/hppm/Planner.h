@@ -1,0 +1,62 @@
+#pragma once
+// The whole planning run for a scenario: one homotopy per segment (start -> via... -> goal), tracked, joined
+// and certified by the exact verifier.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hppm/Tracker.h"
+#include "hppm/Verifier.h"
+
+namespace hppm {
+
+struct SegmentResult {
+    Status status = Status::CorrectorFailed;
+    std::string reason;
+    TrackStats stats;
+    int crossings = 0;
+    int firstRow = 0;  // index in PlanResult::path of this segment's first row
+    HomotopyPlane plane;
+};
+
+struct PlanResult {
+    Status status = Status::InvalidInput;
+    std::string reason;
+    std::vector<Vec> path;        // joint rows (dim v); first = start, last = goal on success
+    std::vector<double> lambda;   // homotopy parameter of each row (per segment, 0 .. 1)
+    std::vector<int> segment;     // segment index of each row
+    std::vector<SegmentResult> segments;
+    VerifyResult verify;
+    TrackStats totals;
+    int crossings = 0;
+    double seconds = 0;           // wall time of the run
+    std::size_t pathBytes = 0;    // memory of the output path
+    bool ok() const { return status == Status::ReachedGoal; }
+};
+
+/// Options that override the scenario's planner settings for one run (unset = scenario value).
+struct PlanOverrides {
+    std::optional<Corrector> corrector;
+    std::optional<bool> adaptive;
+    std::optional<bool> firstCrossing;
+    std::optional<bool> stepGuard;
+    std::optional<double> radius;
+    std::optional<int> maxSteps;
+};
+
+/// Tracking options the scenario's settings imply.
+TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o = {});
+
+/// The aux matrix the planner uses for a scenario (its own or the default for its start and goal).
+Mat effectiveAux(const Scenario& s);
+
+/// Builds the homotopy system of segment k (0-based) of a scenario.
+Homotopy segmentHomotopy(const Scenario& s, int k);
+
+/// Validates, plans every segment, verifies the joined path. Never throws for bad input: an invalid
+/// scenario ends with Status::InvalidInput and the issue in `reason`.
+PlanResult plan(const Scenario& s, const PlanOverrides& o = {}, const StopFn& stop = {},
+                const ProgressFn& progress = {});
+
+}  // namespace hppm

@@ -1,0 +1,75 @@
+#pragma once
+// A planning problem as the user states it: arm, poses, obstacles and planner settings. Plain value type.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hppm/Arm.h"
+#include "hppm/Obstacle.h"
+
+namespace hppm {
+
+using Mat = Eigen::MatrixXd;
+
+enum class Corrector { Broyden, Newton };
+
+struct PlannerSettings {
+    /// v x v coefficients a_{k,j} of the auxiliary lines (eq. 24); a0 is derived per segment so that
+    /// l_k(goal) = 0. Absent: defaultAux() generates them.
+    std::optional<Mat> aux;
+    /// Singular points per link (dim v), each >= 1.
+    std::vector<int> pointsPerLink;
+    double sphereRadius = 0.02;  // hypersphere radius r_s in (w, lambda) space
+    double safetyMargin = 0.0;   // inflates every obstacle (the paper's safeguard radius), scenario units
+    int maxSteps = 20000;        // accepted spheres per segment before giving up
+    Corrector corrector = Corrector::Broyden;
+    bool adaptiveRadius = false;  // grow/shrink the radius (bounded, guarded); false = the paper's fixed radius
+    bool stepGuard = true;        // reject steps that carry a singular point across an obstacle boundary
+    bool firstCrossing = false;   // the paper's stop rule: stop at the first lambda = 1 crossing
+    int maxCrossings = 12;        // lambda = 1 crossings at other roots before giving up (other_root)
+};
+
+struct Scenario {
+    std::string name;
+    std::string description;
+    Arm arm;
+    Vec start;             // absolute link angles, radians (dim v)
+    Vec goal;              // absolute link angles, radians (dim v)
+    std::vector<Vec> via;  // intermediate goals, visited in order
+    std::vector<Obstacle> obstacles;
+    PlannerSettings planner;
+
+    int dof() const { return arm.size(); }
+    /// start, via..., goal: the poses the path visits in order.
+    std::vector<Vec> waypoints() const;
+};
+
+/// A problem with a scenario: `field` is the JSON path of the offending value, e.g. "arm.links[2].length".
+struct ScenarioIssue {
+    std::string field;
+    std::string message;
+    std::string text() const { return field.empty() ? message : field + ": " + message; }
+};
+
+/// Hard caps on sizes, so that absurd input fails fast instead of exhausting memory.
+struct Limits {
+    static constexpr int kMaxLinks = 256;
+    static constexpr int kMaxObstacles = 1024;
+    static constexpr int kMaxPointsPerLink = 200;
+    static constexpr int kMaxVia = 256;
+    static constexpr int kMaxSteps = 10'000'000;
+    static constexpr int kMaxExponent = 64;
+    static constexpr double kMaxCoordinate = 1e6;
+};
+
+/// Checks everything the planner relies on: sizes, finiteness, signs, tree structure, a non-singular aux
+/// matrix, and that start, via and goal poses are collision-free (exact geometry, with the safety margin).
+/// Returns the first issue found.
+std::optional<ScenarioIssue> validateScenario(const Scenario& s);
+
+/// Structural checks only (no collision test): what an editor needs before it can draw the scenario.
+std::optional<ScenarioIssue> validateStructure(const Scenario& s);
+
+}  // namespace hppm

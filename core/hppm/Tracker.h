@@ -1,0 +1,92 @@
+#pragma once
+// Hyperspherical path tracking of the homotopy curve (paper section 2.1-2.2, eqs. 27-28).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hppm/Homotopy.h"
+
+namespace hppm {
+
+/// How a run ended. Every run ends with exactly one of these.
+enum class Status {
+    ReachedGoal,        // the curve reached the goal and the exact verifier accepted the path
+    OtherRoot,          // crossed lambda = 1 only at other roots of f (crossing limit or --first-crossing)
+    ReturnedBelowZero,  // the branch closed back to lambda < 0
+    Diverged,           // the curve ran off to infinity (or produced a non-finite value)
+    CorrectorFailed,    // no step could be taken even at the smallest radius
+    MaxSteps,           // the step limit was reached
+    Cancelled,          // the stop predicate asked to stop
+    Unsafe,             // the curve reached the goal but the exact verifier found a collision or a gap
+    InvalidInput,       // the scenario did not validate (planner never started)
+};
+const char* statusName(Status s);
+
+/// Called between steps; returning true cancels the run.
+using StopFn = std::function<bool()>;
+
+struct TrackProgress {
+    int segment = 0;
+    int steps = 0;
+    double lambda = 0;
+    int crossings = 0;
+};
+using ProgressFn = std::function<void(const TrackProgress&)>;
+
+struct TrackOptions {
+    double radius = 0.02;        // nominal sphere radius
+    double minRadius = 1e-6;     // below this a failing step is a corrector failure
+    double maxRadius = 0.2;      // adaptive radius upper bound
+    bool adaptive = false;       // grow on fast convergence, shrink on failure
+    Corrector corrector = Corrector::Broyden;
+    int maxSteps = 20000;
+    bool stepGuard = true;
+    bool firstCrossing = false;
+    int maxCrossings = 12;
+    double goalTolerance = 1e-6;  // max |w - goal| (inf-norm) for a lambda = 1 root to count as the goal
+    double tolerance = 1e-11;     // corrector convergence: inf-norm of the Newton/Broyden step
+    int maxCorrectorIterations = 40;
+    double divergenceBound = 1e3;  // |w|, |lambda| beyond this = diverged
+    int progressEvery = 32;        // steps between progress callbacks and stop checks
+};
+
+struct Crossing {
+    int step = 0;               // index of the point after the crossing
+    Vec root;                   // root of f found near the crossing (dim v)
+    double goalDistance = 0;    // inf-norm distance of root to the goal
+    bool isGoal = false;
+    bool converged = false;     // the root solve converged
+};
+
+struct TrackStats {
+    int steps = 0;               // accepted spheres
+    int rejected = 0;            // steps retried with a smaller radius (corrector failure or reversal)
+    int guardRejections = 0;     // steps rejected by the step guard
+    std::int64_t correctorIterations = 0;
+    std::int64_t hEvaluations = 0;
+    std::int64_t jacobianEvaluations = 0;
+    double minRadiusUsed = 0;
+    double maxRadiusUsed = 0;
+};
+
+struct TrackResult {
+    Status status = Status::CorrectorFailed;
+    std::string reason;
+    std::vector<Vec> points;  // (w, lambda), dim v + 1; points[0] = (start, 0); last = (goal, 1) on success
+    std::vector<Crossing> crossings;
+    TrackStats stats;
+};
+
+/// Tracks the curve H(x) = 0 from (start, 0). Euler predictor for the first two spheres, then the vector
+/// predictor; Broyden or Newton corrector on [H; S] (eq. 28). Never reverses orientation. Does not stop at
+/// the first lambda = 1 crossing unless options.firstCrossing: each crossing's root is solved exactly and
+/// compared with the goal.
+TrackResult track(const Homotopy& h, const TrackOptions& options, const StopFn& stop = {},
+                  const ProgressFn& progress = {}, int segment = 0);
+
+/// Newton's method on f(w) = 0 from w0 (dim v). Returns true when converged; w holds the result.
+bool solveRoot(const Homotopy& h, Vec& w, int maxIterations = 50, double tolerance = 1e-12);
+
+}  // namespace hppm

@@ -1,0 +1,250 @@
+#include "hppm/Verifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hppm {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Lower bound on the distance from segment [a, b] to the axis-aligned box |x - c| <= h (0 if they meet).
+double segmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
+    // Liang-Barsky clip: does the segment enter the box?
+    Vec2 d = b - a;
+    double t0 = 0, t1 = 1;
+    bool hits = true;
+    for (int i = 0; i < 2 && hits; ++i) {
+        const double lo = c[i] - h[i] - a[i], hi = c[i] + h[i] - a[i];
+        if (d[i] == 0) {
+            if (lo > 0 || hi < 0) hits = false;
+        } else {
+            double ta = lo / d[i], tb = hi / d[i];
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+            if (t0 > t1) hits = false;
+        }
+    }
+    if (hits) return 0.0;
+    auto pointBox = [&](const Vec2& p) {
+        const double dx = std::max(std::abs(p.x() - c.x()) - h.x(), 0.0);
+        const double dy = std::max(std::abs(p.y() - c.y()) - h.y(), 0.0);
+        return std::hypot(dx, dy);
+    };
+    double best = std::min(pointBox(a), pointBox(b));
+    for (int sx = -1; sx <= 1; sx += 2) {
+        for (int sy = -1; sy <= 1; sy += 2) {
+            best = std::min(best, pointSegmentDistance(c + Vec2(sx * h.x(), sy * h.y()), a, b));
+        }
+    }
+    return best;
+}
+
+struct PairValue {
+    double clearance;  // certified lower bound of distance - margin
+    double error;      // upper - lower of the distance (0 when only the fast bound was used)
+};
+
+// Clearance of segment [a, b] to obstacle o. The exact (tight) computation runs only when the cheap bound
+// is not already above `need`.
+PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double need,
+                        long long& checks) {
+    ++checks;
+    if (o.shape == Shape::Superellipse) {
+        const double fast = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
+        if (fast > need) return {fast, kInf};
+    }
+    const SegmentDistance d = segmentDistance(o, a, b);
+    return {d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin, d.upper - d.lower};
+}
+
+struct Interval {
+    double ta, tb;
+    std::vector<double> ca, cb;  // clearance per pending pair at both ends
+    std::vector<int> pairs;      // pending pair indices (link * m + obstacle)
+};
+
+}  // namespace
+
+ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& obstacles, const Vec& w,
+                                   double margin) {
+    std::vector<Vec2> bases, tips;
+    arm.linkEnds(w, bases, tips);
+    ClearanceAt best;
+    best.clearance = kInf;
+    long long checks = 0;
+    for (int t = 0; t < arm.size(); ++t) {
+        for (size_t j = 0; j < obstacles.size(); ++j) {
+            const auto pv = pairClearance(obstacles[j], bases[static_cast<size_t>(t)],
+                                          tips[static_cast<size_t>(t)], margin, best.clearance, checks);
+            if (pv.clearance < best.clearance) {
+                best.clearance = pv.clearance;
+                best.errorBound = pv.error;
+                best.link = t;
+                best.obstacle = static_cast<int>(j);
+            }
+        }
+    }
+    return best;
+}
+
+std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c) {
+    std::ostringstream s;
+    if (c.row >= 0) {
+        s << "row " << c.row;
+        if (c.tau > 0) s << " (+" << c.tau << " towards row " << c.row + 1 << ")";
+        s << ", ";
+    }
+    s << "link " << (c.link >= 0 ? arm.link(c.link).name : std::string("?")) << ", obstacle "
+      << (c.obstacle >= 0 ? obstacles[static_cast<size_t>(c.obstacle)].name : std::string("?"));
+    return s.str();
+}
+
+VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<Vec>& rows,
+                        const Vec* start, const Vec* goal, const VerifyOptions& opt) {
+    VerifyResult r;
+    const int v = arm.size();
+    const int m = static_cast<int>(obstacles.size());
+    r.minClearance.clearance = kInf;
+    if (rows.empty()) {
+        r.reason = "the path has no rows";
+        return r;
+    }
+    for (size_t i = 0; i < rows.size(); ++i) {
+        if (rows[i].size() != v || !rows[i].allFinite()) {
+            r.reason = "row " + std::to_string(i) + " is not " + std::to_string(v) + " finite angles";
+            return r;
+        }
+    }
+    r.startsAtStart = !start || (rows.front() - *start).lpNorm<Eigen::Infinity>() <= opt.endpointTolerance;
+    r.endsAtGoal = !goal || (rows.back() - *goal).lpNorm<Eigen::Infinity>() <= opt.endpointTolerance;
+
+    r.gapFree = true;
+    for (size_t i = 0; i + 1 < rows.size(); ++i) {
+        const double s = (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>();
+        if (s > r.maxJointStep) {
+            r.maxJointStep = s;
+            r.maxJointStepRow = static_cast<int>(i);
+        }
+    }
+    r.gapFree = r.maxJointStep <= opt.maxJointStep;
+
+    const int P = v * m;
+    std::vector<Vec2> bases, tips;
+    auto record = [&](int pair, double cl, double err, int row, double tau) {
+        if (cl < r.minClearance.clearance) {
+            r.minClearance = {cl, err, row, tau, pair / std::max(m, 1), pair % std::max(m, 1)};
+        }
+        if (cl <= 0 && !r.firstCollision) r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m, pair % m};
+    };
+    // Clearance of the given pairs at configuration w; `need` is the swept bound each must beat.
+    auto evalPairs = [&](const Vec& w, const std::vector<int>& pairs, const std::vector<double>& need,
+                         std::vector<double>& out, int row, double tau) {
+        arm.linkEnds(w, bases, tips);
+        out.resize(pairs.size());
+        for (size_t k = 0; k < pairs.size(); ++k) {
+            const int p = pairs[k], t = p / m, j = p % m;
+            const double want = std::max(need[k], r.minClearance.clearance);
+            const auto pv = pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
+                                          tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks);
+            out[k] = pv.clearance;
+            record(p, pv.clearance, pv.error, row, tau);
+        }
+    };
+
+    if (m == 0) {
+        r.collisionFree = true;
+    } else {
+        // Swept bound of every link for each motion row -> row + 1: a point of link t moves at most
+        // sum over t and its ancestors of L_j |dw_j| (chord <= arc), linearly in the motion parameter.
+        auto sweep = [&](size_t i, int t) {
+            if (i + 1 >= rows.size()) return 0.0;
+            const Vec dw = rows[i + 1] - rows[i];
+            double D = arm.link(t).length * std::abs(dw[t]);
+            for (int j : arm.ancestors(t)) D += arm.link(j).length * std::abs(dw[j]);
+            return D;
+        };
+        std::vector<int> allPairs(static_cast<size_t>(P));
+        for (int p = 0; p < P; ++p) allPairs[static_cast<size_t>(p)] = p;
+        std::vector<std::vector<double>> rowCl(rows.size());
+        std::vector<double> need(static_cast<size_t>(P));
+        for (size_t i = 0; i < rows.size(); ++i) {
+            for (int p = 0; p < P; ++p) {
+                const int t = p / m;
+                const double before = i > 0 ? sweep(i - 1, t) : 0.0;
+                need[static_cast<size_t>(p)] = 0.5 * std::max(before, sweep(i, t));
+            }
+            evalPairs(rows[i], allPairs, need, rowCl[i], static_cast<int>(i), 0.0);
+        }
+        // Motions: bisect until every pair's clearance at both ends beats the swept bound of its half.
+        std::vector<Interval> stack;
+        Vec w(v);
+        std::vector<double> mid, needMid;
+        for (size_t i = 0; i + 1 < rows.size() && !r.firstCollision; ++i) {
+            Interval root{0.0, 1.0, {}, {}, {}};
+            for (int p = 0; p < P; ++p) {
+                const double D = sweep(i, p / m);
+                const double ca = rowCl[i][static_cast<size_t>(p)], cb = rowCl[i + 1][static_cast<size_t>(p)];
+                if (!(ca > 0.5 * D && cb > 0.5 * D)) {
+                    root.pairs.push_back(p);
+                    root.ca.push_back(ca);
+                    root.cb.push_back(cb);
+                }
+            }
+            if (root.pairs.empty()) continue;
+            stack.clear();
+            stack.push_back(std::move(root));
+            while (!stack.empty() && !r.firstCollision) {
+                Interval iv = std::move(stack.back());
+                stack.pop_back();
+                const double tm = 0.5 * (iv.ta + iv.tb);
+                w = rows[i] + tm * (rows[i + 1] - rows[i]);
+                needMid.resize(iv.pairs.size());
+                const double half = 0.5 * (iv.tb - iv.ta);
+                for (size_t k = 0; k < iv.pairs.size(); ++k) needMid[k] = 0.5 * half * sweep(i, iv.pairs[k] / m);
+                evalPairs(w, iv.pairs, needMid, mid, static_cast<int>(i), tm);
+                if (r.firstCollision) break;
+                Interval left{iv.ta, tm, {}, {}, {}}, right{tm, iv.tb, {}, {}, {}};
+                for (size_t k = 0; k < iv.pairs.size(); ++k) {
+                    const double bound = 0.5 * half * sweep(i, iv.pairs[k] / m);
+                    if (bound < opt.resolution) continue;  // resolved to the resolution: clear
+                    if (!(iv.ca[k] > bound && mid[k] > bound)) {
+                        left.pairs.push_back(iv.pairs[k]);
+                        left.ca.push_back(iv.ca[k]);
+                        left.cb.push_back(mid[k]);
+                    }
+                    if (!(mid[k] > bound && iv.cb[k] > bound)) {
+                        right.pairs.push_back(iv.pairs[k]);
+                        right.ca.push_back(mid[k]);
+                        right.cb.push_back(iv.cb[k]);
+                    }
+                }
+                if (!left.pairs.empty()) stack.push_back(std::move(left));
+                if (!right.pairs.empty()) stack.push_back(std::move(right));
+            }
+        }
+        r.collisionFree = !r.firstCollision;
+    }
+
+    r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
+    std::ostringstream why;
+    if (!r.collisionFree) {
+        why << "collision at " << describe(arm, obstacles, *r.firstCollision) << " (clearance "
+            << r.firstCollision->clearance << ")";
+    } else if (!r.gapFree) {
+        why << "gap after row " << r.maxJointStepRow << ": a joint moves " << r.maxJointStep << " rad (limit "
+            << opt.maxJointStep << ")";
+    } else if (!r.startsAtStart) {
+        why << "the first row is not the start pose";
+    } else if (!r.endsAtGoal) {
+        why << "the last row is not the goal pose";
+    }
+    r.reason = why.str();
+    return r;
+}
+
+}  // namespace hppm

@@ -1,0 +1,54 @@
+#pragma once
+// The exact verifier: independent of the singular points, it certifies that every link segment stays clear
+// of every (inflated) obstacle along the whole joint-space-linear motion between consecutive path rows.
+
+#include <string>
+#include <vector>
+
+#include "hppm/Scenario.h"
+
+namespace hppm {
+
+struct VerifyOptions {
+    double margin = 0.0;        // required clearance (the scenario's safety margin), scenario units
+    double maxJointStep = 0.1;  // a larger change of any angle between consecutive rows is a gap, radians
+    double endpointTolerance = 1e-6;  // first row vs start and last row vs goal, inf-norm, radians
+    double resolution = 1e-9;   // swept-motion bisection stops when the motion bound is below this
+};
+
+struct ClearanceAt {
+    double clearance = 0;  // distance - margin (certified lower bound), scenario units
+    double errorBound = 0;  // upper - lower bound of the distance at this place
+    int row = -1;          // path row (for motions: the row the motion starts from)
+    double tau = 0;        // position within the motion row -> row + 1, in [0, 1]
+    int link = -1;
+    int obstacle = -1;
+};
+
+struct VerifyResult {
+    bool ok = false;               // collision free, no gap, starts at start and ends at goal
+    bool collisionFree = false;
+    bool gapFree = false;
+    bool startsAtStart = false;
+    bool endsAtGoal = false;
+    ClearanceAt minClearance;      // over all rows and checked sub-steps
+    std::optional<ClearanceAt> firstCollision;
+    double maxJointStep = 0;       // radians, between consecutive rows
+    int maxJointStepRow = -1;
+    long long distanceChecks = 0;
+    std::string reason;            // empty when ok
+};
+
+/// Checks configuration rows (each dim v, absolute link angles) against the obstacles.
+/// start/goal may be null to skip the endpoint checks.
+VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<Vec>& rows,
+                        const Vec* start, const Vec* goal, const VerifyOptions& options);
+
+/// Clearance of one configuration: the smallest (distance - margin) over links and obstacles.
+ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& obstacles, const Vec& w,
+                                   double margin);
+
+/// Human-readable place: "row 12 (tau 0.50), link L2, obstacle C1".
+std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c);
+
+}  // namespace hppm

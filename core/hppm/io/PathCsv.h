@@ -1,0 +1,34 @@
+#pragma once
+// Path files: CSV with a header "lambda,<link names>" and one row per tracked point (radians).
+
+#include <QByteArray>
+#include <QString>
+#include <string>
+#include <vector>
+
+#include "hppm/Planner.h"
+
+namespace hppm::io {
+
+struct PathTable {
+    std::vector<std::string> names;  // link names from the header
+    std::vector<double> lambda;
+    std::vector<Vec> rows;           // dim = names.size()
+};
+
+struct PathLoad {
+    PathTable table;
+    std::string error;  // "<source>: line N: <problem>" when not ok
+    bool ok() const { return error.empty(); }
+};
+
+QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vector<double>& lambda);
+
+/// Parses a path CSV; when `arm` is given the header must name its links in order.
+PathLoad parsePathCsv(const QByteArray& text, const std::string& source, const Arm* arm = nullptr);
+PathLoad loadPathCsv(const QString& path, const Arm* arm = nullptr);
+
+/// Atomic write (QSaveFile). Returns an error message or "".
+std::string saveBytes(const QByteArray& data, const QString& path);
+
+}  // namespace hppm::io

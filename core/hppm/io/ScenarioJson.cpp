@@ -1,0 +1,550 @@
+#include "hppm/io/ScenarioJson.h"
+
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSaveFile>
+#include <charconv>
+#include <cmath>
+#include <set>
+
+#include "hppm/io/Builtins.h"
+
+namespace hppm::io {
+
+namespace {
+
+constexpr qint64 kMaxFileBytes = 16 * 1024 * 1024;
+
+struct ParseError {
+    std::string path;
+    std::string message;
+};
+
+// Typed accessors that throw ParseError with the JSON path of the offending value.
+class Reader {
+public:
+    static std::string key(const std::string& base, const QString& k) {
+        return base.empty() ? k.toStdString() : base + "." + k.toStdString();
+    }
+    static std::string at(const std::string& base, qsizetype i) { return base + "[" + std::to_string(i) + "]"; }
+
+    [[noreturn]] static void fail(const std::string& path, const std::string& msg) { throw ParseError{path, msg}; }
+
+    static QJsonObject object(const QJsonValue& v, const std::string& path) {
+        if (!v.isObject()) fail(path, "must be an object");
+        return v.toObject();
+    }
+    static QJsonArray array(const QJsonValue& v, const std::string& path) {
+        if (!v.isArray()) fail(path, "must be an array");
+        return v.toArray();
+    }
+    static double number(const QJsonValue& v, const std::string& path) {
+        if (!v.isDouble()) fail(path, "must be a number");
+        const double d = v.toDouble();
+        if (!std::isfinite(d)) fail(path, "must be finite");
+        return d;
+    }
+    static int integer(const QJsonValue& v, const std::string& path, int lo, int hi) {
+        const double d = number(v, path);
+        if (d != std::floor(d)) fail(path, "must be an integer");
+        if (d < lo || d > hi) fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+        return static_cast<int>(d);
+    }
+    static std::string string(const QJsonValue& v, const std::string& path) {
+        if (!v.isString()) fail(path, "must be a string");
+        return v.toString().toStdString();
+    }
+    static bool boolean(const QJsonValue& v, const std::string& path) {
+        if (!v.isBool()) fail(path, "must be true or false");
+        return v.toBool();
+    }
+    static Vec2 point(const QJsonValue& v, const std::string& path) {
+        const QJsonArray a = array(v, path);
+        if (a.size() != 2) fail(path, "must be [x, y]");
+        return Vec2(number(a[0], at(path, 0)), number(a[1], at(path, 1)));
+    }
+    static Vec vector(const QJsonValue& v, const std::string& path, qsizetype maxSize) {
+        const QJsonArray a = array(v, path);
+        if (a.size() > maxSize) fail(path, "is too long (cap " + std::to_string(maxSize) + ")");
+        Vec out(a.size());
+        for (qsizetype i = 0; i < a.size(); ++i) out[i] = number(a[i], at(path, i));
+        return out;
+    }
+    static void onlyKeys(const QJsonObject& o, const std::string& path, std::initializer_list<const char*> allowed) {
+        for (auto it = o.begin(); it != o.end(); ++it) {
+            const QString k = it.key();
+            if (k.startsWith(QLatin1String("x-"))) continue;
+            bool known = false;
+            for (const char* a : allowed) known = known || k == QLatin1String(a);
+            if (!known) fail(key(path, k), "unknown key (free annotations must start with 'x-')");
+        }
+    }
+    static QJsonValue required(const QJsonObject& o, const std::string& path, const char* k) {
+        if (!o.contains(QLatin1String(k))) fail(key(path, QString::fromLatin1(k)), "is missing");
+        return o.value(QLatin1String(k));
+    }
+};
+
+Scenario parseObject(const QJsonObject& root) {
+    using R = Reader;
+    R::onlyKeys(root, "", {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles",
+                           "planner"});
+    if (R::string(R::required(root, "", "format"), "format") != "hppm-scenario") {
+        R::fail("format", "must be \"hppm-scenario\"");
+    }
+    const int version = R::integer(R::required(root, "", "version"), "version", 0, 1000000);
+    if (version != 1) R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1)");
+
+    Scenario s;
+    if (root.contains(QLatin1String("name"))) s.name = R::string(root.value(QLatin1String("name")), "name");
+    if (root.contains(QLatin1String("description"))) {
+        s.description = R::string(root.value(QLatin1String("description")), "description");
+    }
+
+    // Arm
+    const QJsonObject arm = R::object(R::required(root, "", "arm"), "arm");
+    R::onlyKeys(arm, "arm", {"base", "links"});
+    const Vec2 base = arm.contains(QLatin1String("base")) ? R::point(arm.value(QLatin1String("base")), "arm.base")
+                                                          : Vec2::Zero();
+    const QJsonArray links = R::array(R::required(arm, "arm", "links"), "arm.links");
+    if (links.isEmpty()) R::fail("arm.links", "the arm has no links");
+    if (links.size() > Limits::kMaxLinks) {
+        R::fail("arm.links", "too many links (" + std::to_string(links.size()) + "; the cap is " +
+                                 std::to_string(Limits::kMaxLinks) + ")");
+    }
+    std::vector<Link> ls;
+    std::vector<std::pair<std::string, QJsonValue>> parents;  // resolved once all names are known
+    for (qsizetype i = 0; i < links.size(); ++i) {
+        const std::string p = R::at("arm.links", i);
+        const QJsonObject lo = R::object(links[i], p);
+        R::onlyKeys(lo, p, {"name", "length", "parent"});
+        Link l;
+        l.name = lo.contains(QLatin1String("name")) ? R::string(lo.value(QLatin1String("name")), p + ".name")
+                                                    : "L" + std::to_string(i + 1);
+        if (l.name.empty()) R::fail(p + ".name", "must not be empty");
+        l.length = R::number(R::required(lo, p, "length"), p + ".length");
+        if (l.length <= 0) R::fail(p + ".length", "must be > 0");
+        l.parent = static_cast<int>(i) - 1;
+        ls.push_back(l);
+        parents.emplace_back(p + ".parent", lo.contains(QLatin1String("parent")) ? lo.value(QLatin1String("parent"))
+                                                                                 : QJsonValue(QJsonValue::Undefined));
+    }
+    for (size_t i = 0; i < ls.size(); ++i) {
+        const auto& [p, pv] = parents[i];
+        if (pv.isUndefined()) continue;
+        if (pv.isNull()) {
+            ls[i].parent = -1;
+            continue;
+        }
+        const std::string name = R::string(pv, p);
+        int found = -1;
+        for (size_t j = 0; j < ls.size(); ++j) {
+            if (ls[j].name == name) found = static_cast<int>(j);
+        }
+        if (found < 0) R::fail(p, "no link is named '" + name + "'");
+        if (found == static_cast<int>(i)) R::fail(p, "a link cannot be its own parent");
+        ls[i].parent = found;
+    }
+    // Cycle check before building the arm (the Arm constructor assumes a forest).
+    for (size_t i = 0; i < ls.size(); ++i) {
+        int q = ls[i].parent;
+        size_t n = 0;
+        while (q >= 0 && n <= ls.size()) {
+            q = ls[static_cast<size_t>(q)].parent;
+            ++n;
+        }
+        if (q >= 0) R::fail(parents[i].first, "the parent links form a cycle");
+    }
+    s.arm = Arm(base, ls);
+    const qsizetype v = links.size();
+
+    s.start = R::vector(R::required(root, "", "start"), "start", Limits::kMaxLinks);
+    s.goal = R::vector(R::required(root, "", "goal"), "goal", Limits::kMaxLinks);
+    if (root.contains(QLatin1String("via"))) {
+        const QJsonArray via = R::array(root.value(QLatin1String("via")), "via");
+        if (via.size() > Limits::kMaxVia) R::fail("via", "too many via poses (cap " + std::to_string(Limits::kMaxVia) + ")");
+        for (qsizetype i = 0; i < via.size(); ++i) s.via.push_back(R::vector(via[i], R::at("via", i), Limits::kMaxLinks));
+    }
+
+    // Obstacles
+    if (root.contains(QLatin1String("obstacles"))) {
+        const QJsonArray obs = R::array(root.value(QLatin1String("obstacles")), "obstacles");
+        if (obs.size() > Limits::kMaxObstacles) {
+            R::fail("obstacles", "too many obstacles (cap " + std::to_string(Limits::kMaxObstacles) + ")");
+        }
+        for (qsizetype i = 0; i < obs.size(); ++i) {
+            const std::string p = R::at("obstacles", i);
+            const QJsonObject oo = R::object(obs[i], p);
+            R::onlyKeys(oo, p, {"name", "shape", "center", "radius", "semi_axes", "paper_alpha_beta", "exponent",
+                                "repulsion"});
+            Obstacle o;
+            o.name = oo.contains(QLatin1String("name")) ? R::string(oo.value(QLatin1String("name")), p + ".name")
+                                                        : "O" + std::to_string(i + 1);
+            const std::string shape = R::string(R::required(oo, p, "shape"), p + ".shape");
+            o.center = R::point(R::required(oo, p, "center"), p + ".center");
+            o.repulsion = R::number(R::required(oo, p, "repulsion"), p + ".repulsion");
+            if (shape == "circle") {
+                o.shape = Shape::Circle;
+                for (const char* k : {"semi_axes", "paper_alpha_beta", "exponent"}) {
+                    if (oo.contains(QLatin1String(k))) R::fail(R::key(p, QString::fromLatin1(k)), "applies to superellipses only");
+                }
+                o.radius = R::number(R::required(oo, p, "radius"), p + ".radius");
+                if (o.radius <= 0) R::fail(p + ".radius", "must be > 0");
+            } else if (shape == "superellipse") {
+                o.shape = Shape::Superellipse;
+                if (oo.contains(QLatin1String("radius"))) R::fail(p + ".radius", "applies to circles only");
+                o.exponent = oo.contains(QLatin1String("exponent"))
+                                 ? R::integer(oo.value(QLatin1String("exponent")), p + ".exponent", -1000000, 1000000)
+                                 : 4;
+                if (o.exponent < 2 || o.exponent % 2 != 0) {
+                    R::fail(p + ".exponent", "must be an even integer >= 2, is " + std::to_string(o.exponent));
+                }
+                const bool hasAxes = oo.contains(QLatin1String("semi_axes"));
+                const bool hasAB = oo.contains(QLatin1String("paper_alpha_beta"));
+                if (hasAxes == hasAB) R::fail(p + ".semi_axes", "give exactly one of semi_axes or paper_alpha_beta");
+                if (hasAxes) {
+                    o.semiAxes = R::point(oo.value(QLatin1String("semi_axes")), p + ".semi_axes");
+                    if (o.semiAxes.minCoeff() <= 0) R::fail(p + ".semi_axes", "both semi-axes must be > 0");
+                } else {
+                    const Vec2 ab = R::point(oo.value(QLatin1String("paper_alpha_beta")), p + ".paper_alpha_beta");
+                    if (ab.minCoeff() <= 0) R::fail(p + ".paper_alpha_beta", "alpha and beta must be > 0");
+                    // The paper's tables read R = dx^e / alpha + dy^e / beta - 1: semi-axes alpha^(1/e), beta^(1/e).
+                    o.semiAxes = Vec2(std::pow(ab.x(), 1.0 / o.exponent), std::pow(ab.y(), 1.0 / o.exponent));
+                }
+            } else {
+                R::fail(p + ".shape", "must be \"circle\" or \"superellipse\", is \"" + shape + "\"");
+            }
+            s.obstacles.push_back(o);
+        }
+    }
+
+    // Planner
+    auto& pl = s.planner;
+    pl.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
+    if (root.contains(QLatin1String("planner"))) {
+        const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
+        R::onlyKeys(po, "planner", {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps",
+                                    "corrector", "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
+        if (po.contains(QLatin1String("aux"))) {
+            const QJsonArray rows = R::array(po.value(QLatin1String("aux")), "planner.aux");
+            if (rows.size() != v) {
+                R::fail("planner.aux", "must have " + std::to_string(v) + " rows (one per link), has " +
+                                           std::to_string(rows.size()));
+            }
+            Mat A(v, v);
+            for (qsizetype i = 0; i < v; ++i) {
+                const Vec row = R::vector(rows[i], R::at("planner.aux", i), Limits::kMaxLinks);
+                if (row.size() != v) {
+                    R::fail(R::at("planner.aux", i), "must have " + std::to_string(v) + " coefficients, has " +
+                                                         std::to_string(row.size()));
+                }
+                A.row(i) = row.transpose();
+            }
+            pl.aux = A;
+        }
+        if (po.contains(QLatin1String("points_per_link"))) {
+            const QJsonValue pv = po.value(QLatin1String("points_per_link"));
+            if (pv.isArray()) {
+                const QJsonArray a = pv.toArray();
+                if (a.size() != v) R::fail("planner.points_per_link", "must give one count per link (" + std::to_string(v) + ")");
+                pl.pointsPerLink.clear();
+                for (qsizetype i = 0; i < a.size(); ++i) {
+                    pl.pointsPerLink.push_back(
+                        R::integer(a[i], R::at("planner.points_per_link", i), 1, Limits::kMaxPointsPerLink));
+                }
+            } else {
+                const int n = R::integer(pv, "planner.points_per_link", 1, Limits::kMaxPointsPerLink);
+                pl.pointsPerLink.assign(static_cast<size_t>(v), n);
+            }
+        }
+        if (po.contains(QLatin1String("sphere_radius"))) {
+            pl.sphereRadius = R::number(po.value(QLatin1String("sphere_radius")), "planner.sphere_radius");
+        }
+        if (po.contains(QLatin1String("safety_margin"))) {
+            pl.safetyMargin = R::number(po.value(QLatin1String("safety_margin")), "planner.safety_margin");
+        }
+        if (po.contains(QLatin1String("max_steps"))) {
+            pl.maxSteps = R::integer(po.value(QLatin1String("max_steps")), "planner.max_steps", 1, Limits::kMaxSteps);
+        }
+        if (po.contains(QLatin1String("max_crossings"))) {
+            pl.maxCrossings = R::integer(po.value(QLatin1String("max_crossings")), "planner.max_crossings", 1, 1000);
+        }
+        if (po.contains(QLatin1String("corrector"))) {
+            const std::string c = R::string(po.value(QLatin1String("corrector")), "planner.corrector");
+            if (c == "broyden") {
+                pl.corrector = Corrector::Broyden;
+            } else if (c == "newton") {
+                pl.corrector = Corrector::Newton;
+            } else {
+                R::fail("planner.corrector", "must be \"broyden\" or \"newton\", is \"" + c + "\"");
+            }
+        }
+        if (po.contains(QLatin1String("adaptive_radius"))) {
+            pl.adaptiveRadius = R::boolean(po.value(QLatin1String("adaptive_radius")), "planner.adaptive_radius");
+        }
+        if (po.contains(QLatin1String("step_guard"))) {
+            pl.stepGuard = R::boolean(po.value(QLatin1String("step_guard")), "planner.step_guard");
+        }
+        if (po.contains(QLatin1String("first_crossing"))) {
+            pl.firstCrossing = R::boolean(po.value(QLatin1String("first_crossing")), "planner.first_crossing");
+        }
+    }
+    return s;
+}
+
+// ---- writer -------------------------------------------------------------------------------------------
+
+void num(QByteArray& out, double d) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, d);
+    out.append(buf, static_cast<qsizetype>(r.ptr - buf));
+}
+
+void str(QByteArray& out, const std::string& s) {
+    // QJsonValue does the escaping; strip the array brackets it adds around a single string.
+    const QByteArray j = QJsonDocument(QJsonArray{QString::fromStdString(s)}).toJson(QJsonDocument::Compact);
+    out.append(j.mid(1, j.size() - 2));
+}
+
+void vec(QByteArray& out, const Vec& v) {
+    out.append('[');
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+        if (i) out.append(", ");
+        num(out, v[i]);
+    }
+    out.append(']');
+}
+
+void pt(QByteArray& out, const Vec2& p) {
+    out.append('[');
+    num(out, p.x());
+    out.append(", ");
+    num(out, p.y());
+    out.append(']');
+}
+
+}  // namespace
+
+std::vector<int> defaultPointsPerLink(const Arm& arm, const std::vector<Obstacle>& obstacles) {
+    double dmin = std::numeric_limits<double>::infinity();
+    for (const auto& o : obstacles) {
+        dmin = std::min(dmin, o.shape == Shape::Circle ? 2 * o.radius : 2 * o.semiAxes.minCoeff());
+    }
+    std::vector<int> n;
+    for (const auto& l : arm.links()) {
+        if (!std::isfinite(dmin) || dmin <= 0) {
+            n.push_back(5);
+        } else {
+            const double k = std::ceil(l.length / dmin - 1e-9);
+            n.push_back(static_cast<int>(std::clamp(k, 1.0, static_cast<double>(Limits::kMaxPointsPerLink))));
+        }
+    }
+    return n;
+}
+
+ScenarioLoad parseScenario(const QByteArray& json, const std::string& source, bool checkCollisions) {
+    ScenarioLoad r;
+    const std::string prefix = source.empty() ? std::string() : source + ": ";
+    if (json.size() > kMaxFileBytes) {
+        r.error = prefix + "the file is larger than 16 MiB";
+        return r;
+    }
+    QJsonParseError pe{};
+    const QJsonDocument doc = QJsonDocument::fromJson(json, &pe);
+    if (pe.error != QJsonParseError::NoError) {
+        // Report line and column: offsets are bytes.
+        int line = 1, col = 1;
+        for (int i = 0; i < pe.offset && i < json.size(); ++i) {
+            if (json[i] == '\n') {
+                ++line;
+                col = 1;
+            } else {
+                ++col;
+            }
+        }
+        r.error = prefix + "malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(col) +
+                  ": " + pe.errorString().toStdString();
+        return r;
+    }
+    if (!doc.isObject()) {
+        r.error = prefix + "the document must be a JSON object";
+        return r;
+    }
+    try {
+        Scenario s = parseObject(doc.object());
+        const auto issue = checkCollisions ? validateScenario(s) : validateStructure(s);
+        if (issue) {
+            r.error = prefix + issue->text();
+            return r;
+        }
+        r.scenario = std::move(s);
+    } catch (const ParseError& e) {
+        r.error = prefix + (e.path.empty() ? e.message : e.path + ": " + e.message);
+    }
+    return r;
+}
+
+ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions) {
+    QFileInfo fi(pathOrName);
+    if (!fi.exists()) {
+        if (auto data = builtinScenarioJson(pathOrName)) {
+            return parseScenario(*data, "builtin:" + pathOrName.toStdString(), checkCollisions);
+        }
+        ScenarioLoad r;
+        r.error = pathOrName.toStdString() + ": no such file, and no built-in scenario of that name (see `hppm list`)";
+        return r;
+    }
+    QFile f(pathOrName);
+    if (fi.size() > kMaxFileBytes) {
+        ScenarioLoad r;
+        r.error = pathOrName.toStdString() + ": the file is larger than 16 MiB";
+        return r;
+    }
+    if (!f.open(QIODevice::ReadOnly)) {
+        ScenarioLoad r;
+        r.error = pathOrName.toStdString() + ": cannot open: " + f.errorString().toStdString();
+        return r;
+    }
+    return parseScenario(f.readAll(), pathOrName.toStdString(), checkCollisions);
+}
+
+QByteArray toJson(const Scenario& s) {
+    QByteArray o;
+    o.append("{\n  \"format\": \"hppm-scenario\",\n  \"version\": 1,\n  \"name\": ");
+    str(o, s.name);
+    if (!s.description.empty()) {
+        o.append(",\n  \"description\": ");
+        str(o, s.description);
+    }
+    o.append(",\n  \"arm\": {\n    \"base\": ");
+    pt(o, s.arm.base());
+    o.append(",\n    \"links\": [\n");
+    for (int i = 0; i < s.arm.size(); ++i) {
+        const auto& l = s.arm.link(i);
+        o.append("      {\"name\": ");
+        str(o, l.name);
+        o.append(", \"length\": ");
+        num(o, l.length);
+        if (l.parent != i - 1) {
+            o.append(", \"parent\": ");
+            if (l.parent < 0) {
+                o.append("null");
+            } else {
+                str(o, s.arm.link(l.parent).name);
+            }
+        }
+        o.append(i + 1 < s.arm.size() ? "},\n" : "}\n");
+    }
+    o.append("    ]\n  },\n  \"start\": ");
+    vec(o, s.start);
+    o.append(",\n  \"goal\": ");
+    vec(o, s.goal);
+    o.append(",\n  \"via\": [");
+    for (size_t i = 0; i < s.via.size(); ++i) {
+        o.append(i ? ",\n    " : "\n    ");
+        vec(o, s.via[i]);
+    }
+    o.append(s.via.empty() ? "],\n" : "\n  ],\n");
+    o.append("  \"obstacles\": [");
+    for (size_t i = 0; i < s.obstacles.size(); ++i) {
+        const auto& ob = s.obstacles[i];
+        o.append(i ? ",\n    {\"name\": " : "\n    {\"name\": ");
+        str(o, ob.name);
+        if (ob.shape == Shape::Circle) {
+            o.append(", \"shape\": \"circle\", \"center\": ");
+            pt(o, ob.center);
+            o.append(", \"radius\": ");
+            num(o, ob.radius);
+        } else {
+            o.append(", \"shape\": \"superellipse\", \"center\": ");
+            pt(o, ob.center);
+            o.append(", \"semi_axes\": ");
+            pt(o, ob.semiAxes);
+            o.append(", \"exponent\": ");
+            o.append(QByteArray::number(ob.exponent));
+        }
+        o.append(", \"repulsion\": ");
+        num(o, ob.repulsion);
+        o.append("}");
+    }
+    o.append(s.obstacles.empty() ? "],\n" : "\n  ],\n");
+    const auto& p = s.planner;
+    o.append("  \"planner\": {\n");
+    if (p.aux) {
+        o.append("    \"aux\": [");
+        for (Eigen::Index i = 0; i < p.aux->rows(); ++i) {
+            o.append(i ? ",\n            " : "");
+            vec(o, p.aux->row(i).transpose());
+        }
+        o.append("],\n");
+    }
+    o.append("    \"points_per_link\": [");
+    for (size_t i = 0; i < p.pointsPerLink.size(); ++i) {
+        if (i) o.append(", ");
+        o.append(QByteArray::number(p.pointsPerLink[i]));
+    }
+    o.append("],\n    \"sphere_radius\": ");
+    num(o, p.sphereRadius);
+    o.append(",\n    \"safety_margin\": ");
+    num(o, p.safetyMargin);
+    o.append(",\n    \"max_steps\": ");
+    o.append(QByteArray::number(p.maxSteps));
+    o.append(",\n    \"max_crossings\": ");
+    o.append(QByteArray::number(p.maxCrossings));
+    o.append(",\n    \"corrector\": ");
+    o.append(p.corrector == Corrector::Newton ? "\"newton\"" : "\"broyden\"");
+    o.append(",\n    \"adaptive_radius\": ");
+    o.append(p.adaptiveRadius ? "true" : "false");
+    o.append(",\n    \"step_guard\": ");
+    o.append(p.stepGuard ? "true" : "false");
+    o.append(",\n    \"first_crossing\": ");
+    o.append(p.firstCrossing ? "true" : "false");
+    o.append("\n  }\n}\n");
+    return o;
+}
+
+std::string saveScenario(const Scenario& s, const QString& path) {
+    QSaveFile f(path);
+    if (!f.open(QIODevice::WriteOnly)) return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
+    const QByteArray data = toJson(s);
+    if (f.write(data) != data.size()) {
+        f.cancelWriting();
+        return path.toStdString() + ": write failed: " + f.errorString().toStdString();
+    }
+    if (!f.commit()) return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
+    return {};
+}
+
+bool identical(const Scenario& a, const Scenario& b) {
+    auto sameVec = [](const Vec& x, const Vec& y) { return x.size() == y.size() && (x.array() == y.array()).all(); };
+    if (a.name != b.name || a.description != b.description) return false;
+    if (a.arm.size() != b.arm.size() || a.arm.base() != b.arm.base()) return false;
+    for (int i = 0; i < a.arm.size(); ++i) {
+        const auto &la = a.arm.link(i), &lb = b.arm.link(i);
+        if (la.name != lb.name || la.length != lb.length || la.parent != lb.parent) return false;
+    }
+    if (!sameVec(a.start, b.start) || !sameVec(a.goal, b.goal) || a.via.size() != b.via.size()) return false;
+    for (size_t i = 0; i < a.via.size(); ++i) {
+        if (!sameVec(a.via[i], b.via[i])) return false;
+    }
+    if (a.obstacles.size() != b.obstacles.size()) return false;
+    for (size_t i = 0; i < a.obstacles.size(); ++i) {
+        const auto &x = a.obstacles[i], &y = b.obstacles[i];
+        if (x.name != y.name || x.shape != y.shape || x.center != y.center || x.repulsion != y.repulsion) return false;
+        if (x.shape == Shape::Circle && x.radius != y.radius) return false;
+        if (x.shape == Shape::Superellipse && (x.semiAxes != y.semiAxes || x.exponent != y.exponent)) return false;
+    }
+    const auto &p = a.planner, &q = b.planner;
+    if (p.aux.has_value() != q.aux.has_value()) return false;
+    if (p.aux && (p.aux->rows() != q.aux->rows() || p.aux->cols() != q.aux->cols() || !(p.aux->array() == q.aux->array()).all())) {
+        return false;
+    }
+    return p.pointsPerLink == q.pointsPerLink && p.sphereRadius == q.sphereRadius && p.safetyMargin == q.safetyMargin &&
+           p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings && p.corrector == q.corrector &&
+           p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard && p.firstCrossing == q.firstCrossing;
+}
+
+}  // namespace hppm::io

@@ -1,0 +1,40 @@
+#pragma once
+// The hppm-scenario JSON format, version 1 (docs/scenario-format.md).
+
+#include <QByteArray>
+#include <QString>
+#include <optional>
+#include <string>
+
+#include "hppm/Scenario.h"
+
+namespace hppm::io {
+
+struct ScenarioLoad {
+    std::optional<Scenario> scenario;
+    std::string error;  // "<source>: <json path>: <problem>" when scenario is empty
+    bool ok() const { return scenario.has_value(); }
+};
+
+/// Parses and validates (validateScenario) a scenario. `source` names the file in error messages.
+/// `checkCollisions` = false skips the start/goal collision test (an editor may open such a file).
+ScenarioLoad parseScenario(const QByteArray& json, const std::string& source, bool checkCollisions = true);
+
+/// Reads a file, or a built-in scenario when `pathOrName` is not a file but a built-in's name ("case1").
+ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions = true);
+
+/// Serialises a scenario: keys in a fixed, readable order; numbers in shortest round-trip form, so that
+/// parseScenario(toJson(s)) == s exactly.
+QByteArray toJson(const Scenario& s);
+
+/// Atomic save (QSaveFile): the old file stays intact if anything fails. Returns an error message or "".
+std::string saveScenario(const Scenario& s, const QString& path);
+
+/// The paper's rule for the number of singular points: ceil(L / d_min) per link, with d_min the smallest
+/// obstacle diameter (circles 2r, superellipses 2 min(a, b)); at least 1. 5 per link without obstacles.
+std::vector<int> defaultPointsPerLink(const Arm& arm, const std::vector<Obstacle>& obstacles);
+
+/// Exact equality of two scenarios (every value, bit for bit).
+bool identical(const Scenario& a, const Scenario& b);
+
+}  // namespace hppm::io
