@@ -1,0 +1,100 @@
+// hppm plan: plan a scenario, verify the path, write CSV and report.
+
+#include <QJsonDocument>
+#include <cmath>
+
+#include "Cli.h"
+#include "hppm/Planner.h"
+#include "hppm/io/PathCsv.h"
+#include "hppm/io/Report.h"
+#include "hppm/io/ScenarioJson.h"
+
+namespace hppm::cli {
+
+int cmdPlan(const QStringList& args) {
+    QCommandLineParser p;
+    addHelp(p, QStringLiteral(
+        "hppm plan SCENARIO: plan a path by homotopy continuation and verify it exactly.\n"
+        "SCENARIO is a file or a built-in name (hppm list). Exit 0 = verified path to the goal,\n"
+        "1 = planning failed (status and reason printed), 2 = bad input or usage."));
+    p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario file or built-in name"));
+    QCommandLineOption out(QStringLiteral("out"), QStringLiteral("write the path CSV (lambda,<links>) to PATH"),
+                           QStringLiteral("PATH"));
+    QCommandLineOption report(QStringLiteral("report"), QStringLiteral("write the JSON report to FILE"),
+                              QStringLiteral("FILE"));
+    QCommandLineOption corr(QStringLiteral("corrector"), QStringLiteral("broyden (default) or newton"),
+                            QStringLiteral("NAME"));
+    QCommandLineOption adaptive(QStringLiteral("adaptive"), QStringLiteral("adaptive sphere radius (guarded)"));
+    QCommandLineOption first(QStringLiteral("first-crossing"),
+                             QStringLiteral("stop at the first lambda = 1 crossing (the paper's rule)"));
+    QCommandLineOption noGuard(QStringLiteral("no-guard"), QStringLiteral("disable the step guard"));
+    QCommandLineOption radius(QStringLiteral("radius"), QStringLiteral("sphere radius"), QStringLiteral("R"));
+    QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
+    p.addOptions({out, report, corr, adaptive, first, noGuard, radius, quiet});
+    p.process(args);
+    if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
+
+    PlanOverrides ov;
+    if (p.isSet(corr)) {
+        const QString c = p.value(corr);
+        if (c == QLatin1String("broyden")) {
+            ov.corrector = Corrector::Broyden;
+        } else if (c == QLatin1String("newton")) {
+            ov.corrector = Corrector::Newton;
+        } else {
+            return usageError(p, QStringLiteral("--corrector: must be broyden or newton, is '%1'").arg(c));
+        }
+    }
+    if (p.isSet(adaptive)) ov.adaptive = true;
+    if (p.isSet(first)) ov.firstCrossing = true;
+    if (p.isSet(noGuard)) ov.stepGuard = false;
+    if (p.isSet(radius)) {
+        bool ok = false;
+        const double r = p.value(radius).toDouble(&ok);
+        if (!ok || !(r > 0) || r > 1) return usageError(p, QStringLiteral("--radius: must be a number in (0, 1]"));
+        ov.radius = r;
+    }
+
+    const auto load = io::loadScenario(p.positionalArguments()[0]);
+    if (!load.ok()) {
+        return inputError(load.error);
+    }
+    const Scenario& s = *load.scenario;
+    const PlanResult r = plan(s, ov);
+    if (r.status == Status::InvalidInput) {
+        return inputError(r.reason);
+    }
+    if (p.isSet(out)) {
+        const auto err = io::saveBytes(io::pathCsv(s.arm, r.path, r.lambda), p.value(out));
+        if (!err.empty()) {
+            return inputError(err);
+        }
+    }
+    if (p.isSet(report)) {
+        const QByteArray j = QJsonDocument(io::planReport(s, r)).toJson(QJsonDocument::Indented);
+        const auto err = io::saveBytes(j, p.value(report));
+        if (!err.empty()) {
+            return inputError(err);
+        }
+    }
+    std::printf("%s: %s\n", statusName(r.status), r.reason.c_str());
+    if (!p.isSet(quiet)) {
+        std::printf("  scenario      %s\n", s.name.c_str());
+        std::printf("  spheres       %d (rejected %d, guard %d)\n", r.totals.steps, r.totals.rejected,
+                    r.totals.guardRejections);
+        std::printf("  crossings     %d\n", r.crossings);
+        std::printf("  rows          %zu\n", r.path.size());
+        std::printf("  time          %.3f ms\n", r.seconds * 1e3);
+        if (std::isfinite(r.verify.minClearance.clearance)) {
+            std::printf("  clearance     %.6g at %s\n", r.verify.minClearance.clearance,
+                        describe(s.arm, s.obstacles, r.verify.minClearance).c_str());
+        }
+        std::printf("  max step      %.6g rad\n", r.verify.maxJointStep);
+        if (!r.path.empty()) {
+            std::printf("  goal error    %.3g rad\n", (r.path.back() - s.goal).lpNorm<Eigen::Infinity>());
+        }
+    }
+    return r.ok() ? kOk : kFailed;
+}
+
+}  // namespace hppm::cli

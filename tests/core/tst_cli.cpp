@@ -1,0 +1,110 @@
+// The hppm command line: exit codes and messages, as a script sees them.
+
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "BadInputs.h"
+
+class TestCli : public QObject {
+    Q_OBJECT
+    struct Run {
+        int code;
+        QString out, err;
+    };
+    static Run hppm(const QStringList& args) {
+        QProcess p;
+        p.start(QStringLiteral(HPPM_CLI), args);
+        if (!p.waitForFinished(120000)) qFatal("hppm did not finish");
+        return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
+    }
+    QTemporaryDir m_dir;
+
+private slots:
+    void plan_builtin_exitsZero_andWritesCsvAndReport() {
+        const QString csv = m_dir.filePath("c1.csv"), rep = m_dir.filePath("c1.json");
+        const Run r = hppm({"plan", "case1", "--out", csv, "--report", rep});
+        QCOMPARE(r.code, 0);
+        QVERIFY(r.out.startsWith("reached_goal"));
+        QFile f(rep);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const auto j = QJsonDocument::fromJson(f.readAll()).object();
+        QCOMPARE(j["status"].toString(), QStringLiteral("reached_goal"));
+        QCOMPARE(j["steps"].toInt(), 146);
+        QVERIFY(j["verify"].toObject()["ok"].toBool());
+        // The CSV verifies.
+        QCOMPARE(hppm({"verify", "case1", csv}).code, 0);
+    }
+
+    void verify_rejectsAPathWithAGap() {
+        const QString csv = m_dir.filePath("c1.csv");
+        QCOMPARE(hppm({"plan", "case1", "--out", csv, "--quiet"}).code, 0);
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QList<QByteArray> lines = f.readAll().split('\n');
+        f.close();
+        lines.erase(lines.begin() + 30, lines.begin() + 60);
+        const QString cut = m_dir.filePath("cut.csv");
+        QFile g(cut);
+        QVERIFY(g.open(QIODevice::WriteOnly));
+        g.write(lines.join('\n'));
+        g.close();
+        const Run r = hppm({"verify", "case1", cut});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.out.contains("gap"), qPrintable(r.out));
+    }
+
+    void plan_failure_exitsOne_withStatus() {
+        const Run r = hppm({"plan", "case3", "--quiet"});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.out.startsWith("returned_below_zero") || r.out.startsWith("corrector_failed") ||
+                     r.out.startsWith("other_root") || r.out.startsWith("max_steps"),
+                 qPrintable(r.out));
+    }
+
+    void firstCrossing_option_reproducesThePapersStopRule() {
+        const Run r = hppm({"plan", "case2", "--first-crossing", "--quiet"});
+        QCOMPARE(r.code, 1);
+        QVERIFY(r.out.startsWith("other_root"));
+    }
+
+    void badInput_exitsTwo_withItsMessage_data() {
+        QTest::addColumn<QByteArray>("json");
+        QTest::addColumn<QString>("message");
+        for (const auto& b : hppm::test::badInputs()) QTest::newRow(b.name) << b.make() << QString::fromLatin1(b.message);
+    }
+    void badInput_exitsTwo_withItsMessage() {
+        QFETCH(QByteArray, json);
+        QFETCH(QString, message);
+        const QString path = m_dir.filePath("bad.json");
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write(json);
+        f.close();
+        const Run r = hppm({"plan", path});
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.contains(message), qPrintable(r.err));
+        QVERIFY2(r.err.contains(path), qPrintable(r.err));
+        QCOMPARE(r.err.count('\n'), 1);  // one line
+    }
+
+    void usageErrors_exitTwo() {
+        QCOMPARE(hppm({}).code, 2);
+        QCOMPARE(hppm({"frobnicate"}).code, 2);
+        QCOMPARE(hppm({"plan"}).code, 2);
+        QCOMPARE(hppm({"plan", "case1", "--corrector", "euler"}).code, 2);
+        QCOMPARE(hppm({"plan", "no-such-file.json"}).code, 2);
+    }
+
+    void list_and_cat_showTheBuiltins() {
+        const Run l = hppm({"list"});
+        QCOMPARE(l.code, 0);
+        QVERIFY(l.out.contains("case1") && l.out.contains("case2") && l.out.contains("case3"));
+        const Run c = hppm({"cat", "case1"});
+        QCOMPARE(c.code, 0);
+        QVERIFY(QJsonDocument::fromJson(c.out.toUtf8()).object()["format"].toString() == "hppm-scenario");
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCli)
+#include "tst_cli.moc"

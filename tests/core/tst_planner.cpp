@@ -1,0 +1,168 @@
+// The planner reproduces the paper's case studies and keeps its promises (plane, orientation, statuses).
+
+#include <QtTest>
+#include <atomic>
+
+#include "../TestUtil.h"
+#include "hppm/Planner.h"
+
+using namespace hppm;
+
+class TestPlanner : public QObject {
+    Q_OBJECT
+private slots:
+    void case1_paperSettings_reachesGoalIn146Spheres() {
+        const Scenario s = test::builtin("case1");
+        const PlanResult r = plan(s);
+        QCOMPARE(statusName(r.status), "reached_goal");
+        QVERIFY2(std::abs(r.totals.steps - 146) <= 3, qPrintable(QString::number(r.totals.steps)));
+        QVERIFY(r.verify.ok);
+        QVERIFY(r.verify.minClearance.clearance > 0);
+        QVERIFY(r.verify.maxJointStep < 0.03);
+        QVERIFY((r.path.front() - s.start).norm() == 0);
+        QVERIFY((r.path.back() - s.goal).norm() == 0);
+    }
+
+    void case2_reachesGoalOnlyAfterOtherRoots() {
+        const Scenario s = test::builtin("case2");
+        const PlanResult r = plan(s);
+        QCOMPARE(statusName(r.status), "reached_goal");
+        QVERIFY2(r.crossings > 1, qPrintable(QString::number(r.crossings)));
+        QVERIFY2(std::abs(r.totals.steps - 323) <= 15, qPrintable(QString::number(r.totals.steps)));
+        QVERIFY(r.verify.ok);
+        QVERIFY(r.verify.minClearance.clearance > 0);
+    }
+
+    void case2_firstCrossingRule_stopsAtAnotherRoot() {
+        const Scenario s = test::builtin("case2");
+        PlanOverrides o;
+        o.firstCrossing = true;
+        const PlanResult r = plan(s, o);
+        QCOMPARE(statusName(r.status), "other_root");
+        QCOMPARE(r.crossings, 1);
+        // The paper's loop would return this pose; it is far from the goal.
+        QVERIFY((r.path.back() - s.goal).lpNorm<Eigen::Infinity>() > 0.5);
+    }
+
+    void case3_printedRows_failWithANamedStatus() {
+        const Scenario s = test::builtin("case3");
+        const PlanResult r = plan(s);
+        QVERIFY(r.status != Status::ReachedGoal);
+        QVERIFY(r.status != Status::InvalidInput);
+        QVERIFY(!r.reason.empty());
+    }
+
+    void broydenAndNewton_traceTheSameCurve_data() {
+        QTest::addColumn<QString>("name");
+        QTest::newRow("case1") << "case1";
+        QTest::newRow("case2") << "case2";
+    }
+    void broydenAndNewton_traceTheSameCurve() {
+        QFETCH(QString, name);
+        const Scenario s = test::builtin(qPrintable(name));
+        PlanOverrides b, n;
+        b.corrector = Corrector::Broyden;
+        n.corrector = Corrector::Newton;
+        const PlanResult rb = plan(s, b), rn = plan(s, n);
+        QCOMPARE(rb.totals.steps, rn.totals.steps);
+        QCOMPARE(rb.path.size(), rn.path.size());
+        double worst = 0;
+        for (size_t i = 0; i < rb.path.size(); ++i) {
+            worst = std::max(worst, (rb.path[i] - rn.path[i]).lpNorm<Eigen::Infinity>());
+            worst = std::max(worst, std::abs(rb.lambda[i] - rn.lambda[i]));
+        }
+        QVERIFY2(worst < 1e-8, qPrintable(QString::number(worst)));
+    }
+
+    void everyTrackedPoint_liesOnThePlane_data() {
+        QTest::addColumn<QString>("name");
+        QTest::newRow("case1") << "case1";
+        QTest::newRow("case2") << "case2";
+        QTest::newRow("case3") << "case3";
+    }
+    void everyTrackedPoint_liesOnThePlane() {
+        QFETCH(QString, name);
+        const Scenario s = test::builtin(qPrintable(name));
+        const Homotopy h = segmentHomotopy(s, 0);
+        const TrackResult t = track(h, trackOptions(s.planner));
+        QVERIFY(t.points.size() > 10);
+        const auto& pl = h.plane();
+        QCOMPARE(pl.d.norm(), 1.0);
+        // d spans the null space of the first v - 1 rows.
+        QVERIFY((h.aux().topRows(h.dim() - 1) * pl.d).norm() < 1e-12);
+        double worstOff = 0, worstG = 0;
+        for (const Vec& x : t.points) {
+            const double lambda = x[h.dim()];
+            const Vec w = x.head(h.dim());
+            const double sCoord = pl.sOf(w, lambda);
+            worstOff = std::max(worstOff, (w - pl.point(sCoord, lambda)).lpNorm<Eigen::Infinity>());
+            worstG = std::max(worstG, std::abs(h.g(sCoord, lambda)));
+        }
+        QVERIFY2(worstOff < 1e-9, qPrintable(QString::number(worstOff)));
+        QVERIFY2(worstG < 1e-7, qPrintable(QString::number(worstG)));
+    }
+
+    void tracker_neverReversesOrientation() {
+        const Scenario s = test::builtin("case2");
+        const Homotopy h = segmentHomotopy(s, 0);
+        const TrackResult t = track(h, trackOptions(s.planner));
+        for (size_t i = 2; i + 1 < t.points.size(); ++i) {
+            const Vec a = t.points[i] - t.points[i - 1], b = t.points[i + 1] - t.points[i];
+            QVERIFY2(a.dot(b) > 0, qPrintable(QString::number(i)));
+        }
+    }
+
+    void stopPredicate_cancelsPromptly_andProgressIsReported() {
+        const Scenario s = test::builtin("case2");
+        std::atomic<int> calls{0};
+        int progressCalls = 0;
+        const PlanResult r = plan(
+            s, {}, [&] { return ++calls > 3; }, [&](const TrackProgress&) { ++progressCalls; });
+        QCOMPARE(statusName(r.status), "cancelled");
+        QVERIFY(progressCalls >= 3);
+        QVERIFY(r.totals.steps < 325);
+    }
+
+    void maxSteps_isANamedFailure() {
+        Scenario s = test::builtin("case1");
+        s.planner.maxSteps = 20;
+        const PlanResult r = plan(s);
+        QCOMPARE(statusName(r.status), "max_steps");
+        QCOMPARE(r.totals.steps, 20);
+    }
+
+    void viaPoses_oneHomotopyPerSegment() {
+        Scenario s = test::builtin("case1");
+        // A via pose on Case 1's own path: the joined path visits it and still verifies.
+        const PlanResult direct = plan(s);
+        QVERIFY(direct.ok());
+        s.via.push_back(direct.path[direct.path.size() / 2]);
+        const PlanResult r = plan(s);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        QCOMPARE(static_cast<int>(r.segments.size()), 2);
+        bool visits = false;
+        for (const Vec& w : r.path) visits = visits || (w - s.via[0]).norm() == 0;
+        QVERIFY(visits);
+    }
+
+    void adaptiveRadius_fewerSpheres_stillVerified() {
+        const Scenario s = test::builtin("case1");
+        PlanOverrides o;
+        o.adaptive = true;
+        const PlanResult r = plan(s, o);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        QVERIFY(r.totals.steps < 146);
+    }
+
+    void defaultAux_hasTheChosenNullSpace() {
+        const Scenario s = test::builtin("case2");
+        const Mat A = defaultAux(s.start, s.goal);
+        const Homotopy h(s.arm, s.obstacles, s.planner.pointsPerLink, 0.0, A, s.start, s.goal);
+        QVERIFY((A.topRows(A.rows() - 1) * h.plane().d).norm() < 1e-12);
+        QVERIFY(std::abs(h.plane().d.dot(s.start - s.goal)) < 1e-12);
+        QVERIFY(std::abs(h.plane().c) > 0.5);
+    }
+};
+
+QTEST_APPLESS_MAIN(TestPlanner)
+#include "tst_planner.moc"
