@@ -145,6 +145,17 @@ private slots:
         QVERIFY(visits);
     }
 
+    void crsTwoGoals_visitsTheViaGoal_andVerifies() {
+        const Scenario s = test::builtin("crs-two-goals");
+        QCOMPARE(static_cast<int>(s.via.size()), 1);
+        const PlanResult r = plan(s);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        QCOMPARE(static_cast<int>(r.segments.size()), 2);
+        const int joint = r.segments[1].firstRow - 1;  // last row of segment 1 = the via pose
+        QVERIFY((r.path[static_cast<size_t>(joint)] - s.via[0]).norm() == 0);
+        QVERIFY(r.verify.minClearance.clearance > 0);
+    }
+
     void adaptiveRadius_fewerSpheres_stillVerified() {
         const Scenario s = test::builtin("case1");
         PlanOverrides o;
