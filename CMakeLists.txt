@@ -35,7 +35,7 @@ qt_standard_project_setup()
 
 add_subdirectory(core)
 if(HPPM_BUILD_GUI)
-  # add_subdirectory(ui)
+  add_subdirectory(ui)
 endif()
 add_subdirectory(app)
 

@@ -7,3 +7,10 @@ add_executable(hppm
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm_warnings)
+
+# The desktop studio (only with the GUI).
+if(HPPM_BUILD_GUI)
+  qt_add_executable(hppm-studio studio/main.cpp)
+  target_compile_definitions(hppm-studio PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(hppm-studio PRIVATE hppm::ui hppm_warnings)
+endif()

@@ -17,3 +17,12 @@ hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LAB
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)
 target_compile_definitions(tst_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_cli hppm)
+if(HPPM_BUILD_GUI)
+  hppm_add_test(tst_ui_document SOURCES ui/tst_ui_document.cpp LIBS hppm::ui LABELS ui)
+  hppm_add_test(tst_ui_window SOURCES ui/tst_ui_window.cpp LIBS hppm::ui LABELS ui)
+endif()
+if(HPPM_BUILD_GUI)
+  # The documented headless mode: render the window after the first plan and exit 0.
+  add_test(NAME studio_screenshot COMMAND hppm-studio --screenshot ${CMAKE_CURRENT_BINARY_DIR}/studio-shot.png case1)
+  set_tests_properties(studio_screenshot PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()

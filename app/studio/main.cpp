@@ -1,0 +1,129 @@
+// hppm-studio: the desktop app. `hppm-studio [SCENARIO]`, `--screenshot FILE.png [SCENARIO]` (render the
+// window after the first plan and exit) and `--bench-replan N [SCENARIO]` (re-plan latency after N repulsion
+// changes, request -> result drawn).
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QElapsedTimer>
+#include <QTimer>
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "hppm/ui/MainWindow.h"
+#include "hppm/ui/PlanController.h"
+#include "hppm/ui/ScenarioDocument.h"
+
+using hppm::ui::MainWindow;
+
+namespace {
+
+// Changes obstacle 0's repulsion N times (alternating +-1 % around its value, as a slider drag does), waits
+// for each result to be drawn and prints median and max of request -> drawn and edit -> drawn.
+int benchReplan(MainWindow& w, int n) {
+    auto* doc = w.document();
+    if (doc->scenario().obstacles.empty()) {
+        std::fprintf(stderr, "hppm-studio: --bench-replan needs a scenario with obstacles\n");
+        return 2;
+    }
+    const double p0 = doc->scenario().obstacles[0].repulsion;
+    std::vector<double> requestMs, editMs;
+    QElapsedTimer editClock;
+    int done = -1;  // -1: waiting for the initial plan
+    auto next = [&] {
+        const double f = 1.0 + 0.01 * ((done % 4) - 1.5);
+        editClock.start();
+        doc->setRepulsion(0, p0 * f);
+    };
+    QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64, double latencyMs) {
+        if (done >= 0) {
+            requestMs.push_back(latencyMs);
+            editMs.push_back(static_cast<double>(editClock.nsecsElapsed()) * 1e-6);
+        }
+        ++done;
+        if (done < n) {
+            QTimer::singleShot(0, &w, next);
+        } else {
+            QApplication::exit(0);
+        }
+    });
+    const int rc = QApplication::exec();
+    auto report = [](const char* what, std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const double med = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+        std::printf("%-22s median %.2f ms  max %.2f ms  min %.2f ms  (n = %zu)\n", what, med, v.back(),
+                    v.front(), v.size());
+    };
+    std::printf("re-plan after a repulsion change of %s on '%s':\n",
+                doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str());
+    report("request -> drawn", requestMs);
+    report("edit -> drawn", editMs);
+    return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("HPPM"));
+    QApplication::setApplicationName(QStringLiteral("hppm-studio"));
+    QApplication::setApplicationVersion(QStringLiteral(HPPM_VERSION));
+
+    QCommandLineParser p;
+    p.setApplicationDescription(
+        QStringLiteral("HPPM Studio: plan collision-free paths of planar arms by homotopy "
+                       "continuation. Opens the built-in case1 when no SCENARIO is given."));
+    p.addHelpOption();
+    p.addVersionOption();
+    p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario file or built-in name"));
+    QCommandLineOption shot(QStringLiteral("screenshot"),
+                            QStringLiteral("render the window to FILE.png after the first plan and exit"),
+                            QStringLiteral("FILE.png"));
+    QCommandLineOption bench(QStringLiteral("bench-replan"),
+                             QStringLiteral("measure the re-plan latency over N repulsion changes and exit"),
+                             QStringLiteral("N"));
+    p.addOptions({shot, bench});
+    p.process(app);
+    if (p.positionalArguments().size() > 1) {
+        std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
+        return 2;
+    }
+    const bool headless = p.isSet(shot) || p.isSet(bench);
+    MainWindow w(nullptr, !headless);
+    if (headless) w.setConfirmDiscard(false);
+    if (!p.positionalArguments().isEmpty()) {
+        const QString err = w.openFile(p.positionalArguments().first());
+        if (!err.isEmpty() && headless) {
+            std::fprintf(stderr, "hppm-studio: %s\n", qPrintable(err));
+            return 2;
+        }
+    }
+    if (headless) w.resize(1400, 900);
+    w.show();
+
+    if (p.isSet(bench)) {
+        bool ok = false;
+        const int n = p.value(bench).toInt(&ok);
+        if (!ok || n < 1 || n > 100000) {
+            std::fprintf(stderr, "hppm-studio: --bench-replan: N must be a positive integer\n");
+            return 2;
+        }
+        return benchReplan(w, n);
+    }
+    if (p.isSet(shot)) {
+        const QString file = p.value(shot);
+        QObject::connect(&w, &MainWindow::planShown, &w, [&w, file] {
+            // Let queued replots and layout settle, then grab the whole window.
+            QTimer::singleShot(150, &w, [&w, file] {
+                const bool ok = w.grab().save(file);
+                if (!ok) std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(file));
+                QApplication::exit(ok ? 0 : 1);
+            });
+        });
+        QTimer::singleShot(120000, &w, [] {
+            std::fprintf(stderr, "hppm-studio: no plan result within 120 s\n");
+            QApplication::exit(1);
+        });
+    }
+    return QApplication::exec();
+}

@@ -1,0 +1,239 @@
+// The studio's model layer: document edits and undo, IK, the repulsion slider scale, animation, re-planning.
+
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "../TestUtil.h"
+#include "hppm/ui/Animation.h"
+#include "hppm/ui/Ik.h"
+#include "hppm/ui/ParameterPanel.h"
+#include "hppm/ui/PlanController.h"
+#include "hppm/ui/ScenarioDocument.h"
+
+using namespace hppm;
+using namespace hppm::ui;
+
+class TestUiDocument : public QObject {
+    Q_OBJECT
+private slots:
+    void loadBuiltin_data() {
+        QTest::addColumn<QString>("name");
+        for (const QString& n : io::builtinScenarioNames()) QTest::newRow(qPrintable(n)) << n;
+    }
+    void loadBuiltin() {
+        QFETCH(QString, name);
+        ScenarioDocument doc;
+        QSignalSpy changed(&doc, &ScenarioDocument::changed);
+        QCOMPARE(doc.load(name), QString());
+        QCOMPARE(changed.count(), 1);
+        QVERIFY(io::identical(doc.scenario(), test::builtin(qPrintable(name))));
+        QVERIFY(!doc.isModified());
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QCOMPARE(doc.displayName(), name);
+        QVERIFY(doc.filePath().isEmpty());  // a built-in has no file: Save asks for one
+    }
+
+    void undoRedo_restoresExactValues() {
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case2")).isEmpty());
+        const Scenario before = doc.scenario();
+        QVERIFY(doc.setRepulsion(1, -0.8123456789));
+        QVERIFY(doc.moveObstacle(0, Vec2(4.1, 6.4)));
+        Vec g = before.goal;
+        g[3] += 0.1;
+        QVERIFY(doc.setPose(PoseKind::Goal, g));
+        const Scenario after = doc.scenario();
+        QVERIFY(doc.isModified());
+        QCOMPARE(doc.undoStack()->count(), 3);
+        QCOMPARE(after.obstacles[1].repulsion, -0.8123456789);
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QVERIFY(io::identical(doc.scenario(), before));
+        QVERIFY(!doc.isModified());
+        doc.undoStack()->redo();
+        doc.undoStack()->redo();
+        doc.undoStack()->redo();
+        QVERIFY(io::identical(doc.scenario(), after));
+    }
+
+    void dragWithOneKey_isOneUndoStep() {
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case1")).isEmpty());
+        const Vec2 c0 = doc.scenario().obstacles[0].center;
+        const int key = doc.newMergeKey();
+        for (int i = 1; i <= 10; ++i) QVERIFY(doc.moveObstacle(0, c0 + Vec2(0.01 * i, 0), key));
+        QCOMPARE(doc.undoStack()->count(), 1);
+        QCOMPARE(doc.scenario().obstacles[0].center.x(), c0.x() + 0.1);
+        // A second drag is a second step.
+        const int key2 = doc.newMergeKey();
+        QVERIFY(doc.moveObstacle(0, c0 + Vec2(0, 0.5), key2));
+        QVERIFY(doc.moveObstacle(0, c0 + Vec2(0, 0.6), key2));
+        QCOMPARE(doc.undoStack()->count(), 2);
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QCOMPARE(doc.scenario().obstacles[0].center, c0);
+    }
+
+    void invalidEdit_isRefusedAndNamesTheField() {
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case1")).isEmpty());
+        const Scenario before = doc.scenario();
+        Obstacle o = before.obstacles[0];
+        o.radius = -1;
+        QVERIFY(!doc.setObstacle(0, o, QStringLiteral("bad")));
+        QVERIFY2(doc.lastError().contains(QStringLiteral("radius")), qPrintable(doc.lastError()));
+        QVERIFY(io::identical(doc.scenario(), before));
+        QCOMPARE(doc.undoStack()->count(), 0);
+    }
+
+    void addAndRemoveLink_resizesPoses() {
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case1")).isEmpty());
+        QVERIFY(doc.addLink(2, 0.5));
+        const Scenario& s = doc.scenario();
+        QCOMPARE(s.dof(), 4);
+        QCOMPARE(s.start.size(), 4);
+        QCOMPARE(s.start[3], s.start[2]);  // continues straight
+        QCOMPARE(static_cast<int>(s.planner.pointsPerLink.size()), 4);
+        QVERIFY(!s.planner.aux.has_value());
+        QVERIFY(!validateStructure(s).has_value());
+        QVERIFY(doc.removeLink(1));
+        QCOMPARE(doc.scenario().dof(), 3);
+        QCOMPARE(doc.scenario().arm.link(1).parent, 0);  // L3 now hangs on L1
+        doc.undoStack()->undo();
+        doc.undoStack()->undo();
+        QVERIFY(io::identical(doc.scenario(), test::builtin("case1")));
+    }
+
+    void saveAndLoad_roundTrip() {
+        QTemporaryDir dir;
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case2")).isEmpty());
+        QVERIFY(doc.setRepulsion(0, -0.000234567));
+        const QString path = dir.filePath(QStringLiteral("c2.json"));
+        QCOMPARE(doc.saveAs(path), QString());
+        QVERIFY(!doc.isModified());
+        QCOMPARE(doc.displayName(), QStringLiteral("c2.json"));
+        ScenarioDocument other;
+        QCOMPARE(other.load(path), QString());
+        QVERIFY(io::identical(other.scenario(), doc.scenario()));
+        QCOMPARE(other.filePath(), QFileInfo(path).absoluteFilePath());
+    }
+
+    void brokenFile_leavesScenarioUntouched_data() {
+        QTest::addColumn<QByteArray>("text");
+        QTest::addColumn<QString>("mentions");
+        QTest::newRow("not json") << QByteArray("{ this is not json") << QString();
+        QTest::newRow("negative length")
+            << QByteArray(R"({"format":"hppm-scenario","version":1,"name":"x","arm":{"base":[0,0],)"
+                          R"("links":[{"name":"L1","length":-1}]},"start":[0],"goal":[1],"obstacles":[]})")
+            << QStringLiteral("length");
+    }
+    void brokenFile_leavesScenarioUntouched() {
+        QFETCH(QByteArray, text);
+        QFETCH(QString, mentions);
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("bad.json"));
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(text);
+        f.close();
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case1")).isEmpty());
+        QVERIFY(doc.setRepulsion(0, -0.2));
+        const Scenario before = doc.scenario();
+        QSignalSpy changed(&doc, &ScenarioDocument::changed);
+        const QString err = doc.load(path);
+        QVERIFY(!err.isEmpty());
+        QVERIFY2(err.contains(QStringLiteral("bad.json")), qPrintable(err));
+        if (!mentions.isEmpty()) QVERIFY2(err.contains(mentions), qPrintable(err));
+        QCOMPARE(changed.count(), 0);
+        QVERIFY(io::identical(doc.scenario(), before));
+        QVERIFY(doc.isModified());
+        QCOMPARE(doc.undoStack()->count(), 1);
+    }
+
+    void repulsionSlider_isSignedLogScale() {
+        QCOMPARE(repulsionToSlider(0), 0);
+        QCOMPARE(sliderToRepulsion(0), 0.0);
+        QCOMPARE(repulsionToSlider(1e3), 1000);
+        QCOMPARE(repulsionToSlider(-1e3), -1000);
+        QCOMPARE(repulsionToSlider(1e-7), 1);  // the smallest non-zero magnitude stays off the centre
+        QCOMPARE(sliderToRepulsion(1000), 1000.0);
+        QCOMPARE(sliderToRepulsion(-1), -1e-7);
+        for (double p : {1e-7, 2e-4, -2e-4, 0.1, -0.8, 450.0, -63.0}) {
+            const double back = sliderToRepulsion(repulsionToSlider(p));
+            QVERIFY2(std::abs(back - p) <= 0.013 * std::abs(p),
+                     qPrintable(QString::number(back)));  // 1 tick = 2.3 %
+            QCOMPARE(back > 0, p > 0);
+        }
+        for (int s = -999; s < 1000; ++s) QVERIFY(sliderToRepulsion(s) <= sliderToRepulsion(s + 1));
+    }
+
+    void ik_dragTip_reachesTargetAndKeepsLengths() {
+        const Scenario s = test::builtin("case1");
+        const Vec2 target(1.5, 2.0);
+        const Vec w = dragTipIk(s.arm, s.start, 2, target, 60);
+        QVERIFY((linkTips(s.arm, w)[2] - target).norm() < 1e-4);
+        // Dragging L2's tip moves L1 and L2 only in the chain; L3 turns rigidly with its ancestors.
+        const Vec w2 = dragTipIk(s.arm, s.start, 1, Vec2(2.0, 2.0), 60);
+        QVERIFY((linkTips(s.arm, w2)[1] - Vec2(2.0, 2.0)).norm() < 1e-4);
+        QCOMPARE(endEffectorLink(s.arm), 2);
+        const Scenario c2 = test::builtin("case2");
+        QCOMPARE(endEffectorLink(c2.arm), 5);  // the gripper sits on L6
+        QVERIFY(isFinger(c2.arm, 6) && isFinger(c2.arm, 7) && !isFinger(c2.arm, 5));
+    }
+
+    void animation_stepsStopsAndLoops() {
+        Animation a;
+        QSignalSpy frames(&a, &Animation::frameChanged);
+        a.setFrameCount(5);
+        QCOMPARE(a.frame(), 0);
+        a.stepForward();
+        a.stepForward();
+        QCOMPARE(a.frame(), 2);
+        a.setFrame(99);
+        QCOMPARE(a.frame(), 4);
+        a.stepForward();
+        QCOMPARE(a.frame(), 4);
+        a.stop();
+        QCOMPARE(a.frame(), 0);
+        a.stepBack();
+        QCOMPARE(a.frame(), 0);
+        a.setSpeed(3);
+        a.setLoop(true);
+        a.play();
+        QVERIFY(a.isPlaying());
+        QTRY_VERIFY_WITH_TIMEOUT(frames.count() >= 8, 5000);
+        a.pause();
+        QVERIFY(!a.isPlaying());
+        a.setFrameCount(3);  // a shorter path clamps the frame
+        QVERIFY(a.frame() <= 2);
+    }
+
+    void planController_newestRequestWins() {
+        PlanController pc;
+        QSignalSpy done(&pc, &PlanController::planFinished);
+        Scenario s = test::builtin("case2");
+        quint64 last = 0;
+        for (int i = 0; i < 4; ++i) {
+            s.obstacles[1].repulsion = -0.8 * (1.0 + 0.01 * i);
+            last = pc.request(s);
+        }
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
+        pc.waitForIdle();
+        QCoreApplication::processEvents();
+        QCOMPARE(done.count(), 1);
+        QCOMPARE(done.at(0).at(1).value<quint64>(), last);
+        const auto r = done.at(0).at(0).value<PlanResult>();
+        const PlanResult direct = plan(s);
+        QCOMPARE(r.status, direct.status);
+        QCOMPARE(r.path.size(), direct.path.size());
+        QVERIFY(r.path.back() == direct.path.back());
+    }
+};
+
+QTEST_MAIN(TestUiDocument)
+#include "tst_ui_document.moc"

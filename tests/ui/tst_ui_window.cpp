@@ -1,0 +1,241 @@
+// The studio window, headless: plan on open, mouse editing with undo, one newest re-plan per change,
+// animation <-> timeline <-> plot cursor, broken files, exports.
+
+#include <qcustomplot.h>
+
+#include <QSignalSpy>
+#include <QSlider>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "../TestUtil.h"
+#include "hppm/io/PathCsv.h"
+#include "hppm/ui/Animation.h"
+#include "hppm/ui/Ik.h"
+#include "hppm/ui/MainWindow.h"
+#include "hppm/ui/ParameterPanel.h"
+#include "hppm/ui/PlanController.h"
+#include "hppm/ui/PlotPanel.h"
+#include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/WorkspaceView.h"
+
+using namespace hppm;
+using namespace hppm::ui;
+
+namespace {
+QPoint px(const WorkspaceView* v, const Vec2& p) {
+    return v->toScreen(p).toPoint();
+}
+}  // namespace
+
+class TestUiWindow : public QObject {
+    Q_OBJECT
+    std::unique_ptr<MainWindow> m_w;
+
+    // A window on `name` whose first plan has been drawn.
+    void openAndPlan(const char* name) {
+        m_w = std::make_unique<MainWindow>(nullptr, false);
+        m_w->setConfirmDiscard(false);
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+        if (QString::fromLatin1(name) != QLatin1String("case1"))
+            QCOMPARE(m_w->openFile(QString::fromLatin1(name)), QString());
+        m_w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(m_w.get()));
+        QTRY_VERIFY_WITH_TIMEOUT(shown.count() >= 1, 30000);
+        m_w->planController()->waitForIdle();
+        QCoreApplication::processEvents();
+    }
+
+private slots:
+    void cleanup() { m_w.reset(); }
+
+    void opensCase1_plansAndShowsEverything() {
+        openAndPlan("case1");
+        QVERIFY(m_w->workspace()->hasResult());
+        const PlanResult& r = m_w->workspace()->result();
+        QCOMPARE(r.status, Status::ReachedGoal);
+        QCOMPARE(m_w->plotPanel()->graphCount(0), 3);  // one curve per joint
+        QCOMPARE(m_w->plotPanel()->graphCount(1), 3);
+        QCOMPARE(m_w->plotPanel()->graphCount(2), 1);
+        QCOMPARE(m_w->timeline()->maximum(), static_cast<int>(r.path.size()) - 1);
+        QVERIFY(m_w->resultSummary().contains(QStringLiteral("ReachedGoal")) ||
+                m_w->resultSummary().contains(QString::fromLatin1(statusName(Status::ReachedGoal))));
+        QVERIFY(m_w->windowTitle().contains(QStringLiteral("case1")));
+    }
+
+    void addCircle_byMouseDrag_isOneUndoableStep() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Scenario before = doc->scenario();
+        v->setTool(WorkspaceView::Tool::AddCircle);
+        const Vec2 c(-1.5, 1.0), edge(-1.0, 1.0);
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, c));
+        QTest::mouseMove(v, px(v, Vec2(-1.2, 1.0)));
+        QTest::mouseMove(v, px(v, edge));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, edge));
+        QCOMPARE(doc->scenario().obstacles.size(), before.obstacles.size() + 1);
+        const Obstacle& o = doc->scenario().obstacles.back();
+        QCOMPARE(o.shape, Shape::Circle);
+        QVERIFY(std::abs(o.center.x() - c.x()) < 2.0 / v->viewScale());
+        QVERIFY(std::abs(o.radius - 0.5) < 3.0 / v->viewScale());
+        QCOMPARE(o.name, std::string("C3"));
+        QCOMPARE(v->selectedObstacle(), 2);
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        QCOMPARE(doc->undoStack()->count(), 1);
+        doc->undoStack()->undo();
+        QVERIFY(io::identical(doc->scenario(), before));
+    }
+
+    void moveObstacle_byMouseDrag_mergesIntoOneStep() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Scenario before = doc->scenario();
+        const Vec2 c = before.obstacles[0].center;  // C1
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, c));
+        QCOMPARE(v->selectedObstacle(), 0);
+        for (int i = 1; i <= 5; ++i) QTest::mouseMove(v, px(v, c + Vec2(0.1 * i, 0.05 * i)));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, c + Vec2(0.5, 0.25)));
+        const Vec2 moved = doc->scenario().obstacles[0].center;
+        QVERIFY((moved - (c + Vec2(0.5, 0.25))).norm() < 3.0 / v->viewScale());
+        QCOMPARE(doc->undoStack()->count(), 1);  // five mouse moves, one drag, one step
+        QCOMPARE(doc->scenario().obstacles[1].center, before.obstacles[1].center);
+        doc->undoStack()->undo();
+        QVERIFY(io::identical(doc->scenario(), before));
+        doc->undoStack()->redo();
+        QCOMPARE(doc->scenario().obstacles[0].center, moved);
+    }
+
+    void resizeHandle_changesRadius() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Obstacle o = doc->scenario().obstacles[1];  // C2
+        v->setSelectedObstacle(1);
+        const Vec2 h = o.center + Vec2(o.radius, 0);
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, h));
+        QTest::mouseMove(v, px(v, o.center + Vec2(0.8, 0)));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, o.center + Vec2(0.8, 0)));
+        QVERIFY(std::abs(doc->scenario().obstacles[1].radius - 0.8) < 3.0 / v->viewScale());
+        QCOMPARE(doc->scenario().obstacles[1].center, o.center);
+        QCOMPARE(doc->undoStack()->count(), 1);
+    }
+
+    void deleteKey_removesSelectedObstacle_undoRestores() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Scenario before = doc->scenario();
+        QTest::mouseClick(v, Qt::LeftButton, {}, px(v, before.obstacles[1].center));
+        QCOMPARE(v->selectedObstacle(), 1);
+        QTest::keyClick(v, Qt::Key_Delete);
+        QCOMPARE(doc->scenario().obstacles.size(), size_t{1});
+        QCOMPARE(doc->scenario().obstacles[0].name, std::string("C1"));
+        doc->undoStack()->undo();
+        QVERIFY(io::identical(doc->scenario(), before));
+    }
+
+    void dragGoalJoint_movesChainByIk() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Scenario before = doc->scenario();
+        const Vec2 tip = linkTips(before.arm, before.goal)[2];
+        const Vec2 target = tip + Vec2(-0.3, -0.2);
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, tip));
+        QTest::mouseMove(v, px(v, tip + Vec2(-0.15, -0.1)));
+        QTest::mouseMove(v, px(v, target));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, target));
+        const Scenario& s = doc->scenario();
+        QVERIFY((linkTips(s.arm, s.goal)[2] - target).norm() < 3.0 / v->viewScale());
+        QVERIFY(s.start == before.start);
+        QCOMPARE(doc->undoStack()->count(), 1);
+    }
+
+    void repulsionChange_triggersOneNewestReplan_andViewShowsIt() {
+        openAndPlan("case2");
+        ParameterPanel* pp = m_w->parameterPanel();
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+        QSlider* slider = pp->repulsionSlider(2);  // E2
+        QVERIFY(slider);
+        const int s0 = slider->value();
+        for (int i = 1; i <= 3; ++i) slider->setValue(s0 - i);
+        const double p = m_w->document()->scenario().obstacles[2].repulsion;
+        QCOMPARE(p, sliderToRepulsion(s0 - 3));
+        QTRY_VERIFY_WITH_TIMEOUT(shown.count() >= 1, 30000);
+        m_w->planController()->waitForIdle();
+        QTest::qWait(20);
+        QCOMPARE(shown.count(), 1);
+        QCOMPARE(shown.at(0).at(0).value<quint64>(), m_w->planController()->latestRequest());
+        const PlanResult direct = plan(m_w->document()->scenario());
+        const PlanResult& drawn = m_w->workspace()->result();
+        QCOMPARE(drawn.status, direct.status);
+        QCOMPARE(drawn.path.size(), direct.path.size());
+        QVERIFY(drawn.path.back() == direct.path.back());
+        QCOMPARE(m_w->document()->undoStack()->count(), 3);  // three single (keyboard-like) steps
+    }
+
+    void frame_timeline_plotCursor_stayInSync() {
+        openAndPlan("case1");
+        Animation* a = m_w->animation();
+        PlotPanel* plots = m_w->plotPanel();
+        a->setFrame(10);
+        QCOMPARE(m_w->workspace()->frame(), 10);
+        QCOMPARE(m_w->timeline()->value(), 10);
+        QCOMPARE(plots->cursorFrame(), 10);
+        m_w->timeline()->setValue(40);
+        QCOMPARE(a->frame(), 40);
+        QCOMPARE(m_w->workspace()->frame(), 40);
+        QCOMPARE(plots->cursorFrame(), 40);
+        QCustomPlot* plot = plots->plot(0);
+        plot->replot();
+        const int x = static_cast<int>(plot->xAxis->coordToPixel(100));
+        const int y = static_cast<int>(plot->yAxis->coordToPixel(plot->yAxis->range().center()));
+        QTest::mouseClick(plot, Qt::LeftButton, {}, QPoint(x, y));
+        QVERIFY(std::abs(a->frame() - 100) <= 1);
+        QCOMPARE(m_w->timeline()->value(), a->frame());
+        QCOMPARE(m_w->workspace()->frame(), a->frame());
+        a->stepForward();
+        QCOMPARE(plots->cursorFrame(), a->frame());
+    }
+
+    void brokenFile_keepsOpenScenario() {
+        openAndPlan("case1");
+        QVERIFY(m_w->document()->moveObstacle(0, Vec2(2.5, 2.4)));
+        const Scenario before = m_w->document()->scenario();
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("broken.json"));
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(R"({"format":"hppm-scenario","version":1,"name":"x","arm":{"base":[0,0],"links":[]}})");
+        f.close();
+        const QString err = m_w->openFile(path);
+        QVERIFY(!err.isEmpty());
+        QVERIFY(io::identical(m_w->document()->scenario(), before));
+        QVERIFY(m_w->document()->isModified());
+        QVERIFY(m_w->windowTitle().contains(QStringLiteral("case1")));
+    }
+
+    void exports_writeFiles() {
+        openAndPlan("case1");
+        QTemporaryDir dir;
+        for (const char* suf : {"png", "pdf", "svg"}) {
+            const QString ws = dir.filePath(QStringLiteral("ws.") + QLatin1String(suf));
+            QCOMPARE(m_w->exportWorkspace(ws), QString());
+            QVERIFY(QFileInfo(ws).size() > 500);
+            const QString pl = dir.filePath(QStringLiteral("plot.") + QLatin1String(suf));
+            QCOMPARE(m_w->exportPlot(pl), QString());
+            QVERIFY(QFileInfo(pl).size() > 500);
+        }
+        QVERIFY(!m_w->exportWorkspace(dir.filePath(QStringLiteral("x.bmpx"))).isEmpty());
+        const QString csv = dir.filePath(QStringLiteral("path.csv"));
+        QCOMPARE(m_w->exportPathCsv(csv), QString());
+        const auto table = io::loadPathCsv(csv, &m_w->document()->scenario().arm);
+        QVERIFY2(table.ok(), table.error.c_str());
+        QCOMPARE(table.table.rows.size(), m_w->workspace()->result().path.size());
+    }
+};
+
+QTEST_MAIN(TestUiWindow)
+#include "tst_ui_window.moc"

@@ -1,0 +1,17 @@
+# hppm::ui — the Qt Widgets studio: document model with undo, worker re-planning, views, plots, main window.
+add_library(hppm_ui STATIC
+  hppm/ui/Ik.cpp hppm/ui/Ik.h
+  hppm/ui/ScenarioDocument.cpp hppm/ui/ScenarioDocument.h
+  hppm/ui/PlanController.cpp hppm/ui/PlanController.h
+  hppm/ui/Animation.cpp hppm/ui/Animation.h
+  hppm/ui/WorkspaceView.cpp hppm/ui/WorkspaceView.h
+  hppm/ui/ParameterPanel.cpp hppm/ui/ParameterPanel.h
+  hppm/ui/PropertyPanel.cpp hppm/ui/PropertyPanel.h
+  hppm/ui/PlotPanel.cpp hppm/ui/PlotPanel.h
+  hppm/ui/MainWindow.cpp hppm/ui/MainWindow.h
+)
+add_library(hppm::ui ALIAS hppm_ui)
+target_include_directories(hppm_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_ui PUBLIC hppm::io Qt6::Widgets Qt6::Concurrent Qt6::Svg Qt6::PrintSupport
+                      QCustomPlotQt6::QCustomPlotQt6 PRIVATE hppm_warnings)
+set_target_properties(hppm_ui PROPERTIES AUTOMOC ON)

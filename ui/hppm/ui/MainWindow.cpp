@@ -1,0 +1,562 @@
+#include "hppm/ui/MainWindow.h"
+
+#include <qcustomplot.h>
+
+#include <QActionGroup>
+#include <QApplication>
+#include <QCheckBox>
+#include <QClipboard>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QGroupBox>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QPdfWriter>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSlider>
+#include <QStatusBar>
+#include <QSvgGenerator>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "hppm/io/Builtins.h"
+#include "hppm/io/PathCsv.h"
+#include "hppm/ui/Animation.h"
+#include "hppm/ui/ParameterPanel.h"
+#include "hppm/ui/PlanController.h"
+#include "hppm/ui/PlotPanel.h"
+#include "hppm/ui/PropertyPanel.h"
+#include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/WorkspaceView.h"
+
+namespace hppm::ui {
+
+namespace {
+constexpr int kMaxRecent = 8;
+
+QString suffixOf(const QString& path) {
+    return QFileInfo(path).suffix().toLower();
+}
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent, bool useSettings)
+    : QMainWindow(parent),
+      m_doc(new ScenarioDocument(this)),
+      m_plan(new PlanController(this)),
+      m_anim(new Animation(this)),
+      m_workspace(new WorkspaceView(m_doc, this)),
+      m_useSettings(useSettings) {
+    setCentralWidget(m_workspace);
+    setAcceptDrops(true);
+    setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks);
+    buildDocks();
+    buildActions();
+
+    m_statusResult = new QLabel(this);
+    m_statusCollision = new QLabel(this);
+    m_statusCollision->setStyleSheet(QStringLiteral("color: rgb(200,0,0); font-weight: bold"));
+    m_statusCursor = new QLabel(this);
+    m_statusCursor->setMinimumWidth(150);
+    statusBar()->addWidget(m_statusResult, 1);
+    statusBar()->addPermanentWidget(m_statusCollision);
+    statusBar()->addPermanentWidget(m_statusCursor);
+
+    connect(m_doc, &ScenarioDocument::changed, this, &MainWindow::requestPlan);
+    connect(m_doc, &ScenarioDocument::titleChanged, this, &MainWindow::updateTitle);
+    connect(m_plan, &PlanController::planFinished, this, &MainWindow::onPlanFinished);
+    connect(m_plan, &PlanController::planStarted, this, [this] { m_statusResult->setText(tr("Planning…")); });
+    connect(m_anim, &Animation::frameChanged, this, &MainWindow::onFrame);
+    connect(m_plots, &PlotPanel::frameRequested, m_anim, &Animation::setFrame);
+    connect(m_workspace, &WorkspaceView::selectionChanged, m_props, &PropertyPanel::setObstacle);
+    connect(m_workspace, &WorkspaceView::collisionMessage, m_statusCollision, &QLabel::setText);
+    connect(m_workspace, &WorkspaceView::cursorMoved, this, [this](double x, double y) {
+        m_statusCursor->setText(QStringLiteral("x %1  y %2").arg(x, 0, 'f', 3).arg(y, 0, 'f', 3));
+    });
+
+    bool restored = false;
+    if (m_useSettings) {
+        QSettings st;
+        m_recent = st.value(QStringLiteral("recentFiles")).toStringList();
+        m_lastDir = st.value(QStringLiteral("lastDir")).toString();
+        restored = restoreGeometry(st.value(QStringLiteral("geometry")).toByteArray());
+        restoreState(st.value(QStringLiteral("windowState")).toByteArray());
+    }
+    rebuildRecentMenu();
+    if (!restored) resize(1400, 900);
+    m_doc->load(QStringLiteral("case1"));
+    m_workspace->fitToView();
+    updateTitle();
+}
+
+MainWindow::~MainWindow() {
+    m_plan->cancel();
+    m_plan->waitForIdle();
+}
+
+void MainWindow::buildDocks() {
+    m_params = new ParameterPanel(m_doc, this);
+    auto* side = new QWidget(this);
+    auto* sideLay = new QVBoxLayout(side);
+    sideLay->setContentsMargins(0, 0, 0, 0);
+    auto* resultBox = new QGroupBox(tr("Result"), side);
+    auto* rl = new QVBoxLayout(resultBox);
+    m_resultLabel = new QLabel(tr("Planning…"), resultBox);
+    m_resultLabel->setWordWrap(true);
+    m_resultLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_resultLabel->setMinimumWidth(280);
+    rl->addWidget(m_resultLabel);
+    sideLay->addWidget(resultBox);
+    sideLay->addWidget(m_params, 1);
+    auto* scroll = new QScrollArea(this);
+    scroll->setWidget(side);
+    scroll->setWidgetResizable(true);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setMinimumWidth(350);
+    auto* paramDock = new QDockWidget(tr("Parameters"), this);
+    paramDock->setObjectName(QStringLiteral("parametersDock"));
+    paramDock->setWidget(scroll);
+    addDockWidget(Qt::RightDockWidgetArea, paramDock);
+
+    m_props = new PropertyPanel(m_doc, this);
+    auto* propDock = new QDockWidget(tr("Properties"), this);
+    propDock->setObjectName(QStringLiteral("propertiesDock"));
+    propDock->setWidget(m_props);
+    addDockWidget(Qt::RightDockWidgetArea, propDock);
+    tabifyDockWidget(paramDock, propDock);
+    paramDock->raise();
+
+    m_plots = new PlotPanel(this);
+    auto* plotDock = new QDockWidget(tr("Plots"), this);
+    plotDock->setObjectName(QStringLiteral("plotsDock"));
+    plotDock->setWidget(m_plots);
+    addDockWidget(Qt::BottomDockWidgetArea, plotDock);
+    resizeDocks({plotDock}, {270}, Qt::Vertical);
+    resizeDocks({paramDock}, {370}, Qt::Horizontal);
+}
+
+void MainWindow::buildActions() {
+    auto* file = menuBar()->addMenu(tr("&File"));
+    auto* edit = menuBar()->addMenu(tr("&Edit"));
+    m_viewMenu = menuBar()->addMenu(tr("&View"));
+    auto* play = menuBar()->addMenu(tr("&Play"));
+    auto* tb = addToolBar(tr("Main"));
+    tb->setObjectName(QStringLiteral("mainToolBar"));
+
+    QAction* aNew = file->addAction(tr("&New"), this, [this] {
+        if (!maybeDiscard()) return;
+        Scenario s;
+        s.name = "untitled";
+        s.arm = Arm(Vec2::Zero(), {Link{"L1", 1.5, -1}, Link{"L2", 1.0, 0}, Link{"L3", 0.5, 1}});
+        s.start = Vec::Zero(3);
+        s.goal = Vec::Constant(3, M_PI / 2);
+        s.planner.pointsPerLink = {5, 5, 5};
+        m_doc->reset(s, QString());
+        m_workspace->fitToView();
+    });
+    aNew->setShortcut(QKeySequence::New);
+    QAction* aOpen = file->addAction(tr("&Open…"), this, [this] {
+        if (!maybeDiscard()) return;
+        const QString f = QFileDialog::getOpenFileName(this, tr("Open scenario"), m_lastDir,
+                                                       tr("Scenarios (*.json);;All files (*)"));
+        if (!f.isEmpty()) openFile(f);
+    });
+    aOpen->setShortcut(QKeySequence::Open);
+    auto* examples = file->addMenu(tr("E&xamples"));
+    for (const QString& n : io::builtinScenarioNames()) {
+        examples->addAction(n, this, [this, n] {
+            if (maybeDiscard()) openFile(n);
+        });
+    }
+    m_recentMenu = file->addMenu(tr("Open &Recent"));
+    file->addSeparator();
+    QAction* aSave = file->addAction(tr("&Save"), this, [this] { saveFile(false); });
+    aSave->setShortcut(QKeySequence::Save);
+    QAction* aSaveAs = file->addAction(tr("Save &As…"), this, [this] { saveFile(true); });
+    aSaveAs->setShortcut(QKeySequence::SaveAs);
+    auto* exp = file->addMenu(tr("&Export"));
+    exp->addAction(tr("Workspace as PNG/PDF/SVG…"), this, [this] { exportDialog(0); });
+    exp->addAction(tr("Current plot as PNG/PDF/SVG…"), this, [this] { exportDialog(1); });
+    exp->addAction(tr("Path as CSV…"), this, [this] { exportDialog(2); });
+    file->addSeparator();
+    QAction* aQuit = file->addAction(tr("&Quit"), this, &QWidget::close);
+    aQuit->setShortcut(QKeySequence::Quit);
+
+    QAction* aUndo = m_doc->undoStack()->createUndoAction(this, tr("&Undo"));
+    aUndo->setShortcut(QKeySequence::Undo);
+    QAction* aRedo = m_doc->undoStack()->createRedoAction(this, tr("&Redo"));
+    aRedo->setShortcut(QKeySequence::Redo);
+    edit->addAction(aUndo);
+    edit->addAction(aRedo);
+    edit->addSeparator();
+    QAction* aDup = edit->addAction(tr("&Duplicate obstacle"), this, [this] {
+        if (m_doc->duplicateObstacle(m_workspace->selectedObstacle())) {
+            m_workspace->setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
+        }
+    });
+    aDup->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_D));
+    QAction* aDel = edit->addAction(tr("De&lete obstacle"), this, [this] {
+        const int i = m_workspace->selectedObstacle();
+        m_workspace->setSelectedObstacle(-1);
+        m_doc->removeObstacle(i);
+    });
+    aDel->setShortcut(QKeySequence::Delete);
+    aDel->setShortcutContext(Qt::WidgetWithChildrenShortcut);  // not while typing in a spin box
+    m_workspace->addAction(aDel);
+    edit->addSeparator();
+    edit->addAction(tr("&Copy result summary"), this,
+                    [this] { QApplication::clipboard()->setText(resultSummary()); });
+
+    auto* tools = new QActionGroup(this);
+    QAction* tSel = tools->addAction(tr("Select / move"));
+    QAction* tCircle = tools->addAction(tr("Add circle"));
+    QAction* tSuper = tools->addAction(tr("Add superellipse"));
+    for (QAction* a : tools->actions()) a->setCheckable(true);
+    tSel->setChecked(true);
+    tSel->setToolTip(
+        tr("Drag obstacles to move them, handles to resize, joints to pose the arm; drag empty "
+           "space to pan"));
+    tCircle->setToolTip(tr("Drag from the centre outwards to add a circle"));
+    tSuper->setToolTip(tr("Drag from the centre to a corner to add a superellipse"));
+    connect(tSel, &QAction::triggered, this, [this] { m_workspace->setTool(WorkspaceView::Tool::Select); });
+    connect(tCircle, &QAction::triggered, this,
+            [this] { m_workspace->setTool(WorkspaceView::Tool::AddCircle); });
+    connect(tSuper, &QAction::triggered, this,
+            [this] { m_workspace->setTool(WorkspaceView::Tool::AddSuperellipse); });
+    connect(m_workspace, &WorkspaceView::toolChanged, this, [tSel, tCircle, tSuper](WorkspaceView::Tool t) {
+        (t == WorkspaceView::Tool::Select      ? tSel
+         : t == WorkspaceView::Tool::AddCircle ? tCircle
+                                               : tSuper)
+            ->setChecked(true);
+    });
+
+    QAction* aFit = m_viewMenu->addAction(tr("&Fit to view"), m_workspace, &WorkspaceView::fitToView);
+    aFit->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
+    QAction* aSing = m_viewMenu->addAction(tr("&Singular points"));
+    aSing->setCheckable(true);
+    aSing->setChecked(true);
+    connect(aSing, &QAction::toggled, m_workspace, &WorkspaceView::setShowSingularPoints);
+    QAction* aTrail = m_viewMenu->addAction(tr("Ghost &trail"));
+    aTrail->setCheckable(true);
+    aTrail->setChecked(true);
+    connect(aTrail, &QAction::toggled, m_workspace, &WorkspaceView::setShowTrail);
+    QAction* aLegend = m_viewMenu->addAction(tr("&Legend"));
+    aLegend->setCheckable(true);
+    aLegend->setChecked(true);
+    connect(aLegend, &QAction::toggled, m_workspace, &WorkspaceView::setShowLegend);
+    m_viewMenu->addSeparator();
+    for (QDockWidget* d : findChildren<QDockWidget*>()) m_viewMenu->addAction(d->toggleViewAction());
+
+    tb->addAction(aNew);
+    tb->addAction(aOpen);
+    tb->addAction(aSave);
+    tb->addSeparator();
+    tb->addAction(aUndo);
+    tb->addAction(aRedo);
+    tb->addSeparator();
+    tb->addActions(tools->actions());
+    tb->addSeparator();
+    tb->addAction(aFit);
+    tb->addAction(aSing);
+
+    // Animation controls.
+    auto* at = new QToolBar(tr("Animation"), this);
+    at->setObjectName(QStringLiteral("animationToolBar"));
+    addToolBar(Qt::BottomToolBarArea, at);
+    m_playAction = play->addAction(tr("Play / pause"), m_anim, &Animation::togglePlay);
+    m_playAction->setShortcut(QKeySequence(Qt::Key_Space));
+    QAction* aStop = play->addAction(tr("Stop"), m_anim, &Animation::stop);
+    QAction* aBack = play->addAction(tr("Step back"), m_anim, &Animation::stepBack);
+    aBack->setShortcut(QKeySequence(Qt::Key_Left));
+    QAction* aFwd = play->addAction(tr("Step forward"), m_anim, &Animation::stepForward);
+    aFwd->setShortcut(QKeySequence(Qt::Key_Right));
+    QAction* aLoop = play->addAction(tr("Loop"));
+    aLoop->setCheckable(true);
+    connect(aLoop, &QAction::toggled, m_anim, &Animation::setLoop);
+    connect(m_anim, &Animation::playingChanged, this,
+            [this](bool on) { m_playAction->setText(on ? tr("Pause") : tr("Play")); });
+    m_playAction->setText(tr("Play"));
+    at->addAction(aStop);
+    at->addAction(aBack);
+    at->addAction(m_playAction);
+    at->addAction(aFwd);
+    m_timeline = new QSlider(Qt::Horizontal, at);
+    m_timeline->setMinimumWidth(300);
+    m_timeline->setToolTip(tr("Timeline: drag to scrub along the path"));
+    at->addWidget(m_timeline);
+    m_frameLabel = new QLabel(QStringLiteral(" 0 / 0 "), at);
+    m_frameLabel->setMinimumWidth(90);
+    at->addWidget(m_frameLabel);
+    auto* speed = new QComboBox(at);
+    const double speeds[] = {0.25, 0.5, 1, 2, 4, 8};
+    for (double sp : speeds) speed->addItem(QStringLiteral("%1×").arg(sp), sp);
+    speed->setCurrentIndex(2);
+    speed->setToolTip(tr("Playback speed (rows per frame)"));
+    connect(speed, &QComboBox::currentIndexChanged, this,
+            [this, speed](int i) { m_anim->setSpeed(speed->itemData(i).toDouble()); });
+    at->addWidget(speed);
+    at->addAction(aLoop);
+    connect(m_timeline, &QSlider::valueChanged, m_anim, &Animation::setFrame);
+    connect(m_anim, &Animation::frameCountChanged, this,
+            [this](int n) { m_timeline->setRange(0, std::max(0, n - 1)); });
+}
+
+void MainWindow::addPanel(QDockWidget* dock, Qt::DockWidgetArea area) {
+    if (dock->objectName().isEmpty()) dock->setObjectName(dock->windowTitle());
+    addDockWidget(area, dock);
+    m_viewMenu->addAction(dock->toggleViewAction());
+}
+
+void MainWindow::requestPlan() {
+    m_plan->request(m_doc->scenario());
+}
+
+void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
+    m_result = r;
+    m_hasResult = true;
+    m_linkNames.clear();
+    for (const Link& l : m_doc->scenario().arm.links()) m_linkNames.push_back(l.name);
+    m_workspace->setResult(r);
+    m_plots->setResult(r, m_linkNames);
+    const int n = static_cast<int>(r.path.size());
+    m_anim->setFrameCount(n);
+    m_anim->setFrame(n - 1);
+    onFrame(m_anim->frame());
+    m_statusResult->setText(QStringLiteral("%1: %2").arg(QString::fromLatin1(statusName(r.status)),
+                                                         QString::fromStdString(r.reason)));
+    m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
+    m_shownRequest = id;
+    m_shownLatencyMs = m_plan->msSinceRequest();
+    m_resultLabel->setText(resultSummary());
+    emit planShown(id, m_shownLatencyMs);
+}
+
+void MainWindow::onFrame(int f) {
+    m_workspace->setFrame(f);
+    m_plots->setCursorFrame(f);
+    {
+        const QSignalBlocker b(m_timeline);
+        m_timeline->setValue(f);
+    }
+    m_frameLabel->setText(QStringLiteral(" %1 / %2 ").arg(f).arg(std::max(0, m_anim->frameCount() - 1)));
+}
+
+QString MainWindow::resultSummary() const {
+    if (!m_hasResult) return tr("No result yet.");
+    const PlanResult& r = m_result;
+    const Scenario& s = m_doc->scenario();
+    QString t;
+    const bool ok = r.ok();
+    t += QStringLiteral("<b style='color:%1'>%2</b><br>")
+             .arg(ok ? QStringLiteral("#107010") : QStringLiteral("#b00000"),
+                  QString::fromLatin1(statusName(r.status)).toHtmlEscaped());
+    t += QString::fromStdString(r.reason).toHtmlEscaped() + QStringLiteral("<br>");
+    t += tr("Spheres: %1 (rejected %2, guard %3)<br>")
+             .arg(r.totals.steps)
+             .arg(r.totals.rejected)
+             .arg(r.totals.guardRejections);
+    t += tr("λ = 1 crossings: %1 &nbsp; rows: %2<br>").arg(r.crossings).arg(r.path.size());
+    t += tr("Plan time: %1 ms &nbsp; request → drawn: %2 ms<br>")
+             .arg(r.seconds * 1e3, 0, 'f', 2)
+             .arg(m_shownLatencyMs, 0, 'f', 1);
+    if (std::isfinite(r.verify.minClearance.clearance) && r.verify.minClearance.link >= 0) {
+        t += tr("Min exact clearance: %1 at %2<br>")
+                 .arg(r.verify.minClearance.clearance, 0, 'g', 4)
+                 .arg(QString::fromStdString(describe(s.arm, s.obstacles, r.verify.minClearance))
+                          .toHtmlEscaped());
+    }
+    t += tr("Max joint step: %1 rad (row %2)")
+             .arg(r.verify.maxJointStep, 0, 'g', 4)
+             .arg(r.verify.maxJointStepRow);
+    return t;
+}
+
+void MainWindow::updateTitle() {
+    setWindowTitle(QStringLiteral("%1[*] — HPPM Studio").arg(m_doc->displayName()));
+    setWindowModified(m_doc->isModified());
+}
+
+bool MainWindow::maybeDiscard() {
+    if (!m_confirmDiscard || !m_doc->isModified()) return true;
+    const auto b = QMessageBox::question(this, tr("Unsaved changes"),
+                                         tr("%1 has unsaved changes. Save them?").arg(m_doc->displayName()),
+                                         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (b == QMessageBox::Cancel) return false;
+    if (b == QMessageBox::Save) {
+        saveFile(false);
+        return !m_doc->isModified();
+    }
+    return true;
+}
+
+QString MainWindow::openFile(const QString& pathOrName) {
+    const QString err = m_doc->load(pathOrName);
+    if (!err.isEmpty()) {
+        m_statusResult->setText(tr("Could not open: %1").arg(err));
+        if (isVisible()) {
+            auto* box = new QMessageBox(QMessageBox::Warning, tr("Could not open scenario"), err,
+                                        QMessageBox::Ok, this);
+            box->setAttribute(Qt::WA_DeleteOnClose);
+            box->open();  // non-modal: the caller (and tests) never block on it
+        }
+        return err;
+    }
+    m_workspace->clearResult();
+    m_workspace->setSelectedObstacle(-1);
+    m_workspace->fitToView();
+    if (QFileInfo::exists(pathOrName)) {
+        m_lastDir = QFileInfo(pathOrName).absolutePath();
+        addRecent(QFileInfo(pathOrName).absoluteFilePath());
+    }
+    return {};
+}
+
+void MainWindow::saveFile(bool askPath) {
+    QString path = m_doc->filePath();
+    if (askPath || path.isEmpty()) {
+        path = QFileDialog::getSaveFileName(this, tr("Save scenario"), m_lastDir, tr("Scenarios (*.json)"));
+        if (path.isEmpty()) return;
+        if (suffixOf(path).isEmpty()) path += QStringLiteral(".json");
+    }
+    const QString err = m_doc->saveAs(path);
+    if (!err.isEmpty()) {
+        QMessageBox::warning(this, tr("Could not save"), err);
+        return;
+    }
+    m_lastDir = QFileInfo(path).absolutePath();
+    addRecent(m_doc->filePath());
+    m_statusResult->setText(tr("Saved %1").arg(path));
+}
+
+void MainWindow::addRecent(const QString& path) {
+    m_recent.removeAll(path);
+    m_recent.prepend(path);
+    while (m_recent.size() > kMaxRecent) m_recent.removeLast();
+    rebuildRecentMenu();
+    if (m_useSettings) {
+        QSettings st;
+        st.setValue(QStringLiteral("recentFiles"), m_recent);
+        st.setValue(QStringLiteral("lastDir"), m_lastDir);
+    }
+}
+
+void MainWindow::rebuildRecentMenu() {
+    m_recentMenu->clear();
+    for (const QString& f : m_recent) {
+        m_recentMenu->addAction(f, this, [this, f] {
+            if (maybeDiscard()) openFile(f);
+        });
+    }
+    m_recentMenu->setEnabled(!m_recent.isEmpty());
+}
+
+QString MainWindow::exportWorkspace(const QString& path) {
+    const QString suf = suffixOf(path);
+    const QSize sz = m_workspace->size();
+    if (suf == QLatin1String("png")) {
+        return m_workspace->grab().save(path) ? QString() : tr("%1: cannot write the image").arg(path);
+    }
+    if (suf == QLatin1String("pdf")) {
+        QPdfWriter w(path);
+        w.setPageSize(QPageSize(QSizeF(sz), QPageSize::Point));
+        w.setPageMargins(QMarginsF(0, 0, 0, 0));
+        w.setResolution(72);
+        QPainter p;
+        if (!p.begin(&w)) return tr("%1: cannot write the PDF").arg(path);
+        m_workspace->paintScene(p, sz);
+        return {};
+    }
+    if (suf == QLatin1String("svg")) {
+        QSvgGenerator g;
+        g.setFileName(path);
+        g.setSize(sz);
+        g.setViewBox(QRect(QPoint(0, 0), sz));
+        g.setTitle(tr("HPPM Studio workspace"));
+        QPainter p;
+        if (!p.begin(&g)) return tr("%1: cannot write the SVG").arg(path);
+        m_workspace->paintScene(p, sz);
+        return {};
+    }
+    return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
+}
+
+QString MainWindow::exportPlot(const QString& path) {
+    QCustomPlot* plot = m_plots->currentPlot();
+    const QString suf = suffixOf(path);
+    const int w = std::max(400, plot->width()), h = std::max(250, plot->height());
+    bool ok = false;
+    if (suf == QLatin1String("png")) {
+        ok = plot->savePng(path, w, h);
+    } else if (suf == QLatin1String("pdf")) {
+        ok = plot->savePdf(path, w, h);
+    } else if (suf == QLatin1String("svg")) {
+        QSvgGenerator g;
+        g.setFileName(path);
+        g.setSize(QSize(w, h));
+        g.setViewBox(QRect(0, 0, w, h));
+        QCPPainter p;
+        ok = p.begin(&g);
+        if (ok) plot->toPainter(&p, w, h);
+    } else {
+        return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
+    }
+    return ok ? QString() : tr("%1: cannot write the plot").arg(path);
+}
+
+QString MainWindow::exportPathCsv(const QString& path) {
+    if (!m_hasResult || m_result.path.empty()) return tr("there is no path to export yet");
+    return QString::fromStdString(
+        io::saveBytes(io::pathCsv(m_doc->scenario().arm, m_result.path, m_result.lambda), path));
+}
+
+void MainWindow::exportDialog(int what) {
+    const QString filter = what == 2 ? tr("CSV (*.csv)") : tr("PNG (*.png);;PDF (*.pdf);;SVG (*.svg)");
+    QString path = QFileDialog::getSaveFileName(this, tr("Export"), m_lastDir, filter);
+    if (path.isEmpty()) return;
+    const QString err = what == 0   ? exportWorkspace(path)
+                        : what == 1 ? exportPlot(path)
+                                    : exportPathCsv(path);
+    if (!err.isEmpty()) {
+        QMessageBox::warning(this, tr("Export failed"), err);
+    } else {
+        m_statusResult->setText(tr("Exported %1").arg(path));
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (!maybeDiscard()) {
+        e->ignore();
+        return;
+    }
+    if (m_useSettings) {
+        QSettings st;
+        st.setValue(QStringLiteral("geometry"), saveGeometry());
+        st.setValue(QStringLiteral("windowState"), saveState());
+        st.setValue(QStringLiteral("lastDir"), m_lastDir);
+    }
+    m_anim->pause();
+    m_plan->cancel();
+    e->accept();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+    const auto urls = e->mimeData()->urls();
+    if (!urls.isEmpty() && urls.first().isLocalFile()) e->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+    const auto urls = e->mimeData()->urls();
+    if (urls.isEmpty() || !urls.first().isLocalFile()) return;
+    if (maybeDiscard()) openFile(urls.first().toLocalFile());
+    e->acceptProposedAction();
+}
+
+}  // namespace hppm::ui

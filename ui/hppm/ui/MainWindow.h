@@ -1,0 +1,106 @@
+#pragma once
+// The studio's main window: workspace in the centre, parameter/property docks, plots, animation controls.
+
+#include <QMainWindow>
+
+#include "hppm/Planner.h"
+
+class QDockWidget;
+class QLabel;
+class QSlider;
+class QMenu;
+class QAction;
+
+namespace hppm::ui {
+
+class ScenarioDocument;
+class PlanController;
+class Animation;
+class WorkspaceView;
+class ParameterPanel;
+class PropertyPanel;
+class PlotPanel;
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    /// useSettings = false skips QSettings (geometry, docks, recent files): for tests and --screenshot.
+    explicit MainWindow(QWidget* parent = nullptr, bool useSettings = true);
+    ~MainWindow() override;
+
+    ScenarioDocument* document() const { return m_doc; }
+    PlanController* planController() const { return m_plan; }
+    Animation* animation() const { return m_anim; }
+    WorkspaceView* workspace() const { return m_workspace; }
+    ParameterPanel* parameterPanel() const { return m_params; }
+    PropertyPanel* propertyPanel() const { return m_props; }
+    PlotPanel* plotPanel() const { return m_plots; }
+    QSlider* timeline() const { return m_timeline; }
+    /// Adds a dock (e.g. the C-space view or the robot panel) and lists it in the View menu.
+    void addPanel(QDockWidget* dock, Qt::DockWidgetArea area);
+
+    /// Opens a scenario file or built-in name. On failure the open scenario stays; the error is shown in the
+    /// status bar and a non-modal message box, and returned ("" on success).
+    QString openFile(const QString& pathOrName);
+    /// Exports by suffix: workspace .png/.pdf/.svg; plot .png/.pdf/.svg; path .csv. Return an error or "".
+    QString exportWorkspace(const QString& path);
+    QString exportPlot(const QString& path);
+    QString exportPathCsv(const QString& path);
+    /// The result summary shown in the Result box (also copied by Edit > Copy result summary).
+    QString resultSummary() const;
+    /// When false, New/Open/Close discard unsaved changes without asking (tests).
+    void setConfirmDiscard(bool on) { m_confirmDiscard = on; }
+    /// Request id of the result on screen, and ms from that request to the result drawn.
+    quint64 shownRequest() const { return m_shownRequest; }
+    double shownLatencyMs() const { return m_shownLatencyMs; }
+
+signals:
+    /// A plan result has been drawn (workspace repainted, plots replotted).
+    void planShown(quint64 requestId, double latencyMs);
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+    void dragEnterEvent(QDragEnterEvent* e) override;
+    void dropEvent(QDropEvent* e) override;
+
+private:
+    void buildActions();
+    void buildDocks();
+    void requestPlan();
+    void onPlanFinished(const hppm::PlanResult& r, quint64 id);
+    void onFrame(int f);
+    void updateTitle();
+    bool maybeDiscard();
+    void addRecent(const QString& path);
+    void rebuildRecentMenu();
+    void saveFile(bool askPath);
+    void exportDialog(int what);
+
+    ScenarioDocument* m_doc;
+    PlanController* m_plan;
+    Animation* m_anim;
+    WorkspaceView* m_workspace;
+    ParameterPanel* m_params = nullptr;
+    PropertyPanel* m_props = nullptr;
+    PlotPanel* m_plots = nullptr;
+    QLabel* m_resultLabel = nullptr;
+    QLabel* m_statusResult = nullptr;
+    QLabel* m_statusCollision = nullptr;
+    QLabel* m_statusCursor = nullptr;
+    QSlider* m_timeline = nullptr;
+    QLabel* m_frameLabel = nullptr;
+    QMenu* m_viewMenu = nullptr;
+    QMenu* m_recentMenu = nullptr;
+    QAction* m_playAction = nullptr;
+    QStringList m_recent;
+    std::vector<std::string> m_linkNames;
+    bool m_useSettings;
+    bool m_confirmDiscard = true;
+    quint64 m_shownRequest = 0;
+    double m_shownLatencyMs = 0;
+    QString m_lastDir;
+    bool m_hasResult = false;
+    hppm::PlanResult m_result;
+};
+
+}  // namespace hppm::ui

@@ -1,0 +1,246 @@
+#include "hppm/ui/ParameterPanel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "hppm/Homotopy.h"
+
+namespace hppm::ui {
+
+int repulsionToSlider(double p) {
+    if (p == 0 || !std::isfinite(p)) return 0;
+    const double u = std::clamp((std::log10(std::abs(p)) + 7.0) / 10.0, 0.0, 1.0);
+    const int mag = 1 + static_cast<int>(std::lround(u * 999));
+    return p < 0 ? -mag : mag;
+}
+
+double sliderToRepulsion(int pos) {
+    if (pos == 0) return 0;
+    const int a = std::min(1000, std::abs(pos));
+    const double mag = std::pow(10.0, -7.0 + 10.0 * (a - 1) / 999.0);
+    // Round to 3 significant digits so slider values read cleanly in the spin box and the file.
+    const double scale = std::pow(10.0, std::floor(std::log10(mag)) - 2);
+    const double rounded = std::round(mag / scale) * scale;
+    return pos < 0 ? -rounded : rounded;
+}
+
+ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(parent), m_doc(doc) {
+    auto* lay = new QVBoxLayout(this);
+    lay->setContentsMargins(4, 4, 4, 4);
+
+    auto* rep = new QGroupBox(tr("Repulsion P per obstacle (signed, log scale)"), this);
+    auto* repLay = new QVBoxLayout(rep);
+    m_rowsHost = new QWidget(rep);
+    m_rowsLayout = new QGridLayout(m_rowsHost);
+    m_rowsLayout->setContentsMargins(0, 0, 0, 0);
+    repLay->addWidget(m_rowsHost);
+    lay->addWidget(rep);
+
+    auto* pl = new QGroupBox(tr("Planner"), this);
+    auto* form = new QFormLayout(pl);
+    m_points = new QSpinBox(pl);
+    m_points->setRange(1, Limits::kMaxPointsPerLink);
+    m_points->setKeyboardTracking(false);
+    m_points->setToolTip(tr("Singular points on every link (sets all links)"));
+    form->addRow(tr("Points per link"), m_points);
+    m_radius = new QDoubleSpinBox(pl);
+    m_radius->setRange(0.0005, 1.0);
+    m_radius->setDecimals(4);
+    m_radius->setSingleStep(0.005);
+    m_radius->setKeyboardTracking(false);
+    form->addRow(tr("Sphere radius"), m_radius);
+    m_corrector = new QComboBox(pl);
+    m_corrector->addItems({tr("Broyden"), tr("Newton")});
+    form->addRow(tr("Corrector"), m_corrector);
+    m_adaptive = new QCheckBox(tr("Adaptive radius"), pl);
+    m_guard = new QCheckBox(tr("Step guard"), pl);
+    auto* checks = new QHBoxLayout;
+    checks->addWidget(m_adaptive);
+    checks->addWidget(m_guard);
+    form->addRow(checks);
+    m_margin = new QDoubleSpinBox(pl);
+    m_margin->setRange(0, 100);
+    m_margin->setDecimals(3);
+    m_margin->setSingleStep(0.01);
+    m_margin->setKeyboardTracking(false);
+    m_margin->setSuffix(tr(" units"));
+    form->addRow(tr("Safety margin"), m_margin);
+    m_maxSteps = new QSpinBox(pl);
+    m_maxSteps->setRange(1, Limits::kMaxSteps);
+    m_maxSteps->setKeyboardTracking(false);
+    form->addRow(tr("Max spheres"), m_maxSteps);
+    lay->addWidget(pl);
+
+    auto* aux = new QGroupBox(tr("Aux rows a_kj (eq. 24)"), this);
+    auto* auxLay = new QVBoxLayout(aux);
+    m_aux = new QTableWidget(aux);
+    m_aux->horizontalHeader()->setDefaultSectionSize(46);
+    m_aux->verticalHeader()->setDefaultSectionSize(20);
+    m_aux->setMinimumHeight(80);
+    m_aux->setMaximumHeight(150);
+    auxLay->addWidget(m_aux);
+    auto* regen = new QPushButton(tr("Regenerate (default rows)"), aux);
+    regen->setToolTip(tr("Replace the rows by the default ones for the current start and goal"));
+    auxLay->addWidget(regen);
+    lay->addWidget(aux);
+    lay->addStretch(1);
+
+    connect(m_points, &QSpinBox::valueChanged, this, [this] { applyPlanner(tr("Points per link")); });
+    connect(m_radius, &QDoubleSpinBox::valueChanged, this, [this] { applyPlanner(tr("Sphere radius")); });
+    connect(m_corrector, &QComboBox::currentIndexChanged, this, [this] { applyPlanner(tr("Corrector")); });
+    connect(m_adaptive, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Adaptive radius")); });
+    connect(m_guard, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Step guard")); });
+    connect(m_margin, &QDoubleSpinBox::valueChanged, this, [this] { applyPlanner(tr("Safety margin")); });
+    connect(m_maxSteps, &QSpinBox::valueChanged, this, [this] { applyPlanner(tr("Max spheres")); });
+    connect(m_aux, &QTableWidget::cellChanged, this, [this](int r, int c) {
+        bool ok = false;
+        const double val = m_aux->item(r, c)->text().toDouble(&ok);
+        PlannerSettings p = m_doc->scenario().planner;
+        Mat a = p.aux ? *p.aux : defaultAux(m_doc->scenario().start, m_doc->scenario().goal);
+        if (!ok || !std::isfinite(val) || r >= a.rows() || c >= a.cols()) {
+            refresh();
+            return;
+        }
+        a(r, c) = val;
+        p.aux = a;
+        m_doc->setPlanner(p, tr("Aux row %1").arg(r + 1));
+    });
+    connect(regen, &QPushButton::clicked, this, [this] {
+        PlannerSettings p = m_doc->scenario().planner;
+        p.aux = defaultAux(m_doc->scenario().start, m_doc->scenario().goal);
+        m_doc->setPlanner(p, tr("Regenerate aux rows"));
+    });
+    connect(m_doc, &ScenarioDocument::changed, this, &ParameterPanel::refresh);
+    refresh();
+}
+
+QSlider* ParameterPanel::repulsionSlider(int i) const {
+    return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].slider : nullptr;
+}
+
+QDoubleSpinBox* ParameterPanel::repulsionSpin(int i) const {
+    return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].spin : nullptr;
+}
+
+void ParameterPanel::applyPlanner(const QString& text) {
+    PlannerSettings p = m_doc->scenario().planner;
+    p.pointsPerLink.assign(static_cast<size_t>(m_doc->scenario().dof()), m_points->value());
+    p.sphereRadius = m_radius->value();
+    p.corrector = m_corrector->currentIndex() == 1 ? Corrector::Newton : Corrector::Broyden;
+    p.adaptiveRadius = m_adaptive->isChecked();
+    p.stepGuard = m_guard->isChecked();
+    p.safetyMargin = m_margin->value();
+    p.maxSteps = m_maxSteps->value();
+    // Re-apply a points value only when the user changed it (links may have different counts).
+    const auto& old = m_doc->scenario().planner.pointsPerLink;
+    if (!old.empty() && text != tr("Points per link")) p.pointsPerLink = old;
+    m_doc->setPlanner(p, text);
+}
+
+void ParameterPanel::rebuildRows() {
+    while (QLayoutItem* it = m_rowsLayout->takeAt(0)) {
+        delete it->widget();
+        delete it;
+    }
+    m_rows.clear();
+    m_rowNames.clear();
+    const auto& obs = m_doc->scenario().obstacles;
+    for (size_t i = 0; i < obs.size(); ++i) {
+        const int idx = static_cast<int>(i);
+        auto* name = new QLabel(QString::fromStdString(obs[i].name), m_rowsHost);
+        name->setStyleSheet(obs[i].shape == Shape::Circle
+                                ? QStringLiteral("color: rgb(128,0,160); font-weight: bold")
+                                : QStringLiteral("color: rgb(90,90,90); font-weight: bold"));
+        auto* slider = new QSlider(Qt::Horizontal, m_rowsHost);
+        slider->setRange(-1000, 1000);
+        slider->setMinimumWidth(110);
+        slider->setToolTip(tr("Signed log scale: centre = 0, ends = ±1e3, near the centre ±1e-7"));
+        auto* spin = new QDoubleSpinBox(m_rowsHost);
+        spin->setRange(-1000, 1000);
+        spin->setDecimals(7);
+        spin->setSingleStep(0.01);
+        spin->setKeyboardTracking(false);
+        spin->setMinimumWidth(95);
+        m_rowsLayout->addWidget(name, idx, 0);
+        m_rowsLayout->addWidget(slider, idx, 1);
+        m_rowsLayout->addWidget(spin, idx, 2);
+        m_rows.push_back({slider, spin, 0});
+        m_rowNames.push_back(obs[i].name);
+        connect(slider, &QSlider::sliderPressed, this,
+                [this, idx] { m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey(); });
+        connect(slider, &QSlider::valueChanged, this, [this, idx, slider](int v) {
+            // One slider drag = one undo step; keyboard or wheel steps are single edits.
+            const int key = slider->isSliderDown() ? m_rows[static_cast<size_t>(idx)].mergeKey : 0;
+            m_doc->setRepulsion(idx, sliderToRepulsion(v), key);
+        });
+        connect(spin, &QDoubleSpinBox::valueChanged, this,
+                [this, idx](double v) { m_doc->setRepulsion(idx, v); });
+    }
+    m_rowsLayout->setColumnStretch(1, 1);
+}
+
+void ParameterPanel::rebuildAux() {
+    const Scenario& s = m_doc->scenario();
+    const Mat a = s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal);
+    const QSignalBlocker block(m_aux);
+    m_aux->setRowCount(static_cast<int>(a.rows()));
+    m_aux->setColumnCount(static_cast<int>(a.cols()));
+    for (int r = 0; r < a.rows(); ++r) {
+        for (int c = 0; c < a.cols(); ++c) {
+            auto* it = m_aux->item(r, c);
+            if (it == nullptr) {
+                it = new QTableWidgetItem;
+                m_aux->setItem(r, c, it);
+            }
+            it->setText(QString::number(a(r, c), 'g', 6));
+            it->setForeground(s.planner.aux ? QColor(0, 0, 0) : QColor(120, 120, 120));
+        }
+    }
+    m_aux->setToolTip(s.planner.aux ? tr("The scenario's own rows")
+                                    : tr("Default rows (not stored in the file)"));
+}
+
+void ParameterPanel::refresh() {
+    const Scenario& s = m_doc->scenario();
+    bool same = m_rowNames.size() == s.obstacles.size();
+    for (size_t i = 0; same && i < s.obstacles.size(); ++i) same = m_rowNames[i] == s.obstacles[i].name;
+    if (!same) rebuildRows();
+    for (size_t i = 0; i < s.obstacles.size(); ++i) {
+        Row& r = m_rows[i];
+        const double p = s.obstacles[i].repulsion;
+        if (sliderToRepulsion(r.slider->value()) != p && !r.slider->isSliderDown()) {
+            const QSignalBlocker b(r.slider);
+            r.slider->setValue(repulsionToSlider(p));
+        }
+        if (r.spin->value() != p) {
+            const QSignalBlocker b(r.spin);
+            r.spin->setValue(p);
+        }
+    }
+    const PlannerSettings& p = s.planner;
+    const QSignalBlocker b1(m_points), b2(m_radius), b3(m_corrector), b4(m_adaptive), b5(m_guard),
+        b6(m_margin), b7(m_maxSteps);
+    m_points->setValue(p.pointsPerLink.empty() ? 1 : p.pointsPerLink.front());
+    m_radius->setValue(p.sphereRadius);
+    m_corrector->setCurrentIndex(p.corrector == Corrector::Newton ? 1 : 0);
+    m_adaptive->setChecked(p.adaptiveRadius);
+    m_guard->setChecked(p.stepGuard);
+    m_margin->setValue(p.safetyMargin);
+    m_maxSteps->setValue(p.maxSteps);
+    rebuildAux();
+}
+
+}  // namespace hppm::ui

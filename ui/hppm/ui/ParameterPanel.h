@@ -1,0 +1,66 @@
+#pragma once
+// Live tuning: every obstacle's repulsion on a signed logarithmic slider plus a spin box, and the planner
+// settings. Every change is an undoable edit of the document (which triggers a re-plan).
+
+#include <QWidget>
+#include <vector>
+
+#include "hppm/ui/ScenarioDocument.h"
+
+class QSlider;
+class QDoubleSpinBox;
+class QSpinBox;
+class QComboBox;
+class QCheckBox;
+class QTableWidget;
+class QVBoxLayout;
+class QGridLayout;
+
+namespace hppm::ui {
+
+/// Slider position (-1000 .. 1000) of a repulsion P: sign(P) * (1 + 999 (log10|P| + 7) / 10), so the useful
+/// range 1e-7 .. 1e3 spans each half (one tick = 2.3 %); 0 is P = 0.
+int repulsionToSlider(double p);
+/// The inverse of repulsionToSlider (0 -> 0; +-1 .. +-1000 -> +-1e-7 .. +-1e3).
+double sliderToRepulsion(int pos);
+
+class ParameterPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit ParameterPanel(ScenarioDocument* doc, QWidget* parent = nullptr);
+
+    QSlider* repulsionSlider(int obstacle) const;
+    QDoubleSpinBox* repulsionSpin(int obstacle) const;
+    QSpinBox* pointsPerLinkSpin() const { return m_points; }
+    QDoubleSpinBox* radiusSpin() const { return m_radius; }
+
+public slots:
+    /// Re-reads the document (rebuilds the obstacle rows only when obstacles were added or removed).
+    void refresh();
+
+private:
+    struct Row {
+        QSlider* slider;
+        QDoubleSpinBox* spin;
+        int mergeKey = 0;
+    };
+    void rebuildRows();
+    void rebuildAux();
+    void applyPlanner(const QString& text);
+
+    ScenarioDocument* m_doc;
+    QGridLayout* m_rowsLayout;
+    QWidget* m_rowsHost;
+    std::vector<Row> m_rows;
+    std::vector<std::string> m_rowNames;
+    QSpinBox* m_points;
+    QDoubleSpinBox* m_radius;
+    QComboBox* m_corrector;
+    QCheckBox* m_adaptive;
+    QCheckBox* m_guard;
+    QDoubleSpinBox* m_margin;
+    QSpinBox* m_maxSteps;
+    QTableWidget* m_aux;
+};
+
+}  // namespace hppm::ui

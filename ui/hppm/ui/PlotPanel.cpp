@@ -1,0 +1,128 @@
+#include "hppm/ui/PlotPanel.h"
+
+#include <qcustomplot.h>
+
+#include <QTabWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+namespace hppm::ui {
+
+namespace {
+
+QColor seriesColor(int i) {
+    static const QColor colors[] = {QColor(31, 119, 180),  QColor(255, 127, 14),  QColor(44, 160, 44),
+                                    QColor(214, 39, 40),   QColor(148, 103, 189), QColor(140, 86, 75),
+                                    QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
+                                    QColor(23, 190, 207)};
+    return colors[i % 10];
+}
+
+}  // namespace
+
+PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent), m_tabs(new QTabWidget(this)) {
+    auto* lay = new QVBoxLayout(this);
+    lay->setContentsMargins(0, 0, 0, 0);
+    lay->addWidget(m_tabs);
+    const QStringList titles{tr("Joint angles"), tr("Per-step change"), tr("λ along the path")};
+    const QStringList ylabels{tr("w_k (rad)"), tr("|Δw_k| per sphere (rad)"), tr("λ")};
+    for (int i = 0; i < 3; ++i) {
+        auto* p = new QCustomPlot(m_tabs);
+        p->setMinimumHeight(160);
+        p->xAxis->setLabel(tr("path row (sphere)"));
+        p->yAxis->setLabel(ylabels[i]);
+        p->legend->setVisible(i < 2);
+        QFont lf = p->legend->font();
+        lf.setPointSize(7);
+        p->legend->setFont(lf);
+        p->legend->setRowSpacing(-3);
+        p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+        auto* line = new QCPItemStraightLine(p);
+        line->setPen(QPen(QColor(200, 0, 0), 1.2, Qt::DashLine));
+        line->point1->setCoords(0, 0);
+        line->point2->setCoords(0, 1);
+        connect(p, &QCustomPlot::mousePress, this, [this, p](QMouseEvent* e) {
+            if (m_rows == 0) return;
+            const double x = p->xAxis->pixelToCoord(e->position().x());
+            const int f = std::clamp(static_cast<int>(std::lround(x)), 0, m_rows - 1);
+            setCursorFrame(f);
+            emit frameRequested(f);
+        });
+        m_plots.push_back(p);
+        m_lines.push_back(line);
+        m_tabs->addTab(p, titles[i]);
+    }
+}
+
+QCustomPlot* PlotPanel::currentPlot() const {
+    return m_plots[static_cast<size_t>(std::max(0, m_tabs->currentIndex()))];
+}
+
+int PlotPanel::graphCount(int i) const {
+    int n = 0;
+    QCustomPlot* p = plot(i);
+    for (int g = 0; g < p->graphCount(); ++g) n += p->graph(g)->dataCount() > 0 ? 1 : 0;
+    return n;
+}
+
+void PlotPanel::clear() {
+    for (QCustomPlot* p : m_plots) {
+        p->clearGraphs();
+        p->replot();
+    }
+    m_rows = 0;
+}
+
+void PlotPanel::setResult(const PlanResult& r, const std::vector<std::string>& names) {
+    m_rows = static_cast<int>(r.path.size());
+    const int v = r.path.empty() ? 0 : static_cast<int>(r.path.front().size());
+    QVector<double> x(m_rows);
+    for (int i = 0; i < m_rows; ++i) x[i] = i;
+    for (int pi = 0; pi < 3; ++pi) {
+        QCustomPlot* p = m_plots[static_cast<size_t>(pi)];
+        p->clearGraphs();
+        const int graphs = pi == 2 ? (m_rows > 0 ? 1 : 0) : v;
+        for (int k = 0; k < graphs; ++k) {
+            QVector<double> y(m_rows);
+            for (int i = 0; i < m_rows; ++i) {
+                const auto& row = r.path[static_cast<size_t>(i)];
+                if (pi == 0) y[i] = row[k];
+                if (pi == 1) y[i] = i == 0 ? 0.0 : std::abs(row[k] - r.path[static_cast<size_t>(i) - 1][k]);
+                if (pi == 2) y[i] = r.lambda[static_cast<size_t>(i)];
+            }
+            QCPGraph* g = p->addGraph();
+            g->setData(x, y, true);
+            g->setPen(QPen(pi == 2 ? QColor(0, 0, 0) : seriesColor(k), 1.4));
+            g->setName(pi == 2 ? QStringLiteral("λ")
+                               : (k < static_cast<int>(names.size())
+                                      ? QString::fromStdString(names[static_cast<size_t>(k)])
+                                      : QStringLiteral("w%1").arg(k + 1)));
+        }
+        p->rescaleAxes();
+        if (pi == 2) {
+            // λ = 1 is the goal line; show it even when the curve overshoots.
+            p->yAxis->setRange(std::min(0.0, p->yAxis->range().lower) - 0.05,
+                               std::max(1.0, p->yAxis->range().upper) + 0.05);
+        } else {
+            const QCPRange yr = p->yAxis->range();
+            const double pad = std::max(1e-3, 0.06 * yr.size());
+            p->yAxis->setRange(yr.lower - pad, yr.upper + pad);
+        }
+        p->xAxis->setRange(0, std::max(1, m_rows - 1));
+        p->legend->setVisible(pi < 2 && v <= 10);
+    }
+    setCursorFrame(std::max(0, m_rows - 1));
+    for (QCustomPlot* p : m_plots) p->replot();
+}
+
+void PlotPanel::setCursorFrame(int frame) {
+    m_cursor = frame;
+    for (size_t i = 0; i < m_plots.size(); ++i) {
+        m_lines[i]->point1->setCoords(frame, 0);
+        m_lines[i]->point2->setCoords(frame, 1);
+        // Queued: many frame changes per event-loop turn cost one replot.
+        m_plots[i]->replot(QCustomPlot::rpQueuedReplot);
+    }
+}
+
+}  // namespace hppm::ui

@@ -1,0 +1,47 @@
+#pragma once
+// Plots of a planned path (QCustomPlot): joint angles w_k, their per-step change and lambda along the path,
+// with a cursor at the animation frame. Clicking a plot asks to jump there.
+
+#include <QWidget>
+
+#include "hppm/Planner.h"
+
+class QCustomPlot;
+class QCPItemStraightLine;
+class QTabWidget;
+
+namespace hppm::ui {
+
+class PlotPanel : public QWidget {
+    Q_OBJECT
+public:
+    explicit PlotPanel(QWidget* parent = nullptr);
+
+    /// Replots from a result; `names` are the link names (one graph each).
+    void setResult(const PlanResult& r, const std::vector<std::string>& names);
+    void clear();
+    /// Path row under the cursor line (the animation frame).
+    int cursorFrame() const { return m_cursor; }
+    /// The three plots: 0 joint angles, 1 per-step change, 2 lambda.
+    QCustomPlot* plot(int i) const { return m_plots[static_cast<size_t>(i)]; }
+    int plotCount() const { return static_cast<int>(m_plots.size()); }
+    QCustomPlot* currentPlot() const;
+    /// Number of graphs with data in plot i (for tests and checks).
+    int graphCount(int i) const;
+
+public slots:
+    void setCursorFrame(int frame);
+
+signals:
+    /// The user clicked at path row `frame`.
+    void frameRequested(int frame);
+
+private:
+    QTabWidget* m_tabs;
+    std::vector<QCustomPlot*> m_plots;
+    std::vector<QCPItemStraightLine*> m_lines;
+    int m_cursor = 0;
+    int m_rows = 0;
+};
+
+}  // namespace hppm::ui

@@ -1,0 +1,224 @@
+#include "hppm/ui/PropertyPanel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSignalBlocker>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+namespace hppm::ui {
+
+namespace {
+QDoubleSpinBox* number(QWidget* parent, double lo, double hi, int decimals) {
+    auto* s = new QDoubleSpinBox(parent);
+    s->setRange(lo, hi);
+    s->setDecimals(decimals);
+    s->setKeyboardTracking(false);
+    return s;
+}
+enum Col { kName, kLength, kParent, kStart, kGoal, kCols };
+}  // namespace
+
+PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(parent), m_doc(doc) {
+    auto* lay = new QVBoxLayout(this);
+    lay->setContentsMargins(4, 4, 4, 4);
+    m_obsBox = new QGroupBox(tr("Obstacle"), this);
+    auto* form = new QFormLayout(m_obsBox);
+    m_name = new QLineEdit(m_obsBox);
+    m_shape = new QComboBox(m_obsBox);
+    m_shape->addItems({tr("circle"), tr("superellipse")});
+    const double big = Limits::kMaxCoordinate;
+    m_cx = number(m_obsBox, -big, big, 4);
+    m_cy = number(m_obsBox, -big, big, 4);
+    m_radius = number(m_obsBox, 1e-4, big, 4);
+    m_a = number(m_obsBox, 1e-4, big, 4);
+    m_b = number(m_obsBox, 1e-4, big, 4);
+    m_exp = new QSpinBox(m_obsBox);
+    m_exp->setRange(2, Limits::kMaxExponent);
+    m_exp->setSingleStep(2);
+    m_exp->setKeyboardTracking(false);
+    m_rep = number(m_obsBox, -1e3, 1e3, 7);
+    form->addRow(tr("Name"), m_name);
+    form->addRow(tr("Shape"), m_shape);
+    form->addRow(tr("Centre x"), m_cx);
+    form->addRow(tr("Centre y"), m_cy);
+    form->addRow(tr("Radius"), m_radius);
+    form->addRow(tr("Semi-axis a"), m_a);
+    form->addRow(tr("Semi-axis b"), m_b);
+    form->addRow(tr("Exponent (even)"), m_exp);
+    form->addRow(tr("Repulsion P"), m_rep);
+    lay->addWidget(m_obsBox);
+
+    auto* arm = new QGroupBox(tr("Links and poses"), this);
+    auto* armLay = new QVBoxLayout(arm);
+    m_degrees = new QCheckBox(tr("Angles in degrees"), arm);
+    m_degrees->setChecked(true);
+    armLay->addWidget(m_degrees);
+    m_links = new QTableWidget(0, kCols, arm);
+    m_links->setHorizontalHeaderLabels({tr("name"), tr("length"), tr("parent"), tr("start"), tr("goal")});
+    m_links->horizontalHeader()->setDefaultSectionSize(62);
+    m_links->verticalHeader()->setDefaultSectionSize(20);
+    armLay->addWidget(m_links);
+    auto* buttons = new QHBoxLayout;
+    auto* add = new QPushButton(tr("Add link"), arm);
+    auto* del = new QPushButton(tr("Remove link"), arm);
+    buttons->addWidget(add);
+    buttons->addWidget(del);
+    armLay->addLayout(buttons);
+    lay->addWidget(arm, 1);
+
+    connect(m_name, &QLineEdit::editingFinished, this, &PropertyPanel::applyObstacle);
+    connect(m_shape, &QComboBox::currentIndexChanged, this, &PropertyPanel::applyObstacle);
+    for (QDoubleSpinBox* s : {m_cx, m_cy, m_radius, m_a, m_b, m_rep}) {
+        connect(s, &QDoubleSpinBox::valueChanged, this, &PropertyPanel::applyObstacle);
+    }
+    connect(m_exp, &QSpinBox::valueChanged, this, &PropertyPanel::applyObstacle);
+    connect(m_links, &QTableWidget::cellChanged, this, &PropertyPanel::applyLinkCell);
+    connect(m_degrees, &QCheckBox::toggled, this, &PropertyPanel::refresh);
+    connect(add, &QPushButton::clicked, this, [this] {
+        const int row = m_links->currentRow();
+        const int at = row >= 0 ? row : m_doc->scenario().dof() - 1;
+        m_doc->addLink(at, 0.5);
+    });
+    connect(del, &QPushButton::clicked, this, [this] {
+        const int row = m_links->currentRow();
+        m_doc->removeLink(row >= 0 ? row : m_doc->scenario().dof() - 1);
+    });
+    connect(m_doc, &ScenarioDocument::changed, this, &PropertyPanel::refresh);
+    refresh();
+}
+
+void PropertyPanel::setObstacle(int index) {
+    m_obstacle = index;
+    refresh();
+}
+
+void PropertyPanel::refresh() {
+    const Scenario& s = m_doc->scenario();
+    if (m_obstacle >= static_cast<int>(s.obstacles.size())) m_obstacle = -1;
+    m_obsBox->setEnabled(m_obstacle >= 0);
+    {
+        const QSignalBlocker b0(m_name), b1(m_shape), b2(m_cx), b3(m_cy), b4(m_radius), b5(m_a), b6(m_b),
+            b7(m_exp), b8(m_rep);
+        if (m_obstacle >= 0) {
+            const Obstacle& o = s.obstacles[static_cast<size_t>(m_obstacle)];
+            m_obsBox->setTitle(tr("Obstacle %1").arg(QString::fromStdString(o.name)));
+            m_name->setText(QString::fromStdString(o.name));
+            m_shape->setCurrentIndex(o.shape == Shape::Circle ? 0 : 1);
+            m_cx->setValue(o.center.x());
+            m_cy->setValue(o.center.y());
+            m_radius->setValue(o.radius);
+            m_a->setValue(o.semiAxes.x());
+            m_b->setValue(o.semiAxes.y());
+            m_exp->setValue(o.exponent);
+            m_rep->setValue(o.repulsion);
+            m_radius->setEnabled(o.shape == Shape::Circle);
+            m_a->setEnabled(o.shape != Shape::Circle);
+            m_b->setEnabled(o.shape != Shape::Circle);
+            m_exp->setEnabled(o.shape != Shape::Circle);
+        } else {
+            m_obsBox->setTitle(tr("Obstacle (click one in the workspace)"));
+        }
+    }
+    const QSignalBlocker bl(m_links);
+    const double k = m_degrees->isChecked() ? 180.0 / M_PI : 1.0;
+    m_links->setRowCount(s.dof());
+    for (int i = 0; i < s.dof(); ++i) {
+        const Link& l = s.arm.link(i);
+        const QString parent = l.parent < 0 ? tr("base") : QString::fromStdString(s.arm.link(l.parent).name);
+        const QString cells[kCols] = {QString::fromStdString(l.name), QString::number(l.length, 'g', 8),
+                                      parent, QString::number(s.start[i] * k, 'g', 8),
+                                      QString::number(s.goal[i] * k, 'g', 8)};
+        for (int c = 0; c < kCols; ++c) {
+            auto* it = m_links->item(i, c);
+            if (it == nullptr) {
+                it = new QTableWidgetItem;
+                m_links->setItem(i, c, it);
+            }
+            it->setText(cells[c]);
+        }
+    }
+}
+
+void PropertyPanel::applyObstacle() {
+    const Scenario& s = m_doc->scenario();
+    if (m_obstacle < 0 || m_obstacle >= static_cast<int>(s.obstacles.size())) return;
+    Obstacle o = s.obstacles[static_cast<size_t>(m_obstacle)];
+    const std::string name = m_name->text().trimmed().toStdString();
+    if (!name.empty()) o.name = name;
+    o.shape = m_shape->currentIndex() == 0 ? Shape::Circle : Shape::Superellipse;
+    o.center = Vec2(m_cx->value(), m_cy->value());
+    o.radius = m_radius->value();
+    o.semiAxes = Vec2(m_a->value(), m_b->value());
+    o.exponent = m_exp->value() % 2 == 0 ? m_exp->value() : m_exp->value() + 1;
+    o.repulsion = m_rep->value();
+    if (!m_doc->setObstacle(m_obstacle, o, tr("Edit %1").arg(QString::fromStdString(o.name)))) refresh();
+}
+
+void PropertyPanel::applyLinkCell(int row, int column) {
+    Scenario s = m_doc->scenario();
+    if (row < 0 || row >= s.dof()) return;
+    const QString text = m_links->item(row, column)->text().trimmed();
+    bool ok = true;
+    const double value = text.toDouble(&ok);
+    std::vector<Link> links = s.arm.links();
+    const double k = m_degrees->isChecked() ? M_PI / 180.0 : 1.0;
+    switch (column) {
+        case kName:
+            ok = !text.isEmpty();
+            links[static_cast<size_t>(row)].name = text.toStdString();
+            break;
+        case kLength:
+            ok = ok && value > 0;
+            links[static_cast<size_t>(row)].length = value;
+            break;
+        case kParent: {
+            ok = false;
+            if (text == tr("base") || text == QLatin1String("-1")) {
+                links[static_cast<size_t>(row)].parent = -1;
+                ok = true;
+            }
+            for (int j = 0; j < s.dof() && !ok; ++j) {
+                if (QString::fromStdString(links[static_cast<size_t>(j)].name) == text && j != row) {
+                    links[static_cast<size_t>(row)].parent = j;
+                    ok = true;
+                }
+            }
+            break;
+        }
+        case kStart:
+            s.start[row] = value * k;
+            break;
+        case kGoal:
+            s.goal[row] = value * k;
+            break;
+        default:
+            break;
+    }
+    if (ok && (column == kName || column == kLength || column == kParent)) {
+        if (validateStructure([&] {
+                Scenario t = s;
+                t.arm = Arm(t.arm.base(), links);
+                return t;
+            }())) {
+            ok = false;  // e.g. a parent cycle: Arm's constructor expects a valid forest
+        } else {
+            s.arm = Arm(s.arm.base(), links);
+        }
+    }
+    if (!ok || !m_doc->edit(
+                   s, tr("Edit link %1").arg(QString::fromStdString(links[static_cast<size_t>(row)].name)))) {
+        refresh();
+    }
+}
+
+}  // namespace hppm::ui

@@ -1,0 +1,84 @@
+#pragma once
+// The open scenario: a core Scenario value, its file, the modified flag and the undo stack of every edit.
+
+#include <QObject>
+#include <QString>
+#include <QUndoStack>
+
+#include "hppm/Scenario.h"
+
+namespace hppm::ui {
+
+/// Which pose an edit addresses.
+enum class PoseKind { Start, Goal, Via };
+
+/// Holds the current scenario. Views read scenario() and redraw on changed(); every change goes through
+/// edit() (or a helper that calls it), which pushes one QUndoCommand. Edits that share a non-zero mergeKey
+/// merge into one undo step (one mouse drag or one slider drag = one step).
+class ScenarioDocument : public QObject {
+    Q_OBJECT
+public:
+    explicit ScenarioDocument(QObject* parent = nullptr);
+
+    const Scenario& scenario() const { return m_scenario; }
+    QString filePath() const { return m_filePath; }
+    /// File name for titles: the file's name, or the built-in's name, or "untitled".
+    QString displayName() const;
+    bool isModified() const { return !m_undo.isClean(); }
+    QUndoStack* undoStack() { return &m_undo; }
+
+    /// Replaces the whole scenario as one undoable edit. Refuses (returns false, sets lastError()) a scenario
+    /// whose structure is invalid (validateStructure), so the document always holds a drawable scenario.
+    bool edit(const Scenario& after, const QString& text, int mergeKey = 0);
+    QString lastError() const { return m_lastError; }
+    /// A fresh key for a merge group (call on mouse press / slider press).
+    int newMergeKey() { return ++m_mergeCounter; }
+
+    // Convenience edits; each is one undo step (or merges under mergeKey).
+    bool addObstacle(const Obstacle& o);
+    bool removeObstacle(int index);
+    bool duplicateObstacle(int index);
+    bool setObstacle(int index, const Obstacle& o, const QString& text, int mergeKey = 0);
+    bool moveObstacle(int index, const Vec2& center, int mergeKey = 0);
+    /// Sets obstacle `index`'s repulsion P (the signed strength of its poles).
+    bool setRepulsion(int index, double repulsion, int mergeKey = 0);
+    /// Sets a pose (absolute link angles, radians); viaIndex only for PoseKind::Via.
+    bool setPose(PoseKind kind, const Vec& w, int viaIndex = 0, int mergeKey = 0);
+    bool setPlanner(const PlannerSettings& p, const QString& text, int mergeKey = 0);
+    /// Appends a link (length in scenario units) at the tip of link `parent` (-1 = base); in every pose it
+    /// takes its parent's angle, so it continues straight. Resets custom aux rows (their size changes).
+    bool addLink(int parent, double length);
+    /// Removes link `index` (and re-parents its children to its parent). Refuses to remove the last link.
+    bool removeLink(int index);
+    bool setLinkLength(int index, double length, int mergeKey = 0);
+
+    /// Replaces the scenario without undo history (New/Open): clears the stack, sets file and clean state.
+    void reset(const Scenario& s, const QString& filePath);
+    /// Loads a file or built-in name. On failure the current scenario stays as it was; the error is returned
+    /// ("" on success).
+    QString load(const QString& pathOrName);
+    /// Saves atomically to path (and adopts it as the file path). Returns an error or "".
+    QString saveAs(const QString& path);
+
+    /// Only ScenarioEdit calls this (redo/undo).
+    void applyFromCommand(const Scenario& s);
+
+signals:
+    /// The scenario changed (edit, undo, redo, load).
+    void changed();
+    /// File path or modified flag changed (for the window title).
+    void titleChanged();
+
+private:
+    Scenario m_scenario;
+    QString m_filePath;
+    QString m_builtinName;
+    QString m_lastError;
+    QUndoStack m_undo;
+    int m_mergeCounter = 0;
+};
+
+/// Pads or cuts per-link vectors (poses, points per link) after the link count changed.
+void resizeForLinks(Scenario& s, int oldCount);
+
+}  // namespace hppm::ui

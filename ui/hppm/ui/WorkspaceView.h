@@ -1,0 +1,121 @@
+#pragma once
+// The central view: draws the workspace (grid, obstacles, poses, path, animation frame) and edits it with the
+// mouse (every edit goes to the ScenarioDocument as an undoable command).
+
+#include <QPointF>
+#include <QWidget>
+#include <optional>
+
+#include "hppm/Planner.h"
+#include "hppm/ui/ScenarioDocument.h"
+
+namespace hppm::ui {
+
+class WorkspaceView : public QWidget {
+    Q_OBJECT
+public:
+    enum class Tool { Select, AddCircle, AddSuperellipse };
+
+    explicit WorkspaceView(ScenarioDocument* doc, QWidget* parent = nullptr);
+
+    /// The path overlay (a failed run shows its partial curve). Resets the frame to the last row.
+    void setResult(const PlanResult& r);
+    void clearResult();
+    bool hasResult() const { return m_result.has_value(); }
+    /// The result on screen (an empty InvalidInput result before the first one arrives).
+    const PlanResult& result() const {
+        static const PlanResult kNone;
+        return m_result ? *m_result : kNone;
+    }
+    int frame() const { return m_frame; }
+    /// A configuration drawn translucent on top (e.g. the pose under the cursor in another view).
+    void setGhostPose(const hppm::Vec& w);
+    void clearGhostPose();
+    bool hasGhostPose() const { return m_ghost.has_value(); }
+
+    Tool tool() const { return m_tool; }
+    void setTool(Tool t);
+    int selectedObstacle() const { return m_selected; }
+    void setSelectedObstacle(int index);
+    void setShowSingularPoints(bool on);
+    bool showSingularPoints() const { return m_showSingular; }
+    void setShowTrail(bool on);
+    void setShowLegend(bool on);
+
+    /// Zooms and pans so that poses, obstacles and the path fill the view.
+    void fitToView();
+    /// Pixels per scenario unit.
+    double viewScale() const { return m_scale; }
+    QPointF toScreen(const Vec2& p) const;
+    Vec2 toWorld(const QPointF& p) const;
+
+    /// Draws the whole scene into any painter (exports use it for PDF and SVG).
+    void paintScene(QPainter& p, const QSize& size) const;
+    /// The collision text for the current scenario ("" when start, goal and via poses are clear).
+    QString collisionText() const { return m_collisionText; }
+
+public slots:
+    void setFrame(int f);
+
+signals:
+    void selectionChanged(int obstacle);
+    void toolChanged(hppm::ui::WorkspaceView::Tool tool);
+    /// Collisions of the start/goal/via poses, naming link and obstacle; "" when none.
+    void collisionMessage(const QString& text);
+    void cursorMoved(double x, double y);
+
+protected:
+    void paintEvent(QPaintEvent*) override;
+    void resizeEvent(QResizeEvent*) override;
+    void mousePressEvent(QMouseEvent* e) override;
+    void mouseMoveEvent(QMouseEvent* e) override;
+    void mouseReleaseEvent(QMouseEvent* e) override;
+    void wheelEvent(QWheelEvent* e) override;
+    void keyPressEvent(QKeyEvent* e) override;
+
+private:
+    enum class Drag { None, Pan, MoveObstacle, ResizeRadius, ResizeA, ResizeB, Pose, Add };
+    void onDocumentChanged();
+    void updateCollisions();
+    void drawArm(QPainter& p, const Vec& w, const QColor& color, double width, bool checkCollision,
+                 bool fingersBrown) const;
+    std::vector<QPointF> handles(int obstacle) const;
+
+    ScenarioDocument* m_doc;
+    std::optional<PlanResult> m_result;
+    std::vector<Vec2> m_trace;  // end-effector tip per path row
+    std::optional<Vec> m_ghost;
+    int m_frame = 0;
+    Tool m_tool = Tool::Select;
+    int m_selected = -1;
+    bool m_showSingular = true;
+    bool m_showTrail = true;
+    bool m_showLegend = true;
+    bool m_userView = false;  // the user zoomed or panned: stop auto-fitting on resize
+    Vec2 m_center = Vec2::Zero();
+    double m_scale = 60;
+    QString m_collisionText;
+
+    Drag m_drag = Drag::None;
+    int m_mergeKey = 0;
+    QPointF m_pressPos;
+    Vec2 m_pressWorld = Vec2::Zero();
+    Vec2 m_grabOffset = Vec2::Zero();
+    Vec2 m_pressCenter = Vec2::Zero();
+    Vec2 m_dragWorld = Vec2::Zero();
+    PoseKind m_dragPose = PoseKind::Start;
+    int m_dragVia = 0;
+    int m_dragLink = -1;
+};
+
+/// Outline of an obstacle inflated by margin, as a polygon in scenario units.
+std::vector<Vec2> obstacleOutline(const Obstacle& o, double margin, int segments = 96);
+
+/// First link/obstacle collision of pose w (with the safety margin), or nothing.
+struct PoseCollision {
+    int link = -1;
+    int obstacle = -1;
+};
+std::optional<PoseCollision> poseCollision(const Scenario& s, const Vec& w);
+
+}  // namespace hppm::ui
