@@ -13,6 +13,7 @@
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/WorkspaceView.h"
 
 using hppm::ui::MainWindow;
 
@@ -27,7 +28,7 @@ int benchReplan(MainWindow& w, int n) {
         return 2;
     }
     const double p0 = doc->scenario().obstacles[0].repulsion;
-    std::vector<double> requestMs, editMs;
+    std::vector<double> requestMs, editMs, planMs;
     QElapsedTimer editClock;
     int done = -1;  // -1: waiting for the initial plan
     auto next = [&] {
@@ -39,6 +40,7 @@ int benchReplan(MainWindow& w, int n) {
         if (done >= 0) {
             requestMs.push_back(latencyMs);
             editMs.push_back(static_cast<double>(editClock.nsecsElapsed()) * 1e-6);
+            planMs.push_back(w.workspace()->result().seconds * 1e3);
         }
         ++done;
         if (done < n) {
@@ -58,6 +60,7 @@ int benchReplan(MainWindow& w, int n) {
                 doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str());
     report("request -> drawn", requestMs);
     report("edit -> drawn", editMs);
+    report("planner alone", planMs);
     return rc;
 }
 

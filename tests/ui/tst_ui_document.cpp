@@ -215,6 +215,7 @@ private slots:
 
     void planController_newestRequestWins() {
         PlanController pc;
+        pc.setFinishOldRuns(false);  // every request cancels the running one: exactly one result
         QSignalSpy done(&pc, &PlanController::planFinished);
         Scenario s = test::builtin("case2");
         quint64 last = 0;
@@ -232,6 +233,22 @@ private slots:
         QCOMPARE(r.status, direct.status);
         QCOMPARE(r.path.size(), direct.path.size());
         QVERIFY(r.path.back() == direct.path.back());
+    }
+
+    void planController_letsAnOldRunFinish_newestComesLast() {
+        PlanController pc;
+        QSignalSpy done(&pc, &PlanController::planFinished);
+        pc.request(test::builtin("case1"));  // ~1 ms: sets the "last run" duration
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
+        Scenario s = test::builtin("case2");  // tens of ms
+        const quint64 first = pc.request(s);
+        QThread::msleep(5);  // now the running job is old compared with the last run: it is let finish
+        s.obstacles[0].repulsion *= 1.01;
+        const quint64 second = pc.request(s);
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 3, 30000);
+        QCOMPARE(done.at(1).at(1).value<quint64>(), first);
+        QCOMPARE(done.at(2).at(1).value<quint64>(), second);
+        QCOMPARE(done.at(2).at(0).value<PlanResult>().status, plan(s).status);
     }
 };
 

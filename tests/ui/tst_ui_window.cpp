@@ -156,6 +156,8 @@ private slots:
     void repulsionChange_triggersOneNewestReplan_andViewShowsIt() {
         openAndPlan("case2");
         ParameterPanel* pp = m_w->parameterPanel();
+        // Deterministic: every change cancels the running plan (the default lets a nearly done one finish).
+        m_w->planController()->setFinishOldRuns(false);
         QSignalSpy shown(m_w.get(), &MainWindow::planShown);
         QSlider* slider = pp->repulsionSlider(2);  // E2
         QVERIFY(slider);

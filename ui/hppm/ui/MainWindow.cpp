@@ -23,6 +23,7 @@
 #include <QSlider>
 #include <QStatusBar>
 #include <QSvgGenerator>
+#include <QTextDocumentFragment>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -212,8 +213,25 @@ void MainWindow::buildActions() {
     aDel->setShortcutContext(Qt::WidgetWithChildrenShortcut);  // not while typing in a spin box
     m_workspace->addAction(aDel);
     edit->addSeparator();
-    edit->addAction(tr("&Copy result summary"), this,
-                    [this] { QApplication::clipboard()->setText(resultSummary()); });
+    edit->addAction(tr("Add &via pose at the current frame"), this, [this] {
+        Scenario s = m_doc->scenario();
+        const PlanResult& r = m_workspace->result();
+        const int f = m_workspace->frame();
+        if (f < 0 || f >= static_cast<int>(r.path.size()) || r.path[static_cast<size_t>(f)].size() != s.dof())
+            return;
+        s.via.push_back(r.path[static_cast<size_t>(f)]);
+        m_doc->edit(s, tr("Add via pose"));
+    });
+    edit->addAction(tr("Remove all via poses"), this, [this] {
+        Scenario s = m_doc->scenario();
+        if (s.via.empty()) return;
+        s.via.clear();
+        m_doc->edit(s, tr("Remove via poses"));
+    });
+    edit->addSeparator();
+    edit->addAction(tr("&Copy result summary"), this, [this] {
+        QApplication::clipboard()->setText(QTextDocumentFragment::fromHtml(resultSummary()).toPlainText());
+    });
 
     auto* tools = new QActionGroup(this);
     QAction* tSel = tools->addAction(tr("Select / move"));
@@ -334,7 +352,7 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
                                                          QString::fromStdString(r.reason)));
     m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
     m_shownRequest = id;
-    m_shownLatencyMs = m_plan->msSinceRequest();
+    m_shownLatencyMs = m_plan->msSinceRequest(id);
     m_resultLabel->setText(resultSummary());
     emit planShown(id, m_shownLatencyMs);
 }

@@ -6,6 +6,7 @@
 #include <QObject>
 #include <QThreadPool>
 #include <atomic>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -15,9 +16,12 @@ Q_DECLARE_METATYPE(hppm::PlanResult)
 
 namespace hppm::ui {
 
-/// Plans on one worker thread. request() cancels the running job through its StopFn (an atomic flag) and
-/// queues the new one; requests that arrive while a job is being cancelled replace each other, so a burst of
-/// slider moves costs at most one cancelled run plus the newest. Only the newest request's result is emitted.
+/// Plans on one worker thread. A request made while a job runs is queued (replacing any queued one), so a
+/// burst of changes costs at most the running job plus the newest. The running job is cancelled through its
+/// StopFn (an atomic flag) when it is young (it has run less than half as long as the last completed plan):
+/// then the newest result comes soonest. An old job is nearly done and is let finish; its result is emitted
+/// too, so that during a continuous slider drag the path keeps following instead of every run being
+/// cancelled. The newest request's result is always the last one emitted.
 class PlanController : public QObject {
     Q_OBJECT
 public:
@@ -30,15 +34,15 @@ public:
     void cancel();
     bool busy() const { return m_running; }
     quint64 latestRequest() const { return m_latest; }
-    /// Milliseconds from the newest finished request to its result arriving on the GUI thread.
-    double lastLatencyMs() const { return m_lastLatencyMs; }
-    /// Milliseconds since request `id` was made, when it is the newest one (for "result drawn" timing).
-    double msSinceRequest() const;
+    /// Milliseconds since request `id` was made (0 for unknown ids): request -> now, for latency figures.
+    double msSinceRequest(quint64 id) const;
+    /// false: every new request cancels the running job (no stale result is ever emitted). Default true.
+    void setFinishOldRuns(bool on) { m_finishOldRuns = on; }
     /// Blocks until no job runs (for shutdown and tests).
     void waitForIdle();
 
 signals:
-    /// The newest request's result (on the GUI thread).
+    /// A finished, not cancelled result (on the GUI thread). requestId == latestRequest() for the newest.
     void planFinished(const hppm::PlanResult& result, quint64 requestId);
     /// A run started on the worker (the UI shows "planning...").
     void planStarted(quint64 requestId);
@@ -59,8 +63,11 @@ private:
     bool m_running = false;
     quint64 m_runningId = 0;
     quint64 m_latest = 0;
-    QElapsedTimer m_requestClock;
-    double m_lastLatencyMs = 0;
+    QElapsedTimer m_clock;  // monotonic, started once
+    qint64 m_runStartNs = 0;
+    bool m_finishOldRuns = true;
+    double m_lastRunMs = 0;                 // wall time of the last completed (not cancelled) run
+    std::map<quint64, qint64> m_requestNs;  // request time of the ids still in flight
 };
 
 }  // namespace hppm::ui

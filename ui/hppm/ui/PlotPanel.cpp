@@ -36,7 +36,13 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent), m_tabs(new QTabWidget(t
         lf.setPointSize(7);
         p->legend->setFont(lf);
         p->legend->setRowSpacing(-3);
-        p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+        if (i < 2) {
+            // The legend sits right of the axes so it never hides a curve.
+            p->axisRect()->insetLayout()->take(p->legend);
+            p->axisRect()->insetLayout()->simplify();
+            p->plotLayout()->addElement(0, 1, p->legend);
+            p->plotLayout()->setColumnStretchFactor(1, 0.001);
+        }
         auto* line = new QCPItemStraightLine(p);
         line->setPen(QPen(QColor(200, 0, 0), 1.2, Qt::DashLine));
         line->point1->setCoords(0, 0);
