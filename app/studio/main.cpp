@@ -28,7 +28,7 @@ int benchReplan(MainWindow& w, int n) {
         return 2;
     }
     const double p0 = doc->scenario().obstacles[0].repulsion;
-    std::vector<double> requestMs, editMs, planMs;
+    std::vector<double> requestMs, editMs, planMs, overheadMs;
     QElapsedTimer editClock;
     int done = -1;  // -1: waiting for the initial plan
     auto next = [&] {
@@ -41,6 +41,7 @@ int benchReplan(MainWindow& w, int n) {
             requestMs.push_back(latencyMs);
             editMs.push_back(static_cast<double>(editClock.nsecsElapsed()) * 1e-6);
             planMs.push_back(w.workspace()->result().seconds * 1e3);
+            overheadMs.push_back(latencyMs - planMs.back());
         }
         ++done;
         if (done < n) {
@@ -61,6 +62,7 @@ int benchReplan(MainWindow& w, int n) {
     report("request -> drawn", requestMs);
     report("edit -> drawn", editMs);
     report("planner alone", planMs);
+    report("thread hand-off + drawing", overheadMs);
     return rc;
 }
 

@@ -43,6 +43,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent), m_tabs(new QTabWidget(t
             p->plotLayout()->addElement(0, 1, p->legend);
             p->plotLayout()->setColumnStretchFactor(1, 0.001);
         }
+        p->setPlottingHint(QCP::phFastPolylines, true);
         auto* line = new QCPItemStraightLine(p);
         line->setPen(QPen(QColor(200, 0, 0), 1.2, Qt::DashLine));
         line->point1->setCoords(0, 0);
@@ -58,6 +59,25 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent), m_tabs(new QTabWidget(t
         m_lines.push_back(line);
         m_tabs->addTab(p, titles[i]);
     }
+    m_dirty.assign(m_plots.size(), false);
+    // Hidden plots are replotted when their tab is shown, so a new result costs one replot, not three.
+    connect(m_tabs, &QTabWidget::currentChanged, this, [this](int i) {
+        if (i >= 0 && m_dirty[static_cast<size_t>(i)]) {
+            m_dirty[static_cast<size_t>(i)] = false;
+            m_plots[static_cast<size_t>(i)]->replot();
+        }
+    });
+}
+
+void PlotPanel::replotShown(bool immediate) {
+    for (size_t i = 0; i < m_plots.size(); ++i) {
+        if (static_cast<int>(i) == m_tabs->currentIndex()) {
+            m_plots[i]->replot(immediate ? QCustomPlot::rpImmediateRefresh : QCustomPlot::rpQueuedReplot);
+            m_dirty[i] = false;
+        } else {
+            m_dirty[i] = true;
+        }
+    }
 }
 
 QCustomPlot* PlotPanel::currentPlot() const {
@@ -72,11 +92,9 @@ int PlotPanel::graphCount(int i) const {
 }
 
 void PlotPanel::clear() {
-    for (QCustomPlot* p : m_plots) {
-        p->clearGraphs();
-        p->replot();
-    }
+    for (QCustomPlot* p : m_plots) p->clearGraphs();
     m_rows = 0;
+    replotShown(true);
 }
 
 void PlotPanel::setResult(const PlanResult& r, const std::vector<std::string>& names) {
@@ -117,18 +135,21 @@ void PlotPanel::setResult(const PlanResult& r, const std::vector<std::string>& n
         p->xAxis->setRange(0, std::max(1, m_rows - 1));
         p->legend->setVisible(pi < 2 && v <= 10);
     }
-    setCursorFrame(std::max(0, m_rows - 1));
-    for (QCustomPlot* p : m_plots) p->replot();
+    moveCursor(std::max(0, m_rows - 1));
+    replotShown(true);
+}
+
+void PlotPanel::moveCursor(int frame) {
+    m_cursor = frame;
+    for (QCPItemStraightLine* line : m_lines) {
+        line->point1->setCoords(frame, 0);
+        line->point2->setCoords(frame, 1);
+    }
 }
 
 void PlotPanel::setCursorFrame(int frame) {
-    m_cursor = frame;
-    for (size_t i = 0; i < m_plots.size(); ++i) {
-        m_lines[i]->point1->setCoords(frame, 0);
-        m_lines[i]->point2->setCoords(frame, 1);
-        // Queued: many frame changes per event-loop turn cost one replot.
-        m_plots[i]->replot(QCustomPlot::rpQueuedReplot);
-    }
+    moveCursor(frame);
+    replotShown(false);  // queued: many frame changes per event-loop turn cost one replot
 }
 
 }  // namespace hppm::ui

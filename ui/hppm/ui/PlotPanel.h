@@ -37,9 +37,14 @@ signals:
     void frameRequested(int frame);
 
 private:
+    void moveCursor(int frame);
+    /// Replots the visible plot and marks the others for a replot when their tab is shown.
+    void replotShown(bool immediate);
+
     QTabWidget* m_tabs;
     std::vector<QCustomPlot*> m_plots;
     std::vector<QCPItemStraightLine*> m_lines;
+    std::vector<bool> m_dirty;
     int m_cursor = 0;
     int m_rows = 0;
 };

@@ -8,6 +8,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "hppm/io/ScenarioJson.h"
 #include "hppm/ui/Ik.h"
 
 namespace hppm::ui {
@@ -84,6 +85,12 @@ WorkspaceView::WorkspaceView(ScenarioDocument* doc, QWidget* parent) : QWidget(p
 
 void WorkspaceView::onDocumentChanged() {
     if (m_selected >= static_cast<int>(m_doc->scenario().obstacles.size())) setSelectedObstacle(-1);
+    // A repulsion change alters nothing drawn until its re-plan arrives: skip the repaint, which would
+    // compete with the worker for the CPU and delay the result.
+    Scenario now = m_doc->scenario();
+    for (Obstacle& o : now.obstacles) o.repulsion = 0;
+    if (m_drawnGeometry && io::identical(*m_drawnGeometry, now)) return;
+    m_drawnGeometry = std::move(now);
     updateCollisions();
     update();
 }

@@ -95,6 +95,7 @@ private:
     Vec2 m_center = Vec2::Zero();
     double m_scale = 60;
     QString m_collisionText;
+    std::optional<Scenario> m_drawnGeometry;  // the scenario last drawn, repulsions zeroed
 
     Drag m_drag = Drag::None;
     int m_mergeKey = 0;
