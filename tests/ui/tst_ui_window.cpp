@@ -5,6 +5,7 @@
 
 #include <QSignalSpy>
 #include <QSlider>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -16,6 +17,7 @@
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/PlotPanel.h"
+#include "hppm/ui/PropertyPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
 
@@ -236,6 +238,65 @@ private slots:
         const auto table = io::loadPathCsv(csv, &m_w->document()->scenario().arm);
         QVERIFY2(table.ok(), table.error.c_str());
         QCOMPARE(table.table.rows.size(), m_w->workspace()->result().path.size());
+    }
+
+    void sliderDrag_isOneUndoStep() {
+        openAndPlan("case1");
+        QSlider* slider = m_w->parameterPanel()->repulsionSlider(0);
+        const int s0 = slider->value();
+        slider->setSliderDown(true);  // emits sliderPressed: a new merge group
+        for (int i = 1; i <= 5; ++i) slider->setValue(s0 + 10 * i);
+        slider->setSliderDown(false);
+        QCOMPARE(m_w->document()->undoStack()->count(), 1);
+        QCOMPARE(m_w->document()->scenario().obstacles[0].repulsion, sliderToRepulsion(s0 + 50));
+        QCOMPARE(m_w->parameterPanel()->repulsionSpin(0)->value(), sliderToRepulsion(s0 + 50));
+        m_w->document()->undoStack()->undo();
+        QCOMPARE(m_w->document()->scenario().obstacles[0].repulsion, -0.1);
+        QCOMPARE(slider->value(), repulsionToSlider(-0.1));
+    }
+
+    void collidingPose_isNamedInStatus() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        QSignalSpy msg(v, &WorkspaceView::collisionMessage);
+        QVERIFY(v->collisionText().isEmpty());
+        // C1 onto the middle of the start pose's link L1 (from (0,0) to (2,1)).
+        QVERIFY(m_w->document()->moveObstacle(0, Vec2(1.0, 0.5)));
+        QCOMPARE(msg.count(), 1);
+        QVERIFY2(v->collisionText().contains(QStringLiteral("start: link L1 collides with C1")),
+                 qPrintable(v->collisionText()));
+        m_w->document()->undoStack()->undo();
+        QVERIFY(v->collisionText().isEmpty());
+    }
+
+    void propertyTable_editsLinkLengthAndAngle() {
+        openAndPlan("case1");
+        QTableWidget* t = m_w->propertyPanel()->linkTable();
+        t->item(2, 1)->setText(QStringLiteral("0.9"));  // L3 length
+        QCOMPARE(m_w->document()->scenario().arm.link(2).length, 0.9);
+        t->item(0, 4)->setText(QStringLiteral("60"));  // L1 goal angle, degrees
+        QVERIFY(std::abs(m_w->document()->scenario().goal[0] - M_PI / 3) < 1e-12);
+        t->item(1, 1)->setText(QStringLiteral("-2"));  // refused: lengths are positive
+        QCOMPARE(m_w->document()->scenario().arm.link(1).length, test::builtin("case1").arm.link(1).length);
+        QCOMPARE(m_w->document()->undoStack()->count(), 2);
+    }
+
+    void keyboard_spaceAndArrowsDriveTheAnimation() {
+        openAndPlan("case1");
+        m_w->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(m_w.get()));
+        m_w->workspace()->setFocus();
+        Animation* a = m_w->animation();
+        a->setFrame(10);
+        QTest::keyClick(m_w->workspace(), Qt::Key_Right);
+        QCOMPARE(a->frame(), 11);
+        QTest::keyClick(m_w->workspace(), Qt::Key_Left);
+        QTest::keyClick(m_w->workspace(), Qt::Key_Left);
+        QCOMPARE(a->frame(), 9);
+        QTest::keyClick(m_w->workspace(), Qt::Key_Space);
+        QVERIFY(a->isPlaying());
+        QTest::keyClick(m_w->workspace(), Qt::Key_Space);
+        QVERIFY(!a->isPlaying());
     }
 };
 
