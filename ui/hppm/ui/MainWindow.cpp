@@ -354,6 +354,7 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
     m_shownRequest = id;
     m_shownLatencyMs = m_plan->msSinceRequest(id);
     m_resultLabel->setText(resultSummary());
+    m_firstPlanShown = true;
     emit planShown(id, m_shownLatencyMs);
 }
 
@@ -382,9 +383,11 @@ QString MainWindow::resultSummary() const {
              .arg(r.totals.rejected)
              .arg(r.totals.guardRejections);
     t += tr("λ = 1 crossings: %1 &nbsp; rows: %2<br>").arg(r.crossings).arg(r.path.size());
-    t += tr("Plan time: %1 ms &nbsp; request → drawn: %2 ms<br>")
-             .arg(r.seconds * 1e3, 0, 'f', 2)
-             .arg(m_shownLatencyMs, 0, 'f', 1);
+    // The first plan after opening also pays for the window's first layout and paint: not a re-plan figure.
+    t += m_firstPlanShown ? tr("Plan time: %1 ms &nbsp; request → drawn: %2 ms<br>")
+                                .arg(r.seconds * 1e3, 0, 'f', 2)
+                                .arg(m_shownLatencyMs, 0, 'f', 1)
+                          : tr("Plan time: %1 ms<br>").arg(r.seconds * 1e3, 0, 'f', 2);
     if (std::isfinite(r.verify.minClearance.clearance) && r.verify.minClearance.link >= 0) {
         t += tr("Min exact clearance: %1 at %2<br>")
                  .arg(r.verify.minClearance.clearance, 0, 'g', 4)
@@ -428,6 +431,7 @@ QString MainWindow::openFile(const QString& pathOrName) {
         return err;
     }
     m_workspace->clearResult();
+    m_firstPlanShown = false;
     m_workspace->setSelectedObstacle(-1);
     m_workspace->fitToView();
     if (QFileInfo::exists(pathOrName)) {

@@ -100,6 +100,7 @@ private:
     double m_shownLatencyMs = 0;
     QString m_lastDir;
     bool m_hasResult = false;
+    bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened
     hppm::PlanResult m_result;
 };
 
