@@ -76,6 +76,17 @@ private slots:
         QCOMPARE(doc.scenario().obstacles[0].center, c0);
     }
 
+    void noOpEdit_pushesNothing() {
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case1")).isEmpty());
+        QSignalSpy changed(&doc, &ScenarioDocument::changed);
+        QVERIFY(doc.setRepulsion(0, doc.scenario().obstacles[0].repulsion));
+        QVERIFY(doc.edit(doc.scenario(), QStringLiteral("same")));
+        QCOMPARE(doc.undoStack()->count(), 0);
+        QCOMPARE(changed.count(), 0);
+        QVERIFY(!doc.isModified());
+    }
+
     void invalidEdit_isRefusedAndNamesTheField() {
         ScenarioDocument doc;
         QVERIFY(doc.load(QStringLiteral("case1")).isEmpty());

@@ -77,6 +77,7 @@ bool ScenarioDocument::edit(const Scenario& after, const QString& text, int merg
         return false;
     }
     m_lastError.clear();
+    if (io::identical(after, m_scenario)) return true;  // e.g. focus left an unchanged field: no undo step
     m_undo.push(new ScenarioEdit(this, m_scenario, after, text, mergeKey));
     return true;
 }

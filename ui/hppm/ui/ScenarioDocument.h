@@ -29,6 +29,7 @@ public:
 
     /// Replaces the whole scenario as one undoable edit. Refuses (returns false, sets lastError()) a scenario
     /// whose structure is invalid (validateStructure), so the document always holds a drawable scenario.
+    /// An edit that changes nothing pushes nothing.
     bool edit(const Scenario& after, const QString& text, int mergeKey = 0);
     QString lastError() const { return m_lastError; }
     /// A fresh key for a merge group (call on mouse press / slider press).

@@ -538,6 +538,7 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
             return;
         }
         case Drag::Pose: {
+            if (m_dragPose == PoseKind::Via && m_dragVia >= static_cast<int>(s.via.size())) return;
             const Vec& cur = m_dragPose == PoseKind::Start  ? s.start
                              : m_dragPose == PoseKind::Goal ? s.goal
                                                             : s.via[static_cast<size_t>(m_dragVia)];
