@@ -3,6 +3,7 @@
 
 #include <qcustomplot.h>
 
+#include <QMimeData>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTableWidget>
@@ -279,6 +280,27 @@ private slots:
         t->item(1, 1)->setText(QStringLiteral("-2"));  // refused: lengths are positive
         QCOMPARE(m_w->document()->scenario().arm.link(1).length, test::builtin("case1").arm.link(1).length);
         QCOMPARE(m_w->document()->undoStack()->count(), 2);
+    }
+
+    void dropFile_opensIt_titleTracksModified() {
+        openAndPlan("case1");
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("dropped.json"));
+        QVERIFY(io::saveScenario(test::builtin("case2"), path).empty());
+        auto* mime = new QMimeData;
+        mime->setUrls({QUrl::fromLocalFile(path)});
+        QDropEvent drop(QPointF(200, 200), Qt::CopyAction, mime, Qt::LeftButton, Qt::NoModifier);
+        // QApplication routes Drop only to the target of a running drag; deliver it to the window directly.
+        static_cast<QObject*>(m_w.get())->event(&drop);
+        delete mime;
+        QCOMPARE(m_w->document()->filePath(), QFileInfo(path).absoluteFilePath());
+        QVERIFY(io::identical(m_w->document()->scenario(), test::builtin("case2")));
+        QVERIFY(m_w->windowTitle().startsWith(QStringLiteral("dropped.json")));
+        QVERIFY(!m_w->isWindowModified());
+        QVERIFY(m_w->document()->setRepulsion(0, -0.0003));
+        QVERIFY(m_w->isWindowModified());
+        m_w->document()->undoStack()->undo();
+        QVERIFY(!m_w->isWindowModified());
     }
 
     void keyboard_spaceAndArrowsDriveTheAnimation() {
