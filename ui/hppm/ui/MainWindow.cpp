@@ -299,6 +299,13 @@ void MainWindow::buildActions() {
     QAction* aLoop = play->addAction(tr("Loop"));
     aLoop->setCheckable(true);
     connect(aLoop, &QAction::toggled, m_anim, &Animation::setLoop);
+    // Space and the arrows drive the animation while the workspace or the plots have the focus; elsewhere
+    // they keep their usual meaning (moving in a table, pressing a button, stepping a slider).
+    for (QAction* a : {m_playAction, aBack, aFwd}) {
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        m_workspace->addAction(a);
+        m_plots->addAction(a);
+    }
     connect(m_anim, &Animation::playingChanged, this,
             [this](bool on) { m_playAction->setText(on ? tr("Pause") : tr("Play")); });
     m_playAction->setText(tr("Play"));
