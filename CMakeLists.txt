@@ -36,6 +36,7 @@ qt_standard_project_setup()
 add_subdirectory(core)
 if(HPPM_BUILD_GUI)
   # add_subdirectory(ui)
+  add_subdirectory(ui/cspace)  # C-space views (hppm_cspace_ui); also used by hppm cspace
 endif()
 add_subdirectory(app)
 

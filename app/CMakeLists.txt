@@ -4,6 +4,11 @@ add_executable(hppm
   cli/Plan.cpp
   cli/Verify.cpp
   cli/ListCat.cpp
+  cli/CSpace.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm_warnings)
+if(TARGET hppm_cspace_ui)  # hppm cspace draws with QCustomPlot (GUI builds only)
+  target_link_libraries(hppm PRIVATE hppm_cspace_ui)
+  target_compile_definitions(hppm PRIVATE HPPM_WITH_CSPACE_PLOT)
+endif()

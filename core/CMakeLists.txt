@@ -7,10 +7,12 @@ add_library(hppm_core STATIC
   hppm/Tracker.cpp hppm/Tracker.h
   hppm/Verifier.cpp hppm/Verifier.h
   hppm/Planner.cpp hppm/Planner.h
+  hppm/CSpace.cpp hppm/CSpace.h
 )
 add_library(hppm::core ALIAS hppm_core)
 target_include_directories(hppm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_core PUBLIC Eigen3::Eigen PRIVATE hppm_warnings)
+find_package(Threads REQUIRED)  # CSpace's computeGrid splits rows over std::thread workers
+target_link_libraries(hppm_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE hppm_warnings)
 set_target_properties(hppm_core PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 # hppm::io — file formats (scenario JSON, path CSV, report JSON, built-in scenarios); QtCore only.

@@ -2,8 +2,10 @@
 // Shared helpers of the hppm subcommands. Each subcommand lives in its own file and is listed in main.cpp.
 
 #include <QCommandLineParser>
+#include <QCoreApplication>
 #include <QStringList>
 #include <cstdio>
+#include <memory>
 
 namespace hppm::cli {
 
@@ -30,5 +32,9 @@ int cmdPlan(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdList(const QStringList& args);
 int cmdCat(const QStringList& args);
+int cmdCSpace(const QStringList& args);
+
+/// The application object for a command line: a QApplication (offscreen without a display) for cspace.
+std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv);
 
 }  // namespace hppm::cli

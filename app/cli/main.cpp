@@ -19,6 +19,8 @@ const std::array kCommands{
     Command{"verify", "verify SCENARIO PATH.csv  check a path with the exact verifier", hppm::cli::cmdVerify},
     Command{"list", "list                     list the built-in scenarios", hppm::cli::cmdList},
     Command{"cat", "cat NAME                 print a built-in scenario's JSON", hppm::cli::cmdCat},
+    Command{"cspace", "cspace SCENARIO --plane|--joints i,j  draw a C-space slice (PNG, CSV, --bench)",
+            hppm::cli::cmdCSpace},
 };
 
 void printUsage(FILE* to) {
@@ -30,7 +32,7 @@ void printUsage(FILE* to) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    QCoreApplication app(argc, argv);
+    const auto app = hppm::cli::makeApplication(argc, argv);  // a QApplication for cspace
     QCoreApplication::setApplicationName(QStringLiteral("hppm"));
     QCoreApplication::setApplicationVersion(QStringLiteral(HPPM_VERSION));
     QStringList args = QCoreApplication::arguments();

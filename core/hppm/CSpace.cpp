@@ -1,0 +1,431 @@
+#include "hppm/CSpace.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <thread>
+
+namespace hppm {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+}
+
+// Does segment [a, b] meet the closed axis-aligned box |p - c| <= h? (Liang-Barsky clip.)
+bool segmentHitsBox(double ax, double ay, double bx, double by, double cx, double cy, double hx, double hy) {
+    double t0 = 0, t1 = 1;
+    const double d[2] = {bx - ax, by - ay};
+    const double lo[2] = {cx - hx - ax, cy - hy - ay};
+    const double hi[2] = {cx + hx - ax, cy + hy - ay};
+    for (int i = 0; i < 2; ++i) {
+        if (d[i] == 0) {
+            if (lo[i] > 0 || hi[i] < 0) return false;
+        } else {
+            double ta = lo[i] / d[i], tb = hi[i] / d[i];
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+            if (t0 > t1) return false;
+        }
+    }
+    return true;
+}
+
+// Exact: does segment [a, b] meet the superellipse |x/a|^e + |y/b|^e <= 1 (relative coordinates scaled to
+// u = x/a, v = y/b)? F(t) = u(t)^e + v(t)^e - 1 is a convex polynomial in t; find its minimum on [0, 1] by
+// safeguarded Newton on the monotone F'.
+bool segmentHitsSuperellipse(double u0, double v0, double du, double dv, int e) {
+    auto F = [&](double t) {
+        return ImplicitObstacle::ipow(u0 + t * du, e) + ImplicitObstacle::ipow(v0 + t * dv, e) - 1.0;
+    };
+    auto dF = [&](double t, double& d2) {
+        const double u = u0 + t * du, v = v0 + t * dv;
+        const double ue2 = ImplicitObstacle::ipow(u, e - 2), ve2 = ImplicitObstacle::ipow(v, e - 2);
+        d2 = e * (e - 1) * (du * du * ue2 + dv * dv * ve2);
+        return e * (du * ue2 * u + dv * ve2 * v);
+    };
+    if (F(0.0) <= 0 || F(1.0) <= 0) return true;
+    double d2 = 0;
+    if (dF(0.0, d2) >= 0 || dF(1.0, d2) <= 0) return false;  // the minimum is at an end, both outside
+    double lo = 0, hi = 1, t = 0.5;
+    for (int it = 0; it < 60; ++it) {
+        const double d1 = dF(t, d2);
+        if (F(t) <= 0) return true;
+        if (d1 > 0) {
+            hi = t;
+        } else {
+            lo = t;
+        }
+        if (hi - lo < 1e-13) break;
+        double tn = d2 > 0 ? t - d1 / d2 : 0.5 * (lo + hi);
+        if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
+        if (std::abs(tn - t) < 1e-14) break;
+        t = tn;
+    }
+    return F(t) <= 0;
+}
+
+}  // namespace
+
+CSpaceSlice CSpaceSlice::jointPair(const Vec& at, int i, int j) {
+    CSpaceSlice s;
+    s.origin = at;
+    s.origin[i] = 0;
+    s.origin[j] = 0;
+    s.ux = Vec::Unit(at.size(), i);
+    s.uy = Vec::Unit(at.size(), j);
+    return s;
+}
+
+CSpaceSlice CSpaceSlice::homotopyPlane(const Homotopy& h) {
+    // w = goal + (1 - lambda)(start - goal) + s d = start + s d + lambda (goal - start).
+    CSpaceSlice s;
+    const HomotopyPlane& p = h.plane();
+    s.origin = p.goal + p.toStart;
+    s.ux = p.d;
+    s.uy = -p.toStart;
+    s.isPlane = true;
+    s.c = p.c;
+    s.Q = h.Q();
+    s.Wstart = h.field(h.start());
+    return s;
+}
+
+void CSpaceGrid::allocate(const GridSpec& s, unsigned l) {
+    spec = s;
+    layers = l;
+    const auto n = static_cast<std::size_t>(std::max(s.nx, 0)) * static_cast<std::size_t>(std::max(s.ny, 0));
+    mask.assign((l & kLayerMask) ? n : 0, 0);
+    logField.assign((l & kLayerField) ? n : 0, 0.0f);
+    g.assign((l & kLayerG) ? n : 0, 0.0);
+    poles.assign((l & kLayerG) ? n : 0, 0);
+}
+
+struct CSpaceSampler::Scratch {
+    Vec w;
+    std::vector<Vec2> bases, tips;
+};
+
+CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstacles,
+                             const std::vector<int>& pointsPerLink, double margin)
+    : m_arm(arm), m_obstacles(obstacles), m_points(pointsPerLink), m_margin(std::max(margin, 0.0)) {
+    m_points.resize(static_cast<std::size_t>(arm.size()), 1);
+    m_implicit.reserve(obstacles.size());
+    for (const auto& o : obstacles) m_implicit.push_back(ImplicitObstacle::from(o, m_margin));
+    std::size_t pairs = 0;
+    for (int n : m_points) pairs += static_cast<std::size_t>(n) * obstacles.size();
+    m_poleKeys.resize(pairs);
+    for (std::size_t k = 0; k < pairs; ++k) m_poleKeys[k] = splitmix64(k + 1);
+}
+
+CSpaceSampler CSpaceSampler::forScenario(const Scenario& s) {
+    return CSpaceSampler(s.arm, s.obstacles, s.planner.pointsPerLink, s.planner.safetyMargin);
+}
+
+bool CSpaceSampler::collidesEnds(const Scratch& sc) const {
+    const double m = m_margin;
+    const int v = m_arm.size();
+    // Pass 1: cheap, certain answers (outer box rejects, inner box or circle accepts); pass 2 only for the
+    // pairs left undecided, and only if no pair collides for certain.
+    constexpr int kUndecidedMax = 64;
+    int undecided[kUndecidedMax];
+    int nUndecided = 0;
+    bool overflow = false;
+    for (int t = 0; t < v; ++t) {
+        const Vec2& a = sc.bases[static_cast<std::size_t>(t)];
+        const Vec2& b = sc.tips[static_cast<std::size_t>(t)];
+        for (std::size_t j = 0; j < m_obstacles.size(); ++j) {
+            const Obstacle& o = m_obstacles[j];
+            if (o.shape == Shape::Circle) {
+                const double rr = o.radius + m;
+                const Vec2 ab = b - a;
+                const double len2 = ab.squaredNorm();
+                const double tt = len2 > 0 ? std::clamp((o.center - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+                if ((a + tt * ab - o.center).squaredNorm() <= rr * rr) return true;
+                continue;
+            }
+            const double hx = o.semiAxes.x(), hy = o.semiAxes.y();
+            if (!segmentHitsBox(a.x(), a.y(), b.x(), b.y(), o.center.x(), o.center.y(), hx + m, hy + m))
+                continue;
+            // The superellipse contains the box with half-extents h * 2^(-1/e).
+            const double k = std::pow(2.0, -1.0 / o.exponent);
+            if (segmentHitsBox(a.x(), a.y(), b.x(), b.y(), o.center.x(), o.center.y(), hx * k, hy * k))
+                return true;
+            if (nUndecided < kUndecidedMax) {
+                undecided[nUndecided++] = t * static_cast<int>(m_obstacles.size()) + static_cast<int>(j);
+            } else {
+                overflow = true;
+            }
+        }
+    }
+    auto exact = [&](int t, std::size_t j) {
+        const Obstacle& o = m_obstacles[j];
+        const Vec2& a = sc.bases[static_cast<std::size_t>(t)];
+        const Vec2& b = sc.tips[static_cast<std::size_t>(t)];
+        const double ia = 1.0 / o.semiAxes.x(), ib = 1.0 / o.semiAxes.y();
+        const double u0 = (a.x() - o.center.x()) * ia, v0 = (a.y() - o.center.y()) * ib;
+        const double du = (b.x() - a.x()) * ia, dv = (b.y() - a.y()) * ib;
+        if (segmentHitsSuperellipse(u0, v0, du, dv, o.exponent)) return true;
+        if (m <= 0) return false;
+        // Within the margin but not touching: the verifier's certified lower bound decides.
+        return segmentDistance(o, a, b).lower - m <= 0;
+    };
+    const int nObs = static_cast<int>(m_obstacles.size());
+    for (int k = 0; k < nUndecided; ++k) {
+        if (exact(undecided[k] / nObs, static_cast<std::size_t>(undecided[k] % nObs))) return true;
+    }
+    if (overflow) {
+        // Rare (many links near superellipse corners at once): check every superellipse pair exactly.
+        for (int t = 0; t < v; ++t) {
+            for (std::size_t j = 0; j < m_obstacles.size(); ++j) {
+                if (m_obstacles[j].shape == Shape::Superellipse && exact(t, j)) return true;
+            }
+        }
+    }
+    return false;
+}
+
+double CSpaceSampler::fieldAndPoles(const Scratch& sc, std::uint64_t* poles) const {
+    double W = 0;
+    std::uint64_t key = 0;
+    std::size_t pair = 0;
+    for (int t = 0; t < m_arm.size(); ++t) {
+        const auto ti = static_cast<std::size_t>(t);
+        const Vec2& a = sc.bases[ti];
+        const Vec2 ab = sc.tips[ti] - a;
+        const int n = m_points[ti];
+        for (int k = 1; k <= n; ++k) {
+            const double q = static_cast<double>(k) / n;
+            const double px = a.x() + q * ab.x(), py = a.y() + q * ab.y();
+            for (const auto& o : m_implicit) {
+                const double C = o.value(px, py);
+                W += o.P / C;
+                if (C < 0 && o.P != 0) key ^= m_poleKeys[pair];
+                ++pair;
+            }
+        }
+    }
+    if (poles) *poles = key;
+    return W;
+}
+
+bool CSpaceSampler::collides(const Vec& w) const {
+    Scratch sc;
+    m_arm.linkEnds(w, sc.bases, sc.tips);
+    return collidesEnds(sc);
+}
+
+double CSpaceSampler::field(const Vec& w) const {
+    Scratch sc;
+    m_arm.linkEnds(w, sc.bases, sc.tips);
+    return fieldAndPoles(sc, nullptr);
+}
+
+int CSpaceSampler::fillRows(const CSpaceSlice& slice, CSpaceGrid& out, int rowBegin, int rowEnd,
+                            const StopFn& stop) const {
+    const GridSpec& spec = out.spec;
+    rowBegin = std::max(rowBegin, 0);
+    rowEnd = std::min(rowEnd, spec.ny);
+    const bool wantMask = (out.layers & kLayerMask) != 0;
+    const bool wantField = (out.layers & kLayerField) != 0;
+    const bool wantG = (out.layers & kLayerG) != 0 && slice.isPlane;
+    Scratch sc;
+    sc.w.resize(m_arm.size());
+    int done = 0;
+    for (int iy = rowBegin; iy < rowEnd; ++iy) {
+        if (stop && stop()) break;
+        const double y = spec.y(iy);
+        const Vec rowOrigin = slice.origin + y * slice.uy;
+        for (int ix = 0; ix < spec.nx; ++ix) {
+            const double x = spec.x(ix);
+            sc.w = rowOrigin + x * slice.ux;
+            m_arm.linkEnds(sc.w, sc.bases, sc.tips);
+            const std::size_t idx = out.index(ix, iy);
+            if (wantMask) out.mask[idx] = collidesEnds(sc) ? 1 : 0;
+            if (wantField || wantG) {
+                std::uint64_t key = 0;
+                const double W = fieldAndPoles(sc, &key);
+                if (wantField) out.logField[idx] = static_cast<float>(std::log10(std::abs(W)));
+                if (wantG) {
+                    out.g[idx] = slice.c * x + W - slice.Q - (1.0 - y) * (slice.Wstart - slice.Q);
+                    out.poles[idx] = key;
+                }
+            }
+        }
+        ++done;
+    }
+    return done;
+}
+
+int computeGrid(const CSpaceSampler& sampler, const CSpaceSlice& slice, const GridSpec& spec, unsigned layers,
+                CSpaceGrid& out, int threads, const StopFn& stop, const std::function<void(int)>& progress) {
+    out.allocate(spec, layers);
+    if (spec.nx <= 0 || spec.ny <= 0) return 0;
+    std::atomic<int> next{0}, done{0};
+    std::atomic<bool> stopped{false};
+    auto work = [&](bool report) {
+        for (;;) {
+            if (stopped.load(std::memory_order_relaxed)) return;
+            const int row = next.fetch_add(1);
+            if (row >= spec.ny) return;
+            if (sampler.fillRows(slice, out, row, row + 1, stop) == 0) {
+                stopped = true;
+                return;
+            }
+            const int d = done.fetch_add(1) + 1;
+            if (report && progress) progress(d);
+        }
+    };
+    const int extra = std::clamp(threads, 1, 64) - 1;
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(extra));
+    for (int k = 0; k < extra; ++k) pool.emplace_back(work, false);
+    work(true);
+    for (auto& t : pool) t.join();
+    return done.load();
+}
+
+std::vector<ZeroSegment> zeroSet(const CSpaceGrid& grid) {
+    std::vector<ZeroSegment> out;
+    if (!(grid.layers & kLayerG) || grid.g.empty()) return out;
+    const GridSpec& sp = grid.spec;
+    auto at = [&](int ix, int iy) { return grid.g[grid.index(ix, iy)]; };
+    auto key = [&](int ix, int iy) { return grid.poles[grid.index(ix, iy)]; };
+    // Crossing on the edge between nodes (x0, y0) and (x1, y1), if g changes sign there and no pole lies
+    // between.
+    auto edge = [&](int ax, int ay, int bx, int by, Vec2& p) {
+        const double ga = at(ax, ay), gb = at(bx, by);
+        if (!std::isfinite(ga) || !std::isfinite(gb)) return false;
+        if ((ga < 0) == (gb < 0)) return false;
+        if (key(ax, ay) != key(bx, by)) return false;
+        const double t = ga / (ga - gb);
+        p = Vec2(sp.x(ax) + t * (sp.x(bx) - sp.x(ax)), sp.y(ay) + t * (sp.y(by) - sp.y(ay)));
+        return true;
+    };
+    for (int iy = 0; iy + 1 < sp.ny; ++iy) {
+        for (int ix = 0; ix + 1 < sp.nx; ++ix) {
+            Vec2 p[4];
+            bool has[4];
+            // Edges in order around the cell: bottom, right, top, left.
+            has[0] = edge(ix, iy, ix + 1, iy, p[0]);
+            has[1] = edge(ix + 1, iy, ix + 1, iy + 1, p[1]);
+            has[2] = edge(ix, iy + 1, ix + 1, iy + 1, p[2]);
+            has[3] = edge(ix, iy, ix, iy + 1, p[3]);
+            const int n = has[0] + has[1] + has[2] + has[3];
+            if (n == 2) {
+                Vec2 q[2];
+                int k = 0;
+                for (int e = 0; e < 4; ++e) {
+                    if (has[e]) q[k++] = p[e];
+                }
+                out.push_back({q[0], q[1]});
+            } else if (n == 4) {
+                // Saddle: the centre's sign decides which corners connect.
+                const double centre =
+                    0.25 * (at(ix, iy) + at(ix + 1, iy) + at(ix, iy + 1) + at(ix + 1, iy + 1));
+                if ((centre < 0) == (at(ix, iy) < 0)) {
+                    out.push_back({p[0], p[1]});
+                    out.push_back({p[2], p[3]});
+                } else {
+                    out.push_back({p[0], p[3]});
+                    out.push_back({p[1], p[2]});
+                }
+            }
+        }
+    }
+    return out;
+}
+
+bool gridConnects(const CSpaceGrid& grid, const Vec2& from, const Vec2& to) {
+    const GridSpec& sp = grid.spec;
+    if (!(grid.layers & kLayerMask) || grid.mask.empty()) return false;
+    // The free corners of the grid cell that holds p (a point on a thin free wedge may have its nearest node
+    // in collision while another corner of its cell is free).
+    auto corners = [&](const Vec2& p, std::vector<std::size_t>& out) {
+        out.clear();
+        const double fx = sp.dx() > 0 ? (p.x() - sp.x0) / sp.dx() : 0.0;
+        const double fy = sp.dy() > 0 ? (p.y() - sp.y0) / sp.dy() : 0.0;
+        if (!std::isfinite(fx) || !std::isfinite(fy)) return;
+        if (fx < -0.5 || fy < -0.5 || fx > sp.nx - 0.5 || fy > sp.ny - 0.5) return;
+        const int x0 = std::clamp(static_cast<int>(std::floor(fx)), 0, sp.nx - 1);
+        const int y0 = std::clamp(static_cast<int>(std::floor(fy)), 0, sp.ny - 1);
+        for (int y = y0; y <= std::min(y0 + 1, sp.ny - 1); ++y) {
+            for (int x = x0; x <= std::min(x0 + 1, sp.nx - 1); ++x) {
+                const std::size_t i = grid.index(x, y);
+                if (!grid.mask[i] && std::find(out.begin(), out.end(), i) == out.end()) out.push_back(i);
+            }
+        }
+    };
+    std::vector<std::size_t> seeds, targets;
+    corners(from, seeds);
+    corners(to, targets);
+    if (seeds.empty() || targets.empty()) return false;
+    std::vector<std::uint8_t> seen(grid.mask.size(), 0);
+    for (std::size_t t : targets) seen[t] = 2;
+    std::vector<std::size_t> stack;
+    for (std::size_t i : seeds) {
+        if (seen[i] == 2) return true;
+        seen[i] = 1;
+        stack.push_back(i);
+    }
+    const auto nx = static_cast<std::size_t>(sp.nx);
+    while (!stack.empty()) {
+        const std::size_t i = stack.back();
+        stack.pop_back();
+        const std::size_t x = i % nx;
+        bool found = false;
+        auto push = [&](std::size_t j) {
+            if (seen[j] == 2) found = true;
+            if (!seen[j] && !grid.mask[j]) {
+                seen[j] = 1;
+                stack.push_back(j);
+            }
+        };
+        if (x > 0) push(i - 1);
+        if (x + 1 < nx) push(i + 1);
+        if (i >= nx) push(i - nx);
+        if (i + nx < grid.mask.size()) push(i + nx);
+        if (found) return true;
+    }
+    return false;
+}
+
+bool planeConnects(const CSpaceSampler& sampler, const Homotopy& h, const GridSpec& spec, int threads,
+                   const StopFn& stop) {
+    CSpaceGrid grid;
+    const int rows =
+        computeGrid(sampler, CSpaceSlice::homotopyPlane(h), spec, kLayerMask, grid, threads, stop);
+    if (rows < spec.ny) return false;
+    return gridConnects(grid, Vec2(0.0, 0.0), Vec2(0.0, 1.0));
+}
+
+GridSpec defaultPlaneSpec(const HomotopyPlane& plane, const std::vector<Vec>& rows,
+                          const std::vector<double>& lambdas, int nx, int ny) {
+    GridSpec sp;
+    sp.nx = nx;
+    sp.ny = ny;
+    double s0 = -std::numbers::pi, s1 = std::numbers::pi, l0 = 0.0, l1 = 1.0;
+    for (std::size_t i = 0; i < rows.size() && i < lambdas.size(); ++i) {
+        const double s = plane.sOf(rows[i], lambdas[i]);
+        if (!std::isfinite(s) || !std::isfinite(lambdas[i])) continue;
+        s0 = std::min(s0, s);
+        s1 = std::max(s1, s);
+        l0 = std::min(l0, lambdas[i]);
+        l1 = std::max(l1, lambdas[i]);
+    }
+    const double ps = 0.1 * (s1 - s0), pl = std::max(0.25, 0.1 * (l1 - l0));
+    sp.x0 = s0 - ps;
+    sp.x1 = s1 + ps;
+    sp.y0 = l0 - pl;
+    sp.y1 = l1 + pl;
+    return sp;
+}
+
+}  // namespace hppm

@@ -1,0 +1,279 @@
+#include "CSpacePlot.h"
+
+#include <qcustomplot.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hppm::ui {
+
+namespace {
+
+// Pale yellow (weak field, far from every pole) to dark red (near the singular points), so the grey mask,
+// the black zero set and the blue path stay readable on top of it.
+QCPColorGradient fieldGradient() {
+    QCPColorGradient g;
+    g.clearColorStops();
+    g.setColorStopAt(0.0, QColor(255, 255, 229));
+    g.setColorStopAt(0.25, QColor(254, 227, 145));
+    g.setColorStopAt(0.5, QColor(254, 153, 41));
+    g.setColorStopAt(0.75, QColor(204, 76, 2));
+    g.setColorStopAt(1.0, QColor(102, 37, 6));
+    g.setNanHandling(QCPColorGradient::nhLowestColor);
+    return g;
+}
+
+QCPColorGradient signGradient() {
+    QCPColorGradient g;
+    g.clearColorStops();
+    g.setColorStopAt(0.0, QColor(198, 219, 239));
+    g.setColorStopAt(0.4999, QColor(198, 219, 239));
+    g.setColorStopAt(0.5001, QColor(253, 208, 162));
+    g.setColorStopAt(1.0, QColor(253, 208, 162));
+    g.setLevelCount(2);
+    return g;
+}
+
+// Robust colour range: the 2nd to 98th percentile of the finite values (poles would wash the map out).
+QCPRange percentileRange(const std::vector<float>& v) {
+    std::vector<float> f;
+    f.reserve(v.size());
+    for (float x : v) {
+        if (std::isfinite(x)) f.push_back(x);
+    }
+    if (f.empty()) return QCPRange(0, 1);
+    const auto lo = f.begin() + static_cast<std::ptrdiff_t>(0.02 * static_cast<double>(f.size() - 1));
+    const auto hi = f.begin() + static_cast<std::ptrdiff_t>(0.98 * static_cast<double>(f.size() - 1));
+    std::nth_element(f.begin(), lo, f.end());
+    const double a = *lo;
+    std::nth_element(f.begin(), hi, f.end());
+    const double b = *hi;
+    return b > a ? QCPRange(a, b) : QCPRange(a - 0.5, a + 0.5);
+}
+
+QCPColorMap* newMap(QCustomPlot* plot, const GridSpec& sp) {
+    auto* m = new QCPColorMap(plot->xAxis, plot->yAxis);
+    m->data()->setSize(sp.nx, sp.ny);
+    m->data()->setRange(QCPRange(sp.x0, sp.x1), QCPRange(sp.y0, sp.y1));
+    m->setInterpolate(false);
+    m->setTightBoundary(false);
+    return m;
+}
+
+QCPCurve* polyline(QCustomPlot* plot, const std::vector<std::vector<Vec2>>& lines, const QPen& pen,
+                   const QString& name) {
+    auto* c = new QCPCurve(plot->xAxis, plot->yAxis);
+    QVector<double> t, x, y;
+    double k = 0;
+    for (const auto& line : lines) {
+        if (!x.isEmpty()) {  // NaN breaks the curve between polylines
+            t << k++;
+            x << qQNaN();
+            y << qQNaN();
+        }
+        for (const Vec2& p : line) {
+            t << k++;
+            x << p.x();
+            y << p.y();
+        }
+    }
+    c->setData(t, x, y, true);
+    c->setPen(pen);
+    c->setName(name);
+    c->setLineStyle(QCPCurve::lsLine);
+    return c;
+}
+
+QCPGraph* marker(QCustomPlot* plot, const std::vector<Vec2>& pts, QCPScatterStyle::ScatterShape shape,
+                 const QColor& fill, double size, const QString& name) {
+    auto* g = plot->addGraph(plot->xAxis, plot->yAxis);
+    QVector<double> x, y;
+    for (const Vec2& p : pts) {
+        x << p.x();
+        y << p.y();
+    }
+    g->setData(x, y);
+    g->setLineStyle(QCPGraph::lsNone);
+    g->setScatterStyle(QCPScatterStyle(shape, QPen(Qt::black, 1.2), QBrush(fill), size));
+    g->setName(name);
+    return g;
+}
+
+}  // namespace
+
+CSpacePlot::CSpacePlot(QCustomPlot* plot) : m_plot(plot) {
+    plot->plotLayout()->insertRow(0);
+    m_title = new QCPTextElement(plot, QString(), QFont(plot->font().family(), 12, QFont::Bold));
+    plot->plotLayout()->addElement(0, 0, m_title);
+}
+
+void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
+    QCustomPlot* p = m_plot;
+    p->clearPlottables();
+    p->clearItems();
+    m_frame = nullptr;
+    if (m_scale) {
+        p->plotLayout()->remove(m_scale);
+        m_scale = nullptr;
+    }
+    p->plotLayout()->simplify();
+    QString title = scene.title;
+    if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
+    m_title->setText(title);
+    const CSpaceGrid& g = scene.grid;
+    const GridSpec& sp = g.spec;
+    p->xAxis->setLabel(scene.xLabel);
+    p->yAxis->setLabel(scene.yLabel);
+    p->xAxis->setRange(sp.x0 - 0.5 * sp.dx(), sp.x1 + 0.5 * sp.dx());
+    p->yAxis->setRange(sp.y0 - 0.5 * sp.dy(), sp.y1 + 0.5 * sp.dy());
+    p->legend->setVisible(true);
+    p->legend->setBrush(QColor(255, 255, 255, 220));
+    p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+
+    const bool complete = scene.rowsDone == sp.ny;
+    // Heatmap and colour scale.
+    const bool field = layers.heat == Heat::Field && !g.logField.empty();
+    const bool sign = layers.heat == Heat::GSign && !g.g.empty();
+    if (field || sign) {
+        QCPColorMap* m = newMap(p, sp);
+        for (int iy = 0; iy < scene.rowsDone; ++iy) {
+            for (int ix = 0; ix < sp.nx; ++ix) {
+                const size_t k = g.index(ix, iy);
+                m->data()->setCell(ix, iy,
+                                   field ? static_cast<double>(g.logField[k]) : (g.g[k] < 0 ? -1.0 : 1.0));
+            }
+        }
+        m->setName(field ? QStringLiteral("log10|W|") : QStringLiteral("sign of g"));
+        m->removeFromLegend();
+        m_scale = new QCPColorScale(p);
+        p->plotLayout()->addElement(1, 1, m_scale);
+        m_scale->setType(QCPAxis::atRight);
+        m_scale->axis()->setLabel(field ? QStringLiteral("log10 |W|  (singularity field)")
+                                        : QStringLiteral("sign of g (blue < 0 < orange)"));
+        // The map adopts the scale's gradient and range when attached, so set them after attaching.
+        m->setColorScale(m_scale);
+        m->setGradient(field ? fieldGradient() : signGradient());
+        m->setDataRange(field ? percentileRange(g.logField) : QCPRange(-1, 1));
+        auto* group = new QCPMarginGroup(p);
+        p->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, group);
+        m_scale->setMarginGroup(QCP::msBottom | QCP::msTop, group);
+    }
+    // Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere.
+    if (layers.mask && !g.mask.empty()) {
+        QCPColorMap* m = newMap(p, sp);
+        QCPColorGradient grey;
+        grey.clearColorStops();
+        grey.setColorStopAt(0, QColor(115, 115, 125));
+        grey.setColorStopAt(1, QColor(115, 115, 125));
+        m->setGradient(grey);
+        m->setDataRange(QCPRange(0, 1));
+        m->data()->fill(1.0);
+        m->data()->fillAlpha(0);
+        for (int iy = 0; iy < scene.rowsDone; ++iy) {
+            for (int ix = 0; ix < sp.nx; ++ix) {
+                if (g.mask[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 225);
+            }
+        }
+        m->setName(QStringLiteral("collision (exact)"));
+        // Legend entry: a grey square stands for the mask.
+        auto* proxy = p->addGraph();
+        proxy->setLineStyle(QCPGraph::lsNone);
+        proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(115, 115, 125)),
+                                               QBrush(QColor(115, 115, 125)), 10));
+        proxy->setName(QStringLiteral("collision (exact geometry)"));
+        m->removeFromLegend();
+    }
+    if (complete && layers.markers && scene.planeLines) {
+        for (double lam : {0.0, 1.0}) {
+            auto* line = new QCPItemStraightLine(p);
+            line->point1->setCoords(0, lam);
+            line->point2->setCoords(1, lam);
+            line->setPen(QPen(QColor(40, 40, 40), 1.2, Qt::DashLine));
+            auto* label = new QCPItemText(p);
+            label->position->setType(QCPItemPosition::ptPlotCoords);
+            label->position->setCoords(sp.x0, lam);
+            label->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom);
+            label->setText(lam == 0 ? QStringLiteral(" λ = 0") : QStringLiteral(" λ = 1"));
+            label->setFont(QFont(p->font().family(), 10));
+        }
+    }
+    if (complete && layers.aux) {
+        const QColor auxColor(106, 61, 154);
+        for (const SceneLine& l : scene.auxLines) {
+            if (l.a == 0 && l.b == 0) continue;
+            auto* line = new QCPItemStraightLine(p);
+            // Two points on a x + b y + c = 0.
+            const Vec2 n(l.a, l.b);
+            const Vec2 p0 = -l.c * n / n.squaredNorm();
+            const Vec2 p1 = p0 + Vec2(-l.b, l.a);
+            line->point1->setCoords(p0.x(), p0.y());
+            line->point2->setCoords(p1.x(), p1.y());
+            line->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
+            // Label where the line meets the window's edge (approximately: at its leftmost visible x).
+            auto* label = new QCPItemText(p);
+            double lx = sp.x0 + 0.06 * (sp.x1 - sp.x0);
+            double ly = std::abs(l.b) > 1e-12 ? -(l.a * lx + l.c) / l.b : 0.5 * (sp.y0 + sp.y1);
+            if (ly < sp.y0 || ly > sp.y1) {
+                ly = ly < sp.y0 ? sp.y0 + 0.06 * (sp.y1 - sp.y0) : sp.y1 - 0.06 * (sp.y1 - sp.y0);
+                lx = std::abs(l.a) > 1e-12 ? -(l.b * ly + l.c) / l.a : lx;
+            }
+            label->position->setCoords(lx, ly);
+            label->setText(l.label);
+            label->setColor(auxColor);
+            label->setFont(QFont(p->font().family(), 11, QFont::Bold));
+            label->setBrush(QColor(255, 255, 255, 200));
+        }
+        if (!scene.auxLines.empty()) {
+            auto* proxy = p->addGraph();
+            proxy->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
+            proxy->setName(QStringLiteral("aux lines l_k = 0"));
+        }
+    }
+    if (complete && layers.zeroSet && !scene.zeroSetBlocked.empty()) {
+        // Branches inside the collision region (loops around the poles) drawn faintly: the free ones matter.
+        polyline(p, scene.zeroSetBlocked, QPen(QColor(30, 30, 30, 90), 1.0),
+                 QStringLiteral("g = 0 inside collision"));
+    }
+    if (complete && layers.zeroSet && !scene.zeroSet.empty()) {
+        polyline(p, scene.zeroSet, QPen(QColor(0, 0, 0), 1.4), QStringLiteral("g = 0, every branch (free)"));
+    }
+    if (layers.path && !scene.path.empty()) {
+        polyline(p, scene.path, QPen(QColor(31, 120, 220), 3.2), QStringLiteral("tracked path"));
+    }
+    if (layers.markers) {
+        if (!scene.via.empty()) {
+            marker(p, scene.via, QCPScatterStyle::ssSquare, QColor(255, 255, 255), 10, QStringLiteral("via"));
+        }
+        if (!scene.crossings.empty()) {
+            marker(p, scene.crossings, QCPScatterStyle::ssCircle, QColor(255, 255, 255), 9,
+                   QStringLiteral("λ = 1 crossings of the path"));
+        }
+        if (scene.start) {
+            marker(p, {*scene.start}, QCPScatterStyle::ssCircle, QColor(227, 26, 28), 13,
+                   QStringLiteral("start"));
+        }
+        if (scene.goal) {
+            marker(p, {*scene.goal}, QCPScatterStyle::ssDiamond, QColor(31, 120, 220), 15,
+                   QStringLiteral("goal"));
+        }
+    }
+    m_frame = p->addGraph();
+    m_frame->setLineStyle(QCPGraph::lsNone);
+    m_frame->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCrossCircle, QPen(QColor(0, 160, 60), 2.5),
+                                             QBrush(Qt::white), 16));
+    m_frame->setName(QStringLiteral("frame"));
+    m_frame->removeFromLegend();
+    p->replot(QCustomPlot::rpQueuedReplot);
+}
+
+void CSpacePlot::setFrame(const std::optional<Vec2>& pt) {
+    if (!m_frame) return;
+    if (pt) {
+        m_frame->setData(QVector<double>{pt->x()}, QVector<double>{pt->y()});
+    } else {
+        m_frame->data()->clear();
+    }
+    m_plot->replot(QCustomPlot::rpQueuedReplot);
+}
+
+}  // namespace hppm::ui

@@ -1,0 +1,248 @@
+#include "CSpaceScene.h"
+
+#include <QSaveFile>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+namespace hppm::ui {
+
+namespace {
+
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// Wraps an angle into [lo, lo + 2 pi) when the axis spans a full turn (the C-space is a torus there).
+double wrapInto(double a, double lo, double hi) {
+    if (hi - lo < kTwoPi - 1e-9) return a;
+    return lo + std::fmod(std::fmod(a - lo, kTwoPi) + kTwoPi, kTwoPi);
+}
+
+QString angleName(const Scenario& s, int k) {
+    return QStringLiteral("w%1 (%2), rad").arg(k + 1).arg(QString::fromStdString(s.arm.link(k).name));
+}
+
+}  // namespace
+
+std::string checkRequest(const Scenario& s, const CSpaceRequest& r) {
+    const int v = s.dof();
+    const int nseg = static_cast<int>(s.waypoints().size()) - 1;
+    if (r.plane) {
+        if (r.segment < 0 || r.segment >= nseg) {
+            return "segment: must be 1.." + std::to_string(nseg) + ", is " + std::to_string(r.segment + 1);
+        }
+    } else {
+        if (r.i < 0 || r.i >= v || r.j < 0 || r.j >= v) {
+            return "joints: angles must be 1.." + std::to_string(v) + ", are " + std::to_string(r.i + 1) +
+                   "," + std::to_string(r.j + 1);
+        }
+        if (r.i == r.j) return "joints: the two angles must differ";
+        if (r.at && (r.at->size() != v || !r.at->allFinite()))
+            return "at: must be " + std::to_string(v) + " finite angles";
+    }
+    if (r.spec) {
+        const GridSpec& g = *r.spec;
+        if (!(g.nx >= 2 && g.ny >= 2 && g.nx <= kMaxGridSide && g.ny <= kMaxGridSide)) {
+            return "size: must be 2.." + std::to_string(kMaxGridSide) + " nodes per side";
+        }
+        if (!std::isfinite(g.x0) || !std::isfinite(g.x1) || !std::isfinite(g.y0) || !std::isfinite(g.y1) ||
+            !(g.x1 > g.x0) || !(g.y1 > g.y0) || g.x1 - g.x0 > 1e4 || g.y1 - g.y0 > 1e4) {
+            return "range: must be finite x0 < x1 and y0 < y1 (spans up to 1e4)";
+        }
+    } else if (!(r.size >= 2 && r.size <= kMaxGridSide)) {
+        return "size: must be 2.." + std::to_string(kMaxGridSide) + " nodes per side";
+    }
+    return {};
+}
+
+Vec2 sliceCoordinates(const CSpaceScene& scene, const Vec& w, double lambda) {
+    const CSpaceRequest& r = scene.request;
+    if (r.plane) return Vec2(scene.slice.ux.dot(w - scene.slice.origin - lambda * scene.slice.uy), lambda);
+    const GridSpec& g = scene.grid.spec;
+    return Vec2(wrapInto(w[r.i], g.x0, g.x1), wrapInto(w[r.j], g.y0, g.y1));
+}
+
+CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpaceRequest& r, int threads,
+                         const StopFn& stop) {
+    CSpaceScene sc;
+    sc.request = r;
+    const auto wp = s.waypoints();
+    const Homotopy h = segmentHomotopy(s, r.plane ? r.segment : 0);
+    // The tracked rows of the segment shown (the plane) or of the whole path (a joint pair).
+    std::vector<Vec> rows;
+    std::vector<double> lambdas;
+    if (plan) {
+        for (size_t k = 0; k < plan->path.size() && k < plan->lambda.size() && k < plan->segment.size();
+             ++k) {
+            if (r.plane && plan->segment[k] != r.segment) continue;
+            rows.push_back(plan->path[k]);
+            lambdas.push_back(plan->lambda[k]);
+        }
+    }
+    GridSpec spec;
+    if (r.spec) {
+        spec = *r.spec;
+    } else if (r.plane) {
+        spec = defaultPlaneSpec(h.plane(), rows, lambdas, r.size, r.size);
+    } else {
+        spec.nx = spec.ny = r.size;
+    }
+    if (r.plane) {
+        sc.slice = CSpaceSlice::homotopyPlane(h);
+        sc.xLabel = QStringLiteral("s (rad, along d)");
+        sc.yLabel = QStringLiteral("λ");
+        sc.planeLines = true;
+        sc.title = QStringLiteral("%1 — homotopy plane of segment %2")
+                       .arg(QString::fromStdString(s.name))
+                       .arg(r.segment + 1);
+    } else {
+        const Vec at = r.at ? *r.at : wp[0];
+        sc.slice = CSpaceSlice::jointPair(at, r.i, r.j);
+        sc.xLabel = angleName(s, r.i);
+        sc.yLabel = angleName(s, r.j);
+        sc.title = QStringLiteral("%1 — joint pair w%2, w%3")
+                       .arg(QString::fromStdString(s.name))
+                       .arg(r.i + 1)
+                       .arg(r.j + 1);
+        if (s.dof() > 2) sc.title += QStringLiteral(" (other angles held)");
+    }
+    const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+    unsigned layers = r.layers;
+    if (!r.plane) layers &= ~static_cast<unsigned>(kLayerG);
+    sc.rowsDone = computeGrid(sampler, sc.slice, spec, layers, sc.grid, threads, stop);
+    if (!sc.complete()) return sc;
+    if (layers & kLayerG) {
+        std::vector<ZeroSegment> freeSegs, blockedSegs;
+        const GridSpec& sp = sc.grid.spec;
+        for (const ZeroSegment& z : zeroSet(sc.grid)) {
+            // The cell holding the segment: any corner in collision puts it with the blocked branches.
+            const Vec2 mid = 0.5 * (z[0] + z[1]);
+            const int ix =
+                std::clamp(static_cast<int>(std::floor((mid.x() - sp.x0) / sp.dx())), 0, sp.nx - 2);
+            const int iy =
+                std::clamp(static_cast<int>(std::floor((mid.y() - sp.y0) / sp.dy())), 0, sp.ny - 2);
+            bool blocked = false;
+            if (!sc.grid.mask.empty()) {
+                for (int dy = 0; dy < 2; ++dy) {
+                    for (int dx = 0; dx < 2; ++dx)
+                        blocked = blocked || sc.grid.mask[sc.grid.index(ix + dx, iy + dy)];
+                }
+            }
+            (blocked ? blockedSegs : freeSegs).push_back(z);
+        }
+        sc.zeroSet = joinSegments(freeSegs);
+        sc.zeroSetBlocked = joinSegments(blockedSegs);
+    }
+
+    // Path pieces, split where a wrapped angle jumps.
+    std::vector<Vec2> piece;
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const Vec2 p = sliceCoordinates(sc, rows[k], lambdas[k]);
+        if (!piece.empty() && ((p - piece.back()).cwiseAbs().maxCoeff() > std::numbers::pi)) {
+            sc.path.push_back(std::move(piece));
+            piece.clear();
+        }
+        piece.push_back(p);
+    }
+    if (!piece.empty()) sc.path.push_back(std::move(piece));
+    if (r.plane) {
+        for (size_t k = 1; k < rows.size(); ++k) {
+            const double a = lambdas[k - 1] - 1.0, b = lambdas[k] - 1.0;
+            if ((a < 0) == (b < 0)) continue;
+            const double t = a / (a - b);
+            const Vec2 pa = sliceCoordinates(sc, rows[k - 1], lambdas[k - 1]);
+            const Vec2 pb = sliceCoordinates(sc, rows[k], lambdas[k]);
+            sc.crossings.push_back(pa + t * (pb - pa));
+        }
+    }
+
+    if (r.plane) {
+        sc.start = Vec2(0.0, 0.0);
+        sc.goal = Vec2(0.0, 1.0);
+    } else {
+        sc.start = sliceCoordinates(sc, wp.front(), 0.0);
+        sc.goal = sliceCoordinates(sc, wp.back(), 1.0);
+        for (const Vec& v : s.via) sc.via.push_back(sliceCoordinates(sc, v, 0.0));
+        if (s.dof() == 2) {
+            // l_k(w) = a_k . w + a0_k with a0 = -A goal (every line passes through the goal, Fig. 7b).
+            const Mat A = effectiveAux(s);
+            const Vec& goal = wp[1];
+            for (int k = 0; k < 2; ++k) {
+                SceneLine line;
+                line.a = A(k, r.i);
+                line.b = A(k, r.j);
+                line.c = -(A.row(k).dot(goal));
+                line.label = QStringLiteral("l%1 = 0").arg(k + 1);
+                sc.auxLines.push_back(line);
+            }
+        }
+    }
+    return sc;
+}
+
+std::vector<std::vector<Vec2>> joinSegments(const std::vector<ZeroSegment>& segments) {
+    // End points computed from the same grid edge are bit-identical, so exact keys join them.
+    using Key = std::pair<double, double>;
+    std::multimap<Key, size_t> ends;
+    for (size_t k = 0; k < segments.size(); ++k) {
+        for (const auto& p : segments[k]) ends.emplace(Key{p.x(), p.y()}, k);
+    }
+    std::vector<char> used(segments.size(), 0);
+    std::vector<std::vector<Vec2>> out;
+    auto nextFrom = [&](const Vec2& p) -> long {
+        auto [lo, hi] = ends.equal_range(Key{p.x(), p.y()});
+        for (auto it = lo; it != hi; ++it) {
+            if (!used[it->second]) return static_cast<long>(it->second);
+        }
+        return -1;
+    };
+    for (size_t k = 0; k < segments.size(); ++k) {
+        if (used[k]) continue;
+        used[k] = 1;
+        std::vector<Vec2> line{segments[k][0], segments[k][1]};
+        for (int dir = 0; dir < 2; ++dir) {
+            for (;;) {
+                const Vec2 tip = line.back();
+                const long n = nextFrom(tip);
+                if (n < 0) break;
+                used[static_cast<size_t>(n)] = 1;
+                const auto& sg = segments[static_cast<size_t>(n)];
+                line.push_back(sg[0] == tip ? sg[1] : sg[0]);
+            }
+            std::reverse(line.begin(), line.end());
+        }
+        out.push_back(std::move(line));
+    }
+    return out;
+}
+
+std::string writeSceneCsv(const CSpaceScene& scene, const QString& path) {
+    const CSpaceGrid& g = scene.grid;
+    const bool hasG = !g.g.empty();
+    QByteArray out;
+    out.reserve(static_cast<qsizetype>(g.spec.nx) * g.spec.ny * 48);
+    out += scene.request.plane ? "s,lambda" : "wi,wj";
+    out += ",collision,log10W";
+    if (hasG) out += ",g";
+    out += '\n';
+    for (int iy = 0; iy < g.spec.ny; ++iy) {
+        for (int ix = 0; ix < g.spec.nx; ++ix) {
+            const size_t k = g.index(ix, iy);
+            out += QByteArray::number(g.spec.x(ix), 'g', 10) + ',' +
+                   QByteArray::number(g.spec.y(iy), 'g', 10) + ',';
+            out += g.mask.empty() ? "" : (g.mask[k] ? "1" : "0");
+            out += ',';
+            if (!g.logField.empty()) out += QByteArray::number(static_cast<double>(g.logField[k]), 'g', 7);
+            if (hasG) out += ',' + QByteArray::number(g.g[k], 'g', 12);
+            out += '\n';
+        }
+    }
+    QSaveFile f(path);
+    if (!f.open(QIODevice::WriteOnly))
+        return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
+    f.write(out);
+    if (!f.commit()) return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
+    return {};
+}
+
+}  // namespace hppm::ui

@@ -1,0 +1,103 @@
+#pragma once
+// The C-space view: a joint-pair slice or the homotopy (s, lambda) plane of a segment, drawn with
+// QCustomPlot. Grids are computed on worker threads (QtConcurrent), a coarse pass first and then the refined
+// one; a new request cancels the running one (the newest wins). Only the GUI thread touches the widgets.
+
+#include <QFutureWatcher>
+#include <QWidget>
+#include <atomic>
+#include <memory>
+#include <optional>
+
+#include "CSpacePlot.h"
+#include "CSpaceScene.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QMouseEvent;
+class QTimer;
+
+namespace hppm::ui {
+
+class CSpaceView : public QWidget {
+    Q_OBJECT
+public:
+    explicit CSpaceView(QWidget* parent = nullptr);
+    ~CSpaceView() override;  // cancels the running grid and waits for it
+
+    /// Shows a new scenario (clears the plan); recomputes. The scenario must pass validateStructure.
+    void setScenario(const hppm::Scenario& s);
+    /// Draws this plan's path; a joint pair then holds the other angles at the current frame's row.
+    void setPlan(const hppm::PlanResult& plan);
+    void clearPlan();
+    /// Moves the frame marker to path row `row` (an out-of-range row hides it).
+    void setFrame(int row);
+
+    /// Shows the (s, lambda) plane of `segment` (0-based).
+    void showPlane(int segment);
+    /// Shows the joint pair (i, j) (0-based angles).
+    void showJoints(int i, int j);
+    /// Nodes per side of the refined pass (the coarse pass uses 64); 2..kMaxGridSide.
+    void setResolution(int nodes);
+    void setLayers(const CSpaceLayers& layers);
+
+    /// The scene drawn now (null before the first pass arrives).
+    const CSpaceScene* scene() const { return m_scene ? &*m_scene : nullptr; }
+    /// True while a grid is being computed.
+    bool isComputing() const { return m_watcher->isRunning(); }
+    /// The configuration under slice coordinates (x, y) of the current scene (dim v; empty without a scene).
+    hppm::Vec poseAt(double x, double y) const;
+
+signals:
+    /// The pose under the cursor (absolute link angles, rad), for a ghost arm in the workspace.
+    void hovered(hppm::Vec pose);
+    /// The user clicked a collision-free cell: its pose (absolute link angles, rad), e.g. to add a via pose.
+    void cellClicked(hppm::Vec pose);
+    /// A pass finished and is drawn; `refined` false for the coarse pass.
+    void sceneShown(bool refined);
+
+private:
+    void rebuildControls();
+    void requestCompute();
+    void startPass(bool refined);
+    void passFinished();
+    void redraw();
+    void updateFrameMarker();
+    void onMouseMove(QMouseEvent* e);
+    void onMousePress(QMouseEvent* e);
+    CSpaceRequest currentRequest(bool refined) const;
+
+    std::optional<hppm::Scenario> m_scenario;
+    std::optional<hppm::PlanResult> m_plan;
+    std::optional<CSpaceSampler> m_sampler;
+    std::optional<CSpaceScene> m_scene;
+    CSpaceLayers m_layers;
+    bool m_plane = true;
+    int m_segment = 0, m_i = 0, m_j = 1;
+    int m_frame = -1;
+    int m_resolution = 256;
+    int m_generation = 0;  // incremented by every request; a pass of an older generation is discarded
+    int m_passGeneration = 0;
+    bool m_passRefined = false;
+    std::shared_ptr<std::atomic<bool>> m_cancel;
+    bool m_pending = false;  // a request arrived while a pass was still winding down
+
+    QCustomPlot* m_plot = nullptr;
+    std::unique_ptr<CSpacePlot> m_drawer;
+    QFutureWatcher<CSpaceScene>* m_watcher = nullptr;
+    QTimer* m_frameTimer = nullptr;  // joint pairs follow the frame, debounced
+    QComboBox* m_mode = nullptr;
+    QComboBox* m_segmentBox = nullptr;
+    QComboBox* m_iBox = nullptr;
+    QComboBox* m_jBox = nullptr;
+    QComboBox* m_heat = nullptr;
+    QCheckBox* m_maskBox = nullptr;
+    QCheckBox* m_zeroBox = nullptr;
+    QCheckBox* m_pathBox = nullptr;
+    QCheckBox* m_auxBox = nullptr;
+    QLabel* m_status = nullptr;
+    bool m_updatingControls = false;
+};
+
+}  // namespace hppm::ui
