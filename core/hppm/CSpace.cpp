@@ -117,6 +117,12 @@ CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstac
                              const std::vector<int>& pointsPerLink, double margin)
     : m_arm(arm), m_obstacles(obstacles), m_points(pointsPerLink), m_margin(std::max(margin, 0.0)) {
     m_points.resize(static_cast<std::size_t>(arm.size()), 1);
+    for (const auto& o : obstacles) {
+        // The superellipse contains the box with half-extents h * 2^(-1/e) and lies inside the box h.
+        const double k = o.shape == Shape::Superellipse ? std::pow(2.0, -1.0 / o.exponent) : 0.0;
+        m_boxes.push_back(Boxes{o.center.x(), o.center.y(), o.semiAxes.x() + m_margin,
+                                o.semiAxes.y() + m_margin, o.semiAxes.x() * k, o.semiAxes.y() * k});
+    }
     m_implicit.reserve(obstacles.size());
     for (const auto& o : obstacles) m_implicit.push_back(ImplicitObstacle::from(o, m_margin));
     std::size_t pairs = 0;
@@ -151,13 +157,14 @@ bool CSpaceSampler::collidesEnds(const Scratch& sc) const {
                 if ((a + tt * ab - o.center).squaredNorm() <= rr * rr) return true;
                 continue;
             }
-            const double hx = o.semiAxes.x(), hy = o.semiAxes.y();
-            if (!segmentHitsBox(a.x(), a.y(), b.x(), b.y(), o.center.x(), o.center.y(), hx + m, hy + m))
+            const Boxes& bx = m_boxes[j];
+            // Bounding boxes first (four comparisons), then the exact clip against the inflated box.
+            if (std::min(a.x(), b.x()) > bx.cx + bx.ox || std::max(a.x(), b.x()) < bx.cx - bx.ox ||
+                std::min(a.y(), b.y()) > bx.cy + bx.oy || std::max(a.y(), b.y()) < bx.cy - bx.oy) {
                 continue;
-            // The superellipse contains the box with half-extents h * 2^(-1/e).
-            const double k = std::pow(2.0, -1.0 / o.exponent);
-            if (segmentHitsBox(a.x(), a.y(), b.x(), b.y(), o.center.x(), o.center.y(), hx * k, hy * k))
-                return true;
+            }
+            if (!segmentHitsBox(a.x(), a.y(), b.x(), b.y(), bx.cx, bx.cy, bx.ox, bx.oy)) continue;
+            if (segmentHitsBox(a.x(), a.y(), b.x(), b.y(), bx.cx, bx.cy, bx.ix, bx.iy)) return true;
             if (nUndecided < kUndecidedMax) {
                 undecided[nUndecided++] = t * static_cast<int>(m_obstacles.size()) + static_cast<int>(j);
             } else {
@@ -196,6 +203,7 @@ double CSpaceSampler::fieldAndPoles(const Scratch& sc, std::uint64_t* poles) con
     double W = 0;
     std::uint64_t key = 0;
     std::size_t pair = 0;
+    const std::size_t nObs = m_implicit.size();
     for (int t = 0; t < m_arm.size(); ++t) {
         const auto ti = static_cast<std::size_t>(t);
         const Vec2& a = sc.bases[ti];
@@ -204,12 +212,24 @@ double CSpaceSampler::fieldAndPoles(const Scratch& sc, std::uint64_t* poles) con
         for (int k = 1; k <= n; ++k) {
             const double q = static_cast<double>(k) / n;
             const double px = a.x() + q * ab.x(), py = a.y() + q * ab.y();
-            for (const auto& o : m_implicit) {
-                const double C = o.value(px, py);
+            const std::uint64_t* keys = m_poleKeys.data() + pair;
+            for (std::size_t j = 0; j < nObs; ++j) {
+                const ImplicitObstacle& o = m_implicit[j];
+                const double dx = px - o.cx, dy = py - o.cy;
+                double C;
+                if (o.shape == Shape::Circle) {
+                    C = dx * dx + dy * dy - o.r2;
+                } else if (o.e == 4) {  // the paper's exponent: two squarings instead of the generic loop
+                    const double u = dx * o.ia, v = dy * o.ib;
+                    const double u2 = u * u, v2 = v * v;
+                    C = u2 * u2 + v2 * v2 - 1.0;
+                } else {
+                    C = o.value(px, py);
+                }
                 W += o.P / C;
-                if (C < 0 && o.P != 0) key ^= m_poleKeys[pair];
-                ++pair;
+                key ^= (C < 0 && o.P != 0) ? keys[j] : std::uint64_t{0};
             }
+            pair += nObs;
         }
     }
     if (poles) *poles = key;

@@ -95,6 +95,12 @@ private:
     Arm m_arm;
     std::vector<Obstacle> m_obstacles;
     std::vector<ImplicitObstacle> m_implicit;
+    struct Boxes {
+        double cx, cy;
+        double ox, oy;  // outer: semi-axes + margin (superellipses)
+        double ix, iy;  // inner: the box inscribed in the superellipse
+    };
+    std::vector<Boxes> m_boxes;
     std::vector<int> m_points;
     double m_margin = 0;
     std::vector<std::uint64_t> m_poleKeys;  // one random key per (singular point, obstacle) pair
