@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <numbers>
 
 #include "Cli.h"
@@ -90,22 +91,26 @@ void bench(const Scenario& s, const ui::CSpaceRequest& r, const GridSpec& spec, 
     const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
     const CSpaceSlice slice =
         r.plane ? CSpaceSlice::homotopyPlane(h) : CSpaceSlice::jointPair(r.at ? *r.at : s.start, r.i, r.j);
-    std::vector<double> ms;
+    std::vector<double> ms, cpu;
     CSpaceGrid grid;
     long collisions = 0;
     for (int k = 0; k < reps; ++k) {
         const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();  // process CPU time: what the grid costs when cores are shared
         computeGrid(sampler, slice, spec, layers, grid, threads);
+        cpu.push_back(1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
         ms.push_back(
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     for (auto m : grid.mask) collisions += m;
     std::sort(ms.begin(), ms.end());
-    std::printf("  %-22s %dx%d  threads %d  median %8.2f ms  best %8.2f ms  (%d runs, %.1f%% in collision)\n",
-                what, spec.nx, spec.ny, threads, ms[ms.size() / 2], ms.front(), reps,
-                grid.mask.empty()
-                    ? 0.0
-                    : 100.0 * static_cast<double>(collisions) / static_cast<double>(grid.mask.size()));
+    std::sort(cpu.begin(), cpu.end());
+    std::printf(
+        "  %-18s %dx%d  threads %d  wall median %7.1f ms  best %7.1f ms  cpu median %7.1f ms  (%d runs, "
+        "%.1f%% in collision)\n",
+        what, spec.nx, spec.ny, threads, ms[ms.size() / 2], ms.front(), cpu[cpu.size() / 2], reps,
+        grid.mask.empty() ? 0.0
+                          : 100.0 * static_cast<double>(collisions) / static_cast<double>(grid.mask.size()));
 }
 
 }  // namespace

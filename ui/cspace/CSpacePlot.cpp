@@ -119,6 +119,7 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     p->plotLayout()->simplify();
     QString title = scene.title;
     if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
+    if (!scene.note.isEmpty()) title += QLatin1Char('\n') + scene.note;
     m_title->setText(title);
     const CSpaceGrid& g = scene.grid;
     const GridSpec& sp = g.spec;

@@ -1,6 +1,7 @@
 #include "CSpaceScene.h"
 
 #include <QSaveFile>
+#include <QStringList>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -157,6 +158,21 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
     }
 
     if (r.plane) {
+        QStringList parts;
+        if (plan) {
+            const SegmentResult* seg = r.segment < static_cast<int>(plan->segments.size())
+                                           ? &plan->segments[static_cast<size_t>(r.segment)]
+                                           : nullptr;
+            parts << QStringLiteral("tracked: %1")
+                         .arg(QString::fromLatin1(statusName(seg ? seg->status : plan->status)));
+            if (seg) parts << QStringLiteral("%1 λ = 1 crossing(s)").arg(seg->crossings);
+        }
+        if (!sc.grid.mask.empty()) {
+            parts << (gridConnects(sc.grid, Vec2(0, 0), Vec2(0, 1))
+                          ? QStringLiteral("start and goal connected in free cells")
+                          : QStringLiteral("start and goal NOT connected in free cells"));
+        }
+        sc.note = parts.join(QStringLiteral("; "));
         sc.start = Vec2(0.0, 0.0);
         sc.goal = Vec2(0.0, 1.0);
     } else {

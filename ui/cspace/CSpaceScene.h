@@ -43,6 +43,7 @@ struct CSpaceScene {
     std::vector<SceneLine> auxLines;  // l_k = 0 (joint slice of a 2-link arm)
     bool planeLines = false;          // lambda = 0 and lambda = 1 lines
     QString title, xLabel, yLabel;
+    QString note;  // second title line: plan status, start-goal connectivity of the plane
     bool complete() const { return rowsDone == grid.spec.ny; }
 };
 
