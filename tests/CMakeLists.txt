@@ -21,3 +21,8 @@ hppm_add_test(tst_cspace SOURCES cspace/tst_cspace.cpp LIBS hppm::io LABELS cspa
 if(TARGET hppm_cspace_ui)
   hppm_add_test(tst_cspace_view SOURCES cspace/tst_cspace_view.cpp LIBS hppm::io hppm_cspace_ui LABELS gui)
 endif()
+if(TARGET hppm_cspace_ui)
+  hppm_add_test(tst_cspace_cli SOURCES cspace/tst_cspace_cli.cpp LIBS Qt6::Gui LABELS cli)
+  target_compile_definitions(tst_cspace_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
+  add_dependencies(tst_cspace_cli hppm)
+endif()
