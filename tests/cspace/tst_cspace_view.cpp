@@ -76,6 +76,38 @@ private slots:
         QVERIFY((clicked.at(0).at(0).value<Vec>() - s.start).lpNorm<Eigen::Infinity>() < 0.05);
     }
 
+    void drawsMaskPathAndMarkers() {
+        ui::CSpaceView view;
+        view.resize(1000, 750);
+        view.setResolution(192);
+        view.show();
+        QSignalSpy shown(&view, &ui::CSpaceView::sceneShown);
+        const Scenario s = test::builtin("case2");
+        view.setScenario(s);
+        view.setPlan(plan(s));
+        QTRY_VERIFY_WITH_TIMEOUT(!shown.isEmpty() && shown.last().at(0).toBool() && !view.isComputing(),
+                                 30000);
+        view.setFrame(200);
+        auto* plot = view.findChild<QCustomPlot*>();
+        plot->replot();
+        const QImage img = view.grab().toImage().convertToFormat(QImage::Format_RGB32);
+        img.save(QDir::temp().filePath(QStringLiteral("hppm-cspace-view.png")));  // for a human to look at
+        int grey = 0, blue = 0;
+        for (int y = 0; y < img.height(); ++y) {
+            for (int x = 0; x < img.width(); ++x) {
+                const QColor c = img.pixelColor(x, y);
+                if (std::abs(c.red() - c.green()) < 12 && std::abs(c.blue() - c.green()) < 16 &&
+                    c.green() > 90 && c.green() < 140) {
+                    ++grey;
+                }
+                if (c.blue() > 180 && c.red() < 80 && c.green() > 90 && c.green() < 150) ++blue;
+            }
+        }
+        // The mask covers about 13 % of the plane; the path is a few hundred pixels long and 3 wide.
+        QVERIFY2(grey > 20000, qPrintable(QString::number(grey)));
+        QVERIFY2(blue > 500, qPrintable(QString::number(blue)));
+    }
+
     void frameMarker_followsThePlan() {
         ui::CSpaceView view;
         view.setResolution(64);
