@@ -26,7 +26,7 @@ struct GridSpec {
 };
 
 /// Largest accepted grid side (nodes), so absurd input fails fast instead of exhausting memory.
-constexpr int kMaxGridSide = 8192;
+constexpr int kMaxGridSide = 4096;  // 16.7 M nodes, about 350 MB with every layer
 
 /// A 2-D affine slice of C-space: w(x, y) = origin + x * ux + y * uy (all dim v, radians).
 struct CSpaceSlice {

@@ -28,11 +28,10 @@ QString angleName(const Scenario& s, int k) {
 std::string checkRequest(const Scenario& s, const CSpaceRequest& r) {
     const int v = s.dof();
     const int nseg = static_cast<int>(s.waypoints().size()) - 1;
-    if (r.plane) {
-        if (r.segment < 0 || r.segment >= nseg) {
-            return "segment: must be 1.." + std::to_string(nseg) + ", is " + std::to_string(r.segment + 1);
-        }
-    } else {
+    if (r.segment < 0 || r.segment >= nseg) {
+        return "segment: must be 1.." + std::to_string(nseg) + ", is " + std::to_string(r.segment + 1);
+    }
+    if (!r.plane) {
         if (r.i < 0 || r.i >= v || r.j < 0 || r.j >= v) {
             return "joints: angles must be 1.." + std::to_string(v) + ", are " + std::to_string(r.i + 1) +
                    "," + std::to_string(r.j + 1);
@@ -182,7 +181,9 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
         if (s.dof() == 2) {
             // l_k(w) = a_k . w + a0_k with a0 = -A goal (every line passes through the goal, Fig. 7b).
             const Mat A = effectiveAux(s);
-            const Vec& goal = wp[1];
+            // The lines of the chosen segment: they cross at that segment's goal (a via pose or the goal).
+            const int seg = std::clamp(r.segment, 0, static_cast<int>(wp.size()) - 2);
+            const Vec& goal = wp[static_cast<size_t>(seg) + 1];
             for (int k = 0; k < 2; ++k) {
                 SceneLine line;
                 line.a = A(k, r.i);
