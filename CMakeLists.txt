@@ -37,6 +37,7 @@ add_subdirectory(core)
 if(HPPM_BUILD_GUI)
   add_subdirectory(ui)
   add_subdirectory(ui/cspace)  # C-space views (hppm_cspace_ui); also used by hppm cspace
+  add_subdirectory(ui/studio)  # the assembled studio: main window + docks
 endif()
 add_subdirectory(app)
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "StudioPanels.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -95,6 +96,7 @@ int main(int argc, char** argv) {
     }
     const bool headless = p.isSet(shot) || p.isSet(bench);
     MainWindow w(nullptr, !headless);
+    hppm::ui::attachStudioPanels(w);
     if (headless) w.setConfirmDiscard(false);
     if (!p.positionalArguments().isEmpty()) {
         const QString err = w.openFile(p.positionalArguments().first());

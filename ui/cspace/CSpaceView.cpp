@@ -320,6 +320,11 @@ void CSpaceView::onMouseMove(QMouseEvent* e) {
     emit hovered(pose);
 }
 
+void CSpaceView::leaveEvent(QEvent* e) {
+    emit hovered(Vec());
+    QWidget::leaveEvent(e);
+}
+
 void CSpaceView::onMousePress(QMouseEvent* e) {
     if (!m_scene || !m_sampler || e->button() != Qt::LeftButton) return;
     const double x = m_plot->xAxis->pixelToCoord(e->position().x());

@@ -57,6 +57,10 @@ signals:
     /// A pass finished and is drawn; `refined` false for the coarse pass.
     void sceneShown(bool refined);
 
+protected:
+    /// Leaving the view clears the hovered pose (hovered() with an empty vector).
+    void leaveEvent(QEvent* e) override;
+
 private:
     void rebuildControls();
     void requestCompute();

@@ -1,0 +1,46 @@
+#include "StudioPanels.h"
+
+#include <QDockWidget>
+
+#include "CSpaceView.h"
+#include "hppm/ui/Animation.h"
+#include "hppm/ui/MainWindow.h"
+#include "hppm/ui/PlanController.h"
+#include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/WorkspaceView.h"
+
+namespace hppm::ui {
+
+StudioPanels attachStudioPanels(MainWindow& w) {
+    StudioPanels p;
+    auto* dock = new QDockWidget(QObject::tr("C-space"), &w);
+    dock->setObjectName(QStringLiteral("cspaceDock"));
+    p.cspace = new CSpaceView(dock);
+    dock->setWidget(p.cspace);
+    w.addPanel(dock, Qt::RightDockWidgetArea);
+
+    ScenarioDocument* doc = w.document();
+    CSpaceView* cs = p.cspace;
+    cs->setScenario(doc->scenario());
+    QObject::connect(doc, &ScenarioDocument::changed, cs, [doc, cs] { cs->setScenario(doc->scenario()); });
+    QObject::connect(w.planController(), &PlanController::planFinished, cs,
+                     [cs](const hppm::PlanResult& r, quint64) { cs->setPlan(r); });
+    QObject::connect(w.animation(), &Animation::frameChanged, cs, &CSpaceView::setFrame);
+    WorkspaceView* ws = w.workspace();
+    QObject::connect(cs, &CSpaceView::hovered, ws, [ws](const hppm::Vec& pose) {
+        if (pose.size() == 0) {
+            ws->clearGhostPose();
+        } else {
+            ws->setGhostPose(pose);
+        }
+    });
+    QObject::connect(cs, &CSpaceView::cellClicked, doc, [doc](const hppm::Vec& pose) {
+        hppm::Scenario s = doc->scenario();
+        if (pose.size() != s.dof()) return;
+        s.via.push_back(pose);
+        doc->edit(s, QObject::tr("Add via pose from C-space"));
+    });
+    return p;
+}
+
+}  // namespace hppm::ui

@@ -1,0 +1,19 @@
+#pragma once
+// Assembles the full studio: the main window plus the docks built in their own targets (C-space view, robot
+// panel), wired to the document, the planner results and the animation.
+
+namespace hppm::ui {
+
+class MainWindow;
+class CSpaceView;
+
+struct StudioPanels {
+    CSpaceView* cspace = nullptr;
+};
+
+/// Adds the C-space dock (and the robot dock when built) to `w` and connects them:
+/// document changes and plan results flow into the docks; hovering a C-space cell shows that pose as a ghost
+/// in the workspace; clicking a free cell adds it as a via pose before the goal (one undoable edit).
+StudioPanels attachStudioPanels(MainWindow& w);
+
+}  // namespace hppm::ui
