@@ -28,3 +28,4 @@ target_link_libraries(hppm_io PUBLIC hppm_core Qt6::Core PRIVATE hppm_warnings)
 file(GLOB HPPM_BUILTIN_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/scenarios/*.json)
 qt_add_resources(hppm_io "hppm_builtin_scenarios" PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
                  FILES ${HPPM_BUILTIN_SCENARIOS})
+add_subdirectory(hppm/robot)

@@ -17,3 +17,6 @@ hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LAB
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)
 target_compile_definitions(tst_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_cli hppm)
+hppm_add_test(tst_robot_path SOURCES robot/tst_robot_path.cpp LIBS hppm::robot LABELS robot)
+hppm_add_test(tst_protocol SOURCES robot/tst_protocol.cpp LIBS hppm::robot LABELS robot)
+hppm_add_test(tst_sim_robot SOURCES robot/tst_sim_robot.cpp LIBS hppm::robot LABELS robot)

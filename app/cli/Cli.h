@@ -30,5 +30,8 @@ int cmdPlan(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdList(const QStringList& args);
 int cmdCat(const QStringList& args);
+int cmdSim(const QStringList& args);
+int cmdSend(const QStringList& args);
+int cmdExport(const QStringList& args);
 
 }  // namespace hppm::cli

@@ -1,0 +1,127 @@
+// hppm sim: a simulated CataLyst-5 controller on a pseudo-terminal, with fault injection for tests.
+
+#include <QFile>
+#include <QTimer>
+#include <atomic>
+#include <csignal>
+
+#include "Cli.h"
+#include "hppm/robot/ProfileJson.h"
+#include "hppm/robot/PtyServer.h"
+
+namespace hppm::cli {
+
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void onSignal(int) {
+    g_stop = true;
+}
+}  // namespace
+
+int cmdSim(const QStringList& args) {
+    QCommandLineParser p;
+    addHelp(
+        p,
+        QStringLiteral(
+            "hppm sim: serve a simulated CataLyst-5 controller (the protocol of docs/robot.md) on a\n"
+            "pseudo-terminal. Prints 'serving DEVICE' (again after every hang-up) and runs until stopped."));
+    const QCommandLineOption link(QStringLiteral("link"), QStringLiteral("keep a symlink PATH to the device"),
+                                  QStringLiteral("PATH"));
+    const QCommandLineOption profile(QStringLiteral("profile"), QStringLiteral("robot profile JSON"),
+                                     QStringLiteral("FILE"));
+    const QCommandLineOption scale(QStringLiteral("time-scale"),
+                                   QStringLiteral("multiply motion times (0.01 = 100x faster; default 1)"),
+                                   QStringLiteral("X"));
+    const QCommandLineOption log(QStringLiteral("log"),
+                                 QStringLiteral("append every executed command to FILE"),
+                                 QStringLiteral("FILE"));
+    const QCommandLineOption drop(QStringLiteral("drop-after"),
+                                  QStringLiteral("hang up when command N+1 arrives (once)"),
+                                  QStringLiteral("N"));
+    const QCommandLineOption garbage(QStringLiteral("garbage-rate"),
+                                     QStringLiteral("probability of a noise byte before each output byte"),
+                                     QStringLiteral("P"));
+    const QCommandLineOption delay(QStringLiteral("delay-ms"), QStringLiteral("output latency"),
+                                   QStringLiteral("MS"));
+    const QCommandLineOption fail(QStringLiteral("fail-command"),
+                                  QStringLiteral("answer the K-th motion command with an error"),
+                                  QStringLiteral("K"));
+    const QCommandLineOption power(QStringLiteral("power-off-after"),
+                                   QStringLiteral("arm power goes off after N motion commands"),
+                                   QStringLiteral("N"));
+    const QCommandLineOption unhomed(QStringLiteral("unhomed"), QStringLiteral("start not homed"));
+    const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("noise seed"), QStringLiteral("S"));
+    p.addOptions({link, profile, scale, log, drop, garbage, delay, fail, power, unhomed, seed});
+    p.process(args);
+    if (!p.positionalArguments().isEmpty()) return usageError(p, QStringLiteral("sim takes no arguments"));
+
+    auto number = [&](const QCommandLineOption& o, double lo, double hi, double def, double& out) -> bool {
+        out = def;
+        if (!p.isSet(o)) return true;
+        bool ok = false;
+        out = p.value(o).toDouble(&ok);
+        return ok && out >= lo && out <= hi;
+    };
+    robot::SimOptions so;
+    double v = 0;
+    if (!number(scale, 1e-4, 100, 1, so.timeScale))
+        return usageError(p, QStringLiteral("--time-scale: must be in [0.0001, 100]"));
+    if (!number(drop, 0, 1e9, -1, v))
+        return usageError(p, QStringLiteral("--drop-after: must be an integer >= 0"));
+    so.dropAfter = static_cast<int>(v);
+    if (!number(garbage, 0, 1, 0, so.garbageRate))
+        return usageError(p, QStringLiteral("--garbage-rate: must be in [0, 1]"));
+    double delayMs = 0;
+    if (!number(delay, 0, 60000, 0, delayMs))
+        return usageError(p, QStringLiteral("--delay-ms: must be in [0, 60000]"));
+    if (!number(fail, 1, 1e9, -1, v))
+        return usageError(p, QStringLiteral("--fail-command: must be an integer >= 1"));
+    so.failCommand = static_cast<int>(v);
+    if (!number(power, 0, 1e9, -1, v))
+        return usageError(p, QStringLiteral("--power-off-after: must be an integer >= 0"));
+    so.powerOffAfter = static_cast<int>(v);
+    if (!number(seed, 0, 4e9, 1, v)) return usageError(p, QStringLiteral("--seed: must be an integer >= 0"));
+    so.seed = static_cast<unsigned>(v);
+    so.homed = !p.isSet(unhomed);
+
+    const auto prof = robot::loadProfile(p.value(profile));
+    if (!prof.ok()) return inputError(prof.error);
+
+    robot::SimSession session(*prof.profile, so, static_cast<int>(delayMs));
+    QFile logFile;
+    if (p.isSet(log)) {
+        logFile.setFileName(p.value(log));
+        if (!logFile.open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text)) {
+            return inputError(p.value(log).toStdString() + ": " + logFile.errorString().toStdString());
+        }
+        session.robot().onExecuted = [&logFile](const std::string& line) {
+            logFile.write(QByteArray::fromStdString(line + "\n"));
+            logFile.flush();  // a test reads it while the simulator runs
+        };
+    }
+    robot::PtyServer server(&session, p.value(link));
+    QObject::connect(&server, &robot::PtyServer::serving, [](const QString& dev) {
+        std::printf("serving %s\n", qPrintable(dev));
+        std::fflush(stdout);
+    });
+    QObject::connect(&server, &robot::PtyServer::hungUp, [] {
+        std::printf("hung up\n");
+        std::fflush(stdout);
+    });
+    QString err;
+    if (!server.start(&err)) {
+        std::fprintf(stderr, "hppm: %s\n", qPrintable(err));
+        return kFailed;
+    }
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    QTimer stopPoll;
+    QObject::connect(&stopPoll, &QTimer::timeout, [] {
+        if (g_stop) QCoreApplication::quit();
+    });
+    stopPoll.start(50);
+    QCoreApplication::exec();
+    return kOk;
+}
+
+}  // namespace hppm::cli

@@ -1,0 +1,22 @@
+# hppm::robot — the CataLyst-5 link: robot profile, joint mapping and checks, the protocol codec, the
+# simulated controller, transports and the path sender. QtCore + QtSerialPort; never Qt Widgets.
+find_package(Qt6 6.4 REQUIRED COMPONENTS SerialPort)
+add_library(hppm_robot STATIC
+  RobotProfile.cpp RobotProfile.h
+  ProfileJson.cpp ProfileJson.h
+  JointPath.cpp JointPath.h
+  Protocol.cpp Protocol.h
+  SimRobot.cpp SimRobot.h
+  Transport.h
+  MockTransport.cpp MockTransport.h
+  SimSession.cpp SimSession.h
+  SimTransport.cpp SimTransport.h
+  SerialTransport.cpp SerialTransport.h
+  RobotLink.cpp RobotLink.h
+  Sender.cpp Sender.h
+  PtyServer.cpp PtyServer.h
+  Rapl3.cpp Rapl3.h
+)
+add_library(hppm::robot ALIAS hppm_robot)
+target_include_directories(hppm_robot PUBLIC ${PROJECT_SOURCE_DIR}/core)
+target_link_libraries(hppm_robot PUBLIC hppm_io Qt6::Core Qt6::SerialPort PRIVATE hppm_warnings)

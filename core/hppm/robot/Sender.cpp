@@ -1,0 +1,197 @@
+#include "hppm/robot/Sender.h"
+
+#include <QDateTime>
+#include <cmath>
+
+namespace hppm::robot {
+
+Sender::Sender(RobotLink* link, RobotProfile profile, QObject* parent)
+    : QObject(parent), m_link(link), m_profile(std::move(profile)) {
+    connect(m_link, &RobotLink::commandFinished, this, &Sender::onFinished);
+    connect(m_link, &RobotLink::traffic, this, [this](const QString& kind, const QString& text) {
+        if (m_state == State::Running || m_state == State::Paused) note(kind, text);
+    });
+}
+
+void Sender::note(const QString& kind, const QString& text) {
+    m_log << QDateTime::currentDateTimeUtc().toString(QStringLiteral("hh:mm:ss.zzz ")) + kind +
+                 QLatin1Char(' ') + text;
+}
+
+void Sender::setState(State s) {
+    if (m_state == s) return;
+    m_state = s;
+    emit stateChanged(s);
+}
+
+void Sender::start(const PreparedPath& path, int from, bool approach) {
+    if (m_state == State::Running || m_state == State::Paused) return;
+    m_path = path;
+    m_from = std::clamp(from, 0, total());
+    m_next = m_from;
+    m_lastAcked = m_from - 1;
+    m_approach = approach;
+    m_pauseRequested = false;
+    note(QStringLiteral("info"), QStringLiteral("send waypoints %1..%2 of %3 at speed %4 %%")
+                                     .arg(m_from)
+                                     .arg(total() - 1)
+                                     .arg(total())
+                                     .arg(path.speedPct));
+    setState(State::Running);
+    m_elapsed.start();
+    if (m_from >= total()) {
+        succeed(QStringLiteral("nothing to send"));
+        return;
+    }
+    if (!m_link->idle()) {
+        fail(QStringLiteral("the link is busy with another command"));
+        return;
+    }
+    if (path.speedPct < 1 || path.speedPct > m_profile.speedCapPct) {
+        fail(QStringLiteral("speed %1 % is above the profile's cap of %2 %")
+                 .arg(path.speedPct)
+                 .arg(m_profile.speedCapPct));
+        return;
+    }
+    // Last line of defence: nothing outside the limits leaves this class, whoever prepared the path.
+    if (const auto v = checkLimits(m_profile, path.waypoints)) {
+        fail(QStringLiteral("refused before sending: ") + QString::fromStdString(v->text(m_profile)));
+        return;
+    }
+    const int t = static_cast<int>(m_profile.timeoutMarginS * 1000);
+    m_step = Step::Echo;
+    m_link->command(QStringLiteral("echo on"), t, false);
+}
+
+void Sender::pause() {
+    if (m_state == State::Running) m_pauseRequested = true;
+}
+
+void Sender::resume() {
+    if (m_state != State::Paused) return;
+    m_pauseRequested = false;
+    setState(State::Running);
+    sendMove(m_next);
+}
+
+void Sender::abort() {
+    if (m_state != State::Running && m_state != State::Paused) return;
+    m_link->halt();
+    m_step = Step::None;
+    note(QStringLiteral("info"), QStringLiteral("aborted by the user"));
+    setState(State::Aborted);
+    emit finished(false, QStringLiteral("aborted; last acknowledged waypoint %1").arg(m_lastAcked),
+                  m_lastAcked);
+}
+
+void Sender::fail(const QString& message) {
+    m_step = Step::None;
+    const QString m =
+        message + QStringLiteral("; last acknowledged waypoint %1 of %2").arg(m_lastAcked).arg(total());
+    note(QStringLiteral("fail"), m);
+    setState(State::Failed);
+    emit finished(false, m, m_lastAcked);
+}
+
+void Sender::succeed(const QString& message) {
+    m_step = Step::None;
+    note(QStringLiteral("done"), message);
+    setState(State::Done);
+    emit finished(true, message, m_lastAcked);
+}
+
+void Sender::sendMove(int k) {
+    m_step = Step::Move;
+    const double predicted =
+        k == m_from && m_firstMoveS > 0 ? m_firstMoveS : m_path.moveSeconds[static_cast<size_t>(k)];
+    const int timeout =
+        static_cast<int>(std::ceil((m_profile.timeoutFactor * predicted + m_profile.timeoutMarginS) * 1000));
+    m_link->command(QString::fromStdString(formatMa(m_path.waypoints[static_cast<size_t>(k)])), timeout);
+}
+
+void Sender::onFinished(const QString& line, const QStringList& reply, const QString& error) {
+    if (m_state != State::Running || m_step == Step::None) return;
+    const int t = static_cast<int>(m_profile.timeoutMarginS * 1000);
+    if (!error.isEmpty()) {
+        if (m_step == Step::Move) {
+            fail(QStringLiteral("waypoint %1 (%2): %3").arg(m_next).arg(line, error));
+        } else {
+            fail(QStringLiteral("'%1': %2").arg(line, error));
+        }
+        return;
+    }
+    switch (m_step) {
+        case Step::Echo:
+            m_step = Step::Status;
+            m_link->command(QStringLiteral("status"), t);
+            return;
+        case Step::Status:
+            if (reply.contains(QStringLiteral("POWER OFF"))) return fail(QStringLiteral("arm power is off"));
+            if (reply.contains(QStringLiteral("HOMED N")))
+                return fail(QStringLiteral("the robot is not homed (Home it first)"));
+            m_step = Step::Speed;
+            m_link->command(QStringLiteral("speed %1").arg(m_path.speedPct), t);
+            return;
+        case Step::Speed:
+            m_step = Step::Where;
+            m_link->command(QStringLiteral("w"), t);
+            return;
+        case Step::Where: {
+            Joints at{};
+            bool parsed = false;
+            for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
+            if (!parsed) return fail(QStringLiteral("no JOINTS line in the reply to 'w'"));
+            // Where must the arm be? At the start, or (resuming) anywhere on the last unacknowledged move.
+            const Joints& expect = m_path.waypoints[static_cast<size_t>(std::max(m_from - 1, 0))];
+            const double tol = m_from == 0 ? 0.05 : m_path.maxStepDeg + 0.05;
+            const double off = maxJointDelta(at, expect);
+            m_firstMoveS =
+                moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_from)], m_path.speedPct);
+            if (off > tol && !m_approach) {
+                return fail(
+                    QStringLiteral("the arm is %1 deg away from waypoint %2 (the path's %3); move it there "
+                                   "first or allow the approach move")
+                        .arg(off, 0, 'f', 3)
+                        .arg(std::max(m_from - 1, 0))
+                        .arg(m_from == 0 ? QStringLiteral("start") : QStringLiteral("resume point")));
+            }
+            if (off > tol)
+                note(QStringLiteral("info"), QStringLiteral("approach move of %1 deg").arg(off, 0, 'f', 3));
+            m_elapsed.restart();
+            sendMove(m_next);
+            return;
+        }
+        case Step::Move: {
+            m_lastAcked = m_next;
+            ++m_next;
+            const double elapsed = static_cast<double>(m_elapsed.elapsed()) / 1000.0;
+            emit progress(m_lastAcked + 1, total(), elapsed, m_path.remainingSeconds(m_lastAcked));
+            if (m_next >= total()) {
+                m_step = Step::Final;
+                m_link->command(QStringLiteral("w"), t);
+            } else if (m_pauseRequested) {
+                m_step = Step::Move;
+                note(QStringLiteral("info"), QStringLiteral("paused after waypoint %1").arg(m_lastAcked));
+                setState(State::Paused);
+            } else {
+                sendMove(m_next);
+            }
+            return;
+        }
+        case Step::Final: {
+            Joints at{};
+            bool parsed = false;
+            for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
+            const double off = parsed ? maxJointDelta(at, m_path.waypoints.back()) : 1e9;
+            if (off > 0.01)
+                return fail(
+                    QStringLiteral("the arm reports a pose %1 deg away from the goal").arg(off, 0, 'g', 3));
+            succeed(QStringLiteral("sent %1 waypoints; the arm is at the goal").arg(total() - m_from));
+            return;
+        }
+        case Step::None:
+            return;
+    }
+}
+
+}  // namespace hppm::robot

@@ -1,0 +1,33 @@
+#pragma once
+// A real serial port (QSerialPort) owned by a worker on its own thread, so a slow or stuck port never
+// blocks the caller; the transport forwards calls and signals across the thread boundary.
+
+#include <QThread>
+
+#include "hppm/robot/RobotProfile.h"
+#include "hppm/robot/Transport.h"
+
+namespace hppm::robot {
+
+class SerialWorker;
+
+class SerialTransport : public Transport {
+    Q_OBJECT
+public:
+    SerialTransport(QString port, SerialSettings settings, QObject* parent = nullptr);
+    ~SerialTransport() override;
+    void open() override;
+    void close() override;
+    void write(const QByteArray& bytes) override;
+    bool isOpen() const override { return m_open; }
+    QString name() const override { return m_port; }
+
+private:
+    QString m_port;
+    SerialSettings m_settings;
+    QThread m_thread;
+    SerialWorker* m_worker = nullptr;  // lives on m_thread, deleted there
+    bool m_open = false;
+};
+
+}  // namespace hppm::robot

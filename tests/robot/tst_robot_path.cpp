@@ -1,0 +1,193 @@
+// Robot profile, mapping link angles -> joint degrees, limit checks, resampling and predicted duration.
+
+#include <QtTest>
+#include <cmath>
+#include <numbers>
+
+#include "../TestUtil.h"
+#include "hppm/Planner.h"
+#include "hppm/robot/JointPath.h"
+#include "hppm/robot/ProfileJson.h"
+
+using namespace hppm;
+using namespace hppm::robot;
+
+namespace {
+constexpr double kRad = std::numbers::pi / 180.0;
+Vec w3(double a, double b, double c) {
+    Vec w(3);
+    w << a * kRad, b * kRad, c * kRad;
+    return w;
+}
+}  // namespace
+
+class TestRobotPath : public QObject {
+    Q_OBJECT
+private slots:
+    void defaultProfile_isValid() { QVERIFY(!validateProfile(defaultProfile()).has_value()); }
+
+    void map_followsTheReferenceFormula_withSignAndOffset() {
+        RobotProfile p = defaultProfile();
+        const Joints j = mapToJoints(p, w3(30, 10, 50));
+        QCOMPARE(j[0], 0.0);                  // waist fixed
+        QVERIFY(std::abs(j[1] - 30) < 1e-9);  // theta2 = w1
+        QVERIFY(std::abs(j[2] + 20) < 1e-9);  // theta3 = w2 - w1
+        QVERIFY(std::abs(j[3] - 40) < 1e-9);  // theta4 = w3 - w2
+        p.axes[2].sign = -1;
+        p.axes[2].offsetDeg = 5;
+        p.axes[0].fixedDeg = 12;
+        const Joints k = mapToJoints(p, w3(30, 10, 50));
+        QVERIFY(std::abs(k[2] - 25) < 1e-9);  // -((10 - 30) - 5)
+        QCOMPARE(k[0], 12.0);
+    }
+
+    void mapPath_unwrapsAcross180() {
+        RobotProfile p = defaultProfile();
+        const auto j = mapPath(p, {w3(0, 0, 178), w3(0, 0, 182), w3(0, 0, 186)});
+        QVERIFY(std::abs(j[1][3] - 182) < 1e-9);  // not -178: the path is continuous
+        QVERIFY(std::abs(j[2][3] - 186) < 1e-9);
+    }
+
+    void jointsToLinkAngles_invertsTheMapping() {
+        RobotProfile p = defaultProfile();
+        p.axes[1].offsetDeg = -7;
+        p.axes[3].sign = -1;
+        const Vec w = w3(40, -20, 35);
+        const Vec back = jointsToLinkAngles(p, mapToJoints(p, w), 3);
+        QVERIFY((back - w).lpNorm<Eigen::Infinity>() < 1e-12);
+    }
+
+    void checkLimits_namesWaypointAndAxis() {
+        const RobotProfile p = defaultProfile();
+        std::vector<Joints> path(6, Joints{0, 45, -45, 0, 0});
+        path[3][1] = 120;  // shoulder above 110
+        const auto v = checkLimits(p, path);
+        QVERIFY(v.has_value());
+        QCOMPARE(v->waypoint, 3);
+        QCOMPARE(v->axis, 2);
+        QVERIFY(v->aboveMax);
+        const QString t = QString::fromStdString(v->text(p));
+        QVERIFY2(t.contains("waypoint 3") && t.contains("axis 2 (shoulder)") && t.contains("110.000"),
+                 qPrintable(t));
+        path[3][1] = 45;
+        path[5][2] = -131;
+        const auto u = checkLimits(p, path);
+        QVERIFY(u && u->waypoint == 5 && u->axis == 3 && !u->aboveMax);
+        path[5][2] = -45;
+        QVERIFY(!checkLimits(p, path).has_value());
+    }
+
+    void resample_splitsLongMoves_evenly() {
+        std::vector<int> src;
+        const auto out = resamplePath({Joints{0, 0, 0, 0, 0}, Joints{0, 10, -5, 0, 0}}, 2.0, 0.01, &src);
+        QCOMPARE(out.size(), size_t(6));
+        for (size_t k = 1; k < out.size(); ++k)
+            QVERIFY(std::abs(maxJointDelta(out[k - 1], out[k]) - 2.0) < 1e-9);
+        QCOMPARE(src, (std::vector<int>{0, -1, -1, -1, -1, 1}));
+        QCOMPARE(out.back()[2], -5.0);
+    }
+
+    void resample_decimatesStraightRuns_butKeepsCorners() {
+        std::vector<Joints> in;
+        for (int i = 0; i <= 100; ++i)
+            in.push_back(Joints{0, i * 0.01, -i * 0.005, 0, 0});  // straight, 1 deg
+        for (int i = 1; i <= 100; ++i)
+            in.push_back(Joints{0, 1.0, -0.5 + i * 0.01, 0, 0});  // corner, straight
+        std::vector<int> src;
+        const auto out = resamplePath(in, 2.0, 0.01, &src);
+        QCOMPARE(out.size(), size_t(3));
+        QCOMPARE(src, (std::vector<int>{0, 100, 200}));
+        // With a step cap of 0.5 deg the straight runs are split again, never beyond the cap.
+        const auto capped = resamplePath(in, 0.5, 0.01, &src);
+        for (size_t k = 1; k < capped.size(); ++k)
+            QVERIFY(maxJointDelta(capped[k - 1], capped[k]) <= 0.5 + 1e-9);
+        QCOMPARE(capped.back(), in.back());
+    }
+
+    void prepare_case1_mapsChecksAndPredicts() {
+        const Scenario s = test::builtin("case1");
+        const PlanResult r = plan(s);
+        QVERIFY(r.ok());
+        const RobotProfile p = defaultProfile();
+        const PrepareResult pr = preparePath(p, r.path, 20);
+        QVERIFY2(pr.ok(), pr.error.c_str());
+        const PreparedPath& pp = *pr.path;
+        QCOMPARE(pp.sourceRows, int(r.path.size()));
+        QCOMPARE(pp.waypoints.front(), mapToJoints(p, s.start));
+        const Joints goal = mapToJoints(p, s.goal);
+        for (size_t i = 0; i < kAxes; ++i) QVERIFY(std::abs(pp.waypoints.back()[i] - goal[i]) < 1e-6);
+        QVERIFY(pp.maxStepDeg <= p.maxStepDeg + 1e-9);
+        QVERIFY(pp.maxDeviationDeg <= p.straightTolDeg + 1e-12);
+        QVERIFY(pp.waypoints.size() > 2);
+        double sum = 0;
+        for (const double t : pp.moveSeconds) sum += t;
+        QVERIFY(std::abs(sum - pp.seconds) < 1e-9);
+        QVERIFY(pp.remainingSeconds(-1) == pp.seconds &&
+                pp.remainingSeconds(int(pp.waypoints.size()) - 1) == 0);
+        // Slower speed, longer prediction; timeouts grow with the predicted move.
+        const PrepareResult slow = preparePath(p, r.path, 5);
+        QVERIFY(slow.ok() && slow.path->seconds > pp.seconds);
+        QVERIFY(pp.timeoutMs(p, 1) >= int(p.timeoutMarginS * 1000));
+    }
+
+    void prepare_refusesSpeedAboveCap_andLimitViolations() {
+        const RobotProfile p = defaultProfile();
+        const std::vector<Vec> rows{w3(30, 0, 0), w3(60, 0, 0)};
+        QVERIFY(preparePath(p, rows, 20).ok());
+        const PrepareResult fast = preparePath(p, rows, p.speedCapPct + 1);
+        QVERIFY(!fast.ok() && QString::fromStdString(fast.error).contains("speed cap"));
+        QVERIFY(!preparePath(p, rows, 0).ok());
+        const PrepareResult lim = preparePath(p, {w3(30, 0, 0), w3(60, 0, 0), w3(60, 70, 0)}, 20);
+        QVERIFY(!lim.ok());
+        QVERIFY(lim.violation && lim.violation->waypoint == 2 && lim.violation->axis == 3);
+        QVERIFY2(QString::fromStdString(lim.error).contains("axis 3 (elbow)"), lim.error.c_str());
+        QVERIFY(!preparePath(p, {}, 20).ok());
+        Vec bad = w3(1, 2, 3);
+        bad[1] = std::nan("");
+        QVERIFY(!preparePath(p, {bad}, 20).ok());
+    }
+
+    void profileJson_roundTrips() {
+        RobotProfile p = defaultProfile();
+        p.axes[2].sign = -1;
+        p.axes[1].offsetDeg = 12.5;
+        p.serial.baud = 115200;
+        const ProfileLoad l = parseProfile(profileJson(p), "mem");
+        QVERIFY2(l.ok(), l.error.c_str());
+        QCOMPARE(profileJson(*l.profile), profileJson(p));
+        QVERIFY(parseProfile("{}", "empty").ok());  // everything defaults
+        QVERIFY(loadProfile(QString()).ok());
+    }
+
+    void profileJson_errorsNameTheField_data() {
+        QTest::addColumn<QByteArray>("json");
+        QTest::addColumn<QString>("field");
+        QTest::newRow("unknown key") << QByteArray(R"({"speedcap": 3})") << "speedcap: unknown key";
+        QTest::newRow("wrong type") << QByteArray(R"({"max_step_deg": "x"})")
+                                    << "max_step_deg: must be a number";
+        QTest::newRow("axes count") << QByteArray(R"({"axes": [{}]})") << "axes: must be an array of 5";
+        QTest::newRow("axis min>max")
+            << QByteArray(R"({"axes": [{}, {}, {"min_deg": 10, "max_deg": 5}, {}, {}]})")
+            << "axes[2].max_deg";
+        QTest::newRow("axis key") << QByteArray(R"({"axes": [{}, {"lenght": 1}, {}, {}, {}]})")
+                                  << "axes[1].lenght: unknown key";
+        QTest::newRow("sign") << QByteArray(R"({"axes": [{}, {"sign": 2}, {}, {}, {}]})") << "axes[1].sign";
+        QTest::newRow("cap") << QByteArray(R"({"speed_cap_pct": 101})") << "speed_cap_pct";
+        QTest::newRow("baud") << QByteArray(R"({"serial": {"baud": 1200}})") << "serial.baud";
+        QTest::newRow("parity") << QByteArray(R"({"serial": {"parity": "X"}})") << "serial.parity";
+        QTest::newRow("ready") << QByteArray(R"({"ready_deg": [0, 200, 0, 0, 0]})") << "ready_deg[1]";
+        QTest::newRow("not json") << QByteArray("{") << "mem: offset";
+        QTest::newRow("dup link") << QByteArray(R"({"axes": [{"link": 0}, {}, {}, {}, {}]})")
+                                  << "axes[1].link";
+    }
+    void profileJson_errorsNameTheField() {
+        QFETCH(QByteArray, json);
+        QFETCH(QString, field);
+        const ProfileLoad l = parseProfile(json, "mem");
+        QVERIFY(!l.ok());
+        QVERIFY2(QString::fromStdString(l.error).contains(field), l.error.c_str());
+    }
+};
+
+QTEST_APPLESS_MAIN(TestRobotPath)
+#include "tst_robot_path.moc"

@@ -1,0 +1,187 @@
+// The simulated controller engine with a manual clock: timing, limits, halt and the fault injections.
+
+#include <QtTest>
+
+#include "hppm/robot/JointPath.h"
+#include "hppm/robot/SimRobot.h"
+
+using namespace hppm::robot;
+
+namespace {
+// Runs one command line through the engine at time `t` and returns the robot's output text.
+std::string run(SimRobot& r, const std::string& line, double t) {
+    r.feed(line + "\r", t);
+    return r.takeOutput();
+}
+bool endsWithPrompt(const std::string& s) {
+    return s.size() >= 2 && s.compare(s.size() - 2, 2, "$ ") == 0;
+}
+}  // namespace
+
+class TestSimRobot : public QObject {
+    Q_OBJECT
+private slots:
+    void banner_thenStatus() {
+        SimRobot r(defaultProfile(), {});
+        QVERIFY(endsWithPrompt(r.banner()));
+        QCOMPARE(run(r, "status", 0),
+                 std::string("status\r\nPOWER ON\r\nHOMED Y\r\nSPEED 20\r\nMOVING N\r\n$ "));
+        QCOMPARE(run(r, "w", 0),
+                 std::string("w\r\nJOINTS +000.000 +090.000 -090.000 +000.000 +000.000\r\n$ "));
+        QCOMPARE(run(r, "speed", 0), std::string("speed\r\nspeed: 20\r\n$ "));
+    }
+
+    void ma_takesThePredictedTime_thenPrompts() {
+        const RobotProfile p = defaultProfile();
+        SimOptions o;
+        o.timeScale = 0.5;
+        SimRobot r(p, o);
+        const Joints target{0, 60, -30, 10, 0};
+        const double t =
+            (moveSeconds(p, p.readyDeg, target, 20) - p.moveOverheadS) * 0.5;  // 60 deg at 42 deg/s
+        QVERIFY(t > 0.1);
+        QCOMPARE(run(r, formatMa(target), 0), formatMa(target) + "\r\n");  // echo only: still moving
+        r.tick(t * 0.5);
+        QVERIFY(r.moving());
+        QVERIFY(r.takeOutput().empty());
+        const Joints mid = r.position(t * 0.5);
+        QVERIFY(std::abs(mid[1] - 75) < 1e-9);  // halfway from 90 to 60
+        r.tick(t * 0.999);
+        QVERIFY(r.takeOutput().empty());
+        r.tick(t);
+        QCOMPARE(r.takeOutput(), std::string("$ "));
+        QCOMPARE(r.position(t), target);
+        QCOMPARE(r.executed().back(), formatMa(target));
+    }
+
+    void typeAhead_waitsForTheMotion() {
+        SimRobot r(defaultProfile(), {});
+        r.feed("ma 0 60 -30 10 0\rw\r", 0);
+        QCOMPARE(r.takeOutput(), std::string("ma 0 60 -30 10 0\r\n"));
+        r.tick(100);
+        QCOMPARE(r.takeOutput(),
+                 std::string("$ w\r\nJOINTS +000.000 +060.000 -030.000 +010.000 +000.000\r\n$ "));
+    }
+
+    void limits_refusedWithTheReferenceLine_stateUnchanged() {
+        SimRobot r(defaultProfile(), {});
+        QCOMPARE(
+            run(r, "ma 0 135 -90 0 0", 0),
+            std::string("ma 0 135 -90 0 0\r\nma: Joint limit exceeded (axis 2: 135.000 > 110.000)\r\n$ "));
+        QCOMPARE(run(r, "jointto 3 5", 0),
+                 std::string("jointto 3 5\r\njointto: Joint limit exceeded (axis 3: 5.000 > 0.000)\r\n$ "));
+        QCOMPARE(run(r, "joint 7 1", 0), std::string("joint 7 1\r\njoint: Invalid axis '7'\r\n$ "));
+        QCOMPARE(r.position(0), defaultProfile().readyDeg);
+        QVERIFY(r.executed().empty());
+    }
+
+    void halt_stopsAMovingArm_atOnce() {
+        SimRobot r(defaultProfile(), {});
+        run(r, "ma 0 10 -10 0 0", 0);  // 80 deg at 42 deg/s: about 1.9 s
+        r.tick(0.5);
+        QVERIFY(r.moving());
+        r.feed(std::string(1, kHaltByte), 0.5);
+        QVERIFY(!r.moving());  // within the same call: no poll needed
+        const std::string out = r.takeOutput();
+        QVERIFY2(out.find("^Z detected - halting robot...\r\nhalted\r\n$ ") != std::string::npos,
+                 out.c_str());
+        const Joints j = r.position(10);
+        QVERIFY(j[1] < 90 && j[1] > 10);  // stopped between start and target, and stays there
+        r.tick(10);
+        QCOMPARE(r.position(10), j);
+        QVERIFY(r.takeOutput().empty());
+    }
+
+    void failCommand_answersTheKthMotionWithAnError() {
+        SimOptions o;
+        o.failCommand = 2;
+        SimRobot r(defaultProfile(), o);
+        run(r, "ma 0 80 -80 0 0", 0);
+        r.tick(100);
+        r.takeOutput();
+        QCOMPARE(run(r, "ma 0 70 -70 0 0", 100),
+                 std::string("ma 0 70 -70 0 0\r\nma: Servo error on axis 2 (simulated fault)\r\n$ "));
+        QCOMPARE(r.executed().size(), size_t(1));
+    }
+
+    void dropAfter_hangsUpOnTheNextCommand_withoutExecutingIt() {
+        SimOptions o;
+        o.dropAfter = 2;
+        SimRobot r(defaultProfile(), o);
+        run(r, "speed 30", 0);
+        run(r, "w", 0);
+        QVERIFY(!r.hangupRequested());
+        QVERIFY(run(r, "speed 40", 0).empty());
+        QVERIFY(r.hangupRequested());
+        QCOMPARE(r.speed(), 30);
+        r.clearHangup();
+        run(r, "speed 40", 0);  // one hang-up only
+        QCOMPARE(r.speed(), 40);
+    }
+
+    void powerOff_andNotHomed_refuseMotion() {
+        SimOptions o;
+        o.powerOffAfter = 0;
+        SimRobot r(defaultProfile(), o);
+        QVERIFY(run(r, "ready", 0).find("Process 1: exception raised (code = 'Arm power is OFF')") !=
+                std::string::npos);
+        QVERIFY(run(r, "status", 0).find("POWER OFF") != std::string::npos);
+        SimOptions u;
+        u.homed = false;
+        SimRobot h(defaultProfile(), u);
+        QVERIFY(run(h, "ma 0 80 -80 0 0", 0).find("ma: Robot is not homed") != std::string::npos);
+        run(h, "home", 0);
+        h.tick(100);
+        QVERIFY(h.homed());
+    }
+
+    void garbage_doesNotChangeWhatTheHostDecodes() {
+        SimOptions o;
+        o.garbageRate = 0.3;
+        SimRobot noisy(defaultProfile(), o), clean(defaultProfile(), {});
+        LineDecoder dn, dc;
+        std::vector<Event> en, ec;
+        for (const char* line : {"status", "w", "ma 0 80 -80 0 0", "speed 150", "ma 0 135 0 0 0"}) {
+            dn.setPending(line);
+            dc.setPending(line);
+            dn.feed(run(noisy, line, 0), en);
+            dc.feed(run(clean, line, 0), ec);
+            noisy.tick(100);
+            clean.tick(100);
+            dn.feed(noisy.takeOutput(), en);
+            dc.feed(clean.takeOutput(), ec);
+        }
+        QCOMPARE(en, ec);
+        QVERIFY(dn.droppedBytes() > 20);
+    }
+
+    void online_queuesMoves_finishWaits() {
+        SimRobot r(defaultProfile(), {});
+        run(r, "online on", 0);
+        QVERIFY(endsWithPrompt(run(r, "ma 0 80 -80 0 0", 0)));
+        QVERIFY(endsWithPrompt(run(r, "ma 0 70 -70 0 0", 0)));
+        QCOMPARE(run(r, "finish", 0), std::string("finish\r\n"));
+        r.tick(0.1);
+        QVERIFY(r.takeOutput().empty());
+        r.tick(100);  // first move ends, second starts
+        r.tick(200);
+        QCOMPARE(r.takeOutput(), std::string("$ "));
+        QCOMPARE(r.position(200), (Joints{0, 70, -70, 0, 0}));
+    }
+
+    void echoOff_andNoiseInput_areHandled() {
+        SimRobot r(defaultProfile(), {});
+        QCOMPARE(run(r, "echo off", 0), std::string("echo off\r\n$ "));
+        QCOMPARE(run(r, "speed", 0), std::string("speed: 20\r\n$ "));
+        r.feed(
+            "\xff\x01sp\x08peed 3\x7f"
+            "5\r\n",
+            0);  // noise, backspace, DEL, CRLF: "speed 5"
+        QCOMPARE(r.speed(), 5);
+        QCOMPARE(r.takeOutput(), std::string("$ "));
+        QCOMPARE(run(r, "bogus", 0), std::string("unknown command: bogus\r\n$ "));
+    }
+};
+
+QTEST_APPLESS_MAIN(TestSimRobot)
+#include "tst_sim_robot.moc"
