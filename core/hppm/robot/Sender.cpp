@@ -32,7 +32,7 @@ void Sender::start(const PreparedPath& path, int from, bool approach) {
     m_lastAcked = m_from - 1;
     m_approach = approach;
     m_pauseRequested = false;
-    note(QStringLiteral("info"), QStringLiteral("send waypoints %1..%2 of %3 at speed %4 %%")
+    note(QStringLiteral("info"), QStringLiteral("send waypoints %1..%2 of %3 at speed %4 %")
                                      .arg(m_from)
                                      .arg(total() - 1)
                                      .arg(total())

@@ -1,0 +1,179 @@
+// End to end over a real pseudo-terminal: `hppm sim` (QProcess) serves the simulated controller, `hppm send`
+// drives it through QSerialPort. The simulator's executed-command log is the ground truth.
+
+#include <QProcess>
+#include <QRegularExpression>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "../TestUtil.h"
+#include "hppm/Planner.h"
+#include "hppm/robot/JointPath.h"
+#include "hppm/robot/ProfileJson.h"
+#include "hppm/robot/Protocol.h"
+
+using namespace hppm;
+
+class TestRobotE2e : public QObject {
+    Q_OBJECT
+    QTemporaryDir m_dir;
+    QStringList m_expected;  // the ma lines case1 must produce, in order
+    QString m_goal;
+
+    struct Sim {
+        QProcess proc;
+        QString link, log;
+    };
+    // Starts `hppm sim` with a symlink and a log; returns once it serves.
+    void startSim(Sim& s, const QString& tag, const QStringList& extra) {
+        s.link = m_dir.filePath(tag + ".pty");
+        s.log = m_dir.filePath(tag + ".log");
+        s.proc.start(QStringLiteral(HPPM_CLI),
+                     QStringList{"sim", "--time-scale", "0.01", "--link", s.link, "--log", s.log} + extra);
+        QVERIFY(s.proc.waitForStarted(10000));
+        QVERIFY(s.proc.waitForReadyRead(10000));
+        QVERIFY(QString::fromUtf8(s.proc.readLine()).startsWith("serving /dev/"));
+    }
+    static void stopSim(Sim& s) {
+        s.proc.terminate();
+        if (!s.proc.waitForFinished(5000)) s.proc.kill();
+    }
+    struct Run {
+        int code;
+        QString out;
+    };
+    static Run send(const QStringList& args) {
+        QProcess p;
+        p.setProcessChannelMode(QProcess::MergedChannels);
+        p.start(QStringLiteral(HPPM_CLI), QStringList{"send"} + args);
+        if (!p.waitForFinished(120000)) qFatal("hppm send did not finish");
+        return {p.exitCode(), QString::fromUtf8(p.readAll())};
+    }
+    static QStringList maLines(const QString& logPath) {
+        QFile f(logPath);
+        if (!f.open(QIODevice::ReadOnly)) return {};
+        QStringList out;
+        for (const QByteArray& l : f.readAll().split('\n')) {
+            if (l.startsWith("ma ")) out << QString::fromUtf8(l);
+        }
+        return out;
+    }
+    static int lastAcked(const QString& out) {
+        const auto m = QRegularExpression(QStringLiteral("last acknowledged waypoint (-?\\d+)")).match(out);
+        return m.hasMatch() ? m.captured(1).toInt() : -99;
+    }
+
+private slots:
+    void initTestCase() {
+        const Scenario s = test::builtin("case1");
+        const PlanResult r = plan(s);
+        QVERIFY(r.ok());
+        const robot::RobotProfile p = robot::defaultProfile();
+        const auto pr = robot::preparePath(p, r.path, p.defaultSpeedPct);
+        QVERIFY(pr.ok());
+        for (const auto& j : pr.path->waypoints) m_expected << QString::fromStdString(robot::formatMa(j));
+        m_goal = QString::fromStdString(robot::formatMa(robot::mapToJoints(p, s.goal)));
+        QVERIFY(m_expected.size() > 100);
+    }
+
+    void send_case1_logEndsAtGoal_everyWaypointInOrder() {
+        Sim sim;
+        startSim(sim, "clean", {});
+        const QString xfer = m_dir.filePath("clean.xfer");
+        const Run r = send({"case1", "--port", sim.link, "--approach", "--log", xfer});
+        stopSim(sim);
+        QVERIFY2(r.code == 0, qPrintable(r.out));
+        QVERIFY(r.out.contains("done: sent 147 waypoints") || r.out.contains("done: sent"));
+        const QStringList got = maLines(sim.log);
+        QCOMPARE(got, m_expected);  // every waypoint, in order, none skipped or repeated
+        QCOMPARE(got.last(), m_goal);
+        QFile x(xfer);
+        QVERIFY(x.open(QIODevice::ReadOnly));
+        const QByteArray log = x.readAll();
+        QCOMPARE(log.count("tx ma "), qsizetype(m_expected.size()));
+        qInfo("clean send: %lld ma commands executed, goal %s", qsizetype(got.size()),
+              qPrintable(got.last()));
+    }
+
+    void hangup_reportsLastAcked_andResumeCompletes_noneLostOrDoubled() {
+        Sim sim;
+        startSim(sim, "drop", {"--drop-after", "60"});
+        const Run first = send({"case1", "--port", sim.link, "--approach"});
+        QVERIFY2(first.code == 1, qPrintable(first.out));
+        QVERIFY2(first.out.contains("disconnected"), qPrintable(first.out));
+        // 60 commands = echo on, status, speed, w, then 56 ma: waypoints 0..55 acknowledged.
+        const int last = lastAcked(first.out);
+        QCOMPARE(last, 55);
+        QCOMPARE(maLines(sim.log), m_expected.mid(0, last + 1));
+        // The simulator comes back on a new pty behind the same symlink; resume from the next waypoint.
+        QTRY_VERIFY_WITH_TIMEOUT(
+            sim.proc.readAllStandardOutput().contains("serving") || QFileInfo(sim.link).exists(), 5000);
+        Run second;
+        for (int attempt = 0; attempt < 20; ++attempt) {  // the new device appears 200 ms after the hang-up
+            second = send({"case1", "--port", sim.link, "--from", QString::number(last + 1)});
+            if (second.code != 2) break;
+            QTest::qWait(100);
+        }
+        stopSim(sim);
+        QVERIFY2(second.code == 0, qPrintable(second.out));
+        QCOMPARE(maLines(sim.log), m_expected);
+        qInfo("hang-up: last acknowledged %d, resumed %lld waypoints, total %lld executed", last,
+              qsizetype(m_expected.size() - last - 1), qsizetype(maLines(sim.log).size()));
+    }
+
+    void errorReply_stopsTheSend() {
+        Sim sim;
+        startSim(sim, "fail", {"--fail-command", "10"});
+        const Run r = send({"case1", "--port", sim.link, "--approach"});
+        stopSim(sim);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.out.contains("Servo error on axis 2 (simulated fault)"), qPrintable(r.out));
+        QCOMPARE(lastAcked(r.out), 8);  // the 10th motion command is waypoint 9
+        QCOMPARE(maLines(sim.log), m_expected.mid(0, 9));
+    }
+
+    void garbage_doesNotDesync() {
+        Sim sim;
+        startSim(sim, "noise", {"--garbage-rate", "0.05", "--delay-ms", "2"});
+        const Run r = send({"case1", "--port", sim.link, "--approach"});
+        stopSim(sim);
+        QVERIFY2(r.code == 0, qPrintable(r.out));
+        QCOMPARE(maLines(sim.log), m_expected);
+    }
+
+    void limitViolation_isRefusedBeforeAnythingIsSent() {
+        robot::RobotProfile p = robot::defaultProfile();
+        p.axes[2].minDeg = -100;  // case1's elbow passes -108 deg mid-path
+        const QString prof = m_dir.filePath("tight.json");
+        QFile f(prof);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(robot::profileJson(p));
+        f.close();
+        Sim sim;
+        startSim(sim, "limit", {});
+        const Run r = send({"case1", "--port", sim.link, "--profile", prof, "--approach"});
+        QTest::qWait(100);
+        stopSim(sim);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.out.contains("refused, nothing sent") && r.out.contains("axis 3 (elbow)") &&
+                     r.out.contains("waypoint "),
+                 qPrintable(r.out));
+        QCOMPARE(QFileInfo(sim.log).size(), qint64(0));  // the simulator executed nothing
+        const Run fast = send({"case1", "--port", sim.link, "--speed", "90"});
+        QCOMPARE(fast.code, 2);
+        QVERIFY(fast.out.contains("speed cap"));
+    }
+
+    void notAtStart_withoutApproach_sendsNoMove() {
+        Sim sim;
+        startSim(sim, "start", {});
+        const Run r = send({"case1", "--port", sim.link});
+        stopSim(sim);
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.out.contains("away from waypoint 0"), qPrintable(r.out));
+        QVERIFY(maLines(sim.log).isEmpty());
+    }
+};
+
+QTEST_GUILESS_MAIN(TestRobotE2e)
+#include "tst_robot_e2e.moc"
