@@ -23,3 +23,4 @@ hppm_add_test(tst_sim_robot SOURCES robot/tst_sim_robot.cpp LIBS hppm::robot LAB
 hppm_add_test(tst_robot_e2e SOURCES robot/tst_robot_e2e.cpp LIBS hppm::robot LABELS robot)
 target_compile_definitions(tst_robot_e2e PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_robot_e2e hppm)
+hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm::robot LABELS robot)

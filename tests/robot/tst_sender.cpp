@@ -1,0 +1,224 @@
+// RobotLink and Sender against the in-memory mock and the in-process simulator.
+
+#include <QSignalSpy>
+#include <QtTest>
+
+#include "../TestUtil.h"
+#include "hppm/Planner.h"
+#include "hppm/robot/MockTransport.h"
+#include "hppm/robot/Sender.h"
+#include "hppm/robot/SimTransport.h"
+
+using namespace hppm;
+using namespace hppm::robot;
+
+namespace {
+std::vector<std::string> maOf(const SimRobot& r) {
+    std::vector<std::string> out;
+    for (const std::string& l : r.executed()) {
+        if (l.rfind("ma ", 0) == 0) out.push_back(l);
+    }
+    return out;
+}
+std::vector<std::string> expectedMa(const PreparedPath& p) {
+    std::vector<std::string> out;
+    for (const Joints& j : p.waypoints) out.push_back(formatMa(j));
+    return out;
+}
+}  // namespace
+
+class TestSender : public QObject {
+    Q_OBJECT
+    PreparedPath m_case1;
+
+    static SimOptions fast() {
+        SimOptions o;
+        o.timeScale = 0.002;
+        return o;
+    }
+
+private slots:
+    void initTestCase() {
+        const Scenario s = test::builtin("case1");
+        const PlanResult r = plan(s);
+        QVERIFY(r.ok());
+        const auto pr = preparePath(defaultProfile(), r.path, 20);
+        QVERIFY(pr.ok());
+        m_case1 = *pr.path;
+    }
+
+    void halt_goesOutAheadOfTheQueue() {
+        MockTransport t;
+        RobotLink link(&t);
+        QSignalSpy done(&link, &RobotLink::commandFinished);
+        t.open();
+        link.command("w", 1000);
+        link.command("status", 1000);
+        link.command("speed 20", 1000);
+        QCOMPARE(t.writtenData(), QByteArray("w\r"));  // one command at a time
+        link.halt();
+        QCOMPARE(t.writtenData(), QByteArray("w\r\x1a"));
+        QCOMPARE(done.count(), 2);  // the queued ones are not sent
+        QCOMPARE(done[0][2].toString(), QStringLiteral("halted (not sent)"));
+        t.feedReceived("w\r\n^Z detected - halting robot...\r\nhalted\r\n$ ");
+        QCOMPARE(done.count(), 3);
+        QCOMPARE(done[2][0].toString(), QStringLiteral("w"));
+        QVERIFY(done[2][2].toString().startsWith("^Z detected"));
+        QCOMPARE(t.writtenData(), QByteArray("w\r\x1a"));
+    }
+
+    void command_timesOut_withoutAPrompt() {
+        MockTransport t;
+        RobotLink link(&t);
+        QSignalSpy done(&link, &RobotLink::commandFinished);
+        t.open();
+        link.command("w", 30);
+        t.feedReceived("w\r\n");  // echo, but the prompt never comes
+        QVERIFY(done.wait(5000));
+        QVERIFY(done[0][2].toString().startsWith("timeout"));
+        QVERIFY(link.idle());
+    }
+
+    void disconnect_failsOutstandingAndQueued() {
+        MockTransport t;
+        RobotLink link(&t);
+        QSignalSpy done(&link, &RobotLink::commandFinished);
+        t.open();
+        link.command("ready", 1000);
+        link.command("w", 1000);
+        t.injectDisconnect("cable pulled");
+        QCOMPARE(done.count(), 2);
+        QVERIFY(done[0][2].toString().contains("cable pulled"));
+        link.command("w", 1000);
+        QCOMPARE(done.last()[2].toString(), QStringLiteral("not connected"));
+    }
+
+    void sender_refusesLimitViolationAndSpeedCap_sendingNothing() {
+        MockTransport t;
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        PreparedPath bad = m_case1;
+        bad.waypoints[5][1] = 150;  // shoulder far above its limit, as a corrupted or hand-made path might be
+        s.start(bad);
+        QCOMPARE(fin.count(), 1);
+        QVERIFY(!fin[0][0].toBool());
+        QVERIFY2(fin[0][1].toString().contains("waypoint 5: axis 2 (shoulder)"),
+                 qPrintable(fin[0][1].toString()));
+        PreparedPath fastPath = m_case1;
+        fastPath.speedPct = 80;
+        s.start(fastPath);
+        QCOMPARE(fin.count(), 2);
+        QVERIFY(fin[1][1].toString().contains("cap"));
+        QVERIFY(t.writtenData().isEmpty());
+    }
+
+    void sender_case1_inProcess_everyWaypointInOrder() {
+        SimTransport t(defaultProfile(), fast());
+        t.session().robot().place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        QSignalSpy prog(&s, &Sender::progress);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[0][0].toBool(), qPrintable(fin[0][1].toString()));
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+        QCOMPARE(prog.count(), int(m_case1.waypoints.size()));
+        QCOMPARE(prog.last()[0].toInt(), int(m_case1.waypoints.size()));
+        QVERIFY(s.transferLog().size() > 2 * int(m_case1.waypoints.size()));
+    }
+
+    void sender_notHomed_orNotAtStart_sendsNoMove() {
+        SimOptions o = fast();
+        o.homed = false;
+        SimTransport t(defaultProfile(), o);
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1, 0, true);
+        QVERIFY(fin.wait(5000));
+        QVERIFY(fin[0][1].toString().contains("not homed"));
+        SimTransport u(defaultProfile(), fast());  // homed, but at the ready pose
+        RobotLink link2(&u);
+        Sender s2(&link2, defaultProfile());
+        QSignalSpy fin2(&s2, &Sender::finished);
+        u.open();
+        s2.start(m_case1);
+        QVERIFY(fin2.wait(5000));
+        QVERIFY(fin2[0][1].toString().contains("away from waypoint 0"));
+        QVERIFY(maOf(t.session().robot()).empty() && maOf(u.session().robot()).empty());
+    }
+
+    void hangup_thenResume_noWaypointLostOrDoubled() {
+        SimOptions o = fast();
+        o.dropAfter = 30;
+        SimTransport t(defaultProfile(), o);
+        t.session().robot().place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(30000));
+        QVERIFY(!fin[0][0].toBool());
+        const int last = fin[0][2].toInt();
+        QCOMPARE(last, 25);  // 30 commands: echo on, status, speed, w, ma 0..25
+        QVERIFY(fin[0][1].toString().contains("last acknowledged waypoint 25"));
+        QVERIFY(!t.isOpen());
+        t.open();
+        s.start(m_case1, last + 1);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[1][0].toBool(), qPrintable(fin[1][1].toString()));
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+    }
+
+    void pause_thenResume_completes() {
+        SimTransport t(defaultProfile(), fast());
+        t.session().robot().place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        QSignalSpy st(&s, &Sender::stateChanged);
+        connect(&s, &Sender::progress, &s, [&s](int acked) {
+            if (acked == 10) s.pause();
+        });
+        t.open();
+        s.start(m_case1);
+        QTRY_COMPARE_WITH_TIMEOUT(s.state(), Sender::State::Paused, 10000);
+        QCOMPARE(s.lastAcked(), 9);  // paused right after the 10th acknowledgement: nothing more was sent
+        QTest::qWait(50);
+        QCOMPARE(s.lastAcked(), 9);
+        QCOMPARE(maOf(t.session().robot()).size(), size_t(10));
+        s.resume();
+        QVERIFY(fin.wait(30000));
+        QVERIFY(fin[0][0].toBool());
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+    }
+
+    void abort_haltsAMovingSimulatedArm_withinOnePoll() {
+        SimTransport t(defaultProfile(), {});  // real time: a long move
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        PreparedPath longMove;
+        longMove.speedPct = 5;
+        longMove.waypoints = {defaultProfile().readyDeg, Joints{0, 20, -20, 0, 0}};
+        longMove.moveSeconds = {0, 7};
+        t.open();
+        s.start(longMove);
+        QTRY_VERIFY_WITH_TIMEOUT(t.session().robot().moving(), 10000);
+        QTest::qWait(2 * SimSession::kPollMs);
+        s.abort();
+        // Ctrl-Z reached the controller synchronously: stopped before the next poll ran.
+        QVERIFY(!t.session().robot().moving());
+        const Joints at = t.session().robot().position(t.session().now());
+        QVERIFY(at[1] < 90 && at[1] > 20);
+        QCOMPARE(s.state(), Sender::State::Aborted);
+    }
+};
+
+QTEST_GUILESS_MAIN(TestSender)
+#include "tst_sender.moc"
