@@ -24,3 +24,6 @@ hppm_add_test(tst_robot_e2e SOURCES robot/tst_robot_e2e.cpp LIBS hppm::robot LAB
 target_compile_definitions(tst_robot_e2e PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_robot_e2e hppm)
 hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm::robot LABELS robot)
+if(TARGET hppm_robot_ui)
+  hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot gui)
+endif()

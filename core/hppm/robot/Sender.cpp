@@ -43,10 +43,6 @@ void Sender::start(const PreparedPath& path, int from, bool approach) {
         succeed(QStringLiteral("nothing to send"));
         return;
     }
-    if (!m_link->idle()) {
-        fail(QStringLiteral("the link is busy with another command"));
-        return;
-    }
     if (path.speedPct < 1 || path.speedPct > m_profile.speedCapPct) {
         fail(QStringLiteral("speed %1 % is above the profile's cap of %2 %")
                  .arg(path.speedPct)
@@ -60,7 +56,7 @@ void Sender::start(const PreparedPath& path, int from, bool approach) {
     }
     const int t = static_cast<int>(m_profile.timeoutMarginS * 1000);
     m_step = Step::Echo;
-    m_link->command(QStringLiteral("echo on"), t, false);
+    issue(QStringLiteral("echo on"), t, false);
 }
 
 void Sender::pause() {
@@ -100,17 +96,24 @@ void Sender::succeed(const QString& message) {
     emit finished(true, message, m_lastAcked);
 }
 
+void Sender::issue(const QString& line, int timeoutMs, bool echo) {
+    m_expect = line;
+    m_link->command(line, timeoutMs, echo);
+}
+
 void Sender::sendMove(int k) {
     m_step = Step::Move;
     const double predicted =
         k == m_from && m_firstMoveS > 0 ? m_firstMoveS : m_path.moveSeconds[static_cast<size_t>(k)];
     const int timeout =
         static_cast<int>(std::ceil((m_profile.timeoutFactor * predicted + m_profile.timeoutMarginS) * 1000));
-    m_link->command(QString::fromStdString(formatMa(m_path.waypoints[static_cast<size_t>(k)])), timeout);
+    issue(QString::fromStdString(formatMa(m_path.waypoints[static_cast<size_t>(k)])), timeout);
 }
 
 void Sender::onFinished(const QString& line, const QStringList& reply, const QString& error) {
-    if (m_state != State::Running || m_step == Step::None) return;
+    // Commands queued by others on the same link (a state query) finish too: only ours count.
+    if (m_state != State::Running || m_step == Step::None || line != m_expect) return;
+    m_expect.clear();
     const int t = static_cast<int>(m_profile.timeoutMarginS * 1000);
     if (!error.isEmpty()) {
         if (m_step == Step::Move) {
@@ -123,18 +126,18 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
     switch (m_step) {
         case Step::Echo:
             m_step = Step::Status;
-            m_link->command(QStringLiteral("status"), t);
+            issue(QStringLiteral("status"), t);
             return;
         case Step::Status:
             if (reply.contains(QStringLiteral("POWER OFF"))) return fail(QStringLiteral("arm power is off"));
             if (reply.contains(QStringLiteral("HOMED N")))
                 return fail(QStringLiteral("the robot is not homed (Home it first)"));
             m_step = Step::Speed;
-            m_link->command(QStringLiteral("speed %1").arg(m_path.speedPct), t);
+            issue(QStringLiteral("speed %1").arg(m_path.speedPct), t);
             return;
         case Step::Speed:
             m_step = Step::Where;
-            m_link->command(QStringLiteral("w"), t);
+            issue(QStringLiteral("w"), t);
             return;
         case Step::Where: {
             Joints at{};
@@ -168,7 +171,7 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             emit progress(m_lastAcked + 1, total(), elapsed, m_path.remainingSeconds(m_lastAcked));
             if (m_next >= total()) {
                 m_step = Step::Final;
-                m_link->command(QStringLiteral("w"), t);
+                issue(QStringLiteral("w"), t);
             } else if (m_pauseRequested) {
                 m_step = Step::Move;
                 note(QStringLiteral("info"), QStringLiteral("paused after waypoint %1").arg(m_lastAcked));

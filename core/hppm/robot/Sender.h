@@ -50,6 +50,7 @@ private:
     enum class Step { None, Echo, Status, Speed, Where, Move, Final };
     void onFinished(const QString& line, const QStringList& reply, const QString& error);
     void sendMove(int k);
+    void issue(const QString& line, int timeoutMs, bool echo = true);
     void fail(const QString& message);
     void succeed(const QString& message);
     void setState(State s);
@@ -68,6 +69,7 @@ private:
     double m_firstMoveS = 0;
     QElapsedTimer m_elapsed;
     QStringList m_log;
+    QString m_expect;  // the command line whose completion the sender waits for
 };
 
 }  // namespace hppm::robot

@@ -1,0 +1,189 @@
+// The robot dock, headless: case1 sent to the in-process simulated robot through the panel, confirmation,
+// hang-up and resume, manual command checks, Halt, Teach.
+
+#include <QApplication>
+#include <QComboBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QtTest>
+
+#include "../TestUtil.h"
+#include "SerialPanel.h"
+#include "hppm/robot/SimTransport.h"
+
+using namespace hppm;
+using namespace hppm::robot;
+
+Q_DECLARE_METATYPE(hppm::Vec)
+
+namespace {
+QStringList maOf(const SimRobot& r) {
+    QStringList out;
+    for (const std::string& l : r.executed()) {
+        if (l.rfind("ma ", 0) == 0) out << QString::fromStdString(l);
+    }
+    return out;
+}
+}  // namespace
+
+class TestSerialPanel : public QObject {
+    Q_OBJECT
+    Scenario m_s;
+    PlanResult m_plan;
+    QStringList m_expected;
+
+    static SimOptions fast() {
+        SimOptions o;
+        o.timeScale = 0.002;
+        return o;
+    }
+    // A panel connected to the in-process simulator, with the arm placed at case1's start.
+    void connectSim(ui::SerialPanel& p, const SimOptions& o) {
+        p.setSimulatorOptions(o);
+        auto* port = p.findChild<QComboBox*>("port");
+        QVERIFY(port);
+        port->setCurrentText(ui::SerialPanel::simulatedPortName());
+        p.connectRobot();
+        QTRY_VERIFY_WITH_TIMEOUT(p.isConnected(), 5000);
+        QVERIFY(p.simulator());
+        p.simulator()->session().robot().place(p.preparedPath()->waypoints.front());
+    }
+
+private slots:
+    void initTestCase() {
+        qRegisterMetaType<hppm::Vec>();
+        m_s = test::builtin("case1");
+        m_plan = plan(m_s);
+        QVERIFY(m_plan.ok());
+        const auto pr = preparePath(defaultProfile(), m_plan.path, defaultProfile().defaultSpeedPct);
+        QVERIFY(pr.ok());
+        for (const Joints& j : pr.path->waypoints) m_expected << QString::fromStdString(formatMa(j));
+    }
+
+    void sendCase1_toTheSimulatedRobot_afterConfirmation() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        QVERIFY2(p.pathSummary().contains("147 waypoints") && p.pathSummary().contains("joint limits OK"),
+                 qPrintable(p.pathSummary()));
+        connectSim(p, fast());
+        QString asked;
+        p.setConfirmHandler([&](const QString& s) {
+            asked = s;
+            return true;
+        });
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        auto* send = p.findChild<QPushButton*>("send");
+        QVERIFY(send && send->isEnabled());
+        send->click();
+        QVERIFY(asked.contains("Waypoints: 147") && asked.contains("Speed: 20 %") &&
+                asked.contains("Joint limits: OK"));
+        QVERIFY(asked.contains("Predicted duration"));
+        QVERIFY(done.wait(30000));
+        QVERIFY2(done[0][0].toBool(), qPrintable(done[0][1].toString()));
+        QCOMPARE(maOf(p.simulator()->session().robot()), m_expected);
+        auto* bar = p.findChild<QProgressBar*>();
+        QCOMPARE(bar->value(), int(m_expected.size()));
+        QCOMPARE(bar->maximum(), int(m_expected.size()));
+        QVERIFY(p.consoleLines().size() > m_expected.size());
+        qInfo("panel: %lld waypoints executed by the in-process simulator", qsizetype(m_expected.size()));
+    }
+
+    void declinedConfirmation_sendsNothing() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        connectSim(p, fast());
+        bool asked = false;
+        p.setConfirmHandler([&](const QString&) {
+            asked = true;
+            return false;
+        });
+        p.sendPath();
+        QVERIFY(asked);
+        QTest::qWait(50);
+        QVERIFY(maOf(p.simulator()->session().robot()).isEmpty());
+    }
+
+    void hangup_reportsLastAcked_resumeAfterReconnect_completes() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        SimOptions o = fast();
+        o.dropAfter = 40;
+        connectSim(p, o);
+        p.setConfirmHandler([](const QString&) { return true; });
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        p.sendPath();
+        QVERIFY(done.wait(30000));
+        QVERIFY(!done[0][0].toBool());
+        // The first queryState after connect adds 2 commands: w, status; then echo on, status, speed, w.
+        QVERIFY2(done[0][1].toString().contains("last acknowledged waypoint 33"),
+                 qPrintable(done[0][1].toString()));
+        QTRY_VERIFY(!p.isConnected());
+        const QStringList partial = maOf(p.simulator()->session().robot());
+        QCOMPARE(partial, m_expected.mid(0, 34));
+        p.connectRobot();
+        QTRY_VERIFY_WITH_TIMEOUT(p.isConnected(), 5000);
+        p.resumePath();
+        QVERIFY(done.wait(30000));
+        QVERIFY2(done[1][0].toBool(), qPrintable(done[1][1].toString()));
+        QCOMPARE(maOf(p.simulator()->session().robot()), m_expected);  // none lost, none twice
+    }
+
+    void manualCommands_outsideLimitsOrAboveCap_areNotSent() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        connectSim(p, fast());
+        QTest::qWait(50);
+        p.sendManual("ma 0 150 -90 0 0");
+        p.sendManual("speed 90");
+        p.sendManual("jointto 3 10");
+        QTest::qWait(50);
+        const QString console = p.consoleLines().join('\n');
+        QCOMPARE(console.count("not sent"), 3);
+        QVERIFY(p.simulator()->session().robot().executed().empty());
+        p.sendManual("jointto 2 45");
+        QTRY_VERIFY_WITH_TIMEOUT(!p.simulator()->session().robot().executed().empty(), 5000);
+        QCOMPARE(p.simulator()->session().robot().executed().front(), std::string("jointto 2 45"));
+    }
+
+    void halt_isEnabledWhileConnected_andStopsTheArm() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        connectSim(p, {});  // real time
+        auto* halt = p.findChild<QPushButton*>("halt");
+        QVERIFY(halt->isEnabled());
+        p.sendManual("speed 5");
+        p.sendManual("ma 0 100 -100 0 0");
+        QTRY_VERIFY_WITH_TIMEOUT(p.simulator()->session().robot().moving(), 5000);
+        halt->click();
+        QVERIFY(!p.simulator()->session().robot().moving());  // synchronously: before the next poll
+        p.disconnectRobot();
+        QTRY_VERIFY(!p.isConnected());
+        QVERIFY(!halt->isEnabled());
+    }
+
+    void teach_emitsTheArmPoseAsLinkAngles() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        connectSim(p, fast());
+        const Joints at{0, 50, -60, 30, 0};
+        p.simulator()->session().robot().place(at);
+        QSignalSpy teach(&p, &ui::SerialPanel::teachRequested);
+        QTest::qWait(50);
+        auto buttons = p.findChildren<QPushButton*>();
+        QPushButton* goal = nullptr;
+        for (QPushButton* b : buttons) {
+            if (b->text() == "Teach goal") goal = b;
+        }
+        QVERIFY(goal && goal->isEnabled());
+        goal->click();
+        QTRY_COMPARE_WITH_TIMEOUT(teach.count(), 1, 5000);
+        const Vec w = teach[0][0].value<hppm::Vec>();
+        QVERIFY(teach[0][1].toBool());
+        const Vec want = jointsToLinkAngles(defaultProfile(), at, 3);
+        QVERIFY((w - want).lpNorm<Eigen::Infinity>() < 1e-9);
+    }
+};
+
+QTEST_MAIN(TestSerialPanel)
+#include "tst_serial_panel.moc"

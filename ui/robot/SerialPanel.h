@@ -1,0 +1,153 @@
+#pragma once
+// The robot dock: connection (serial ports or the in-process simulated robot), live console, robot state,
+// Home/Ready/Halt, manual commands, and sending the planned path after an explicit confirmation, with
+// progress, pause/resume/abort and resume after a failure. Works on the GUI thread only; the serial port
+// runs on its own thread behind hppm::robot::Transport.
+
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "hppm/Planner.h"
+#include "hppm/Scenario.h"
+#include "hppm/robot/JointPath.h"
+#include "hppm/robot/RobotProfile.h"
+#include "hppm/robot/Sender.h"
+#include "hppm/robot/SimRobot.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QPlainTextEdit;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+
+namespace hppm::robot {
+class RobotLink;
+class SimTransport;
+class Transport;
+}  // namespace hppm::robot
+
+namespace hppm::ui {
+
+class SerialPanel : public QDockWidget {
+    Q_OBJECT
+public:
+    /// The entry of the port list that selects the in-process simulator.
+    static QString simulatedPortName();
+
+    explicit SerialPanel(QWidget* parent = nullptr);
+    ~SerialPanel() override;
+
+    /// Replaces the robot profile (disconnects first when connected).
+    void setProfile(const robot::RobotProfile& p);
+    const robot::RobotProfile& profile() const { return m_profile; }
+    /// Options of the in-process simulator (time scale, faults); applies at the next connect.
+    void setSimulatorOptions(const robot::SimOptions& o);
+    /// Asks the user to confirm a send; returns true to send. Default: a modal dialog. Tests replace it.
+    void setConfirmHandler(std::function<bool(const QString& summary)> confirm);
+
+    bool isConnected() const;
+    /// The prepared path (after the checks) or nothing when there is no plan or it was refused.
+    const std::optional<robot::PreparedPath>& preparedPath() const { return m_prepared; }
+    /// What the checks said about the current plan ("147 waypoints, 11.1 s, limits OK" or the refusal).
+    QString pathSummary() const;
+    robot::Sender* sender() const { return m_sender.get(); }
+    /// The in-process simulator while it is the transport (tests inspect its log), else nullptr.
+    robot::SimTransport* simulator() const { return m_sim.get(); }
+    /// Every line of the console, with timestamps.
+    QStringList consoleLines() const { return m_consoleLines; }
+
+public slots:
+    /// The scenario and its planning result; the panel maps and checks the path at once.
+    void setPlan(const hppm::Scenario& scenario, const hppm::PlanResult& result);
+    void connectRobot();
+    void disconnectRobot();
+    void refreshPorts();
+    /// Sends Ctrl-Z at once (always enabled while connected).
+    void halt();
+    /// Asks for confirmation, then sends the path from waypoint 0.
+    void sendPath();
+    /// After a failure: sends from the waypoint after the last acknowledged one (asks again).
+    void resumePath();
+    /// Sends one typed command line (refused when it would break the profile's limits or speed cap).
+    void sendManual(const QString& line);
+
+signals:
+    /// "Teach": the robot's current joints mapped back to absolute link angles (radians) for the start
+    /// (asGoal = false) or goal pose. The main window applies it as an undoable edit.
+    void teachRequested(hppm::Vec linkAngles, bool asGoal);
+    void connectedChanged(bool connected);
+    /// A path transfer ended (also after abort or failure).
+    void transferFinished(bool ok, const QString& message);
+
+private:
+    void buildUi();
+    void updateEnabled();
+    void log(const QString& kind, const QString& text);
+    void prepare();
+    void startSend(int from);
+    void queryState();
+    void onCommandFinished(const QString& line, const QStringList& reply, const QString& error);
+    void onTransportClosed(const QString& reason);
+    void teach(bool asGoal);
+    void editProfile();
+    void loadProfileFile();
+    void saveTransferLog();
+    QString refuseManual(const QString& line) const;
+
+    robot::RobotProfile m_profile;
+    robot::SimOptions m_simOptions;
+    std::function<bool(const QString&)> m_confirm;
+    std::optional<Scenario> m_scenario;
+    std::vector<Vec> m_rows;
+    std::optional<robot::PreparedPath> m_prepared;
+    QString m_prepareError;
+
+    std::unique_ptr<robot::SimTransport> m_sim;  // persists across reconnects (the arm keeps its pose)
+    std::unique_ptr<robot::Transport> m_serial;
+    robot::Transport* m_transport = nullptr;  // m_sim or m_serial while connected
+    std::unique_ptr<robot::RobotLink> m_link;
+    std::unique_ptr<robot::Sender> m_sender;
+    std::optional<robot::Joints> m_lastPose;
+    int m_resumeFrom = -1;
+    bool m_pendingTeach = false;
+    bool m_pendingTeachGoal = false;
+    QStringList m_consoleLines;
+
+    QComboBox* m_port = nullptr;
+    QComboBox* m_baud = nullptr;
+    QComboBox* m_parity = nullptr;
+    QComboBox* m_stop = nullptr;
+    QComboBox* m_flow = nullptr;
+    QPushButton* m_refresh = nullptr;
+    QPushButton* m_connect = nullptr;
+    QLabel* m_profileLabel = nullptr;
+    QLabel* m_joints = nullptr;
+    QLabel* m_state = nullptr;
+    QPushButton* m_home = nullptr;
+    QPushButton* m_ready = nullptr;
+    QPushButton* m_haltButton = nullptr;
+    QPushButton* m_readPose = nullptr;
+    QPushButton* m_teachStart = nullptr;
+    QPushButton* m_teachGoal = nullptr;
+    QLabel* m_summary = nullptr;
+    QSpinBox* m_speed = nullptr;
+    QCheckBox* m_approach = nullptr;
+    QPushButton* m_send = nullptr;
+    QPushButton* m_pause = nullptr;
+    QPushButton* m_resumeButton = nullptr;
+    QPushButton* m_abort = nullptr;
+    QPushButton* m_resumeFailed = nullptr;
+    QProgressBar* m_progress = nullptr;
+    QLabel* m_progressText = nullptr;
+    QLabel* m_outcome = nullptr;
+    QPlainTextEdit* m_console = nullptr;
+    QLineEdit* m_commandLine = nullptr;
+};
+
+}  // namespace hppm::ui
