@@ -164,6 +164,24 @@ private slots:
         QVERIFY(fast.out.contains("speed cap"));
     }
 
+    void export_rapl3_writesTheProgram_andRefusesBadInput() {
+        const QString out = m_dir.filePath("case1.r3");
+        QProcess p;
+        p.start(QStringLiteral(HPPM_CLI), {"export", "case1", "--rapl3", out});
+        QVERIFY(p.waitForFinished(60000));
+        QCOMPARE(p.exitCode(), 0);
+        QFile f(out);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray text = f.readAll();
+        QVERIFY(text.startsWith(";; hppm-studio RAPL-3 export"));
+        QCOMPARE(text.count("\n        {"), qsizetype(m_expected.size()));
+        QProcess q;
+        q.start(QStringLiteral(HPPM_CLI), {"export", "case1", "--rapl3", out, "--speed", "99"});
+        QVERIFY(q.waitForFinished(60000));
+        QCOMPARE(q.exitCode(), 2);
+        QVERIFY(q.readAllStandardError().contains("speed cap"));
+    }
+
     void notAtStart_withoutApproach_sendsNoMove() {
         Sim sim;
         startSim(sim, "start", {});

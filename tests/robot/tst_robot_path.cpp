@@ -8,6 +8,7 @@
 #include "hppm/Planner.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/ProfileJson.h"
+#include "hppm/robot/Rapl3.h"
 
 using namespace hppm;
 using namespace hppm::robot;
@@ -128,6 +129,32 @@ private slots:
         const PrepareResult slow = preparePath(p, r.path, 5);
         QVERIFY(slow.ok() && slow.path->seconds > pp.seconds);
         QVERIFY(pp.timeoutMs(p, 1) >= int(p.timeoutMarginS * 1000));
+    }
+
+    void rapl3_case1_hasHeaderJointArrayAndMoveLoop() {
+        const PlanResult r = plan(test::builtin("case1"));
+        const RobotProfile p = defaultProfile();
+        const PreparedPath pp = *preparePath(p, r.path, 20).path;
+        const QString text =
+            QString::fromStdString(rapl3Program(p, pp, {"Case study 1 (case1)", "built-in"}));
+        const QStringList lines = text.split('\n');
+        QVERIFY(lines[0].startsWith(";; hppm-studio RAPL-3 export"));
+        QVERIFY(text.contains(";; source scenario: Case study 1 (case1)"));
+        QVERIFY(text.contains("every axis within its joint limits"));
+        QVERIFY(text.contains(QStringLiteral("float[%1][5] path = {").arg(pp.waypoints.size())));
+        // One array row per waypoint, the first the start, the last the goal, in degrees.
+        QStringList rows;
+        for (const QString& l : lines) {
+            if (l.trimmed().startsWith('{') && l.contains(',')) rows << l.trimmed();
+        }
+        QCOMPARE(rows.size(), int(pp.waypoints.size()));
+        QCOMPARE(rows.first(), QStringLiteral("{0.000, 26.565, -71.565, 90.000, 0.000},"));
+        QCOMPARE(rows.last(), QStringLiteral("{0.000, 63.435, -18.435, 0.000, 0.000}"));
+        const int speed = text.indexOf("speed_set(20)"), online = text.indexOf("online(ON)"),
+                  j2m = text.indexOf("joint_to_motor(jt, target)"), move = text.indexOf("move(target)"),
+                  fin = text.indexOf("finish()");
+        QVERIFY(speed > 0 && speed < online && online < j2m && j2m < move && move < fin);
+        QVERIFY(text.trimmed().endsWith("end main"));
     }
 
     void prepare_refusesSpeedAboveCap_andLimitViolations() {

@@ -87,6 +87,13 @@ private slots:
         QCOMPARE(bar->maximum(), int(m_expected.size()));
         QVERIFY(p.consoleLines().size() > m_expected.size());
         qInfo("panel: %lld waypoints executed by the in-process simulator", qsizetype(m_expected.size()));
+        // HPPM_PANEL_SHOT=file.png saves what the dock looks like after the send (for a human to look at).
+        if (qEnvironmentVariableIsSet("HPPM_PANEL_SHOT")) {
+            p.resize(620, 900);
+            p.show();
+            QTest::qWait(100);
+            p.grab().save(qEnvironmentVariable("HPPM_PANEL_SHOT"));
+        }
     }
 
     void declinedConfirmation_sendsNothing() {

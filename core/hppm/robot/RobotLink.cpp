@@ -74,6 +74,7 @@ void RobotLink::onReceived(const QByteArray& bytes) {
         if (e.kind != Event::Kind::Prompt) {
             emit traffic(e.kind == Event::Kind::Error   ? QStringLiteral("err")
                          : e.kind == Event::Kind::Noise ? QStringLiteral("noise")
+                         : e.kind == Event::Kind::Echo  ? QStringLiteral("echo")
                                                         : QStringLiteral("rx"),
                          QString::fromStdString(e.text));
         }

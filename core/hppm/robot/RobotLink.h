@@ -31,7 +31,8 @@ public:
 signals:
     /// `error` is empty when the prompt came back without an error line.
     void commandFinished(const QString& line, const QStringList& reply, const QString& error);
-    /// Every line that went out ("tx") or came in ("rx", "err", "noise"), for consoles and transfer logs.
+    /// Every line that went out ("tx") or came in ("rx", "echo", "err", "noise", "info"), for consoles and
+    /// transfer logs.
     void traffic(const QString& kind, const QString& text);
 
 private:
