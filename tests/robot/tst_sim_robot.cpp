@@ -1,6 +1,7 @@
 // The simulated controller engine with a manual clock: timing, limits, halt and the fault injections.
 
 #include <QtTest>
+#include <random>
 
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/SimRobot.h"
@@ -167,6 +168,27 @@ private slots:
         r.tick(200);
         QCOMPARE(r.takeOutput(), std::string("$ "));
         QCOMPARE(r.position(200), (Joints{0, 70, -70, 0, 0}));
+    }
+
+    void randomInput_neverCrashes_andLimitsHold() {
+        SimRobot r(defaultProfile(), {});
+        std::mt19937 rng(3);
+        const std::string alphabet = "ma jointo12345678 9.-+e\r\n,\x1a\x7f\x08wstupdhlfinrecoy";
+        double t = 0;
+        for (int chunk = 0; chunk < 2000; ++chunk) {
+            std::string b;
+            for (int i = 0; i < 40; ++i) b.push_back(alphabet[rng() % alphabet.size()]);
+            r.feed(b, t);
+            t += 0.05;
+            r.tick(t);
+            r.takeOutput();
+            const Joints j = r.position(t);
+            for (size_t i = 0; i < kAxes; ++i) {
+                QVERIFY(j[i] >= r.profile().axes[i].minDeg - 1e-9 &&
+                        j[i] <= r.profile().axes[i].maxDeg + 1e-9);
+            }
+        }
+        QVERIFY(!r.executed().empty());
     }
 
     void echoOff_andNoiseInput_areHandled() {

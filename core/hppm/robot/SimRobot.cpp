@@ -205,6 +205,10 @@ void SimRobot::motion(const ParsedCommand& pc, const Joints& target, double now)
 
 void SimRobot::execute(const std::string& line, double now) {
     const ParsedCommand pc = parseCommandLine(line);
+    if (pc.ok() && !pc.spec) {  // only separators (", ,"): an empty command
+        prompt();
+        return;
+    }
     if (!pc.ok()) {
         emitText(pc.error + "\r\n");
         prompt();
