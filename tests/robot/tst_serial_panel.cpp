@@ -96,6 +96,19 @@ private slots:
         }
     }
 
+    void exportRapl3_writesTheCheckedPath() {
+        ui::SerialPanel p;
+        QTemporaryDir dir;
+        QVERIFY(!p.exportRapl3(dir.filePath("none.r3")).isEmpty());  // no plan yet
+        p.setPlan(m_s, m_plan);
+        QCOMPARE(p.exportRapl3(dir.filePath("c1.r3")), QString());
+        QFile f(dir.filePath("c1.r3"));
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QByteArray text = f.readAll();
+        QVERIFY(text.contains("source scenario: Case study 1 (studio)"));
+        QCOMPARE(text.count("\n        {"), qsizetype(m_expected.size()));
+    }
+
     void declinedConfirmation_sendsNothing() {
         ui::SerialPanel p;
         p.setPlan(m_s, m_plan);

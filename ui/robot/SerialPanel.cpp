@@ -21,8 +21,10 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include "hppm/io/PathCsv.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Protocol.h"
+#include "hppm/robot/Rapl3.h"
 #include "hppm/robot/RobotLink.h"
 #include "hppm/robot/SerialTransport.h"
 #include "hppm/robot/SimTransport.h"
@@ -150,6 +152,7 @@ void SerialPanel::buildUi() {
     m_outcome->setWordWrap(true);
     m_outcome->setTextInteractionFlags(Qt::TextSelectableByMouse);
     auto* saveLog = new QPushButton(tr("Save transfer log…"), path);
+    m_export = new QPushButton(tr("Export RAPL-3…"), path);
     pl->addWidget(m_summary, 0, 0, 1, 4);
     pl->addWidget(new QLabel(tr("Speed"), path), 1, 0);
     pl->addWidget(m_speed, 1, 1);
@@ -163,6 +166,7 @@ void SerialPanel::buildUi() {
     pl->addWidget(m_outcome, 5, 0, 1, 4);
     pl->addWidget(m_resumeFailed, 6, 0, 1, 2);
     pl->addWidget(saveLog, 6, 2, 1, 2);
+    pl->addWidget(m_export, 7, 0, 1, 2);
     top->addWidget(path);
 
     m_console = new QPlainTextEdit(body);
@@ -204,6 +208,7 @@ void SerialPanel::buildUi() {
     });
     connect(m_resumeFailed, &QPushButton::clicked, this, &SerialPanel::resumePath);
     connect(saveLog, &QPushButton::clicked, this, &SerialPanel::saveTransferLog);
+    connect(m_export, &QPushButton::clicked, this, &SerialPanel::exportRapl3Dialog);
     auto submit = [this] {
         const QString line = m_commandLine->text().trimmed();
         if (line.isEmpty()) return;
@@ -540,6 +545,22 @@ void SerialPanel::updateEnabled() {
     m_abort->setEnabled(busy);
     m_resumeFailed->setEnabled(connected && !busy && m_prepared.has_value() && m_resumeFrom > 0);
     m_commandLine->setEnabled(connected && !sending);
+    m_export->setEnabled(m_prepared.has_value());
+}
+
+QString SerialPanel::exportRapl3(const QString& path) {
+    if (!m_prepared) return m_prepareError;
+    const std::string scenario = m_scenario ? m_scenario->name : std::string("path");
+    const std::string text = rapl3Program(m_profile, *m_prepared, {scenario + " (studio)", m_profile.name});
+    return QString::fromStdString(io::saveBytes(QByteArray::fromStdString(text), path));
+}
+
+void SerialPanel::exportRapl3Dialog() {
+    const QString path = QFileDialog::getSaveFileName(
+        this, tr("Export RAPL-3 program"), QStringLiteral("path.r3"), tr("RAPL-3 programs (*.r3)"));
+    if (path.isEmpty()) return;
+    const QString err = exportRapl3(path);
+    if (!err.isEmpty()) QMessageBox::warning(this, tr("Export RAPL-3"), err);
 }
 
 void SerialPanel::saveTransferLog() {

@@ -74,6 +74,10 @@ public slots:
     void sendPath();
     /// After a failure: sends from the waypoint after the last acknowledged one (asks again).
     void resumePath();
+    /// Writes the prepared path as a RAPL-3 program; returns an error message or "".
+    QString exportRapl3(const QString& path);
+    /// Asks for a file name, then exportRapl3 (for a menu item).
+    void exportRapl3Dialog();
     /// Sends one typed command line (refused when it would break the profile's limits or speed cap).
     void sendManual(const QString& line);
 
@@ -143,6 +147,7 @@ private:
     QPushButton* m_resumeButton = nullptr;
     QPushButton* m_abort = nullptr;
     QPushButton* m_resumeFailed = nullptr;
+    QPushButton* m_export = nullptr;
     QProgressBar* m_progress = nullptr;
     QLabel* m_progressText = nullptr;
     QLabel* m_outcome = nullptr;
