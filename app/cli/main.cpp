@@ -1,5 +1,4 @@
-// hppm — the command-line planner. Exit codes: 0 success, 1 planning/verification failed, 2 bad input or
-// usage.
+// hppm — the command-line planner. Exit codes: 0 success, 1 planning/verification failed, 2 bad input or usage.
 
 #include <QCoreApplication>
 #include <array>
@@ -16,13 +15,11 @@ struct Command {
 
 // Add a subcommand here (and its file in app/CMakeLists.txt).
 const std::array kCommands{
-    Command{"plan", "plan SCENARIO            plan a path (file or built-in name) and verify it",
-            hppm::cli::cmdPlan},
+    Command{"plan", "plan SCENARIO            plan a path (file or built-in name) and verify it", hppm::cli::cmdPlan},
     Command{"verify", "verify SCENARIO PATH.csv  check a path with the exact verifier", hppm::cli::cmdVerify},
     Command{"list", "list                     list the built-in scenarios", hppm::cli::cmdList},
     Command{"cat", "cat NAME                 print a built-in scenario's JSON", hppm::cli::cmdCat},
-    Command{"sim", "sim [--link PATH]        serve a simulated CataLyst-5 on a pseudo-terminal",
-            hppm::cli::cmdSim},
+    Command{"sim", "sim [--link PATH]        serve a simulated CataLyst-5 on a pseudo-terminal", hppm::cli::cmdSim},
     Command{"send", "send SCENARIO --port DEV check a path and send it to the robot", hppm::cli::cmdSend},
     Command{"export", "export SCENARIO --rapl3 F write the path as a RAPL-3 program", hppm::cli::cmdExport},
 };
