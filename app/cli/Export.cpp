@@ -25,7 +25,12 @@ int cmdExport(const QStringList& args) {
                                    QStringLiteral("N"));
     const QCommandLineOption profile(QStringLiteral("profile"), QStringLiteral("robot profile JSON"),
                                      QStringLiteral("FILE"));
-    p.addOptions({rapl3, speed, profile});
+    const QCommandLineOption scenarioOpt(QStringLiteral("scenario"),
+                                         QStringLiteral("verify a path CSV against this scenario first"),
+                                         QStringLiteral("S"));
+    const QCommandLineOption unverified(QStringLiteral("unverified"),
+                                        QStringLiteral("accept a path CSV without a collision check"));
+    p.addOptions({scenarioOpt, unverified, rapl3, speed, profile});
     p.process(args);
     if (p.positionalArguments().size() != 1)
         return usageError(p, QStringLiteral("export takes one SCENARIO"));
@@ -38,7 +43,10 @@ int cmdExport(const QStringList& args) {
         pct = p.value(speed).toInt(&ok);
         if (!ok) return usageError(p, QStringLiteral("--speed: must be an integer"));
     }
-    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0]);
+    if (isPathCsv(p.positionalArguments()[0]) && !p.isSet(scenarioOpt) && !p.isSet(unverified)) {
+        return usageError(p, QStringLiteral("a path CSV needs --scenario S (to verify it) or --unverified"));
+    }
+    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0], p.value(scenarioOpt));
     if (!in.error.empty()) {
         std::fprintf(stderr, "hppm: %s\n", in.error.c_str());
         return in.planFailed ? kFailed : kBadInput;

@@ -6,16 +6,43 @@
 
 namespace hppm::cli {
 
-RobotPathInput loadRobotPath(const QString& arg) {
+bool isPathCsv(const QString& arg) {
+    return arg.endsWith(QLatin1String(".csv"), Qt::CaseInsensitive);
+}
+
+RobotPathInput loadRobotPath(const QString& arg, const QString& scenario) {
     RobotPathInput in;
-    if (arg.endsWith(QLatin1String(".csv"), Qt::CaseInsensitive)) {
-        const io::PathLoad l = io::loadPathCsv(arg);
+    if (isPathCsv(arg)) {
+        std::optional<Scenario> s;
+        if (!scenario.isEmpty()) {
+            const auto load = io::loadScenario(scenario);
+            if (!load.ok()) {
+                in.error = load.error;
+                return in;
+            }
+            s = *load.scenario;
+        }
+        const io::PathLoad l = io::loadPathCsv(arg, s ? &s->arm : nullptr);
         if (!l.ok()) {
             in.error = l.error;
             return in;
         }
         in.rows = l.table.rows;
         in.source = "path file " + arg.toStdString();
+        if (s) {
+            VerifyOptions vo;
+            vo.margin = s->planner.safetyMargin;
+            const VerifyResult v = verifyPath(s->arm, s->obstacles, in.rows, &s->start, &s->goal, vo);
+            if (!v.ok) {
+                in.error = arg.toStdString() + " does not verify against " + scenario.toStdString() + ": " +
+                           v.reason;
+                in.planFailed = true;
+                return in;
+            }
+            in.source += ", verified against " + s->name;
+        } else {
+            in.source += ", NOT verified for collisions";
+        }
         return in;
     }
     const auto load = io::loadScenario(arg);

@@ -16,7 +16,11 @@ struct RobotPathInput {
     bool planFailed = false;
 };
 
-/// PATH.csv is read as it is; anything else is a scenario (file or built-in), planned with hppm::plan.
-RobotPathInput loadRobotPath(const QString& arg);
+/// PATH.csv is read and, when `scenario` is given, certified against it with the exact verifier (a path that
+/// fails is refused); anything else is a scenario (file or built-in), planned with hppm::plan.
+RobotPathInput loadRobotPath(const QString& arg, const QString& scenario = {});
+
+/// True when `arg` names a path CSV rather than a scenario.
+bool isPathCsv(const QString& arg);
 
 }  // namespace hppm::cli

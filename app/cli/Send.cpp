@@ -43,7 +43,12 @@ int cmdSend(const QStringList& args) {
                                   QStringLiteral("N"));
     const QCommandLineOption dry(QStringLiteral("dry-run"),
                                  QStringLiteral("check and print the summary; send nothing"));
-    p.addOptions({port, speed, profile, from, approach, log, baud, dry});
+    const QCommandLineOption scenarioOpt(QStringLiteral("scenario"),
+                                         QStringLiteral("verify a path CSV against this scenario first"),
+                                         QStringLiteral("S"));
+    const QCommandLineOption unverified(QStringLiteral("unverified"),
+                                        QStringLiteral("accept a path CSV without a collision check"));
+    p.addOptions({scenarioOpt, unverified, port, speed, profile, from, approach, log, baud, dry});
     p.process(args);
     if (p.positionalArguments().size() != 1)
         return usageError(p, QStringLiteral("send takes one SCENARIO or PATH.csv"));
@@ -65,7 +70,10 @@ int cmdSend(const QStringList& args) {
             return usageError(p, QStringLiteral("--baud: must be 9600, 19200, 38400, 57600 or 115200"));
         }
     }
-    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0]);
+    if (isPathCsv(p.positionalArguments()[0]) && !p.isSet(scenarioOpt) && !p.isSet(unverified)) {
+        return usageError(p, QStringLiteral("a path CSV needs --scenario S (to verify it) or --unverified"));
+    }
+    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0], p.value(scenarioOpt));
     if (!in.error.empty()) {
         std::fprintf(stderr, "hppm: %s\n", in.error.c_str());
         return in.planFailed ? kFailed : kBadInput;

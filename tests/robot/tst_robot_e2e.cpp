@@ -182,6 +182,31 @@ private slots:
         QVERIFY(q.readAllStandardError().contains("speed cap"));
     }
 
+    void pathCsv_isVerifiedAgainstItsScenario_beforeSending() {
+        const QString csv = m_dir.filePath("c1.csv");
+        QProcess pl;
+        pl.start(QStringLiteral(HPPM_CLI), {"plan", "case1", "--out", csv, "--quiet"});
+        QVERIFY(pl.waitForFinished(60000));
+        QCOMPARE(pl.exitCode(), 0);
+        QCOMPARE(send({csv, "--dry-run"}).code, 2);  // neither --scenario nor --unverified
+        const Run ok = send({csv, "--dry-run", "--scenario", "case1"});
+        QCOMPARE(ok.code, 0);
+        QVERIFY(ok.out.contains("verified against Case study 1") && ok.out.contains("147 waypoints"));
+        // The same path without its last rows does not reach the goal: refused.
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QList<QByteArray> lines = f.readAll().split('\n');
+        f.close();
+        const QString cut = m_dir.filePath("cut.csv");
+        QFile g(cut);
+        QVERIFY(g.open(QIODevice::WriteOnly));
+        g.write(lines.mid(0, 60).join('\n'));
+        g.close();
+        const Run bad = send({cut, "--port", "/dev/null", "--scenario", "case1"});
+        QCOMPARE(bad.code, 1);
+        QVERIFY2(bad.out.contains("does not verify"), qPrintable(bad.out));
+    }
+
     void notAtStart_withoutApproach_sendsNoMove() {
         Sim sim;
         startSim(sim, "start", {});
