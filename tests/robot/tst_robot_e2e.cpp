@@ -130,6 +130,15 @@ private slots:
         QVERIFY2(r.out.contains("Servo error on axis 2 (simulated fault)"), qPrintable(r.out));
         QCOMPARE(lastAcked(r.out), 8);  // the 10th motion command is waypoint 9
         QCOMPARE(maLines(sim.log), m_expected.mid(0, 9));
+        // Power failure after 5 motion commands: the 6th (waypoint 5) raises the controller's exception.
+        Sim off;
+        startSim(off, "power", {"--power-off-after", "5"});
+        const Run p = send({"case1", "--port", off.link, "--approach"});
+        stopSim(off);
+        QCOMPARE(p.code, 1);
+        QVERIFY2(p.out.contains("Arm power is OFF"), qPrintable(p.out));
+        QCOMPARE(lastAcked(p.out), 4);
+        QCOMPARE(maLines(off.log), m_expected.mid(0, 5));
     }
 
     void garbage_doesNotDesync() {
