@@ -5,9 +5,10 @@ add_executable(hppm
   cli/Verify.cpp
   cli/ListCat.cpp
   cli/CSpace.cpp
+  cli/Sim.cpp cli/Send.cpp cli/Export.cpp cli/RobotPath.cpp cli/RobotPath.h
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hppm PRIVATE hppm::io hppm_warnings)
+target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm_warnings)
 
 # The desktop studio (only with the GUI).
 if(HPPM_BUILD_GUI)

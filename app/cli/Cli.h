@@ -32,6 +32,9 @@ int cmdPlan(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdList(const QStringList& args);
 int cmdCat(const QStringList& args);
+int cmdSim(const QStringList& args);
+int cmdSend(const QStringList& args);
+int cmdExport(const QStringList& args);
 int cmdCSpace(const QStringList& args);
 
 /// The application object for a command line: a QApplication (offscreen without a display) for cspace.

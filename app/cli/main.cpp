@@ -21,6 +21,9 @@ const std::array kCommands{
     Command{"cat", "cat NAME                 print a built-in scenario's JSON", hppm::cli::cmdCat},
     Command{"cspace", "cspace SCENARIO --plane|--joints i,j  draw a C-space slice (PNG, CSV, --bench)",
             hppm::cli::cmdCSpace},
+    Command{"sim", "sim [--link PATH]        serve a simulated CataLyst-5 on a pseudo-terminal", hppm::cli::cmdSim},
+    Command{"send", "send SCENARIO --port DEV check a path and send it to the robot", hppm::cli::cmdSend},
+    Command{"export", "export SCENARIO --rapl3 F write the path as a RAPL-3 program", hppm::cli::cmdExport},
 };
 
 void printUsage(FILE* to) {

@@ -6,6 +6,7 @@
 #include <QtTest>
 
 #include "CSpaceView.h"
+#include "SerialPanel.h"
 #include "StudioPanels.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -42,6 +43,15 @@ private slots:
         QCOMPARE(w.document()->undoStack()->count(), before + 1);
         w.document()->undoStack()->undo();
         QCOMPARE(static_cast<int>(w.document()->scenario().via.size()), 0);
+
+        // Teach from the robot panel: one undoable edit of the goal pose.
+        QVERIFY(p.robot);
+        const int n = w.document()->undoStack()->index();
+        emit p.robot->teachRequested(mid, true);
+        QVERIFY((w.document()->scenario().goal - mid).norm() == 0);
+        QCOMPARE(w.document()->undoStack()->index(), n + 1);
+        w.document()->undoStack()->undo();
+        QVERIFY((w.document()->scenario().goal - s.goal).norm() == 0);
     }
 };
 

@@ -1,8 +1,11 @@
 #include "StudioPanels.h"
 
 #include <QDockWidget>
+#include <QMenu>
+#include <QMenuBar>
 
 #include "CSpaceView.h"
+#include "SerialPanel.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
@@ -40,6 +43,26 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         s.via.push_back(pose);
         doc->edit(s, QObject::tr("Add via pose from C-space"));
     });
+
+    // The robot panel: it always sends the path of the scenario on screen.
+    p.robot = new SerialPanel(&w);
+    p.robot->setObjectName(QStringLiteral("robotDock"));
+    w.addPanel(p.robot, Qt::BottomDockWidgetArea);
+    SerialPanel* rp = p.robot;
+    QObject::connect(w.planController(), &PlanController::planFinished, rp,
+                     [doc, rp](const hppm::PlanResult& r, quint64) { rp->setPlan(doc->scenario(), r); });
+    QObject::connect(rp, &SerialPanel::teachRequested, doc, [doc](const hppm::Vec& pose, bool asGoal) {
+        if (pose.size() == doc->scenario().dof()) doc->setPose(asGoal ? PoseKind::Goal : PoseKind::Start, pose);
+    });
+    for (QAction* a : w.menuBar()->actions()) {
+        if (!a->menu() || a->text() != QObject::tr("&File")) continue;
+        for (QAction* b : a->menu()->actions()) {
+            if (b->menu() && b->text() == QObject::tr("&Export")) {
+                QObject::connect(b->menu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered, rp,
+                                 &SerialPanel::exportRapl3Dialog);
+            }
+        }
+    }
     return p;
 }
 

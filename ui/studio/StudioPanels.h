@@ -6,14 +6,17 @@ namespace hppm::ui {
 
 class MainWindow;
 class CSpaceView;
+class SerialPanel;
 
 struct StudioPanels {
     CSpaceView* cspace = nullptr;
+    SerialPanel* robot = nullptr;
 };
 
-/// Adds the C-space dock (and the robot dock when built) to `w` and connects them:
-/// document changes and plan results flow into the docks; hovering a C-space cell shows that pose as a ghost
-/// in the workspace; clicking a free cell adds it as a via pose before the goal (one undoable edit).
+/// Adds the C-space dock and the robot (serial) dock to `w` and connects them: document changes and plan
+/// results flow into the docks; hovering a C-space cell shows that pose as a ghost in the workspace;
+/// clicking a free cell adds it as a via pose before the goal; the robot panel's Teach sets the start or
+/// goal pose. Each edit is one undoable step. File > Export gets a "RAPL-3 program" item.
 StudioPanels attachStudioPanels(MainWindow& w);
 
 }  // namespace hppm::ui
