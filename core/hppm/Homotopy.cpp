@@ -40,8 +40,9 @@ Mat defaultAux(const Vec& start, const Vec& goal) {
     return A;
 }
 
-Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<int>& pointsPerLink,
-                   double margin, const Mat& aux, const Vec& start, const Vec& goal)
+Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
+                   const std::vector<int>& pointsPerLink, double margin, const Mat& aux, const Vec& start,
+                   const Vec& goal)
     : m_arm(arm), m_v(arm.size()), m_points(pointsPerLink), m_aux(aux), m_start(start), m_goal(goal) {
     m_obs.reserve(obstacles.size());
     for (const auto& o : obstacles) m_obs.push_back(ImplicitObstacle::from(o, margin));
@@ -50,6 +51,7 @@ Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles, const
     const auto nv = static_cast<size_t>(m_v);
     for (auto* buf : {&m_cos, &m_sin, &m_bx, &m_by, &m_gx, &m_gy, &m_hx, &m_hy}) buf->assign(nv, 0.0);
     m_gradScratch = Vec::Zero(m_v);
+    m_wScratch = Vec::Zero(m_v);
 
     m_a0 = -(m_aux * m_goal);  // l_k(goal) = 0: a0_k = -sum_j a_kj goal_j (Algorithm 2 overwrites instead)
     m_Q = field(m_goal);
@@ -148,7 +150,9 @@ double Homotopy::evalField(const Eigen::Ref<const Vec>& w, Eigen::Ref<Vec>* grad
     return W;
 }
 
-double Homotopy::field(const Eigen::Ref<const Vec>& w) const { return evalField<false>(w, nullptr); }
+double Homotopy::field(const Eigen::Ref<const Vec>& w) const {
+    return evalField<false>(w, nullptr);
+}
 
 double Homotopy::fieldGrad(const Eigen::Ref<const Vec>& w, Eigen::Ref<Vec> grad) const {
     return evalField<true>(w, &grad);
@@ -182,8 +186,18 @@ void Homotopy::HJ(const Vec& x, Vec& out, Mat& J) const {
 }
 
 double Homotopy::g(double s, double lambda) const {
-    const Vec w = m_plane.point(s, lambda);
-    return m_plane.c * s + field(w) - m_Q - (1.0 - lambda) * (m_Wstart - m_Q);
+    m_wScratch = m_plane.goal + (1.0 - lambda) * m_plane.toStart + s * m_plane.d;
+    return m_plane.c * s + field(m_wScratch) - m_Q - (1.0 - lambda) * (m_Wstart - m_Q);
+}
+
+double Homotopy::gGrad(double s, double lambda, double& dgds, double& dgdlambda) const {
+    m_wScratch = m_plane.goal + (1.0 - lambda) * m_plane.toStart + s * m_plane.d;
+    Eigen::Ref<Vec> grad(m_gradScratch);
+    const double W = evalField<true>(m_wScratch, &grad);
+    // dw/ds = d, dw/dlambda = -(start - goal).
+    dgds = m_plane.c + m_gradScratch.dot(m_plane.d);
+    dgdlambda = -m_gradScratch.dot(m_plane.toStart) + (m_Wstart - m_Q);
+    return m_plane.c * s + W - m_Q - (1.0 - lambda) * (m_Wstart - m_Q);
 }
 
 void Homotopy::implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double>& values) const {

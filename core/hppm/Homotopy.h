@@ -60,6 +60,11 @@ public:
     /// The scalar whose zero set in the plane is the homotopy curve:
     /// g(s, lambda) = c s + W(w(s, lambda)) - Q - (1 - lambda) (W(start) - Q).
     double g(double s, double lambda) const;
+    /// g(s, lambda) and its partial derivatives dg/ds, dg/dlambda in one pass over the singular points.
+    /// Allocates nothing (internal scratch).
+    double gGrad(double s, double lambda, double& dgds, double& dgdlambda) const;
+    /// W(start) (the field at the segment's start pose).
+    double Wstart() const { return m_Wstart; }
     /// The implicit function of every (singular point, obstacle) pair, points in link order, k = 1..n.
     /// Used by the step guard (a sign change between two configurations means a pole was crossed).
     void implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double>& values) const;
@@ -82,6 +87,7 @@ private:
     HomotopyPlane m_plane;
     // Scratch for the field evaluation (sized once; mutable so that evaluation stays const).
     mutable Vec m_gradScratch;
+    mutable Vec m_wScratch;  // the plane point of g / gGrad
     mutable std::vector<double> m_cos, m_sin, m_bx, m_by, m_gx, m_gy, m_hx, m_hy;
 };
 

@@ -16,6 +16,7 @@ TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o) {
     t.stepGuard = o.stepGuard.value_or(s.stepGuard);
     t.firstCrossing = o.firstCrossing.value_or(s.firstCrossing);
     t.maxCrossings = s.maxCrossings;
+    t.plane = o.planeTracker.value_or(s.planeTracker);
     return t;
 }
 
@@ -42,9 +43,13 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     const TrackOptions topt = trackOptions(s.planner, o);
     const int nseg = static_cast<int>(wp.size()) - 1;
     res.status = Status::ReachedGoal;
+    const auto tTrack = std::chrono::steady_clock::now();
+    std::vector<double> flat;  // one buffer for every segment's points (stride v + 1)
+    const auto stride = static_cast<size_t>(v) + 1;
     for (int k = 0; k < nseg; ++k) {
         const Homotopy h = segmentHomotopy(s, k);
-        TrackResult tr = track(h, topt, stop, progress, k);
+        TrackResult tr = trackFlat(h, topt, flat, stop, progress, k);
+        const size_t npts = flat.size() / stride;
         SegmentResult seg;
         seg.status = tr.status;
         seg.reason = tr.reason;
@@ -53,9 +58,12 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
         seg.plane = h.plane();
         seg.firstRow = static_cast<int>(res.path.size());
         // Join: the first row of a later segment repeats the previous segment's last row; drop it.
-        for (size_t i = (k > 0 && !res.path.empty()) ? 1 : 0; i < tr.points.size(); ++i) {
-            res.path.push_back(tr.points[i].head(v));
-            res.lambda.push_back(tr.points[i][v]);
+        res.path.reserve(res.path.size() + npts);
+        res.lambda.reserve(res.lambda.size() + npts);
+        res.segment.reserve(res.segment.size() + npts);
+        for (size_t i = (k > 0 && !res.path.empty()) ? 1 : 0; i < npts; ++i) {
+            res.path.emplace_back(Eigen::Map<const Vec>(flat.data() + i * stride, v));
+            res.lambda.push_back(flat[i * stride + static_cast<size_t>(v)]);
             res.segment.push_back(k);
         }
         res.totals.steps += tr.stats.steps;
@@ -75,11 +83,14 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
             break;
         }
     }
+    const auto tVerify = std::chrono::steady_clock::now();
+    res.trackSeconds = std::chrono::duration<double>(tVerify - tTrack).count();
     VerifyOptions vo;
     vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = std::max(0.1, 2.0 * topt.maxRadius);
     if (!topt.adaptive) vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
     res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
+    res.verifySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tVerify).count();
     if (res.status == Status::ReachedGoal) {
         if (!res.verify.ok) {
             res.status = Status::Unsafe;

@@ -31,6 +31,8 @@ struct PlanResult {
     TrackStats totals;
     int crossings = 0;
     double seconds = 0;           // wall time of the run
+    double trackSeconds = 0;      // wall time of the tracking (all segments, joining included), s
+    double verifySeconds = 0;     // wall time of the exact verification, s
     std::size_t pathBytes = 0;    // memory of the output path
     bool ok() const { return status == Status::ReachedGoal; }
 };
@@ -43,6 +45,7 @@ struct PlanOverrides {
     std::optional<bool> stepGuard;
     std::optional<double> radius;
     std::optional<int> maxSteps;
+    std::optional<bool> planeTracker;  // PlannerSettings::planeTracker
 };
 
 /// Tracking options the scenario's settings imply.

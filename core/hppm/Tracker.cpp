@@ -9,128 +9,396 @@ namespace hppm {
 
 const char* statusName(Status s) {
     switch (s) {
-        case Status::ReachedGoal: return "reached_goal";
-        case Status::OtherRoot: return "other_root";
-        case Status::ReturnedBelowZero: return "returned_below_zero";
-        case Status::Diverged: return "diverged";
-        case Status::CorrectorFailed: return "corrector_failed";
-        case Status::MaxSteps: return "max_steps";
-        case Status::Cancelled: return "cancelled";
-        case Status::Unsafe: return "unsafe";
-        case Status::InvalidInput: return "invalid_input";
+        case Status::ReachedGoal:
+            return "reached_goal";
+        case Status::OtherRoot:
+            return "other_root";
+        case Status::ReturnedBelowZero:
+            return "returned_below_zero";
+        case Status::Diverged:
+            return "diverged";
+        case Status::CorrectorFailed:
+            return "corrector_failed";
+        case Status::MaxSteps:
+            return "max_steps";
+        case Status::Cancelled:
+            return "cancelled";
+        case Status::Unsafe:
+            return "unsafe";
+        case Status::InvalidInput:
+            return "invalid_input";
     }
     return "unknown";
 }
 
 namespace {
 
-// Scratch space for one tracking run, sized once (v = number of angles, n = v + 1 unknowns).
-struct Workspace {
-    explicit Workspace(int v)
-        : Hv(v), F(v + 1), Fn(v + 1), dx(v + 1), y(v + 1), By(v + 1), x(v + 1), J(v, v + 1), Jf(v + 1, v + 1),
-          B(v + 1, v + 1), lu(v + 1), rhs(v + 1), fv(v), Jr(v, v), gradW(v), luv(v) {}
-    Vec Hv, F, Fn, dx, y, By, x;
-    Mat J, Jf, B;
-    Eigen::PartialPivLU<Mat> lu;
-    Vec rhs;
-    Vec fv;
-    Mat Jr;
-    Vec gradW;
-    Eigen::PartialPivLU<Mat> luv;
-    std::vector<double> guardPrev, guardNew, guardMid;
-};
-
-bool allFinite(const Vec& v) { return v.allFinite(); }
-
-// Residual of [H; S] at ws.x into ws.F.
-void residual(const Homotopy& h, const Vec& x, const Vec& center, double r, Workspace& ws, Vec& F,
-              TrackStats& st) {
-    const int v = h.dim();
-    h.H(x, ws.Hv);
-    ++st.hEvaluations;
-    F.head(v) = ws.Hv;
-    F[v] = (x - center).squaredNorm() - r * r;
-}
-
-// Full Jacobian of [H; S] at x into ws.Jf (and residual into ws.F).
-void jacobian(const Homotopy& h, const Vec& x, const Vec& center, double r, Workspace& ws, TrackStats& st) {
-    const int v = h.dim();
-    h.HJ(x, ws.Hv, ws.J);
-    ++st.hEvaluations;
-    ++st.jacobianEvaluations;
-    ws.F.head(v) = ws.Hv;
-    ws.F[v] = (x - center).squaredNorm() - r * r;
-    ws.Jf.topRows(v) = ws.J;
-    ws.Jf.row(v) = 2.0 * (x - center).transpose();
-}
-
-bool newtonCorrect(const Homotopy& h, const Vec& center, double r, Workspace& ws, const TrackOptions& o,
-                   TrackStats& st, int& iters) {
-    for (iters = 1; iters <= o.maxCorrectorIterations; ++iters) {
-        jacobian(h, ws.x, center, r, ws, st);
-        if (!allFinite(ws.F)) return false;
-        ws.lu.compute(ws.Jf);
-        ws.rhs = -ws.F;
-        ws.dx.noalias() = ws.lu.solve(ws.rhs);
-        if (!allFinite(ws.dx)) return false;
-        ws.x += ws.dx;
-        if (ws.dx.lpNorm<Eigen::Infinity>() < o.tolerance) return true;
-        if (ws.dx.lpNorm<Eigen::Infinity>() > 10 * r + 1.0) return false;  // wildly off: let the caller shrink
-    }
-    return false;
-}
-
-bool broydenCorrect(const Homotopy& h, const Vec& center, double r, Workspace& ws, const TrackOptions& o,
-                    TrackStats& st, int& iters) {
-    // Initial Jacobian: analytic at the predictor; then Broyden's ("good") rank-one updates of its inverse.
-    jacobian(h, ws.x, center, r, ws, st);
-    if (!allFinite(ws.F)) return false;
-    ws.lu.compute(ws.Jf);
-    ws.B = ws.lu.inverse();
-    if (!ws.B.allFinite()) return false;
-    for (iters = 1; iters <= o.maxCorrectorIterations; ++iters) {
-        ws.dx.noalias() = -(ws.B * ws.F);
-        if (!allFinite(ws.dx)) return false;
-        ws.x += ws.dx;
-        const double stepNorm = ws.dx.lpNorm<Eigen::Infinity>();
-        if (stepNorm > 10 * r + 1.0) return false;
-        residual(h, ws.x, center, r, ws, ws.Fn, st);
-        if (!allFinite(ws.Fn)) return false;
-        if (stepNorm < o.tolerance) return true;
-        ws.y = ws.Fn - ws.F;
-        ws.By.noalias() = ws.B * ws.y;
-        const double denom = ws.dx.dot(ws.By);
-        if (std::abs(denom) < 1e-300) return false;
-        ws.rhs = (ws.dx - ws.By) / denom;
-        ws.B.noalias() += ws.rhs * (ws.dx.transpose() * ws.B);
-        ws.F = ws.Fn;
-    }
-    return false;
-}
-
-// Unit tangent of H(x) = 0 at x (null vector of the v x (v+1) Jacobian), oriented along `orient`.
-Vec tangentAt(const Homotopy& h, const Vec& x, const Vec& orient, Workspace& ws, TrackStats& st) {
-    const int v = h.dim();
-    h.HJ(x, ws.Hv, ws.J);
-    ++st.hEvaluations;
-    ++st.jacobianEvaluations;
-    Mat A(v + 1, v + 1);
-    A.topRows(v) = ws.J;
-    A.row(v) = orient.transpose();
-    Vec b = Vec::Zero(v + 1);
-    b[v] = 1.0;
-    Vec t = A.partialPivLu().solve(b);
-    if (!t.allFinite() || t.norm() == 0) return orient.normalized();
-    t.normalize();
-    if (t.dot(orient) < 0) t = -t;
-    return t;
-}
-
 bool guardCrossed(const std::vector<double>& a, const std::vector<double>& b) {
     for (size_t i = 0; i < a.size(); ++i) {
         if ((a[i] > 0) != (b[i] > 0)) return true;
     }
     return false;
+}
+
+// The full system [H; S] in x = (w, lambda), v + 1 unknowns. All scratch is sized once in the constructor so
+// that a step allocates nothing.
+class FullSystem {
+public:
+    FullSystem(const Homotopy& h, const TrackOptions& o)
+        : m_h(h),
+          m_o(o),
+          m_v(h.dim()),
+          Hv(m_v),
+          F(m_v + 1),
+          Fn(m_v + 1),
+          dx(m_v + 1),
+          y(m_v + 1),
+          By(m_v + 1),
+          rhs(m_v + 1),
+          rowT(m_v + 1),
+          b(m_v + 1),
+          J(m_v, m_v + 1),
+          Jf(m_v + 1, m_v + 1),
+          B(m_v + 1, m_v + 1),
+          I(Mat::Identity(m_v + 1, m_v + 1)), lu(m_v + 1) {}
+
+    int n() const { return m_v + 1; }
+    void startPoint(Vec& p) const {
+        p.head(m_v) = m_h.start();
+        p[m_v] = 0.0;
+    }
+    // The orientation at the start: lambda increasing.
+    void initialOrient(Vec& dir) const { dir = Vec::Unit(m_v + 1, m_v); }
+    void toFull(const Vec& p, Vec& x) const { x = p; }
+    double dot(const Vec& a, const Vec& b2) const { return a.dot(b2); }
+    double lambdaOf(const Vec& p) const { return p[m_v]; }
+
+    // Unit tangent at p (null vector of the v x (v+1) Jacobian), oriented along `orient`.
+    void tangent(const Vec& p, const Vec& orient, Vec& t, TrackStats& st) {
+        m_h.HJ(p, Hv, J);
+        ++st.hEvaluations;
+        ++st.jacobianEvaluations;
+        Jf.topRows(m_v) = J;
+        Jf.row(m_v) = orient.transpose();
+        b.setZero();
+        b[m_v] = 1.0;
+        lu.compute(Jf);
+        t.noalias() = lu.solve(b);
+        const double nt = t.norm();
+        if (!t.allFinite() || nt == 0) {
+            t = orient / orient.norm();
+            return;
+        }
+        t /= nt;
+        if (t.dot(orient) < 0) t = -t;
+    }
+
+    bool correct(const Vec& center, double r, Vec& x, int& iters, TrackStats& st) {
+        return m_o.corrector == Corrector::Newton ? newton(center, r, x, iters, st)
+                                                  : broyden(center, r, x, iters, st);
+    }
+
+private:
+    void residual(const Vec& x, const Vec& center, double r, Vec& out, TrackStats& st) {
+        m_h.H(x, Hv);
+        ++st.hEvaluations;
+        out.head(m_v) = Hv;
+        out[m_v] = (x - center).squaredNorm() - r * r;
+    }
+    void jacobian(const Vec& x, const Vec& center, double r, TrackStats& st) {
+        m_h.HJ(x, Hv, J);
+        ++st.hEvaluations;
+        ++st.jacobianEvaluations;
+        F.head(m_v) = Hv;
+        F[m_v] = (x - center).squaredNorm() - r * r;
+        Jf.topRows(m_v) = J;
+        Jf.row(m_v) = 2.0 * (x - center).transpose();
+    }
+    bool newton(const Vec& center, double r, Vec& x, int& iters, TrackStats& st) {
+        for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
+            jacobian(x, center, r, st);
+            if (!F.allFinite()) return false;
+            lu.compute(Jf);
+            rhs = -F;
+            dx.noalias() = lu.solve(rhs);
+            if (!dx.allFinite()) return false;
+            x += dx;
+            const double stepNorm = dx.lpNorm<Eigen::Infinity>();
+            if (stepNorm < m_o.tolerance) return true;
+            if (stepNorm > 10 * r + 1.0) return false;  // wildly off: let the caller shrink
+        }
+        return false;
+    }
+    bool broyden(const Vec& center, double r, Vec& x, int& iters, TrackStats& st) {
+        // Initial Jacobian: analytic at the predictor; then Broyden's ("good") rank-one updates of its
+        // inverse.
+        jacobian(x, center, r, st);
+        if (!F.allFinite()) return false;
+        lu.compute(Jf);
+        B.noalias() = lu.solve(I);  // the inverse, solved against a stored identity: no temporaries
+        if (!B.allFinite()) return false;
+        for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
+            dx.noalias() = B * F;
+            dx = -dx;
+            if (!dx.allFinite()) return false;
+            x += dx;
+            const double stepNorm = dx.lpNorm<Eigen::Infinity>();
+            if (stepNorm > 10 * r + 1.0) return false;
+            residual(x, center, r, Fn, st);
+            if (!Fn.allFinite()) return false;
+            if (stepNorm < m_o.tolerance) return true;
+            y = Fn - F;
+            By.noalias() = B * y;
+            const double denom = dx.dot(By);
+            if (std::abs(denom) < 1e-300) return false;
+            rhs = (dx - By) / denom;
+            rowT.noalias() = B.transpose() * dx;  // (dx^T B)^T, kept in scratch: no temporary
+            B.noalias() += rhs * rowT.transpose();
+            F = Fn;
+        }
+        return false;
+    }
+
+    const Homotopy& m_h;
+    const TrackOptions& m_o;
+    int m_v;
+    Vec Hv, F, Fn, dx, y, By, rhs, rowT, b;
+    Mat J, Jf, B, I;
+    Eigen::PartialPivLU<Mat> lu;
+};
+
+// The plane system: p = (s, lambda), x(p) = (goal + (1 - lambda)(start - goal) + s d, lambda) = x0 + M p with
+// M = [d, -(start - goal); 0, 1]. On the plane the first v - 1 rows of H vanish identically and the last is
+// g(s, lambda), so [g; S] with the sphere S measured in full space, |M (p - c)|^2 = r^2, i.e. with the metric
+// G = M^T M, has the same solutions as [H; S]. 2 x 2 Newton; one W + gradient pass per iteration.
+class PlaneSystem {
+public:
+    PlaneSystem(const Homotopy& h, const TrackOptions& o) : m_h(h), m_o(o), m_v(h.dim()), m_pl(h.plane()) {
+        m_g00 = m_pl.d.squaredNorm();
+        m_g01 = -m_pl.d.dot(m_pl.toStart);
+        m_g11 = m_pl.toStart.squaredNorm() + 1.0;
+    }
+
+    int n() const { return 2; }
+    void startPoint(Vec& p) const {
+        p[0] = m_pl.sOf(m_h.start(), 0.0);
+        p[1] = 0.0;
+    }
+    // The full tracker's start orientation e_lambda, as the p-vector o with o^T G q = q_lambda: o = G^-1 e_2.
+    void initialOrient(Vec& dir) const {
+        const double det = m_g00 * m_g11 - m_g01 * m_g01;
+        dir[0] = -m_g01 / det;
+        dir[1] = m_g00 / det;
+    }
+    void toFull(const Vec& p, Vec& x) const {
+        x.head(m_v) = m_pl.goal + (1.0 - p[1]) * m_pl.toStart + p[0] * m_pl.d;
+        x[m_v] = p[1];
+    }
+    double dot(const Vec& a, const Vec& b) const {
+        return a[0] * (m_g00 * b[0] + m_g01 * b[1]) + a[1] * (m_g01 * b[0] + m_g11 * b[1]);
+    }
+    double lambdaOf(const Vec& p) const { return p[1]; }
+
+    void tangent(const Vec& p, const Vec& orient, Vec& t, TrackStats& st) {
+        double gs = 0, gl = 0;
+        m_h.gGrad(p[0], p[1], gs, gl);
+        ++st.hEvaluations;
+        ++st.jacobianEvaluations;
+        t[0] = gl;
+        t[1] = -gs;
+        const double nt = std::sqrt(dot(t, t));
+        if (!std::isfinite(nt) || nt == 0) {
+            t = orient / std::sqrt(dot(orient, orient));
+            return;
+        }
+        t /= nt;
+        if (dot(t, orient) < 0) t = -t;
+    }
+
+    bool correct(const Vec& center, double r, Vec& p, int& iters, TrackStats& st) {
+        for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
+            double gs = 0, gl = 0;
+            const double g = m_h.gGrad(p[0], p[1], gs, gl);
+            ++st.hEvaluations;
+            ++st.jacobianEvaluations;
+            const double e0 = p[0] - center[0], e1 = p[1] - center[1];
+            const double Ge0 = m_g00 * e0 + m_g01 * e1, Ge1 = m_g01 * e0 + m_g11 * e1;
+            const double S = e0 * Ge0 + e1 * Ge1 - r * r;
+            if (!std::isfinite(g) || !std::isfinite(gs) || !std::isfinite(gl)) return false;
+            // [gs gl; 2Ge0 2Ge1] dp = -[g; S]
+            const double a = gs, b = gl, c = 2 * Ge0, d = 2 * Ge1;
+            const double det = a * d - b * c;
+            const double d0 = -(d * g - b * S) / det, d1 = -(-c * g + a * S) / det;
+            if (!std::isfinite(d0) || !std::isfinite(d1)) return false;
+            p[0] += d0;
+            p[1] += d1;
+            // Step size in full space (inf-norm of M dp), the full tracker's convergence measure.
+            double stepNorm = std::abs(d1);
+            for (int i = 0; i < m_v; ++i) {
+                stepNorm = std::max(stepNorm, std::abs(m_pl.d[i] * d0 - m_pl.toStart[i] * d1));
+            }
+            if (stepNorm < m_o.tolerance) return true;
+            if (stepNorm > 10 * r + 1.0) return false;
+        }
+        return false;
+    }
+
+private:
+    const Homotopy& m_h;
+    const TrackOptions& m_o;
+    int m_v;
+    const HomotopyPlane& m_pl;
+    double m_g00 = 1, m_g01 = 0, m_g11 = 1;
+};
+
+// The tracking loop, shared by both systems. State vectors live in the system's coordinates; the output,
+// the guard, the divergence test and the crossing solve use full (w, lambda) points.
+template <class Sys>
+TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::vector<double>& flat,
+                     const StopFn& stop, const ProgressFn& progress, int segment) {
+    TrackResult res;
+    const int v = h.dim();
+    const int n = sys.n();
+    const auto stride = static_cast<size_t>(v) + 1;
+    TrackStats& st = res.stats;
+    st.minRadiusUsed = o.radius;
+    st.maxRadiusUsed = o.radius;
+
+    Vec center(n), dir(n), predDir(n), x(n), xNew(n);
+    Vec xcFull(v + 1), xFull(v + 1), wMid(v);
+    std::vector<double> guardPrev, guardNew, guardMid;
+
+    flat.clear();
+    if (flat.capacity() < stride * 256) flat.reserve(stride * 256);
+    auto push = [&](const Vec& xf) { flat.insert(flat.end(), xf.data(), xf.data() + stride); };
+    auto pointCount = [&] { return static_cast<int>(flat.size() / stride); };
+
+    sys.startPoint(center);
+    sys.toFull(center, xcFull);
+    xcFull.head(v) = h.start();  // exactly the start pose (the plane map reproduces it only to rounding)
+    push(xcFull);
+
+    auto finish = [&](Status s, std::string why) {
+        res.status = s;
+        res.reason = std::move(why);
+        if (progress) progress({segment, st.steps, flat.back(), static_cast<int>(res.crossings.size())});
+        return res;
+    };
+
+    if (o.stepGuard) {
+        h.implicitValues(h.start(), guardPrev);
+        guardNew.resize(guardPrev.size());
+        guardMid.resize(guardPrev.size());
+    }
+    sys.initialOrient(dir);
+    double rCur = o.radius;
+
+    for (int step = 0;; ++step) {
+        if (step >= o.maxSteps) {
+            std::ostringstream why;
+            why << "step limit " << o.maxSteps << " reached at lambda = " << sys.lambdaOf(center);
+            return finish(Status::MaxSteps, why.str());
+        }
+        if (step % o.progressEvery == 0) {
+            if (stop && stop()) return finish(Status::Cancelled, "cancelled by the caller");
+            if (progress)
+                progress({segment, st.steps, sys.lambdaOf(center), static_cast<int>(res.crossings.size())});
+        }
+        // Predictor direction: the tangent for the first two spheres (Euler), then the chord (vector).
+        if (step < 2) {
+            sys.tangent(center, dir, predDir, st);
+        } else {
+            predDir = dir;
+        }
+
+        double r = o.adaptive ? rCur : o.radius;
+        bool accepted = false;
+        int iters = 0;
+        while (!accepted) {
+            if (r < o.minRadius) {
+                std::ostringstream why;
+                why << "no step possible at radius " << o.minRadius << " after " << st.steps
+                    << " spheres, lambda = " << sys.lambdaOf(center);
+                return finish(Status::CorrectorFailed, why.str());
+            }
+            x = center + r * predDir;
+            const bool ok = sys.correct(center, r, x, iters, st);
+            st.correctorIterations += iters;
+            xNew = x - center;
+            bool good = ok && sys.dot(xNew, dir) > 0;  // never reverse orientation
+            if (good && o.stepGuard) {
+                sys.toFull(x, xFull);
+                h.implicitValues(xFull.head(v), guardNew);
+                wMid = 0.5 * (xcFull.head(v) + xFull.head(v));
+                h.implicitValues(wMid, guardMid);
+                if (guardCrossed(guardPrev, guardNew) || guardCrossed(guardPrev, guardMid)) {
+                    good = false;
+                    ++st.guardRejections;
+                }
+            }
+            if (!good) {
+                ++st.rejected;
+                r *= 0.5;
+                continue;
+            }
+            accepted = true;
+        }
+        st.minRadiusUsed = std::min(st.minRadiusUsed, r);
+        st.maxRadiusUsed = std::max(st.maxRadiusUsed, r);
+        if (o.adaptive) rCur = iters <= 3 ? std::min(r * 1.5, o.maxRadius) : (iters > 8 ? r * 0.7 : r);
+
+        sys.toFull(x, xFull);
+        ++st.steps;
+        if (!xFull.allFinite() || xFull.lpNorm<Eigen::Infinity>() > o.divergenceBound) {
+            push(xFull);
+            std::ostringstream why;
+            why << "the curve left the bounded region after " << st.steps << " spheres";
+            return finish(Status::Diverged, why.str());
+        }
+
+        // lambda = 1 crossing (either direction): every crossing is a root of f; is it the goal?
+        const double l0 = xcFull[v], l1 = xFull[v];
+        if ((l0 < 1.0 && l1 >= 1.0) || (l0 > 1.0 && l1 <= 1.0)) {
+            const double tau = (1.0 - l0) / (l1 - l0);
+            Crossing c;
+            c.step = pointCount();
+            c.root = xcFull.head(v) + tau * (xFull.head(v) - xcFull.head(v));
+            c.converged = solveRoot(h, c.root);
+            c.goalDistance = (c.root - h.goal()).lpNorm<Eigen::Infinity>();
+            c.isGoal = c.converged && c.goalDistance < o.goalTolerance;
+            res.crossings.push_back(c);
+            if (c.isGoal) {
+                xFull.head(v) = h.goal();
+                xFull[v] = 1.0;
+                push(xFull);
+                std::ostringstream why;
+                why << "reached the goal at lambda = 1 crossing " << res.crossings.size() << " after "
+                    << st.steps << " spheres";
+                return finish(Status::ReachedGoal, why.str());
+            }
+            if (o.firstCrossing || static_cast<int>(res.crossings.size()) >= o.maxCrossings) {
+                xFull.head(v) = c.root;
+                xFull[v] = 1.0;
+                push(xFull);
+                std::ostringstream why;
+                why << "lambda = 1 crossing " << res.crossings.size() << " is another root of f, "
+                    << c.goalDistance << " rad from the goal"
+                    << (o.firstCrossing ? " (stopped at the first crossing)" : " (crossing limit)");
+                return finish(Status::OtherRoot, why.str());
+            }
+        }
+        push(xFull);
+        if (l1 < 0.0) {
+            std::ostringstream why;
+            why << "the branch returned below lambda = 0 after " << st.steps << " spheres and "
+                << res.crossings.size() << " lambda = 1 crossings";
+            return finish(Status::ReturnedBelowZero, why.str());
+        }
+        if (o.stepGuard) std::swap(guardPrev, guardNew);
+        dir = xNew / std::sqrt(sys.dot(xNew, xNew));
+        center = x;
+        xcFull = xFull;
+    }
 }
 
 }  // namespace
@@ -154,136 +422,26 @@ bool solveRoot(const Homotopy& h, Vec& w, int maxIterations, double tolerance) {
     return false;
 }
 
+TrackResult trackFlat(const Homotopy& h, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,
+                      const ProgressFn& progress, int segment) {
+    if (o.plane) {
+        PlaneSystem sys(h, o);
+        return runTrack(h, sys, o, flat, stop, progress, segment);
+    }
+    FullSystem sys(h, o);
+    return runTrack(h, sys, o, flat, stop, progress, segment);
+}
+
 TrackResult track(const Homotopy& h, const TrackOptions& o, const StopFn& stop, const ProgressFn& progress,
                   int segment) {
-    TrackResult res;
-    const int v = h.dim();
-    Workspace ws(v);
-    TrackStats& st = res.stats;
-    st.minRadiusUsed = o.radius;
-    st.maxRadiusUsed = o.radius;
-
-    Vec x0(v + 1);
-    x0.head(v) = h.start();
-    x0[v] = 0.0;
-    res.points.reserve(1024);
-    res.points.push_back(x0);
-
-    auto finish = [&](Status s, std::string why) {
-        res.status = s;
-        res.reason = std::move(why);
-        if (progress) progress({segment, st.steps, res.points.back()[v], static_cast<int>(res.crossings.size())});
-        return res;
-    };
-
-    if (o.stepGuard) h.implicitValues(h.start(), ws.guardPrev);
-
-    Vec dir = Vec::Unit(v + 1, v);  // orientation: leave the start with lambda increasing
-    Vec center = x0;
-    double rCur = o.radius;
-    Vec wMid(v);
-
-    for (int step = 0;; ++step) {
-        if (step >= o.maxSteps) {
-            std::ostringstream why;
-            why << "step limit " << o.maxSteps << " reached at lambda = " << center[v];
-            return finish(Status::MaxSteps, why.str());
-        }
-        if (step % o.progressEvery == 0) {
-            if (stop && stop()) return finish(Status::Cancelled, "cancelled by the caller");
-            if (progress) progress({segment, st.steps, center[v], static_cast<int>(res.crossings.size())});
-        }
-        // Predictor direction: the tangent for the first two spheres (Euler), then the chord (vector).
-        Vec predDir = step < 2 ? tangentAt(h, center, dir, ws, st) : dir;
-
-        double r = o.adaptive ? rCur : o.radius;
-        bool accepted = false;
-        int iters = 0;
-        while (!accepted) {
-            if (r < o.minRadius) {
-                std::ostringstream why;
-                why << "no step possible at radius " << o.minRadius << " after " << st.steps
-                    << " spheres, lambda = " << center[v];
-                return finish(Status::CorrectorFailed, why.str());
-            }
-            ws.x = center + r * predDir;
-            const bool ok = o.corrector == Corrector::Newton ? newtonCorrect(h, center, r, ws, o, st, iters)
-                                                             : broydenCorrect(h, center, r, ws, o, st, iters);
-            st.correctorIterations += iters;
-            bool good = ok && (ws.x - center).dot(dir) > 0;  // never reverse orientation
-            if (good && o.stepGuard) {
-                h.implicitValues(ws.x.head(v), ws.guardNew);
-                wMid = 0.5 * (center.head(v) + ws.x.head(v));
-                h.implicitValues(wMid, ws.guardMid);
-                if (guardCrossed(ws.guardPrev, ws.guardNew) || guardCrossed(ws.guardPrev, ws.guardMid)) {
-                    good = false;
-                    ++st.guardRejections;
-                }
-            }
-            if (!good) {
-                ++st.rejected;
-                r *= 0.5;
-                continue;
-            }
-            accepted = true;
-        }
-        st.minRadiusUsed = std::min(st.minRadiusUsed, r);
-        st.maxRadiusUsed = std::max(st.maxRadiusUsed, r);
-        if (o.adaptive) rCur = iters <= 3 ? std::min(r * 1.5, o.maxRadius) : (iters > 8 ? r * 0.7 : r);
-
-        const Vec xNew = ws.x;
-        ++st.steps;
-        if (!xNew.allFinite() || xNew.lpNorm<Eigen::Infinity>() > o.divergenceBound) {
-            res.points.push_back(xNew);
-            std::ostringstream why;
-            why << "the curve left the bounded region after " << st.steps << " spheres";
-            return finish(Status::Diverged, why.str());
-        }
-
-        // lambda = 1 crossing (either direction): every crossing is a root of f; is it the goal?
-        const double l0 = center[v], l1 = xNew[v];
-        if ((l0 < 1.0 && l1 >= 1.0) || (l0 > 1.0 && l1 <= 1.0)) {
-            const double tau = (1.0 - l0) / (l1 - l0);
-            Crossing c;
-            c.step = static_cast<int>(res.points.size());
-            c.root = center.head(v) + tau * (xNew.head(v) - center.head(v));
-            c.converged = solveRoot(h, c.root);
-            c.goalDistance = (c.root - h.goal()).lpNorm<Eigen::Infinity>();
-            c.isGoal = c.converged && c.goalDistance < o.goalTolerance;
-            res.crossings.push_back(c);
-            if (c.isGoal) {
-                Vec last(v + 1);
-                last.head(v) = h.goal();
-                last[v] = 1.0;
-                res.points.push_back(last);
-                std::ostringstream why;
-                why << "reached the goal at lambda = 1 crossing " << res.crossings.size() << " after "
-                    << st.steps << " spheres";
-                return finish(Status::ReachedGoal, why.str());
-            }
-            if (o.firstCrossing || static_cast<int>(res.crossings.size()) >= o.maxCrossings) {
-                Vec last(v + 1);
-                last.head(v) = c.root;
-                last[v] = 1.0;
-                res.points.push_back(last);
-                std::ostringstream why;
-                why << "lambda = 1 crossing " << res.crossings.size() << " is another root of f, "
-                    << c.goalDistance << " rad from the goal"
-                    << (o.firstCrossing ? " (stopped at the first crossing)" : " (crossing limit)");
-                return finish(Status::OtherRoot, why.str());
-            }
-        }
-        res.points.push_back(xNew);
-        if (l1 < 0.0) {
-            std::ostringstream why;
-            why << "the branch returned below lambda = 0 after " << st.steps << " spheres and "
-                << res.crossings.size() << " lambda = 1 crossings";
-            return finish(Status::ReturnedBelowZero, why.str());
-        }
-        if (o.stepGuard) std::swap(ws.guardPrev, ws.guardNew);
-        dir = (xNew - center).normalized();
-        center = xNew;
+    std::vector<double> flat;
+    TrackResult res = trackFlat(h, o, flat, stop, progress, segment);
+    const auto stride = static_cast<size_t>(h.dim()) + 1;
+    res.points.reserve(flat.size() / stride);
+    for (size_t i = 0; i < flat.size(); i += stride) {
+        res.points.emplace_back(Eigen::Map<const Vec>(flat.data() + i, static_cast<Eigen::Index>(stride)));
     }
+    return res;
 }
 
 }  // namespace hppm

@@ -36,10 +36,10 @@ struct TrackProgress {
 using ProgressFn = std::function<void(const TrackProgress&)>;
 
 struct TrackOptions {
-    double radius = 0.02;        // nominal sphere radius
-    double minRadius = 1e-6;     // below this a failing step is a corrector failure
-    double maxRadius = 0.2;      // adaptive radius upper bound
-    bool adaptive = false;       // grow on fast convergence, shrink on failure
+    double radius = 0.02;     // nominal sphere radius
+    double minRadius = 1e-6;  // below this a failing step is a corrector failure
+    double maxRadius = 0.2;   // adaptive radius upper bound
+    bool adaptive = false;    // grow on fast convergence, shrink on failure
     Corrector corrector = Corrector::Broyden;
     int maxSteps = 20000;
     bool stepGuard = true;
@@ -50,20 +50,24 @@ struct TrackOptions {
     int maxCorrectorIterations = 40;
     double divergenceBound = 1e3;  // |w|, |lambda| beyond this = diverged
     int progressEvery = 32;        // steps between progress callbacks and stop checks
+    /// Track the scalar g(s, lambda) = 0 in the homotopy plane (2 unknowns) instead of H = 0 in v + 1
+    /// unknowns. The spheres are measured in full (w, lambda) space, so the points are the same curve; Newton
+    /// corrector.
+    bool plane = false;
 };
 
 struct Crossing {
-    int step = 0;               // index of the point after the crossing
-    Vec root;                   // root of f found near the crossing (dim v)
-    double goalDistance = 0;    // inf-norm distance of root to the goal
+    int step = 0;             // index of the point after the crossing
+    Vec root;                 // root of f found near the crossing (dim v)
+    double goalDistance = 0;  // inf-norm distance of root to the goal
     bool isGoal = false;
-    bool converged = false;     // the root solve converged
+    bool converged = false;  // the root solve converged
 };
 
 struct TrackStats {
-    int steps = 0;               // accepted spheres
-    int rejected = 0;            // steps retried with a smaller radius (corrector failure or reversal)
-    int guardRejections = 0;     // steps rejected by the step guard
+    int steps = 0;            // accepted spheres
+    int rejected = 0;         // steps retried with a smaller radius (corrector failure or reversal)
+    int guardRejections = 0;  // steps rejected by the step guard
     std::int64_t correctorIterations = 0;
     std::int64_t hEvaluations = 0;
     std::int64_t jacobianEvaluations = 0;
@@ -85,6 +89,11 @@ struct TrackResult {
 /// compared with the goal.
 TrackResult track(const Homotopy& h, const TrackOptions& options, const StopFn& stop = {},
                   const ProgressFn& progress = {}, int segment = 0);
+
+/// track() with the points written row-major into `flat` (stride v + 1) instead of result.points: the loop
+/// allocates nothing per step beyond the amortised growth of `flat` (reuse one buffer across runs for none).
+TrackResult trackFlat(const Homotopy& h, const TrackOptions& options, std::vector<double>& flat,
+                      const StopFn& stop = {}, const ProgressFn& progress = {}, int segment = 0);
 
 /// Newton's method on f(w) = 0 from w0 (dim v). Returns true when converged; w holds the result.
 bool solveRoot(const Homotopy& h, Vec& w, int maxIterations = 50, double tolerance = 1e-12);
