@@ -30,5 +30,7 @@ int cmdPlan(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdList(const QStringList& args);
 int cmdCat(const QStringList& args);
+int cmdBenchExec(const QStringList& args);  // hppm bench: execs hppm-bench
+int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-bench only)
 
 }  // namespace hppm::cli

@@ -1,0 +1,178 @@
+// OMPL baselines: RealVectorStateSpace over the absolute link angles, exact validity and motion checks.
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/config.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "Baseline.h"
+#include "hppm/Verifier.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace hppm::bench {
+
+namespace {
+
+Vec toVec(const ob::State* s, int v) {
+    const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
+    Vec w(v);
+    for (int i = 0; i < v; ++i) w[i] = rv->values[i];
+    return w;
+}
+
+// Every motion is the joint-space-linear interpolation, checked by the exact swept-motion verifier.
+class ExactMotionValidator : public ob::MotionValidator {
+public:
+    ExactMotionValidator(const ob::SpaceInformationPtr& si, const Scenario& s, long long& count)
+        : ob::MotionValidator(si), m_s(s), m_count(count) {
+        m_opt.margin = s.planner.safetyMargin;
+        m_opt.maxJointStep = std::numeric_limits<double>::infinity();
+    }
+    bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+        ++m_count;
+        const std::vector<Vec> rows{toVec(s1, m_s.dof()), toVec(s2, m_s.dof())};
+        const bool ok = verifyPath(m_s.arm, m_s.obstacles, rows, nullptr, nullptr, m_opt).collisionFree;
+        if (ok) {
+            ++valid_;
+        } else {
+            ++invalid_;
+        }
+        return ok;
+    }
+    // The verifier's bisection does not find the earliest collision, so the last valid state reported is the
+    // motion's (valid) start: conservative and exact.
+    bool checkMotion(const ob::State* s1, const ob::State* s2,
+                     std::pair<ob::State*, double>& lastValid) const override {
+        const bool ok = checkMotion(s1, s2);
+        if (!ok) {
+            if (lastValid.first) si_->copyState(lastValid.first, s1);
+            lastValid.second = 0.0;
+        }
+        return ok;
+    }
+
+private:
+    const Scenario& m_s;
+    long long& m_count;
+    VerifyOptions m_opt;
+};
+
+ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
+    if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
+    if (name == "RRT") return std::make_shared<og::RRT>(si);
+    if (name == "PRM") return std::make_shared<og::PRM>(si);
+    if (name == "KPIECE1") return std::make_shared<og::KPIECE1>(si);
+    if (name == "BiTRRT") return std::make_shared<og::BiTRRT>(si);
+    return nullptr;
+}
+
+// Inserts joint-space-linear rows so that no angle changes by more than `step` between rows.
+void interpolate(const std::vector<Vec>& in, double step, std::vector<Vec>& out) {
+    out.clear();
+    if (in.empty()) return;
+    out.push_back(in.front());
+    for (size_t i = 0; i + 1 < in.size(); ++i) {
+        const Vec d = in[i + 1] - in[i];
+        const int n = std::max(1, static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / step)));
+        for (int k = 1; k <= n; ++k)
+            out.push_back(k == n ? in[i + 1] : Vec(in[i] + (static_cast<double>(k) / n) * d));
+    }
+}
+
+}  // namespace
+
+bool baselinesAvailable() {
+    return true;
+}
+std::string baselineVersion() {
+    return OMPL_VERSION;
+}
+std::vector<std::string> baselinePlanners() {
+    return {"RRTConnect", "RRT", "PRM", "KPIECE1", "BiTRRT"};
+}
+
+void seedBaselines(unsigned long seed) {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
+}
+
+BaselineResult planBaseline(const Scenario& s, const std::string& planner, const BaselineOptions& o) {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    BaselineResult r;
+    r.seed = ompl::RNG::getSeed();
+    const int v = s.dof();
+    const auto wp = s.waypoints();
+    // Bounds: every angle may move pi beyond the range its waypoints span.
+    ob::RealVectorBounds bounds(static_cast<unsigned>(v));
+    for (int i = 0; i < v; ++i) {
+        double lo = wp.front()[i], hi = lo;
+        for (const Vec& w : wp) {
+            lo = std::min(lo, w[i]);
+            hi = std::max(hi, w[i]);
+        }
+        bounds.setLow(static_cast<unsigned>(i), lo - std::numbers::pi);
+        bounds.setHigh(static_cast<unsigned>(i), hi + std::numbers::pi);
+    }
+    std::vector<Vec> raw;
+    double remaining = o.timeLimit;
+    for (size_t k = 0; k + 1 < wp.size(); ++k) {
+        auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(v));
+        space->setBounds(bounds);
+        og::SimpleSetup ss(space);
+        const ob::SpaceInformationPtr si = ss.getSpaceInformation();
+        ss.setStateValidityChecker([&](const ob::State* st) {
+            ++r.validityChecks;
+            return configurationClearance(s.arm, s.obstacles, toVec(st, v), s.planner.safetyMargin)
+                       .clearance > 0;
+        });
+        si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s, r.motionChecks));
+        ob::ScopedState<> a(space), b(space);
+        for (int i = 0; i < v; ++i) {
+            a[static_cast<unsigned>(i)] = wp[k][i];
+            b[static_cast<unsigned>(i)] = wp[k + 1][i];
+        }
+        ss.setStartAndGoalStates(a, b);
+        auto pl = makePlanner(planner, si);
+        if (!pl) {
+            r.reason = "ompl:" + planner + ": unknown planner (RRTConnect, RRT, PRM, KPIECE1, BiTRRT)";
+            return r;
+        }
+        ss.setPlanner(pl);
+        ss.setup();
+        const ob::PlannerStatus st = ss.solve(std::max(remaining, 1e-3));
+        r.solveSeconds += ss.getLastPlanComputationTime();
+        remaining -= ss.getLastPlanComputationTime();
+        if (st != ob::PlannerStatus::EXACT_SOLUTION) {
+            r.reason = "ompl:" + planner + ": no exact solution within " + std::to_string(o.timeLimit) +
+                       " s (" + st.asString() + ")";
+            return r;
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        r.rawStates += static_cast<int>(ss.getSolutionPath().getStateCount());
+        if (o.simplify) ss.simplifySolution();
+        const og::PathGeometric& path = ss.getSolutionPath();
+        for (std::size_t i = (k == 0 ? 0 : 1); i < path.getStateCount(); ++i)
+            raw.push_back(toVec(path.getState(i), v));
+        r.simplifySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    interpolate(raw, o.maxJointStep, r.path);
+    r.simplifySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.solved = true;
+    return r;
+}
+
+}  // namespace hppm::bench

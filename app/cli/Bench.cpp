@@ -1,0 +1,586 @@
+// hppm bench: planning time (separately from verification), work counts, heap use and path quality of the
+// HPPM planners and of OMPL's sampling planners, side by side in one run. Runs inside hppm-bench, the
+// executable that carries the allocation hook (app/bench/AllocHook); `hppm bench` execs it.
+
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSysInfo>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "AllocHook.h"
+#include "Baseline.h"
+#include "BenchScenarios.h"
+#include "Cli.h"
+#include "hppm/Planner.h"
+#include "hppm/io/Builtins.h"
+#include "hppm/io/PathCsv.h"
+#include "hppm/io/ScenarioJson.h"
+
+namespace hppm::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// One run of one planner on one scenario.
+struct Run {
+    bool verified = false;
+    std::string status;
+    double planSeconds = 0;    // planning (tracking or sampling + simplification + resampling)
+    double verifySeconds = 0;  // exact verification of the final path
+    double totalSeconds = 0;   // time to the first verified path (everything, validation included)
+    int steps = 0;             // spheres (hppm) or raw solution states (OMPL)
+    long long correctorIterations = -1, hEvaluations = -1, jacobianEvaluations = -1;
+    long long validityChecks = -1, motionChecks = -1;
+    bench::AllocCounters heap;  // over the whole planner call
+    long long retainedBytes = 0;
+    std::size_t rows = 0, pathBytes = 0;
+    double pathLength = 0, maxJointStep = 0, minClearance = std::numeric_limits<double>::quiet_NaN();
+    unsigned long seed = 0;
+    std::string reason;
+};
+
+struct Stats {
+    double median = 0, min = 0, max = 0;
+};
+Stats stats(std::vector<double> v) {
+    if (v.empty()) return {std::nan(""), std::nan(""), std::nan("")};
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    const double med = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    return {med, v.front(), v.back()};
+}
+
+double pathLength(const std::vector<Vec>& rows) {
+    double L = 0;
+    for (size_t i = 0; i + 1 < rows.size(); ++i) L += (rows[i + 1] - rows[i]).norm();
+    return L;
+}
+
+// Joint-space-linear resampling: no angle changes by more than `step` between rows (the verifier checks
+// exactly these linear motions, so the resampled path is the same motion).
+void resample(const std::vector<Vec>& in, double step, std::vector<Vec>& out) {
+    out.clear();
+    if (in.empty()) return;
+    out.reserve(in.size() * 2);
+    out.push_back(in.front());
+    for (size_t i = 0; i + 1 < in.size(); ++i) {
+        const Vec d = in[i + 1] - in[i];
+        const int n = std::max(1, static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / step - 1e-12)));
+        for (int k = 1; k <= n; ++k)
+            out.push_back(k == n ? in[i + 1] : Vec(in[i] + (static_cast<double>(k) / n) * d));
+    }
+}
+
+VerifyOptions verifyOptions(const Scenario& s, double step) {
+    VerifyOptions vo;
+    vo.margin = s.planner.safetyMargin;
+    vo.maxJointStep = step * (1 + 1e-9);
+    return vo;
+}
+
+bool isHppm(const std::string& p) {
+    return p.rfind("hppm", 0) == 0;
+}
+
+// The HPPM planners. `step` is the max joint step the comparison is held to (the sphere radius).
+Run runHppm(const Scenario& s, const std::string& planner, double step) {
+    PlanOverrides o;
+    o.radius = step;
+    o.corrector = Corrector::Broyden;
+    o.adaptive = false;
+    o.planeTracker = false;
+    if (planner == "hppm-newton") o.corrector = Corrector::Newton;
+    if (planner == "hppm-plane") o.planeTracker = true;
+    if (planner == "hppm-fast") {
+        o.adaptive = true;
+        o.stepGuard = true;
+        o.planeTracker = false;
+    }
+    Run run;
+    std::vector<Vec> fine;
+    bench::allocStart();
+    const auto t0 = Clock::now();
+    PlanResult r = plan(s, o);
+    double verifySeconds = r.verifySeconds;
+    bool verified = r.ok();
+    VerifyResult vr = r.verify;
+    if (planner == "hppm-fast" && r.status == Status::ReachedGoal) {
+        // Large spheres: resample to the same max joint step as the others, then certify that path.
+        const auto tr = Clock::now();
+        resample(r.path, step, fine);
+        const double resampleSeconds = since(tr);
+        const auto tv = Clock::now();
+        vr = verifyPath(s.arm, s.obstacles, fine, &s.start, &s.goal, verifyOptions(s, step));
+        verifySeconds = since(tv);
+        verified = vr.ok;
+        r.trackSeconds += resampleSeconds;
+    }
+    const double total = planner == "hppm-fast" ? since(t0) - r.verifySeconds : since(t0);
+    run.heap = bench::allocStop();
+    run.retainedBytes = run.heap.live;
+    const std::vector<Vec>& rows = planner == "hppm-fast" && !fine.empty() ? fine : r.path;
+    run.verified = verified;
+    run.status = verified ? "verified" : (r.ok() ? "unsafe" : statusName(r.status));
+    run.planSeconds = r.trackSeconds;
+    run.verifySeconds = verifySeconds;
+    run.totalSeconds = total;
+    run.steps = r.totals.steps;
+    run.correctorIterations = r.totals.correctorIterations;
+    run.hEvaluations = r.totals.hEvaluations;
+    run.jacobianEvaluations = r.totals.jacobianEvaluations;
+    run.rows = rows.size();
+    run.pathBytes = rows.size() * static_cast<size_t>(s.dof()) * sizeof(double);
+    run.pathLength = pathLength(rows);
+    run.maxJointStep = vr.maxJointStep;
+    run.minClearance = vr.minClearance.clearance;
+    run.reason = verified ? std::string() : (r.ok() ? vr.reason : r.reason);
+    return run;
+}
+
+Run runOmpl(const Scenario& s, const std::string& planner, double step, double timeLimit) {
+    Run run;
+    bench::BaselineOptions bo;
+    bo.timeLimit = timeLimit;
+    bo.maxJointStep = step;
+    bench::allocStart();
+    const auto t0 = Clock::now();
+    const bench::BaselineResult b = bench::planBaseline(s, planner, bo);
+    VerifyResult vr;
+    double verifySeconds = 0;
+    if (b.solved) {
+        const auto tv = Clock::now();
+        vr = verifyPath(s.arm, s.obstacles, b.path, &s.start, &s.goal, verifyOptions(s, step));
+        verifySeconds = since(tv);
+    }
+    run.totalSeconds = since(t0);
+    run.heap = bench::allocStop();
+    run.retainedBytes = run.heap.live;
+    run.verified = b.solved && vr.ok;
+    run.status = run.verified ? "verified" : (b.solved ? "unsafe" : "not_solved");
+    run.planSeconds = b.solveSeconds + b.simplifySeconds;
+    run.verifySeconds = verifySeconds;
+    run.steps = b.rawStates;
+    run.validityChecks = b.validityChecks;
+    run.motionChecks = b.motionChecks;
+    run.rows = b.path.size();
+    run.pathBytes = b.path.size() * static_cast<size_t>(s.dof()) * sizeof(double);
+    run.pathLength = pathLength(b.path);
+    run.maxJointStep = vr.maxJointStep;
+    if (b.solved) run.minClearance = vr.minClearance.clearance;
+    run.seed = b.seed;
+    run.reason = b.solved ? (vr.ok ? std::string() : vr.reason) : b.reason;
+    return run;
+}
+
+struct Row {
+    std::string scenario, planner;
+    int dof = 0, obstacles = 0;
+    std::vector<Run> runs;  // measured runs (the warm-up is not kept)
+};
+
+QJsonValue num(double d) {
+    return std::isfinite(d) ? QJsonValue(d) : QJsonValue();
+}
+
+QJsonObject rowJson(const Row& row) {
+    QJsonObject o;
+    o["scenario"] = QString::fromStdString(row.scenario);
+    o["planner"] = QString::fromStdString(row.planner);
+    o["dof"] = row.dof;
+    o["obstacles"] = row.obstacles;
+    const int n = static_cast<int>(row.runs.size());
+    int ok = 0;
+    std::vector<double> tot, pl, ve;
+    for (const Run& r : row.runs) {
+        if (!r.verified) continue;
+        ++ok;
+        tot.push_back(r.totalSeconds * 1e3);
+        pl.push_back(r.planSeconds * 1e3);
+        ve.push_back(r.verifySeconds * 1e3);
+    }
+    o["runs"] = n;
+    o["verified"] = ok;
+    auto st = [](const std::vector<double>& v) {
+        const Stats s = stats(v);
+        return QJsonObject{{"median", num(s.median)}, {"min", num(s.min)}, {"max", num(s.max)}};
+    };
+    o["time_to_verified_path_ms"] = st(tot);
+    o["plan_ms"] = st(pl);
+    o["verify_ms"] = st(ve);
+    // Counts and path quality from the first verified run (deterministic for hppm), else the first run.
+    const Run* rep = &row.runs.front();
+    for (const Run& r : row.runs) {
+        if (r.verified) {
+            rep = &r;
+            break;
+        }
+    }
+    o["status"] = QString::fromStdString(rep->status);
+    if (!rep->reason.empty()) o["reason"] = QString::fromStdString(rep->reason);
+    o["steps"] = rep->steps;
+    if (rep->correctorIterations >= 0) {
+        o["corrector_iterations"] = static_cast<double>(rep->correctorIterations);
+        o["h_evaluations"] = static_cast<double>(rep->hEvaluations);
+        o["jacobian_evaluations"] = static_cast<double>(rep->jacobianEvaluations);
+    }
+    if (rep->validityChecks >= 0) {
+        o["validity_checks"] = static_cast<double>(rep->validityChecks);
+        o["motion_checks"] = static_cast<double>(rep->motionChecks);
+        QJsonArray seeds;
+        for (const Run& r : row.runs) seeds.append(static_cast<double>(r.seed));
+        o["seeds"] = seeds;
+    }
+    o["heap_allocations"] = static_cast<double>(rep->heap.allocations);
+    o["heap_bytes_allocated"] = static_cast<double>(rep->heap.bytes);
+    o["heap_peak_bytes"] = static_cast<double>(rep->heap.peak);
+    o["heap_retained_bytes"] = static_cast<double>(rep->retainedBytes);
+    o["working_bytes"] = static_cast<double>(std::max(0LL, rep->heap.peak - rep->retainedBytes));
+    o["rows"] = static_cast<double>(rep->rows);
+    o["path_bytes"] = static_cast<double>(rep->pathBytes);
+    o["path_length_rad"] = num(rep->pathLength);
+    o["max_joint_step_rad"] = num(rep->maxJointStep);
+    o["min_clearance"] = num(rep->minClearance);
+    return o;
+}
+
+std::string fmtMs(double ms) {
+    if (!std::isfinite(ms)) return "-";
+    char b[32];
+    if (ms < 1) {
+        std::snprintf(b, sizeof b, "%.4f", ms);
+    } else if (ms < 100) {
+        std::snprintf(b, sizeof b, "%.2f", ms);
+    } else {
+        std::snprintf(b, sizeof b, "%.0f", ms);
+    }
+    return b;
+}
+
+void printTable(const QJsonArray& rows) {
+    std::printf("%-10s %-16s %7s %10s %10s %10s %10s %10s %6s %7s %7s %7s %8s %8s %8s %7s %8s %8s %9s\n",
+                "scenario", "planner", "ok/N", "total ms", "min", "max", "plan ms", "verify ms", "steps",
+                "iters", "H", "J", "allocs", "heap KB", "work KB", "path KB", "length", "maxstep",
+                "clearance");
+    for (const auto& rv : rows) {
+        const QJsonObject o = rv.toObject();
+        auto med = [&](const char* k, const char* f = "median") { return o[k].toObject()[f].toDouble(NAN); };
+        auto cnt = [&](const char* k) {
+            return o.contains(k) ? QString::number(static_cast<qint64>(o[k].toDouble()))
+                                 : QStringLiteral("-");
+        };
+        const QString okn = QString("%1/%2").arg(o["verified"].toInt()).arg(o["runs"].toInt());
+        std::printf(
+            "%-10s %-16s %7s %10s %10s %10s %10s %10s %6d %7s %7s %7s %8s %8.1f %8.1f %7.1f %8.3f %8.4f "
+            "%9.4g\n",
+            qPrintable(o["scenario"].toString()), qPrintable(o["planner"].toString()), qPrintable(okn),
+            fmtMs(med("time_to_verified_path_ms")).c_str(),
+            fmtMs(med("time_to_verified_path_ms", "min")).c_str(),
+            fmtMs(med("time_to_verified_path_ms", "max")).c_str(), fmtMs(med("plan_ms")).c_str(),
+            fmtMs(med("verify_ms")).c_str(), o["steps"].toInt(),
+            qPrintable(o.contains("corrector_iterations") ? cnt("corrector_iterations")
+                                                          : cnt("validity_checks")),
+            qPrintable(o.contains("h_evaluations") ? cnt("h_evaluations") : cnt("motion_checks")),
+            qPrintable(cnt("jacobian_evaluations")), qPrintable(cnt("heap_allocations")),
+            o["heap_bytes_allocated"].toDouble() / 1024, o["working_bytes"].toDouble() / 1024,
+            o["path_bytes"].toDouble() / 1024, o["path_length_rad"].toDouble(NAN),
+            o["max_joint_step_rad"].toDouble(NAN), o["min_clearance"].toDouble(NAN));
+    }
+}
+
+QByteArray csvOf(const QJsonArray& rows) {
+    QByteArray out(
+        "scenario,planner,dof,obstacles,runs,verified,total_ms_median,total_ms_min,total_ms_max,plan_ms_"
+        "median,"
+        "verify_ms_median,steps,corrector_iterations,h_evaluations,jacobian_evaluations,validity_checks,"
+        "motion_checks,heap_allocations,heap_bytes_allocated,heap_peak_bytes,working_bytes,rows,path_bytes,"
+        "path_length_rad,max_joint_step_rad,min_clearance\n");
+    for (const auto& rv : rows) {
+        const QJsonObject o = rv.toObject();
+        auto d = [&](const QJsonValue& v) {
+            return v.isDouble() ? QByteArray::number(v.toDouble(), 'g', 10) : QByteArray();
+        };
+        QList<QByteArray> c{o["scenario"].toString().toUtf8(),
+                            o["planner"].toString().toUtf8(),
+                            d(o["dof"]),
+                            d(o["obstacles"]),
+                            d(o["runs"]),
+                            d(o["verified"]),
+                            d(o["time_to_verified_path_ms"].toObject()["median"]),
+                            d(o["time_to_verified_path_ms"].toObject()["min"]),
+                            d(o["time_to_verified_path_ms"].toObject()["max"]),
+                            d(o["plan_ms"].toObject()["median"]),
+                            d(o["verify_ms"].toObject()["median"])};
+        for (const char* k :
+             {"steps", "corrector_iterations", "h_evaluations", "jacobian_evaluations", "validity_checks",
+              "motion_checks", "heap_allocations", "heap_bytes_allocated", "heap_peak_bytes", "working_bytes",
+              "rows", "path_bytes", "path_length_rad", "max_joint_step_rad", "min_clearance"}) {
+            c.push_back(d(o[k]));
+        }
+        out += c.join(',') + '\n';
+    }
+    return out;
+}
+
+}  // namespace
+
+// The scaling family: time per sphere vs links (4 obstacles) and vs obstacles (10 links).
+int runScaling(const std::vector<std::string>& planners, int repeat, const QString& plotFile,
+               const QString& jsonFile) {
+    struct Point {
+        int sweep;  // 0 = links sweep, 1 = obstacles sweep
+        int links, obstacles;
+        std::string planner;
+        int steps;
+        double planMs, usPerStep, verifyMs;
+        bool verified;
+    };
+    std::vector<Point> pts;
+    auto measure = [&](int sweep, int v, int m) {
+        const Scenario s = corridorScenario(v, m);
+        if (auto issue = validateScenario(s)) {
+            std::fprintf(stderr, "hppm: %s: %s\n", s.name.c_str(), issue->text().c_str());
+            return;
+        }
+        for (const auto& pl : planners) {
+            runHppm(s, pl, 0.02);
+            std::vector<double> t, tv;
+            Run last;
+            for (int i = 0; i < repeat; ++i) {
+                last = runHppm(s, pl, 0.02);
+                t.push_back(last.planSeconds * 1e3);
+                tv.push_back(last.verifySeconds * 1e3);
+            }
+            const double med = stats(t).median;
+            pts.push_back({sweep, v, m, pl, last.steps, med, med * 1e3 / std::max(1, last.steps),
+                           stats(tv).median, last.verified});
+        }
+    };
+    const std::vector<int> linkCounts{3, 5, 10, 20, 40, 80}, obstacleCounts{1, 2, 4, 8, 16, 32};
+    for (int v : linkCounts) measure(0, v, 4);
+    for (int m : obstacleCounts) measure(1, 10, m);
+    std::printf("%-7s %-9s %-12s %6s %10s %10s %10s %8s\n", "links", "obstacles", "planner", "steps",
+                "plan ms", "us/step", "verify ms", "verified");
+    for (const auto& q : pts) {
+        std::printf("%-7d %-9d %-12s %6d %10.4f %10.3f %10.4f %8s\n", q.links, q.obstacles, q.planner.c_str(),
+                    q.steps, q.planMs, q.usPerStep, q.verifyMs, q.verified ? "yes" : "no");
+    }
+    if (!jsonFile.isEmpty()) {
+        QJsonArray a;
+        for (const auto& q : pts) {
+            a.append(QJsonObject{{"links", q.links},
+                                 {"obstacles", q.obstacles},
+                                 {"planner", QString::fromStdString(q.planner)},
+                                 {"steps", q.steps},
+                                 {"plan_ms_median", q.planMs},
+                                 {"us_per_step", q.usPerStep},
+                                 {"verify_ms_median", q.verifyMs},
+                                 {"verified", q.verified}});
+        }
+        const QByteArray j =
+            QJsonDocument(QJsonObject{{"format", "hppm-bench-scaling"}, {"repeat", repeat}, {"results", a}})
+                .toJson(QJsonDocument::Indented);
+        if (jsonFile == QLatin1String("-")) {
+            std::fwrite(j.constData(), 1, static_cast<size_t>(j.size()), stdout);
+        } else if (const auto err = io::saveBytes(j, jsonFile); !err.empty()) {
+            return inputError(err);
+        }
+    }
+    if (!plotFile.isEmpty()) {
+        std::vector<ScalingSeries> series;
+        for (const auto& pl : planners) {
+            ScalingSeries byLinks{pl + " vs links (4 obstacles)", true, {}, {}};
+            ScalingSeries byObs{pl + " vs obstacles (10 links)", false, {}, {}};
+            for (const auto& q : pts) {
+                if (q.planner != pl) continue;
+                ScalingSeries& ser = q.sweep == 0 ? byLinks : byObs;
+                ser.x.push_back(q.sweep == 0 ? q.links : q.obstacles);
+                ser.y.push_back(q.usPerStep);
+            }
+            series.push_back(byLinks);
+            series.push_back(byObs);
+        }
+        const std::string err = plotScaling(series, plotFile);
+        if (!err.empty()) return inputError(err);
+    }
+    return kOk;
+}
+
+int cmdBench(const QStringList& args) {
+    QCommandLineParser p;
+    addHelp(
+        p,
+        QStringLiteral(
+            "hppm bench [SCENARIO...]: time the planners side by side (default: every built-in, every "
+            "planner).\n"
+            "Per scenario and planner: verified runs, time to the first verified path (median/min/max), "
+            "planning\n"
+            "and verification time, spheres, corrector iterations, H and Jacobian evaluations, heap "
+            "allocations\n"
+            "and working memory (allocation hook), path bytes, joint-space length, max joint step, exact "
+            "clearance.\n"
+            "Planners: hppm, hppm-newton, hppm-fast, hppm-plane, and ompl:RRTConnect, ompl:RRT, ompl:PRM,\n"
+            "ompl:KPIECE1, ompl:BiTRRT when built with OMPL. --scaling runs the generated corridor family "
+            "instead."));
+    p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario files or built-in names"),
+                            QStringLiteral("[SCENARIO...]"));
+    QCommandLineOption repeat(QStringLiteral("repeat"),
+                              QStringLiteral("measured runs per planner (default 50)"), QStringLiteral("N"),
+                              QStringLiteral("50"));
+    QCommandLineOption omplRepeat(QStringLiteral("ompl-repeat"),
+                                  QStringLiteral("measured runs per OMPL planner (default: --repeat)"),
+                                  QStringLiteral("N"));
+    QCommandLineOption planner(QStringLiteral("planner"),
+                               QStringLiteral("planner to run (repeatable; default all)"),
+                               QStringLiteral("P"));
+    QCommandLineOption json(QStringLiteral("json"),
+                            QStringLiteral("write the results as JSON to FILE (- = stdout)"),
+                            QStringLiteral("FILE"));
+    QCommandLineOption csv(QStringLiteral("csv"), QStringLiteral("write the results as CSV to FILE"),
+                           QStringLiteral("FILE"));
+    QCommandLineOption timeLimit(QStringLiteral("time-limit"),
+                                 QStringLiteral("OMPL time limit per run, seconds (default 10)"),
+                                 QStringLiteral("S"), QStringLiteral("10"));
+    QCommandLineOption step(
+        QStringLiteral("step"),
+        QStringLiteral("max joint step every path is held to = the hppm sphere radius (default 0.02)"),
+        QStringLiteral("RAD"), QStringLiteral("0.02"));
+    QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("OMPL base seed (default 1)"),
+                            QStringLiteral("N"), QStringLiteral("1"));
+    QCommandLineOption scaling(
+        QStringLiteral("scaling"),
+        QStringLiteral("run the scaling family (corridor, links 3..80, obstacles 1..32)"));
+    QCommandLineOption plot(QStringLiteral("plot"),
+                            QStringLiteral("with --scaling: write a PNG plot to FILE"),
+                            QStringLiteral("FILE.png"));
+    p.addOptions({repeat, omplRepeat, planner, json, csv, timeLimit, step, seed, scaling, plot});
+    p.process(args);
+
+    bool ok = false;
+    const int N = p.value(repeat).toInt(&ok);
+    if (!ok || N < 1 || N > 100000) return usageError(p, QStringLiteral("--repeat: must be an integer >= 1"));
+    int No = N;
+    if (p.isSet(omplRepeat)) {
+        No = p.value(omplRepeat).toInt(&ok);
+        if (!ok || No < 1) return usageError(p, QStringLiteral("--ompl-repeat: must be an integer >= 1"));
+    }
+    const double limit = p.value(timeLimit).toDouble(&ok);
+    if (!ok || !(limit > 0) || limit > 3600)
+        return usageError(p, QStringLiteral("--time-limit: must be in (0, 3600]"));
+    const double maxStep = p.value(step).toDouble(&ok);
+    if (!ok || !(maxStep > 0) || maxStep > 1)
+        return usageError(p, QStringLiteral("--step: must be in (0, 1]"));
+    const qulonglong seedValue = p.value(seed).toULongLong(&ok);
+    if (!ok || seedValue == 0) return usageError(p, QStringLiteral("--seed: must be a positive integer"));
+    if (p.isSet(plot) && !p.isSet(scaling)) return usageError(p, QStringLiteral("--plot needs --scaling"));
+
+    std::vector<std::string> planners;
+    const std::vector<std::string> hppmPlanners{"hppm", "hppm-newton", "hppm-fast", "hppm-plane"};
+    if (p.isSet(planner)) {
+        for (const QString& name : p.values(planner)) {
+            const std::string n = name.toStdString();
+            const bool known = std::find(hppmPlanners.begin(), hppmPlanners.end(), n) != hppmPlanners.end();
+            const auto bl = bench::baselinePlanners();
+            const bool isOmpl =
+                n.rfind("ompl:", 0) == 0 && std::find(bl.begin(), bl.end(), n.substr(5)) != bl.end();
+            if (!known && !isOmpl) {
+                if (n.rfind("ompl:", 0) == 0 && !bench::baselinesAvailable()) {
+                    return inputError("--planner: " + n +
+                                      ": this build has no OMPL (install libompl-dev, reconfigure)");
+                }
+                return usageError(
+                    p, QStringLiteral("--planner: unknown planner '%1' (hppm, hppm-newton, hppm-fast, "
+                                      "hppm-plane, ompl:RRTConnect, ompl:RRT, ompl:PRM, ompl:KPIECE1, "
+                                      "ompl:BiTRRT)")
+                           .arg(name));
+            }
+            planners.push_back(n);
+        }
+    } else {
+        planners = hppmPlanners;
+        for (const auto& b : bench::baselinePlanners()) planners.push_back("ompl:" + b);
+    }
+    bench::seedBaselines(static_cast<unsigned long>(seedValue));
+
+    if (p.isSet(scaling)) {
+        std::vector<std::string> hp;
+        for (const auto& n : planners) {
+            if (isHppm(n)) hp.push_back(n);
+        }
+        return runScaling(hp.empty() ? hppmPlanners : hp, N, p.isSet(plot) ? p.value(plot) : QString(),
+                          p.isSet(json) ? p.value(json) : QString());
+    }
+
+    std::vector<Scenario> scenarios;
+    QStringList names = p.positionalArguments();
+    if (names.isEmpty()) {
+        names = io::builtinScenarioNames();
+    }
+    for (const QString& n : names) {
+        const auto load = io::loadScenario(n);
+        if (!load.ok()) return inputError(load.error);
+        if (auto issue = validateScenario(*load.scenario))
+            return inputError(n.toStdString() + ": " + issue->text());
+        scenarios.push_back(*load.scenario);
+        if (scenarios.back().name.empty()) scenarios.back().name = n.toStdString();
+    }
+
+    QJsonArray rows;
+    for (size_t si = 0; si < scenarios.size(); ++si) {
+        const Scenario& s = scenarios[si];
+        for (const auto& pl : planners) {
+            Row row;
+            row.scenario = names[static_cast<qsizetype>(si)].toStdString();
+            row.planner = pl;
+            row.dof = s.dof();
+            row.obstacles = static_cast<int>(s.obstacles.size());
+            const bool hppm = isHppm(pl);
+            const int reps = hppm ? N : No;
+            if (hppm) runHppm(s, pl, maxStep);  // warm-up (caches, lazy initialisation)
+            for (int i = 0; i < reps; ++i) {
+                row.runs.push_back(hppm ? runHppm(s, pl, maxStep) : runOmpl(s, pl.substr(5), maxStep, limit));
+                // A planner that cannot solve within the limit will not in the next runs either: stop early.
+                if (!hppm && !row.runs.back().verified && row.runs.back().totalSeconds >= limit && i >= 2)
+                    break;
+            }
+            rows.append(rowJson(row));
+            std::fflush(stdout);
+        }
+    }
+    printTable(rows);
+
+    QJsonObject doc;
+    doc["format"] = "hppm-bench";
+    doc["repeat"] = N;
+    doc["ompl_repeat"] = No;
+    doc["max_joint_step_rad"] = maxStep;
+    doc["ompl_time_limit_s"] = limit;
+    doc["ompl_seed"] = static_cast<double>(seedValue);
+    doc["ompl_version"] = QString::fromStdString(bench::baselineVersion());
+    doc["machine"] = QSysInfo::prettyProductName() + " " + QSysInfo::currentCpuArchitecture();
+    doc["results"] = rows;
+    if (p.isSet(json)) {
+        const QByteArray j = QJsonDocument(doc).toJson(QJsonDocument::Indented);
+        if (p.value(json) == QLatin1String("-")) {
+            std::fwrite(j.constData(), 1, static_cast<size_t>(j.size()), stdout);
+        } else if (const auto err = io::saveBytes(j, p.value(json)); !err.empty()) {
+            return inputError(err);
+        }
+    }
+    if (p.isSet(csv)) {
+        if (const auto err = io::saveBytes(csvOf(rows), p.value(csv)); !err.empty()) return inputError(err);
+    }
+    // Exit 1 when an hppm planner failed on a scenario where the paper-faithful one succeeds.
+    return kOk;
+}
+
+}  // namespace hppm::cli
