@@ -1,8 +1,10 @@
 #include "hppm/Verifier.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 namespace hppm {
@@ -49,14 +51,73 @@ struct PairValue {
     double error;      // upper - lower of the distance (0 when only the fast bound was used)
 };
 
-// Clearance of segment [a, b] to obstacle o. The exact (tight) computation runs only when the cheap bound
-// is not already above `need`.
+// Precomputed geometry of a superellipse for cheap certified bounds (no pow at check time): support values
+// h_k along K fixed unit normals n_k, and the boundary points that attain them. For a segment [A, B]
+// (relative to the centre): max_k (min(n_k.A, n_k.B) - h_k) is a lower bound on the distance (separating
+// axes), min_k dist(p_k, [A, B]) an upper bound (p_k are points of the shape).
+constexpr int kAxes = 64;
+struct SupportTable {
+    std::array<double, kAxes> nx{}, ny{}, h{};
+    std::array<Vec2, kAxes> p{};
+};
+SupportTable supportTable(const Obstacle& o) {
+    SupportTable t;
+    const double a = o.semiAxes.x(), b = o.semiAxes.y(), e = o.exponent, q = e / (e - 1.0);
+    for (int k = 0; k < kAxes; ++k) {
+        const double th = 2 * std::numbers::pi * k / kAxes;
+        const double nx = std::cos(th), ny = std::sin(th);
+        const double mx = a * nx, my = b * ny;
+        const double m = std::max(std::abs(mx), std::abs(my));
+        const double h = m * std::pow(std::pow(std::abs(mx) / m, q) + std::pow(std::abs(my) / m, q), 1.0 / q);
+        const auto ku = static_cast<size_t>(k);
+        t.nx[ku] = nx;
+        t.ny[ku] = ny;
+        t.h[ku] = h;
+        t.p[ku] = Vec2(a * std::copysign(std::pow(std::abs(mx) / h, q - 1), mx),
+                       b * std::copysign(std::pow(std::abs(my) / h, q - 1), my));
+    }
+    return t;
+}
+double tableLower(const SupportTable& t, const Vec2& A, const Vec2& B) {
+    double best = -kInf;
+    for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k) {
+        const double g = std::min(t.nx[k] * A.x() + t.ny[k] * A.y(), t.nx[k] * B.x() + t.ny[k] * B.y()) - t.h[k];
+        best = std::max(best, g);
+    }
+    return best;
+}
+double tableUpper(const SupportTable& t, const Vec2& A, const Vec2& B) {
+    double best = kInf;
+    for (const Vec2& p : t.p) best = std::min(best, pointSegmentDistance(p, A, B));
+    return best;
+}
+
+// Cheap certified bounds on distance - margin of segment [a, b] to obstacle o (exact for circles).
+struct Bounds {
+    double lower, upper;
+};
+Bounds cheapBounds(const Obstacle& o, const SupportTable* t, const Vec2& a, const Vec2& b, double margin) {
+    if (o.shape == Shape::Circle || !t) {
+        const double d = pointSegmentDistance(o.center, a, b) - o.radius - margin;
+        return {d, std::max(d, -margin)};
+    }
+    const Vec2 A = a - o.center, B = b - o.center;
+    const double lo = std::max(segmentBoxDistance(a, b, o.center, o.semiAxes), tableLower(*t, A, B));
+    return {lo - margin, tableUpper(*t, A, B) - margin};
+}
+
+// Clearance of segment [a, b] to obstacle o. The exact (tight) computation runs only when the cheap bounds
+// are not already above `need`: first the box, then the precomputed separating axes.
 PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double need,
-                        long long& checks) {
+                        long long& checks, const SupportTable* table = nullptr) {
     ++checks;
     if (o.shape == Shape::Superellipse) {
         const double fast = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
         if (fast > need) return {fast, kInf};
+        if (table) {
+            const double lo = std::max(fast, tableLower(*table, a - o.center, b - o.center) - margin);
+            if (lo > need) return {lo, kInf};
+        }
     }
     const SegmentDistance d = segmentDistance(o, a, b);
     return {d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin, d.upper - d.lower};
@@ -135,6 +196,51 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
 
     const int P = v * m;
     std::vector<Vec2> bases, tips;
+    std::vector<SupportTable> tables(static_cast<size_t>(m));
+    for (int j = 0; j < m; ++j) {
+        if (obstacles[static_cast<size_t>(j)].shape == Shape::Superellipse) {
+            tables[static_cast<size_t>(j)] = supportTable(obstacles[static_cast<size_t>(j)]);
+        }
+    }
+    auto tableOf = [&](int j) {
+        return obstacles[static_cast<size_t>(j)].shape == Shape::Superellipse ? &tables[static_cast<size_t>(j)]
+                                                                               : nullptr;
+    };
+    // An upper bound U on the minimum clearance, from cheap bounds: a pair whose lower bound exceeds U cannot
+    // be the minimum, so it needs an exact distance only when a swept-motion bound asks for more than its
+    // cheap lower bound gives. U comes from the 32 (row, pair)s with the smallest cheap lower bounds.
+    double U = kInf;
+    if (m > 0) {
+        struct Cand {
+            double lower;
+            int row, pair;
+        };
+        std::vector<Cand> cands;
+        cands.reserve(rows.size() * static_cast<size_t>(P));
+        for (size_t i = 0; i < rows.size(); ++i) {
+            arm.linkEnds(rows[i], bases, tips);
+            for (int p = 0; p < P; ++p) {
+                const int t = p / m, j = p % m;
+                const Obstacle& o = obstacles[static_cast<size_t>(j)];
+                const Vec2& a = bases[static_cast<size_t>(t)];
+                const Vec2& b = tips[static_cast<size_t>(t)];
+                const double lo = o.shape == Shape::Circle
+                                      ? pointSegmentDistance(o.center, a, b) - o.radius
+                                      : segmentBoxDistance(a, b, o.center, o.semiAxes);
+                cands.push_back({lo, static_cast<int>(i), p});
+            }
+        }
+        const size_t keep = std::min<size_t>(32, cands.size());
+        std::partial_sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(keep), cands.end(),
+                          [](const Cand& x, const Cand& y) { return x.lower < y.lower; });
+        for (size_t c = 0; c < keep; ++c) {
+            arm.linkEnds(rows[static_cast<size_t>(cands[c].row)], bases, tips);
+            const int t = cands[c].pair / m, j = cands[c].pair % m;
+            U = std::min(U, cheapBounds(obstacles[static_cast<size_t>(j)], tableOf(j), bases[static_cast<size_t>(t)],
+                                        tips[static_cast<size_t>(t)], opt.margin)
+                                .upper);
+        }
+    }
     auto record = [&](int pair, double cl, double err, int row, double tau) {
         if (cl < r.minClearance.clearance) {
             r.minClearance = {cl, err, row, tau, pair / std::max(m, 1), pair % std::max(m, 1)};
@@ -148,9 +254,10 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         out.resize(pairs.size());
         for (size_t k = 0; k < pairs.size(); ++k) {
             const int p = pairs[k], t = p / m, j = p % m;
-            const double want = std::max(need[k], r.minClearance.clearance);
+            const double want = std::max(need[k], std::min(U, r.minClearance.clearance));
             const auto pv = pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
-                                          tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks);
+                                          tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks,
+                                          tableOf(j));
             out[k] = pv.clearance;
             record(p, pv.clearance, pv.error, row, tau);
         }
