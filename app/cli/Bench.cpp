@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <map>
 
@@ -30,6 +31,12 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+// Process CPU time: on a shared machine wall time includes preemption by other processes; CPU time does not.
+double cpuNow() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // One run of one planner on one scenario.
 struct Run {
@@ -38,6 +45,7 @@ struct Run {
     double planSeconds = 0;    // planning (tracking or sampling + simplification + resampling)
     double verifySeconds = 0;  // exact verification of the final path
     double totalSeconds = 0;   // time to the first verified path (everything, validation included)
+    double cpuSeconds = 0;     // process CPU time of the same span
     int steps = 0;             // spheres (hppm) or raw solution states (OMPL)
     long long correctorIterations = -1, hEvaluations = -1, jacobianEvaluations = -1;
     long long validityChecks = -1, motionChecks = -1;
@@ -109,6 +117,7 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     Run run;
     std::vector<Vec> fine;
     bench::allocStart();
+    const double c0 = cpuNow();
     const auto t0 = Clock::now();
     PlanResult r = plan(s, o);
     double verifySeconds = r.verifySeconds;
@@ -126,6 +135,7 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
         r.trackSeconds += resampleSeconds;
     }
     const double total = planner == "hppm-fast" ? since(t0) - r.verifySeconds : since(t0);
+    run.cpuSeconds = cpuNow() - c0 - (planner == "hppm-fast" ? r.verifySeconds : 0.0);
     run.heap = bench::allocStop();
     run.retainedBytes = run.heap.live;
     const std::vector<Vec>& rows = planner == "hppm-fast" && !fine.empty() ? fine : r.path;
@@ -153,6 +163,7 @@ Run runOmpl(const Scenario& s, const std::string& planner, double step, double t
     bo.timeLimit = timeLimit;
     bo.maxJointStep = step;
     bench::allocStart();
+    const double c0 = cpuNow();
     const auto t0 = Clock::now();
     const bench::BaselineResult b = bench::planBaseline(s, planner, bo);
     VerifyResult vr;
@@ -163,6 +174,7 @@ Run runOmpl(const Scenario& s, const std::string& planner, double step, double t
         verifySeconds = since(tv);
     }
     run.totalSeconds = since(t0);
+    run.cpuSeconds = cpuNow() - c0;
     run.heap = bench::allocStop();
     run.retainedBytes = run.heap.live;
     run.verified = b.solved && vr.ok;
@@ -200,11 +212,12 @@ QJsonObject rowJson(const Row& row) {
     o["obstacles"] = row.obstacles;
     const int n = static_cast<int>(row.runs.size());
     int ok = 0;
-    std::vector<double> tot, pl, ve;
+    std::vector<double> tot, pl, ve, cpu;
     for (const Run& r : row.runs) {
         if (!r.verified) continue;
         ++ok;
         tot.push_back(r.totalSeconds * 1e3);
+        cpu.push_back(r.cpuSeconds * 1e3);
         pl.push_back(r.planSeconds * 1e3);
         ve.push_back(r.verifySeconds * 1e3);
     }
@@ -215,6 +228,7 @@ QJsonObject rowJson(const Row& row) {
         return QJsonObject{{"median", num(s.median)}, {"min", num(s.min)}, {"max", num(s.max)}};
     };
     o["time_to_verified_path_ms"] = st(tot);
+    o["cpu_ms"] = st(cpu);
     o["plan_ms"] = st(pl);
     o["verify_ms"] = st(ve);
     // Counts and path quality from the first verified run (deterministic for hppm), else the first run.
@@ -267,9 +281,11 @@ std::string fmtMs(double ms) {
 }
 
 void printTable(const QJsonArray& rows) {
-    std::printf("%-10s %-16s %7s %10s %10s %10s %10s %10s %6s %7s %7s %7s %8s %8s %8s %7s %8s %8s %9s\n",
-                "scenario", "planner", "ok/N", "total ms", "min", "max", "plan ms", "verify ms", "steps",
-                "iters", "H", "J", "allocs", "heap KB", "work KB", "path KB", "length", "maxstep",
+    // total = wall time to the first verified path (median, min, max); cpu = its process CPU time (median).
+    // For OMPL rows "iters" and "H" hold validity and motion checks.
+    std::printf("%-10s %-16s %7s %10s %10s %10s %10s %10s %10s %6s %7s %7s %7s %8s %8s %8s %7s %8s %8s %9s\n",
+                "scenario", "planner", "ok/N", "total ms", "min", "max", "cpu ms", "plan ms", "verify ms",
+                "steps", "iters", "H", "J", "allocs", "heap KB", "work KB", "path KB", "length", "maxstep",
                 "clearance");
     for (const auto& rv : rows) {
         const QJsonObject o = rv.toObject();
@@ -280,13 +296,13 @@ void printTable(const QJsonArray& rows) {
         };
         const QString okn = QString("%1/%2").arg(o["verified"].toInt()).arg(o["runs"].toInt());
         std::printf(
-            "%-10s %-16s %7s %10s %10s %10s %10s %10s %6d %7s %7s %7s %8s %8.1f %8.1f %7.1f %8.3f %8.4f "
+            "%-10s %-16s %7s %10s %10s %10s %10s %10s %10s %6d %7s %7s %7s %8s %8.1f %8.1f %7.1f %8.3f %8.4f "
             "%9.4g\n",
             qPrintable(o["scenario"].toString()), qPrintable(o["planner"].toString()), qPrintable(okn),
             fmtMs(med("time_to_verified_path_ms")).c_str(),
             fmtMs(med("time_to_verified_path_ms", "min")).c_str(),
-            fmtMs(med("time_to_verified_path_ms", "max")).c_str(), fmtMs(med("plan_ms")).c_str(),
-            fmtMs(med("verify_ms")).c_str(), o["steps"].toInt(),
+            fmtMs(med("time_to_verified_path_ms", "max")).c_str(), fmtMs(med("cpu_ms")).c_str(),
+            fmtMs(med("plan_ms")).c_str(), fmtMs(med("verify_ms")).c_str(), o["steps"].toInt(),
             qPrintable(o.contains("corrector_iterations") ? cnt("corrector_iterations")
                                                           : cnt("validity_checks")),
             qPrintable(o.contains("h_evaluations") ? cnt("h_evaluations") : cnt("motion_checks")),
@@ -301,7 +317,8 @@ QByteArray csvOf(const QJsonArray& rows) {
     QByteArray out(
         "scenario,planner,dof,obstacles,runs,verified,total_ms_median,total_ms_min,total_ms_max,plan_ms_"
         "median,"
-        "verify_ms_median,steps,corrector_iterations,h_evaluations,jacobian_evaluations,validity_checks,"
+        "verify_ms_median,cpu_ms_median,steps,corrector_iterations,h_evaluations,jacobian_evaluations,"
+        "validity_checks,"
         "motion_checks,heap_allocations,heap_bytes_allocated,heap_peak_bytes,working_bytes,rows,path_bytes,"
         "path_length_rad,max_joint_step_rad,min_clearance\n");
     for (const auto& rv : rows) {
@@ -319,7 +336,8 @@ QByteArray csvOf(const QJsonArray& rows) {
                             d(o["time_to_verified_path_ms"].toObject()["min"]),
                             d(o["time_to_verified_path_ms"].toObject()["max"]),
                             d(o["plan_ms"].toObject()["median"]),
-                            d(o["verify_ms"].toObject()["median"])};
+                            d(o["verify_ms"].toObject()["median"]),
+                            d(o["cpu_ms"].toObject()["median"])};
         for (const char* k :
              {"steps", "corrector_iterations", "h_evaluations", "jacobian_evaluations", "validity_checks",
               "motion_checks", "heap_allocations", "heap_bytes_allocated", "heap_peak_bytes", "working_bytes",

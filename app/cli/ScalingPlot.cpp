@@ -12,6 +12,7 @@ std::string plotScaling(const std::vector<ScalingSeries>& series, const QString&
     }
     QCustomPlot plot;
     plot.resize(1200, 500);
+    plot.setAutoAddPlottableToLegend(false);
     plot.plotLayout()->clear();
     const QList<QColor> colours{Qt::darkBlue, Qt::darkRed, Qt::darkGreen, QColor(200, 120, 0)};
     QCPAxisRect* panels[2] = {new QCPAxisRect(&plot), new QCPAxisRect(&plot)};

@@ -87,6 +87,8 @@ private slots:
             worst = std::max(worst, (a.path[i] - b.path[i]).lpNorm<Eigen::Infinity>());
             worst = std::max(worst, std::abs(a.lambda[i] - b.lambda[i]));
         }
+        qInfo("%s: plane vs full, worst difference %.3g over %zu points", qPrintable(name), worst,
+              a.path.size());
         QVERIFY2(worst < 1e-8, qPrintable(QString::number(worst)));
     }
 
