@@ -44,6 +44,7 @@ bool guardCrossed(const std::vector<double>& a, const std::vector<double>& b) {
 // that a step allocates nothing.
 class FullSystem {
 public:
+    static constexpr bool kQuadraticPredictor = false;  // the paper's vector (chord) predictor
     FullSystem(const Homotopy& h, const TrackOptions& o)
         : m_h(h),
           m_o(o),
@@ -173,6 +174,9 @@ private:
 // G = M^T M, has the same solutions as [H; S]. 2 x 2 Newton; one W + gradient pass per iteration.
 class PlaneSystem {
 public:
+    // Two unknowns make a quadratic predictor through the last three points free; it starts the corrector
+    // closer to the same sphere-curve intersection, so the points are unchanged and iterations are saved.
+    static constexpr bool kQuadraticPredictor = true;
     PlaneSystem(const Homotopy& h, const TrackOptions& o) : m_h(h), m_o(o), m_v(h.dim()), m_pl(h.plane()) {
         m_g00 = m_pl.d.squaredNorm();
         m_g01 = -m_pl.d.dot(m_pl.toStart);
@@ -239,11 +243,20 @@ public:
             }
             if (stepNorm < m_o.tolerance) return true;
             if (stepNorm > 10 * r + 1.0) return false;
+            // Quadratic convergence: once the steps contract (|dx_k| <= |dx_k-1| / 8, both small), the next step
+            // is about |dx_k|^3 / |dx_k-1|^2; when that is below the tolerance, the point is already converged
+            // to it and one evaluation is saved.
+            if (iters >= 2 && stepNorm < 1e-4 && stepNorm * 8 <= lastStep &&
+                stepNorm * stepNorm * stepNorm < m_o.tolerance * lastStep * lastStep) {
+                return true;
+            }
+            lastStep = stepNorm;
         }
         return false;
     }
 
 private:
+    double lastStep = 0;
     const Homotopy& m_h;
     const TrackOptions& m_o;
     int m_v;
@@ -264,7 +277,9 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
     st.minRadiusUsed = o.radius;
     st.maxRadiusUsed = o.radius;
 
-    Vec center(n), dir(n), predDir(n), x(n), xNew(n);
+    Vec center(n), dir(n), predDir(n), x(n), xNew(n), dirPrev(n);
+    double hPrev = 0, hCur = 0;  // lengths of the last two chords (full-space metric)
+    int chords = 0;
     Vec xcFull(v + 1), xFull(v + 1), wMid(v);
     std::vector<double> guardPrev, guardNew, guardMid;
 
@@ -321,7 +336,11 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
                     << " spheres, lambda = " << sys.lambdaOf(center);
                 return finish(Status::CorrectorFailed, why.str());
             }
-            x = center + r * predDir;
+            if (Sys::kQuadraticPredictor && chords >= 2) {
+                x = center + r * dir + (r * (r + hCur) / (hPrev + hCur)) * (dir - dirPrev);
+            } else {
+                x = center + r * predDir;
+            }
             const bool ok = sys.correct(center, r, x, iters, st);
             st.correctorIterations += iters;
             xNew = x - center;
@@ -395,7 +414,11 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
             return finish(Status::ReturnedBelowZero, why.str());
         }
         if (o.stepGuard) std::swap(guardPrev, guardNew);
-        dir = xNew / std::sqrt(sys.dot(xNew, xNew));
+        dirPrev = dir;
+        hPrev = hCur;
+        hCur = std::sqrt(sys.dot(xNew, xNew));
+        dir = xNew / hCur;
+        ++chords;
         center = x;
         xcFull = xFull;
     }
