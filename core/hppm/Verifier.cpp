@@ -81,7 +81,8 @@ SupportTable supportTable(const Obstacle& o) {
 double tableLower(const SupportTable& t, const Vec2& A, const Vec2& B) {
     double best = -kInf;
     for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k) {
-        const double g = std::min(t.nx[k] * A.x() + t.ny[k] * A.y(), t.nx[k] * B.x() + t.ny[k] * B.y()) - t.h[k];
+        const double g =
+            std::min(t.nx[k] * A.x() + t.ny[k] * A.y(), t.nx[k] * B.x() + t.ny[k] * B.y()) - t.h[k];
         best = std::max(best, g);
     }
     return best;
@@ -137,17 +138,41 @@ ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& 
     arm.linkEnds(w, bases, tips);
     ClearanceAt best;
     best.clearance = kInf;
-    long long checks = 0;
+    const int m = static_cast<int>(obstacles.size());
+    // Cheap lower bounds first (exact for circles, the box for superellipses), then exact distances in
+    // ascending order of the bound until the bound exceeds the best exact value: the same minimum, with an
+    // exact superellipse distance only for the pairs that can attain it.
+    struct Cand {
+        double lower;
+        int link, obstacle;
+    };
+    std::vector<Cand> cands;
+    cands.reserve(static_cast<size_t>(arm.size() * m));
     for (int t = 0; t < arm.size(); ++t) {
-        for (size_t j = 0; j < obstacles.size(); ++j) {
-            const auto pv = pairClearance(obstacles[j], bases[static_cast<size_t>(t)],
-                                          tips[static_cast<size_t>(t)], margin, best.clearance, checks);
-            if (pv.clearance < best.clearance) {
-                best.clearance = pv.clearance;
-                best.errorBound = pv.error;
-                best.link = t;
-                best.obstacle = static_cast<int>(j);
-            }
+        for (int j = 0; j < m; ++j) {
+            const Obstacle& o = obstacles[static_cast<size_t>(j)];
+            const Vec2& a = bases[static_cast<size_t>(t)];
+            const Vec2& b = tips[static_cast<size_t>(t)];
+            const double lo = o.shape == Shape::Circle ? pointSegmentDistance(o.center, a, b) - o.radius
+                                                       : segmentBoxDistance(a, b, o.center, o.semiAxes);
+            cands.push_back({lo - margin, t, j});
+        }
+    }
+    std::sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) {
+        return x.lower < y.lower ||
+               (x.lower == y.lower && (x.link < y.link || (x.link == y.link && x.obstacle < y.obstacle)));
+    });
+    long long checks = 0;
+    for (const Cand& c : cands) {
+        if (c.lower > best.clearance) break;
+        const auto pv =
+            pairClearance(obstacles[static_cast<size_t>(c.obstacle)], bases[static_cast<size_t>(c.link)],
+                          tips[static_cast<size_t>(c.link)], margin, best.clearance, checks);
+        if (pv.clearance < best.clearance) {
+            best.clearance = pv.clearance;
+            best.errorBound = pv.error;
+            best.link = c.link;
+            best.obstacle = c.obstacle;
         }
     }
     return best;
@@ -203,8 +228,9 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         }
     }
     auto tableOf = [&](int j) {
-        return obstacles[static_cast<size_t>(j)].shape == Shape::Superellipse ? &tables[static_cast<size_t>(j)]
-                                                                               : nullptr;
+        return obstacles[static_cast<size_t>(j)].shape == Shape::Superellipse
+                   ? &tables[static_cast<size_t>(j)]
+                   : nullptr;
     };
     // An upper bound U on the minimum clearance, from cheap bounds: a pair whose lower bound exceeds U cannot
     // be the minimum, so it needs an exact distance only when a swept-motion bound asks for more than its
@@ -224,9 +250,8 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
                 const Obstacle& o = obstacles[static_cast<size_t>(j)];
                 const Vec2& a = bases[static_cast<size_t>(t)];
                 const Vec2& b = tips[static_cast<size_t>(t)];
-                const double lo = o.shape == Shape::Circle
-                                      ? pointSegmentDistance(o.center, a, b) - o.radius
-                                      : segmentBoxDistance(a, b, o.center, o.semiAxes);
+                const double lo = o.shape == Shape::Circle ? pointSegmentDistance(o.center, a, b) - o.radius
+                                                           : segmentBoxDistance(a, b, o.center, o.semiAxes);
                 cands.push_back({lo, static_cast<int>(i), p});
             }
         }
@@ -236,16 +261,18 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         for (size_t c = 0; c < keep; ++c) {
             arm.linkEnds(rows[static_cast<size_t>(cands[c].row)], bases, tips);
             const int t = cands[c].pair / m, j = cands[c].pair % m;
-            U = std::min(U, cheapBounds(obstacles[static_cast<size_t>(j)], tableOf(j), bases[static_cast<size_t>(t)],
-                                        tips[static_cast<size_t>(t)], opt.margin)
-                                .upper);
+            U = std::min(
+                U, cheapBounds(obstacles[static_cast<size_t>(j)], tableOf(j), bases[static_cast<size_t>(t)],
+                               tips[static_cast<size_t>(t)], opt.margin)
+                       .upper);
         }
     }
     auto record = [&](int pair, double cl, double err, int row, double tau) {
         if (cl < r.minClearance.clearance) {
             r.minClearance = {cl, err, row, tau, pair / std::max(m, 1), pair % std::max(m, 1)};
         }
-        if (cl <= 0 && !r.firstCollision) r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m, pair % m};
+        if (cl <= 0 && !r.firstCollision)
+            r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m, pair % m};
     };
     // Clearance of the given pairs at configuration w; `need` is the swept bound each must beat.
     auto evalPairs = [&](const Vec& w, const std::vector<int>& pairs, const std::vector<double>& need,
@@ -255,9 +282,9 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         for (size_t k = 0; k < pairs.size(); ++k) {
             const int p = pairs[k], t = p / m, j = p % m;
             const double want = std::max(need[k], std::min(U, r.minClearance.clearance));
-            const auto pv = pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
-                                          tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks,
-                                          tableOf(j));
+            const auto pv =
+                pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
+                              tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks, tableOf(j));
             out[k] = pv.clearance;
             record(p, pv.clearance, pv.error, row, tau);
         }
@@ -312,7 +339,8 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
                 w = rows[i] + tm * (rows[i + 1] - rows[i]);
                 needMid.resize(iv.pairs.size());
                 const double half = 0.5 * (iv.tb - iv.ta);
-                for (size_t k = 0; k < iv.pairs.size(); ++k) needMid[k] = 0.5 * half * sweep(i, iv.pairs[k] / m);
+                for (size_t k = 0; k < iv.pairs.size(); ++k)
+                    needMid[k] = 0.5 * half * sweep(i, iv.pairs[k] / m);
                 evalPairs(w, iv.pairs, needMid, mid, static_cast<int>(i), tm);
                 if (r.firstCollision) break;
                 Interval left{iv.ta, tm, {}, {}, {}}, right{tm, iv.tb, {}, {}, {}};
