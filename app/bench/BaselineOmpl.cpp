@@ -11,6 +11,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -36,7 +37,7 @@ Vec toVec(const ob::State* s, int v) {
 // Every motion is the joint-space-linear interpolation, checked by the exact swept-motion verifier.
 class ExactMotionValidator : public ob::MotionValidator {
 public:
-    ExactMotionValidator(const ob::SpaceInformationPtr& si, const Scenario& s, long long& count)
+    ExactMotionValidator(const ob::SpaceInformationPtr& si, const Scenario& s, std::atomic<long long>& count)
         : ob::MotionValidator(si), m_s(s), m_count(count) {
         m_opt.margin = s.planner.safetyMargin;
         m_opt.maxJointStep = std::numeric_limits<double>::infinity();
@@ -66,7 +67,7 @@ public:
 
 private:
     const Scenario& m_s;
-    long long& m_count;
+    std::atomic<long long>& m_count;  // PRM checks from a roadmap thread and the solving thread
     VerifyOptions m_opt;
 };
 
@@ -128,17 +129,23 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
     }
     std::vector<Vec> raw;
     double remaining = o.timeLimit;
+    std::atomic<long long> validity{0}, motions{0};
+    auto finish = [&] {  // the counters are atomic: PRM checks from a roadmap thread and the solving thread
+        r.validityChecks = validity.load();
+        r.motionChecks = motions.load();
+        return r;
+    };
     for (size_t k = 0; k + 1 < wp.size(); ++k) {
         auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(v));
         space->setBounds(bounds);
         og::SimpleSetup ss(space);
         const ob::SpaceInformationPtr si = ss.getSpaceInformation();
         ss.setStateValidityChecker([&](const ob::State* st) {
-            ++r.validityChecks;
+            ++validity;
             return configurationClearance(s.arm, s.obstacles, toVec(st, v), s.planner.safetyMargin)
                        .clearance > 0;
         });
-        si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s, r.motionChecks));
+        si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s, motions));
         ob::ScopedState<> a(space), b(space);
         for (int i = 0; i < v; ++i) {
             a[static_cast<unsigned>(i)] = wp[k][i];
@@ -148,7 +155,7 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         auto pl = makePlanner(planner, si);
         if (!pl) {
             r.reason = "ompl:" + planner + ": unknown planner (RRTConnect, RRT, PRM, KPIECE1, BiTRRT)";
-            return r;
+            return finish();
         }
         ss.setPlanner(pl);
         ss.setup();
@@ -158,7 +165,7 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         if (st != ob::PlannerStatus::EXACT_SOLUTION) {
             r.reason = "ompl:" + planner + ": no exact solution within " + std::to_string(o.timeLimit) +
                        " s (" + st.asString() + ")";
-            return r;
+            return finish();
         }
         const auto t0 = std::chrono::steady_clock::now();
         r.rawStates += static_cast<int>(ss.getSolutionPath().getStateCount());
@@ -172,7 +179,7 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
     interpolate(raw, o.maxJointStep, r.path);
     r.simplifySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.solved = true;
-    return r;
+    return finish();
 }
 
 }  // namespace hppm::bench
