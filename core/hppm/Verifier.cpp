@@ -236,14 +236,19 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
     // be the minimum, so it needs an exact distance only when a swept-motion bound asks for more than its
     // cheap lower bound gives. U comes from the 32 (row, pair)s with the smallest cheap lower bounds.
     double U = kInf;
-    if (m > 0) {
+    // Circles have a cheap exact distance: the pre-pass pays only when there is a superellipse.
+    const bool anySuperellipse = std::any_of(
+        obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.shape == Shape::Superellipse; });
+    if (m > 0 && anySuperellipse) {
         struct Cand {
             double lower;
             int row, pair;
         };
         std::vector<Cand> cands;
         cands.reserve(rows.size() * static_cast<size_t>(P));
-        for (size_t i = 0; i < rows.size(); ++i) {
+        // Any subset gives a valid U; rows are sampled so that the pre-pass stays at ~4096 pair bounds.
+        const size_t stride = std::max<size_t>(1, rows.size() * static_cast<size_t>(P) / 4096);
+        for (size_t i = 0; i < rows.size(); i += stride) {
             arm.linkEnds(rows[i], bases, tips);
             for (int p = 0; p < P; ++p) {
                 const int t = p / m, j = p % m;
