@@ -75,15 +75,26 @@ private slots:
         QVERIFY(probe.out.contains("ompl:RRTConnect"));
     }
 
-    void bench_scaling_writesTheTableAndPlot() {
-        const QString png = m_dir.filePath("scaling.png"), json = m_dir.filePath("scaling.json");
-        const Run r = hppm({"bench", "--scaling", "--repeat", "1", "--planner", "hppm-plane", "--json", json,
-                            "--plot", png});
+    void bench_scaling_writesTheTable() {
+        const QString json = m_dir.filePath("scaling.json");
+        const Run r =
+            hppm({"bench", "--scaling", "--repeat", "1", "--planner", "hppm-plane", "--json", json});
         QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY(r.out.contains("us/step"));
         const QJsonArray rows = readJson(json)["results"].toArray();
         QCOMPARE(rows.size(), 12);  // 6 link counts + 6 obstacle counts
         for (const auto& v : rows) QVERIFY(v.toObject()["verified"].toBool());
+    }
+
+    void bench_scaling_plotsAPng() {
+        const QString png = m_dir.filePath("scaling.png");
+        const Run r = hppm({"bench", "--scaling", "--repeat", "1", "--planner", "hppm-plane", "--plot", png});
+        if (r.code == 2 && r.err.contains("no QCustomPlot")) QSKIP("built without the GUI libraries");
+        QVERIFY2(r.code == 0, qPrintable(r.err));
         QVERIFY(QFileInfo(png).size() > 1000);
+        QFile f(png);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QVERIFY(f.read(8) == QByteArray("\x89PNG\r\n\x1a\n", 8));
     }
 
     void bench_badOptions_exitTwo() {
