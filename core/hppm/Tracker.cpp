@@ -61,7 +61,8 @@ public:
           J(m_v, m_v + 1),
           Jf(m_v + 1, m_v + 1),
           B(m_v + 1, m_v + 1),
-          I(Mat::Identity(m_v + 1, m_v + 1)), lu(m_v + 1) {}
+          I(Mat::Identity(m_v + 1, m_v + 1)),
+          lu(m_v + 1) {}
 
     int n() const { return m_v + 1; }
     void startPoint(Vec& p) const {
@@ -243,9 +244,9 @@ public:
             }
             if (stepNorm < m_o.tolerance) return true;
             if (stepNorm > 10 * r + 1.0) return false;
-            // Quadratic convergence: once the steps contract (|dx_k| <= |dx_k-1| / 8, both small), the next step
-            // is about |dx_k|^3 / |dx_k-1|^2; when that is below the tolerance, the point is already converged
-            // to it and one evaluation is saved.
+            // Quadratic convergence: once the steps contract (|dx_k| <= |dx_k-1| / 8, both small), the next
+            // step is about |dx_k|^3 / |dx_k-1|^2; when that is below the tolerance, the point is already
+            // converged to it and one evaluation is saved.
             if (iters >= 2 && stepNorm < 1e-4 && stepNorm * 8 <= lastStep &&
                 stepNorm * stepNorm * stepNorm < m_o.tolerance * lastStep * lastStep) {
                 return true;
