@@ -39,5 +39,7 @@ int cmdCSpace(const QStringList& args);
 
 /// The application object for a command line: a QApplication (offscreen without a display) for cspace.
 std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv);
+int cmdBenchExec(const QStringList& args);  // hppm bench: execs hppm-bench
+int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-bench only)
 
 }  // namespace hppm::cli

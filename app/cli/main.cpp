@@ -24,6 +24,7 @@ const std::array kCommands{
     Command{"sim", "sim [--link PATH]        serve a simulated CataLyst-5 on a pseudo-terminal", hppm::cli::cmdSim},
     Command{"send", "send SCENARIO --port DEV check a path and send it to the robot", hppm::cli::cmdSend},
     Command{"export", "export SCENARIO --rapl3 F write the path as a RAPL-3 program", hppm::cli::cmdExport},
+    Command{"bench", "bench [SCENARIO...]      time the planners side by side (hppm, OMPL)", hppm::cli::cmdBenchExec},
 };
 
 void printUsage(FILE* to) {
