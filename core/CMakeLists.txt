@@ -28,3 +28,16 @@ target_link_libraries(hppm_io PUBLIC hppm_core Qt6::Core PRIVATE hppm_warnings)
 file(GLOB HPPM_BUILTIN_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/scenarios/*.json)
 qt_add_resources(hppm_io "hppm_builtin_scenarios" PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
                  FILES ${HPPM_BUILTIN_SCENARIOS})
+
+# hppm::tune — the auto-tuner (plane search, LP fit of the repulsion values). The LP solver (GLPK) sits
+# behind tune/LinearProgram.h so it can be swapped.
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+add_library(hppm_tune STATIC
+  hppm/tune/AutoTune.cpp hppm/tune/AutoTune.h
+  hppm/tune/LinearProgram.h hppm/tune/GlpkSolver.cpp
+)
+add_library(hppm::tune ALIAS hppm_tune)
+target_include_directories(hppm_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GLPK_INCLUDE_DIR})
+target_link_libraries(hppm_tune PUBLIC hppm_core PRIVATE ${GLPK_LIBRARY} hppm_warnings)
+set_target_properties(hppm_tune PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)

@@ -17,3 +17,4 @@ hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LAB
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)
 target_compile_definitions(tst_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_cli hppm)
+hppm_add_test(tst_autotune SOURCES tune/tst_autotune.cpp LIBS hppm::io hppm::tune LABELS tune)

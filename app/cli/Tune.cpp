@@ -1,0 +1,80 @@
+// hppm tune: find aux rows, repulsion values and point counts that make the plan reach the goal.
+
+#include <unistd.h>
+
+#include <QJsonDocument>
+#include <cmath>
+#include <cstdio>
+
+#include "Cli.h"
+#include "hppm/io/ScenarioJson.h"
+#include "hppm/tune/AutoTune.h"
+
+namespace hppm::cli {
+
+int cmdTune(const QStringList& args) {
+    QCommandLineParser p;
+    addHelp(
+        p,
+        QStringLiteral(
+            "hppm tune SCENARIO --out TUNED.json: search the homotopy planes (aux rows), repulsion values\n"
+            "and singular points per link until the plan reaches the goal along a verified path.\n"
+            "The tuned file plans with plain `hppm plan`. Exit 0 = tuned, 1 = not found, 2 = bad input."));
+    p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario file or built-in name"));
+    QCommandLineOption out(QStringLiteral("out"), QStringLiteral("write the tuned scenario to FILE"),
+                           QStringLiteral("FILE"));
+    QCommandLineOption budget(QStringLiteral("budget-s"),
+                              QStringLiteral("time budget in seconds (default 30)"), QStringLiteral("S"),
+                              QStringLiteral("30"));
+    QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("random seed (default 1)"),
+                            QStringLiteral("S"), QStringLiteral("1"));
+    QCommandLineOption scramble(
+        QStringLiteral("scramble"),
+        QStringLiteral("first forget the scenario's settings: all P = +0.01, default aux rows"));
+    QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("print every candidate tried"));
+    p.addOptions({out, budget, seed, scramble, verbose});
+    p.process(args);
+    if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
+    bool ok1 = false, ok2 = false;
+    const double b = p.value(budget).toDouble(&ok1);
+    const qulonglong sd = p.value(seed).toULongLong(&ok2);
+    if (!ok1 || !(b > 0) || b > 86400)
+        return usageError(p, QStringLiteral("--budget-s: must be a number in (0, 86400]"));
+    if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
+    const auto load = io::loadScenario(p.positionalArguments()[0]);
+    if (!load.ok()) return inputError(load.error);
+    Scenario s = *load.scenario;
+    if (p.isSet(scramble)) {
+        for (auto& o : s.obstacles) o.repulsion = 0.01;
+        s.planner.aux.reset();
+    }
+    tune::TuneOptions o;
+    o.budgetSeconds = b;
+    o.seed = sd;
+    const bool tty = isatty(fileno(stderr));
+    const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
+        std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s", tty ? "\r\033[K" : "",
+                     pr.seconds, pr.planesTried, pr.planesConnected, pr.candidatesTracked, pr.stage.c_str(),
+                     tty ? "" : "\n");
+    });
+    if (tty) std::fprintf(stderr, "\n");
+    if (p.isSet(verbose)) {
+        for (const auto& l : res.log) std::printf("  %s\n", l.c_str());
+    }
+    if (!res.ok) {
+        std::printf("not tuned: %s\n", res.reason.c_str());
+        return kFailed;
+    }
+    std::printf("tuned: %s\n", res.reason.c_str());
+    if (p.isSet(out)) {
+        Scenario t = res.scenario;
+        t.description = (t.description.empty() ? std::string() : t.description + " ") +
+                        "Tuned by `hppm tune` (seed " + std::to_string(sd) + "): " + res.reason;
+        const std::string err = io::saveScenario(t, p.value(out));
+        if (!err.empty()) return inputError(err);
+        std::printf("wrote %s\n", qPrintable(p.value(out)));
+    }
+    return kOk;
+}
+
+}  // namespace hppm::cli

@@ -1,0 +1,522 @@
+#include "hppm/tune/AutoTune.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <random>
+#include <sstream>
+
+namespace hppm::tune {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using Clock = std::chrono::steady_clock;
+
+// Exact "within the margin" test of one configuration; cheap bounding boxes first.
+int blockingObstacle(const Arm& arm, const std::vector<Obstacle>& obs, double margin, const Vec& w,
+                     std::vector<Vec2>& bases, std::vector<Vec2>& tips) {
+    arm.linkEnds(w, bases, tips);
+    for (int t = 0; t < arm.size(); ++t) {
+        const Vec2& a = bases[static_cast<size_t>(t)];
+        const Vec2& b = tips[static_cast<size_t>(t)];
+        const Vec2 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+        for (size_t j = 0; j < obs.size(); ++j) {
+            const Obstacle& o = obs[j];
+            const Vec2 h = halfExtents(o) + Vec2::Constant(margin);
+            if (lo.x() > o.center.x() + h.x() || hi.x() < o.center.x() - h.x() ||
+                lo.y() > o.center.y() + h.y() || hi.y() < o.center.y() - h.y()) {
+                continue;  // the segment's box misses the inflated obstacle's box
+            }
+            const SegmentDistance d = segmentDistance(o, a, b);
+            if (d.intersects || d.lower <= margin) return static_cast<int>(j);  // ambiguous counts as blocked
+        }
+    }
+    return -1;
+}
+
+// Per-obstacle singular sums W_j(w) = sum over links and points of 1 / C_j (unit repulsion).
+void perObstacleField(const Arm& arm, const std::vector<ImplicitObstacle>& io, const std::vector<int>& n,
+                      const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& tips,
+                      std::vector<double>& out) {
+    arm.linkEnds(w, bases, tips);
+    out.assign(io.size(), 0.0);
+    for (int t = 0; t < arm.size(); ++t) {
+        const Vec2& a = bases[static_cast<size_t>(t)];
+        const Vec2 dv = tips[static_cast<size_t>(t)] - a;
+        const int nt = n[static_cast<size_t>(t)];
+        for (int k = 1; k <= nt; ++k) {
+            const Vec2 p = a + (static_cast<double>(k) / nt) * dv;
+            for (size_t j = 0; j < io.size(); ++j) out[j] += 1.0 / io[j].value(p.x(), p.y());
+        }
+    }
+}
+
+struct Grid {
+    int ns, nl;
+    int at(int i, int k) const { return k * ns + i; }
+};
+
+// Distance (in cells, 4-neighbour BFS) from every cell to the nearest blocked cell or the grid's edge.
+std::vector<int> distanceToWalls(const PlaneRaster& r, const std::vector<char>& walls) {
+    const int N = r.ns * r.nl;
+    std::vector<int> dist(static_cast<size_t>(N), -1);
+    std::queue<int> q;
+    for (int k = 0; k < r.nl; ++k) {
+        for (int i = 0; i < r.ns; ++i) {
+            const int c = k * r.ns + i;
+            if (walls[static_cast<size_t>(c)] || i == 0 || k == 0 || i == r.ns - 1 || k == r.nl - 1) {
+                dist[static_cast<size_t>(c)] = 0;
+                q.push(c);
+            }
+        }
+    }
+    while (!q.empty()) {
+        const int c = q.front();
+        q.pop();
+        const int i = c % r.ns, k = c / r.ns;
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& d : nb) {
+            const int ii = i + d[0], kk = k + d[1];
+            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+            const int cc = kk * r.ns + ii;
+            if (dist[static_cast<size_t>(cc)] < 0) {
+                dist[static_cast<size_t>(cc)] = dist[static_cast<size_t>(c)] + 1;
+                q.push(cc);
+            }
+        }
+    }
+    return dist;
+}
+
+// Wall-avoiding shortest path (8-neighbour Dijkstra, cost grows near walls) from start to goal cell.
+std::vector<int> channelPath(const PlaneRaster& r, const std::vector<char>& walls) {
+    const std::vector<int> dt = distanceToWalls(r, walls);
+    const int N = r.ns * r.nl;
+    std::vector<double> cost(static_cast<size_t>(N), kInf);
+    std::vector<int> prev(static_cast<size_t>(N), -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+    cost[static_cast<size_t>(r.startCell)] = 0;
+    pq.push({0, r.startCell});
+    while (!pq.empty()) {
+        const auto [cst, c] = pq.top();
+        pq.pop();
+        if (cst > cost[static_cast<size_t>(c)]) continue;
+        if (c == r.goalCell) break;
+        const int i = c % r.ns, k = c / r.ns;
+        for (int di = -1; di <= 1; ++di) {
+            for (int dk = -1; dk <= 1; ++dk) {
+                if (!di && !dk) continue;
+                const int ii = i + di, kk = k + dk;
+                if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+                const int cc = kk * r.ns + ii;
+                if (walls[static_cast<size_t>(cc)]) continue;
+                const double step = (di && dk) ? 1.41421356 : 1.0;
+                const double w = step * (1.0 + 30.0 / (1.0 + dt[static_cast<size_t>(cc)]));
+                if (cst + w < cost[static_cast<size_t>(cc)]) {
+                    cost[static_cast<size_t>(cc)] = cst + w;
+                    prev[static_cast<size_t>(cc)] = c;
+                    pq.push({cst + w, cc});
+                }
+            }
+        }
+    }
+    std::vector<int> path;
+    if (prev[static_cast<size_t>(r.goalCell)] < 0 && r.goalCell != r.startCell) return path;
+    for (int c = r.goalCell; c >= 0; c = prev[static_cast<size_t>(c)]) path.push_back(c);
+    std::reverse(path.begin(), path.end());
+    return path;
+}
+
+// Marks the cells of a polyline (cell coordinates) so that it blocks 4-neighbour flood fills.
+void markPolyline(const std::vector<std::pair<double, double>>& pts, const PlaneRaster& r,
+                  std::vector<char>& mark) {
+    int last = -1;
+    auto put = [&](int i, int k) {
+        if (i < 0 || k < 0 || i >= r.ns || k >= r.nl) return;
+        mark[static_cast<size_t>(k * r.ns + i)] = 1;
+    };
+    for (size_t p = 0; p + 1 < pts.size(); ++p) {
+        const double len = std::hypot(pts[p + 1].first - pts[p].first, pts[p + 1].second - pts[p].second);
+        const int steps = std::max(1, static_cast<int>(std::ceil(len / 0.2)));
+        for (int q = 0; q <= steps; ++q) {
+            const double t = static_cast<double>(q) / steps;
+            const int i = static_cast<int>(std::lround(pts[p].first + t * (pts[p + 1].first - pts[p].first)));
+            const int k =
+                static_cast<int>(std::lround(pts[p].second + t * (pts[p + 1].second - pts[p].second)));
+            const int c = k * r.ns + i;
+            if (last >= 0 && c != last) {
+                const int li = last % r.ns, lk = last / r.ns;
+                if (li != i && lk != k) put(i, lk);  // close diagonal gaps
+            }
+            put(i, k);
+            last = c;
+        }
+    }
+}
+
+std::string fmt(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+}
+
+}  // namespace
+
+Mat auxForDirection(const Vec& d, double c) {
+    const Eigen::Index v = d.size();
+    Mat A(v, v);
+    if (v == 1) {
+        A(0, 0) = c * d[0];
+        return A;
+    }
+    Mat M(v, v + 1);
+    M.col(0) = d;
+    M.rightCols(v) = Mat::Identity(v, v);
+    Eigen::HouseholderQR<Mat> qr(M);
+    const Mat Q = qr.householderQ() * Mat::Identity(v, v);
+    for (Eigen::Index k = 0; k < v - 1; ++k) A.row(k) = Q.col(k + 1).transpose();
+    A.row(v - 1) = c * d.transpose();
+    return A;
+}
+
+PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
+                           const TuneOptions& o, const StopFn& stop) {
+    PlaneRaster r;
+    // Cells of about 0.04 rad of joint motion in both directions, so that narrow channels survive.
+    const double dn = (start - goal).norm();
+    const double sRange = o.sRange > 0 ? o.sRange : std::max(3.0, dn);
+    const int ns = o.gridS > 0 ? o.gridS : std::clamp(static_cast<int>(2 * sRange / 0.04), 101, 801);
+    r.ns = ns | 1;  // odd, so that s = 0 is a column
+    // lambda: q cells per unit, so that 0 and 1 fall on cell centres.
+    const int q =
+        o.gridLambda > 0
+            ? std::max(1, static_cast<int>(std::lround((o.gridLambda - 1) / (o.lambdaMax - o.lambdaMin))))
+            : std::clamp(static_cast<int>(std::ceil(dn / 0.04)), 60, 400);
+    const int kBelow = static_cast<int>(std::lround(-o.lambdaMin * q));
+    const int kAbove = static_cast<int>(std::lround((o.lambdaMax - 1.0) * q));
+    r.nl = kBelow + q + kAbove + 1;
+    r.s0 = -sRange;
+    r.ds = 2 * sRange / (r.ns - 1);
+    r.dl = 1.0 / q;
+    r.l0 = -kBelow * r.dl;
+    r.blocked.assign(static_cast<size_t>(r.ns * r.nl), 0);
+    r.owner.assign(static_cast<size_t>(r.ns * r.nl), -1);
+    const int i0 = (r.ns - 1) / 2;
+    const int k0 = static_cast<int>(std::lround((0.0 - r.l0) / r.dl));
+    const int k1 = static_cast<int>(std::lround((1.0 - r.l0) / r.dl));
+    r.startCell = k0 * r.ns + i0;
+    r.goalCell = k1 * r.ns + i0;
+    std::vector<Vec2> bases, tips;
+    const Vec toStart = start - goal;
+    Vec w(start.size());
+    for (int k = 0; k < r.nl; ++k) {
+        if (stop && stop()) return r;
+        const double lam = r.lambda(k);
+        for (int i = 0; i < r.ns; ++i) {
+            w = goal + (1.0 - lam) * toStart + r.s(i) * d;
+            const int j = blockingObstacle(s.arm, s.obstacles, s.planner.safetyMargin, w, bases, tips);
+            r.blocked[static_cast<size_t>(k * r.ns + i)] = j >= 0;
+            r.owner[static_cast<size_t>(k * r.ns + i)] = j;
+        }
+    }
+    return r;
+}
+
+std::vector<char> floodFill(const PlaneRaster& r) {
+    std::vector<char> seen(r.blocked.size(), 0);
+    if (r.startCell < 0 || r.blocked[static_cast<size_t>(r.startCell)]) return {};
+    std::queue<int> q;
+    q.push(r.startCell);
+    seen[static_cast<size_t>(r.startCell)] = 1;
+    while (!q.empty()) {
+        const int c = q.front();
+        q.pop();
+        const int i = c % r.ns, k = c / r.ns;
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& dd : nb) {
+            const int ii = i + dd[0], kk = k + dd[1];
+            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+            const int cc = kk * r.ns + ii;
+            if (!seen[static_cast<size_t>(cc)] && !r.blocked[static_cast<size_t>(cc)]) {
+                seen[static_cast<size_t>(cc)] = 1;
+                q.push(cc);
+            }
+        }
+    }
+    return seen;
+}
+
+TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& stop,
+                    const TuneProgressFn& progress) {
+    const auto t0 = Clock::now();
+    TuneResult res;
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    auto expired = [&] { return (stop && stop()) || elapsed() > o.budgetSeconds; };
+    auto report = [&](const std::string& stage) {
+        res.counts.stage = stage;
+        res.counts.seconds = elapsed();
+        if (progress) progress(res.counts);
+    };
+    auto logLine = [&](const std::string& l) { res.log.push_back(l); };
+
+    if (input.via.size() > 0) {
+        res.reason = "scenarios with via poses are not tuned yet (one aux/P set must serve every segment)";
+        return res;
+    }
+    if (auto issue = validateScenario(input)) {
+        res.reason = "the scenario does not validate: " + issue->text();
+        return res;
+    }
+    const Scenario& s = input;
+    const int v = s.dof();
+    const int m = static_cast<int>(s.obstacles.size());
+    const Vec delta = s.start - s.goal;
+    if (v < 2 || delta.norm() == 0) {
+        res.reason = "needs at least 2 links and start != goal";
+        return res;
+    }
+    const Vec e = delta.normalized();
+    auto solver = makeGlpkSolver();
+    std::mt19937_64 rng(o.seed);
+    std::normal_distribution<double> gauss;
+
+    // 1. The straight joint-space line: logged, since it tells how hard the problem is.
+    {
+        std::vector<Vec> line;
+        const int n = std::max(2, static_cast<int>(std::ceil(delta.lpNorm<Eigen::Infinity>() / 0.02)) + 1);
+        for (int i = 0; i < n; ++i)
+            line.push_back(s.start + (s.goal - s.start) * (static_cast<double>(i) / (n - 1)));
+        VerifyOptions vo;
+        vo.margin = s.planner.safetyMargin;
+        const VerifyResult vr = verifyPath(s.arm, s.obstacles, line, &s.start, &s.goal, vo);
+        logLine(vr.collisionFree ? "the straight joint-space line is collision-free"
+                                 : "the straight joint-space line collides: " + vr.reason);
+    }
+
+    std::vector<Vec2> bases, tips;
+    std::vector<double> Wj, Wgoal, Wstart;
+    std::vector<bool> locked = o.lockRepulsion;
+    locked.resize(static_cast<size_t>(m), false);
+
+    for (int plane = 0; plane < o.maxPlanes; ++plane) {
+        if (expired()) break;
+        // 2. A random unit direction orthogonal to start - goal.
+        Vec d(v);
+        for (int i = 0; i < v; ++i) d[i] = gauss(rng);
+        d -= e * e.dot(d);
+        if (d.norm() < 1e-9) continue;
+        d.normalize();
+        ++res.counts.planesTried;
+        const PlaneRaster r = rasterizePlane(s, s.start, s.goal, d, o, [&] { return expired(); });
+        if (expired()) break;
+        // Only lambda in [0, lambda_max] is usable, and the path must not cross the line above the goal.
+        std::vector<char> walls = r.blocked;
+        const int i0 = (r.ns - 1) / 2;
+        const int kStart = r.startCell / r.ns, kGoal = r.goalCell / r.ns;
+        for (int k = 0; k < r.nl; ++k) {
+            for (int i = 0; i < r.ns; ++i) {
+                if (k < kStart || (i == i0 && k > kGoal)) walls[static_cast<size_t>(k * r.ns + i)] = 1;
+            }
+        }
+        if (walls[static_cast<size_t>(r.startCell)] || walls[static_cast<size_t>(r.goalCell)]) continue;
+        PlaneRaster cut = r;
+        cut.blocked = walls;
+        const std::vector<char> reach = floodFill(cut);
+        if (reach.empty() || !reach[static_cast<size_t>(r.goalCell)]) {
+            if (plane % 16 == 0) report("screening planes");
+            continue;
+        }
+        ++res.counts.planesConnected;
+        report("plane connects; fitting repulsion");
+        logLine("plane " + std::to_string(plane) + " connects start and goal");
+
+        // 3. Target path through the channel, smoothed, extended down from the start and up from the goal.
+        const std::vector<int> cells = channelPath(cut, walls);
+        if (cells.size() < 2) continue;
+        std::vector<std::pair<double, double>> poly;
+        poly.emplace_back(i0, 0);
+        for (int c : cells) poly.emplace_back(c % r.ns, c / r.ns);
+        for (int it = 0; it < 8; ++it) {  // light smoothing that stays in free cells
+            for (size_t p = 2; p + 1 < poly.size(); ++p) {
+                const double si = (poly[p - 1].first + poly[p].first * 2 + poly[p + 1].first) / 4;
+                const double sk = (poly[p - 1].second + poly[p].second * 2 + poly[p + 1].second) / 4;
+                const int ci = static_cast<int>(std::lround(sk)) * r.ns + static_cast<int>(std::lround(si));
+                if (!walls[static_cast<size_t>(ci)]) poly[p] = {si, sk};
+            }
+        }
+        poly.emplace_back(i0, r.nl - 1);
+        std::vector<char> barrier(r.blocked.size(), 0);
+        markPolyline(poly, r, barrier);
+        // Sides: flood from the left edge without crossing the barrier; the rest is the right side.
+        std::vector<char> left(r.blocked.size(), 0);
+        {
+            std::queue<int> q;
+            for (int k = 0; k < r.nl; ++k) {
+                const int c = k * r.ns;
+                if (!barrier[static_cast<size_t>(c)]) {
+                    left[static_cast<size_t>(c)] = 1;
+                    q.push(c);
+                }
+            }
+            while (!q.empty()) {
+                const int c = q.front();
+                q.pop();
+                const int i = c % r.ns, k = c / r.ns;
+                const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+                for (const auto& dd : nb) {
+                    const int ii = i + dd[0], kk = k + dd[1];
+                    if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+                    const int cc = kk * r.ns + ii;
+                    if (!left[static_cast<size_t>(cc)] && !barrier[static_cast<size_t>(cc)]) {
+                        left[static_cast<size_t>(cc)] = 1;
+                        q.push(cc);
+                    }
+                }
+            }
+        }
+        const std::vector<int> dBar = distanceToWalls(r, barrier);
+        // Sign each obstacle should have: g > 0 on the right, so a pole on the right wants P > 0.
+        std::vector<int> vote(static_cast<size_t>(m), 0);
+        for (size_t c = 0; c < r.blocked.size(); ++c) {
+            if (r.owner[c] >= 0 && !barrier[c]) vote[static_cast<size_t>(r.owner[c])] += left[c] ? -1 : 1;
+        }
+
+        for (int n : o.pointCandidates) {
+            if (expired()) break;
+            const std::vector<int> npts(static_cast<size_t>(v), n);
+            std::vector<ImplicitObstacle> io;
+            for (const auto& ob : s.obstacles)
+                io.push_back(ImplicitObstacle::from(ob, s.planner.safetyMargin));
+            perObstacleField(s.arm, io, npts, s.goal, bases, tips, Wgoal);
+            perObstacleField(s.arm, io, npts, s.start, bases, tips, Wstart);
+
+            // 4. The linear program in (c, P+, P-, slack): sigma_i * g_i + xi_i >= margin_i.
+            LinearProgram lp;
+            const int cc = lp.addColumn(0.0, 1e-6, kInf);
+            std::vector<int> pp(static_cast<size_t>(m)), pm(static_cast<size_t>(m));
+            const double mu = 1e-3;
+            for (int j = 0; j < m; ++j) {
+                if (locked[static_cast<size_t>(j)]) {
+                    pp[static_cast<size_t>(j)] = pm[static_cast<size_t>(j)] = -1;
+                    continue;
+                }
+                const int sv = vote[static_cast<size_t>(j)];
+                pp[static_cast<size_t>(j)] = lp.addColumn(mu, 0.0, sv < 0 ? 0.0 : kInf);
+                pm[static_cast<size_t>(j)] = lp.addColumn(mu, 0.0, sv > 0 ? 0.0 : kInf);
+            }
+            int samples = 0;
+            const int stride =
+                std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.ns) * (r.nl - kStart) /
+                                                       std::max(o.lpSamples, 100))));
+            for (int k = kStart; k < r.nl; k += stride) {
+                for (int i = 0; i < r.ns; i += stride) {
+                    const size_t c = static_cast<size_t>(k * r.ns + i);
+                    if (r.blocked[c] || barrier[c]) continue;
+                    const double lam = r.lambda(k), sc = r.s(i);
+                    const Vec w = s.goal + (1.0 - lam) * delta + sc * d;
+                    perObstacleField(s.arm, io, npts, w, bases, tips, Wj);
+                    const double sigma = left[c] ? -1.0 : 1.0;
+                    LinearProgram::Row row;
+                    row.index.push_back(cc);
+                    row.value.push_back(sigma * sc);
+                    double fixed = 0;
+                    bool sane = true;
+                    for (int j = 0; j < m; ++j) {
+                        const auto ju = static_cast<size_t>(j);
+                        const double psi = Wj[ju] - Wgoal[ju] - (1.0 - lam) * (Wstart[ju] - Wgoal[ju]);
+                        if (!std::isfinite(psi) || std::abs(psi) > 1e12) sane = false;
+                        if (locked[ju]) {
+                            fixed += sigma * s.obstacles[ju].repulsion * psi;
+                        } else {
+                            row.index.push_back(pp[ju]);
+                            row.value.push_back(sigma * psi);
+                            row.index.push_back(pm[ju]);
+                            row.value.push_back(-sigma * psi);
+                        }
+                    }
+                    if (!sane) continue;
+                    const double weight = reach[c] ? 1.0 : 0.2;
+                    const int xi = lp.addColumn(weight, 0.0, kInf);
+                    row.index.push_back(xi);
+                    row.value.push_back(1.0);
+                    row.lo = std::min(1.0, dBar[c] / 6.0) - fixed;
+                    row.hi = kInf;
+                    lp.rows.push_back(std::move(row));
+                    ++samples;
+                }
+            }
+            const LpSolution sol = solver->solve(lp);
+            if (!sol.optimal) {
+                logLine("  n = " + std::to_string(n) + ": LP failed (" + sol.message + ")");
+                continue;
+            }
+            Scenario cand = s;
+            const double c = sol.x[static_cast<size_t>(cc)];
+            double pmax = 0;
+            for (int j = 0; j < m; ++j) {
+                if (locked[static_cast<size_t>(j)]) continue;
+                const double P = sol.x[static_cast<size_t>(pp[static_cast<size_t>(j)])] -
+                                 sol.x[static_cast<size_t>(pm[static_cast<size_t>(j)])];
+                cand.obstacles[static_cast<size_t>(j)].repulsion = P;
+                pmax = std::max(pmax, std::abs(P));
+            }
+            for (int j = 0; j < m; ++j) {  // every obstacle keeps a real (if weak) pole
+                auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
+                if (!locked[static_cast<size_t>(j)] && std::abs(P) < 1e-9 * std::max(pmax, 1e-12)) {
+                    P = (vote[static_cast<size_t>(j)] < 0 ? -1.0 : 1.0) * 1e-6 * std::max(pmax, 1e-9);
+                }
+            }
+            cand.planner.aux = auxForDirection(d, c);
+            cand.planner.pointsPerLink = npts;
+            cand.planner.maxSteps = o.maxTrackSteps;
+            cand.planner.firstCrossing = false;
+            ++res.counts.candidatesTracked;
+            report("tracking a candidate");
+            PlanResult pr = plan(cand, {}, [&] { return expired(); });
+            logLine("  n = " + std::to_string(n) + ", " + std::to_string(samples) +
+                    " LP rows, c = " + fmt(c) + ": " + statusName(pr.status) + " (" + pr.reason + ")");
+            // Local repair: the curve reached the goal but a link grazes an obstacle whose pole is too weak.
+            for (int repair = 0;
+                 repair < 6 && pr.status == Status::Unsafe && pr.verify.firstCollision && !expired();
+                 ++repair) {
+                const int j = pr.verify.firstCollision->obstacle;
+                if (j < 0 || locked[static_cast<size_t>(j)]) break;
+                auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
+                P = std::abs(P) > 1e-3 * pmax ? 1.6 * P : (P < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
+                ++res.counts.candidatesTracked;
+                pr = plan(cand, {}, [&] { return expired(); });
+                logLine("    strengthened " + s.obstacles[static_cast<size_t>(j)].name + " to P = " + fmt(P) +
+                        ": " + statusName(pr.status) + " (" + pr.reason + ")");
+            }
+            if (pr.ok()) {
+                cand.planner.maxSteps = std::max(s.planner.maxSteps, pr.totals.steps * 2);
+                res.ok = true;
+                res.scenario = cand;
+                res.plan = std::move(pr);
+                std::ostringstream why;
+                why << "tuned in " << elapsed() << " s: plane " << plane << " of " << res.counts.planesTried
+                    << " screened (" << res.counts.planesConnected << " connected), n = " << n << ", "
+                    << res.plan.totals.steps << " spheres, min clearance "
+                    << res.plan.verify.minClearance.clearance;
+                res.reason = why.str();
+                report("done");
+                return res;
+            }
+        }
+    }
+    std::ostringstream why;
+    why << (stop && stop() ? "cancelled" : "no verified setting found") << " after " << elapsed()
+        << " s: " << res.counts.planesTried << " planes screened, " << res.counts.planesConnected
+        << " connected, " << res.counts.candidatesTracked << " candidates tracked";
+    res.reason = why.str();
+    report("failed");
+    return res;
+}
+
+}  // namespace hppm::tune

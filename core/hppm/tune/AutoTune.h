@@ -1,0 +1,71 @@
+#pragma once
+// Auto-tuning: find the aux rows (the plane's detour direction d), the repulsion values and the number of
+// singular points that make the homotopy from start reach the goal along a verified path.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hppm/Planner.h"
+#include "hppm/tune/LinearProgram.h"
+
+namespace hppm::tune {
+
+struct TuneOptions {
+    std::uint64_t seed = 1;
+    double budgetSeconds = 30;      // wall-time budget for the whole search
+    int maxPlanes = 100000;         // candidate directions to screen at most
+    int gridS = 0, gridLambda = 0;  // plane raster (s x lambda cells); 0 = about 0.025 rad per cell
+    double sRange = 0;  // s in [-sRange, sRange] (rad along the unit d); 0 = max(3, |start - goal|)
+    double lambdaMin = -0.2, lambdaMax = 1.3;
+    int lpSamples = 3000;                          // about this many free cells become LP rows
+    std::vector<int> pointCandidates{2, 3, 4, 5};  // singular points per link, smallest first
+    std::vector<bool> lockRepulsion;  // per obstacle: keep the scenario's P (empty = none locked)
+    int maxTrackSteps = 8000;         // per candidate plan
+};
+
+struct TuneProgress {
+    std::string stage;
+    int planesTried = 0;
+    int planesConnected = 0;
+    int candidatesTracked = 0;
+    double seconds = 0;
+};
+using TuneProgressFn = std::function<void(const TuneProgress&)>;
+
+struct TuneResult {
+    bool ok = false;
+    Scenario scenario;             // the tuned scenario (valid only when ok)
+    PlanResult plan;               // its verified plan (when ok)
+    std::vector<std::string> log;  // what was tried, one line each
+    TuneProgress counts;
+    std::string reason;  // why it failed, or a summary of the success
+};
+
+/// Aux rows whose first v - 1 rows are an orthonormal basis of the complement of d (so their null space is
+/// exactly span(d)) and whose last row is c * d^T (so a_v . d = c). d must be a unit vector.
+Mat auxForDirection(const Vec& d, double c);
+
+/// The (s, lambda) raster of a candidate plane: blocked[k * gridS + i] is true when the configuration at
+/// (s_i, lambda_k) is within the safety margin of an obstacle (exact geometry); owner = that obstacle.
+struct PlaneRaster {
+    int ns = 0, nl = 0;
+    double s0 = 0, ds = 0, l0 = 0, dl = 0;
+    std::vector<char> blocked;
+    std::vector<int> owner;
+    int startCell = -1, goalCell = -1;
+    double s(int i) const { return s0 + ds * i; }
+    double lambda(int k) const { return l0 + dl * k; }
+};
+PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
+                           const TuneOptions& o, const StopFn& stop);
+
+/// Free cells connected to the start cell (4-neighbour flood fill); empty when the start cell is blocked.
+std::vector<char> floodFill(const PlaneRaster& r);
+
+/// Searches planes, aux rows, repulsion values and point counts; see docs/autotune.md.
+TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
+                    const TuneProgressFn& progress = {});
+
+}  // namespace hppm::tune

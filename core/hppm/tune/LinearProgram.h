@@ -1,0 +1,46 @@
+#pragma once
+// A small linear-program interface, so that the auto-tuner does not depend on one solver.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hppm::tune {
+
+/// minimise cost . x  subject to  rowLo <= A x <= rowHi,  colLo <= x <= colHi.
+/// Use +-infinity (std::numeric_limits<double>::infinity()) for a free bound.
+struct LinearProgram {
+    int columns = 0;
+    std::vector<double> cost, colLo, colHi;
+    struct Row {
+        std::vector<int> index;
+        std::vector<double> value;
+        double lo, hi;
+    };
+    std::vector<Row> rows;
+
+    int addColumn(double c, double lo, double hi) {
+        cost.push_back(c);
+        colLo.push_back(lo);
+        colHi.push_back(hi);
+        return columns++;
+    }
+};
+
+struct LpSolution {
+    bool optimal = false;
+    std::vector<double> x;
+    double objective = 0;
+    std::string message;
+};
+
+class LpSolver {
+public:
+    virtual ~LpSolver() = default;
+    virtual LpSolution solve(const LinearProgram& lp) = 0;
+};
+
+/// GLPK's simplex (libglpk).
+std::unique_ptr<LpSolver> makeGlpkSolver();
+
+}  // namespace hppm::tune

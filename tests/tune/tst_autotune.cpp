@@ -1,0 +1,115 @@
+// The auto-tuner: aux rows with the chosen null space, an exact plane raster, deterministic, cancellable,
+// and it recovers working settings from scrambled ones.
+
+#include <QtTest>
+#include <random>
+
+#include "../TestUtil.h"
+#include "hppm/tune/AutoTune.h"
+
+using namespace hppm;
+
+namespace {
+Scenario scrambled(const char* name) {
+    Scenario s = test::builtin(name);
+    for (auto& o : s.obstacles) o.repulsion = 0.01;
+    s.planner.aux.reset();
+    return s;
+}
+}  // namespace
+
+class TestAutoTune : public QObject {
+    Q_OBJECT
+private slots:
+    void auxForDirection_hasExactlyThatNullSpace() {
+        std::mt19937 rng(3);
+        std::normal_distribution<double> g;
+        for (int v : {2, 3, 8, 20}) {
+            Vec d(v);
+            for (int i = 0; i < v; ++i) d[i] = g(rng);
+            d.normalize();
+            const Mat A = tune::auxForDirection(d, 0.7);
+            QVERIFY((A.topRows(v - 1) * d).norm() < 1e-12);
+            QVERIFY(std::abs(A.row(v - 1).dot(d) - 0.7) < 1e-12);
+            // Well conditioned: the first v - 1 rows are orthonormal.
+            const Mat G = A.topRows(v - 1) * A.topRows(v - 1).transpose();
+            QVERIFY((G - Mat::Identity(v - 1, v - 1)).norm() < 1e-12);
+        }
+    }
+
+    void planeRaster_agreesWithTheExactClearance() {
+        const Scenario s = test::builtin("case2");
+        tune::TuneOptions o;
+        o.gridS = 41;
+        o.gridLambda = 31;
+        Vec d = Vec::Ones(s.dof());
+        const Vec e = (s.start - s.goal).normalized();
+        d = (d - e * e.dot(d)).normalized();
+        const auto r = tune::rasterizePlane(s, s.start, s.goal, d, o, {});
+        int blocked = 0;
+        for (int k = 0; k < r.nl; ++k) {
+            for (int i = 0; i < r.ns; ++i) {
+                const Vec w = s.goal + (1.0 - r.lambda(k)) * (s.start - s.goal) + r.s(i) * d;
+                const ClearanceAt c = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
+                const bool b = r.blocked[static_cast<size_t>(k * r.ns + i)];
+                blocked += b;
+                QCOMPARE(b, c.clearance <= 0);
+                if (b) QCOMPARE(r.owner[static_cast<size_t>(k * r.ns + i)] >= 0, true);
+            }
+        }
+        QVERIFY(blocked > 0 && blocked < r.ns * r.nl);
+        QVERIFY(!r.blocked[static_cast<size_t>(r.startCell)]);
+        QVERIFY(!r.blocked[static_cast<size_t>(r.goalCell)]);
+        // The flood fill reaches only free cells, and every free neighbour of a reached cell.
+        const auto reach = tune::floodFill(r);
+        for (size_t c = 0; c < reach.size(); ++c) {
+            if (!reach[c]) continue;
+            QVERIFY(!r.blocked[c]);
+            const int i = static_cast<int>(c) % r.ns, k = static_cast<int>(c) / r.ns;
+            if (i + 1 < r.ns && !r.blocked[c + 1]) QVERIFY(reach[c + 1]);
+            if (k + 1 < r.nl && !r.blocked[c + static_cast<size_t>(r.ns)])
+                QVERIFY(reach[c + static_cast<size_t>(r.ns)]);
+        }
+    }
+
+    void recoversCase1_fromScrambledSettings_deterministically() {
+        const Scenario s = scrambled("case1");
+        QVERIFY(!plan(s).ok());  // the scrambled settings do not work
+        tune::TuneOptions o;
+        o.seed = 11;
+        o.budgetSeconds = 60;
+        const auto a = tune::autoTune(s, o);
+        QVERIFY2(a.ok, a.reason.c_str());
+        QVERIFY(a.plan.ok());
+        // The tuned scenario plans on its own to a verified path.
+        const PlanResult p = plan(a.scenario);
+        QVERIFY2(p.ok(), p.reason.c_str());
+        const auto b = tune::autoTune(s, o);
+        QVERIFY(b.ok);
+        QVERIFY((*a.scenario.planner.aux - *b.scenario.planner.aux).norm() == 0);
+        for (size_t j = 0; j < s.obstacles.size(); ++j) {
+            QCOMPARE(a.scenario.obstacles[j].repulsion, b.scenario.obstacles[j].repulsion);
+        }
+    }
+
+    void recoversCase2_fromScrambledSettings() {
+        tune::TuneOptions o;
+        o.seed = 5;
+        o.budgetSeconds = 60;
+        const auto a = tune::autoTune(scrambled("case2"), o);
+        QVERIFY2(a.ok, a.reason.c_str());
+        QVERIFY(plan(a.scenario).ok());
+    }
+
+    void isCancellable() {
+        int calls = 0;
+        tune::TuneOptions o;
+        o.budgetSeconds = 600;
+        const auto r = tune::autoTune(test::builtin("case3"), o, [&] { return ++calls > 50; });
+        QVERIFY(!r.ok);
+        QVERIFY(QString::fromStdString(r.reason).startsWith("cancelled"));
+    }
+};
+
+QTEST_APPLESS_MAIN(TestAutoTune)
+#include "tst_autotune.moc"
