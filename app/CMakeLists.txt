@@ -7,9 +7,10 @@ add_executable(hppm
   cli/CSpace.cpp
   cli/Sim.cpp cli/Send.cpp cli/Export.cpp cli/RobotPath.cpp cli/RobotPath.h
   cli/BenchExec.cpp
+  cli/Tune.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm_warnings)
+target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_warnings)
 
 # The desktop studio (only with the GUI).
 if(HPPM_BUILD_GUI)

@@ -50,3 +50,4 @@ hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm::robot LABELS ro
 if(TARGET hppm_robot_ui)
   hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot gui)
 endif()
+hppm_add_test(tst_autotune SOURCES tune/tst_autotune.cpp LIBS hppm::io hppm::tune LABELS tune)

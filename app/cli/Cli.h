@@ -41,5 +41,6 @@ int cmdCSpace(const QStringList& args);
 std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv);
 int cmdBenchExec(const QStringList& args);  // hppm bench: execs hppm-bench
 int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-bench only)
+int cmdTune(const QStringList& args);
 
 }  // namespace hppm::cli

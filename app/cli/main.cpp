@@ -25,6 +25,7 @@ const std::array kCommands{
     Command{"send", "send SCENARIO --port DEV check a path and send it to the robot", hppm::cli::cmdSend},
     Command{"export", "export SCENARIO --rapl3 F write the path as a RAPL-3 program", hppm::cli::cmdExport},
     Command{"bench", "bench [SCENARIO...]      time the planners side by side (hppm, OMPL)", hppm::cli::cmdBenchExec},
+    Command{"tune", "tune SCENARIO --out F    find aux rows and repulsion values that reach the goal", hppm::cli::cmdTune},
 };
 
 void printUsage(FILE* to) {

@@ -52,6 +52,15 @@ private slots:
         QVERIFY(!r.reason.empty());
     }
 
+    void case3Tuned_reachesTheObjectThroughTheMaze() {
+        const Scenario s = test::builtin("case3-tuned");
+        QCOMPARE(s.dof(), 20);
+        const PlanResult r = plan(s);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        QVERIFY(r.crossings >= 1);
+        QVERIFY(r.verify.minClearance.clearance > 0);
+    }
+
     void broydenAndNewton_traceTheSameCurve_data() {
         QTest::addColumn<QString>("name");
         QTest::newRow("case1") << "case1";
