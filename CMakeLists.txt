@@ -14,6 +14,7 @@ option(HPPM_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HPPM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HPPM_BUILD_TESTS "Build the test suite" ON)
 option(HPPM_BUILD_GUI "Build the Qt Widgets studio (hppm-studio)" ON)
+option(HPPM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; the fuzz preset)" OFF)
 
 # Warnings for our own targets only (never for Qt or Eigen headers, which are included as system headers).
 add_library(hppm_warnings INTERFACE)
@@ -23,6 +24,10 @@ target_compile_options(hppm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 if(HPPM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(HPPM_FUZZ)
+  # Coverage instrumentation for everything the fuzz targets reach; the targets add -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -43,4 +48,7 @@ if(HPPM_BUILD_TESTS)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(HPPM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

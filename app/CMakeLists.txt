@@ -4,6 +4,7 @@ add_executable(hppm
   cli/Plan.cpp
   cli/Verify.cpp
   cli/ListCat.cpp
+  cli/Soak.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm_warnings)

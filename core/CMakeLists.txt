@@ -7,6 +7,7 @@ add_library(hppm_core STATIC
   hppm/Tracker.cpp hppm/Tracker.h
   hppm/Verifier.cpp hppm/Verifier.h
   hppm/Planner.cpp hppm/Planner.h
+  hppm/ScenarioGen.cpp hppm/ScenarioGen.h
 )
 add_library(hppm::core ALIAS hppm_core)
 target_include_directories(hppm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -17,3 +17,7 @@ hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LAB
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)
 target_compile_definitions(tst_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_cli hppm)
+hppm_add_test(tst_scenario_gen SOURCES core/tst_scenario_gen.cpp LIBS hppm::io LABELS io)
+# Planner soak (docs/reliability.md): 500 generated scenarios, bounded by a step and a time limit per run.
+add_test(NAME soak_500 COMMAND hppm soak --count 500 --seed 1 --max-steps 3000 --time-limit-ms 2000 --slowest 5)
+set_tests_properties(soak_500 PROPERTIES LABELS soak TIMEOUT 900)

@@ -30,5 +30,6 @@ int cmdPlan(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdList(const QStringList& args);
 int cmdCat(const QStringList& args);
+int cmdSoak(const QStringList& args);
 
 }  // namespace hppm::cli

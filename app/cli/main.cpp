@@ -19,6 +19,7 @@ const std::array kCommands{
     Command{"verify", "verify SCENARIO PATH.csv  check a path with the exact verifier", hppm::cli::cmdVerify},
     Command{"list", "list                     list the built-in scenarios", hppm::cli::cmdList},
     Command{"cat", "cat NAME                 print a built-in scenario's JSON", hppm::cli::cmdCat},
+    Command{"soak", "soak --count N --seed S   plan generated scenarios, check every run ends cleanly", hppm::cli::cmdSoak},
 };
 
 void printUsage(FILE* to) {

@@ -79,9 +79,13 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = std::max(0.1, 2.0 * topt.maxRadius);
     if (!topt.adaptive) vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
+    vo.stop = stop;  // the swept check can be long near touching obstacles: it honours the caller's stop too
     res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
     if (res.status == Status::ReachedGoal) {
-        if (!res.verify.ok) {
+        if (res.verify.cancelled) {
+            res.status = Status::Cancelled;
+            res.reason = "cancelled by the caller while verifying the path";
+        } else if (!res.verify.ok) {
             res.status = Status::Unsafe;
             res.reason = "the curve reached the goal but the exact verifier rejects the path: " + res.verify.reason;
         } else {

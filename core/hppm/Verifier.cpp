@@ -184,7 +184,8 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         std::vector<Interval> stack;
         Vec w(v);
         std::vector<double> mid, needMid;
-        for (size_t i = 0; i + 1 < rows.size() && !r.firstCollision; ++i) {
+        long long nextStopCheck = 0;
+        for (size_t i = 0; i + 1 < rows.size() && !r.firstCollision && !r.cancelled; ++i) {
             Interval root{0.0, 1.0, {}, {}, {}};
             for (int p = 0; p < P; ++p) {
                 const double D = sweep(i, p / m);
@@ -198,7 +199,14 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
             if (root.pairs.empty()) continue;
             stack.clear();
             stack.push_back(std::move(root));
-            while (!stack.empty() && !r.firstCollision) {
+            while (!stack.empty() && !r.firstCollision && !r.cancelled) {
+                if (opt.stop && r.distanceChecks >= nextStopCheck) {
+                    nextStopCheck = r.distanceChecks + 4096;
+                    if (opt.stop()) {
+                        r.cancelled = true;
+                        break;
+                    }
+                }
                 Interval iv = std::move(stack.back());
                 stack.pop_back();
                 const double tm = 0.5 * (iv.ta + iv.tb);
@@ -227,12 +235,14 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
                 if (!right.pairs.empty()) stack.push_back(std::move(right));
             }
         }
-        r.collisionFree = !r.firstCollision;
+        r.collisionFree = !r.firstCollision && !r.cancelled;
     }
 
     r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
     std::ostringstream why;
-    if (!r.collisionFree) {
+    if (r.cancelled) {
+        why << "verification cancelled by the caller after " << r.distanceChecks << " distance checks";
+    } else if (!r.collisionFree) {
         why << "collision at " << describe(arm, obstacles, *r.firstCollision) << " (clearance "
             << r.firstCollision->clearance << ")";
     } else if (!r.gapFree) {

@@ -2,6 +2,7 @@
 // The exact verifier: independent of the singular points, it certifies that every link segment stays clear
 // of every (inflated) obstacle along the whole joint-space-linear motion between consecutive path rows.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,9 @@ struct VerifyOptions {
     double maxJointStep = 0.1;  // a larger change of any angle between consecutive rows is a gap, radians
     double endpointTolerance = 1e-6;  // first row vs start and last row vs goal, inf-norm, radians
     double resolution = 1e-9;   // swept-motion bisection stops when the motion bound is below this
+    /// Polled during the swept-motion check (every few thousand distance checks); returning true stops the
+    /// verification with ok = false and `cancelled` set. Near-touching motions can need millions of checks.
+    std::function<bool()> stop;
 };
 
 struct ClearanceAt {
@@ -36,6 +40,7 @@ struct VerifyResult {
     double maxJointStep = 0;       // radians, between consecutive rows
     int maxJointStepRow = -1;
     long long distanceChecks = 0;
+    bool cancelled = false;        // options.stop ended the check early (nothing certified)
     std::string reason;            // empty when ok
 };
 

@@ -506,10 +506,29 @@ QByteArray toJson(const Scenario& s) {
     return o;
 }
 
+QString backupPath(const QString& path) { return path + QStringLiteral(".bak"); }
+
 std::string saveScenario(const Scenario& s, const QString& path) {
+    const QByteArray data = toJson(s);
+    // Keep the previous version as <path>.bak (written atomically too) before replacing the file. When the
+    // file already holds exactly these bytes the backup is left alone, so saving twice does not lose it.
+    QFile old(path);
+    if (old.exists()) {
+        if (!old.open(QIODevice::ReadOnly)) {
+            return path.toStdString() + ": cannot read the current file to back it up: " + old.errorString().toStdString();
+        }
+        const QByteArray previous = old.readAll();
+        old.close();
+        if (previous != data) {
+            QSaveFile b(backupPath(path));
+            if (!b.open(QIODevice::WriteOnly) || b.write(previous) != previous.size() || !b.commit()) {
+                return backupPath(path).toStdString() + ": cannot write the backup (the file was not changed): " +
+                       b.errorString().toStdString();
+            }
+        }
+    }
     QSaveFile f(path);
     if (!f.open(QIODevice::WriteOnly)) return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
-    const QByteArray data = toJson(s);
     if (f.write(data) != data.size()) {
         f.cancelWriting();
         return path.toStdString() + ": write failed: " + f.errorString().toStdString();

@@ -27,8 +27,13 @@ ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions = true
 /// parseScenario(toJson(s)) == s exactly.
 QByteArray toJson(const Scenario& s);
 
-/// Atomic save (QSaveFile): the old file stays intact if anything fails. Returns an error message or "".
+/// Atomic save (QSaveFile): the old file stays intact if anything fails. An existing file with different
+/// content is first copied (atomically) to backupPath(path), so the previous version survives one save.
+/// Returns an error message or "".
 std::string saveScenario(const Scenario& s, const QString& path);
+
+/// Where saveScenario keeps the previous version of `path`: "<path>.bak".
+QString backupPath(const QString& path);
 
 /// The paper's rule for the number of singular points: ceil(L / d_min) per link, with d_min the smallest
 /// obstacle diameter (circles 2r, superellipses 2 min(a, b)); at least 1. 5 per link without obstacles.

@@ -1,0 +1,6 @@
+# libFuzzer targets (opt-in: -DHPPM_FUZZ=ON with clang, the `fuzz` preset). Run them with scripts/fuzz.sh.
+foreach(target fuzz_scenario fuzz_pathcsv)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE hppm::io hppm_warnings)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
