@@ -8,6 +8,7 @@ add_executable(hppm
   cli/Sim.cpp cli/Send.cpp cli/Export.cpp cli/RobotPath.cpp cli/RobotPath.h
   cli/BenchExec.cpp
   cli/Tune.cpp
+  cli/Soak.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_warnings)

@@ -8,6 +8,7 @@ add_library(hppm_core STATIC
   hppm/Verifier.cpp hppm/Verifier.h
   hppm/Planner.cpp hppm/Planner.h
   hppm/CSpace.cpp hppm/CSpace.h
+  hppm/ScenarioGen.cpp hppm/ScenarioGen.h
 )
 add_library(hppm::core ALIAS hppm_core)
 target_include_directories(hppm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

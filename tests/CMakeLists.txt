@@ -51,3 +51,7 @@ if(TARGET hppm_robot_ui)
   hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot gui)
 endif()
 hppm_add_test(tst_autotune SOURCES tune/tst_autotune.cpp LIBS hppm::io hppm::tune LABELS tune)
+hppm_add_test(tst_scenario_gen SOURCES core/tst_scenario_gen.cpp LIBS hppm::io LABELS io)
+# Planner soak (docs/reliability.md): 500 generated scenarios, bounded by a step and a time limit per run.
+add_test(NAME soak_500 COMMAND hppm soak --count 500 --seed 1 --max-steps 3000 --time-limit-ms 2000 --slowest 5)
+set_tests_properties(soak_500 PROPERTIES LABELS soak TIMEOUT 900)

@@ -42,5 +42,6 @@ std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv);
 int cmdBenchExec(const QStringList& args);  // hppm bench: execs hppm-bench
 int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-bench only)
 int cmdTune(const QStringList& args);
+int cmdSoak(const QStringList& args);
 
 }  // namespace hppm::cli

@@ -26,6 +26,7 @@ const std::array kCommands{
     Command{"export", "export SCENARIO --rapl3 F write the path as a RAPL-3 program", hppm::cli::cmdExport},
     Command{"bench", "bench [SCENARIO...]      time the planners side by side (hppm, OMPL)", hppm::cli::cmdBenchExec},
     Command{"tune", "tune SCENARIO --out F    find aux rows and repulsion values that reach the goal", hppm::cli::cmdTune},
+    Command{"soak", "soak --count N --seed S   plan generated scenarios, check every run ends cleanly", hppm::cli::cmdSoak},
 };
 
 void printUsage(FILE* to) {
