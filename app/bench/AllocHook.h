@@ -1,8 +1,9 @@
 #pragma once
 // Heap accounting for benchmarks and allocation tests: this object replaces malloc/calloc/realloc/free (and
 // with them operator new/delete and Eigen's allocations) in the executable it is linked into. Not counted:
-// aligned_alloc/posix_memalign/memalign (over-aligned new), which neither the core nor Eigen uses here. Link it only
-// into measuring executables (hppm-bench, tst_tracker), never into the app. Counting is off until enabled.
+// aligned_alloc/posix_memalign/memalign (over-aligned new), which neither the core nor Eigen uses here. Link
+// it only into measuring executables (hppm-bench, tst_tracker), never into the app. Counting is off until
+// enabled.
 
 #include <cstddef>
 

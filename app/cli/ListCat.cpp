@@ -8,7 +8,8 @@ namespace hppm::cli {
 
 int cmdList(const QStringList& args) {
     QCommandLineParser p;
-    addHelp(p, QStringLiteral("hppm list: the built-in scenarios (usable by name wherever a SCENARIO is asked)"));
+    addHelp(
+        p, QStringLiteral("hppm list: the built-in scenarios (usable by name wherever a SCENARIO is asked)"));
     p.process(args);
     for (const QString& n : io::builtinScenarioNames()) {
         const auto j = io::builtinScenarioJson(n);
@@ -25,7 +26,9 @@ int cmdCat(const QStringList& args) {
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("cat takes one NAME"));
     const auto j = io::builtinScenarioJson(p.positionalArguments()[0]);
-    if (!j) return inputError("no built-in scenario '" + p.positionalArguments()[0].toStdString() + "' (see hppm list)");
+    if (!j)
+        return inputError("no built-in scenario '" + p.positionalArguments()[0].toStdString() +
+                          "' (see hppm list)");
     std::fwrite(j->constData(), 1, static_cast<size_t>(j->size()), stdout);
     return kOk;
 }

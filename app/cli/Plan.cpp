@@ -14,17 +14,19 @@ namespace hppm::cli {
 int cmdPlan(const QStringList& args) {
     QCommandLineParser p;
     addHelp(p, QStringLiteral(
-        "hppm plan SCENARIO: plan a path by homotopy continuation and verify it exactly.\n"
-        "SCENARIO is a file or a built-in name (hppm list). Exit 0 = verified path to the goal,\n"
-        "1 = planning failed (status and reason printed), 2 = bad input or usage."));
+                   "hppm plan SCENARIO: plan a path by homotopy continuation and verify it exactly.\n"
+                   "SCENARIO is a file or a built-in name (hppm list). Exit 0 = verified path to the goal,\n"
+                   "1 = planning failed (status and reason printed), 2 = bad input or usage."));
     p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario file or built-in name"));
-    QCommandLineOption out(QStringLiteral("out"), QStringLiteral("write the path CSV (lambda,<links>) to PATH"),
+    QCommandLineOption out(QStringLiteral("out"),
+                           QStringLiteral("write the path CSV (lambda,<links>) to PATH"),
                            QStringLiteral("PATH"));
     QCommandLineOption report(QStringLiteral("report"), QStringLiteral("write the JSON report to FILE"),
                               QStringLiteral("FILE"));
     QCommandLineOption corr(QStringLiteral("corrector"), QStringLiteral("broyden (default) or newton"),
                             QStringLiteral("NAME"));
-    QCommandLineOption adaptive(QStringLiteral("adaptive"), QStringLiteral("adaptive sphere radius (guarded)"));
+    QCommandLineOption adaptive(QStringLiteral("adaptive"),
+                                QStringLiteral("adaptive sphere radius (guarded)"));
     QCommandLineOption first(QStringLiteral("first-crossing"),
                              QStringLiteral("stop at the first lambda = 1 crossing (the paper's rule)"));
     QCommandLineOption noGuard(QStringLiteral("no-guard"), QStringLiteral("disable the step guard"));
@@ -51,7 +53,8 @@ int cmdPlan(const QStringList& args) {
     if (p.isSet(radius)) {
         bool ok = false;
         const double r = p.value(radius).toDouble(&ok);
-        if (!ok || !(r > 0) || r > 1) return usageError(p, QStringLiteral("--radius: must be a number in (0, 1]"));
+        if (!ok || !(r > 0) || r > 1)
+            return usageError(p, QStringLiteral("--radius: must be a number in (0, 1]"));
         ov.radius = r;
     }
 

@@ -13,19 +13,22 @@ namespace hppm::cli {
 
 int cmdVerify(const QStringList& args) {
     QCommandLineParser p;
-    addHelp(p, QStringLiteral(
-        "hppm verify SCENARIO PATH.csv: the exact verifier on any path file.\n"
-        "Exit 0 iff collision-free (continuous motion between rows), gap-free, from start to goal."));
+    addHelp(p,
+            QStringLiteral(
+                "hppm verify SCENARIO PATH.csv: the exact verifier on any path file.\n"
+                "Exit 0 iff collision-free (continuous motion between rows), gap-free, from start to goal."));
     p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario file or built-in name"));
     p.addPositionalArgument(QStringLiteral("path"), QStringLiteral("path CSV"));
-    QCommandLineOption maxStep(QStringLiteral("max-step"),
-                               QStringLiteral("largest joint change between rows before it is a gap (rad, default 0.1)"),
-                               QStringLiteral("RAD"), QStringLiteral("0.1"));
+    QCommandLineOption maxStep(
+        QStringLiteral("max-step"),
+        QStringLiteral("largest joint change between rows before it is a gap (rad, default 0.1)"),
+        QStringLiteral("RAD"), QStringLiteral("0.1"));
     QCommandLineOption report(QStringLiteral("report"), QStringLiteral("write the JSON report to FILE"),
                               QStringLiteral("FILE"));
     p.addOptions({maxStep, report});
     p.process(args);
-    if (p.positionalArguments().size() != 2) return usageError(p, QStringLiteral("verify takes SCENARIO PATH.csv"));
+    if (p.positionalArguments().size() != 2)
+        return usageError(p, QStringLiteral("verify takes SCENARIO PATH.csv"));
     bool ok = false;
     const double ms = p.value(maxStep).toDouble(&ok);
     if (!ok || !(ms > 0)) return usageError(p, QStringLiteral("--max-step: must be a positive number"));

@@ -1,4 +1,5 @@
-// hppm — the command-line planner. Exit codes: 0 success, 1 planning/verification failed, 2 bad input or usage.
+// hppm — the command-line planner. Exit codes: 0 success, 1 planning/verification failed, 2 bad input or
+// usage.
 
 #include <QCoreApplication>
 #include <array>
@@ -15,18 +16,23 @@ struct Command {
 
 // Add a subcommand here (and its file in app/CMakeLists.txt).
 const std::array kCommands{
-    Command{"plan", "plan SCENARIO            plan a path (file or built-in name) and verify it", hppm::cli::cmdPlan},
+    Command{"plan", "plan SCENARIO            plan a path (file or built-in name) and verify it",
+            hppm::cli::cmdPlan},
     Command{"verify", "verify SCENARIO PATH.csv  check a path with the exact verifier", hppm::cli::cmdVerify},
     Command{"list", "list                     list the built-in scenarios", hppm::cli::cmdList},
     Command{"cat", "cat NAME                 print a built-in scenario's JSON", hppm::cli::cmdCat},
     Command{"cspace", "cspace SCENARIO --plane|--joints i,j  draw a C-space slice (PNG, CSV, --bench)",
             hppm::cli::cmdCSpace},
-    Command{"sim", "sim [--link PATH]        serve a simulated CataLyst-5 on a pseudo-terminal", hppm::cli::cmdSim},
+    Command{"sim", "sim [--link PATH]        serve a simulated CataLyst-5 on a pseudo-terminal",
+            hppm::cli::cmdSim},
     Command{"send", "send SCENARIO --port DEV check a path and send it to the robot", hppm::cli::cmdSend},
     Command{"export", "export SCENARIO --rapl3 F write the path as a RAPL-3 program", hppm::cli::cmdExport},
-    Command{"bench", "bench [SCENARIO...]      time the planners side by side (hppm, OMPL)", hppm::cli::cmdBenchExec},
-    Command{"tune", "tune SCENARIO --out F    find aux rows and repulsion values that reach the goal", hppm::cli::cmdTune},
-    Command{"soak", "soak --count N --seed S   plan generated scenarios, check every run ends cleanly", hppm::cli::cmdSoak},
+    Command{"bench", "bench [SCENARIO...]      time the planners side by side (hppm, OMPL)",
+            hppm::cli::cmdBenchExec},
+    Command{"tune", "tune SCENARIO --out F    find aux rows and repulsion values that reach the goal",
+            hppm::cli::cmdTune},
+    Command{"soak", "soak --count N --seed S   plan generated scenarios, check every run ends cleanly",
+            hppm::cli::cmdSoak},
 };
 
 void printUsage(FILE* to) {

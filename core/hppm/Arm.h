@@ -45,7 +45,8 @@ private:
     std::vector<std::vector<int>> m_ancestors;
 };
 
-/// Absolute link angles from joint positions: atan2 of each link's vector (never arccos, which loses the sign).
+/// Absolute link angles from joint positions: atan2 of each link's vector (never arccos, which loses the
+/// sign).
 Vec anglesFromPoints(const std::vector<Vec2>& from, const std::vector<Vec2>& to);
 
 }  // namespace hppm

@@ -12,9 +12,9 @@ namespace hppm {
 /// w(s, lambda) = goal + (1 - lambda) * (start - goal) + s * d, with d a unit vector spanning the null space
 /// of the first v - 1 aux rows (sign chosen so that c = a_v . d > 0).
 struct HomotopyPlane {
-    Vec goal;     // dim v
-    Vec toStart;  // start - goal, dim v
-    Vec d;        // unit, dim v
+    Vec goal;      // dim v
+    Vec toStart;   // start - goal, dim v
+    Vec d;         // unit, dim v
     double c = 0;  // a_v . d
     Vec point(double s, double lambda) const { return goal + (1.0 - lambda) * toStart + s * d; }
     /// Coordinate s of a configuration w that lies on the plane at homotopy parameter lambda.

@@ -14,10 +14,10 @@ struct Obstacle {
     std::string name;
     Shape shape = Shape::Circle;
     Vec2 center = Vec2::Zero();
-    double radius = 1.0;                  // circle only, > 0
-    Vec2 semiAxes = Vec2(1.0, 1.0);       // superellipse only: a, b > 0
-    int exponent = 4;                     // superellipse only: even, >= 2 (the paper's 2*eta = 4)
-    double repulsion = 0.0;               // the signed P of eq. (23)
+    double radius = 1.0;             // circle only, > 0
+    Vec2 semiAxes = Vec2(1.0, 1.0);  // superellipse only: a, b > 0
+    int exponent = 4;                // superellipse only: even, >= 2 (the paper's 2*eta = 4)
+    double repulsion = 0.0;          // the signed P of eq. (23)
 };
 
 /// The implicit function of an obstacle inflated by `margin`, prepared for fast evaluation:
@@ -26,8 +26,8 @@ struct Obstacle {
 struct ImplicitObstacle {
     Shape shape = Shape::Circle;
     double cx = 0, cy = 0;
-    double r2 = 1;            // circle: (r + m)^2
-    double ia = 1, ib = 1;    // superellipse: 1/(a + m), 1/(b + m)
+    double r2 = 1;          // circle: (r + m)^2
+    double ia = 1, ib = 1;  // superellipse: 1/(a + m), 1/(b + m)
     int e = 4;
     double P = 0;
 

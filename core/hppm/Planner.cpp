@@ -20,7 +20,9 @@ TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o) {
     return t;
 }
 
-Mat effectiveAux(const Scenario& s) { return s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal); }
+Mat effectiveAux(const Scenario& s) {
+    return s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal);
+}
 
 Homotopy segmentHomotopy(const Scenario& s, int k) {
     const auto wp = s.waypoints();
@@ -31,7 +33,9 @@ Homotopy segmentHomotopy(const Scenario& s, int k) {
 PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult res;
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto elapsed = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     if (auto issue = validateScenario(s)) {
         res.status = Status::InvalidInput;
         res.reason = issue->text();
@@ -98,7 +102,8 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
             res.reason = "cancelled by the caller while verifying the path";
         } else if (!res.verify.ok) {
             res.status = Status::Unsafe;
-            res.reason = "the curve reached the goal but the exact verifier rejects the path: " + res.verify.reason;
+            res.reason =
+                "the curve reached the goal but the exact verifier rejects the path: " + res.verify.reason;
         } else {
             std::ostringstream why;
             why << "reached the goal in " << res.totals.steps << " spheres, " << res.crossings

@@ -23,17 +23,17 @@ struct SegmentResult {
 struct PlanResult {
     Status status = Status::InvalidInput;
     std::string reason;
-    std::vector<Vec> path;        // joint rows (dim v); first = start, last = goal on success
-    std::vector<double> lambda;   // homotopy parameter of each row (per segment, 0 .. 1)
-    std::vector<int> segment;     // segment index of each row
+    std::vector<Vec> path;       // joint rows (dim v); first = start, last = goal on success
+    std::vector<double> lambda;  // homotopy parameter of each row (per segment, 0 .. 1)
+    std::vector<int> segment;    // segment index of each row
     std::vector<SegmentResult> segments;
     VerifyResult verify;
     TrackStats totals;
     int crossings = 0;
-    double seconds = 0;           // wall time of the run
-    double trackSeconds = 0;      // wall time of the tracking (all segments, joining included), s
-    double verifySeconds = 0;     // wall time of the exact verification, s
-    std::size_t pathBytes = 0;    // memory of the output path
+    double seconds = 0;         // wall time of the run
+    double trackSeconds = 0;    // wall time of the tracking (all segments, joining included), s
+    double verifySeconds = 0;   // wall time of the exact verification, s
+    std::size_t pathBytes = 0;  // memory of the output path
     bool ok() const { return status == Status::ReachedGoal; }
 };
 

@@ -19,7 +19,9 @@ std::vector<Vec> Scenario::waypoints() const {
 
 namespace {
 
-std::string idx(const std::string& base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
+std::string idx(const std::string& base, size_t i) {
+    return base + "[" + std::to_string(i) + "]";
+}
 
 std::optional<ScenarioIssue> checkPose(const std::string& field, const Vec& w, int v) {
     if (w.size() != v) {
@@ -28,12 +30,16 @@ std::optional<ScenarioIssue> checkPose(const std::string& field, const Vec& w, i
     }
     for (Eigen::Index i = 0; i < w.size(); ++i) {
         if (!std::isfinite(w[i])) return ScenarioIssue{idx(field, static_cast<size_t>(i)), "must be finite"};
-        if (std::abs(w[i]) > 1e3) return ScenarioIssue{idx(field, static_cast<size_t>(i)), "is absurdly large (|angle| > 1000 rad)"};
+        if (std::abs(w[i]) > 1e3)
+            return ScenarioIssue{idx(field, static_cast<size_t>(i)),
+                                 "is absurdly large (|angle| > 1000 rad)"};
     }
     return std::nullopt;
 }
 
-bool finite2(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
+bool finite2(const Vec2& p) {
+    return std::isfinite(p.x()) && std::isfinite(p.y());
+}
 
 }  // namespace
 
@@ -51,7 +57,8 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
         const auto& l = s.arm.link(i);
         const std::string f = idx("arm.links", static_cast<size_t>(i));
         if (!std::isfinite(l.length) || l.length <= 0) return ScenarioIssue{f + ".length", "must be > 0"};
-        if (l.length > Limits::kMaxCoordinate) return ScenarioIssue{f + ".length", "is absurdly large (> 1e6)"};
+        if (l.length > Limits::kMaxCoordinate)
+            return ScenarioIssue{f + ".length", "is absurdly large (> 1e6)"};
         if (l.parent >= v || l.parent < -1 || l.parent == i) {
             return ScenarioIssue{f + ".parent", "names no other link of the arm"};
         }
@@ -63,11 +70,13 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
         }
         if (p >= 0) return ScenarioIssue{f + ".parent", "the parent links form a cycle"};
         for (int j = 0; j < i; ++j) {
-            if (s.arm.link(j).name == l.name) return ScenarioIssue{f + ".name", "duplicate link name '" + l.name + "'"};
+            if (s.arm.link(j).name == l.name)
+                return ScenarioIssue{f + ".name", "duplicate link name '" + l.name + "'"};
         }
     }
     if (static_cast<int>(s.obstacles.size()) > Limits::kMaxObstacles) {
-        return ScenarioIssue{"obstacles", "too many obstacles (cap " + std::to_string(Limits::kMaxObstacles) + ")"};
+        return ScenarioIssue{"obstacles",
+                             "too many obstacles (cap " + std::to_string(Limits::kMaxObstacles) + ")"};
     }
     for (size_t j = 0; j < s.obstacles.size(); ++j) {
         const auto& o = s.obstacles[j];
@@ -78,7 +87,8 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
         if (!std::isfinite(o.repulsion)) return ScenarioIssue{f + ".repulsion", "must be finite"};
         if (o.shape == Shape::Circle) {
             if (!std::isfinite(o.radius) || o.radius <= 0) return ScenarioIssue{f + ".radius", "must be > 0"};
-            if (o.radius > Limits::kMaxCoordinate) return ScenarioIssue{f + ".radius", "is absurdly large (> 1e6)"};
+            if (o.radius > Limits::kMaxCoordinate)
+                return ScenarioIssue{f + ".radius", "is absurdly large (> 1e6)"};
         } else {
             if (!finite2(o.semiAxes) || o.semiAxes.minCoeff() <= 0) {
                 return ScenarioIssue{f + ".semi_axes", "both semi-axes must be > 0"};
@@ -87,14 +97,17 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
                 return ScenarioIssue{f + ".semi_axes", "is absurdly large (> 1e6)"};
             }
             if (o.exponent < 2 || o.exponent % 2 != 0) {
-                return ScenarioIssue{f + ".exponent", "must be an even integer >= 2, is " + std::to_string(o.exponent)};
+                return ScenarioIssue{f + ".exponent",
+                                     "must be an even integer >= 2, is " + std::to_string(o.exponent)};
             }
             if (o.exponent > Limits::kMaxExponent) {
-                return ScenarioIssue{f + ".exponent", "is too large (cap " + std::to_string(Limits::kMaxExponent) + ")"};
+                return ScenarioIssue{f + ".exponent",
+                                     "is too large (cap " + std::to_string(Limits::kMaxExponent) + ")"};
             }
         }
         for (size_t k = 0; k < j; ++k) {
-            if (s.obstacles[k].name == o.name) return ScenarioIssue{f + ".name", "duplicate obstacle name '" + o.name + "'"};
+            if (s.obstacles[k].name == o.name)
+                return ScenarioIssue{f + ".name", "duplicate obstacle name '" + o.name + "'"};
         }
     }
     if (auto e = checkPose("start", s.start, v)) return e;
@@ -107,7 +120,8 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
     }
     const auto& p = s.planner;
     if (static_cast<int>(p.pointsPerLink.size()) != v) {
-        return ScenarioIssue{"planner.points_per_link", "must give one count per link (" + std::to_string(v) + ")"};
+        return ScenarioIssue{"planner.points_per_link",
+                             "must give one count per link (" + std::to_string(v) + ")"};
     }
     for (size_t i = 0; i < p.pointsPerLink.size(); ++i) {
         const int n = p.pointsPerLink[i];
@@ -117,25 +131,29 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
                                  "is too large (cap " + std::to_string(Limits::kMaxPointsPerLink) + ")"};
         }
     }
-    if (!std::isfinite(p.sphereRadius) || p.sphereRadius <= 0) return ScenarioIssue{"planner.sphere_radius", "must be > 0"};
+    if (!std::isfinite(p.sphereRadius) || p.sphereRadius <= 0)
+        return ScenarioIssue{"planner.sphere_radius", "must be > 0"};
     if (p.sphereRadius > 1.0) return ScenarioIssue{"planner.sphere_radius", "must be <= 1 (radians)"};
-    if (!std::isfinite(p.safetyMargin) || p.safetyMargin < 0) return ScenarioIssue{"planner.safety_margin", "must be >= 0"};
+    if (!std::isfinite(p.safetyMargin) || p.safetyMargin < 0)
+        return ScenarioIssue{"planner.safety_margin", "must be >= 0"};
     if (p.maxSteps < 1) return ScenarioIssue{"planner.max_steps", "must be >= 1"};
     if (p.maxSteps > Limits::kMaxSteps) {
-        return ScenarioIssue{"planner.max_steps", "is too large (cap " + std::to_string(Limits::kMaxSteps) + ")"};
+        return ScenarioIssue{"planner.max_steps",
+                             "is too large (cap " + std::to_string(Limits::kMaxSteps) + ")"};
     }
     if (p.maxCrossings < 1) return ScenarioIssue{"planner.max_crossings", "must be >= 1"};
     if (p.aux) {
         const Mat& A = *p.aux;
         if (A.rows() != v || A.cols() != v) {
-            return ScenarioIssue{"planner.aux", "must be " + std::to_string(v) + " rows of " + std::to_string(v) +
-                                                    " coefficients"};
+            return ScenarioIssue{"planner.aux", "must be " + std::to_string(v) + " rows of " +
+                                                    std::to_string(v) + " coefficients"};
         }
         if (!A.allFinite()) return ScenarioIssue{"planner.aux", "coefficients must be finite"};
         Eigen::JacobiSVD<Mat> svd(A);
         const auto& sv = svd.singularValues();
         if (sv[0] == 0 || sv[v - 1] / sv[0] < 1e-12) {
-            return ScenarioIssue{"planner.aux", "the aux matrix is singular (its rows must be linearly independent)"};
+            return ScenarioIssue{"planner.aux",
+                                 "the aux matrix is singular (its rows must be linearly independent)"};
         }
     }
     return std::nullopt;

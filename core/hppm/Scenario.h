@@ -25,11 +25,12 @@ struct PlannerSettings {
     double safetyMargin = 0.0;   // inflates every obstacle (the paper's safeguard radius), scenario units
     int maxSteps = 20000;        // accepted spheres per segment before giving up
     Corrector corrector = Corrector::Broyden;
-    bool adaptiveRadius = false;  // grow/shrink the radius (bounded, guarded); false = the paper's fixed radius
-    bool stepGuard = true;        // reject steps that carry a singular point across an obstacle boundary
-    bool firstCrossing = false;   // the paper's stop rule: stop at the first lambda = 1 crossing
-    int maxCrossings = 12;        // lambda = 1 crossings at other roots before giving up (other_root)
-    bool planeTracker = false;    // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns)
+    bool adaptiveRadius =
+        false;              // grow/shrink the radius (bounded, guarded); false = the paper's fixed radius
+    bool stepGuard = true;  // reject steps that carry a singular point across an obstacle boundary
+    bool firstCrossing = false;  // the paper's stop rule: stop at the first lambda = 1 crossing
+    int maxCrossings = 12;       // lambda = 1 crossings at other roots before giving up (other_root)
+    bool planeTracker = false;   // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns)
 };
 
 struct Scenario {

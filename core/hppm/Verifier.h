@@ -14,34 +14,34 @@ struct VerifyOptions {
     double margin = 0.0;        // required clearance (the scenario's safety margin), scenario units
     double maxJointStep = 0.1;  // a larger change of any angle between consecutive rows is a gap, radians
     double endpointTolerance = 1e-6;  // first row vs start and last row vs goal, inf-norm, radians
-    double resolution = 1e-9;   // swept-motion bisection stops when the motion bound is below this
+    double resolution = 1e-9;         // swept-motion bisection stops when the motion bound is below this
     /// Polled during the swept-motion check (every few thousand distance checks); returning true stops the
     /// verification with ok = false and `cancelled` set. Near-touching motions can need millions of checks.
     std::function<bool()> stop;
 };
 
 struct ClearanceAt {
-    double clearance = 0;  // distance - margin (certified lower bound), scenario units
+    double clearance = 0;   // distance - margin (certified lower bound), scenario units
     double errorBound = 0;  // upper - lower bound of the distance at this place
-    int row = -1;          // path row (for motions: the row the motion starts from)
-    double tau = 0;        // position within the motion row -> row + 1, in [0, 1]
+    int row = -1;           // path row (for motions: the row the motion starts from)
+    double tau = 0;         // position within the motion row -> row + 1, in [0, 1]
     int link = -1;
     int obstacle = -1;
 };
 
 struct VerifyResult {
-    bool ok = false;               // collision free, no gap, starts at start and ends at goal
+    bool ok = false;  // collision free, no gap, starts at start and ends at goal
     bool collisionFree = false;
     bool gapFree = false;
     bool startsAtStart = false;
     bool endsAtGoal = false;
-    ClearanceAt minClearance;      // over all rows and checked sub-steps
+    ClearanceAt minClearance;  // over all rows and checked sub-steps
     std::optional<ClearanceAt> firstCollision;
-    double maxJointStep = 0;       // radians, between consecutive rows
+    double maxJointStep = 0;  // radians, between consecutive rows
     int maxJointStepRow = -1;
     long long distanceChecks = 0;
-    bool cancelled = false;        // options.stop ended the check early (nothing certified)
-    std::string reason;            // empty when ok
+    bool cancelled = false;  // options.stop ended the check early (nothing certified)
+    std::string reason;      // empty when ok
 };
 
 /// Checks configuration rows (each dim v, absolute link angles) against the obstacles.

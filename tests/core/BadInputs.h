@@ -20,8 +20,12 @@ struct BadInput {
     const char* message;  // must appear in the error
 };
 
-inline QJsonObject case1Object() { return QJsonDocument::fromJson(*io::builtinScenarioJson("case1")).object(); }
-inline QByteArray dump(const QJsonObject& o) { return QJsonDocument(o).toJson(); }
+inline QJsonObject case1Object() {
+    return QJsonDocument::fromJson(*io::builtinScenarioJson("case1")).object();
+}
+inline QByteArray dump(const QJsonObject& o) {
+    return QJsonDocument(o).toJson();
+}
 
 // Edit helpers: replace a value one or two levels down.
 inline QJsonObject withArmLink(int i, const char* key, const QJsonValue& v) {
@@ -54,17 +58,35 @@ inline QJsonObject withPlanner(const char* key, const QJsonValue& v) {
 
 inline std::vector<BadInput> badInputs() {
     std::vector<BadInput> b;
-    b.push_back({"malformed", [] { return QByteArray("{\"format\": \"hppm-scenario\",\n \"version\": 1,,}"); },
+    b.push_back({"malformed",
+                 [] { return QByteArray("{\"format\": \"hppm-scenario\",\n \"version\": 1,,}"); },
                  "malformed JSON at line 2"});
     b.push_back({"not an object", [] { return QByteArray("[1, 2]"); }, "must be a JSON object"});
-    b.push_back({"wrong format", [] { auto o = case1Object(); o["format"] = "other"; return dump(o); },
+    b.push_back({"wrong format",
+                 [] {
+                     auto o = case1Object();
+                     o["format"] = "other";
+                     return dump(o);
+                 },
                  "format: must be \"hppm-scenario\""});
-    b.push_back({"wrong version", [] { auto o = case1Object(); o["version"] = 7; return dump(o); },
+    b.push_back({"wrong version",
+                 [] {
+                     auto o = case1Object();
+                     o["version"] = 7;
+                     return dump(o);
+                 },
                  "version: unsupported version 7"});
     b.push_back({"wrong type", [] { return dump(withArmLink(1, "length", "long")); },
                  "arm.links[1].length: must be a number"});
-    b.push_back({"missing field", [] { auto o = case1Object(); o.remove("goal"); return dump(o); }, "goal: is missing"});
-    b.push_back({"missing length", [] {
+    b.push_back({"missing field",
+                 [] {
+                     auto o = case1Object();
+                     o.remove("goal");
+                     return dump(o);
+                 },
+                 "goal: is missing"});
+    b.push_back({"missing length",
+                 [] {
                      auto o = case1Object();
                      auto arm = o["arm"].toObject();
                      auto links = arm["links"].toArray();
@@ -76,46 +98,76 @@ inline std::vector<BadInput> badInputs() {
                      return dump(o);
                  },
                  "arm.links[0].length: is missing"});
-    b.push_back({"unknown key", [] { auto o = case1Object(); o["colour"] = "red"; return dump(o); },
+    b.push_back({"unknown key",
+                 [] {
+                     auto o = case1Object();
+                     o["colour"] = "red";
+                     return dump(o);
+                 },
                  "colour: unknown key"});
-    b.push_back({"unknown nested key", [] { return dump(withObstacle(1, "mass", 3)); }, "obstacles[1].mass: unknown key"});
-    b.push_back({"infinite number", [] { return QByteArray(dump(withArmLink(0, "length", 1.5)).replace("1.5", "1e999")); },
+    b.push_back({"unknown nested key", [] { return dump(withObstacle(1, "mass", 3)); },
+                 "obstacles[1].mass: unknown key"});
+    b.push_back({"infinite number",
+                 [] { return QByteArray(dump(withArmLink(0, "length", 1.5)).replace("1.5", "1e999")); },
                  "illegal number"});  // JSON has no Inf/NaN: Qt rejects 1e999 as an illegal number
     b.push_back({"non-positive length", [] { return dump(withArmLink(2, "length", 0)); },
                  "arm.links[2].length: must be > 0"});
     b.push_back({"negative radius", [] { return dump(withObstacle(0, "radius", -0.5)); },
                  "obstacles[0].radius: must be > 0"});
-    b.push_back({"odd exponent", [] {
+    b.push_back({"odd exponent",
+                 [] {
                      QJsonObject o = case1Object();
                      QJsonArray obs = o["obstacles"].toArray();
-                     obs.append(QJsonObject{{"name", "E1"}, {"shape", "superellipse"}, {"center", QJsonArray{9, 9}},
-                                            {"semi_axes", QJsonArray{1, 1}}, {"exponent", 3}, {"repulsion", 1}});
+                     obs.append(QJsonObject{{"name", "E1"},
+                                            {"shape", "superellipse"},
+                                            {"center", QJsonArray{9, 9}},
+                                            {"semi_axes", QJsonArray{1, 1}},
+                                            {"exponent", 3},
+                                            {"repulsion", 1}});
                      o["obstacles"] = obs;
                      return dump(o);
                  },
                  "obstacles[2].exponent: must be an even integer >= 2, is 3"});
     b.push_back({"unknown shape", [] { return dump(withObstacle(0, "shape", "square")); },
                  "obstacles[0].shape: must be \"circle\" or \"superellipse\""});
-    b.push_back({"start wrong length", [] { auto o = case1Object(); o["start"] = QJsonArray{0.1, 0.2}; return dump(o); },
+    b.push_back({"start wrong length",
+                 [] {
+                     auto o = case1Object();
+                     o["start"] = QJsonArray{0.1, 0.2};
+                     return dump(o);
+                 },
                  "start: must have 3 angles (one per link), has 2"});
     b.push_back({"unknown parent", [] { return dump(withArmLink(2, "parent", "L9")); },
                  "arm.links[2].parent: no link is named 'L9'"});
-    b.push_back({"parent cycle", [] {
+    b.push_back({"parent cycle",
+                 [] {
                      QJsonObject o = withArmLink(0, "parent", "L3");
                      return dump(o);
                  },
                  "the parent links form a cycle"});
-    b.push_back({"singular aux", [] {
-                     return dump(withPlanner("aux", QJsonArray{QJsonArray{1, 2, 3}, QJsonArray{2, 4, 6}, QJsonArray{0, 0, 1}}));
+    b.push_back({"singular aux",
+                 [] {
+                     return dump(withPlanner(
+                         "aux", QJsonArray{QJsonArray{1, 2, 3}, QJsonArray{2, 4, 6}, QJsonArray{0, 0, 1}}));
                  },
                  "planner.aux: the aux matrix is singular"});
-    b.push_back({"aux wrong shape", [] { return dump(withPlanner("aux", QJsonArray{QJsonArray{1, 2, 3}})); },
+    b.push_back({"aux wrong shape",
+                 [] {
+                     return dump(withPlanner("aux", QJsonArray{QJsonArray{1, 2, 3}}));
+                 },
                  "planner.aux: must have 3 rows (one per link), has 1"});
-    b.push_back({"start collides", [] { return dump(withObstacle(0, "center", QJsonArray{2.0, 1.0})); },
+    b.push_back({"start collides",
+                 [] {
+                     return dump(withObstacle(0, "center", QJsonArray{2.0, 1.0}));
+                 },
                  "start: link L1 collides with obstacle C1"});
-    b.push_back({"goal collides", [] { return dump(withObstacle(1, "center", QJsonArray{1.5, 2.5})); },
+    b.push_back({"goal collides",
+                 [] {
+                     return dump(withObstacle(1, "center", QJsonArray{1.5, 2.5}));
+                 },
                  "goal: link L2 collides with obstacle C2"});
-    b.push_back({"empty arm", [] {
+    b.push_back({"empty arm",
+                 [] {
                      auto o = case1Object();
                      auto arm = o["arm"].toObject();
                      arm["links"] = QJsonArray{};
@@ -123,7 +175,8 @@ inline std::vector<BadInput> badInputs() {
                      return dump(o);
                  },
                  "arm.links: the arm has no links"});
-    b.push_back({"too many links", [] {
+    b.push_back({"too many links",
+                 [] {
                      auto o = case1Object();
                      auto arm = o["arm"].toObject();
                      QJsonArray links;
@@ -137,7 +190,8 @@ inline std::vector<BadInput> badInputs() {
                  "planner.points_per_link: must be between 1 and 200"});
     b.push_back({"bad corrector", [] { return dump(withPlanner("corrector", "gauss")); },
                  "planner.corrector: must be \"broyden\" or \"newton\""});
-    b.push_back({"zero radius", [] { return dump(withPlanner("sphere_radius", 0)); }, "planner.sphere_radius: must be > 0"});
+    b.push_back({"zero radius", [] { return dump(withPlanner("sphere_radius", 0)); },
+                 "planner.sphere_radius: must be > 0"});
     b.push_back({"negative margin", [] { return dump(withPlanner("safety_margin", -1)); },
                  "planner.safety_margin: must be >= 0"});
     return b;

@@ -16,7 +16,8 @@ class TestCli : public QObject {
         QProcess p;
         p.start(QStringLiteral(HPPM_CLI), args);
         if (!p.waitForFinished(120000)) qFatal("hppm did not finish");
-        return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError())};
+        return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
+                QString::fromUtf8(p.readAllStandardError())};
     }
     QTemporaryDir m_dir;
 
@@ -71,7 +72,8 @@ private slots:
     void badInput_exitsTwo_withItsMessage_data() {
         QTest::addColumn<QByteArray>("json");
         QTest::addColumn<QString>("message");
-        for (const auto& b : hppm::test::badInputs()) QTest::newRow(b.name) << b.make() << QString::fromLatin1(b.message);
+        for (const auto& b : hppm::test::badInputs())
+            QTest::newRow(b.name) << b.make() << QString::fromLatin1(b.message);
     }
     void badInput_exitsTwo_withItsMessage() {
         QFETCH(QByteArray, json);

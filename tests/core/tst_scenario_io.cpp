@@ -5,8 +5,8 @@
 
 #include "../TestUtil.h"
 #include "BadInputs.h"
-#include "hppm/io/PathCsv.h"
 #include "hppm/Planner.h"
+#include "hppm/io/PathCsv.h"
 
 using namespace hppm;
 
@@ -16,7 +16,8 @@ private slots:
     void badInput_isRejectedWithItsFieldAndProblem_data() {
         QTest::addColumn<QByteArray>("json");
         QTest::addColumn<QString>("message");
-        for (const auto& b : test::badInputs()) QTest::newRow(b.name) << b.make() << QString::fromLatin1(b.message);
+        for (const auto& b : test::badInputs())
+            QTest::newRow(b.name) << b.make() << QString::fromLatin1(b.message);
     }
     void badInput_isRejectedWithItsFieldAndProblem() {
         QFETCH(QByteArray, json);
@@ -98,7 +99,8 @@ private slots:
         bad.replace(bad.indexOf('\n', 20) + 1, 1, "x");
         const auto e = io::parsePathCsv(bad, "p.csv", &s.arm);
         QVERIFY(!e.ok());
-        QVERIFY2(QString::fromStdString(e.error).contains("p.csv: line 3, column 1: not a finite number"), e.error.c_str());
+        QVERIFY2(QString::fromStdString(e.error).contains("p.csv: line 3, column 1: not a finite number"),
+                 e.error.c_str());
         const auto wrongArm = io::parsePathCsv("lambda,A,B,C\n0,1,2,3\n", "p.csv", &s.arm);
         QVERIFY(QString::fromStdString(wrongArm.error).contains("column 2 is 'A'"));
     }

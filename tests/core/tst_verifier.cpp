@@ -43,7 +43,9 @@ double bruteDistance(const Obstacle& o, const Vec2& a, const Vec2& b, bool& insi
     for (int k = 0; k <= 2000; ++k) {
         const Vec2 q = a + (k / 2000.0) * (b - a);
         const Vec2 d = q - o.center;
-        if (std::pow(std::abs(d.x()) / o.semiAxes.x(), o.exponent) + std::pow(std::abs(d.y()) / o.semiAxes.y(), o.exponent) < 1) {
+        if (std::pow(std::abs(d.x()) / o.semiAxes.x(), o.exponent) +
+                std::pow(std::abs(d.y()) / o.semiAxes.y(), o.exponent) <
+            1) {
             inside = true;
         }
     }

@@ -52,14 +52,15 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     QObject::connect(w.planController(), &PlanController::planFinished, rp,
                      [doc, rp](const hppm::PlanResult& r, quint64) { rp->setPlan(doc->scenario(), r); });
     QObject::connect(rp, &SerialPanel::teachRequested, doc, [doc](const hppm::Vec& pose, bool asGoal) {
-        if (pose.size() == doc->scenario().dof()) doc->setPose(asGoal ? PoseKind::Goal : PoseKind::Start, pose);
+        if (pose.size() == doc->scenario().dof())
+            doc->setPose(asGoal ? PoseKind::Goal : PoseKind::Start, pose);
     });
     for (QAction* a : w.menuBar()->actions()) {
         if (!a->menu() || a->text() != QObject::tr("&File")) continue;
         for (QAction* b : a->menu()->actions()) {
             if (b->menu() && b->text() == QObject::tr("&Export")) {
-                QObject::connect(b->menu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered, rp,
-                                 &SerialPanel::exportRapl3Dialog);
+                QObject::connect(b->menu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered,
+                                 rp, &SerialPanel::exportRapl3Dialog);
             }
         }
     }

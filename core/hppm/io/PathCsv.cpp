@@ -46,18 +46,21 @@ PathLoad parsePathCsv(const QByteArray& text, const std::string& source, const A
                 r.error = pre + "line " + std::to_string(lineNo) + ": the header must be lambda,<link names>";
                 return r;
             }
-            for (qsizetype i = 1; i < cells.size(); ++i) r.table.names.push_back(cells[i].trimmed().toStdString());
+            for (qsizetype i = 1; i < cells.size(); ++i)
+                r.table.names.push_back(cells[i].trimmed().toStdString());
             if (arm) {
                 if (static_cast<int>(r.table.names.size()) != arm->size()) {
                     r.error = pre + "line " + std::to_string(lineNo) + ": the header names " +
-                              std::to_string(r.table.names.size()) + " links, the arm has " + std::to_string(arm->size());
+                              std::to_string(r.table.names.size()) + " links, the arm has " +
+                              std::to_string(arm->size());
                     return r;
                 }
                 for (int i = 0; i < arm->size(); ++i) {
                     if (r.table.names[static_cast<size_t>(i)] != arm->link(i).name) {
-                        r.error = pre + "line " + std::to_string(lineNo) + ": column " + std::to_string(i + 2) +
-                                  " is '" + r.table.names[static_cast<size_t>(i)] + "', the arm's link " +
-                                  std::to_string(i + 1) + " is '" + arm->link(i).name + "'";
+                        r.error = pre + "line " + std::to_string(lineNo) + ": column " +
+                                  std::to_string(i + 2) + " is '" + r.table.names[static_cast<size_t>(i)] +
+                                  "', the arm's link " + std::to_string(i + 1) + " is '" + arm->link(i).name +
+                                  "'";
                         return r;
                     }
                 }
@@ -66,8 +69,9 @@ PathLoad parsePathCsv(const QByteArray& text, const std::string& source, const A
             continue;
         }
         if (cells.size() != static_cast<qsizetype>(r.table.names.size()) + 1) {
-            r.error = pre + "line " + std::to_string(lineNo) + ": expected " + std::to_string(r.table.names.size() + 1) +
-                      " values, found " + std::to_string(cells.size());
+            r.error = pre + "line " + std::to_string(lineNo) + ": expected " +
+                      std::to_string(r.table.names.size() + 1) + " values, found " +
+                      std::to_string(cells.size());
             return r;
         }
         if (r.table.rows.size() >= 10'000'000) {
@@ -115,12 +119,14 @@ PathLoad loadPathCsv(const QString& path, const Arm* arm) {
 
 std::string saveBytes(const QByteArray& data, const QString& path) {
     QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly)) return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
+    if (!f.open(QIODevice::WriteOnly))
+        return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
     if (f.write(data) != data.size()) {
         f.cancelWriting();
         return path.toStdString() + ": write failed: " + f.errorString().toStdString();
     }
-    if (!f.commit()) return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
+    if (!f.commit())
+        return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
     return {};
 }
 

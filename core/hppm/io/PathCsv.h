@@ -13,7 +13,7 @@ namespace hppm::io {
 struct PathTable {
     std::vector<std::string> names;  // link names from the header
     std::vector<double> lambda;
-    std::vector<Vec> rows;           // dim = names.size()
+    std::vector<Vec> rows;  // dim = names.size()
 };
 
 struct PathLoad {

@@ -12,7 +12,9 @@ QJsonObject place(const Scenario& s, const ClearanceAt& c) {
     o["row"] = c.row;
     o["tau"] = c.tau;
     o["link"] = c.link >= 0 ? QString::fromStdString(s.arm.link(c.link).name) : QString();
-    o["obstacle"] = c.obstacle >= 0 ? QString::fromStdString(s.obstacles[static_cast<size_t>(c.obstacle)].name) : QString();
+    o["obstacle"] = c.obstacle >= 0
+                        ? QString::fromStdString(s.obstacles[static_cast<size_t>(c.obstacle)].name)
+                        : QString();
     return o;
 }
 }  // namespace

@@ -29,9 +29,13 @@ public:
     static std::string key(const std::string& base, const QString& k) {
         return base.empty() ? k.toStdString() : base + "." + k.toStdString();
     }
-    static std::string at(const std::string& base, qsizetype i) { return base + "[" + std::to_string(i) + "]"; }
+    static std::string at(const std::string& base, qsizetype i) {
+        return base + "[" + std::to_string(i) + "]";
+    }
 
-    [[noreturn]] static void fail(const std::string& path, const std::string& msg) { throw ParseError{path, msg}; }
+    [[noreturn]] static void fail(const std::string& path, const std::string& msg) {
+        throw ParseError{path, msg};
+    }
 
     static QJsonObject object(const QJsonValue& v, const std::string& path) {
         if (!v.isObject()) fail(path, "must be an object");
@@ -50,7 +54,8 @@ public:
     static int integer(const QJsonValue& v, const std::string& path, int lo, int hi) {
         const double d = number(v, path);
         if (d != std::floor(d)) fail(path, "must be an integer");
-        if (d < lo || d > hi) fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+        if (d < lo || d > hi)
+            fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
         return static_cast<int>(d);
     }
     static std::string string(const QJsonValue& v, const std::string& path) {
@@ -73,7 +78,8 @@ public:
         for (qsizetype i = 0; i < a.size(); ++i) out[i] = number(a[i], at(path, i));
         return out;
     }
-    static void onlyKeys(const QJsonObject& o, const std::string& path, std::initializer_list<const char*> allowed) {
+    static void onlyKeys(const QJsonObject& o, const std::string& path,
+                         std::initializer_list<const char*> allowed) {
         for (auto it = o.begin(); it != o.end(); ++it) {
             const QString k = it.key();
             if (k.startsWith(QLatin1String("x-"))) continue;
@@ -90,13 +96,15 @@ public:
 
 Scenario parseObject(const QJsonObject& root) {
     using R = Reader;
-    R::onlyKeys(root, "", {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles",
-                           "planner"});
+    R::onlyKeys(
+        root, "",
+        {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles", "planner"});
     if (R::string(R::required(root, "", "format"), "format") != "hppm-scenario") {
         R::fail("format", "must be \"hppm-scenario\"");
     }
     const int version = R::integer(R::required(root, "", "version"), "version", 0, 1000000);
-    if (version != 1) R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1)");
+    if (version != 1)
+        R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1)");
 
     Scenario s;
     if (root.contains(QLatin1String("name"))) s.name = R::string(root.value(QLatin1String("name")), "name");
@@ -107,8 +115,9 @@ Scenario parseObject(const QJsonObject& root) {
     // Arm
     const QJsonObject arm = R::object(R::required(root, "", "arm"), "arm");
     R::onlyKeys(arm, "arm", {"base", "links"});
-    const Vec2 base = arm.contains(QLatin1String("base")) ? R::point(arm.value(QLatin1String("base")), "arm.base")
-                                                          : Vec2::Zero();
+    const Vec2 base = arm.contains(QLatin1String("base"))
+                          ? R::point(arm.value(QLatin1String("base")), "arm.base")
+                          : Vec2::Zero();
     const QJsonArray links = R::array(R::required(arm, "arm", "links"), "arm.links");
     if (links.isEmpty()) R::fail("arm.links", "the arm has no links");
     if (links.size() > Limits::kMaxLinks) {
@@ -129,8 +138,9 @@ Scenario parseObject(const QJsonObject& root) {
         if (l.length <= 0) R::fail(p + ".length", "must be > 0");
         l.parent = static_cast<int>(i) - 1;
         ls.push_back(l);
-        parents.emplace_back(p + ".parent", lo.contains(QLatin1String("parent")) ? lo.value(QLatin1String("parent"))
-                                                                                 : QJsonValue(QJsonValue::Undefined));
+        parents.emplace_back(p + ".parent", lo.contains(QLatin1String("parent"))
+                                                ? lo.value(QLatin1String("parent"))
+                                                : QJsonValue(QJsonValue::Undefined));
     }
     for (size_t i = 0; i < ls.size(); ++i) {
         const auto& [p, pv] = parents[i];
@@ -165,8 +175,10 @@ Scenario parseObject(const QJsonObject& root) {
     s.goal = R::vector(R::required(root, "", "goal"), "goal", Limits::kMaxLinks);
     if (root.contains(QLatin1String("via"))) {
         const QJsonArray via = R::array(root.value(QLatin1String("via")), "via");
-        if (via.size() > Limits::kMaxVia) R::fail("via", "too many via poses (cap " + std::to_string(Limits::kMaxVia) + ")");
-        for (qsizetype i = 0; i < via.size(); ++i) s.via.push_back(R::vector(via[i], R::at("via", i), Limits::kMaxLinks));
+        if (via.size() > Limits::kMaxVia)
+            R::fail("via", "too many via poses (cap " + std::to_string(Limits::kMaxVia) + ")");
+        for (qsizetype i = 0; i < via.size(); ++i)
+            s.via.push_back(R::vector(via[i], R::at("via", i), Limits::kMaxLinks));
     }
 
     // Obstacles
@@ -178,40 +190,48 @@ Scenario parseObject(const QJsonObject& root) {
         for (qsizetype i = 0; i < obs.size(); ++i) {
             const std::string p = R::at("obstacles", i);
             const QJsonObject oo = R::object(obs[i], p);
-            R::onlyKeys(oo, p, {"name", "shape", "center", "radius", "semi_axes", "paper_alpha_beta", "exponent",
-                                "repulsion"});
+            R::onlyKeys(oo, p,
+                        {"name", "shape", "center", "radius", "semi_axes", "paper_alpha_beta", "exponent",
+                         "repulsion"});
             Obstacle o;
-            o.name = oo.contains(QLatin1String("name")) ? R::string(oo.value(QLatin1String("name")), p + ".name")
-                                                        : "O" + std::to_string(i + 1);
+            o.name = oo.contains(QLatin1String("name"))
+                         ? R::string(oo.value(QLatin1String("name")), p + ".name")
+                         : "O" + std::to_string(i + 1);
             const std::string shape = R::string(R::required(oo, p, "shape"), p + ".shape");
             o.center = R::point(R::required(oo, p, "center"), p + ".center");
             o.repulsion = R::number(R::required(oo, p, "repulsion"), p + ".repulsion");
             if (shape == "circle") {
                 o.shape = Shape::Circle;
                 for (const char* k : {"semi_axes", "paper_alpha_beta", "exponent"}) {
-                    if (oo.contains(QLatin1String(k))) R::fail(R::key(p, QString::fromLatin1(k)), "applies to superellipses only");
+                    if (oo.contains(QLatin1String(k)))
+                        R::fail(R::key(p, QString::fromLatin1(k)), "applies to superellipses only");
                 }
                 o.radius = R::number(R::required(oo, p, "radius"), p + ".radius");
                 if (o.radius <= 0) R::fail(p + ".radius", "must be > 0");
             } else if (shape == "superellipse") {
                 o.shape = Shape::Superellipse;
                 if (oo.contains(QLatin1String("radius"))) R::fail(p + ".radius", "applies to circles only");
-                o.exponent = oo.contains(QLatin1String("exponent"))
-                                 ? R::integer(oo.value(QLatin1String("exponent")), p + ".exponent", -1000000, 1000000)
-                                 : 4;
+                o.exponent =
+                    oo.contains(QLatin1String("exponent"))
+                        ? R::integer(oo.value(QLatin1String("exponent")), p + ".exponent", -1000000, 1000000)
+                        : 4;
                 if (o.exponent < 2 || o.exponent % 2 != 0) {
-                    R::fail(p + ".exponent", "must be an even integer >= 2, is " + std::to_string(o.exponent));
+                    R::fail(p + ".exponent",
+                            "must be an even integer >= 2, is " + std::to_string(o.exponent));
                 }
                 const bool hasAxes = oo.contains(QLatin1String("semi_axes"));
                 const bool hasAB = oo.contains(QLatin1String("paper_alpha_beta"));
-                if (hasAxes == hasAB) R::fail(p + ".semi_axes", "give exactly one of semi_axes or paper_alpha_beta");
+                if (hasAxes == hasAB)
+                    R::fail(p + ".semi_axes", "give exactly one of semi_axes or paper_alpha_beta");
                 if (hasAxes) {
                     o.semiAxes = R::point(oo.value(QLatin1String("semi_axes")), p + ".semi_axes");
                     if (o.semiAxes.minCoeff() <= 0) R::fail(p + ".semi_axes", "both semi-axes must be > 0");
                 } else {
-                    const Vec2 ab = R::point(oo.value(QLatin1String("paper_alpha_beta")), p + ".paper_alpha_beta");
+                    const Vec2 ab =
+                        R::point(oo.value(QLatin1String("paper_alpha_beta")), p + ".paper_alpha_beta");
                     if (ab.minCoeff() <= 0) R::fail(p + ".paper_alpha_beta", "alpha and beta must be > 0");
-                    // The paper's tables read R = dx^e / alpha + dy^e / beta - 1: semi-axes alpha^(1/e), beta^(1/e).
+                    // The paper's tables read R = dx^e / alpha + dy^e / beta - 1: semi-axes alpha^(1/e),
+                    // beta^(1/e).
                     o.semiAxes = Vec2(std::pow(ab.x(), 1.0 / o.exponent), std::pow(ab.y(), 1.0 / o.exponent));
                 }
             } else {
@@ -226,8 +246,9 @@ Scenario parseObject(const QJsonObject& root) {
     pl.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
     if (root.contains(QLatin1String("planner"))) {
         const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
-        R::onlyKeys(po, "planner", {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps",
-                                    "corrector", "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
+        R::onlyKeys(po, "planner",
+                    {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector",
+                     "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
         if (po.contains(QLatin1String("aux"))) {
             const QJsonArray rows = R::array(po.value(QLatin1String("aux")), "planner.aux");
             if (rows.size() != v) {
@@ -238,8 +259,8 @@ Scenario parseObject(const QJsonObject& root) {
             for (qsizetype i = 0; i < v; ++i) {
                 const Vec row = R::vector(rows[i], R::at("planner.aux", i), Limits::kMaxLinks);
                 if (row.size() != v) {
-                    R::fail(R::at("planner.aux", i), "must have " + std::to_string(v) + " coefficients, has " +
-                                                         std::to_string(row.size()));
+                    R::fail(R::at("planner.aux", i), "must have " + std::to_string(v) +
+                                                         " coefficients, has " + std::to_string(row.size()));
                 }
                 A.row(i) = row.transpose();
             }
@@ -249,7 +270,9 @@ Scenario parseObject(const QJsonObject& root) {
             const QJsonValue pv = po.value(QLatin1String("points_per_link"));
             if (pv.isArray()) {
                 const QJsonArray a = pv.toArray();
-                if (a.size() != v) R::fail("planner.points_per_link", "must give one count per link (" + std::to_string(v) + ")");
+                if (a.size() != v)
+                    R::fail("planner.points_per_link",
+                            "must give one count per link (" + std::to_string(v) + ")");
                 pl.pointsPerLink.clear();
                 for (qsizetype i = 0; i < a.size(); ++i) {
                     pl.pointsPerLink.push_back(
@@ -267,10 +290,12 @@ Scenario parseObject(const QJsonObject& root) {
             pl.safetyMargin = R::number(po.value(QLatin1String("safety_margin")), "planner.safety_margin");
         }
         if (po.contains(QLatin1String("max_steps"))) {
-            pl.maxSteps = R::integer(po.value(QLatin1String("max_steps")), "planner.max_steps", 1, Limits::kMaxSteps);
+            pl.maxSteps =
+                R::integer(po.value(QLatin1String("max_steps")), "planner.max_steps", 1, Limits::kMaxSteps);
         }
         if (po.contains(QLatin1String("max_crossings"))) {
-            pl.maxCrossings = R::integer(po.value(QLatin1String("max_crossings")), "planner.max_crossings", 1, 1000);
+            pl.maxCrossings =
+                R::integer(po.value(QLatin1String("max_crossings")), "planner.max_crossings", 1, 1000);
         }
         if (po.contains(QLatin1String("corrector"))) {
             const std::string c = R::string(po.value(QLatin1String("corrector")), "planner.corrector");
@@ -283,13 +308,15 @@ Scenario parseObject(const QJsonObject& root) {
             }
         }
         if (po.contains(QLatin1String("adaptive_radius"))) {
-            pl.adaptiveRadius = R::boolean(po.value(QLatin1String("adaptive_radius")), "planner.adaptive_radius");
+            pl.adaptiveRadius =
+                R::boolean(po.value(QLatin1String("adaptive_radius")), "planner.adaptive_radius");
         }
         if (po.contains(QLatin1String("step_guard"))) {
             pl.stepGuard = R::boolean(po.value(QLatin1String("step_guard")), "planner.step_guard");
         }
         if (po.contains(QLatin1String("first_crossing"))) {
-            pl.firstCrossing = R::boolean(po.value(QLatin1String("first_crossing")), "planner.first_crossing");
+            pl.firstCrossing =
+                R::boolean(po.value(QLatin1String("first_crossing")), "planner.first_crossing");
         }
     }
     return s;
@@ -365,8 +392,8 @@ ScenarioLoad parseScenario(const QByteArray& json, const std::string& source, bo
                 ++col;
             }
         }
-        r.error = prefix + "malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(col) +
-                  ": " + pe.errorString().toStdString();
+        r.error = prefix + "malformed JSON at line " + std::to_string(line) + ", column " +
+                  std::to_string(col) + ": " + pe.errorString().toStdString();
         return r;
     }
     if (!doc.isObject()) {
@@ -394,7 +421,8 @@ ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions) {
             return parseScenario(*data, "builtin:" + pathOrName.toStdString(), checkCollisions);
         }
         ScenarioLoad r;
-        r.error = pathOrName.toStdString() + ": no such file, and no built-in scenario of that name (see `hppm list`)";
+        r.error = pathOrName.toStdString() +
+                  ": no such file, and no built-in scenario of that name (see `hppm list`)";
         return r;
     }
     QFile f(pathOrName);
@@ -506,7 +534,9 @@ QByteArray toJson(const Scenario& s) {
     return o;
 }
 
-QString backupPath(const QString& path) { return path + QStringLiteral(".bak"); }
+QString backupPath(const QString& path) {
+    return path + QStringLiteral(".bak");
+}
 
 std::string saveScenario(const Scenario& s, const QString& path) {
     const QByteArray data = toJson(s);
@@ -515,30 +545,36 @@ std::string saveScenario(const Scenario& s, const QString& path) {
     QFile old(path);
     if (old.exists()) {
         if (!old.open(QIODevice::ReadOnly)) {
-            return path.toStdString() + ": cannot read the current file to back it up: " + old.errorString().toStdString();
+            return path.toStdString() +
+                   ": cannot read the current file to back it up: " + old.errorString().toStdString();
         }
         const QByteArray previous = old.readAll();
         old.close();
         if (previous != data) {
             QSaveFile b(backupPath(path));
             if (!b.open(QIODevice::WriteOnly) || b.write(previous) != previous.size() || !b.commit()) {
-                return backupPath(path).toStdString() + ": cannot write the backup (the file was not changed): " +
+                return backupPath(path).toStdString() +
+                       ": cannot write the backup (the file was not changed): " +
                        b.errorString().toStdString();
             }
         }
     }
     QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly)) return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
+    if (!f.open(QIODevice::WriteOnly))
+        return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
     if (f.write(data) != data.size()) {
         f.cancelWriting();
         return path.toStdString() + ": write failed: " + f.errorString().toStdString();
     }
-    if (!f.commit()) return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
+    if (!f.commit())
+        return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
     return {};
 }
 
 bool identical(const Scenario& a, const Scenario& b) {
-    auto sameVec = [](const Vec& x, const Vec& y) { return x.size() == y.size() && (x.array() == y.array()).all(); };
+    auto sameVec = [](const Vec& x, const Vec& y) {
+        return x.size() == y.size() && (x.array() == y.array()).all();
+    };
     if (a.name != b.name || a.description != b.description) return false;
     if (a.arm.size() != b.arm.size() || a.arm.base() != b.arm.base()) return false;
     for (int i = 0; i < a.arm.size(); ++i) {
@@ -552,18 +588,22 @@ bool identical(const Scenario& a, const Scenario& b) {
     if (a.obstacles.size() != b.obstacles.size()) return false;
     for (size_t i = 0; i < a.obstacles.size(); ++i) {
         const auto &x = a.obstacles[i], &y = b.obstacles[i];
-        if (x.name != y.name || x.shape != y.shape || x.center != y.center || x.repulsion != y.repulsion) return false;
+        if (x.name != y.name || x.shape != y.shape || x.center != y.center || x.repulsion != y.repulsion)
+            return false;
         if (x.shape == Shape::Circle && x.radius != y.radius) return false;
-        if (x.shape == Shape::Superellipse && (x.semiAxes != y.semiAxes || x.exponent != y.exponent)) return false;
+        if (x.shape == Shape::Superellipse && (x.semiAxes != y.semiAxes || x.exponent != y.exponent))
+            return false;
     }
     const auto &p = a.planner, &q = b.planner;
     if (p.aux.has_value() != q.aux.has_value()) return false;
-    if (p.aux && (p.aux->rows() != q.aux->rows() || p.aux->cols() != q.aux->cols() || !(p.aux->array() == q.aux->array()).all())) {
+    if (p.aux && (p.aux->rows() != q.aux->rows() || p.aux->cols() != q.aux->cols() ||
+                  !(p.aux->array() == q.aux->array()).all())) {
         return false;
     }
-    return p.pointsPerLink == q.pointsPerLink && p.sphereRadius == q.sphereRadius && p.safetyMargin == q.safetyMargin &&
-           p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings && p.corrector == q.corrector &&
-           p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard && p.firstCrossing == q.firstCrossing;
+    return p.pointsPerLink == q.pointsPerLink && p.sphereRadius == q.sphereRadius &&
+           p.safetyMargin == q.safetyMargin && p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings &&
+           p.corrector == q.corrector && p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&
+           p.firstCrossing == q.firstCrossing;
 }
 
 }  // namespace hppm::io

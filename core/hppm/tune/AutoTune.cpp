@@ -482,21 +482,22 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
             logLine("  n = " + std::to_string(n) + ", " + std::to_string(samples) +
                     " LP rows, c = " + fmt(c) + ": " + statusName(pr.status) + " (" + pr.reason + ")");
             // Local repair: the curve reached the goal but a link grazes an obstacle. Strengthen that pole a
-            // few times; if that breaks the branch, try the opposite sign (the vote can be wrong for an object
-            // the arm wraps around, like case 3's C1).
+            // few times; if that breaks the branch, try the opposite sign (the vote can be wrong for an
+            // object the arm wraps around, like case 3's C1).
             if (pr.status == Status::Unsafe && pr.verify.firstCollision) {
                 const int j = pr.verify.firstCollision->obstacle;
                 if (j >= 0 && !locked[static_cast<size_t>(j)]) {
                     const double P0 = cand.obstacles[static_cast<size_t>(j)].repulsion;
-                    const double base = std::abs(P0) > 1e-3 * pmax ? P0 : (P0 < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
+                    const double base =
+                        std::abs(P0) > 1e-3 * pmax ? P0 : (P0 < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
                     const double tries[] = {1.6, 2.5, 4.0, -1.0, -1.6, -2.5};
                     for (double f : tries) {
                         if (expired()) break;
                         cand.obstacles[static_cast<size_t>(j)].repulsion = f * base;
                         ++res.counts.candidatesTracked;
                         PlanResult tr = plan(cand, {}, [&] { return expired(); });
-                        logLine("    " + s.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(f * base) + ": " +
-                                statusName(tr.status) + " (" + tr.reason + ")");
+                        logLine("    " + s.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(f * base) +
+                                ": " + statusName(tr.status) + " (" + tr.reason + ")");
                         const bool better = tr.ok() || tr.status == Status::Unsafe;
                         if (better) pr = std::move(tr);
                         if (pr.ok()) break;
