@@ -3,6 +3,7 @@
 #include <QDockWidget>
 #include <QMenu>
 #include <QMenuBar>
+#include <QScrollArea>
 
 #include "CSpaceView.h"
 #include "SerialPanel.h"
@@ -48,6 +49,18 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     p.robot = new SerialPanel(&w);
     p.robot->setObjectName(QStringLiteral("robotDock"));
     w.addPanel(p.robot, Qt::BottomDockWidgetArea);
+    // The robot panel is tall: scroll it, and share the plots' place as a tab instead of squeezing them.
+    if (QWidget* inner = p.robot->widget()) {
+        auto* scroll = new QScrollArea(p.robot);
+        scroll->setWidgetResizable(true);
+        scroll->setFrameShape(QFrame::NoFrame);
+        scroll->setWidget(inner);
+        p.robot->setWidget(scroll);
+    }
+    if (auto* plots = w.findChild<QDockWidget*>(QStringLiteral("plotsDock"))) {
+        w.tabifyDockWidget(plots, p.robot);
+        plots->raise();
+    }
     SerialPanel* rp = p.robot;
     QObject::connect(w.planController(), &PlanController::planFinished, rp,
                      [doc, rp](const hppm::PlanResult& r, quint64) { rp->setPlan(doc->scenario(), r); });
