@@ -8,19 +8,12 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "../CliRun.h"
+
 class TestBench : public QObject {
     Q_OBJECT
-    struct Run {
-        int code;
-        QString out, err;
-    };
-    static Run hppm(const QStringList& args) {
-        QProcess p;
-        p.start(QStringLiteral(HPPM_CLI), args);
-        if (!p.waitForFinished(300000)) qFatal("hppm bench did not finish");
-        return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-                QString::fromUtf8(p.readAllStandardError())};
-    }
+    using Run = CliRun;
+    static Run hppm(const QStringList& args) { return runHppm(args, 300000); }
     static QJsonObject readJson(const QString& path) {
         QFile f(path);
         if (!f.open(QIODevice::ReadOnly)) qFatal("no %s", qPrintable(path));

@@ -5,19 +5,12 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "../CliRun.h"
+
 class TestCSpaceCli : public QObject {
     Q_OBJECT
-    struct Run {
-        int code;
-        QString out, err;
-    };
-    static Run hppm(const QStringList& args) {
-        QProcess p;
-        p.start(QStringLiteral(HPPM_CLI), args);
-        if (!p.waitForFinished(120000)) qFatal("hppm did not finish");
-        return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-                QString::fromUtf8(p.readAllStandardError())};
-    }
+    using Run = CliRun;
+    static Run hppm(const QStringList& args) { return runHppm(args); }
     QTemporaryDir m_dir;
 
 private slots:

@@ -56,41 +56,44 @@ void perObstacleField(const Arm& arm, const std::vector<ImplicitObstacle>& io, c
     }
 }
 
-struct Grid {
-    int ns, nl;
-    int at(int i, int k) const { return k * ns + i; }
-};
-
-// Distance (in cells, 4-neighbour BFS) from every cell to the nearest blocked cell or the grid's edge.
-std::vector<int> distanceToWalls(const PlaneRaster& r, const std::vector<char>& walls) {
-    const int N = r.ns * r.nl;
-    std::vector<int> dist(static_cast<size_t>(N), -1);
+// 4-neighbour breadth-first search over an ns x nl grid from the seed cells through passable cells:
+// the number of steps to each cell, -1 where it was not reached.
+std::vector<int> bfs(int ns, int nl, const std::vector<int>& seeds, const std::vector<char>& passable) {
+    std::vector<int> dist(static_cast<size_t>(ns) * static_cast<size_t>(nl), -1);
     std::queue<int> q;
-    for (int k = 0; k < r.nl; ++k) {
-        for (int i = 0; i < r.ns; ++i) {
-            const int c = k * r.ns + i;
-            if (walls[static_cast<size_t>(c)] || i == 0 || k == 0 || i == r.ns - 1 || k == r.nl - 1) {
-                dist[static_cast<size_t>(c)] = 0;
-                q.push(c);
-            }
-        }
+    for (int c : seeds) {
+        dist[static_cast<size_t>(c)] = 0;
+        q.push(c);
     }
     while (!q.empty()) {
         const int c = q.front();
         q.pop();
-        const int i = c % r.ns, k = c / r.ns;
+        const int i = c % ns, k = c / ns;
         const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
         for (const auto& d : nb) {
             const int ii = i + d[0], kk = k + d[1];
-            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
-            const int cc = kk * r.ns + ii;
-            if (dist[static_cast<size_t>(cc)] < 0) {
-                dist[static_cast<size_t>(cc)] = dist[static_cast<size_t>(c)] + 1;
-                q.push(cc);
+            if (ii < 0 || kk < 0 || ii >= ns || kk >= nl) continue;
+            const auto cc = static_cast<size_t>(kk * ns + ii);
+            if (dist[cc] < 0 && passable[cc]) {
+                dist[cc] = dist[static_cast<size_t>(c)] + 1;
+                q.push(static_cast<int>(cc));
             }
         }
     }
     return dist;
+}
+
+// Distance (in cells) from every cell to the nearest blocked cell or the grid's edge.
+std::vector<int> distanceToWalls(const PlaneRaster& r, const std::vector<char>& walls) {
+    std::vector<int> seeds;
+    for (int k = 0; k < r.nl; ++k) {
+        for (int i = 0; i < r.ns; ++i) {
+            const int c = k * r.ns + i;
+            if (walls[static_cast<size_t>(c)] || i == 0 || k == 0 || i == r.ns - 1 || k == r.nl - 1)
+                seeds.push_back(c);
+        }
+    }
+    return bfs(r.ns, r.nl, seeds, std::vector<char>(walls.size(), 1));
 }
 
 // Wall-avoiding shortest path (8-neighbour Dijkstra, cost grows near walls) from start to goal cell.
@@ -229,26 +232,12 @@ PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal,
 }
 
 std::vector<char> floodFill(const PlaneRaster& r) {
-    std::vector<char> seen(r.blocked.size(), 0);
     if (r.startCell < 0 || r.blocked[static_cast<size_t>(r.startCell)]) return {};
-    std::queue<int> q;
-    q.push(r.startCell);
-    seen[static_cast<size_t>(r.startCell)] = 1;
-    while (!q.empty()) {
-        const int c = q.front();
-        q.pop();
-        const int i = c % r.ns, k = c / r.ns;
-        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        for (const auto& dd : nb) {
-            const int ii = i + dd[0], kk = k + dd[1];
-            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
-            const int cc = kk * r.ns + ii;
-            if (!seen[static_cast<size_t>(cc)] && !r.blocked[static_cast<size_t>(cc)]) {
-                seen[static_cast<size_t>(cc)] = 1;
-                q.push(cc);
-            }
-        }
-    }
+    std::vector<char> free(r.blocked.size());
+    for (size_t c = 0; c < free.size(); ++c) free[c] = !r.blocked[c];
+    const std::vector<int> d = bfs(r.ns, r.nl, {r.startCell}, free);
+    std::vector<char> seen(d.size());
+    for (size_t c = 0; c < d.size(); ++c) seen[c] = d[c] >= 0;
     return seen;
 }
 
@@ -356,29 +345,14 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
         // Sides: flood from the left edge without crossing the barrier; the rest is the right side.
         std::vector<char> left(r.blocked.size(), 0);
         {
-            std::queue<int> q;
+            std::vector<int> seeds;
+            std::vector<char> open(barrier.size());
+            for (size_t c = 0; c < open.size(); ++c) open[c] = !barrier[c];
             for (int k = 0; k < r.nl; ++k) {
-                const int c = k * r.ns;
-                if (!barrier[static_cast<size_t>(c)]) {
-                    left[static_cast<size_t>(c)] = 1;
-                    q.push(c);
-                }
+                if (open[static_cast<size_t>(k * r.ns)]) seeds.push_back(k * r.ns);
             }
-            while (!q.empty()) {
-                const int c = q.front();
-                q.pop();
-                const int i = c % r.ns, k = c / r.ns;
-                const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-                for (const auto& dd : nb) {
-                    const int ii = i + dd[0], kk = k + dd[1];
-                    if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
-                    const int cc = kk * r.ns + ii;
-                    if (!left[static_cast<size_t>(cc)] && !barrier[static_cast<size_t>(cc)]) {
-                        left[static_cast<size_t>(cc)] = 1;
-                        q.push(cc);
-                    }
-                }
-            }
+            const std::vector<int> reached = bfs(r.ns, r.nl, seeds, open);
+            for (size_t c = 0; c < reached.size(); ++c) left[c] = reached[c] >= 0;
         }
         const std::vector<int> dBar = distanceToWalls(r, barrier);
         // Sign each obstacle should have: g > 0 on the right, so a pole on the right wants P > 0.
