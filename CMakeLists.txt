@@ -23,6 +23,8 @@ target_compile_options(hppm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<BOOL:${HPPM_WERROR}>:-Werror>)
 if(HPPM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # ASan owns malloc: the benchmark's allocation hook stands down, and tests that need it skip.
+  add_compile_definitions(HPPM_SANITIZED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(HPPM_FUZZ)

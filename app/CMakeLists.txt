@@ -36,7 +36,7 @@ find_package(ompl QUIET)
 if(ompl_FOUND)
   find_library(HPPM_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS})
 endif()
-if(ompl_FOUND AND HPPM_OMPL_LIBRARY)
+if(ompl_FOUND AND HPPM_OMPL_LIBRARY AND NOT HPPM_SANITIZE)  # OMPL is not built with ASan
   add_library(hppm_baselines STATIC bench/Baseline.h bench/BaselineOmpl.cpp)
   target_include_directories(hppm_baselines SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
   target_link_libraries(hppm_baselines PRIVATE ${HPPM_OMPL_LIBRARY})

@@ -16,20 +16,21 @@ namespace {
 std::atomic<bool> g_on{false};
 long long g_allocs = 0, g_frees = 0, g_bytes = 0, g_live = 0, g_peak = 0;
 
-void noteAlloc(void* p, size_t n) {
+[[maybe_unused]] void noteAlloc(void* p, size_t n) {
     if (!p || !g_on.load(std::memory_order_relaxed)) return;
     ++g_allocs;
     g_bytes += static_cast<long long>(n);
     g_live += static_cast<long long>(malloc_usable_size(p));
     if (g_live > g_peak) g_peak = g_live;
 }
-void noteFree(void* p) {
+[[maybe_unused]] void noteFree(void* p) {
     if (!p || !g_on.load(std::memory_order_relaxed)) return;
     ++g_frees;
     g_live -= static_cast<long long>(malloc_usable_size(p));
 }
 }  // namespace
 
+#ifndef HPPM_SANITIZED
 extern "C" {
 void* malloc(size_t n) {
     void* p = __libc_malloc(n);
@@ -52,6 +53,7 @@ void free(void* p) {
     __libc_free(p);
 }
 }
+#endif
 
 namespace hppm::bench {
 
@@ -59,6 +61,14 @@ void allocStart() {
     g_on = false;
     g_allocs = g_frees = g_bytes = g_live = g_peak = 0;
     g_on = true;
+}
+
+bool allocHookActive() {
+#ifdef HPPM_SANITIZED
+    return false;
+#else
+    return true;
+#endif
 }
 
 AllocCounters allocStop() {

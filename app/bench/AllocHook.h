@@ -19,6 +19,8 @@ struct AllocCounters {
 
 /// Zeroes the counters (live and peak restart at 0) and starts or stops counting. Single-threaded use.
 void allocStart();
+/// False in sanitizer builds, where ASan owns malloc and nothing is counted.
+bool allocHookActive();
 /// Stops counting and returns the counters since allocStart().
 AllocCounters allocStop();
 

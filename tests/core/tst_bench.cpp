@@ -51,7 +51,9 @@ private slots:
             QVERIFY2(o["min_clearance"].toDouble() > 0, qPrintable(what));
             QVERIFY2(o["max_joint_step_rad"].toDouble() <= 0.02 + 1e-12, qPrintable(what));
             QVERIFY2(o["steps"].toInt() > 50, qPrintable(what));
+#ifndef HPPM_SANITIZED  // under ASan the allocation hook stands down
             QVERIFY2(o["heap_allocations"].toDouble() > 0, qPrintable(what));  // the hook is live
+#endif
             QVERIFY(o["plan_ms"].toObject()["median"].toDouble() > 0);
             QVERIFY(o["verify_ms"].toObject()["median"].toDouble() > 0);
             ++checked;

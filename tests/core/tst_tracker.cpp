@@ -104,6 +104,7 @@ private slots:
         }
     }
     void trackingLoop_allocatesNothingPerStep() {
+        if (!bench::allocHookActive()) QSKIP("sanitizer build: ASan owns malloc, no allocation counts");
         QFETCH(QString, name);
         QFETCH(bool, plane);
         QFETCH(int, corrector);

@@ -77,7 +77,7 @@ private slots:
         QVERIFY(!plan(s).ok());  // the scrambled settings do not work
         tune::TuneOptions o;
         o.seed = 11;
-        o.budgetSeconds = 60;
+        o.budgetSeconds = 600;  // deterministic per seed: the budget only guards against a hang
         const auto a = tune::autoTune(s, o);
         QVERIFY2(a.ok, a.reason.c_str());
         QVERIFY(a.plan.ok());
@@ -93,9 +93,12 @@ private slots:
     }
 
     void recoversCase2_fromScrambledSettings() {
+#ifdef HPPM_SANITIZED
+        QSKIP("several planes of case 2 take minutes under ASan; the normal build runs this");
+#endif
         tune::TuneOptions o;
         o.seed = 5;
-        o.budgetSeconds = 60;
+        o.budgetSeconds = 600;  // deterministic per seed: the budget only guards against a hang
         const auto a = tune::autoTune(scrambled("case2"), o);
         QVERIFY2(a.ok, a.reason.c_str());
         QVERIFY(plan(a.scenario).ok());
