@@ -8,8 +8,7 @@ namespace hppm {
 
 Mat defaultAux(const Vec& start, const Vec& goal) {
     const Eigen::Index v = start.size();
-    Mat A = Mat::Identity(v, v);
-    if (v == 1) return A;
+    if (v == 1) return Mat::Identity(1, 1);
     const Vec delta = start - goal;
     const double dn = delta.norm();
     const Vec e = dn > 0 ? Vec(delta / dn) : Vec::Zero(v);
@@ -29,6 +28,16 @@ Mat defaultAux(const Vec& start, const Vec& goal) {
             break;
         }
     }
+    return auxForDirection(d, 1.0);
+}
+
+Mat auxForDirection(const Vec& d, double c) {
+    const Eigen::Index v = d.size();
+    Mat A(v, v);
+    if (v == 1) {
+        A(0, 0) = c * d[0];
+        return A;
+    }
     // Orthonormal basis of the complement of d: QR of [d, I].
     Mat M(v, v + 1);
     M.col(0) = d;
@@ -36,7 +45,7 @@ Mat defaultAux(const Vec& start, const Vec& goal) {
     Eigen::HouseholderQR<Mat> qr(M);
     const Mat Qm = qr.householderQ() * Mat::Identity(v, v);
     for (Eigen::Index k = 0; k < v - 1; ++k) A.row(k) = Qm.col(k + 1).transpose();
-    A.row(v - 1) = d.transpose();
+    A.row(v - 1) = c * d.transpose();
     return A;
 }
 

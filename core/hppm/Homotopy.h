@@ -26,6 +26,10 @@ struct HomotopyPlane {
 /// row v = d (so c = 1). Deterministic; the rows are the planning decision, see docs/scenario-format.md.
 Mat defaultAux(const Vec& start, const Vec& goal);
 
+/// Aux rows for a unit direction d: rows 1..v-1 an orthonormal basis of the complement of d (so their null
+/// space is exactly span(d)), row v = c * d^T (so a_v . d = c).
+Mat auxForDirection(const Vec& d, double c);
+
 /// Immutable system for one segment. Evaluation functions allocate nothing when the output vectors and
 /// matrices are already sized (dim v, v x (v+1)). They use internal scratch buffers, so one instance
 /// serves one thread at a time; copy it for another thread.

@@ -171,23 +171,6 @@ std::string fmt(double x) {
 
 }  // namespace
 
-Mat auxForDirection(const Vec& d, double c) {
-    const Eigen::Index v = d.size();
-    Mat A(v, v);
-    if (v == 1) {
-        A(0, 0) = c * d[0];
-        return A;
-    }
-    Mat M(v, v + 1);
-    M.col(0) = d;
-    M.rightCols(v) = Mat::Identity(v, v);
-    Eigen::HouseholderQR<Mat> qr(M);
-    const Mat Q = qr.householderQ() * Mat::Identity(v, v);
-    for (Eigen::Index k = 0; k < v - 1; ++k) A.row(k) = Q.col(k + 1).transpose();
-    A.row(v - 1) = c * d.transpose();
-    return A;
-}
-
 PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
                            const TuneOptions& o, const StopFn& stop) {
     PlaneRaster r;

@@ -43,9 +43,8 @@ struct TuneResult {
     std::string reason;  // why it failed, or a summary of the success
 };
 
-/// Aux rows whose first v - 1 rows are an orthonormal basis of the complement of d (so their null space is
-/// exactly span(d)) and whose last row is c * d^T (so a_v . d = c). d must be a unit vector.
-Mat auxForDirection(const Vec& d, double c);
+/// The aux rows for a chosen plane direction (defined in the core, next to defaultAux).
+using hppm::auxForDirection;
 
 /// The (s, lambda) raster of a candidate plane: blocked[k * gridS + i] is true when the configuration at
 /// (s_i, lambda_k) is within the safety margin of an obstacle (exact geometry); owner = that obstacle.
