@@ -30,9 +30,14 @@ int cmdPlan(const QStringList& args) {
     QCommandLineOption first(QStringLiteral("first-crossing"),
                              QStringLiteral("stop at the first lambda = 1 crossing (the paper's rule)"));
     QCommandLineOption noGuard(QStringLiteral("no-guard"), QStringLiteral("disable the step guard"));
+    QCommandLineOption tracker(
+        QStringLiteral("tracker"),
+        QStringLiteral("plane (default: g(s, lambda) = 0, 2 unknowns) or full ([H; S] with "
+                       "--corrector; the paper's tracker)"),
+        QStringLiteral("NAME"));
     QCommandLineOption radius(QStringLiteral("radius"), QStringLiteral("sphere radius"), QStringLiteral("R"));
     QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
-    p.addOptions({out, report, corr, adaptive, first, noGuard, radius, quiet});
+    p.addOptions({out, report, corr, tracker, adaptive, first, noGuard, radius, quiet});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
@@ -46,6 +51,15 @@ int cmdPlan(const QStringList& args) {
         } else {
             return usageError(p, QStringLiteral("--corrector: must be broyden or newton, is '%1'").arg(c));
         }
+    }
+    if (p.isSet(corr)) ov.planeTracker = false;  // a corrector is a choice of the full tracker
+    if (p.isSet(tracker)) {
+        const QString t = p.value(tracker);
+        if (t != QLatin1String("plane") && t != QLatin1String("full"))
+            return usageError(p, QStringLiteral("--tracker: must be plane or full, is '%1'").arg(t));
+        if (t == QLatin1String("plane") && p.isSet(corr))
+            return usageError(p, QStringLiteral("--corrector: only with --tracker full"));
+        ov.planeTracker = t == QLatin1String("plane");
     }
     if (p.isSet(adaptive)) ov.adaptive = true;
     if (p.isSet(first)) ov.firstCrossing = true;

@@ -8,6 +8,7 @@ namespace hppm {
 
 Mat defaultAux(const Vec& start, const Vec& goal) {
     const Eigen::Index v = start.size();
+    if (v == 0) return Mat(0, 0);
     if (v == 1) return Mat::Identity(1, 1);
     const Vec delta = start - goal;
     const double dn = delta.norm();
@@ -34,6 +35,7 @@ Mat defaultAux(const Vec& start, const Vec& goal) {
 Mat auxForDirection(const Vec& d, double c) {
     const Eigen::Index v = d.size();
     Mat A(v, v);
+    if (v == 0) return A;  // an empty arm (a new, empty scenario in the studio) has no rows
     if (v == 1) {
         A(0, 0) = c * d[0];
         return A;
@@ -55,6 +57,11 @@ Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
     : m_arm(arm), m_v(arm.size()), m_points(pointsPerLink), m_aux(aux), m_start(start), m_goal(goal) {
     m_obs.reserve(obstacles.size());
     for (const auto& o : obstacles) m_obs.push_back(ImplicitObstacle::from(o, margin));
+    for (size_t j = 0; j < m_obs.size(); ++j) {
+        const ImplicitObstacle& o = m_obs[j];
+        auto& group = o.shape == Shape::Circle ? m_circles : (o.e == 4 ? m_super4 : m_superN);
+        group.push_back({o, static_cast<int>(j)});
+    }
     m_points.resize(static_cast<size_t>(m_v), 1);
     for (int n : m_points) m_totalPoints += n;
     const auto nv = static_cast<size_t>(m_v);
@@ -113,20 +120,43 @@ double Homotopy::evalField(const Eigen::Ref<const Vec>& w, Eigen::Ref<Vec>* grad
         for (int k = 1; k <= n; ++k) {
             const double q = static_cast<double>(k) / n;
             const double px = bx + q * L.length * c, py = by + q * L.length * s;
-            for (const auto& o : m_obs) {
+            // Sum of P / C over the obstacles at this point, and of -P / C^2 * grad C.
+            double Wp = 0, Gx = 0, Gy = 0;
+            auto add = [&](double P, double C, double gx, double gy) {
+                const double inv = 1.0 / C;
+                Wp += P * inv;
+                if constexpr (WithGrad) {
+                    const double coef = -P * inv * inv;
+                    Gx += coef * gx;
+                    Gy += coef * gy;
+                }
+            };
+            for (const Term& tm : m_circles) {
+                const ImplicitObstacle& o = tm.o;
+                const double dx = px - o.cx, dy = py - o.cy;
+                add(o.P, dx * dx + dy * dy - o.r2, 2 * dx, 2 * dy);
+            }
+            for (const Term& tm : m_super4) {
+                const ImplicitObstacle& o = tm.o;
+                const double u = (px - o.cx) * o.ia, w2 = (py - o.cy) * o.ib;
+                const double u2 = u * u, v2 = w2 * w2;
+                add(o.P, u2 * u2 + v2 * v2 - 1.0, 4 * u2 * u * o.ia, 4 * v2 * w2 * o.ib);
+            }
+            for (const Term& tm : m_superN) {
                 if constexpr (WithGrad) {
                     double gx, gy;
-                    const double C = o.valueGrad(px, py, gx, gy);
-                    const double inv = 1.0 / C;
-                    W += o.P * inv;
-                    const double coef = -o.P * inv * inv;
-                    Sx += coef * gx;
-                    Sy += coef * gy;
-                    Tx += q * coef * gx;
-                    Ty += q * coef * gy;
+                    const double C = tm.o.valueGrad(px, py, gx, gy);
+                    add(tm.o.P, C, gx, gy);
                 } else {
-                    W += o.P / o.value(px, py);
+                    add(tm.o.P, tm.o.value(px, py), 0, 0);
                 }
+            }
+            W += Wp;
+            if constexpr (WithGrad) {
+                Sx += Gx;
+                Sy += Gy;
+                Tx += q * Gx;
+                Ty += q * Gy;
             }
         }
         if constexpr (WithGrad) {
@@ -235,7 +265,19 @@ void Homotopy::implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double
         for (int k = 1; k <= n; ++k) {
             const double q = static_cast<double>(k) / n;
             const double px = bx + q * L.length * c, py = by + q * L.length * s;
-            for (const auto& o : m_obs) values[idx++] = o.value(px, py);
+            // In m_obs order; the grouped loops avoid the shape branch and the exponent loop.
+            double* out = values.data() + idx;
+            for (const Term& tm : m_circles) {
+                const double dx = px - tm.o.cx, dy = py - tm.o.cy;
+                out[tm.slot] = dx * dx + dy * dy - tm.o.r2;
+            }
+            for (const Term& tm : m_super4) {
+                const double u = (px - tm.o.cx) * tm.o.ia, w2 = (py - tm.o.cy) * tm.o.ib;
+                const double u2 = u * u, v2 = w2 * w2;
+                out[tm.slot] = u2 * u2 + v2 * v2 - 1.0;
+            }
+            for (const Term& tm : m_superN) out[tm.slot] = tm.o.value(px, py);
+            idx += m_obs.size();
         }
     }
 }

@@ -80,6 +80,14 @@ private:
     Arm m_arm;
     int m_v;
     std::vector<ImplicitObstacle> m_obs;
+    // The same obstacles grouped by kind, so that the inner loop over (point, obstacle) pairs has no shape
+    // branch and no exponent loop: circles, superellipses of exponent 4 (the paper's), all others. `slot` is
+    // the obstacle's index in m_obs (implicitValues keeps that order).
+    struct Term {
+        ImplicitObstacle o;
+        int slot;
+    };
+    std::vector<Term> m_circles, m_super4, m_superN;
     std::vector<int> m_points;
     int m_totalPoints = 0;
     Mat m_aux;

@@ -30,7 +30,8 @@ struct PlannerSettings {
     bool stepGuard = true;  // reject steps that carry a singular point across an obstacle boundary
     bool firstCrossing = false;  // the paper's stop rule: stop at the first lambda = 1 crossing
     int maxCrossings = 12;       // lambda = 1 crossings at other roots before giving up (other_root)
-    bool planeTracker = false;   // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns)
+    bool planeTracker = true;    // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns);
+                                 // false = the full system [H; S] with `corrector` (the paper's tracker)
 };
 
 struct Scenario {

@@ -33,12 +33,165 @@ const char* statusName(Status s) {
 
 namespace {
 
-bool guardCrossed(const std::vector<double>& a, const std::vector<double>& b) {
-    for (size_t i = 0; i < a.size(); ++i) {
-        if ((a[i] > 0) != (b[i] > 0)) return true;
+// The step guard: a step is rejected when the implicit value of some (singular point, obstacle) pair has a
+// different sign at the new configuration or at the chord's midpoint than at the last accepted one. The
+// decisions are those of evaluating every pair (Homotopy::implicitValues), but a pair is evaluated only when
+// its sign could have changed: each pair keeps a certified lower bound on the distance from its point to the
+// obstacle's boundary, and during a joint-space-linear motion the point moves at most
+// sum over its chain of L_j |dw_j| (chord <= arc). A pair whose bound beats that motion keeps its sign, and
+// its bound shrinks by the motion. Circles: | |p - c| - r |. Superellipses (inside their box, containing the
+// rhombus |x|/a + |y|/b <= 1 since e >= 2): the distance to the box from outside, to the rhombus' edge from
+// inside, 0 in between (always evaluated).
+class StepGuard {
+public:
+    explicit StepGuard(const Homotopy& h) : m_h(h), m_arm(h.arm()), m_obs(h.implicitObstacles()) {
+        const auto nv = static_cast<size_t>(m_arm.size());
+        m_pairs = static_cast<size_t>(h.singularPointCount()) * m_obs.size();
+        m_sign.assign(m_pairs, 0);
+        m_bound.assign(m_pairs, 0.0);
+        m_newSign.assign(m_pairs, 0);
+        m_newBound.assign(m_pairs, 0.0);
+        m_baseD.assign(nv, 0.0);
+        m_tipD.assign(nv, 0.0);
+        m_cos.assign(nv, 0.0);
+        m_sin.assign(nv, 0.0);
+        m_bx.assign(nv, 0.0);
+        m_by.assign(nv, 0.0);
+        m_check.assign(m_pairs, 0);
+        m_move.assign(m_pairs, 0.0);
     }
-    return false;
-}
+
+    void reset(const Vec& w) {
+        positions(w);
+        size_t idx = 0;
+        forEachPoint([&](double px, double py) {
+            for (const auto& o : m_obs) {
+                m_sign[idx] = o.value(px, py) > 0;
+                m_bound[idx] = boundaryBound(o, px, py);
+                ++idx;
+            }
+        });
+    }
+
+    /// True if some pair changes sign between `prev` (the last accepted configuration) and `next` or `mid`.
+    bool crossed(const Vec& prev, const Vec& next, const Vec& mid) {
+        // Motion bound of every point: base of link t moves <= baseD[t], its point at q <= baseD + q L |dw|.
+        for (int t : m_arm.order()) {
+            const Link& L = m_arm.link(t);
+            const auto ti = static_cast<size_t>(t);
+            m_baseD[ti] = L.parent < 0 ? 0.0 : m_tipD[static_cast<size_t>(L.parent)];
+            m_tipD[ti] = m_baseD[ti] + L.length * std::abs(next[t] - prev[t]);
+        }
+        bool any = false;
+        size_t idx = 0;
+        for (int t = 0; t < m_arm.size(); ++t) {
+            const auto ti = static_cast<size_t>(t);
+            const int n = m_h.pointsOnLink(t);
+            const double own = m_tipD[ti] - m_baseD[ti];
+            for (int k = 1; k <= n; ++k) {
+                const double move = (m_baseD[ti] + own * k / n) * (1 + 1e-12) + 1e-15;
+                for (size_t j = 0; j < m_obs.size(); ++j, ++idx) {
+                    m_move[idx] = move;
+                    m_check[idx] = !(m_bound[idx] > move);
+                    any = any || m_check[idx];
+                }
+            }
+        }
+        if (!any) return false;
+        // Midpoint first: its values are only compared. Then the new configuration, whose values are kept.
+        if (changed(mid, false)) return true;
+        return changed(next, true);
+    }
+
+    /// Commits the configuration last passed to crossed() as `next` (the step was accepted).
+    void accept() {
+        for (size_t i = 0; i < m_pairs; ++i) {
+            if (m_check[i]) {
+                m_sign[i] = m_newSign[i];
+                m_bound[i] = m_newBound[i];
+            } else {
+                m_bound[i] -= m_move[i];
+            }
+        }
+    }
+
+private:
+    template <class Fn>
+    void forEachPoint(Fn&& fn) const {
+        // Points in the order of Homotopy::implicitValues: links in index order, k = 1..n.
+        for (int t = 0; t < m_arm.size(); ++t) {
+            const auto ti = static_cast<size_t>(t);
+            const int n = m_h.pointsOnLink(t);
+            const double L = m_arm.link(t).length;
+            for (int k = 1; k <= n; ++k) {
+                const double q = static_cast<double>(k) / n;
+                fn(m_bx[ti] + q * L * m_cos[ti], m_by[ti] + q * L * m_sin[ti]);
+            }
+        }
+    }
+    void positions(const Vec& w) {
+        for (int t : m_arm.order()) {
+            const auto ti = static_cast<size_t>(t);
+            const Link& L = m_arm.link(t);
+            m_cos[ti] = std::cos(w[t]);
+            m_sin[ti] = std::sin(w[t]);
+            if (L.parent < 0) {
+                m_bx[ti] = m_arm.base().x();
+                m_by[ti] = m_arm.base().y();
+            } else {
+                const auto pi = static_cast<size_t>(L.parent);
+                const double lp = m_arm.link(L.parent).length;
+                m_bx[ti] = m_bx[pi] + lp * m_cos[pi];
+                m_by[ti] = m_by[pi] + lp * m_sin[pi];
+            }
+        }
+    }
+    bool changed(const Vec& w, bool keep) {
+        positions(w);
+        size_t idx = 0;
+        bool flip = false;
+        forEachPoint([&](double px, double py) {
+            for (const auto& o : m_obs) {
+                if (!flip && m_check[idx]) {
+                    const char sg = o.value(px, py) > 0;
+                    if (sg != m_sign[idx]) flip = true;
+                    if (keep) {
+                        m_newSign[idx] = sg;
+                        m_newBound[idx] = boundaryBound(o, px, py);
+                    }
+                }
+                ++idx;
+            }
+        });
+        return flip;
+    }
+    // A certified lower bound on the distance from (px, py) to the boundary of o (a little below the exact
+    // geometric value, so that rounding in the implicit value cannot disagree with it).
+    static double boundaryBound(const ImplicitObstacle& o, double px, double py) {
+        const double dx = px - o.cx, dy = py - o.cy;
+        double d = 0;
+        if (o.shape == Shape::Circle) {
+            d = std::abs(std::sqrt(dx * dx + dy * dy) - std::sqrt(o.r2));
+        } else {
+            const double a = 1.0 / o.ia, b = 1.0 / o.ib;
+            const double ox = std::max(std::abs(dx) - a, 0.0), oy = std::max(std::abs(dy) - b, 0.0);
+            if (ox > 0 || oy > 0) {
+                d = std::sqrt(ox * ox + oy * oy);
+            } else {
+                const double in = 1.0 - std::abs(dx) * o.ia - std::abs(dy) * o.ib;
+                if (in > 0) d = in / std::sqrt(o.ia * o.ia + o.ib * o.ib);
+            }
+        }
+        return d * (1 - 1e-9) - 1e-12 * (1 + std::abs(dx) + std::abs(dy));
+    }
+
+    const Homotopy& m_h;
+    const Arm& m_arm;
+    const std::vector<ImplicitObstacle>& m_obs;
+    size_t m_pairs = 0;
+    std::vector<char> m_sign, m_newSign, m_check;
+    std::vector<double> m_bound, m_newBound, m_move, m_baseD, m_tipD, m_cos, m_sin, m_bx, m_by;
+};
 
 // The full system [H; S] in x = (w, lambda), v + 1 unknowns. All scratch is sized once in the constructor so
 // that a step allocates nothing.
@@ -278,11 +431,11 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
     st.minRadiusUsed = o.radius;
     st.maxRadiusUsed = o.radius;
 
-    Vec center(n), dir(n), predDir(n), x(n), xNew(n), dirPrev(n);
+    Vec center(n), dir(n), predDir(n), x(n), xNew(n), dirPrev(n), xLin(n);
     double hPrev = 0, hCur = 0;  // lengths of the last two chords (full-space metric)
     int chords = 0;
-    Vec xcFull(v + 1), xFull(v + 1), wMid(v);
-    std::vector<double> guardPrev, guardNew, guardMid;
+    Vec xcFull(v + 1), xFull(v + 1), wMid(v), wNew(v), wPrev(v);
+    StepGuard guard(h);
 
     flat.clear();
     if (flat.capacity() < stride * 256) flat.reserve(stride * 256);
@@ -301,11 +454,7 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
         return res;
     };
 
-    if (o.stepGuard) {
-        h.implicitValues(h.start(), guardPrev);
-        guardNew.resize(guardPrev.size());
-        guardMid.resize(guardPrev.size());
-    }
+    if (o.stepGuard) guard.reset(h.start());
     sys.initialOrient(dir);
     double rCur = o.radius;
 
@@ -348,10 +497,10 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
             bool good = ok && sys.dot(xNew, dir) > 0;  // never reverse orientation
             if (good && o.stepGuard) {
                 sys.toFull(x, xFull);
-                h.implicitValues(xFull.head(v), guardNew);
-                wMid = 0.5 * (xcFull.head(v) + xFull.head(v));
-                h.implicitValues(wMid, guardMid);
-                if (guardCrossed(guardPrev, guardNew) || guardCrossed(guardPrev, guardMid)) {
+                wPrev = xcFull.head(v);
+                wNew = xFull.head(v);
+                wMid = 0.5 * (wPrev + wNew);
+                if (guard.crossed(wPrev, wNew, wMid)) {
                     good = false;
                     ++st.guardRejections;
                 }
@@ -365,7 +514,16 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
         }
         st.minRadiusUsed = std::min(st.minRadiusUsed, r);
         st.maxRadiusUsed = std::max(st.maxRadiusUsed, r);
-        if (o.adaptive) rCur = iters <= 3 ? std::min(r * 1.5, o.maxRadius) : (iters > 8 ? r * 0.7 : r);
+        if (o.adaptive) {
+            // The radius follows the curvature: the distance from the linear predictor (tangent or chord) to
+            // the corrected point, relative to r (about curvature * r / 2), in the full-space metric. It is
+            // the same number for both systems (the corrector's iteration count is not: Newton on the plane
+            // needs fewer), so the plane tracker takes the same radii as the full one.
+            xLin = center + r * predDir;
+            xLin -= x;
+            const double bend = std::sqrt(sys.dot(xLin, xLin)) / r;
+            rCur = bend < 0.05 ? std::min(r * 1.5, o.maxRadius) : (bend > 0.25 ? r * 0.7 : r);
+        }
 
         sys.toFull(x, xFull);
         ++st.steps;
@@ -414,7 +572,7 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
                 << res.crossings.size() << " lambda = 1 crossings";
             return finish(Status::ReturnedBelowZero, why.str());
         }
-        if (o.stepGuard) std::swap(guardPrev, guardNew);
+        if (o.stepGuard) guard.accept();
         dirPrev = dir;
         hPrev = hCur;
         hCur = std::sqrt(sys.dot(xNew, xNew));

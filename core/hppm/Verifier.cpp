@@ -35,7 +35,7 @@ double segmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec
     auto pointBox = [&](const Vec2& p) {
         const double dx = std::max(std::abs(p.x() - c.x()) - h.x(), 0.0);
         const double dy = std::max(std::abs(p.y() - c.y()) - h.y(), 0.0);
-        return std::hypot(dx, dy);
+        return std::sqrt(dx * dx + dy * dy);  // coordinates are bounded (Limits): no overflow, no hypot
     };
     double best = std::min(pointBox(a), pointBox(b));
     for (int sx = -1; sx <= 1; sx += 2) {
@@ -59,10 +59,12 @@ constexpr int kAxes = 64;
 struct SupportTable {
     std::array<double, kAxes> nx{}, ny{}, h{};
     std::array<Vec2, kAxes> p{};
+    double outer = 0;  // radius of the circumscribed circle (the box's corner): the cheapest lower bound
 };
 SupportTable supportTable(const Obstacle& o) {
     SupportTable t;
     const double a = o.semiAxes.x(), b = o.semiAxes.y(), e = o.exponent, q = e / (e - 1.0);
+    t.outer = std::hypot(a, b);
     for (int k = 0; k < kAxes; ++k) {
         const double th = 2 * std::numbers::pi * k / kAxes;
         const double nx = std::cos(th), ny = std::sin(th);
@@ -113,6 +115,10 @@ PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double 
                         long long& checks, const SupportTable* table = nullptr) {
     ++checks;
     if (o.shape == Shape::Superellipse) {
+        if (table) {
+            const double circle = pointSegmentDistance(o.center, a, b) - table->outer - margin;
+            if (circle > need) return {circle, kInf};
+        }
         const double fast = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
         if (fast > need) return {fast, kInf};
         if (table) {
@@ -123,12 +129,6 @@ PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double 
     const SegmentDistance d = segmentDistance(o, a, b);
     return {d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin, d.upper - d.lower};
 }
-
-struct Interval {
-    double ta, tb;
-    std::vector<double> ca, cb;  // clearance per pending pair at both ends
-    std::vector<int> pairs;      // pending pair indices (link * m + obstacle)
-};
 
 }  // namespace
 
@@ -234,7 +234,8 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
     };
     // An upper bound U on the minimum clearance, from cheap bounds: a pair whose lower bound exceeds U cannot
     // be the minimum, so it needs an exact distance only when a swept-motion bound asks for more than its
-    // cheap lower bound gives. U comes from the 32 (row, pair)s with the smallest cheap lower bounds.
+    // cheap lower bound gives. U comes from the 32 (row, pair)s with the smallest cheap lower bounds, kept in
+    // a fixed-size max-heap (no memory that grows with the path).
     double U = kInf;
     // Circles have a cheap exact distance: the pre-pass pays only when there is a superellipse.
     const bool anySuperellipse = std::any_of(
@@ -244,8 +245,10 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
             double lower;
             int row, pair;
         };
-        std::vector<Cand> cands;
-        cands.reserve(rows.size() * static_cast<size_t>(P));
+        constexpr size_t kKeep = 32;
+        std::array<Cand, kKeep> heap{};
+        size_t held = 0;
+        auto less = [](const Cand& x, const Cand& y) { return x.lower < y.lower; };
         // Any subset gives a valid U; rows are sampled so that the pre-pass stays at ~4096 pair bounds.
         const size_t stride = std::max<size_t>(1, rows.size() * static_cast<size_t>(P) / 4096);
         for (size_t i = 0; i < rows.size(); i += stride) {
@@ -257,15 +260,20 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
                 const Vec2& b = tips[static_cast<size_t>(t)];
                 const double lo = o.shape == Shape::Circle ? pointSegmentDistance(o.center, a, b) - o.radius
                                                            : segmentBoxDistance(a, b, o.center, o.semiAxes);
-                cands.push_back({lo, static_cast<int>(i), p});
+                const Cand c{lo, static_cast<int>(i), p};
+                if (held < kKeep) {
+                    heap[held++] = c;
+                    std::push_heap(heap.begin(), heap.begin() + static_cast<std::ptrdiff_t>(held), less);
+                } else if (lo < heap[0].lower) {
+                    std::pop_heap(heap.begin(), heap.end(), less);
+                    heap[kKeep - 1] = c;
+                    std::push_heap(heap.begin(), heap.end(), less);
+                }
             }
         }
-        const size_t keep = std::min<size_t>(32, cands.size());
-        std::partial_sort(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(keep), cands.end(),
-                          [](const Cand& x, const Cand& y) { return x.lower < y.lower; });
-        for (size_t c = 0; c < keep; ++c) {
-            arm.linkEnds(rows[static_cast<size_t>(cands[c].row)], bases, tips);
-            const int t = cands[c].pair / m, j = cands[c].pair % m;
+        for (size_t c = 0; c < held; ++c) {
+            arm.linkEnds(rows[static_cast<size_t>(heap[c].row)], bases, tips);
+            const int t = heap[c].pair / m, j = heap[c].pair % m;
             U = std::min(
                 U, cheapBounds(obstacles[static_cast<size_t>(j)], tableOf(j), bases[static_cast<size_t>(t)],
                                tips[static_cast<size_t>(t)], opt.margin)
@@ -279,65 +287,89 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         if (cl <= 0 && !r.firstCollision)
             r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m, pair % m};
     };
-    // Clearance of the given pairs at configuration w; `need` is the swept bound each must beat.
-    auto evalPairs = [&](const Vec& w, const std::vector<int>& pairs, const std::vector<double>& need,
-                         std::vector<double>& out, int row, double tau) {
-        arm.linkEnds(w, bases, tips);
-        out.resize(pairs.size());
-        for (size_t k = 0; k < pairs.size(); ++k) {
-            const int p = pairs[k], t = p / m, j = p % m;
-            const double want = std::max(need[k], std::min(U, r.minClearance.clearance));
-            const auto pv =
-                pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
-                              tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks, tableOf(j));
-            out[k] = pv.clearance;
-            record(p, pv.clearance, pv.error, row, tau);
-        }
+    // Clearance of `pair` at the configuration whose link ends are in bases/tips; `need` is the swept bound
+    // it must beat (an exact distance runs only when the cheap bounds do not already beat it).
+    auto evalPair = [&](int p, double need, int row, double tau) {
+        const int t = p / m, j = p % m;
+        const double want = std::max(need, std::min(U, r.minClearance.clearance));
+        const auto pv =
+            pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
+                          tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks, tableOf(j));
+        record(p, pv.clearance, pv.error, row, tau);
+        return pv.clearance;
     };
 
     if (m == 0) {
         r.collisionFree = true;
     } else {
-        // Swept bound of every link for each motion row -> row + 1: a point of link t moves at most
-        // sum over t and its ancestors of L_j |dw_j| (chord <= arc), linearly in the motion parameter.
-        auto sweep = [&](size_t i, int t) {
-            if (i + 1 >= rows.size()) return 0.0;
-            const Vec dw = rows[i + 1] - rows[i];
-            double D = arm.link(t).length * std::abs(dw[t]);
-            for (int j : arm.ancestors(t)) D += arm.link(j).length * std::abs(dw[j]);
-            return D;
-        };
-        std::vector<int> allPairs(static_cast<size_t>(P));
-        for (int p = 0; p < P; ++p) allPairs[static_cast<size_t>(p)] = p;
-        std::vector<std::vector<double>> rowCl(rows.size());
-        std::vector<double> need(static_cast<size_t>(P));
-        for (size_t i = 0; i < rows.size(); ++i) {
-            for (int p = 0; p < P; ++p) {
-                const int t = p / m;
-                const double before = i > 0 ? sweep(i - 1, t) : 0.0;
-                need[static_cast<size_t>(p)] = 0.5 * std::max(before, sweep(i, t));
+        // Swept bound of every link for the motion row i -> i + 1: a point of link t moves at most
+        // D_t = sum over t and its ancestors of L_j |dw_j| (chord <= arc), linearly in the motion parameter.
+        // One pass in topological order: D_t = L_t |dw_t| + D_parent.
+        const auto nv = static_cast<size_t>(v);
+        const auto nP = static_cast<size_t>(P);
+        auto sweepOf = [&](size_t i, std::vector<double>& D) {
+            if (i + 1 >= rows.size()) {
+                std::fill(D.begin(), D.end(), 0.0);
+                return;
             }
-            evalPairs(rows[i], allPairs, need, rowCl[i], static_cast<int>(i), 0.0);
-        }
-        // Motions: bisect until every pair's clearance at both ends beats the swept bound of its half.
+            for (int t : arm.order()) {
+                const Link& L = arm.link(t);
+                const double own = L.length * std::abs(rows[i + 1][t] - rows[i][t]);
+                D[static_cast<size_t>(t)] = own + (L.parent < 0 ? 0.0 : D[static_cast<size_t>(L.parent)]);
+            }
+        };
+        // Rows and motions in one pass over the path with rolling buffers: the clearances of rows i and
+        // i + 1 and the swept bounds of motions i - 1, i and i + 1. Memory does not grow with the path.
+        std::vector<double> sweepPrev(nv, 0.0), sweepCur(nv), sweepNext(nv), clA(nP), clB(nP);
+        // Row i + 1 from row i: a pair's clearance can drop by at most the swept bound of the motion, so
+        // `previous - D_t` is a certified lower bound at row i + 1. When that already beats both what the
+        // motions on either side need and min(U, current minimum) (so the pair cannot be the minimum), it is
+        // used as is and the pair is not evaluated; the row's link ends are computed only if some pair is.
+        auto evalRow = [&](size_t i, const std::vector<double>& before, const std::vector<double>& after,
+                           const std::vector<double>* previous, std::vector<double>& out) {
+            bool ends = false;
+            for (int p = 0; p < P; ++p) {
+                const auto t = static_cast<size_t>(p / m);
+                const double need = 0.5 * std::max(before[t], after[t]);
+                if (previous) {
+                    const double derived = (*previous)[static_cast<size_t>(p)] - before[t];
+                    if (derived > need && derived > std::min(U, r.minClearance.clearance)) {
+                        out[static_cast<size_t>(p)] = derived;
+                        continue;
+                    }
+                }
+                if (!ends) {
+                    arm.linkEnds(rows[i], bases, tips);
+                    ends = true;
+                }
+                out[static_cast<size_t>(p)] = evalPair(p, need, static_cast<int>(i), 0.0);
+            }
+        };
+        // Motions: bisect until every pair's clearance at both ends beats the swept bound of its half. The
+        // pending pairs of every interval on the stack live in one arena, in stack order (top at the end), so
+        // the bisection reuses its memory from motion to motion.
+        struct Pending {
+            int pair;
+            double ca, cb;  // clearance at both ends of the interval
+        };
+        struct Interval {
+            double ta, tb;
+            size_t begin, count;  // its pairs: arena[begin, begin + count)
+        };
+        std::vector<Pending> arena, left, right;
         std::vector<Interval> stack;
         Vec w(v);
-        std::vector<double> mid, needMid;
         long long nextStopCheck = 0;
-        for (size_t i = 0; i + 1 < rows.size() && !r.firstCollision && !r.cancelled; ++i) {
-            Interval root{0.0, 1.0, {}, {}, {}};
+        auto motion = [&](size_t i, const std::vector<double>& D) {
+            arena.clear();
             for (int p = 0; p < P; ++p) {
-                const double D = sweep(i, p / m);
-                const double ca = rowCl[i][static_cast<size_t>(p)], cb = rowCl[i + 1][static_cast<size_t>(p)];
-                if (!(ca > 0.5 * D && cb > 0.5 * D)) {
-                    root.pairs.push_back(p);
-                    root.ca.push_back(ca);
-                    root.cb.push_back(cb);
-                }
+                const double Dp = D[static_cast<size_t>(p / m)];
+                const double ca = clA[static_cast<size_t>(p)], cb = clB[static_cast<size_t>(p)];
+                if (!(ca > 0.5 * Dp && cb > 0.5 * Dp)) arena.push_back({p, ca, cb});
             }
-            if (root.pairs.empty()) continue;
+            if (arena.empty()) return;
             stack.clear();
-            stack.push_back(std::move(root));
+            stack.push_back({0.0, 1.0, 0, arena.size()});
             while (!stack.empty() && !r.firstCollision && !r.cancelled) {
                 if (opt.stop && r.distanceChecks >= nextStopCheck) {
                     nextStopCheck = r.distanceChecks + 4096;
@@ -346,34 +378,45 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
                         break;
                     }
                 }
-                Interval iv = std::move(stack.back());
+                const Interval iv = stack.back();
                 stack.pop_back();
                 const double tm = 0.5 * (iv.ta + iv.tb);
-                w = rows[i] + tm * (rows[i + 1] - rows[i]);
-                needMid.resize(iv.pairs.size());
                 const double half = 0.5 * (iv.tb - iv.ta);
-                for (size_t k = 0; k < iv.pairs.size(); ++k)
-                    needMid[k] = 0.5 * half * sweep(i, iv.pairs[k] / m);
-                evalPairs(w, iv.pairs, needMid, mid, static_cast<int>(i), tm);
-                if (r.firstCollision) break;
-                Interval left{iv.ta, tm, {}, {}, {}}, right{tm, iv.tb, {}, {}, {}};
-                for (size_t k = 0; k < iv.pairs.size(); ++k) {
-                    const double bound = 0.5 * half * sweep(i, iv.pairs[k] / m);
+                w = rows[i] + tm * (rows[i + 1] - rows[i]);
+                arm.linkEnds(w, bases, tips);
+                left.clear();
+                right.clear();
+                for (size_t k = iv.begin; k < iv.begin + iv.count; ++k) {
+                    const Pending& q = arena[k];
+                    const double bound = 0.5 * half * D[static_cast<size_t>(q.pair / m)];
+                    const double mid = evalPair(q.pair, bound, static_cast<int>(i), tm);
+                    if (r.firstCollision) break;
                     if (bound < opt.resolution) continue;  // resolved to the resolution: clear
-                    if (!(iv.ca[k] > bound && mid[k] > bound)) {
-                        left.pairs.push_back(iv.pairs[k]);
-                        left.ca.push_back(iv.ca[k]);
-                        left.cb.push_back(mid[k]);
-                    }
-                    if (!(mid[k] > bound && iv.cb[k] > bound)) {
-                        right.pairs.push_back(iv.pairs[k]);
-                        right.ca.push_back(mid[k]);
-                        right.cb.push_back(iv.cb[k]);
-                    }
+                    if (!(q.ca > bound && mid > bound)) left.push_back({q.pair, q.ca, mid});
+                    if (!(mid > bound && q.cb > bound)) right.push_back({q.pair, mid, q.cb});
                 }
-                if (!left.pairs.empty()) stack.push_back(std::move(left));
-                if (!right.pairs.empty()) stack.push_back(std::move(right));
+                if (r.firstCollision) break;
+                // The popped interval was the top of the arena: its children take its place.
+                arena.resize(iv.begin);
+                if (!left.empty()) {
+                    stack.push_back({iv.ta, tm, arena.size(), left.size()});
+                    arena.insert(arena.end(), left.begin(), left.end());
+                }
+                if (!right.empty()) {
+                    stack.push_back({tm, iv.tb, arena.size(), right.size()});
+                    arena.insert(arena.end(), right.begin(), right.end());
+                }
             }
+        };
+        sweepOf(0, sweepCur);
+        evalRow(0, sweepPrev, sweepCur, nullptr, clA);
+        for (size_t i = 0; i + 1 < rows.size(); ++i) {
+            sweepOf(i + 1, sweepNext);
+            evalRow(i + 1, sweepCur, sweepNext, &clA, clB);
+            if (!r.firstCollision && !r.cancelled) motion(i, sweepCur);
+            std::swap(clA, clB);
+            std::swap(sweepPrev, sweepCur);
+            std::swap(sweepCur, sweepNext);
         }
         r.collisionFree = !r.firstCollision && !r.cancelled;
     }

@@ -50,7 +50,10 @@ private slots:
             QCOMPARE(o["status"].toString(), QStringLiteral("verified"));
             QVERIFY2(o["min_clearance"].toDouble() > 0, qPrintable(what));
             QVERIFY2(o["max_joint_step_rad"].toDouble() <= 0.02 + 1e-12, qPrintable(what));
-            QVERIFY2(o["steps"].toInt() > 50, qPrintable(what));
+            // A real tracked curve (the adaptive hppm-fast takes ~36 spheres on case 1, the fixed radius
+            // 146), resampled to the same max joint step as the others.
+            QVERIFY2(o["steps"].toInt() > 20, qPrintable(what));
+            QVERIFY2(o["rows"].toInt() > 100, qPrintable(what));
 #ifndef HPPM_SANITIZED  // under ASan the allocation hook stands down
             QVERIFY2(o["heap_allocations"].toDouble() > 0, qPrintable(what));  // the hook is live
 #endif

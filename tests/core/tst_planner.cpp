@@ -72,6 +72,8 @@ private slots:
         PlanOverrides b, n;
         b.corrector = Corrector::Broyden;
         n.corrector = Corrector::Newton;
+        b.planeTracker = false;  // the correctors belong to the full tracker (the default is the plane one)
+        n.planeTracker = false;
         const PlanResult rb = plan(s, b), rn = plan(s, n);
         QCOMPARE(rb.totals.steps, rn.totals.steps);
         QCOMPARE(rb.path.size(), rn.path.size());

@@ -6,6 +6,7 @@
 #include "../TestUtil.h"
 #include "AllocHook.h"
 #include "hppm/Planner.h"
+#include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
 
 using namespace hppm;
@@ -47,8 +48,8 @@ private slots:
         const Scenario s = test::builtin(qPrintable(name));
         PlanOverrides o;
         QString file = name + "-broyden.csv";
+        o.planeTracker = mode == "plane";  // the other modes are the full tracker's
         if (mode == "newton") o.corrector = Corrector::Newton;
-        if (mode == "plane") o.planeTracker = true;
         if (mode == "adaptive") {
             o.adaptive = true;
             file = name + "-adaptive.csv";
@@ -60,33 +61,53 @@ private slots:
         QVERIFY2(worst >= 0 && worst < 1e-8, qPrintable(QString::number(worst)));
     }
 
-    // Plane tracker vs full tracker directly, also on the adaptive-free guard-free variants.
+    // Plane tracker vs full tracker directly, with and without the step guard and the adaptive radius, on
+    // every built-in.
     void planeTracker_tracesTheSamePoints_data() {
         QTest::addColumn<QString>("name");
         QTest::addColumn<bool>("guard");
-        for (const char* c : {"case1", "case2", "case3"}) {
-            QTest::newRow(qPrintable(QString(c) + "-guard")) << c << true;
-            QTest::newRow(qPrintable(QString(c) + "-noguard")) << c << false;
+        QTest::addColumn<bool>("adaptive");
+        for (const QString& c : io::builtinScenarioNames()) {
+            for (const bool adaptive : {false, true}) {
+                const QString a = adaptive ? "-adaptive" : "";
+                QTest::newRow(qPrintable(c + "-guard" + a)) << c << true << adaptive;
+                QTest::newRow(qPrintable(c + "-noguard" + a)) << c << false << adaptive;
+            }
         }
     }
     void planeTracker_tracesTheSamePoints() {
         QFETCH(QString, name);
         QFETCH(bool, guard);
+        QFETCH(bool, adaptive);
         const Scenario s = test::builtin(qPrintable(name));
         PlanOverrides full, pl;
         full.stepGuard = guard;
         pl.stepGuard = guard;
+        full.adaptive = adaptive;
+        pl.adaptive = adaptive;
+        full.planeTracker = false;
         pl.planeTracker = true;
         const PlanResult a = plan(s, full), b = plan(s, pl);
+        double worst = a.path.size() == b.path.size() ? 0.0 : 1.0;
+        for (size_t i = 0; i < a.path.size() && a.path.size() == b.path.size(); ++i) {
+            worst = std::max(worst, (a.path[i] - b.path[i]).lpNorm<Eigen::Infinity>());
+            worst = std::max(worst, std::abs(a.lambda[i] - b.lambda[i]));
+        }
+        if (adaptive && !(worst < 1e-8)) {
+            // Known: with the adaptive radius (up to 0.2) a sphere can meet the curve more than once, and the
+            // two correctors (Broyden from the chord, Newton from the quadratic predictor) may then take
+            // different intersections (case3-tuned, crs-two-goals). Both runs must still end with a verified
+            // path or a named failure; the fixed-radius rows (every built-in's own settings) must agree.
+            qInfo("%s: adaptive radii diverge: full %s in %d spheres, plane %s in %d", qPrintable(name),
+                  statusName(a.status), a.totals.steps, statusName(b.status), b.totals.steps);
+            QVERIFY(a.status != Status::ReachedGoal || a.verify.ok);
+            QVERIFY(b.status != Status::ReachedGoal || b.verify.ok);
+            return;
+        }
         QCOMPARE(statusName(b.status), statusName(a.status));
         QCOMPARE(b.totals.steps, a.totals.steps);
         QCOMPARE(b.crossings, a.crossings);
         QCOMPARE(b.path.size(), a.path.size());
-        double worst = 0;
-        for (size_t i = 0; i < a.path.size(); ++i) {
-            worst = std::max(worst, (a.path[i] - b.path[i]).lpNorm<Eigen::Infinity>());
-            worst = std::max(worst, std::abs(a.lambda[i] - b.lambda[i]));
-        }
         qInfo("%s: plane vs full, worst difference %.3g over %zu points", qPrintable(name), worst,
               a.path.size());
         QVERIFY2(worst < 1e-8, qPrintable(QString::number(worst)));

@@ -248,7 +248,7 @@ Scenario parseObject(const QJsonObject& root) {
         const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
         R::onlyKeys(po, "planner",
                     {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector",
-                     "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
+                     "tracker", "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
         if (po.contains(QLatin1String("aux"))) {
             const QJsonArray rows = R::array(po.value(QLatin1String("aux")), "planner.aux");
             if (rows.size() != v) {
@@ -305,6 +305,16 @@ Scenario parseObject(const QJsonObject& root) {
                 pl.corrector = Corrector::Newton;
             } else {
                 R::fail("planner.corrector", "must be \"broyden\" or \"newton\", is \"" + c + "\"");
+            }
+        }
+        if (po.contains(QLatin1String("tracker"))) {
+            const std::string t = R::string(po.value(QLatin1String("tracker")), "planner.tracker");
+            if (t == "plane") {
+                pl.planeTracker = true;
+            } else if (t == "full") {
+                pl.planeTracker = false;
+            } else {
+                R::fail("planner.tracker", "must be \"plane\" or \"full\", is \"" + t + "\"");
             }
         }
         if (po.contains(QLatin1String("adaptive_radius"))) {
@@ -524,6 +534,8 @@ QByteArray toJson(const Scenario& s) {
     o.append(QByteArray::number(p.maxCrossings));
     o.append(",\n    \"corrector\": ");
     o.append(p.corrector == Corrector::Newton ? "\"newton\"" : "\"broyden\"");
+    o.append(",\n    \"tracker\": ");
+    o.append(p.planeTracker ? "\"plane\"" : "\"full\"");
     o.append(",\n    \"adaptive_radius\": ");
     o.append(p.adaptiveRadius ? "true" : "false");
     o.append(",\n    \"step_guard\": ");
@@ -602,7 +614,8 @@ bool identical(const Scenario& a, const Scenario& b) {
     }
     return p.pointsPerLink == q.pointsPerLink && p.sphereRadius == q.sphereRadius &&
            p.safetyMargin == q.safetyMargin && p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings &&
-           p.corrector == q.corrector && p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&
+           p.corrector == q.corrector && p.planeTracker == q.planeTracker &&
+           p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&
            p.firstCrossing == q.firstCrossing;
 }
 

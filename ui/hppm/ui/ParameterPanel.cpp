@@ -63,8 +63,11 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
     m_radius->setKeyboardTracking(false);
     form->addRow(tr("Sphere radius"), m_radius);
     m_corrector = new QComboBox(pl);
-    m_corrector->addItems({tr("Broyden"), tr("Newton")});
-    form->addRow(tr("Corrector"), m_corrector);
+    m_corrector->addItems({tr("Plane (2 unknowns)"), tr("Full, Broyden"), tr("Full, Newton")});
+    m_corrector->setToolTip(
+        tr("Plane: g(s, lambda) = 0 in the homotopy plane, the same curve at about half "
+           "the cost. Full: the paper's tracker on [H; S] in v + 1 unknowns."));
+    form->addRow(tr("Tracker"), m_corrector);
     m_adaptive = new QCheckBox(tr("Adaptive radius"), pl);
     m_guard = new QCheckBox(tr("Step guard"), pl);
     auto* checks = new QHBoxLayout;
@@ -100,7 +103,7 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
 
     connect(m_points, &QSpinBox::valueChanged, this, [this] { applyPlanner(tr("Points per link")); });
     connect(m_radius, &QDoubleSpinBox::valueChanged, this, [this] { applyPlanner(tr("Sphere radius")); });
-    connect(m_corrector, &QComboBox::currentIndexChanged, this, [this] { applyPlanner(tr("Corrector")); });
+    connect(m_corrector, &QComboBox::currentIndexChanged, this, [this] { applyPlanner(tr("Tracker")); });
     connect(m_adaptive, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Adaptive radius")); });
     connect(m_guard, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Step guard")); });
     connect(m_margin, &QDoubleSpinBox::valueChanged, this, [this] { applyPlanner(tr("Safety margin")); });
@@ -139,7 +142,9 @@ void ParameterPanel::applyPlanner(const QString& text) {
     PlannerSettings p = m_doc->scenario().planner;
     p.pointsPerLink.assign(static_cast<size_t>(m_doc->scenario().dof()), m_points->value());
     p.sphereRadius = m_radius->value();
-    p.corrector = m_corrector->currentIndex() == 1 ? Corrector::Newton : Corrector::Broyden;
+    p.planeTracker = m_corrector->currentIndex() == 0;
+    if (!p.planeTracker)
+        p.corrector = m_corrector->currentIndex() == 2 ? Corrector::Newton : Corrector::Broyden;
     p.adaptiveRadius = m_adaptive->isChecked();
     p.stepGuard = m_guard->isChecked();
     p.safetyMargin = m_margin->value();
@@ -235,7 +240,7 @@ void ParameterPanel::refresh() {
         b6(m_margin), b7(m_maxSteps);
     m_points->setValue(p.pointsPerLink.empty() ? 1 : p.pointsPerLink.front());
     m_radius->setValue(p.sphereRadius);
-    m_corrector->setCurrentIndex(p.corrector == Corrector::Newton ? 1 : 0);
+    m_corrector->setCurrentIndex(p.planeTracker ? 0 : (p.corrector == Corrector::Newton ? 2 : 1));
     m_adaptive->setChecked(p.adaptiveRadius);
     m_guard->setChecked(p.stepGuard);
     m_margin->setValue(p.safetyMargin);
