@@ -24,6 +24,7 @@ add_dependencies(tst_bench hppm hppm-bench)
 if(HPPM_BUILD_GUI)
   hppm_add_test(tst_ui_document SOURCES ui/tst_ui_document.cpp LIBS hppm::ui LABELS ui)
   hppm_add_test(tst_ui_window SOURCES ui/tst_ui_window.cpp LIBS hppm::ui LABELS ui)
+  hppm_add_test(tst_autosave SOURCES ui/tst_autosave.cpp LIBS hppm::ui LABELS ui)
 endif()
 if(HPPM_BUILD_GUI)
   # The documented headless mode: render the window after the first plan and exit 0.

@@ -9,6 +9,8 @@ add_library(hppm_ui STATIC
   hppm/ui/PropertyPanel.cpp hppm/ui/PropertyPanel.h
   hppm/ui/PlotPanel.cpp hppm/ui/PlotPanel.h
   hppm/ui/MainWindow.cpp hppm/ui/MainWindow.h
+  hppm/ui/RecoveryStore.cpp hppm/ui/RecoveryStore.h
+  hppm/ui/Autosave.cpp hppm/ui/Autosave.h
 )
 add_library(hppm::ui ALIAS hppm_ui)
 target_include_directories(hppm_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

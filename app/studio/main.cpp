@@ -1,6 +1,7 @@
 // hppm-studio: the desktop app. `hppm-studio [SCENARIO]`, `--screenshot FILE.png [SCENARIO]` (render the
 // window after the first plan and exit) and `--bench-replan N [SCENARIO]` (re-plan latency after N repulsion
-// changes, request -> result drawn).
+// changes, request -> result drawn). The interactive studio autosaves unsaved changes (`--autosave SECONDS`,
+// default 60, 0 = off) and offers to restore what a crashed studio left.
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "StudioPanels.h"
+#include "hppm/ui/Autosave.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -88,7 +90,11 @@ int main(int argc, char** argv) {
     QCommandLineOption bench(QStringLiteral("bench-replan"),
                              QStringLiteral("measure the re-plan latency over N repulsion changes and exit"),
                              QStringLiteral("N"));
-    p.addOptions({shot, bench});
+    QCommandLineOption autosave(
+        QStringLiteral("autosave"),
+        QStringLiteral("autosave unsaved changes every SECONDS (default 60, 0 = off) for crash recovery"),
+        QStringLiteral("SECONDS"), QStringLiteral("60"));
+    p.addOptions({shot, bench, autosave});
     p.process(app);
     if (p.positionalArguments().size() > 1) {
         std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
@@ -105,8 +111,28 @@ int main(int argc, char** argv) {
             return 2;
         }
     }
+    bool autosaveOk = false;
+    const double autosaveS = p.value(autosave).toDouble(&autosaveOk);
+    if (!autosaveOk || !(autosaveS >= 0) || autosaveS > 86400) {
+        std::fprintf(stderr, "hppm-studio: --autosave: SECONDS must be a number from 0 to 86400\n");
+        return 2;
+    }
     if (headless) w.resize(1400, 900);
     w.show();
+    // Headless runs edit nothing: they neither autosave nor touch what other studios left behind.
+    if (!headless && autosaveS > 0) {
+        hppm::ui::Autosave* a = hppm::ui::attachAutosave(w, hppm::ui::RecoveryStore::defaultDir(),
+                                                         static_cast<int>(autosaveS * 1000));
+        // Without a real screen (offscreen, minimal) nobody could answer a modal box: keep the files.
+        const QString platform = QGuiApplication::platformName();
+        const bool canAsk = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
+        QTimer::singleShot(0, &w, [&w, a, canAsk] {
+            hppm::ui::RecoveryPrompt prompt;
+            if (canAsk)
+                prompt = [&w](const hppm::ui::RecoveryEntry& e) { return hppm::ui::askRecovery(&w, e); };
+            hppm::ui::recoverInto(w, *a, prompt);
+        });
+    }
 
     if (p.isSet(bench)) {
         bool ok = false;

@@ -573,6 +573,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     }
     m_anim->pause();
     m_plan->cancel();
+    emit closeAccepted();
     e->accept();
 }
 

@@ -57,6 +57,8 @@ public:
 signals:
     /// A plan result has been drawn (workspace repainted, plots replotted).
     void planShown(quint64 requestId, double latencyMs);
+    /// The window accepted a close: unsaved changes were saved or discarded (Autosave ends its session).
+    void closeAccepted();
 
 protected:
     void closeEvent(QCloseEvent* e) override;

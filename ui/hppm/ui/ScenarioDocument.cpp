@@ -66,6 +66,10 @@ ScenarioDocument::ScenarioDocument(QObject* parent) : QObject(parent) {
 }
 
 QString ScenarioDocument::displayName() const {
+    return m_recovered ? tr("%1 (recovered)").arg(baseName()) : baseName();
+}
+
+QString ScenarioDocument::baseName() const {
     if (!m_filePath.isEmpty()) return QFileInfo(m_filePath).fileName();
     if (!m_builtinName.isEmpty()) return m_builtinName;
     return tr("untitled");
@@ -239,6 +243,7 @@ void ScenarioDocument::reset(const Scenario& s, const QString& filePath) {
     m_scenario = s;
     m_filePath = filePath;
     m_builtinName.clear();
+    m_recovered = false;
     m_undo.clear();
     m_undo.setClean();
     emit changed();
@@ -258,11 +263,25 @@ QString ScenarioDocument::load(const QString& pathOrName) {
     return {};
 }
 
+void ScenarioDocument::restoreRecovered(const Scenario& s, const QString& filePath, const QString& name) {
+    const QString path = filePath.isEmpty() ? QString() : QFileInfo(filePath).absoluteFilePath();
+    const io::ScenarioLoad base =
+        !path.isEmpty() && QFileInfo(path).isFile() ? io::loadScenario(path, false) : io::ScenarioLoad{};
+    reset(base.ok() ? *base.scenario : s, path);
+    if (base.ok() && !edit(s, tr("Recovered changes"))) reset(s, path);  // edit refuses only invalid ones
+    if (path.isEmpty()) m_builtinName = name;
+    m_recovered = true;
+    // Modified even when the autosave equals the file: the user decides by saving or discarding.
+    if (m_undo.isClean()) m_undo.resetClean();
+    emit titleChanged();
+}
+
 QString ScenarioDocument::saveAs(const QString& path) {
     const std::string err = io::saveScenario(m_scenario, path);
     if (!err.empty()) return QString::fromStdString(err);
     m_filePath = QFileInfo(path).absoluteFilePath();
     m_builtinName.clear();
+    m_recovered = false;
     m_undo.setClean();
     emit titleChanged();
     return {};

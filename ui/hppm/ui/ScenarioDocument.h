@@ -22,8 +22,13 @@ public:
 
     const Scenario& scenario() const { return m_scenario; }
     QString filePath() const { return m_filePath; }
-    /// File name for titles: the file's name, or the built-in's name, or "untitled".
+    /// File name for titles: the file's name, or the built-in's name, or "untitled"; "(recovered)" added
+    /// while the document holds an unsaved recovered autosave.
     QString displayName() const;
+    /// displayName() without the recovered mark (what an autosave records).
+    QString baseName() const;
+    /// Opened by restoreRecovered() and not saved (or replaced) since.
+    bool isRecovered() const { return m_recovered; }
     bool isModified() const { return !m_undo.isClean(); }
     QUndoStack* undoStack() { return &m_undo; }
 
@@ -58,6 +63,10 @@ public:
     /// Loads a file or built-in name. On failure the current scenario stays as it was; the error is returned
     /// ("" on success).
     QString load(const QString& pathOrName);
+    /// Opens an autosaved scenario after a crash as unsaved changes belonging to `filePath` ("" = none;
+    /// then `name` titles it). If that file still loads it becomes the undo base, so Undo shows the file
+    /// as saved and the recovery is one undo step; either way the document is modified until it is saved.
+    void restoreRecovered(const Scenario& s, const QString& filePath, const QString& name);
     /// Saves atomically to path (and adopts it as the file path). Returns an error or "".
     QString saveAs(const QString& path);
 
@@ -77,6 +86,7 @@ private:
     QString m_lastError;
     QUndoStack m_undo;
     int m_mergeCounter = 0;
+    bool m_recovered = false;
 };
 
 /// Pads or cuts per-link vectors (poses, points per link) after the link count changed.
