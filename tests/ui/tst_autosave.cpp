@@ -391,6 +391,37 @@ private slots:
         QVERIFY(again.problems.isEmpty());
     }
 
+    void withoutSidecar_theScenarioIsStillOffered_andGarbageIsReportedWithoutAName() {
+        QVERIFY(QDir().mkpath(m_dir));
+        const Scenario s = modified(m_scenario);
+        const QString good = m_dir + QStringLiteral("/session-%1-5.json").arg(deadPid());
+        QCOMPARE(QString::fromStdString(io::saveScenario(s, good)), QString());
+        const QString bad = m_dir + QStringLiteral("/session-%1-6.json").arg(deadPid());
+        {
+            QFile f(bad);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write("not json");
+        }
+        ScenarioDocument doc;
+        Autosave a(&doc, m_dir, kNoTimer);
+        RecoveryEntry seen;
+        const RecoveryOutcome out = a.recover([&](const RecoveryEntry& e) {
+            seen = e;
+            return RecoveryChoice::Restore;
+        });
+        QCOMPARE(out.offered, 1);
+        QCOMPARE(seen.scenarioFile, good);
+        QCOMPARE(seen.name, QString::fromStdString(s.name));
+        QCOMPARE(seen.originalPath, QString());
+        QCOMPARE(seen.pid, good.section(QLatin1Char('-'), -2, -2).toLongLong());
+        QVERIFY(io::identical(doc.scenario(), s));
+        QCOMPARE(out.problems.size(), 1);
+        QVERIFY2(
+            out.problems.first().startsWith(QStringLiteral("An autosaved scenario cannot be read: ") + bad),
+            qPrintable(out.problems.first()));
+        QCOMPARE(readAll(out.setAsidePaths.value(0)), QByteArray("not json"));
+    }
+
     void twoStudiosAtOnce_keepToTheirOwnFiles() {
         ScenarioDocument d1, d2;
         QCOMPARE(d1.load(m_scenario), QString());

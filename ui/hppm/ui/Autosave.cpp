@@ -70,9 +70,10 @@ RecoveryOutcome Autosave::recover(const RecoveryPrompt& prompt) {
                         ? tr("The recovery file %1 cannot be read (%2) and cannot be moved aside (%3); "
                              "it stays where it is.")
                               .arg(e.scenarioFile, QString::fromStdString(e.load.error), err)
-                        : tr("The recovery file of %1 cannot be read: %2. It was moved to %3; nothing "
-                             "was restored from it.")
-                              .arg(e.name, QString::fromStdString(e.load.error), moved));
+                        : tr("%1 cannot be read: %2. It was moved to %3; nothing was restored from it.")
+                              .arg(e.name.isEmpty() ? tr("An autosaved scenario")
+                                                    : tr("The autosave of %1").arg(e.name),
+                                   QString::fromStdString(e.load.error), moved));
             if (!moved.isEmpty()) out.setAsidePaths << moved;
             continue;
         }

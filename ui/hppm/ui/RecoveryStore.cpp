@@ -172,10 +172,9 @@ std::vector<RecoveryEntry> RecoveryStore::claimOrphans() {
         }
         // Collisions in the start or goal are allowed, as in the editor (ScenarioDocument::load).
         e.load = io::loadScenario(json, false);
-        if (e.name.isEmpty()) {
-            e.name = e.load.ok() && !e.load.scenario->name.empty()
-                         ? QString::fromStdString(e.load.scenario->name)
-                         : QStringLiteral("untitled");
+        if (e.name.isEmpty() && e.load.ok()) {  // no sidecar: the scenario's own name
+            e.name = e.load.scenario->name.empty() ? QStringLiteral("untitled")
+                                                   : QString::fromStdString(e.load.scenario->name);
         }
         m_claimed[id] = std::move(lf);
         out.push_back(std::move(e));

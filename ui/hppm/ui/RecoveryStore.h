@@ -19,7 +19,7 @@ struct RecoveryEntry {
     QString id;             // "session-<pid>-<ms since epoch>"
     QString scenarioFile;   // <dir>/<id>.json, the autosaved scenario
     QString originalPath;   // the file the document belonged to; "" for an untitled or built-in scenario
-    QString name;           // the document's name for titles ("arm.json", "case1", "untitled")
+    QString name;           // the document's name for titles ("arm.json", "case1"); "" if unknown
     QDateTime savedAt;      // when the autosave was written (UTC)
     qint64 pid = 0;         // the studio process that wrote it
     io::ScenarioLoad load;  // the autosaved scenario, or why it cannot be read
