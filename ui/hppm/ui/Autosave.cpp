@@ -40,7 +40,7 @@ void Autosave::tick() {
         m_store.clear();
         return;
     }
-    // Writing a scenario is a few kB of JSON (well under a millisecond): on the GUI thread it cannot stall.
+    // A scenario is a few kB of JSON written at most once a period: the GUI thread can afford it.
     if (!m_dirty && m_store.hasFile()) return;
     const QString err = m_store.write(m_doc->scenario(), m_doc->filePath(), m_doc->baseName());
     if (!err.isEmpty()) {

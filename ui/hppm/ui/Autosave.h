@@ -56,7 +56,8 @@ public:
 
     /// Offers each orphaned session (newest first) through `prompt`; a null prompt asks nothing and keeps
     /// them all. After one Restore or a Later the rest are kept for the next start. An unreadable recovery
-    /// file is moved aside (RecoveryStore::setAside) and reported in the outcome, never deleted.
+    /// file is moved aside (RecoveryStore::setAside) and reported in the outcome, never deleted. Call it at
+    /// startup, before any edit: a Restore replaces the document.
     RecoveryOutcome recover(const RecoveryPrompt& prompt);
 
 public slots:

@@ -29,7 +29,7 @@ struct RecoveryEntry {
 /// (the scenario, written with io::saveScenario: atomic, previous autosave in <id>.json.bak) and <id>.info
 /// (JSON sidecar: original path, name, time, pid). The pid and start time in the id keep two studios apart;
 /// the lock tells a live owner from a dead one: a session is orphaned when its lock is missing or stale (its
-/// process is not running). Everything here is synchronous file work on small files (well under 1 ms).
+/// process is not running). Everything here is synchronous work on a few small files.
 class RecoveryStore {
 public:
     /// Uses `dir` (created on demand) for every file.
