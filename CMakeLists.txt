@@ -45,6 +45,7 @@ if(HPPM_BUILD_GUI)
   add_subdirectory(ui)
   add_subdirectory(ui/cspace)  # C-space views (hppm_cspace_ui); also used by hppm cspace
   add_subdirectory(ui/robot)   # the CataLyst-5 serial panel (hppm_robot_ui)
+  add_subdirectory(ui/tune)    # the studio's Auto-tune (hppm_tune_ui)
   add_subdirectory(ui/studio)  # the assembled studio: main window + docks
 endif()
 add_subdirectory(app)

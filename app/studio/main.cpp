@@ -1,16 +1,23 @@
 // hppm-studio: the desktop app. `hppm-studio [SCENARIO]`, `--screenshot FILE.png [SCENARIO]` (render the
 // window after the first plan and exit) and `--bench-replan N [SCENARIO]` (re-plan latency after N repulsion
-// changes, request -> result drawn).
+// changes, request -> result drawn). `--screenshot-autotune PREFIX [SCENARIO]` runs Plan > Auto-tune and
+// writes PREFIX-running.png (progress dialog over the plane view) and PREFIX-result.png (the tuned plan).
 
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QElapsedTimer>
+#include <QMessageBox>
+#include <QPainter>
 #include <QTimer>
 #include <algorithm>
 #include <cstdio>
 #include <vector>
 
+#include "AutoTuneDialog.h"
+#include "CSpaceView.h"
 #include "StudioPanels.h"
+#include "StudioTuner.h"
+#include "TuneController.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -67,6 +74,63 @@ int benchReplan(MainWindow& w, int n) {
     return rc;
 }
 
+// The window with the auto-tune dialog painted where it sits (it is a separate top-level window).
+QImage grabWithDialog(MainWindow& w, QWidget* dialog) {
+    QImage img = w.grab().toImage();
+    if (dialog && dialog->isVisible()) {
+        QPainter p(&img);
+        const QPoint at = dialog->frameGeometry().topLeft() - w.frameGeometry().topLeft();
+        p.drawPixmap(at.x() < 0 || at.x() > img.width() - 100 ? (img.width() - dialog->width()) / 2 : at.x(),
+                     at.y() < 0 || at.y() > img.height() - 100 ? img.height() / 3 : at.y(), dialog->grab());
+    }
+    return img;
+}
+
+// Runs Plan > Auto-tune: PREFIX-running.png once a connected plane's channel is on screen (or any plane after
+// 60 % of the budget without one), PREFIX-result.png after the tuned plan is drawn (or the failure message).
+int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, const QString& prefix) {
+    hppm::ui::StudioTuner* t = panels.tuner;
+    bool running = false;
+    QElapsedTimer clock;
+    QObject::connect(
+        t->controller(), &hppm::ui::TuneController::progressed, &w, [&](const hppm::tune::TuneProgress& p) {
+            const bool channel = p.connected && !p.targetPath.empty();
+            if (running || !t->dialog() || !(channel || clock.elapsed() > 600 * t->budgetSeconds())) return;
+            running = true;
+            QTimer::singleShot(150, &w, [&w, t, prefix] {
+                const QString f = prefix + QStringLiteral("-running.png");
+                if (!grabWithDialog(w, t->dialog()).save(f))
+                    std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(f));
+            });
+        });
+    QObject::connect(
+        t, &hppm::ui::StudioTuner::tuneFinished, &w, [&w, t, prefix](bool ok, bool, const QString& why) {
+            std::printf("auto-tune %s: %s\n", ok ? "applied" : "not applied", qPrintable(why));
+            auto shoot = [&w, t, prefix, ok] {
+                // Let the C-space dock compute the tuned plane, then grab.
+                QTimer::singleShot(ok ? 2500 : 300, &w, [&w, t, prefix, ok] {
+                    const QString f = prefix + QStringLiteral("-result.png");
+                    const bool saved = grabWithDialog(w, t->messageBox()).save(f);
+                    if (!saved) std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(f));
+                    QApplication::exit(saved && ok ? 0 : 1);
+                });
+            };
+            if (ok) {
+                QObject::connect(&w, &MainWindow::planShown, &w, shoot, Qt::SingleShotConnection);
+            } else {
+                shoot();
+            }
+        });
+    QObject::connect(
+        &w, &MainWindow::planShown, &w,
+        [&] {
+            clock.start();
+            if (!t->run()) QApplication::exit(2);
+        },
+        Qt::SingleShotConnection);
+    return QApplication::exec();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,15 +152,36 @@ int main(int argc, char** argv) {
     QCommandLineOption bench(QStringLiteral("bench-replan"),
                              QStringLiteral("measure the re-plan latency over N repulsion changes and exit"),
                              QStringLiteral("N"));
-    p.addOptions({shot, bench});
+    QCommandLineOption tuneShot(QStringLiteral("screenshot-autotune"),
+                                QStringLiteral("run Plan > Auto-tune, write PREFIX-running.png (mid-run) and "
+                                               "PREFIX-result.png, exit 0 when tuned"),
+                                QStringLiteral("PREFIX"));
+    QCommandLineOption tuneSeed(QStringLiteral("seed"), QStringLiteral("auto-tune seed (default 1)"),
+                                QStringLiteral("S"), QStringLiteral("1"));
+    QCommandLineOption tuneBudget(QStringLiteral("budget-s"),
+                                  QStringLiteral("auto-tune time budget in seconds (default 30)"),
+                                  QStringLiteral("S"), QStringLiteral("30"));
+    p.addOptions({shot, bench, tuneShot, tuneSeed, tuneBudget});
     p.process(app);
     if (p.positionalArguments().size() > 1) {
         std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
         return 2;
     }
-    const bool headless = p.isSet(shot) || p.isSet(bench);
+    const bool headless = p.isSet(shot) || p.isSet(bench) || p.isSet(tuneShot);
     MainWindow w(nullptr, !headless);
-    hppm::ui::attachStudioPanels(w);
+    const hppm::ui::StudioPanels panels = hppm::ui::attachStudioPanels(w);
+    {
+        bool okSeed = false, okBudget = false;
+        const qulonglong seed = p.value(tuneSeed).toULongLong(&okSeed);
+        const double budget = p.value(tuneBudget).toDouble(&okBudget);
+        if (!okSeed || !okBudget || !(budget > 0) || budget > 86400) {
+            std::fprintf(stderr,
+                         "hppm-studio: --seed must be a non-negative integer, --budget-s in (0, 86400]\n");
+            return 2;
+        }
+        panels.tuner->setSeed(seed);
+        panels.tuner->setBudgetSeconds(budget);
+    }
     if (headless) w.setConfirmDiscard(false);
     if (!p.positionalArguments().isEmpty()) {
         const QString err = w.openFile(p.positionalArguments().first());
@@ -117,6 +202,7 @@ int main(int argc, char** argv) {
         }
         return benchReplan(w, n);
     }
+    if (p.isSet(tuneShot)) return screenshotAutotune(w, panels, p.value(tuneShot));
     if (p.isSet(shot)) {
         const QString file = p.value(shot);
         QObject::connect(&w, &MainWindow::planShown, &w, [&w, file] {

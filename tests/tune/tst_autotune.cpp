@@ -104,6 +104,49 @@ private slots:
         QVERIFY(plan(a.scenario).ok());
     }
 
+    void reportPlanes_describesEachScreenedPlane() {
+        const Scenario s = scrambled("case1");
+        tune::TuneOptions o;
+        o.seed = 11;
+        o.budgetSeconds = 600;
+        o.reportPlanes = true;
+        std::vector<tune::TuneProgress> reports;
+        const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& p) { reports.push_back(p); });
+        QVERIFY2(res.ok, res.reason.c_str());
+        const Vec e = (s.start - s.goal).normalized();
+        bool sawTarget = false;
+        for (const auto& p : reports) {
+            if (p.plane < 0) continue;
+            QVERIFY(p.raster);
+            const tune::PlaneRaster& r = *p.raster;
+            QCOMPARE(r.blocked.size(), static_cast<size_t>(r.ns) * static_cast<size_t>(r.nl));
+            QCOMPARE(static_cast<int>(p.direction.size()), s.dof());
+            QVERIFY(std::abs(p.direction.norm() - 1) < 1e-12);
+            QVERIFY(std::abs(p.direction.dot(e)) < 1e-12);  // orthogonal to start - goal
+            if (p.channel) {
+                QVERIFY(p.connected);
+                QCOMPARE(p.channel->size(), r.blocked.size());
+                QVERIFY((*p.channel)[static_cast<size_t>(r.startCell)]);
+                QVERIFY((*p.channel)[static_cast<size_t>(r.goalCell)]);
+                for (size_t c = 0; c < r.blocked.size(); ++c) QVERIFY(!((*p.channel)[c] && r.blocked[c]));
+            }
+            if (!p.targetPath.empty()) {
+                sawTarget = true;
+                QVERIFY(p.channel);
+                // From below the start (s = 0) through the channel to above the goal (s = 0).
+                QCOMPARE(p.targetPath.front().first, 0.0);
+                QCOMPARE(p.targetPath.back().first, 0.0);
+                QVERIFY(p.targetPath.front().second < 0 && p.targetPath.back().second > 1);
+            }
+        }
+        QVERIFY(sawTarget);
+        QCOMPARE(reports.back().stage, std::string("done"));
+        QVERIFY(reports.back().connected);
+        // The chosen plane is the tuned scenario's: its aux rows have that direction as null space.
+        const Mat& A = *res.scenario.planner.aux;
+        QVERIFY((A.topRows(s.dof() - 1) * reports.back().direction).norm() < 1e-12);
+    }
+
     void isCancellable() {
         int calls = 0;
         tune::TuneOptions o;

@@ -184,6 +184,29 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
         proxy->setName(QStringLiteral("collision (exact geometry)"));
         m->removeFromLegend();
     }
+    // The auto-tuner's channel: translucent green over the free cells reached from the start.
+    if (layers.mask && scene.channel.size() == static_cast<size_t>(sp.nx) * static_cast<size_t>(sp.ny)) {
+        QCPColorMap* m = newMap(p, sp);
+        QCPColorGradient green;
+        green.clearColorStops();
+        green.setColorStopAt(0, QColor(60, 170, 80));
+        green.setColorStopAt(1, QColor(60, 170, 80));
+        m->setGradient(green);
+        m->setDataRange(QCPRange(0, 1));
+        m->data()->fill(1.0);
+        m->data()->fillAlpha(0);
+        for (int iy = 0; iy < scene.rowsDone; ++iy) {
+            for (int ix = 0; ix < sp.nx; ++ix) {
+                if (scene.channel[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 110);
+            }
+        }
+        m->removeFromLegend();
+        auto* proxy = p->addGraph();
+        proxy->setLineStyle(QCPGraph::lsNone);
+        proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(60, 170, 80)),
+                                               QBrush(QColor(60, 170, 80, 110)), 10));
+        proxy->setName(QStringLiteral("channel: free cells reached from the start"));
+    }
     if (complete && layers.markers && scene.planeLines) {
         for (double lam : {0.0, 1.0}) {
             auto* line = new QCPItemStraightLine(p);
@@ -237,6 +260,10 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     }
     if (complete && layers.zeroSet && !scene.zeroSet.empty()) {
         polyline(p, scene.zeroSet, QPen(QColor(0, 0, 0), 1.4), QStringLiteral("g = 0, every branch (free)"));
+    }
+    if (layers.path && !scene.targetPath.empty()) {
+        polyline(p, scene.targetPath, QPen(QColor(200, 0, 160), 2.4, Qt::DashLine),
+                 QStringLiteral("auto-tune target path"));
     }
     if (layers.path && !scene.path.empty()) {
         polyline(p, scene.path, QPen(QColor(31, 120, 220), 3.2), QStringLiteral("tracked path"));

@@ -44,6 +44,10 @@ struct CSpaceScene {
     bool planeLines = false;          // lambda = 0 and lambda = 1 lines
     QString title, xLabel, yLabel;
     QString note;  // second title line: plan status, start-goal connectivity of the plane
+    // The auto-tuner's view of a candidate plane (empty otherwise): the free cells its flood fill reached
+    // from the start (row-major like grid.mask) and its target path through them, in slice coordinates.
+    std::vector<std::uint8_t> channel;
+    std::vector<std::vector<Vec2>> targetPath;
     bool complete() const { return rowsDone == grid.spec.ny; }
 };
 

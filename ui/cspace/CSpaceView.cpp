@@ -239,7 +239,7 @@ void CSpaceView::startPass(bool refined) {
     m_cancel = std::make_shared<std::atomic<bool>>(false);
     m_passGeneration = m_generation;
     m_passRefined = refined || req.size >= m_resolution;
-    m_status->setText(refined ? tr("Refining (%1 × %1)…").arg(req.size) : tr("Computing…"));
+    if (!m_overlay) m_status->setText(refined ? tr("Refining (%1 × %1)…").arg(req.size) : tr("Computing…"));
     auto job = [s = *m_scenario, plan = m_plan, req, cancel = m_cancel] {
         return computeScene(s, plan ? &*plan : nullptr, req, 2, [cancel] { return cancel->load(); });
     };
@@ -260,7 +260,7 @@ void CSpaceView::passFinished() {
     emit sceneShown(refined);
     if (!refined) {
         startPass(true);
-    } else {
+    } else if (!m_overlay) {  // the overlay keeps its own status line
         long hits = 0;
         for (auto m : m_scene->grid.mask) hits += m;
         QString text = tr("%1 × %2 nodes, %3 % in collision")
@@ -279,13 +279,26 @@ void CSpaceView::passFinished() {
 }
 
 void CSpaceView::redraw() {
-    if (!m_scene) return;
-    m_drawer->show(*m_scene, m_layers);
+    if (!shown()) return;
+    m_drawer->show(*shown(), m_layers);
     updateFrameMarker();
 }
 
+void CSpaceView::showOverlay(const CSpaceScene& scene) {
+    m_overlay = scene;
+    m_status->setText(scene.note);
+    redraw();
+}
+
+void CSpaceView::clearOverlay() {
+    if (!m_overlay) return;
+    m_overlay.reset();
+    m_status->clear();
+    redraw();
+}
+
 void CSpaceView::updateFrameMarker() {
-    if (!m_scene || !m_plan || m_frame < 0 || m_frame >= static_cast<int>(m_plan->path.size())) {
+    if (m_overlay || !m_scene || !m_plan || m_frame < 0 || m_frame >= static_cast<int>(m_plan->path.size())) {
         m_drawer->setFrame(std::nullopt);
         return;
     }
@@ -298,25 +311,25 @@ void CSpaceView::updateFrameMarker() {
 }
 
 hppm::Vec CSpaceView::poseAt(double x, double y) const {
-    if (!m_scene) return {};
-    return m_scene->slice.point(x, y);
+    if (!shown()) return {};
+    return shown()->slice.point(x, y);
 }
 
 void CSpaceView::onMouseMove(QMouseEvent* e) {
-    if (!m_scene || !m_sampler) return;
+    const CSpaceScene* sc = shown();
+    if (!sc || !m_sampler) return;
     const double x = m_plot->xAxis->pixelToCoord(e->position().x());
     const double y = m_plot->yAxis->pixelToCoord(e->position().y());
-    const GridSpec& sp = m_scene->grid.spec;
+    const GridSpec& sp = sc->grid.spec;
     if (x < sp.x0 || x > sp.x1 || y < sp.y0 || y > sp.y1) return;
     const Vec pose = poseAt(x, y);
     const bool hit = m_sampler->collides(pose);
-    m_status->setText(
-        tr("%1 = %2, %3 = %4: %5")
-            .arg(m_scene->request.plane ? QStringLiteral("s") : tr("w%1").arg(m_scene->request.i + 1))
-            .arg(x, 0, 'f', 3)
-            .arg(m_scene->request.plane ? QStringLiteral("λ") : tr("w%1").arg(m_scene->request.j + 1))
-            .arg(y, 0, 'f', 3)
-            .arg(hit ? tr("collision") : tr("free (click to add as a via pose)")));
+    m_status->setText(tr("%1 = %2, %3 = %4: %5")
+                          .arg(sc->request.plane ? QStringLiteral("s") : tr("w%1").arg(sc->request.i + 1))
+                          .arg(x, 0, 'f', 3)
+                          .arg(sc->request.plane ? QStringLiteral("λ") : tr("w%1").arg(sc->request.j + 1))
+                          .arg(y, 0, 'f', 3)
+                          .arg(hit ? tr("collision") : tr("free (click to add as a via pose)")));
     emit hovered(pose);
 }
 
@@ -326,7 +339,8 @@ void CSpaceView::leaveEvent(QEvent* e) {
 }
 
 void CSpaceView::onMousePress(QMouseEvent* e) {
-    if (!m_scene || !m_sampler || e->button() != Qt::LeftButton) return;
+    // The overlay is the tuner's plane, not the scenario's: clicks there add nothing.
+    if (m_overlay || !m_scene || !m_sampler || e->button() != Qt::LeftButton) return;
     const double x = m_plot->xAxis->pixelToCoord(e->position().x());
     const double y = m_plot->yAxis->pixelToCoord(e->position().y());
     const GridSpec& sp = m_scene->grid.spec;

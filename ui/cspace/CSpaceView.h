@@ -42,7 +42,14 @@ public:
     void setResolution(int nodes);
     void setLayers(const CSpaceLayers& layers);
 
-    /// The scene drawn now (null before the first pass arrives).
+    /// Draws `scene` (e.g. the auto-tuner's candidate plane) instead of the computed scene until
+    /// clearOverlay(); scenario and plan updates meanwhile are computed and shown after it is cleared.
+    void showOverlay(const CSpaceScene& scene);
+    void clearOverlay();
+    /// The overlay drawn now (null when the computed scene is shown).
+    const CSpaceScene* overlay() const { return m_overlay ? &*m_overlay : nullptr; }
+
+    /// The computed scene (null before the first pass arrives; an overlay does not replace it).
     const CSpaceScene* scene() const { return m_scene ? &*m_scene : nullptr; }
     /// True while a grid is being computed.
     bool isComputing() const { return m_watcher->isRunning(); }
@@ -76,6 +83,8 @@ private:
     std::optional<hppm::PlanResult> m_plan;
     std::optional<CSpaceSampler> m_sampler;
     std::optional<CSpaceScene> m_scene;
+    std::optional<CSpaceScene> m_overlay;
+    const CSpaceScene* shown() const { return m_overlay ? &*m_overlay : m_scene ? &*m_scene : nullptr; }
     CSpaceLayers m_layers;
     bool m_plane = true;
     int m_segment = 0, m_i = 0, m_j = 1;

@@ -7,6 +7,7 @@
 
 #include "CSpaceView.h"
 #include "SerialPanel.h"
+#include "StudioTuner.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
@@ -77,6 +78,7 @@ StudioPanels attachStudioPanels(MainWindow& w) {
             }
         }
     }
+    p.tuner = new StudioTuner(w, p.cspace);
     return p;
 }
 

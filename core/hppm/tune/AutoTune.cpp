@@ -287,6 +287,12 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
         ++res.counts.planesTried;
         const PlaneRaster r = rasterizePlane(s, s.start, s.goal, d, o, [&] { return expired(); });
         if (expired()) break;
+        res.counts.plane = plane;  // what the progress now refers to
+        res.counts.direction = d;
+        res.counts.connected = false;
+        res.counts.channel.reset();
+        res.counts.targetPath.clear();
+        if (o.reportPlanes) res.counts.raster = std::make_shared<const PlaneRaster>(r);
         // Only lambda in [0, lambda_max] is usable, and the path must not cross the line above the goal.
         std::vector<char> walls = r.blocked;
         const int i0 = (r.ns - 1) / 2;
@@ -301,10 +307,12 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
         cut.blocked = walls;
         const std::vector<char> reach = floodFill(cut);
         if (reach.empty() || !reach[static_cast<size_t>(r.goalCell)]) {
-            if (plane % 16 == 0) report("screening planes");
+            if (o.reportPlanes || plane % 16 == 0) report("screening planes");
             continue;
         }
         ++res.counts.planesConnected;
+        res.counts.connected = true;
+        if (o.reportPlanes) res.counts.channel = std::make_shared<const std::vector<char>>(reach);
         report("plane connects; fitting repulsion");
         logLine("plane " + std::to_string(plane) + " connects start and goal");
 
@@ -323,6 +331,11 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
             }
         }
         poly.emplace_back(i0, r.nl - 1);
+        if (o.reportPlanes) {  // the target path in plane coordinates, for the studio's view
+            for (const auto& [ci, ck] : poly)
+                res.counts.targetPath.emplace_back(r.s0 + r.ds * ci, r.l0 + r.dl * ck);
+            report("target path found; fitting repulsion");
+        }
         std::vector<char> barrier(r.blocked.size(), 0);
         markPolyline(poly, r, barrier);
         // Sides: flood from the left edge without crossing the barrier; the rest is the right side.

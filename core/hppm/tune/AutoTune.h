@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,12 @@ struct TuneOptions {
     std::vector<int> pointCandidates{2, 3, 4, 5};  // singular points per link, smallest first
     std::vector<bool> lockRepulsion;  // per obstacle: keep the scenario's P (empty = none locked)
     int maxTrackSteps = 8000;         // per candidate plan
+    /// Report after every screened plane and attach the plane's raster, channel and target path to the
+    /// progress (the studio's live plane view); off, progress is reported every 16 planes (the CLI line).
+    bool reportPlanes = false;
 };
+
+struct PlaneRaster;
 
 struct TuneProgress {
     std::string stage;
@@ -31,6 +37,14 @@ struct TuneProgress {
     int planesConnected = 0;
     int candidatesTracked = 0;
     double seconds = 0;
+    // The plane the stage refers to (filled with TuneOptions::reportPlanes; -1 / empty before the first).
+    int plane = -1;                                    // its index among the planes tried
+    Vec direction;                                     // its unit detour direction d (dim v)
+    bool connected = false;                            // the flood fill joins start and goal in it
+    std::shared_ptr<const PlaneRaster> raster;         // its (s, lambda) raster
+    std::shared_ptr<const std::vector<char>> channel;  // free cells reached from the start (when connected)
+    std::vector<std::pair<double, double>>
+        targetPath;  // (s, lambda) of the LP's target path (when connected)
 };
 using TuneProgressFn = std::function<void(const TuneProgress&)>;
 

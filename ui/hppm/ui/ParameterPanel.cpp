@@ -14,6 +14,7 @@
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "hppm/Homotopy.h"
@@ -135,6 +136,20 @@ QDoubleSpinBox* ParameterPanel::repulsionSpin(int i) const {
     return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].spin : nullptr;
 }
 
+QCheckBox* ParameterPanel::lockBox(int i) const {
+    return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].lock : nullptr;
+}
+
+std::vector<bool> ParameterPanel::repulsionLocks() const {
+    std::vector<bool> locks;
+    for (const Row& r : m_rows) locks.push_back(r.lock->isChecked());
+    return locks;
+}
+
+void ParameterPanel::setRepulsionLocked(int i, bool locked) {
+    if (QCheckBox* b = lockBox(i)) b->setChecked(locked);
+}
+
 void ParameterPanel::applyPlanner(const QString& text) {
     PlannerSettings p = m_doc->scenario().planner;
     p.pointsPerLink.assign(static_cast<size_t>(m_doc->scenario().dof()), m_points->value());
@@ -151,6 +166,10 @@ void ParameterPanel::applyPlanner(const QString& text) {
 }
 
 void ParameterPanel::rebuildRows() {
+    std::vector<std::string> lockedNames;  // locks follow their obstacle across the rebuild
+    for (size_t i = 0; i < m_rows.size() && i < m_rowNames.size(); ++i) {
+        if (m_rows[i].lock->isChecked()) lockedNames.push_back(m_rowNames[i]);
+    }
     while (QLayoutItem* it = m_rowsLayout->takeAt(0)) {
         delete it->widget();
         delete it;
@@ -176,8 +195,13 @@ void ParameterPanel::rebuildRows() {
         spin->setMinimumWidth(95);
         m_rowsLayout->addWidget(name, idx, 0);
         m_rowsLayout->addWidget(slider, idx, 1);
+        auto* lock = new QCheckBox(tr("lock"), m_rowsHost);
+        lock->setToolTip(tr("Auto-tune keeps this P (it tunes only the unlocked obstacles)"));
+        lock->setChecked(std::find(lockedNames.begin(), lockedNames.end(), obs[i].name) != lockedNames.end());
         m_rowsLayout->addWidget(spin, idx, 2);
-        m_rows.push_back({slider, spin, 0});
+        m_rowsLayout->addWidget(lock, idx, 3);
+        m_rows.push_back({slider, spin, lock, 0});
+        connect(lock, &QCheckBox::toggled, this, &ParameterPanel::locksChanged);
         m_rowNames.push_back(obs[i].name);
         connect(slider, &QSlider::sliderPressed, this,
                 [this, idx] { m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey(); });

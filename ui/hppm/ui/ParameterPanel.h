@@ -31,8 +31,18 @@ public:
 
     QSlider* repulsionSlider(int obstacle) const;
     QDoubleSpinBox* repulsionSpin(int obstacle) const;
+    /// The obstacle's "lock" box: a checked P is kept by the auto-tuner (TuneOptions::lockRepulsion).
+    QCheckBox* lockBox(int obstacle) const;
+    /// Per obstacle (document order): is its repulsion locked? UI state, not stored in the scenario; a lock
+    /// follows its obstacle by name when obstacles are added or removed.
+    std::vector<bool> repulsionLocks() const;
+    void setRepulsionLocked(int obstacle, bool locked);
     QSpinBox* pointsPerLinkSpin() const { return m_points; }
     QDoubleSpinBox* radiusSpin() const { return m_radius; }
+
+signals:
+    /// A lock box was checked or unchecked.
+    void locksChanged();
 
 public slots:
     /// Re-reads the document (rebuilds the obstacle rows only when obstacles were added or removed).
@@ -42,6 +52,7 @@ private:
     struct Row {
         QSlider* slider;
         QDoubleSpinBox* spin;
+        QCheckBox* lock;
         int mergeKey = 0;
     };
     void rebuildRows();
