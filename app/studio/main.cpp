@@ -3,8 +3,11 @@
 // changes, request -> result drawn). `--screenshot-autotune PREFIX [SCENARIO]` runs Plan > Auto-tune and
 // writes PREFIX-running.png (progress dialog over the plane view) and PREFIX-result.png (the tuned plan).
 
+#include <qcustomplot.h>
+
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QMessageBox>
 #include <QPainter>
@@ -97,11 +100,12 @@ int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, cons
             const bool channel = p.connected && !p.targetPath.empty();
             if (running || !t->dialog() || !(channel || clock.elapsed() > 600 * t->budgetSeconds())) return;
             running = true;
-            QTimer::singleShot(150, &w, [&w, t, prefix] {
-                const QString f = prefix + QStringLiteral("-running.png");
-                if (!grabWithDialog(w, t->dialog()).save(f))
-                    std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(f));
-            });
+            // Now, while the dialog is up: this slot runs right after the tuner drew the overlay, and the run
+            // may end within the next event-loop turn.
+            for (QCustomPlot* plot : panels.cspace->findChildren<QCustomPlot*>()) plot->replot();
+            const QString f = prefix + QStringLiteral("-running.png");
+            if (!grabWithDialog(w, t->dialog()).save(f))
+                std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(f));
         });
     QObject::connect(
         t, &hppm::ui::StudioTuner::tuneFinished, &w, [&w, t, prefix](bool ok, bool, const QString& why) {
@@ -124,6 +128,11 @@ int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, cons
     QObject::connect(
         &w, &MainWindow::planShown, &w,
         [&] {
+            // A tall C-space dock (after the first layout): the plane being screened is what the pictures
+            // show.
+            auto* cs = w.findChild<QDockWidget*>(QStringLiteral("cspaceDock"));
+            auto* params = w.findChild<QDockWidget*>(QStringLiteral("parametersDock"));
+            if (cs && params) w.resizeDocks({params, cs}, {360, 700}, Qt::Vertical);
             clock.start();
             if (!t->run()) QApplication::exit(2);
         },

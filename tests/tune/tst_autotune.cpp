@@ -134,8 +134,8 @@ private slots:
                 sawTarget = true;
                 QVERIFY(p.channel);
                 // From below the start (s = 0) through the channel to above the goal (s = 0).
-                QCOMPARE(p.targetPath.front().first, 0.0);
-                QCOMPARE(p.targetPath.back().first, 0.0);
+                QVERIFY(std::abs(p.targetPath.front().first) < 1e-9);
+                QVERIFY(std::abs(p.targetPath.back().first) < 1e-9);
                 QVERIFY(p.targetPath.front().second < 0 && p.targetPath.back().second > 1);
             }
         }

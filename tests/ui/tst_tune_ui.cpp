@@ -3,6 +3,7 @@
 
 #include <QAction>
 #include <QCheckBox>
+#include <QElapsedTimer>
 #include <QMenu>
 #include <QMessageBox>
 #include <QPushButton>
@@ -122,9 +123,12 @@ private slots:
         QVERIFY(p.tuner->run());
         QVERIFY(progress.wait(kWaitMs));  // it is really working
         QVERIFY(p.tuner->dialog());
+        QElapsedTimer clock;  // reported, not asserted: speed belongs to benchmarks
+        clock.start();
         p.tuner->dialog()->cancelButton()->click();
         QVERIFY(!p.tuner->dialog()->cancelButton()->isEnabled());
         QVERIFY(done.wait(kWaitMs));
+        qInfo("Cancel -> finished: %lld ms", static_cast<long long>(clock.elapsed()));
         QCOMPARE(done.first().at(0).toBool(), false);  // not applied
         QCOMPARE(done.first().at(1).toBool(), true);   // ended as cancelled
         QVERIFY(done.first().at(2).toString().startsWith(QStringLiteral("cancelled")));
@@ -136,6 +140,32 @@ private slots:
         QVERIFY(p.tuner->messageBox());
         QVERIFY(p.tuner->messageBox()->text().contains(QStringLiteral("cancelled")));
         QVERIFY(!p.tuner->messageBox()->detailedText().isEmpty());
+    }
+
+    void failure_saysWhy_andChangesNothing() {
+        ui::MainWindow w(nullptr, false);
+        w.setConfirmDiscard(false);
+        const ui::StudioPanels p = ui::attachStudioPanels(w);
+        ui::ScenarioDocument* doc = w.document();
+        // An obstacle on the first link at the start pose: the tuner refuses the scenario at once.
+        Scenario s = doc->scenario();
+        std::vector<Vec2> bases, tips;
+        s.arm.linkEnds(s.start, bases, tips);
+        s.obstacles[0].center = 0.5 * (bases[0] + tips[0]);
+        QVERIFY(doc->edit(s, QStringLiteral("collide")));
+        const Scenario before = doc->scenario();
+        const int steps = doc->undoStack()->count();
+        QSignalSpy done(p.tuner, &ui::StudioTuner::tuneFinished);
+        QVERIFY(p.tuner->run());
+        QVERIFY(done.wait(kWaitMs));
+        QCOMPARE(done.first().at(0).toBool(), false);
+        QCOMPARE(done.first().at(1).toBool(), false);  // failed, not cancelled
+        const QString why = done.first().at(2).toString();
+        QVERIFY2(why.contains(QStringLiteral("does not validate")), qPrintable(why));
+        QVERIFY(io::identical(doc->scenario(), before));
+        QCOMPARE(doc->undoStack()->count(), steps);
+        QVERIFY(p.tuner->messageBox());
+        QVERIFY(p.tuner->messageBox()->text().contains(why));
     }
 
     void viaPoses_disableTheAction() {
