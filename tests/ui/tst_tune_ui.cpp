@@ -1,6 +1,8 @@
 // The studio's Auto-tune: a success is one undo step that undo reverts exactly, Cancel changes nothing,
 // locked repulsion values are kept, via poses disable the action, and the C-space dock shows the planes.
 
+#include <qcustomplot.h>
+
 #include <QAction>
 #include <QCheckBox>
 #include <QElapsedTimer>
@@ -60,15 +62,32 @@ private slots:
         // Record what the C-space dock shows while it works.
         int overlays = 0, withChannel = 0;
         bool sizesAgree = true;
-        connect(p.tuner->controller(), &ui::TuneController::progressed, this, [&](const tune::TuneProgress&) {
-            const ui::CSpaceScene* o = p.cspace->overlay();
-            if (!o) return;
-            ++overlays;
-            const auto n = static_cast<size_t>(o->grid.spec.nx) * static_cast<size_t>(o->grid.spec.ny);
-            sizesAgree =
-                sizesAgree && o->grid.mask.size() == n && (o->channel.empty() || o->channel.size() == n);
-            if (!o->channel.empty() && !o->targetPath.empty()) ++withChannel;
-        });
+        connect(
+            p.tuner->controller(), &ui::TuneController::progressed, this, [&](const tune::TuneProgress& pr) {
+                const ui::CSpaceScene* o = p.cspace->overlay();
+                if (!o || !pr.raster) return;
+                ++overlays;
+                // The overlay is exactly the tuner's raster: same cells blocked, the channel only in free
+                // cells.
+                const auto n = static_cast<size_t>(o->grid.spec.nx) * static_cast<size_t>(o->grid.spec.ny);
+                bool same = o->grid.mask.size() == n && pr.raster->blocked.size() == n &&
+                            (o->channel.empty() || o->channel.size() == n);
+                for (size_t c = 0; same && c < n; ++c) {
+                    same = (o->grid.mask[c] != 0) == (pr.raster->blocked[c] != 0) &&
+                           !(!o->channel.empty() && o->channel[c] && o->grid.mask[c]);
+                }
+                sizesAgree = sizesAgree && same;
+                if (!o->channel.empty() && !o->targetPath.empty()) {
+                    ++withChannel;
+                    // Reported, not asserted: the GUI thread's cost of one overlay (scene + replot).
+                    const int nx = o->grid.spec.nx, ny = o->grid.spec.ny;
+                    QElapsedTimer t;
+                    t.start();
+                    p.cspace->showOverlay(ui::tuneCandidateScene(before, pr));
+                    p.cspace->findChild<QCustomPlot*>()->replot();
+                    qInfo("overlay of a %d x %d plane: %lld ms", nx, ny, static_cast<long long>(t.elapsed()));
+                }
+            });
         QSignalSpy done(p.tuner, &ui::StudioTuner::tuneFinished);
         p.tuner->setSeed(1);
         p.tuner->setBudgetSeconds(600);
@@ -123,6 +142,17 @@ private slots:
         QVERIFY(p.tuner->run());
         QVERIFY(progress.wait(kWaitMs));  // it is really working
         QVERIFY(p.tuner->dialog());
+        {
+            const auto pr = progress.first().at(0).value<tune::TuneProgress>();
+            QVERIFY(pr.raster);
+            QVERIFY(p.cspace->overlay());
+            QElapsedTimer t;  // reported, not asserted: the GUI thread's cost of one Case 3 overlay
+            t.start();
+            p.cspace->showOverlay(ui::tuneCandidateScene(before, pr));
+            p.cspace->findChild<QCustomPlot*>()->replot();
+            qInfo("overlay of a %d x %d plane: %lld ms", pr.raster->ns, pr.raster->nl,
+                  static_cast<long long>(t.elapsed()));
+        }
         QElapsedTimer clock;  // reported, not asserted: speed belongs to benchmarks
         clock.start();
         p.tuner->dialog()->cancelButton()->click();

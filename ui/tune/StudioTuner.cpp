@@ -165,8 +165,13 @@ void StudioTuner::cancel() {
 
 void StudioTuner::onProgress(const tune::TuneProgress& p) {
     if (AutoTuneDialog* d = m_dialog.data()) d->setProgress(p);
-    if (CSpaceView* v = m_cspace.data(); v && p.raster && m_input)
+    // Redraw the plane only when the picture changes (a new plane, its channel, its target path): the
+    // counters update four times a second, and a large raster costs the GUI thread tens of ms.
+    const OverlayKey key{p.raster.get(), p.channel.get(), p.targetPath.size()};
+    if (CSpaceView* v = m_cspace.data(); v && p.raster && m_input && key != m_overlayKey) {
+        m_overlayKey = key;
         v->showOverlay(tuneCandidateScene(*m_input, p));
+    }
 }
 
 void StudioTuner::onFinished(const tune::TuneResult& r, bool cancelled) {
@@ -189,6 +194,7 @@ void StudioTuner::onFinished(const tune::TuneResult& r, bool cancelled) {
         reason = tr("the tuned scenario was refused: %1").arg(doc->lastError());
     }
     m_input.reset();
+    m_overlayKey = {};
     updateEnabled();
     if (ok) {
         m_w.statusBar()->showMessage(

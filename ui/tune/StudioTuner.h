@@ -6,6 +6,7 @@
 #include <QObject>
 #include <QPointer>
 #include <optional>
+#include <tuple>
 
 #include "CSpaceScene.h"
 #include "hppm/tune/AutoTune.h"
@@ -71,6 +72,10 @@ private:
     QAction* m_settings = nullptr;
     QPointer<AutoTuneDialog> m_dialog;
     QPointer<QMessageBox> m_box;
+    // What the C-space overlay shows now (raster, channel, target path size): unchanged pictures are not
+    // redrawn.
+    using OverlayKey = std::tuple<const void*, const void*, size_t>;
+    OverlayKey m_overlayKey{};
     std::optional<Scenario> m_input;  // the scenario being tuned (the document must still hold it at the end)
     double m_budget = 30;
     quint64 m_seed = 1;
