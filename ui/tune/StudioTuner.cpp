@@ -207,6 +207,11 @@ void StudioTuner::onFinished(const tune::TuneResult& r, bool cancelled) {
         auto* box = new QMessageBox(cancelled ? QMessageBox::Information : QMessageBox::Warning,
                                     cancelled ? tr("Auto-tune cancelled") : tr("Auto-tune found nothing"),
                                     tr("Nothing was changed.\n\n%1").arg(reason), QMessageBox::Ok, &m_w);
+        if (!cancelled && r.reason.rfind("no verified setting", 0) == 0) {
+            box->setInformativeText(
+                tr("A larger time budget or another seed may find one (Plan > Auto-tune settings…); locked "
+                   "P values also narrow the search."));
+        }
         box->setDetailedText(log.isEmpty() ? tr("(no log)") : log.join(QLatin1Char('\n')));
         box->setAttribute(Qt::WA_DeleteOnClose);
         m_box = box;
