@@ -1,5 +1,6 @@
 // OMPL baselines: RealVectorStateSpace over the absolute link angles, exact validity and motion checks.
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/config.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -69,6 +70,23 @@ private:
     const Scenario& m_s;
     std::atomic<long long>& m_count;  // PRM checks from a roadmap thread and the solving thread
     VerifyOptions m_opt;
+};
+
+// The first (at most two) link angles as KPIECE1's projection. OMPL's own default for spaces of one or two
+// dimensions (the identity projection) trips an Eigen size assertion in Debian's OMPL 1.5, which keeps
+// Eigen's assertions on (ompl/ompl#915); above two dimensions its random linear projection is used.
+class LeadingAnglesProjection : public ob::ProjectionEvaluator {
+public:
+    explicit LeadingAnglesProjection(const ob::StateSpacePtr& space)
+        : ob::ProjectionEvaluator(space), m_dim(std::min(2u, space->getDimension())) {}
+    unsigned int getDimension() const override { return m_dim; }
+    void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> out) const override {
+        const auto* st = state->as<ob::RealVectorStateSpace::StateType>();
+        for (unsigned i = 0; i < m_dim; ++i) out[static_cast<Eigen::Index>(i)] = st->values[i];
+    }
+
+private:
+    unsigned m_dim;
 };
 
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
@@ -157,6 +175,9 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
             r.reason = "ompl:" + planner + ": unknown planner (RRTConnect, RRT, PRM, KPIECE1, BiTRRT)";
             return finish();
         }
+        // Set on the planner: the space's setup() re-registers its own default projection.
+        if (v <= 2 && planner == "KPIECE1")
+            pl->as<og::KPIECE1>()->setProjectionEvaluator(std::make_shared<LeadingAnglesProjection>(space));
         ss.setPlanner(pl);
         ss.setup();
         const ob::PlannerStatus st = ss.solve(std::max(remaining, 1e-3));
