@@ -9,6 +9,7 @@ add_executable(hppm
   cli/BenchExec.cpp
   cli/Tune.cpp
   cli/Soak.cpp
+  cli/SerialSoak.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_warnings)

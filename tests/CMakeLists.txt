@@ -55,3 +55,6 @@ hppm_add_test(tst_scenario_gen SOURCES core/tst_scenario_gen.cpp LIBS hppm::io L
 # Planner soak (docs/reliability.md): 500 generated scenarios, bounded by a step and a time limit per run.
 add_test(NAME soak_500 COMMAND hppm soak --count 500 --seed 1 --max-steps 3000 --time-limit-ms 2000 --slowest 5)
 set_tests_properties(soak_500 PROPERTIES LABELS soak TIMEOUT 900)
+# Serial soak (docs/robot.md): 50 transfers to the in-process simulator with injected faults, resumed to the end.
+add_test(NAME serial_soak_50 COMMAND hppm serial-soak --count 50 --seed 1)
+set_tests_properties(serial_soak_50 PROPERTIES LABELS robot TIMEOUT 300)

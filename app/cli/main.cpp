@@ -33,6 +33,9 @@ const std::array kCommands{
             hppm::cli::cmdTune},
     Command{"soak", "soak --count N --seed S   plan generated scenarios, check every run ends cleanly",
             hppm::cli::cmdSoak},
+    Command{"serial-soak",
+            "serial-soak --count N    send paths to the simulator with faults, check none is lost",
+            hppm::cli::cmdSerialSoak},
 };
 
 void printUsage(FILE* to) {

@@ -176,6 +176,55 @@ private slots:
         QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
     }
 
+    // Regression (found by hppm serial-soak): a move that stalled past its timeout was still executed by
+    // the robot; the resume sent it again, so the executed log held that waypoint twice.
+    void timeout_thenResume_doesNotResendTheReachedWaypoint() {
+        RobotProfile host = defaultProfile();
+        host.timeoutMarginS = 0.3;  // short host timeouts keep the test quick
+        SimOptions o = fast();
+        o.slowCommand = 11;  // the move to waypoint 10
+        o.slowSeconds = 1.0;
+        SimTransport t(defaultProfile(), o);
+        t.session().robot().place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        Sender s(&link, host);
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(30000));
+        QVERIFY(!fin[0][0].toBool());
+        QVERIFY2(fin[0][1].toString().contains("timeout"), qPrintable(fin[0][1].toString()));
+        QCOMPARE(fin[0][2].toInt(), 9);  // waypoint 10's prompt never came in time
+        QTRY_VERIFY_WITH_TIMEOUT(!t.session().robot().busy(), 10000);
+        QCOMPARE(maOf(t.session().robot()).size(), size_t(11));  // ... but the robot did execute it
+        s.start(m_case1, 10);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[1][0].toBool(), qPrintable(fin[1][1].toString()));
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+        QVERIFY(s.transferLog().join('\n').contains("waypoint 10 was reached before the stop"));
+    }
+
+    // An error reply means the move was not executed: the resume sends it (the arm is still before it).
+    void errorReply_thenResume_sendsTheRefusedWaypoint() {
+        SimOptions o = fast();
+        o.failCommand = 6;  // the move to waypoint 5
+        SimTransport t(defaultProfile(), o);
+        t.session().robot().place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(30000));
+        QCOMPARE(fin[0][2].toInt(), 4);
+        QVERIFY(fin[0][1].toString().contains("Servo error"));
+        QCOMPARE(maOf(t.session().robot()).size(), size_t(5));
+        s.start(m_case1, 5);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[1][0].toBool(), qPrintable(fin[1][1].toString()));
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+    }
+
     void pause_thenResume_completes() {
         SimTransport t(defaultProfile(), fast());
         t.session().robot().place(m_case1.waypoints.front());

@@ -136,6 +136,44 @@ private slots:
         QVERIFY(h.homed());
     }
 
+    void slowCommand_delaysThePrompt_andFaultsReArm() {
+        SimOptions o;
+        o.timeScale = 0.5;
+        o.slowCommand = 2;
+        o.slowSeconds = 3;
+        SimRobot r(defaultProfile(), o);
+        run(r, "ma 0 80 -80 0 0", 0);
+        r.tick(100);
+        QCOMPARE(r.takeOutput(), std::string("$ "));
+        const Joints target{0, 70, -70, 0, 0};
+        const double t = 100 + (moveSeconds(defaultProfile(), {0, 80, -80, 0, 0}, target, 20) -
+                                defaultProfile().moveOverheadS) *
+                                   0.5;
+        QCOMPARE(run(r, formatMa(target), 100), formatMa(target) + "\r\n");
+        r.tick(t + 2.9);  // the move itself is over, but the stall is not
+        QVERIFY(r.takeOutput().empty());
+        r.tick(t + 3.001);
+        QCOMPARE(r.takeOutput(), std::string("$ "));
+        QCOMPARE(r.position(t + 3.001), target);
+        QCOMPARE(r.executed().back(), formatMa(target));  // executed, only late
+        QCOMPARE(r.motionCount(), 2);
+        QCOMPARE(r.commandCount(), 2);
+        // Faults are armed relative to the counts so far: the next motion command fails, the one after
+        // that finds the power off.
+        SimOptions again = r.options();
+        again.failCommand = r.motionCount() + 1;
+        again.powerOffAfter = r.motionCount() + 1;
+        r.setOptions(again);
+        QVERIFY(run(r, "ma 0 75 -75 0 0", 200).find("Servo error") != std::string::npos);
+        QVERIFY(run(r, "ma 0 75 -75 0 0", 200).find("Arm power is OFF") != std::string::npos);
+        QCOMPARE(r.executed().size(), size_t(2));
+        again.powerOffAfter = -1;
+        r.setOptions(again);
+        r.setPower(true);
+        run(r, "ma 0 75 -75 0 0", 200);
+        QCOMPARE(r.executed().size(), size_t(3));
+    }
+
     void garbage_doesNotChangeWhatTheHostDecodes() {
         SimOptions o;
         o.garbageRate = 0.3;

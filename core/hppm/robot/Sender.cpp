@@ -2,6 +2,7 @@
 
 #include <QDateTime>
 #include <cmath>
+#include <utility>
 
 namespace hppm::robot {
 
@@ -26,6 +27,7 @@ void Sender::setState(State s) {
 
 void Sender::start(const PreparedPath& path, int from, bool approach) {
     if (m_state == State::Running || m_state == State::Paused) return;
+    if (path.waypoints != m_path.waypoints) m_inFlight = -1;  // a different path: nothing to resume
     m_path = path;
     m_from = std::clamp(from, 0, total());
     m_next = m_from;
@@ -73,6 +75,7 @@ void Sender::resume() {
 void Sender::abort() {
     if (m_state != State::Running && m_state != State::Paused) return;
     m_link->halt();
+    if (m_state == State::Running) rememberInFlight();
     m_step = Step::None;
     note(QStringLiteral("info"), QStringLiteral("aborted by the user"));
     setState(State::Aborted);
@@ -80,7 +83,19 @@ void Sender::abort() {
                   m_lastAcked);
 }
 
+void Sender::rememberInFlight() {
+    // A stop before the first move of a resume (its `echo on` timed out behind a stalled move, say) leaves
+    // the earlier unknown move unknown; once all waypoints are acknowledged nothing is.
+    if (m_step == Step::Echo || m_step == Step::Status || m_step == Step::Speed || m_step == Step::Where)
+        return;
+    m_inFlight = -1;
+    if (m_step != Step::Move || m_next >= total()) return;
+    m_inFlight = m_next;
+    m_inFlightFrom = m_next == m_from ? m_attemptStart : m_path.waypoints[static_cast<size_t>(m_next - 1)];
+}
+
 void Sender::fail(const QString& message) {
+    rememberInFlight();
     m_step = Step::None;
     const QString m =
         message + QStringLiteral("; last acknowledged waypoint %1 of %2").arg(m_lastAcked).arg(total());
@@ -160,7 +175,30 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             }
             if (off > tol)
                 note(QStringLiteral("info"), QStringLiteral("approach move of %1 deg").arg(off, 0, 'f', 3));
+            m_attemptStart = at;
             m_elapsed.restart();
+            const int lost = std::exchange(m_inFlight, -1);
+            if (lost == m_from && m_from < total()) {
+                // `w` is answered only once motion has ended. The robot reports a pose with three decimals
+                // of a target it parsed with three: 0.002 deg apart is the same pose.
+                constexpr double kSameDeg = 0.002;
+                const Joints& target = m_path.waypoints[static_cast<size_t>(m_from)];
+                if (maxJointDelta(at, target) <= kSameDeg &&
+                    maxJointDelta(m_inFlightFrom, target) > kSameDeg) {
+                    note(QStringLiteral("info"),
+                         QStringLiteral("waypoint %1 was reached before the stop (its prompt was lost); not "
+                                        "sent again")
+                             .arg(m_from));
+                    m_lastAcked = m_from;
+                    m_next = m_from + 1;
+                    emit progress(m_lastAcked + 1, total(), 0.0, m_path.remainingSeconds(m_lastAcked));
+                    if (m_next >= total()) {
+                        m_step = Step::Final;
+                        issue(QStringLiteral("w"), t);
+                        return;
+                    }
+                }
+            }
             sendMove(m_next);
             return;
         }

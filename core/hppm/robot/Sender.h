@@ -2,7 +2,8 @@
 // Sends a prepared path over a RobotLink: `echo on`, `status` (power and homing), `speed`, `w` (is the arm
 // where the path starts?), then one `ma` per waypoint, each acknowledged by its prompt within a timeout
 // from the predicted move time. Stops at the first error, timeout or disconnect and reports the last
-// acknowledged waypoint; start(path, last + 1) resumes. Keeps a timestamped transfer log.
+// acknowledged waypoint; start(path, last + 1) resumes. A resume does not send again a move whose prompt was
+// lost when `w` shows the arm reached it. Keeps a timestamped transfer log.
 
 #include <QElapsedTimer>
 #include <QObject>
@@ -52,6 +53,7 @@ private:
     void sendMove(int k);
     void issue(const QString& line, int timeoutMs, bool echo = true);
     void fail(const QString& message);
+    void rememberInFlight();
     void succeed(const QString& message);
     void setState(State s);
     void note(const QString& kind, const QString& text);
@@ -67,6 +69,12 @@ private:
     bool m_approach = false;
     bool m_pauseRequested = false;
     double m_firstMoveS = 0;
+    // The move that was outstanding when the last transfer stopped (-1 = none) and the pose the arm was at
+    // before it: when a resume finds the arm at that waypoint, and it moved to get there, the robot did
+    // execute it and only the prompt was lost (a timeout, a cut line), so it is not sent a second time.
+    int m_inFlight = -1;
+    Joints m_inFlightFrom{};
+    Joints m_attemptStart{};  // the pose `w` reported before the first move of this transfer
     QElapsedTimer m_elapsed;
     QStringList m_log;
     QString m_expect;  // the command line whose completion the sender waits for

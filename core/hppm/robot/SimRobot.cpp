@@ -198,6 +198,9 @@ void SimRobot::motion(const ParsedCommand& pc, const Joints& target, double now)
             startMove(target, now);
             m_busy = true;
         }
+        // A stall: the arm gets there late, so the prompt does too (the host's timeout fires first).
+        if (m_motionCommands == m_opt.slowCommand && m_moving && !m_online)
+            m_t1 += std::max(0.0, m_opt.slowSeconds);
         return;
     }
     prompt();

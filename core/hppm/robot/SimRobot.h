@@ -20,6 +20,9 @@ struct SimOptions {
     double garbageRate = 0;  // probability of a noise byte before each output byte (0..1)
     int failCommand = -1;    // the K-th motion command (1-based) is answered with an error; -1 = never
     int powerOffAfter = -1;  // arm power goes off after N motion commands; -1 = never
+    int slowCommand =
+        -1;  // the K-th motion command (1-based, online off) takes slowSeconds longer; -1 = never
+    double slowSeconds = 0;  // extra time of the slow command, seconds (not scaled by timeScale)
     bool homed = true;       // start homed (false: motion other than `home` is refused until homed)
     unsigned seed = 1;       // noise generator seed
 };
@@ -58,6 +61,16 @@ public:
     /// Puts the arm at a pose at once (tests and "start at" set-ups); not a command, not logged.
     void place(const Joints& j);
     const RobotProfile& profile() const { return m_profile; }
+
+    /// The fault settings now in force (dropAfter reads -1 once its hang-up fired).
+    const SimOptions& options() const { return m_opt; }
+    /// Re-arms or clears faults between transfers (the serial soak); the noise generator keeps its state.
+    /// Counts below stay cumulative, so arm a fault at commandCount() / motionCount() + n.
+    void setOptions(const SimOptions& options) { m_opt = options; }
+    /// Non-empty command lines received so far (what dropAfter counts).
+    int commandCount() const { return m_commands; }
+    /// Motion commands received so far (what failCommand, powerOffAfter and slowCommand count).
+    int motionCount() const { return m_motionCommands; }
 
 private:
     void emitText(std::string_view s);

@@ -1,0 +1,553 @@
+// hppm serial-soak: many path transfers to the in-process simulated CataLyst-5 with injected faults
+// (docs/robot.md, "Serial soak"). Each send builds a path (random joint waypoints within the default
+// profile's limits, or a built-in scenario's plan), arms faults one per attempt (hang-up at a random
+// command, an error reply or power-off at a random move, a stalled move that outlasts the host's timeout),
+// adds line noise and output latency, and resumes after every stop from the reported last acknowledged
+// waypoint until the path is complete. It checks, against the simulator's own log of executed commands,
+// that every reported last acknowledgement is right and that the arm executed every waypoint exactly once,
+// in order. Deterministic per seed: send i uses seed S+i, so `--count 1 --seed S+i` reproduces it.
+
+#include <QDir>
+#include <QElapsedTimer>
+#include <QEventLoop>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QTimer>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+#include "Cli.h"
+#include "hppm/Planner.h"
+#include "hppm/io/ScenarioJson.h"
+#include "hppm/robot/JointPath.h"
+#include "hppm/robot/Sender.h"
+#include "hppm/robot/SimTransport.h"
+
+namespace hppm::cli {
+
+namespace {
+
+using namespace hppm::robot;
+
+// Faults that stop a transfer (one armed per attempt) and their names in the output.
+enum class Fault { Hangup, ErrorReply, Slow, PowerOff };
+constexpr std::array kFaults{Fault::Hangup, Fault::ErrorReply, Fault::Slow, Fault::PowerOff};
+const char* faultName(Fault f) {
+    switch (f) {
+        case Fault::Hangup:
+            return "hangup";
+        case Fault::ErrorReply:
+            return "error_reply";
+        case Fault::Slow:
+            return "slow_reply";
+        case Fault::PowerOff:
+            return "power_off";
+    }
+    return "?";
+}
+
+struct Settings {
+    double timeScale = 1e-4;    // simulator motion time factor
+    double marginS = 0.5;       // host timeout margin, seconds (the profile's is 2 s)
+    double sendTimeoutS = 120;  // wall-clock limit of one send, all attempts together
+    bool verbose = false;
+    QString recordDir;  // write each send's robot -> host bytes here
+};
+
+struct Totals {
+    long long sends = 0, completed = 0, failedSends = 0, hangs = 0;
+    long long waypoints = 0, maSent = 0, executed = 0;
+    long long stops = 0, resumes = 0, reconnects = 0, unplannedStops = 0, unfired = 0, skippedReached = 0;
+    long long lost = 0, duplicated = 0, outOfOrder = 0, wrongLastAck = 0;
+    long long garbageSends = 0, delaySends = 0, builtinSends = 0, approachSends = 0;
+    std::map<std::string, long long> injected;  // per fault kind
+    std::map<std::string, long long> stopCause;
+    QJsonArray failures;
+};
+
+// The built-in scenarios' plans (planned once, on first use).
+const std::vector<std::vector<Vec>>& builtinPlans() {
+    static const std::vector<std::vector<Vec>> plans = [] {
+        std::vector<std::vector<Vec>> out;
+        for (const char* name : {"case1", "case2", "case3"}) {
+            const auto s = io::loadScenario(QString::fromLatin1(name));
+            if (!s.ok()) continue;
+            const PlanResult r = plan(*s.scenario);
+            if (r.ok()) out.push_back(r.path);
+        }
+        return out;
+    }();
+    return plans;
+}
+
+PreparedPath finishPath(const RobotProfile& p, std::vector<Joints> wp, int speed) {
+    PreparedPath path;
+    path.speedPct = speed;
+    path.sourceRows = static_cast<int>(wp.size());
+    path.moveSeconds.assign(wp.size(), 0.0);
+    for (size_t k = 0; k < wp.size(); ++k) {
+        path.sourceRow.push_back(static_cast<int>(k));
+        if (k == 0) continue;
+        path.moveSeconds[k] = moveSeconds(p, wp[k - 1], wp[k], speed);
+        path.seconds += path.moveSeconds[k];
+        path.maxStepDeg = std::max(path.maxStepDeg, maxJointDelta(wp[k - 1], wp[k]));
+    }
+    path.waypoints = std::move(wp);
+    return path;
+}
+
+// True when no two waypoints print alike and no move is shorter than the pose resolution: then the
+// simulator's log identifies every waypoint, and a reached waypoint can be told from the one before it.
+bool distinguishable(const std::vector<Joints>& wp) {
+    std::set<std::string> seen;
+    for (size_t k = 0; k < wp.size(); ++k) {
+        if (!seen.insert(formatMa(wp[k])).second) return false;
+        if (k > 0 && maxJointDelta(wp[k - 1], wp[k]) < 0.01) return false;
+    }
+    return true;
+}
+
+// A random walk inside the joint limits (1 deg clear of them), steps up to the profile's maxStepDeg.
+std::vector<Joints> randomWaypoints(const RobotProfile& p, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const int n = 2 + static_cast<int>(rng() % 119);  // 2 .. 120 waypoints
+    const double scale = 0.05 + 0.95 * u(rng);        // how far each step goes, fraction of the max step
+    std::vector<Joints> wp;
+    Joints j{};
+    for (size_t a = 0; a < kAxes; ++a) {
+        const AxisConfig& ax = p.axes[a];
+        j[a] = ax.minDeg + 1 + u(rng) * (ax.maxDeg - ax.minDeg - 2);
+    }
+    wp.push_back(j);
+    while (static_cast<int>(wp.size()) < n) {
+        Joints next = wp.back();
+        for (size_t a = 0; a < kAxes; ++a) {
+            const AxisConfig& ax = p.axes[a];
+            double v = next[a] + (2 * u(rng) - 1) * scale * p.maxStepDeg;
+            if (v > ax.maxDeg - 1) v = 2 * (ax.maxDeg - 1) - v;  // reflect off the limit
+            if (v < ax.minDeg + 1) v = 2 * (ax.minDeg + 1) - v;
+            next[a] = std::clamp(v, ax.minDeg + 1, ax.maxDeg - 1);
+        }
+        if (maxJointDelta(wp.back(), next) < 0.02) continue;
+        wp.push_back(next);
+    }
+    return wp;
+}
+
+struct SendPlan {
+    PreparedPath path;
+    std::string source;  // "random" or the built-in's name
+    bool approach = false;
+    int delayMs = 0;
+    double garbage = 0;
+    std::vector<Fault> faults;
+    std::vector<bool> reconnectAfter;  // after a timeout stop: cut and reopen the line, or resume on it
+};
+
+SendPlan makePlan(const RobotProfile& p, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(0, 1);
+    SendPlan sp;
+    const int speed = 1 + static_cast<int>(rng() % static_cast<unsigned>(p.speedCapPct));
+    const auto& plans = builtinPlans();
+    const bool builtin = !plans.empty() && u(rng) < 0.15;
+    if (builtin) {
+        const size_t which = rng() % plans.size();
+        const PrepareResult pr = preparePath(p, plans[which], speed);
+        if (pr.ok() && distinguishable(pr.path->waypoints)) {
+            sp.path = *pr.path;
+            sp.source = "case" + std::to_string(which + 1);
+        }
+    }
+    if (sp.source.empty()) {
+        std::vector<Joints> wp;
+        do {
+            wp = randomWaypoints(p, rng);
+        } while (!distinguishable(wp));
+        sp.path = finishPath(p, std::move(wp), speed);
+        sp.source = "random";
+    }
+    sp.approach = u(rng) < 0.3;
+    if (u(rng) < 0.2) sp.delayMs = 1 + static_cast<int>(rng() % 8);
+    if (u(rng) < 0.4) sp.garbage = 0.002 + 0.1 * u(rng);
+    const double r = u(rng);
+    const int nFaults = r < 0.2 ? 0 : r < 0.55 ? 1 : r < 0.85 ? 2 : 3;
+    for (int i = 0; i < nFaults; ++i) {
+        sp.faults.push_back(kFaults[rng() % kFaults.size()]);
+        sp.reconnectAfter.push_back(u(rng) < 0.5);
+    }
+    return sp;
+}
+
+// The `ma` lines the simulator executed, in order.
+std::vector<std::string> executedMoves(const SimRobot& r) {
+    std::vector<std::string> out;
+    for (const std::string& l : r.executed()) {
+        if (l.rfind("ma ", 0) == 0) out.push_back(l);
+    }
+    return out;
+}
+
+// Runs one send to completion (or failure); adds to the totals; returns "" or why the send failed.
+std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    const RobotProfile simProfile = defaultProfile();
+    SendPlan sp = makePlan(simProfile, rng);
+    const PreparedPath& path = sp.path;
+    const int n = static_cast<int>(path.waypoints.size());
+    std::vector<std::string> expected;
+    for (const Joints& j : path.waypoints) expected.push_back(formatMa(j));
+
+    // The host expects the simulator's fast motion: timeouts scale with it, plus a short margin.
+    RobotProfile host = simProfile;
+    host.timeoutFactor *= cfg.timeScale;
+    host.timeoutMarginS = cfg.marginS;
+    double longestS = *std::max_element(path.moveSeconds.begin(), path.moveSeconds.end());
+    longestS = std::max(longestS,
+                        moveSeconds(simProfile, simProfile.readyDeg, path.waypoints.front(), path.speedPct));
+    const double stallS = host.timeoutFactor * longestS + host.timeoutMarginS + 0.25;
+
+    SimOptions so;
+    so.timeScale = cfg.timeScale;
+    so.seed = static_cast<unsigned>(seed);
+    so.garbageRate = sp.garbage;
+    SimTransport transport(simProfile, so, sp.delayMs);
+    SimRobot& robot = transport.session().robot();
+    if (!sp.approach) robot.place(path.waypoints.front());
+    RobotLink link(&transport);
+    Sender sender(&link, host);
+
+    ++tot.sends;
+    tot.waypoints += n;
+    tot.builtinSends += sp.source != "random";
+    tot.garbageSends += sp.garbage > 0;
+    tot.delaySends += sp.delayMs > 0;
+    tot.approachSends += sp.approach;
+
+    QByteArray transcript;
+    if (!cfg.recordDir.isEmpty()) {
+        QObject::connect(&transport, &Transport::received, &transport,
+                         [&transcript](const QByteArray& b) { transcript += b; });
+    }
+    long long maSent = 0;
+    QObject::connect(&link, &RobotLink::traffic, &link, [&maSent](const QString& kind, const QString& text) {
+        if (kind == QLatin1String("tx") && text.startsWith(QLatin1String("ma "))) ++maSent;
+    });
+
+    bool done = false, ok = false;
+    QString message;
+    int lastAcked = -1;
+    QEventLoop loop;
+    QObject::connect(&sender, &Sender::finished, &loop, [&](bool k, const QString& m, int last) {
+        done = true;
+        ok = k;
+        message = m;
+        lastAcked = last;
+        loop.quit();
+    });
+    QTimer deadline;
+    deadline.setSingleShot(true);
+    QObject::connect(&deadline, &QTimer::timeout, &loop, &QEventLoop::quit);
+
+    std::string problem;
+    QElapsedTimer clock;
+    clock.start();
+    transport.open();
+    int from = 0;
+    size_t nextFault = 0;
+    const size_t maxAttempts = sp.faults.size() + 6;
+    std::string armed;  // the fault armed for the current attempt ("" = none)
+    for (size_t attempt = 0;; ++attempt) {
+        if (attempt >= maxAttempts) {
+            problem = "did not complete within " + std::to_string(maxAttempts) + " attempts";
+            break;
+        }
+        // Arm the next fault somewhere in what this attempt will send: 4 set-up commands, the moves, `w`.
+        armed.clear();
+        SimOptions o = robot.options();
+        const int remaining = n - from;
+        if (nextFault < sp.faults.size() && remaining > 0) {
+            Fault f = sp.faults[nextFault];
+            const int move = 1 + static_cast<int>(rng() % static_cast<unsigned>(remaining));
+            // A stalled move that does not move the arm cannot be told from one never executed (the pose
+            // is the same either way), so stalls go to moves that move.
+            const bool zeroFirst = from == 0 && !sp.approach;
+            if (f == Fault::Slow && zeroFirst && move == 1 && remaining == 1) f = Fault::ErrorReply;
+            switch (f) {
+                case Fault::Hangup:
+                    o.dropAfter = robot.commandCount() + static_cast<int>(rng() % (5u + remaining));
+                    break;
+                case Fault::ErrorReply:
+                    o.failCommand = robot.motionCount() + move;
+                    break;
+                case Fault::PowerOff:
+                    o.powerOffAfter = robot.motionCount() + move - 1;
+                    break;
+                case Fault::Slow:
+                    o.slowCommand = robot.motionCount() + (zeroFirst && move == 1 ? 2 : move);
+                    o.slowSeconds = stallS;
+                    break;
+            }
+            robot.setOptions(o);
+            armed = faultName(f);
+            ++tot.injected[armed];
+            ++nextFault;
+        }
+        done = false;
+        sender.start(path, from, sp.approach && from == 0);
+        if (!done) {
+            const double leftMs = cfg.sendTimeoutS * 1000.0 - static_cast<double>(clock.elapsed());
+            deadline.start(static_cast<int>(std::max(1.0, leftMs)));
+            loop.exec();
+            deadline.stop();
+        }
+        if (!done) {
+            sender.abort();
+            ++tot.hangs;
+            problem = "HANG: no outcome within the " + std::to_string(cfg.sendTimeoutS) + " s send timeout";
+            break;
+        }
+        const std::vector<std::string> ex = executedMoves(robot);
+        if (ok) {
+            if (!armed.empty()) ++tot.unfired;
+            break;
+        }
+        // Stopped: which way, and is the reported last acknowledgement what the robot did?
+        ++tot.stops;
+        const bool timeout = message.contains(QLatin1String("timeout"));
+        const std::string cause = timeout                                           ? "timeout"
+                                  : message.contains(QLatin1String("disconnected")) ? "disconnect"
+                                  : message.contains(QLatin1String("power"))        ? "power_off"
+                                                                                    : "error_reply";
+        ++tot.stopCause[cause];
+        if (armed.empty()) ++tot.unplannedStops;
+        const bool prefix =
+            ex.size() <= expected.size() && std::equal(ex.begin(), ex.end(), expected.begin());
+        const size_t acked = static_cast<size_t>(lastAcked + 1);
+        // Only a timeout leaves the robot's side unknown: the move may have run without its prompt arriving.
+        const bool right = prefix && lastAcked == sender.lastAcked() &&
+                           message.contains(QStringLiteral("last acknowledged waypoint %1").arg(lastAcked)) &&
+                           (ex.size() == acked || (timeout && ex.size() == acked + 1));
+        if (!right) {
+            ++tot.wrongLastAck;
+            if (problem.empty())
+                problem = "wrong last acknowledged waypoint " + std::to_string(lastAcked) + " after '" +
+                          message.toStdString() + "': the robot executed " + std::to_string(ex.size()) +
+                          " moves";
+        }
+        // Clear the fault, restore power, reconnect when the line is down (or, after a timeout, when the plan
+        // says so), and resume after the last acknowledged waypoint.
+        o = robot.options();
+        o.dropAfter = o.failCommand = o.powerOffAfter = o.slowCommand = -1;
+        robot.setOptions(o);
+        robot.setPower(true);
+        const bool reconnect =
+            !transport.isOpen() || (timeout && nextFault > 0 && sp.reconnectAfter[nextFault - 1]);
+        if (reconnect) {
+            transport.close();
+            transport.open();
+            ++tot.reconnects;
+        }
+        ++tot.resumes;
+        from = lastAcked + 1;
+    }
+    tot.maSent += maSent;
+    for (const QString& l : sender.transferLog()) {
+        if (l.contains(QLatin1String("was reached before the stop"))) ++tot.skippedReached;
+    }
+
+    // The executed log against the path: every waypoint once, in order.
+    const std::vector<std::string> ex = executedMoves(robot);
+    tot.executed += static_cast<long long>(ex.size());
+    std::map<std::string, int> count;
+    for (const std::string& e : ex) ++count[e];
+    long long lost = 0, dup = 0;
+    for (const std::string& e : expected) {
+        const int c = count[e];
+        lost += c == 0;
+        dup += std::max(0, c - 1);
+    }
+    const long long stray =
+        static_cast<long long>(ex.size()) - (static_cast<long long>(expected.size()) - lost) - dup;
+    const bool inOrder = ex == expected;
+    if (problem.empty() && !ok) problem = "did not complete: " + message.toStdString();
+    if (ok && !(lost == 0 && dup == 0 && inOrder && stray == 0)) {
+        problem = "completed, but the executed log differs from the path: " + std::to_string(lost) +
+                  " lost, " + std::to_string(dup) + " duplicated, " + std::to_string(stray) +
+                  " not in the path" + (inOrder ? "" : ", out of order");
+    }
+    tot.lost += lost;
+    tot.duplicated += dup;
+    tot.outOfOrder += !inOrder && lost == 0 && dup == 0;
+    if (ok && problem.empty()) {
+        ++tot.completed;
+    } else {
+        ++tot.failedSends;
+        if (problem.empty()) problem = "failed";
+        QJsonObject f;
+        f["seed"] = static_cast<qint64>(seed);
+        f["problem"] = QString::fromStdString(problem);
+        f["source"] = QString::fromStdString(sp.source);
+        f["waypoints"] = n;
+        tot.failures.append(f);
+    }
+    if (!cfg.recordDir.isEmpty()) {
+        QFile out(QDir(cfg.recordDir).filePath(QStringLiteral("send-%1.bin").arg(seed)));
+        if (out.open(QIODevice::WriteOnly)) out.write(transcript);
+    }
+    if (cfg.verbose) {
+        std::string faults;
+        for (const Fault f : sp.faults) faults += std::string(faults.empty() ? "" : ",") + faultName(f);
+        std::printf("seed %llu: %s, %d waypoints at %d %%, faults [%s], garbage %.3f, delay %d ms%s: %s\n",
+                    static_cast<unsigned long long>(seed), sp.source.c_str(), n, path.speedPct,
+                    faults.c_str(), sp.garbage, sp.delayMs, sp.approach ? ", approach" : "",
+                    problem.empty() ? "ok" : problem.c_str());
+        std::fflush(stdout);
+    }
+    return problem;
+}
+
+}  // namespace
+
+int cmdSerialSoak(const QStringList& args) {
+    QCommandLineParser p;
+    addHelp(p, QStringLiteral(
+                   "hppm serial-soak: N path transfers (seeds S .. S+N-1) to the in-process simulated robot "
+                   "with injected\n"
+                   "faults (hang-ups, error replies, power-off, stalled moves, line noise, latency). After "
+                   "every stop it checks\n"
+                   "the reported last acknowledged waypoint against the simulator's log and resumes; at the "
+                   "end every\n"
+                   "waypoint must have been executed exactly once, in order. Exit 0 = all matched, 1 = "
+                   "problems."));
+    const QCommandLineOption count(QStringLiteral("count"), QStringLiteral("number of sends (default 100)"),
+                                   QStringLiteral("N"), QStringLiteral("100"));
+    const QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("first seed (default 1)"),
+                                  QStringLiteral("S"), QStringLiteral("1"));
+    const QCommandLineOption json(QStringLiteral("json"), QStringLiteral("write the summary as JSON to FILE"),
+                                  QStringLiteral("FILE"));
+    const QCommandLineOption timeScale(QStringLiteral("time-scale"),
+                                       QStringLiteral("simulator motion time factor (default 0.0001)"),
+                                       QStringLiteral("F"), QStringLiteral("0.0001"));
+    const QCommandLineOption margin(QStringLiteral("timeout-margin-ms"),
+                                    QStringLiteral("host timeout margin per command, ms (default 500)"),
+                                    QStringLiteral("MS"), QStringLiteral("500"));
+    const QCommandLineOption sendTimeout(
+        QStringLiteral("send-timeout-s"),
+        QStringLiteral("wall-clock limit of one send; past it the send counts as hung (default 120)"),
+        QStringLiteral("S"), QStringLiteral("120"));
+    const QCommandLineOption record(
+        QStringLiteral("record"),
+        QStringLiteral("write each send's robot-to-host bytes to DIR/send-<seed>.bin"),
+        QStringLiteral("DIR"));
+    const QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("one line per send"));
+    p.addOptions({count, seed, json, timeScale, margin, sendTimeout, record, verbose});
+    p.process(args);
+    if (!p.positionalArguments().isEmpty())
+        return usageError(p, QStringLiteral("serial-soak takes no positional arguments"));
+    bool ok1 = false, ok2 = false, ok3 = false, ok4 = false, ok5 = false;
+    const long long n = p.value(count).toLongLong(&ok1);
+    const unsigned long long seed0 = p.value(seed).toULongLong(&ok2);
+    Settings cfg;
+    cfg.timeScale = p.value(timeScale).toDouble(&ok3);
+    cfg.marginS = p.value(margin).toDouble(&ok4) / 1000.0;
+    cfg.sendTimeoutS = p.value(sendTimeout).toDouble(&ok5);
+    cfg.verbose = p.isSet(verbose);
+    cfg.recordDir = p.value(record);
+    if (!ok1 || n < 1) return usageError(p, QStringLiteral("--count: must be an integer >= 1"));
+    if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
+    if (!ok3 || !(cfg.timeScale >= 1e-6 && cfg.timeScale <= 1))
+        return usageError(p, QStringLiteral("--time-scale: must be in [1e-6, 1]"));
+    if (!ok4 || !(cfg.marginS >= 0.05 && cfg.marginS <= 60))
+        return usageError(p, QStringLiteral("--timeout-margin-ms: must be in [50, 60000]"));
+    if (!ok5 || !(cfg.sendTimeoutS >= 1 && cfg.sendTimeoutS <= 3600))
+        return usageError(p, QStringLiteral("--send-timeout-s: must be in [1, 3600]"));
+    if (!cfg.recordDir.isEmpty() && !QDir().mkpath(cfg.recordDir))
+        return inputError(cfg.recordDir.toStdString() + ": cannot create the directory");
+
+    Totals tot;
+    QElapsedTimer wall;
+    wall.start();
+    for (long long i = 0; i < n; ++i) {
+        const std::uint64_t sd = seed0 + static_cast<std::uint64_t>(i);
+        const std::string problem = runSend(sd, cfg, tot);
+        if (!problem.empty())
+            std::fprintf(stderr, "hppm serial-soak: seed %llu: %s\n", static_cast<unsigned long long>(sd),
+                         problem.c_str());
+    }
+    const double secs = static_cast<double>(wall.elapsed()) / 1000.0;
+    const bool clean = tot.completed == tot.sends && tot.lost == 0 && tot.duplicated == 0 &&
+                       tot.outOfOrder == 0 && tot.wrongLastAck == 0 && tot.hangs == 0;
+
+    std::printf("serial soak: %lld sends (seeds %llu..%llu) in %.1f s\n", tot.sends, seed0,
+                seed0 + static_cast<unsigned long long>(n) - 1, secs);
+    std::printf("  completed %lld, failed %lld, hung %lld\n", tot.completed, tot.failedSends, tot.hangs);
+    std::printf("  paths: %lld built-in plans, %lld random; %lld with an approach move\n", tot.builtinSends,
+                tot.sends - tot.builtinSends, tot.approachSends);
+    std::printf("  faults injected:");
+    for (const Fault f : kFaults) std::printf(" %s %lld", faultName(f), tot.injected[faultName(f)]);
+    std::printf("; sends with garbage %lld, with output delay %lld; armed but not reached %lld\n",
+                tot.garbageSends, tot.delaySends, tot.unfired);
+    std::printf("  stops %lld (", tot.stops);
+    bool first = true;
+    for (const auto& [k, v] : tot.stopCause) {
+        std::printf("%s%s %lld", first ? "" : ", ", k.c_str(), v);
+        first = false;
+    }
+    std::printf("), unplanned %lld; resumes %lld, reconnects %lld\n", tot.unplannedStops, tot.resumes,
+                tot.reconnects);
+    std::printf("  waypoints %lld, ma sent %lld, executed %lld, reached before a stop and not resent %lld\n",
+                tot.waypoints, tot.maSent, tot.executed, tot.skippedReached);
+    std::printf("  lost %lld, duplicated %lld, out of order %lld, wrong last-ack %lld\n", tot.lost,
+                tot.duplicated, tot.outOfOrder, tot.wrongLastAck);
+    std::printf("%s\n", clean ? "OK: every transfer completed with the executed log matching its path"
+                              : "PROBLEMS (seeds above)");
+
+    if (p.isSet(json)) {
+        QJsonObject o;
+        o["sends"] = tot.sends;
+        o["first_seed"] = static_cast<qint64>(seed0);
+        o["seconds"] = secs;
+        o["completed"] = tot.completed;
+        o["failed"] = tot.failedSends;
+        o["hangs"] = tot.hangs;
+        o["builtin_paths"] = tot.builtinSends;
+        o["approach_sends"] = tot.approachSends;
+        QJsonObject inj;
+        for (const Fault f : kFaults) inj[faultName(f)] = tot.injected[faultName(f)];
+        inj["garbage_sends"] = tot.garbageSends;
+        inj["delay_sends"] = tot.delaySends;
+        o["faults_injected"] = inj;
+        o["faults_not_reached"] = tot.unfired;
+        QJsonObject causes;
+        for (const auto& [k, v] : tot.stopCause) causes[QString::fromStdString(k)] = v;
+        o["stops"] = tot.stops;
+        o["stop_causes"] = causes;
+        o["unplanned_stops"] = tot.unplannedStops;
+        o["resumes"] = tot.resumes;
+        o["reconnects"] = tot.reconnects;
+        o["waypoints"] = tot.waypoints;
+        o["ma_sent"] = tot.maSent;
+        o["executed"] = tot.executed;
+        o["reached_not_resent"] = tot.skippedReached;
+        o["lost"] = tot.lost;
+        o["duplicated"] = tot.duplicated;
+        o["out_of_order"] = tot.outOfOrder;
+        o["wrong_last_ack"] = tot.wrongLastAck;
+        o["failures"] = tot.failures;
+        o["time_scale"] = cfg.timeScale;
+        o["timeout_margin_ms"] = cfg.marginS * 1000.0;
+        o["ok"] = clean;
+        QFile f(p.value(json));
+        if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(o).toJson(QJsonDocument::Indented)) < 0)
+            return inputError(p.value(json).toStdString() + ": cannot write");
+    }
+    return clean ? kOk : kFailed;
+}
+
+}  // namespace hppm::cli
