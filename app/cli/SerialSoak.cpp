@@ -261,7 +261,8 @@ std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
     int from = 0;
     size_t nextFault = 0;
     const size_t maxAttempts = sp.faults.size() + 6;
-    std::string armed;  // the fault armed for the current attempt ("" = none)
+    std::string armed;   // the fault armed for the current attempt ("" = none)
+    int unknownAt = -1;  // the waypoint whose execution the host cannot know after a timeout (-1 = none)
     for (size_t attempt = 0;; ++attempt) {
         if (attempt >= maxAttempts) {
             problem = "did not complete within " + std::to_string(maxAttempts) + " attempts";
@@ -330,9 +331,13 @@ std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
             ex.size() <= expected.size() && std::equal(ex.begin(), ex.end(), expected.begin());
         const size_t acked = static_cast<size_t>(lastAcked + 1);
         // Only a timeout leaves the robot's side unknown: the move may have run without its prompt arriving.
+        // It stays unknown through later stops that come before any move is sent (a resume cut short in
+        // its set-up), until a resume's `w` settles it.
+        const bool unknown = timeout || unknownAt == lastAcked + 1;
+        unknownAt = unknown ? lastAcked + 1 : -1;
         const bool right = prefix && lastAcked == sender.lastAcked() &&
                            message.contains(QStringLiteral("last acknowledged waypoint %1").arg(lastAcked)) &&
-                           (ex.size() == acked || (timeout && ex.size() == acked + 1));
+                           (ex.size() == acked || (unknown && ex.size() == acked + 1));
         if (!right) {
             ++tot.wrongLastAck;
             if (problem.empty())

@@ -204,6 +204,40 @@ private slots:
         QVERIFY(s.transferLog().join('\n').contains("waypoint 10 was reached before the stop"));
     }
 
+    // The unknown move stays unknown through a resume that is cut off in its set-up (found by the soak:
+    // a hang-up during `status` after a timeout), and the next resume still does not send it twice.
+    void timeout_thenCutResume_thenResume_sendsNothingTwice() {
+        RobotProfile host = defaultProfile();
+        host.timeoutMarginS = 0.3;
+        SimOptions o = fast();
+        o.slowCommand = 11;
+        o.slowSeconds = 1.0;
+        SimTransport t(defaultProfile(), o);
+        SimRobot& robot = t.session().robot();
+        robot.place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        Sender s(&link, host);
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(30000));
+        QCOMPARE(fin[0][2].toInt(), 9);
+        QTRY_VERIFY_WITH_TIMEOUT(!robot.busy(), 10000);
+        SimOptions cut = robot.options();
+        cut.dropAfter = robot.commandCount() + 1;  // `echo on` passes, `status` finds the line cut
+        robot.setOptions(cut);
+        s.start(m_case1, 10);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[1][1].toString().contains("'status': disconnected"), qPrintable(fin[1][1].toString()));
+        QCOMPARE(fin[1][2].toInt(), 9);
+        QVERIFY(!t.isOpen());
+        t.open();
+        s.start(m_case1, 10);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[2][0].toBool(), qPrintable(fin[2][1].toString()));
+        QCOMPARE(maOf(robot), expectedMa(m_case1));
+    }
+
     // An error reply means the move was not executed: the resume sends it (the arm is still before it).
     void errorReply_thenResume_sendsTheRefusedWaypoint() {
         SimOptions o = fast();
