@@ -2,15 +2,17 @@
 # Builds the libFuzzer targets (preset `fuzz`, clang + ASan + UBSan) and runs each for N seconds (default 60)
 # on a scratch copy of its seed corpus in tests/fuzz/corpus/<target>/. Findings (crash-*, leak-*, timeout-*)
 # land in build-fuzz/findings/<target>/; turn each into a regression test (docs/reliability.md).
-# usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: scenario pathcsv)
+# usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (targets: scenario pathcsv profile protocol)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scenario pathcsv)
+[ ${#targets[@]} -gt 0 ] || targets=(scenario pathcsv profile protocol)
 [ -f build-fuzz/CMakeCache.txt ] || cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j 2
+build_targets=()
+for t in "${targets[@]}"; do build_targets+=("fuzz_$t"); done
+cmake --build --preset fuzz -j 2 --target "${build_targets[@]}"
 status=0
 for t in "${targets[@]}"; do
   bin="build-fuzz/tests/fuzz/fuzz_$t"
