@@ -310,7 +310,8 @@ std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
         if (!done) {
             sender.abort();
             ++tot.hangs;
-            problem = "HANG: no outcome within the " + std::to_string(cfg.sendTimeoutS) + " s send timeout";
+            problem = "HANG: no outcome within the " + QString::number(cfg.sendTimeoutS).toStdString() +
+                      " s send timeout";
             break;
         }
         const std::vector<std::string> ex = executedMoves(robot);
