@@ -204,6 +204,35 @@ private slots:
         QVERIFY(s.transferLog().join('\n').contains("waypoint 10 was reached before the stop"));
     }
 
+    // `hppm send --from` resumes in a new process: a fresh Sender must not resend the reached move either.
+    void timeout_thenResumeByAFreshSender_doesNotResend() {
+        RobotProfile host = defaultProfile();
+        host.timeoutMarginS = 0.3;
+        SimOptions o = fast();
+        o.slowCommand = 21;  // the move to waypoint 20
+        o.slowSeconds = 1.0;
+        SimTransport t(defaultProfile(), o);
+        t.session().robot().place(m_case1.waypoints.front());
+        RobotLink link(&t);
+        int last = -2;
+        {
+            Sender s(&link, host);
+            QSignalSpy fin(&s, &Sender::finished);
+            t.open();
+            s.start(m_case1);
+            QVERIFY(fin.wait(30000));
+            last = fin[0][2].toInt();
+        }
+        QCOMPARE(last, 19);
+        QTRY_VERIFY_WITH_TIMEOUT(!t.session().robot().busy(), 10000);
+        Sender fresh(&link, host);
+        QSignalSpy fin(&fresh, &Sender::finished);
+        fresh.start(m_case1, last + 1);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[0][0].toBool(), qPrintable(fin[0][1].toString()));
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+    }
+
     // The unknown move stays unknown through a resume that is cut off in its set-up (found by the soak:
     // a hang-up during `status` after a timeout), and the next resume still does not send it twice.
     void timeout_thenCutResume_thenResume_sendsNothingTwice() {

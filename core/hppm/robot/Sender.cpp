@@ -178,13 +178,18 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             m_attemptStart = at;
             m_elapsed.restart();
             const int lost = std::exchange(m_inFlight, -1);
-            if (lost == m_from && m_from < total()) {
+            // Resuming after waypoint k-1: the arm stood there, so finding it at waypoint k (a different
+            // pose) means the move to k ran and only its prompt was lost. That needs no memory, so it also
+            // holds for `hppm send --from` in a new process. Resuming at 0, only this Sender knows where
+            // the arm was before its first move.
+            if (m_from < total() && (m_from > 0 || lost == 0)) {
                 // `w` is answered only once motion has ended. The robot reports a pose with three decimals
                 // of a target it parsed with three: 0.002 deg apart is the same pose.
                 constexpr double kSameDeg = 0.002;
                 const Joints& target = m_path.waypoints[static_cast<size_t>(m_from)];
-                if (maxJointDelta(at, target) <= kSameDeg &&
-                    maxJointDelta(m_inFlightFrom, target) > kSameDeg) {
+                const Joints& before =
+                    m_from > 0 ? m_path.waypoints[static_cast<size_t>(m_from - 1)] : m_inFlightFrom;
+                if (maxJointDelta(at, target) <= kSameDeg && maxJointDelta(before, target) > kSameDeg) {
                     note(QStringLiteral("info"),
                          QStringLiteral("waypoint %1 was reached before the stop (its prompt was lost); not "
                                         "sent again")

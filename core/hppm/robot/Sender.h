@@ -70,8 +70,9 @@ private:
     bool m_pauseRequested = false;
     double m_firstMoveS = 0;
     // The move that was outstanding when the last transfer stopped (-1 = none) and the pose the arm was at
-    // before it: when a resume finds the arm at that waypoint, and it moved to get there, the robot did
-    // execute it and only the prompt was lost (a timeout, a cut line), so it is not sent a second time.
+    // before it. A resume that finds the arm at waypoint `from`, having moved to get there, knows the robot
+    // executed that move and only the prompt was lost (a timeout, a cut line): it is not sent again. For
+    // from > 0 the pose before is waypoint from-1; for from = 0 only this memory has it.
     int m_inFlight = -1;
     Joints m_inFlightFrom{};
     Joints m_attemptStart{};  // the pose `w` reported before the first move of this transfer
