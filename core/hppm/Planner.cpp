@@ -24,10 +24,49 @@ Mat effectiveAux(const Scenario& s) {
     return s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal);
 }
 
+namespace {
+const SegmentSettings* segmentSettings(const Scenario& s, int k) {
+    if (k < 0 || static_cast<size_t>(k) >= s.segments.size()) return nullptr;
+    return &s.segments[static_cast<size_t>(k)];
+}
+}  // namespace
+
+Mat segmentAux(const Scenario& s, int k) {
+    const SegmentSettings* g = segmentSettings(s, k);
+    return g && g->aux ? *g->aux : effectiveAux(s);
+}
+
+std::vector<Obstacle> segmentObstacles(const Scenario& s, int k) {
+    std::vector<Obstacle> obs = s.obstacles;
+    const SegmentSettings* g = segmentSettings(s, k);
+    if (g && g->repulsion.size() == obs.size()) {
+        for (size_t j = 0; j < obs.size(); ++j) obs[j].repulsion = g->repulsion[j];
+    }
+    return obs;
+}
+
+const std::vector<int>& segmentPointsPerLink(const Scenario& s, int k) {
+    const SegmentSettings* g = segmentSettings(s, k);
+    return g && !g->pointsPerLink.empty() ? g->pointsPerLink : s.planner.pointsPerLink;
+}
+
+Scenario segmentScenario(const Scenario& s, int k) {
+    const auto wp = s.waypoints();
+    Scenario out = s;
+    out.start = wp[static_cast<size_t>(k)];
+    out.goal = wp[static_cast<size_t>(k) + 1];
+    out.via.clear();
+    out.segments.clear();
+    out.obstacles = segmentObstacles(s, k);
+    out.planner.aux = segmentAux(s, k);
+    out.planner.pointsPerLink = segmentPointsPerLink(s, k);
+    return out;
+}
+
 Homotopy segmentHomotopy(const Scenario& s, int k) {
     const auto wp = s.waypoints();
-    return Homotopy(s.arm, s.obstacles, s.planner.pointsPerLink, s.planner.safetyMargin, effectiveAux(s),
-                    wp[static_cast<size_t>(k)], wp[static_cast<size_t>(k) + 1]);
+    return Homotopy(s.arm, segmentObstacles(s, k), segmentPointsPerLink(s, k), s.planner.safetyMargin,
+                    segmentAux(s, k), wp[static_cast<size_t>(k)], wp[static_cast<size_t>(k) + 1]);
 }
 
 PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {

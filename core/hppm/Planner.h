@@ -54,7 +54,20 @@ TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o = {})
 /// The aux matrix the planner uses for a scenario (its own or the default for its start and goal).
 Mat effectiveAux(const Scenario& s);
 
-/// Builds the homotopy system of segment k (0-based) of a scenario.
+/// The aux matrix segment k (0-based) uses: its own (Scenario::segments) or effectiveAux(s).
+Mat segmentAux(const Scenario& s, int k);
+
+/// The obstacles as segment k sees them: each P replaced by the segment's own when it has one.
+std::vector<Obstacle> segmentObstacles(const Scenario& s, int k);
+
+/// The singular points per link of segment k: its own or planner.pointsPerLink.
+const std::vector<int>& segmentPointsPerLink(const Scenario& s, int k);
+
+/// Segment k as a scenario of its own: start = waypoint k, goal = waypoint k + 1, no via poses, and the
+/// segment's aux rows (always explicit), repulsion values and points per link as scenario-wide values.
+Scenario segmentScenario(const Scenario& s, int k);
+
+/// Builds the homotopy system of segment k (0-based) of a scenario, with that segment's settings.
 Homotopy segmentHomotopy(const Scenario& s, int k);
 
 /// Validates, plans every segment, verifies the joined path. Never throws for bad input: an invalid

@@ -17,6 +17,39 @@ std::vector<Vec> Scenario::waypoints() const {
     return w;
 }
 
+bool Scenario::hasSegmentSettings() const {
+    for (const auto& g : segments) {
+        if (!g.empty()) return true;
+    }
+    return false;
+}
+
+bool reconcileSegments(Scenario& s) {
+    if (s.segments.empty()) return false;
+    if (s.segments.size() != s.via.size() + 1) {
+        s.segments.clear();
+        return true;
+    }
+    bool dropped = false;
+    const auto v = static_cast<Eigen::Index>(s.arm.size());
+    for (auto& g : s.segments) {
+        if (g.aux && (g.aux->rows() != v || g.aux->cols() != v)) {
+            g.aux.reset();
+            dropped = true;
+        }
+        if (!g.repulsion.empty() && g.repulsion.size() != s.obstacles.size()) {
+            g.repulsion.clear();
+            dropped = true;
+        }
+        if (!g.pointsPerLink.empty() && static_cast<Eigen::Index>(g.pointsPerLink.size()) != v) {
+            g.pointsPerLink.clear();
+            dropped = true;
+        }
+    }
+    if (!s.hasSegmentSettings()) s.segments.clear();
+    return dropped;
+}
+
 namespace {
 
 std::string idx(const std::string& base, size_t i) {
@@ -39,6 +72,69 @@ std::optional<ScenarioIssue> checkPose(const std::string& field, const Vec& w, i
 
 bool finite2(const Vec2& p) {
     return std::isfinite(p.x()) && std::isfinite(p.y());
+}
+
+std::optional<ScenarioIssue> checkAux(const std::string& field, const Mat& A, int v) {
+    if (A.rows() != v || A.cols() != v) {
+        return ScenarioIssue{
+            field, "must be " + std::to_string(v) + " rows of " + std::to_string(v) + " coefficients"};
+    }
+    if (!A.allFinite()) return ScenarioIssue{field, "coefficients must be finite"};
+    Eigen::JacobiSVD<Mat> svd(A);
+    const auto& sv = svd.singularValues();
+    if (sv[0] == 0 || sv[v - 1] / sv[0] < 1e-12) {
+        return ScenarioIssue{field, "the aux matrix is singular (its rows must be linearly independent)"};
+    }
+    return std::nullopt;
+}
+
+std::optional<ScenarioIssue> checkPoints(const std::string& field, const std::vector<int>& n, int v) {
+    if (static_cast<int>(n.size()) != v) {
+        return ScenarioIssue{field, "must give one count per link (" + std::to_string(v) + ")"};
+    }
+    for (size_t i = 0; i < n.size(); ++i) {
+        if (n[i] < 1) return ScenarioIssue{idx(field, i), "must be >= 1"};
+        if (n[i] > Limits::kMaxPointsPerLink) {
+            return ScenarioIssue{idx(field, i),
+                                 "is too large (cap " + std::to_string(Limits::kMaxPointsPerLink) + ")"};
+        }
+    }
+    return std::nullopt;
+}
+
+// Per-segment overrides (format version 2): one entry per segment, each value shaped like its
+// scenario-wide counterpart.
+std::optional<ScenarioIssue> checkSegments(const Scenario& s) {
+    if (s.segments.empty()) return std::nullopt;
+    const int v = s.arm.size();
+    const size_t nseg = s.via.size() + 1;
+    if (s.segments.size() != nseg) {
+        return ScenarioIssue{"segments", "must have " + std::to_string(nseg) +
+                                             " entries (one per segment: via poses + 1), has " +
+                                             std::to_string(s.segments.size())};
+    }
+    for (size_t k = 0; k < nseg; ++k) {
+        const SegmentSettings& g = s.segments[k];
+        const std::string f = idx("segments", k);
+        if (g.aux) {
+            if (auto e = checkAux(f + ".aux", *g.aux, v)) return e;
+        }
+        if (!g.repulsion.empty()) {
+            if (g.repulsion.size() != s.obstacles.size()) {
+                return ScenarioIssue{f + ".repulsion", "must give one value per obstacle (" +
+                                                           std::to_string(s.obstacles.size()) + "), has " +
+                                                           std::to_string(g.repulsion.size())};
+            }
+            for (size_t j = 0; j < g.repulsion.size(); ++j) {
+                if (!std::isfinite(g.repulsion[j]))
+                    return ScenarioIssue{idx(f + ".repulsion", j), "must be finite"};
+            }
+        }
+        if (!g.pointsPerLink.empty()) {
+            if (auto e = checkPoints(f + ".points_per_link", g.pointsPerLink, v)) return e;
+        }
+    }
+    return std::nullopt;
 }
 
 }  // namespace
@@ -119,18 +215,7 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
         if (auto e = checkPose(idx("via", i), s.via[i], v)) return e;
     }
     const auto& p = s.planner;
-    if (static_cast<int>(p.pointsPerLink.size()) != v) {
-        return ScenarioIssue{"planner.points_per_link",
-                             "must give one count per link (" + std::to_string(v) + ")"};
-    }
-    for (size_t i = 0; i < p.pointsPerLink.size(); ++i) {
-        const int n = p.pointsPerLink[i];
-        if (n < 1) return ScenarioIssue{idx("planner.points_per_link", i), "must be >= 1"};
-        if (n > Limits::kMaxPointsPerLink) {
-            return ScenarioIssue{idx("planner.points_per_link", i),
-                                 "is too large (cap " + std::to_string(Limits::kMaxPointsPerLink) + ")"};
-        }
-    }
+    if (auto e = checkPoints("planner.points_per_link", p.pointsPerLink, v)) return e;
     if (!std::isfinite(p.sphereRadius) || p.sphereRadius <= 0)
         return ScenarioIssue{"planner.sphere_radius", "must be > 0"};
     if (p.sphereRadius > 1.0) return ScenarioIssue{"planner.sphere_radius", "must be <= 1 (radians)"};
@@ -143,19 +228,9 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
     }
     if (p.maxCrossings < 1) return ScenarioIssue{"planner.max_crossings", "must be >= 1"};
     if (p.aux) {
-        const Mat& A = *p.aux;
-        if (A.rows() != v || A.cols() != v) {
-            return ScenarioIssue{"planner.aux", "must be " + std::to_string(v) + " rows of " +
-                                                    std::to_string(v) + " coefficients"};
-        }
-        if (!A.allFinite()) return ScenarioIssue{"planner.aux", "coefficients must be finite"};
-        Eigen::JacobiSVD<Mat> svd(A);
-        const auto& sv = svd.singularValues();
-        if (sv[0] == 0 || sv[v - 1] / sv[0] < 1e-12) {
-            return ScenarioIssue{"planner.aux",
-                                 "the aux matrix is singular (its rows must be linearly independent)"};
-        }
+        if (auto e = checkAux("planner.aux", *p.aux, v)) return e;
     }
+    if (auto e = checkSegments(s)) return e;
     return std::nullopt;
 }
 

@@ -33,6 +33,15 @@ struct PlannerSettings {
     bool planeTracker = false;   // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns)
 };
 
+/// Settings of one segment (start -> via 1, via k -> via k + 1, ..., last via -> goal) that replace the
+/// scenario-wide values for that segment only (scenario format version 2). Empty members = the scenario's.
+struct SegmentSettings {
+    std::optional<Mat> aux;          // v x v aux rows of this segment (a0 from the segment's goal)
+    std::vector<double> repulsion;   // one signed P per obstacle, in obstacle order (empty = obstacles[j])
+    std::vector<int> pointsPerLink;  // one count per link (empty = planner.pointsPerLink)
+    bool empty() const { return !aux && repulsion.empty() && pointsPerLink.empty(); }
+};
+
 struct Scenario {
     std::string name;
     std::string description;
@@ -42,8 +51,13 @@ struct Scenario {
     std::vector<Vec> via;  // intermediate goals, visited in order
     std::vector<Obstacle> obstacles;
     PlannerSettings planner;
+    /// Per-segment overrides: empty, or exactly one entry per segment (via.size() + 1).
+    std::vector<SegmentSettings> segments;
 
     int dof() const { return arm.size(); }
+    int segmentCount() const { return static_cast<int>(via.size()) + 1; }
+    /// True when some segment overrides a scenario-wide value (the JSON is then written as version 2).
+    bool hasSegmentSettings() const;
     /// start, via..., goal: the poses the path visits in order.
     std::vector<Vec> waypoints() const;
 };
@@ -70,6 +84,11 @@ struct Limits {
 /// matrix, and that start, via and goal poses are collision-free (exact geometry, with the safety margin).
 /// Returns the first issue found.
 std::optional<ScenarioIssue> validateScenario(const Scenario& s);
+
+/// Drops per-segment settings that no longer fit after an edit (an obstacle, link or via pose added or
+/// removed): all entries when their count is not via.size() + 1, else each value of the wrong size.
+/// Returns true when something was dropped.
+bool reconcileSegments(Scenario& s);
 
 /// Structural checks only (no collision test): what an editor needs before it can draw the scenario.
 std::optional<ScenarioIssue> validateStructure(const Scenario& s);

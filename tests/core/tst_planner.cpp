@@ -2,6 +2,7 @@
 
 #include <QtTest>
 #include <atomic>
+#include <numeric>
 
 #include "../TestUtil.h"
 #include "hppm/Planner.h"
@@ -163,6 +164,47 @@ private slots:
         const int joint = r.segments[1].firstRow - 1;  // last row of segment 1 = the via pose
         QVERIFY((r.path[static_cast<size_t>(joint)] - s.via[0]).norm() == 0);
         QVERIFY(r.verify.minClearance.clearance > 0);
+    }
+
+    void perSegmentSettings_eachSegmentUsesItsOwn() {
+        // crs-two-goals tuned segment by segment (format version 2): each segment needs its own aux rows,
+        // repulsion values and points per link; either segment's settings fail on the other segment.
+        const auto load = io::loadScenario(QStringLiteral(HPPM_FIXTURES "/crs-two-goals-v2.json"));
+        QVERIFY2(load.ok(), load.error.c_str());
+        const Scenario s = *load.scenario;
+        QCOMPARE(s.segments.size(), size_t(2));
+        const PlanResult ok = plan(s);
+        QVERIFY2(ok.ok(), ok.reason.c_str());
+        QCOMPARE(ok.segments.size(), size_t(2));
+        // The homotopy of each segment is built from that segment's settings.
+        for (int k = 0; k < 2; ++k) {
+            const Homotopy h = segmentHomotopy(s, k);
+            const auto& g = s.segments[static_cast<size_t>(k)];
+            QVERIFY((h.aux() - *g.aux).norm() == 0);
+            QCOMPARE(h.singularPointCount(),
+                     std::accumulate(g.pointsPerLink.begin(), g.pointsPerLink.end(), 0));
+            for (size_t j = 0; j < s.obstacles.size(); ++j)
+                QCOMPARE(h.implicitObstacles()[j].P, g.repulsion[j]);
+            // segmentScenario is the same segment as a scenario of its own.
+            const Scenario one = segmentScenario(s, k);
+            QVERIFY(one.via.empty() && one.segments.empty());
+            QVERIFY((segmentHomotopy(one, 0).aux() - h.aux()).norm() == 0);
+            QVERIFY((one.start - s.waypoints()[static_cast<size_t>(k)]).norm() == 0);
+            QVERIFY(plan(one).ok());
+        }
+        Scenario first = s, second = s;
+        first.segments[1] = first.segments[0];
+        const PlanResult a = plan(first);
+        QVERIFY(!a.ok());
+        QVERIFY2(QString::fromStdString(a.reason).startsWith("segment 2 of 2"), a.reason.c_str());
+        second.segments[0] = second.segments[1];
+        const PlanResult b = plan(second);
+        QVERIFY(!b.ok());
+        QVERIFY2(QString::fromStdString(b.reason).startsWith("segment 1 of 2"), b.reason.c_str());
+        // Without segments every segment uses the scenario-wide values (here the first segment's).
+        Scenario shared = s;
+        shared.segments.clear();
+        QVERIFY(!plan(shared).ok());
     }
 
     void adaptiveRadius_fewerSpheres_stillVerified() {

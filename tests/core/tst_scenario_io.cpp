@@ -10,6 +10,33 @@
 
 using namespace hppm;
 
+namespace {
+
+// crs-two-goals (two segments, two obstacles, three links) as a JSON object, with `segments` set.
+QJsonObject twoGoals(const QJsonValue& segments, int version = 2) {
+    QJsonObject o = QJsonDocument::fromJson(*io::builtinScenarioJson("crs-two-goals")).object();
+    o["version"] = version;
+    if (!segments.isUndefined()) o["segments"] = segments;
+    return o;
+}
+
+QJsonArray rows(std::initializer_list<std::initializer_list<double>> r) {
+    QJsonArray a;
+    for (const auto& row : r) {
+        QJsonArray x;
+        for (double d : row) x.append(d);
+        a.append(x);
+    }
+    return a;
+}
+
+QJsonObject goodSegment0() {
+    return QJsonObject{{"aux", rows({{0.25, -1, 2}, {3, 0.1, -2}, {-1, 1e-3, 7}})},
+                       {"repulsion", QJsonArray{-0.0031, 1.0 / 3.0}}};
+}
+
+}  // namespace
+
 class TestScenarioIo : public QObject {
     Q_OBJECT
 private slots:
@@ -103,6 +130,161 @@ private slots:
                  e.error.c_str());
         const auto wrongArm = io::parsePathCsv("lambda,A,B,C\n0,1,2,3\n", "p.csv", &s.arm);
         QVERIFY(QString::fromStdString(wrongArm.error).contains("column 2 is 'A'"));
+    }
+
+    void version1_savesAsVersion1_withoutSegments() {
+        for (const QString& n : io::builtinScenarioNames()) {
+            const QByteArray j = io::toJson(test::builtin(qPrintable(n)));
+            QVERIFY2(j.contains("\"version\": 1,") && !j.contains("segments"), qPrintable(n));
+        }
+        // Entries that override nothing are the same scenario as no entries: still version 1.
+        const auto r = io::parseScenario(test::dump(twoGoals(QJsonArray{QJsonObject{}, QJsonObject{}})), "e");
+        QVERIFY2(r.ok(), r.error.c_str());
+        QVERIFY(r.scenario->segments.empty());
+        QVERIFY(io::identical(*r.scenario, test::builtin("crs-two-goals")));
+        QCOMPARE(io::toJson(*r.scenario), io::toJson(test::builtin("crs-two-goals")));
+    }
+
+    void version2_roundTripsExactly() {
+        const QJsonArray segs{goodSegment0(), QJsonObject{{"points_per_link", QJsonArray{4, 5, 2}},
+                                                          {"repulsion", QJsonArray{1e-7, -123.456789}}}};
+        const auto a = io::parseScenario(test::dump(twoGoals(segs)), "v2.json");
+        QVERIFY2(a.ok(), a.error.c_str());
+        const Scenario& s = *a.scenario;
+        QCOMPARE(s.segments.size(), size_t(2));
+        QVERIFY(s.segments[0].aux && (*s.segments[0].aux)(2, 1) == 1e-3);
+        QCOMPARE(s.segments[0].repulsion[1], 1.0 / 3.0);
+        QVERIFY(s.segments[0].pointsPerLink.empty());
+        QVERIFY(!s.segments[1].aux);
+        QCOMPARE(s.segments[1].pointsPerLink, (std::vector<int>{4, 5, 2}));
+        const QByteArray j = io::toJson(s);
+        QVERIFY(j.contains("\"version\": 2,"));
+        const auto b = io::parseScenario(j, "rt");
+        QVERIFY2(b.ok(), b.error.c_str());
+        QVERIFY(io::identical(s, *b.scenario));
+        QCOMPARE(io::toJson(*b.scenario), j);
+        // Any per-segment difference is a difference.
+        Scenario c = *b.scenario;
+        c.segments[1].repulsion[1] = std::nextafter(c.segments[1].repulsion[1], 0.0);
+        QVERIFY(!io::identical(s, c));
+        c = s;
+        c.segments[0].aux.reset();
+        QVERIFY(!io::identical(s, c));
+        // Without its segments it is the version 1 scenario again.
+        c.segments.clear();
+        QVERIFY(io::identical(c, test::builtin("crs-two-goals")));
+        QVERIFY(io::toJson(c).contains("\"version\": 1,"));
+        // A single value for every link, as in planner.points_per_link.
+        const auto d = io::parseScenario(
+            test::dump(twoGoals(QJsonArray{QJsonObject{{"points_per_link", 3}}, QJsonObject{}})), "n.json");
+        QVERIFY2(d.ok(), d.error.c_str());
+        QCOMPARE(d.scenario->segments[0].pointsPerLink, (std::vector<int>{3, 3, 3}));
+        QVERIFY(d.scenario->segments[1].empty());
+    }
+
+    void version2_badInputs_nameTheField_data() {
+        QTest::addColumn<QByteArray>("json");
+        QTest::addColumn<QString>("message");
+        const QJsonObject e;
+        QTest::newRow("segments in v1") << test::dump(twoGoals(QJsonArray{e, e}, 1))
+                                        << "segments: per-segment settings need \"version\": 2";
+        QTest::newRow("version 3") << test::dump(twoGoals(QJsonValue::Undefined, 3))
+                                   << "version: unsupported version 3 (this build reads 1 and 2)";
+        QTest::newRow("not an array") << test::dump(twoGoals(QJsonObject{})) << "segments: must be an array";
+        QTest::newRow("too few") << test::dump(twoGoals(QJsonArray{goodSegment0()}))
+                                 << "segments: must have 2 entries (one per segment: via poses + 1), has 1";
+        QTest::newRow("too many") << test::dump(twoGoals(QJsonArray{e, e, e}))
+                                  << "segments: must have 2 entries";
+        QTest::newRow("not an object")
+            << test::dump(twoGoals(QJsonArray{e, 3})) << "segments[1]: must be an object";
+        QTest::newRow("unknown key") << test::dump(twoGoals(QJsonArray{QJsonObject{{"P", 1}}, e}))
+                                     << "segments[0].P: unknown key";
+        QTest::newRow("aux rows") << test::dump(
+                                         twoGoals(QJsonArray{e, QJsonObject{{"aux", rows({{1, 0, 0}})}}}))
+                                  << "segments[1].aux: must have 3 rows (one per link), has 1";
+        QTest::newRow("aux row size")
+            << test::dump(twoGoals(QJsonArray{QJsonObject{{"aux", rows({{1, 0, 0}, {0, 1, 0}, {0, 1}})}}, e}))
+            << "segments[0].aux[2]: must have 3 coefficients, has 2";
+        QTest::newRow("aux singular")
+            << test::dump(
+                   twoGoals(QJsonArray{e, QJsonObject{{"aux", rows({{1, 2, 3}, {2, 4, 6}, {0, 0, 1}})}}}))
+            << "segments[1].aux: the aux matrix is singular";
+        QTest::newRow("aux text")
+            << test::dump(twoGoals(QJsonArray{
+                   QJsonObject{
+                       {"aux", QJsonArray{QJsonArray{1, 0, 0}, QJsonArray{0, 1, 0}, QJsonArray{0, 0, "a"}}}},
+                   e}))
+            << "segments[0].aux[2][2]: must be a number";
+        QTest::newRow("repulsion count")
+            << test::dump(twoGoals(QJsonArray{QJsonObject{{"repulsion", QJsonArray{0.1}}}, e}))
+            << "segments[0].repulsion: must give one value per obstacle (2), has 1";
+        QTest::newRow("repulsion not a number")
+            << test::dump(twoGoals(QJsonArray{e, QJsonObject{{"repulsion", QJsonArray{0.1, "x"}}}}))
+            << "segments[1].repulsion[1]: must be a number";
+        QTest::newRow("points zero") << test::dump(twoGoals(QJsonArray{
+                                            e, QJsonObject{{"points_per_link", QJsonArray{1, 0, 1}}}}))
+                                     << "segments[1].points_per_link[1]: must be between 1 and 200";
+        QTest::newRow("points count")
+            << test::dump(twoGoals(QJsonArray{QJsonObject{{"points_per_link", QJsonArray{1, 1}}}, e}))
+            << "segments[0].points_per_link: must give one count per link (3)";
+    }
+    void version2_badInputs_nameTheField() {
+        QFETCH(QByteArray, json);
+        QFETCH(QString, message);
+        const auto r = io::parseScenario(json, "bad.json");
+        QVERIFY(!r.ok());
+        const QString err = QString::fromStdString(r.error);
+        QVERIFY2(err.startsWith("bad.json: " + message), qPrintable(err));
+    }
+
+    void validateScenario_checksSegmentSettings() {
+        Scenario s = test::builtin("crs-two-goals");
+        s.segments.resize(1);
+        auto e = validateScenario(s);
+        QVERIFY(e);
+        QCOMPARE(QString::fromStdString(e->text()),
+                 QString("segments: must have 2 entries (one per segment: via poses + 1), has 1"));
+        s.segments.resize(2);
+        QVERIFY(!validateScenario(s));
+        s.segments[1].repulsion = {0.1, std::nan("")};
+        e = validateScenario(s);
+        QVERIFY(e);
+        QCOMPARE(QString::fromStdString(e->text()), QString("segments[1].repulsion[1]: must be finite"));
+        s.segments[1].repulsion = {0.1};
+        QVERIFY(QString::fromStdString(validateScenario(s)->text()).startsWith("segments[1].repulsion: "));
+        s.segments[1].repulsion.clear();
+        s.segments[0].aux = Mat::Identity(3, 3);
+        (*s.segments[0].aux)(1, 1) = std::numeric_limits<double>::infinity();
+        QCOMPARE(QString::fromStdString(validateScenario(s)->text()),
+                 QString("segments[0].aux: coefficients must be finite"));
+        s.segments[0].aux = Mat::Identity(2, 2);
+        QVERIFY(QString::fromStdString(validateScenario(s)->text())
+                    .startsWith("segments[0].aux: must be 3 rows"));
+        s.segments[0].aux.reset();
+        s.segments[0].pointsPerLink = {2, 201, 2};
+        QVERIFY(QString::fromStdString(validateScenario(s)->text())
+                    .startsWith("segments[0].points_per_link[1]: "));
+        // A planner that meets a bad scenario says why instead of planning.
+        const PlanResult r = plan(s);
+        QCOMPARE(r.status, Status::InvalidInput);
+        QVERIFY(QString::fromStdString(r.reason).startsWith("segments[0].points_per_link[1]"));
+    }
+
+    void reconcileSegments_dropsWhatNoLongerFits() {
+        const auto load = io::loadScenario(QStringLiteral(HPPM_FIXTURES "/crs-two-goals-v2.json"));
+        QVERIFY2(load.ok(), load.error.c_str());
+        Scenario s = *load.scenario;
+        QVERIFY(!reconcileSegments(s));  // a consistent scenario is left alone
+        QVERIFY(io::identical(s, *load.scenario));
+        s.obstacles.pop_back();  // an editor deleted an obstacle: the per-segment P no longer fit
+        QVERIFY(validateStructure(s));
+        QVERIFY(reconcileSegments(s));
+        QVERIFY(!validateStructure(s));
+        QVERIFY(s.segments[0].aux && s.segments[0].repulsion.empty() &&
+                s.segments[1].pointsPerLink.size() == 3);
+        s.via.push_back(s.goal);  // a new via pose: the segments are different ones now
+        QVERIFY(reconcileSegments(s));
+        QVERIFY(s.segments.empty());
     }
 
     void unknownBuiltin_isAClearError() {

@@ -6,6 +6,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSaveFile>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -94,17 +95,94 @@ public:
     }
 };
 
+// v rows of v numbers (planner.aux, segments[k].aux).
+Mat parseAux(const QJsonValue& value, const std::string& path, qsizetype v) {
+    using R = Reader;
+    const QJsonArray rows = R::array(value, path);
+    if (rows.size() != v) {
+        R::fail(path, "must have " + std::to_string(v) + " rows (one per link), has " +
+                          std::to_string(rows.size()));
+    }
+    Mat A(v, v);
+    for (qsizetype i = 0; i < v; ++i) {
+        const Vec row = R::vector(rows[i], R::at(path, i), Limits::kMaxLinks);
+        if (row.size() != v) {
+            R::fail(R::at(path, i),
+                    "must have " + std::to_string(v) + " coefficients, has " + std::to_string(row.size()));
+        }
+        A.row(i) = row.transpose();
+    }
+    return A;
+}
+
+// An integer (the same count for every link) or one integer per link (planner.points_per_link, segments).
+std::vector<int> parsePoints(const QJsonValue& pv, const std::string& path, qsizetype v) {
+    using R = Reader;
+    std::vector<int> out;
+    if (pv.isArray()) {
+        const QJsonArray a = pv.toArray();
+        if (a.size() != v) R::fail(path, "must give one count per link (" + std::to_string(v) + ")");
+        for (qsizetype i = 0; i < a.size(); ++i)
+            out.push_back(R::integer(a[i], R::at(path, i), 1, Limits::kMaxPointsPerLink));
+    } else {
+        out.assign(static_cast<size_t>(v), R::integer(pv, path, 1, Limits::kMaxPointsPerLink));
+    }
+    return out;
+}
+
+// Version 2: one object per segment with optional aux, repulsion (one per obstacle) and points_per_link.
+std::vector<SegmentSettings> parseSegments(const QJsonValue& value, qsizetype v, size_t nvia, size_t nobs) {
+    using R = Reader;
+    const QJsonArray a = R::array(value, "segments");
+    const size_t nseg = nvia + 1;
+    if (static_cast<size_t>(a.size()) != nseg) {
+        R::fail("segments", "must have " + std::to_string(nseg) +
+                                " entries (one per segment: via poses + 1), has " + std::to_string(a.size()));
+    }
+    std::vector<SegmentSettings> out;
+    for (qsizetype k = 0; k < a.size(); ++k) {
+        const std::string p = R::at("segments", k);
+        const QJsonObject so = R::object(a[k], p);
+        R::onlyKeys(so, p, {"aux", "repulsion", "points_per_link"});
+        SegmentSettings g;
+        if (so.contains(QLatin1String("aux")))
+            g.aux = parseAux(so.value(QLatin1String("aux")), p + ".aux", v);
+        if (so.contains(QLatin1String("repulsion"))) {
+            const Vec r = R::vector(so.value(QLatin1String("repulsion")), p + ".repulsion",
+                                    static_cast<qsizetype>(Limits::kMaxObstacles));
+            if (static_cast<size_t>(r.size()) != nobs) {
+                R::fail(p + ".repulsion", "must give one value per obstacle (" + std::to_string(nobs) +
+                                              "), has " + std::to_string(r.size()));
+            }
+            g.repulsion.assign(r.data(), r.data() + r.size());
+        }
+        if (so.contains(QLatin1String("points_per_link"))) {
+            g.pointsPerLink =
+                parsePoints(so.value(QLatin1String("points_per_link")), p + ".points_per_link", v);
+        }
+        out.push_back(std::move(g));
+    }
+    // Entries that override nothing mean the same as no entries: keep one representation, so that
+    // toJson(parse(x)) is stable.
+    bool any = false;
+    for (const auto& g : out) any = any || !g.empty();
+    if (!any) out.clear();
+    return out;
+}
+
 Scenario parseObject(const QJsonObject& root) {
     using R = Reader;
-    R::onlyKeys(
-        root, "",
-        {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles", "planner"});
+    R::onlyKeys(root, "",
+                {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles",
+                 "planner", "segments"});
     if (R::string(R::required(root, "", "format"), "format") != "hppm-scenario") {
         R::fail("format", "must be \"hppm-scenario\"");
     }
     const int version = R::integer(R::required(root, "", "version"), "version", 0, 1000000);
-    if (version != 1)
-        R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1)");
+    if (version != 1 && version != 2)
+        R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1 and 2)");
+    if (version == 1 && root.contains(QLatin1String("segments")))
+        R::fail("segments", "per-segment settings need \"version\": 2");
 
     Scenario s;
     if (root.contains(QLatin1String("name"))) s.name = R::string(root.value(QLatin1String("name")), "name");
@@ -249,39 +327,11 @@ Scenario parseObject(const QJsonObject& root) {
         R::onlyKeys(po, "planner",
                     {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector",
                      "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
-        if (po.contains(QLatin1String("aux"))) {
-            const QJsonArray rows = R::array(po.value(QLatin1String("aux")), "planner.aux");
-            if (rows.size() != v) {
-                R::fail("planner.aux", "must have " + std::to_string(v) + " rows (one per link), has " +
-                                           std::to_string(rows.size()));
-            }
-            Mat A(v, v);
-            for (qsizetype i = 0; i < v; ++i) {
-                const Vec row = R::vector(rows[i], R::at("planner.aux", i), Limits::kMaxLinks);
-                if (row.size() != v) {
-                    R::fail(R::at("planner.aux", i), "must have " + std::to_string(v) +
-                                                         " coefficients, has " + std::to_string(row.size()));
-                }
-                A.row(i) = row.transpose();
-            }
-            pl.aux = A;
-        }
+        if (po.contains(QLatin1String("aux")))
+            pl.aux = parseAux(po.value(QLatin1String("aux")), "planner.aux", v);
         if (po.contains(QLatin1String("points_per_link"))) {
-            const QJsonValue pv = po.value(QLatin1String("points_per_link"));
-            if (pv.isArray()) {
-                const QJsonArray a = pv.toArray();
-                if (a.size() != v)
-                    R::fail("planner.points_per_link",
-                            "must give one count per link (" + std::to_string(v) + ")");
-                pl.pointsPerLink.clear();
-                for (qsizetype i = 0; i < a.size(); ++i) {
-                    pl.pointsPerLink.push_back(
-                        R::integer(a[i], R::at("planner.points_per_link", i), 1, Limits::kMaxPointsPerLink));
-                }
-            } else {
-                const int n = R::integer(pv, "planner.points_per_link", 1, Limits::kMaxPointsPerLink);
-                pl.pointsPerLink.assign(static_cast<size_t>(v), n);
-            }
+            pl.pointsPerLink =
+                parsePoints(po.value(QLatin1String("points_per_link")), "planner.points_per_link", v);
         }
         if (po.contains(QLatin1String("sphere_radius"))) {
             pl.sphereRadius = R::number(po.value(QLatin1String("sphere_radius")), "planner.sphere_radius");
@@ -319,6 +369,10 @@ Scenario parseObject(const QJsonObject& root) {
                 R::boolean(po.value(QLatin1String("first_crossing")), "planner.first_crossing");
         }
     }
+    if (root.contains(QLatin1String("segments"))) {
+        s.segments =
+            parseSegments(root.value(QLatin1String("segments")), v, s.via.size(), s.obstacles.size());
+    }
     return s;
 }
 
@@ -341,6 +395,19 @@ void vec(QByteArray& out, const Vec& v) {
     for (Eigen::Index i = 0; i < v.size(); ++i) {
         if (i) out.append(", ");
         num(out, v[i]);
+    }
+    out.append(']');
+}
+
+// Rows of an aux matrix, one per line after `indent`.
+void auxRows(QByteArray& out, const Mat& A, const char* indent) {
+    out.append('[');
+    for (Eigen::Index i = 0; i < A.rows(); ++i) {
+        if (i) {
+            out.append(',');
+            out.append(indent);
+        }
+        vec(out, A.row(i).transpose());
     }
     out.append(']');
 }
@@ -441,7 +508,10 @@ ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions) {
 
 QByteArray toJson(const Scenario& s) {
     QByteArray o;
-    o.append("{\n  \"format\": \"hppm-scenario\",\n  \"version\": 1,\n  \"name\": ");
+    // Version 1 unless some segment has its own settings, so that every v1 file round-trips byte for byte.
+    const bool v2 = s.hasSegmentSettings();
+    o.append(v2 ? "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 2,\n  \"name\": "
+                : "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 1,\n  \"name\": ");
     str(o, s.name);
     if (!s.description.empty()) {
         o.append(",\n  \"description\": ");
@@ -502,12 +572,9 @@ QByteArray toJson(const Scenario& s) {
     const auto& p = s.planner;
     o.append("  \"planner\": {\n");
     if (p.aux) {
-        o.append("    \"aux\": [");
-        for (Eigen::Index i = 0; i < p.aux->rows(); ++i) {
-            o.append(i ? ",\n            " : "");
-            vec(o, p.aux->row(i).transpose());
-        }
-        o.append("],\n");
+        o.append("    \"aux\": ");
+        auxRows(o, *p.aux, "\n            ");
+        o.append(",\n");
     }
     o.append("    \"points_per_link\": [");
     for (size_t i = 0; i < p.pointsPerLink.size(); ++i) {
@@ -530,7 +597,39 @@ QByteArray toJson(const Scenario& s) {
     o.append(p.stepGuard ? "true" : "false");
     o.append(",\n    \"first_crossing\": ");
     o.append(p.firstCrossing ? "true" : "false");
-    o.append("\n  }\n}\n");
+    o.append(v2 ? "\n  },\n" : "\n  }\n");
+    if (v2) {
+        o.append("  \"segments\": [");
+        for (size_t k = 0; k < s.segments.size(); ++k) {
+            const SegmentSettings& g = s.segments[k];
+            o.append(k ? ",\n    {" : "\n    {");
+            const char* sep = "";
+            if (g.aux) {
+                o.append("\"aux\": ");
+                auxRows(o, *g.aux, "\n             ");
+                sep = ",\n     ";
+            }
+            if (!g.repulsion.empty()) {
+                o.append(sep);
+                o.append("\"repulsion\": ");
+                vec(o,
+                    Eigen::Map<const Vec>(g.repulsion.data(), static_cast<Eigen::Index>(g.repulsion.size())));
+                sep = ",\n     ";
+            }
+            if (!g.pointsPerLink.empty()) {
+                o.append(sep);
+                o.append("\"points_per_link\": [");
+                for (size_t i = 0; i < g.pointsPerLink.size(); ++i) {
+                    if (i) o.append(", ");
+                    o.append(QByteArray::number(g.pointsPerLink[i]));
+                }
+                o.append("]");
+            }
+            o.append("}");
+        }
+        o.append("\n  ]\n");
+    }
+    o.append("}\n");
     return o;
 }
 
@@ -594,12 +693,23 @@ bool identical(const Scenario& a, const Scenario& b) {
         if (x.shape == Shape::Superellipse && (x.semiAxes != y.semiAxes || x.exponent != y.exponent))
             return false;
     }
-    const auto &p = a.planner, &q = b.planner;
-    if (p.aux.has_value() != q.aux.has_value()) return false;
-    if (p.aux && (p.aux->rows() != q.aux->rows() || p.aux->cols() != q.aux->cols() ||
-                  !(p.aux->array() == q.aux->array()).all())) {
-        return false;
+    auto sameAux = [](const std::optional<Mat>& x, const std::optional<Mat>& y) {
+        if (x.has_value() != y.has_value()) return false;
+        return !x || (x->rows() == y->rows() && x->cols() == y->cols() && (x->array() == y->array()).all());
+    };
+    // Per-segment settings: a missing entry means the same as an empty one.
+    const SegmentSettings none;
+    for (size_t k = 0; k < std::max(a.segments.size(), b.segments.size()); ++k) {
+        const SegmentSettings& x = k < a.segments.size() ? a.segments[k] : none;
+        const SegmentSettings& y = k < b.segments.size() ? b.segments[k] : none;
+        if (!sameAux(x.aux, y.aux) || x.pointsPerLink != y.pointsPerLink) return false;
+        if (x.repulsion.size() != y.repulsion.size() ||
+            !std::equal(x.repulsion.begin(), x.repulsion.end(), y.repulsion.begin())) {
+            return false;
+        }
     }
+    const auto &p = a.planner, &q = b.planner;
+    if (!sameAux(p.aux, q.aux)) return false;
     return p.pointsPerLink == q.pointsPerLink && p.sphereRadius == q.sphereRadius &&
            p.safetyMargin == q.safetyMargin && p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings &&
            p.corrector == q.corrector && p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&

@@ -1,5 +1,6 @@
 #pragma once
-// The hppm-scenario JSON format, version 1 (docs/scenario-format.md).
+// The hppm-scenario JSON format, versions 1 and 2 (docs/scenario-format.md). Files are written as
+// version 1 unless some segment has its own settings (Scenario::segments).
 
 #include <QByteArray>
 #include <QString>

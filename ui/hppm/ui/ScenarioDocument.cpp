@@ -71,7 +71,10 @@ QString ScenarioDocument::displayName() const {
     return tr("untitled");
 }
 
-bool ScenarioDocument::edit(const Scenario& after, const QString& text, int mergeKey) {
+bool ScenarioDocument::edit(const Scenario& edited, const QString& text, int mergeKey) {
+    Scenario after = edited;
+    reconcileSegments(
+        after);  // an added or removed obstacle, link or via pose invalidates per-segment values
     if (auto issue = validateStructure(after)) {
         m_lastError = QString::fromStdString(issue->text());
         return false;
