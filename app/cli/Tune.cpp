@@ -28,9 +28,9 @@ int cmdTune(const QStringList& args) {
                               QStringLiteral("30"));
     QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("random seed (default 1)"),
                             QStringLiteral("S"), QStringLiteral("1"));
-    QCommandLineOption scramble(
-        QStringLiteral("scramble"),
-        QStringLiteral("first forget the scenario's settings: all P = +0.01, default aux rows"));
+    QCommandLineOption scramble(QStringLiteral("scramble"),
+                                QStringLiteral("first forget the scenario's settings: all P = +0.01, default "
+                                               "aux rows, no per-segment settings"));
     QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("print every candidate tried"));
     p.addOptions({out, budget, seed, scramble, verbose});
     p.process(args);
@@ -47,6 +47,7 @@ int cmdTune(const QStringList& args) {
     if (p.isSet(scramble)) {
         for (auto& o : s.obstacles) o.repulsion = 0.01;
         s.planner.aux.reset();
+        s.segments.clear();  // per-segment settings too
     }
     tune::TuneOptions o;
     o.budgetSeconds = b;

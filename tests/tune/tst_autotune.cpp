@@ -14,6 +14,7 @@ Scenario scrambled(const char* name) {
     Scenario s = test::builtin(name);
     for (auto& o : s.obstacles) o.repulsion = 0.01;
     s.planner.aux.reset();
+    s.segments.clear();
     return s;
 }
 }  // namespace
@@ -102,6 +103,49 @@ private slots:
         const auto a = tune::autoTune(scrambled("case2"), o);
         QVERIFY2(a.ok, a.reason.c_str());
         QVERIFY(plan(a.scenario).ok());
+    }
+
+    void tunesViaScenarios_segmentBySegment_deterministically() {
+        // crs-two-goals from scrambled settings: each segment gets its own aux rows, P and points (format
+        // version 2), the joined plan verifies, and the tuned file round-trips and plans on its own.
+        const Scenario s = scrambled("crs-two-goals");
+        QVERIFY(!plan(s).ok());
+        tune::TuneOptions o;
+        o.seed = 1;
+        o.budgetSeconds = 600;  // deterministic per seed: the budget only guards against a hang
+        const auto a = tune::autoTune(s, o);
+        QVERIFY2(a.ok, a.reason.c_str());
+        QCOMPARE(a.scenario.segments.size(), size_t(2));
+        for (const auto& g : a.scenario.segments) {
+            QVERIFY(g.aux.has_value());
+            QCOMPARE(g.repulsion.size(), s.obstacles.size());
+            QCOMPARE(g.pointsPerLink.size(), size_t(s.dof()));
+        }
+        QVERIFY(a.plan.ok());
+        QCOMPARE(a.plan.segments.size(), size_t(2));
+        const auto back = io::parseScenario(io::toJson(a.scenario), "tuned");
+        QVERIFY2(back.ok(), back.error.c_str());
+        QVERIFY(io::identical(*back.scenario, a.scenario));
+        const PlanResult p = plan(*back.scenario);
+        QVERIFY2(p.ok(), p.reason.c_str());
+        const auto b = tune::autoTune(s, o);
+        QVERIFY(b.ok);
+        QVERIFY(io::identical(a.scenario, b.scenario));
+    }
+
+    void viaTuning_isCancellable_andNeverCrashesOnBadInput() {
+        int calls = 0;
+        tune::TuneOptions o;
+        o.budgetSeconds = 600;
+        Scenario s = scrambled("crs-two-goals");
+        const auto r = tune::autoTune(s, o, [&] { return ++calls > 20; });
+        QVERIFY(!r.ok);
+        QVERIFY2(QString::fromStdString(r.reason).contains("cancelled"), r.reason.c_str());
+        s.segments.resize(3);  // wrong count: a named failure, not a crash
+        const auto bad = tune::autoTune(s, o);
+        QVERIFY(!bad.ok);
+        QVERIFY2(QString::fromStdString(bad.reason).contains("segments: must have 2 entries"),
+                 bad.reason.c_str());
     }
 
     void isCancellable() {

@@ -224,8 +224,40 @@ std::vector<char> floodFill(const PlaneRaster& r) {
     return seen;
 }
 
-TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& stop,
-                    const TuneProgressFn& progress) {
+std::vector<int> cellPath(const PlaneRaster& r) {
+    if (r.startCell < 0 || r.goalCell < 0 || r.blocked[static_cast<size_t>(r.startCell)] ||
+        r.blocked[static_cast<size_t>(r.goalCell)]) {
+        return {};
+    }
+    std::vector<char> free(r.blocked.size());
+    for (size_t c = 0; c < free.size(); ++c) free[c] = !r.blocked[c];
+    // Distances to the goal; walking downhill from the start is a shortest path.
+    const std::vector<int> dist = bfs(r.ns, r.nl, {r.goalCell}, free);
+    if (dist[static_cast<size_t>(r.startCell)] < 0) return {};
+    std::vector<int> path{r.startCell};
+    int c = r.startCell;
+    while (c != r.goalCell) {
+        const int i = c % r.ns, k = c / r.ns;
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& d : nb) {
+            const int ii = i + d[0], kk = k + d[1];
+            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+            const int cc = kk * r.ns + ii;
+            if (dist[static_cast<size_t>(cc)] == dist[static_cast<size_t>(c)] - 1) {
+                c = cc;
+                break;
+            }
+        }
+        path.push_back(c);
+    }
+    return path;
+}
+
+namespace {
+
+// The search for one segment (start -> goal, no via poses): planes, aux rows, LP repulsion, point counts.
+TuneResult tuneSingle(const Scenario& input, const TuneOptions& o, const StopFn& stop,
+                      const TuneProgressFn& progress) {
     const auto t0 = Clock::now();
     TuneResult res;
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
@@ -237,10 +269,6 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
     };
     auto logLine = [&](const std::string& l) { res.log.push_back(l); };
 
-    if (input.via.size() > 0) {
-        res.reason = "scenarios with via poses are not tuned yet (one aux/P set must serve every segment)";
-        return res;
-    }
     if (auto issue = validateScenario(input)) {
         res.reason = "the scenario does not validate: " + issue->text();
         return res;
@@ -485,6 +513,119 @@ TuneResult autoTune(const Scenario& input, const TuneOptions& o, const StopFn& s
     res.reason = why.str();
     report("failed");
     return res;
+}
+
+}  // namespace
+
+TuneResult tuneSegments(const Scenario& input, const TuneOptions& o, const StopFn& stop,
+                        const TuneProgressFn& progress) {
+    const auto t0 = Clock::now();
+    TuneResult res;
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    auto expired = [&] { return (stop && stop()) || elapsed() > o.budgetSeconds; };
+    if (auto issue = validateScenario(input)) {
+        res.reason = "the scenario does not validate: " + issue->text();
+        return res;
+    }
+    const int nseg = input.segmentCount();
+    Scenario tuned = input;
+    tuned.segments.assign(static_cast<size_t>(nseg), SegmentSettings{});
+    int done = 0;  // segments with settings that plan
+    for (int k = 0; k < nseg; ++k) {
+        const std::string tag = "segment " + std::to_string(k + 1) + " of " + std::to_string(nseg);
+        const Scenario seg = segmentScenario(input, k);
+        SegmentSettings& out = tuned.segments[static_cast<size_t>(k)];
+        auto keep = [&](const Scenario& from) {
+            out.aux = from.planner.aux;
+            out.repulsion.clear();
+            for (const auto& ob : from.obstacles) out.repulsion.push_back(ob.repulsion);
+            out.pointsPerLink = from.planner.pointsPerLink;
+            tuned.planner.maxSteps = std::max(tuned.planner.maxSteps, from.planner.maxSteps);
+        };
+        // A segment that already plans to a verified path with its own settings keeps them (this also
+        // covers a zero-length segment, which the plane search cannot take).
+        {
+            Scenario probe = seg;
+            probe.planner.maxSteps = std::min(probe.planner.maxSteps, o.maxTrackSteps);
+            const PlanResult pr = plan(probe, {}, [&] { return expired(); });
+            if (pr.ok()) {
+                keep(seg);
+                ++done;
+                res.log.push_back(tag + ": plans with its current settings (" + pr.reason + ")");
+                continue;
+            }
+            res.log.push_back(tag + ": its current settings fail (" + std::string(statusName(pr.status)) +
+                              "); tuning it");
+        }
+        if (expired()) break;
+        // Each segment gets an equal share of what is left of the budget and its own seed, so that the
+        // first segment is searched exactly as a single-segment scenario would be.
+        TuneOptions so = o;
+        so.seed = o.seed + static_cast<std::uint64_t>(k);
+        so.budgetSeconds = std::max(0.0, (o.budgetSeconds - elapsed()) / (nseg - k));
+        const TuneProgress base = res.counts;
+        const TuneResult r = tuneSingle(
+            seg, so, [&] { return expired(); },
+            [&](const TuneProgress& p) {
+                res.counts.stage = tag + ": " + p.stage;
+                res.counts.planesTried = base.planesTried + p.planesTried;
+                res.counts.planesConnected = base.planesConnected + p.planesConnected;
+                res.counts.candidatesTracked = base.candidatesTracked + p.candidatesTracked;
+                res.counts.seconds = elapsed();
+                if (progress) progress(res.counts);
+            });
+        res.counts.planesTried = base.planesTried + r.counts.planesTried;
+        res.counts.planesConnected = base.planesConnected + r.counts.planesConnected;
+        res.counts.candidatesTracked = base.candidatesTracked + r.counts.candidatesTracked;
+        for (const auto& l : r.log) res.log.push_back(tag + ": " + l);
+        if (!r.ok) {
+            std::ostringstream why;
+            why << (stop && stop() ? "cancelled" : "no verified setting found") << " for " << tag << " after "
+                << elapsed() << " s: " << r.reason;
+            res.reason = why.str();
+            res.counts.stage = "failed";
+            res.counts.seconds = elapsed();
+            if (progress) progress(res.counts);
+            return res;
+        }
+        res.log.push_back(tag + ": " + r.reason);
+        keep(r.scenario);
+        ++done;
+    }
+    if (done < nseg || expired()) {
+        res.reason = std::string(stop && stop() ? "cancelled" : "the budget ran out") + " after " +
+                     std::to_string(elapsed()) + " s";
+        return res;
+    }
+    // The scenario-wide values become the first segment's, so that a view that shows only those (the
+    // property panel) shows values that are really used.
+    tuned.planner.aux = tuned.segments[0].aux;
+    tuned.planner.pointsPerLink = tuned.segments[0].pointsPerLink;
+    for (size_t j = 0; j < tuned.obstacles.size(); ++j)
+        tuned.obstacles[j].repulsion = tuned.segments[0].repulsion[j];
+    PlanResult pr = plan(tuned, {}, [&] { return expired(); });
+    if (!pr.ok()) {
+        res.reason = "every segment tuned, but the joined plan fails: " + pr.reason;
+        return res;
+    }
+    res.ok = true;
+    res.scenario = std::move(tuned);
+    res.plan = std::move(pr);
+    std::ostringstream why;
+    why << "tuned " << nseg << " segments in " << elapsed() << " s: " << res.counts.planesTried
+        << " planes screened (" << res.counts.planesConnected << " connected), " << res.plan.totals.steps
+        << " spheres, min clearance " << res.plan.verify.minClearance.clearance;
+    res.reason = why.str();
+    res.counts.stage = "done";
+    res.counts.seconds = elapsed();
+    if (progress) progress(res.counts);
+    return res;
+}
+
+TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
+                    const TuneProgressFn& progress) {
+    if (s.via.empty() && s.segments.empty()) return tuneSingle(s, o, stop, progress);
+    return tuneSegments(s, o, stop, progress);
 }
 
 }  // namespace hppm::tune

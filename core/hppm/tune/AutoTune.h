@@ -63,7 +63,18 @@ PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal,
 /// Free cells connected to the start cell (4-neighbour flood fill); empty when the start cell is blocked.
 std::vector<char> floodFill(const PlaneRaster& r);
 
-/// Searches planes, aux rows, repulsion values and point counts; see docs/autotune.md.
+/// A shortest 4-neighbour path of free cells from the start cell to the goal cell (cell indices, start
+/// first); empty when the flood fill does not connect them.
+std::vector<int> cellPath(const PlaneRaster& r);
+
+/// Tunes a scenario with via poses segment by segment: each segment is searched on its own (as a scenario
+/// start = waypoint k, goal = waypoint k + 1) and gets its own aux rows, repulsion values and points per link
+/// in Scenario::segments (format version 2). A segment whose current settings already plan is kept.
+TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
+                        const TuneProgressFn& progress = {});
+
+/// Searches planes, aux rows, repulsion values and point counts; see docs/autotune.md. Scenarios with via
+/// poses (or per-segment settings) go to tuneSegments.
 TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
                     const TuneProgressFn& progress = {});
 
