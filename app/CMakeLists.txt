@@ -9,6 +9,7 @@ add_executable(hppm
   cli/BenchExec.cpp
   cli/Tune.cpp
   cli/Soak.cpp
+  cli/TuneSuite.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_warnings)
@@ -48,6 +49,7 @@ endif()
 target_include_directories(hppm_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 target_link_libraries(hppm_baselines PUBLIC hppm::core PRIVATE hppm_warnings)
 set_target_properties(hppm_baselines PROPERTIES AUTOMOC OFF)
+target_link_libraries(hppm PRIVATE hppm_baselines)  # hppm tune-suite compares with OMPL RRTConnect
 
 # hppm-bench: the benchmark (hppm bench execs it). Carries the allocation hook; --plot uses QCustomPlot.
 add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchScenarios.cpp cli/BenchScenarios.h)

@@ -39,6 +39,7 @@ find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 add_library(hppm_tune STATIC
   hppm/tune/AutoTune.cpp hppm/tune/AutoTune.h
+  hppm/tune/Suite.cpp hppm/tune/Suite.h
   hppm/tune/LinearProgram.h hppm/tune/GlpkSolver.cpp
 )
 add_library(hppm::tune ALIAS hppm_tune)

@@ -43,5 +43,6 @@ int cmdBenchExec(const QStringList& args);  // hppm bench: execs hppm-bench
 int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-bench only)
 int cmdTune(const QStringList& args);
 int cmdSoak(const QStringList& args);
+int cmdTuneSuite(const QStringList& args);  // needs hppm_baselines (OMPL or the stub)
 
 }  // namespace hppm::cli

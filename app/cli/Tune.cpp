@@ -32,7 +32,14 @@ int cmdTune(const QStringList& args) {
                                 QStringLiteral("first forget the scenario's settings: all P = +0.01, default "
                                                "aux rows, no per-segment settings"));
     QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("print every candidate tried"));
-    p.addOptions({out, budget, seed, scramble, verbose});
+    QCommandLineOption keep(
+        QStringLiteral("keep"),
+        QStringLiteral("first plan with the scenario's own settings; keep them if they verify"));
+    QCommandLineOption lpRows(
+        QStringLiteral("lp-rows"),
+        QStringLiteral("cap on the LP's sign rows (default 0 = none; hppm tune-suite uses 3000)"),
+        QStringLiteral("N"), QStringLiteral("0"));
+    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     bool ok1 = false, ok2 = false;
@@ -41,6 +48,9 @@ int cmdTune(const QStringList& args) {
     if (!ok1 || !(b > 0) || b > 86400)
         return usageError(p, QStringLiteral("--budget-s: must be a number in (0, 86400]"));
     if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
+    bool ok3 = false;
+    const int rowCap = p.value(lpRows).toInt(&ok3);
+    if (!ok3 || rowCap < 0) return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;
@@ -52,6 +62,8 @@ int cmdTune(const QStringList& args) {
     tune::TuneOptions o;
     o.budgetSeconds = b;
     o.seed = sd;
+    o.keepWorkingSettings = p.isSet(keep);
+    o.lpMaxRows = rowCap;
     const bool tty = isatty(fileno(stderr));
     const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
         std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s", tty ? "\r\033[K" : "",

@@ -31,6 +31,9 @@ const std::array kCommands{
             hppm::cli::cmdBenchExec},
     Command{"tune", "tune SCENARIO --out F    find aux rows and repulsion values that reach the goal",
             hppm::cli::cmdTune},
+    Command{"tune-suite",
+            "tune-suite --count N --seed S  plain planning vs hppm tune vs OMPL on a random suite",
+            hppm::cli::cmdTuneSuite},
     Command{"soak", "soak --count N --seed S   plan generated scenarios, check every run ends cleanly",
             hppm::cli::cmdSoak},
 };

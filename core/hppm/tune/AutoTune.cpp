@@ -396,9 +396,12 @@ TuneResult tuneSingle(const Scenario& input, const TuneOptions& o, const StopFn&
                 pm[static_cast<size_t>(j)] = lp.addColumn(mu, 0.0, sv > 0 ? 0.0 : kInf);
             }
             int samples = 0;
-            const int stride =
-                std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.ns) * (r.nl - kStart) /
-                                                       std::max(o.lpSamples, 100))));
+            int stride = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.ns) * (r.nl - kStart) /
+                                                                std::max(o.lpSamples, 100))));
+            while (o.lpMaxRows > 0 &&
+                   ((r.ns + stride - 1) / stride) * ((r.nl - kStart + stride - 1) / stride) > o.lpMaxRows) {
+                ++stride;
+            }
             for (int k = kStart; k < r.nl; k += stride) {
                 for (int i = 0; i < r.ns; i += stride) {
                     const size_t c = static_cast<size_t>(k * r.ns + i);
@@ -436,6 +439,7 @@ TuneResult tuneSingle(const Scenario& input, const TuneOptions& o, const StopFn&
                     ++samples;
                 }
             }
+            lp.timeLimitSeconds = std::max(0.01, o.budgetSeconds - elapsed());
             const LpSolution sol = solver->solve(lp);
             if (!sol.optimal) {
                 logLine("  n = " + std::to_string(n) + ": LP failed (" + sol.message + ")");
@@ -624,7 +628,31 @@ TuneResult tuneSegments(const Scenario& input, const TuneOptions& o, const StopF
 
 TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
                     const TuneProgressFn& progress) {
-    if (s.via.empty() && s.segments.empty()) return tuneSingle(s, o, stop, progress);
+    if (s.via.empty() && s.segments.empty()) {
+        if (o.keepWorkingSettings && !validateScenario(s)) {
+            const auto t0 = Clock::now();
+            Scenario probe = s;
+            probe.planner.maxSteps = std::min(probe.planner.maxSteps, o.maxTrackSteps);
+            PlanResult pr = plan(probe, {}, [&] {
+                return (stop && stop()) ||
+                       std::chrono::duration<double>(Clock::now() - t0).count() > o.budgetSeconds;
+            });
+            if (pr.ok()) {
+                TuneResult res;
+                res.ok = true;
+                res.scenario = s;
+                res.plan = std::move(pr);
+                res.reason = "the scenario's own settings already plan to a verified path: kept (" +
+                             res.plan.reason + ")";
+                res.log.push_back(res.reason);
+                res.counts.stage = "done";
+                res.counts.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+                if (progress) progress(res.counts);
+                return res;
+            }
+        }
+        return tuneSingle(s, o, stop, progress);
+    }
     return tuneSegments(s, o, stop, progress);
 }
 

@@ -23,6 +23,12 @@ struct TuneOptions {
     std::vector<int> pointCandidates{2, 3, 4, 5};  // singular points per link, smallest first
     std::vector<bool> lockRepulsion;  // per obstacle: keep the scenario's P (empty = none locked)
     int maxTrackSteps = 8000;         // per candidate plan
+    /// Cap on the LP's sign rows (0 = none). Without it a small raster (few links) gives every free cell a
+    /// row, about 12000 for case 1, and the simplex then takes seconds per candidate.
+    int lpMaxRows = 0;
+    /// First plan with the scenario's own settings and return them when they already verify (scenarios
+    /// with via poses always do this per segment). Off: the search runs regardless.
+    bool keepWorkingSettings = false;
 };
 
 struct TuneProgress {

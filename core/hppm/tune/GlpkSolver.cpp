@@ -1,5 +1,6 @@
 #include <glpk.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hppm/tune/LinearProgram.h"
@@ -51,6 +52,9 @@ public:
         glp_init_smcp(&parm);
         parm.msg_lev = GLP_MSG_OFF;
         parm.presolve = GLP_ON;
+        if (lp.timeLimitSeconds > 0) {  // a large LP must not outlive the tuner's budget
+            parm.tm_lim = static_cast<int>(std::clamp(lp.timeLimitSeconds * 1000.0, 1.0, 2.0e9));
+        }
         glp_scale_prob(p, GLP_SF_AUTO);
         const int rc = glp_simplex(p, &parm);
         const int status = glp_get_status(p);

@@ -18,6 +18,7 @@ struct LinearProgram {
         double lo, hi;
     };
     std::vector<Row> rows;
+    double timeLimitSeconds = 0;  // the solver gives up (optimal = false) after this long; 0 = no limit
 
     int addColumn(double c, double lo, double hi) {
         cost.push_back(c);

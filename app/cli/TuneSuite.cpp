@@ -1,0 +1,318 @@
+// hppm tune-suite: the auto-tuner on a generated suite of connected random scenarios. Reports how often
+// plain planning (default aux rows, the generator's P) reaches a verified path, how often `hppm tune` does
+// within its budget, the tuning time distribution, and OMPL RRTConnect on the same scenarios when built in.
+
+#include <unistd.h>
+
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "Baseline.h"
+#include "Cli.h"
+#include "hppm/io/ScenarioJson.h"
+#include "hppm/tune/AutoTune.h"
+#include "hppm/tune/Suite.h"
+
+namespace hppm::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Nearest-rank percentile of a non-empty list, q in [0, 1].
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const auto n = static_cast<double>(v.size());
+    const auto k = static_cast<size_t>(std::clamp(std::ceil(q * n) - 1.0, 0.0, n - 1.0));
+    return v[k];
+}
+
+struct Entry {
+    int index = 0;
+    std::string name;
+    int links = 0, obstacles = 0;
+    bool straightLineFree = false;
+    int attempts = 0;
+    double generateSeconds = 0;
+    bool plainOk = false;
+    std::string plainStatus;
+    double plainSeconds = 0;
+    bool tuneOk = false;
+    double tuneSeconds = 0;
+    int planesTried = 0, planesConnected = 0, candidates = 0;
+    std::string tuneReason;
+    bool omplRun = false, omplOk = false;
+    double omplSeconds = 0;
+    std::string omplStatus;
+};
+
+QJsonObject timeStats(const std::vector<double>& t) {
+    QJsonObject o;
+    o["n"] = static_cast<int>(t.size());
+    if (t.empty()) return o;
+    o["median_s"] = percentile(t, 0.5);
+    o["p90_s"] = percentile(t, 0.9);
+    o["max_s"] = *std::max_element(t.begin(), t.end());
+    return o;
+}
+
+std::string timeText(const std::vector<double>& t) {
+    if (t.empty()) return "n = 0";
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "n = %zu, median %.2f s, p90 %.2f s, max %.2f s", t.size(),
+                  percentile(t, 0.5), percentile(t, 0.9), *std::max_element(t.begin(), t.end()));
+    return buf;
+}
+
+}  // namespace
+
+int cmdTuneSuite(const QStringList& args) {
+    QCommandLineParser p;
+    addHelp(
+        p, QStringLiteral(
+               "hppm tune-suite --count N --seed S: generate N random scenarios (3-12 links, 1-6 obstacles,\n"
+               "start and goal connected by an exactly verified path), then plan each with plain settings\n"
+               "(default aux rows, the generator's P), tune it with `hppm tune` within --budget-s, and run\n"
+               "OMPL RRTConnect when built in. Prints the success rates and the tuning time distribution.\n"
+               "Exit 0 = the suite ran (whatever the rates), 2 = bad input."));
+    QCommandLineOption count(QStringLiteral("count"), QStringLiteral("scenarios (default 50)"),
+                             QStringLiteral("N"), QStringLiteral("50"));
+    QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("suite seed (default 1)"),
+                            QStringLiteral("S"), QStringLiteral("1"));
+    QCommandLineOption budget(QStringLiteral("budget-s"),
+                              QStringLiteral("tuning budget per scenario in seconds (default 10)"),
+                              QStringLiteral("B"), QStringLiteral("10"));
+    QCommandLineOption planLimit(QStringLiteral("plan-s"),
+                                 QStringLiteral("time limit of a plain plan in seconds (default 10)"),
+                                 QStringLiteral("T"), QStringLiteral("10"));
+    QCommandLineOption omplLimit(
+        QStringLiteral("ompl-s"),
+        QStringLiteral("OMPL RRTConnect time limit per scenario in seconds (default 5)"), QStringLiteral("T"),
+        QStringLiteral("5"));
+    QCommandLineOption lpRows(
+        QStringLiteral("lp-rows"),
+        QStringLiteral("cap on the tuner's LP rows (default 3000; see hppm tune --lp-rows)"),
+        QStringLiteral("N"), QStringLiteral("3000"));
+    QCommandLineOption json(QStringLiteral("json"),
+                            QStringLiteral("write every result and the summary to FILE"),
+                            QStringLiteral("FILE"));
+    QCommandLineOption save(QStringLiteral("save"), QStringLiteral("write each generated scenario to DIR"),
+                            QStringLiteral("DIR"));
+    p.addOptions({count, seed, budget, planLimit, omplLimit, lpRows, json, save});
+    p.process(args);
+    if (!p.positionalArguments().isEmpty())
+        return usageError(p, QStringLiteral("tune-suite takes no arguments"));
+    bool ok[5] = {};
+    const int n = p.value(count).toInt(&ok[0]);
+    const qulonglong sd = p.value(seed).toULongLong(&ok[1]);
+    const double b = p.value(budget).toDouble(&ok[2]);
+    const double pl = p.value(planLimit).toDouble(&ok[3]);
+    const double ol = p.value(omplLimit).toDouble(&ok[4]);
+    if (!ok[0] || n < 1 || n > 10000)
+        return usageError(p, QStringLiteral("--count: must be an integer in 1..10000"));
+    if (!ok[1]) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
+    if (!ok[2] || !(b > 0) || b > 86400)
+        return usageError(p, QStringLiteral("--budget-s: must be in (0, 86400]"));
+    if (!ok[3] || !(pl > 0) || pl > 86400)
+        return usageError(p, QStringLiteral("--plan-s: must be in (0, 86400]"));
+    if (!ok[4] || !(ol > 0) || ol > 86400)
+        return usageError(p, QStringLiteral("--ompl-s: must be in (0, 86400]"));
+    bool okRows = false;
+    const int rowCap = p.value(lpRows).toInt(&okRows);
+    if (!okRows || rowCap < 0)
+        return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
+    if (p.isSet(save) && !QDir().mkpath(p.value(save)))
+        return inputError("--save: cannot create " + p.value(save).toStdString());
+
+    const bool ompl = bench::baselinesAvailable();
+    if (ompl) bench::seedBaselines(static_cast<unsigned long>(sd) + 1);
+    const bool tty = isatty(fileno(stderr));
+    std::vector<Entry> entries;
+    int missing = 0;
+    const auto tAll = Clock::now();
+    char omplText[64] = "not built in";
+    if (ompl) std::snprintf(omplText, sizeof omplText, "RRTConnect %g s", ol);
+    std::printf(
+        "suite seed %llu, %d scenarios, tuning budget %g s, plain plan limit %g s, LP rows <= %d, OMPL %s\n",
+        sd, n, b, pl, rowCap, omplText);
+    std::printf("%-18s %5s %4s %5s  %-22s %-26s %s\n", "scenario", "links", "obst", "line", "plain", "tuned",
+                "ompl");
+    // Entries whose generator found no connected scene within its caps are skipped and replaced by the next
+    // index, so that the suite has `count` scenarios (up to 2 * count indices are tried).
+    for (int i = 0; static_cast<int>(entries.size()) < n && i < 2 * n; ++i) {
+        Entry e;
+        e.index = i;
+        const auto tg = Clock::now();
+        const auto gen = tune::suiteScenario(sd, i);
+        e.generateSeconds = since(tg);
+        if (!gen) {
+            ++missing;
+            std::printf("suite-%llu-%d: no connected scenario found\n", sd, i);
+            continue;
+        }
+        const Scenario& s = gen->scenario;
+        e.name = s.name;
+        e.links = s.dof();
+        e.obstacles = static_cast<int>(s.obstacles.size());
+        e.straightLineFree = gen->straightLineFree;
+        e.attempts = gen->attempts;
+        if (p.isSet(save)) {
+            const std::string err = io::saveScenario(
+                s, QDir(p.value(save)).filePath(QString::fromStdString(s.name) + QStringLiteral(".json")));
+            if (!err.empty()) return inputError(err);
+        }
+        auto progressLine = [&](const char* what) {
+            if (tty) std::fprintf(stderr, "\r\033[K%d/%d %s: %s", i + 1, n, e.name.c_str(), what);
+        };
+        // Plain planning with the scenario's own (untuned) settings.
+        progressLine("plain plan");
+        const auto tp = Clock::now();
+        const PlanResult pr = plan(s, {}, [&] { return since(tp) > pl; });
+        e.plainSeconds = since(tp);
+        e.plainOk = pr.ok();
+        e.plainStatus = since(tp) > pl && !pr.ok() ? "time_limit" : statusName(pr.status);
+        // Tuning within the budget.
+        progressLine("tuning");
+        tune::TuneOptions to;
+        to.seed = sd;
+        to.budgetSeconds = b;
+        to.lpMaxRows = rowCap;
+        const auto tt = Clock::now();
+        const tune::TuneResult tr = tune::autoTune(s, to);
+        e.tuneSeconds = since(tt);
+        e.tuneOk = tr.ok;
+        e.planesTried = tr.counts.planesTried;
+        e.planesConnected = tr.counts.planesConnected;
+        e.candidates = tr.counts.candidatesTracked;
+        e.tuneReason = tr.reason;
+        // OMPL RRTConnect, its path checked by the same exact verifier.
+        if (ompl) {
+            progressLine("OMPL");
+            bench::BaselineOptions bo;
+            bo.timeLimit = ol;
+            bo.maxJointStep = s.planner.sphereRadius;
+            const auto to0 = Clock::now();
+            const bench::BaselineResult br = bench::planBaseline(s, "RRTConnect", bo);
+            bool verified = false;
+            if (br.solved) {
+                VerifyOptions vo;
+                vo.margin = s.planner.safetyMargin;
+                vo.maxJointStep = bo.maxJointStep * (1 + 1e-9);
+                verified = verifyPath(s.arm, s.obstacles, br.path, &s.start, &s.goal, vo).ok;
+            }
+            e.omplRun = true;
+            e.omplSeconds = since(to0);
+            e.omplOk = verified;
+            e.omplStatus = verified ? "verified" : (br.solved ? "unsafe" : "not_solved");
+        }
+        if (tty) std::fprintf(stderr, "\r\033[K");
+        char plain[64], tuned[64], om[64];
+        std::snprintf(plain, sizeof plain, "%s %.2fs", e.plainOk ? "verified" : e.plainStatus.c_str(),
+                      e.plainSeconds);
+        std::snprintf(tuned, sizeof tuned, "%s %.2fs (%d planes)", e.tuneOk ? "tuned" : "not tuned",
+                      e.tuneSeconds, e.planesTried);
+        std::snprintf(om, sizeof om, "%s %.2fs", e.omplRun ? e.omplStatus.c_str() : "-", e.omplSeconds);
+        std::printf("%-18s %5d %4d %5s  %-22s %-26s %s\n", e.name.c_str(), e.links, e.obstacles,
+                    e.straightLineFree ? "free" : "hit", plain, tuned, om);
+        std::fflush(stdout);
+        entries.push_back(e);
+    }
+
+    const int m = static_cast<int>(entries.size());
+    int plainOk = 0, tuneOk = 0, omplOk = 0, lineFree = 0, rescued = 0, either = 0;
+    std::vector<double> tuneAll, tuneOkTimes;
+    for (const auto& e : entries) {
+        plainOk += e.plainOk;
+        tuneOk += e.tuneOk;
+        omplOk += e.omplOk;
+        lineFree += e.straightLineFree;
+        rescued += e.tuneOk && !e.plainOk;
+        either += e.tuneOk || e.plainOk;
+        tuneAll.push_back(e.tuneSeconds);
+        if (e.tuneOk) tuneOkTimes.push_back(e.tuneSeconds);
+    }
+    auto pct = [&](int k) { return m ? 100.0 * k / m : 0.0; };
+    std::printf(
+        "\nsuite: %d scenarios (%d indices skipped: no connected scene found), %d with a free straight "
+        "line\n",
+        m, missing, lineFree);
+    std::printf("plain planning (default aux, generator's P): %d / %d verified (%.0f %%)\n", plainOk, m,
+                pct(plainOk));
+    std::printf("hppm tune (budget %g s): %d / %d verified (%.0f %%), %d that plain planning missed\n", b,
+                tuneOk, m, pct(tuneOk), rescued);
+    std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", either, m, pct(either));
+    std::printf("tuning time, tuned ones: %s\n", timeText(tuneOkTimes).c_str());
+    std::printf("tuning time, all runs:   %s\n", timeText(tuneAll).c_str());
+    if (ompl) {
+        std::printf("OMPL RRTConnect (%g s): %d / %d verified (%.0f %%)\n", ol, omplOk, m, pct(omplOk));
+    } else {
+        std::printf("OMPL: not built in\n");
+    }
+    std::printf("total %.1f s\n", since(tAll));
+
+    if (p.isSet(json)) {
+        QJsonArray rows;
+        for (const auto& e : entries) {
+            QJsonObject r;
+            r["name"] = QString::fromStdString(e.name);
+            r["links"] = e.links;
+            r["obstacles"] = e.obstacles;
+            r["straight_line_free"] = e.straightLineFree;
+            r["generator_attempts"] = e.attempts;
+            r["generate_s"] = e.generateSeconds;
+            r["plain_ok"] = e.plainOk;
+            r["plain_status"] = QString::fromStdString(e.plainStatus);
+            r["plain_s"] = e.plainSeconds;
+            r["tune_ok"] = e.tuneOk;
+            r["tune_s"] = e.tuneSeconds;
+            r["planes_tried"] = e.planesTried;
+            r["planes_connected"] = e.planesConnected;
+            r["candidates_tracked"] = e.candidates;
+            r["tune_reason"] = QString::fromStdString(e.tuneReason);
+            if (e.omplRun) {
+                r["ompl_ok"] = e.omplOk;
+                r["ompl_status"] = QString::fromStdString(e.omplStatus);
+                r["ompl_s"] = e.omplSeconds;
+            }
+            rows.append(r);
+        }
+        QJsonObject sum;
+        sum["scenarios"] = m;
+        sum["missing"] = missing;
+        sum["straight_line_free"] = lineFree;
+        sum["plain_ok"] = plainOk;
+        sum["tune_ok"] = tuneOk;
+        sum["tune_rescued"] = rescued;
+        sum["plain_or_tune_ok"] = either;
+        sum["tune_time_tuned"] = timeStats(tuneOkTimes);
+        sum["tune_time_all"] = timeStats(tuneAll);
+        if (ompl) sum["ompl_ok"] = omplOk;
+        sum["total_s"] = since(tAll);
+        QJsonObject root;
+        root["seed"] = QString::number(sd);
+        root["count"] = n;
+        root["budget_s"] = b;
+        root["plan_s"] = pl;
+        root["ompl"] = ompl ? QStringLiteral("RRTConnect") : QString();
+        root["ompl_s"] = ol;
+        root["summary"] = sum;
+        root["scenarios"] = rows;
+        QFile f(p.value(json));
+        const QByteArray data = QJsonDocument(root).toJson();
+        if (!f.open(QIODevice::WriteOnly) || f.write(data) != data.size())
+            return inputError(p.value(json).toStdString() + ": cannot write");
+    }
+    return kOk;
+}
+
+}  // namespace hppm::cli

@@ -1,0 +1,43 @@
+#pragma once
+// A benchmark suite of random planning problems whose start and goal are known to be connected: arms of
+// 3-12 links, 1-6 obstacles, plain settings (default aux rows, the generator's repulsion values), each with
+// an exactly verified collision-free path from start to goal as the certificate (docs/autotune.md).
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "hppm/ScenarioGen.h"
+#include "hppm/Tracker.h"
+
+namespace hppm::tune {
+
+struct SuiteOptions {
+    int minLinks = 3, maxLinks = 12;
+    int minObstacles = 1, maxObstacles = 6;
+    int certificatePlanes = 24;      // random planes tried per candidate to find a connecting path
+    int maxAttempts = 400;           // generated candidates per suite entry before giving up
+    double certificateSeconds = 60;  // wall-time cap of the search for one entry
+    /// Reject scenes whose straight joint-space line is already free: every method solves those, so they
+    /// say nothing about tuning. The certificate is then always a detour in some plane.
+    bool requireDetour = true;
+};
+
+struct SuiteScenario {
+    Scenario scenario;                // name "suite-<seed>-<index>", no via poses, default aux rows
+    std::uint64_t generatorSeed = 0;  // the generateScenario seed the scene came from
+    int attempts = 0;                 // candidates generated for this entry (rejected ones included)
+    bool straightLineFree = false;    // the straight joint-space line is itself collision-free
+    int certificatePlane = -1;        // which random plane gave the certificate (-1: the straight line)
+    std::vector<Vec> certificate;     // joint rows start .. goal that the exact verifier accepts
+};
+
+/// Entry `index` of the suite of `seed`: deterministic. Candidates from generateScenario (no nasty
+/// variants, via poses dropped, planner settings reset to the defaults except the safety margin, points per
+/// link by the paper's rule) are kept only when a plane flood fill yields a path that verifyPath accepts
+/// (collision-free swept motion, exact geometry). Empty when none was found within the attempts or the stop.
+std::optional<SuiteScenario> suiteScenario(std::uint64_t seed, int index, const SuiteOptions& o = {},
+                                           const StopFn& stop = {});
+
+}  // namespace hppm::tune
