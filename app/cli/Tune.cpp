@@ -39,7 +39,10 @@ int cmdTune(const QStringList& args) {
         QStringLiteral("lp-rows"),
         QStringLiteral("cap on the LP's sign rows (default 0 = none; hppm tune-suite uses 3000)"),
         QStringLiteral("N"), QStringLiteral("0"));
-    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows});
+    QCommandLineOption split(
+        QStringLiteral("split"),
+        QStringLiteral("if half the budget finds nothing, insert a via pose and tune two segments"));
+    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows, split});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     bool ok1 = false, ok2 = false;
@@ -65,11 +68,12 @@ int cmdTune(const QStringList& args) {
     o.keepWorkingSettings = p.isSet(keep);
     o.lpMaxRows = rowCap;
     const bool tty = isatty(fileno(stderr));
-    const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
-        std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s", tty ? "\r\033[K" : "",
-                     pr.seconds, pr.planesTried, pr.planesConnected, pr.candidatesTracked, pr.stage.c_str(),
-                     tty ? "" : "\n");
-    });
+    const auto res =
+        (p.isSet(split) ? tune::autoTuneSplit : tune::autoTune)(s, o, {}, [&](const tune::TuneProgress& pr) {
+            std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s",
+                         tty ? "\r\033[K" : "", pr.seconds, pr.planesTried, pr.planesConnected,
+                         pr.candidatesTracked, pr.stage.c_str(), tty ? "" : "\n");
+        });
     if (tty) std::fprintf(stderr, "\n");
     if (p.isSet(verbose)) {
         for (const auto& l : res.log) std::printf("  %s\n", l.c_str());

@@ -103,12 +103,14 @@ int cmdTuneSuite(const QStringList& args) {
         QStringLiteral("lp-rows"),
         QStringLiteral("cap on the tuner's LP rows (default 3000; see hppm tune --lp-rows)"),
         QStringLiteral("N"), QStringLiteral("3000"));
+    QCommandLineOption split(QStringLiteral("split"),
+                             QStringLiteral("tune with hppm tune --split (insert a via pose when stuck)"));
     QCommandLineOption json(QStringLiteral("json"),
                             QStringLiteral("write every result and the summary to FILE"),
                             QStringLiteral("FILE"));
     QCommandLineOption save(QStringLiteral("save"), QStringLiteral("write each generated scenario to DIR"),
                             QStringLiteral("DIR"));
-    p.addOptions({count, seed, budget, planLimit, omplLimit, lpRows, json, save});
+    p.addOptions({count, seed, budget, planLimit, omplLimit, lpRows, split, json, save});
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("tune-suite takes no arguments"));
@@ -188,7 +190,7 @@ int cmdTuneSuite(const QStringList& args) {
         to.budgetSeconds = b;
         to.lpMaxRows = rowCap;
         const auto tt = Clock::now();
-        const tune::TuneResult tr = tune::autoTune(s, to);
+        const tune::TuneResult tr = p.isSet(split) ? tune::autoTuneSplit(s, to) : tune::autoTune(s, to);
         e.tuneSeconds = since(tt);
         e.tuneOk = tr.ok;
         e.planesTried = tr.counts.planesTried;
@@ -248,8 +250,8 @@ int cmdTuneSuite(const QStringList& args) {
         m, missing, lineFree);
     std::printf("plain planning (default aux, generator's P): %d / %d verified (%.0f %%)\n", plainOk, m,
                 pct(plainOk));
-    std::printf("hppm tune (budget %g s): %d / %d verified (%.0f %%), %d that plain planning missed\n", b,
-                tuneOk, m, pct(tuneOk), rescued);
+    std::printf("hppm tune%s (budget %g s): %d / %d verified (%.0f %%), %d that plain planning missed\n",
+                p.isSet(split) ? " --split" : "", b, tuneOk, m, pct(tuneOk), rescued);
     std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", either, m, pct(either));
     std::printf("tuning time, tuned ones: %s\n", timeText(tuneOkTimes).c_str());
     std::printf("tuning time, all runs:   %s\n", timeText(tuneAll).c_str());
@@ -302,6 +304,7 @@ int cmdTuneSuite(const QStringList& args) {
         root["seed"] = QString::number(sd);
         root["count"] = n;
         root["budget_s"] = b;
+        root["split"] = p.isSet(split);
         root["plan_s"] = pl;
         root["ompl"] = ompl ? QStringLiteral("RRTConnect") : QString();
         root["ompl_s"] = ol;

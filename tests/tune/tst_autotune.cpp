@@ -148,6 +148,27 @@ private slots:
                  bad.reason.c_str());
     }
 
+    void splitPose_isFreeAndSplitTuningStaysCancellable() {
+        // case 3 has no free straight line; a pose half way along some plane's free channel is collision-free
+        // by the exact check, deterministic, and a valid via pose.
+        const Scenario s = test::builtin("case3");
+        tune::TuneOptions o;
+        o.seed = 4;
+        const auto w = tune::splitPose(s, s.start, s.goal, o);
+        QVERIFY(w.has_value());
+        QVERIFY(configurationClearance(s.arm, s.obstacles, *w, s.planner.safetyMargin).clearance > 0);
+        Scenario two = s;
+        two.via = {*w};
+        QVERIFY(!validateScenario(two));
+        const auto again = tune::splitPose(s, s.start, s.goal, o);
+        QVERIFY(again && (*again - *w).norm() == 0);
+        int calls = 0;
+        o.budgetSeconds = 600;
+        const auto r = tune::autoTuneSplit(s, o, [&] { return ++calls > 50; });
+        QVERIFY(!r.ok);
+        QVERIFY2(QString::fromStdString(r.reason).contains("cancelled"), r.reason.c_str());
+    }
+
     void isCancellable() {
         int calls = 0;
         tune::TuneOptions o;

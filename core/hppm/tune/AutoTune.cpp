@@ -568,16 +568,16 @@ TuneResult tuneSegments(const Scenario& input, const TuneOptions& o, const StopF
         so.seed = o.seed + static_cast<std::uint64_t>(k);
         so.budgetSeconds = std::max(0.0, (o.budgetSeconds - elapsed()) / (nseg - k));
         const TuneProgress base = res.counts;
-        const TuneResult r = tuneSingle(
-            seg, so, [&] { return expired(); },
-            [&](const TuneProgress& p) {
-                res.counts.stage = tag + ": " + p.stage;
-                res.counts.planesTried = base.planesTried + p.planesTried;
-                res.counts.planesConnected = base.planesConnected + p.planesConnected;
-                res.counts.candidatesTracked = base.candidatesTracked + p.candidatesTracked;
-                res.counts.seconds = elapsed();
-                if (progress) progress(res.counts);
-            });
+        // The segment's own budget ends its search; only the caller's stop is passed, so that a budget that
+        // runs out is not reported as a cancellation.
+        const TuneResult r = tuneSingle(seg, so, stop, [&](const TuneProgress& p) {
+            res.counts.stage = tag + ": " + p.stage;
+            res.counts.planesTried = base.planesTried + p.planesTried;
+            res.counts.planesConnected = base.planesConnected + p.planesConnected;
+            res.counts.candidatesTracked = base.candidatesTracked + p.candidatesTracked;
+            res.counts.seconds = elapsed();
+            if (progress) progress(res.counts);
+        });
         res.counts.planesTried = base.planesTried + r.counts.planesTried;
         res.counts.planesConnected = base.planesConnected + r.counts.planesConnected;
         res.counts.candidatesTracked = base.candidatesTracked + r.counts.candidatesTracked;
@@ -654,6 +654,64 @@ TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
         return tuneSingle(s, o, stop, progress);
     }
     return tuneSegments(s, o, stop, progress);
+}
+
+std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goal, const TuneOptions& o,
+                             const StopFn& stop) {
+    const Vec delta = start - goal;
+    if (delta.norm() == 0 || start.size() < 2) return std::nullopt;
+    const Vec e = delta.normalized();
+    std::mt19937_64 rng(o.seed ^ 0xA5A5A5A5ULL);
+    std::normal_distribution<double> gauss;
+    TuneOptions ro = o;
+    ro.gridS = 161;  // coarse: the pose is checked exactly below
+    ro.gridLambda = 121;
+    for (int k = 0; k < 32; ++k) {
+        if (stop && stop()) return std::nullopt;
+        Vec d(start.size());
+        for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = gauss(rng);
+        d -= e * e.dot(d);
+        if (d.norm() < 1e-9) continue;
+        d.normalize();
+        const PlaneRaster r = rasterizePlane(s, start, goal, d, ro, stop);
+        const std::vector<int> cells = cellPath(r);
+        if (cells.size() < 3) continue;
+        // The free cell half way along the channel, and the exact clearance with a margin to spare.
+        const int c = cells[cells.size() / 2];
+        const Vec w = goal + (1.0 - r.lambda(c / r.ns)) * delta + r.s(c % r.ns) * d;
+        const ClearanceAt cl = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
+        if (cl.link < 0 || cl.clearance > 0) return w;
+    }
+    return std::nullopt;
+}
+
+TuneResult autoTuneSplit(const Scenario& s, const TuneOptions& o, const StopFn& stop,
+                         const TuneProgressFn& progress) {
+    const auto t0 = Clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    TuneOptions first = o;
+    if (s.via.empty() && s.segments.empty()) first.budgetSeconds = 0.5 * o.budgetSeconds;
+    TuneResult r = autoTune(s, first, stop, progress);
+    if (r.ok || !s.via.empty() || !s.segments.empty() || (stop && stop()) || validateScenario(s)) return r;
+    const double left = o.budgetSeconds - elapsed();
+    if (left <= 0) return r;
+    const auto w = splitPose(s, s.start, s.goal, o, stop);
+    if (!w) {
+        r.log.push_back("no free pose found to split the problem at");
+        return r;
+    }
+    Scenario two = s;
+    two.via = {*w};
+    two.segments.clear();
+    TuneOptions rest = o;
+    rest.budgetSeconds = std::max(0.0, o.budgetSeconds - elapsed());
+    TuneResult r2 = tuneSegments(two, rest, stop, progress);
+    std::vector<std::string> log = std::move(r.log);
+    log.push_back("one plane failed: split at a free pose half way along a connecting plane's channel");
+    for (auto& l : r2.log) log.push_back(std::move(l));
+    r2.log = std::move(log);
+    r2.reason = (r2.ok ? "split into 2 segments; " : "split into 2 segments, still not tuned: ") + r2.reason;
+    return r2;
 }
 
 }  // namespace hppm::tune

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,5 +84,15 @@ TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& s
 /// poses (or per-segment settings) go to tuneSegments.
 TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
                     const TuneProgressFn& progress = {});
+
+/// A collision-free pose (exact check) half way along the free channel of some random plane through start and
+/// goal: where to split a segment that no single plane's homotopy serves. Empty when none was found.
+std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goal, const TuneOptions& o,
+                             const StopFn& stop = {});
+
+/// autoTune, and when a scenario without via poses cannot be tuned within half the budget: insert a via pose
+/// (splitPose) and tune the two segments with what is left (the result then has one via pose more).
+TuneResult autoTuneSplit(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
+                         const TuneProgressFn& progress = {});
 
 }  // namespace hppm::tune
