@@ -28,11 +28,21 @@ int cmdTune(const QStringList& args) {
                               QStringLiteral("30"));
     QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("random seed (default 1)"),
                             QStringLiteral("S"), QStringLiteral("1"));
-    QCommandLineOption scramble(
-        QStringLiteral("scramble"),
-        QStringLiteral("first forget the scenario's settings: all P = +0.01, default aux rows"));
+    QCommandLineOption scramble(QStringLiteral("scramble"),
+                                QStringLiteral("first forget the scenario's settings: all P = +0.01, default "
+                                               "aux rows, no per-segment settings"));
     QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("print every candidate tried"));
-    p.addOptions({out, budget, seed, scramble, verbose});
+    QCommandLineOption keep(
+        QStringLiteral("keep"),
+        QStringLiteral("first plan with the scenario's own settings; keep them if they verify"));
+    QCommandLineOption lpRows(
+        QStringLiteral("lp-rows"),
+        QStringLiteral("cap on the LP's sign rows (default 0 = none; hppm tune-suite uses 3000)"),
+        QStringLiteral("N"), QStringLiteral("0"));
+    QCommandLineOption split(
+        QStringLiteral("split"),
+        QStringLiteral("if half the budget finds nothing, insert a via pose and tune two segments"));
+    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows, split});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     bool ok1 = false, ok2 = false;
@@ -41,22 +51,29 @@ int cmdTune(const QStringList& args) {
     if (!ok1 || !(b > 0) || b > 86400)
         return usageError(p, QStringLiteral("--budget-s: must be a number in (0, 86400]"));
     if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
+    bool ok3 = false;
+    const int rowCap = p.value(lpRows).toInt(&ok3);
+    if (!ok3 || rowCap < 0) return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;
     if (p.isSet(scramble)) {
         for (auto& o : s.obstacles) o.repulsion = 0.01;
         s.planner.aux.reset();
+        s.segments.clear();  // per-segment settings too
     }
     tune::TuneOptions o;
     o.budgetSeconds = b;
     o.seed = sd;
+    o.keepWorkingSettings = p.isSet(keep);
+    o.lpMaxRows = rowCap;
     const bool tty = isatty(fileno(stderr));
-    const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
-        std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s", tty ? "\r\033[K" : "",
-                     pr.seconds, pr.planesTried, pr.planesConnected, pr.candidatesTracked, pr.stage.c_str(),
-                     tty ? "" : "\n");
-    });
+    const auto res =
+        (p.isSet(split) ? tune::autoTuneSplit : tune::autoTune)(s, o, {}, [&](const tune::TuneProgress& pr) {
+            std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s",
+                         tty ? "\r\033[K" : "", pr.seconds, pr.planesTried, pr.planesConnected,
+                         pr.candidatesTracked, pr.stage.c_str(), tty ? "" : "\n");
+        });
     if (tty) std::fprintf(stderr, "\n");
     if (p.isSet(verbose)) {
         for (const auto& l : res.log) std::printf("  %s\n", l.c_str());

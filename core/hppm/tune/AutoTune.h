@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,12 @@ struct TuneOptions {
     /// Report after every screened plane and attach the plane's raster, channel and target path to the
     /// progress (the studio's live plane view); off, progress is reported every 16 planes (the CLI line).
     bool reportPlanes = false;
+    /// Cap on the LP's sign rows (0 = none). Without it a small raster (few links) gives every free cell a
+    /// row, about 12000 for case 1, and the simplex then takes seconds per candidate.
+    int lpMaxRows = 0;
+    /// First plan with the scenario's own settings and return them when they already verify (scenarios
+    /// with via poses always do this per segment). Off: the search runs regardless.
+    bool keepWorkingSettings = false;
 };
 
 struct PlaneRaster;
@@ -77,8 +84,29 @@ PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal,
 /// Free cells connected to the start cell (4-neighbour flood fill); empty when the start cell is blocked.
 std::vector<char> floodFill(const PlaneRaster& r);
 
-/// Searches planes, aux rows, repulsion values and point counts; see docs/autotune.md.
+/// A shortest 4-neighbour path of free cells from the start cell to the goal cell (cell indices, start
+/// first); empty when the flood fill does not connect them.
+std::vector<int> cellPath(const PlaneRaster& r);
+
+/// Tunes a scenario with via poses segment by segment: each segment is searched on its own (as a scenario
+/// start = waypoint k, goal = waypoint k + 1) and gets its own aux rows, repulsion values and points per link
+/// in Scenario::segments (format version 2). A segment whose current settings already plan is kept.
+TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
+                        const TuneProgressFn& progress = {});
+
+/// Searches planes, aux rows, repulsion values and point counts; see docs/autotune.md. Scenarios with via
+/// poses (or per-segment settings) go to tuneSegments.
 TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
                     const TuneProgressFn& progress = {});
+
+/// A collision-free pose (exact check) half way along the free channel of some random plane through start and
+/// goal: where to split a segment that no single plane's homotopy serves. Empty when none was found.
+std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goal, const TuneOptions& o,
+                             const StopFn& stop = {});
+
+/// autoTune, and when a scenario without via poses cannot be tuned within half the budget: insert a via pose
+/// (splitPose) and tune the two segments with what is left (the result then has one via pose more).
+TuneResult autoTuneSplit(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
+                         const TuneProgressFn& progress = {});
 
 }  // namespace hppm::tune
