@@ -331,9 +331,18 @@ void SerialPanel::connectRobot() {
 void SerialPanel::onTransportClosed(const QString& reason) {
     if (!m_transport) return;
     log(QStringLiteral("info"), reason.isEmpty() ? tr("disconnected") : tr("disconnected: %1").arg(reason));
-    // The sender has reported its failure through the link already; keep the resume point.
-    m_sender.reset();
-    m_link.reset();
+    // The sender has reported its failure through the link already; keep the resume point. The close can
+    // arrive from inside the link's own signal chain (a command finishing with the line's death), so the link
+    // and the sender are deleted once control is back in the event loop, and stop talking to us now.
+    if (m_link && m_sender) m_link->disconnect(m_sender.get());
+    if (m_sender) {
+        m_sender->disconnect(this);
+        m_sender.release()->deleteLater();
+    }
+    if (m_link) {
+        m_link->disconnect(this);
+        m_link.release()->deleteLater();
+    }
     m_transport = nullptr;
     if (m_serial) m_serial.release()->deleteLater();  // the close came from its own signal
     m_connect->setText(tr("Connect"));

@@ -99,6 +99,8 @@ MainWindow::MainWindow(QWidget* parent, bool useSettings)
 }
 
 MainWindow::~MainWindow() {
+    // The document is a child and outlives this body: none of its signals may reach a half-destroyed window.
+    disconnect(m_doc, nullptr, this, nullptr);
     m_plan->cancel();
     m_plan->waitForIdle();
 }

@@ -61,6 +61,12 @@ void resizeForLinks(Scenario& s, int oldCount) {
     if (v != oldCount) s.planner.aux.reset();
 }
 
+// The undo stack is destroyed after this body and its cleanChanged would then reach a half-destroyed
+// document (UBSan: downcast of an object that is no longer a ScenarioDocument).
+ScenarioDocument::~ScenarioDocument() {
+    disconnect(&m_undo, nullptr, this, nullptr);
+}
+
 ScenarioDocument::ScenarioDocument(QObject* parent) : QObject(parent) {
     connect(&m_undo, &QUndoStack::cleanChanged, this, &ScenarioDocument::titleChanged);
 }
