@@ -53,10 +53,8 @@ public:
         m_newBound.assign(m_pairs, 0.0);
         m_baseD.assign(nv, 0.0);
         m_tipD.assign(nv, 0.0);
-        m_cos.assign(nv, 0.0);
-        m_sin.assign(nv, 0.0);
-        m_bx.assign(nv, 0.0);
-        m_by.assign(nv, 0.0);
+        m_bases.resize(nv);
+        m_tips.resize(nv);
         m_check.assign(m_pairs, 0);
         m_move.assign(m_pairs, 0.0);
     }
@@ -122,30 +120,15 @@ private:
         for (int t = 0; t < m_arm.size(); ++t) {
             const auto ti = static_cast<size_t>(t);
             const int n = m_h.pointsOnLink(t);
-            const double L = m_arm.link(t).length;
+            const Vec2 along = m_tips[ti] - m_bases[ti];
             for (int k = 1; k <= n; ++k) {
-                const double q = static_cast<double>(k) / n;
-                fn(m_bx[ti] + q * L * m_cos[ti], m_by[ti] + q * L * m_sin[ti]);
+                const Vec2 p = m_bases[ti] + (static_cast<double>(k) / n) * along;
+                fn(p.x(), p.y());
             }
         }
     }
-    void positions(const Vec& w) {
-        for (int t : m_arm.order()) {
-            const auto ti = static_cast<size_t>(t);
-            const Link& L = m_arm.link(t);
-            m_cos[ti] = std::cos(w[t]);
-            m_sin[ti] = std::sin(w[t]);
-            if (L.parent < 0) {
-                m_bx[ti] = m_arm.base().x();
-                m_by[ti] = m_arm.base().y();
-            } else {
-                const auto pi = static_cast<size_t>(L.parent);
-                const double lp = m_arm.link(L.parent).length;
-                m_bx[ti] = m_bx[pi] + lp * m_cos[pi];
-                m_by[ti] = m_by[pi] + lp * m_sin[pi];
-            }
-        }
-    }
+    // Link bases and tips at w (the arm's own forward kinematics).
+    void positions(const Vec& w) { m_arm.linkEnds(w, m_bases, m_tips); }
     bool changed(const Vec& w, bool keep) {
         positions(w);
         size_t idx = 0;
@@ -190,7 +173,8 @@ private:
     const std::vector<ImplicitObstacle>& m_obs;
     size_t m_pairs = 0;
     std::vector<char> m_sign, m_newSign, m_check;
-    std::vector<double> m_bound, m_newBound, m_move, m_baseD, m_tipD, m_cos, m_sin, m_bx, m_by;
+    std::vector<double> m_bound, m_newBound, m_move, m_baseD, m_tipD;
+    std::vector<Vec2> m_bases, m_tips;
 };
 
 // The full system [H; S] in x = (w, lambda), v + 1 unknowns. All scratch is sized once in the constructor so
