@@ -12,6 +12,7 @@ endfunction()
 
 hppm_add_test(tst_planner SOURCES core/tst_planner.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_jacobian SOURCES core/tst_jacobian.cpp LIBS hppm::io LABELS core)
+hppm_add_test(tst_kernel SOURCES core/tst_kernel.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LABELS io)
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "hppm/SinCos.h"
+
 namespace hppm {
 
 Arm::Arm(Vec2 base, std::vector<Link> links) : m_base(base), m_links(std::move(links)) {
@@ -43,7 +45,9 @@ void Arm::linkEnds(const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& ti
         const auto& l = m_links[static_cast<size_t>(i)];
         const Vec2 b = l.parent < 0 ? m_base : tips[static_cast<size_t>(l.parent)];
         bases[static_cast<size_t>(i)] = b;
-        tips[static_cast<size_t>(i)] = b + l.length * Vec2(std::cos(w[i]), std::sin(w[i]));
+        double s, c;
+        sinCos(w[i], s, c);
+        tips[static_cast<size_t>(i)] = b + l.length * Vec2(c, s);
     }
 }
 

@@ -70,19 +70,35 @@ public:
     /// W(start) (the field at the segment's start pose).
     double Wstart() const { return m_Wstart; }
     /// The implicit function of every (singular point, obstacle) pair, points in link order, k = 1..n.
-    /// Used by the step guard (a sign change between two configurations means a pole was crossed).
     void implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double>& values) const;
+    /// Number of (singular point, obstacle) pairs.
+    int pairCount() const { return m_totalPoints * static_cast<int>(m_obs.size()); }
+    /// The implicit values of every pair at w (dim v) into out (pairCount() values) in the kernel's own order
+    /// (obstacle-major). For the step guard, which only compares them between configurations: a sign change
+    /// means a pole was crossed. Allocates nothing.
+    void pairValues(const double* w, double* out) const;
+    /// The pair values of the last field evaluation (W, g, H, ...; pairCount() values, pairValues' order)
+    /// and the angles (dim v) it was made at: the step guard's values at a corrected point, for free.
+    const double* lastPairValues() const { return m_pairC.data(); }
+    const double* lastEvalAngles() const { return m_lastAngles.data(); }
+    /// 1 / (Lipschitz constant of the implicit function of pairValues' obstacle group entry j over the disc
+    /// the arm can reach), one per obstacle in pairValues' order: a pair with |C| * this > the motion of its
+    /// point cannot change sign.
+    const std::vector<double>& pairInverseLipschitz() const { return m_pairInvLip; }
 
 private:
     template <bool WithGrad>
-    double evalField(const Eigen::Ref<const Vec>& w, Eigen::Ref<Vec>* grad) const;
+    double evalField(const double* w, double* grad) const;
+    // Link angles w -> m_cos, m_sin, link bases m_bx, m_by, and every singular point into m_px, m_py.
+    void placePoints(const double* w) const;
 
     Arm m_arm;
     int m_v;
     std::vector<ImplicitObstacle> m_obs;
-    // The same obstacles grouped by kind, so that the inner loop over (point, obstacle) pairs has no shape
-    // branch and no exponent loop: circles, superellipses of exponent 4 (the paper's), all others. `slot` is
-    // the obstacle's index in m_obs (implicitValues keeps that order).
+    // The same obstacles grouped by kind, so that the inner loop has no shape branch and no exponent loop:
+    // circles, superellipses of exponent 4 (the paper's), all others. `slot` is the obstacle's index in m_obs
+    // (implicitValues keeps that order). The field runs obstacle by obstacle over all singular points, which
+    // are laid out as arrays (m_px, m_py, ...), so the compiler vectorises the loop over points.
     struct Term {
         ImplicitObstacle o;
         int slot;
@@ -90,6 +106,13 @@ private:
     std::vector<Term> m_circles, m_super4, m_superN;
     std::vector<int> m_points;
     int m_totalPoints = 0;
+    std::vector<int> m_ptLink;     // singular point i lies on link m_ptLink[i] (links in index order)
+    std::vector<double> m_ptQ;     // at k / n of its link
+    std::vector<double> m_ptQL;    // k / n * the link's length
+    std::vector<int> m_linkFirst;  // points of link t: [m_linkFirst[t], m_linkFirst[t + 1])
+    std::vector<int> m_linkParent;
+    std::vector<double> m_linkLength;
+    std::vector<double> m_pairInvLip;
     Mat m_aux;
     Vec m_a0;
     Vec m_start, m_goal;
@@ -101,6 +124,9 @@ private:
     mutable Vec m_gradScratch;
     mutable Vec m_wScratch;  // the plane point of g / gGrad
     mutable std::vector<double> m_cos, m_sin, m_bx, m_by, m_gx, m_gy, m_hx, m_hy;
+    mutable std::vector<double> m_px, m_py, m_pgx, m_pgy;  // per singular point: position, dW/dp
+    mutable std::vector<double> m_pairC;                   // the last evaluation's pair values
+    mutable std::vector<double> m_lastAngles;              // and its angles
 };
 
 }  // namespace hppm

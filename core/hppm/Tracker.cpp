@@ -2,7 +2,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace hppm {
@@ -34,153 +38,104 @@ const char* statusName(Status s) {
 namespace {
 
 // The step guard: a step is rejected when the implicit value of some (singular point, obstacle) pair has a
-// different sign at the new configuration or at the chord's midpoint than at the last accepted one. The
-// decisions are those of evaluating every pair (Homotopy::implicitValues), but a pair is evaluated only when
-// its sign could have changed: each pair keeps a certified lower bound on the distance from its point to the
-// obstacle's boundary, and during a joint-space-linear motion the point moves at most
-// sum over its chain of L_j |dw_j| (chord <= arc). A pair whose bound beats that motion keeps its sign, and
-// its bound shrinks by the motion. Circles: | |p - c| - r |. Superellipses (inside their box, containing the
-// rhombus |x|/a + |y|/b <= 1 since e >= 2): the distance to the box from outside, to the rhombus' edge from
-// inside, 0 in between (always evaluated).
+// different sign at the new configuration or at the chord's midpoint than at the last accepted one (a pole
+// was crossed in between). Every pair is evaluated, at the cost of a few operations each on the field's
+// point arrays (Homotopy::pairValues: no division). The new configuration's values usually come for free:
+// the corrector's last field evaluation stored them, at a configuration within the last corrector step of
+// the new one. They are used when no pair can change sign over that distance (a point moves at most
+// sum_j L_j |dw_j|, and an implicit function changes by at most its Lipschitz constant over the reachable
+// disc times that); otherwise the new configuration is evaluated.
 class StepGuard {
 public:
-    explicit StepGuard(const Homotopy& h) : m_h(h), m_arm(h.arm()), m_obs(h.implicitObstacles()) {
-        const auto nv = static_cast<size_t>(m_arm.size());
-        m_pairs = static_cast<size_t>(h.singularPointCount()) * m_obs.size();
-        m_sign.assign(m_pairs, 0);
-        m_bound.assign(m_pairs, 0.0);
-        m_newSign.assign(m_pairs, 0);
-        m_newBound.assign(m_pairs, 0.0);
-        m_baseD.assign(nv, 0.0);
-        m_tipD.assign(nv, 0.0);
-        m_bases.resize(nv);
-        m_tips.resize(nv);
-        m_check.assign(m_pairs, 0);
-        m_move.assign(m_pairs, 0.0);
+    explicit StepGuard(const Homotopy& h)
+        : m_h(h),
+          m_arm(h.arm()),
+          m_prev(static_cast<size_t>(h.pairCount())),
+          m_next(m_prev.size()),
+          m_mid(m_prev.size()) {
+        const int np = h.singularPointCount();
+        for (const double il : h.pairInverseLipschitz())
+            m_invLip.insert(m_invLip.end(), static_cast<size_t>(np), il);
     }
 
-    void reset(const Vec& w) {
-        positions(w);
-        size_t idx = 0;
-        forEachPoint([&](double px, double py) {
-            for (const auto& o : m_obs) {
-                m_sign[idx] = o.value(px, py) > 0;
-                m_bound[idx] = boundaryBound(o, px, py);
-                ++idx;
-            }
-        });
-    }
+    void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data()); }
 
-    /// True if some pair changes sign between `prev` (the last accepted configuration) and `next` or `mid`.
-    bool crossed(const Vec& prev, const Vec& next, const Vec& mid) {
-        // Motion bound of every point: base of link t moves <= baseD[t], its point at q <= baseD + q L |dw|.
-        for (int t : m_arm.order()) {
-            const Link& L = m_arm.link(t);
-            const auto ti = static_cast<size_t>(t);
-            m_baseD[ti] = L.parent < 0 ? 0.0 : m_tipD[static_cast<size_t>(L.parent)];
-            m_tipD[ti] = m_baseD[ti] + L.length * std::abs(next[t] - prev[t]);
+    /// True if some pair changes sign between the last accepted configuration and `next` or `mid`.
+    bool crossed(const Vec& next, const Vec& mid) {
+        // The new configuration first, while the field's last values are still those of the corrector.
+        const double* last = m_h.lastPairValues();
+        const double* lastW = m_h.lastEvalAngles();
+        double motion = 0;
+        for (int t = 0; t < m_arm.size(); ++t) motion += m_arm.link(t).length * std::abs(next[t] - lastW[t]);
+        motion = motion * (1 + 1e-9) + 1e-300;
+        if (nearestBoundary(last) > motion) {
+            std::copy(last, last + m_next.size(), m_next.begin());
+        } else {
+            m_h.pairValues(next.data(), m_next.data());
         }
-        bool any = false;
-        size_t idx = 0;
-        for (int t = 0; t < m_arm.size(); ++t) {
-            const auto ti = static_cast<size_t>(t);
-            const int n = m_h.pointsOnLink(t);
-            const double own = m_tipD[ti] - m_baseD[ti];
-            for (int k = 1; k <= n; ++k) {
-                const double move = (m_baseD[ti] + own * k / n) * (1 + 1e-12) + 1e-15;
-                for (size_t j = 0; j < m_obs.size(); ++j, ++idx) {
-                    m_move[idx] = move;
-                    m_check[idx] = !(m_bound[idx] > move);
-                    any = any || m_check[idx];
-                }
-            }
-        }
-        if (!any) return false;
-        // Midpoint first: its values are only compared. Then the new configuration, whose values are kept.
-        if (changed(mid, false)) return true;
-        return changed(next, true);
+        if (flips(m_next.data())) return true;
+        m_h.pairValues(mid.data(), m_mid.data());
+        return flips(m_mid.data());
     }
 
     /// Commits the configuration last passed to crossed() as `next` (the step was accepted).
-    void accept() {
-        for (size_t i = 0; i < m_pairs; ++i) {
-            if (m_check[i]) {
-                m_sign[i] = m_newSign[i];
-                m_bound[i] = m_newBound[i];
-            } else {
-                m_bound[i] -= m_move[i];
-            }
-        }
-    }
+    void accept() { std::swap(m_prev, m_next); }
 
 private:
-    template <class Fn>
-    void forEachPoint(Fn&& fn) const {
-        // Points in the order of Homotopy::implicitValues: links in index order, k = 1..n.
-        for (int t = 0; t < m_arm.size(); ++t) {
-            const auto ti = static_cast<size_t>(t);
-            const int n = m_h.pointsOnLink(t);
-            const Vec2 along = m_tips[ti] - m_bases[ti];
-            for (int k = 1; k <= n; ++k) {
-                const Vec2 p = m_bases[ti] + (static_cast<double>(k) / n) * along;
-                fn(p.x(), p.y());
-            }
-        }
+    // Two lanes at a time (the comparisons and the minimum compile to branch-free vector code).
+    using D2 = double __attribute__((vector_size(16)));
+    using I2 = std::int64_t __attribute__((vector_size(16)));
+    static D2 load2(const double* p) {
+        D2 r;
+        std::memcpy(&r, p, sizeof r);
+        return r;
     }
-    // Link bases and tips at w (the arm's own forward kinematics).
-    void positions(const Vec& w) { m_arm.linkEnds(w, m_bases, m_tips); }
-    bool changed(const Vec& w, bool keep) {
-        positions(w);
-        size_t idx = 0;
-        bool flip = false;
-        forEachPoint([&](double px, double py) {
-            for (const auto& o : m_obs) {
-                if (!flip && m_check[idx]) {
-                    const char sg = o.value(px, py) > 0;
-                    if (sg != m_sign[idx]) flip = true;
-                    if (keep) {
-                        m_newSign[idx] = sg;
-                        m_newBound[idx] = boundaryBound(o, px, py);
-                    }
-                }
-                ++idx;
-            }
-        });
-        return flip;
+    // Whether some value of c has another sign (> 0 or not) than the last accepted configuration's.
+    bool flips(const double* c) const {
+        const size_t n = m_prev.size();
+        const double* p = m_prev.data();
+        const D2 zero{};
+        I2 acc{};
+        size_t i = 0;
+        for (; i + 2 <= n; i += 2) acc |= (load2(c + i) > zero) ^ (load2(p + i) > zero);
+        bool any = (acc[0] | acc[1]) != 0;
+        if (i < n) any = any || ((c[i] > 0) != (p[i] > 0));
+        return any;
     }
-    // A certified lower bound on the distance from (px, py) to the boundary of o (a little below the exact
-    // geometric value, so that rounding in the implicit value cannot disagree with it).
-    static double boundaryBound(const ImplicitObstacle& o, double px, double py) {
-        const double dx = px - o.cx, dy = py - o.cy;
-        double d = 0;
-        if (o.shape == Shape::Circle) {
-            d = std::abs(std::sqrt(dx * dx + dy * dy) - std::sqrt(o.r2));
-        } else {
-            const double a = 1.0 / o.ia, b = 1.0 / o.ib;
-            const double ox = std::max(std::abs(dx) - a, 0.0), oy = std::max(std::abs(dy) - b, 0.0);
-            if (ox > 0 || oy > 0) {
-                d = std::sqrt(ox * ox + oy * oy);
-            } else {
-                const double in = 1.0 - std::abs(dx) * o.ia - std::abs(dy) * o.ib;
-                if (in > 0) d = in / std::sqrt(o.ia * o.ia + o.ib * o.ib);
-            }
+    // The smallest |c_i| / Lipschitz_i: a lower bound on how far any point is from changing sign.
+    double nearestBoundary(const double* c) const {
+        const size_t n = m_invLip.size();
+        const double* il = m_invLip.data();
+        constexpr double kInf = std::numeric_limits<double>::infinity();
+        const I2 absMask{0x7fffffffffffffff, 0x7fffffffffffffff};
+        D2 m{kInf, kInf};
+        size_t i = 0;
+        for (; i + 2 <= n; i += 2) {
+            const D2 t = std::bit_cast<D2>(std::bit_cast<I2>(load2(c + i)) & absMask) * load2(il + i);
+            const I2 less = t < m;  // NaN never wins: the bound then stays what it was, see below
+            m = std::bit_cast<D2>((std::bit_cast<I2>(t) & less) | (std::bit_cast<I2>(m) & ~less));
+            // A NaN value makes the comparison false; force the exact evaluation instead.
+            const I2 nan = t != t;
+            m = std::bit_cast<D2>(std::bit_cast<I2>(m) & ~nan);
         }
-        return d * (1 - 1e-9) - 1e-12 * (1 + std::abs(dx) + std::abs(dy));
+        double best = std::min(m[0], m[1]);
+        for (; i < n; ++i) {
+            const double t = std::abs(c[i]) * il[i];
+            best = t != t ? 0.0 : std::min(best, t);
+        }
+        return best;
     }
 
     const Homotopy& m_h;
     const Arm& m_arm;
-    const std::vector<ImplicitObstacle>& m_obs;
-    size_t m_pairs = 0;
-    std::vector<char> m_sign, m_newSign, m_check;
-    std::vector<double> m_bound, m_newBound, m_move, m_baseD, m_tipD;
-    std::vector<Vec2> m_bases, m_tips;
+    std::vector<double> m_prev, m_next, m_mid, m_invLip;
 };
 
 // The full system [H; S] in x = (w, lambda), v + 1 unknowns. All scratch is sized once in the constructor so
 // that a step allocates nothing.
 class FullSystem {
 public:
+    using State = Vec;
     static constexpr bool kQuadraticPredictor = false;  // the paper's vector (chord) predictor
     FullSystem(const Homotopy& h, const TrackOptions& o)
         : m_h(h),
@@ -201,7 +156,7 @@ public:
           I(Mat::Identity(m_v + 1, m_v + 1)),
           lu(m_v + 1) {}
 
-    int n() const { return m_v + 1; }
+    State makeState() const { return Vec::Zero(m_v + 1); }
     void startPoint(Vec& p) const {
         p.head(m_v) = m_h.start();
         p[m_v] = 0.0;
@@ -312,6 +267,7 @@ private:
 // G = M^T M, has the same solutions as [H; S]. 2 x 2 Newton; one W + gradient pass per iteration.
 class PlaneSystem {
 public:
+    using State = Eigen::Vector2d;
     // Two unknowns make a quadratic predictor through the last three points free; it starts the corrector
     // closer to the same sphere-curve intersection, so the points are unchanged and iterations are saved.
     static constexpr bool kQuadraticPredictor = true;
@@ -321,27 +277,27 @@ public:
         m_g11 = m_pl.toStart.squaredNorm() + 1.0;
     }
 
-    int n() const { return 2; }
-    void startPoint(Vec& p) const {
+    State makeState() const { return State::Zero(); }
+    void startPoint(State& p) const {
         p[0] = m_pl.sOf(m_h.start(), 0.0);
         p[1] = 0.0;
     }
     // The full tracker's start orientation e_lambda, as the p-vector o with o^T G q = q_lambda: o = G^-1 e_2.
-    void initialOrient(Vec& dir) const {
+    void initialOrient(State& dir) const {
         const double det = m_g00 * m_g11 - m_g01 * m_g01;
         dir[0] = -m_g01 / det;
         dir[1] = m_g00 / det;
     }
-    void toFull(const Vec& p, Vec& x) const {
+    void toFull(const State& p, Vec& x) const {
         x.head(m_v) = m_pl.goal + (1.0 - p[1]) * m_pl.toStart + p[0] * m_pl.d;
         x[m_v] = p[1];
     }
-    double dot(const Vec& a, const Vec& b) const {
+    double dot(const State& a, const State& b) const {
         return a[0] * (m_g00 * b[0] + m_g01 * b[1]) + a[1] * (m_g01 * b[0] + m_g11 * b[1]);
     }
-    double lambdaOf(const Vec& p) const { return p[1]; }
+    double lambdaOf(const State& p) const { return p[1]; }
 
-    void tangent(const Vec& p, const Vec& orient, Vec& t, TrackStats& st) {
+    void tangent(const State& p, const State& orient, State& t, TrackStats& st) {
         double gs = 0, gl = 0;
         m_h.gGrad(p[0], p[1], gs, gl);
         ++st.hEvaluations;
@@ -357,7 +313,7 @@ public:
         if (dot(t, orient) < 0) t = -t;
     }
 
-    bool correct(const Vec& center, double r, Vec& p, int& iters, TrackStats& st) {
+    bool correct(const State& center, double r, State& p, int& iters, TrackStats& st) {
         for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
             double gs = 0, gl = 0;
             const double g = m_h.gGrad(p[0], p[1], gs, gl);
@@ -409,21 +365,26 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
                      const StopFn& stop, const ProgressFn& progress, int segment) {
     TrackResult res;
     const int v = h.dim();
-    const int n = sys.n();
     const auto stride = static_cast<size_t>(v) + 1;
     TrackStats& st = res.stats;
     st.minRadiusUsed = o.radius;
     st.maxRadiusUsed = o.radius;
 
-    Vec center(n), dir(n), predDir(n), x(n), xNew(n), dirPrev(n), xLin(n);
+    using State = typename Sys::State;
+    State center = sys.makeState(), dir = center, predDir = center, x = center, xNew = center,
+          dirPrev = center, xLin = center;
     double hPrev = 0, hCur = 0;  // lengths of the last two chords (full-space metric)
     int chords = 0;
-    Vec xcFull(v + 1), xFull(v + 1), wMid(v), wNew(v), wPrev(v);
+    Vec xcFull(v + 1), xFull(v + 1), wMid(v), wNew(v);
     StepGuard guard(h);
 
     flat.clear();
     if (flat.capacity() < stride * 256) flat.reserve(stride * 256);
-    auto push = [&](const Vec& xf) { flat.insert(flat.end(), xf.data(), xf.data() + stride); };
+    auto push = [&](const Vec& xf) {
+        const size_t at = flat.size();
+        flat.resize(at + stride);
+        std::copy_n(xf.data(), stride, flat.data() + at);
+    };
     auto pointCount = [&] { return static_cast<int>(flat.size() / stride); };
 
     sys.startPoint(center);
@@ -481,10 +442,9 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
             bool good = ok && sys.dot(xNew, dir) > 0;  // never reverse orientation
             if (good && o.stepGuard) {
                 sys.toFull(x, xFull);
-                wPrev = xcFull.head(v);
                 wNew = xFull.head(v);
-                wMid = 0.5 * (wPrev + wNew);
-                if (guard.crossed(wPrev, wNew, wMid)) {
+                wMid = 0.5 * (xcFull.head(v) + wNew);
+                if (guard.crossed(wNew, wMid)) {
                     good = false;
                     ++st.guardRejections;
                 }
@@ -509,7 +469,7 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
             rCur = bend < 0.05 ? std::min(r * 1.5, o.maxRadius) : (bend > 0.25 ? r * 0.7 : r);
         }
 
-        sys.toFull(x, xFull);
+        if (!o.stepGuard) sys.toFull(x, xFull);  // the guard already mapped the accepted point
         ++st.steps;
         if (!xFull.allFinite() || xFull.lpNorm<Eigen::Infinity>() > o.divergenceBound) {
             push(xFull);
