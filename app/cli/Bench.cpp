@@ -51,6 +51,7 @@ struct Run {
     long long validityChecks = -1, motionChecks = -1;
     bench::AllocCounters heap;  // over the whole planner call
     long long retainedBytes = 0;
+    long long trackerWorkingBytes = -1;  // hppm: the tracker's own peak heap, output buffer excluded
     std::size_t rows = 0, pathBytes = 0;
     double pathLength = 0, maxJointStep = 0, minClearance = std::numeric_limits<double>::quiet_NaN();
     unsigned long seed = 0;
@@ -112,7 +113,7 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     if (planner == "hppm-fast") {
         o.adaptive = true;
         o.stepGuard = true;
-        o.planeTracker = false;
+        o.planeTracker = true;
     }
     Run run;
     std::vector<Vec> fine;
@@ -154,6 +155,20 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     run.maxJointStep = vr.maxJointStep;
     run.minClearance = vr.minClearance.clearance;
     run.reason = verified ? std::string() : (r.ok() ? vr.reason : r.reason);
+    // The tracker's own working memory ("everything but the output path"): its first segment once more, its
+    // output buffer reserved before counting starts, so the peak is the system, its scratch and the guard.
+    {
+        const TrackOptions topt = trackOptions(s.planner, o);
+        std::vector<double> flat;
+        flat.reserve((std::max<size_t>(256, static_cast<size_t>(r.totals.steps)) + 16) *
+                     (static_cast<size_t>(s.dof()) + 1) * 2);
+        bench::allocStart();
+        {
+            const Homotopy h = segmentHomotopy(s, 0);
+            const TrackResult tr = trackFlat(h, topt, flat);
+        }
+        run.trackerWorkingBytes = bench::allocStop().peak;
+    }
     return run;
 }
 
@@ -259,6 +274,8 @@ QJsonObject rowJson(const Row& row) {
     o["heap_peak_bytes"] = static_cast<double>(rep->heap.peak);
     o["heap_retained_bytes"] = static_cast<double>(rep->retainedBytes);
     o["working_bytes"] = static_cast<double>(std::max(0LL, rep->heap.peak - rep->retainedBytes));
+    if (rep->trackerWorkingBytes >= 0)
+        o["tracker_working_bytes"] = static_cast<double>(rep->trackerWorkingBytes);
     o["rows"] = static_cast<double>(rep->rows);
     o["path_bytes"] = static_cast<double>(rep->pathBytes);
     o["path_length_rad"] = num(rep->pathLength);
@@ -283,10 +300,12 @@ std::string fmtMs(double ms) {
 void printTable(const QJsonArray& rows) {
     // total = wall time to the first verified path (median, min, max); cpu = its process CPU time (median).
     // For OMPL rows "iters" and "H" hold validity and motion checks.
-    std::printf("%-10s %-16s %7s %10s %10s %10s %10s %10s %10s %6s %7s %7s %7s %8s %8s %8s %7s %8s %8s %9s\n",
-                "scenario", "planner", "ok/N", "total ms", "min", "max", "cpu ms", "plan ms", "verify ms",
-                "steps", "iters", "H", "J", "allocs", "heap KB", "work KB", "path KB", "length", "maxstep",
-                "clearance");
+    // work KB: the whole call's peak heap minus what it returns; track KB: the tracker's own (see runHppm).
+    std::printf(
+        "%-10s %-16s %7s %10s %10s %10s %10s %10s %10s %6s %7s %7s %7s %8s %8s %8s %8s %7s %8s %8s %9s\n",
+        "scenario", "planner", "ok/N", "total ms", "min", "max", "cpu ms", "plan ms", "verify ms", "steps",
+        "iters", "H", "J", "allocs", "heap KB", "work KB", "track KB", "path KB", "length", "maxstep",
+        "clearance");
     for (const auto& rv : rows) {
         const QJsonObject o = rv.toObject();
         auto med = [&](const char* k, const char* f = "median") { return o[k].toObject()[f].toDouble(NAN); };
@@ -296,8 +315,8 @@ void printTable(const QJsonArray& rows) {
         };
         const QString okn = QString("%1/%2").arg(o["verified"].toInt()).arg(o["runs"].toInt());
         std::printf(
-            "%-10s %-16s %7s %10s %10s %10s %10s %10s %10s %6d %7s %7s %7s %8s %8.1f %8.1f %7.1f %8.3f %8.4f "
-            "%9.4g\n",
+            "%-10s %-16s %7s %10s %10s %10s %10s %10s %10s %6d %7s %7s %7s %8s %8.1f %8.1f %8s %7.1f %8.3f "
+            "%8.4f %9.4g\n",
             qPrintable(o["scenario"].toString()), qPrintable(o["planner"].toString()), qPrintable(okn),
             fmtMs(med("time_to_verified_path_ms")).c_str(),
             fmtMs(med("time_to_verified_path_ms", "min")).c_str(),
@@ -308,6 +327,9 @@ void printTable(const QJsonArray& rows) {
             qPrintable(o.contains("h_evaluations") ? cnt("h_evaluations") : cnt("motion_checks")),
             qPrintable(cnt("jacobian_evaluations")), qPrintable(cnt("heap_allocations")),
             o["heap_bytes_allocated"].toDouble() / 1024, o["working_bytes"].toDouble() / 1024,
+            o.contains("tracker_working_bytes")
+                ? qPrintable(QString::number(o["tracker_working_bytes"].toDouble() / 1024, 'f', 1))
+                : "-",
             o["path_bytes"].toDouble() / 1024, o["path_length_rad"].toDouble(NAN),
             o["max_joint_step_rad"].toDouble(NAN), o["min_clearance"].toDouble(NAN));
     }

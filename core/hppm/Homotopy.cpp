@@ -117,8 +117,11 @@ Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
     if (m_v == 1) {
         m_plane.d = Vec::Ones(1);
     } else {
-        Eigen::JacobiSVD<Mat> svd(m_aux.topRows(m_v - 1), Eigen::ComputeFullV);
-        m_plane.d = svd.matrixV().col(m_v - 1);
+        // The last column of Q in A^T = QR (A: the first v - 1 rows) is orthogonal to every row. Applying
+        // the reflectors to e_v needs no v x v matrix (the SVD's workspace was most of a 20-link tracker's
+        // memory).
+        const Eigen::HouseholderQR<Mat> qr(m_aux.topRows(m_v - 1).transpose());
+        m_plane.d = qr.householderQ() * Vec::Unit(m_v, m_v - 1);
     }
     m_plane.c = m_aux.row(m_v - 1).dot(m_plane.d);
     if (m_plane.c < 0) {
@@ -372,6 +375,12 @@ void Homotopy::implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double
         }
         for (const Term& tm : m_superN) out[tm.slot] = tm.o.value(m_px[i], m_py[i]);
     }
+}
+
+const double* Homotopy::pairValues(const double* w) const {
+    pairValues(w, m_pairC.data());
+    std::copy_n(w, m_v, m_lastAngles.data());
+    return m_pairC.data();
 }
 
 void Homotopy::pairValues(const double* w, double* out) const {

@@ -77,13 +77,15 @@ public:
     /// (obstacle-major). For the step guard, which only compares them between configurations: a sign change
     /// means a pole was crossed. Allocates nothing.
     void pairValues(const double* w, double* out) const;
+    /// pairValues into the internal buffer that lastPairValues() returns (so lastEvalAngles() becomes w).
+    const double* pairValues(const double* w) const;
     /// The pair values of the last field evaluation (W, g, H, ...; pairCount() values, pairValues' order)
     /// and the angles (dim v) it was made at: the step guard's values at a corrected point, for free.
     const double* lastPairValues() const { return m_pairC.data(); }
     const double* lastEvalAngles() const { return m_lastAngles.data(); }
-    /// 1 / (Lipschitz constant of the implicit function of pairValues' obstacle group entry j over the disc
-    /// the arm can reach), one per obstacle in pairValues' order: a pair with |C| * this > the motion of its
-    /// point cannot change sign.
+    /// 1 / (Lipschitz constant of an obstacle's implicit function over the disc the arm can reach), one per
+    /// obstacle in pairValues' order (its values j * singularPointCount() ...): a pair with |C| * this > the
+    /// motion of its point cannot change sign.
     const std::vector<double>& pairInverseLipschitz() const { return m_pairInvLip; }
 
 private:

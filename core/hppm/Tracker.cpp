@@ -48,15 +48,7 @@ namespace {
 class StepGuard {
 public:
     explicit StepGuard(const Homotopy& h)
-        : m_h(h),
-          m_arm(h.arm()),
-          m_prev(static_cast<size_t>(h.pairCount())),
-          m_next(m_prev.size()),
-          m_mid(m_prev.size()) {
-        const int np = h.singularPointCount();
-        for (const double il : h.pairInverseLipschitz())
-            m_invLip.insert(m_invLip.end(), static_cast<size_t>(np), il);
-    }
+        : m_h(h), m_arm(h.arm()), m_prev(static_cast<size_t>(h.pairCount())) {}
 
     void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data()); }
 
@@ -69,17 +61,21 @@ public:
         for (int t = 0; t < m_arm.size(); ++t) motion += m_arm.link(t).length * std::abs(next[t] - lastW[t]);
         motion = motion * (1 + 1e-9) + 1e-300;
         if (nearestBoundary(last) > motion) {
-            std::copy(last, last + m_next.size(), m_next.begin());
+            if (flips(last)) return true;
+            std::copy(last, last + m_prev.size(), m_prev.begin());
         } else {
-            m_h.pairValues(next.data(), m_next.data());
+            const double* exact = m_h.pairValues(next.data());
+            if (flips(exact)) return true;
+            std::copy(exact, exact + m_prev.size(), m_prev.begin());
         }
-        if (flips(m_next.data())) return true;
-        m_h.pairValues(mid.data(), m_mid.data());
-        return flips(m_mid.data());
+        // The new configuration has the old one's signs, so m_prev may hold its values already (only their
+        // signs are compared); the midpoint goes into the field's own buffer, whose values are used up.
+        return flips(m_h.pairValues(mid.data()));
     }
 
-    /// Commits the configuration last passed to crossed() as `next` (the step was accepted).
-    void accept() { std::swap(m_prev, m_next); }
+    /// The step last passed to crossed() was accepted. Nothing to do: crossed() left the new configuration's
+    /// values in m_prev whenever they had the old one's signs, and a rejected step keeps those signs.
+    void accept() {}
 
 private:
     // Two lanes at a time (the comparisons and the minimum compile to branch-free vector code).
@@ -102,33 +98,33 @@ private:
         if (i < n) any = any || ((c[i] > 0) != (p[i] > 0));
         return any;
     }
-    // The smallest |c_i| / Lipschitz_i: a lower bound on how far any point is from changing sign.
+    // The smallest |c_i| / Lipschitz_i: a lower bound on how far any point is from changing sign. NaN
+    // counts as 0 (evaluate exactly).
     double nearestBoundary(const double* c) const {
-        const size_t n = m_invLip.size();
-        const double* il = m_invLip.data();
+        const auto np = static_cast<size_t>(m_h.singularPointCount());
+        const std::vector<double>& invLip = m_h.pairInverseLipschitz();
         constexpr double kInf = std::numeric_limits<double>::infinity();
         const I2 absMask{0x7fffffffffffffff, 0x7fffffffffffffff};
-        D2 m{kInf, kInf};
-        size_t i = 0;
-        for (; i + 2 <= n; i += 2) {
-            const D2 t = std::bit_cast<D2>(std::bit_cast<I2>(load2(c + i)) & absMask) * load2(il + i);
-            const I2 less = t < m;  // NaN never wins: the bound then stays what it was, see below
-            m = std::bit_cast<D2>((std::bit_cast<I2>(t) & less) | (std::bit_cast<I2>(m) & ~less));
-            // A NaN value makes the comparison false; force the exact evaluation instead.
-            const I2 nan = t != t;
-            m = std::bit_cast<D2>(std::bit_cast<I2>(m) & ~nan);
-        }
-        double best = std::min(m[0], m[1]);
-        for (; i < n; ++i) {
-            const double t = std::abs(c[i]) * il[i];
-            best = t != t ? 0.0 : std::min(best, t);
+        double best = kInf;
+        for (size_t j = 0; j < invLip.size(); ++j, c += np) {
+            D2 m{kInf, kInf};
+            size_t i = 0;
+            for (; i + 2 <= np; i += 2) {
+                const D2 t = std::bit_cast<D2>(std::bit_cast<I2>(load2(c + i)) & absMask);
+                const I2 less = t < m, nan = t != t;  // a NaN lane sets the minimum to 0
+                m = std::bit_cast<D2>(((std::bit_cast<I2>(t) & less) | (std::bit_cast<I2>(m) & ~less)) &
+                                      ~nan);
+            }
+            double low = std::min(m[0], m[1]);
+            for (; i < np; ++i) low = std::isnan(c[i]) ? 0.0 : std::min(low, std::abs(c[i]));
+            best = std::min(best, low * invLip[j]);
         }
         return best;
     }
 
     const Homotopy& m_h;
     const Arm& m_arm;
-    std::vector<double> m_prev, m_next, m_mid, m_invLip;
+    std::vector<double> m_prev;
 };
 
 // The full system [H; S] in x = (w, lambda), v + 1 unknowns. All scratch is sized once in the constructor so
@@ -530,22 +526,24 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
 }  // namespace
 
 bool solveRoot(const Homotopy& h, Vec& w, int maxIterations, double tolerance) {
-    const int v = h.dim();
-    Vec fv(v), grad(v), dx(v);
-    Mat J(v, v);
-    for (int it = 0; it < maxIterations; ++it) {
-        const double W = h.fieldGrad(w, grad);
-        fv.noalias() = h.aux() * w;
-        fv += h.a0();
-        fv[v - 1] += W - h.Q();
-        J = h.aux();
-        J.row(v - 1) += grad.transpose();
-        dx = J.partialPivLu().solve(-fv);
-        if (!dx.allFinite()) return false;
-        w += dx;
-        if (dx.lpNorm<Eigen::Infinity>() < tolerance) return true;
+    // Every root of f lies on the line goal + s d: its first v - 1 rows are the aux lines, zero exactly on
+    // the homotopy plane at lambda = 1. So Newton's method runs on the scalar g(s, 1) = c s + W - Q from the
+    // projection of w (Newton on the full f lands on that line after its first step and then takes the same
+    // steps); no v x v system, no allocation.
+    const HomotopyPlane& pl = h.plane();
+    double sc = pl.d.dot(w - pl.goal);
+    const double dInf = pl.d.lpNorm<Eigen::Infinity>();
+    bool converged = false;
+    for (int it = 0; it < maxIterations && !converged; ++it) {
+        double gs = 0, gl = 0;
+        const double g = h.gGrad(sc, 1.0, gs, gl);
+        const double ds = -g / gs;
+        if (!std::isfinite(ds)) return false;
+        sc += ds;
+        converged = std::abs(ds) * dInf < tolerance;
     }
-    return false;
+    w = pl.goal + sc * pl.d;
+    return converged;
 }
 
 TrackResult trackFlat(const Homotopy& h, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,
