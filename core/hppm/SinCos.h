@@ -32,24 +32,19 @@ inline T sinCosKernel(T x, T& sr, T& cr) {
     const T r = ((x - k * kPio2a) - k * kPio2b) - k * kPio2c;
     const T z = r * r;
     // Taylor series on |r| <= pi/4: the first omitted terms (r^19 / 19!, r^20 / 20!) are below 1e-19.
-    const T ps =
-        -1.0 / 6 +
-        z * (1.0 / 120 +
-             z * (-1.0 / 5040 +
-                  z * (1.0 / 362880 +
-                       z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
-                                                                           z * (1.0 / 355687428096000)))))));
-    const T pc =
-        1.0 / 24 +
-        z * (-1.0 / 720 +
-             z * (1.0 / 40320 +
-                  z * (-1.0 / 3628800 + z * (1.0 / 479001600 + z * (-1.0 / 87178291200 +
-                                                                    z * (1.0 / 20922789888000 +
-                                                                         z * (-1.0 / 6402373705728000)))))));
+    // Estrin's scheme (pairs, then powers z^2, z^4) halves the dependent chain of Horner's, which the field's
+    // forward kinematics waits on.
+    const T z2 = z * z, z4 = z2 * z2;
+    const T ps = ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040 + z * (1.0 / 362880))) +
+                 z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800)) +
+                       z2 * (-1.0 / 1307674368000 + z * (1.0 / 355687428096000)));
+    const T pc = ((1.0 / 24 + z * (-1.0 / 720)) + z2 * (1.0 / 40320 + z * (-1.0 / 3628800))) +
+                 z4 * ((1.0 / 479001600 + z * (-1.0 / 87178291200)) +
+                       z2 * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)));
     sr = r + r * z * ps;
     // 1 - z/2 loses the low bits of z/2; add them back (hz's rounding error) before the small terms.
     const T hz = 0.5 * z, one = 1.0 - hz;
-    cr = one + (((1.0 - one) - hz) + z * z * pc);
+    cr = one + (((1.0 - one) - hz) + z2 * pc);
     return kBig;
 }
 
