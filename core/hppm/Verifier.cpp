@@ -13,6 +13,15 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The same arithmetic as pointSegmentDistance (Obstacle.cpp), inlined: it is the innermost call here.
+inline double segDist(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    return (a + t * ab - p).norm();
+}
+
 // Lower bound on the distance from segment [a, b] to the axis-aligned box |x - c| <= h (0 if they meet).
 double segmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
     // Liang-Barsky clip: does the segment enter the box?
@@ -40,7 +49,7 @@ double segmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec
     double best = std::min(pointBox(a), pointBox(b));
     for (int sx = -1; sx <= 1; sx += 2) {
         for (int sy = -1; sy <= 1; sy += 2) {
-            best = std::min(best, pointSegmentDistance(c + Vec2(sx * h.x(), sy * h.y()), a, b));
+            best = std::min(best, segDist(c + Vec2(sx * h.x(), sy * h.y()), a, b));
         }
     }
     return best;
@@ -51,83 +60,647 @@ struct PairValue {
     double error;      // upper - lower of the distance (0 when only the fast bound was used)
 };
 
-// Precomputed geometry of a superellipse for cheap certified bounds (no pow at check time): support values
-// h_k along K fixed unit normals n_k, and the boundary points that attain them. For a segment [A, B]
-// (relative to the centre): max_k (min(n_k.A, n_k.B) - h_k) is a lower bound on the distance (separating
-// axes), min_k dist(p_k, [A, B]) an upper bound (p_k are points of the shape).
-constexpr int kAxes = 64;
-struct SupportTable {
-    std::array<double, kAxes> nx{}, ny{}, h{};
-    std::array<Vec2, kAxes> p{};
-    double outer = 0;  // radius of the circumscribed circle (the box's corner): the cheapest lower bound
-};
-SupportTable supportTable(const Obstacle& o) {
-    SupportTable t;
-    const double a = o.semiAxes.x(), b = o.semiAxes.y(), e = o.exponent, q = e / (e - 1.0);
-    t.outer = std::hypot(a, b);
-    for (int k = 0; k < kAxes; ++k) {
-        const double th = 2 * std::numbers::pi * k / kAxes;
-        const double nx = std::cos(th), ny = std::sin(th);
-        const double mx = a * nx, my = b * ny;
-        const double m = std::max(std::abs(mx), std::abs(my));
-        const double h = m * std::pow(std::pow(std::abs(mx) / m, q) + std::pow(std::abs(my) / m, q), 1.0 / q);
-        const auto ku = static_cast<size_t>(k);
-        t.nx[ku] = nx;
-        t.ny[ku] = ny;
-        t.h[ku] = h;
-        t.p[ku] = Vec2(a * std::copysign(std::pow(std::abs(mx) / h, q - 1), mx),
-                       b * std::copysign(std::pow(std::abs(my) / h, q - 1), my));
-    }
-    return t;
-}
-double tableLower(const SupportTable& t, const Vec2& A, const Vec2& B) {
-    double best = -kInf;
-    for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k) {
-        const double g =
-            std::min(t.nx[k] * A.x() + t.ny[k] * A.y(), t.nx[k] * B.x() + t.ny[k] * B.y()) - t.h[k];
-        best = std::max(best, g);
-    }
-    return best;
-}
-double tableUpper(const SupportTable& t, const Vec2& A, const Vec2& B) {
-    double best = kInf;
-    for (const Vec2& p : t.p) best = std::min(best, pointSegmentDistance(p, A, B));
-    return best;
-}
-
-// Cheap certified bounds on distance - margin of segment [a, b] to obstacle o (exact for circles).
-struct Bounds {
-    double lower, upper;
-};
-Bounds cheapBounds(const Obstacle& o, const SupportTable* t, const Vec2& a, const Vec2& b, double margin) {
-    if (o.shape == Shape::Circle || !t) {
-        const double d = pointSegmentDistance(o.center, a, b) - o.radius - margin;
-        return {d, std::max(d, -margin)};
-    }
-    const Vec2 A = a - o.center, B = b - o.center;
-    const double lo = std::max(segmentBoxDistance(a, b, o.center, o.semiAxes), tableLower(*t, A, B));
-    return {lo - margin, tableUpper(*t, A, B) - margin};
-}
-
-// Clearance of segment [a, b] to obstacle o. The exact (tight) computation runs only when the cheap bounds
-// are not already above `need`: first the box, then the precomputed separating axes.
-PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double need,
-                        long long& checks, const SupportTable* table = nullptr) {
-    ++checks;
+// Clearance of segment [a, b] to obstacle o: the exact distance unless the box bound is already above `need`.
+PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double need) {
     if (o.shape == Shape::Superellipse) {
-        if (table) {
-            const double circle = pointSegmentDistance(o.center, a, b) - table->outer - margin;
-            if (circle > need) return {circle, kInf};
-        }
         const double fast = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
         if (fast > need) return {fast, kInf};
-        if (table) {
-            const double lo = std::max(fast, tableLower(*table, a - o.center, b - o.center) - margin);
-            if (lo > need) return {lo, kInf};
-        }
     }
     const SegmentDistance d = segmentDistance(o, a, b);
     return {d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin, d.upper - d.lower};
+}
+
+// sin and cos of x to about one ulp, a few times cheaper than libm's sincos (the verifier needs one per link
+// per row and per bisection midpoint). Cody-Waite reduction by pi/2 (exact for the small quotients of joint
+// angles; larger arguments go to libm) and Taylor polynomials on [-pi/4, pi/4] whose truncation error is
+// below 1e-19.
+inline void sinCos(double x, double& s, double& c) {
+    if (!(std::abs(x) < 1e5)) {
+        s = std::sin(x);
+        c = std::cos(x);
+        return;
+    }
+    constexpr double kTwoOverPi = 0.636619772367581343076;
+    constexpr double kPio2Hi = 1.57079632673412561417e+00;  // the first 33 bits of pi/2: k * kPio2Hi is exact
+    constexpr double kPio2Lo = 6.07710050650619224932e-11;  // pi/2 - kPio2Hi
+    constexpr double kRound = 6755399441055744.0;           // 1.5 * 2^52: adding it rounds to an integer
+    const double k = (x * kTwoOverPi + kRound) - kRound;
+    const double r = (x - k * kPio2Hi) - k * kPio2Lo;
+    const double z = r * r;
+    const double sr =
+        r + r * z *
+                (-1.0 / 6 +
+                 z * (1.0 / 120 + z * (-1.0 / 5040 +
+                                       z * (1.0 / 362880 + z * (-1.0 / 39916800 +
+                                                                z * (1.0 / 6227020800 +
+                                                                     z * (-1.0 / 1307674368000 +
+                                                                          z * (1.0 / 355687428096000))))))));
+    const double cr =
+        1.0 - 0.5 * z +
+        z * z *
+            (1.0 / 24 +
+             z * (-1.0 / 720 + z * (1.0 / 40320 +
+                                    z * (-1.0 / 3628800 + z * (1.0 / 479001600 +
+                                                               z * (-1.0 / 87178291200 +
+                                                                    z * (1.0 / 20922789888000 +
+                                                                         z * (-1.0 / 6402373705728000))))))));
+    switch (static_cast<long long>(k) & 3) {
+        case 0:
+            s = sr;
+            c = cr;
+            break;
+        case 1:
+            s = cr;
+            c = -sr;
+            break;
+        case 2:
+            s = -sr;
+            c = -cr;
+            break;
+        default:
+            s = -cr;
+            c = sr;
+            break;
+    }
+}
+
+// Separating axes for superellipses: K unit normals n_k = (cos, sin)(2 pi k / K), built from the first
+// quadrant by reflection so that the four mirror images of an axis share one support value of a shape that is
+// symmetric about its own axes. For a segment [A, B] relative to the centre, max_k (min(n_k.A, n_k.B) - h_k)
+// is a lower bound on the distance (h_k the support value along n_k).
+constexpr int kAxes = 64;
+constexpr int kQuarter = kAxes / 4;
+struct Axes {
+    std::array<double, kAxes> nx{}, ny{};
+    std::array<double, kQuarter + 1> qx{}, qy{};  // the first quadrant's normals, both components >= 0
+    std::array<int, kAxes> mirror{};              // the first-quadrant axis with the same |nx|, |ny|
+};
+const Axes& axes() {
+    static const Axes a = [] {
+        Axes r;
+        for (int k = 0; k <= kQuarter; ++k) {
+            const double th = 2 * std::numbers::pi * k / kAxes;
+            r.qx[static_cast<size_t>(k)] = k == kQuarter ? 0.0 : std::cos(th);
+            r.qy[static_cast<size_t>(k)] = k == 0 ? 0.0 : std::sin(th);
+        }
+        for (int k = 0; k < kAxes; ++k) {
+            const int quadrant = k / kQuarter, o = k % kQuarter;
+            const int base = quadrant % 2 == 0 ? o : kQuarter - o;
+            const auto b = static_cast<size_t>(base);
+            const double sx = quadrant == 1 || quadrant == 2 ? -1.0 : 1.0;
+            const double sy = quadrant >= 2 ? -1.0 : 1.0;
+            r.nx[static_cast<size_t>(k)] = sx * r.qx[b];
+            r.ny[static_cast<size_t>(k)] = sy * r.qy[b];
+            r.mirror[static_cast<size_t>(k)] = base;
+        }
+        return r;
+    }();
+    return a;
+}
+
+// Support values of one superellipse along every axis (built the first time a pair needs them).
+struct SupportTable {
+    std::array<double, kAxes> h{};
+    bool built = false;
+};
+
+double superSupport(double a, double b, double q, double nx, double ny) {
+    const double mx = std::abs(a * nx), my = std::abs(b * ny);
+    const double m = std::max(mx, my);
+    return m * std::pow(std::pow(mx / m, q) + std::pow(my / m, q), 1.0 / q);
+}
+
+// The verification of one path. The state lives here so that the row, motion and candidate steps share it;
+// everything is sized by links x obstacles, never by the path length.
+//
+// What it computes is what the straightforward check computes: every pair's clearance at every row, a
+// bisection of every motion until both ends of every piece beat the piece's swept bound (on exact values),
+// and the minimum over all the places evaluated. It only avoids the work that cannot change that answer:
+// a pair whose clearance is provably above both the bound it is compared with and an upper bound on the
+// minimum is not evaluated exactly (or at all), and exact superellipse distances that only the minimum
+// could need wait until the end, when the minimum is known.
+class PathVerifier {
+public:
+    PathVerifier(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<Vec>& rows,
+                 const VerifyOptions& opt, VerifyResult& r)
+        : m_arm(arm), m_obs(obstacles), m_rows(rows), m_opt(opt), m_r(r) {}
+
+    void run();
+
+private:
+    struct Low {
+        int pair;
+        double value;  // exact (or decision-equivalent) clearance at the row, at most the row's need
+    };
+    struct Pending {
+        int pair;
+        double ca, cb;  // clearance at both ends of the interval (inf: above every bound it will meet)
+    };
+    struct Interval {
+        double ta, tb;
+        size_t begin, count;  // its pairs: m_arena[begin, begin + count)
+    };
+    // A superellipse place whose cheap lower bound sufficed for the certification but not to rule it out as
+    // the minimum: its exact distance is computed at the end, and only if it can still be the minimum.
+    struct Candidate {
+        double lower;
+        double tau;
+        int row;
+        int pair;
+    };
+    struct Prep {
+        double outer = 0;  // superellipse: radius of the circumscribed circle
+        int table = -1;    // superellipse: index into m_tables
+    };
+
+    void pass();
+    void seed();
+    double supportUpper(int j, const Vec2& A, const Vec2& B, size_t axis);
+    size_t bestAxis(int j, const Vec2& A, const Vec2& B, double& lo);
+    double sweep(size_t i, std::vector<double>& D) const;
+    void endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, std::vector<Vec2>& bases,
+                  std::vector<Vec2>& tips, int& done) const;
+    const SupportTable& table(int j);
+    double evalPair(int p, const Vec2& a, const Vec2& b, double need, int row, double tau);
+    void record(int pair, double cl, double err, int row, double tau);
+    void addCandidate(const Candidate& c);
+    void resolve(const Candidate& c);
+    void evalRow(size_t i, const std::vector<double>& before, const std::vector<double>& after,
+                 std::vector<Low>& low);
+    void motion(size_t i, const std::vector<double>& D);
+    bool stopRequested();
+    // An upper bound on the minimum clearance: a pair that is provably above it cannot be the minimum.
+    double best() const { return std::min({m_r.minClearance.clearance, m_minUpper, m_seed}); }
+
+    const Arm& m_arm;
+    const std::vector<Obstacle>& m_obs;
+    const std::vector<Vec>& m_rows;
+    const VerifyOptions& m_opt;
+    VerifyResult& m_r;
+
+    int m_v = 0, m_m = 0;
+    std::vector<int> m_order, m_pos, m_parent;
+    std::vector<double> m_len;
+    std::vector<Prep> m_prep;
+    std::vector<Vec2> m_bases, m_tips, m_scratchBases, m_scratchTips;
+    std::vector<SupportTable> m_tables;
+    // Row skipping: a pair evaluated at row r0 with clearance c is at least c - (S_t(i) - S_t(r0)) at row i,
+    // S_t the running sum of link t's swept bounds. It needs no evaluation while that stays above
+    // thr_t = max(m_halfD_t, best()): it then cannot trigger a bisection (m_halfD_t is at least half of every
+    // swept bound of the link met so far; a larger one re-arms the link) nor be the minimum.
+    // key = c + S_t(r0) - thr_t - slack; the pair is skipped while S_t < key.
+    std::vector<double> m_key, m_S, m_minKey, m_halfD;
+    double m_slackRel = 0;
+    std::vector<Low> m_lowA, m_lowB;
+    std::vector<Pending> m_arena, m_left, m_right;
+    std::vector<Interval> m_stack;
+    std::vector<Candidate> m_cands;  // a max-heap on `lower`, at most kMaxCandidates
+    double m_dropped = kInf;         // smallest bound of a candidate dropped because the heap was full
+    bool m_resolveOverflow = false;  // second pass: settle an overflowing candidate at once instead
+    double m_minUpper = kInf;        // smallest upper bound at a candidate place (the minimum is not above)
+    double m_seed = kInf;            // second pass: the first pass's minimum (an upper bound on it)
+    long long m_nextStopCheck = 0;
+    static constexpr size_t kMaxCandidates = 64;
+    static constexpr size_t kSeedRows = 16;
+};
+
+// Swept bounds of motion row i -> i + 1: a point of link t moves at most D_t = sum over t and its ancestors
+// of L_j |dw_j| (chord <= arc), linearly in the motion parameter. Returns the largest |dw_j|.
+double PathVerifier::sweep(size_t i, std::vector<double>& D) const {
+    if (i + 1 >= m_rows.size()) {
+        std::fill(D.begin(), D.end(), 0.0);
+        return 0.0;
+    }
+    const double* a = m_rows[i].data();
+    const double* b = m_rows[i + 1].data();
+    const int* parent = m_parent.data();
+    const double* len = m_len.data();
+    double* d = D.data();
+    double step = 0;
+    for (int t : m_order) {
+        const double dw = std::abs(b[t] - a[t]);
+        step = std::max(step, dw);
+        d[t] = len[t] * dw + (parent[t] < 0 ? 0.0 : d[parent[t]]);
+    }
+    return step;
+}
+
+// Link ends for the links at topological positions (done, pos], at configuration wa (wb null) or
+// wa + tau (wb - wa).
+void PathVerifier::endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, std::vector<Vec2>& bases,
+                            std::vector<Vec2>& tips, int& done) const {
+    for (int k = done + 1; k <= pos; ++k) {
+        const int t = m_order[static_cast<size_t>(k)];
+        const auto ut = static_cast<size_t>(t);
+        const double w = wb ? wa[t] + tau * ((*wb)[t] - wa[t]) : wa[t];
+        double s, c;
+        sinCos(w, s, c);
+        const Vec2 base = m_parent[ut] < 0 ? m_arm.base() : tips[static_cast<size_t>(m_parent[ut])];
+        bases[ut] = base;
+        tips[ut] = base + m_len[ut] * Vec2(c, s);
+    }
+    done = std::max(done, pos);
+}
+
+const SupportTable& PathVerifier::table(int j) {
+    SupportTable& t = m_tables[static_cast<size_t>(m_prep[static_cast<size_t>(j)].table)];
+    if (!t.built) {
+        const Obstacle& o = m_obs[static_cast<size_t>(j)];
+        const double a = o.semiAxes.x(), b = o.semiAxes.y(), q = o.exponent / (o.exponent - 1.0);
+        const Axes& ax = axes();
+        std::array<double, kQuarter + 1> hq{};
+        for (size_t k = 0; k <= static_cast<size_t>(kQuarter); ++k)
+            hq[k] = superSupport(a, b, q, ax.qx[k], ax.qy[k]);
+        for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k)
+            t.h[k] = hq[static_cast<size_t>(ax.mirror[k])];
+        t.built = true;
+    }
+    return t;
+}
+
+void PathVerifier::record(int pair, double cl, double err, int row, double tau) {
+    if (cl < m_r.minClearance.clearance) m_r.minClearance = {cl, err, row, tau, pair / m_m, pair % m_m};
+    if (cl <= 0 && !m_r.firstCollision)
+        m_r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m_m, pair % m_m};
+}
+
+// Clearance of pair p at the configuration whose link t has ends a, b; `need` is the bound that the swept
+// check compares it with. Circles are exact and cheap. A superellipse returns a cheap certified lower bound
+// when that already beats both `need` and best() (so that neither the certification nor the reported minimum
+// can depend on the exact value); when it beats only `need`, the place becomes a candidate for an exact
+// distance at the end; otherwise the exact distance is computed now.
+double PathVerifier::evalPair(int p, const Vec2& a, const Vec2& b, double need, int row, double tau) {
+    ++m_r.distanceChecks;
+    const int j = p % m_m;
+    const Obstacle& o = m_obs[static_cast<size_t>(j)];
+    const double margin = m_opt.margin;
+    if (o.shape == Shape::Circle) {
+        const double d = segDist(o.center, a, b) - o.radius;
+        const double cl = d - margin;
+        record(p, cl, std::max(d, 0.0) - d, row, tau);
+        return cl;
+    }
+    const double want = std::max(need, best());
+    const double circle = segDist(o.center, a, b) - m_prep[static_cast<size_t>(j)].outer - margin;
+    if (circle > want) return circle;
+    const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    if (box > want) return box;
+    const SupportTable& t = table(j);
+    const Axes& ax = axes();
+    const Vec2 A = a - o.center, B = b - o.center;
+    auto gap = [&](size_t k) {
+        return std::min(ax.nx[k] * A.x() + ax.ny[k] * A.y(), ax.nx[k] * B.x() + ax.ny[k] * B.y()) - t.h[k];
+    };
+    // Every fourth axis first: the maximum over any set of axes is a lower bound, and usually this one
+    // already decides.
+    double lo = -kInf;
+    for (size_t k = 0; k < static_cast<size_t>(kAxes); k += 4) lo = std::max(lo, gap(k));
+    if (std::max(lo - margin, box) > want) return std::max(lo - margin, box);
+    const size_t arg = bestAxis(j, A, B, lo);
+    lo = std::max(lo - margin, box);
+    if (lo > want) return lo;
+    if (lo > need) {
+        m_minUpper = std::min(m_minUpper, supportUpper(j, A, B, arg) - margin);
+        addCandidate({lo, tau, row, p});
+        return lo;
+    }
+    const SegmentDistance d = segmentDistance(o, a, b);
+    const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
+    record(p, cl, d.upper - d.lower, row, tau);
+    return cl;
+}
+
+// The axis with the largest gap between segment [A, B] (relative to the centre) and superellipse j; lo gets
+// that gap (a lower bound on the distance).
+size_t PathVerifier::bestAxis(int j, const Vec2& A, const Vec2& B, double& lo) {
+    const SupportTable& t = table(j);
+    const Axes& ax = axes();
+    size_t arg = 0;
+    lo = -kInf;
+    for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k) {
+        const double g =
+            std::min(ax.nx[k] * A.x() + ax.ny[k] * A.y(), ax.nx[k] * B.x() + ax.ny[k] * B.y()) - t.h[k];
+        if (g > lo) {
+            lo = g;
+            arg = k;
+        }
+    }
+    return arg;
+}
+
+// Distance from segment [A, B] (relative to the centre) to the support point of superellipse j along
+// `axis`: a point of the shape, so an upper bound on the distance.
+double PathVerifier::supportUpper(int j, const Vec2& A, const Vec2& B, size_t axis) {
+    const Obstacle& o = m_obs[static_cast<size_t>(j)];
+    const Axes& ax = axes();
+    const double q = o.exponent / (o.exponent - 1.0);
+    const double mx = o.semiAxes.x() * ax.nx[axis], my = o.semiAxes.y() * ax.ny[axis];
+    const double h = table(j).h[axis];
+    const Vec2 sp(o.semiAxes.x() * std::copysign(std::pow(std::abs(mx) / h, q - 1), mx),
+                  o.semiAxes.y() * std::copysign(std::pow(std::abs(my) / h, q - 1), my));
+    return segDist(sp, A, B);
+}
+
+// An upper bound on the minimum before the pass: exact clearances of circles and support-point distances of
+// the nearest superellipse pairs at a few evenly spaced rows (every row is a place of the check, so each of
+// these bounds the minimum from above). A good bound from the start lets the pass skip most of its work.
+void PathVerifier::seed() {
+    const size_t n = m_rows.size();
+    const size_t samples = std::min(n, kSeedRows);
+    struct Near {
+        double lower;
+        size_t row;
+        int pair;
+    };
+    constexpr size_t kNear = 8;
+    std::array<Near, kNear> near{};
+    size_t held = 0;
+    auto less = [](const Near& x, const Near& y) { return x.lower < y.lower; };
+    for (size_t k = 0; k < samples; ++k) {
+        const size_t i = samples == 1 ? 0 : k * (n - 1) / (samples - 1);
+        int done = -1;
+        endsUpTo(m_v - 1, m_rows[i], nullptr, 0.0, m_scratchBases, m_scratchTips, done);
+        for (int t = 0; t < m_v; ++t) {
+            const Vec2& a = m_scratchBases[static_cast<size_t>(t)];
+            const Vec2& b = m_scratchTips[static_cast<size_t>(t)];
+            for (int j = 0; j < m_m; ++j) {
+                const Obstacle& o = m_obs[static_cast<size_t>(j)];
+                if (o.shape == Shape::Circle) {
+                    m_seed = std::min(m_seed, segDist(o.center, a, b) - o.radius - m_opt.margin);
+                    continue;
+                }
+                const Near c{segmentBoxDistance(a, b, o.center, o.semiAxes), i, t * m_m + j};
+                if (held < kNear) {
+                    near[held++] = c;
+                    std::push_heap(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(held), less);
+                } else if (c.lower < near[0].lower) {
+                    std::pop_heap(near.begin(), near.end(), less);
+                    near[kNear - 1] = c;
+                    std::push_heap(near.begin(), near.end(), less);
+                }
+            }
+        }
+    }
+    for (size_t k = 0; k < held; ++k) {
+        const int t = near[k].pair / m_m, j = near[k].pair % m_m;
+        const auto ut = static_cast<size_t>(t);
+        int done = -1;
+        endsUpTo(m_pos[ut], m_rows[near[k].row], nullptr, 0.0, m_scratchBases, m_scratchTips, done);
+        const Vec2 A = m_scratchBases[ut] - m_obs[static_cast<size_t>(j)].center;
+        const Vec2 B = m_scratchTips[ut] - m_obs[static_cast<size_t>(j)].center;
+        double lo;
+        m_seed = std::min(m_seed, supportUpper(j, A, B, bestAxis(j, A, B, lo)) - m_opt.margin);
+    }
+}
+
+void PathVerifier::addCandidate(const Candidate& c) {
+    auto less = [](const Candidate& x, const Candidate& y) { return x.lower < y.lower; };
+    if (m_cands.size() == kMaxCandidates && m_cands.front().lower > best()) {
+        // Drop what can no longer be the minimum.
+        const double b = best();
+        std::erase_if(m_cands, [b](const Candidate& x) { return x.lower > b; });
+        std::make_heap(m_cands.begin(), m_cands.end(), less);
+    }
+    if (m_cands.size() < kMaxCandidates) {
+        m_cands.push_back(c);
+        std::push_heap(m_cands.begin(), m_cands.end(), less);
+        return;
+    }
+    // Full: keep the smallest bounds. The first pass only remembers the smallest bound it dropped (if the
+    // minimum ends up above it, a second pass with the minimum known finds the candidates again); the second
+    // settles the largest at once.
+    Candidate out = c;
+    if (c.lower < m_cands.front().lower) {
+        std::pop_heap(m_cands.begin(), m_cands.end(), less);
+        out = m_cands.back();
+        m_cands.back() = c;
+        std::push_heap(m_cands.begin(), m_cands.end(), less);
+    }
+    if (m_resolveOverflow) {
+        resolve(out);
+    } else {
+        m_dropped = std::min(m_dropped, out.lower);
+    }
+}
+
+// The exact distance at a candidate place (its configuration rebuilt exactly as it was evaluated).
+void PathVerifier::resolve(const Candidate& c) {
+    const int t = c.pair / m_m, j = c.pair % m_m;
+    const auto row = static_cast<size_t>(c.row);
+    const auto ut = static_cast<size_t>(t);
+    int done = -1;
+    endsUpTo(m_pos[ut], m_rows[row], c.tau > 0 ? &m_rows[row + 1] : nullptr, c.tau, m_scratchBases,
+             m_scratchTips, done);
+    const SegmentDistance d =
+        segmentDistance(m_obs[static_cast<size_t>(j)], m_scratchBases[ut], m_scratchTips[ut]);
+    const double cl = d.intersects ? std::min(d.lower, 0.0) - m_opt.margin : d.lower - m_opt.margin;
+    record(c.pair, cl, d.upper - d.lower, c.row, c.tau);
+}
+
+bool PathVerifier::stopRequested() {
+    if (!m_opt.stop || m_r.distanceChecks < m_nextStopCheck) return m_r.cancelled;
+    m_nextStopCheck = m_r.distanceChecks + 4096;
+    if (m_opt.stop()) m_r.cancelled = true;
+    return m_r.cancelled;
+}
+
+// Row i: the pairs whose derived bound no longer suffices are evaluated; `low` gets those at most the row's
+// need (half the larger swept bound of the motions on either side), in pair order.
+void PathVerifier::evalRow(size_t i, const std::vector<double>& before, const std::vector<double>& after,
+                           std::vector<Low>& low) {
+    low.clear();
+    int done = -1;
+    for (int t = 0; t < m_v; ++t) {
+        const auto ut = static_cast<size_t>(t);
+        const double S = m_S[ut];
+        if (S < m_minKey[ut]) continue;
+        const double need = 0.5 * std::max(before[ut], after[ut]);
+        double minKey = kInf;
+        for (int j = 0; j < m_m; ++j) {
+            const int p = t * m_m + j;
+            const auto up = static_cast<size_t>(p);
+            if (S < m_key[up]) {
+                minKey = std::min(minKey, m_key[up]);
+                continue;
+            }
+            if (done < m_pos[ut]) endsUpTo(m_pos[ut], m_rows[i], nullptr, 0.0, m_bases, m_tips, done);
+            const double c = evalPair(p, m_bases[ut], m_tips[ut], need, static_cast<int>(i), 0.0);
+            if (c <= need) low.push_back({p, c});
+            // S is at most the key while the pair is skipped: the rounding of the later additions to S is
+            // below m_slackRel * (|key| + 1).
+            const double key = S + (c - std::max(m_halfD[ut], best()));
+            m_key[up] = key - m_slackRel * (std::abs(key) + 1.0);
+            minKey = std::min(minKey, m_key[up]);
+        }
+        m_minKey[ut] = minKey;
+    }
+}
+
+// Motion row i -> i + 1: bisect until every pair's clearance at both ends beats the swept bound of its half.
+// Only pairs listed low at either row can need it (every other clearance is above half the swept bound).
+// The pending pairs of every interval on the stack live in one arena, in stack order (top at the end).
+void PathVerifier::motion(size_t i, const std::vector<double>& D) {
+    m_arena.clear();
+    auto a = m_lowA.begin(), b = m_lowB.begin();
+    while (a != m_lowA.end() || b != m_lowB.end()) {
+        int p;
+        double ca = kInf, cb = kInf;
+        if (b == m_lowB.end() || (a != m_lowA.end() && a->pair < b->pair)) {
+            p = a->pair;
+            ca = (a++)->value;
+        } else if (a == m_lowA.end() || b->pair < a->pair) {
+            p = b->pair;
+            cb = (b++)->value;
+        } else {
+            p = a->pair;
+            ca = (a++)->value;
+            cb = (b++)->value;
+        }
+        const double half = 0.5 * D[static_cast<size_t>(p / m_m)];
+        if (!(ca > half && cb > half)) m_arena.push_back({p, ca, cb});
+    }
+    if (m_arena.empty()) return;
+    const Vec& wa = m_rows[i];
+    const Vec& wb = m_rows[i + 1];
+    m_stack.clear();
+    m_stack.push_back({0.0, 1.0, 0, m_arena.size()});
+    while (!m_stack.empty() && !m_r.firstCollision) {
+        if (stopRequested()) break;
+        const Interval iv = m_stack.back();
+        m_stack.pop_back();
+        const double tm = 0.5 * (iv.ta + iv.tb);
+        const double half = 0.5 * (iv.tb - iv.ta);
+        int upTo = -1;  // only the links of pending pairs and their ancestors
+        for (size_t k = iv.begin; k < iv.begin + iv.count; ++k)
+            upTo = std::max(upTo, m_pos[static_cast<size_t>(m_arena[k].pair / m_m)]);
+        int done = -1;
+        endsUpTo(upTo, wa, &wb, tm, m_bases, m_tips, done);
+        m_left.clear();
+        m_right.clear();
+        for (size_t k = iv.begin; k < iv.begin + iv.count; ++k) {
+            const Pending& q = m_arena[k];
+            const auto t = static_cast<size_t>(q.pair / m_m);
+            const double bound = 0.5 * half * D[t];
+            const double mid = evalPair(q.pair, m_bases[t], m_tips[t], bound, static_cast<int>(i), tm);
+            if (m_r.firstCollision) break;
+            if (bound < m_opt.resolution) continue;  // resolved to the resolution: clear
+            if (!(q.ca > bound && mid > bound)) m_left.push_back({q.pair, q.ca, mid});
+            if (!(mid > bound && q.cb > bound)) m_right.push_back({q.pair, mid, q.cb});
+        }
+        if (m_r.firstCollision) break;
+        // The popped interval was the top of the arena: its children take its place.
+        m_arena.resize(iv.begin);
+        if (!m_left.empty()) {
+            m_stack.push_back({iv.ta, tm, m_arena.size(), m_left.size()});
+            m_arena.insert(m_arena.end(), m_left.begin(), m_left.end());
+        }
+        if (!m_right.empty()) {
+            m_stack.push_back({tm, iv.tb, m_arena.size(), m_right.size()});
+            m_arena.insert(m_arena.end(), m_right.begin(), m_right.end());
+        }
+    }
+}
+
+// One pass over the path: row 0, then row i + 1 and the motion i -> i + 1 for every i (a collision found
+// at a row is reported before one in the motion that ends there; after a collision only rows are checked).
+void PathVerifier::pass() {
+    const auto nv = static_cast<size_t>(m_v);
+    std::fill(m_S.begin(), m_S.end(), 0.0);
+    std::fill(m_minKey.begin(), m_minKey.end(), -kInf);
+    std::fill(m_key.begin(), m_key.end(), -kInf);
+    std::fill(m_halfD.begin(), m_halfD.end(), 0.0);
+    m_cands.clear();
+    m_dropped = kInf;
+    std::vector<double> D(nv, 0.0), Dnext(nv, 0.0), none(nv, 0.0);
+    // A larger swept bound than the skipping threshold assumed: re-arm the link (its pairs are evaluated at
+    // the next row) with some headroom so that a slowly accelerating link is not re-armed at every row.
+    auto rearm = [&](const std::vector<double>& d) {
+        for (size_t t = 0; t < nv; ++t) {
+            if (0.5 * d[t] > m_halfD[t]) {
+                m_halfD[t] = 0.75 * d[t];
+                m_minKey[t] = -kInf;
+                std::fill_n(m_key.begin() + static_cast<std::ptrdiff_t>(t * static_cast<size_t>(m_m)), m_m,
+                            -kInf);
+            }
+        }
+    };
+    m_r.maxJointStep = 0;
+    m_r.maxJointStepRow = -1;
+    auto step = [&](size_t i, std::vector<double>& d) {
+        const double s = sweep(i, d);
+        if (s > m_r.maxJointStep) {
+            m_r.maxJointStep = s;
+            m_r.maxJointStepRow = static_cast<int>(i);
+        }
+    };
+    step(0, D);
+    rearm(D);
+    evalRow(0, none, D, m_lowA);
+    for (size_t i = 0; i + 1 < m_rows.size() && !m_r.cancelled; ++i) {
+        step(i + 1, Dnext);
+        for (size_t t = 0; t < nv; ++t) m_S[t] += D[t];
+        rearm(Dnext);
+        evalRow(i + 1, D, Dnext, m_lowB);
+        if (!m_r.firstCollision && !stopRequested()) motion(i, D);
+        std::swap(m_lowA, m_lowB);
+        std::swap(D, Dnext);
+    }
+    if (m_r.cancelled) return;
+    std::sort_heap(m_cands.begin(), m_cands.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.lower < y.lower; });
+    for (const Candidate& c : m_cands) {
+        if (c.lower >= m_r.minClearance.clearance) break;
+        resolve(c);
+    }
+}
+
+void PathVerifier::run() {
+    m_v = m_arm.size();
+    m_m = static_cast<int>(m_obs.size());
+    const auto nv = static_cast<size_t>(m_v);
+    const auto nP = nv * static_cast<size_t>(m_m);
+    m_order = m_arm.order();
+    m_pos.assign(nv, 0);
+    for (size_t k = 0; k < nv; ++k) m_pos[static_cast<size_t>(m_order[k])] = static_cast<int>(k);
+    m_parent.resize(nv);
+    m_len.resize(nv);
+    for (int t = 0; t < m_v; ++t) {
+        m_parent[static_cast<size_t>(t)] = m_arm.link(t).parent;
+        m_len[static_cast<size_t>(t)] = m_arm.link(t).length;
+    }
+    m_bases.resize(nv);
+    m_tips.resize(nv);
+    m_scratchBases.resize(nv);
+    m_scratchTips.resize(nv);
+    m_prep.resize(static_cast<size_t>(m_m));
+    int nt = 0;
+    for (size_t j = 0; j < m_obs.size(); ++j) {
+        if (m_obs[j].shape != Shape::Superellipse) continue;
+        m_prep[j].outer = std::hypot(m_obs[j].semiAxes.x(), m_obs[j].semiAxes.y());
+        m_prep[j].table = nt++;
+    }
+    m_tables.resize(static_cast<size_t>(nt));
+    // Each addition to S rounds by at most half an ulp of S, and S stays below a skipped pair's key.
+    m_slackRel = 2.0 * (static_cast<double>(m_rows.size()) + 4.0) * std::numeric_limits<double>::epsilon();
+    m_S.resize(nv);
+    m_minKey.resize(nv);
+    m_halfD.resize(nv);
+    m_key.resize(nP);
+    m_lowA.reserve(nP);
+    m_lowB.reserve(nP);
+    m_cands.reserve(kMaxCandidates);
+
+    seed();
+    pass();
+    if (m_r.cancelled || !(m_dropped < m_r.minClearance.clearance)) return;
+    // Some candidate was dropped that could still be below the minimum: again, with the minimum known from
+    // the start (so few places are candidates) and overflowing ones settled at once.
+    m_seed = std::min(m_seed, m_r.minClearance.clearance);
+    m_r.minClearance = ClearanceAt{};
+    m_r.minClearance.clearance = kInf;
+    m_r.firstCollision.reset();
+    m_resolveOverflow = true;
+    pass();
 }
 
 }  // namespace
@@ -162,12 +735,11 @@ ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& 
         return x.lower < y.lower ||
                (x.lower == y.lower && (x.link < y.link || (x.link == y.link && x.obstacle < y.obstacle)));
     });
-    long long checks = 0;
     for (const Cand& c : cands) {
         if (c.lower > best.clearance) break;
         const auto pv =
             pairClearance(obstacles[static_cast<size_t>(c.obstacle)], bases[static_cast<size_t>(c.link)],
-                          tips[static_cast<size_t>(c.link)], margin, best.clearance, checks);
+                          tips[static_cast<size_t>(c.link)], margin, best.clearance);
         if (pv.clearance < best.clearance) {
             best.clearance = pv.clearance;
             best.errorBound = pv.error;
@@ -194,7 +766,6 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
                         const Vec* start, const Vec* goal, const VerifyOptions& opt) {
     VerifyResult r;
     const int v = arm.size();
-    const int m = static_cast<int>(obstacles.size());
     r.minClearance.clearance = kInf;
     if (rows.empty()) {
         r.reason = "the path has no rows";
@@ -209,217 +780,20 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
     r.startsAtStart = !start || (rows.front() - *start).lpNorm<Eigen::Infinity>() <= opt.endpointTolerance;
     r.endsAtGoal = !goal || (rows.back() - *goal).lpNorm<Eigen::Infinity>() <= opt.endpointTolerance;
 
-    r.gapFree = true;
-    for (size_t i = 0; i + 1 < rows.size(); ++i) {
-        const double s = (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>();
-        if (s > r.maxJointStep) {
-            r.maxJointStep = s;
-            r.maxJointStepRow = static_cast<int>(i);
-        }
-    }
-    r.gapFree = r.maxJointStep <= opt.maxJointStep;
-
-    const int P = v * m;
-    std::vector<Vec2> bases, tips;
-    std::vector<SupportTable> tables(static_cast<size_t>(m));
-    for (int j = 0; j < m; ++j) {
-        if (obstacles[static_cast<size_t>(j)].shape == Shape::Superellipse) {
-            tables[static_cast<size_t>(j)] = supportTable(obstacles[static_cast<size_t>(j)]);
-        }
-    }
-    auto tableOf = [&](int j) {
-        return obstacles[static_cast<size_t>(j)].shape == Shape::Superellipse
-                   ? &tables[static_cast<size_t>(j)]
-                   : nullptr;
-    };
-    // An upper bound U on the minimum clearance, from cheap bounds: a pair whose lower bound exceeds U cannot
-    // be the minimum, so it needs an exact distance only when a swept-motion bound asks for more than its
-    // cheap lower bound gives. U comes from the 32 (row, pair)s with the smallest cheap lower bounds, kept in
-    // a fixed-size max-heap (no memory that grows with the path).
-    double U = kInf;
-    // Circles have a cheap exact distance: the pre-pass pays only when there is a superellipse.
-    const bool anySuperellipse = std::any_of(
-        obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.shape == Shape::Superellipse; });
-    if (m > 0 && anySuperellipse) {
-        struct Cand {
-            double lower;
-            int row, pair;
-        };
-        constexpr size_t kKeep = 32;
-        std::array<Cand, kKeep> heap{};
-        size_t held = 0;
-        auto less = [](const Cand& x, const Cand& y) { return x.lower < y.lower; };
-        // Any subset gives a valid U; rows are sampled so that the pre-pass stays at ~4096 pair bounds.
-        const size_t stride = std::max<size_t>(1, rows.size() * static_cast<size_t>(P) / 4096);
-        for (size_t i = 0; i < rows.size(); i += stride) {
-            arm.linkEnds(rows[i], bases, tips);
-            for (int p = 0; p < P; ++p) {
-                const int t = p / m, j = p % m;
-                const Obstacle& o = obstacles[static_cast<size_t>(j)];
-                const Vec2& a = bases[static_cast<size_t>(t)];
-                const Vec2& b = tips[static_cast<size_t>(t)];
-                const double lo = o.shape == Shape::Circle ? pointSegmentDistance(o.center, a, b) - o.radius
-                                                           : segmentBoxDistance(a, b, o.center, o.semiAxes);
-                const Cand c{lo, static_cast<int>(i), p};
-                if (held < kKeep) {
-                    heap[held++] = c;
-                    std::push_heap(heap.begin(), heap.begin() + static_cast<std::ptrdiff_t>(held), less);
-                } else if (lo < heap[0].lower) {
-                    std::pop_heap(heap.begin(), heap.end(), less);
-                    heap[kKeep - 1] = c;
-                    std::push_heap(heap.begin(), heap.end(), less);
-                }
+    if (obstacles.empty()) {
+        for (size_t i = 0; i + 1 < rows.size(); ++i) {
+            const double s = (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>();
+            if (s > r.maxJointStep) {
+                r.maxJointStep = s;
+                r.maxJointStepRow = static_cast<int>(i);
             }
         }
-        for (size_t c = 0; c < held; ++c) {
-            arm.linkEnds(rows[static_cast<size_t>(heap[c].row)], bases, tips);
-            const int t = heap[c].pair / m, j = heap[c].pair % m;
-            U = std::min(
-                U, cheapBounds(obstacles[static_cast<size_t>(j)], tableOf(j), bases[static_cast<size_t>(t)],
-                               tips[static_cast<size_t>(t)], opt.margin)
-                       .upper);
-        }
-    }
-    auto record = [&](int pair, double cl, double err, int row, double tau) {
-        if (cl < r.minClearance.clearance) {
-            r.minClearance = {cl, err, row, tau, pair / std::max(m, 1), pair % std::max(m, 1)};
-        }
-        if (cl <= 0 && !r.firstCollision)
-            r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m, pair % m};
-    };
-    // Clearance of `pair` at the configuration whose link ends are in bases/tips; `need` is the swept bound
-    // it must beat (an exact distance runs only when the cheap bounds do not already beat it).
-    auto evalPair = [&](int p, double need, int row, double tau) {
-        const int t = p / m, j = p % m;
-        const double want = std::max(need, std::min(U, r.minClearance.clearance));
-        const auto pv =
-            pairClearance(obstacles[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
-                          tips[static_cast<size_t>(t)], opt.margin, want, r.distanceChecks, tableOf(j));
-        record(p, pv.clearance, pv.error, row, tau);
-        return pv.clearance;
-    };
-
-    if (m == 0) {
         r.collisionFree = true;
     } else {
-        // Swept bound of every link for the motion row i -> i + 1: a point of link t moves at most
-        // D_t = sum over t and its ancestors of L_j |dw_j| (chord <= arc), linearly in the motion parameter.
-        // One pass in topological order: D_t = L_t |dw_t| + D_parent.
-        const auto nv = static_cast<size_t>(v);
-        const auto nP = static_cast<size_t>(P);
-        auto sweepOf = [&](size_t i, std::vector<double>& D) {
-            if (i + 1 >= rows.size()) {
-                std::fill(D.begin(), D.end(), 0.0);
-                return;
-            }
-            for (int t : arm.order()) {
-                const Link& L = arm.link(t);
-                const double own = L.length * std::abs(rows[i + 1][t] - rows[i][t]);
-                D[static_cast<size_t>(t)] = own + (L.parent < 0 ? 0.0 : D[static_cast<size_t>(L.parent)]);
-            }
-        };
-        // Rows and motions in one pass over the path with rolling buffers: the clearances of rows i and
-        // i + 1 and the swept bounds of motions i - 1, i and i + 1. Memory does not grow with the path.
-        std::vector<double> sweepPrev(nv, 0.0), sweepCur(nv), sweepNext(nv), clA(nP), clB(nP);
-        // Row i + 1 from row i: a pair's clearance can drop by at most the swept bound of the motion, so
-        // `previous - D_t` is a certified lower bound at row i + 1. When that already beats both what the
-        // motions on either side need and min(U, current minimum) (so the pair cannot be the minimum), it is
-        // used as is and the pair is not evaluated; the row's link ends are computed only if some pair is.
-        auto evalRow = [&](size_t i, const std::vector<double>& before, const std::vector<double>& after,
-                           const std::vector<double>* previous, std::vector<double>& out) {
-            bool ends = false;
-            for (int p = 0; p < P; ++p) {
-                const auto t = static_cast<size_t>(p / m);
-                const double need = 0.5 * std::max(before[t], after[t]);
-                if (previous) {
-                    const double derived = (*previous)[static_cast<size_t>(p)] - before[t];
-                    if (derived > need && derived > std::min(U, r.minClearance.clearance)) {
-                        out[static_cast<size_t>(p)] = derived;
-                        continue;
-                    }
-                }
-                if (!ends) {
-                    arm.linkEnds(rows[i], bases, tips);
-                    ends = true;
-                }
-                out[static_cast<size_t>(p)] = evalPair(p, need, static_cast<int>(i), 0.0);
-            }
-        };
-        // Motions: bisect until every pair's clearance at both ends beats the swept bound of its half. The
-        // pending pairs of every interval on the stack live in one arena, in stack order (top at the end), so
-        // the bisection reuses its memory from motion to motion.
-        struct Pending {
-            int pair;
-            double ca, cb;  // clearance at both ends of the interval
-        };
-        struct Interval {
-            double ta, tb;
-            size_t begin, count;  // its pairs: arena[begin, begin + count)
-        };
-        std::vector<Pending> arena, left, right;
-        std::vector<Interval> stack;
-        Vec w(v);
-        long long nextStopCheck = 0;
-        auto motion = [&](size_t i, const std::vector<double>& D) {
-            arena.clear();
-            for (int p = 0; p < P; ++p) {
-                const double Dp = D[static_cast<size_t>(p / m)];
-                const double ca = clA[static_cast<size_t>(p)], cb = clB[static_cast<size_t>(p)];
-                if (!(ca > 0.5 * Dp && cb > 0.5 * Dp)) arena.push_back({p, ca, cb});
-            }
-            if (arena.empty()) return;
-            stack.clear();
-            stack.push_back({0.0, 1.0, 0, arena.size()});
-            while (!stack.empty() && !r.firstCollision && !r.cancelled) {
-                if (opt.stop && r.distanceChecks >= nextStopCheck) {
-                    nextStopCheck = r.distanceChecks + 4096;
-                    if (opt.stop()) {
-                        r.cancelled = true;
-                        break;
-                    }
-                }
-                const Interval iv = stack.back();
-                stack.pop_back();
-                const double tm = 0.5 * (iv.ta + iv.tb);
-                const double half = 0.5 * (iv.tb - iv.ta);
-                w = rows[i] + tm * (rows[i + 1] - rows[i]);
-                arm.linkEnds(w, bases, tips);
-                left.clear();
-                right.clear();
-                for (size_t k = iv.begin; k < iv.begin + iv.count; ++k) {
-                    const Pending& q = arena[k];
-                    const double bound = 0.5 * half * D[static_cast<size_t>(q.pair / m)];
-                    const double mid = evalPair(q.pair, bound, static_cast<int>(i), tm);
-                    if (r.firstCollision) break;
-                    if (bound < opt.resolution) continue;  // resolved to the resolution: clear
-                    if (!(q.ca > bound && mid > bound)) left.push_back({q.pair, q.ca, mid});
-                    if (!(mid > bound && q.cb > bound)) right.push_back({q.pair, mid, q.cb});
-                }
-                if (r.firstCollision) break;
-                // The popped interval was the top of the arena: its children take its place.
-                arena.resize(iv.begin);
-                if (!left.empty()) {
-                    stack.push_back({iv.ta, tm, arena.size(), left.size()});
-                    arena.insert(arena.end(), left.begin(), left.end());
-                }
-                if (!right.empty()) {
-                    stack.push_back({tm, iv.tb, arena.size(), right.size()});
-                    arena.insert(arena.end(), right.begin(), right.end());
-                }
-            }
-        };
-        sweepOf(0, sweepCur);
-        evalRow(0, sweepPrev, sweepCur, nullptr, clA);
-        for (size_t i = 0; i + 1 < rows.size(); ++i) {
-            sweepOf(i + 1, sweepNext);
-            evalRow(i + 1, sweepCur, sweepNext, &clA, clB);
-            if (!r.firstCollision && !r.cancelled) motion(i, sweepCur);
-            std::swap(clA, clB);
-            std::swap(sweepPrev, sweepCur);
-            std::swap(sweepCur, sweepNext);
-        }
+        PathVerifier(arm, obstacles, rows, opt, r).run();  // the largest joint step comes with it
         r.collisionFree = !r.firstCollision && !r.cancelled;
     }
+    r.gapFree = r.maxJointStep <= opt.maxJointStep;
 
     r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
     std::ostringstream why;
