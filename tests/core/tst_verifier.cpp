@@ -1,11 +1,13 @@
 // The exact verifier: independent of singular points, continuous between rows, with honest bounds.
 
 #include <QtTest>
+#include <limits>
 #include <numbers>
 #include <random>
 
 #include "../TestUtil.h"
 #include "hppm/Planner.h"
+#include "hppm/ScenarioGen.h"
 
 using namespace hppm;
 
@@ -50,6 +52,87 @@ double bruteDistance(const Obstacle& o, const Vec2& a, const Vec2& b, bool& insi
         }
     }
     return best;
+}
+
+// The plain exact check that verifyPath must agree with: every pair's exact distance at every row, and every
+// motion bisected on exact values with the same rule and traversal order (a stack of intervals, each with
+// the pairs still pending), so the minimum and the first collision are the same places.
+VerifyResult referenceVerify(const Arm& arm, const std::vector<Obstacle>& obs, const std::vector<Vec>& rows,
+                             double margin) {
+    VerifyResult r;
+    r.minClearance.clearance = std::numeric_limits<double>::infinity();
+    const int v = arm.size(), m = static_cast<int>(obs.size());
+    std::vector<Vec2> bases, tips;
+    auto at = [&](int p, int row, double tau) {
+        const int t = p / m, j = p % m;
+        const SegmentDistance d = segmentDistance(obs[static_cast<size_t>(j)], bases[static_cast<size_t>(t)],
+                                                  tips[static_cast<size_t>(t)]);
+        const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
+        const ClearanceAt c{cl, d.upper - d.lower, row, tau, t, j};
+        if (cl < r.minClearance.clearance) r.minClearance = c;
+        if (cl <= 0 && !r.firstCollision) r.firstCollision = c;
+        return cl;
+    };
+    auto rowValues = [&](size_t i) {
+        arm.linkEnds(rows[i], bases, tips);
+        std::vector<double> c(static_cast<size_t>(v * m));
+        for (int p = 0; p < v * m; ++p) c[static_cast<size_t>(p)] = at(p, static_cast<int>(i), 0.0);
+        return c;
+    };
+    std::vector<double> ca = rowValues(0);
+    for (size_t i = 0; i + 1 < rows.size(); ++i) {
+        const std::vector<double> cb = rowValues(i + 1);
+        std::vector<double> D(static_cast<size_t>(v));
+        for (int t : arm.order()) {
+            const Link& L = arm.link(t);
+            D[static_cast<size_t>(t)] = L.length * std::abs(rows[i + 1][t] - rows[i][t]) +
+                                        (L.parent < 0 ? 0.0 : D[static_cast<size_t>(L.parent)]);
+        }
+        struct Item {
+            double ta, tb;
+            std::vector<std::array<double, 3>> pairs;  // pair, value at ta, value at tb
+        };
+        std::vector<Item> stack(1, Item{0.0, 1.0, {}});
+        for (int p = 0; p < v * m; ++p) {
+            const double h = 0.5 * D[static_cast<size_t>(p / m)];
+            if (!(ca[static_cast<size_t>(p)] > h && cb[static_cast<size_t>(p)] > h))
+                stack[0].pairs.push_back({double(p), ca[static_cast<size_t>(p)], cb[static_cast<size_t>(p)]});
+        }
+        if (stack[0].pairs.empty()) stack.clear();
+        while (!stack.empty() && !r.firstCollision) {
+            const Item it = stack.back();
+            stack.pop_back();
+            const double tm = 0.5 * (it.ta + it.tb), half = 0.5 * (it.tb - it.ta);
+            arm.linkEnds(rows[i] + tm * (rows[i + 1] - rows[i]), bases, tips);
+            Item left{it.ta, tm, {}}, right{tm, it.tb, {}};
+            for (const auto& q : it.pairs) {
+                const int p = static_cast<int>(q[0]);
+                const double bound = 0.5 * half * D[static_cast<size_t>(p / m)];
+                const double mid = at(p, static_cast<int>(i), tm);
+                if (r.firstCollision) break;
+                if (bound < 1e-9) continue;
+                if (!(q[1] > bound && mid > bound)) left.pairs.push_back({q[0], q[1], mid});
+                if (!(mid > bound && q[2] > bound)) right.pairs.push_back({q[0], mid, q[2]});
+            }
+            if (!left.pairs.empty()) stack.push_back(left);
+            if (!right.pairs.empty()) stack.push_back(right);
+        }
+        ca = cb;
+    }
+    r.collisionFree = !r.firstCollision;
+    return r;
+}
+
+// Joint-linear rows through the scenario's waypoints, no joint moving more than `step` between rows.
+std::vector<Vec> lineRows(const Scenario& s, double step) {
+    const std::vector<Vec> wp = s.waypoints();
+    std::vector<Vec> out{wp.front()};
+    for (size_t i = 0; i + 1 < wp.size(); ++i) {
+        const Vec d = wp[i + 1] - wp[i];
+        const int n = std::max(1, static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / step)));
+        for (int k = 1; k <= n; ++k) out.push_back(k == n ? wp[i + 1] : Vec(wp[i] + (double(k) / n) * d));
+    }
+    return out;
 }
 
 }  // namespace
@@ -159,6 +242,128 @@ private slots:
             QVERIFY2(d.upper - d.lower < 1e-6, qPrintable(QString::number(d.upper - d.lower)));
         }
         QVERIFY(disjoint > 20 && intersecting > 20);
+    }
+
+    void matchesThePlainExactCheck_onGeneratedPaths() {
+        // The fast verifier skips work that cannot change its answer: it must report what evaluating every
+        // pair exactly at every row and bisecting on exact values reports (same verdict, same first
+        // collision, same minimum within its error bound).
+        int clear = 0, colliding = 0, superMin = 0;
+        for (std::uint64_t seed = 0; seed < 120; ++seed) {
+            GenOptions go;
+            go.maxLinks = 10;
+            const Scenario s = generateScenario(seed, go).scenario;
+            if (s.obstacles.empty()) continue;
+            const std::vector<Vec> rows = lineRows(s, 0.02);
+            for (double extra : {0.0, 0.05}) {
+                VerifyOptions o;
+                o.margin = s.planner.safetyMargin + extra;
+                o.maxJointStep = 1.0;
+                const VerifyResult fast = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, o);
+                const VerifyResult ref = referenceVerify(s.arm, s.obstacles, rows, o.margin);
+                const QString at = QStringLiteral("seed %1 margin +%2").arg(seed).arg(extra);
+                QVERIFY2(fast.collisionFree == ref.collisionFree, qPrintable(at));
+                if (ref.firstCollision) {
+                    ++colliding;
+                    QVERIFY2(fast.firstCollision->row == ref.firstCollision->row &&
+                                 fast.firstCollision->tau == ref.firstCollision->tau &&
+                                 fast.firstCollision->link == ref.firstCollision->link &&
+                                 fast.firstCollision->obstacle == ref.firstCollision->obstacle,
+                             qPrintable(at));
+                } else {
+                    ++clear;
+                }
+                const ClearanceAt &a = fast.minClearance, &b = ref.minClearance;
+                const double tol = std::max(a.errorBound, b.errorBound) + 1e-12;
+                QVERIFY2(std::abs(a.clearance - b.clearance) <= tol,
+                         qPrintable(at + QStringLiteral(": %1 vs %2")
+                                             .arg(a.clearance, 0, 'g', 17)
+                                             .arg(b.clearance, 0, 'g', 17)));
+                superMin += s.obstacles[static_cast<size_t>(b.obstacle)].shape == Shape::Superellipse;
+            }
+        }
+        QVERIFY2(clear > 40 && colliding > 40 && superMin > 20,
+                 qPrintable(QStringLiteral("%1 %2 %3").arg(clear).arg(colliding).arg(superMin)));
+    }
+
+    void certifiedPaths_areClearEverywhereWhenSampledDensely() {
+        // Soundness against brute force: along every certified motion, 16 samples per motion are clear and
+        // none is below the reported minimum by more than half the motion's swept bound.
+        int certified = 0;
+        for (std::uint64_t seed = 0; seed < 40; ++seed) {
+            GenOptions go;
+            go.maxLinks = 8;
+            const Scenario s = generateScenario(seed, go).scenario;
+            const std::vector<Vec> rows = lineRows(s, 0.02);
+            VerifyOptions o;
+            o.margin = s.planner.safetyMargin;
+            o.maxJointStep = 1.0;
+            const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, o);
+            if (!r.collisionFree) continue;
+            ++certified;
+            for (size_t i = 0; i + 1 < rows.size(); ++i) {
+                for (int k = 0; k < 16; ++k) {
+                    const Vec w = rows[i] + (k / 16.0) * (rows[i + 1] - rows[i]);
+                    const double c = configurationClearance(s.arm, s.obstacles, w, o.margin).clearance;
+                    QVERIFY2(c > 0,
+                             qPrintable(QStringLiteral("seed %1 row %2 sample %3").arg(seed).arg(i).arg(k)));
+                    QVERIFY(c >= r.minClearance.clearance - 0.5 * s.arm.totalLength() * 0.02 - 1e-9);
+                }
+            }
+        }
+        QVERIFY(certified > 20);
+    }
+
+    void nearTouchingMotions_areCaughtOrCertifiedExactly() {
+        // One link of length 2 sweeping from +0.1 to -0.1 rad: its tip passes x = 2 at the middle of the
+        // motion, next to a circle / a superellipse whose leftmost point is at x = 2 + gap. The rows are
+        // clear by more than 0.01; only the middle of the motion comes within a hair (in or out).
+        for (const bool superellipse : {false, true}) {
+            for (const double gap : {-1e-7, 1e-7}) {
+                Scenario s = oneLink(0.0, 0.1);
+                Obstacle& o = s.obstacles[0];
+                if (superellipse) {
+                    o.shape = Shape::Superellipse;
+                    o.semiAxes = Vec2(0.1, 0.3);
+                    o.exponent = 4;
+                }
+                o.center = Vec2(2.1 + gap, 0.0);
+                const std::vector<Vec> rows{Vec::Constant(1, 0.1), Vec::Constant(1, -0.1)};
+                VerifyOptions vo;
+                vo.maxJointStep = 1.0;
+                const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, vo);
+                const QString at =
+                    QStringLiteral("%1 gap %2").arg(superellipse ? "superellipse" : "circle").arg(gap);
+                QVERIFY2(r.collisionFree == (gap > 0), qPrintable(at));
+                if (gap > 0) {
+                    QVERIFY2(r.minClearance.clearance <= gap + r.minClearance.errorBound + 1e-12,
+                             qPrintable(at));
+                    QVERIFY2(r.minClearance.clearance > 0, qPrintable(at));
+                } else {
+                    QCOMPARE(r.firstCollision->row, 0);
+                    QVERIFY(r.firstCollision->tau > 0 && r.firstCollision->tau < 1);
+                }
+            }
+        }
+    }
+
+    void stopPredicate_cancelsTheCheck() {
+        const Scenario s = test::builtin("case2");
+        const PlanResult p = plan(s);
+        QVERIFY(p.ok());
+        VerifyOptions o;
+        o.margin = s.planner.safetyMargin;
+        int polls = 0;
+        o.stop = [&] { return ++polls >= 1; };
+        const VerifyResult r = verifyPath(s.arm, s.obstacles, p.path, &s.start, &s.goal, o);
+        QVERIFY(r.cancelled);
+        QVERIFY(!r.ok && !r.collisionFree);
+        QVERIFY(QString::fromStdString(r.reason).contains("cancelled"));
+        QVERIFY(polls >= 1);
+        o.stop = [] { return false; };
+        const VerifyResult full = verifyPath(s.arm, s.obstacles, p.path, &s.start, &s.goal, o);
+        QVERIFY(full.ok && !full.cancelled);
+        QCOMPARE(full.minClearance.clearance, p.verify.minClearance.clearance);
     }
 
     void circleDistance_isExact() {
