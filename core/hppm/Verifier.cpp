@@ -55,6 +55,28 @@ double segmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec
     return best;
 }
 
+// Distance between the bounding box of segment [a, b] and the box |x - c| <= h: a lower bound on the
+// segment-box distance in a dozen operations (the segment lies in its bounding box).
+inline double boundsBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
+    const double dx =
+        std::max({std::min(a.x(), b.x()) - (c.x() + h.x()), (c.x() - h.x()) - std::max(a.x(), b.x()), 0.0});
+    const double dy =
+        std::max({std::min(a.y(), b.y()) - (c.y() + h.y()), (c.y() - h.y()) - std::max(a.y(), b.y()), 0.0});
+    return std::sqrt(dx * dx + dy * dy);
+}
+
+// Distance from the box |x - c| <= h to the point of segment [a, b] nearest to c: an upper bound on the
+// segment-box distance, cheap enough to rank many pairs.
+inline double nearPointBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
+    const Vec2 ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = std::clamp(len2 > 0 ? (c - a).dot(ab) / len2 : 0.0, 0.0, 1.0);
+    const Vec2 p = a + t * ab;
+    const double dx = std::max(std::abs(p.x() - c.x()) - h.x(), 0.0);
+    const double dy = std::max(std::abs(p.y() - c.y()) - h.y(), 0.0);
+    return std::sqrt(dx * dx + dy * dy);
+}
+
 struct PairValue {
     double clearance;  // certified lower bound of distance - margin
     double error;      // upper - lower of the distance (0 when only the fast bound was used)
@@ -250,6 +272,7 @@ private:
     // swept bound of the link met so far; a larger one re-arms the link) nor be the minimum.
     // key = c + S_t(r0) - thr_t - slack; the pair is skipped while S_t < key.
     std::vector<double> m_key, m_S, m_minKey, m_halfD;
+    std::vector<double> m_D, m_Dnext, m_none;  // swept bounds of motions i and i + 1; zeros
     double m_slackRel = 0;
     std::vector<Low> m_lowA, m_lowB;
     std::vector<Pending> m_arena, m_left, m_right;
@@ -341,6 +364,8 @@ double PathVerifier::evalPair(int p, const Vec2& a, const Vec2& b, double need, 
         return cl;
     }
     const double want = std::max(need, best());
+    const double bounds = boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    if (bounds > want) return bounds;
     const double circle = segDist(o.center, a, b) - m_prep[static_cast<size_t>(j)].outer - margin;
     if (circle > want) return circle;
     const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
@@ -429,7 +454,7 @@ void PathVerifier::seed() {
                     m_seed = std::min(m_seed, segDist(o.center, a, b) - o.radius - m_opt.margin);
                     continue;
                 }
-                const Near c{segmentBoxDistance(a, b, o.center, o.semiAxes), i, t * m_m + j};
+                const Near c{nearPointBoxDistance(a, b, o.center, o.semiAxes), i, t * m_m + j};
                 if (held < kNear) {
                     near[held++] = c;
                     std::push_heap(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(held), less);
@@ -611,7 +636,11 @@ void PathVerifier::pass() {
     std::fill(m_halfD.begin(), m_halfD.end(), 0.0);
     m_cands.clear();
     m_dropped = kInf;
-    std::vector<double> D(nv, 0.0), Dnext(nv, 0.0), none(nv, 0.0);
+    std::vector<double>& D = m_D;
+    std::vector<double>& Dnext = m_Dnext;
+    std::vector<double>& none = m_none;
+    std::fill(D.begin(), D.end(), 0.0);
+    std::fill(none.begin(), none.end(), 0.0);
     // A larger swept bound than the skipping threshold assumed: re-arm the link (its pairs are evaluated at
     // the next row) with some headroom so that a slowly accelerating link is not re-armed at every row.
     auto rearm = [&](const std::vector<double>& d) {
@@ -685,6 +714,9 @@ void PathVerifier::run() {
     m_S.resize(nv);
     m_minKey.resize(nv);
     m_halfD.resize(nv);
+    m_D.resize(nv);
+    m_Dnext.resize(nv);
+    m_none.resize(nv);
     m_key.resize(nP);
     m_lowA.reserve(nP);
     m_lowB.reserve(nP);
@@ -796,6 +828,7 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
     r.gapFree = r.maxJointStep <= opt.maxJointStep;
 
     r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
+    if (r.ok) return r;  // nothing to explain (a stream costs thousands of instructions)
     std::ostringstream why;
     if (r.cancelled) {
         why << "verification cancelled by the caller after " << r.distanceChecks << " distance checks";
