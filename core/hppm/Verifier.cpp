@@ -238,6 +238,7 @@ private:
     void pass();
     void seed();
     double supportUpper(int j, const Vec2& A, const Vec2& B, size_t axis);
+    double refinedGap(int j, const Vec2& A, const Vec2& B, size_t axis) const;
     size_t bestAxis(int j, const Vec2& A, const Vec2& B, double& lo);
     double sweep(size_t i, std::vector<double>& D) const;
     void endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, std::vector<Vec2>& bases,
@@ -384,6 +385,11 @@ double PathVerifier::evalPair(int p, const Vec2& a, const Vec2& b, double need, 
     const size_t arg = bestAxis(j, A, B, lo);
     lo = std::max(lo - margin, box);
     if (lo > want) return lo;
+    // Before an exact distance for the certification, a golden-section refinement of the best axis: near a
+    // superellipse's corner the table can be 30 % below the distance, and this often settles it for a tenth
+    // of the cost.
+    if (lo <= need) lo = std::max(lo, refinedGap(j, A, B, arg) - margin);
+    if (lo > want) return lo;
     if (lo > need) {
         m_minUpper = std::min(m_minUpper, supportUpper(j, A, B, arg) - margin);
         addCandidate({lo, tau, row, p});
@@ -411,6 +417,40 @@ size_t PathVerifier::bestAxis(int j, const Vec2& A, const Vec2& B, double& lo) {
         }
     }
     return arg;
+}
+
+// The largest gap between segment [A, B] (relative to the centre) and superellipse j over the axes within
+// one table step of `axis` (golden-section search; every axis's gap is a lower bound on the distance).
+double PathVerifier::refinedGap(int j, const Vec2& A, const Vec2& B, size_t axis) const {
+    const Obstacle& o = m_obs[static_cast<size_t>(j)];
+    const double a = o.semiAxes.x(), b = o.semiAxes.y(), q = o.exponent / (o.exponent - 1.0);
+    auto gap = [&](double th) {
+        double s, c;
+        sinCos(th, s, c);
+        return std::min(c * A.x() + s * A.y(), c * B.x() + s * B.y()) - superSupport(a, b, q, c, s);
+    };
+    constexpr double kStep = 2 * std::numbers::pi / kAxes;
+    constexpr double kPhi = 0.6180339887498949;
+    const double centre = kStep * static_cast<double>(axis);
+    double lo = centre - kStep, hi = centre + kStep;
+    double x1 = hi - kPhi * (hi - lo), x2 = lo + kPhi * (hi - lo);
+    double f1 = gap(x1), f2 = gap(x2);
+    for (int it = 0; it < 24; ++it) {
+        if (f1 < f2) {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + kPhi * (hi - lo);
+            f2 = gap(x2);
+        } else {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - kPhi * (hi - lo);
+            f1 = gap(x1);
+        }
+    }
+    return std::max(f1, f2);
 }
 
 // Distance from segment [A, B] (relative to the centre) to the support point of superellipse j along
