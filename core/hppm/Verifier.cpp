@@ -282,7 +282,7 @@ private:
     double m_dropped = kInf;         // smallest bound of a candidate dropped because the heap was full
     bool m_resolveOverflow = false;  // second pass: settle an overflowing candidate at once instead
     double m_minUpper = kInf;        // smallest upper bound at a candidate place (the minimum is not above)
-    double m_seed = kInf;            // second pass: the first pass's minimum (an upper bound on it)
+    double m_seed = kInf;            // from sampled rows (and in a second pass the first pass's minimum)
     long long m_nextStopCheck = 0;
     static constexpr size_t kMaxCandidates = 64;
     static constexpr size_t kSeedRows = 16;
