@@ -1,96 +1,81 @@
 #pragma once
-// sin and cos of one angle in one call, for the field's inner loops: the arm's forward kinematics needs both
-// for every link at every evaluation, and the libm call (about 95 instructions, not inlined) was a fifth of
-// a Case 1 plan. Branch-free for |x| <= kSinCosFastLimit; accurate to about one ulp (tst_kernel checks it
-// against std::sin / std::cos); larger or non-finite arguments go to the libm functions.
+// sin and cos of one angle in one call, for the inner loops of the field, the step guard and the verifier:
+// the arm's forward kinematics needs both for every link at every evaluation, and the libm call (about 95
+// instructions, not inlined) was a fifth of a Case 1 plan. Within about one ulp of libm (tst_kernel checks
+// it); arguments beyond kSinCosFastLimit and non-finite ones go to the libm functions.
+//
+// Method: x = k pi / 128 + r with |r| <= pi / 256 (Cody-Waite reduction; pi / 128 is split so that k times
+// the first two parts is exact for |k| < 2^22), then sin(x) = S_k cos r + C_k sin r and cos(x) = C_k cos r -
+// S_k sin r with a 256-entry table of S_k = sin(k pi / 128), C_k = cos(k pi / 128) and short Taylor
+// polynomials in r (truncation below 1e-19).
 
-#include <bit>
+#include <array>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
+#include <numbers>
 
 namespace hppm {
 
-/// Arguments up to this magnitude take the inline path (the tracker's angles are bounded by 1e3).
+/// Arguments up to this magnitude take the table path (joint angles are far below it).
 inline constexpr double kSinCosFastLimit = 1e5;
 
 namespace detail {
 
-// The argument reduction and the two polynomials, for T = double or a vector of doubles (GCC/Clang vector
-// extension): x = k pi/2 + r with |r| <= pi/4 (plus rounding); returns k + 1.5 * 2^52, whose low bits hold
-// k mod 4. pi/2 is split into three parts (Cody and Waite): the first two have 33 significant bits, so
-// k * part is exact for |k| < 2^20 and the reduction loses nothing.
-template <class T>
-inline T sinCosKernel(T x, T& sr, T& cr) {
-    constexpr double kTwoOverPi = 0.6366197723675814;
-    constexpr double kPio2a = 1.5707963267341256;      // first 33 bits of pi/2
-    constexpr double kPio2b = 6.077100506303966e-11;   // next 33 bits
-    constexpr double kPio2c = 2.0222662487959506e-21;  // the rest
-    constexpr double kRound = 6755399441055744.0;      // 1.5 * 2^52: adding it rounds to an integer
-    const T kBig = x * kTwoOverPi + kRound;
-    const T k = kBig - kRound;
-    const T r = ((x - k * kPio2a) - k * kPio2b) - k * kPio2c;
-    const T z = r * r;
-    // Taylor series on |r| <= pi/4: the first omitted terms (r^19 / 19!, r^20 / 20!) are below 1e-19.
-    // Estrin's scheme (pairs, then powers z^2, z^4) halves the dependent chain of Horner's, which the field's
-    // forward kinematics waits on.
-    const T z2 = z * z, z4 = z2 * z2;
-    const T ps = ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040 + z * (1.0 / 362880))) +
-                 z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800)) +
-                       z2 * (-1.0 / 1307674368000 + z * (1.0 / 355687428096000)));
-    const T pc = ((1.0 / 24 + z * (-1.0 / 720)) + z2 * (1.0 / 40320 + z * (-1.0 / 3628800))) +
-                 z4 * ((1.0 / 479001600 + z * (-1.0 / 87178291200)) +
-                       z2 * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)));
-    sr = r + r * z * ps;
-    // 1 - z/2 loses the low bits of z/2; add them back (hz's rounding error) before the small terms.
-    const T hz = 0.5 * z, one = 1.0 - hz;
-    cr = one + (((1.0 - one) - hz) + z2 * pc);
-    return kBig;
+struct TrigTable {
+    std::array<double, 256> s{}, c{};
+};
+// Built from libm's values in the first octant by exact symmetries (sign changes and swaps), so every entry
+// is libm's value of an argument below pi / 4.
+inline const TrigTable& trigTable() {
+    static const TrigTable table = [] {
+        TrigTable r;
+        std::array<double, 33> s0{}, c0{};
+        for (int o = 0; o <= 32; ++o) {
+            s0[static_cast<size_t>(o)] = std::sin(o * (std::numbers::pi / 128));
+            c0[static_cast<size_t>(o)] = std::cos(o * (std::numbers::pi / 128));
+        }
+        for (int k = 0; k < 256; ++k) {
+            const int quadrant = k / 64, o = k % 64;
+            const auto uo = static_cast<size_t>(o <= 32 ? o : 64 - o);
+            const double so = o <= 32 ? s0[uo] : c0[uo], co = o <= 32 ? c0[uo] : s0[uo];
+            const double sk[4] = {so, co, -so, -co}, ck[4] = {co, -so, -co, so};
+            r.s[static_cast<size_t>(k)] = sk[quadrant];
+            r.c[static_cast<size_t>(k)] = ck[quadrant];
+        }
+        return r;
+    }();
+    return table;
 }
 
 }  // namespace detail
 
 /// s = sin(x), c = cos(x).
 inline void sinCos(double x, double& s, double& c) {
-    if (!(std::abs(x) <= kSinCosFastLimit)) {
+    if (!(std::abs(x) < kSinCosFastLimit)) {
         s = std::sin(x);
         c = std::cos(x);
         return;
     }
-    double sr, cr;
-    const double kBig = detail::sinCosKernel(x, sr, cr);
-    std::int64_t bits;
-    std::memcpy(&bits, &kBig, sizeof bits);
-    // Quadrant k mod 4 (the low bits of kBig hold k + 2^51, so this is right for negative k too).
-    const auto q = static_cast<unsigned>(bits & 3);
-    const double s0 = (q & 1) ? cr : sr, c0 = (q & 1) ? sr : cr;
-    s = (q & 2) ? -s0 : s0;
-    c = ((q + 1) & 2) ? -c0 : c0;
+    // pi / 128 = kHi + kMid + kLo: kHi has 31 significant bits and kMid 22.
+    constexpr double kPiStep = std::numbers::pi / 128;
+    constexpr double kHi = 0x1.921fb544p-6;  // pi / 128 rounded to 31 bits
+    constexpr double kMid = kPiStep - kHi;
+    constexpr double kLo = 1.2246467991473532e-16 / 128;  // (pi - double(pi)) / 128
+    constexpr double kInvStep = 128 / std::numbers::pi;
+    constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+    const double k = (x * kInvStep + kRound) - kRound;
+    const double r = ((x - k * kHi) - k * kMid) - k * kLo;
+    const double z = r * r;
+    const double sr = r + r * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
+    const double cr = 1.0 - 0.5 * z + z * z * (1.0 / 24 + z * (-1.0 / 720));
+    const detail::TrigTable& t = detail::trigTable();
+    const auto i = static_cast<size_t>(static_cast<long long>(k) & 255);
+    s = t.s[i] * cr + t.c[i] * sr;
+    c = t.c[i] * cr - t.s[i] * sr;
 }
 
-/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n: two at a time, with the same results as sinCos.
+/// s[i] = sin(x[i]), c[i] = cos(x[i]) for i < n.
 inline void sinCos(const double* x, double* s, double* c, int n) {
-    using D2 = double __attribute__((vector_size(16)));
-    using I2 = std::int64_t __attribute__((vector_size(16)));
-    int i = 0;
-    for (; i + 2 <= n; i += 2) {
-        if (!(std::abs(x[i]) <= kSinCosFastLimit && std::abs(x[i + 1]) <= kSinCosFastLimit)) {
-            sinCos(x[i], s[i], c[i]);
-            sinCos(x[i + 1], s[i + 1], c[i + 1]);
-            continue;
-        }
-        D2 xv, sr, cr;
-        std::memcpy(&xv, x + i, sizeof xv);
-        const D2 kBig = detail::sinCosKernel(xv, sr, cr);
-        const I2 q = std::bit_cast<I2>(kBig) & 3;
-        const I2 swap = -(q & 1);  // all ones where sin and cos trade places
-        const I2 srb = std::bit_cast<I2>(sr), crb = std::bit_cast<I2>(cr);
-        const I2 s0 = (srb & ~swap) | (crb & swap), c0 = (crb & ~swap) | (srb & swap);
-        const I2 sv = s0 ^ ((q & 2) << 62), cv = c0 ^ (((q + 1) & 2) << 62);  // sign flips
-        std::memcpy(s + i, &sv, sizeof sv);
-        std::memcpy(c + i, &cv, sizeof cv);
-    }
-    if (i < n) sinCos(x[i], s[i], c[i]);
+    for (int i = 0; i < n; ++i) sinCos(x[i], s[i], c[i]);
 }
 
 }  // namespace hppm

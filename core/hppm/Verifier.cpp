@@ -7,6 +7,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "hppm/SinCos.h"
+
 namespace hppm {
 
 namespace {
@@ -90,60 +92,6 @@ PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double 
     }
     const SegmentDistance d = segmentDistance(o, a, b);
     return {d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin, d.upper - d.lower};
-}
-
-// sin and cos at the multiples k pi / 128 of a full turn, k = 0..255, from the first octant's values by
-// symmetry (exact sign changes and swaps), so every entry is libm's value of an argument below pi / 4.
-struct TrigTable {
-    std::array<double, 256> s{}, c{};
-};
-const TrigTable& trigTable() {
-    static const TrigTable t = [] {
-        TrigTable r;
-        std::array<double, 33> s0{}, c0{};
-        for (int o = 0; o <= 32; ++o) {
-            s0[static_cast<size_t>(o)] = std::sin(o * (std::numbers::pi / 128));
-            c0[static_cast<size_t>(o)] = std::cos(o * (std::numbers::pi / 128));
-        }
-        for (int k = 0; k < 256; ++k) {
-            const int quadrant = k / 64, o = k % 64;
-            const auto uo = static_cast<size_t>(o <= 32 ? o : 64 - o);
-            const double so = o <= 32 ? s0[uo] : c0[uo], co = o <= 32 ? c0[uo] : s0[uo];
-            const double sk[4] = {so, co, -so, -co}, ck[4] = {co, -so, -co, so};
-            r.s[static_cast<size_t>(k)] = sk[quadrant];
-            r.c[static_cast<size_t>(k)] = ck[quadrant];
-        }
-        return r;
-    }();
-    return t;
-}
-
-// sin and cos of x to about one ulp, a few times cheaper than libm's sincos (the verifier needs one per link
-// per row and per bisection midpoint): x = k pi / 128 + r with |r| <= pi / 256 (Cody-Waite reduction,
-// exact for the small quotients of joint angles; larger arguments go to libm), the table at k, and Taylor
-// polynomials in r whose truncation error is below 1e-19.
-inline void sinCos(double x, double& s, double& c) {
-    if (!(std::abs(x) < 1e5)) {
-        s = std::sin(x);
-        c = std::cos(x);
-        return;
-    }
-    // pi / 128 = kHi + kMid + kLo: kHi has 31 significant bits and kMid 22, so k * kHi and k * kMid are exact
-    // for |k| < 2^22.
-    static const double kHi = std::ldexp(std::round(std::ldexp(std::numbers::pi / 128, 36)), -36);
-    static const double kMid = std::numbers::pi / 128 - kHi;
-    constexpr double kLo = 1.2246467991473532e-16 / 128;  // (pi - double(pi)) / 128
-    constexpr double kInvStep = 128 / std::numbers::pi;
-    constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
-    const double k = (x * kInvStep + kRound) - kRound;
-    const double r = ((x - k * kHi) - k * kMid) - k * kLo;
-    const double z = r * r;
-    const double sr = r + r * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040)));
-    const double cr = 1.0 - 0.5 * z + z * z * (1.0 / 24 + z * (-1.0 / 720));
-    const TrigTable& t = trigTable();
-    const auto i = static_cast<size_t>(static_cast<long long>(k) & 255);
-    s = t.s[i] * cr + t.c[i] * sr;
-    c = t.c[i] * cr - t.s[i] * sr;
 }
 
 // Separating axes for superellipses: K unit normals n_k = (cos, sin)(2 pi k / K), built from the first
