@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hppm/SinCos.h"
+
 namespace hppm {
 
 ImplicitObstacle ImplicitObstacle::from(const Obstacle& o, double margin) {
@@ -46,7 +48,14 @@ struct SuperellipseGeom {
         const double mx = std::abs(a * nx), my = std::abs(b * ny);
         const double m = std::max(mx, my);
         if (m == 0) return 0;
-        return m * std::pow(std::pow(mx / m, q) + std::pow(my / m, q), 1.0 / q);
+        const double x = mx / m, y = my / m;
+        if (e == 4) {
+            // q = 4/3 (the paper's exponent): t^(4/3) = t cbrt(t) and s^(3/4) = sqrt(s) sqrt(sqrt(s)), a few
+            // times cheaper than pow, which was half of the verifier's time in exact superellipse distances.
+            const double sum = x * std::cbrt(x) + y * std::cbrt(y), root = std::sqrt(sum);
+            return m * (root * std::sqrt(root));
+        }
+        return m * std::pow(std::pow(x, q) + std::pow(y, q), 1.0 / q);
     }
     Vec2 supportPoint(double nx, double ny) const {
         const double mx = a * nx, my = b * ny;
@@ -64,7 +73,8 @@ struct SuperellipseGeom {
 
 // Gap along direction theta between segment [A, B] and the shape (both relative to the shape's centre).
 double gap(const SuperellipseGeom& g, const Vec2& A, const Vec2& B, double theta) {
-    const double nx = std::cos(theta), ny = std::sin(theta);
+    double ny, nx;
+    sinCos(theta, ny, nx);
     return std::min(nx * A.x() + ny * A.y(), nx * B.x() + ny * B.y()) - g.support(nx, ny);
 }
 
@@ -99,7 +109,9 @@ SegmentDistance segmentDistance(const Obstacle& o, const Vec2& a, const Vec2& b)
         constexpr double kPhi = 0.6180339887498949;
         double x1 = hi - kPhi * (hi - lo), x2 = lo + kPhi * (hi - lo);
         double f1 = gap(g, A, B, x1), f2 = gap(g, A, B, x2);
-        for (int it = 0; it < 48; ++it) {
+        // 36 steps shrink the bracket (2 samples wide, 0.2 rad) to 6e-9 rad; the gap is smooth at its
+        // maximum, so what is left is below 1e-16.
+        for (int it = 0; it < 36; ++it) {
             if (f1 < f2) {
                 lo = x1;
                 x1 = x2;
