@@ -643,24 +643,41 @@ void PathVerifier::pass() {
     };
     m_r.maxJointStep = 0;
     m_r.maxJointStepRow = -1;
+    m_r.uncheckedMotions = 0;
+    m_r.firstUncheckedRow = -1;
+    // Swept bounds of motion i; false (and zero bounds) when the motion has a gap: it is not bisected (with a
+    // step of 1e300 rad that would never end), so it is not certified and the path cannot be ok anyway.
     auto step = [&](size_t i, std::vector<double>& d) {
         const double s = sweep(i, d);
-        if (s > m_r.maxJointStep) {
+        if (s > m_r.maxJointStep || std::isnan(s)) {
             m_r.maxJointStep = s;
             m_r.maxJointStepRow = static_cast<int>(i);
         }
+        const bool swept = s <= m_opt.maxJointStep &&
+                           std::all_of(d.begin(), d.end(), [](double x) { return std::isfinite(x); });
+        if (swept) return true;
+        if (m_r.uncheckedMotions++ == 0) m_r.firstUncheckedRow = static_cast<int>(i);
+        std::fill(d.begin(), d.end(), 0.0);
+        return false;
     };
-    step(0, D);
+    bool swept = step(0, D);
     rearm(D);
     evalRow(0, none, D, m_lowA);
     for (size_t i = 0; i + 1 < m_rows.size() && !m_r.cancelled; ++i) {
-        step(i + 1, Dnext);
+        const bool sweptNext = step(i + 1, Dnext);
         for (size_t t = 0; t < nv; ++t) m_S[t] += D[t];
+        if (!swept) {
+            // The row after an unchecked motion is unrelated to the rows before it: no pair may be skipped
+            // on a bound derived before the jump (its swept bound was left out of S).
+            std::fill(m_minKey.begin(), m_minKey.end(), -kInf);
+            std::fill(m_key.begin(), m_key.end(), -kInf);
+        }
         rearm(Dnext);
         evalRow(i + 1, D, Dnext, m_lowB);
-        if (!m_r.firstCollision && !stopRequested()) motion(i, D);
+        if (swept && !m_r.firstCollision && !stopRequested()) motion(i, D);
         std::swap(m_lowA, m_lowB);
         std::swap(D, Dnext);
+        swept = sweptNext;
     }
     if (m_r.cancelled) return;
     std::sort_heap(m_cands.begin(), m_cands.end(),
@@ -811,21 +828,28 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         r.collisionFree = true;
     } else {
         PathVerifier(arm, obstacles, rows, opt, r).run();  // the largest joint step comes with it
-        r.collisionFree = !r.firstCollision && !r.cancelled;
+        r.collisionFree = !r.firstCollision && !r.cancelled && r.uncheckedMotions == 0;
     }
-    r.gapFree = r.maxJointStep <= opt.maxJointStep;
+    r.gapFree = std::isfinite(r.maxJointStep) && r.maxJointStep <= opt.maxJointStep;
 
     r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
     if (r.ok) return r;  // nothing to explain (a stream costs thousands of instructions)
     std::ostringstream why;
     if (r.cancelled) {
         why << "verification cancelled by the caller after " << r.distanceChecks << " distance checks";
-    } else if (!r.collisionFree) {
+    } else if (r.firstCollision) {
         why << "collision at " << describe(arm, obstacles, *r.firstCollision) << " (clearance "
             << r.firstCollision->clearance << ")";
     } else if (!r.gapFree) {
         why << "gap after row " << r.maxJointStepRow << ": a joint moves " << r.maxJointStep << " rad (limit "
             << opt.maxJointStep << ")";
+        if (r.uncheckedMotions > 0) {
+            why << "; " << r.uncheckedMotions << (r.uncheckedMotions == 1 ? " motion" : " motions")
+                << " with a gap not checked for collisions, the first after row " << r.firstUncheckedRow;
+        }
+    } else if (!r.collisionFree) {
+        why << "the motion after row " << r.firstUncheckedRow
+            << " is not checked for collisions: its swept bound is not finite";
     } else if (!r.startsAtStart) {
         why << "the first row is not the start pose";
     } else if (!r.endsAtGoal) {

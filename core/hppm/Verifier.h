@@ -11,8 +11,10 @@
 namespace hppm {
 
 struct VerifyOptions {
-    double margin = 0.0;        // required clearance (the scenario's safety margin), scenario units
-    double maxJointStep = 0.1;  // a larger change of any angle between consecutive rows is a gap, radians
+    double margin = 0.0;  // required clearance (the scenario's safety margin), scenario units
+    /// A larger change of any angle between consecutive rows is a gap, radians. A motion with a gap (or a
+    /// non-finite step) is not swept-checked at all: its bisection could take forever (a 1e300 rad step).
+    double maxJointStep = 0.1;
     double endpointTolerance = 1e-6;  // first row vs start and last row vs goal, inf-norm, radians
     double resolution = 1e-9;         // swept-motion bisection stops when the motion bound is below this
     /// Polled during the swept-motion check (every few thousand distance checks); returning true stops the
@@ -31,14 +33,19 @@ struct ClearanceAt {
 
 struct VerifyResult {
     bool ok = false;  // collision free, no gap, starts at start and ends at goal
+    /// Every row and every motion certified clear. False when a collision was found (firstCollision set) and
+    /// also when some motion was not checked: a gap (uncheckedMotions) or a cancel.
     bool collisionFree = false;
-    bool gapFree = false;
+    bool gapFree = false;  // every joint step finite and at most options.maxJointStep
     bool startsAtStart = false;
     bool endsAtGoal = false;
     ClearanceAt minClearance;  // over all rows and checked sub-steps
     std::optional<ClearanceAt> firstCollision;
     double maxJointStep = 0;  // radians, between consecutive rows
     int maxJointStepRow = -1;
+    int uncheckedMotions = 0;    // motions with a gap or a non-finite swept bound, not swept-checked (their
+                                 // rows are still checked): collisionFree is false
+    int firstUncheckedRow = -1;  // the row the first of them starts from
     long long distanceChecks = 0;
     bool cancelled = false;  // options.stop ended the check early (nothing certified)
     std::string reason;      // empty when ok

@@ -47,6 +47,28 @@ private slots:
         QVERIFY2(r.out.contains("gap"), qPrintable(r.out));
     }
 
+    void verify_rejectsAnAbsurdAnglePromptly() {
+        // A 1e300 rad angle: the swept check of its motions would never end; they are gaps, not checked.
+        const QString csv = m_dir.filePath("c1.csv");
+        QCOMPARE(hppm({"plan", "case1", "--out", csv, "--quiet"}).code, 0);
+        QFile f(csv);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        QList<QByteArray> lines = f.readAll().split('\n');
+        f.close();
+        QList<QByteArray> cells = lines[51].split(',');  // header + row 50
+        cells[1] = "1e300";
+        lines[51] = cells.join(',');
+        const QString huge = m_dir.filePath("huge.csv");
+        QFile g(huge);
+        QVERIFY(g.open(QIODevice::WriteOnly));
+        g.write(lines.join('\n'));
+        g.close();
+        const Run r = hppm({"verify", "case1", huge});
+        QCOMPARE(r.code, 1);
+        QVERIFY2(r.out.contains("rejected: gap after row 49") && r.out.contains("not checked for collisions"),
+                 qPrintable(r.out));
+    }
+
     void plan_failure_exitsOne_withStatus() {
         const Run r = hppm({"plan", "case3", "--quiet"});
         QCOMPARE(r.code, 1);

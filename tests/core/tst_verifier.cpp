@@ -194,6 +194,83 @@ private slots:
         QVERIFY(QString::fromStdString(r.reason).contains("gap"));
     }
 
+    void absurdSteps_areGapsThatEndPromptly_data() {
+        QTest::addColumn<double>("value");  // the new angle of link L1 at row 50 (NaN: row 50 + 1e6 rad)
+        QTest::addColumn<int>("unchecked");
+        QTest::newRow("1e300 angle") << 1e300 << 2;
+        QTest::newRow("-1e308 angle") << -1e308 << 2;
+        QTest::newRow("1e6 rad step") << std::numeric_limits<double>::quiet_NaN() << 2;
+    }
+    void absurdSteps_areGapsThatEndPromptly() {
+        // Bisecting a 1e300 rad motion down to the resolution would never end: a motion with a gap is not
+        // swept-checked, it is reported as a gap and not certified (it used to need the stop callback).
+        QFETCH(double, value);
+        QFETCH(int, unchecked);
+        const Scenario s = test::builtin("case1");
+        const PlanResult p = plan(s);
+        QVERIFY(p.ok());
+        std::vector<Vec> rows = p.path;
+        rows[50][0] = std::isnan(value) ? rows[50][0] + 1e6 : value;
+        VerifyOptions o;
+        o.margin = s.planner.safetyMargin;
+        const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, &s.start, &s.goal, o);
+        QVERIFY(!r.ok && !r.gapFree && !r.collisionFree && !r.cancelled);
+        QVERIFY(!r.firstCollision);
+        QCOMPARE(r.uncheckedMotions, unchecked);
+        QCOMPARE(r.firstUncheckedRow, 49);
+        QVERIFY(r.maxJointStepRow == 49 || r.maxJointStepRow == 50);
+        QVERIFY2(QString::fromStdString(r.reason).startsWith("gap after row 49") ||
+                     QString::fromStdString(r.reason).startsWith("gap after row 50"),
+                 r.reason.c_str());
+        QVERIFY2(QString::fromStdString(r.reason).contains("not checked for collisions"), r.reason.c_str());
+        // The rows are still checked: the minimum is over the rows and the motions that were swept.
+        QVERIFY(r.minClearance.clearance >= p.verify.minClearance.clearance);
+    }
+
+    void nonFiniteRows_areRejectedBeforeAnyCheck() {
+        const Scenario s = test::builtin("case1");
+        for (const double bad :
+             {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+              -std::numeric_limits<double>::infinity()}) {
+            std::vector<Vec> rows{s.start, s.start, s.goal};
+            rows[1][2] = bad;
+            VerifyOptions o;
+            o.maxJointStep = std::numeric_limits<double>::infinity();
+            const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, &s.start, &s.goal, o);
+            QVERIFY(!r.ok && !r.collisionFree);
+            QCOMPARE(QString::fromStdString(r.reason), QStringLiteral("row 1 is not 3 finite angles"));
+        }
+    }
+
+    void aStepThatOverflows_isAGapUnderAnyLimit() {
+        // Finite rows whose difference is not finite: no limit (not even an infinite one) makes it checkable.
+        Scenario s = oneLink(1.0, 0.2);
+        const std::vector<Vec> rows{Vec::Constant(1, 1e308), Vec::Constant(1, -1e308)};
+        VerifyOptions o;
+        o.maxJointStep = std::numeric_limits<double>::infinity();
+        const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, o);
+        QVERIFY(!r.ok && !r.gapFree && !r.collisionFree);
+        QCOMPARE(r.uncheckedMotions, 1);
+        QVERIFY2(QString::fromStdString(r.reason).startsWith("gap after row 0"), r.reason.c_str());
+    }
+
+    void theRowAfterAGap_isCheckedAfresh() {
+        // Link L1 (length 2) far above a circle at x = 1 for three identical rows, then a jump straight
+        // through it. The rows before the jump let the pair be skipped while the arm does not move; the jump
+        // must not inherit that: row 3 collides and is reported, the gap motions are not checked.
+        const Scenario s = oneLink(1.0, 0.2);
+        const std::vector<Vec> rows{Vec::Constant(1, 1.5), Vec::Constant(1, 1.5), Vec::Constant(1, 1.5),
+                                    Vec::Constant(1, 0.0), Vec::Constant(1, 1.5)};
+        const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, {});
+        QVERIFY(!r.ok && !r.gapFree && !r.collisionFree);
+        QVERIFY(r.firstCollision.has_value());
+        QCOMPARE(r.firstCollision->row, 3);
+        QCOMPARE(r.firstCollision->tau, 0.0);
+        QCOMPARE(r.uncheckedMotions, 2);
+        QCOMPARE(r.firstUncheckedRow, 2);
+        QVERIFY2(QString::fromStdString(r.reason).startsWith("collision at row 3"), r.reason.c_str());
+    }
+
     void checksEndpoints() {
         const Scenario s = test::builtin("case1");
         PlanResult p = plan(s);
