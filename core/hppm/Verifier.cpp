@@ -140,6 +140,16 @@ double superSupport(double a, double b, double q, double nx, double ny) {
     return m * std::pow(std::pow(mx / m, q) + std::pow(my / m, q), 1.0 / q);
 }
 
+// The bisection's budget (VerifyOptions::sweptCheckBudget). The automatic one is far above what real paths
+// need (the most seen: 4.2 million checks in one motion of a planner soak path whose goal touches an
+// obstacle) and ends a motion of 1e300 rad within a second.
+long long sweptBudget(const VerifyOptions& opt, size_t rows, size_t pairs) {
+    if (opt.sweptCheckBudget > 0) return opt.sweptCheckBudget;
+    const double motions = rows > 1 ? static_cast<double>(rows - 1) : 1.0;
+    const double automatic = std::max(16777216.0, 1024.0 * motions * static_cast<double>(pairs));
+    return static_cast<long long>(std::min(automatic, 1e18));
+}
+
 // The verification of one path. The state lives here so that the row, motion and candidate steps share it;
 // everything is sized by links x obstacles, never by the path length.
 //
@@ -232,6 +242,8 @@ private:
     double m_minUpper = kInf;        // smallest upper bound at a candidate place (the minimum is not above)
     double m_seed = kInf;            // from sampled rows (and in a second pass the first pass's minimum)
     long long m_nextStopCheck = 0;
+    long long m_budget = 0;      // distance checks the bisection of one pass may use
+    long long m_bisections = 0;  // used so far in this pass
     static constexpr size_t kMaxCandidates = 64;
     static constexpr size_t kSeedRows = 16;
 };
@@ -579,6 +591,11 @@ void PathVerifier::motion(size_t i, const std::vector<double>& D) {
     m_stack.push_back({0.0, 1.0, 0, m_arena.size()});
     while (!m_stack.empty() && !m_r.firstCollision) {
         if (stopRequested()) break;
+        if (m_bisections >= m_budget) {
+            m_r.budgetExhausted = true;
+            m_r.budgetRow = static_cast<int>(i);
+            break;
+        }
         const Interval iv = m_stack.back();
         m_stack.pop_back();
         const double tm = 0.5 * (iv.ta + iv.tb);
@@ -595,6 +612,7 @@ void PathVerifier::motion(size_t i, const std::vector<double>& D) {
             const auto t = static_cast<size_t>(q.pair / m_m);
             const double bound = 0.5 * half * D[t];
             const double mid = evalPair(q.pair, m_bases[t], m_tips[t], bound, static_cast<int>(i), tm);
+            ++m_bisections;
             if (m_r.firstCollision) break;
             if (bound < m_opt.resolution) continue;  // resolved to the resolution: clear
             if (!(q.ca > bound && mid > bound)) m_left.push_back({q.pair, q.ca, mid});
@@ -645,6 +663,7 @@ void PathVerifier::pass() {
     m_r.maxJointStepRow = -1;
     m_r.uncheckedMotions = 0;
     m_r.firstUncheckedRow = -1;
+    m_bisections = 0;
     // Swept bounds of motion i; false (and zero bounds) when the motion has a gap: it is not bisected (with a
     // step of 1e300 rad that would never end), so it is not certified and the path cannot be ok anyway.
     auto step = [&](size_t i, std::vector<double>& d) {
@@ -674,7 +693,7 @@ void PathVerifier::pass() {
         }
         rearm(Dnext);
         evalRow(i + 1, D, Dnext, m_lowB);
-        if (swept && !m_r.firstCollision && !stopRequested()) motion(i, D);
+        if (swept && !m_r.firstCollision && !m_r.budgetExhausted && !stopRequested()) motion(i, D);
         std::swap(m_lowA, m_lowB);
         std::swap(D, Dnext);
         swept = sweptNext;
@@ -727,9 +746,10 @@ void PathVerifier::run() {
     m_lowB.reserve(nP);
     m_cands.reserve(kMaxCandidates);
 
+    m_budget = sweptBudget(m_opt, m_rows.size(), nP);
     seed();
     pass();
-    if (m_r.cancelled || !(m_dropped < m_r.minClearance.clearance)) return;
+    if (m_r.cancelled || m_r.budgetExhausted || !(m_dropped < m_r.minClearance.clearance)) return;
     // Some candidate was dropped that could still be below the minimum: again, with the minimum known from
     // the start (so few places are candidates) and overflowing ones settled at once.
     m_seed = std::min(m_seed, m_r.minClearance.clearance);
@@ -828,7 +848,7 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         r.collisionFree = true;
     } else {
         PathVerifier(arm, obstacles, rows, opt, r).run();  // the largest joint step comes with it
-        r.collisionFree = !r.firstCollision && !r.cancelled && r.uncheckedMotions == 0;
+        r.collisionFree = !r.firstCollision && !r.cancelled && r.uncheckedMotions == 0 && !r.budgetExhausted;
     }
     r.gapFree = std::isfinite(r.maxJointStep) && r.maxJointStep <= opt.maxJointStep;
 
@@ -847,6 +867,11 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
             why << "; " << r.uncheckedMotions << (r.uncheckedMotions == 1 ? " motion" : " motions")
                 << " with a gap not checked for collisions, the first after row " << r.firstUncheckedRow;
         }
+    } else if (r.budgetExhausted) {
+        why << "not certified: verification budget exhausted ("
+            << sweptBudget(opt, rows.size(), static_cast<size_t>(v) * obstacles.size())
+            << " swept-motion distance checks) in the motion after row " << r.budgetRow
+            << "; that motion and the later ones are not checked for collisions";
     } else if (!r.collisionFree) {
         why << "the motion after row " << r.firstUncheckedRow
             << " is not checked for collisions: its swept bound is not finite";

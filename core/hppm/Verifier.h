@@ -17,6 +17,11 @@ struct VerifyOptions {
     double maxJointStep = 0.1;
     double endpointTolerance = 1e-6;  // first row vs start and last row vs goal, inf-norm, radians
     double resolution = 1e-9;         // swept-motion bisection stops when the motion bound is below this
+    /// Distance checks the swept-motion bisection may use in one verification; 0 = automatic:
+    /// max(2^24, 1024 x motions x link-obstacle pairs). A link rotating about a joint that touches an
+    /// obstacle keeps its clearance near 0 along the whole motion, and each such motion can need 1e8 checks;
+    /// past the budget the check ends not certified (budgetExhausted), never ok.
+    long long sweptCheckBudget = 0;
     /// Polled during the swept-motion check (every few thousand distance checks); returning true stops the
     /// verification with ok = false and `cancelled` set. Near-touching motions can need millions of checks.
     std::function<bool()> stop;
@@ -34,7 +39,8 @@ struct ClearanceAt {
 struct VerifyResult {
     bool ok = false;  // collision free, no gap, starts at start and ends at goal
     /// Every row and every motion certified clear. False when a collision was found (firstCollision set) and
-    /// also when some motion was not checked: a gap (uncheckedMotions) or a cancel.
+    /// also when some motion was not checked: a gap (uncheckedMotions), the budget (budgetExhausted), or a
+    /// cancel.
     bool collisionFree = false;
     bool gapFree = false;  // every joint step finite and at most options.maxJointStep
     bool startsAtStart = false;
@@ -47,6 +53,10 @@ struct VerifyResult {
                                  // rows are still checked): collisionFree is false
     int firstUncheckedRow = -1;  // the row the first of them starts from
     long long distanceChecks = 0;
+    /// The swept check used up its budget in the motion after budgetRow: that motion and the later ones are
+    /// not certified (their rows are still checked).
+    bool budgetExhausted = false;
+    int budgetRow = -1;
     bool cancelled = false;  // options.stop ended the check early (nothing certified)
     std::string reason;      // empty when ok
 };

@@ -271,6 +271,51 @@ private slots:
         QVERIFY2(QString::fromStdString(r.reason).startsWith("collision at row 3"), r.reason.c_str());
     }
 
+    void aHugeTwoStateMotion_exhaustsTheBudget() {
+        // What the OMPL motion validator asks: two states, no gap limit. A 1e300 rad turn of L1 is finite, so
+        // it is bisected, and only the budget ends it: not certified, never ok.
+        const Scenario s = test::builtin("case1");
+        std::vector<Vec> rows{s.start, s.start};
+        rows[1][0] += 1e300;
+        VerifyOptions o;
+        o.margin = s.planner.safetyMargin;
+        o.maxJointStep = std::numeric_limits<double>::infinity();
+        const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, o);
+        QVERIFY(!r.ok && !r.collisionFree && !r.cancelled);
+        QVERIFY(r.gapFree);
+        QVERIFY(r.budgetExhausted);
+        QCOMPARE(r.budgetRow, 0);
+        QVERIFY(!r.firstCollision);
+        QVERIFY(r.distanceChecks >= 16777216);
+        QVERIFY2(QString::fromStdString(r.reason).startsWith("not certified: verification budget exhausted"),
+                 r.reason.c_str());
+    }
+
+    void aMotionAboutATouchingJoint_isBudgetedNotEndless() {
+        // L1 rotates about its base, which is `gap` from a circle below it: the clearance stays near `gap`
+        // along the whole motion, and the bisection needs about swept bound / gap checks (1e8 at 1e-9). A
+        // small budget ends it as not certified; with a wide gap the same budget certifies the motion.
+        for (const double gap : {1e-9, 1e-3}) {
+            Scenario s = oneLink(0.0, 0.1);
+            s.obstacles[0].center = Vec2(0.0, -0.1 - gap);
+            const std::vector<Vec> rows{Vec::Constant(1, 0.1), Vec::Constant(1, 0.2)};
+            VerifyOptions o;
+            o.sweptCheckBudget = 100000;
+            const VerifyResult r = verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, o);
+            const QString at = QStringLiteral("gap %1: %2").arg(gap).arg(QString::fromStdString(r.reason));
+            QVERIFY2(!r.firstCollision, qPrintable(at));
+            QVERIFY2(r.budgetExhausted == (gap < 1e-6), qPrintable(at));
+            QVERIFY2(r.collisionFree == !r.budgetExhausted && r.ok == r.collisionFree, qPrintable(at));
+            if (r.budgetExhausted) {
+                QCOMPARE(r.budgetRow, 0);
+                QVERIFY2(QString::fromStdString(r.reason).contains("budget exhausted"), qPrintable(at));
+            } else {
+                QVERIFY2(r.minClearance.clearance > 0 && r.minClearance.clearance <= gap + 1e-12,
+                         qPrintable(at));
+            }
+        }
+    }
+
     void checksEndpoints() {
         const Scenario s = test::builtin("case1");
         PlanResult p = plan(s);
