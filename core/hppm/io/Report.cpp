@@ -29,6 +29,11 @@ QJsonObject verifyReport(const Scenario& s, const VerifyResult& v) {
     o["max_joint_step"] = v.maxJointStep;
     o["max_joint_step_row"] = v.maxJointStepRow;
     o["distance_checks"] = static_cast<double>(v.distanceChecks);
+    // Motions that were not swept-checked (collision_free is then false without a first_collision).
+    o["unchecked_motions"] = v.uncheckedMotions;
+    if (v.uncheckedMotions > 0) o["first_unchecked_row"] = v.firstUncheckedRow;
+    o["budget_exhausted"] = v.budgetExhausted;
+    if (v.budgetExhausted) o["budget_row"] = v.budgetRow;
     if (std::isfinite(v.minClearance.clearance)) o["min_clearance"] = place(s, v.minClearance);
     if (v.firstCollision) o["first_collision"] = place(s, *v.firstCollision);
     o["reason"] = QString::fromStdString(v.reason);

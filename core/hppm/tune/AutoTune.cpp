@@ -296,7 +296,9 @@ TuneResult tuneSingle(const Scenario& input, const TuneOptions& o, const StopFn&
         vo.margin = s.planner.safetyMargin;
         const VerifyResult vr = verifyPath(s.arm, s.obstacles, line, &s.start, &s.goal, vo);
         logLine(vr.collisionFree ? "the straight joint-space line is collision-free"
-                                 : "the straight joint-space line collides: " + vr.reason);
+                                 : (vr.firstCollision ? "the straight joint-space line collides: "
+                                                      : "the straight joint-space line is not certified: ") +
+                                       vr.reason);
     }
 
     std::vector<Vec2> bases, tips;
