@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "hppm/Numeric.h"
 #include "hppm/SinCos.h"
 
 namespace hppm {
@@ -154,22 +155,6 @@ void Homotopy::placePoints(const double* w) const {
         }
     }
 }
-
-namespace {
-
-// Two lanes of doubles (SSE2 on x86-64, whatever the target has elsewhere): the field's loop over singular
-// points runs two points at a time, with the per-point sums kept in registers across the obstacles.
-using D2 = double __attribute__((vector_size(16)));
-inline D2 load2(const double* p) {
-    D2 r;
-    std::memcpy(&r, p, sizeof r);
-    return r;
-}
-inline void store2(double* p, D2 v) {
-    std::memcpy(p, &v, sizeof v);
-}
-
-}  // namespace
 
 template <bool WithGrad>
 double Homotopy::evalField(const double* w, double* grad) const {
@@ -358,22 +343,17 @@ double Homotopy::gGrad(double s, double lambda, double& dgds, double& dgdlambda)
 }
 
 void Homotopy::implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double>& values) const {
-    const size_t m = m_obs.size();
-    values.resize(static_cast<size_t>(m_totalPoints) * m);
-    placePoints(w.data());
-    for (size_t i = 0; i < m_ptLink.size(); ++i) {
-        // In m_obs order, point after point.
-        double* out = values.data() + i * m;
-        for (const Term& tm : m_circles) {
-            const double dx = m_px[i] - tm.o.cx, dy = m_py[i] - tm.o.cy;
-            out[tm.slot] = dx * dx + dy * dy - tm.o.r2;
+    // pairValues' numbers (obstacle-major, grouped by kind) in m_obs order, point after point.
+    const size_t m = m_obs.size(), np = m_ptLink.size();
+    values.resize(np * m);
+    const double* c = pairValues(w.data());
+    size_t j = 0;
+    for (const auto* group : {&m_circles, &m_super4, &m_superN}) {
+        for (const Term& tm : *group) {
+            const auto slot = static_cast<size_t>(tm.slot);
+            for (size_t i = 0; i < np; ++i) values[i * m + slot] = c[j * np + i];
+            ++j;
         }
-        for (const Term& tm : m_super4) {
-            const double u = (m_px[i] - tm.o.cx) * tm.o.ia, v = (m_py[i] - tm.o.cy) * tm.o.ib;
-            const double u2 = u * u, v2 = v * v;
-            out[tm.slot] = u2 * u2 + v2 * v2 - 1.0;
-        }
-        for (const Term& tm : m_superN) out[tm.slot] = tm.o.value(m_px[i], m_py[i]);
     }
 }
 

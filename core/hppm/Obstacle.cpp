@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hppm/Numeric.h"
 #include "hppm/SinCos.h"
 
 namespace hppm {
@@ -105,27 +106,11 @@ SegmentDistance segmentDistance(const Obstacle& o, const Vec2& a, const Vec2& b)
         const double prev = vals[static_cast<size_t>((i + kSamples - 1) % kSamples)];
         const double next = vals[static_cast<size_t>((i + 1) % kSamples)];
         if (v < prev || v < next) continue;  // refine local maxima only
-        double lo = kTwoPi * (i - 1) / kSamples, hi = kTwoPi * (i + 1) / kSamples;
-        constexpr double kPhi = 0.6180339887498949;
-        double x1 = hi - kPhi * (hi - lo), x2 = lo + kPhi * (hi - lo);
-        double f1 = gap(g, A, B, x1), f2 = gap(g, A, B, x2);
         // 36 steps shrink the bracket (2 samples wide, 0.2 rad) to 6e-9 rad; the gap is smooth at its
         // maximum, so what is left is below 1e-16.
-        for (int it = 0; it < 36; ++it) {
-            if (f1 < f2) {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = lo + kPhi * (hi - lo);
-                f2 = gap(g, A, B, x2);
-            } else {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = hi - kPhi * (hi - lo);
-                f1 = gap(g, A, B, x1);
-            }
-        }
+        const auto [x1, f1, x2, f2] =
+            goldenSectionMax([&](double th) { return gap(g, A, B, th); }, kTwoPi * (i - 1) / kSamples,
+                             kTwoPi * (i + 1) / kSamples, 36);
         const double th = f1 > f2 ? x1 : x2;
         const double v2 = std::max({f1, f2, v});
         if (v2 > bestVal) {
@@ -140,26 +125,11 @@ SegmentDistance segmentDistance(const Obstacle& o, const Vec2& a, const Vec2& b)
     if (d.lower <= 0) {
         // No separating axis found: decide intersection exactly. The implicit function is convex, so its
         // restriction to the segment is convex in t; golden-section search finds its minimum.
-        double lo = 0, hi = 1;
-        constexpr double kPhi = 0.6180339887498949;
         auto F = [&](double t) { return g.implicit(A + t * (B - A)); };
-        double x1 = hi - kPhi * (hi - lo), x2 = lo + kPhi * (hi - lo);
-        double f1 = F(x1), f2 = F(x2);
-        for (int it = 0; it < 80 && std::min(f1, f2) > 0; ++it) {
-            if (f1 > f2) {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = lo + kPhi * (hi - lo);
-                f2 = F(x2);
-            } else {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = hi - kPhi * (hi - lo);
-                f1 = F(x1);
-            }
-        }
+        // Minimise F as the maximum of -F, stopping once a probe is inside (F <= 0).
+        const GoldenProbes gp = goldenSectionMax([&](double t) { return -F(t); }, 0.0, 1.0, 80,
+                                                 [](double g1, double g2) { return std::max(g1, g2) < 0; });
+        const double f1 = -gp.f1, f2 = -gp.f2;
         const double fmin = std::min({f1, f2, F(0.0), F(1.0)});
         d.intersects = fmin <= 0;
         if (d.intersects) {

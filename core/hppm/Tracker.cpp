@@ -9,6 +9,8 @@
 #include <limits>
 #include <sstream>
 
+#include "hppm/Numeric.h"
+
 namespace hppm {
 
 const char* statusName(Status s) {
@@ -78,14 +80,8 @@ public:
     void accept() {}
 
 private:
-    // Two lanes at a time (the comparisons and the minimum compile to branch-free vector code).
-    using D2 = double __attribute__((vector_size(16)));
-    using I2 = std::int64_t __attribute__((vector_size(16)));
-    static D2 load2(const double* p) {
-        D2 r;
-        std::memcpy(&r, p, sizeof r);
-        return r;
-    }
+    // Two lanes at a time (hppm/Numeric.h: the comparisons and the minimum compile to branch-free vector
+    // code).
     // Whether some value of c has another sign (> 0 or not) than the last accepted configuration's.
     bool flips(const double* c) const {
         const size_t n = m_prev.size();

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "hppm/Numeric.h"
 #include "hppm/SinCos.h"
 
 namespace hppm {
@@ -390,27 +391,9 @@ double PathVerifier::refinedGap(int j, const Vec2& A, const Vec2& B, size_t axis
         return std::min(c * A.x() + s * A.y(), c * B.x() + s * B.y()) - superSupport(a, b, q, c, s);
     };
     constexpr double kStep = 2 * std::numbers::pi / kAxes;
-    constexpr double kPhi = 0.6180339887498949;
     const double centre = kStep * static_cast<double>(axis);
-    double lo = centre - kStep, hi = centre + kStep;
-    double x1 = hi - kPhi * (hi - lo), x2 = lo + kPhi * (hi - lo);
-    double f1 = gap(x1), f2 = gap(x2);
-    for (int it = 0; it < 24; ++it) {
-        if (f1 < f2) {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + kPhi * (hi - lo);
-            f2 = gap(x2);
-        } else {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - kPhi * (hi - lo);
-            f1 = gap(x1);
-        }
-    }
-    return std::max(f1, f2);
+    const GoldenProbes gp = goldenSectionMax(gap, centre - kStep, centre + kStep, 24);
+    return std::max(gp.f1, gp.f2);
 }
 
 // Distance from segment [A, B] (relative to the centre) to the support point of superellipse j along
