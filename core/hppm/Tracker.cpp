@@ -54,7 +54,9 @@ public:
 
     void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data()); }
 
-    /// True if some pair changes sign between the last accepted configuration and `next` or `mid`.
+    /// True if some pair changes sign between the last accepted configuration and `next` or `mid`. Nothing is
+    /// committed on acceptance: a `next` that passes has the old signs, so its values replace the old ones
+    /// here, and a rejected step keeps those signs.
     bool crossed(const Vec& next, const Vec& mid) {
         // The new configuration first, while the field's last values are still those of the corrector.
         const double* last = m_h.lastPairValues();
@@ -74,10 +76,6 @@ public:
         // signs are compared); the midpoint goes into the field's own buffer, whose values are used up.
         return flips(m_h.pairValues(mid.data()));
     }
-
-    /// The step last passed to crossed() was accepted. Nothing to do: crossed() left the new configuration's
-    /// values in m_prev whenever they had the old one's signs, and a rejected step keeps those signs.
-    void accept() {}
 
 private:
     // Two lanes at a time (hppm/Numeric.h: the comparisons and the minimum compile to branch-free vector
@@ -508,7 +506,6 @@ TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::ve
                 << res.crossings.size() << " lambda = 1 crossings";
             return finish(Status::ReturnedBelowZero, why.str());
         }
-        if (o.stepGuard) guard.accept();
         dirPrev = dir;
         hPrev = hCur;
         hCur = std::sqrt(sys.dot(xNew, xNew));
