@@ -1,10 +1,12 @@
 // The robot dock, headless: case1 sent to the in-process simulated robot through the panel, confirmation,
-// hang-up and resume, manual command checks, Halt, Teach.
+// hang-up and resume, manual command checks, Halt, Teach; the console following new lines.
 
 #include <QApplication>
 #include <QComboBox>
+#include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSignalSpy>
 #include <QtTest>
 
@@ -202,6 +204,36 @@ private slots:
         QVERIFY(teach[0][1].toBool());
         const Vec want = jointsToLinkAngles(defaultProfile(), at, 3);
         QVERIFY((w - want).lpNorm<Eigen::Infinity>() < 1e-9);
+    }
+
+    void console_followsNewLines_unlessTheUserScrolledUp() {
+        ui::SerialPanel p;
+        p.resize(520, 700);
+        p.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&p));
+        auto* console = p.findChild<QPlainTextEdit*>("console");
+        QVERIFY(console);
+        QScrollBar* bar = console->verticalScrollBar();
+        auto addLines = [&](int n) {
+            for (int i = 0; i < n; ++i) p.sendManual("w");  // not connected: one console line each
+        };
+        addLines(200);
+        QVERIFY(bar->maximum() > 50);
+        QCOMPARE(bar->value(), bar->maximum());                  // following
+        bar->triggerAction(QAbstractSlider::SliderPageStepSub);  // the user scrolls up a page
+        const int kept = bar->value();
+        QVERIFY(kept < bar->maximum());
+        const int maxBefore = bar->maximum();
+        addLines(30);
+        QVERIFY(bar->maximum() > maxBefore);
+        QCOMPARE(bar->value(), kept);                          // stays where the user is reading
+        bar->triggerAction(QAbstractSlider::SliderToMaximum);  // back to the bottom: follows again
+        addLines(30);
+        QCOMPARE(bar->value(), bar->maximum());
+        // Also while the dock is hidden (a tabbed dock): the lines are there when it is shown again.
+        p.hide();
+        addLines(30);
+        QCOMPARE(bar->value(), bar->maximum());
     }
 };
 

@@ -17,6 +17,7 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QSerialPortInfo>
 #include <QSpinBox>
 #include <QVBoxLayout>
@@ -270,7 +271,12 @@ void SerialPanel::log(const QString& kind, const QString& text) {
     const QString line =
         QDateTime::currentDateTime().toString(QStringLiteral("hh:mm:ss.zzz ")) + arrow + text;
     m_consoleLines << line;
+    // Follow new lines unless the user has scrolled up to read; scrolling back to the bottom resumes it.
+    // (QPlainTextEdit follows on its own only while visible: a tabbed or not yet shown dock fell behind.)
+    QScrollBar* bar = m_console->verticalScrollBar();
+    const bool follow = bar->value() >= bar->maximum();
     m_console->appendPlainText(line);
+    if (follow) bar->setValue(bar->maximum());
 }
 
 void SerialPanel::connectRobot() {
