@@ -53,6 +53,8 @@ add_dependencies(tst_robot_e2e hppm)
 hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm::robot LABELS robot)
 if(TARGET hppm_robot_ui)
   hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot gui)
+  target_compile_definitions(tst_serial_panel PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")  # `hppm sim --link`
+  add_dependencies(tst_serial_panel hppm)
 endif()
 hppm_add_test(tst_autotune SOURCES tune/tst_autotune.cpp LIBS hppm::io hppm::tune LABELS tune)
 hppm_add_test(tst_tune_suite SOURCES tune/tst_tune_suite.cpp LIBS hppm::io hppm::tune LABELS tune)

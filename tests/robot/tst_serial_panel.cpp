@@ -1,9 +1,14 @@
 // The robot dock, headless: case1 sent to the in-process simulated robot through the panel, confirmation,
-// hang-up and resume, manual command checks, Halt, Teach; the console following new lines.
+// hang-up and resume, manual command checks, Halt, Teach; the console following new lines; a typed port
+// path (the symlink of `hppm sim --link`) and a transfer over that real pseudo-terminal.
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
 #include <QPlainTextEdit>
+#include <QProcess>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScrollBar>
@@ -12,6 +17,7 @@
 
 #include "../TestUtil.h"
 #include "SerialPanel.h"
+#include "hppm/robot/Protocol.h"
 #include "hppm/robot/SimTransport.h"
 
 using namespace hppm;
@@ -26,6 +32,33 @@ QStringList maOf(const SimRobot& r) {
         if (l.rfind("ma ", 0) == 0) out << QString::fromStdString(l);
     }
     return out;
+}
+QStringList maLinesOfFile(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return {};
+    QStringList out;
+    for (const QByteArray& l : f.readAll().split('\n')) {
+        if (l.startsWith("ma ")) out << QString::fromUtf8(l);
+    }
+    return out;
+}
+// `hppm sim --link PATH` as a separate process, as a user would start it next to the studio.
+struct SimProcess {
+    QProcess proc;
+    QString link, log;
+    ~SimProcess() {
+        proc.terminate();
+        if (!proc.waitForFinished(5000)) proc.kill();
+    }
+};
+// Types `text` into the editable port field as a user would (select all, type).
+void typePort(ui::SerialPanel& p, const QString& text) {
+    auto* port = p.findChild<QComboBox*>("port");
+    QVERIFY(port && port->isEditable());
+    port->lineEdit()->selectAll();
+    QTest::keyClick(port->lineEdit(), Qt::Key_Backspace);
+    QTest::keyClicks(port->lineEdit(), text);
+    QCOMPARE(port->currentText(), text);
 }
 }  // namespace
 
@@ -234,6 +267,84 @@ private slots:
         p.hide();
         addLines(30);
         QCOMPARE(bar->value(), bar->maximum());
+    }
+
+    void portField_acceptsTypedPaths_andNamesTheBadOnes() {
+        ui::SerialPanel p;
+        QTemporaryDir dir;
+        auto* error = p.findChild<QLabel*>("portError");
+        QVERIFY(error);
+        auto tryPort = [&](const QString& path) -> QString {
+            typePort(p, path);
+            p.connectRobot();
+            return p.isConnected() ? QStringLiteral("connected") : error->text();
+        };
+        const QString missing = dir.filePath("no-such-device");
+        QString e = tryPort(missing);
+        QVERIFY2(e.contains(missing) && e.contains("does not exist"), qPrintable(e));
+        const QString dangling = dir.filePath("dangling");
+        QVERIFY(QFile::link(dir.filePath("gone"), dangling));
+        e = tryPort(dangling);
+        QVERIFY2(e.contains(dangling) && e.contains("symbolic link") && e.contains(dir.filePath("gone")),
+                 qPrintable(e));
+        QFile plain(dir.filePath("plain.txt"));
+        QVERIFY(plain.open(QIODevice::WriteOnly));
+        plain.close();
+        e = tryPort(plain.fileName());
+        QVERIFY2(e.contains(plain.fileName()) && e.contains("not a serial device"), qPrintable(e));
+        QVERIFY(p.consoleLines().join('\n').contains(plain.fileName()));
+        // Refresh lists the ports again and keeps what was typed.
+        auto* refresh = p.findChild<QPushButton*>("refresh");
+        QVERIFY(refresh && refresh->isEnabled());
+        refresh->click();
+        auto* port = p.findChild<QComboBox*>("port");
+        QCOMPARE(port->currentText(), plain.fileName());
+        QCOMPARE(port->itemText(0), ui::SerialPanel::simulatedPortName());
+    }
+
+    void typedSimLinkPath_connects_andTheTransferEndsAtTheMappedGoal() {
+        QTemporaryDir dir;
+        SimProcess sim;
+        sim.link = dir.filePath("robot.pty");
+        sim.log = dir.filePath("sim.log");
+        sim.proc.start(QStringLiteral(HPPM_CLI),
+                       {"sim", "--time-scale", "0.01", "--link", sim.link, "--log", sim.log});
+        QVERIFY(sim.proc.waitForStarted(10000));
+        QVERIFY(sim.proc.waitForReadyRead(10000));
+        const QString serving = QString::fromUtf8(sim.proc.readLine()).trimmed();
+        QVERIFY2(serving.startsWith("serving /dev/"), qPrintable(serving));
+        QVERIFY(QFileInfo(sim.link).isSymLink());
+
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        typePort(p, sim.link);
+        p.findChild<QPushButton*>("connect")->click();
+        QTRY_VERIFY_WITH_TIMEOUT(p.isConnected(), 5000);
+        const QString device = serving.mid(QStringLiteral("serving ").size());
+        QVERIFY2(p.consoleLines().join('\n').contains(sim.link + " is " + device),
+                 qPrintable(p.consoleLines().join('\n')));
+        // The simulator starts at the ready pose, not at case1's start: allow the (unplanned) first move.
+        p.findChild<QCheckBox*>("approach")->setChecked(true);
+        int asked = 0;
+        p.setConfirmHandler([&](const QString&) {
+            ++asked;
+            return true;
+        });
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        auto* send = p.findChild<QPushButton*>("send");
+        QTRY_VERIFY_WITH_TIMEOUT(send->isEnabled(), 5000);
+        send->click();
+        QVERIFY(done.wait(60000));
+        QVERIFY2(done[0][0].toBool(), qPrintable(done[0][1].toString()));
+        QCOMPARE(asked, 1);
+        const QStringList got = maLinesOfFile(sim.log);
+        QCOMPARE(got.mid(got.size() - m_expected.size()), m_expected);  // the whole path, in order
+        const QString goal = QString::fromStdString(formatMa(mapToJoints(defaultProfile(), m_s.goal)));
+        QCOMPARE(got.last(), goal);
+        qInfo("pty %s -> %s: %lld ma executed, last %s", qPrintable(sim.link), qPrintable(device),
+              qsizetype(got.size()), qPrintable(got.last()));
+        p.disconnectRobot();
+        QTRY_VERIFY(!p.isConnected());
     }
 };
 

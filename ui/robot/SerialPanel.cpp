@@ -71,7 +71,19 @@ void SerialPanel::buildUi() {
     auto* cl = new QGridLayout(conn);
     m_port = new QComboBox(conn);
     m_port->setObjectName(QStringLiteral("port"));
+    // Editable: any device path can be typed, e.g. the symlink `hppm sim --link PATH` keeps.
+    m_port->setEditable(true);
+    m_port->setInsertPolicy(QComboBox::NoInsert);
+    m_port->lineEdit()->setPlaceholderText(tr("device path, e.g. /dev/ttyUSB0 or /tmp/robot"));
+    m_port->setToolTip(tr("Pick a port or type any device path; symbolic links are followed"));
     m_refresh = new QPushButton(tr("Refresh"), conn);
+    m_refresh->setObjectName(QStringLiteral("refresh"));
+    m_refresh->setToolTip(tr("List the serial ports again"));
+    m_portError = new QLabel(conn);
+    m_portError->setObjectName(QStringLiteral("portError"));
+    m_portError->setWordWrap(true);
+    m_portError->setStyleSheet(QStringLiteral("color: #c62828"));
+    m_portError->hide();
     m_baud = new QComboBox(conn);
     for (const int b : {9600, 19200, 38400, 57600, 115200}) m_baud->addItem(QString::number(b), b);
     m_parity = new QComboBox(conn);
@@ -93,6 +105,7 @@ void SerialPanel::buildUi() {
     cl->addWidget(new QLabel(tr("Port"), conn), 0, 0);
     cl->addWidget(m_port, 0, 1, 1, 3);
     cl->addWidget(m_refresh, 0, 4);
+    cl->addWidget(m_portError, 4, 0, 1, 5);
     cl->addWidget(new QLabel(tr("Baud"), conn), 1, 0);
     cl->addWidget(m_baud, 1, 1);
     cl->addWidget(new QLabel(tr("Parity"), conn), 1, 2);
@@ -139,6 +152,7 @@ void SerialPanel::buildUi() {
     m_speed = new QSpinBox(path);
     m_speed->setSuffix(QStringLiteral(" %"));
     m_approach = new QCheckBox(tr("Move to the start first (unplanned joint move)"), path);
+    m_approach->setObjectName(QStringLiteral("approach"));
     m_send = new QPushButton(tr("Send path…"), path);
     m_send->setObjectName(QStringLiteral("send"));
     m_pause = new QPushButton(tr("Pause"), path);
@@ -231,7 +245,24 @@ void SerialPanel::refreshPorts() {
         m_port->addItem(info.systemLocation() + desc, info.systemLocation());
     }
     const int i = m_port->findText(current);
-    if (i >= 0) m_port->setCurrentIndex(i);
+    if (i >= 0) {
+        m_port->setCurrentIndex(i);
+    } else if (!current.isEmpty()) {
+        m_port->setEditText(current);  // a typed path survives a refresh
+    }
+}
+
+QString SerialPanel::portText() const {
+    const QString text = m_port->currentText().trimmed();
+    const int i = m_port->findText(text);
+    const QString listed = i >= 0 ? m_port->itemData(i).toString() : QString();
+    return listed.isEmpty() ? text : listed;
+}
+
+void SerialPanel::showPortError(const QString& message) {
+    m_portError->setText(message);
+    m_portError->setVisible(!message.isEmpty());
+    if (!message.isEmpty()) log(QStringLiteral("err"), tr("cannot connect: %1").arg(message));
 }
 
 void SerialPanel::setProfile(const RobotProfile& p) {
@@ -279,23 +310,34 @@ void SerialPanel::log(const QString& kind, const QString& text) {
     if (follow) bar->setValue(bar->maximum());
 }
 
-void SerialPanel::connectRobot() {
-    if (m_transport) return;
-    const bool sim = m_port->currentText() == simulatedPortName();
-    if (sim) {
+bool SerialPanel::openTransport() {
+    const QString port = portText();
+    if (port == simulatedPortName()) {
         if (!m_sim) m_sim = std::make_unique<SimTransport>(m_profile, m_simOptions);
         m_transport = m_sim.get();
-    } else {
-        SerialSettings s = m_profile.serial;
-        s.baud = m_baud->currentData().toInt();
-        s.parity = m_parity->currentData().toString().toLatin1().at(0);
-        s.stopBits = m_stop->currentData().toInt();
-        s.flow = m_flow->currentData().toString().toStdString();
-        const QString dev = m_port->currentData().toString().isEmpty() ? m_port->currentText()
-                                                                       : m_port->currentData().toString();
-        m_serial = std::make_unique<SerialTransport>(dev, s);
-        m_transport = m_serial.get();
+        return true;
     }
+    QString error;
+    const QString dev = resolvePortDevice(port, &error);
+    if (dev.isEmpty()) {
+        showPortError(error);
+        return false;
+    }
+    if (dev != port) log(QStringLiteral("info"), tr("%1 is %2").arg(port, dev));
+    SerialSettings s = m_profile.serial;
+    s.baud = m_baud->currentData().toInt();
+    s.parity = m_parity->currentData().toString().toLatin1().at(0);
+    s.stopBits = m_stop->currentData().toInt();
+    s.flow = m_flow->currentData().toString().toStdString();
+    m_serial = std::make_unique<SerialTransport>(dev, s);
+    m_transport = m_serial.get();
+    return true;
+}
+
+void SerialPanel::connectRobot() {
+    if (m_transport) return;
+    showPortError(QString());
+    if (!openTransport()) return;
     m_link = std::make_unique<RobotLink>(m_transport);
     m_sender = std::make_unique<Sender>(m_link.get(), m_profile);
     connect(m_link.get(), &RobotLink::traffic, this, &SerialPanel::log);
@@ -308,7 +350,7 @@ void SerialPanel::connectRobot() {
         queryState();
     });
     connect(m_transport, &Transport::failed, this, [this](const QString& m) {
-        log(QStringLiteral("err"), tr("cannot connect: %1").arg(m));
+        showPortError(m);
         onTransportClosed(m);
     });
     connect(m_transport, &Transport::closed, this, &SerialPanel::onTransportClosed);

@@ -91,6 +91,12 @@ signals:
 
 private:
     void buildUi();
+    /// The port the field names: a listed port's device, or the typed text.
+    QString portText() const;
+    /// Shows (or clears, for "") a connection error under the port field and in the console.
+    void showPortError(const QString& message);
+    /// Creates the transport for the chosen port; false (error shown) when the port is not usable.
+    bool openTransport();
     void updateEnabled();
     void log(const QString& kind, const QString& text);
     void prepare();
@@ -129,6 +135,7 @@ private:
     QComboBox* m_stop = nullptr;
     QComboBox* m_flow = nullptr;
     QPushButton* m_refresh = nullptr;
+    QLabel* m_portError = nullptr;
     QPushButton* m_connect = nullptr;
     QLabel* m_profileLabel = nullptr;
     QLabel* m_joints = nullptr;

@@ -1,8 +1,34 @@
 #include "hppm/robot/SerialTransport.h"
 
+#include <sys/stat.h>
+
+#include <QFileInfo>
 #include <QSerialPort>
 
 namespace hppm::robot {
+
+QString resolvePortDevice(const QString& typed, QString* error) {
+    auto refuse = [&](const QString& why) {
+        if (error) *error = QStringLiteral("port: ") + why;
+        return QString();
+    };
+    const QString name = typed.trimmed();
+    if (name.isEmpty()) return refuse(QStringLiteral("empty; enter a device path such as /dev/ttyUSB0"));
+    const QString path = name.contains(QLatin1Char('/')) ? name : QStringLiteral("/dev/") + name;
+    const QFileInfo fi(path);
+    if (fi.isSymLink() && !fi.exists()) {
+        return refuse(QStringLiteral("%1 is a symbolic link to %2, which does not exist")
+                          .arg(path, fi.symLinkTarget()));
+    }
+    if (!fi.exists()) return refuse(QStringLiteral("%1 does not exist").arg(path));
+    const QString device = fi.canonicalFilePath();
+    struct stat st {};
+    if (::stat(device.toLocal8Bit().constData(), &st) != 0 || !S_ISCHR(st.st_mode)) {
+        const QString shown = device == path ? path : QStringLiteral("%1 (-> %2)").arg(path, device);
+        return refuse(QStringLiteral("%1 is not a serial device (not a character device)").arg(shown));
+    }
+    return device;
+}
 
 // Owns the QSerialPort; every slot runs on the transport's thread.
 class SerialWorker : public QObject {

@@ -11,6 +11,11 @@ namespace hppm::robot {
 
 class SerialWorker;
 
+/// The device a port name typed by the user refers to. A bare name ("ttyUSB0") means /dev/ttyUSB0; a
+/// symbolic link (the path `hppm sim --link` keeps) is resolved to its target. Returns "" with `error` set,
+/// naming the path, when it is empty, does not exist, is a dangling link or is not a character device.
+QString resolvePortDevice(const QString& typed, QString* error);
+
 class SerialTransport : public Transport {
     Q_OBJECT
 public:
