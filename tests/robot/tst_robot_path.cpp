@@ -1,4 +1,5 @@
-// Robot profile, mapping link angles -> joint degrees, limit checks, resampling and predicted duration.
+// Robot profile, mapping link angles -> joint degrees, limit checks, resampling and predicted duration; the
+// planned approach from the arm's pose to the path's start.
 
 #include <QtTest>
 #include <cmath>
@@ -6,6 +7,8 @@
 
 #include "../TestUtil.h"
 #include "hppm/Planner.h"
+#include "hppm/Verifier.h"
+#include "hppm/robot/Approach.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Rapl3.h"
@@ -19,6 +22,20 @@ Vec w3(double a, double b, double c) {
     Vec w(3);
     w << a * kRad, b * kRad, c * kRad;
     return w;
+}
+// What `w` reports: three decimals.
+Joints asReported(const Joints& j) {
+    Joints r{};
+    for (size_t i = 0; i < kAxes; ++i) r[i] = std::round(j[i] * 1000.0) / 1000.0;
+    return r;
+}
+// The exact verifier on link-angle rows against a scenario's obstacles, from `from` to `to`.
+VerifyResult verifyRows(const Scenario& s, const std::vector<Vec>& rows, const Vec& from, const Vec& to) {
+    VerifyOptions vo;
+    vo.margin = s.planner.safetyMargin;
+    vo.maxJointStep = 0.1;
+    vo.endpointTolerance = 1e-4;  // the arm's pose is known to 0.001 deg
+    return verifyPath(s.arm, s.obstacles, rows, &from, &to, vo);
 }
 }  // namespace
 
@@ -213,6 +230,61 @@ private slots:
         const ProfileLoad l = parseProfile(json, "mem");
         QVERIFY(!l.ok());
         QVERIFY2(QString::fromStdString(l.error).contains(field), l.error.c_str());
+    }
+
+    void approach_fromAPoseMidPath_isVerified_andEndsAtTheStart() {
+        const Scenario s = test::builtin("case1");
+        const PlanResult r = plan(s);
+        QVERIFY(r.ok());
+        const RobotProfile p = defaultProfile();
+        const Joints at = asReported(mapToJoints(p, r.path[r.path.size() / 2]));
+        const Joints startJ = mapToJoints(p, s.start);
+        QVERIFY(maxJointDelta(at, startJ) > 5);  // far from the start: a real move
+        const ApproachPlan a = planApproach(s, p, at, s.start, startJ, 20);
+        QVERIFY2(a.ok(), a.error.c_str());
+        QVERIFY(a.rows.size() > 2);
+        QVERIFY(maxJointDelta(a.path->waypoints.front(), at) < 0.01);
+        QVERIFY(maxJointDelta(a.path->waypoints.back(), startJ) < 0.01);
+        QVERIFY(!checkLimits(p, a.path->waypoints));
+        QVERIFY(a.path->maxStepDeg <= p.maxStepDeg + 1e-9);
+        // Independently: the planner's rows and what would be sent (mapped back) are collision-free.
+        const Vec from = jointsToLinkAngles(p, at, s.dof());
+        const VerifyResult vr = verifyRows(s, a.rows, from, s.start);
+        QVERIFY2(vr.ok, vr.reason.c_str());
+        std::vector<Vec> sent;
+        for (const Joints& j : a.path->waypoints) sent.push_back(jointsToLinkAngles(p, j, s.dof()));
+        const VerifyResult vs = verifyRows(s, sent, from, s.start);
+        QVERIFY2(vs.ok, vs.reason.c_str());
+        QVERIFY(a.minClearance > 0);
+        qInfo("approach: %zu rows -> %zu waypoints, %.2f s at 20 %%, min clearance %.4f", a.rows.size(),
+              a.path->waypoints.size(), a.path->seconds, a.minClearance);
+    }
+
+    void approach_isRefused_whenAnAxisOutsideThePlaneIsOff_orThePoseCollides() {
+        const Scenario s = test::builtin("case1");
+        const RobotProfile p = defaultProfile();
+        const Joints startJ = mapToJoints(p, s.start);
+        Joints waist = startJ;
+        waist[0] = 10;
+        ApproachPlan a = planApproach(s, p, waist, s.start, startJ, 20);
+        QVERIFY(!a.ok());
+        QVERIFY2(a.error.find("axis 1 (waist)") != std::string::npos, a.error.c_str());
+        // A pose in collision (found by sweeping the shoulder): the planner's own reason comes back.
+        std::optional<Joints> hit;
+        for (double sh = 0; sh <= 110 && !hit; sh += 2) {
+            Joints j = startJ;
+            j[1] = sh;
+            Scenario t = s;
+            t.start = jointsToLinkAngles(p, j, s.dof());
+            if (validateScenario(t)) hit = j;
+        }
+        QVERIFY(hit);
+        a = planApproach(s, p, *hit, s.start, startJ, 20);
+        QVERIFY(!a.ok());
+        QVERIFY2(a.error.find("no verified approach") != std::string::npos, a.error.c_str());
+        // A scenario arm with more links than the profile drives: the pose is not known.
+        QVERIFY(approachObstacle(p, startJ, 6).find("6 links") != std::string::npos);
+        QVERIFY(approachObstacle(p, startJ, 3).empty());
     }
 };
 

@@ -55,6 +55,12 @@ void RobotLink::finish(const QString& error) {
     sendNext();
 }
 
+int RobotLink::outstanding(const QString& line) const {
+    int n = m_active && QString::fromStdString(m_exchange.line()) == line ? 1 : 0;
+    for (const Pending& p : m_queue) n += p.line == line ? 1 : 0;
+    return n;
+}
+
 void RobotLink::halt() {
     // Ctrl-Z goes out before anything else; what was waiting is not sent.
     const std::deque<Pending> dropped = std::exchange(m_queue, {});

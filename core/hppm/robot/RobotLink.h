@@ -27,6 +27,8 @@ public:
     /// Drops queued commands (the outstanding one still completes).
     void clearQueue();
     bool idle() const { return !m_active && m_queue.empty(); }
+    /// How many commands equal to `line` are outstanding or queued (each will still be reported).
+    int outstanding(const QString& line) const;
 
 signals:
     /// `error` is empty when the prompt came back without an error line.
