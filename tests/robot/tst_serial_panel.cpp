@@ -1,6 +1,7 @@
 // The robot dock, headless: case1 sent to the in-process simulated robot through the panel, confirmation,
 // hang-up and resume, manual command checks, Halt, Teach; the console following new lines; a typed port
-// path (the symlink of `hppm sim --link`) and a transfer over that real pseudo-terminal.
+// path (the symlink of `hppm sim --link`) and a transfer over that real pseudo-terminal; the not-at-start
+// check before the confirmation and the planned approach; the transfer's status (paused, resumed, halted).
 
 #include <QApplication>
 #include <QCheckBox>
@@ -17,6 +18,7 @@
 
 #include "../TestUtil.h"
 #include "SerialPanel.h"
+#include "hppm/Verifier.h"
 #include "hppm/robot/Protocol.h"
 #include "hppm/robot/SimTransport.h"
 
@@ -24,6 +26,7 @@ using namespace hppm;
 using namespace hppm::robot;
 
 Q_DECLARE_METATYPE(hppm::Vec)
+Q_DECLARE_METATYPE(std::vector<hppm::Vec>)
 
 namespace {
 QStringList maOf(const SimRobot& r) {
@@ -51,6 +54,11 @@ struct SimProcess {
         if (!proc.waitForFinished(5000)) proc.kill();
     }
 };
+Joints asReported(const Joints& j) {  // what `w` reports: three decimals
+    Joints r{};
+    for (size_t i = 0; i < kAxes; ++i) r[i] = std::round(j[i] * 1000.0) / 1000.0;
+    return r;
+}
 // Types `text` into the editable port field as a user would (select all, type).
 void typePort(ui::SerialPanel& p, const QString& text) {
     auto* port = p.findChild<QComboBox*>("port");
@@ -88,6 +96,7 @@ class TestSerialPanel : public QObject {
 private slots:
     void initTestCase() {
         qRegisterMetaType<hppm::Vec>();
+        qRegisterMetaType<std::vector<hppm::Vec>>();
         m_s = test::builtin("case1");
         m_plan = plan(m_s);
         QVERIFY(m_plan.ok());
@@ -111,6 +120,7 @@ private slots:
         auto* send = p.findChild<QPushButton*>("send");
         QVERIFY(send && send->isEnabled());
         send->click();
+        QTRY_VERIFY_WITH_TIMEOUT(!asked.isEmpty(), 5000);  // after the pose is read
         QVERIFY(asked.contains("Waypoints: 147") && asked.contains("Speed: 20 %") &&
                 asked.contains("Joint limits: OK"));
         QVERIFY(asked.contains("Predicted duration"));
@@ -154,7 +164,7 @@ private slots:
             return false;
         });
         p.sendPath();
-        QVERIFY(asked);
+        QTRY_VERIFY2_WITH_TIMEOUT(asked, qPrintable(p.consoleLines().join("\n")), 5000);
         QTest::qWait(50);
         QVERIFY(maOf(p.simulator()->session().robot()).isEmpty());
     }
@@ -170,12 +180,13 @@ private slots:
         p.sendPath();
         QVERIFY(done.wait(30000));
         QVERIFY(!done[0][0].toBool());
-        // The first queryState after connect adds 2 commands: w, status; then echo on, status, speed, w.
-        QVERIFY2(done[0][1].toString().contains("last acknowledged waypoint 33"),
+        // 40 commands: the queryState after connect (w, status), the panel's own `w` before it asks to send,
+        // then the sender's echo on, status, speed, w, and 33 ma: waypoints 0..32 acknowledged.
+        QVERIFY2(done[0][1].toString().contains("last acknowledged waypoint 32"),
                  qPrintable(done[0][1].toString()));
         QTRY_VERIFY(!p.isConnected());
         const QStringList partial = maOf(p.simulator()->session().robot());
-        QCOMPARE(partial, m_expected.mid(0, 34));
+        QCOMPARE(partial, m_expected.mid(0, 33));
         p.connectRobot();
         QTRY_VERIFY_WITH_TIMEOUT(p.isConnected(), 5000);
         p.resumePath();
@@ -345,6 +356,184 @@ private slots:
               qsizetype(got.size()), qPrintable(got.last()));
         p.disconnectRobot();
         QTRY_VERIFY(!p.isConnected());
+    }
+
+    // The exact verifier on rows from `from` to `to` (link angles), case1's obstacles.
+    bool verified(const std::vector<Vec>& rows, const Vec& from, const Vec& to) const {
+        VerifyOptions vo;
+        vo.margin = m_s.planner.safetyMargin;
+        vo.endpointTolerance = 1e-4;
+        return verifyPath(m_s.arm, m_s.obstacles, rows, &from, &to, vo).ok;
+    }
+
+    void notAtStart_isSaidBeforeAsking_andTheApproachIsSentOnlyAfterItsOwnConfirmation() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        connectSim(p, fast());
+        const Joints away = asReported(p.preparedPath()->waypoints[70]);
+        SimRobot& robot = p.simulator()->session().robot();
+        robot.place(away);
+        QStringList asked;
+        QList<int> executedWhenAsked;
+        bool answer = false;
+        p.setConfirmHandler([&](const QString& q) {
+            asked << q;
+            executedWhenAsked << int(maOf(robot).size());
+            return answer;
+        });
+        QSignalSpy approach(&p, &ui::SerialPanel::approachPlanned);
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        p.sendPath();  // declined
+        QTRY_COMPARE_WITH_TIMEOUT(asked.size(), 1, 10000);
+        QVERIFY2(asked[0].contains("away from the path's start (waypoint 0)"), qPrintable(asked[0]));
+        QVERIFY(asked[0].contains("Send a planned approach first?"));
+        QVERIFY(asked[0].contains("verified collision-free"));
+        QVERIFY(!asked[0].contains("last acknowledged waypoint"));
+        QCOMPARE(executedWhenAsked[0], 0);
+        QTRY_COMPARE(approach.count(), 2);  // shown, then withdrawn when declined
+        const auto rows = approach[0][0].value<std::vector<Vec>>();
+        QVERIFY(rows.size() > 2);
+        QVERIFY(approach[1][0].value<std::vector<Vec>>().empty());
+        QVERIFY(verified(rows, jointsToLinkAngles(defaultProfile(), away, 3), m_s.start));
+        QTest::qWait(50);
+        QVERIFY(maOf(robot).isEmpty());  // declined: nothing moved
+        QVERIFY(p.transferStatus().startsWith("Not sent"));
+        QCOMPARE(done.count(), 0);
+
+        answer = true;  // now: the approach, then the path, each after its own confirmation
+        p.sendPath();
+        QVERIFY(done.wait(30000));
+        QVERIFY2(done[0][0].toBool(), qPrintable(done[0][1].toString()));
+        QCOMPARE(asked.size(), 3);
+        QVERIFY(asked[1].contains("Send a planned approach first?"));
+        QCOMPARE(executedWhenAsked[1], 0);
+        QVERIFY2(asked[2].contains("Waypoints: 147") && !asked[2].contains("WARNING"), qPrintable(asked[2]));
+        const QStringList got = maOf(robot);
+        const int approachMoves = int(got.size() - m_expected.size());
+        QCOMPARE(executedWhenAsked[2], approachMoves);  // the path was asked for after the approach ended
+        QVERIFY(approachMoves > 2);
+        QCOMPARE(got.mid(approachMoves), m_expected);
+        QCOMPARE(got.last(), QString::fromStdString(formatMa(mapToJoints(defaultProfile(), m_s.goal))));
+        QCOMPARE(done.count(), 1);  // the approach is not a path transfer
+        qInfo("approach: %d moves from waypoint 70's pose, then the 147 of the path", approachMoves);
+    }
+
+    void notAtStart_noApproachPossible_saysWhy_andAsksNothing() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        connectSim(p, fast());
+        Joints off = p.preparedPath()->waypoints.front();
+        off[0] = 10;  // the waist, outside the plane: the planner cannot move it
+        p.simulator()->session().robot().place(off);
+        bool asked = false;
+        p.setConfirmHandler([&](const QString&) {
+            asked = true;
+            return true;
+        });
+        p.sendPath();
+        QTRY_VERIFY_WITH_TIMEOUT(p.transferStatus().startsWith("Not sent"), 10000);
+        const QString console = p.consoleLines().join('\n');
+        QVERIFY2(console.contains("The arm is 10.000° away from the path's start (waypoint 0)") &&
+                     console.contains("axis 1 (waist)"),
+                 qPrintable(console));
+        QVERIFY(!asked);
+        QVERIFY(maOf(p.simulator()->session().robot()).isEmpty());
+    }
+
+    void afterAResume_theWarningNamesTheResumeWaypoint_andTheRestIsSentOnce() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        SimOptions o = fast();
+        o.dropAfter = 40;
+        connectSim(p, o);
+        QStringList asked;
+        bool answer = true;
+        p.setConfirmHandler([&](const QString& q) {
+            asked << q;
+            return answer;
+        });
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        p.sendPath();
+        QVERIFY(done.wait(30000));
+        QVERIFY(!done[0][0].toBool());
+        QTRY_VERIFY(!p.isConnected());
+        SimRobot& robot = p.simulator()->session().robot();
+        const QStringList partial = maOf(robot);
+        QCOMPARE(partial, m_expected.mid(0, 33));
+        p.connectRobot();
+        QTRY_VERIFY_WITH_TIMEOUT(p.isConnected(), 5000);
+        QTest::qWait(50);
+        robot.place(asReported(p.preparedPath()->waypoints[100]));  // someone moved the arm meanwhile
+        // With the unplanned first move allowed: the warning speaks of the resume waypoint.
+        auto* unplanned = p.findChild<QCheckBox*>("approach");
+        unplanned->setChecked(true);
+        answer = false;
+        p.resumePath();
+        QTRY_COMPARE_WITH_TIMEOUT(asked.size(), 2, 10000);
+        QVERIFY2(asked[1].contains("resume waypoint 32") && asked[1].contains("WARNING") &&
+                     !asked[1].contains("path's start"),
+                 qPrintable(asked[1]));
+        // Planned: the approach goes to the resume waypoint, then the rest is sent, nothing twice.
+        unplanned->setChecked(false);
+        answer = true;
+        p.resumePath();
+        QVERIFY(done.wait(30000));
+        QVERIFY2(done[1][0].toBool(), qPrintable(done[1][1].toString()));
+        QCOMPARE(asked.size(), 4);
+        QVERIFY2(asked[2].contains("resume waypoint 32") && !asked[2].contains("path's start"),
+                 qPrintable(asked[2]));
+        QVERIFY(asked[3].contains("from waypoint 33"));
+        const QStringList got = maOf(robot);
+        const qsizetype approachMoves = got.size() - m_expected.size();
+        QVERIFY(approachMoves > 0);
+        QCOMPARE(got.mid(0, 33), m_expected.mid(0, 33));
+        QCOMPARE(got.mid(33 + approachMoves), m_expected.mid(33));  // the rest, each once
+        QCOMPARE(got[33 + approachMoves - 1], m_expected[32]);      // the approach ends at waypoint 32
+    }
+
+    void pausedResumedHalted_areLabelled_andLogged() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        SimOptions o;
+        o.timeScale = 0.05;
+        connectSim(p, o);
+        p.setConfirmHandler([](const QString&) { return true; });
+        auto* status = p.findChild<QLabel*>("transferStatus");
+        QVERIFY(status);
+        auto button = [&](const QString& text) {
+            for (QPushButton* b : p.findChildren<QPushButton*>()) {
+                if (b->text() == text) return b;
+            }
+            return static_cast<QPushButton*>(nullptr);
+        };
+        auto* bar = p.findChild<QProgressBar*>();
+        p.sendPath();
+        QTRY_VERIFY_WITH_TIMEOUT(bar->value() >= 5, 10000);
+        button("Pause")->click();
+        QTRY_VERIFY_WITH_TIMEOUT(status->text().startsWith("Paused at waypoint"), 5000);
+        const int k = p.sender()->lastAcked() + 1;
+        QCOMPARE(status->text(), QString("Paused at waypoint %1 of 147 (path)").arg(k));
+        QTest::qWait(100);
+        QCOMPARE(p.sender()->lastAcked() + 1, k);  // it stays paused
+        button("Resume")->click();
+        QCOMPARE(status->text(), QString("Resumed (path): from waypoint %1 of 147").arg(k + 1));
+        QTRY_VERIFY_WITH_TIMEOUT(p.sender()->lastAcked() + 1 > k + 2, 10000);
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        button("Abort")->click();
+        QVERIFY(status->text().startsWith("Halted at waypoint"));
+        QVERIFY(status->text().endsWith(" of 147 (path, aborted by the user)"));
+        QCOMPARE(done.count(), 1);
+        const QString console = p.consoleLines().join('\n');
+        for (const QString& want :
+             {QString("Paused at waypoint %1 of 147").arg(k),
+              QString("Resumed (path): from waypoint %1").arg(k + 1), QString("Halted at waypoint")}) {
+            QVERIFY2(console.contains(want), qPrintable(want));
+        }
+        const QString xfer = p.sender()->transferLog().join('\n');
+        QVERIFY2(xfer.contains(QString("paused after waypoint %1").arg(k - 1)) &&
+                     xfer.contains(QString("resumed after waypoint %1").arg(k - 1)) &&
+                     xfer.contains("halted"),
+                 qPrintable(xfer));
     }
 };
 

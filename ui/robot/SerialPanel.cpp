@@ -8,6 +8,7 @@
 #include <QFile>
 #include <QFileDialog>
 #include <QFormLayout>
+#include <QFutureWatcher>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -17,12 +18,16 @@
 #include <QPlainTextEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScrollBar>
 #include <QSerialPortInfo>
 #include <QSpinBox>
+#include <QTimer>
 #include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include "hppm/io/PathCsv.h"
+#include "hppm/robot/Approach.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Protocol.h"
 #include "hppm/robot/Rapl3.h"
@@ -36,6 +41,7 @@ using namespace hppm::robot;
 
 namespace {
 constexpr int kStateTimeoutMs = 3000;
+constexpr double kAtStartDeg = 0.05;  // the sender's own tolerance for "the arm is at the start"
 QString deg(double v) {
     return QString::number(v, 'f', 3);
 }
@@ -66,7 +72,37 @@ SerialPanel::~SerialPanel() {
 void SerialPanel::buildUi() {
     auto* body = new QWidget(this);
     auto* top = new QVBoxLayout(body);
+    top->addWidget(buildConnectionBox(body));
+    top->addWidget(buildStateBox(body));
+    top->addWidget(buildPathBox(body));
 
+    m_console = new QPlainTextEdit(body);
+    m_console->setObjectName(QStringLiteral("console"));
+    m_console->setReadOnly(true);
+    m_console->setMaximumBlockCount(20000);
+    m_console->setFont(QFont(QStringLiteral("monospace")));
+    top->addWidget(m_console, 1);
+    auto* cmdRow = new QHBoxLayout;
+    m_commandLine = new QLineEdit(body);
+    m_commandLine->setPlaceholderText(tr("command, e.g. w, status, speed 10, jointto 2 45"));
+    auto* sendCmd = new QPushButton(tr("Send"), body);
+    cmdRow->addWidget(m_commandLine, 1);
+    cmdRow->addWidget(sendCmd);
+    top->addLayout(cmdRow);
+    setWidget(body);
+
+    auto submit = [this] {
+        const QString line = m_commandLine->text().trimmed();
+        if (line.isEmpty()) return;
+        m_commandLine->clear();
+        sendManual(line);
+    };
+    connect(m_commandLine, &QLineEdit::returnPressed, this, submit);
+    connect(sendCmd, &QPushButton::clicked, this, submit);
+    updateEnabled();
+}
+
+QWidget* SerialPanel::buildConnectionBox(QWidget* body) {
     auto* conn = new QGroupBox(tr("Connection"), body);
     auto* cl = new QGridLayout(conn);
     m_port = new QComboBox(conn);
@@ -118,8 +154,16 @@ void SerialPanel::buildUi() {
     cl->addWidget(m_profileLabel, 3, 0, 1, 3);
     cl->addWidget(loadProfile, 3, 3);
     cl->addWidget(editProfileButton, 3, 4);
-    top->addWidget(conn);
 
+    connect(m_refresh, &QPushButton::clicked, this, &SerialPanel::refreshPorts);
+    connect(m_connect, &QPushButton::clicked, this,
+            [this] { isConnected() ? disconnectRobot() : connectRobot(); });
+    connect(loadProfile, &QPushButton::clicked, this, &SerialPanel::loadProfileFile);
+    connect(editProfileButton, &QPushButton::clicked, this, &SerialPanel::editProfile);
+    return conn;
+}
+
+QWidget* SerialPanel::buildStateBox(QWidget* body) {
     auto* state = new QGroupBox(tr("Robot"), body);
     auto* sl = new QGridLayout(state);
     m_joints = new QLabel(tr("joints: unknown"), state);
@@ -143,15 +187,27 @@ void SerialPanel::buildUi() {
     sl->addWidget(m_haltButton, 2, 3, 2, 1);
     sl->addWidget(m_teachStart, 3, 0);
     sl->addWidget(m_teachGoal, 3, 1);
-    top->addWidget(state);
 
+    connect(m_home, &QPushButton::clicked, this, [this] { sendManual(QStringLiteral("home")); });
+    connect(m_ready, &QPushButton::clicked, this, [this] { sendManual(QStringLiteral("ready")); });
+    connect(m_haltButton, &QPushButton::clicked, this, &SerialPanel::halt);
+    connect(m_readPose, &QPushButton::clicked, this, &SerialPanel::queryState);
+    connect(m_teachStart, &QPushButton::clicked, this, [this] { teach(false); });
+    connect(m_teachGoal, &QPushButton::clicked, this, [this] { teach(true); });
+    return state;
+}
+
+QWidget* SerialPanel::buildPathBox(QWidget* body) {
     auto* path = new QGroupBox(tr("Path"), body);
     auto* pl = new QGridLayout(path);
     m_summary = new QLabel(tr("no planned path"), path);
     m_summary->setWordWrap(true);
     m_speed = new QSpinBox(path);
     m_speed->setSuffix(QStringLiteral(" %"));
-    m_approach = new QCheckBox(tr("Move to the start first (unplanned joint move)"), path);
+    m_approach = new QCheckBox(tr("Allow an unplanned first move (no planned approach)"), path);
+    m_approach->setToolTip(
+        tr("When the arm is not at the path's start (or the resume waypoint), move it there in one straight "
+           "joint move that is not checked for collisions, instead of planning an approach"));
     m_approach->setObjectName(QStringLiteral("approach"));
     m_send = new QPushButton(tr("Send path…"), path);
     m_send->setObjectName(QStringLiteral("send"));
@@ -163,6 +219,10 @@ void SerialPanel::buildUi() {
     m_progress->setFormat(QStringLiteral("%v/%m"));
     m_progress->setValue(0);
     m_progressText = new QLabel(path);
+    m_status = new QLabel(tr("No transfer"), path);
+    m_status->setObjectName(QStringLiteral("transferStatus"));
+    m_status->setWordWrap(true);
+    m_status->setStyleSheet(QStringLiteral("font-weight: bold"));
     m_outcome = new QLabel(path);
     m_outcome->setWordWrap(true);
     m_outcome->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -177,39 +237,13 @@ void SerialPanel::buildUi() {
     pl->addWidget(m_resumeButton, 2, 2);
     pl->addWidget(m_abort, 2, 3);
     pl->addWidget(m_progress, 3, 0, 1, 4);
-    pl->addWidget(m_progressText, 4, 0, 1, 4);
-    pl->addWidget(m_outcome, 5, 0, 1, 4);
-    pl->addWidget(m_resumeFailed, 6, 0, 1, 2);
-    pl->addWidget(saveLog, 6, 2, 1, 2);
-    pl->addWidget(m_export, 7, 0, 1, 2);
-    top->addWidget(path);
+    pl->addWidget(m_status, 4, 0, 1, 4);
+    pl->addWidget(m_progressText, 5, 0, 1, 4);
+    pl->addWidget(m_outcome, 6, 0, 1, 4);
+    pl->addWidget(m_resumeFailed, 7, 0, 1, 2);
+    pl->addWidget(saveLog, 7, 2, 1, 2);
+    pl->addWidget(m_export, 8, 0, 1, 2);
 
-    m_console = new QPlainTextEdit(body);
-    m_console->setObjectName(QStringLiteral("console"));
-    m_console->setReadOnly(true);
-    m_console->setMaximumBlockCount(20000);
-    m_console->setFont(QFont(QStringLiteral("monospace")));
-    top->addWidget(m_console, 1);
-    auto* cmdRow = new QHBoxLayout;
-    m_commandLine = new QLineEdit(body);
-    m_commandLine->setPlaceholderText(tr("command, e.g. w, status, speed 10, jointto 2 45"));
-    auto* sendCmd = new QPushButton(tr("Send"), body);
-    cmdRow->addWidget(m_commandLine, 1);
-    cmdRow->addWidget(sendCmd);
-    top->addLayout(cmdRow);
-    setWidget(body);
-
-    connect(m_refresh, &QPushButton::clicked, this, &SerialPanel::refreshPorts);
-    connect(m_connect, &QPushButton::clicked, this,
-            [this] { isConnected() ? disconnectRobot() : connectRobot(); });
-    connect(loadProfile, &QPushButton::clicked, this, &SerialPanel::loadProfileFile);
-    connect(editProfileButton, &QPushButton::clicked, this, &SerialPanel::editProfile);
-    connect(m_home, &QPushButton::clicked, this, [this] { sendManual(QStringLiteral("home")); });
-    connect(m_ready, &QPushButton::clicked, this, [this] { sendManual(QStringLiteral("ready")); });
-    connect(m_haltButton, &QPushButton::clicked, this, &SerialPanel::halt);
-    connect(m_readPose, &QPushButton::clicked, this, &SerialPanel::queryState);
-    connect(m_teachStart, &QPushButton::clicked, this, [this] { teach(false); });
-    connect(m_teachGoal, &QPushButton::clicked, this, [this] { teach(true); });
     connect(m_speed, &QSpinBox::valueChanged, this, [this] { prepare(); });
     connect(m_send, &QPushButton::clicked, this, &SerialPanel::sendPath);
     connect(m_pause, &QPushButton::clicked, this, [this] {
@@ -224,15 +258,7 @@ void SerialPanel::buildUi() {
     connect(m_resumeFailed, &QPushButton::clicked, this, &SerialPanel::resumePath);
     connect(saveLog, &QPushButton::clicked, this, &SerialPanel::saveTransferLog);
     connect(m_export, &QPushButton::clicked, this, &SerialPanel::exportRapl3Dialog);
-    auto submit = [this] {
-        const QString line = m_commandLine->text().trimmed();
-        if (line.isEmpty()) return;
-        m_commandLine->clear();
-        sendManual(line);
-    };
-    connect(m_commandLine, &QLineEdit::returnPressed, this, submit);
-    connect(sendCmd, &QPushButton::clicked, this, submit);
-    updateEnabled();
+    return path;
 }
 
 void SerialPanel::refreshPorts() {
@@ -302,8 +328,9 @@ void SerialPanel::log(const QString& kind, const QString& text) {
     const QString line =
         QDateTime::currentDateTime().toString(QStringLiteral("hh:mm:ss.zzz ")) + arrow + text;
     m_consoleLines << line;
-    // Follow new lines unless the user has scrolled up to read; scrolling back to the bottom resumes it.
-    // (QPlainTextEdit follows on its own only while visible: a tabbed or not yet shown dock fell behind.)
+    // Follow new lines unless the user has scrolled up to read; scrolling back to the bottom
+    // resumes it. (QPlainTextEdit follows on its own only while visible: a tabbed or not yet
+    // shown dock fell behind.)
     QScrollBar* bar = m_console->verticalScrollBar();
     const bool follow = bar->value() >= bar->maximum();
     m_console->appendPlainText(line);
@@ -363,25 +390,18 @@ void SerialPanel::connectRobot() {
                                     .arg(el, 0, 'f', 1)
                                     .arg(rem, 0, 'f', 1));
     });
-    connect(m_sender.get(), &Sender::stateChanged, this, [this] { updateEnabled(); });
-    connect(m_sender.get(), &Sender::finished, this, [this](bool ok, const QString& msg, int last) {
-        m_resumeFrom = ok ? -1 : last + 1;
-        m_outcome->setText(ok ? tr("Done: %1").arg(msg)
-                              : tr("Stopped: %1. Resume sends from waypoint %2.").arg(msg).arg(last + 1));
-        log(ok ? QStringLiteral("info") : QStringLiteral("err"), m_outcome->text());
-        emit transferFinished(ok, msg);
-        updateEnabled();
-        if (isConnected()) queryState();
-    });
+    connect(m_sender.get(), &Sender::stateChanged, this, &SerialPanel::onSenderState);
+    connect(m_sender.get(), &Sender::finished, this, &SerialPanel::onSenderFinished);
     m_transport->open();
 }
 
 void SerialPanel::onTransportClosed(const QString& reason) {
     if (!m_transport) return;
     log(QStringLiteral("info"), reason.isEmpty() ? tr("disconnected") : tr("disconnected: %1").arg(reason));
-    // The sender has reported its failure through the link already; keep the resume point. The close can
-    // arrive from inside the link's own signal chain (a command finishing with the line's death), so the link
-    // and the sender are deleted once control is back in the event loop, and stop talking to us now.
+    // The sender has reported its failure through the link already; keep the resume point. The
+    // close can arrive from inside the link's own signal chain (a command finishing with the
+    // line's death), so the link and the sender are deleted once control is back in the event
+    // loop, and stop talking to us now.
     if (m_link && m_sender) m_link->disconnect(m_sender.get());
     if (m_sender) {
         m_sender->disconnect(this);
@@ -392,6 +412,12 @@ void SerialPanel::onTransportClosed(const QString& reason) {
         m_link.release()->deleteLater();
     }
     m_transport = nullptr;
+    m_pendingSend.reset();
+    m_senderState = Sender::State::Idle;  // the next connection has a new sender
+    if (m_sendingApproach) {
+        m_sendingApproach = false;
+        clearApproach();
+    }
     if (m_serial) m_serial.release()->deleteLater();  // the close came from its own signal
     m_connect->setText(tr("Connect"));
     emit connectedChanged(false);
@@ -472,6 +498,21 @@ void SerialPanel::sendManual(const QString& line) {
 }
 
 void SerialPanel::onCommandFinished(const QString& line, const QStringList& reply, const QString& error) {
+    if (line == QLatin1String("w") && m_pendingSend && m_pendingSkip > 0) {
+        --m_pendingSkip;  // a read queued before the send was asked for: possibly stale
+    } else if (line == QLatin1String("w") && m_pendingSend) {
+        const int from = *std::exchange(m_pendingSend, std::nullopt);
+        Joints at{};
+        bool parsed = false;
+        for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
+        if (!error.isEmpty() || !parsed) {
+            refuseSend(tr("cannot read the arm's pose (%1); nothing was sent")
+                           .arg(error.isEmpty() ? tr("no JOINTS line in the reply to 'w'") : error));
+        } else {
+            // Not from inside the link's signal: the confirmation is a modal dialog.
+            QTimer::singleShot(0, this, [this, from, at] { checkPoseThenConfirm(from, at); });
+        }
+    }
     if (!error.isEmpty()) return;  // logged by the link
     if (line == QLatin1String("w")) {
         for (const QString& r : reply) {
@@ -510,6 +551,8 @@ void SerialPanel::setPlan(const hppm::Scenario& scenario, const hppm::PlanResult
 }
 
 void SerialPanel::prepare() {
+    ++m_planGeneration;  // an approach planned for the previous path no longer applies
+    if (!m_sendingApproach) clearApproach();
     m_prepared.reset();
     m_prepareError.clear();
     if (m_rows.empty()) {
@@ -526,10 +569,15 @@ void SerialPanel::prepare() {
     updateEnabled();
 }
 
+QString SerialPanel::transferStatus() const {
+    return m_status->text();
+}
+
 QString SerialPanel::pathSummary() const {
     if (!m_prepared) return m_prepareError;
     const PreparedPath& p = *m_prepared;
-    return tr("%1 waypoints (from %2 path rows) · predicted %3 s at %4 % (cap %5 %) · max joint step %6° · "
+    return tr("%1 waypoints (from %2 path rows) · predicted %3 s at %4 % (cap %5 %) · max joint "
+              "step %6° · "
               "joint limits OK")
         .arg(p.waypoints.size())
         .arg(p.sourceRows)
@@ -539,7 +587,146 @@ QString SerialPanel::pathSummary() const {
         .arg(p.maxStepDeg, 0, 'f', 3);
 }
 
-void SerialPanel::startSend(int from) {
+QString SerialPanel::targetName(int from) const {
+    return from == 0 ? tr("the path's start (waypoint 0)")
+                     : tr("the resume waypoint %1 (the last acknowledged)").arg(from - 1);
+}
+
+void SerialPanel::setStatus(const QString& text, bool toLog) {
+    m_status->setText(text);
+    if (toLog) log(QStringLiteral("info"), text);
+}
+
+void SerialPanel::refuseSend(const QString& message) {
+    m_outcome->setText(tr("Not sent: %1").arg(message));
+    setStatus(tr("Not sent"), false);
+    log(QStringLiteral("err"), m_outcome->text());
+    updateEnabled();
+}
+
+void SerialPanel::requestSend(int from) {
+    if (!m_prepared || !m_sender || !m_link || !isConnected() || m_pendingSend || m_planningApproach) return;
+    if (m_sender->state() == Sender::State::Running || m_sender->state() == Sender::State::Paused) return;
+    // Where is the arm now? The pose read at connect may be stale (a pendant, another program).
+    m_pendingSend = from;
+    m_pendingSkip = m_link->outstanding(QStringLiteral("w"));  // earlier reads answer first: not ours
+    m_outcome->clear();
+    setStatus(tr("Reading the arm's pose before asking to send…"), false);
+    m_link->command(QStringLiteral("w"), kStateTimeoutMs);
+    updateEnabled();
+}
+
+void SerialPanel::checkPoseThenConfirm(int from, const Joints& at) {
+    if (!m_prepared || !m_sender || !isConnected()) return;
+    const PreparedPath& p = *m_prepared;
+    if (from >= static_cast<int>(p.waypoints.size())) return confirmAndStart(from, {});
+    // The sender's own rule: at the start, or (resuming) anywhere on the last unacknowledged
+    // move.
+    const Joints& expect = p.waypoints[static_cast<size_t>(std::max(from - 1, 0))];
+    const double tol = from == 0 ? kAtStartDeg : p.maxStepDeg + kAtStartDeg;
+    const double off = maxJointDelta(at, expect);
+    if (off <= tol) return confirmAndStart(from, {});
+    const QString away = tr("The arm is %1° away from %2.").arg(off, 0, 'f', 3).arg(targetName(from));
+    log(QStringLiteral("info"), away);
+    if (m_approach->isChecked()) {
+        confirmAndStart(from, away + tr(" You allowed an unplanned first move: it goes in one straight joint "
+                                        "move from the arm's pose to %1 and is NOT checked for collisions.")
+                                         .arg(targetName(from)));
+        return;
+    }
+    startApproachPlanning(from, at, away);
+}
+
+void SerialPanel::startApproachPlanning(int from, const Joints& at, const QString& away) {
+    if (!m_scenario) return refuseSend(away + tr(" There is no scenario to plan an approach in."));
+    const PreparedPath& p = *m_prepared;
+    const auto t = static_cast<size_t>(std::max(from - 1, 0));
+    const int row = p.sourceRow[t];
+    const Vec target = row >= 0 && row < static_cast<int>(m_rows.size())
+                           ? m_rows[static_cast<size_t>(row)]
+                           : jointsToLinkAngles(m_profile, p.waypoints[t], m_scenario->dof());
+    m_planningApproach = true;
+    setStatus(tr("Planning an approach from the arm's pose to %1…").arg(targetName(from)), false);
+    updateEnabled();
+    const int generation = m_planGeneration;
+    auto* watcher = new QFutureWatcher<ApproachPlan>(this);
+    connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, from, away, generation] {
+        watcher->deleteLater();
+        m_planningApproach = false;
+        if (generation != m_planGeneration || !m_prepared) {
+            return refuseSend(tr("the plan changed while the approach was planned; press Send path… again"));
+        }
+        onApproachPlanned(from, away, watcher->result());
+    });
+    // The planner runs on a worker thread (a failing run can take a second): the GUI never waits.
+    watcher->setFuture(
+        QtConcurrent::run([s = *m_scenario, prof = m_profile, at, target, tj = p.waypoints[t],
+                           speed = p.speedPct] { return planApproach(s, prof, at, target, tj, speed); }));
+}
+
+void SerialPanel::onApproachPlanned(int from, const QString& away, const ApproachPlan& a) {
+    if (!isConnected() || !m_sender) return refuseSend(tr("disconnected while the approach was planned"));
+    if (!a.ok()) {
+        return refuseSend(away + tr(" No verified approach: %1. Move the arm to %2 (Ready, Home or a manual "
+                                    "command), or tick \"Allow an unplanned first move\".")
+                                     .arg(QString::fromStdString(a.error), targetName(from)));
+    }
+    m_approachPath = a.path;
+    m_approachRows = a.rows;
+    m_approachFor = from;
+    emit approachPlanned(m_approachRows);
+    const PreparedPath& ap = *a.path;
+    const QString what =
+        tr("Planned approach: %1 waypoints from the arm's pose to %2, verified collision-free "
+           "(min clearance %3), %4 s at %5 %")
+            .arg(ap.waypoints.size())
+            .arg(targetName(from))
+            .arg(a.minClearance, 0, 'g', 3)
+            .arg(ap.seconds, 0, 'f', 1)
+            .arg(ap.speedPct);
+    m_outcome->setText(away + QLatin1Char(' ') + what);
+    log(QStringLiteral("info"), what);
+    const QString question =
+        tr("%1\n\nSend a planned approach first?\n\nApproach: %2 waypoints from the arm's pose "
+           "to %3, "
+           "planned "
+           "with the path's planner and verified collision-free (min clearance %4)\nPredicted "
+           "duration: %5 "
+           "s\n"
+           "Speed: %6 % (cap %7 %)\nJoint limits: OK (%8)\nMax joint step: %9°\n\nThe path "
+           "itself is not "
+           "sent now: once the arm stands at its start you are asked again.\n\nKeep a hand on "
+           "the emergency "
+           "stop. HALT stops the arm at once.")
+            .arg(away, QString::number(ap.waypoints.size()), targetName(from))
+            .arg(a.minClearance, 0, 'g', 3)
+            .arg(ap.seconds, 0, 'f', 1)
+            .arg(ap.speedPct)
+            .arg(m_profile.speedCapPct)
+            .arg(QString::fromStdString(m_profile.name))
+            .arg(ap.maxStepDeg, 0, 'f', 3);
+    if (!m_confirm || !m_confirm(question)) {
+        clearApproach();
+        return refuseSend(away + tr(" The planned approach was declined."));
+    }
+    m_sendingApproach = true;
+    m_progress->setRange(0, static_cast<int>(ap.waypoints.size()));
+    m_progress->setValue(0);
+    log(QStringLiteral("info"), tr("sending the planned approach (%1 waypoints)").arg(ap.waypoints.size()));
+    m_sender->start(ap, 0,
+                    false);  // the arm must stand at the approach's first waypoint, its pose
+    updateEnabled();
+}
+
+void SerialPanel::clearApproach() {
+    const bool had = m_approachPath.has_value();
+    m_approachPath.reset();
+    m_approachRows.clear();
+    m_approachFor = -1;
+    if (had) emit approachPlanned({});
+}
+
+void SerialPanel::confirmAndStart(int from, const QString& warning) {
     if (!m_prepared || !m_sender || !isConnected()) return;
     const PreparedPath& p = *m_prepared;
     QString summary =
@@ -553,37 +740,108 @@ void SerialPanel::startSend(int from) {
             .arg(m_profile.speedCapPct)
             .arg(QString::fromStdString(m_profile.name))
             .arg(p.maxStepDeg, 0, 'f', 3);
-    if (m_approach->isChecked()) {
-        summary +=
-            tr("\n\nWARNING: the first move goes from wherever the arm is to the path's start. That move was "
-               "not planned and is not checked for collisions.");
-    }
+    if (!warning.isEmpty()) summary += tr("\n\nWARNING: %1").arg(warning);
     summary += tr("\n\nKeep a hand on the emergency stop. HALT stops the arm at once.");
     if (!m_confirm || !m_confirm(summary)) {
-        log(QStringLiteral("info"), tr("send cancelled"));
+        setStatus(tr("Not sent: the send was cancelled"), true);
+        updateEnabled();
         return;
     }
     m_outcome->clear();
     m_progress->setRange(0, static_cast<int>(p.waypoints.size()));
     m_progress->setValue(from);
-    m_sender->start(p, from, m_approach->isChecked());
+    m_transferFrom = from;
+    m_sender->start(p, from, !warning.isEmpty() && m_approach->isChecked());
     updateEnabled();
 }
 
 void SerialPanel::sendPath() {
-    startSend(0);
+    requestSend(0);
 }
 
 void SerialPanel::resumePath() {
     if (m_resumeFrom < 0) return;
-    startSend(m_resumeFrom);
+    requestSend(m_resumeFrom);
+}
+
+void SerialPanel::onSenderState(Sender::State state) {
+    const Sender::State before = std::exchange(m_senderState, state);
+    const int done = m_sender ? m_sender->lastAcked() + 1 : 0;
+    const int total = m_sender ? m_sender->total() : 0;
+    const QString what = m_sendingApproach ? tr("approach") : tr("path");
+    switch (state) {
+        case Sender::State::Running:
+            if (before == Sender::State::Paused) {
+                setStatus(tr("Resumed (%1): from waypoint %2 of %3").arg(what).arg(done + 1).arg(total),
+                          true);
+            } else if (!m_sendingApproach && m_transferFrom > 0) {
+                setStatus(
+                    tr("Resumed after a failure: from waypoint %1 of %2").arg(m_transferFrom + 1).arg(total),
+                    true);
+            } else {
+                setStatus(tr("Sending the %1: %2 waypoints").arg(what).arg(total), false);
+            }
+            break;
+        case Sender::State::Paused:
+            setStatus(tr("Paused at waypoint %1 of %2 (%3)").arg(done).arg(total).arg(what), true);
+            break;
+        case Sender::State::Aborted:
+            setStatus(
+                tr("Halted at waypoint %1 of %2 (%3, aborted by the user)").arg(done).arg(total).arg(what),
+                true);
+            break;
+        case Sender::State::Failed:
+            setStatus(tr("Stopped at waypoint %1 of %2 (%3)").arg(done).arg(total).arg(what), true);
+            break;
+        case Sender::State::Done:
+            setStatus(m_sendingApproach ? tr("Approach done: the arm is at %1").arg(targetName(m_approachFor))
+                                        : tr("Done: the arm is at the goal (%1 waypoints)").arg(total),
+                      true);
+            break;
+        case Sender::State::Idle:
+            break;
+    }
+    updateEnabled();
+}
+
+void SerialPanel::onSenderFinished(bool ok, const QString& msg, int last) {
+    // "last acknowledged waypoint -1" only says that nothing of this transfer was acknowledged.
+    QString shown = msg;
+    if (last < 0)
+        shown.remove(QRegularExpression(QStringLiteral("; last acknowledged waypoint -1( of \\d+)?")));
+    if (m_sendingApproach) {
+        m_sendingApproach = false;
+        const int from = m_approachFor;
+        clearApproach();
+        if (!ok) {
+            m_outcome->setText(tr("The approach stopped: %1. The path was not sent; Send path… plans a new "
+                                  "approach from where the arm stands.")
+                                   .arg(shown));
+            log(QStringLiteral("err"), m_outcome->text());
+            updateEnabled();
+            if (isConnected()) queryState();
+            return;
+        }
+        log(QStringLiteral("info"), tr("approach done; asking to send the path"));
+        QTimer::singleShot(0, this,
+                           [this, from] { requestSend(from); });  // pose again, then its confirmation
+        updateEnabled();
+        return;
+    }
+    m_resumeFrom = ok ? -1 : last + 1;
+    m_outcome->setText(ok ? tr("Done: %1").arg(shown)
+                          : tr("Stopped: %1. Resume sends from waypoint %2.").arg(shown).arg(last + 1));
+    log(ok ? QStringLiteral("info") : QStringLiteral("err"), m_outcome->text());
+    emit transferFinished(ok, msg);
+    updateEnabled();
+    if (isConnected()) queryState();
 }
 
 void SerialPanel::updateEnabled() {
     const bool connected = isConnected();
     const bool sending = m_sender && m_sender->state() == Sender::State::Running;
     const bool paused = m_sender && m_sender->state() == Sender::State::Paused;
-    const bool busy = sending || paused;
+    const bool busy = sending || paused || m_pendingSend || m_planningApproach;
     m_port->setEnabled(!m_transport);
     m_refresh->setEnabled(!m_transport);
     for (QWidget* w : {static_cast<QWidget*>(m_baud), static_cast<QWidget*>(m_parity),
@@ -599,7 +857,7 @@ void SerialPanel::updateEnabled() {
     m_approach->setEnabled(!busy);
     m_pause->setEnabled(sending);
     m_resumeButton->setEnabled(paused);
-    m_abort->setEnabled(busy);
+    m_abort->setEnabled(sending || paused);
     m_resumeFailed->setEnabled(connected && !busy && m_prepared.has_value() && m_resumeFrom > 0);
     m_commandLine->setEnabled(connected && !sending);
     m_export->setEnabled(m_prepared.has_value());

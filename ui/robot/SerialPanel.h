@@ -1,8 +1,10 @@
 #pragma once
-// The robot dock: connection (serial ports or the in-process simulated robot), live console, robot state,
-// Home/Ready/Halt, manual commands, and sending the planned path after an explicit confirmation, with
-// progress, pause/resume/abort and resume after a failure. Works on the GUI thread only; the serial port
-// runs on its own thread behind hppm::robot::Transport.
+// The robot dock: connection (serial ports, any typed device path, or the in-process simulated robot), live
+// console, robot state, Home/Ready/Halt, manual commands, and sending the planned path after an explicit
+// confirmation, with progress, pause/resume/abort and resume after a failure. Before asking to send, the
+// panel reads the arm's pose; when the arm is not where the transfer starts, it says so and offers a
+// planned, verified approach (sent only after its own confirmation). Works on the GUI thread only; the serial
+// port runs on its own thread behind hppm::robot::Transport.
 
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -12,6 +14,7 @@
 
 #include "hppm/Planner.h"
 #include "hppm/Scenario.h"
+#include "hppm/robot/Approach.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/RobotProfile.h"
 #include "hppm/robot/Sender.h"
@@ -59,6 +62,10 @@ public:
     robot::Sender* sender() const { return m_sender.get(); }
     /// The in-process simulator while it is the transport (tests inspect its log), else nullptr.
     robot::SimTransport* simulator() const { return m_sim.get(); }
+    /// The planned approach waiting for its confirmation or being sent, if any.
+    const std::optional<robot::PreparedPath>& approachPath() const { return m_approachPath; }
+    /// The transfer's state in words ("Paused at waypoint 34 of 147 (path)", ...).
+    QString transferStatus() const;
     /// Every line of the console, with timestamps.
     QStringList consoleLines() const { return m_consoleLines; }
 
@@ -70,9 +77,10 @@ public slots:
     void refreshPorts();
     /// Sends Ctrl-Z at once (always enabled while connected).
     void halt();
-    /// Asks for confirmation, then sends the path from waypoint 0.
+    /// Reads the arm's pose; at the path's start, asks for confirmation and sends from waypoint 0. Elsewhere
+    /// it says so first and offers a planned approach (or, when allowed, an unplanned first move).
     void sendPath();
-    /// After a failure: sends from the waypoint after the last acknowledged one (asks again).
+    /// After a failure: the same from the waypoint after the last acknowledged one (asks again).
     void resumePath();
     /// Writes the prepared path as a RAPL-3 program; returns an error message or "".
     QString exportRapl3(const QString& path);
@@ -86,11 +94,18 @@ signals:
     /// (asGoal = false) or goal pose. The main window applies it as an undoable edit.
     void teachRequested(hppm::Vec linkAngles, bool asGoal);
     void connectedChanged(bool connected);
-    /// A path transfer ended (also after abort or failure).
+    /// A path transfer ended (also after abort or failure). Not emitted for the approach.
     void transferFinished(bool ok, const QString& message);
+    /// A planned approach (absolute link angles, radians: first row = the arm's pose, last = the path's start
+    /// or resume waypoint), shown before anything is sent; an empty vector withdraws it (sent, declined,
+    /// stopped, or the plan changed). The main window may draw it in the workspace view.
+    void approachPlanned(const std::vector<hppm::Vec>& rows);
 
 private:
     void buildUi();
+    QWidget* buildConnectionBox(QWidget* body);
+    QWidget* buildStateBox(QWidget* body);
+    QWidget* buildPathBox(QWidget* body);
     /// The port the field names: a listed port's device, or the typed text.
     QString portText() const;
     /// Shows (or clears, for "") a connection error under the port field and in the console.
@@ -100,7 +115,17 @@ private:
     void updateEnabled();
     void log(const QString& kind, const QString& text);
     void prepare();
-    void startSend(int from);
+    QString targetName(int from) const;
+    void setStatus(const QString& text, bool toLog);
+    void refuseSend(const QString& message);
+    void requestSend(int from);
+    void checkPoseThenConfirm(int from, const robot::Joints& at);
+    void startApproachPlanning(int from, const robot::Joints& at, const QString& away);
+    void onApproachPlanned(int from, const QString& away, const robot::ApproachPlan& a);
+    void clearApproach();
+    void confirmAndStart(int from, const QString& warning);
+    void onSenderState(robot::Sender::State state);
+    void onSenderFinished(bool ok, const QString& msg, int last);
     void queryState();
     void onCommandFinished(const QString& line, const QStringList& reply, const QString& error);
     void onTransportClosed(const QString& reason);
@@ -125,6 +150,16 @@ private:
     std::unique_ptr<robot::Sender> m_sender;
     std::optional<robot::Joints> m_lastPose;
     int m_resumeFrom = -1;
+    int m_transferFrom = 0;            // `from` of the path transfer last started
+    std::optional<int> m_pendingSend;  // waiting for `w` before asking to send from this waypoint
+    int m_pendingSkip = 0;             // replies to `w` queued before that one
+    bool m_planningApproach = false;   // an approach is being planned on a worker thread
+    bool m_sendingApproach = false;    // the sender's transfer is the approach
+    int m_planGeneration = 0;          // bumped by every prepare(): a late approach is dropped
+    std::optional<robot::PreparedPath> m_approachPath;
+    std::vector<Vec> m_approachRows;
+    int m_approachFor = -1;  // the path transfer (its `from`) the approach leads to
+    robot::Sender::State m_senderState = robot::Sender::State::Idle;
     bool m_pendingTeach = false;
     bool m_pendingTeachGoal = false;
     QStringList m_consoleLines;
@@ -157,6 +192,7 @@ private:
     QPushButton* m_export = nullptr;
     QProgressBar* m_progress = nullptr;
     QLabel* m_progressText = nullptr;
+    QLabel* m_status = nullptr;
     QLabel* m_outcome = nullptr;
     QPlainTextEdit* m_console = nullptr;
     QLineEdit* m_commandLine = nullptr;

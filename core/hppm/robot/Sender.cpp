@@ -68,6 +68,7 @@ void Sender::pause() {
 void Sender::resume() {
     if (m_state != State::Paused) return;
     m_pauseRequested = false;
+    note(QStringLiteral("info"), QStringLiteral("resumed after waypoint %1").arg(m_lastAcked));
     setState(State::Running);
     sendMove(m_next);
 }
@@ -77,7 +78,8 @@ void Sender::abort() {
     m_link->halt();
     if (m_state == State::Running) rememberInFlight();
     m_step = Step::None;
-    note(QStringLiteral("info"), QStringLiteral("aborted by the user"));
+    note(QStringLiteral("info"),
+         QStringLiteral("aborted by the user: halted after waypoint %1 of %2").arg(m_lastAcked).arg(total()));
     setState(State::Aborted);
     emit finished(false, QStringLiteral("aborted; last acknowledged waypoint %1").arg(m_lastAcked),
                   m_lastAcked);
