@@ -412,6 +412,7 @@ void SerialPanel::onTransportClosed(const QString& reason) {
         m_link.release()->deleteLater();
     }
     m_transport = nullptr;
+    ++m_connection;
     m_pendingSend.reset();
     m_senderState = Sender::State::Idle;  // the next connection has a new sender
     if (m_sendingApproach) {
@@ -617,7 +618,9 @@ void SerialPanel::requestSend(int from) {
 }
 
 void SerialPanel::checkPoseThenConfirm(int from, const Joints& at) {
-    if (!m_prepared || !m_sender || !isConnected()) return;
+    if (!m_prepared || !m_sender || !isConnected()) {
+        return refuseSend(tr("the robot was disconnected or the path withdrawn before the send was asked"));
+    }
     const PreparedPath& p = *m_prepared;
     if (from >= static_cast<int>(p.waypoints.size())) return confirmAndStart(from, {});
     // The sender's own rule: at the start, or (resuming) anywhere on the last unacknowledged
@@ -649,15 +652,21 @@ void SerialPanel::startApproachPlanning(int from, const Joints& at, const QStrin
     setStatus(tr("Planning an approach from the arm's pose to %1…").arg(targetName(from)), false);
     updateEnabled();
     const int generation = m_planGeneration;
+    const int connection = m_connection;
     auto* watcher = new QFutureWatcher<ApproachPlan>(this);
-    connect(watcher, &QFutureWatcherBase::finished, this, [this, watcher, from, away, generation] {
-        watcher->deleteLater();
-        m_planningApproach = false;
-        if (generation != m_planGeneration || !m_prepared) {
-            return refuseSend(tr("the plan changed while the approach was planned; press Send path… again"));
-        }
-        onApproachPlanned(from, away, watcher->result());
-    });
+    connect(
+        watcher, &QFutureWatcherBase::finished, this, [this, watcher, from, away, generation, connection] {
+            watcher->deleteLater();
+            m_planningApproach = false;
+            if (connection != m_connection) {  // the pose was read on a connection that is gone
+                return refuseSend(tr("disconnected while the approach was planned; press Send path… again"));
+            }
+            if (generation != m_planGeneration || !m_prepared) {
+                return refuseSend(
+                    tr("the plan changed while the approach was planned; press Send path… again"));
+            }
+            onApproachPlanned(from, away, watcher->result());
+        });
     // The planner runs on a worker thread (a failing run can take a second): the GUI never waits.
     watcher->setFuture(
         QtConcurrent::run([s = *m_scenario, prof = m_profile, at, target, tj = p.waypoints[t],

@@ -155,7 +155,8 @@ private:
     int m_pendingSkip = 0;             // replies to `w` queued before that one
     bool m_planningApproach = false;   // an approach is being planned on a worker thread
     bool m_sendingApproach = false;    // the sender's transfer is the approach
-    int m_planGeneration = 0;          // bumped by every prepare(): a late approach is dropped
+    int m_connection = 0;      // bumped by every disconnect: a late approach from an old pose is dropped
+    int m_planGeneration = 0;  // bumped by every prepare(): a late approach is dropped
     std::optional<robot::PreparedPath> m_approachPath;
     std::vector<Vec> m_approachRows;
     int m_approachFor = -1;  // the path transfer (its `from`) the approach leads to
