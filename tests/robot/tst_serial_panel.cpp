@@ -535,6 +535,31 @@ private slots:
                      xfer.contains("halted"),
                  qPrintable(xfer));
     }
+
+    void robotPose_isEmittedAfterReads_andAlongTheTransfer_andClearedOnDisconnect() {
+        ui::SerialPanel p;
+        p.setPlan(m_s, m_plan);
+        QSignalSpy pose(&p, &ui::SerialPanel::robotPoseChanged);
+        p.setSimulatorOptions(fast());
+        p.findChild<QComboBox*>("port")->setCurrentText(ui::SerialPanel::simulatedPortName());
+        p.connectRobot();
+        QTRY_VERIFY_WITH_TIMEOUT(pose.count() >= 1, 5000);  // the read at connect: the ready pose
+        const Vec ready = pose.last()[0].value<hppm::Vec>();
+        QVERIFY((ready - jointsToLinkAngles(defaultProfile(), defaultProfile().readyDeg, 3))
+                    .lpNorm<Eigen::Infinity>() < 1e-9);
+        p.simulator()->session().robot().place(p.preparedPath()->waypoints.front());
+        p.setConfirmHandler([](const QString&) { return true; });
+        QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
+        pose.clear();
+        p.sendPath();
+        QVERIFY(done.wait(30000));
+        QVERIFY(done[0][0].toBool());
+        QVERIFY2(pose.count() >= int(m_expected.size()), qPrintable(QString::number(pose.count())));
+        QTRY_VERIFY((pose.last()[0].value<hppm::Vec>() - m_s.goal).lpNorm<Eigen::Infinity>() < 1e-4);
+        p.disconnectRobot();
+        QTRY_VERIFY(!p.isConnected());
+        QCOMPARE(pose.last()[0].value<hppm::Vec>().size(), Eigen::Index(0));
+    }
 };
 
 QTEST_MAIN(TestSerialPanel)

@@ -389,6 +389,10 @@ void SerialPanel::connectRobot() {
                                     .arg(total)
                                     .arg(el, 0, 'f', 1)
                                     .arg(rem, 0, 'f', 1));
+        // The arm stands at the waypoint it just acknowledged: that is its live pose between reads.
+        if (m_sender && acked > 0 && acked <= static_cast<int>(m_sender->path().waypoints.size())) {
+            showRobotPose(m_sender->path().waypoints[static_cast<size_t>(acked - 1)]);
+        }
     });
     connect(m_sender.get(), &Sender::stateChanged, this, &SerialPanel::onSenderState);
     connect(m_sender.get(), &Sender::finished, this, &SerialPanel::onSenderFinished);
@@ -422,6 +426,7 @@ void SerialPanel::onTransportClosed(const QString& reason) {
     if (m_serial) m_serial.release()->deleteLater();  // the close came from its own signal
     m_connect->setText(tr("Connect"));
     emit connectedChanged(false);
+    emit robotPoseChanged(Vec());  // no live pose while disconnected
     updateEnabled();
 }
 
@@ -520,6 +525,7 @@ void SerialPanel::onCommandFinished(const QString& line, const QStringList& repl
             Joints j{};
             if (!parseJointsLine(r.toStdString(), j)) continue;
             m_lastPose = j;
+            showRobotPose(j);
             QStringList parts;
             for (size_t i = 0; i < kAxes; ++i) {
                 parts << QStringLiteral("%1 %2°").arg(QString::fromStdString(m_profile.axes[i].name),
@@ -533,6 +539,12 @@ void SerialPanel::onCommandFinished(const QString& line, const QStringList& repl
         }
     } else if (line == QLatin1String("status")) {
         m_state->setText(reply.join(QStringLiteral(" · ")));
+    }
+}
+
+void SerialPanel::showRobotPose(const Joints& j) {
+    if (m_scenario && approachObstacle(m_profile, j, m_scenario->dof()).empty()) {
+        emit robotPoseChanged(jointsToLinkAngles(m_profile, j, m_scenario->dof()));
     }
 }
 

@@ -100,6 +100,11 @@ signals:
     /// or resume waypoint), shown before anything is sent; an empty vector withdraws it (sent, declined,
     /// stopped, or the plan changed). The main window may draw it in the workspace view.
     void approachPlanned(const std::vector<hppm::Vec>& rows);
+    /// The robot's pose as absolute link angles (radians), after every `w` and every acknowledged waypoint
+    /// while connected (for a ghost arm in the workspace); an empty Vec on disconnect. Not emitted when
+    /// the pose cannot be drawn in the plane (an out-of-plane axis off its fixed value, or links the profile
+    /// does not drive).
+    void robotPoseChanged(const hppm::Vec& linkAngles);
 
 private:
     void buildUi();
@@ -129,6 +134,7 @@ private:
     void queryState();
     void onCommandFinished(const QString& line, const QStringList& reply, const QString& error);
     void onTransportClosed(const QString& reason);
+    void showRobotPose(const robot::Joints& j);
     void teach(bool asGoal);
     void editProfile();
     void loadProfileFile();
