@@ -14,6 +14,7 @@ option(HPPM_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(HPPM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HPPM_BUILD_TESTS "Build the test suite" ON)
 option(HPPM_BUILD_GUI "Build the Qt Widgets studio (hppm-studio)" ON)
+option(HPPM_WITH_OMPL "Sampling planners (OMPL): the bench baselines and the tuner's guide paths" ON)
 option(HPPM_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; the fuzz preset)" OFF)
 
 # Warnings for our own targets only (never for Qt or Eigen headers, which are included as system headers).

@@ -31,30 +31,11 @@ add_library(hppm_allochook OBJECT bench/AllocHook.cpp bench/AllocHook.h)
 target_include_directories(hppm_allochook PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
 target_link_libraries(hppm_allochook PRIVATE hppm_warnings)
 
-# Sampling baselines for hppm-bench: OMPL when found at configure time, otherwise a stub that offers none.
-# Only libompl itself is linked: OMPL_LIBRARIES also lists Boost development libraries that libompl.so already
-# pulls in at run time and that need not be installed.
-find_package(ompl QUIET)
-if(ompl_FOUND)
-  find_library(HPPM_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS})
-endif()
-if(ompl_FOUND AND HPPM_OMPL_LIBRARY AND NOT HPPM_SANITIZE)  # OMPL is not built with ASan
-  add_library(hppm_baselines STATIC bench/Baseline.h bench/BaselineOmpl.cpp)
-  target_include_directories(hppm_baselines SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-  target_link_libraries(hppm_baselines PRIVATE ${HPPM_OMPL_LIBRARY})
-  message(STATUS "hppm-bench: OMPL ${OMPL_VERSION} baselines enabled")
-else()
-  add_library(hppm_baselines STATIC bench/Baseline.h bench/BaselineNone.cpp)
-  message(STATUS "hppm-bench: OMPL not found, no sampling baselines")
-endif()
-target_include_directories(hppm_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
-target_link_libraries(hppm_baselines PUBLIC hppm::core PRIVATE hppm_warnings)
-set_target_properties(hppm_baselines PROPERTIES AUTOMOC OFF)
-target_link_libraries(hppm PRIVATE hppm_baselines)  # hppm tune-suite compares with OMPL RRTConnect
+target_link_libraries(hppm PRIVATE hppm::sampling)  # hppm tune-suite compares with OMPL RRTConnect
 
 # hppm-bench: the benchmark (hppm bench execs it). Carries the allocation hook; --plot uses QCustomPlot.
 add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchScenarios.cpp cli/BenchScenarios.h)
-target_link_libraries(hppm-bench PRIVATE hppm::io hppm_baselines hppm_allochook hppm_warnings)
+target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm_allochook hppm_warnings)
 if(HPPM_BUILD_GUI)
   target_sources(hppm-bench PRIVATE cli/ScalingPlot.cpp)
   target_compile_definitions(hppm-bench PRIVATE HPPM_BENCH_PLOT)

@@ -33,16 +33,38 @@ qt_add_resources(hppm_io "hppm_builtin_scenarios" PREFIX "/" BASE ${PROJECT_SOUR
                  FILES ${HPPM_BUILTIN_SCENARIOS})
 add_subdirectory(hppm/robot)
 
+# hppm::sampling — sampling planners (OMPL) with the exact validity and motion checks: the benchmark's
+# baselines and the auto-tuner's guide paths. Without OMPL (-DHPPM_WITH_OMPL=OFF, or the sanitizer build, since
+# Debian's OMPL is not built with ASan) a stub offers none. Only libompl itself is linked: OMPL_LIBRARIES also
+# lists Boost development libraries that libompl.so already pulls in at run time and that need not be installed.
+add_library(hppm_sampling STATIC hppm/sampling/Sampling.h hppm/sampling/Sampling.cpp)
+add_library(hppm::sampling ALIAS hppm_sampling)
+if(HPPM_WITH_OMPL AND NOT HPPM_SANITIZE)
+  find_package(ompl REQUIRED)
+  find_library(HPPM_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
+  target_sources(hppm_sampling PRIVATE hppm/sampling/SamplingOmpl.cpp)
+  target_include_directories(hppm_sampling SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
+  target_link_libraries(hppm_sampling PRIVATE ${HPPM_OMPL_LIBRARY})
+  message(STATUS "hppm::sampling: OMPL ${OMPL_VERSION}")
+else()
+  target_sources(hppm_sampling PRIVATE hppm/sampling/SamplingNone.cpp)
+  message(STATUS "hppm::sampling: built without OMPL (no baselines, no guide paths for the tuner)")
+endif()
+target_include_directories(hppm_sampling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_sampling PUBLIC hppm_core PRIVATE hppm_warnings)
+set_target_properties(hppm_sampling PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
 # hppm::tune — the auto-tuner (plane search, LP fit of the repulsion values). The LP solver (GLPK) sits
 # behind tune/LinearProgram.h so it can be swapped.
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 add_library(hppm_tune STATIC
   hppm/tune/AutoTune.cpp hppm/tune/AutoTune.h
+  hppm/tune/Guide.cpp hppm/tune/Guide.h
   hppm/tune/Suite.cpp hppm/tune/Suite.h
   hppm/tune/LinearProgram.h hppm/tune/GlpkSolver.cpp
 )
 add_library(hppm::tune ALIAS hppm_tune)
 target_include_directories(hppm_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GLPK_INCLUDE_DIR})
-target_link_libraries(hppm_tune PUBLIC hppm_core PRIVATE ${GLPK_LIBRARY} hppm_warnings)
+target_link_libraries(hppm_tune PUBLIC hppm_core hppm_sampling PRIVATE ${GLPK_LIBRARY} hppm_warnings)
 set_target_properties(hppm_tune PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)

@@ -15,7 +15,7 @@
 #include <map>
 
 #include "AllocHook.h"
-#include "Baseline.h"
+#include "hppm/sampling/Sampling.h"
 #include "BenchScenarios.h"
 #include "Cli.h"
 #include "hppm/Planner.h"
@@ -174,13 +174,13 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
 
 Run runOmpl(const Scenario& s, const std::string& planner, double step, double timeLimit) {
     Run run;
-    bench::BaselineOptions bo;
+    sampling::BaselineOptions bo;
     bo.timeLimit = timeLimit;
     bo.maxJointStep = step;
     bench::allocStart();
     const double c0 = cpuNow();
     const auto t0 = Clock::now();
-    const bench::BaselineResult b = bench::planBaseline(s, planner, bo);
+    const sampling::BaselineResult b = sampling::planBaseline(s, planner, bo);
     VerifyResult vr;
     double verifySeconds = 0;
     if (b.solved) {
@@ -529,11 +529,11 @@ int cmdBench(const QStringList& args) {
         for (const QString& name : p.values(planner)) {
             const std::string n = name.toStdString();
             const bool known = std::find(hppmPlanners.begin(), hppmPlanners.end(), n) != hppmPlanners.end();
-            const auto bl = bench::baselinePlanners();
+            const auto bl = sampling::baselinePlanners();
             const bool isOmpl =
                 n.rfind("ompl:", 0) == 0 && std::find(bl.begin(), bl.end(), n.substr(5)) != bl.end();
             if (!known && !isOmpl) {
-                if (n.rfind("ompl:", 0) == 0 && !bench::baselinesAvailable()) {
+                if (n.rfind("ompl:", 0) == 0 && !sampling::baselinesAvailable()) {
                     return inputError("--planner: " + n +
                                       ": this build has no OMPL (install libompl-dev, reconfigure)");
                 }
@@ -547,9 +547,9 @@ int cmdBench(const QStringList& args) {
         }
     } else {
         planners = hppmPlanners;
-        for (const auto& b : bench::baselinePlanners()) planners.push_back("ompl:" + b);
+        for (const auto& b : sampling::baselinePlanners()) planners.push_back("ompl:" + b);
     }
-    bench::seedBaselines(static_cast<unsigned long>(seedValue));
+    sampling::seedBaselines(static_cast<unsigned long>(seedValue));
 
     if (p.isSet(scaling)) {
         std::vector<std::string> hp;
@@ -605,7 +605,7 @@ int cmdBench(const QStringList& args) {
     doc["max_joint_step_rad"] = maxStep;
     doc["ompl_time_limit_s"] = limit;
     doc["ompl_seed"] = static_cast<double>(seedValue);
-    doc["ompl_version"] = QString::fromStdString(bench::baselineVersion());
+    doc["ompl_version"] = QString::fromStdString(sampling::baselineVersion());
     doc["machine"] = QSysInfo::prettyProductName() + " " + QSysInfo::currentCpuArchitecture();
     doc["results"] = rows;
     if (p.isSet(json)) {

@@ -44,6 +44,6 @@ int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-ben
 int cmdTune(const QStringList& args);
 int cmdSoak(const QStringList& args);
 int cmdSerialSoak(const QStringList& args);
-int cmdTuneSuite(const QStringList& args);  // needs hppm_baselines (OMPL or the stub)
+int cmdTuneSuite(const QStringList& args);  // needs hppm::sampling (OMPL or the stub)
 
 }  // namespace hppm::cli

@@ -39,10 +39,18 @@ int cmdTune(const QStringList& args) {
         QStringLiteral("lp-rows"),
         QStringLiteral("cap on the LP's sign rows (default 0 = none; hppm tune-suite uses 3000)"),
         QStringLiteral("N"), QStringLiteral("0"));
-    QCommandLineOption split(
-        QStringLiteral("split"),
-        QStringLiteral("if half the budget finds nothing, insert a via pose and tune two segments"));
-    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows, split});
+    QCommandLineOption split(QStringLiteral("split"),
+                             QStringLiteral("accepted for compatibility: via poses are inserted by default"));
+    QCommandLineOption noSplit(
+        QStringLiteral("no-split"),
+        QStringLiteral("never insert via poses (by default a segment that no plane serves is split at a\n"
+                       "vertex of its guide path)"));
+    QCommandLineOption noGuide(QStringLiteral("no-guide"),
+                               QStringLiteral("no OMPL guide path: random planes only, no via poses"));
+    QCommandLineOption guideS(QStringLiteral("guide-s"),
+                              QStringLiteral("guide planner time limit (default min(5, budget / 4))"),
+                              QStringLiteral("S"), QStringLiteral("0"));
+    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows, split, noSplit, noGuide, guideS});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     bool ok1 = false, ok2 = false;
@@ -54,6 +62,9 @@ int cmdTune(const QStringList& args) {
     bool ok3 = false;
     const int rowCap = p.value(lpRows).toInt(&ok3);
     if (!ok3 || rowCap < 0) return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
+    bool ok4 = false;
+    const double gs = p.value(guideS).toDouble(&ok4);
+    if (!ok4 || gs < 0 || gs > 3600) return usageError(p, QStringLiteral("--guide-s: must be in [0, 3600]"));
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;
@@ -67,13 +78,15 @@ int cmdTune(const QStringList& args) {
     o.seed = sd;
     o.keepWorkingSettings = p.isSet(keep);
     o.lpMaxRows = rowCap;
+    o.insertVias = !p.isSet(noSplit);
+    o.useGuide = !p.isSet(noGuide);
+    o.guideSeconds = gs;
     const bool tty = isatty(fileno(stderr));
-    const auto res =
-        (p.isSet(split) ? tune::autoTuneSplit : tune::autoTune)(s, o, {}, [&](const tune::TuneProgress& pr) {
-            std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  %s%s",
-                         tty ? "\r\033[K" : "", pr.seconds, pr.planesTried, pr.planesConnected,
-                         pr.candidatesTracked, pr.stage.c_str(), tty ? "" : "\n");
-        });
+    const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
+        std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  vias %zu  %s%s",
+                     tty ? "\r\033[K" : "", pr.seconds, pr.planesTried, pr.planesConnected,
+                     pr.candidatesTracked, pr.vias.size(), pr.stage.c_str(), tty ? "" : "\n");
+    });
     if (tty) std::fprintf(stderr, "\n");
     if (p.isSet(verbose)) {
         for (const auto& l : res.log) std::printf("  %s\n", l.c_str());

@@ -13,10 +13,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
-#include "Baseline.h"
 #include "Cli.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/sampling/Sampling.h"
 #include "hppm/tune/AutoTune.h"
 #include "hppm/tune/Suite.h"
 
@@ -51,10 +52,33 @@ struct Entry {
     double tuneSeconds = 0;
     int planesTried = 0, planesConnected = 0, candidates = 0;
     std::string tuneReason;
+    int vias = 0;                            // via poses the tuner inserted
+    double tuneLength = 0, tuneMaxStep = 0;  // the tuned path: joint-space length, largest joint step (rad)
     bool omplRun = false, omplOk = false;
     double omplSeconds = 0;
+    double omplLength = 0, omplMaxStep = 0;
     std::string omplStatus;
 };
+
+// Joint-space length (sum of 2-norms of the steps) and largest single-angle step of a path, radians.
+std::pair<double, double> pathMeasures(const std::vector<Vec>& rows) {
+    double len = 0, step = 0;
+    for (size_t i = 0; i + 1 < rows.size(); ++i) {
+        len += (rows[i + 1] - rows[i]).norm();
+        step = std::max(step, (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>());
+    }
+    return {len, step};
+}
+
+bool parseFamily(const QString& t, tune::SuiteFamily& f) {
+    for (auto c : {tune::SuiteFamily::Connected, tune::SuiteFamily::UserLike, tune::SuiteFamily::Maze}) {
+        if (t == QString::fromLatin1(tune::familyName(c))) {
+            f = c;
+            return true;
+        }
+    }
+    return false;
+}
 
 QJsonObject timeStats(const std::vector<double>& t) {
     QJsonObject o;
@@ -72,6 +96,38 @@ std::string timeText(const std::vector<double>& t) {
     std::snprintf(buf, sizeof buf, "n = %zu, median %.2f s, p90 %.2f s, max %.2f s", t.size(),
                   percentile(t, 0.5), percentile(t, 0.9), *std::max_element(t.begin(), t.end()));
     return buf;
+}
+
+// Via poses, path length and largest joint step of the tuned paths, next to OMPL's on the same scenes.
+void printTunedDetails(const std::vector<Entry>& entries) {
+    int omplOk = 0, both = 0, viaScenes = 0, viaMax = 0;
+    std::vector<double> vias, lenRatio, tStep, oStep;
+    for (const auto& e : entries) {
+        if (e.omplOk) ++omplOk;
+        if (e.omplOk && e.tuneOk) ++both;
+        if (!e.tuneOk) continue;
+        vias.push_back(e.vias);
+        viaScenes += e.vias > 0;
+        viaMax = std::max(viaMax, e.vias);
+        tStep.push_back(e.tuneMaxStep);
+        if (e.omplOk && e.omplLength > 0) {
+            lenRatio.push_back(e.tuneLength / e.omplLength);
+            oStep.push_back(e.omplMaxStep);
+        }
+    }
+    if (omplOk > 0)
+        std::printf("hppm tune on the scenes OMPL solved: %d / %d (%.0f %%)\n", both, omplOk,
+                    100.0 * both / omplOk);
+    if (!vias.empty()) {
+        std::printf("via poses inserted (tuned ones): median %.0f, max %d, %d scenes with any\n",
+                    percentile(vias, 0.5), viaMax, viaScenes);
+        std::printf("max joint step (tuned ones): median %.4f rad\n", percentile(tStep, 0.5));
+    }
+    if (!lenRatio.empty())
+        std::printf(
+            "path length tuned / OMPL (both verified, n = %zu): median %.2f, p90 %.2f; OMPL max joint "
+            "step median %.4f rad\n",
+            lenRatio.size(), percentile(lenRatio, 0.5), percentile(lenRatio, 0.9), percentile(oStep, 0.5));
 }
 
 }  // namespace
@@ -104,13 +160,29 @@ int cmdTuneSuite(const QStringList& args) {
         QStringLiteral("cap on the tuner's LP rows (default 3000; see hppm tune --lp-rows)"),
         QStringLiteral("N"), QStringLiteral("3000"));
     QCommandLineOption split(QStringLiteral("split"),
-                             QStringLiteral("tune with hppm tune --split (insert a via pose when stuck)"));
+                             QStringLiteral("accepted for compatibility: via poses are inserted by default"));
+    QCommandLineOption noSplit(QStringLiteral("no-split"),
+                               QStringLiteral("tune without inserting via poses (hppm tune --no-split)"));
+    QCommandLineOption noGuide(QStringLiteral("no-guide"),
+                               QStringLiteral("tune without OMPL guide paths (hppm tune --no-guide)"));
+    QCommandLineOption family(
+        QStringLiteral("family"),
+        QStringLiteral(
+            "connected (plane-certified, the default), user (user-like scenes kept when OMPL\n"
+            "RRTConnect solves them within --solvable-s) or maze (10-20 link mazes built around a\n"
+            "verified detour)"),
+        QStringLiteral("F"), QStringLiteral("connected"));
+    QCommandLineOption solvable(
+        QStringLiteral("solvable-s"),
+        QStringLiteral("user family: OMPL's time limit for keeping a scene (default 10)"),
+        QStringLiteral("T"), QStringLiteral("10"));
     QCommandLineOption json(QStringLiteral("json"),
                             QStringLiteral("write every result and the summary to FILE"),
                             QStringLiteral("FILE"));
     QCommandLineOption save(QStringLiteral("save"), QStringLiteral("write each generated scenario to DIR"),
                             QStringLiteral("DIR"));
-    p.addOptions({count, seed, budget, planLimit, omplLimit, lpRows, split, json, save});
+    p.addOptions({count, seed, budget, planLimit, omplLimit, lpRows, split, noSplit, noGuide, family,
+                  solvable, json, save});
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("tune-suite takes no arguments"));
@@ -133,11 +205,19 @@ int cmdTuneSuite(const QStringList& args) {
     const int rowCap = p.value(lpRows).toInt(&okRows);
     if (!okRows || rowCap < 0)
         return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
+    tune::SuiteFamily fam = tune::SuiteFamily::Connected;
+    if (!parseFamily(p.value(family), fam))
+        return usageError(p, QStringLiteral("--family: must be connected, user or maze"));
+    bool okSolv = false;
+    tune::FamilyOptions fo;
+    fo.omplSeconds = p.value(solvable).toDouble(&okSolv);
+    if (!okSolv || !(fo.omplSeconds > 0) || fo.omplSeconds > 3600)
+        return usageError(p, QStringLiteral("--solvable-s: must be in (0, 3600]"));
     if (p.isSet(save) && !QDir().mkpath(p.value(save)))
         return inputError("--save: cannot create " + p.value(save).toStdString());
 
-    const bool ompl = bench::baselinesAvailable();
-    if (ompl) bench::seedBaselines(static_cast<unsigned long>(sd) + 1);
+    const bool ompl = sampling::baselinesAvailable();
+    if (ompl) sampling::seedBaselines(static_cast<unsigned long>(sd) + 1);
     const bool tty = isatty(fileno(stderr));
     std::vector<Entry> entries;
     int missing = 0;
@@ -145,9 +225,10 @@ int cmdTuneSuite(const QStringList& args) {
     char omplText[64] = "not built in";
     if (ompl) std::snprintf(omplText, sizeof omplText, "RRTConnect %g s", ol);
     std::printf(
-        "suite seed %llu, %d scenarios, tuning budget %g s, plain plan limit %g s, LP rows <= %d, OMPL %s\n",
-        sd, n, b, pl, rowCap, omplText);
-    std::printf("%-18s %5s %4s %5s  %-22s %-26s %s\n", "scenario", "links", "obst", "line", "plain", "tuned",
+        "suite %s, seed %llu, %d scenarios, tuning budget %g s, plain plan limit %g s, LP rows <= %d, OMPL "
+        "%s\n",
+        tune::familyName(fam), sd, n, b, pl, rowCap, omplText);
+    std::printf("%-18s %5s %4s %5s  %-22s %-34s %s\n", "scenario", "links", "obst", "line", "plain", "tuned",
                 "ompl");
     // Entries whose generator found no connected scene within its caps are skipped and replaced by the next
     // index, so that the suite has `count` scenarios (up to 2 * count indices are tried).
@@ -155,11 +236,11 @@ int cmdTuneSuite(const QStringList& args) {
         Entry e;
         e.index = i;
         const auto tg = Clock::now();
-        const auto gen = tune::suiteScenario(sd, i);
+        const auto gen = tune::familyScenario(fam, sd, i, fo);
         e.generateSeconds = since(tg);
         if (!gen) {
             ++missing;
-            std::printf("suite-%llu-%d: no connected scenario found\n", sd, i);
+            std::printf("%s-%llu-%d: no scenario found\n", tune::familyName(fam), sd, i);
             continue;
         }
         const Scenario& s = gen->scenario;
@@ -189,22 +270,26 @@ int cmdTuneSuite(const QStringList& args) {
         to.seed = sd;
         to.budgetSeconds = b;
         to.lpMaxRows = rowCap;
+        to.insertVias = !p.isSet(noSplit);
+        to.useGuide = !p.isSet(noGuide);
         const auto tt = Clock::now();
-        const tune::TuneResult tr = p.isSet(split) ? tune::autoTuneSplit(s, to) : tune::autoTune(s, to);
+        const tune::TuneResult tr = tune::autoTune(s, to);
         e.tuneSeconds = since(tt);
         e.tuneOk = tr.ok;
         e.planesTried = tr.counts.planesTried;
         e.planesConnected = tr.counts.planesConnected;
         e.candidates = tr.counts.candidatesTracked;
         e.tuneReason = tr.reason;
+        e.vias = tr.viasInserted;
+        if (tr.ok) std::tie(e.tuneLength, e.tuneMaxStep) = pathMeasures(tr.plan.path);
         // OMPL RRTConnect, its path checked by the same exact verifier.
         if (ompl) {
             progressLine("OMPL");
-            bench::BaselineOptions bo;
+            sampling::BaselineOptions bo;
             bo.timeLimit = ol;
             bo.maxJointStep = s.planner.sphereRadius;
             const auto to0 = Clock::now();
-            const bench::BaselineResult br = bench::planBaseline(s, "RRTConnect", bo);
+            const sampling::BaselineResult br = sampling::planBaseline(s, "RRTConnect", bo);
             bool verified = false;
             if (br.solved) {
                 VerifyOptions vo;
@@ -216,15 +301,16 @@ int cmdTuneSuite(const QStringList& args) {
             e.omplSeconds = since(to0);
             e.omplOk = verified;
             e.omplStatus = verified ? "verified" : (br.solved ? "unsafe" : "not_solved");
+            if (verified) std::tie(e.omplLength, e.omplMaxStep) = pathMeasures(br.path);
         }
         if (tty) std::fprintf(stderr, "\r\033[K");
         char plain[64], tuned[64], om[64];
         std::snprintf(plain, sizeof plain, "%s %.2fs", e.plainOk ? "verified" : e.plainStatus.c_str(),
                       e.plainSeconds);
-        std::snprintf(tuned, sizeof tuned, "%s %.2fs (%d planes)", e.tuneOk ? "tuned" : "not tuned",
-                      e.tuneSeconds, e.planesTried);
+        std::snprintf(tuned, sizeof tuned, "%s %.2fs (%d planes, %d via)", e.tuneOk ? "tuned" : "not tuned",
+                      e.tuneSeconds, e.planesTried, e.vias);
         std::snprintf(om, sizeof om, "%s %.2fs", e.omplRun ? e.omplStatus.c_str() : "-", e.omplSeconds);
-        std::printf("%-18s %5d %4d %5s  %-22s %-26s %s\n", e.name.c_str(), e.links, e.obstacles,
+        std::printf("%-18s %5d %4d %5s  %-22s %-34s %s\n", e.name.c_str(), e.links, e.obstacles,
                     e.straightLineFree ? "free" : "hit", plain, tuned, om);
         std::fflush(stdout);
         entries.push_back(e);
@@ -251,8 +337,9 @@ int cmdTuneSuite(const QStringList& args) {
     std::printf("plain planning (default aux, generator's P): %d / %d verified (%.0f %%)\n", plainOk, m,
                 pct(plainOk));
     std::printf("hppm tune%s (budget %g s): %d / %d verified (%.0f %%), %d that plain planning missed\n",
-                p.isSet(split) ? " --split" : "", b, tuneOk, m, pct(tuneOk), rescued);
+                p.isSet(noSplit) ? " --no-split" : "", b, tuneOk, m, pct(tuneOk), rescued);
     std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", either, m, pct(either));
+    printTunedDetails(entries);
     std::printf("tuning time, tuned ones: %s\n", timeText(tuneOkTimes).c_str());
     std::printf("tuning time, all runs:   %s\n", timeText(tuneAll).c_str());
     if (ompl) {
@@ -281,10 +368,15 @@ int cmdTuneSuite(const QStringList& args) {
             r["planes_connected"] = e.planesConnected;
             r["candidates_tracked"] = e.candidates;
             r["tune_reason"] = QString::fromStdString(e.tuneReason);
+            r["vias_inserted"] = e.vias;
+            r["tune_path_length"] = e.tuneLength;
+            r["tune_max_joint_step"] = e.tuneMaxStep;
             if (e.omplRun) {
                 r["ompl_ok"] = e.omplOk;
                 r["ompl_status"] = QString::fromStdString(e.omplStatus);
                 r["ompl_s"] = e.omplSeconds;
+                r["ompl_path_length"] = e.omplLength;
+                r["ompl_max_joint_step"] = e.omplMaxStep;
             }
             rows.append(r);
         }
@@ -304,7 +396,9 @@ int cmdTuneSuite(const QStringList& args) {
         root["seed"] = QString::number(sd);
         root["count"] = n;
         root["budget_s"] = b;
-        root["split"] = p.isSet(split);
+        root["split"] = !p.isSet(noSplit);
+        root["guide"] = !p.isSet(noGuide);
+        root["family"] = QString::fromLatin1(tune::familyName(fam));
         root["plan_s"] = pl;
         root["ompl"] = ompl ? QStringLiteral("RRTConnect") : QString();
         root["ompl_s"] = ol;

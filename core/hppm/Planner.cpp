@@ -132,8 +132,10 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = std::max(0.1, 2.0 * topt.maxRadius);
     if (!topt.adaptive) vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
+    if (o.verifyBudget) vo.sweptCheckBudget = *o.verifyBudget;
     vo.stop = stop;  // the swept check can be long near touching obstacles: it honours the caller's stop too
-    res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
+    if (o.verifyFailed || res.status == Status::ReachedGoal)
+        res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
     res.verifySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tVerify).count();
     if (res.status == Status::ReachedGoal) {
         if (res.verify.cancelled) {

@@ -46,6 +46,12 @@ struct PlanOverrides {
     std::optional<double> radius;
     std::optional<int> maxSteps;
     std::optional<bool> planeTracker;  // PlannerSettings::planeTracker
+    /// VerifyOptions::sweptCheckBudget for this run's verification (the tuner caps it: a candidate whose
+    /// path nearly touches an obstacle is of no use, and certifying it can take most of a budget).
+    std::optional<long long> verifyBudget;
+    /// False: a run whose tracking failed is not verified (its verify result stays empty). The tuner only
+    /// needs the verdict on paths that reached the goal; a failed branch can be long and near-touching.
+    bool verifyFailed = true;
 };
 
 /// Tracking options the scenario's settings imply.

@@ -2,12 +2,16 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <queue>
 #include <random>
 #include <sstream>
+#include <thread>
+
+#include "hppm/tune/Guide.h"
 
 namespace hppm::tune {
 
@@ -17,7 +21,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using Clock = std::chrono::steady_clock;
 
-// Exact "within the margin" test of one configuration; cheap bounding boxes first.
+// Exact "within the margin" test of one configuration; cheap bounding boxes first. The obstacle's index, or
+// -1 when the configuration is free.
 int blockingObstacle(const Arm& arm, const std::vector<Obstacle>& obs, double margin, const Vec& w,
                      std::vector<Vec2>& bases, std::vector<Vec2>& tips) {
     arm.linkEnds(w, bases, tips);
@@ -169,12 +174,10 @@ std::string fmt(double x) {
     return s.str();
 }
 
-}  // namespace
-
-PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
-                           const TuneOptions& o, const StopFn& stop) {
+// The raster's geometry for a plane (cells of about 0.04 rad of joint motion in both directions, so that
+// narrow channels survive), with no cell evaluated yet.
+PlaneRaster rasterLayout(const Vec& start, const Vec& goal, const TuneOptions& o) {
     PlaneRaster r;
-    // Cells of about 0.04 rad of joint motion in both directions, so that narrow channels survive.
     const double dn = (start - goal).norm();
     const double sRange = o.sRange > 0 ? o.sRange : std::max(3.0, dn);
     const int ns = o.gridS > 0 ? o.gridS : std::clamp(static_cast<int>(2 * sRange / 0.04), 101, 801);
@@ -198,19 +201,170 @@ PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal,
     const int k1 = static_cast<int>(std::lround((1.0 - r.l0) / r.dl));
     r.startCell = k0 * r.ns + i0;
     r.goalCell = k1 * r.ns + i0;
+    return r;
+}
+
+// Evaluates cells of one plane: the exact collision state and the obstacle that causes it.
+struct CellProbe {
+    const Scenario& s;
+    const Vec& goal;
+    Vec toStart, d;
     std::vector<Vec2> bases, tips;
-    const Vec toStart = start - goal;
-    Vec w(start.size());
-    for (int k = 0; k < r.nl; ++k) {
-        if (stop && stop()) return r;
-        const double lam = r.lambda(k);
-        for (int i = 0; i < r.ns; ++i) {
-            w = goal + (1.0 - lam) * toStart + r.s(i) * d;
-            const int j = blockingObstacle(s.arm, s.obstacles, s.planner.safetyMargin, w, bases, tips);
-            r.blocked[static_cast<size_t>(k * r.ns + i)] = j >= 0;
-            r.owner[static_cast<size_t>(k * r.ns + i)] = j;
+    Vec w;
+    CellProbe(const Scenario& sc, const Vec& start, const Vec& g, const Vec& dir)
+        : s(sc), goal(g), toStart(start - g), d(dir), w(g.size()) {}
+    void eval(PlaneRaster& r, int c) {
+        const int i = c % r.ns, k = c / r.ns;
+        w = goal + (1.0 - r.lambda(k)) * toStart + r.s(i) * d;
+        const int j = blockingObstacle(s.arm, s.obstacles, s.planner.safetyMargin, w, bases, tips);
+        r.blocked[static_cast<size_t>(c)] = j >= 0;
+        r.owner[static_cast<size_t>(c)] = j;
+    }
+};
+
+// Evaluates every cell not yet known, rows split over `threads` workers; false when stopped.
+bool fillRaster(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, PlaneRaster& r,
+                int threads, const StopFn& stop) {
+    std::atomic<int> next{0};
+    std::atomic<bool> stopped{false};
+    auto work = [&](bool mayStop) {
+        CellProbe probe(s, start, goal, d);
+        for (;;) {
+            if (stopped.load(std::memory_order_relaxed)) return;
+            const int k = next.fetch_add(1);
+            if (k >= r.nl) return;
+            if (mayStop && stop && stop()) {  // only this thread calls the caller's predicate
+                stopped = true;
+                return;
+            }
+            for (int i = 0; i < r.ns; ++i) {
+                const int c = k * r.ns + i;
+                if (r.known.empty() || !r.known[static_cast<size_t>(c)]) probe.eval(r, c);
+            }
+        }
+    };
+    const int n =
+        std::clamp(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()), 1, 16);
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n; ++t) pool.emplace_back(work, false);
+    work(true);
+    for (auto& t : pool) t.join();
+    if (stopped) return false;
+    r.known.clear();
+    return true;
+}
+
+// The cells a homotopy path may use: lambda >= 0, and not the line s = 0 above the goal (the curve must
+// cross lambda = 1 at the goal, not pass it by on that line).
+bool outsideBand(const PlaneRaster& r, int c) {
+    const int i0 = (r.ns - 1) / 2;
+    const int k = c / r.ns, i = c % r.ns;
+    return k < r.startCell / r.ns || (i == i0 && k > r.goalCell / r.ns);
+}
+
+// The LP samples every stride-th cell in both directions, about lpSamples rows (at most lpMaxRows).
+int lpStride(const PlaneRaster& r, const TuneOptions& o) {
+    const int kStart = r.startCell / r.ns;
+    int stride = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.ns) * (r.nl - kStart) /
+                                                        std::max(o.lpSamples, 100))));
+    while (o.lpMaxRows > 0 &&
+           ((r.ns + stride - 1) / stride) * ((r.nl - kStart + stride - 1) / stride) > o.lpMaxRows) {
+        ++stride;
+    }
+    return stride;
+}
+
+// What the fit of a connected plane needs, evaluated lazily: the start's whole free component (and its
+// walls) and the LP's sample lattice. Other cells stay unknown; the fit treats them as walls (they lie beyond
+// the component's known wall, so the channel inside is the same). False when stopped.
+bool completeForFit(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, const TuneOptions& o,
+                    PlaneRaster& r, const StopFn& stop) {
+    CellProbe probe(s, start, goal, d);
+    auto known = [&](int c) {
+        if (!r.known[static_cast<size_t>(c)]) {
+            probe.eval(r, c);
+            r.known[static_cast<size_t>(c)] = 1;
+        }
+        return c;
+    };
+    std::vector<char> seen(r.blocked.size(), 0);
+    std::vector<int> stack{r.startCell};
+    seen[static_cast<size_t>(r.startCell)] = 1;
+    long long steps = 0;
+    while (!stack.empty()) {
+        if ((++steps & 1023) == 0 && stop && stop()) return false;
+        const int c = stack.back();
+        stack.pop_back();
+        const int i = c % r.ns, k = c / r.ns;
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& dd : nb) {
+            const int ii = i + dd[0], kk = k + dd[1];
+            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+            const int cc = kk * r.ns + ii;
+            if (seen[static_cast<size_t>(cc)] || outsideBand(r, cc)) continue;
+            seen[static_cast<size_t>(cc)] = 1;
+            if (!r.blocked[static_cast<size_t>(known(cc))]) stack.push_back(cc);
         }
     }
+    const int stride = lpStride(r, o);
+    for (int k = r.startCell / r.ns; k < r.nl; k += stride) {
+        if (stop && stop()) return false;
+        for (int i = 0; i < r.ns; i += stride) known(k * r.ns + i);
+    }
+    return true;
+}
+
+}  // namespace
+
+bool screenPlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, const TuneOptions& o,
+                 PlaneRaster& r, const StopFn& stop) {
+    r = rasterLayout(start, goal, o);
+    r.known.assign(r.blocked.size(), 0);
+    CellProbe probe(s, start, goal, d);
+    // 0 = not reached, 1 = reached from the start, 2 = from the goal.
+    std::vector<char> side(r.blocked.size(), 0);
+    std::queue<int> q[2];
+    auto free = [&](int c) {
+        if (outsideBand(r, c)) return false;
+        if (!r.known[static_cast<size_t>(c)]) {
+            probe.eval(r, c);
+            r.known[static_cast<size_t>(c)] = 1;
+        }
+        return !r.blocked[static_cast<size_t>(c)];
+    };
+    if (!free(r.startCell) || !free(r.goalCell)) return false;
+    side[static_cast<size_t>(r.startCell)] = 1;
+    side[static_cast<size_t>(r.goalCell)] = 2;
+    q[0].push(r.startCell);
+    q[1].push(r.goalCell);
+    long long steps = 0;
+    // Expand the smaller front first: a closed pocket around either end is proven with the fewest cells.
+    while (!q[0].empty() && !q[1].empty()) {
+        if ((++steps & 255) == 0 && stop && stop()) return false;
+        const int f = q[0].size() <= q[1].size() ? 0 : 1;
+        const int c = q[f].front();
+        q[f].pop();
+        const int i = c % r.ns, k = c / r.ns;
+        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& dd : nb) {
+            const int ii = i + dd[0], kk = k + dd[1];
+            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
+            const int cc = kk * r.ns + ii;
+            const char sc = side[static_cast<size_t>(cc)];
+            if (sc == f + 1) continue;
+            if (sc != 0) return true;  // the fronts meet
+            if (!free(cc)) continue;
+            side[static_cast<size_t>(cc)] = static_cast<char>(f + 1);
+            q[f].push(cc);
+        }
+    }
+    return false;
+}
+
+PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
+                           const TuneOptions& o, const StopFn& stop) {
+    PlaneRaster r = rasterLayout(start, goal, o);
+    fillRaster(s, start, goal, d, r, o.threads, stop);
     return r;
 }
 
@@ -255,420 +409,622 @@ std::vector<int> cellPath(const PlaneRaster& r) {
 
 namespace {
 
-// The search for one segment (start -> goal, no via poses): planes, aux rows, LP repulsion, point counts.
-TuneResult tuneSingle(const Scenario& input, const TuneOptions& o, const StopFn& stop,
-                      const TuneProgressFn& progress) {
-    const auto t0 = Clock::now();
+// One tuning run's shared state: the clock and budget, the counts and the log, the LP solver, the locks.
+struct Run {
+    const TuneOptions& o;
+    const StopFn& stop;
+    const TuneProgressFn& progress;
+    Clock::time_point t0 = Clock::now();
     TuneResult res;
-    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-    auto expired = [&] { return (stop && stop()) || elapsed() > o.budgetSeconds; };
-    auto report = [&](const std::string& stage) {
+    std::unique_ptr<LpSolver> solver = makeGlpkSolver();
+    std::vector<bool> locked;
+    double deadline = kInf;  // the current piece's own limit (seconds since t0)
+
+    Run(const TuneOptions& opt, const StopFn& st, const TuneProgressFn& pr, int obstacles)
+        : o(opt), stop(st), progress(pr), locked(opt.lockRepulsion) {
+        locked.resize(static_cast<size_t>(obstacles), false);
+    }
+    double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+    bool cancelled() const { return stop && stop(); }
+    bool expired() const { return cancelled() || elapsed() > o.budgetSeconds; }
+    bool pieceExpired() const { return expired() || elapsed() > deadline; }
+    void report(const std::string& stage) {
         res.counts.stage = stage;
         res.counts.seconds = elapsed();
         if (progress) progress(res.counts);
-    };
-    auto logLine = [&](const std::string& l) { res.log.push_back(l); };
-
-    if (auto issue = validateScenario(input)) {
-        res.reason = "the scenario does not validate: " + issue->text();
-        return res;
     }
-    const Scenario& s = input;
-    const int v = s.dof();
-    const int m = static_cast<int>(s.obstacles.size());
+    void log(const std::string& l) { res.log.push_back(l); }
+};
+
+// The walls of a plane for the LP's target path: blocked cells (grown by `grow` cells: the obstacles the LP
+// sees, inflated) and the cells outside the band a homotopy path may use.
+std::vector<char> planeWalls(const PlaneRaster& r, int grow) {
+    std::vector<char> walls = r.blocked;
+    for (size_t c = 0; c < walls.size() && !r.known.empty(); ++c) walls[c] = walls[c] || !r.known[c];
+    if (grow > 0) {
+        const std::vector<int> dist = bfs(
+            r.ns, r.nl,
+            [&] {
+                std::vector<int> seeds;
+                for (size_t c = 0; c < r.blocked.size(); ++c) {
+                    if (walls[c]) seeds.push_back(static_cast<int>(c));
+                }
+                return seeds;
+            }(),
+            std::vector<char>(r.blocked.size(), 1));
+        for (size_t c = 0; c < walls.size(); ++c) walls[c] = dist[c] >= 0 && dist[c] <= grow;
+        walls[static_cast<size_t>(r.startCell)] = r.blocked[static_cast<size_t>(r.startCell)];
+        walls[static_cast<size_t>(r.goalCell)] = r.blocked[static_cast<size_t>(r.goalCell)];
+    }
+    for (int c = 0; c < r.ns * r.nl; ++c) {
+        if (outsideBand(r, c)) walls[static_cast<size_t>(c)] = 1;
+    }
+    return walls;
+}
+
+// What the LP is fitted to: a target path through the channel that splits the plane into a left and a right
+// side, each cell's distance from it, and the sign each obstacle's P should have.
+struct Fit {
+    std::vector<char> reach;                      // free cells joined to the start
+    std::vector<std::pair<double, double>> poly;  // target path, cell coordinates
+    std::vector<char> barrier, left;              // its cells; the side left of it
+    std::vector<int> dBar;                        // cells from the barrier (or the edge)
+    std::vector<int> vote;                        // per obstacle: < 0 wants P < 0, > 0 wants P > 0
+};
+
+// Channel and target: a wall-avoiding path from the start cell to the goal cell, lightly smoothed, extended
+// down from the start and up from the goal. Empty poly when the walls cut them apart.
+bool channelAndTarget(const PlaneRaster& r, const std::vector<char>& walls, Fit& f) {
+    PlaneRaster cut = r;
+    cut.blocked = walls;
+    f.reach = floodFill(cut);
+    if (f.reach.empty() || !f.reach[static_cast<size_t>(r.goalCell)]) return false;
+    const std::vector<int> cells = channelPath(cut, walls);
+    if (cells.size() < 2) return false;
+    const int i0 = (r.ns - 1) / 2;
+    f.poly.clear();
+    f.poly.emplace_back(i0, 0);
+    for (int c : cells) f.poly.emplace_back(c % r.ns, c / r.ns);
+    for (int it = 0; it < 8; ++it) {  // light smoothing that stays in free cells
+        for (size_t p = 2; p + 1 < f.poly.size(); ++p) {
+            const double si = (f.poly[p - 1].first + f.poly[p].first * 2 + f.poly[p + 1].first) / 4;
+            const double sk = (f.poly[p - 1].second + f.poly[p].second * 2 + f.poly[p + 1].second) / 4;
+            const int ci = static_cast<int>(std::lround(sk)) * r.ns + static_cast<int>(std::lround(si));
+            if (!walls[static_cast<size_t>(ci)]) f.poly[p] = {si, sk};
+        }
+    }
+    f.poly.emplace_back(i0, r.nl - 1);
+    return true;
+}
+
+// Sides: flood from the left edge without crossing the target path; the rest is the right side. Each
+// obstacle's sign follows the side its blocked cells lie on (g > 0 on the right: a pole there wants P > 0).
+void sides(const PlaneRaster& r, int obstacles, Fit& f) {
+    f.barrier.assign(r.blocked.size(), 0);
+    markPolyline(f.poly, r, f.barrier);
+    f.left.assign(r.blocked.size(), 0);
+    std::vector<int> seeds;
+    std::vector<char> open(f.barrier.size());
+    for (size_t c = 0; c < open.size(); ++c) open[c] = !f.barrier[c];
+    for (int k = 0; k < r.nl; ++k) {
+        if (open[static_cast<size_t>(k * r.ns)]) seeds.push_back(k * r.ns);
+    }
+    const std::vector<int> reached = bfs(r.ns, r.nl, seeds, open);
+    for (size_t c = 0; c < reached.size(); ++c) f.left[c] = reached[c] >= 0;
+    f.dBar = distanceToWalls(r, f.barrier);
+    f.vote.assign(static_cast<size_t>(obstacles), 0);
+    for (size_t c = 0; c < r.blocked.size(); ++c) {
+        if (r.owner[c] >= 0 && !f.barrier[c]) f.vote[static_cast<size_t>(r.owner[c])] += f.left[c] ? -1 : 1;
+    }
+}
+
+// The LP's columns: c, then P+ and P- per unlocked obstacle (bounded by its vote), then one slack per row.
+struct LpColumns {
+    int c = -1;
+    std::vector<int> pp, pm;
+};
+
+// The linear program in (c, P+, P-, slack): sigma_i g_i + xi_i >= margin_i on sampled free cells, with
+// g(s, lambda) = c s + sum_j P_j psi_j(s, lambda) linear in (c, P). marginScale scales the wanted margin.
+LinearProgram buildLp(const Scenario& s, const PlaneRaster& r, const Vec& d, const Fit& f, int n,
+                      double marginScale, const Run& run, LpColumns& cols, int& samples) {
+    const int v = s.dof(), m = static_cast<int>(s.obstacles.size());
     const Vec delta = s.start - s.goal;
-    if (v < 2 || delta.norm() == 0) {
-        res.reason = "needs at least 2 links and start != goal";
-        return res;
-    }
-    const Vec e = delta.normalized();
-    auto solver = makeGlpkSolver();
-    std::mt19937_64 rng(o.seed);
-    std::normal_distribution<double> gauss;
-
-    // 1. The straight joint-space line: logged, since it tells how hard the problem is.
-    {
-        std::vector<Vec> line;
-        const int n = std::max(2, static_cast<int>(std::ceil(delta.lpNorm<Eigen::Infinity>() / 0.02)) + 1);
-        for (int i = 0; i < n; ++i)
-            line.push_back(s.start + (s.goal - s.start) * (static_cast<double>(i) / (n - 1)));
-        VerifyOptions vo;
-        vo.margin = s.planner.safetyMargin;
-        const VerifyResult vr = verifyPath(s.arm, s.obstacles, line, &s.start, &s.goal, vo);
-        logLine(vr.collisionFree ? "the straight joint-space line is collision-free"
-                                 : (vr.firstCollision ? "the straight joint-space line collides: "
-                                                      : "the straight joint-space line is not certified: ") +
-                                       vr.reason);
-    }
-
+    const std::vector<int> npts(static_cast<size_t>(v), n);
+    std::vector<ImplicitObstacle> io;
+    for (const auto& ob : s.obstacles) io.push_back(ImplicitObstacle::from(ob, s.planner.safetyMargin));
     std::vector<Vec2> bases, tips;
     std::vector<double> Wj, Wgoal, Wstart;
-    std::vector<bool> locked = o.lockRepulsion;
-    locked.resize(static_cast<size_t>(m), false);
-
-    for (int plane = 0; plane < o.maxPlanes; ++plane) {
-        if (expired()) break;
-        // 2. A random unit direction orthogonal to start - goal.
-        Vec d(v);
-        for (int i = 0; i < v; ++i) d[i] = gauss(rng);
-        d -= e * e.dot(d);
-        if (d.norm() < 1e-9) continue;
-        d.normalize();
-        ++res.counts.planesTried;
-        const PlaneRaster r = rasterizePlane(s, s.start, s.goal, d, o, [&] { return expired(); });
-        if (expired()) break;
-        res.counts.plane = plane;  // what the progress now refers to
-        res.counts.direction = d;
-        res.counts.connected = false;
-        res.counts.channel.reset();
-        res.counts.targetPath.clear();
-        if (o.reportPlanes) res.counts.raster = std::make_shared<const PlaneRaster>(r);
-        // Only lambda in [0, lambda_max] is usable, and the path must not cross the line above the goal.
-        std::vector<char> walls = r.blocked;
-        const int i0 = (r.ns - 1) / 2;
-        const int kStart = r.startCell / r.ns, kGoal = r.goalCell / r.ns;
-        for (int k = 0; k < r.nl; ++k) {
-            for (int i = 0; i < r.ns; ++i) {
-                if (k < kStart || (i == i0 && k > kGoal)) walls[static_cast<size_t>(k * r.ns + i)] = 1;
-            }
-        }
-        if (walls[static_cast<size_t>(r.startCell)] || walls[static_cast<size_t>(r.goalCell)]) continue;
-        PlaneRaster cut = r;
-        cut.blocked = walls;
-        const std::vector<char> reach = floodFill(cut);
-        if (reach.empty() || !reach[static_cast<size_t>(r.goalCell)]) {
-            if (o.reportPlanes || plane % 16 == 0) report("screening planes");
-            continue;
-        }
-        ++res.counts.planesConnected;
-        res.counts.connected = true;
-        if (o.reportPlanes) res.counts.channel = std::make_shared<const std::vector<char>>(reach);
-        report("plane connects; fitting repulsion");
-        logLine("plane " + std::to_string(plane) + " connects start and goal");
-
-        // 3. Target path through the channel, smoothed, extended down from the start and up from the goal.
-        const std::vector<int> cells = channelPath(cut, walls);
-        if (cells.size() < 2) continue;
-        std::vector<std::pair<double, double>> poly;
-        poly.emplace_back(i0, 0);
-        for (int c : cells) poly.emplace_back(c % r.ns, c / r.ns);
-        for (int it = 0; it < 8; ++it) {  // light smoothing that stays in free cells
-            for (size_t p = 2; p + 1 < poly.size(); ++p) {
-                const double si = (poly[p - 1].first + poly[p].first * 2 + poly[p + 1].first) / 4;
-                const double sk = (poly[p - 1].second + poly[p].second * 2 + poly[p + 1].second) / 4;
-                const int ci = static_cast<int>(std::lround(sk)) * r.ns + static_cast<int>(std::lround(si));
-                if (!walls[static_cast<size_t>(ci)]) poly[p] = {si, sk};
-            }
-        }
-        poly.emplace_back(i0, r.nl - 1);
-        if (o.reportPlanes) {  // the target path in plane coordinates, for the studio's view
-            for (const auto& [ci, ck] : poly)
-                res.counts.targetPath.emplace_back(r.s0 + r.ds * ci, r.l0 + r.dl * ck);
-            report("target path found; fitting repulsion");
-        }
-        std::vector<char> barrier(r.blocked.size(), 0);
-        markPolyline(poly, r, barrier);
-        // Sides: flood from the left edge without crossing the barrier; the rest is the right side.
-        std::vector<char> left(r.blocked.size(), 0);
-        {
-            std::vector<int> seeds;
-            std::vector<char> open(barrier.size());
-            for (size_t c = 0; c < open.size(); ++c) open[c] = !barrier[c];
-            for (int k = 0; k < r.nl; ++k) {
-                if (open[static_cast<size_t>(k * r.ns)]) seeds.push_back(k * r.ns);
-            }
-            const std::vector<int> reached = bfs(r.ns, r.nl, seeds, open);
-            for (size_t c = 0; c < reached.size(); ++c) left[c] = reached[c] >= 0;
-        }
-        const std::vector<int> dBar = distanceToWalls(r, barrier);
-        // Sign each obstacle should have: g > 0 on the right, so a pole on the right wants P > 0.
-        std::vector<int> vote(static_cast<size_t>(m), 0);
-        for (size_t c = 0; c < r.blocked.size(); ++c) {
-            if (r.owner[c] >= 0 && !barrier[c]) vote[static_cast<size_t>(r.owner[c])] += left[c] ? -1 : 1;
-        }
-
-        for (int n : o.pointCandidates) {
-            if (expired()) break;
-            const std::vector<int> npts(static_cast<size_t>(v), n);
-            std::vector<ImplicitObstacle> io;
-            for (const auto& ob : s.obstacles)
-                io.push_back(ImplicitObstacle::from(ob, s.planner.safetyMargin));
-            perObstacleField(s.arm, io, npts, s.goal, bases, tips, Wgoal);
-            perObstacleField(s.arm, io, npts, s.start, bases, tips, Wstart);
-
-            // 4. The linear program in (c, P+, P-, slack): sigma_i * g_i + xi_i >= margin_i.
-            LinearProgram lp;
-            const int cc = lp.addColumn(0.0, 1e-6, kInf);
-            std::vector<int> pp(static_cast<size_t>(m)), pm(static_cast<size_t>(m));
-            const double mu = 1e-3;
+    perObstacleField(s.arm, io, npts, s.goal, bases, tips, Wgoal);
+    perObstacleField(s.arm, io, npts, s.start, bases, tips, Wstart);
+    LinearProgram lp;
+    cols.c = lp.addColumn(0.0, 1e-6, kInf);
+    cols.pp.assign(static_cast<size_t>(m), -1);
+    cols.pm.assign(static_cast<size_t>(m), -1);
+    const double mu = 1e-3;
+    for (int j = 0; j < m; ++j) {
+        const auto ju = static_cast<size_t>(j);
+        if (run.locked[ju]) continue;
+        cols.pp[ju] = lp.addColumn(mu, 0.0, f.vote[ju] < 0 ? 0.0 : kInf);
+        cols.pm[ju] = lp.addColumn(mu, 0.0, f.vote[ju] > 0 ? 0.0 : kInf);
+    }
+    const int kStart = r.startCell / r.ns;
+    const int stride = lpStride(r, run.o);
+    samples = 0;
+    for (int k = kStart; k < r.nl; k += stride) {
+        for (int i = 0; i < r.ns; i += stride) {
+            const size_t c = static_cast<size_t>(k * r.ns + i);
+            if (r.blocked[c] || f.barrier[c] || (!r.known.empty() && !r.known[c])) continue;
+            const double lam = r.lambda(k), sc = r.s(i);
+            perObstacleField(s.arm, io, npts, Vec(s.goal + (1.0 - lam) * delta + sc * d), bases, tips, Wj);
+            const double sigma = f.left[c] ? -1.0 : 1.0;
+            LinearProgram::Row row;
+            row.index.push_back(cols.c);
+            row.value.push_back(sigma * sc);
+            double fixed = 0;
+            bool sane = true;
             for (int j = 0; j < m; ++j) {
-                if (locked[static_cast<size_t>(j)]) {
-                    pp[static_cast<size_t>(j)] = pm[static_cast<size_t>(j)] = -1;
-                    continue;
+                const auto ju = static_cast<size_t>(j);
+                const double psi = Wj[ju] - Wgoal[ju] - (1.0 - lam) * (Wstart[ju] - Wgoal[ju]);
+                if (!std::isfinite(psi) || std::abs(psi) > 1e12) sane = false;
+                if (run.locked[ju]) {
+                    fixed += sigma * s.obstacles[ju].repulsion * psi;
+                } else {
+                    row.index.push_back(cols.pp[ju]);
+                    row.value.push_back(sigma * psi);
+                    row.index.push_back(cols.pm[ju]);
+                    row.value.push_back(-sigma * psi);
                 }
-                const int sv = vote[static_cast<size_t>(j)];
-                pp[static_cast<size_t>(j)] = lp.addColumn(mu, 0.0, sv < 0 ? 0.0 : kInf);
-                pm[static_cast<size_t>(j)] = lp.addColumn(mu, 0.0, sv > 0 ? 0.0 : kInf);
             }
+            if (!sane) continue;
+            row.index.push_back(lp.addColumn(f.reach[c] ? 1.0 : 0.2, 0.0, kInf));
+            row.value.push_back(1.0);
+            row.lo = marginScale * std::min(1.0, f.dBar[c] / 6.0) - fixed;
+            row.hi = kInf;
+            lp.rows.push_back(std::move(row));
+            ++samples;
+        }
+    }
+    return lp;
+}
+
+// The scenario the LP's solution describes: aux rows for d with its c, every unlocked P (each keeps a real,
+// if weak, pole), n points per link.
+Scenario candidateFrom(const Scenario& s, const Vec& d, const LpSolution& sol, const LpColumns& cols,
+                       const Fit& f, int n, const Run& run, double& pmax) {
+    Scenario cand = s;
+    const int m = static_cast<int>(s.obstacles.size());
+    const double c = sol.x[static_cast<size_t>(cols.c)];
+    pmax = 0;
+    for (int j = 0; j < m; ++j) {
+        const auto ju = static_cast<size_t>(j);
+        if (run.locked[ju]) continue;
+        const double P = sol.x[static_cast<size_t>(cols.pp[ju])] - sol.x[static_cast<size_t>(cols.pm[ju])];
+        cand.obstacles[ju].repulsion = P;
+        pmax = std::max(pmax, std::abs(P));
+    }
+    for (int j = 0; j < m; ++j) {
+        auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
+        if (!run.locked[static_cast<size_t>(j)] && std::abs(P) < 1e-9 * std::max(pmax, 1e-12))
+            P = (f.vote[static_cast<size_t>(j)] < 0 ? -1.0 : 1.0) * 1e-6 * std::max(pmax, 1e-9);
+    }
+    cand.planner.aux = auxForDirection(d, c);
+    cand.planner.pointsPerLink.assign(static_cast<size_t>(s.dof()), n);
+    cand.planner.maxSteps = run.o.maxTrackSteps;
+    cand.planner.firstCrossing = false;
+    return cand;
+}
+
+// A candidate's plan: its verification may use a few million distance checks (a verified built-in needs
+// thousands; a path that nearly touches an obstacle can need billions, and is of no use anyway).
+PlanOverrides candidateOverrides() {
+    PlanOverrides po;
+    po.verifyBudget = 4'000'000;
+    po.verifyFailed = false;
+    return po;
+}
+
+// A candidate whose curve reached the goal but grazes an obstacle: strengthen that pole, keeping its sign
+// (flipping it loses the branch: the sign came from the side its cells lie on).
+PlanResult repairGraze(Scenario& cand, PlanResult pr, double pmax, Run& run) {
+    if (pr.status != Status::Unsafe || !pr.verify.firstCollision) return pr;
+    const int j = pr.verify.firstCollision->obstacle;
+    if (j < 0 || run.locked[static_cast<size_t>(j)]) return pr;
+    auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
+    const double P0 = P;
+    const double base = std::abs(P0) > 1e-3 * pmax ? P0 : (P0 < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
+    for (double f : {1.6, 2.5, 4.0, 6.4}) {
+        if (run.pieceExpired()) break;
+        P = f * base;
+        ++run.res.counts.candidatesTracked;
+        PlanResult tr = plan(cand, candidateOverrides(), [&] { return run.pieceExpired(); });
+        run.log("    " + cand.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(P) + ": " +
+                statusName(tr.status) + " (" + tr.reason + ")");
+        if (tr.ok()) return tr;
+        if (tr.status != Status::Unsafe) break;  // the branch is lost: stronger will not help
+        pr = std::move(tr);
+    }
+    P = P0;
+    return pr;
+}
+
+// Every candidate one connected plane offers: for each LP variant (the obstacles the LP sees as they are,
+// then inflated by two cells, then a doubled margin) and each point count, the LP's fit is tracked and
+// verified, and a graze repaired. The first verified candidate wins.
+std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const PlaneRaster& r, const Vec& d,
+                                                        int plane, Run& run) {
+    struct Variant {
+        int grow;
+        double marginScale;
+        const char* name;
+    };
+    const Variant variants[] = {{0, 1.0, "plain"}, {2, 1.0, "obstacles inflated"}, {0, 2.0, "margin x2"}};
+    std::vector<char> lastWalls;
+    for (const Variant& var : variants) {
+        if (run.pieceExpired()) break;
+        const std::vector<char> walls = planeWalls(r, var.grow);
+        if (walls == lastWalls) continue;
+        Fit f;
+        if (!channelAndTarget(r, walls, f)) continue;
+        if (var.grow == 0 && var.marginScale == 1.0) lastWalls = walls;
+        sides(r, static_cast<int>(s.obstacles.size()), f);
+        if (run.o.reportPlanes) {  // the target path in plane coordinates, for the studio's view
+            run.res.counts.channel = std::make_shared<const std::vector<char>>(f.reach);
+            run.res.counts.targetPath.clear();
+            for (const auto& [ci, ck] : f.poly)
+                run.res.counts.targetPath.emplace_back(r.s(0) + r.ds * ci, r.l0 + r.dl * ck);
+            run.report("target path found; fitting repulsion");
+        }
+        for (int n : run.o.pointCandidates) {
+            if (run.pieceExpired()) break;
+            LpColumns cols;
             int samples = 0;
-            int stride = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.ns) * (r.nl - kStart) /
-                                                                std::max(o.lpSamples, 100))));
-            while (o.lpMaxRows > 0 &&
-                   ((r.ns + stride - 1) / stride) * ((r.nl - kStart + stride - 1) / stride) > o.lpMaxRows) {
-                ++stride;
-            }
-            for (int k = kStart; k < r.nl; k += stride) {
-                for (int i = 0; i < r.ns; i += stride) {
-                    const size_t c = static_cast<size_t>(k * r.ns + i);
-                    if (r.blocked[c] || barrier[c]) continue;
-                    const double lam = r.lambda(k), sc = r.s(i);
-                    const Vec w = s.goal + (1.0 - lam) * delta + sc * d;
-                    perObstacleField(s.arm, io, npts, w, bases, tips, Wj);
-                    const double sigma = left[c] ? -1.0 : 1.0;
-                    LinearProgram::Row row;
-                    row.index.push_back(cc);
-                    row.value.push_back(sigma * sc);
-                    double fixed = 0;
-                    bool sane = true;
-                    for (int j = 0; j < m; ++j) {
-                        const auto ju = static_cast<size_t>(j);
-                        const double psi = Wj[ju] - Wgoal[ju] - (1.0 - lam) * (Wstart[ju] - Wgoal[ju]);
-                        if (!std::isfinite(psi) || std::abs(psi) > 1e12) sane = false;
-                        if (locked[ju]) {
-                            fixed += sigma * s.obstacles[ju].repulsion * psi;
-                        } else {
-                            row.index.push_back(pp[ju]);
-                            row.value.push_back(sigma * psi);
-                            row.index.push_back(pm[ju]);
-                            row.value.push_back(-sigma * psi);
-                        }
-                    }
-                    if (!sane) continue;
-                    const double weight = reach[c] ? 1.0 : 0.2;
-                    const int xi = lp.addColumn(weight, 0.0, kInf);
-                    row.index.push_back(xi);
-                    row.value.push_back(1.0);
-                    row.lo = std::min(1.0, dBar[c] / 6.0) - fixed;
-                    row.hi = kInf;
-                    lp.rows.push_back(std::move(row));
-                    ++samples;
-                }
-            }
-            lp.timeLimitSeconds = std::max(0.01, o.budgetSeconds - elapsed());
-            const LpSolution sol = solver->solve(lp);
+            LinearProgram lp = buildLp(s, r, d, f, n, var.marginScale, run, cols, samples);
+            lp.timeLimitSeconds = std::max(0.01, std::min(run.o.budgetSeconds, run.deadline) - run.elapsed());
+            const double tl = run.elapsed();
+            const LpSolution sol = run.solver->solve(lp);
+            const double lpSeconds = run.elapsed() - tl;
+            const std::string tag =
+                "  plane " + std::to_string(plane) + " (" + var.name + "), n = " + std::to_string(n);
             if (!sol.optimal) {
-                logLine("  n = " + std::to_string(n) + ": LP failed (" + sol.message + ")");
+                run.log(tag + ": LP failed (" + sol.message + ")");
                 continue;
             }
-            Scenario cand = s;
-            const double c = sol.x[static_cast<size_t>(cc)];
             double pmax = 0;
-            for (int j = 0; j < m; ++j) {
-                if (locked[static_cast<size_t>(j)]) continue;
-                const double P = sol.x[static_cast<size_t>(pp[static_cast<size_t>(j)])] -
-                                 sol.x[static_cast<size_t>(pm[static_cast<size_t>(j)])];
-                cand.obstacles[static_cast<size_t>(j)].repulsion = P;
-                pmax = std::max(pmax, std::abs(P));
-            }
-            for (int j = 0; j < m; ++j) {  // every obstacle keeps a real (if weak) pole
-                auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
-                if (!locked[static_cast<size_t>(j)] && std::abs(P) < 1e-9 * std::max(pmax, 1e-12)) {
-                    P = (vote[static_cast<size_t>(j)] < 0 ? -1.0 : 1.0) * 1e-6 * std::max(pmax, 1e-9);
-                }
-            }
-            cand.planner.aux = auxForDirection(d, c);
-            cand.planner.pointsPerLink = npts;
-            cand.planner.maxSteps = o.maxTrackSteps;
-            cand.planner.firstCrossing = false;
-            ++res.counts.candidatesTracked;
-            report("tracking a candidate");
-            PlanResult pr = plan(cand, {}, [&] { return expired(); });
-            logLine("  n = " + std::to_string(n) + ", " + std::to_string(samples) +
-                    " LP rows, c = " + fmt(c) + ": " + statusName(pr.status) + " (" + pr.reason + ")");
-            // Local repair: the curve reached the goal but a link grazes an obstacle. Strengthen that pole a
-            // few times; if that breaks the branch, try the opposite sign (the vote can be wrong for an
-            // object the arm wraps around, like case 3's C1).
-            if (pr.status == Status::Unsafe && pr.verify.firstCollision) {
-                const int j = pr.verify.firstCollision->obstacle;
-                if (j >= 0 && !locked[static_cast<size_t>(j)]) {
-                    const double P0 = cand.obstacles[static_cast<size_t>(j)].repulsion;
-                    const double base =
-                        std::abs(P0) > 1e-3 * pmax ? P0 : (P0 < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
-                    const double tries[] = {1.6, 2.5, 4.0, -1.0, -1.6, -2.5};
-                    for (double f : tries) {
-                        if (expired()) break;
-                        cand.obstacles[static_cast<size_t>(j)].repulsion = f * base;
-                        ++res.counts.candidatesTracked;
-                        PlanResult tr = plan(cand, {}, [&] { return expired(); });
-                        logLine("    " + s.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(f * base) +
-                                ": " + statusName(tr.status) + " (" + tr.reason + ")");
-                        const bool better = tr.ok() || tr.status == Status::Unsafe;
-                        if (better) pr = std::move(tr);
-                        if (pr.ok()) break;
-                    }
-                    if (!pr.ok()) cand.obstacles[static_cast<size_t>(j)].repulsion = P0;
-                }
-            }
+            Scenario cand = candidateFrom(s, d, sol, cols, f, n, run, pmax);
+            ++run.res.counts.candidatesTracked;
+            run.report("tracking a candidate");
+            const double tp = run.elapsed();
+            PlanResult pr = plan(cand, candidateOverrides(), [&] { return run.pieceExpired(); });
+            run.log(tag + ", " + std::to_string(samples) + " LP rows (" + fmt(lpSeconds) + " s), plan " +
+                    fmt(run.elapsed() - tp) + " s, c = " + fmt(sol.x[static_cast<size_t>(cols.c)]) + ": " +
+                    statusName(pr.status) + " (" + pr.reason + ")");
+            pr = repairGraze(cand, std::move(pr), pmax, run);
             if (pr.ok()) {
                 cand.planner.maxSteps = std::max(s.planner.maxSteps, pr.totals.steps * 2);
-                res.ok = true;
-                res.scenario = cand;
-                res.plan = std::move(pr);
-                std::ostringstream why;
-                why << "tuned in " << elapsed() << " s: plane " << plane << " of " << res.counts.planesTried
-                    << " screened (" << res.counts.planesConnected << " connected), n = " << n << ", "
-                    << res.plan.totals.steps << " spheres, min clearance "
-                    << res.plan.verify.minClearance.clearance;
-                res.reason = why.str();
-                report("done");
-                return res;
+                return std::make_pair(std::move(cand), std::move(pr));
             }
         }
     }
-    std::ostringstream why;
-    why << (stop && stop() ? "cancelled" : "no verified setting found") << " after " << elapsed()
-        << " s: " << res.counts.planesTried << " planes screened, " << res.counts.planesConnected
-        << " connected, " << res.counts.candidatesTracked << " candidates tracked";
-    res.reason = why.str();
-    report("failed");
-    return res;
+    return std::nullopt;
+}
+
+// Screens one direction and, when its plane connects start and goal, fills its raster and fits it.
+std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, const Vec& d, Run& run) {
+    const int plane = run.res.counts.planesTried++;
+    PlaneRaster r;
+    const double t0 = run.elapsed();
+    const bool connected = screenPlane(s, s.start, s.goal, d, run.o, r, [&] { return run.pieceExpired(); });
+    int cells = 0;
+    for (char k : r.known) cells += k;
+    run.res.counts.cellsEvaluated += cells;
+    run.log("plane " + std::to_string(plane) + (connected ? " connects" : " does not connect") + ": " +
+            std::to_string(cells) + " of " + std::to_string(r.ns * r.nl) + " cells screened in " +
+            fmt(run.elapsed() - t0) + " s");
+    run.res.counts.plane = plane;
+    run.res.counts.direction = d;
+    run.res.counts.connected = connected;
+    run.res.counts.channel.reset();
+    run.res.counts.targetPath.clear();
+    if (!connected) {
+        if (run.o.reportPlanes) run.res.counts.raster = std::make_shared<const PlaneRaster>(r);
+        if (run.o.reportPlanes || plane % 16 == 0) run.report("screening planes");
+        return std::nullopt;
+    }
+    ++run.res.counts.planesConnected;
+    const double tf = run.elapsed();
+    if (!completeForFit(s, s.start, s.goal, d, run.o, r, [&] { return run.pieceExpired(); }))
+        return std::nullopt;
+    int more = -cells;
+    for (char k : r.known) more += k;
+    run.res.counts.cellsEvaluated += more;
+    run.log("  its channel and the LP's samples: " + std::to_string(more) + " more cells in " +
+            fmt(run.elapsed() - tf) + " s");
+    if (run.o.reportPlanes) run.res.counts.raster = std::make_shared<const PlaneRaster>(r);
+    run.report("plane connects; fitting repulsion");
+    return fitPlane(s, r, d, plane, run);
+}
+
+// A unit direction orthogonal to the unit e.
+std::optional<Vec> orthogonalUnit(Vec d, const Vec& e) {
+    d -= e * e.dot(d);
+    if (!(d.norm() > 1e-9)) return std::nullopt;
+    return Vec(d.normalized());
+}
+
+// The directions a segment tries before random ones: the plane that best holds its guide path, then
+// perturbations of it (seeded), then the default aux rows' plane.
+std::vector<Vec> proposedDirections(const Scenario& s, const std::vector<Vec>& guide, std::mt19937_64& rng,
+                                    const TuneOptions& o) {
+    std::vector<Vec> out;
+    const Vec e = (s.start - s.goal).normalized();
+    std::normal_distribution<double> gauss;
+    if (const auto dg = guide.size() >= 2 ? bestPlaneDirection(s.start, s.goal, guide) : std::nullopt) {
+        out.push_back(*dg);
+        for (int k = 0; k < o.guidePerturbations; ++k) {
+            const double sigma = k < o.guidePerturbations / 2 ? 0.15 : 0.35;
+            Vec noise(s.dof());
+            for (int i = 0; i < s.dof(); ++i) noise[i] = gauss(rng);
+            if (const auto dk = orthogonalUnit(*dg + sigma * noise.normalized(), e)) out.push_back(*dk);
+        }
+    }
+    const Mat A = defaultAux(s.start, s.goal);
+    if (const auto d0 = orthogonalUnit(A.row(s.dof() - 1).transpose(), e)) out.push_back(*d0);
+    return out;
+}
+
+// Searches one segment's planes until one verifies, the piece's own limit passes or (maxPlanes >= 0) that
+// many planes were screened.
+std::optional<std::pair<Scenario, PlanResult>> searchPlanes(const Scenario& s, const std::vector<Vec>& guide,
+                                                            std::uint64_t seed, int maxPlanes, Run& run) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> gauss;
+    const Vec e = (s.start - s.goal).normalized();
+    int tried = 0;
+    for (const Vec& d : proposedDirections(s, guide, rng, run.o)) {
+        if (run.pieceExpired() || (maxPlanes >= 0 && tried >= maxPlanes)) return std::nullopt;
+        ++tried;
+        if (auto hit = tryDirection(s, d, run)) return hit;
+    }
+    while (!run.pieceExpired() && (maxPlanes < 0 || tried < maxPlanes) && tried < run.o.maxPlanes) {
+        Vec d(s.dof());
+        for (int i = 0; i < s.dof(); ++i) d[i] = gauss(rng);
+        const auto du = orthogonalUnit(d, e);
+        if (!du) continue;
+        ++tried;
+        if (auto hit = tryDirection(s, *du, run)) return hit;
+    }
+    return std::nullopt;
+}
+
+// A piece of a segment: start -> goal with the settings that plan it to a verified path.
+struct Piece {
+    Scenario tuned;  // the piece as a scenario of its own (no via poses), with its tuned settings
+    PlanResult plan;
+};
+
+SegmentSettings settingsOf(const Scenario& t) {
+    SegmentSettings g;
+    g.aux = t.planner.aux ? *t.planner.aux : effectiveAux(t);
+    for (const auto& ob : t.obstacles) g.repulsion.push_back(ob.repulsion);
+    g.pointsPerLink = t.planner.pointsPerLink;
+    return g;
+}
+
+// The part a -> b of a segment, as a scenario of its own with the segment's settings but default aux rows.
+Scenario subSegment(const Scenario& seg, const Vec& a, const Vec& b) {
+    Scenario p = seg;
+    p.start = a;
+    p.goal = b;
+    p.via.clear();
+    p.segments.clear();
+    p.planner.aux.reset();
+    return p;
+}
+
+// Last resort for a piece whose straight joint-space line is free: (almost) no repulsion, so that the curve
+// is the straight line g = c s = 0. The verifier decides, as for every candidate.
+std::optional<Piece> straightPiece(const Scenario& seg, Run& run) {
+    Scenario cand = seg;
+    for (size_t j = 0; j < cand.obstacles.size(); ++j) {
+        if (run.locked[j]) continue;
+        auto& P = cand.obstacles[j].repulsion;
+        P = (P < 0 ? -1.0 : 1.0) * 1e-9;
+    }
+    cand.planner.maxSteps = std::max(cand.planner.maxSteps, run.o.maxTrackSteps);
+    ++run.res.counts.candidatesTracked;
+    PlanResult pr = plan(cand, {}, [&] { return run.expired(); });
+    run.log("  straight line with weak poles: " + std::string(statusName(pr.status)) + " (" + pr.reason +
+            ")");
+    if (!pr.ok()) return std::nullopt;
+    return Piece{std::move(cand), std::move(pr)};
+}
+
+// Tunes seg (start -> goal) along its guide path: its planes first; when none serves and the guide has an
+// interior vertex, split there (the vertex farthest from the best plane) and tune both halves.
+bool tunePiece(const Scenario& seg, const std::vector<Vec>& guide, std::uint64_t seed, Run& run,
+               std::vector<Piece>& out) {
+    const bool splittable = run.o.insertVias && guide.size() >= 3 && run.res.viasInserted < run.o.maxVias;
+    const double outer = run.deadline;
+    int maxPlanes = -1;
+    if (splittable) {  // a share of what is left, and a few planes: the halves are easier
+        const double left = std::min(run.o.budgetSeconds, outer) - run.elapsed();
+        run.deadline = std::min(outer, run.elapsed() + 0.35 * left);
+        maxPlanes = run.o.guidePerturbations + 2 + run.o.randomPlanesBeforeSplit;
+    }
+    auto hit = searchPlanes(seg, guide, seed, maxPlanes, run);
+    run.deadline = outer;
+    if (hit) {
+        out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
+        return true;
+    }
+    if (run.pieceExpired()) return false;
+    if (!splittable) {
+        if (guide.size() != 2) return false;
+        auto straight = straightPiece(seg, run);
+        if (straight) out.push_back(std::move(*straight));
+        return straight.has_value();
+    }
+    const Vec d = bestPlaneDirection(seg.start, seg.goal, guide)
+                      .value_or(Vec(defaultAux(seg.start, seg.goal).row(seg.dof() - 1).transpose()));
+    const int k = farthestFromPlane(seg.start, seg.goal, d, guide);
+    const Vec& w = guide[static_cast<size_t>(k)];
+    ++run.res.viasInserted;
+    run.res.counts.vias.push_back(w);
+    run.log("no plane serves this segment: via pose at guide vertex " + std::to_string(k) + " of " +
+            std::to_string(guide.size() - 1) + " (" + fmt(distanceFromPlane(seg.start, seg.goal, d, w)) +
+            " rad off its best plane)");
+    run.report("inserted a via pose");
+    const std::vector<Vec> g1(guide.begin(), guide.begin() + k + 1), g2(guide.begin() + k, guide.end());
+    return tunePiece(subSegment(seg, seg.start, w), g1, 2 * seed + 1, run, out) &&
+           tunePiece(subSegment(seg, w, seg.goal), g2, 2 * seed + 2, run, out);
+}
+
+// The guide path of one segment (OMPL RRTConnect, seeded), within its share of the budget.
+std::vector<Vec> findGuide(const Scenario& seg, std::uint64_t seed, Run& run) {
+    if (!run.o.useGuide) return {};
+    GuideOptions go;
+    const double left = std::min(run.o.budgetSeconds, run.deadline) - run.elapsed();
+    go.seconds = std::min(
+        run.o.guideSeconds > 0 ? run.o.guideSeconds : std::min(5.0, 0.25 * run.o.budgetSeconds), 0.5 * left);
+    go.seed =
+        static_cast<std::uint32_t>(seed & 0xffffffffu) ? static_cast<std::uint32_t>(seed & 0xffffffffu) : 1u;
+    go.stop = [&] { return run.expired(); };
+    run.report("finding a guide path");
+    const Guide g = guidePath(seg, go);
+    run.res.guideSeconds += g.seconds;
+    if (!g.found) {
+        run.log("no guide path: " + g.reason);
+        return {};
+    }
+    run.res.guideFound = true;
+    if (!run.res.guide.empty()) run.res.guide.pop_back();  // the shared waypoint
+    run.res.guide.insert(run.res.guide.end(), g.vertices.begin(), g.vertices.end());
+    run.res.counts.guide = std::make_shared<const std::vector<Vec>>(run.res.guide);
+    run.log("guide path (" + go.planner + "): " + std::to_string(g.vertices.size()) + " vertices in " +
+            fmt(g.seconds) + " s");
+    run.report("guide path found");
+    return g.vertices;
+}
+
+// Logs whether the straight joint-space line start -> goal is free: it tells how hard the problem is.
+void logStraightLine(const Scenario& s, Run& run) {
+    const Vec delta = s.start - s.goal;
+    std::vector<Vec> line;
+    const int n = std::max(2, static_cast<int>(std::ceil(delta.lpNorm<Eigen::Infinity>() / 0.02)) + 1);
+    for (int i = 0; i < n; ++i)
+        line.push_back(s.start + (s.goal - s.start) * (static_cast<double>(i) / (n - 1)));
+    VerifyOptions vo;
+    vo.margin = s.planner.safetyMargin;
+    const VerifyResult vr = verifyPath(s.arm, s.obstacles, line, &s.start, &s.goal, vo);
+    run.log(vr.collisionFree ? "the straight joint-space line is collision-free"
+                             : (vr.firstCollision ? "the straight joint-space line collides: "
+                                                  : "the straight joint-space line is not certified: ") +
+                                   vr.reason);
+}
+
+// A segment that already plans to a verified path with its own settings keeps them.
+std::optional<Piece> ownSettings(const Scenario& seg, Run& run) {
+    Scenario probe = seg;
+    probe.planner.maxSteps = std::min(probe.planner.maxSteps, run.o.maxTrackSteps);
+    PlanResult pr = plan(probe, {}, [&] { return run.expired(); });
+    run.log(pr.ok() ? "plans with its current settings (" + pr.reason + ")"
+                    : "its current settings fail (" + std::string(statusName(pr.status)) + "); tuning it");
+    if (!pr.ok()) return std::nullopt;
+    return Piece{seg, std::move(pr)};
+}
+
+// The tuned scenario from its pieces: one piece = the scenario's own settings (format version 1 stays
+// version 1); more = the piece boundaries as via poses with per-segment settings (version 2), the
+// scenario-wide values set to the first segment's.
+Scenario assemble(const Scenario& s, const std::vector<Piece>& pieces) {
+    Scenario t = s;
+    for (const Piece& p : pieces) t.planner.maxSteps = std::max(t.planner.maxSteps, p.tuned.planner.maxSteps);
+    const Scenario& first = pieces.front().tuned;
+    t.planner.aux = first.planner.aux ? *first.planner.aux : effectiveAux(first);
+    t.planner.pointsPerLink = first.planner.pointsPerLink;
+    for (size_t j = 0; j < t.obstacles.size(); ++j) t.obstacles[j].repulsion = first.obstacles[j].repulsion;
+    t.segments.clear();
+    if (pieces.size() == 1 && s.segmentCount() == 1) return t;
+    t.via.clear();
+    for (size_t i = 0; i + 1 < pieces.size(); ++i) t.via.push_back(pieces[i].tuned.goal);
+    for (const Piece& p : pieces) t.segments.push_back(settingsOf(p.tuned));
+    return t;
+}
+
+TuneResult finish(Run& run, bool ok, const std::string& why) {
+    std::ostringstream s;
+    s << (ok ? "" : (run.cancelled() ? "cancelled" : "no verified setting found"))
+      << (ok ? "tuned in " : " after ") << run.elapsed() << " s: " << run.res.counts.planesTried
+      << " planes screened, " << run.res.counts.planesConnected << " connected, "
+      << run.res.counts.candidatesTracked << " candidates tracked, " << run.res.viasInserted
+      << " via poses inserted";
+    if (!why.empty()) s << "; " << why;
+    run.res.ok = ok;
+    run.res.reason = s.str();
+    run.report(ok ? "done" : "failed");
+    return std::move(run.res);
 }
 
 }  // namespace
 
-TuneResult tuneSegments(const Scenario& input, const TuneOptions& o, const StopFn& stop,
-                        const TuneProgressFn& progress) {
-    const auto t0 = Clock::now();
-    TuneResult res;
-    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-    auto expired = [&] { return (stop && stop()) || elapsed() > o.budgetSeconds; };
-    if (auto issue = validateScenario(input)) {
-        res.reason = "the scenario does not validate: " + issue->text();
-        return res;
-    }
-    const int nseg = input.segmentCount();
-    Scenario tuned = input;
-    tuned.segments.assign(static_cast<size_t>(nseg), SegmentSettings{});
-    int done = 0;  // segments with settings that plan
-    for (int k = 0; k < nseg; ++k) {
-        const std::string tag = "segment " + std::to_string(k + 1) + " of " + std::to_string(nseg);
-        const Scenario seg = segmentScenario(input, k);
-        SegmentSettings& out = tuned.segments[static_cast<size_t>(k)];
-        auto keep = [&](const Scenario& from) {
-            out.aux = from.planner.aux;
-            out.repulsion.clear();
-            for (const auto& ob : from.obstacles) out.repulsion.push_back(ob.repulsion);
-            out.pointsPerLink = from.planner.pointsPerLink;
-            tuned.planner.maxSteps = std::max(tuned.planner.maxSteps, from.planner.maxSteps);
-        };
-        // A segment that already plans to a verified path with its own settings keeps them (this also
-        // covers a zero-length segment, which the plane search cannot take).
-        {
-            Scenario probe = seg;
-            probe.planner.maxSteps = std::min(probe.planner.maxSteps, o.maxTrackSteps);
-            const PlanResult pr = plan(probe, {}, [&] { return expired(); });
-            if (pr.ok()) {
-                keep(seg);
-                ++done;
-                res.log.push_back(tag + ": plans with its current settings (" + pr.reason + ")");
-                continue;
-            }
-            res.log.push_back(tag + ": its current settings fail (" + std::string(statusName(pr.status)) +
-                              "); tuning it");
-        }
-        if (expired()) break;
-        // Each segment gets an equal share of what is left of the budget and its own seed, so that the
-        // first segment is searched exactly as a single-segment scenario would be.
-        TuneOptions so = o;
-        so.seed = o.seed + static_cast<std::uint64_t>(k);
-        so.budgetSeconds = std::max(0.0, (o.budgetSeconds - elapsed()) / (nseg - k));
-        const TuneProgress base = res.counts;
-        // The segment's own budget ends its search; only the caller's stop is passed, so that a budget that
-        // runs out is not reported as a cancellation.
-        const TuneResult r = tuneSingle(seg, so, stop, [&](const TuneProgress& p) {
-            res.counts.stage = tag + ": " + p.stage;
-            res.counts.planesTried = base.planesTried + p.planesTried;
-            res.counts.planesConnected = base.planesConnected + p.planesConnected;
-            res.counts.candidatesTracked = base.candidatesTracked + p.candidatesTracked;
-            res.counts.seconds = elapsed();
-            if (progress) progress(res.counts);
-        });
-        res.counts.planesTried = base.planesTried + r.counts.planesTried;
-        res.counts.planesConnected = base.planesConnected + r.counts.planesConnected;
-        res.counts.candidatesTracked = base.candidatesTracked + r.counts.candidatesTracked;
-        for (const auto& l : r.log) res.log.push_back(tag + ": " + l);
-        if (!r.ok) {
-            std::ostringstream why;
-            why << (stop && stop() ? "cancelled" : "no verified setting found") << " for " << tag << " after "
-                << elapsed() << " s: " << r.reason;
-            res.reason = why.str();
-            res.counts.stage = "failed";
-            res.counts.seconds = elapsed();
-            if (progress) progress(res.counts);
-            return res;
-        }
-        res.log.push_back(tag + ": " + r.reason);
-        keep(r.scenario);
-        ++done;
-    }
-    if (done < nseg || expired()) {
-        res.reason = std::string(stop && stop() ? "cancelled" : "the budget ran out") + " after " +
-                     std::to_string(elapsed()) + " s";
-        return res;
-    }
-    // The scenario-wide values become the first segment's, so that a view that shows only those (the
-    // property panel) shows values that are really used.
-    tuned.planner.aux = tuned.segments[0].aux;
-    tuned.planner.pointsPerLink = tuned.segments[0].pointsPerLink;
-    for (size_t j = 0; j < tuned.obstacles.size(); ++j)
-        tuned.obstacles[j].repulsion = tuned.segments[0].repulsion[j];
-    PlanResult pr = plan(tuned, {}, [&] { return expired(); });
-    if (!pr.ok()) {
-        res.reason = "every segment tuned, but the joined plan fails: " + pr.reason;
-        return res;
-    }
-    res.ok = true;
-    res.scenario = std::move(tuned);
-    res.plan = std::move(pr);
-    std::ostringstream why;
-    why << "tuned " << nseg << " segments in " << elapsed() << " s: " << res.counts.planesTried
-        << " planes screened (" << res.counts.planesConnected << " connected), " << res.plan.totals.steps
-        << " spheres, min clearance " << res.plan.verify.minClearance.clearance;
-    res.reason = why.str();
-    res.counts.stage = "done";
-    res.counts.seconds = elapsed();
-    if (progress) progress(res.counts);
-    return res;
-}
-
 TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
                     const TuneProgressFn& progress) {
-    if (s.via.empty() && s.segments.empty()) {
-        if (o.keepWorkingSettings && !validateScenario(s)) {
-            const auto t0 = Clock::now();
-            Scenario probe = s;
-            probe.planner.maxSteps = std::min(probe.planner.maxSteps, o.maxTrackSteps);
-            PlanResult pr = plan(probe, {}, [&] {
-                return (stop && stop()) ||
-                       std::chrono::duration<double>(Clock::now() - t0).count() > o.budgetSeconds;
-            });
-            if (pr.ok()) {
-                TuneResult res;
-                res.ok = true;
-                res.scenario = s;
-                res.plan = std::move(pr);
-                res.reason = "the scenario's own settings already plan to a verified path: kept (" +
-                             res.plan.reason + ")";
-                res.log.push_back(res.reason);
-                res.counts.stage = "done";
-                res.counts.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-                if (progress) progress(res.counts);
-                return res;
-            }
-        }
-        return tuneSingle(s, o, stop, progress);
+    Run run(o, stop, progress, static_cast<int>(s.obstacles.size()));
+    if (auto issue = validateScenario(s)) {
+        run.res.reason = "the scenario does not validate: " + issue->text();
+        return std::move(run.res);
     }
-    return tuneSegments(s, o, stop, progress);
+    if (s.dof() < 2) {
+        run.res.reason = "needs at least 2 links";
+        return std::move(run.res);
+    }
+    logStraightLine(s, run);
+    const int nseg = s.segmentCount();
+    std::vector<Piece> pieces;
+    for (int k = 0; k < nseg; ++k) {
+        const std::string tag =
+            nseg > 1 ? "segment " + std::to_string(k + 1) + " of " + std::to_string(nseg) : "";
+        const size_t firstLog = run.res.log.size();
+        // Each segment gets an equal share of what is left of the budget.
+        run.deadline = run.elapsed() + std::max(0.0, (o.budgetSeconds - run.elapsed()) / (nseg - k));
+        const Scenario seg = segmentScenario(s, k);
+        const bool zeroLength = (seg.start - seg.goal).norm() == 0;
+        std::optional<Piece> own;
+        if (nseg > 1 || o.keepWorkingSettings || zeroLength) own = ownSettings(seg, run);
+        bool ok = own.has_value();
+        if (own) pieces.push_back(std::move(*own));
+        if (!ok && !zeroLength && !run.expired()) {
+            const std::vector<Vec> guide = findGuide(seg, o.seed + static_cast<std::uint64_t>(k), run);
+            ok = tunePiece(seg, guide, o.seed + static_cast<std::uint64_t>(k), run, pieces);
+        }
+        if (!tag.empty()) {
+            for (size_t i = firstLog; i < run.res.log.size(); ++i)
+                run.res.log[i] = tag + ": " + run.res.log[i];
+        }
+        if (!ok) return finish(run, false, tag.empty() ? "" : "for " + tag);
+    }
+    run.deadline = kInf;
+    Scenario tuned = assemble(s, pieces);
+    PlanResult pr = plan(tuned, {}, [&] { return run.cancelled(); });
+    if (!pr.ok()) return finish(run, false, "every segment tuned, but the joined plan fails: " + pr.reason);
+    std::ostringstream why;
+    why << pr.totals.steps << " spheres, min clearance " << pr.verify.minClearance.clearance;
+    run.res.scenario = std::move(tuned);
+    run.res.plan = std::move(pr);
+    return finish(run, true, why.str());
+}
+
+TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& stop,
+                        const TuneProgressFn& progress) {
+    return autoTune(s, o, stop, progress);
+}
+
+TuneResult autoTuneSplit(const Scenario& s, const TuneOptions& o, const StopFn& stop,
+                         const TuneProgressFn& progress) {
+    TuneOptions so = o;
+    so.insertVias = true;
+    return autoTune(s, so, stop, progress);
 }
 
 std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goal, const TuneOptions& o,
@@ -685,48 +1041,18 @@ std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goa
         if (stop && stop()) return std::nullopt;
         Vec d(start.size());
         for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = gauss(rng);
-        d -= e * e.dot(d);
-        if (d.norm() < 1e-9) continue;
-        d.normalize();
-        const PlaneRaster r = rasterizePlane(s, start, goal, d, ro, stop);
+        const auto du = orthogonalUnit(d, e);
+        if (!du) continue;
+        const PlaneRaster r = rasterizePlane(s, start, goal, *du, ro, stop);
         const std::vector<int> cells = cellPath(r);
         if (cells.size() < 3) continue;
         // The free cell half way along the channel, and the exact clearance with a margin to spare.
         const int c = cells[cells.size() / 2];
-        const Vec w = goal + (1.0 - r.lambda(c / r.ns)) * delta + r.s(c % r.ns) * d;
+        const Vec w = goal + (1.0 - r.lambda(c / r.ns)) * delta + r.s(c % r.ns) * *du;
         const ClearanceAt cl = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
         if (cl.link < 0 || cl.clearance > 0) return w;
     }
     return std::nullopt;
-}
-
-TuneResult autoTuneSplit(const Scenario& s, const TuneOptions& o, const StopFn& stop,
-                         const TuneProgressFn& progress) {
-    const auto t0 = Clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-    TuneOptions first = o;
-    if (s.via.empty() && s.segments.empty()) first.budgetSeconds = 0.5 * o.budgetSeconds;
-    TuneResult r = autoTune(s, first, stop, progress);
-    if (r.ok || !s.via.empty() || !s.segments.empty() || (stop && stop()) || validateScenario(s)) return r;
-    const double left = o.budgetSeconds - elapsed();
-    if (left <= 0) return r;
-    const auto w = splitPose(s, s.start, s.goal, o, stop);
-    if (!w) {
-        r.log.push_back("no free pose found to split the problem at");
-        return r;
-    }
-    Scenario two = s;
-    two.via = {*w};
-    two.segments.clear();
-    TuneOptions rest = o;
-    rest.budgetSeconds = std::max(0.0, o.budgetSeconds - elapsed());
-    TuneResult r2 = tuneSegments(two, rest, stop, progress);
-    std::vector<std::string> log = std::move(r.log);
-    log.push_back("one plane failed: split at a free pose half way along a connecting plane's channel");
-    for (auto& l : r2.log) log.push_back(std::move(l));
-    r2.log = std::move(log);
-    r2.reason = (r2.ok ? "split into 2 segments; " : "split into 2 segments, still not tuned: ") + r2.reason;
-    return r2;
 }
 
 }  // namespace hppm::tune

@@ -34,6 +34,18 @@ struct TuneOptions {
     /// First plan with the scenario's own settings and return them when they already verify (scenarios
     /// with via poses always do this per segment). Off: the search runs regardless.
     bool keepWorkingSettings = false;
+    /// Guide paths: a sampling planner's (OMPL RRTConnect, exact motion checks) collision-free path proposes
+    /// the first planes (the plane that best holds it, then perturbations of it) and, when no plane of a
+    /// segment serves, the via poses (insertVias). Without OMPL in the build the search is the random one.
+    bool useGuide = true;
+    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(5 s, a quarter of the budget)
+    /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
+    /// best plane and tune the halves, recursively (the result has via poses and format version 2).
+    bool insertVias = true;
+    int maxVias = 24;                 // via poses the splitting may insert at most
+    int guidePerturbations = 6;       // perturbed copies of the guide plane tried before random planes
+    int randomPlanesBeforeSplit = 4;  // random planes a splittable segment tries before it is split
+    int threads = 0;                  // raster fill of connected planes; 0 = every core
 };
 
 struct PlaneRaster;
@@ -52,6 +64,11 @@ struct TuneProgress {
     std::shared_ptr<const std::vector<char>> channel;  // free cells reached from the start (when connected)
     std::vector<std::pair<double, double>>
         targetPath;  // (s, lambda) of the LP's target path (when connected)
+    /// The guide path (joint rows, start .. goal of the scenario) once found, and the via poses inserted so
+    /// far (joint rows, in path order).
+    std::shared_ptr<const std::vector<Vec>> guide;
+    std::vector<Vec> vias;
+    int cellsEvaluated = 0;  // raster cells whose collision state was computed (lazy screening)
 };
 using TuneProgressFn = std::function<void(const TuneProgress&)>;
 
@@ -61,7 +78,11 @@ struct TuneResult {
     PlanResult plan;               // its verified plan (when ok)
     std::vector<std::string> log;  // what was tried, one line each
     TuneProgress counts;
-    std::string reason;  // why it failed, or a summary of the success
+    std::string reason;       // why it failed, or a summary of the success
+    int viasInserted = 0;     // via poses the tuner added (fewer is better)
+    bool guideFound = false;  // a guide path was found
+    double guideSeconds = 0;  // time spent finding it
+    std::vector<Vec> guide;   // the guide path (start .. goal), empty when none
 };
 
 /// The aux rows for a chosen plane direction (defined in the core, next to defaultAux).
@@ -74,6 +95,9 @@ struct PlaneRaster {
     double s0 = 0, ds = 0, l0 = 0, dl = 0;
     std::vector<char> blocked;
     std::vector<int> owner;
+    /// Lazy screening evaluates only the cells its flood fills reach: known[c] = 0 for the others (whose
+    /// blocked value is then 0, unknown). Empty = every cell known.
+    std::vector<char> known;
     int startCell = -1, goalCell = -1;
     double s(int i) const { return s0 + ds * i; }
     double lambda(int k) const { return l0 + dl * k; }
@@ -88,24 +112,30 @@ std::vector<char> floodFill(const PlaneRaster& r);
 /// first); empty when the flood fill does not connect them.
 std::vector<int> cellPath(const PlaneRaster& r);
 
-/// Tunes a scenario with via poses segment by segment: each segment is searched on its own (as a scenario
-/// start = waypoint k, goal = waypoint k + 1) and gets its own aux rows, repulsion values and points per link
-/// in Scenario::segments (format version 2). A segment whose current settings already plan is kept.
-TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
-                        const TuneProgressFn& progress = {});
+/// Screens a plane lazily: flood fills from the start cell and from the goal cell at once, through free cells
+/// with lambda >= 0 that do not cross the line s = 0 above the goal, computing a cell's collision state only
+/// when a fill reaches it. Returns whether the fills meet; `r` holds the cells evaluated (r.known).
+bool screenPlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, const TuneOptions& o,
+                 PlaneRaster& r, const StopFn& stop);
 
-/// Searches planes, aux rows, repulsion values and point counts; see docs/autotune.md. Scenarios with via
-/// poses (or per-segment settings) go to tuneSegments.
+/// Tunes every segment of a scenario (start -> goal, or start -> via... -> goal): for each, a guide path, the
+/// planes it proposes, then random planes; a segment that no plane serves is split at a guide vertex and its
+/// halves tuned in turn (TuneOptions::insertVias). A segment of a scenario with via poses that already plans
+/// with its own settings keeps them (so does a scenario with keepWorkingSettings). The result's scenario has
+/// the inserted via poses and, when it has more than one segment, per-segment settings (format version 2).
 TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
                     const TuneProgressFn& progress = {});
 
+/// autoTune for a scenario with via poses (kept for callers of the old entry point).
+TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
+                        const TuneProgressFn& progress = {});
+
 /// A collision-free pose (exact check) half way along the free channel of some random plane through start and
-/// goal: where to split a segment that no single plane's homotopy serves. Empty when none was found.
+/// goal. Empty when none was found.
 std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goal, const TuneOptions& o,
                              const StopFn& stop = {});
 
-/// autoTune, and when a scenario without via poses cannot be tuned within half the budget: insert a via pose
-/// (splitPose) and tune the two segments with what is left (the result then has one via pose more).
+/// autoTune with via insertion on (the default now; kept for callers of the old entry point).
 TuneResult autoTuneSplit(const Scenario& s, const TuneOptions& o, const StopFn& stop = {},
                          const TuneProgressFn& progress = {});
 

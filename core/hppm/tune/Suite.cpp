@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "hppm/Verifier.h"
+#include "hppm/sampling/Sampling.h"
 #include "hppm/tune/AutoTune.h"
 
 namespace hppm::tune {
@@ -123,6 +124,214 @@ std::optional<SuiteScenario> suiteScenario(std::uint64_t seed, int index, const 
             << (out.straightLineFree
                     ? "the straight joint-space line is free"
                     : "a verified path in random plane " + std::to_string(out.certificatePlane));
+        s.description = why.str();
+        out.scenario = std::move(s);
+        return out;
+    }
+    return std::nullopt;
+}
+
+}  // namespace hppm::tune
+
+namespace hppm::tune {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// An arm of n links from the base at the origin, total length about 1.
+Arm randomArm(GenRng& rng, int n) {
+    std::vector<Link> links;
+    std::vector<double> len;
+    double sum = 0;
+    for (int i = 0; i < n; ++i) {
+        len.push_back(rng.uniform(0.6, 1.4));
+        sum += len.back();
+    }
+    for (int i = 0; i < n; ++i)
+        links.push_back(Link{std::string(1, 'L').append(std::to_string(i + 1)),
+                             len[static_cast<size_t>(i)] / sum, i - 1});
+    return Arm(Vec2::Zero(), std::move(links));
+}
+
+// A smooth pose: each absolute angle a small turn from its parent's.
+Vec smoothPose(GenRng& rng, int n, double turn) {
+    Vec w(n);
+    double a = rng.uniform(-kPi, kPi);
+    for (int i = 0; i < n; ++i) {
+        w[i] = a;
+        a += rng.uniform(-turn, turn);
+    }
+    return w;
+}
+
+// Points along the arm's links for every pose of the joint-space-linear motions through `poses` (about 0.02
+// rad apart), `perLink` points per link.
+std::vector<Vec2> sweptPoints(const Arm& arm, const std::vector<Vec>& poses, int perLink) {
+    std::vector<Vec2> pts, bases, tips;
+    for (size_t i = 0; i + 1 < poses.size(); ++i) {
+        const Vec d = poses[i + 1] - poses[i];
+        const int n = std::max(1, static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / 0.02)));
+        for (int k = 0; k <= n; ++k) {
+            arm.linkEnds(poses[i] + (static_cast<double>(k) / n) * d, bases, tips);
+            for (int t = 0; t < arm.size(); ++t) {
+                for (int q = 0; q <= perLink; ++q) {
+                    const double u = static_cast<double>(q) / perLink;
+                    pts.push_back(bases[static_cast<size_t>(t)] +
+                                  u * (tips[static_cast<size_t>(t)] - bases[static_cast<size_t>(t)]));
+                }
+            }
+        }
+    }
+    return pts;
+}
+
+double nearest(const std::vector<Vec2>& pts, const Vec2& c) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Vec2& p : pts) best = std::min(best, (p - c).squaredNorm());
+    return std::sqrt(best);
+}
+
+Obstacle randomObstacle(GenRng& rng, const Vec2& c, double size, int index) {
+    Obstacle o;
+    o.name = std::string(1, 'O').append(std::to_string(index + 1));
+    o.center = c;
+    o.repulsion = 0.01;
+    if (rng.chance(0.5)) {
+        o.shape = Shape::Circle;
+        o.radius = size;
+    } else {
+        o.shape = Shape::Superellipse;
+        o.semiAxes = Vec2(size * rng.uniform(0.6, 1.4), size * rng.uniform(0.6, 1.4));
+        o.exponent = 4;
+    }
+    return o;
+}
+
+// Plain planner settings for a generated scene (what a user gets without tuning).
+void plainSettings(Scenario& s) {
+    PlannerSettings plain;
+    s.planner = plain;
+    s.planner.pointsPerLink = paperPoints(s);
+}
+
+// A user-like candidate: obstacles sitting on the arm along its straight motion (so the line is blocked),
+// clear of the start and goal poses.
+std::optional<Scenario> userLikeCandidate(GenRng& rng) {
+    const int n = rng.integer(3, 7);
+    Scenario s;
+    s.arm = randomArm(rng, n);
+    s.start = smoothPose(rng, n, 1.2);
+    s.goal = s.start;
+    for (int i = 0; i < n; ++i) s.goal[i] += rng.uniform(-1.6, 1.6);
+    const int m = rng.integer(2, 5);
+    std::vector<Vec2> bases, tips;
+    for (int tries = 0; static_cast<int>(s.obstacles.size()) < m && tries < 200; ++tries) {
+        const double tau = rng.uniform(0.2, 0.8);
+        s.arm.linkEnds(s.start + tau * (s.goal - s.start), bases, tips);
+        const int t = rng.integer(0, n - 1);
+        const double u = rng.uniform(0.3, 1.0);
+        const Vec2 p = bases[static_cast<size_t>(t)] +
+                       u * (tips[static_cast<size_t>(t)] - bases[static_cast<size_t>(t)]);
+        const double size = rng.uniform(0.03, 0.09);
+        const Vec2 c = p + Vec2(rng.uniform(-1, 1), rng.uniform(-1, 1)) * size;
+        Obstacle o = randomObstacle(rng, c, size, static_cast<int>(s.obstacles.size()));
+        std::vector<Obstacle> one{o};
+        if (configurationClearance(s.arm, one, s.start, 0).clearance <= 0.01) continue;
+        if (configurationClearance(s.arm, one, s.goal, 0).clearance <= 0.01) continue;
+        s.obstacles.push_back(o);
+    }
+    if (static_cast<int>(s.obstacles.size()) < 2) return std::nullopt;
+    plainSettings(s);
+    return s;
+}
+
+// A maze candidate: a detour start -> mid -> goal and small circles close to (but clear of) its sweep,
+// half of them on the straight motion's sweep so that the straight line is blocked.
+std::optional<Scenario> mazeCandidate(GenRng& rng, std::vector<Vec>& detour) {
+    const int n = rng.integer(10, 20);
+    Scenario s;
+    s.arm = randomArm(rng, n);
+    s.start = smoothPose(rng, n, 0.6);
+    s.goal = smoothPose(rng, n, 0.6);
+    const Vec mid = 0.5 * (s.start + s.goal) + [&] {
+        Vec dv(n);
+        for (int i = 0; i < n; ++i) dv[i] = rng.uniform(-0.8, 0.8);
+        return dv;
+    }();
+    detour = {s.start, mid, s.goal};
+    const std::vector<Vec2> swept = sweptPoints(s.arm, detour, 6);
+    const std::vector<Vec2> line = sweptPoints(s.arm, {s.start, s.goal}, 6);
+    const int m = rng.integer(8, 16);
+    for (int tries = 0; static_cast<int>(s.obstacles.size()) < m && tries < 2000; ++tries) {
+        const bool onLine = s.obstacles.size() % 2 == 0;
+        const Vec2 c = onLine ? line[static_cast<size_t>(rng.integer(0, static_cast<int>(line.size()) - 1))]
+                              : Vec2(rng.uniform(-1.1, 1.1), rng.uniform(-1.1, 1.1));
+        const double room = nearest(swept, c) - 0.015;  // a narrow passage: 1.5 hundredths of clearance
+        if (room < 0.02) continue;
+        Obstacle o;
+        o.name = std::string(1, 'C').append(std::to_string(s.obstacles.size() + 1));
+        o.center = c;
+        o.radius = std::min(room, rng.uniform(0.03, 0.1));
+        o.repulsion = 0.01;
+        s.obstacles.push_back(o);
+    }
+    if (static_cast<int>(s.obstacles.size()) < 8) return std::nullopt;
+    plainSettings(s);
+    return s;
+}
+
+}  // namespace
+
+const char* familyName(SuiteFamily f) {
+    switch (f) {
+        case SuiteFamily::Connected:
+            return "connected";
+        case SuiteFamily::UserLike:
+            return "user";
+        case SuiteFamily::Maze:
+            return "maze";
+    }
+    return "?";
+}
+
+std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t seed, int index,
+                                            const FamilyOptions& o, const StopFn& stop) {
+    if (family == SuiteFamily::Connected) return suiteScenario(seed, index, {}, stop);
+    GenRng seeds(seed * 0xA24BAED4963EE407ULL + static_cast<std::uint64_t>(index) * 0x9FB21C651E98DF25ULL +
+                 (family == SuiteFamily::Maze ? 11 : 13));
+    for (int a = 0; a < o.maxAttempts; ++a) {
+        if (stop && stop()) return std::nullopt;
+        const std::uint64_t gs = seeds.next();
+        GenRng rng(gs);
+        std::vector<Vec> detour;
+        auto cand = family == SuiteFamily::Maze ? mazeCandidate(rng, detour) : userLikeCandidate(rng);
+        if (!cand || validateScenario(*cand)) continue;
+        Scenario& s = *cand;
+        if (verifyRows(s, {s.start, s.goal}, stop).ok) continue;  // the straight line must be blocked
+        SuiteScenario out;
+        out.generatorSeed = gs;
+        out.attempts = a + 1;
+        if (family == SuiteFamily::Maze) {
+            if (!verifyRows(s, detour, stop).ok) continue;
+            out.certificate = detour;
+        } else {
+            sampling::BaselineOptions bo;
+            bo.timeLimit = o.omplSeconds;
+            bo.seed = static_cast<std::uint32_t>(gs & 0x7fffffffu) | 1u;
+            bo.stop = stop;
+            const sampling::BaselineResult br = sampling::planBaseline(s, "RRTConnect", bo);
+            if (!br.solved || !verifyRows(s, br.vertices, stop).ok) continue;
+            out.certificate = br.vertices;
+        }
+        out.certificatePlane = -2;
+        s.name = std::string(familyName(family)) + "-" + std::to_string(seed) + "-" + std::to_string(index);
+        std::ostringstream why;
+        why << "hppm tune-suite --family " << familyName(family) << " entry " << index << " of seed " << seed
+            << " (generator seed " << gs << ", " << s.dof() << " links, " << s.obstacles.size()
+            << " obstacles); solvable: "
+            << (family == SuiteFamily::Maze ? "the detour it was built around verifies"
+                                            : "OMPL RRTConnect found a verified path");
         s.description = why.str();
         out.scenario = std::move(s);
         return out;

@@ -40,4 +40,31 @@ struct SuiteScenario {
 std::optional<SuiteScenario> suiteScenario(std::uint64_t seed, int index, const SuiteOptions& o = {},
                                            const StopFn& stop = {});
 
+/// Suites whose scenes are not selected by the tuner's own filter.
+enum class SuiteFamily {
+    /// suiteScenario above: a random plane flood fill certifies the scene (favours the plane tuner).
+    Connected,
+    /// User-like scenes made with no plane filter: 3-7 links, 2-5 circles and superellipses placed on the arm
+    /// along the straight joint-space motion (which is therefore blocked), untuned P and default aux rows.
+    /// Kept when OMPL RRTConnect (seeded, exact motion checks) finds a verified path within
+    /// FamilyOptions::omplSeconds: "solvable" is decided by OMPL, not by the method under test.
+    UserLike,
+    /// Case-3-like narrow mazes: 10-20 links, 8-16 small circles placed around a detour (start -> a random
+    /// pose -> goal) within a few hundredths of its swept arm, the straight line blocked. The detour is the
+    /// certificate, checked by the exact verifier: solvable by construction, not by any planner.
+    Maze,
+};
+const char* familyName(SuiteFamily f);
+
+struct FamilyOptions {
+    double omplSeconds = 10;  // UserLike: RRTConnect's time limit for the solvability check
+    int maxAttempts = 40;     // generated candidates per entry before giving up
+};
+
+/// Entry `index` of a family's suite of `seed` (deterministic up to OMPL's time limit for UserLike). Names:
+/// "user-<seed>-<index>", "maze-<seed>-<index>". The certificate is OMPL's path (UserLike) or the detour
+/// (Maze). Connected delegates to suiteScenario.
+std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t seed, int index,
+                                            const FamilyOptions& o = {}, const StopFn& stop = {});
+
 }  // namespace hppm::tune

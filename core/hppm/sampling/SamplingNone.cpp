@@ -1,7 +1,7 @@
-// Built when OMPL is not found at configure time: no baselines.
-#include "Baseline.h"
+// Built without OMPL (-DHPPM_WITH_OMPL=OFF, or the sanitizer build): no sampling planners.
+#include "hppm/sampling/Sampling.h"
 
-namespace hppm::bench {
+namespace hppm::sampling {
 
 bool baselinesAvailable() {
     return false;
@@ -19,4 +19,4 @@ BaselineResult planBaseline(const Scenario&, const std::string& planner, const B
     return r;
 }
 
-}  // namespace hppm::bench
+}  // namespace hppm::sampling

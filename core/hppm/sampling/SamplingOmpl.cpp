@@ -1,5 +1,6 @@
 // OMPL baselines: RealVectorStateSpace over the absolute link angles, exact validity and motion checks.
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/config.h>
@@ -18,13 +19,13 @@
 #include <limits>
 #include <numbers>
 
-#include "Baseline.h"
 #include "hppm/Verifier.h"
+#include "hppm/sampling/Sampling.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-namespace hppm::bench {
+namespace hppm::sampling {
 
 namespace {
 
@@ -89,6 +90,14 @@ private:
     unsigned m_dim;
 };
 
+// The default uniform sampler with a seed of its own, so that a run does not depend on what ran before it.
+class SeededSampler : public ob::RealVectorStateSampler {
+public:
+    SeededSampler(const ob::StateSpace* space, std::uint32_t seed) : ob::RealVectorStateSampler(space) {
+        rng_.setLocalSeed(seed);
+    }
+};
+
 ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
     if (name == "RRTConnect") return std::make_shared<og::RRTConnect>(si);
     if (name == "RRT") return std::make_shared<og::RRT>(si);
@@ -96,19 +105,6 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
     if (name == "KPIECE1") return std::make_shared<og::KPIECE1>(si);
     if (name == "BiTRRT") return std::make_shared<og::BiTRRT>(si);
     return nullptr;
-}
-
-// Inserts joint-space-linear rows so that no angle changes by more than `step` between rows.
-void interpolate(const std::vector<Vec>& in, double step, std::vector<Vec>& out) {
-    out.clear();
-    if (in.empty()) return;
-    out.push_back(in.front());
-    for (size_t i = 0; i + 1 < in.size(); ++i) {
-        const Vec d = in[i + 1] - in[i];
-        const int n = std::max(1, static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / step)));
-        for (int k = 1; k <= n; ++k)
-            out.push_back(k == n ? in[i + 1] : Vec(in[i] + (static_cast<double>(k) / n) * d));
-    }
 }
 
 }  // namespace
@@ -131,7 +127,7 @@ void seedBaselines(unsigned long seed) {
 BaselineResult planBaseline(const Scenario& s, const std::string& planner, const BaselineOptions& o) {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     BaselineResult r;
-    r.seed = ompl::RNG::getSeed();
+    r.seed = o.seed ? o.seed : ompl::RNG::getSeed();
     const int v = s.dof();
     const auto wp = s.waypoints();
     // Bounds: every angle may move pi beyond the range its waypoints span.
@@ -156,6 +152,12 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
     for (size_t k = 0; k + 1 < wp.size(); ++k) {
         auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(v));
         space->setBounds(bounds);
+        if (o.seed) {
+            const std::uint32_t segSeed = o.seed + 7919u * static_cast<std::uint32_t>(k);
+            space->setStateSamplerAllocator([segSeed](const ob::StateSpace* sp) -> ob::StateSamplerPtr {
+                return std::make_shared<SeededSampler>(sp, segSeed);
+            });
+        }
         og::SimpleSetup ss(space);
         const ob::SpaceInformationPtr si = ss.getSpaceInformation();
         ss.setStateValidityChecker([&](const ob::State* st) {
@@ -180,7 +182,10 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
             pl->as<og::KPIECE1>()->setProjectionEvaluator(std::make_shared<LeadingAnglesProjection>(space));
         ss.setPlanner(pl);
         ss.setup();
-        const ob::PlannerStatus st = ss.solve(std::max(remaining, 1e-3));
+        const ob::PlannerTerminationCondition ptc = ob::plannerOrTerminationCondition(
+            ob::timedPlannerTerminationCondition(std::max(remaining, 1e-3)),
+            ob::PlannerTerminationCondition([&] { return o.stop && o.stop(); }));
+        const ob::PlannerStatus st = ss.solve(ptc);
         r.solveSeconds += ss.getLastPlanComputationTime();
         remaining -= ss.getLastPlanComputationTime();
         if (st != ob::PlannerStatus::EXACT_SOLUTION) {
@@ -190,17 +195,29 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         }
         const auto t0 = std::chrono::steady_clock::now();
         r.rawStates += static_cast<int>(ss.getSolutionPath().getStateCount());
-        if (o.simplify) ss.simplifySolution();
+        if (o.simplify && !o.seed) ss.simplifySolution();
         const og::PathGeometric& path = ss.getSolutionPath();
-        for (std::size_t i = (k == 0 ? 0 : 1); i < path.getStateCount(); ++i)
-            raw.push_back(toVec(path.getState(i), v));
+        std::vector<Vec> states;
+        for (std::size_t i = 0; i < path.getStateCount(); ++i) states.push_back(toVec(path.getState(i), v));
+        if (o.simplify && o.seed) {
+            VerifyOptions vo;
+            vo.margin = s.planner.safetyMargin;
+            vo.maxJointStep = std::numeric_limits<double>::infinity();
+            states = shortcut(states, [&](const Vec& x, const Vec& y) {
+                ++motions;
+                const std::vector<Vec> rows{x, y};
+                return verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, vo).collisionFree;
+            });
+        }
+        for (std::size_t i = (k == 0 ? 0 : 1); i < states.size(); ++i) raw.push_back(states[i]);
         r.simplifySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     const auto t0 = std::chrono::steady_clock::now();
-    interpolate(raw, o.maxJointStep, r.path);
+    r.path = interpolate(raw, o.maxJointStep);
+    r.vertices = std::move(raw);
     r.simplifySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.solved = true;
     return finish();
 }
 
-}  // namespace hppm::bench
+}  // namespace hppm::sampling
