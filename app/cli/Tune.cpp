@@ -50,7 +50,11 @@ int cmdTune(const QStringList& args) {
     QCommandLineOption guideS(QStringLiteral("guide-s"),
                               QStringLiteral("guide planner time limit (default min(5, budget / 4))"),
                               QStringLiteral("S"), QStringLiteral("0"));
-    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows, split, noSplit, noGuide, guideS});
+    QCommandLineOption guidePlanner(QStringLiteral("guide-planner"),
+                                    QStringLiteral("OMPL planner of the guide path (default RRTConnect)"),
+                                    QStringLiteral("NAME"), QStringLiteral("RRTConnect"));
+    p.addOptions(
+        {out, budget, seed, scramble, verbose, keep, lpRows, split, noSplit, noGuide, guideS, guidePlanner});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     bool ok1 = false, ok2 = false;
@@ -81,6 +85,7 @@ int cmdTune(const QStringList& args) {
     o.insertVias = !p.isSet(noSplit);
     o.useGuide = !p.isSet(noGuide);
     o.guideSeconds = gs;
+    o.guidePlanner = p.value(guidePlanner).toStdString();
     const bool tty = isatty(fileno(stderr));
     const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
         std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  vias %zu  %s%s",

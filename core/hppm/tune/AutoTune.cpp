@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <queue>
 #include <random>
@@ -658,15 +659,14 @@ std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const
         double marginScale;
         const char* name;
     };
-    const Variant variants[] = {{0, 1.0, "plain"}, {2, 1.0, "obstacles inflated"}, {0, 2.0, "margin x2"}};
-    std::vector<char> lastWalls;
+    // (A doubled LP margin was tried as a third variant: on Case 3 it never verified where these two failed,
+    // and each of its LP solves costs 0.1-0.7 s.)
+    const Variant variants[] = {{0, 1.0, "plain"}, {2, 1.0, "obstacles inflated"}};
     for (const Variant& var : variants) {
         if (run.pieceExpired()) break;
         const std::vector<char> walls = planeWalls(r, var.grow);
-        if (walls == lastWalls) continue;
         Fit f;
         if (!channelAndTarget(r, walls, f)) continue;
-        if (var.grow == 0 && var.marginScale == 1.0) lastWalls = walls;
         sides(r, static_cast<int>(s.obstacles.size()), f);
         if (run.o.reportPlanes) {  // the target path in plane coordinates, for the studio's view
             run.res.counts.channel = std::make_shared<const std::vector<char>>(f.reach);
@@ -880,31 +880,73 @@ bool tunePiece(const Scenario& seg, const std::vector<Vec>& guide, std::uint64_t
            tunePiece(subSegment(seg, w, seg.goal), g2, 2 * seed + 2, run, out);
 }
 
-// The guide path of one segment (OMPL RRTConnect, seeded), within its share of the budget.
-std::vector<Vec> findGuide(const Scenario& seg, std::uint64_t seed, Run& run) {
-    if (!run.o.useGuide) return {};
-    GuideOptions go;
-    const double left = std::min(run.o.budgetSeconds, run.deadline) - run.elapsed();
-    go.seconds = std::min(
-        run.o.guideSeconds > 0 ? run.o.guideSeconds : std::min(5.0, 0.25 * run.o.budgetSeconds), 0.5 * left);
-    go.seed =
-        static_cast<std::uint32_t>(seed & 0xffffffffu) ? static_cast<std::uint32_t>(seed & 0xffffffffu) : 1u;
-    go.stop = [&] { return run.expired(); };
-    run.report("finding a guide path");
-    const Guide g = guidePath(seg, go);
-    run.res.guideSeconds += g.seconds;
-    if (!g.found) {
-        run.log("no guide path: " + g.reason);
-        return {};
+// The guide path of one segment (OMPL RRTConnect, seeded), planned on a second thread while the caller
+// searches: start() launches it, get() waits for it (ending it early when the run is cancelled or out of
+// time) and records it in the run. The planner thread reads only its own copy of the segment and a flag.
+class GuideJob {
+public:
+    GuideJob(const Scenario& seg, std::uint64_t seed, Run& run) : m_seg(seg), m_run(run) {
+        if (!run.o.useGuide) return;
+        GuideOptions go;
+        const double left = std::min(run.o.budgetSeconds, run.deadline) - run.elapsed();
+        const double want =
+            run.o.guideSeconds > 0 ? run.o.guideSeconds : std::min(8.0, run.o.budgetSeconds / 3);
+        go.seconds = std::max(0.01, std::min(want, 0.9 * left));
+        go.seed = static_cast<std::uint32_t>(seed % 0x7fffffffu) + 1u;
+        go.stop = [this] { return m_stop.load(); };
+        go.planner = run.o.guidePlanner;
+        m_planner = go.planner;
+        m_future = std::async(std::launch::async, [go, this] { return guidePath(m_seg, go); });
     }
-    run.res.guideFound = true;
-    if (!run.res.guide.empty()) run.res.guide.pop_back();  // the shared waypoint
-    run.res.guide.insert(run.res.guide.end(), g.vertices.begin(), g.vertices.end());
-    run.res.counts.guide = std::make_shared<const std::vector<Vec>>(run.res.guide);
-    run.log("guide path (" + go.planner + "): " + std::to_string(g.vertices.size()) + " vertices in " +
-            fmt(g.seconds) + " s");
-    run.report("guide path found");
-    return g.vertices;
+    ~GuideJob() {
+        m_stop = true;
+        if (m_future.valid()) m_future.wait();
+    }
+    GuideJob(const GuideJob&) = delete;
+    GuideJob& operator=(const GuideJob&) = delete;
+    void cancel() { m_stop = true; }
+    std::vector<Vec> get() {
+        if (!m_future.valid()) return {};
+        m_run.report("waiting for the guide path");
+        while (m_future.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
+            if (m_run.expired()) m_stop = true;
+        }
+        const Guide g = m_future.get();
+        m_run.res.guideSeconds += g.seconds;
+        if (!g.found) {
+            m_run.log("no guide path: " + g.reason);
+            return {};
+        }
+        m_run.res.guideFound = true;
+        if (!m_run.res.guide.empty()) m_run.res.guide.pop_back();  // the shared waypoint
+        m_run.res.guide.insert(m_run.res.guide.end(), g.vertices.begin(), g.vertices.end());
+        m_run.res.counts.guide = std::make_shared<const std::vector<Vec>>(m_run.res.guide);
+        m_run.log("guide path (" + m_planner + "): " + std::to_string(g.vertices.size()) + " vertices in " +
+                  fmt(g.seconds) + " s");
+        m_run.report("guide path found");
+        return g.vertices;
+    }
+
+private:
+    const Scenario m_seg;
+    Run& m_run;
+    std::string m_planner;
+    std::atomic<bool> m_stop{false};
+    std::future<Guide> m_future;
+};
+
+// One segment: the default plane and a few random planes while the guide path is planned beside them; then
+// the planes the guide proposes, random ones, and via poses (tunePiece).
+bool tuneSegment(const Scenario& seg, std::uint64_t seed, Run& run, std::vector<Piece>& out) {
+    GuideJob guide(seg, seed, run);
+    if (auto hit = searchPlanes(seg, {}, seed, run.o.planesBeforeGuide, run)) {
+        guide.cancel();
+        out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
+        return true;
+    }
+    if (run.pieceExpired()) return false;
+    const std::vector<Vec> g = guide.get();
+    return tunePiece(seg, g, seed ^ 0x9E3779B97F4A7C15ULL, run, out);
 }
 
 // Logs whether the straight joint-space line start -> goal is free: it tells how hard the problem is.
@@ -995,8 +1037,7 @@ TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
         bool ok = own.has_value();
         if (own) pieces.push_back(std::move(*own));
         if (!ok && !zeroLength && !run.expired()) {
-            const std::vector<Vec> guide = findGuide(seg, o.seed + static_cast<std::uint64_t>(k), run);
-            ok = tunePiece(seg, guide, o.seed + static_cast<std::uint64_t>(k), run, pieces);
+            ok = tuneSegment(seg, o.seed + static_cast<std::uint64_t>(k), run, pieces);
         }
         if (!tag.empty()) {
             for (size_t i = firstLog; i < run.res.log.size(); ++i)

@@ -38,7 +38,12 @@ struct TuneOptions {
     /// the first planes (the plane that best holds it, then perturbations of it) and, when no plane of a
     /// segment serves, the via poses (insertVias). Without OMPL in the build the search is the random one.
     bool useGuide = true;
-    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(5 s, a quarter of the budget)
+    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(4 s, a quarter of the budget)
+    /// Planes (the default aux rows' plane, then random ones) searched while the guide path is planned on a
+    /// second thread; then the guide's planes. A count, not a time, so that the result depends on the seed
+    /// only.
+    int planesBeforeGuide = 32;
+    std::string guidePlanner = "RRTConnect";  // an OMPL planner name (sampling::baselinePlanners())
     /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
     /// best plane and tune the halves, recursively (the result has via poses and format version 2).
     bool insertVias = true;
