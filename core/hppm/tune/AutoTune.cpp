@@ -616,11 +616,11 @@ Scenario candidateFrom(const Scenario& s, const Vec& d, const LpSolution& sol, c
     return cand;
 }
 
-// A candidate's plan: its verification may use a few million distance checks (a verified built-in needs
-// thousands; a path that nearly touches an obstacle can need billions, and is of no use anyway).
+// A candidate's plan: its verification may use 200 000 swept distance checks (Case 3-tuned needs 2 117;
+// a path that nearly touches an obstacle can need billions, and is of no use anyway).
 PlanOverrides candidateOverrides() {
     PlanOverrides po;
-    po.verifyBudget = 4'000'000;
+    po.verifyBudget = 200'000;
     po.verifyFailed = false;
     return po;
 }
