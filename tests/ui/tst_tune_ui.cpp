@@ -1,5 +1,6 @@
 // The studio's Auto-tune: a success is one undo step that undo reverts exactly, Cancel changes nothing,
-// locked repulsion values are kept, via poses disable the action, and the C-space dock shows the planes.
+// locked repulsion values are kept, scenarios with via poses are tuned segment by segment, and the C-space
+// dock shows the planes.
 
 #include <qcustomplot.h>
 
@@ -198,23 +199,33 @@ private slots:
         QVERIFY(p.tuner->messageBox()->text().contains(why));
     }
 
-    void viaPoses_disableTheAction() {
+    void viaScenario_isTunedSegmentBySegment() {
+        // A scenario with via poses: the action is enabled, the run tunes each segment (format version 2) and
+        // the applied result plans to a verified path; the dialog reports the guide and via counts.
         ui::MainWindow w(nullptr, false);
         w.setConfirmDiscard(false);
         const ui::StudioPanels p = ui::attachStudioPanels(w);
         ui::ScenarioDocument* doc = w.document();
+        Scenario s = scrambled("crs-two-goals");
+        s.segments.clear();
+        doc->reset(s, QString());
+        QVERIFY(!plan(doc->scenario()).ok());
         QVERIFY(p.tuner->action()->isEnabled());
         QVERIFY(p.tuner->blocker().isEmpty());
-        Scenario s = doc->scenario();
-        s.via.push_back(0.5 * (s.start + s.goal));
-        QVERIFY(doc->edit(s, QStringLiteral("via")));
-        QVERIFY(!p.tuner->action()->isEnabled());
-        QVERIFY(p.tuner->blocker().contains(QStringLiteral("via poses")));
-        QVERIFY(p.tuner->action()->toolTip().contains(QStringLiteral("via poses")));
-        QVERIFY(!p.tuner->run());
-        QVERIFY(!p.tuner->dialog());
+        QSignalSpy done(p.tuner, &ui::StudioTuner::tuneFinished);
+        p.tuner->setSeed(1);
+        p.tuner->setBudgetSeconds(600);
+        QVERIFY(p.tuner->run());
+        QVERIFY(p.tuner->dialog()->countsText().contains(QStringLiteral("via poses inserted")));
+        QVERIFY(done.wait(kWaitMs));
+        QVERIFY2(done.first().at(0).toBool(), qPrintable(done.first().at(2).toString()));
+        const Scenario& t = doc->scenario();
+        QVERIFY(t.via.size() >= s.via.size());
+        QCOMPARE(t.segments.size(), t.via.size() + 1);
+        const PlanResult pr = plan(t);
+        QVERIFY2(pr.ok(), pr.reason.c_str());
         doc->undoStack()->undo();
-        QVERIFY(p.tuner->action()->isEnabled());
+        QVERIFY(io::identical(doc->scenario(), s));
         // The action sits in the Plan menu.
         QMenu* menu = w.findChild<QMenu*>(QStringLiteral("planMenu"));
         QVERIFY(menu);

@@ -69,10 +69,13 @@ AutoTuneDialog::AutoTuneDialog(double budgetSeconds, quint64 seed, QWidget* pare
 void AutoTuneDialog::setProgress(const tune::TuneProgress& p) {
     if (m_cancel->isEnabled())  // after Cancel the stage stays "cancelling…"
         m_stage->setText(p.stage.empty() ? tr("starting") : QString::fromStdString(p.stage));
-    m_counts->setText(tr("%1 planes screened, %2 connected, %3 candidates tracked")
+    m_counts->setText(tr("%1 planes screened, %2 connected, %3 candidates tracked\nguide path: %4; via poses "
+                         "inserted: %5")
                           .arg(p.planesTried)
                           .arg(p.planesConnected)
-                          .arg(p.candidatesTracked));
+                          .arg(p.candidatesTracked)
+                          .arg(p.guide ? tr("%1 vertices").arg(p.guide->size()) : tr("none yet"))
+                          .arg(p.vias.size()));
     if (p.plane >= 0) {
         m_plane->setText(tr("#%1 %2, d = %3")
                              .arg(p.plane)

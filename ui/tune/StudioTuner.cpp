@@ -19,6 +19,7 @@
 #include "CSpaceView.h"
 #include "TuneController.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/tune/Guide.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -42,10 +43,13 @@ CSpaceScene tuneCandidateScene(const Scenario& s, const tune::TuneProgress& p) {
     sc.grid.layers = kLayerMask;
     sc.grid.mask.assign(r.blocked.begin(), r.blocked.end());  // same row-major order: k * ns + i
     sc.rowsDone = r.nl;
-    // w(s, lambda) = start + s d + lambda (goal - start): the tuner's plane (d orthogonal to start - goal).
-    sc.slice.origin = s.start;
+    // w(s, lambda) = start + s d + lambda (goal - start): the tuner's plane (d orthogonal to start - goal),
+    // through the start and goal of the segment or piece being tuned.
+    const Vec& a = p.planeStart.size() == s.dof() ? p.planeStart : s.start;
+    const Vec& b = p.planeGoal.size() == s.dof() ? p.planeGoal : s.goal;
+    sc.slice.origin = a;
     sc.slice.ux = p.direction;
-    sc.slice.uy = s.goal - s.start;
+    sc.slice.uy = b - a;
     if (p.channel && p.channel->size() == sc.grid.mask.size()) {
         sc.channel.assign(p.channel->begin(), p.channel->end());
     }
@@ -53,6 +57,14 @@ CSpaceScene tuneCandidateScene(const Scenario& s, const tune::TuneProgress& p) {
         std::vector<Vec2> line;
         for (const auto& [x, y] : p.targetPath) line.emplace_back(x, y);
         sc.targetPath.push_back(std::move(line));
+    }
+    if (p.guide && p.direction.size() == s.dof()) {  // the guide path projected onto the plane
+        std::vector<Vec2> line;
+        for (const Vec& w : *p.guide) {
+            const auto [gs, gl] = tune::planeCoordinates(a, b, p.direction, w);
+            line.emplace_back(gs, gl);
+        }
+        sc.path.push_back(std::move(line));
     }
     sc.start = Vec2(0, 0);
     sc.goal = Vec2(0, 1);
@@ -113,11 +125,6 @@ QMessageBox* StudioTuner::messageBox() const {
 
 QString StudioTuner::blocker() const {
     if (m_ctl->busy()) return tr("Auto-tune is already running.");
-    if (!m_w.document()->scenario().via.empty()) {
-        return tr(
-            "Auto-tune works on one segment (start → goal): this scenario has via poses. Remove them "
-            "(Edit > Remove all via poses) to tune.");
-    }
     return {};
 }
 

@@ -723,6 +723,8 @@ std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, c
             fmt(run.elapsed() - t0) + " s");
     run.res.counts.plane = plane;
     run.res.counts.direction = d;
+    run.res.counts.planeStart = s.start;
+    run.res.counts.planeGoal = s.goal;
     run.res.counts.connected = connected;
     run.res.counts.channel.reset();
     run.res.counts.targetPath.clear();

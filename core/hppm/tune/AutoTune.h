@@ -62,9 +62,10 @@ struct TuneProgress {
     int candidatesTracked = 0;
     double seconds = 0;
     // The plane the stage refers to (filled with TuneOptions::reportPlanes; -1 / empty before the first).
-    int plane = -1;                                    // its index among the planes tried
-    Vec direction;                                     // its unit detour direction d (dim v)
-    bool connected = false;                            // the flood fill joins start and goal in it
+    int plane = -1;             // its index among the planes tried
+    Vec direction;              // its unit detour direction d (dim v)
+    Vec planeStart, planeGoal;  // the start and goal of the segment (or piece of one) the plane belongs to
+    bool connected = false;     // the flood fill joins start and goal in it
     std::shared_ptr<const PlaneRaster> raster;         // its (s, lambda) raster
     std::shared_ptr<const std::vector<char>> channel;  // free cells reached from the start (when connected)
     std::vector<std::pair<double, double>>

@@ -262,17 +262,21 @@ std::optional<Scenario> mazeCandidate(GenRng& rng, std::vector<Vec>& detour) {
     detour = {s.start, mid, s.goal};
     const std::vector<Vec2> swept = sweptPoints(s.arm, detour, 6);
     const std::vector<Vec2> line = sweptPoints(s.arm, {s.start, s.goal}, 6);
-    const int m = rng.integer(8, 16);
-    for (int tries = 0; static_cast<int>(s.obstacles.size()) < m && tries < 2000; ++tries) {
-        const bool onLine = s.obstacles.size() % 2 == 0;
-        const Vec2 c = onLine ? line[static_cast<size_t>(rng.integer(0, static_cast<int>(line.size()) - 1))]
-                              : Vec2(rng.uniform(-1.1, 1.1), rng.uniform(-1.1, 1.1));
-        const double room = nearest(swept, c) - 0.015;  // a narrow passage: 1.5 hundredths of clearance
-        if (room < 0.02) continue;
+    // A corridor: circles lining the detour's sweep a little beyond it, and every third one on the straight
+    // motion's sweep (so that the straight line is blocked), each clear of the detour by 6 thousandths.
+    const int m = rng.integer(24, 40);
+    for (int tries = 0; static_cast<int>(s.obstacles.size()) < m && tries < 4000; ++tries) {
+        const bool onLine = s.obstacles.size() % 3 == 0;
+        const std::vector<Vec2>& from = onLine ? line : swept;
+        const Vec2 p = from[static_cast<size_t>(rng.integer(0, static_cast<int>(from.size()) - 1))];
+        const double a = rng.uniform(-kPi, kPi), r = onLine ? 0.0 : rng.uniform(0.01, 0.05);
+        const Vec2 c = p + r * Vec2(std::cos(a), std::sin(a));
+        const double room = nearest(swept, c) - 0.006;
+        if (room < 0.01) continue;
         Obstacle o;
         o.name = std::string(1, 'C').append(std::to_string(s.obstacles.size() + 1));
         o.center = c;
-        o.radius = std::min(room, rng.uniform(0.03, 0.1));
+        o.radius = std::min(room, rng.uniform(0.02, 0.08));
         o.repulsion = 0.01;
         s.obstacles.push_back(o);
     }

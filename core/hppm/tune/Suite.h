@@ -49,7 +49,7 @@ enum class SuiteFamily {
     /// Kept when OMPL RRTConnect (seeded, exact motion checks) finds a verified path within
     /// FamilyOptions::omplSeconds: "solvable" is decided by OMPL, not by the method under test.
     UserLike,
-    /// Case-3-like narrow mazes: 10-20 links, 8-16 small circles placed around a detour (start -> a random
+    /// Case-3-like narrow mazes: 10-20 links, 24-40 small circles lining a detour (start -> a random
     /// pose -> goal) within a few hundredths of its swept arm, the straight line blocked. The detour is the
     /// certificate, checked by the exact verifier: solvable by construction, not by any planner.
     Maze,
