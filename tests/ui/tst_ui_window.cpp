@@ -3,6 +3,8 @@
 
 #include <qcustomplot.h>
 
+#include <QDockWidget>
+#include <QLayout>
 #include <QMimeData>
 #include <QSignalSpy>
 #include <QSlider>
@@ -51,6 +53,51 @@ class TestUiWindow : public QObject {
 
 private slots:
     void cleanup() { m_w.reset(); }
+
+    void minimumSize_fitsALaptop_inEveryDockState() {
+        openAndPlan("case2");
+        const QList<QDockWidget*> docks = m_w->findChildren<QDockWidget*>();
+        QVERIFY(docks.size() >= 3);
+        auto check = [this](const QString& state) {
+            QCoreApplication::processEvents();
+            m_w->layout()->activate();
+            const QSize m = m_w->minimumSizeHint().expandedTo(m_w->minimumSize());
+            QVERIFY2(
+                m.width() <= 1280 && m.height() <= 720,
+                qPrintable(QStringLiteral("%1: minimum %2x%3").arg(state).arg(m.width()).arg(m.height())));
+        };
+        for (QDockWidget* d : docks) QVERIFY(!d->isFloating());
+        check(QStringLiteral("all docks"));
+        for (QDockWidget* hidden : docks) {
+            for (QDockWidget* d : docks) d->setVisible(d != hidden);
+            check(hidden->objectName() + QStringLiteral(" hidden"));
+        }
+    }
+
+    void savedGeometry_isUsedOnlyWhenItFits() {
+        const QRect laptop(0, 0, 1366, 740);
+        QVERIFY(MainWindow::geometryFits(QRect(20, 30, 1200, 680), laptop));
+        QVERIFY(!MainWindow::geometryFits(QRect(0, 30, 1400, 1200), laptop));   // saved on a larger screen
+        QVERIFY(!MainWindow::geometryFits(QRect(1500, 30, 800, 600), laptop));  // on a monitor now gone
+        const QRect d = MainWindow::defaultGeometry(laptop);
+        QVERIFY(laptop.contains(d));
+        QVERIFY(MainWindow::geometryFits(d, laptop));
+        QCOMPARE(d.width(), 1366 * 9 / 10);
+    }
+
+    void undoToolbarButton_keepsAShortTextAndExplainsInItsTooltip() {
+        openAndPlan("case1");
+        auto* undo = m_w->findChild<QAction*>(QStringLiteral("toolbarUndo"));
+        QVERIFY(undo);
+        QVERIFY(!undo->isEnabled());
+        m_w->document()->setRepulsion(0, m_w->document()->scenario().obstacles[0].repulsion * 1.1);
+        QVERIFY(undo->isEnabled());
+        QCOMPARE(undo->text(), QStringLiteral("Undo"));
+        QVERIFY2(undo->toolTip().startsWith(QStringLiteral("Undo ")) && undo->toolTip().size() > 5,
+                 qPrintable(undo->toolTip()));
+        undo->trigger();
+        QVERIFY(!undo->isEnabled());
+    }
 
     void opensCase1_plansAndShowsEverything() {
         openAndPlan("case1");

@@ -103,8 +103,37 @@ QCPGraph* marker(QCustomPlot* plot, const std::vector<Vec2>& pts, QCPScatterStyl
 
 CSpacePlot::CSpacePlot(QCustomPlot* plot) : m_plot(plot) {
     plot->plotLayout()->insertRow(0);
-    m_title = new QCPTextElement(plot, QString(), QFont(plot->font().family(), 12, QFont::Bold));
+    m_title = new QCPTextElement(plot, QString(), QFont(plot->font().family(), 10, QFont::Bold));
     plot->plotLayout()->addElement(0, 0, m_title);
+    // The title's lines are wrapped to the plot's width before every replot (a resize replots): no line is
+    // cut at the edge.
+    m_wrap = QObject::connect(plot, &QCustomPlot::beforeReplot, plot, [this] { fitTitle(); });
+}
+
+CSpacePlot::~CSpacePlot() {
+    QObject::disconnect(m_wrap);
+}
+
+void CSpacePlot::fitTitle() {
+    const QFontMetrics fm(m_title->font());
+    // The title sits in the axis rect's column: the colour scale (about 90 px) is beside it.
+    const int width = std::max(200, m_plot->width() - (m_scale ? 90 : 0) - 16);
+    QStringList lines;
+    for (const QString& para : m_titleText.split(QLatin1Char('\n'))) {
+        QString line;
+        for (const QString& word : para.split(QLatin1Char(' '), Qt::SkipEmptyParts)) {
+            const QString next = line.isEmpty() ? word : line + QLatin1Char(' ') + word;
+            if (!line.isEmpty() && fm.horizontalAdvance(next) > width) {
+                lines << line;
+                line = word;
+            } else {
+                line = next;
+            }
+        }
+        lines << line;
+    }
+    const QString text = lines.join(QLatin1Char('\n'));
+    if (text != m_title->text()) m_title->setText(text);
 }
 
 void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
@@ -120,14 +149,15 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     QString title = scene.title;
     if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
     if (!scene.note.isEmpty()) title += QLatin1Char('\n') + scene.note;
-    m_title->setText(title);
+    m_titleText = title;
+    fitTitle();
     const CSpaceGrid& g = scene.grid;
     const GridSpec& sp = g.spec;
     p->xAxis->setLabel(scene.xLabel);
     p->yAxis->setLabel(scene.yLabel);
     p->xAxis->setRange(sp.x0 - 0.5 * sp.dx(), sp.x1 + 0.5 * sp.dx());
     p->yAxis->setRange(sp.y0 - 0.5 * sp.dy(), sp.y1 + 0.5 * sp.dy());
-    p->legend->setVisible(true);
+    p->legend->setVisible(layers.legend);
     p->legend->setBrush(QColor(255, 255, 255, 220));
     p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
 

@@ -3,6 +3,8 @@
 // tracked path, start/goal/via markers, lambda = 0 and 1 lines, aux lines, and a moving frame marker.
 // Shared by the hppm cspace command (offscreen PNG) and the CSpaceView widget. GUI thread only.
 
+#include <QMetaObject>
+#include <QString>
 #include <optional>
 
 #include "CSpaceScene.h"
@@ -24,12 +26,16 @@ struct CSpaceLayers {
     bool path = true;
     bool markers = true;  // start, goal, via, lambda lines
     bool aux = true;
+    bool legend = true;  // the legend box (it can cover the path: the view has a toggle)
 };
 
 class CSpacePlot {
 public:
     /// Draws into `plot` (not owned; must outlive this object).
     explicit CSpacePlot(QCustomPlot* plot);
+    ~CSpacePlot();
+    CSpacePlot(const CSpacePlot&) = delete;
+    CSpacePlot& operator=(const CSpacePlot&) = delete;
 
     /// Replaces everything drawn with `scene` (kept by the caller; not referenced after the call).
     void show(const CSpaceScene& scene, const CSpaceLayers& layers);
@@ -42,6 +48,9 @@ private:
     QCPColorScale* m_scale = nullptr;
     QCPGraph* m_frame = nullptr;
     QCPTextElement* m_title = nullptr;
+    QString m_titleText;             // before wrapping
+    QMetaObject::Connection m_wrap;  // beforeReplot -> fitTitle
+    void fitTitle();
 };
 
 }  // namespace hppm::ui

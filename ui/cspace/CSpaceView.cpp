@@ -36,15 +36,26 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     m_zeroBox = new QCheckBox(tr("g = 0"), this);
     m_pathBox = new QCheckBox(tr("Path"), this);
     m_auxBox = new QCheckBox(tr("Aux lines"), this);
-    for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox}) c->setChecked(true);
+    m_legendBox = new QCheckBox(tr("Legend"), this);
+    m_legendBox->setToolTip(tr("Show or hide the plot's legend"));
+    for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox, m_legendBox}) c->setChecked(true);
+    // Two rows of controls, each as wide in both modes: the dock keeps its width when the mode changes.
+    for (QComboBox* b : {m_segmentBox, m_iBox, m_jBox}) {
+        b->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        b->setMinimumContentsLength(9);
+        QSizePolicy sp = b->sizePolicy();
+        sp.setRetainSizeWhenHidden(true);
+        b->setSizePolicy(sp);
+    }
     top->addWidget(m_mode);
     top->addWidget(m_segmentBox);
     top->addWidget(m_iBox);
     top->addWidget(m_jBox);
-    top->addSpacing(12);
-    top->addWidget(m_heat);
-    for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox}) top->addWidget(c);
     top->addStretch(1);
+    auto* layersRow = new QHBoxLayout;
+    layersRow->addWidget(m_heat);
+    for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox, m_legendBox}) layersRow->addWidget(c);
+    layersRow->addStretch(1);
 
     m_plot = new QCustomPlot(this);
     m_plot->setMinimumSize(320, 260);
@@ -56,6 +67,7 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     auto* lay = new QVBoxLayout(this);
     lay->setContentsMargins(4, 4, 4, 4);
     lay->addLayout(top);
+    lay->addLayout(layersRow);
     lay->addWidget(m_plot, 1);
     lay->addWidget(m_status);
 
@@ -98,10 +110,11 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
         m_layers.zeroSet = m_zeroBox->isChecked();
         m_layers.path = m_pathBox->isChecked();
         m_layers.aux = m_auxBox->isChecked();
+        m_layers.legend = m_legendBox->isChecked();
         redraw();
     };
     connect(m_heat, &QComboBox::currentIndexChanged, this, layersChanged);
-    for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox})
+    for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox, m_legendBox})
         connect(c, &QCheckBox::toggled, this, layersChanged);
     connect(m_plot, &QCustomPlot::mouseMove, this, &CSpaceView::onMouseMove);
     connect(m_plot, &QCustomPlot::mousePress, this, &CSpaceView::onMousePress);
@@ -175,6 +188,7 @@ void CSpaceView::setLayers(const CSpaceLayers& layers) {
     m_zeroBox->setChecked(layers.zeroSet);
     m_pathBox->setChecked(layers.path);
     m_auxBox->setChecked(layers.aux);
+    m_legendBox->setChecked(layers.legend);
     m_updatingControls = false;
     redraw();
 }

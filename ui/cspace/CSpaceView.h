@@ -109,6 +109,7 @@ private:
     QCheckBox* m_zeroBox = nullptr;
     QCheckBox* m_pathBox = nullptr;
     QCheckBox* m_auxBox = nullptr;
+    QCheckBox* m_legendBox = nullptr;
     QLabel* m_status = nullptr;
     bool m_updatingControls = false;
 };

@@ -1,8 +1,10 @@
 #include "StudioPanels.h"
 
 #include <QDockWidget>
+#include <QGuiApplication>
 #include <QMenu>
 #include <QMenuBar>
+#include <QScreen>
 #include <QScrollArea>
 
 #include "CSpaceView.h"
@@ -62,6 +64,20 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         w.tabifyDockWidget(plots, p.robot);
         plots->raise();
     }
+    // On a short screen (a laptop) the C-space view shares the right column with the parameters as a tab:
+    // stacked, each would be too short to use.
+    // (Not offscreen: headless screenshots keep one layout whatever the virtual screen.)
+    const QScreen* screen = w.screen();
+    const QString platform = QGuiApplication::platformName();
+    const bool real = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
+    if (real && screen && screen->availableGeometry().height() < 900) {
+        if (auto* params = w.findChild<QDockWidget*>(QStringLiteral("parametersDock"))) {
+            w.tabifyDockWidget(params, dock);
+            params->raise();
+        }
+    } else if (real) {
+        w.resizeDocks({dock}, {560}, Qt::Horizontal);  // room for the plane picture beside the workspace
+    }
     SerialPanel* rp = p.robot;
     QObject::connect(w.planController(), &PlanController::planFinished, rp,
                      [doc, rp](const hppm::PlanResult& r, quint64) { rp->setPlan(doc->scenario(), r); });
@@ -79,6 +95,7 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         }
     }
     p.tuner = new StudioTuner(w, p.cspace);
+    w.setAutoTuneAction(p.tuner->action());  // the Result box offers it when a plan fails
     return p;
 }
 

@@ -2,6 +2,7 @@
 
 #include <qcustomplot.h>
 
+#include <Eigen/Core>
 #include <QActionGroup>
 #include <QApplication>
 #include <QCheckBox>
@@ -18,6 +19,8 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QPdfWriter>
+#include <QPushButton>
+#include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSlider>
@@ -47,7 +50,60 @@ constexpr int kMaxRecent = 8;
 QString suffixOf(const QString& path) {
     return QFileInfo(path).suffix().toLower();
 }
+
+// A widget in a frameless scroll area that scrolls vertically (long docks on short screens).
+QScrollArea* scrolled(QWidget* inner, QWidget* parent) {
+    auto* scroll = new QScrollArea(parent);
+    scroll->setWidget(inner);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    return scroll;
+}
 }  // namespace
+
+bool MainWindow::geometryFits(const QRect& g, const QRect& available) {
+    // The frame is not part of g: allow a few pixels on the sides and bottom, none at the top (the title bar
+    // must stay reachable).
+    const QRect room = available.adjusted(-10, 0, 10, 10);
+    return g.isValid() && g.width() <= available.width() && g.height() <= available.height() &&
+           room.contains(g);
+}
+
+QRect MainWindow::defaultGeometry(const QRect& available) {
+    const QSize size(std::min(1600, available.width() * 9 / 10), std::min(1000, available.height() * 9 / 10));
+    QRect g(QPoint(0, 0), size);
+    g.moveCenter(available.center());
+    return g;
+}
+
+void MainWindow::applyGeometry(const QByteArray& saved) {
+    const QScreen* sc = screen() ? screen() : QGuiApplication::primaryScreen();
+    const QRect avail = sc ? sc->availableGeometry() : QRect(0, 0, 1400, 900);
+    if (!saved.isEmpty() && restoreGeometry(saved)) {
+        // Saved on a larger screen (or another monitor): not restored, the default below fits.
+        if (isMaximized() || geometryFits(geometry(), avail)) return;
+        setWindowState(windowState() & ~(Qt::WindowMaximized | Qt::WindowFullScreen));
+    }
+    if (!m_useSettings) {  // tests and headless runs: the fixed size they always had
+        resize(1400, 900);
+        return;
+    }
+    const QRect g = defaultGeometry(avail);
+    resize(g.size());
+    move(g.topLeft());
+    // A laptop screen: use all of it.
+    if (avail.width() < 1400 || avail.height() < 900) setWindowState(windowState() | Qt::WindowMaximized);
+}
+
+QIcon MainWindow::icon(QStyle::StandardPixmap which) const {
+    return style()->standardIcon(which, nullptr, this);
+}
+
+void MainWindow::forgetResults() {
+    m_workspace->clearResult();
+    m_firstPlanShown = false;
+}
 
 MainWindow::MainWindow(QWidget* parent, bool useSettings)
     : QMainWindow(parent),
@@ -83,16 +139,16 @@ MainWindow::MainWindow(QWidget* parent, bool useSettings)
         m_statusCursor->setText(QStringLiteral("x %1  y %2").arg(x, 0, 'f', 3).arg(y, 0, 'f', 3));
     });
 
-    bool restored = false;
+    QByteArray geometry;
     if (m_useSettings) {
         QSettings st;
         m_recent = st.value(QStringLiteral("recentFiles")).toStringList();
         m_lastDir = st.value(QStringLiteral("lastDir")).toString();
-        restored = restoreGeometry(st.value(QStringLiteral("geometry")).toByteArray());
+        geometry = st.value(QStringLiteral("geometry")).toByteArray();
         restoreState(st.value(QStringLiteral("windowState")).toByteArray());
     }
     rebuildRecentMenu();
-    if (!restored) resize(1400, 900);
+    applyGeometry(geometry);
     m_doc->load(QStringLiteral("case1"));
     m_workspace->fitToView();
     updateTitle();
@@ -110,29 +166,18 @@ void MainWindow::buildDocks() {
     auto* side = new QWidget(this);
     auto* sideLay = new QVBoxLayout(side);
     sideLay->setContentsMargins(0, 0, 0, 0);
-    auto* resultBox = new QGroupBox(tr("Result"), side);
-    auto* rl = new QVBoxLayout(resultBox);
-    m_resultLabel = new QLabel(tr("Planning…"), resultBox);
-    m_resultLabel->setWordWrap(true);
-    m_resultLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    m_resultLabel->setMinimumWidth(280);
-    rl->addWidget(m_resultLabel);
-    sideLay->addWidget(resultBox);
+    sideLay->addWidget(buildResultBox(side));
     sideLay->addWidget(m_params, 1);
-    auto* scroll = new QScrollArea(this);
-    scroll->setWidget(side);
-    scroll->setWidgetResizable(true);
-    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    scroll->setMinimumWidth(350);
     auto* paramDock = new QDockWidget(tr("Parameters"), this);
     paramDock->setObjectName(QStringLiteral("parametersDock"));
-    paramDock->setWidget(scroll);
+    paramDock->setWidget(scrolled(side, this));
+    paramDock->widget()->setMinimumWidth(340);
     addDockWidget(Qt::RightDockWidgetArea, paramDock);
 
     m_props = new PropertyPanel(m_doc, this);
     auto* propDock = new QDockWidget(tr("Properties"), this);
     propDock->setObjectName(QStringLiteral("propertiesDock"));
-    propDock->setWidget(m_props);
+    propDock->setWidget(scrolled(m_props, this));
     addDockWidget(Qt::RightDockWidgetArea, propDock);
     tabifyDockWidget(paramDock, propDock);
     paramDock->raise();
@@ -142,8 +187,33 @@ void MainWindow::buildDocks() {
     plotDock->setObjectName(QStringLiteral("plotsDock"));
     plotDock->setWidget(m_plots);
     addDockWidget(Qt::BottomDockWidgetArea, plotDock);
-    resizeDocks({plotDock}, {270}, Qt::Vertical);
-    resizeDocks({paramDock}, {370}, Qt::Horizontal);
+    // The right column runs from the toolbar down to the animation bar; the bottom docks (plots, robot) sit
+    // under the workspace only. Both columns then share the height, and the window fits a 720-px screen.
+    setCorner(Qt::TopRightCorner, Qt::RightDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    resizeDocks({plotDock}, {230}, Qt::Vertical);
+    resizeDocks({paramDock}, {380}, Qt::Horizontal);
+}
+
+QWidget* MainWindow::buildResultBox(QWidget* parent) {
+    auto* resultBox = new QGroupBox(tr("Result"), parent);
+    auto* rl = new QVBoxLayout(resultBox);
+    m_resultLabel = new QLabel(tr("Planning…"), resultBox);
+    m_resultLabel->setWordWrap(true);
+    m_resultLabel->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_resultLabel->setMinimumWidth(280);
+    rl->addWidget(m_resultLabel);
+    m_autoTuneButton = new QPushButton(tr("Auto-tune"), resultBox);
+    m_autoTuneButton->setObjectName(QStringLiteral("resultAutoTune"));
+    m_autoTuneButton->setToolTip(
+        tr("Search repulsion values and aux rows that make this scene plan (Plan > "
+           "Auto-tune)"));
+    m_autoTuneButton->setVisible(false);
+    connect(m_autoTuneButton, &QPushButton::clicked, this, [this] {
+        if (m_autoTuneAction && m_autoTuneAction->isEnabled()) m_autoTuneAction->trigger();
+    });
+    rl->addWidget(m_autoTuneButton, 0, Qt::AlignLeft);
+    return resultBox;
 }
 
 void MainWindow::buildActions() {
@@ -153,8 +223,18 @@ void MainWindow::buildActions() {
     auto* play = menuBar()->addMenu(tr("&Play"));
     auto* tb = addToolBar(tr("Main"));
     tb->setObjectName(QStringLiteral("mainToolBar"));
+    tb->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    tb->setIconSize(QSize(16, 16));
+    buildFileMenu(file, tb);
+    buildEditMenu(edit, tb);
+    buildTools(tb);
+    buildViewMenu(tb);
+    buildAnimationBar(play);
+    buildHelpMenu();
+}
 
-    QAction* aNew = file->addAction(tr("&New"), this, [this] {
+void MainWindow::buildFileMenu(QMenu* file, QToolBar* tb) {
+    QAction* aNew = file->addAction(icon(QStyle::SP_FileIcon), tr("&New"), this, [this] {
         if (!maybeDiscard()) return;
         Scenario s;
         s.name = "untitled";
@@ -162,11 +242,13 @@ void MainWindow::buildActions() {
         s.start = Vec::Zero(3);
         s.goal = Vec::Constant(3, M_PI / 2);
         s.planner.pointsPerLink = {5, 5, 5};
+        m_workspace->setSelectedObstacle(-1);
         m_doc->reset(s, QString());
+        forgetResults();
         m_workspace->fitToView();
     });
     aNew->setShortcut(QKeySequence::New);
-    QAction* aOpen = file->addAction(tr("&Open…"), this, [this] {
+    QAction* aOpen = file->addAction(icon(QStyle::SP_DialogOpenButton), tr("&Open…"), this, [this] {
         if (!maybeDiscard()) return;
         const QString f = QFileDialog::getOpenFileName(this, tr("Open scenario"), m_lastDir,
                                                        tr("Scenarios (*.json);;All files (*)"));
@@ -181,10 +263,12 @@ void MainWindow::buildActions() {
     }
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     file->addSeparator();
-    QAction* aSave = file->addAction(tr("&Save"), this, [this] { saveFile(false); });
+    QAction* aSave =
+        file->addAction(icon(QStyle::SP_DialogSaveButton), tr("&Save"), this, [this] { saveFile(false); });
     aSave->setShortcut(QKeySequence::Save);
     QAction* aSaveAs = file->addAction(tr("Save &As…"), this, [this] { saveFile(true); });
-    aSaveAs->setShortcut(QKeySequence::SaveAs);
+    // QKeySequence::SaveAs is empty on some desktops: the usual chord, always.
+    aSaveAs->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
     auto* exp = file->addMenu(tr("&Export"));
     exp->addAction(tr("Workspace as PNG/PDF/SVG…"), this, [this] { exportDialog(0); });
     exp->addAction(tr("Current plot as PNG/PDF/SVG…"), this, [this] { exportDialog(1); });
@@ -192,13 +276,22 @@ void MainWindow::buildActions() {
     file->addSeparator();
     QAction* aQuit = file->addAction(tr("&Quit"), this, &QWidget::close);
     aQuit->setShortcut(QKeySequence::Quit);
+    tb->addAction(aNew);
+    tb->addAction(aOpen);
+    tb->addAction(aSave);
+}
 
+void MainWindow::buildEditMenu(QMenu* edit, QToolBar* tb) {
     QAction* aUndo = m_doc->undoStack()->createUndoAction(this, tr("&Undo"));
     aUndo->setShortcut(QKeySequence::Undo);
     QAction* aRedo = m_doc->undoStack()->createRedoAction(this, tr("&Redo"));
     aRedo->setShortcut(QKeySequence::Redo);
     edit->addAction(aUndo);
     edit->addAction(aRedo);
+    // The toolbar's Undo/Redo keep a short fixed text (the toolbar never shifts); the tooltip says what.
+    tb->addSeparator();
+    tb->addAction(stableUndoAction(aUndo, icon(QStyle::SP_ArrowBack), tr("Undo")));
+    tb->addAction(stableUndoAction(aRedo, icon(QStyle::SP_ArrowForward), tr("Redo")));
     edit->addSeparator();
     QAction* aDup = edit->addAction(tr("&Duplicate obstacle"), this, [this] {
         if (m_doc->duplicateObstacle(m_workspace->selectedObstacle())) {
@@ -234,7 +327,23 @@ void MainWindow::buildActions() {
     edit->addAction(tr("&Copy result summary"), this, [this] {
         QApplication::clipboard()->setText(QTextDocumentFragment::fromHtml(resultSummary()).toPlainText());
     });
+}
 
+QAction* MainWindow::stableUndoAction(QAction* stackAction, const QIcon& ic, const QString& shortText) {
+    auto* a = new QAction(ic, shortText, this);
+    a->setObjectName(shortText == tr("Undo") ? QStringLiteral("toolbarUndo") : QStringLiteral("toolbarRedo"));
+    auto sync = [a, stackAction] {
+        a->setEnabled(stackAction->isEnabled());
+        // The stack's text ("Undo Repulsion of C1") without the menu's mnemonic.
+        a->setToolTip(stackAction->text().remove(QLatin1Char('&')));
+    };
+    connect(stackAction, &QAction::changed, a, sync);
+    connect(a, &QAction::triggered, stackAction, &QAction::trigger);
+    sync();
+    return a;
+}
+
+void MainWindow::buildTools(QToolBar* tb) {
     auto* tools = new QActionGroup(this);
     QAction* tSel = tools->addAction(tr("Select / move"));
     QAction* tCircle = tools->addAction(tr("Add circle"));
@@ -257,7 +366,11 @@ void MainWindow::buildActions() {
                                                : tSuper)
             ->setChecked(true);
     });
+    tb->addSeparator();
+    tb->addActions(tools->actions());
+}
 
+void MainWindow::buildViewMenu(QToolBar* tb) {
     QAction* aFit = m_viewMenu->addAction(tr("&Fit to view"), m_workspace, &WorkspaceView::fitToView);
     aFit->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_0));
     QAction* aSing = m_viewMenu->addAction(tr("&Singular points"));
@@ -269,34 +382,39 @@ void MainWindow::buildActions() {
     aTrail->setChecked(true);
     connect(aTrail, &QAction::toggled, m_workspace, &WorkspaceView::setShowTrail);
     QAction* aLegend = m_viewMenu->addAction(tr("&Legend"));
+    aLegend->setObjectName(QStringLiteral("legendAction"));
     aLegend->setCheckable(true);
     aLegend->setChecked(true);
+    aLegend->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+    aLegend->setToolTip(tr("Show or hide the workspace legend (drag it to move it to another corner)"));
     connect(aLegend, &QAction::toggled, m_workspace, &WorkspaceView::setShowLegend);
     m_viewMenu->addSeparator();
     for (QDockWidget* d : findChildren<QDockWidget*>()) m_viewMenu->addAction(d->toggleViewAction());
-
-    tb->addAction(aNew);
-    tb->addAction(aOpen);
-    tb->addAction(aSave);
-    tb->addSeparator();
-    tb->addAction(aUndo);
-    tb->addAction(aRedo);
-    tb->addSeparator();
-    tb->addActions(tools->actions());
     tb->addSeparator();
     tb->addAction(aFit);
     tb->addAction(aSing);
+    tb->addAction(aLegend);
+}
 
-    // Animation controls.
+void MainWindow::buildAnimationBar(QMenu* play) {
+    // Animation controls: always shown (not movable, not floatable, not hideable), above the status bar.
     auto* at = new QToolBar(tr("Animation"), this);
     at->setObjectName(QStringLiteral("animationToolBar"));
+    at->setMovable(false);
+    at->setFloatable(false);
+    at->toggleViewAction()->setVisible(false);
+    at->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    at->setIconSize(QSize(16, 16));
     addToolBar(Qt::BottomToolBarArea, at);
-    m_playAction = play->addAction(tr("Play / pause"), m_anim, &Animation::togglePlay);
+    m_playAction =
+        play->addAction(icon(QStyle::SP_MediaPlay), tr("Play / pause"), m_anim, &Animation::togglePlay);
     m_playAction->setShortcut(QKeySequence(Qt::Key_Space));
-    QAction* aStop = play->addAction(tr("Stop"), m_anim, &Animation::stop);
-    QAction* aBack = play->addAction(tr("Step back"), m_anim, &Animation::stepBack);
+    QAction* aStop = play->addAction(icon(QStyle::SP_MediaStop), tr("Stop"), m_anim, &Animation::stop);
+    QAction* aBack =
+        play->addAction(icon(QStyle::SP_MediaSeekBackward), tr("Step back"), m_anim, &Animation::stepBack);
     aBack->setShortcut(QKeySequence(Qt::Key_Left));
-    QAction* aFwd = play->addAction(tr("Step forward"), m_anim, &Animation::stepForward);
+    QAction* aFwd = play->addAction(icon(QStyle::SP_MediaSeekForward), tr("Step forward"), m_anim,
+                                    &Animation::stepForward);
     aFwd->setShortcut(QKeySequence(Qt::Key_Right));
     QAction* aLoop = play->addAction(tr("Loop"));
     aLoop->setCheckable(true);
@@ -308,15 +426,21 @@ void MainWindow::buildActions() {
         m_workspace->addAction(a);
         m_plots->addAction(a);
     }
-    connect(m_anim, &Animation::playingChanged, this,
-            [this](bool on) { m_playAction->setText(on ? tr("Pause") : tr("Play")); });
+    connect(m_anim, &Animation::playingChanged, this, [this](bool on) {
+        m_playAction->setText(on ? tr("Pause") : tr("Play"));
+        m_playAction->setIcon(icon(on ? QStyle::SP_MediaPause : QStyle::SP_MediaPlay));
+    });
     m_playAction->setText(tr("Play"));
     at->addAction(aStop);
     at->addAction(aBack);
     at->addAction(m_playAction);
     at->addAction(aFwd);
+    // The play button keeps its width between "Play" and "Pause".
+    if (QWidget* b = at->widgetForAction(m_playAction)) {
+        b->setMinimumWidth(b->fontMetrics().horizontalAdvance(tr("Pause")) + 40);
+    }
     m_timeline = new QSlider(Qt::Horizontal, at);
-    m_timeline->setMinimumWidth(300);
+    m_timeline->setMinimumWidth(240);
     m_timeline->setToolTip(tr("Timeline: drag to scrub along the path"));
     at->addWidget(m_timeline);
     m_frameLabel = new QLabel(QStringLiteral(" 0 / 0 "), at);
@@ -334,6 +458,58 @@ void MainWindow::buildActions() {
     connect(m_timeline, &QSlider::valueChanged, m_anim, &Animation::setFrame);
     connect(m_anim, &Animation::frameCountChanged, this,
             [this](int n) { m_timeline->setRange(0, std::max(0, n - 1)); });
+}
+
+void MainWindow::buildHelpMenu() {
+    auto* help = menuBar()->addMenu(tr("&Help"));
+    help->setObjectName(QStringLiteral("helpMenu"));
+    QAction* keys = help->addAction(tr("&Keyboard shortcuts"), this, [this] {
+        auto* box = new QMessageBox(QMessageBox::NoIcon, tr("Keyboard shortcuts"), shortcutsText(),
+                                    QMessageBox::Close, this);
+        box->setTextFormat(Qt::RichText);
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->open();
+    });
+    keys->setShortcut(QKeySequence::HelpContents);
+    help->addAction(tr("&About HPPM Studio"), this, [this] {
+        auto* box = new QMessageBox(QMessageBox::Information, tr("About HPPM Studio"), aboutText(),
+                                    QMessageBox::Close, this);
+        box->setTextFormat(Qt::RichText);
+        box->setAttribute(Qt::WA_DeleteOnClose);
+        box->open();
+    });
+    help->addAction(tr("About &Qt"), qApp, &QApplication::aboutQt);
+}
+
+QString MainWindow::shortcutsText() const {
+    QString t = QStringLiteral("<table>");
+    for (const QAction* a : findChildren<QAction*>()) {
+        if (a->shortcut().isEmpty() || a->text().isEmpty()) continue;
+        t += QStringLiteral("<tr><td><b>%1</b></td><td>&nbsp;&nbsp;%2</td></tr>")
+                 .arg(a->shortcut().toString(QKeySequence::NativeText).toHtmlEscaped(),
+                      a->text().remove(QLatin1Char('&')).toHtmlEscaped());
+    }
+    t += QStringLiteral("</table><p>") +
+         tr("Space and the arrow keys play and step the animation while the workspace or the plots have "
+            "the focus. Drag the workspace legend to move it to another corner.") +
+         QStringLiteral("</p>");
+    return t;
+}
+
+QString MainWindow::aboutText() const {
+    return tr("<b>HPPM Studio</b> %1<br>Collision-free path planning for planar arms by homotopy "
+              "continuation (HPPM-PRA).<br><br>Qt %2 (built with %3)<br>Eigen %4.%5.%6")
+        .arg(QApplication::applicationVersion().isEmpty() ? tr("(development build)")
+                                                          : QApplication::applicationVersion(),
+             QString::fromLatin1(qVersion()), QStringLiteral(QT_VERSION_STR))
+        .arg(EIGEN_WORLD_VERSION)
+        .arg(EIGEN_MAJOR_VERSION)
+        .arg(EIGEN_MINOR_VERSION);
+}
+
+void MainWindow::setAutoTuneAction(QAction* a) {
+    m_autoTuneAction = a;
+    m_autoTuneButton->setVisible(a && m_hasResult && !m_result.ok());
 }
 
 void MainWindow::addPanel(QDockWidget* dock, Qt::DockWidgetArea area) {
@@ -439,8 +615,7 @@ QString MainWindow::openFile(const QString& pathOrName) {
         }
         return err;
     }
-    m_workspace->clearResult();
-    m_firstPlanShown = false;
+    forgetResults();
     m_workspace->setSelectedObstacle(-1);
     m_workspace->fitToView();
     if (QFileInfo::exists(pathOrName)) {

@@ -1,7 +1,9 @@
 #pragma once
 // The studio's main window: workspace in the centre, parameter/property docks, plots, animation controls.
 
+#include <QIcon>
 #include <QMainWindow>
+#include <QStyle>
 
 #include "hppm/Planner.h"
 
@@ -10,6 +12,8 @@ class QLabel;
 class QSlider;
 class QMenu;
 class QAction;
+class QPushButton;
+class QToolBar;
 
 namespace hppm::ui {
 
@@ -54,6 +58,17 @@ public:
     quint64 shownRequest() const { return m_shownRequest; }
     double shownLatencyMs() const { return m_shownLatencyMs; }
 
+    /// The action the Result box's Auto-tune button triggers when a plan fails (Plan > Auto-tune); null hides
+    /// the button.
+    void setAutoTuneAction(QAction* a);
+    QPushButton* autoTuneButton() const { return m_autoTuneButton; }
+
+    /// True when a window of client geometry g fits in the screen's available geometry (restored settings
+    /// are used only then).
+    static bool geometryFits(const QRect& g, const QRect& available);
+    /// The first-start geometry: 90 % of the available geometry (at most 1600 x 1000), centred.
+    static QRect defaultGeometry(const QRect& available);
+
 signals:
     /// A plan result has been drawn (workspace repainted, plots replotted).
     void planShown(quint64 requestId, double latencyMs);
@@ -68,6 +83,19 @@ protected:
 private:
     void buildActions();
     void buildDocks();
+    QWidget* buildResultBox(QWidget* parent);
+    void buildFileMenu(QMenu* file, QToolBar* tb);
+    void buildEditMenu(QMenu* edit, QToolBar* tb);
+    void buildTools(QToolBar* tb);
+    void buildViewMenu(QToolBar* tb);
+    void buildAnimationBar(QMenu* play);
+    void buildHelpMenu();
+    QString shortcutsText() const;
+    QString aboutText() const;
+    QAction* stableUndoAction(QAction* stackAction, const QIcon& icon, const QString& shortText);
+    QIcon icon(QStyle::StandardPixmap which) const;
+    void applyGeometry(const QByteArray& saved);
+    void forgetResults();
     void requestPlan();
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
     void onFrame(int f);
@@ -86,6 +114,8 @@ private:
     PropertyPanel* m_props = nullptr;
     PlotPanel* m_plots = nullptr;
     QLabel* m_resultLabel = nullptr;
+    QPushButton* m_autoTuneButton = nullptr;
+    QAction* m_autoTuneAction = nullptr;
     QLabel* m_statusResult = nullptr;
     QLabel* m_statusCollision = nullptr;
     QLabel* m_statusCursor = nullptr;

@@ -25,6 +25,8 @@ const QColor kPathColor(0, 0, 0);
 const QColor kGripperColor(139, 69, 19);
 const QColor kCollisionColor(255, 0, 0);
 const QColor kSelectColor(0, 170, 220);
+const QColor kStaleColor(120, 150, 200, 150);  // the last verified path, kept as a ghost
+const QColor kFailedColor(200, 60, 0, 200);    // a failed attempt: thin, dashed
 constexpr double kHandlePx = 6;
 constexpr double kJointPickPx = 8;
 
@@ -115,16 +117,21 @@ void WorkspaceView::updateCollisions() {
     }
 }
 
-void WorkspaceView::setResult(const PlanResult& r) {
-    m_result = r;
+std::vector<Vec2> WorkspaceView::tipTrace(const PlanResult& r) const {
     const Scenario& s = m_doc->scenario();
     const int ee = endEffectorLink(s.arm);
-    m_trace.clear();
-    m_trace.reserve(r.path.size());
+    std::vector<Vec2> trace;
+    trace.reserve(r.path.size());
     for (const Vec& w : r.path) {
-        if (w.size() != s.dof()) continue;
-        m_trace.push_back(linkTips(s.arm, w)[static_cast<size_t>(ee)]);
+        if (w.size() != s.dof() || !w.allFinite()) continue;
+        trace.push_back(linkTips(s.arm, w)[static_cast<size_t>(ee)]);
     }
+    return trace;
+}
+
+void WorkspaceView::setResult(const PlanResult& r) {
+    m_result = r;
+    m_trace = tipTrace(r);
     m_frame = std::max(0, static_cast<int>(r.path.size()) - 1);
     update();
 }
@@ -133,6 +140,32 @@ void WorkspaceView::clearResult() {
     m_result.reset();
     m_trace.clear();
     m_frame = 0;
+    m_stale = false;
+    clearFailedAttempt();
+    update();
+}
+
+void WorkspaceView::setResultStale(bool stale) {
+    if (stale == m_stale) return;
+    m_stale = stale;
+    update();
+}
+
+void WorkspaceView::setFailedAttempt(const PlanResult& r) {
+    m_failed = r;
+    m_failedTrace = tipTrace(r);
+    update();
+}
+
+void WorkspaceView::clearFailedAttempt() {
+    if (!m_failed && m_failedTrace.empty()) return;
+    m_failed.reset();
+    m_failedTrace.clear();
+    update();
+}
+
+void WorkspaceView::setLegendCorner(Qt::Corner c) {
+    m_legendCorner = c;
     update();
 }
 
@@ -273,16 +306,24 @@ void WorkspaceView::paintEvent(QPaintEvent*) {
 }
 
 void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
-    const Scenario& s = m_doc->scenario();
     p.setRenderHint(QPainter::Antialiasing);
     p.fillRect(QRect(QPoint(0, 0), size), Qt::white);
-
-    // Grid and axes with labels in scenario units.
-    const double step = niceStep(70.0 / m_scale);
-    const Vec2 lo = toWorld(QPointF(0, size.height())), hi = toWorld(QPointF(size.width(), 0));
     QFont small = p.font();
     small.setPointSizeF(8);
     p.setFont(small);
+    drawGrid(p, size);
+    drawObstacles(p);
+    drawFailedAttempt(p);
+    drawPath(p);
+    drawPosesAndFrame(p);
+    drawAddShape(p);
+    if (m_showLegend) drawLegend(p, size);
+}
+
+void WorkspaceView::drawGrid(QPainter& p, const QSize& size) const {
+    // Grid and axes with labels in scenario units.
+    const double step = niceStep(70.0 / m_scale);
+    const Vec2 lo = toWorld(QPointF(0, size.height())), hi = toWorld(QPointF(size.width(), 0));
     for (double x = std::ceil(lo.x() / step) * step; x <= hi.x(); x += step) {
         const double sx = toScreen(Vec2(x, 0)).x();
         p.setPen(QPen(std::abs(x) < step * 1e-6 ? QColor(150, 150, 150) : QColor(232, 232, 232), 1));
@@ -302,8 +343,11 @@ void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
     }
     p.drawText(QRectF(size.width() - 160, size.height() - 34, 155, 14), Qt::AlignRight,
                tr("x, y in scenario units"));
+}
 
+void WorkspaceView::drawObstacles(QPainter& p) const {
     // Obstacles: the inflated margin dashed, the body filled; names in the middle.
+    const Scenario& s = m_doc->scenario();
     for (size_t i = 0; i < s.obstacles.size(); ++i) {
         const Obstacle& o = s.obstacles[i];
         const QColor c = o.shape == Shape::Circle ? kCircleColor : kSuperColor;
@@ -335,37 +379,67 @@ void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
         const QPointF sc = toScreen(o.center);
         p.drawText(QRectF(sc.x() - 40, sc.y() - 8, 80, 16), Qt::AlignCenter, QString::fromStdString(o.name));
     }
+}
 
-    // Trail of ghost poses every k rows (the paper's figures), then the end-effector trace.
+void WorkspaceView::drawFailedAttempt(QPainter& p) const {
+    // The failed attempt: its end-effector trace thin and dashed, and the pose it ended at, dashed. Not
+    // animated. The trace is clipped to a generous box around the scene, so a wild curve stays a few lines.
+    if (m_failedTrace.size() < 2) return;
+    QPolygonF line;
+    for (const Vec2& t : m_failedTrace) line << toScreen(t);
+    p.save();
+    p.setClipRect(QRectF(-0.5 * width(), -0.5 * height(), 2.0 * width(), 2.0 * height()));
+    p.setPen(QPen(kFailedColor, 1.0, Qt::DashLine));
+    p.drawPolyline(line);
+    p.restore();
+    if (m_failed && !m_failed->path.empty()) {
+        const Scenario& s = m_doc->scenario();
+        const Vec& w = m_failed->path.back();
+        if (w.size() != s.dof()) return;
+        std::vector<Vec2> bases, tips;
+        s.arm.linkEnds(w, bases, tips);
+        p.setPen(QPen(kFailedColor, 1.2, Qt::DashLine, Qt::RoundCap));
+        for (int l = 0; l < s.dof(); ++l)
+            p.drawLine(toScreen(bases[static_cast<size_t>(l)]), toScreen(tips[static_cast<size_t>(l)]));
+    }
+}
+
+void WorkspaceView::drawPath(QPainter& p) const {
+    // Trail of ghost poses every k rows (the paper's figures), then the end-effector trace. A stale path (the
+    // last verified one, kept while the current plan failed) is drawn faded.
+    const QColor trail = m_stale ? QColor(215, 225, 240) : QColor(185, 185, 185);
     if (m_result && m_showTrail && m_result->path.size() > 1) {
         const int n = static_cast<int>(m_result->path.size());
         const int k = std::max(1, n / 14);
         for (int r = 0; r < n; r += k)
-            drawArm(p, m_result->path[static_cast<size_t>(r)], QColor(185, 185, 185), 1.0, false, false);
+            drawArm(p, m_result->path[static_cast<size_t>(r)], trail, 1.0, false, false);
     }
     if (m_trace.size() > 1) {
         QPolygonF line;
         for (const Vec2& t : m_trace) line << toScreen(t);
-        p.setPen(QPen(kPathColor, 1.6));
+        p.setPen(QPen(m_stale ? kStaleColor : kPathColor, m_stale ? 2.4 : 1.6));
         p.drawPolyline(line);
     }
+}
 
+void WorkspaceView::drawPosesAndFrame(QPainter& p) const {
     // Poses: start red, goal blue, via orange; links in collision red and thicker.
     // Wider than the frame arm drawn on top, so the goal stays visible when the arm reaches it.
+    const Scenario& s = m_doc->scenario();
     drawArm(p, s.start, kStartColor, 4.0, true, false);
     for (const Vec& w : s.via) drawArm(p, w, kViaColor, 4.0, true, false);
     drawArm(p, s.goal, kGoalColor, 4.0, true, false);
 
-    // The animation frame: black links, brown gripper fingers, with its singular points.
+    // The animation frame: black links, brown gripper fingers, with its singular points (faded when stale).
     if (m_result && !m_result->path.empty()) {
         const Vec& w = m_result->path[static_cast<size_t>(
             std::clamp<int>(m_frame, 0, static_cast<int>(m_result->path.size()) - 1))];
-        drawArm(p, w, kPathColor, 2.0, true, true);
+        drawArm(p, w, m_stale ? kStaleColor : kPathColor, 2.0, !m_stale, !m_stale);
         if (m_showSingular && w.size() == s.dof()) {
             std::vector<Vec2> bases, tips;
             s.arm.linkEnds(w, bases, tips);
             p.setPen(Qt::NoPen);
-            p.setBrush(QColor(0, 150, 60));
+            p.setBrush(m_stale ? QColor(0, 150, 60, 90) : QColor(0, 150, 60));
             for (int l = 0; l < s.dof(); ++l) {
                 const int n = l < static_cast<int>(s.planner.pointsPerLink.size())
                                   ? s.planner.pointsPerLink[static_cast<size_t>(l)]
@@ -381,59 +455,79 @@ void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
         }
     }
     if (m_ghost) drawArm(p, *m_ghost, QColor(0, 160, 200, 160), 2.5, false, false);
+}
 
+void WorkspaceView::drawAddShape(QPainter& p) const {
     // The shape being added.
-    if (m_drag == Drag::Add) {
-        Obstacle o;
-        o.shape = m_tool == Tool::AddCircle ? Shape::Circle : Shape::Superellipse;
-        o.center = m_pressWorld;
-        o.radius = std::max(1e-3, (m_dragWorld - m_pressWorld).norm());
-        o.semiAxes = (m_dragWorld - m_pressWorld).cwiseAbs().cwiseMax(Vec2(1e-3, 1e-3));
-        QPolygonF poly;
-        for (const Vec2& q : obstacleOutline(o, 0)) poly << toScreen(q);
-        p.setPen(QPen(kSelectColor, 1.5, Qt::DashLine));
-        p.drawPolygon(poly);
-    }
+    if (m_drag != Drag::Add) return;
+    Obstacle o;
+    o.shape = m_tool == Tool::AddCircle ? Shape::Circle : Shape::Superellipse;
+    o.center = m_pressWorld;
+    o.radius = std::max(1e-3, (m_dragWorld - m_pressWorld).norm());
+    o.semiAxes = (m_dragWorld - m_pressWorld).cwiseAbs().cwiseMax(Vec2(1e-3, 1e-3));
+    QPolygonF poly;
+    for (const Vec2& q : obstacleOutline(o, 0)) poly << toScreen(q);
+    p.setPen(QPen(kSelectColor, 1.5, Qt::DashLine));
+    p.drawPolygon(poly);
+}
 
-    if (m_showLegend) {
-        struct Item {
-            QColor color;
-            QString text;
-            bool fill;
-        };
-        const std::vector<Item> items{{kCircleColor, tr("circle obstacle"), true},
-                                      {kSuperColor, tr("superellipse obstacle"), true},
-                                      {kStartColor, tr("start pose"), false},
-                                      {kGoalColor, tr("goal pose"), false},
-                                      {kPathColor, tr("arm at frame / path"), false},
-                                      {kGripperColor, tr("gripper"), false},
-                                      {QColor(0, 150, 60), tr("singular points"), true},
-                                      {kCollisionColor, tr("collision (dashed)"), false}};
-        const QFontMetrics fm(small);
-        const double lw = 150, lh = 8 + items.size() * (fm.height() + 2);
-        const QRectF box(size.width() - lw - 8, 8, lw, lh);
-        p.setPen(QColor(200, 200, 200));
-        p.setBrush(QColor(255, 255, 255, 225));
-        p.drawRect(box);
-        p.setBrush(Qt::NoBrush);
-        double y = box.top() + 4;
-        for (const Item& it : items) {
-            const double cy = y + fm.height() / 2.0;
-            if (it.fill) {
-                QColor f = it.color;
-                f.setAlpha(110);
-                p.setPen(it.color);
-                p.setBrush(f);
-                p.drawEllipse(QPointF(box.left() + 14, cy), 5, 5);
-                p.setBrush(Qt::NoBrush);
-            } else {
-                p.setPen(QPen(it.color, 3));
-                p.drawLine(QPointF(box.left() + 6, cy), QPointF(box.left() + 22, cy));
-            }
-            p.setPen(QColor(40, 40, 40));
-            p.drawText(QRectF(box.left() + 28, y, lw - 30, fm.height()), Qt::AlignVCenter, it.text);
-            y += fm.height() + 2;
+std::vector<WorkspaceView::LegendItem> WorkspaceView::legendItems() const {
+    std::vector<LegendItem> items{{kCircleColor, tr("circle obstacle"), true, false},
+                                  {kSuperColor, tr("superellipse obstacle"), true, false},
+                                  {kStartColor, tr("start pose"), false, false},
+                                  {kGoalColor, tr("goal pose"), false, false},
+                                  {kPathColor, tr("arm at frame / path"), false, false},
+                                  {kGripperColor, tr("gripper"), false, false},
+                                  {QColor(0, 150, 60), tr("singular points"), true, false},
+                                  {kCollisionColor, tr("collision (dashed)"), false, true}};
+    if (m_stale) items.push_back({kStaleColor, tr("last verified path"), false, false});
+    if (m_failed) items.push_back({kFailedColor, tr("failed attempt"), false, true});
+    return items;
+}
+
+QRectF WorkspaceView::legendRect(const QSize& size) const {
+    const QFontMetrics fm(legendFont());
+    const double lw = 150, lh = 8 + static_cast<double>(legendItems().size()) * (fm.height() + 2);
+    const bool left = m_legendCorner == Qt::TopLeftCorner || m_legendCorner == Qt::BottomLeftCorner;
+    const bool bottom = m_legendCorner == Qt::BottomLeftCorner || m_legendCorner == Qt::BottomRightCorner;
+    // Clear of the axis labels on the left and at the bottom.
+    const double x = left ? 40 : size.width() - lw - 8;
+    const double y = bottom ? size.height() - lh - 40 : 8;
+    return {x, y, lw, lh};
+}
+
+QFont WorkspaceView::legendFont() const {
+    QFont small = font();
+    small.setPointSizeF(8);
+    return small;
+}
+
+void WorkspaceView::drawLegend(QPainter& p, const QSize& size) const {
+    const std::vector<LegendItem> items = legendItems();
+    const QFontMetrics fm(legendFont());
+    p.setFont(legendFont());
+    const QRectF box = legendRect(size);
+    p.setPen(QColor(200, 200, 200));
+    p.setBrush(QColor(255, 255, 255, 225));
+    p.drawRect(box);
+    p.setBrush(Qt::NoBrush);
+    double y = box.top() + 4;
+    for (const LegendItem& it : items) {
+        const double cy = y + fm.height() / 2.0;
+        if (it.fill) {
+            QColor f = it.color;
+            f.setAlpha(110);
+            p.setPen(it.color);
+            p.setBrush(f);
+            p.drawEllipse(QPointF(box.left() + 14, cy), 5, 5);
+            p.setBrush(Qt::NoBrush);
+        } else {
+            p.setPen(QPen(it.color, it.dashed ? 1.5 : 3, it.dashed ? Qt::DashLine : Qt::SolidLine));
+            p.drawLine(QPointF(box.left() + 6, cy), QPointF(box.left() + 22, cy));
         }
+        p.setPen(QColor(40, 40, 40));
+        p.drawText(QRectF(box.left() + 28, y, box.width() - 30, fm.height()), Qt::AlignVCenter, it.text);
+        y += fm.height() + 2;
     }
 }
 
@@ -453,6 +547,11 @@ void WorkspaceView::mousePressEvent(QMouseEvent* e) {
     }
     if (e->button() != Qt::LeftButton) return;
     const Scenario& s = m_doc->scenario();
+    if (m_showLegend && legendRect(size()).contains(e->position())) {
+        m_drag = Drag::Legend;  // dropped in the nearest corner on release
+        setCursor(Qt::ClosedHandCursor);
+        return;
+    }
     if (m_tool != Tool::Select) {
         m_drag = Drag::Add;
         return;
@@ -519,6 +618,7 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
             return;
         }
         case Drag::Add:
+        case Drag::Legend:
             update();
             return;
         case Drag::MoveObstacle:
@@ -551,6 +651,12 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
 void WorkspaceView::mouseReleaseEvent(QMouseEvent* e) {
     const Drag d = m_drag;
     m_drag = Drag::None;
+    if (d == Drag::Legend) {
+        const bool left = e->position().x() < width() / 2.0, top = e->position().y() < height() / 2.0;
+        setLegendCorner(top ? (left ? Qt::TopLeftCorner : Qt::TopRightCorner)
+                            : (left ? Qt::BottomLeftCorner : Qt::BottomRightCorner));
+        setCursor(m_tool == Tool::Select ? Qt::ArrowCursor : Qt::CrossCursor);
+    }
     if (d == Drag::Add) {
         const Vec2 w = toWorld(e->position());
         Obstacle o;

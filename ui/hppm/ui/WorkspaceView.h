@@ -2,7 +2,10 @@
 // The central view: draws the workspace (grid, obstacles, poses, path, animation frame) and edits it with the
 // mouse (every edit goes to the ScenarioDocument as an undoable command).
 
+#include <QColor>
+#include <QFont>
 #include <QPointF>
+#include <QRectF>
 #include <QWidget>
 #include <optional>
 
@@ -22,6 +25,14 @@ public:
     void setResult(const PlanResult& r);
     void clearResult();
     bool hasResult() const { return m_result.has_value(); }
+    /// true: the result on screen is not the current scenario's plan (the last verified path, kept while the
+    /// current plan failed): it is drawn faded, as a ghost.
+    void setResultStale(bool stale);
+    bool resultStale() const { return m_stale; }
+    /// A failed attempt, drawn thin and dashed (not animated) next to the result; cleared by clearFailed().
+    void setFailedAttempt(const PlanResult& r);
+    void clearFailedAttempt();
+    bool hasFailedAttempt() const { return m_failed.has_value(); }
     /// The result on screen (an empty InvalidInput result before the first one arrives).
     const PlanResult& result() const {
         static const PlanResult kNone;
@@ -41,6 +52,12 @@ public:
     bool showSingularPoints() const { return m_showSingular; }
     void setShowTrail(bool on);
     void setShowLegend(bool on);
+    bool showLegend() const { return m_showLegend; }
+    /// The corner the legend sits in; dragging the legend moves it to the corner nearest the drop.
+    Qt::Corner legendCorner() const { return m_legendCorner; }
+    void setLegendCorner(Qt::Corner c);
+    /// Where the legend is drawn in a view of `size` (widget coordinates).
+    QRectF legendRect(const QSize& size) const;
 
     /// Zooms and pans so that poses, obstacles and the path fill the view.
     void fitToView();
@@ -74,16 +91,36 @@ protected:
     void keyPressEvent(QKeyEvent* e) override;
 
 private:
-    enum class Drag { None, Pan, MoveObstacle, ResizeRadius, ResizeA, ResizeB, Pose, Add };
+    enum class Drag { None, Pan, MoveObstacle, ResizeRadius, ResizeA, ResizeB, Pose, Add, Legend };
+    struct LegendItem {
+        QColor color;
+        QString text;
+        bool fill;
+        bool dashed;
+    };
     void onDocumentChanged();
     void updateCollisions();
     void drawArm(QPainter& p, const Vec& w, const QColor& color, double width, bool checkCollision,
                  bool fingersBrown) const;
     std::vector<QPointF> handles(int obstacle) const;
+    std::vector<Vec2> tipTrace(const PlanResult& r) const;
+    void drawGrid(QPainter& p, const QSize& size) const;
+    void drawObstacles(QPainter& p) const;
+    void drawFailedAttempt(QPainter& p) const;
+    void drawPath(QPainter& p) const;
+    void drawPosesAndFrame(QPainter& p) const;
+    void drawAddShape(QPainter& p) const;
+    void drawLegend(QPainter& p, const QSize& size) const;
+    std::vector<LegendItem> legendItems() const;
+    QFont legendFont() const;
 
     ScenarioDocument* m_doc;
     std::optional<PlanResult> m_result;
     std::vector<Vec2> m_trace;  // end-effector tip per path row
+    bool m_stale = false;
+    std::optional<PlanResult> m_failed;
+    std::vector<Vec2> m_failedTrace;
+    Qt::Corner m_legendCorner = Qt::TopRightCorner;
     std::optional<Vec> m_ghost;
     int m_frame = 0;
     Tool m_tool = Tool::Select;

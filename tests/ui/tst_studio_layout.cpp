@@ -1,0 +1,105 @@
+// The assembled studio fits a laptop screen: with every dock open (and with each one hidden) the main
+// window's minimum size is at most 1280 x 720, so the animation bar and the status bar stay on screen.
+
+#include <QComboBox>
+#include <QDockWidget>
+#include <QLayout>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QtTest>
+
+#include "StudioPanels.h"
+#include "hppm/ui/MainWindow.h"
+
+using namespace hppm;
+
+namespace {
+const QSize kLaptop(1280, 720);
+
+QString describeDocks(const QMainWindow& w) {
+    QStringList parts;
+    for (const QDockWidget* d : w.findChildren<QDockWidget*>()) {
+        const QSize m = d->minimumSizeHint();
+        parts << QStringLiteral("%1%2 %3x%4")
+                     .arg(d->objectName(), d->isVisible() ? QString() : QStringLiteral(" (hidden)"))
+                     .arg(m.width())
+                     .arg(m.height());
+    }
+    return parts.join(QStringLiteral(", "));
+}
+
+// The minimum the window manager is told: the layout's minimum size (what QWidget::minimumSizeHint reports
+// for a QMainWindow), and the explicit minimum size if one was set.
+QSize windowMinimum(QMainWindow& w) {
+    QCoreApplication::processEvents();
+    w.layout()->activate();
+    return w.minimumSizeHint().expandedTo(w.minimumSize());
+}
+}  // namespace
+
+class TestStudioLayout : public QObject {
+    Q_OBJECT
+    std::unique_ptr<ui::MainWindow> m_w;
+
+private slots:
+    void init() {
+        m_w = std::make_unique<ui::MainWindow>(nullptr, false);
+        m_w->setConfirmDiscard(false);
+        ui::attachStudioPanels(*m_w);
+        QCOMPARE(m_w->openFile(QStringLiteral("case2")), QString());
+        m_w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(m_w.get()));
+    }
+    void cleanup() { m_w.reset(); }
+
+    void everyDockOpen_fitsALaptop() {
+        const QList<QDockWidget*> docks = m_w->findChildren<QDockWidget*>();
+        QVERIFY2(docks.size() >= 5, "parameters, properties, plots, C-space and robot docks");
+        for (QDockWidget* d : docks) {
+            d->show();
+            QVERIFY(!d->isFloating());
+        }
+        const QSize m = windowMinimum(*m_w);
+        qInfo("every dock open: minimum %dx%d", m.width(), m.height());
+        QVERIFY2(m.width() <= kLaptop.width() && m.height() <= kLaptop.height(),
+                 qPrintable(QStringLiteral("minimum %1x%2; docks: %3")
+                                .arg(m.width())
+                                .arg(m.height())
+                                .arg(describeDocks(*m_w))));
+        // The animation bar and the status bar are part of that minimum: always shown.
+        auto* anim = m_w->findChild<QToolBar*>(QStringLiteral("animationToolBar"));
+        QVERIFY(anim && anim->isVisible());
+        QVERIFY(m_w->statusBar()->isVisible());
+    }
+
+    void eachDockHidden_fitsALaptop() {
+        const QList<QDockWidget*> docks = m_w->findChildren<QDockWidget*>();
+        for (QDockWidget* hidden : docks) {
+            for (QDockWidget* d : docks) d->setVisible(d != hidden);
+            const QSize m = windowMinimum(*m_w);
+            QVERIFY2(m.width() <= kLaptop.width() && m.height() <= kLaptop.height(),
+                     qPrintable(QStringLiteral("%1 hidden: minimum %2x%3; docks: %4")
+                                    .arg(hidden->objectName())
+                                    .arg(m.width())
+                                    .arg(m.height())
+                                    .arg(describeDocks(*m_w))));
+        }
+    }
+
+    void cspaceModeChange_keepsTheDockWidth() {
+        auto* cs = m_w->findChild<QDockWidget*>(QStringLiteral("cspaceDock"));
+        QVERIFY(cs);
+        auto* mode = cs->findChild<QComboBox*>();
+        QVERIFY(mode);
+        const int before = cs->minimumSizeHint().width();
+        mode->setCurrentIndex(1);  // joint pair
+        QCoreApplication::processEvents();
+        QCOMPARE(cs->minimumSizeHint().width(), before);
+        mode->setCurrentIndex(0);
+        QCoreApplication::processEvents();
+        QCOMPARE(cs->minimumSizeHint().width(), before);
+    }
+};
+
+QTEST_MAIN(TestStudioLayout)
+#include "tst_studio_layout.moc"
