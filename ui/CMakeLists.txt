@@ -9,6 +9,7 @@ add_library(hppm_ui STATIC
   hppm/ui/PropertyPanel.cpp hppm/ui/PropertyPanel.h
   hppm/ui/PlotPanel.cpp hppm/ui/PlotPanel.h
   hppm/ui/MainWindow.cpp hppm/ui/MainWindow.h
+  hppm/ui/PlanExplain.cpp hppm/ui/PlanExplain.h
   hppm/ui/RecoveryStore.cpp hppm/ui/RecoveryStore.h
   hppm/ui/Autosave.cpp hppm/ui/Autosave.h
 )

@@ -54,7 +54,7 @@ int benchReplan(MainWindow& w, int n) {
         if (done >= 0) {
             requestMs.push_back(latencyMs);
             editMs.push_back(static_cast<double>(editClock.nsecsElapsed()) * 1e-6);
-            planMs.push_back(w.workspace()->result().seconds * 1e3);
+            planMs.push_back(w.lastResult().seconds * 1e3);
             overheadMs.push_back(latencyMs - planMs.back());
         }
         ++done;

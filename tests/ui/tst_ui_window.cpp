@@ -19,6 +19,7 @@
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
+#include "hppm/ui/PlanExplain.h"
 #include "hppm/ui/PlotPanel.h"
 #include "hppm/ui/PropertyPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -267,6 +268,140 @@ private slots:
         QVERIFY(io::identical(m_w->document()->scenario(), before));
         QVERIFY(m_w->document()->isModified());
         QVERIFY(m_w->windowTitle().contains(QStringLiteral("case1")));
+    }
+
+    void failedPlan_keepsLastVerifiedPath_drawsItAsGhost_andExportWarns() {
+        openAndPlan("case2");
+        const PlanResult good = m_w->workspace()->result();
+        QVERIFY(good.ok());
+        QVERIFY(m_w->exportWarning().isEmpty());
+        QVERIFY(!m_w->autoTuneButton()->isVisibleTo(m_w.get()));
+        // C1's repulsion +0.0002 (instead of -0.0002): the curve returns below lambda = 0.
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+        QVERIFY(m_w->document()->setRepulsion(0, 0.0002));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            shown.count() >= 1 && m_w->shownRequest() == m_w->planController()->latestRequest(), 30000);
+        QCOMPARE(m_w->lastResult().status, Status::ReturnedBelowZero);
+
+        // The view still holds the verified path (faded) and plays it; the attempt is drawn beside it.
+        WorkspaceView* v = m_w->workspace();
+        QVERIFY(v->hasResult());
+        QVERIFY(v->result().ok());
+        QCOMPARE(v->result().path.size(), good.path.size());
+        QVERIFY(v->resultStale());
+        QVERIFY(v->hasFailedAttempt());
+        QVERIFY(m_w->lastVerified() && m_w->lastVerified()->ok());
+        QCOMPARE(m_w->timeline()->maximum(), static_cast<int>(good.path.size()) - 1);
+        QVERIFY(m_w->plotPanel()->showsStale());
+        QVERIFY(m_w->plotPanel()->showsFailed());
+        // Drawn: pixels of the ghost's trace colour (120,150,200 at alpha 150 over white) and of the failed
+        // attempt's (200,60,0 at alpha 200) are on screen.
+        QImage img(v->size(), QImage::Format_RGB32);
+        {
+            QPainter p(&img);
+            v->paintScene(p, v->size());
+        }
+        auto count = [&img](auto match) {
+            int n = 0;
+            for (int y = 0; y < img.height(); ++y) {
+                for (int x = 0; x < img.width(); ++x) n += match(img.pixelColor(x, y)) ? 1 : 0;
+            }
+            return n;
+        };
+        const int ghost = count([](const QColor& q) {
+            return std::abs(q.red() - 176) + std::abs(q.green() - 193) + std::abs(q.blue() - 223) < 24;
+        });
+        // Orange-red, thin and antialiased: neither the start pose's red nor the gripper's brown.
+        const int attempt = count([](const QColor& q) {
+            return q.red() > 180 && q.green() > 60 && q.green() < 170 && q.blue() < 130 &&
+                   q.red() - q.blue() > 90;
+        });
+        QVERIFY2(ghost > 100, qPrintable(QStringLiteral("ghost pixels: %1").arg(ghost)));
+        QVERIFY2(attempt > 30, qPrintable(QStringLiteral("failed-attempt pixels: %1").arg(attempt)));
+
+        // Plain words with a next step naming the obstacle nearest the failure; Auto-tune offered.
+        const QString summary = m_w->resultSummary();
+        QVERIFY2(summary.contains(QStringLiteral("came back below λ = 0")), qPrintable(summary));
+        QVERIFY2(summary.contains(QStringLiteral("Try Auto-tune, or change P of ")), qPrintable(summary));
+        // No Auto-tune action in the bare window: the button needs one.
+        auto* tune = new QAction(QStringLiteral("Auto-tune"), m_w.get());
+        QSignalSpy triggered(tune, &QAction::triggered);
+        m_w->setAutoTuneAction(tune);
+        QVERIFY(m_w->autoTuneButton()->isVisibleTo(m_w.get()));
+        m_w->autoTuneButton()->click();
+        QCOMPARE(triggered.count(), 1);
+
+        // Export: the verified path is written, with a warning that it predates the change.
+        QVERIFY(!m_w->exportWarning().isEmpty());
+        QTemporaryDir dir;
+        const QString csv = dir.filePath(QStringLiteral("kept.csv"));
+        QCOMPARE(m_w->exportPathCsv(csv), QString());
+        const io::PathLoad back = io::loadPathCsv(csv);
+        QVERIFY2(back.ok(), back.error.c_str());
+        QCOMPARE(back.table.rows.size(), good.path.size());
+
+        // Undo: the scene plans again and the path is current (not faded), no failed attempt.
+        m_w->document()->undoStack()->undo();
+        QTRY_VERIFY_WITH_TIMEOUT(
+            m_w->lastResult().ok() && m_w->shownRequest() == m_w->planController()->latestRequest(), 30000);
+        QVERIFY(!v->resultStale());
+        QVERIFY(!v->hasFailedAttempt());
+        QVERIFY(m_w->exportWarning().isEmpty());
+    }
+
+    void failedFirstPlan_hasNothingToPlay_andExportOfTheAttemptWarns() {
+        openAndPlan("case2");
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+        Scenario s = m_w->document()->scenario();
+        s.obstacles[0].repulsion = 0.0002;
+        m_w->document()->reset(s, QString());  // as File > Open of a scene that fails
+        QTRY_VERIFY_WITH_TIMEOUT(
+            shown.count() >= 1 && m_w->shownRequest() == m_w->planController()->latestRequest(), 30000);
+        QVERIFY(!m_w->lastResult().ok());
+        QVERIFY(m_w->workspace()->hasFailedAttempt());
+        QCOMPARE(m_w->timeline()->maximum(), 0);
+        QVERIFY(m_w->exportWarning().contains(QStringLiteral("failed attempt")));
+    }
+
+    void everyStatus_hasAPlainSentence() {
+        ScenarioDocument doc;
+        QCOMPARE(doc.load(QStringLiteral("case2")), QString());
+        const Scenario s = doc.scenario();
+        QSet<QString> seen;
+        for (Status st : {Status::ReachedGoal, Status::OtherRoot, Status::ReturnedBelowZero, Status::Diverged,
+                          Status::CorrectorFailed, Status::MaxSteps, Status::Cancelled, Status::Unsafe,
+                          Status::InvalidInput}) {
+            PlanResult r;
+            r.status = st;
+            r.reason = "technical reason";
+            r.path = {s.start, s.goal};
+            r.lambda = {0.0, 0.5};
+            const PlanExplanation e = explainPlan(s, r);
+            QVERIFY2(!e.what.isEmpty(), statusName(st));
+            QVERIFY2(!e.what.contains(QLatin1String(statusName(st))), statusName(st));  // no jargon
+            seen.insert(e.what);
+            const bool failure =
+                st != Status::ReachedGoal && st != Status::Cancelled && st != Status::InvalidInput;
+            QCOMPARE(e.offerAutoTune, failure);
+        }
+        QCOMPARE(seen.size(), 9);  // one sentence per status
+        // Unsafe names the obstacle the verifier found.
+        PlanResult r;
+        r.status = Status::Unsafe;
+        r.verify.firstCollision = ClearanceAt{-0.01, 0, 12, 0.5, 2, 1};
+        const PlanExplanation e = explainPlan(s, r);
+        QCOMPARE(e.obstacle, 1);
+        QVERIFY2(e.what.contains(QString::fromStdString(s.obstacles[1].name)), qPrintable(e.what));
+        QVERIFY2(e.what.contains(QString::fromStdString(s.arm.link(2).name)), qPrintable(e.what));
+    }
+
+    void exportName_withoutExtension_getsTheFilters() {
+        QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/path"), QStringLiteral("CSV (*.csv)")),
+                 QStringLiteral("/t/path.csv"));
+        QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/ws"), QStringLiteral("SVG (*.svg)")),
+                 QStringLiteral("/t/ws.svg"));
+        QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/ws.pdf"), QStringLiteral("PNG (*.png)")),
+                 QStringLiteral("/t/ws.pdf"));
     }
 
     void exports_writeFiles() {

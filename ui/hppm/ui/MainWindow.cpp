@@ -20,6 +20,7 @@
 #include <QMimeData>
 #include <QPdfWriter>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
@@ -37,6 +38,7 @@
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
+#include "hppm/ui/PlanExplain.h"
 #include "hppm/ui/PlotPanel.h"
 #include "hppm/ui/PropertyPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -101,7 +103,14 @@ QIcon MainWindow::icon(QStyle::StandardPixmap which) const {
 }
 
 void MainWindow::forgetResults() {
+    // A new scenario: the last verified path belonged to the old one.
+    m_verified.reset();
+    m_hasResult = false;
     m_workspace->clearResult();
+    m_plots->clear();
+    m_anim->setFrameCount(0);
+    m_autoTuneButton->setVisible(false);
+    m_resultLabel->setText(tr("Planning…"));
     m_firstPlanShown = false;
 }
 
@@ -127,6 +136,7 @@ MainWindow::MainWindow(QWidget* parent, bool useSettings)
     statusBar()->addPermanentWidget(m_statusCollision);
     statusBar()->addPermanentWidget(m_statusCursor);
 
+    connect(m_doc, &ScenarioDocument::replaced, this, &MainWindow::forgetResults);
     connect(m_doc, &ScenarioDocument::changed, this, &MainWindow::requestPlan);
     connect(m_doc, &ScenarioDocument::titleChanged, this, &MainWindow::updateTitle);
     connect(m_plan, &PlanController::planFinished, this, &MainWindow::onPlanFinished);
@@ -508,7 +518,14 @@ QString MainWindow::aboutText() const {
 }
 
 void MainWindow::setAutoTuneAction(QAction* a) {
+    if (m_autoTuneAction) disconnect(m_autoTuneAction, nullptr, m_autoTuneButton, nullptr);
     m_autoTuneAction = a;
+    if (a) {
+        // Disabled while a tune runs (or when the scene cannot be tuned): the button follows the action.
+        m_autoTuneButton->setEnabled(a->isEnabled());
+        connect(a, &QAction::changed, m_autoTuneButton,
+                [this, a] { m_autoTuneButton->setEnabled(a->isEnabled()); });
+    }
     m_autoTuneButton->setVisible(a && m_hasResult && !m_result.ok());
 }
 
@@ -527,20 +544,69 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
     m_hasResult = true;
     m_linkNames.clear();
     for (const Link& l : m_doc->scenario().arm.links()) m_linkNames.push_back(l.name);
-    m_workspace->setResult(r);
-    m_plots->setResult(r, m_linkNames);
-    const int n = static_cast<int>(r.path.size());
-    m_anim->setFrameCount(n);
-    m_anim->setFrame(n - 1);
+    // A kept path of another arm (a link added or removed since) cannot be drawn or exported.
+    if (m_verified && !m_verified->path.empty() && m_verified->path.front().size() != m_doc->scenario().dof())
+        m_verified.reset();
+    if (r.ok()) {
+        m_verified = r;
+        m_workspace->clearFailedAttempt();
+        m_workspace->setResultStale(false);
+        showPlayablePath(*m_verified);
+        m_plots->setResults(&*m_verified, false, nullptr, m_linkNames);
+    } else {
+        // The failed attempt is drawn, dashed, next to the last verified path (a ghost), which the animation
+        // and the exports keep using. Nothing to keep: the attempt alone, not playable.
+        m_workspace->setFailedAttempt(r);
+        if (m_verified) {
+            if (!m_workspace->hasResult()) showPlayablePath(*m_verified);
+            m_workspace->setResultStale(true);
+        } else {
+            m_workspace->clearResult();
+            m_workspace->setFailedAttempt(r);
+            m_anim->setFrameCount(0);
+        }
+        m_plots->setResults(m_verified ? &*m_verified : nullptr, true, &r, m_linkNames);
+    }
     onFrame(m_anim->frame());
-    m_statusResult->setText(QStringLiteral("%1: %2").arg(QString::fromLatin1(statusName(r.status)),
-                                                         QString::fromStdString(r.reason)));
+    const PlanExplanation e = explainPlan(m_doc->scenario(), r);
+    m_statusResult->setText(r.ok() ? QStringLiteral("%1: %2").arg(QString::fromLatin1(statusName(r.status)),
+                                                                  QString::fromStdString(r.reason))
+                                   : e.what);
     m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
     m_shownRequest = id;
     m_shownLatencyMs = m_plan->msSinceRequest(id);
     m_resultLabel->setText(resultSummary());
+    m_autoTuneButton->setVisible(m_autoTuneAction && e.offerAutoTune);
     m_firstPlanShown = true;
     emit planShown(id, m_shownLatencyMs);
+}
+
+void MainWindow::showPlayablePath(const hppm::PlanResult& r) {
+    m_workspace->setResult(r);
+    const int n = static_cast<int>(r.path.size());
+    m_anim->setFrameCount(n);
+    m_anim->setFrame(n - 1);
+}
+
+QString MainWindow::failureSummary() const {
+    const PlanResult& r = m_result;
+    const PlanExplanation e = explainPlan(m_doc->scenario(), r);
+    QString t = QStringLiteral("<b style='color:#b00000'>%1</b><br>").arg(tr("The plan failed"));
+    t += e.what.toHtmlEscaped() + QStringLiteral("<br>");
+    if (!e.next.isEmpty()) t += QStringLiteral("<b>%1</b> %2<br>").arg(tr("Next:"), e.next.toHtmlEscaped());
+    t += m_verified ? tr("<i>Shown faded: the last verified path (it plays and exports); dashed: the failed "
+                         "attempt.</i><br>")
+                    : tr("<i>Dashed: the failed attempt (no verified path yet to play or export).</i><br>");
+    t +=
+        QStringLiteral("<span style='color:#707070'>%1: %2<br>")
+            .arg(QString::fromLatin1(statusName(r.status)), QString::fromStdString(r.reason).toHtmlEscaped());
+    t += tr("Spheres: %1 (rejected %2, guard %3) &nbsp; rows: %4 &nbsp; plan time: %5 ms</span>")
+             .arg(r.totals.steps)
+             .arg(r.totals.rejected)
+             .arg(r.totals.guardRejections)
+             .arg(r.path.size())
+             .arg(r.seconds * 1e3, 0, 'f', 2);
+    return t;
 }
 
 void MainWindow::onFrame(int f) {
@@ -555,6 +621,7 @@ void MainWindow::onFrame(int f) {
 
 QString MainWindow::resultSummary() const {
     if (!m_hasResult) return tr("No result yet.");
+    if (!m_result.ok()) return failureSummary();
     const PlanResult& r = m_result;
     const Scenario& s = m_doc->scenario();
     QString t;
@@ -579,9 +646,11 @@ QString MainWindow::resultSummary() const {
                  .arg(QString::fromStdString(describe(s.arm, s.obstacles, r.verify.minClearance))
                           .toHtmlEscaped());
     }
-    t += tr("Max joint step: %1 rad (row %2)")
-             .arg(r.verify.maxJointStep, 0, 'g', 4)
-             .arg(r.verify.maxJointStepRow);
+    // Before the verifier ran (row -1) there is no step to report.
+    t += r.verify.maxJointStepRow < 0 ? tr("Max joint step: —")
+                                      : tr("Max joint step: %1 rad (row %2)")
+                                            .arg(r.verify.maxJointStep, 0, 'g', 4)
+                                            .arg(r.verify.maxJointStepRow);
     return t;
 }
 
@@ -717,23 +786,60 @@ QString MainWindow::exportPlot(const QString& path) {
     return ok ? QString() : tr("%1: cannot write the plot").arg(path);
 }
 
+const hppm::PlanResult* MainWindow::exportedPath() const {
+    if (m_verified) return &*m_verified;
+    return m_hasResult && !m_result.path.empty() ? &m_result : nullptr;
+}
+
+QString MainWindow::exportWarning() const {
+    if (!m_hasResult) return {};
+    if (!m_verified && !m_result.path.empty())
+        return tr(
+            "This path is a failed attempt: it was not verified and does not reach the goal safely. "
+            "Do not send it to a robot.");
+    if (m_verified && !m_result.ok())
+        return tr(
+            "The current scene's plan failed: the path exported is the last verified one, planned "
+            "before your latest changes. It may not be safe in the scene as it is now.");
+    return {};
+}
+
 QString MainWindow::exportPathCsv(const QString& path) {
-    if (!m_hasResult || m_result.path.empty()) return tr("there is no path to export yet");
+    const PlanResult* r = exportedPath();
+    if (!r) return tr("there is no path to export yet");
     return QString::fromStdString(
-        io::saveBytes(io::pathCsv(m_doc->scenario().arm, m_result.path, m_result.lambda), path));
+        io::saveBytes(io::pathCsv(m_doc->scenario().arm, r->path, r->lambda), path));
+}
+
+QString MainWindow::withFilterSuffix(const QString& path, const QString& selectedFilter) {
+    if (!QFileInfo(path).suffix().isEmpty()) return path;
+    // "PNG (*.png)" -> ".png": a name typed without an extension gets the chosen type's.
+    const qsizetype star = selectedFilter.indexOf(QStringLiteral("*."));
+    if (star < 0) return path;
+    const qsizetype end = selectedFilter.indexOf(QRegularExpression(QStringLiteral("[ );]")), star);
+    return path + selectedFilter.mid(star + 1, end < 0 ? -1 : end - star - 1);
 }
 
 void MainWindow::exportDialog(int what) {
     const QString filter = what == 2 ? tr("CSV (*.csv)") : tr("PNG (*.png);;PDF (*.pdf);;SVG (*.svg)");
-    QString path = QFileDialog::getSaveFileName(this, tr("Export"), m_lastDir, filter);
+    QString selected;
+    QString path = QFileDialog::getSaveFileName(this, tr("Export"), m_lastDir, filter, &selected);
     if (path.isEmpty()) return;
+    path = withFilterSuffix(path, selected.isEmpty() ? filter : selected);
+    const QString warning = what == 2 ? exportWarning() : QString();
+    if (!warning.isEmpty() && QMessageBox::warning(this, tr("Export an unverified path?"), warning,
+                                                   QMessageBox::Save | QMessageBox::Cancel,
+                                                   QMessageBox::Cancel) != QMessageBox::Save)
+        return;
     const QString err = what == 0   ? exportWorkspace(path)
                         : what == 1 ? exportPlot(path)
                                     : exportPathCsv(path);
     if (!err.isEmpty()) {
         QMessageBox::warning(this, tr("Export failed"), err);
     } else {
-        m_statusResult->setText(tr("Exported %1").arg(path));
+        m_statusResult->setText(warning.isEmpty()
+                                    ? tr("Exported %1").arg(path)
+                                    : tr("Exported %1 (not verified for this scene)").arg(path));
     }
 }
 

@@ -4,6 +4,7 @@
 #include <QIcon>
 #include <QMainWindow>
 #include <QStyle>
+#include <optional>
 
 #include "hppm/Planner.h"
 
@@ -49,7 +50,17 @@ public:
     /// Exports by suffix: workspace .png/.pdf/.svg; plot .png/.pdf/.svg; path .csv. Return an error or "".
     QString exportWorkspace(const QString& path);
     QString exportPlot(const QString& path);
+    /// The path CSV is the last verified path (while the current plan failed, that of an earlier version of
+    /// the scene), or, when there is none, the failed attempt: exportWarning() says so.
     QString exportPathCsv(const QString& path);
+    /// Why the path that exportPathCsv writes is not a verified path of the scene on screen ("" when it is).
+    QString exportWarning() const;
+    /// The last verified path of this scenario, kept while later plans fail (null: none yet).
+    const hppm::PlanResult* lastVerified() const { return m_verified ? &*m_verified : nullptr; }
+    /// The newest plan result, failed or not (an empty InvalidInput result before the first).
+    const hppm::PlanResult& lastResult() const { return m_result; }
+    /// `path` with the extension of `selectedFilter` ("PNG (*.png)") when it has none.
+    static QString withFilterSuffix(const QString& path, const QString& selectedFilter);
     /// The result summary shown in the Result box (also copied by Edit > Copy result summary).
     QString resultSummary() const;
     /// When false, New/Open/Close discard unsaved changes without asking (tests).
@@ -99,6 +110,9 @@ private:
     void requestPlan();
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
     void onFrame(int f);
+    void showPlayablePath(const hppm::PlanResult& r);
+    QString failureSummary() const;
+    const hppm::PlanResult* exportedPath() const;
     void updateTitle();
     bool maybeDiscard();
     void addRecent(const QString& path);
@@ -134,6 +148,7 @@ private:
     bool m_hasResult = false;
     bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened
     hppm::PlanResult m_result;
+    std::optional<hppm::PlanResult> m_verified;  // the last verified path, kept while later plans fail
 };
 
 }  // namespace hppm::ui

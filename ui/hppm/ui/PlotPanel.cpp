@@ -94,35 +94,66 @@ int PlotPanel::graphCount(int i) const {
 void PlotPanel::clear() {
     for (QCustomPlot* p : m_plots) p->clearGraphs();
     m_rows = 0;
+    m_hasFailed = false;
+    m_stale = false;
     replotShown(true);
 }
 
 void PlotPanel::setResult(const PlanResult& r, const std::vector<std::string>& names) {
-    m_rows = static_cast<int>(r.path.size());
+    setResults(&r, false, nullptr, names);
+}
+
+void PlotPanel::addGraphs(int pi, const PlanResult& r, const std::vector<std::string>& names, Style style) {
+    QCustomPlot* p = m_plots[static_cast<size_t>(pi)];
+    const int rows = static_cast<int>(r.path.size());
     const int v = r.path.empty() ? 0 : static_cast<int>(r.path.front().size());
-    QVector<double> x(m_rows);
-    for (int i = 0; i < m_rows; ++i) x[i] = i;
+    QVector<double> x(rows);
+    for (int i = 0; i < rows; ++i) x[i] = i;
+    const int graphs = pi == 2 ? (rows > 0 ? 1 : 0) : v;
+    for (int k = 0; k < graphs; ++k) {
+        QVector<double> y(rows);
+        for (int i = 0; i < rows; ++i) {
+            const auto& row = r.path[static_cast<size_t>(i)];
+            if (pi == 0) y[i] = row[k];
+            if (pi == 1) y[i] = i == 0 ? 0.0 : std::abs(row[k] - r.path[static_cast<size_t>(i) - 1][k]);
+            if (pi == 2) y[i] = r.lambda[static_cast<size_t>(i)];
+        }
+        QCPGraph* g = p->addGraph();
+        g->setData(x, y, true);
+        QColor c = pi == 2 ? QColor(0, 0, 0) : seriesColor(k);
+        if (style != Style::Current) c.setAlpha(style == Style::Stale ? 90 : 170);
+        g->setPen(style == Style::Failed ? QPen(c, 1.0, Qt::DashLine) : QPen(c, 1.4));
+        g->setName(pi == 2 ? QStringLiteral("λ")
+                           : (k < static_cast<int>(names.size())
+                                  ? QString::fromStdString(names[static_cast<size_t>(k)])
+                                  : QStringLiteral("w%1").arg(k + 1)));
+        if (style == Style::Failed) {
+            g->setName(g->name() + tr(" (failed)"));
+            g->removeFromLegend();  // one legend entry per link
+        }
+    }
+}
+
+void PlotPanel::setResults(const PlanResult* shown, bool stale, const PlanResult* failed,
+                           const std::vector<std::string>& names) {
+    m_rows = shown ? static_cast<int>(shown->path.size()) : 0;
+    m_hasFailed = failed != nullptr;
+    m_stale = shown && stale;
+    const int failedRows = failed ? static_cast<int>(failed->path.size()) : 0;
+    const int v = shown && !shown->path.empty() ? static_cast<int>(shown->path.front().size()) : 0;
     for (int pi = 0; pi < 3; ++pi) {
         QCustomPlot* p = m_plots[static_cast<size_t>(pi)];
         p->clearGraphs();
-        const int graphs = pi == 2 ? (m_rows > 0 ? 1 : 0) : v;
-        for (int k = 0; k < graphs; ++k) {
-            QVector<double> y(m_rows);
-            for (int i = 0; i < m_rows; ++i) {
-                const auto& row = r.path[static_cast<size_t>(i)];
-                if (pi == 0) y[i] = row[k];
-                if (pi == 1) y[i] = i == 0 ? 0.0 : std::abs(row[k] - r.path[static_cast<size_t>(i) - 1][k]);
-                if (pi == 2) y[i] = r.lambda[static_cast<size_t>(i)];
-            }
-            QCPGraph* g = p->addGraph();
-            g->setData(x, y, true);
-            g->setPen(QPen(pi == 2 ? QColor(0, 0, 0) : seriesColor(k), 1.4));
-            g->setName(pi == 2 ? QStringLiteral("λ")
-                               : (k < static_cast<int>(names.size())
-                                      ? QString::fromStdString(names[static_cast<size_t>(k)])
-                                      : QStringLiteral("w%1").arg(k + 1)));
+        if (shown) addGraphs(pi, *shown, names, stale ? Style::Stale : Style::Current);
+        p->rescaleAxes();  // to the path the animation plays: a wild failed curve does not squash it
+        if (failed) addGraphs(pi, *failed, names, Style::Failed);
+        if (!shown && failed) {
+            p->rescaleAxes();
+            // A diverged curve: keep the picture readable.
+            const QCPRange yr = p->yAxis->range();
+            const double cap = pi == 2 ? 3.0 : 4 * M_PI;
+            p->yAxis->setRange(std::max(yr.lower, -cap), std::min(yr.upper, cap));
         }
-        p->rescaleAxes();
         if (pi == 2) {
             // λ = 1 is the goal line; show it even when the curve overshoots.
             p->yAxis->setRange(std::min(0.0, p->yAxis->range().lower) - 0.05,
@@ -132,8 +163,8 @@ void PlotPanel::setResult(const PlanResult& r, const std::vector<std::string>& n
             const double pad = std::max(1e-3, 0.06 * yr.size());
             p->yAxis->setRange(yr.lower - pad, yr.upper + pad);
         }
-        p->xAxis->setRange(0, std::max(1, m_rows - 1));
-        p->legend->setVisible(pi < 2 && v <= 10);
+        p->xAxis->setRange(0, std::max({1, m_rows - 1, failedRows - 1}));
+        p->legend->setVisible(pi < 2 && v <= 10 && v > 0);
     }
     moveCursor(std::max(0, m_rows - 1));
     replotShown(true);

@@ -19,6 +19,13 @@ public:
 
     /// Replots from a result; `names` are the link names (one graph each).
     void setResult(const PlanResult& r, const std::vector<std::string>& names);
+    /// Replots `shown` (the path the animation plays; faded when `stale`: the last verified path kept while
+    /// the current plan failed) and `failed` (thin, dashed, not clickable). Either may be null.
+    void setResults(const PlanResult* shown, bool stale, const PlanResult* failed,
+                    const std::vector<std::string>& names);
+    /// A failed attempt is drawn / the path shown is stale.
+    bool showsFailed() const { return m_hasFailed; }
+    bool showsStale() const { return m_stale; }
     void clear();
     /// Path row under the cursor line (the animation frame).
     int cursorFrame() const { return m_cursor; }
@@ -37,6 +44,8 @@ signals:
     void frameRequested(int frame);
 
 private:
+    enum class Style { Current, Stale, Failed };
+    void addGraphs(int plot, const PlanResult& r, const std::vector<std::string>& names, Style style);
     void moveCursor(int frame);
     /// Replots the visible plot and marks the others for a replot when their tab is shown.
     void replotShown(bool immediate);
@@ -47,6 +56,8 @@ private:
     std::vector<bool> m_dirty;
     int m_cursor = 0;
     int m_rows = 0;
+    bool m_hasFailed = false;
+    bool m_stale = false;
 };
 
 }  // namespace hppm::ui

@@ -255,6 +255,7 @@ void ScenarioDocument::reset(const Scenario& s, const QString& filePath) {
     m_recovered = false;
     m_undo.clear();
     m_undo.setClean();
+    emit replaced();
     emit changed();
     emit titleChanged();
 }

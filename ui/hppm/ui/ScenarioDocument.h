@@ -77,6 +77,9 @@ public:
 signals:
     /// The scenario changed (edit, undo, redo, load).
     void changed();
+    /// The whole scenario was replaced (New, Open, recovery): results of the previous one no longer apply.
+    /// Emitted just before changed().
+    void replaced();
     /// File path or modified flag changed (for the window title).
     void titleChanged();
 
