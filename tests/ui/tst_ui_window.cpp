@@ -4,7 +4,10 @@
 #include <qcustomplot.h>
 
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QLayout>
+#include <QLineEdit>
+#include <QMenu>
 #include <QMimeData>
 #include <QSignalSpy>
 #include <QSlider>
@@ -393,6 +396,42 @@ private slots:
         QCOMPARE(e.obstacle, 1);
         QVERIFY2(e.what.contains(QString::fromStdString(s.obstacles[1].name)), qPrintable(e.what));
         QVERIFY2(e.what.contains(QString::fromStdString(s.arm.link(2).name)), qPrintable(e.what));
+    }
+
+    void newScenario_clearsTheObstacleProperties() {
+        openAndPlan("case2");
+        m_w->workspace()->setSelectedObstacle(0);
+        auto* name = m_w->propertyPanel()->findChild<QLineEdit*>(QStringLiteral("obstacleName"));
+        QVERIFY(name);
+        QCOMPARE(name->text(), QString::fromStdString(m_w->document()->scenario().obstacles[0].name));
+        QAction* newAction = nullptr;
+        for (QAction* a : m_w->findChildren<QAction*>()) {
+            if (a->shortcut() == QKeySequence(QKeySequence::New)) newAction = a;
+        }
+        QVERIFY(newAction);
+        newAction->trigger();
+        QVERIFY(m_w->document()->scenario().obstacles.empty());
+        QCOMPARE(m_w->propertyPanel()->obstacle(), -1);
+        QVERIFY(name->text().isEmpty());
+        for (QDoubleSpinBox* b : m_w->propertyPanel()->findChildren<QDoubleSpinBox*>())
+            QVERIFY2(b->text().isEmpty(), qPrintable(b->text()));
+        QVERIFY(!m_w->workspace()->hasResult() || m_w->lastResult().ok());  // nothing of case2 is kept
+        QVERIFY(!m_w->lastVerified() || m_w->lastVerified()->path.front().size() == 3);
+    }
+
+    void helpMenu_andSaveAsShortcut() {
+        openAndPlan("case1");
+        bool saveAs = false;
+        for (QAction* a : m_w->findChildren<QAction*>())
+            saveAs = saveAs || a->shortcut() == QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S);
+        QVERIFY(saveAs);
+        auto* help = m_w->findChild<QMenu*>(QStringLiteral("helpMenu"));
+        QVERIFY(help);
+        QStringList items;
+        for (QAction* a : help->actions()) items << a->text();
+        QVERIFY2(items.join(QLatin1Char(',')).contains(QStringLiteral("Keyboard shortcuts")),
+                 qPrintable(items.join(',')));
+        QVERIFY(items.join(QLatin1Char(',')).contains(QStringLiteral("About HPPM Studio")));
     }
 
     void exportName_withoutExtension_getsTheFilters() {

@@ -92,6 +92,7 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
     auto* auxLay = new QVBoxLayout(aux);
     m_aux = new QTableWidget(aux);
     m_aux->horizontalHeader()->setDefaultSectionSize(46);
+    m_aux->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);  // values never cut
     m_aux->verticalHeader()->setDefaultSectionSize(20);
     m_aux->setMinimumHeight(80);
     m_aux->setMaximumHeight(150);

@@ -34,8 +34,10 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     m_obsBox = new QGroupBox(tr("Obstacle"), this);
     auto* form = new QFormLayout(m_obsBox);
     m_name = new QLineEdit(m_obsBox);
+    m_name->setObjectName(QStringLiteral("obstacleName"));
     m_shape = new QComboBox(m_obsBox);
     m_shape->addItems({tr("circle"), tr("superellipse")});
+    m_shape->setObjectName(QStringLiteral("obstacleShape"));
     const double big = Limits::kMaxCoordinate;
     m_cx = number(m_obsBox, -big, big, 4);
     m_cy = number(m_obsBox, -big, big, 4);
@@ -66,6 +68,8 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     m_links = new QTableWidget(0, kCols, arm);
     m_links->setHorizontalHeaderLabels({tr("name"), tr("length"), tr("parent"), tr("start"), tr("goal")});
     m_links->horizontalHeader()->setDefaultSectionSize(62);
+    // Columns as wide as their contents (names and angles are never cut); the table scrolls sideways.
+    m_links->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
     m_links->verticalHeader()->setDefaultSectionSize(20);
     armLay->addWidget(m_links);
     auto* buttons = new QHBoxLayout;
@@ -126,7 +130,13 @@ void PropertyPanel::refresh() {
             m_b->setEnabled(o.shape != Shape::Circle);
             m_exp->setEnabled(o.shape != Shape::Circle);
         } else {
+            // No obstacle (none selected, or a new scenario): empty fields, not the last one's values.
             m_obsBox->setTitle(tr("Obstacle (click one in the workspace)"));
+            m_name->clear();
+            m_shape->setCurrentIndex(-1);
+            for (QAbstractSpinBox* b :
+                 std::initializer_list<QAbstractSpinBox*>{m_cx, m_cy, m_radius, m_a, m_b, m_exp, m_rep})
+                b->clear();
         }
     }
     const QSignalBlocker bl(m_links);
