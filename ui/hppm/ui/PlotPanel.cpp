@@ -127,10 +127,9 @@ void PlotPanel::addGraphs(int pi, const PlanResult& r, const std::vector<std::st
                            : (k < static_cast<int>(names.size())
                                   ? QString::fromStdString(names[static_cast<size_t>(k)])
                                   : QStringLiteral("w%1").arg(k + 1)));
-        if (style == Style::Failed) {
-            g->setName(g->name() + tr(" (failed)"));
-            g->removeFromLegend();  // one legend entry per link
-        }
+        if (style == Style::Failed) g->setName(g->name() + tr(" (failed)"));
+        // One legend entry per link. (Never an empty legend: QCustomPlot then squashes the plot's row.)
+        if (style == Style::Failed && p->legend->itemCount() > k + 1) g->removeFromLegend();
     }
 }
 
@@ -140,7 +139,8 @@ void PlotPanel::setResults(const PlanResult* shown, bool stale, const PlanResult
     m_hasFailed = failed != nullptr;
     m_stale = shown && stale;
     const int failedRows = failed ? static_cast<int>(failed->path.size()) : 0;
-    const int v = shown && !shown->path.empty() ? static_cast<int>(shown->path.front().size()) : 0;
+    const PlanResult* any = shown ? shown : failed;
+    const int v = any && !any->path.empty() ? static_cast<int>(any->path.front().size()) : 0;
     for (int pi = 0; pi < 3; ++pi) {
         QCustomPlot* p = m_plots[static_cast<size_t>(pi)];
         p->clearGraphs();
