@@ -1,6 +1,9 @@
 // The assembled studio fits a laptop screen: with every dock open (and with each one hidden) the main
 // window's minimum size is at most 1280 x 720, so the animation bar and the status bar stay on screen.
 
+#include <qcustomplot.h>
+
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QLayout>
@@ -84,6 +87,23 @@ private slots:
                                     .arg(m.height())
                                     .arg(describeDocks(*m_w))));
         }
+    }
+
+    void cspaceLegend_hasAToggle() {
+        auto* cs = m_w->findChild<QDockWidget*>(QStringLiteral("cspaceDock"));
+        QVERIFY(cs);
+        QCheckBox* legend = nullptr;
+        for (QCheckBox* c : cs->findChildren<QCheckBox*>()) {
+            if (c->text() == QStringLiteral("Legend")) legend = c;
+        }
+        QVERIFY(legend && legend->isChecked());
+        auto* plot = cs->findChild<QCustomPlot*>();
+        QVERIFY(plot);
+        QTRY_VERIFY_WITH_TIMEOUT(plot->legend->visible(), 30000);  // once a scene is drawn
+        legend->setChecked(false);
+        QVERIFY(!plot->legend->visible());
+        legend->setChecked(true);
+        QVERIFY(plot->legend->visible());
     }
 
     void cspaceModeChange_keepsTheDockWidth() {

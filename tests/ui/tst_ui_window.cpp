@@ -434,6 +434,25 @@ private slots:
         QVERIFY(items.join(QLatin1Char(',')).contains(QStringLiteral("About HPPM Studio")));
     }
 
+    void workspaceLegend_dragsToACorner_andHides() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        QCOMPARE(v->legendCorner(), Qt::TopRightCorner);
+        const Scenario before = m_w->document()->scenario();
+        const QPoint grab = v->legendRect(v->size()).center().toPoint();
+        const QPoint drop(40, v->height() - 60);
+        QTest::mousePress(v, Qt::LeftButton, {}, grab);
+        QTest::mouseMove(v, drop);
+        QTest::mouseRelease(v, Qt::LeftButton, {}, drop);
+        QCOMPARE(v->legendCorner(), Qt::BottomLeftCorner);
+        QVERIFY(v->legendRect(v->size()).contains(QPointF(drop.x() + 20, drop.y())));
+        QVERIFY(io::identical(m_w->document()->scenario(), before));  // moving the legend edits nothing
+        auto* toggle = m_w->findChild<QAction*>(QStringLiteral("legendAction"));
+        QVERIFY(toggle && toggle->isChecked());
+        toggle->trigger();
+        QVERIFY(!v->showLegend());
+    }
+
     void exportName_withoutExtension_getsTheFilters() {
         QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/path"), QStringLiteral("CSV (*.csv)")),
                  QStringLiteral("/t/path.csv"));
