@@ -106,6 +106,30 @@ private slots:
         QVERIFY(plot->legend->visible());
     }
 
+    void cspaceTitle_linesFitThePlot() {
+        auto* cs = m_w->findChild<QDockWidget*>(QStringLiteral("cspaceDock"));
+        QVERIFY(cs);
+        m_w->resizeDocks({cs}, {1}, Qt::Horizontal);  // as narrow as it goes: the note line must wrap
+        QTRY_VERIFY(cs->width() <= cs->minimumSizeHint().width() + 10);
+        auto* plot = cs->findChild<QCustomPlot*>();
+        QVERIFY(plot);
+        auto* title = qobject_cast<QCPTextElement*>(plot->plotLayout()->element(0, 0));
+        QVERIFY(title);
+        QTRY_VERIFY_WITH_TIMEOUT(title->text().contains(QStringLiteral("reached_goal")), 30000);
+        QCoreApplication::processEvents();
+        plot->replot();  // wraps to the width the plot has now
+        const QFontMetrics fm(title->font());
+        const int room = plot->axisRect()->outerRect().width();
+        const QStringList lines = title->text().split(QLatin1Char('\n'));
+        QVERIFY2(lines.size() >= 3, qPrintable(title->text()));  // the title, and the note wrapped
+        for (const QString& line : lines)
+            QVERIFY2(fm.horizontalAdvance(line) <= room,
+                     qPrintable(QStringLiteral("'%1' is %2 px, the plot column %3 px")
+                                    .arg(line)
+                                    .arg(fm.horizontalAdvance(line))
+                                    .arg(room)));
+    }
+
     void cspaceModeChange_keepsTheDockWidth() {
         auto* cs = m_w->findChild<QDockWidget*>(QStringLiteral("cspaceDock"));
         QVERIFY(cs);

@@ -115,6 +115,8 @@ CSpacePlot::~CSpacePlot() {
 }
 
 void CSpacePlot::fitTitle() {
+    // show() sets the raw title: a text other than the one wrapped here last is a new one.
+    if (m_title->text() != m_wrapped) m_titleText = m_title->text();
     const QFontMetrics fm(m_title->font());
     // The title sits in the axis rect's column: the colour scale (about 90 px) is beside it.
     const int width = std::max(200, m_plot->width() - (m_scale ? 90 : 0) - 16);
@@ -132,8 +134,8 @@ void CSpacePlot::fitTitle() {
         }
         lines << line;
     }
-    const QString text = lines.join(QLatin1Char('\n'));
-    if (text != m_title->text()) m_title->setText(text);
+    m_wrapped = lines.join(QLatin1Char('\n'));
+    if (m_wrapped != m_title->text()) m_title->setText(m_wrapped);
 }
 
 void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
@@ -149,15 +151,14 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     QString title = scene.title;
     if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
     if (!scene.note.isEmpty()) title += QLatin1Char('\n') + scene.note;
-    m_titleText = title;
-    fitTitle();
+    m_title->setText(title);
     const CSpaceGrid& g = scene.grid;
     const GridSpec& sp = g.spec;
     p->xAxis->setLabel(scene.xLabel);
     p->yAxis->setLabel(scene.yLabel);
     p->xAxis->setRange(sp.x0 - 0.5 * sp.dx(), sp.x1 + 0.5 * sp.dx());
     p->yAxis->setRange(sp.y0 - 0.5 * sp.dy(), sp.y1 + 0.5 * sp.dy());
-    p->legend->setVisible(layers.legend);
+    p->legend->setVisible(true);
     p->legend->setBrush(QColor(255, 255, 255, 220));
     p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
 

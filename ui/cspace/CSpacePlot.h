@@ -26,7 +26,7 @@ struct CSpaceLayers {
     bool path = true;
     bool markers = true;  // start, goal, via, lambda lines
     bool aux = true;
-    bool legend = true;  // the legend box (it can cover the path: the view has a toggle)
+    bool legend = true;  // the legend box (it can cover the path): CSpaceView hides it when false
 };
 
 class CSpacePlot {
@@ -48,7 +48,8 @@ private:
     QCPColorScale* m_scale = nullptr;
     QCPGraph* m_frame = nullptr;
     QCPTextElement* m_title = nullptr;
-    QString m_titleText;             // before wrapping
+    QString m_titleText;             // as show() set it, before wrapping
+    QString m_wrapped;               // the wrapped text fitTitle() set last
     QMetaObject::Connection m_wrap;  // beforeReplot -> fitTitle
     void fitTitle();
 };

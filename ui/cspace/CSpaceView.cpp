@@ -295,6 +295,7 @@ void CSpaceView::passFinished() {
 void CSpaceView::redraw() {
     if (!shown()) return;
     m_drawer->show(*shown(), m_layers);
+    m_plot->legend->setVisible(m_layers.legend);  // before show()'s queued replot
     updateFrameMarker();
 }
 
