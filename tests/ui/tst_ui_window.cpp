@@ -13,6 +13,7 @@
 #include <QSlider>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QToolBar>
 #include <QtTest>
 
 #include "../TestUtil.h"
@@ -94,11 +95,16 @@ private slots:
         auto* undo = m_w->findChild<QAction*>(QStringLiteral("toolbarUndo"));
         QVERIFY(undo);
         QVERIFY(!undo->isEnabled());
+        auto* tb = m_w->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
+        QVERIFY(tb && tb->widgetForAction(undo));
+        const int width = tb->widgetForAction(undo)->sizeHint().width();
         m_w->document()->setRepulsion(0, m_w->document()->scenario().obstacles[0].repulsion * 1.1);
         QVERIFY(undo->isEnabled());
         QCOMPARE(undo->text(), QStringLiteral("Undo"));
-        QVERIFY2(undo->toolTip().startsWith(QStringLiteral("Undo ")) && undo->toolTip().size() > 5,
-                 qPrintable(undo->toolTip()));
+        QCOMPARE(tb->widgetForAction(undo)->sizeHint().width(), width);  // the toolbar does not shift
+        QCOMPARE(undo->toolTip(),
+                 QStringLiteral("Undo Repulsion of %1")
+                     .arg(QString::fromStdString(m_w->document()->scenario().obstacles[0].name)));
         undo->trigger();
         QVERIFY(!undo->isEnabled());
     }
