@@ -3,11 +3,17 @@
 
 #include <qcustomplot.h>
 
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QLayout>
+#include <QLineEdit>
+#include <QMenu>
 #include <QMimeData>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QToolBar>
 #include <QtTest>
 
 #include "../TestUtil.h"
@@ -17,6 +23,7 @@
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
+#include "hppm/ui/PlanExplain.h"
 #include "hppm/ui/PlotPanel.h"
 #include "hppm/ui/PropertyPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -51,6 +58,56 @@ class TestUiWindow : public QObject {
 
 private slots:
     void cleanup() { m_w.reset(); }
+
+    void minimumSize_fitsALaptop_inEveryDockState() {
+        openAndPlan("case2");
+        const QList<QDockWidget*> docks = m_w->findChildren<QDockWidget*>();
+        QVERIFY(docks.size() >= 3);
+        auto check = [this](const QString& state) {
+            QCoreApplication::processEvents();
+            m_w->layout()->activate();
+            const QSize m = m_w->minimumSizeHint().expandedTo(m_w->minimumSize());
+            QVERIFY2(
+                m.width() <= 1280 && m.height() <= 720,
+                qPrintable(QStringLiteral("%1: minimum %2x%3").arg(state).arg(m.width()).arg(m.height())));
+        };
+        for (QDockWidget* d : docks) QVERIFY(!d->isFloating());
+        check(QStringLiteral("all docks"));
+        for (QDockWidget* hidden : docks) {
+            for (QDockWidget* d : docks) d->setVisible(d != hidden);
+            check(hidden->objectName() + QStringLiteral(" hidden"));
+        }
+    }
+
+    void savedGeometry_isUsedOnlyWhenItFits() {
+        const QRect laptop(0, 0, 1366, 740);
+        QVERIFY(MainWindow::geometryFits(QRect(20, 30, 1200, 680), laptop));
+        QVERIFY(!MainWindow::geometryFits(QRect(0, 30, 1400, 1200), laptop));   // saved on a larger screen
+        QVERIFY(!MainWindow::geometryFits(QRect(1500, 30, 800, 600), laptop));  // on a monitor now gone
+        const QRect d = MainWindow::defaultGeometry(laptop);
+        QVERIFY(laptop.contains(d));
+        QVERIFY(MainWindow::geometryFits(d, laptop));
+        QCOMPARE(d.width(), 1366 * 9 / 10);
+    }
+
+    void undoToolbarButton_keepsAShortTextAndExplainsInItsTooltip() {
+        openAndPlan("case1");
+        auto* undo = m_w->findChild<QAction*>(QStringLiteral("toolbarUndo"));
+        QVERIFY(undo);
+        QVERIFY(!undo->isEnabled());
+        auto* tb = m_w->findChild<QToolBar*>(QStringLiteral("mainToolBar"));
+        QVERIFY(tb && tb->widgetForAction(undo));
+        const int width = tb->widgetForAction(undo)->sizeHint().width();
+        m_w->document()->setRepulsion(0, m_w->document()->scenario().obstacles[0].repulsion * 1.1);
+        QVERIFY(undo->isEnabled());
+        QCOMPARE(undo->text(), QStringLiteral("Undo"));
+        QCOMPARE(tb->widgetForAction(undo)->sizeHint().width(), width);  // the toolbar does not shift
+        QCOMPARE(undo->toolTip(),
+                 QStringLiteral("Undo Repulsion of %1")
+                     .arg(QString::fromStdString(m_w->document()->scenario().obstacles[0].name)));
+        undo->trigger();
+        QVERIFY(!undo->isEnabled());
+    }
 
     void opensCase1_plansAndShowsEverything() {
         openAndPlan("case1");
@@ -220,6 +277,195 @@ private slots:
         QVERIFY(io::identical(m_w->document()->scenario(), before));
         QVERIFY(m_w->document()->isModified());
         QVERIFY(m_w->windowTitle().contains(QStringLiteral("case1")));
+    }
+
+    void failedPlan_keepsLastVerifiedPath_drawsItAsGhost_andExportWarns() {
+        openAndPlan("case2");
+        const PlanResult good = m_w->workspace()->result();
+        QVERIFY(good.ok());
+        QVERIFY(m_w->exportWarning().isEmpty());
+        QVERIFY(!m_w->autoTuneButton()->isVisibleTo(m_w.get()));
+        // C1's repulsion +0.0002 (instead of -0.0002): the curve returns below lambda = 0.
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+        QVERIFY(m_w->document()->setRepulsion(0, 0.0002));
+        QTRY_VERIFY_WITH_TIMEOUT(
+            shown.count() >= 1 && m_w->shownRequest() == m_w->planController()->latestRequest(), 30000);
+        QCOMPARE(m_w->lastResult().status, Status::ReturnedBelowZero);
+
+        // The view still holds the verified path (faded) and plays it; the attempt is drawn beside it.
+        WorkspaceView* v = m_w->workspace();
+        QVERIFY(v->hasResult());
+        QVERIFY(v->result().ok());
+        QCOMPARE(v->result().path.size(), good.path.size());
+        QVERIFY(v->resultStale());
+        QVERIFY(v->hasFailedAttempt());
+        QVERIFY(m_w->lastVerified() && m_w->lastVerified()->ok());
+        QCOMPARE(m_w->timeline()->maximum(), static_cast<int>(good.path.size()) - 1);
+        QVERIFY(m_w->plotPanel()->showsStale());
+        QVERIFY(m_w->plotPanel()->showsFailed());
+        // Drawn: pixels of the ghost's trace colour (120,150,200 at alpha 150 over white) and of the failed
+        // attempt's (200,60,0 at alpha 200) are on screen.
+        QImage img(v->size(), QImage::Format_RGB32);
+        {
+            QPainter p(&img);
+            v->paintScene(p, v->size());
+        }
+        auto count = [&img](auto match) {
+            int n = 0;
+            for (int y = 0; y < img.height(); ++y) {
+                for (int x = 0; x < img.width(); ++x) n += match(img.pixelColor(x, y)) ? 1 : 0;
+            }
+            return n;
+        };
+        const int ghost = count([](const QColor& q) {
+            return std::abs(q.red() - 176) + std::abs(q.green() - 193) + std::abs(q.blue() - 223) < 24;
+        });
+        // Orange-red, thin and antialiased: neither the start pose's red nor the gripper's brown.
+        const int attempt = count([](const QColor& q) {
+            return q.red() > 180 && q.green() > 60 && q.green() < 170 && q.blue() < 130 &&
+                   q.red() - q.blue() > 90;
+        });
+        QVERIFY2(ghost > 100, qPrintable(QStringLiteral("ghost pixels: %1").arg(ghost)));
+        QVERIFY2(attempt > 30, qPrintable(QStringLiteral("failed-attempt pixels: %1").arg(attempt)));
+
+        // Plain words with a next step naming the obstacle nearest the failure; Auto-tune offered.
+        const QString summary = m_w->resultSummary();
+        QVERIFY2(summary.contains(QStringLiteral("came back below λ = 0")), qPrintable(summary));
+        QVERIFY2(summary.contains(QStringLiteral("Try Auto-tune, or change P of ")), qPrintable(summary));
+        // No Auto-tune action in the bare window: the button needs one.
+        auto* tune = new QAction(QStringLiteral("Auto-tune"), m_w.get());
+        QSignalSpy triggered(tune, &QAction::triggered);
+        m_w->setAutoTuneAction(tune);
+        QVERIFY(m_w->autoTuneButton()->isVisibleTo(m_w.get()));
+        m_w->autoTuneButton()->click();
+        QCOMPARE(triggered.count(), 1);
+
+        // Export: the verified path is written, with a warning that it predates the change.
+        QVERIFY(!m_w->exportWarning().isEmpty());
+        QTemporaryDir dir;
+        const QString csv = dir.filePath(QStringLiteral("kept.csv"));
+        QCOMPARE(m_w->exportPathCsv(csv), QString());
+        const io::PathLoad back = io::loadPathCsv(csv);
+        QVERIFY2(back.ok(), back.error.c_str());
+        QCOMPARE(back.table.rows.size(), good.path.size());
+
+        // Undo: the scene plans again and the path is current (not faded), no failed attempt.
+        m_w->document()->undoStack()->undo();
+        QTRY_VERIFY_WITH_TIMEOUT(
+            m_w->lastResult().ok() && m_w->shownRequest() == m_w->planController()->latestRequest(), 30000);
+        QVERIFY(!v->resultStale());
+        QVERIFY(!v->hasFailedAttempt());
+        QVERIFY(m_w->exportWarning().isEmpty());
+    }
+
+    void failedFirstPlan_hasNothingToPlay_andExportOfTheAttemptWarns() {
+        openAndPlan("case2");
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+        Scenario s = m_w->document()->scenario();
+        s.obstacles[0].repulsion = 0.0002;
+        m_w->document()->reset(s, QString());  // as File > Open of a scene that fails
+        QTRY_VERIFY_WITH_TIMEOUT(
+            shown.count() >= 1 && m_w->shownRequest() == m_w->planController()->latestRequest(), 30000);
+        QVERIFY(!m_w->lastResult().ok());
+        QVERIFY(m_w->workspace()->hasFailedAttempt());
+        QCOMPARE(m_w->timeline()->maximum(), 0);
+        QVERIFY(m_w->exportWarning().contains(QStringLiteral("failed attempt")));
+    }
+
+    void everyStatus_hasAPlainSentence() {
+        ScenarioDocument doc;
+        QCOMPARE(doc.load(QStringLiteral("case2")), QString());
+        const Scenario s = doc.scenario();
+        QSet<QString> seen;
+        for (Status st : {Status::ReachedGoal, Status::OtherRoot, Status::ReturnedBelowZero, Status::Diverged,
+                          Status::CorrectorFailed, Status::MaxSteps, Status::Cancelled, Status::Unsafe,
+                          Status::InvalidInput}) {
+            PlanResult r;
+            r.status = st;
+            r.reason = "technical reason";
+            r.path = {s.start, s.goal};
+            r.lambda = {0.0, 0.5};
+            const PlanExplanation e = explainPlan(s, r);
+            QVERIFY2(!e.what.isEmpty(), statusName(st));
+            QVERIFY2(!e.what.contains(QLatin1String(statusName(st))), statusName(st));  // no jargon
+            seen.insert(e.what);
+            const bool failure =
+                st != Status::ReachedGoal && st != Status::Cancelled && st != Status::InvalidInput;
+            QCOMPARE(e.offerAutoTune, failure);
+        }
+        QCOMPARE(seen.size(), 9);  // one sentence per status
+        // Unsafe names the obstacle the verifier found.
+        PlanResult r;
+        r.status = Status::Unsafe;
+        r.verify.firstCollision = ClearanceAt{-0.01, 0, 12, 0.5, 2, 1};
+        const PlanExplanation e = explainPlan(s, r);
+        QCOMPARE(e.obstacle, 1);
+        QVERIFY2(e.what.contains(QString::fromStdString(s.obstacles[1].name)), qPrintable(e.what));
+        QVERIFY2(e.what.contains(QString::fromStdString(s.arm.link(2).name)), qPrintable(e.what));
+    }
+
+    void newScenario_clearsTheObstacleProperties() {
+        openAndPlan("case2");
+        m_w->workspace()->setSelectedObstacle(0);
+        auto* name = m_w->propertyPanel()->findChild<QLineEdit*>(QStringLiteral("obstacleName"));
+        QVERIFY(name);
+        QCOMPARE(name->text(), QString::fromStdString(m_w->document()->scenario().obstacles[0].name));
+        QAction* newAction = nullptr;
+        for (QAction* a : m_w->findChildren<QAction*>()) {
+            if (a->shortcut() == QKeySequence(QKeySequence::New)) newAction = a;
+        }
+        QVERIFY(newAction);
+        newAction->trigger();
+        QVERIFY(m_w->document()->scenario().obstacles.empty());
+        QCOMPARE(m_w->propertyPanel()->obstacle(), -1);
+        QVERIFY(name->text().isEmpty());
+        for (QDoubleSpinBox* b : m_w->propertyPanel()->findChildren<QDoubleSpinBox*>())
+            QVERIFY2(b->text().isEmpty(), qPrintable(b->text()));
+        QVERIFY(!m_w->workspace()->hasResult() || m_w->lastResult().ok());  // nothing of case2 is kept
+        QVERIFY(!m_w->lastVerified() || m_w->lastVerified()->path.front().size() == 3);
+    }
+
+    void helpMenu_andSaveAsShortcut() {
+        openAndPlan("case1");
+        bool saveAs = false;
+        for (QAction* a : m_w->findChildren<QAction*>())
+            saveAs = saveAs || a->shortcut() == QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S);
+        QVERIFY(saveAs);
+        auto* help = m_w->findChild<QMenu*>(QStringLiteral("helpMenu"));
+        QVERIFY(help);
+        QStringList items;
+        for (QAction* a : help->actions()) items << a->text();
+        QVERIFY2(items.join(QLatin1Char(',')).contains(QStringLiteral("Keyboard shortcuts")),
+                 qPrintable(items.join(',')));
+        QVERIFY(items.join(QLatin1Char(',')).contains(QStringLiteral("About HPPM Studio")));
+    }
+
+    void workspaceLegend_dragsToACorner_andHides() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        QCOMPARE(v->legendCorner(), Qt::TopRightCorner);
+        const Scenario before = m_w->document()->scenario();
+        const QPoint grab = v->legendRect(v->size()).center().toPoint();
+        const QPoint drop(40, v->height() - 60);
+        QTest::mousePress(v, Qt::LeftButton, {}, grab);
+        QTest::mouseMove(v, drop);
+        QTest::mouseRelease(v, Qt::LeftButton, {}, drop);
+        QCOMPARE(v->legendCorner(), Qt::BottomLeftCorner);
+        QVERIFY(v->legendRect(v->size()).contains(QPointF(drop.x() + 20, drop.y())));
+        QVERIFY(io::identical(m_w->document()->scenario(), before));  // moving the legend edits nothing
+        auto* toggle = m_w->findChild<QAction*>(QStringLiteral("legendAction"));
+        QVERIFY(toggle && toggle->isChecked());
+        toggle->trigger();
+        QVERIFY(!v->showLegend());
+    }
+
+    void exportName_withoutExtension_getsTheFilters() {
+        QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/path"), QStringLiteral("CSV (*.csv)")),
+                 QStringLiteral("/t/path.csv"));
+        QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/ws"), QStringLiteral("SVG (*.svg)")),
+                 QStringLiteral("/t/ws.svg"));
+        QCOMPARE(MainWindow::withFilterSuffix(QStringLiteral("/t/ws.pdf"), QStringLiteral("PNG (*.png)")),
+                 QStringLiteral("/t/ws.pdf"));
     }
 
     void exports_writeFiles() {

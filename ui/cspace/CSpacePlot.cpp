@@ -103,8 +103,39 @@ QCPGraph* marker(QCustomPlot* plot, const std::vector<Vec2>& pts, QCPScatterStyl
 
 CSpacePlot::CSpacePlot(QCustomPlot* plot) : m_plot(plot) {
     plot->plotLayout()->insertRow(0);
-    m_title = new QCPTextElement(plot, QString(), QFont(plot->font().family(), 12, QFont::Bold));
+    m_title = new QCPTextElement(plot, QString(), QFont(plot->font().family(), 10, QFont::Bold));
     plot->plotLayout()->addElement(0, 0, m_title);
+    // The title's lines are wrapped to the plot's width before every replot (a resize replots): no line is
+    // cut at the edge.
+    m_wrap = QObject::connect(plot, &QCustomPlot::beforeReplot, plot, [this] { fitTitle(); });
+}
+
+CSpacePlot::~CSpacePlot() {
+    QObject::disconnect(m_wrap);
+}
+
+void CSpacePlot::fitTitle() {
+    // show() sets the raw title: a text other than the one wrapped here last is a new one.
+    if (m_title->text() != m_wrapped) m_titleText = m_title->text();
+    const QFontMetrics fm(m_title->font());
+    // The title sits in the axis rect's column: the colour scale (about 90 px) is beside it.
+    const int width = std::max(200, m_plot->width() - (m_scale ? 90 : 0) - 16);
+    QStringList lines;
+    for (const QString& para : m_titleText.split(QLatin1Char('\n'))) {
+        QString line;
+        for (const QString& word : para.split(QLatin1Char(' '), Qt::SkipEmptyParts)) {
+            const QString next = line.isEmpty() ? word : line + QLatin1Char(' ') + word;
+            if (!line.isEmpty() && fm.horizontalAdvance(next) > width) {
+                lines << line;
+                line = word;
+            } else {
+                line = next;
+            }
+        }
+        lines << line;
+    }
+    m_wrapped = lines.join(QLatin1Char('\n'));
+    if (m_wrapped != m_title->text()) m_title->setText(m_wrapped);
 }
 
 void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {

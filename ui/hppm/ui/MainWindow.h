@@ -1,7 +1,10 @@
 #pragma once
 // The studio's main window: workspace in the centre, parameter/property docks, plots, animation controls.
 
+#include <QIcon>
 #include <QMainWindow>
+#include <QStyle>
+#include <optional>
 
 #include "hppm/Planner.h"
 
@@ -10,6 +13,8 @@ class QLabel;
 class QSlider;
 class QMenu;
 class QAction;
+class QPushButton;
+class QToolBar;
 
 namespace hppm::ui {
 
@@ -45,7 +50,17 @@ public:
     /// Exports by suffix: workspace .png/.pdf/.svg; plot .png/.pdf/.svg; path .csv. Return an error or "".
     QString exportWorkspace(const QString& path);
     QString exportPlot(const QString& path);
+    /// The path CSV is the last verified path (while the current plan failed, that of an earlier version of
+    /// the scene), or, when there is none, the failed attempt: exportWarning() says so.
     QString exportPathCsv(const QString& path);
+    /// Why the path that exportPathCsv writes is not a verified path of the scene on screen ("" when it is).
+    QString exportWarning() const;
+    /// The last verified path of this scenario, kept while later plans fail (null: none yet).
+    const hppm::PlanResult* lastVerified() const { return m_verified ? &*m_verified : nullptr; }
+    /// The newest plan result, failed or not (an empty InvalidInput result before the first).
+    const hppm::PlanResult& lastResult() const { return m_result; }
+    /// `path` with the extension of `selectedFilter` ("PNG (*.png)") when it has none.
+    static QString withFilterSuffix(const QString& path, const QString& selectedFilter);
     /// The result summary shown in the Result box (also copied by Edit > Copy result summary).
     QString resultSummary() const;
     /// When false, New/Open/Close discard unsaved changes without asking (tests).
@@ -53,6 +68,17 @@ public:
     /// Request id of the result on screen, and ms from that request to the result drawn.
     quint64 shownRequest() const { return m_shownRequest; }
     double shownLatencyMs() const { return m_shownLatencyMs; }
+
+    /// The action the Result box's Auto-tune button triggers when a plan fails (Plan > Auto-tune); null hides
+    /// the button.
+    void setAutoTuneAction(QAction* a);
+    QPushButton* autoTuneButton() const { return m_autoTuneButton; }
+
+    /// True when a window of client geometry g fits in the screen's available geometry (restored settings
+    /// are used only then).
+    static bool geometryFits(const QRect& g, const QRect& available);
+    /// The first-start geometry: 90 % of the available geometry (at most 1600 x 1000), centred.
+    static QRect defaultGeometry(const QRect& available);
 
 signals:
     /// A plan result has been drawn (workspace repainted, plots replotted).
@@ -68,9 +94,25 @@ protected:
 private:
     void buildActions();
     void buildDocks();
+    QWidget* buildResultBox(QWidget* parent);
+    void buildFileMenu(QMenu* file, QToolBar* tb);
+    void buildEditMenu(QMenu* edit, QToolBar* tb);
+    void buildTools(QToolBar* tb);
+    void buildViewMenu(QToolBar* tb);
+    void buildAnimationBar(QMenu* play);
+    void buildHelpMenu();
+    QString shortcutsText() const;
+    QString aboutText() const;
+    QAction* stableUndoAction(QAction* stackAction, const QIcon& icon, const QString& shortText);
+    QIcon icon(QStyle::StandardPixmap which) const;
+    void applyGeometry(const QByteArray& saved);
+    void forgetResults();
     void requestPlan();
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
     void onFrame(int f);
+    void showPlayablePath(const hppm::PlanResult& r);
+    QString failureSummary() const;
+    const hppm::PlanResult* exportedPath() const;
     void updateTitle();
     bool maybeDiscard();
     void addRecent(const QString& path);
@@ -86,6 +128,8 @@ private:
     PropertyPanel* m_props = nullptr;
     PlotPanel* m_plots = nullptr;
     QLabel* m_resultLabel = nullptr;
+    QPushButton* m_autoTuneButton = nullptr;
+    QAction* m_autoTuneAction = nullptr;
     QLabel* m_statusResult = nullptr;
     QLabel* m_statusCollision = nullptr;
     QLabel* m_statusCursor = nullptr;
@@ -104,6 +148,7 @@ private:
     bool m_hasResult = false;
     bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened
     hppm::PlanResult m_result;
+    std::optional<hppm::PlanResult> m_verified;  // the last verified path, kept while later plans fail
 };
 
 }  // namespace hppm::ui
