@@ -23,6 +23,7 @@
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/WorkspaceView.h"
 
 using namespace hppm;
 
@@ -230,6 +231,36 @@ private slots:
         QMenu* menu = w.findChild<QMenu*>(QStringLiteral("planMenu"));
         QVERIFY(menu);
         QVERIFY(menu->actions().contains(p.tuner->action()));
+    }
+
+    void guideAndViaPoses_areDrawnAfterAOneClickTune() {
+#ifdef HPPM_SANITIZED
+        QSKIP("the sanitizer build has no OMPL, so no guide path");
+#endif
+        // A scene that no single plane serves: the tuner plans a guide path and inserts via poses; after the
+        // result is applied the workspace draws the guide, and the next edit clears it.
+        const auto load = io::loadScenario(QStringLiteral(HPPM_FIXTURES "/no-single-plane.json"));
+        QVERIFY2(load.ok(), load.error.c_str());
+        ui::MainWindow w(nullptr, false);
+        w.setConfirmDiscard(false);
+        const ui::StudioPanels p = ui::attachStudioPanels(w);
+        ui::ScenarioDocument* doc = w.document();
+        doc->reset(*load.scenario, QString());
+        QSignalSpy done(p.tuner, &ui::StudioTuner::tuneFinished);
+        p.tuner->setSeed(1);
+        p.tuner->setBudgetSeconds(600);
+        QVERIFY(p.tuner->run());
+        QVERIFY(done.wait(kWaitMs));
+        QVERIFY2(done.first().at(0).toBool(), qPrintable(done.first().at(2).toString()));
+        QVERIFY(!doc->scenario().via.empty());
+        const auto& guide = w.workspace()->overlay(ui::WorkspaceView::Overlay::Guide);
+        QVERIFY(guide.size() >= 3);
+        QVERIFY((guide.front() - load.scenario->start).norm() < 1e-12);
+        QVERIFY((guide.back() - load.scenario->goal).norm() < 1e-12);
+        Scenario moved = doc->scenario();
+        moved.obstacles[0].repulsion *= 1.01;
+        QVERIFY(doc->edit(moved, QStringLiteral("P")));
+        QVERIFY(w.workspace()->overlay(ui::WorkspaceView::Overlay::Guide).empty());
     }
 
     void locks_followTheirObstacle() {

@@ -81,6 +81,13 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     SerialPanel* rp = p.robot;
     QObject::connect(w.planController(), &PlanController::planFinished, rp,
                      [doc, rp](const hppm::PlanResult& r, quint64) { rp->setPlan(doc->scenario(), r); });
+    // The planned approach and the live robot pose are drawn in the workspace (empty = withdrawn /
+    // disconnected).
+    WorkspaceView* view = w.workspace();
+    QObject::connect(rp, &SerialPanel::approachPlanned, view, [view](const std::vector<hppm::Vec>& rows) {
+        view->setOverlay(WorkspaceView::Overlay::Approach, rows);
+    });
+    QObject::connect(rp, &SerialPanel::robotPoseChanged, view, &WorkspaceView::setRobotPose);
     QObject::connect(rp, &SerialPanel::teachRequested, doc, [doc](const hppm::Vec& pose, bool asGoal) {
         if (pose.size() == doc->scenario().dof())
             doc->setPose(asGoal ? PoseKind::Goal : PoseKind::Start, pose);

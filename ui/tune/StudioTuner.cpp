@@ -23,6 +23,7 @@
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/WorkspaceView.h"
 
 namespace hppm::ui {
 
@@ -172,6 +173,11 @@ void StudioTuner::cancel() {
 
 void StudioTuner::onProgress(const tune::TuneProgress& p) {
     if (AutoTuneDialog* d = m_dialog.data()) d->setProgress(p);
+    if (p.guide &&
+        p.guide.get() != m_shownGuide) {  // the guide path, in the workspace as soon as it is found
+        m_shownGuide = p.guide.get();
+        m_w.workspace()->setOverlay(WorkspaceView::Overlay::Guide, *p.guide);
+    }
     // Redraw the plane only when the picture changes (a new plane, its channel, its target path): the
     // counters update four times a second, and a large raster costs the GUI thread tens of ms.
     const OverlayKey key{p.raster.get(), p.channel.get(), p.targetPath.size()};
@@ -202,7 +208,16 @@ void StudioTuner::onFinished(const tune::TuneResult& r, bool cancelled) {
     }
     m_input.reset();
     m_overlayKey = {};
+    m_shownGuide = nullptr;
     updateEnabled();
+    // The guide path stays drawn after a success, with the via poses it gave, until the next edit.
+    WorkspaceView* ws = m_w.workspace();
+    ws->setOverlay(WorkspaceView::Overlay::Guide, ok ? r.guide : std::vector<Vec>{});
+    if (ok && !r.guide.empty()) {
+        connect(
+            doc, &ScenarioDocument::changed, ws, [ws] { ws->setOverlay(WorkspaceView::Overlay::Guide, {}); },
+            Qt::SingleShotConnection);
+    }
     if (ok) {
         m_w.statusBar()->showMessage(
             tr("Auto-tune: %1 (Edit > Undo restores the previous settings)").arg(reason), 20000);

@@ -75,6 +75,7 @@ private:
     // What the C-space overlay shows now (raster, channel, target path size): unchanged pictures are not
     // redrawn.
     using OverlayKey = std::tuple<const void*, const void*, size_t>;
+    const void* m_shownGuide = nullptr;  // the guide path last drawn in the workspace
     OverlayKey m_overlayKey{};
     std::optional<Scenario> m_input;  // the scenario being tuned (the document must still hold it at the end)
     double m_budget = 30;

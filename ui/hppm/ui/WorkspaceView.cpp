@@ -118,11 +118,15 @@ void WorkspaceView::updateCollisions() {
 }
 
 std::vector<Vec2> WorkspaceView::tipTrace(const PlanResult& r) const {
+    return tipTrace(r.path);
+}
+
+std::vector<Vec2> WorkspaceView::tipTrace(const std::vector<Vec>& rows) const {
     const Scenario& s = m_doc->scenario();
     const int ee = endEffectorLink(s.arm);
     std::vector<Vec2> trace;
-    trace.reserve(r.path.size());
-    for (const Vec& w : r.path) {
+    trace.reserve(rows.size());
+    for (const Vec& w : rows) {
         if (w.size() != s.dof() || !w.allFinite()) continue;
         trace.push_back(linkTips(s.arm, w)[static_cast<size_t>(ee)]);
     }
@@ -175,6 +179,49 @@ void WorkspaceView::setFrame(int f) {
     if (c == m_frame) return;
     m_frame = c;
     update();
+}
+
+void WorkspaceView::setOverlay(Overlay which, std::vector<hppm::Vec> rows) {
+    (which == Overlay::Guide ? m_guide : m_approach) = std::move(rows);
+    update();
+}
+
+const std::vector<hppm::Vec>& WorkspaceView::overlay(Overlay which) const {
+    return which == Overlay::Guide ? m_guide : m_approach;
+}
+
+void WorkspaceView::setRobotPose(const hppm::Vec& w) {
+    m_robotPose = w;
+    update();
+}
+
+void WorkspaceView::drawOverlays(QPainter& p) const {
+    // The guide path and the planned approach: the arm at each given row (thin) and the end-effector trace of
+    // the joint-space-linear motions between them (dashed); the live robot pose as a teal ghost.
+    const Scenario& s = m_doc->scenario();
+    auto draw = [&](const std::vector<Vec>& rows, const QColor& color, bool everyRow) {
+        if (rows.empty()) return;
+        std::vector<Vec> dense;
+        for (size_t i = 0; i + 1 < rows.size(); ++i) {
+            const Vec d = rows[i + 1] - rows[i];
+            const int n = std::clamp(static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / 0.05)), 1, 400);
+            for (int k = 0; k < n; ++k) dense.push_back(rows[i] + (static_cast<double>(k) / n) * d);
+        }
+        dense.push_back(rows.back());
+        QPolygonF line;
+        for (const Vec2& t : tipTrace(dense)) line << toScreen(t);
+        p.setPen(QPen(color, 1.6, Qt::DashLine));
+        p.drawPolyline(line);
+        QColor faint = color;
+        faint.setAlpha(110);
+        const size_t step = everyRow ? 1 : std::max<size_t>(1, rows.size() / 12);
+        for (size_t i = 0; i < rows.size(); i += step) {
+            if (rows[i].size() == s.dof()) drawArm(p, rows[i], faint, 1.2, false, false);
+        }
+    };
+    draw(m_guide, QColor(190, 0, 170), true);
+    draw(m_approach, QColor(30, 90, 220), false);
+    if (m_robotPose.size() == s.dof()) drawArm(p, m_robotPose, QColor(0, 150, 150, 170), 3.0, false, false);
 }
 
 void WorkspaceView::setGhostPose(const hppm::Vec& w) {
@@ -315,6 +362,7 @@ void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
     drawObstacles(p);
     drawFailedAttempt(p);
     drawPath(p);
+    drawOverlays(p);
     drawPosesAndFrame(p);
     drawAddShape(p);
     if (m_showLegend) drawLegend(p, size);
@@ -482,6 +530,9 @@ std::vector<WorkspaceView::LegendItem> WorkspaceView::legendItems() const {
                                   {kCollisionColor, tr("collision (dashed)"), false, true}};
     if (m_stale) items.push_back({kStaleColor, tr("last verified path"), false, false});
     if (m_failed) items.push_back({kFailedColor, tr("failed attempt"), false, true});
+    if (!m_guide.empty()) items.push_back({QColor(190, 0, 170), tr("Auto-tune guide path"), false, true});
+    if (!m_approach.empty()) items.push_back({QColor(30, 90, 220), tr("planned approach"), false, true});
+    if (m_robotPose.size() > 0) items.push_back({QColor(0, 150, 150), tr("robot (live)"), false, false});
     return items;
 }
 

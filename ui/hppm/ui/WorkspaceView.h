@@ -40,6 +40,14 @@ public:
     }
     int frame() const { return m_frame; }
     /// A configuration drawn translucent on top (e.g. the pose under the cursor in another view).
+    /// Joint-space paths drawn over the scene as an end-effector trace with the arm at each given row: the
+    /// auto-tuner's guide path (magenta) and the robot's planned approach (blue). Empty rows = none.
+    enum class Overlay { Guide, Approach };
+    void setOverlay(Overlay which, std::vector<hppm::Vec> rows);
+    const std::vector<hppm::Vec>& overlay(Overlay which) const;
+    /// The live robot's pose (link angles) as a teal ghost while a robot is connected; size 0 = none.
+    void setRobotPose(const hppm::Vec& w);
+    const hppm::Vec& robotPose() const { return m_robotPose; }
     void setGhostPose(const hppm::Vec& w);
     void clearGhostPose();
     bool hasGhostPose() const { return m_ghost.has_value(); }
@@ -104,6 +112,8 @@ private:
                  bool fingersBrown) const;
     std::vector<QPointF> handles(int obstacle) const;
     std::vector<Vec2> tipTrace(const PlanResult& r) const;
+    std::vector<Vec2> tipTrace(const std::vector<Vec>& rows) const;
+    void drawOverlays(QPainter& p) const;
     void drawGrid(QPainter& p, const QSize& size) const;
     void drawObstacles(QPainter& p) const;
     void drawFailedAttempt(QPainter& p) const;
@@ -122,6 +132,8 @@ private:
     std::vector<Vec2> m_failedTrace;
     Qt::Corner m_legendCorner = Qt::TopRightCorner;
     std::optional<Vec> m_ghost;
+    std::vector<Vec> m_guide, m_approach;  // overlays (joint rows)
+    Vec m_robotPose;
     int m_frame = 0;
     Tool m_tool = Tool::Select;
     int m_selected = -1;
