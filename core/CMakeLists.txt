@@ -6,6 +6,7 @@ add_library(hppm_core STATIC
   hppm/Homotopy.cpp hppm/Homotopy.h hppm/SinCos.h hppm/Numeric.h
   hppm/Tracker.cpp hppm/Tracker.h
   hppm/Verifier.cpp hppm/Verifier.h
+  hppm/CollisionChecker.cpp hppm/CollisionChecker.h hppm/PairBounds.h
   hppm/Planner.cpp hppm/Planner.h
   hppm/CSpace.cpp hppm/CSpace.h
   hppm/ScenarioGen.cpp hppm/ScenarioGen.h

@@ -15,6 +15,13 @@ hppm_add_test(tst_jacobian SOURCES core/tst_jacobian.cpp LIBS hppm::io LABELS co
 hppm_add_test(tst_kernel SOURCES core/tst_kernel.cpp LIBS hppm::io LABELS core)
 hppm_add_test(bench_field SOURCES core/bench_field.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::io LABELS core)
+if(TARGET hppm_ui)
+  # The workspace view's predicate (a free function of hppm::ui) joins the agreement test when it is built.
+  hppm_add_test(tst_collision SOURCES core/tst_collision.cpp LIBS hppm::io hppm::ui LABELS core)
+  target_compile_definitions(tst_collision PRIVATE HPPM_TEST_UI)
+else()
+  hppm_add_test(tst_collision SOURCES core/tst_collision.cpp LIBS hppm::io LABELS core)
+endif()
 hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LABELS io)
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)
 target_compile_definitions(tst_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")

@@ -18,60 +18,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
     return x ^ (x >> 31);
 }
 
-// Does segment [a, b] meet the closed axis-aligned box |p - c| <= h? (Liang-Barsky clip.)
-bool segmentHitsBox(double ax, double ay, double bx, double by, double cx, double cy, double hx, double hy) {
-    double t0 = 0, t1 = 1;
-    const double d[2] = {bx - ax, by - ay};
-    const double lo[2] = {cx - hx - ax, cy - hy - ay};
-    const double hi[2] = {cx + hx - ax, cy + hy - ay};
-    for (int i = 0; i < 2; ++i) {
-        if (d[i] == 0) {
-            if (lo[i] > 0 || hi[i] < 0) return false;
-        } else {
-            double ta = lo[i] / d[i], tb = hi[i] / d[i];
-            if (ta > tb) std::swap(ta, tb);
-            t0 = std::max(t0, ta);
-            t1 = std::min(t1, tb);
-            if (t0 > t1) return false;
-        }
-    }
-    return true;
-}
-
-// Exact: does segment [a, b] meet the superellipse |x/a|^e + |y/b|^e <= 1 (relative coordinates scaled to
-// u = x/a, v = y/b)? F(t) = u(t)^e + v(t)^e - 1 is a convex polynomial in t; find its minimum on [0, 1] by
-// safeguarded Newton on the monotone F'.
-bool segmentHitsSuperellipse(double u0, double v0, double du, double dv, int e) {
-    auto F = [&](double t) {
-        return ImplicitObstacle::ipow(u0 + t * du, e) + ImplicitObstacle::ipow(v0 + t * dv, e) - 1.0;
-    };
-    auto dF = [&](double t, double& d2) {
-        const double u = u0 + t * du, v = v0 + t * dv;
-        const double ue2 = ImplicitObstacle::ipow(u, e - 2), ve2 = ImplicitObstacle::ipow(v, e - 2);
-        d2 = e * (e - 1) * (du * du * ue2 + dv * dv * ve2);
-        return e * (du * ue2 * u + dv * ve2 * v);
-    };
-    if (F(0.0) <= 0 || F(1.0) <= 0) return true;
-    double d2 = 0;
-    if (dF(0.0, d2) >= 0 || dF(1.0, d2) <= 0) return false;  // the minimum is at an end, both outside
-    double lo = 0, hi = 1, t = 0.5;
-    for (int it = 0; it < 60; ++it) {
-        const double d1 = dF(t, d2);
-        if (F(t) <= 0) return true;
-        if (d1 > 0) {
-            hi = t;
-        } else {
-            lo = t;
-        }
-        if (hi - lo < 1e-13) break;
-        double tn = d2 > 0 ? t - d1 / d2 : 0.5 * (lo + hi);
-        if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
-        if (std::abs(tn - t) < 1e-14) break;
-        t = tn;
-    }
-    return F(t) <= 0;
-}
-
 }  // namespace
 
 CSpaceSlice CSpaceSlice::jointPair(const Vec& at, int i, int j) {
@@ -115,14 +61,11 @@ struct CSpaceSampler::Scratch {
 
 CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstacles,
                              const std::vector<int>& pointsPerLink, double margin)
-    : m_arm(arm), m_obstacles(obstacles), m_points(pointsPerLink), m_margin(std::max(margin, 0.0)) {
+    : m_arm(arm),
+      m_checker(arm, obstacles, margin),
+      m_points(pointsPerLink),
+      m_margin(std::max(margin, 0.0)) {
     m_points.resize(static_cast<std::size_t>(arm.size()), 1);
-    for (const auto& o : obstacles) {
-        // The superellipse contains the box with half-extents h * 2^(-1/e) and lies inside the box h.
-        const double k = o.shape == Shape::Superellipse ? std::pow(2.0, -1.0 / o.exponent) : 0.0;
-        m_boxes.push_back(Boxes{o.center.x(), o.center.y(), o.semiAxes.x() + m_margin,
-                                o.semiAxes.y() + m_margin, o.semiAxes.x() * k, o.semiAxes.y() * k});
-    }
     m_implicit.reserve(obstacles.size());
     for (const auto& o : obstacles) m_implicit.push_back(ImplicitObstacle::from(o, m_margin));
     std::size_t pairs = 0;
@@ -133,70 +76,6 @@ CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstac
 
 CSpaceSampler CSpaceSampler::forScenario(const Scenario& s) {
     return CSpaceSampler(s.arm, s.obstacles, s.planner.pointsPerLink, s.planner.safetyMargin);
-}
-
-bool CSpaceSampler::collidesEnds(const Scratch& sc) const {
-    const double m = m_margin;
-    const int v = m_arm.size();
-    // Pass 1: cheap, certain answers (outer box rejects, inner box or circle accepts); pass 2 only for the
-    // pairs left undecided, and only if no pair collides for certain.
-    constexpr int kUndecidedMax = 64;
-    int undecided[kUndecidedMax];
-    int nUndecided = 0;
-    bool overflow = false;
-    for (int t = 0; t < v; ++t) {
-        const Vec2& a = sc.bases[static_cast<std::size_t>(t)];
-        const Vec2& b = sc.tips[static_cast<std::size_t>(t)];
-        for (std::size_t j = 0; j < m_obstacles.size(); ++j) {
-            const Obstacle& o = m_obstacles[j];
-            if (o.shape == Shape::Circle) {
-                const double rr = o.radius + m;
-                const Vec2 ab = b - a;
-                const double len2 = ab.squaredNorm();
-                const double tt = len2 > 0 ? std::clamp((o.center - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-                if ((a + tt * ab - o.center).squaredNorm() <= rr * rr) return true;
-                continue;
-            }
-            const Boxes& bx = m_boxes[j];
-            // Bounding boxes first (four comparisons), then the exact clip against the inflated box.
-            if (std::min(a.x(), b.x()) > bx.cx + bx.ox || std::max(a.x(), b.x()) < bx.cx - bx.ox ||
-                std::min(a.y(), b.y()) > bx.cy + bx.oy || std::max(a.y(), b.y()) < bx.cy - bx.oy) {
-                continue;
-            }
-            if (!segmentHitsBox(a.x(), a.y(), b.x(), b.y(), bx.cx, bx.cy, bx.ox, bx.oy)) continue;
-            if (segmentHitsBox(a.x(), a.y(), b.x(), b.y(), bx.cx, bx.cy, bx.ix, bx.iy)) return true;
-            if (nUndecided < kUndecidedMax) {
-                undecided[nUndecided++] = t * static_cast<int>(m_obstacles.size()) + static_cast<int>(j);
-            } else {
-                overflow = true;
-            }
-        }
-    }
-    auto exact = [&](int t, std::size_t j) {
-        const Obstacle& o = m_obstacles[j];
-        const Vec2& a = sc.bases[static_cast<std::size_t>(t)];
-        const Vec2& b = sc.tips[static_cast<std::size_t>(t)];
-        const double ia = 1.0 / o.semiAxes.x(), ib = 1.0 / o.semiAxes.y();
-        const double u0 = (a.x() - o.center.x()) * ia, v0 = (a.y() - o.center.y()) * ib;
-        const double du = (b.x() - a.x()) * ia, dv = (b.y() - a.y()) * ib;
-        if (segmentHitsSuperellipse(u0, v0, du, dv, o.exponent)) return true;
-        if (m <= 0) return false;
-        // Within the margin but not touching: the verifier's certified lower bound decides.
-        return segmentDistance(o, a, b).lower - m <= 0;
-    };
-    const int nObs = static_cast<int>(m_obstacles.size());
-    for (int k = 0; k < nUndecided; ++k) {
-        if (exact(undecided[k] / nObs, static_cast<std::size_t>(undecided[k] % nObs))) return true;
-    }
-    if (overflow) {
-        // Rare (many links near superellipse corners at once): check every superellipse pair exactly.
-        for (int t = 0; t < v; ++t) {
-            for (std::size_t j = 0; j < m_obstacles.size(); ++j) {
-                if (m_obstacles[j].shape == Shape::Superellipse && exact(t, j)) return true;
-            }
-        }
-    }
-    return false;
 }
 
 double CSpaceSampler::fieldAndPoles(const Scratch& sc, std::uint64_t* poles) const {
@@ -237,9 +116,7 @@ double CSpaceSampler::fieldAndPoles(const Scratch& sc, std::uint64_t* poles) con
 }
 
 bool CSpaceSampler::collides(const Vec& w) const {
-    Scratch sc;
-    m_arm.linkEnds(w, sc.bases, sc.tips);
-    return collidesEnds(sc);
+    return !m_checker.isValid(w);
 }
 
 double CSpaceSampler::field(const Vec& w) const {
@@ -268,7 +145,7 @@ int CSpaceSampler::fillRows(const CSpaceSlice& slice, CSpaceGrid& out, int rowBe
             sc.w = rowOrigin + x * slice.ux;
             m_arm.linkEnds(sc.w, sc.bases, sc.tips);
             const std::size_t idx = out.index(ix, iy);
-            if (wantMask) out.mask[idx] = collidesEnds(sc) ? 1 : 0;
+            if (wantMask) out.mask[idx] = m_checker.isValid(sc.bases, sc.tips) ? 0 : 1;
             if (wantField || wantG) {
                 std::uint64_t key = 0;
                 const double W = fieldAndPoles(sc, &key);

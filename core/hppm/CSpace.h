@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "hppm/CollisionChecker.h"
 #include "hppm/Homotopy.h"
 #include "hppm/Tracker.h"
 
@@ -54,7 +55,7 @@ enum CSpaceLayer : unsigned {
 struct CSpaceGrid {
     GridSpec spec;
     unsigned layers = 0;
-    std::vector<std::uint8_t> mask;    // 1 = some link within the safety margin of some obstacle
+    std::vector<std::uint8_t> mask;    // 1 = in collision (CollisionChecker's rule, with the safety margin)
     std::vector<float> logField;       // log10 |W| (-inf where W = 0)
     std::vector<double> g;             // g(s, lambda); plane slices only
     std::vector<std::uint64_t> poles;  // hash of the signs of every (singular point, obstacle) implicit value
@@ -76,9 +77,9 @@ public:
     static CSpaceSampler forScenario(const Scenario& s);
 
     const Arm& arm() const { return m_arm; }
-    /// Exact: true iff configurationClearance(arm, obstacles, w, margin).clearance <= 0 (up to the
-    /// bisection tolerance on the boundary). Cheap box tests decide most pairs.
+    /// The collision rule: exactly !checker().isValid(w) (what validation and the verifier decide).
     bool collides(const Vec& w) const;
+    const CollisionChecker& checker() const { return m_checker; }
     /// The singularity field W(w) (eq. 23); equals Homotopy::field for the same points and margin.
     double field(const Vec& w) const;
 
@@ -89,18 +90,11 @@ public:
 
 private:
     struct Scratch;
-    bool collidesEnds(const Scratch& sc) const;
     double fieldAndPoles(const Scratch& sc, std::uint64_t* poles) const;
 
     Arm m_arm;
-    std::vector<Obstacle> m_obstacles;
+    CollisionChecker m_checker;  // the mask
     std::vector<ImplicitObstacle> m_implicit;
-    struct Boxes {
-        double cx, cy;
-        double ox, oy;  // outer: semi-axes + margin (superellipses)
-        double ix, iy;  // inner: the box inscribed in the superellipse
-    };
-    std::vector<Boxes> m_boxes;
     std::vector<int> m_points;
     double m_margin = 0;
     std::vector<std::uint64_t> m_poleKeys;  // one random key per (singular point, obstacle) pair

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "hppm/Verifier.h"
+#include "hppm/CollisionChecker.h"
 
 namespace hppm {
 
@@ -236,15 +236,16 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
 
 std::optional<ScenarioIssue> validateScenario(const Scenario& s) {
     if (auto e = validateStructure(s)) return e;
+    // The one collision rule (CollisionChecker), so that what loads is what the studio draws free.
+    const CollisionChecker checker = CollisionChecker::forScenario(s);
     auto poseIssue = [&](const std::string& field, const Vec& w) -> std::optional<ScenarioIssue> {
-        const ClearanceAt c = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
-        if (c.link >= 0 && c.clearance <= 0) {
-            std::ostringstream m;
-            m << "link " << s.arm.link(c.link).name << " collides with obstacle "
-              << s.obstacles[static_cast<size_t>(c.obstacle)].name << " (clearance " << c.clearance << ")";
-            return ScenarioIssue{field, m.str()};
-        }
-        return std::nullopt;
+        if (checker.isValid(w)) return std::nullopt;
+        // The smallest clearance names the worst pair; it is <= 0 whenever the pose is invalid.
+        const ClearanceAt c = checker.clearance(w);
+        std::ostringstream m;
+        m << "link " << s.arm.link(c.link).name << " collides with obstacle "
+          << s.obstacles[static_cast<size_t>(c.obstacle)].name << " (clearance " << c.clearance << ")";
+        return ScenarioIssue{field, m.str()};
     };
     if (auto e = poseIssue("start", s.start)) return e;
     for (size_t i = 0; i < s.via.size(); ++i) {

@@ -7,66 +7,18 @@
 #include <numbers>
 #include <sstream>
 
-#include "hppm/Numeric.h"
+#include "hppm/CollisionChecker.h"
+#include "hppm/PairBounds.h"
 #include "hppm/SinCos.h"
 
 namespace hppm {
 
 namespace {
 
+using detail::segDist;
+using detail::SupportTable;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The same arithmetic as pointSegmentDistance (Obstacle.cpp), inlined: it is the innermost call here.
-inline double segDist(const Vec2& p, const Vec2& a, const Vec2& b) {
-    const Vec2 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
-    t = std::clamp(t, 0.0, 1.0);
-    return (a + t * ab - p).norm();
-}
-
-// Lower bound on the distance from segment [a, b] to the axis-aligned box |x - c| <= h (0 if they meet).
-double segmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
-    // Liang-Barsky clip: does the segment enter the box?
-    Vec2 d = b - a;
-    double t0 = 0, t1 = 1;
-    bool hits = true;
-    for (int i = 0; i < 2 && hits; ++i) {
-        const double lo = c[i] - h[i] - a[i], hi = c[i] + h[i] - a[i];
-        if (d[i] == 0) {
-            if (lo > 0 || hi < 0) hits = false;
-        } else {
-            double ta = lo / d[i], tb = hi / d[i];
-            if (ta > tb) std::swap(ta, tb);
-            t0 = std::max(t0, ta);
-            t1 = std::min(t1, tb);
-            if (t0 > t1) hits = false;
-        }
-    }
-    if (hits) return 0.0;
-    auto pointBox = [&](const Vec2& p) {
-        const double dx = std::max(std::abs(p.x() - c.x()) - h.x(), 0.0);
-        const double dy = std::max(std::abs(p.y() - c.y()) - h.y(), 0.0);
-        return std::sqrt(dx * dx + dy * dy);  // coordinates are bounded (Limits): no overflow, no hypot
-    };
-    double best = std::min(pointBox(a), pointBox(b));
-    for (int sx = -1; sx <= 1; sx += 2) {
-        for (int sy = -1; sy <= 1; sy += 2) {
-            best = std::min(best, segDist(c + Vec2(sx * h.x(), sy * h.y()), a, b));
-        }
-    }
-    return best;
-}
-
-// Distance between the bounding box of segment [a, b] and the box |x - c| <= h: a lower bound on the
-// segment-box distance in a dozen operations (the segment lies in its bounding box).
-inline double boundsBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
-    const double dx =
-        std::max({std::min(a.x(), b.x()) - (c.x() + h.x()), (c.x() - h.x()) - std::max(a.x(), b.x()), 0.0});
-    const double dy =
-        std::max({std::min(a.y(), b.y()) - (c.y() + h.y()), (c.y() - h.y()) - std::max(a.y(), b.y()), 0.0});
-    return std::sqrt(dx * dx + dy * dy);
-}
 
 // Distance from the box |x - c| <= h to the point of segment [a, b] nearest to c: an upper bound on the
 // segment-box distance, cheap enough to rank many pairs.
@@ -78,67 +30,6 @@ inline double nearPointBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, 
     const double dx = std::max(std::abs(p.x() - c.x()) - h.x(), 0.0);
     const double dy = std::max(std::abs(p.y() - c.y()) - h.y(), 0.0);
     return std::sqrt(dx * dx + dy * dy);
-}
-
-struct PairValue {
-    double clearance;  // certified lower bound of distance - margin
-    double error;      // upper - lower of the distance (0 when only the fast bound was used)
-};
-
-// Clearance of segment [a, b] to obstacle o: the exact distance unless the box bound is already above `need`.
-PairValue pairClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double need) {
-    if (o.shape == Shape::Superellipse) {
-        const double fast = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
-        if (fast > need) return {fast, kInf};
-    }
-    const SegmentDistance d = segmentDistance(o, a, b);
-    return {d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin, d.upper - d.lower};
-}
-
-// Separating axes for superellipses: K unit normals n_k = (cos, sin)(2 pi k / K), built from the first
-// quadrant by reflection so that the four mirror images of an axis share one support value of a shape that is
-// symmetric about its own axes. For a segment [A, B] relative to the centre, max_k (min(n_k.A, n_k.B) - h_k)
-// is a lower bound on the distance (h_k the support value along n_k).
-constexpr int kAxes = 64;
-constexpr int kQuarter = kAxes / 4;
-struct Axes {
-    std::array<double, kAxes> nx{}, ny{};
-    std::array<double, kQuarter + 1> qx{}, qy{};  // the first quadrant's normals, both components >= 0
-    std::array<int, kAxes> mirror{};              // the first-quadrant axis with the same |nx|, |ny|
-};
-const Axes& axes() {
-    static const Axes a = [] {
-        Axes r;
-        for (int k = 0; k <= kQuarter; ++k) {
-            const double th = 2 * std::numbers::pi * k / kAxes;
-            r.qx[static_cast<size_t>(k)] = k == kQuarter ? 0.0 : std::cos(th);
-            r.qy[static_cast<size_t>(k)] = k == 0 ? 0.0 : std::sin(th);
-        }
-        for (int k = 0; k < kAxes; ++k) {
-            const int quadrant = k / kQuarter, o = k % kQuarter;
-            const int base = quadrant % 2 == 0 ? o : kQuarter - o;
-            const auto b = static_cast<size_t>(base);
-            const double sx = quadrant == 1 || quadrant == 2 ? -1.0 : 1.0;
-            const double sy = quadrant >= 2 ? -1.0 : 1.0;
-            r.nx[static_cast<size_t>(k)] = sx * r.qx[b];
-            r.ny[static_cast<size_t>(k)] = sy * r.qy[b];
-            r.mirror[static_cast<size_t>(k)] = base;
-        }
-        return r;
-    }();
-    return a;
-}
-
-// Support values of one superellipse along every axis (built the first time a pair needs them).
-struct SupportTable {
-    std::array<double, kAxes> h{};
-    bool built = false;
-};
-
-double superSupport(double a, double b, double q, double nx, double ny) {
-    const double mx = std::abs(a * nx), my = std::abs(b * ny);
-    const double m = std::max(mx, my);
-    return m * std::pow(std::pow(mx / m, q) + std::pow(my / m, q), 1.0 / q);
 }
 
 // The bisection's budget (VerifyOptions::sweptCheckBudget). The automatic one is far above what real paths
@@ -196,9 +87,6 @@ private:
 
     void pass();
     void seed();
-    double supportUpper(int j, const Vec2& A, const Vec2& B, size_t axis);
-    double refinedGap(int j, const Vec2& A, const Vec2& B, size_t axis) const;
-    size_t bestAxis(int j, const Vec2& A, const Vec2& B, double& lo);
     double sweep(size_t i, std::vector<double>& D) const;
     void endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, std::vector<Vec2>& bases,
                   std::vector<Vec2>& tips, int& done) const;
@@ -225,7 +113,11 @@ private:
     std::vector<double> m_len;
     std::vector<Prep> m_prep;
     std::vector<Vec2> m_bases, m_tips, m_scratchBases, m_scratchTips;
-    std::vector<SupportTable> m_tables;
+    struct LazyTable {
+        SupportTable h{};
+        bool built = false;
+    };
+    std::vector<LazyTable> m_tables;  // built the first time a pair needs them
     // Row skipping: a pair evaluated at row r0 with clearance c is at least c - (S_t(i) - S_t(r0)) at row i,
     // S_t the running sum of link t's swept bounds. It needs no evaluation while that stays above
     // thr_t = max(m_halfD_t, best()): it then cannot trigger a bisection (m_halfD_t is at least half of every
@@ -288,19 +180,12 @@ void PathVerifier::endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, s
 }
 
 const SupportTable& PathVerifier::table(int j) {
-    SupportTable& t = m_tables[static_cast<size_t>(m_prep[static_cast<size_t>(j)].table)];
+    LazyTable& t = m_tables[static_cast<size_t>(m_prep[static_cast<size_t>(j)].table)];
     if (!t.built) {
-        const Obstacle& o = m_obs[static_cast<size_t>(j)];
-        const double a = o.semiAxes.x(), b = o.semiAxes.y(), q = o.exponent / (o.exponent - 1.0);
-        const Axes& ax = axes();
-        std::array<double, kQuarter + 1> hq{};
-        for (size_t k = 0; k <= static_cast<size_t>(kQuarter); ++k)
-            hq[k] = superSupport(a, b, q, ax.qx[k], ax.qy[k]);
-        for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k)
-            t.h[k] = hq[static_cast<size_t>(ax.mirror[k])];
+        detail::fillSupport(m_obs[static_cast<size_t>(j)], t.h);
         t.built = true;
     }
-    return t;
+    return t.h;
 }
 
 void PathVerifier::record(int pair, double cl, double err, int row, double tau) {
@@ -321,92 +206,23 @@ double PathVerifier::evalPair(int p, const Vec2& a, const Vec2& b, double need, 
     const double margin = m_opt.margin;
     if (o.shape == Shape::Circle) {
         const double d = segDist(o.center, a, b) - o.radius;
-        const double cl = d - margin;
+        const double cl = d - margin;  // detail::circleClearance, written out for the error bound
         record(p, cl, std::max(d, 0.0) - d, row, tau);
         return cl;
     }
-    const double want = std::max(need, best());
-    const double bounds = boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
-    if (bounds > want) return bounds;
-    const double circle = segDist(o.center, a, b) - m_prep[static_cast<size_t>(j)].outer - margin;
-    if (circle > want) return circle;
-    const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
-    if (box > want) return box;
-    const SupportTable& t = table(j);
-    const Axes& ax = axes();
-    const Vec2 A = a - o.center, B = b - o.center;
-    auto gap = [&](size_t k) {
-        return std::min(ax.nx[k] * A.x() + ax.ny[k] * A.y(), ax.nx[k] * B.x() + ax.ny[k] * B.y()) - t.h[k];
-    };
-    // Every fourth axis first: the maximum over any set of axes is a lower bound, and usually this one
-    // already decides.
-    double lo = -kInf;
-    for (size_t k = 0; k < static_cast<size_t>(kAxes); k += 4) lo = std::max(lo, gap(k));
-    if (std::max(lo - margin, box) > want) return std::max(lo - margin, box);
-    const size_t arg = bestAxis(j, A, B, lo);
-    lo = std::max(lo - margin, box);
-    if (lo > want) return lo;
-    // Before an exact distance for the certification, a golden-section refinement of the best axis: near a
-    // superellipse's corner the table can be 30 % below the distance, and this often settles it for a tenth
-    // of the cost.
-    if (lo <= need) lo = std::max(lo, refinedGap(j, A, B, arg) - margin);
-    if (lo > want) return lo;
-    if (lo > need) {
-        m_minUpper = std::min(m_minUpper, supportUpper(j, A, B, arg) - margin);
-        addCandidate({lo, tau, row, p});
-        return lo;
+    // The chain the collision rule uses (PairBounds.h), so that a row collides here iff CollisionChecker
+    // says so.
+    const detail::SuperBound sb = detail::superellipseBound(
+        o, m_prep[static_cast<size_t>(j)].outer, [&]() -> const SupportTable& { return table(j); }, a, b,
+        margin, need, std::max(need, best()));
+    if (sb.kind == detail::BoundKind::Candidate) {
+        m_minUpper = std::min(
+            m_minUpper, detail::supportUpper(o, table(j), a - o.center, b - o.center, sb.axis) - margin);
+        addCandidate({sb.value, tau, row, p});
+    } else if (sb.kind == detail::BoundKind::Exact) {
+        record(p, sb.value, sb.error, row, tau);
     }
-    const SegmentDistance d = segmentDistance(o, a, b);
-    const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
-    record(p, cl, d.upper - d.lower, row, tau);
-    return cl;
-}
-
-// The axis with the largest gap between segment [A, B] (relative to the centre) and superellipse j; lo gets
-// that gap (a lower bound on the distance).
-size_t PathVerifier::bestAxis(int j, const Vec2& A, const Vec2& B, double& lo) {
-    const SupportTable& t = table(j);
-    const Axes& ax = axes();
-    size_t arg = 0;
-    lo = -kInf;
-    for (size_t k = 0; k < static_cast<size_t>(kAxes); ++k) {
-        const double g =
-            std::min(ax.nx[k] * A.x() + ax.ny[k] * A.y(), ax.nx[k] * B.x() + ax.ny[k] * B.y()) - t.h[k];
-        if (g > lo) {
-            lo = g;
-            arg = k;
-        }
-    }
-    return arg;
-}
-
-// The largest gap between segment [A, B] (relative to the centre) and superellipse j over the axes within
-// one table step of `axis` (golden-section search; every axis's gap is a lower bound on the distance).
-double PathVerifier::refinedGap(int j, const Vec2& A, const Vec2& B, size_t axis) const {
-    const Obstacle& o = m_obs[static_cast<size_t>(j)];
-    const double a = o.semiAxes.x(), b = o.semiAxes.y(), q = o.exponent / (o.exponent - 1.0);
-    auto gap = [&](double th) {
-        double s, c;
-        sinCos(th, s, c);
-        return std::min(c * A.x() + s * A.y(), c * B.x() + s * B.y()) - superSupport(a, b, q, c, s);
-    };
-    constexpr double kStep = 2 * std::numbers::pi / kAxes;
-    const double centre = kStep * static_cast<double>(axis);
-    const GoldenProbes gp = goldenSectionMax(gap, centre - kStep, centre + kStep, 24);
-    return std::max(gp.f1, gp.f2);
-}
-
-// Distance from segment [A, B] (relative to the centre) to the support point of superellipse j along
-// `axis`: a point of the shape, so an upper bound on the distance.
-double PathVerifier::supportUpper(int j, const Vec2& A, const Vec2& B, size_t axis) {
-    const Obstacle& o = m_obs[static_cast<size_t>(j)];
-    const Axes& ax = axes();
-    const double q = o.exponent / (o.exponent - 1.0);
-    const double mx = o.semiAxes.x() * ax.nx[axis], my = o.semiAxes.y() * ax.ny[axis];
-    const double h = table(j).h[axis];
-    const Vec2 sp(o.semiAxes.x() * std::copysign(std::pow(std::abs(mx) / h, q - 1), mx),
-                  o.semiAxes.y() * std::copysign(std::pow(std::abs(my) / h, q - 1), my));
-    return segDist(sp, A, B);
+    return sb.value;
 }
 
 // An upper bound on the minimum before the pass: exact clearances of circles and support-point distances of
@@ -457,7 +273,10 @@ void PathVerifier::seed() {
         const Vec2 A = m_scratchBases[ut] - m_obs[static_cast<size_t>(j)].center;
         const Vec2 B = m_scratchTips[ut] - m_obs[static_cast<size_t>(j)].center;
         double lo;
-        m_seed = std::min(m_seed, supportUpper(j, A, B, bestAxis(j, A, B, lo)) - m_opt.margin);
+        const SupportTable& h = table(j);
+        m_seed = std::min(m_seed, detail::supportUpper(m_obs[static_cast<size_t>(j)], h, A, B,
+                                                       detail::bestAxis(h, A, B, lo)) -
+                                      m_opt.margin);
     }
 }
 
@@ -499,10 +318,11 @@ void PathVerifier::resolve(const Candidate& c) {
     int done = -1;
     endsUpTo(m_pos[ut], m_rows[row], c.tau > 0 ? &m_rows[row + 1] : nullptr, c.tau, m_scratchBases,
              m_scratchTips, done);
-    const SegmentDistance d =
-        segmentDistance(m_obs[static_cast<size_t>(j)], m_scratchBases[ut], m_scratchTips[ut]);
-    const double cl = d.intersects ? std::min(d.lower, 0.0) - m_opt.margin : d.lower - m_opt.margin;
-    record(c.pair, cl, d.upper - d.lower, c.row, c.tau);
+    // The candidate's cheap bound is folded in, as the chain does (the rule's value does not depend on when
+    // the exact bound is computed).
+    const detail::SuperBound sb = detail::resolveBound(m_obs[static_cast<size_t>(j)], m_scratchBases[ut],
+                                                       m_scratchTips[ut], m_opt.margin, c.lower);
+    record(c.pair, sb.value, sb.error, c.row, c.tau);
 }
 
 bool PathVerifier::stopRequested() {
@@ -744,51 +564,6 @@ void PathVerifier::run() {
 }
 
 }  // namespace
-
-ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& obstacles, const Vec& w,
-                                   double margin) {
-    std::vector<Vec2> bases, tips;
-    arm.linkEnds(w, bases, tips);
-    ClearanceAt best;
-    best.clearance = kInf;
-    const int m = static_cast<int>(obstacles.size());
-    // Cheap lower bounds first (exact for circles, the box for superellipses), then exact distances in
-    // ascending order of the bound until the bound exceeds the best exact value: the same minimum, with an
-    // exact superellipse distance only for the pairs that can attain it.
-    struct Cand {
-        double lower;
-        int link, obstacle;
-    };
-    std::vector<Cand> cands;
-    cands.reserve(static_cast<size_t>(arm.size() * m));
-    for (int t = 0; t < arm.size(); ++t) {
-        for (int j = 0; j < m; ++j) {
-            const Obstacle& o = obstacles[static_cast<size_t>(j)];
-            const Vec2& a = bases[static_cast<size_t>(t)];
-            const Vec2& b = tips[static_cast<size_t>(t)];
-            const double lo = o.shape == Shape::Circle ? pointSegmentDistance(o.center, a, b) - o.radius
-                                                       : segmentBoxDistance(a, b, o.center, o.semiAxes);
-            cands.push_back({lo - margin, t, j});
-        }
-    }
-    std::sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) {
-        return x.lower < y.lower ||
-               (x.lower == y.lower && (x.link < y.link || (x.link == y.link && x.obstacle < y.obstacle)));
-    });
-    for (const Cand& c : cands) {
-        if (c.lower > best.clearance) break;
-        const auto pv =
-            pairClearance(obstacles[static_cast<size_t>(c.obstacle)], bases[static_cast<size_t>(c.link)],
-                          tips[static_cast<size_t>(c.link)], margin, best.clearance);
-        if (pv.clearance < best.clearance) {
-            best.clearance = pv.clearance;
-            best.errorBound = pv.error;
-            best.link = c.link;
-            best.obstacle = c.obstacle;
-        }
-    }
-    return best;
-}
 
 std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c) {
     std::ostringstream s;

@@ -8,6 +8,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "hppm/CollisionChecker.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/ui/Ik.h"
 
@@ -61,17 +62,10 @@ std::vector<Vec2> obstacleOutline(const Obstacle& o, double margin, int segments
 
 std::optional<PoseCollision> poseCollision(const Scenario& s, const Vec& w) {
     if (w.size() != s.dof()) return std::nullopt;
-    std::vector<Vec2> bases, tips;
-    s.arm.linkEnds(w, bases, tips);
-    for (int l = 0; l < s.dof(); ++l) {
-        for (size_t o = 0; o < s.obstacles.size(); ++o) {
-            const SegmentDistance d =
-                segmentDistance(s.obstacles[o], bases[static_cast<size_t>(l)], tips[static_cast<size_t>(l)]);
-            if (d.intersects || d.upper < s.planner.safetyMargin)
-                return PoseCollision{l, static_cast<int>(o)};
-        }
-    }
-    return std::nullopt;
+    // The one collision rule (CollisionChecker): what validation rejects is drawn in collision.
+    const CollisionPair c = CollisionChecker::forScenario(s).firstCollision(w);
+    if (c.valid()) return std::nullopt;
+    return PoseCollision{c.link, c.obstacle};
 }
 
 WorkspaceView::WorkspaceView(ScenarioDocument* doc, QWidget* parent) : QWidget(parent), m_doc(doc) {
@@ -226,19 +220,14 @@ void WorkspaceView::drawArm(QPainter& p, const Vec& w, const QColor& color, doub
     if (w.size() != s.dof()) return;
     std::vector<Vec2> bases, tips;
     s.arm.linkEnds(w, bases, tips);
+    const CollisionChecker checker = CollisionChecker::forScenario(s);  // the one collision rule
     for (int l = 0; l < s.dof(); ++l) {
         const auto a = bases[static_cast<size_t>(l)], b = tips[static_cast<size_t>(l)];
         QColor c = fingersBrown && isFinger(s.arm, l) ? kGripperColor : color;
         double lw = width;
-        if (checkCollision) {
-            for (const Obstacle& o : s.obstacles) {
-                const SegmentDistance d = segmentDistance(o, a, b);
-                if (d.intersects || d.upper < s.planner.safetyMargin) {
-                    c = kCollisionColor;
-                    lw = width + 1;
-                    break;
-                }
-            }
+        if (checkCollision && checker.segmentBlockingObstacle(a, b) >= 0) {
+            c = kCollisionColor;
+            lw = width + 1;
         }
         if (c == kCollisionColor) {
             // A yellow halo under a dashed red line: distinct from the (solid red) start pose.
