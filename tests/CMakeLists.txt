@@ -14,6 +14,7 @@ hppm_add_test(tst_planner SOURCES core/tst_planner.cpp LIBS hppm::io LABELS core
 hppm_add_test(tst_jacobian SOURCES core/tst_jacobian.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_kernel SOURCES core/tst_kernel.cpp LIBS hppm::io LABELS core)
 hppm_add_test(bench_field SOURCES core/bench_field.cpp LIBS hppm::io LABELS core)
+hppm_add_test(bench_collision SOURCES core/bench_collision.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::io LABELS core)
 if(TARGET hppm_ui)
   # The workspace view's predicate (a free function of hppm::ui) joins the agreement test when it is built.
