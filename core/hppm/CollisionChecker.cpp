@@ -18,6 +18,40 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // bound (about 1e-16 relative), far below any distance that matters.
 constexpr double kSlack = 1e-9;
 
+// Does segment [a, b] meet the superellipse |x/a|^e + |y/b|^e <= 1 (relative coordinates scaled to
+// u = x/a, v = y/b)? F(t) = u(t)^e + v(t)^e - 1 is a convex polynomial in t; find its minimum on [0, 1] by
+// safeguarded Newton on the monotone F'. (The C-space mask's former exact test.)
+bool segmentHitsSuperellipse(double u0, double v0, double du, double dv, int e) {
+    auto F = [&](double t) {
+        return ImplicitObstacle::ipow(u0 + t * du, e) + ImplicitObstacle::ipow(v0 + t * dv, e) - 1.0;
+    };
+    auto dF = [&](double t, double& d2) {
+        const double u = u0 + t * du, v = v0 + t * dv;
+        const double ue2 = ImplicitObstacle::ipow(u, e - 2), ve2 = ImplicitObstacle::ipow(v, e - 2);
+        d2 = e * (e - 1) * (du * du * ue2 + dv * dv * ve2);
+        return e * (du * ue2 * u + dv * ve2 * v);
+    };
+    if (F(0.0) <= 0 || F(1.0) <= 0) return true;
+    double d2 = 0;
+    if (dF(0.0, d2) >= 0 || dF(1.0, d2) <= 0) return false;  // the minimum is at an end, both outside
+    double lo = 0, hi = 1, t = 0.5;
+    for (int it = 0; it < 60; ++it) {
+        const double d1 = dF(t, d2);
+        if (F(t) <= 0) return true;
+        if (d1 > 0) {
+            hi = t;
+        } else {
+            lo = t;
+        }
+        if (hi - lo < 1e-13) break;
+        double tn = d2 > 0 ? t - d1 / d2 : 0.5 * (lo + hi);
+        if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
+        if (std::abs(tn - t) < 1e-14) break;
+        t = tn;
+    }
+    return F(t) <= 0;
+}
+
 // Links up to this count keep their ends on the stack; longer arms use a thread_local buffer.
 constexpr int kStackLinks = 64;
 
@@ -112,6 +146,8 @@ CollisionChecker::CollisionChecker(const Arm& arm, const std::vector<Obstacle>& 
             p.ihix = cx + k * h.x();
             p.iloy = cy - k * h.y();
             p.ihiy = cy + k * h.y();
+            p.ia = 1.0 / (h.x() * (1.0 - kSlack));
+            p.ib = 1.0 / (h.y() * (1.0 - kSlack));
             p.outer = std::hypot(h.x(), h.y());
             p.table = static_cast<int>(m_tables.size());
             m_tables.emplace_back();
@@ -139,8 +175,18 @@ void CollisionChecker::computeEnds(const Vec& w, Vec2* bases, Vec2* tips) const 
     }
 }
 
-// Pair (segment, superellipse j) collides for certain: the segment meets the inscribed box.
+// Pair (segment, superellipse j) collides for certain: the segment meets the superellipse shrunk by the
+// slack (first its inscribed box, a few comparisons, then the exact implicit test). Every point of the shrunk
+// shape is at least slack x support inside every separating axis, so every bound of the chain is <= 0.
 bool CollisionChecker::certainHit(std::size_t j, const Vec2& a, const Vec2& b) const {
+    if (meetsInscribedBox(j, a, b)) return true;
+    const Prep& p = m_prep[j];
+    const Obstacle& o = m_obstacles[j];
+    const double u0 = (a.x() - o.center.x()) * p.ia, v0 = (a.y() - o.center.y()) * p.ib;
+    return segmentHitsSuperellipse(u0, v0, (b.x() - a.x()) * p.ia, (b.y() - a.y()) * p.ib, o.exponent);
+}
+
+bool CollisionChecker::meetsInscribedBox(std::size_t j, const Vec2& a, const Vec2& b) const {
     const Prep& p = m_prep[j];
     double t0 = 0, t1 = 1;
     const double d[2] = {b.x() - a.x(), b.y() - a.y()};

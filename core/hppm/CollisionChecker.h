@@ -71,12 +71,14 @@ private:
     struct Prep {
         double lox, hix, loy, hiy;      // prefilter box
         double ilox, ihix, iloy, ihiy;  // superellipse: inscribed box
+        double ia = 1, ib = 1;          // superellipse: 1 / semi-axes of the shape shrunk by the slack
         double outer = 0;               // superellipse: radius of the circumscribed circle
         int table = -1;                 // superellipse: index into m_tables
     };
     int scan(const Vec2* bases, const Vec2* tips, bool ordered) const;
     bool pairBlocked(std::size_t j, const Vec2& a, const Vec2& b) const;
     bool certainHit(std::size_t j, const Vec2& a, const Vec2& b) const;
+    bool meetsInscribedBox(std::size_t j, const Vec2& a, const Vec2& b) const;
     void computeEnds(const Vec& w, Vec2* bases, Vec2* tips) const;
 
     Arm m_arm;

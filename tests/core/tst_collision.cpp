@@ -23,7 +23,7 @@ Q_DECLARE_METATYPE(hppm::Scenario)
 
 namespace {
 
-constexpr int kBoundaries = 150;    // boundary points per scenario
+constexpr int kBoundaries = 200;    // boundary points per scenario
 constexpr int kAround = 16;         // random samples within kRadius of each
 constexpr double kRadius = 1e-3;    // inf-norm, radians
 constexpr int kBisections = 48;     // the bracket shrinks to |p1 - p0| 2^-48
@@ -139,7 +139,7 @@ class TestCollision : public QObject {
         Vec dir(seed.size());
         for (int i = 0; i < seed.size(); ++i) dir[i] = gauss(rng);
         dir /= dir.lpNorm<Eigen::Infinity>();
-        for (double r = 0.05; r <= 6.4; r *= 2) {
+        for (double r = 0.05; r <= 12.8; r *= 2) {
             if (checker.isValid(seed + r * dir)) continue;
             double a = 0, b = r;
             for (int it = 0; it < kBisections; ++it) {
@@ -156,7 +156,7 @@ class TestCollision : public QObject {
     static Counts run(const Scenario& s) {
         const CollisionChecker checker = CollisionChecker::forScenario(s);
         const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
-        std::mt19937_64 rng(0xC0111DE);
+        std::mt19937_64 rng(0xC0111DE ^ std::hash<std::string>{}(s.name));  // each scenario its own lines
         std::vector<Vec> seeds = validSeeds(s, checker, rng);
         if (seeds.empty()) qFatal("%s: no valid pose found", s.name.c_str());
         std::uniform_real_distribution<double> near(-kRadius, kRadius);
@@ -171,7 +171,7 @@ class TestCollision : public QObject {
             (checker.isValid(w) ? n.valid : n.invalid)++;
             return true;
         };
-        for (int k = 0; k < 4 * kBoundaries && n.boundaries < kBoundaries; ++k) {
+        for (int k = 0; k < 20 * kBoundaries && n.boundaries < kBoundaries; ++k) {
             const Vec& seed = seeds[static_cast<size_t>(k) % seeds.size()];
             Vec lo, hi;
             if (!bracket(checker, seed, rng, lo, hi)) continue;
