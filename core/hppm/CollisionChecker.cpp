@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "hppm/PairBounds.h"
 #include "hppm/SinCos.h"
@@ -157,12 +159,20 @@ CollisionChecker::CollisionChecker(const Arm& arm, const std::vector<Obstacle>& 
     }
 }
 
+void CollisionChecker::checkDim(const Vec& w) const {
+    if (w.size() != m_arm.size()) {
+        throw std::invalid_argument("CollisionChecker: pose has " + std::to_string(w.size()) +
+                                    " angles, the arm " + std::to_string(m_arm.size()) + " links");
+    }
+}
+
 CollisionChecker CollisionChecker::forScenario(const Scenario& s) {
     return CollisionChecker(s.arm, s.obstacles, s.planner.safetyMargin);
 }
 
 // Link ends with the arithmetic of Arm::linkEnds (and of the verifier's rows), into caller buffers.
 void CollisionChecker::computeEnds(const Vec& w, Vec2* bases, Vec2* tips) const {
+    checkDim(w);
     const double* wd = w.data();
     for (int t : m_order) {
         const auto ut = static_cast<size_t>(t);
@@ -321,6 +331,7 @@ int CollisionChecker::segmentBlockingObstacle(const Vec2& a, const Vec2& b) cons
 }
 
 ClearanceAt CollisionChecker::clearance(const Vec& w) const {
+    checkDim(w);
     std::vector<Vec2> bases, tips;
     m_arm.linkEnds(w, bases, tips);
     return minClearance(bases.data(), tips.data(), m_arm.size(), m_obstacles, m_margin,

@@ -39,7 +39,8 @@ public:
     double margin() const { return m_margin; }
 
     /// THE rule: true iff every link/obstacle pair's certified lower bound of distance - margin is > 0.
-    /// w has dim arm().size() (absolute link angles). Cheap box tests decide most pairs.
+    /// w has dim arm().size() (absolute link angles; another size throws std::invalid_argument, as do the
+    /// other pose queries). Cheap box tests decide most pairs.
     bool isValid(const Vec& w) const;
     /// The same for link ends already computed (Arm::linkEnds of this arm: one base and tip per link).
     bool isValid(const std::vector<Vec2>& bases, const std::vector<Vec2>& tips) const;
@@ -80,6 +81,7 @@ private:
     bool certainHit(std::size_t j, const Vec2& a, const Vec2& b) const;
     bool meetsInscribedBox(std::size_t j, const Vec2& a, const Vec2& b) const;
     void computeEnds(const Vec& w, Vec2* bases, Vec2* tips) const;
+    void checkDim(const Vec& w) const;
 
     Arm m_arm;
     std::vector<Obstacle> m_obstacles;

@@ -237,6 +237,14 @@ private slots:
         }
     }
 
+    void aPoseOfTheWrongSizeIsAnError() {
+        const CollisionChecker c = CollisionChecker::forScenario(test::builtin("two-link"));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, c.isValid(Vec::Zero(3)));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, c.blockingObstacle(Vec::Zero(1)));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, c.clearance(Vec::Zero(3)));
+        QVERIFY(!c.motionValid(Vec::Zero(3), Vec::Zero(3)));  // the verifier rejects the rows
+    }
+
     void motionValid_isTheVerifiersSweptCheck() {
         const Scenario s = test::builtin("two-link");
         const CollisionChecker c = CollisionChecker::forScenario(s);
