@@ -99,12 +99,12 @@ ClearanceAt minClearance(const Vec2* bases, const Vec2* tips, int v, const std::
             value = c.lower;
             error = std::max(value + margin, 0.0) - (value + margin);
         } else {
-            // need = inf: every bound of the chain unless one is above the best so far (then it is not the
-            // minimum), so the value is the largest bound, the one the rule compares with 0.
+            // The exact bound unless a cheap one is above the best so far (then it is not the minimum); its
+            // sign is the rule's (isValid(w) == clearance(w) > 0).
             const double outer = std::hypot(o.semiAxes.x(), o.semiAxes.y());
-            const detail::SuperBound sb = detail::superellipseBound(
+            const detail::SuperBound sb = detail::exactBound(
                 o, outer, [&]() -> const detail::SupportTable& { return table(c.obstacle); }, a, b, margin,
-                kInf, best.clearance);
+                best.clearance);
             value = sb.value;
             error = sb.kind == detail::BoundKind::Exact ? sb.error : kInf;
         }

@@ -233,4 +233,26 @@ inline SuperBound resolveBound(const Obstacle& o, const Vec2& a, const Vec2& b, 
     return {std::max(cl, lower), d.upper - d.lower, BoundKind::Exact, 0};
 }
 
+/// The value for a minimum (configurationClearance): the exact bound first, as the minimum needs it anyway;
+/// Above (and the cheap bound) when a box or circle bound is already above `want`. Its sign is the rule's:
+/// when the exact bound is not above 0, the separating-axis bounds of the chain are folded in too (they are
+/// only computed then), so value > 0 iff some bound of superellipseBound's chain is > 0.
+template <class TableFn>
+SuperBound exactBound(const Obstacle& o, double outer, TableFn&& table, const Vec2& a, const Vec2& b,
+                      double margin, double want) {
+    const double bounds = boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    if (bounds > want) return {bounds, 0, BoundKind::Above, 0};
+    const double circle = segDist(o.center, a, b) - outer - margin;
+    if (circle > want) return {circle, 0, BoundKind::Above, 0};
+    const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    if (box > want) return {box, 0, BoundKind::Above, 0};
+    const SuperBound exact = resolveBound(o, a, b, margin, std::max({bounds, circle, box}));
+    if (exact.value > 0) return exact;
+    const Vec2 A = a - o.center, B = b - o.center;
+    double lo;
+    const size_t arg = bestAxis(table(), A, B, lo);
+    const double axes = std::max(lo, refinedGap(o, A, B, arg)) - margin;
+    return {std::max(exact.value, axes), exact.error, BoundKind::Exact, arg};
+}
+
 }  // namespace hppm::detail
