@@ -166,6 +166,15 @@ void CollisionChecker::checkDim(const Vec& w) const {
     }
 }
 
+void CollisionChecker::checkEnds(const std::vector<Vec2>& bases, const std::vector<Vec2>& tips) const {
+    const auto v = static_cast<size_t>(m_arm.size());
+    if (bases.size() != v || tips.size() != v) {
+        throw std::invalid_argument("CollisionChecker: " + std::to_string(bases.size()) + " bases and " +
+                                    std::to_string(tips.size()) + " tips for " + std::to_string(v) +
+                                    " links");
+    }
+}
+
 CollisionChecker CollisionChecker::forScenario(const Scenario& s) {
     return CollisionChecker(s.arm, s.obstacles, s.planner.safetyMargin);
 }
@@ -228,7 +237,7 @@ bool CollisionChecker::pairBlocked(std::size_t j, const Vec2& a, const Vec2& b) 
 }
 
 // Pair index (t * m + j) of the first colliding pair, -1 if none. Pass 1 runs in pair order: the prefilter
-// clears most pairs, circles are decided exactly, a superellipse whose inscribed box the segment meets is a
+// clears most pairs, circles are decided exactly, a superellipse that the segment meets (certainHit) is a
 // certain hit; the other superellipse pairs wait (their chain is the expensive part). Unordered, a certain
 // hit ends the scan at once; ordered, the waiting pairs before it are decided first, in order. A full
 // waiting list is decided on the spot, so it never overflows.
@@ -274,6 +283,7 @@ int CollisionChecker::scan(const Vec2* bases, const Vec2* tips, bool ordered) co
 
 CollisionPair CollisionChecker::firstCollision(const std::vector<Vec2>& bases,
                                                const std::vector<Vec2>& tips) const {
+    checkEnds(bases, tips);
     const int p = scan(bases.data(), tips.data(), true);
     if (p < 0) return {};
     const int m = static_cast<int>(m_obstacles.size());
@@ -314,6 +324,7 @@ bool CollisionChecker::isValid(const Vec& w) const {
 }
 
 bool CollisionChecker::isValid(const std::vector<Vec2>& bases, const std::vector<Vec2>& tips) const {
+    checkEnds(bases, tips);
     return scan(bases.data(), tips.data(), false) < 0;
 }
 

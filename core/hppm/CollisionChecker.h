@@ -82,6 +82,7 @@ private:
     bool meetsInscribedBox(std::size_t j, const Vec2& a, const Vec2& b) const;
     void computeEnds(const Vec& w, Vec2* bases, Vec2* tips) const;
     void checkDim(const Vec& w) const;
+    void checkEnds(const std::vector<Vec2>& bases, const std::vector<Vec2>& tips) const;
 
     Arm m_arm;
     std::vector<Obstacle> m_obstacles;
