@@ -359,24 +359,21 @@ bool CollisionChecker::motionValid(const Vec& a, const Vec& b) const {
     return r.collisionFree;
 }
 
-// The free function of Verifier.h: the checker's clearance without building a checker (the support tables of
-// only the superellipses that need them).
+// The free function of Verifier.h: the checker's clearance without building a checker (a support table only
+// for a superellipse pair whose exact bound is within rounding of 0, which is rare).
 ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& obstacles, const Vec& w,
                                    double margin) {
     std::vector<Vec2> bases, tips;
     arm.linkEnds(w, bases, tips);
-    std::vector<int> slot(obstacles.size(), -1);
-    std::vector<detail::SupportTable> tables;
+    std::vector<std::pair<int, detail::SupportTable>> tables;
     const double m = std::isfinite(margin) ? std::max(margin, 0.0) : 0.0;
     return minClearance(bases.data(), tips.data(), arm.size(), obstacles, m,
                         [&](int j) -> const detail::SupportTable& {
-                            int& s = slot[static_cast<size_t>(j)];
-                            if (s < 0) {
-                                s = static_cast<int>(tables.size());
-                                tables.emplace_back();
-                                detail::fillSupport(obstacles[static_cast<size_t>(j)], tables.back());
-                            }
-                            return tables[static_cast<size_t>(s)];
+                            for (const auto& [k, h] : tables)
+                                if (k == j) return h;
+                            tables.emplace_back(j, detail::SupportTable{});
+                            detail::fillSupport(obstacles[static_cast<size_t>(j)], tables.back().second);
+                            return tables.back().second;
                         });
 }
 

@@ -177,11 +177,17 @@ inline double supportUpper(const Obstacle& o, const SupportTable& h, const Vec2&
     return segDist(sp, A, B);
 }
 
+/// The exact bound `cl` with a cheap certified bound `lo` folded in when that decides the rule (lo > 0); a
+/// collision keeps its exact (most negative, most telling) value.
+inline double fold(double cl, double lo) {
+    return lo > 0 ? std::max(cl, lo) : cl;
+}
+
 /// What superellipseBound computed.
 enum class BoundKind {
     Above,      // a cheap bound above `want`: clear, nothing more is needed
     Candidate,  // a cheap bound above `need` but not `want` (never when need == want)
-    Exact,      // the exact certified lower bound (segmentDistance), maxed with the cheap ones
+    Exact,      // the exact certified lower bound (segmentDistance), the cheap ones folded in
 };
 struct SuperBound {
     double value = 0;  // a certified lower bound of distance - margin
@@ -222,7 +228,7 @@ SuperBound superellipseBound(const Obstacle& o, double outer, TableFn&& table, c
     if (lo > need) return {lo, 0, BoundKind::Candidate, arg};
     const SegmentDistance d = segmentDistance(o, a, b);
     const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
-    return {std::max(cl, lo), d.upper - d.lower, BoundKind::Exact, arg};
+    return {fold(cl, lo), d.upper - d.lower, BoundKind::Exact, arg};
 }
 
 /// The exact certified lower bound of a candidate place (what superellipseBound with need = -inf returns):
@@ -230,13 +236,15 @@ SuperBound superellipseBound(const Obstacle& o, double outer, TableFn&& table, c
 inline SuperBound resolveBound(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double lower) {
     const SegmentDistance d = segmentDistance(o, a, b);
     const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
-    return {std::max(cl, lower), d.upper - d.lower, BoundKind::Exact, 0};
+    return {fold(cl, lower), d.upper - d.lower, BoundKind::Exact, 0};
 }
 
 /// The value for a minimum (configurationClearance): the exact bound first, as the minimum needs it anyway;
 /// Above (and the cheap bound) when a box or circle bound is already above `want`. Its sign is the rule's:
-/// when the exact bound is not above 0, the separating-axis bounds of the chain are folded in too (they are
-/// only computed then), so value > 0 iff some bound of superellipseBound's chain is > 0.
+/// the separating-axis bounds of the chain could only lift it above 0 when it is within rounding of 0
+/// (segmentDistance's lower bound is the maximum over the same 64 axes, each local maximum refined further
+/// than refinedGap refines one, so the axis bounds exceed it by rounding at most), and they are folded in
+/// exactly then: value > 0 iff some bound of superellipseBound's chain is > 0.
 template <class TableFn>
 SuperBound exactBound(const Obstacle& o, double outer, TableFn&& table, const Vec2& a, const Vec2& b,
                       double margin, double want) {
@@ -246,13 +254,18 @@ SuperBound exactBound(const Obstacle& o, double outer, TableFn&& table, const Ve
     if (circle > want) return {circle, 0, BoundKind::Above, 0};
     const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
     if (box > want) return {box, 0, BoundKind::Above, 0};
-    const SuperBound exact = resolveBound(o, a, b, margin, std::max({bounds, circle, box}));
-    if (exact.value > 0) return exact;
+    const SegmentDistance d = segmentDistance(o, a, b);
+    const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
+    const double value = fold(cl, std::max({bounds, circle, box}));
     const Vec2 A = a - o.center, B = b - o.center;
+    // Rounding of the bounds is about 1e-16 of these magnitudes; 1e-9 of them is far outside it.
+    const double tol =
+        1e-9 * (1.0 + A.lpNorm<Eigen::Infinity>() + B.lpNorm<Eigen::Infinity>() + outer + margin);
+    if (value > 0 || cl < -tol) return {value, d.upper - d.lower, BoundKind::Exact, 0};
     double lo;
     const size_t arg = bestAxis(table(), A, B, lo);
     const double axes = std::max(lo, refinedGap(o, A, B, arg)) - margin;
-    return {std::max(exact.value, axes), exact.error, BoundKind::Exact, arg};
+    return {fold(value, axes), d.upper - d.lower, BoundKind::Exact, arg};
 }
 
 }  // namespace hppm::detail
