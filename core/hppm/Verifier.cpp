@@ -92,6 +92,8 @@ private:
                   std::vector<Vec2>& tips, int& done) const;
     const SupportTable& table(int j);
     double evalPair(int p, const Vec2& a, const Vec2& b, double need, int row, double tau);
+    [[gnu::noinline]] double evalSuperellipse(int p, const Vec2& a, const Vec2& b, double need, int row,
+                                              double tau);
     void record(int pair, double cl, double err, int row, double tau);
     void addCandidate(const Candidate& c);
     void resolve(const Candidate& c);
@@ -210,8 +212,18 @@ double PathVerifier::evalPair(int p, const Vec2& a, const Vec2& b, double need, 
         record(p, cl, std::max(d, 0.0) - d, row, tau);
         return cl;
     }
-    // The chain the collision rule uses (PairBounds.h), so that a row collides here iff CollisionChecker
-    // says so.
+    // Most superellipse pairs end at the chain's first bound; it is repeated here to spare them the call.
+    const double bounds = detail::boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    if (bounds > std::max(need, best())) return bounds;
+    return evalSuperellipse(p, a, b, need, row, tau);
+}
+
+// The superellipse part of evalPair, out of line so that the circle path stays a small function: the chain
+// the collision rule uses (PairBounds.h), so that a row collides here iff CollisionChecker says so.
+double PathVerifier::evalSuperellipse(int p, const Vec2& a, const Vec2& b, double need, int row, double tau) {
+    const int j = p % m_m;
+    const Obstacle& o = m_obs[static_cast<size_t>(j)];
+    const double margin = m_opt.margin;
     const detail::SuperBound sb = detail::superellipseBound(
         o, m_prep[static_cast<size_t>(j)].outer, [&]() -> const SupportTable& { return table(j); }, a, b,
         margin, need, std::max(need, best()));
