@@ -236,12 +236,12 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
 
 std::optional<ScenarioIssue> validateScenario(const Scenario& s) {
     if (auto e = validateStructure(s)) return e;
-    // The one collision rule (CollisionChecker), so that what loads is what the studio draws free.
-    const CollisionChecker checker = CollisionChecker::forScenario(s);
+    // The one collision rule: configurationClearance is CollisionChecker::clearance, whose sign is isValid's
+    // (clearance > 0 iff valid). It is used here instead of building a checker because every plan validates
+    // its scenario, and a checker's support tables cost more than these few poses.
     auto poseIssue = [&](const std::string& field, const Vec& w) -> std::optional<ScenarioIssue> {
-        if (checker.isValid(w)) return std::nullopt;
-        // The smallest clearance names the worst pair; it is <= 0 whenever the pose is invalid.
-        const ClearanceAt c = checker.clearance(w);
+        const ClearanceAt c = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
+        if (c.link < 0 || c.clearance > 0) return std::nullopt;
         std::ostringstream m;
         m << "link " << s.arm.link(c.link).name << " collides with obstacle "
           << s.obstacles[static_cast<size_t>(c.obstacle)].name << " (clearance " << c.clearance << ")";
