@@ -1,7 +1,8 @@
 #pragma once
-// The one collision rule of HPPM Studio. Scenario validation, the verifier's configuration checks, the
-// C-space mask, the workspace view's colouring (and the tuner and the OMPL baseline) all decide "this pose
-// collides" here, so they agree on every pose.
+// The one collision rule of HPPM Studio. Scenario validation (through configurationClearance, this checker's
+// clearance), the verifier's configuration checks (which run the same pair arithmetic, hppm/PairBounds.h,
+// inside its swept check), the C-space mask and the workspace view's colouring decide "this pose collides"
+// here, so they agree on every pose (tst_collision); the auto-tuner and the OMPL baseline are to follow.
 //
 // The rule: a pose is valid iff, for every link segment and every obstacle, a certified lower bound of
 // (distance - margin) is > 0. Circles use the exact distance. Superellipses use the verifier's chain of
