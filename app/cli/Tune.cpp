@@ -48,7 +48,7 @@ int cmdTune(const QStringList& args) {
     QCommandLineOption noGuide(QStringLiteral("no-guide"),
                                QStringLiteral("no OMPL guide path: random planes only, no via poses"));
     QCommandLineOption guideS(QStringLiteral("guide-s"),
-                              QStringLiteral("guide planner time limit (default min(5, budget / 4))"),
+                              QStringLiteral("guide planner time limit (default min(6, budget / 4))"),
                               QStringLiteral("S"), QStringLiteral("0"));
     QCommandLineOption guidePlanner(QStringLiteral("guide-planner"),
                                     QStringLiteral("OMPL planner of the guide path (default RRTConnect)"),

@@ -73,6 +73,48 @@ private slots:
         }
     }
 
+    void tunerAndCSpace_shareOneRaster() {
+        // The tuner's plane raster is CSpace's mask of the same plane (one raster, one collision rule), and
+        // the lazy two-ended screening evaluates each cell it reaches exactly as the full raster does.
+        for (const char* name : {"case2", "case3"}) {
+            const Scenario s = test::builtin(name);
+            tune::TuneOptions o;
+            o.gridS = 121;
+            o.gridLambda = 91;
+            std::mt19937 rng(5);
+            std::normal_distribution<double> g;
+            const Vec e = (s.start - s.goal).normalized();
+            for (int k = 0; k < 3; ++k) {
+                Vec d(s.dof());
+                for (int i = 0; i < s.dof(); ++i) d[i] = g(rng);
+                d = (d - e * e.dot(d)).normalized();
+                const tune::PlaneRaster full = tune::rasterizePlane(s, s.start, s.goal, d, o, {});
+                CSpaceGrid grid;
+                const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+                const GridSpec spec = tune::planeSpec(full);
+                QCOMPARE(
+                    computeGrid(sampler, tune::planeSlice(s.start, s.goal, d), spec, kLayerMask, grid, 1),
+                    spec.ny);
+                int blocked = 0, known = 0;
+                for (int c = 0; c < full.ns * full.nl; ++c) {
+                    const auto cu = static_cast<size_t>(c);
+                    QCOMPARE(full.blocked[cu] != 0, grid.mask[grid.index(c % full.ns, c / full.ns)] != 0);
+                    blocked += full.blocked[cu];
+                }
+                tune::PlaneRaster lazy;
+                tune::screenPlane(s, s.start, s.goal, d, o, lazy, {});
+                QCOMPARE(lazy.blocked.size(), full.blocked.size());
+                for (size_t c = 0; c < lazy.known.size(); ++c) {
+                    if (!lazy.known[c]) continue;
+                    ++known;
+                    QCOMPARE(lazy.blocked[c], full.blocked[c]);
+                    QCOMPARE(lazy.owner[c], full.owner[c]);
+                }
+                QVERIFY(blocked > 0 && known > 0);
+            }
+        }
+    }
+
     void recoversCase1_fromScrambledSettings_deterministically() {
         const Scenario s = scrambled("case1");
         QVERIFY(!plan(s).ok());  // the scrambled settings do not work

@@ -19,6 +19,7 @@
 #include <limits>
 #include <numbers>
 
+#include "hppm/CollisionChecker.h"
 #include "hppm/Verifier.h"
 #include "hppm/sampling/Sampling.h"
 
@@ -142,6 +143,7 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         bounds.setHigh(static_cast<unsigned>(i), hi + std::numbers::pi);
     }
     std::vector<Vec> raw;
+    const CollisionChecker checker = CollisionChecker::forScenario(s);
     double remaining = o.timeLimit;
     std::atomic<long long> validity{0}, motions{0};
     auto finish = [&] {  // the counters are atomic: PRM checks from a roadmap thread and the solving thread
@@ -162,8 +164,7 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         const ob::SpaceInformationPtr si = ss.getSpaceInformation();
         ss.setStateValidityChecker([&](const ob::State* st) {
             ++validity;
-            return configurationClearance(s.arm, s.obstacles, toVec(st, v), s.planner.safetyMargin)
-                       .clearance > 0;
+            return checker.isValid(toVec(st, v));  // the one collision rule
         });
         si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s, motions));
         ob::ScopedState<> a(space), b(space);

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "hppm/CollisionChecker.h"
 #include "hppm/tune/Guide.h"
 
 namespace hppm::tune {
@@ -21,29 +22,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using Clock = std::chrono::steady_clock;
-
-// Exact "within the margin" test of one configuration; cheap bounding boxes first. The obstacle's index, or
-// -1 when the configuration is free.
-int blockingObstacle(const Arm& arm, const std::vector<Obstacle>& obs, double margin, const Vec& w,
-                     std::vector<Vec2>& bases, std::vector<Vec2>& tips) {
-    arm.linkEnds(w, bases, tips);
-    for (int t = 0; t < arm.size(); ++t) {
-        const Vec2& a = bases[static_cast<size_t>(t)];
-        const Vec2& b = tips[static_cast<size_t>(t)];
-        const Vec2 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
-        for (size_t j = 0; j < obs.size(); ++j) {
-            const Obstacle& o = obs[j];
-            const Vec2 h = halfExtents(o) + Vec2::Constant(margin);
-            if (lo.x() > o.center.x() + h.x() || hi.x() < o.center.x() - h.x() ||
-                lo.y() > o.center.y() + h.y() || hi.y() < o.center.y() - h.y()) {
-                continue;  // the segment's box misses the inflated obstacle's box
-            }
-            const SegmentDistance d = segmentDistance(o, a, b);
-            if (d.intersects || d.lower <= margin) return static_cast<int>(j);  // ambiguous counts as blocked
-        }
-    }
-    return -1;
-}
 
 // Per-obstacle singular sums W_j(w) = sum over links and points of 1 / C_j (unit repulsion).
 void perObstacleField(const Arm& arm, const std::vector<ImplicitObstacle>& io, const std::vector<int>& n,
@@ -205,55 +183,51 @@ PlaneRaster rasterLayout(const Vec& start, const Vec& goal, const TuneOptions& o
     return r;
 }
 
-// Evaluates cells of one plane: the exact collision state and the obstacle that causes it.
+}  // namespace
+
+CSpaceSlice planeSlice(const Vec& start, const Vec& goal, const Vec& d) {
+    CSpaceSlice sl;
+    sl.origin = start;
+    sl.ux = d;
+    sl.uy = goal - start;
+    return sl;
+}
+
+GridSpec planeSpec(const PlaneRaster& r) {
+    GridSpec g;
+    g.x0 = r.s(0);
+    g.x1 = r.s(r.ns - 1);
+    g.y0 = r.lambda(0);
+    g.y1 = r.lambda(r.nl - 1);
+    g.nx = r.ns;
+    g.ny = r.nl;
+    return g;
+}
+
+namespace {
+
+// Evaluates cells of one plane: the collision rule (CollisionChecker) and the obstacle that causes it. The
+// cells are the nodes of the C-space grid of the same plane (planeSlice, planeSpec) and each pose is computed
+// the way CSpaceSampler::fillRows computes it, so the tuner's raster and the C-space mask are one raster: the
+// same poses, the same rule, bit for bit (tst_autotune).
 struct CellProbe {
-    const Scenario& s;
-    const Vec& goal;
-    Vec toStart, d;
-    std::vector<Vec2> bases, tips;
-    Vec w;
-    CellProbe(const Scenario& sc, const Vec& start, const Vec& g, const Vec& dir)
-        : s(sc), goal(g), toStart(start - g), d(dir), w(g.size()) {}
+    CollisionChecker checker;
+    CSpaceSlice slice;
+    GridSpec spec;
+    Vec row, w;
+    CellProbe(const Scenario& sc, const Vec& start, const Vec& goal, const Vec& dir, const PlaneRaster& r)
+        : checker(CollisionChecker::forScenario(sc)),
+          slice(planeSlice(start, goal, dir)),
+          spec(planeSpec(r)) {}
     void eval(PlaneRaster& r, int c) {
         const int i = c % r.ns, k = c / r.ns;
-        w = goal + (1.0 - r.lambda(k)) * toStart + r.s(i) * d;
-        const int j = blockingObstacle(s.arm, s.obstacles, s.planner.safetyMargin, w, bases, tips);
+        row = slice.origin + spec.y(k) * slice.uy;
+        w = row + spec.x(i) * slice.ux;
+        const int j = checker.blockingObstacle(w);
         r.blocked[static_cast<size_t>(c)] = j >= 0;
         r.owner[static_cast<size_t>(c)] = j;
     }
 };
-
-// Evaluates every cell not yet known, rows split over `threads` workers; false when stopped.
-bool fillRaster(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, PlaneRaster& r,
-                int threads, const StopFn& stop) {
-    std::atomic<int> next{0};
-    std::atomic<bool> stopped{false};
-    auto work = [&](bool mayStop) {
-        CellProbe probe(s, start, goal, d);
-        for (;;) {
-            if (stopped.load(std::memory_order_relaxed)) return;
-            const int k = next.fetch_add(1);
-            if (k >= r.nl) return;
-            if (mayStop && stop && stop()) {  // only this thread calls the caller's predicate
-                stopped = true;
-                return;
-            }
-            for (int i = 0; i < r.ns; ++i) {
-                const int c = k * r.ns + i;
-                if (r.known.empty() || !r.known[static_cast<size_t>(c)]) probe.eval(r, c);
-            }
-        }
-    };
-    const int n =
-        std::clamp(threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()), 1, 16);
-    std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t) pool.emplace_back(work, false);
-    work(true);
-    for (auto& t : pool) t.join();
-    if (stopped) return false;
-    r.known.clear();
-    return true;
-}
 
 // The cells a homotopy path may use: lambda >= 0, and not the line s = 0 above the goal (the curve must
 // cross lambda = 1 at the goal, not pass it by on that line).
@@ -280,7 +254,7 @@ int lpStride(const PlaneRaster& r, const TuneOptions& o) {
 // the component's known wall, so the channel inside is the same). False when stopped.
 bool completeForFit(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, const TuneOptions& o,
                     PlaneRaster& r, const StopFn& stop) {
-    CellProbe probe(s, start, goal, d);
+    CellProbe probe(s, start, goal, d, r);
     auto known = [&](int c) {
         if (!r.known[static_cast<size_t>(c)]) {
             probe.eval(r, c);
@@ -321,7 +295,7 @@ bool screenPlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec
                  PlaneRaster& r, const StopFn& stop) {
     r = rasterLayout(start, goal, o);
     r.known.assign(r.blocked.size(), 0);
-    CellProbe probe(s, start, goal, d);
+    CellProbe probe(s, start, goal, d, r);
     // 0 = not reached, 1 = reached from the start, 2 = from the goal.
     std::vector<char> side(r.blocked.size(), 0);
     std::queue<int> q[2];
@@ -365,7 +339,23 @@ bool screenPlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec
 PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
                            const TuneOptions& o, const StopFn& stop) {
     PlaneRaster r = rasterLayout(start, goal, o);
-    fillRaster(s, start, goal, d, r, o.threads, stop);
+    const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+    const CSpaceSlice slice = planeSlice(start, goal, d);
+    const GridSpec spec = planeSpec(r);
+    CSpaceGrid grid;
+    const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+    if (computeGrid(sampler, slice, spec, kLayerMask, grid, std::max(1, threads), stop) < spec.ny) return r;
+    Vec row, w;
+    for (int k = 0; k < r.nl; ++k) {
+        row = slice.origin + spec.y(k) * slice.uy;
+        for (int i = 0; i < r.ns; ++i) {
+            const size_t c = static_cast<size_t>(k * r.ns + i);
+            r.blocked[c] = grid.mask[grid.index(i, k)];
+            if (!r.blocked[c]) continue;
+            w = row + spec.x(i) * slice.ux;
+            r.owner[c] = sampler.checker().blockingObstacle(w);
+        }
+    }
     return r;
 }
 
@@ -892,7 +882,7 @@ public:
         GuideOptions go;
         const double left = std::min(run.o.budgetSeconds, run.deadline) - run.elapsed();
         const double want =
-            run.o.guideSeconds > 0 ? run.o.guideSeconds : std::min(8.0, run.o.budgetSeconds / 3);
+            run.o.guideSeconds > 0 ? run.o.guideSeconds : std::min(6.0, run.o.budgetSeconds / 4);
         go.seconds = std::max(0.01, std::min(want, 0.9 * left));
         go.seed = static_cast<std::uint32_t>(seed % 0x7fffffffu) + 1u;
         go.stop = [this] { return m_stop.load(); };

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hppm/CSpace.h"
 #include "hppm/Planner.h"
 #include "hppm/tune/LinearProgram.h"
 
@@ -38,7 +39,7 @@ struct TuneOptions {
     /// the first planes (the plane that best holds it, then perturbations of it) and, when no plane of a
     /// segment serves, the via poses (insertVias). Without OMPL in the build the search is the random one.
     bool useGuide = true;
-    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(4 s, a quarter of the budget)
+    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(6 s, a quarter of the budget)
     /// Planes (the default aux rows' plane, then random ones) searched while the guide path is planned on a
     /// second thread; then the guide's planes. A count, not a time, so that the result depends on the seed
     /// only.
@@ -50,7 +51,7 @@ struct TuneOptions {
     int maxVias = 24;                 // via poses the splitting may insert at most
     int guidePerturbations = 6;       // perturbed copies of the guide plane tried before random planes
     int randomPlanesBeforeSplit = 4;  // random planes a splittable segment tries before it is split
-    int threads = 0;                  // raster fill of connected planes; 0 = every core
+    int threads = 0;                  // rasterizePlane's threads; 0 = every core
 };
 
 struct PlaneRaster;
@@ -108,6 +109,13 @@ struct PlaneRaster {
     double s(int i) const { return s0 + ds * i; }
     double lambda(int k) const { return l0 + dl * k; }
 };
+/// The plane of a raster as a C-space slice, w = start + s d + lambda (goal - start), and its cells as the
+/// nodes of a C-space grid: the tuner's raster and CSpace's mask of the same plane are one raster (same
+/// poses, same collision rule).
+CSpaceSlice planeSlice(const Vec& start, const Vec& goal, const Vec& d);
+GridSpec planeSpec(const PlaneRaster& r);
+
+/// The whole raster (every cell), its mask computed by CSpace's computeGrid on planeSlice / planeSpec.
 PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
                            const TuneOptions& o, const StopFn& stop);
 
