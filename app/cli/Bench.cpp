@@ -15,13 +15,13 @@
 #include <map>
 
 #include "AllocHook.h"
-#include "hppm/sampling/Sampling.h"
 #include "BenchScenarios.h"
 #include "Cli.h"
 #include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/sampling/Sampling.h"
 
 namespace hppm::cli {
 

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <tuple>
 
 #include "Cli.h"
@@ -130,9 +131,19 @@ void printTunedDetails(const std::vector<Entry>& entries) {
             lenRatio.size(), percentile(lenRatio, 0.5), percentile(lenRatio, 0.9), percentile(oStep, 0.5));
 }
 
-}  // namespace
+struct SuiteArgs {
+    int n = 50;
+    qulonglong sd = 1;
+    double b = 10, pl = 10, ol = 5;
+    int rowCap = 3000;
+    bool noSplit = false, noGuide = false;
+    tune::SuiteFamily fam = tune::SuiteFamily::Connected;
+    tune::FamilyOptions fo;
+    QString json, save;  // empty = not asked for
+};
 
-int cmdTuneSuite(const QStringList& args) {
+// Parses and checks the options; an exit code when the command must stop here.
+std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
     QCommandLineParser p;
     addHelp(
         p, QStringLiteral(
@@ -187,60 +198,242 @@ int cmdTuneSuite(const QStringList& args) {
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("tune-suite takes no arguments"));
     bool ok[5] = {};
-    const int n = p.value(count).toInt(&ok[0]);
-    const qulonglong sd = p.value(seed).toULongLong(&ok[1]);
-    const double b = p.value(budget).toDouble(&ok[2]);
-    const double pl = p.value(planLimit).toDouble(&ok[3]);
-    const double ol = p.value(omplLimit).toDouble(&ok[4]);
-    if (!ok[0] || n < 1 || n > 10000)
+    a.n = p.value(count).toInt(&ok[0]);
+    a.sd = p.value(seed).toULongLong(&ok[1]);
+    a.b = p.value(budget).toDouble(&ok[2]);
+    a.pl = p.value(planLimit).toDouble(&ok[3]);
+    a.ol = p.value(omplLimit).toDouble(&ok[4]);
+    if (!ok[0] || a.n < 1 || a.n > 10000)
         return usageError(p, QStringLiteral("--count: must be an integer in 1..10000"));
     if (!ok[1]) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
-    if (!ok[2] || !(b > 0) || b > 86400)
+    if (!ok[2] || !(a.b > 0) || a.b > 86400)
         return usageError(p, QStringLiteral("--budget-s: must be in (0, 86400]"));
-    if (!ok[3] || !(pl > 0) || pl > 86400)
+    if (!ok[3] || !(a.pl > 0) || a.pl > 86400)
         return usageError(p, QStringLiteral("--plan-s: must be in (0, 86400]"));
-    if (!ok[4] || !(ol > 0) || ol > 86400)
+    if (!ok[4] || !(a.ol > 0) || a.ol > 86400)
         return usageError(p, QStringLiteral("--ompl-s: must be in (0, 86400]"));
     bool okRows = false;
-    const int rowCap = p.value(lpRows).toInt(&okRows);
-    if (!okRows || rowCap < 0)
+    a.rowCap = p.value(lpRows).toInt(&okRows);
+    if (!okRows || a.rowCap < 0)
         return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
-    tune::SuiteFamily fam = tune::SuiteFamily::Connected;
-    if (!parseFamily(p.value(family), fam))
+    if (!parseFamily(p.value(family), a.fam))
         return usageError(p, QStringLiteral("--family: must be connected, user or maze"));
     bool okSolv = false;
-    tune::FamilyOptions fo;
-    fo.omplSeconds = p.value(solvable).toDouble(&okSolv);
-    if (!okSolv || !(fo.omplSeconds > 0) || fo.omplSeconds > 3600)
+    a.fo.omplSeconds = p.value(solvable).toDouble(&okSolv);
+    if (!okSolv || !(a.fo.omplSeconds > 0) || a.fo.omplSeconds > 3600)
         return usageError(p, QStringLiteral("--solvable-s: must be in (0, 3600]"));
     if (p.isSet(save) && !QDir().mkpath(p.value(save)))
         return inputError("--save: cannot create " + p.value(save).toStdString());
+    a.noSplit = p.isSet(noSplit);
+    a.noGuide = p.isSet(noGuide);
+    if (p.isSet(json)) a.json = p.value(json);
+    if (p.isSet(save)) a.save = p.value(save);
+    return std::nullopt;
+}
 
+// Plain planning with the scenario's own (untuned) settings, within the plain time limit.
+void runPlain(const Scenario& s, const SuiteArgs& a, Entry& e) {
+    const auto tp = Clock::now();
+    const PlanResult pr = plan(s, {}, [&] { return since(tp) > a.pl; });
+    e.plainSeconds = since(tp);
+    e.plainOk = pr.ok();
+    e.plainStatus = since(tp) > a.pl && !pr.ok() ? "time_limit" : statusName(pr.status);
+}
+
+// hppm tune within the budget.
+void runTune(const Scenario& s, const SuiteArgs& a, Entry& e) {
+    tune::TuneOptions to;
+    to.seed = a.sd;
+    to.budgetSeconds = a.b;
+    to.lpMaxRows = a.rowCap;
+    to.insertVias = !a.noSplit;
+    to.useGuide = !a.noGuide;
+    const auto tt = Clock::now();
+    const tune::TuneResult tr = tune::autoTune(s, to);
+    e.tuneSeconds = since(tt);
+    e.tuneOk = tr.ok;
+    e.planesTried = tr.counts.planesTried;
+    e.planesConnected = tr.counts.planesConnected;
+    e.candidates = tr.counts.candidatesTracked;
+    e.tuneReason = tr.reason;
+    e.vias = tr.viasInserted;
+    if (tr.ok) std::tie(e.tuneLength, e.tuneMaxStep) = pathMeasures(tr.plan.path);
+}
+
+// OMPL RRTConnect, its path checked by the same exact verifier.
+void runOmpl(const Scenario& s, const SuiteArgs& a, Entry& e) {
+    sampling::BaselineOptions bo;
+    bo.timeLimit = a.ol;
+    bo.maxJointStep = s.planner.sphereRadius;
+    const auto to0 = Clock::now();
+    const sampling::BaselineResult br = sampling::planBaseline(s, "RRTConnect", bo);
+    bool verified = false;
+    if (br.solved) {
+        VerifyOptions vo;
+        vo.margin = s.planner.safetyMargin;
+        vo.maxJointStep = bo.maxJointStep * (1 + 1e-9);
+        verified = verifyPath(s.arm, s.obstacles, br.path, &s.start, &s.goal, vo).ok;
+    }
+    e.omplRun = true;
+    e.omplSeconds = since(to0);
+    e.omplOk = verified;
+    e.omplStatus = verified ? "verified" : (br.solved ? "unsafe" : "not_solved");
+    if (verified) std::tie(e.omplLength, e.omplMaxStep) = pathMeasures(br.path);
+}
+
+void printRow(const Entry& e) {
+    char plain[64], tuned[64], om[64];
+    std::snprintf(plain, sizeof plain, "%s %.2fs", e.plainOk ? "verified" : e.plainStatus.c_str(),
+                  e.plainSeconds);
+    std::snprintf(tuned, sizeof tuned, "%s %.2fs (%d planes, %d via)", e.tuneOk ? "tuned" : "not tuned",
+                  e.tuneSeconds, e.planesTried, e.vias);
+    std::snprintf(om, sizeof om, "%s %.2fs", e.omplRun ? e.omplStatus.c_str() : "-", e.omplSeconds);
+    std::printf("%-18s %5d %4d %5s  %-22s %-34s %s\n", e.name.c_str(), e.links, e.obstacles,
+                e.straightLineFree ? "free" : "hit", plain, tuned, om);
+    std::fflush(stdout);
+}
+
+struct Totals {
+    int m = 0, missing = 0, plainOk = 0, tuneOk = 0, omplOk = 0, lineFree = 0, rescued = 0, either = 0;
+    std::vector<double> tuneAll, tuneOkTimes;
+};
+
+Totals tally(const std::vector<Entry>& entries, int missing) {
+    Totals t;
+    t.m = static_cast<int>(entries.size());
+    t.missing = missing;
+    for (const auto& e : entries) {
+        t.plainOk += e.plainOk;
+        t.tuneOk += e.tuneOk;
+        t.omplOk += e.omplOk;
+        t.lineFree += e.straightLineFree;
+        t.rescued += e.tuneOk && !e.plainOk;
+        t.either += e.tuneOk || e.plainOk;
+        t.tuneAll.push_back(e.tuneSeconds);
+        if (e.tuneOk) t.tuneOkTimes.push_back(e.tuneSeconds);
+    }
+    return t;
+}
+
+void printSummary(const SuiteArgs& a, const std::vector<Entry>& entries, const Totals& t, bool ompl,
+                  double seconds) {
+    const int m = t.m;
+    auto pct = [&](int k) { return m ? 100.0 * k / m : 0.0; };
+    std::printf(
+        "\nsuite: %d scenarios (%d indices skipped: no connected scene found), %d with a free straight "
+        "line\n",
+        m, t.missing, t.lineFree);
+    std::printf("plain planning (default aux, generator's P): %d / %d verified (%.0f %%)\n", t.plainOk, m,
+                pct(t.plainOk));
+    std::printf("hppm tune%s (budget %g s): %d / %d verified (%.0f %%), %d that plain planning missed\n",
+                a.noSplit ? " --no-split" : "", a.b, t.tuneOk, m, pct(t.tuneOk), t.rescued);
+    std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", t.either, m, pct(t.either));
+    printTunedDetails(entries);
+    std::printf("tuning time, tuned ones: %s\n", timeText(t.tuneOkTimes).c_str());
+    std::printf("tuning time, all runs:   %s\n", timeText(t.tuneAll).c_str());
+    if (ompl) {
+        std::printf("OMPL RRTConnect (%g s): %d / %d verified (%.0f %%)\n", a.ol, t.omplOk, m, pct(t.omplOk));
+    } else {
+        std::printf("OMPL: not built in\n");
+    }
+    std::printf("total %.1f s\n", seconds);
+}
+
+QJsonObject entryJson(const Entry& e) {
+    QJsonObject r;
+    r["name"] = QString::fromStdString(e.name);
+    r["links"] = e.links;
+    r["obstacles"] = e.obstacles;
+    r["straight_line_free"] = e.straightLineFree;
+    r["generator_attempts"] = e.attempts;
+    r["generate_s"] = e.generateSeconds;
+    r["plain_ok"] = e.plainOk;
+    r["plain_status"] = QString::fromStdString(e.plainStatus);
+    r["plain_s"] = e.plainSeconds;
+    r["tune_ok"] = e.tuneOk;
+    r["tune_s"] = e.tuneSeconds;
+    r["planes_tried"] = e.planesTried;
+    r["planes_connected"] = e.planesConnected;
+    r["candidates_tracked"] = e.candidates;
+    r["tune_reason"] = QString::fromStdString(e.tuneReason);
+    r["vias_inserted"] = e.vias;
+    r["tune_path_length"] = e.tuneLength;
+    r["tune_max_joint_step"] = e.tuneMaxStep;
+    if (e.omplRun) {
+        r["ompl_ok"] = e.omplOk;
+        r["ompl_status"] = QString::fromStdString(e.omplStatus);
+        r["ompl_s"] = e.omplSeconds;
+        r["ompl_path_length"] = e.omplLength;
+        r["ompl_max_joint_step"] = e.omplMaxStep;
+    }
+    return r;
+}
+
+int writeJson(const SuiteArgs& a, const std::vector<Entry>& entries, const Totals& t, bool ompl,
+              double seconds) {
+    QJsonArray rows;
+    for (const auto& e : entries) rows.append(entryJson(e));
+    QJsonObject sum;
+    sum["scenarios"] = t.m;
+    sum["missing"] = t.missing;
+    sum["straight_line_free"] = t.lineFree;
+    sum["plain_ok"] = t.plainOk;
+    sum["tune_ok"] = t.tuneOk;
+    sum["tune_rescued"] = t.rescued;
+    sum["plain_or_tune_ok"] = t.either;
+    sum["tune_time_tuned"] = timeStats(t.tuneOkTimes);
+    sum["tune_time_all"] = timeStats(t.tuneAll);
+    if (ompl) sum["ompl_ok"] = t.omplOk;
+    sum["total_s"] = seconds;
+    QJsonObject root;
+    root["seed"] = QString::number(a.sd);
+    root["count"] = a.n;
+    root["budget_s"] = a.b;
+    root["split"] = !a.noSplit;
+    root["guide"] = !a.noGuide;
+    root["family"] = QString::fromLatin1(tune::familyName(a.fam));
+    root["plan_s"] = a.pl;
+    root["ompl"] = ompl ? QStringLiteral("RRTConnect") : QString();
+    root["ompl_s"] = a.ol;
+    root["summary"] = sum;
+    root["scenarios"] = rows;
+    QFile f(a.json);
+    const QByteArray data = QJsonDocument(root).toJson();
+    if (!f.open(QIODevice::WriteOnly) || f.write(data) != data.size())
+        return inputError(a.json.toStdString() + ": cannot write");
+    return kOk;
+}
+
+}  // namespace
+
+int cmdTuneSuite(const QStringList& args) {
+    SuiteArgs a;
+    if (const auto exit = parseSuiteArgs(args, a)) return *exit;
     const bool ompl = sampling::baselinesAvailable();
-    if (ompl) sampling::seedBaselines(static_cast<unsigned long>(sd) + 1);
+    if (ompl) sampling::seedBaselines(static_cast<unsigned long>(a.sd) + 1);
     const bool tty = isatty(fileno(stderr));
     std::vector<Entry> entries;
     int missing = 0;
     const auto tAll = Clock::now();
     char omplText[64] = "not built in";
-    if (ompl) std::snprintf(omplText, sizeof omplText, "RRTConnect %g s", ol);
+    if (ompl) std::snprintf(omplText, sizeof omplText, "RRTConnect %g s", a.ol);
     std::printf(
         "suite %s, seed %llu, %d scenarios, tuning budget %g s, plain plan limit %g s, LP rows <= %d, OMPL "
         "%s\n",
-        tune::familyName(fam), sd, n, b, pl, rowCap, omplText);
+        tune::familyName(a.fam), a.sd, a.n, a.b, a.pl, a.rowCap, omplText);
     std::printf("%-18s %5s %4s %5s  %-22s %-34s %s\n", "scenario", "links", "obst", "line", "plain", "tuned",
                 "ompl");
-    // Entries whose generator found no connected scene within its caps are skipped and replaced by the next
-    // index, so that the suite has `count` scenarios (up to 2 * count indices are tried).
-    for (int i = 0; static_cast<int>(entries.size()) < n && i < 2 * n; ++i) {
+    // Entries whose generator found no scene within its caps are skipped and replaced by the next index, so
+    // that the suite has `count` scenarios (up to 2 * count indices are tried).
+    for (int i = 0; static_cast<int>(entries.size()) < a.n && i < 2 * a.n; ++i) {
         Entry e;
         e.index = i;
         const auto tg = Clock::now();
-        const auto gen = tune::familyScenario(fam, sd, i, fo);
+        const auto gen = tune::familyScenario(a.fam, a.sd, i, a.fo);
         e.generateSeconds = since(tg);
         if (!gen) {
             ++missing;
-            std::printf("%s-%llu-%d: no scenario found\n", tune::familyName(fam), sd, i);
+            std::printf("%s-%llu-%d: no scenario found\n", tune::familyName(a.fam), a.sd, i);
             continue;
         }
         const Scenario& s = gen->scenario;
@@ -249,167 +442,29 @@ int cmdTuneSuite(const QStringList& args) {
         e.obstacles = static_cast<int>(s.obstacles.size());
         e.straightLineFree = gen->straightLineFree;
         e.attempts = gen->attempts;
-        if (p.isSet(save)) {
+        if (!a.save.isEmpty()) {
             const std::string err = io::saveScenario(
-                s, QDir(p.value(save)).filePath(QString::fromStdString(s.name) + QStringLiteral(".json")));
+                s, QDir(a.save).filePath(QString::fromStdString(s.name) + QStringLiteral(".json")));
             if (!err.empty()) return inputError(err);
         }
         auto progressLine = [&](const char* what) {
-            if (tty) std::fprintf(stderr, "\r\033[K%d/%d %s: %s", i + 1, n, e.name.c_str(), what);
+            if (tty) std::fprintf(stderr, "\r\033[K%d/%d %s: %s", i + 1, a.n, e.name.c_str(), what);
         };
-        // Plain planning with the scenario's own (untuned) settings.
         progressLine("plain plan");
-        const auto tp = Clock::now();
-        const PlanResult pr = plan(s, {}, [&] { return since(tp) > pl; });
-        e.plainSeconds = since(tp);
-        e.plainOk = pr.ok();
-        e.plainStatus = since(tp) > pl && !pr.ok() ? "time_limit" : statusName(pr.status);
-        // Tuning within the budget.
+        runPlain(s, a, e);
         progressLine("tuning");
-        tune::TuneOptions to;
-        to.seed = sd;
-        to.budgetSeconds = b;
-        to.lpMaxRows = rowCap;
-        to.insertVias = !p.isSet(noSplit);
-        to.useGuide = !p.isSet(noGuide);
-        const auto tt = Clock::now();
-        const tune::TuneResult tr = tune::autoTune(s, to);
-        e.tuneSeconds = since(tt);
-        e.tuneOk = tr.ok;
-        e.planesTried = tr.counts.planesTried;
-        e.planesConnected = tr.counts.planesConnected;
-        e.candidates = tr.counts.candidatesTracked;
-        e.tuneReason = tr.reason;
-        e.vias = tr.viasInserted;
-        if (tr.ok) std::tie(e.tuneLength, e.tuneMaxStep) = pathMeasures(tr.plan.path);
-        // OMPL RRTConnect, its path checked by the same exact verifier.
+        runTune(s, a, e);
         if (ompl) {
             progressLine("OMPL");
-            sampling::BaselineOptions bo;
-            bo.timeLimit = ol;
-            bo.maxJointStep = s.planner.sphereRadius;
-            const auto to0 = Clock::now();
-            const sampling::BaselineResult br = sampling::planBaseline(s, "RRTConnect", bo);
-            bool verified = false;
-            if (br.solved) {
-                VerifyOptions vo;
-                vo.margin = s.planner.safetyMargin;
-                vo.maxJointStep = bo.maxJointStep * (1 + 1e-9);
-                verified = verifyPath(s.arm, s.obstacles, br.path, &s.start, &s.goal, vo).ok;
-            }
-            e.omplRun = true;
-            e.omplSeconds = since(to0);
-            e.omplOk = verified;
-            e.omplStatus = verified ? "verified" : (br.solved ? "unsafe" : "not_solved");
-            if (verified) std::tie(e.omplLength, e.omplMaxStep) = pathMeasures(br.path);
+            runOmpl(s, a, e);
         }
         if (tty) std::fprintf(stderr, "\r\033[K");
-        char plain[64], tuned[64], om[64];
-        std::snprintf(plain, sizeof plain, "%s %.2fs", e.plainOk ? "verified" : e.plainStatus.c_str(),
-                      e.plainSeconds);
-        std::snprintf(tuned, sizeof tuned, "%s %.2fs (%d planes, %d via)", e.tuneOk ? "tuned" : "not tuned",
-                      e.tuneSeconds, e.planesTried, e.vias);
-        std::snprintf(om, sizeof om, "%s %.2fs", e.omplRun ? e.omplStatus.c_str() : "-", e.omplSeconds);
-        std::printf("%-18s %5d %4d %5s  %-22s %-34s %s\n", e.name.c_str(), e.links, e.obstacles,
-                    e.straightLineFree ? "free" : "hit", plain, tuned, om);
-        std::fflush(stdout);
+        printRow(e);
         entries.push_back(e);
     }
-
-    const int m = static_cast<int>(entries.size());
-    int plainOk = 0, tuneOk = 0, omplOk = 0, lineFree = 0, rescued = 0, either = 0;
-    std::vector<double> tuneAll, tuneOkTimes;
-    for (const auto& e : entries) {
-        plainOk += e.plainOk;
-        tuneOk += e.tuneOk;
-        omplOk += e.omplOk;
-        lineFree += e.straightLineFree;
-        rescued += e.tuneOk && !e.plainOk;
-        either += e.tuneOk || e.plainOk;
-        tuneAll.push_back(e.tuneSeconds);
-        if (e.tuneOk) tuneOkTimes.push_back(e.tuneSeconds);
-    }
-    auto pct = [&](int k) { return m ? 100.0 * k / m : 0.0; };
-    std::printf(
-        "\nsuite: %d scenarios (%d indices skipped: no connected scene found), %d with a free straight "
-        "line\n",
-        m, missing, lineFree);
-    std::printf("plain planning (default aux, generator's P): %d / %d verified (%.0f %%)\n", plainOk, m,
-                pct(plainOk));
-    std::printf("hppm tune%s (budget %g s): %d / %d verified (%.0f %%), %d that plain planning missed\n",
-                p.isSet(noSplit) ? " --no-split" : "", b, tuneOk, m, pct(tuneOk), rescued);
-    std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", either, m, pct(either));
-    printTunedDetails(entries);
-    std::printf("tuning time, tuned ones: %s\n", timeText(tuneOkTimes).c_str());
-    std::printf("tuning time, all runs:   %s\n", timeText(tuneAll).c_str());
-    if (ompl) {
-        std::printf("OMPL RRTConnect (%g s): %d / %d verified (%.0f %%)\n", ol, omplOk, m, pct(omplOk));
-    } else {
-        std::printf("OMPL: not built in\n");
-    }
-    std::printf("total %.1f s\n", since(tAll));
-
-    if (p.isSet(json)) {
-        QJsonArray rows;
-        for (const auto& e : entries) {
-            QJsonObject r;
-            r["name"] = QString::fromStdString(e.name);
-            r["links"] = e.links;
-            r["obstacles"] = e.obstacles;
-            r["straight_line_free"] = e.straightLineFree;
-            r["generator_attempts"] = e.attempts;
-            r["generate_s"] = e.generateSeconds;
-            r["plain_ok"] = e.plainOk;
-            r["plain_status"] = QString::fromStdString(e.plainStatus);
-            r["plain_s"] = e.plainSeconds;
-            r["tune_ok"] = e.tuneOk;
-            r["tune_s"] = e.tuneSeconds;
-            r["planes_tried"] = e.planesTried;
-            r["planes_connected"] = e.planesConnected;
-            r["candidates_tracked"] = e.candidates;
-            r["tune_reason"] = QString::fromStdString(e.tuneReason);
-            r["vias_inserted"] = e.vias;
-            r["tune_path_length"] = e.tuneLength;
-            r["tune_max_joint_step"] = e.tuneMaxStep;
-            if (e.omplRun) {
-                r["ompl_ok"] = e.omplOk;
-                r["ompl_status"] = QString::fromStdString(e.omplStatus);
-                r["ompl_s"] = e.omplSeconds;
-                r["ompl_path_length"] = e.omplLength;
-                r["ompl_max_joint_step"] = e.omplMaxStep;
-            }
-            rows.append(r);
-        }
-        QJsonObject sum;
-        sum["scenarios"] = m;
-        sum["missing"] = missing;
-        sum["straight_line_free"] = lineFree;
-        sum["plain_ok"] = plainOk;
-        sum["tune_ok"] = tuneOk;
-        sum["tune_rescued"] = rescued;
-        sum["plain_or_tune_ok"] = either;
-        sum["tune_time_tuned"] = timeStats(tuneOkTimes);
-        sum["tune_time_all"] = timeStats(tuneAll);
-        if (ompl) sum["ompl_ok"] = omplOk;
-        sum["total_s"] = since(tAll);
-        QJsonObject root;
-        root["seed"] = QString::number(sd);
-        root["count"] = n;
-        root["budget_s"] = b;
-        root["split"] = !p.isSet(noSplit);
-        root["guide"] = !p.isSet(noGuide);
-        root["family"] = QString::fromLatin1(tune::familyName(fam));
-        root["plan_s"] = pl;
-        root["ompl"] = ompl ? QStringLiteral("RRTConnect") : QString();
-        root["ompl_s"] = ol;
-        root["summary"] = sum;
-        root["scenarios"] = rows;
-        QFile f(p.value(json));
-        const QByteArray data = QJsonDocument(root).toJson();
-        if (!f.open(QIODevice::WriteOnly) || f.write(data) != data.size())
-            return inputError(p.value(json).toStdString() + ": cannot write");
-    }
-    return kOk;
+    const Totals t = tally(entries, missing);
+    printSummary(a, entries, t, ompl, since(tAll));
+    return a.json.isEmpty() ? kOk : writeJson(a, entries, t, ompl, since(tAll));
 }
 
 }  // namespace hppm::cli
