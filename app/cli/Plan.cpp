@@ -11,6 +11,29 @@
 
 namespace hppm::cli {
 
+namespace {
+// The lines after the status line: what the run did and what the verifier found.
+void printSummary(const Scenario& s, const PlanResult& r, double band) {
+    std::printf("  scenario      %s\n", s.name.c_str());
+    std::printf("  spheres       %d (rejected %d, guard %d)\n", r.totals.steps, r.totals.rejected,
+                r.totals.guardRejections);
+    std::printf("  crossings     %d\n", r.crossings);
+    if (r.lambdaMinReached < 0) {
+        std::printf("  below zero    down to lambda = %.6g (band lambda >= %g)\n", r.lambdaMinReached, band);
+    }
+    std::printf("  rows          %zu\n", r.path.size());
+    std::printf("  time          %.3f ms\n", r.seconds * 1e3);
+    if (std::isfinite(r.verify.minClearance.clearance)) {
+        std::printf("  clearance     %.6g at %s\n", r.verify.minClearance.clearance,
+                    describe(s.arm, s.obstacles, r.verify.minClearance).c_str());
+    }
+    std::printf("  max step      %.6g rad\n", r.verify.maxJointStep);
+    if (!r.path.empty()) {
+        std::printf("  goal error    %.3g rad\n", (r.path.back() - s.goal).lpNorm<Eigen::Infinity>());
+    }
+}
+}  // namespace
+
 int cmdPlan(const QStringList& args) {
     QCommandLineParser p;
     addHelp(p, QStringLiteral(
@@ -36,8 +59,13 @@ int cmdPlan(const QStringList& args) {
                        "--corrector; the paper's tracker)"),
         QStringLiteral("NAME"));
     QCommandLineOption radius(QStringLiteral("radius"), QStringLiteral("sphere radius"), QStringLiteral("R"));
+    QCommandLineOption lambdaMin(
+        QStringLiteral("lambda-min"),
+        QStringLiteral("band below lambda = 0 to track through: go on while lambda >= X (X in [-10, 0]; "
+                       "0 = stop at the first lambda < 0; default: the scenario's planner.lambda_min)"),
+        QStringLiteral("X"));
     QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
-    p.addOptions({out, report, corr, tracker, adaptive, first, noGuard, radius, quiet});
+    p.addOptions({out, report, corr, tracker, adaptive, first, noGuard, radius, lambdaMin, quiet});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
@@ -71,6 +99,14 @@ int cmdPlan(const QStringList& args) {
             return usageError(p, QStringLiteral("--radius: must be a number in (0, 1]"));
         ov.radius = r;
     }
+    if (p.isSet(lambdaMin)) {
+        bool ok = false;
+        const double x = p.value(lambdaMin).toDouble(&ok);
+        const std::string bad = ok ? lambdaMinIssue(x) : std::string("must be a number");
+        if (!bad.empty())
+            return usageError(p, QStringLiteral("--lambda-min: %1").arg(QString::fromStdString(bad)));
+        ov.lambdaMin = x;
+    }
 
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) {
@@ -95,22 +131,7 @@ int cmdPlan(const QStringList& args) {
         }
     }
     std::printf("%s: %s\n", statusName(r.status), r.reason.c_str());
-    if (!p.isSet(quiet)) {
-        std::printf("  scenario      %s\n", s.name.c_str());
-        std::printf("  spheres       %d (rejected %d, guard %d)\n", r.totals.steps, r.totals.rejected,
-                    r.totals.guardRejections);
-        std::printf("  crossings     %d\n", r.crossings);
-        std::printf("  rows          %zu\n", r.path.size());
-        std::printf("  time          %.3f ms\n", r.seconds * 1e3);
-        if (std::isfinite(r.verify.minClearance.clearance)) {
-            std::printf("  clearance     %.6g at %s\n", r.verify.minClearance.clearance,
-                        describe(s.arm, s.obstacles, r.verify.minClearance).c_str());
-        }
-        std::printf("  max step      %.6g rad\n", r.verify.maxJointStep);
-        if (!r.path.empty()) {
-            std::printf("  goal error    %.3g rad\n", (r.path.back() - s.goal).lpNorm<Eigen::Infinity>());
-        }
-    }
+    if (!p.isSet(quiet)) printSummary(s, r, ov.lambdaMin.value_or(s.planner.lambdaMin));
     return r.ok() ? kOk : kFailed;
 }
 

@@ -1,6 +1,7 @@
 #include "hppm/Planner.h"
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 namespace hppm {
@@ -17,7 +18,19 @@ TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o) {
     t.firstCrossing = o.firstCrossing.value_or(s.firstCrossing);
     t.maxCrossings = s.maxCrossings;
     t.plane = o.planeTracker.value_or(s.planeTracker);
+    t.lambdaMin = o.lambdaMin.value_or(s.lambdaMin);
     return t;
+}
+
+std::string lambdaMinIssue(double lambdaMin) {
+    if (!std::isfinite(lambdaMin)) return "must be finite";
+    if (lambdaMin > 0) return "must be <= 0 (the band lies below lambda = 0)";
+    if (lambdaMin < kLambdaMinFloor) {
+        std::ostringstream why;
+        why << "must be >= " << kLambdaMinFloor;
+        return why.str();
+    }
+    return {};
 }
 
 Mat effectiveAux(const Scenario& s) {
@@ -81,6 +94,12 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
         res.seconds = elapsed();
         return res;
     }
+    if (const std::string bad = lambdaMinIssue(o.lambdaMin.value_or(s.planner.lambdaMin)); !bad.empty()) {
+        res.status = Status::InvalidInput;
+        res.reason = "planner.lambda_min: " + bad;
+        res.seconds = elapsed();
+        return res;
+    }
     const int v = s.dof();
     const auto wp = s.waypoints();
     const TrackOptions topt = trackOptions(s.planner, o);
@@ -100,6 +119,9 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
         seg.crossings = static_cast<int>(tr.crossings.size());
         seg.plane = h.plane();
         seg.firstRow = static_cast<int>(res.path.size());
+        seg.lambdaMinReached = tr.lambdaMinReached;
+        seg.belowZeroSteps = tr.belowZeroSteps;
+        res.lambdaMinReached = std::min(res.lambdaMinReached, tr.lambdaMinReached);
         // Join: the first row of a later segment repeats the previous segment's last row; drop it.
         res.path.reserve(res.path.size() + npts);
         res.lambda.reserve(res.lambda.size() + npts);
@@ -146,7 +168,9 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
         } else {
             std::ostringstream why;
             why << "reached the goal in " << res.totals.steps << " spheres, " << res.crossings
-                << " lambda = 1 crossing(s); verified, min clearance " << res.verify.minClearance.clearance;
+                << " lambda = 1 crossing(s)";
+            if (res.lambdaMinReached < 0) why << ", down to lambda = " << res.lambdaMinReached;
+            why << "; verified, min clearance " << res.verify.minClearance.clearance;
             res.reason = why.str();
         }
     }

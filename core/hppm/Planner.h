@@ -16,7 +16,9 @@ struct SegmentResult {
     std::string reason;
     TrackStats stats;
     int crossings = 0;
-    int firstRow = 0;  // index in PlanResult::path of this segment's first row
+    int firstRow = 0;             // index in PlanResult::path of this segment's first row
+    double lambdaMinReached = 0;  // the lowest lambda of the segment's curve (<= 0)
+    int belowZeroSteps = 0;       // its points below lambda = 0
     HomotopyPlane plane;
 };
 
@@ -30,10 +32,11 @@ struct PlanResult {
     VerifyResult verify;
     TrackStats totals;
     int crossings = 0;
-    double seconds = 0;         // wall time of the run
-    double trackSeconds = 0;    // wall time of the tracking (all segments, joining included), s
-    double verifySeconds = 0;   // wall time of the exact verification, s
-    std::size_t pathBytes = 0;  // memory of the output path
+    double lambdaMinReached = 0;  // the lowest lambda of any segment's curve (<= 0)
+    double seconds = 0;           // wall time of the run
+    double trackSeconds = 0;      // wall time of the tracking (all segments, joining included), s
+    double verifySeconds = 0;     // wall time of the exact verification, s
+    std::size_t pathBytes = 0;    // memory of the output path
     bool ok() const { return status == Status::ReachedGoal; }
 };
 
@@ -46,7 +49,13 @@ struct PlanOverrides {
     std::optional<double> radius;
     std::optional<int> maxSteps;
     std::optional<bool> planeTracker;  // PlannerSettings::planeTracker
+    std::optional<double> lambdaMin;   // PlannerSettings::lambdaMin
 };
+
+/// The problem with a band floor lambda_min (PlannerSettings::lambdaMin), or "" when it is valid: finite,
+/// <= 0 and >= kLambdaMinFloor.
+std::string lambdaMinIssue(double lambdaMin);
+constexpr double kLambdaMinFloor = -10.0;
 
 /// Tracking options the scenario's settings imply.
 TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o = {});

@@ -32,6 +32,10 @@ struct PlannerSettings {
     int maxCrossings = 12;       // lambda = 1 crossings at other roots before giving up (other_root)
     bool planeTracker = true;    // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns);
                                  // false = the full system [H; S] with `corrector` (the paper's tracker)
+    /// The band below lambda = 0 the curve may pass through: tracking goes on while lambda >= lambdaMin
+    /// (finite, in [-10, 0]; 0 = stop the first time lambda < 0).
+    double lambdaMin = kDefaultLambdaMin;
+    static constexpr double kDefaultLambdaMin = -0.25;  // chosen by measurement (docs/reliability.md)
 };
 
 /// Settings of one segment (start -> via 1, via k -> via k + 1, ..., last via -> goal) that replace the

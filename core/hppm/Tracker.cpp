@@ -348,172 +348,347 @@ private:
     double m_g00 = 1, m_g01 = 0, m_g11 = 1;
 };
 
+// Newton's method on the scalar g(s, lambda) = 0 along the plane's line at a fixed lambda, from the
+// projection of w (dim v) onto that line; w receives the root. Every root of H(., lambda) lies on that line:
+// the first v - 1 rows of H are the aux lines, zero exactly on the plane.
+bool planeRoot(const Homotopy& h, Vec& w, double lambda, int maxIterations, double tolerance) {
+    const HomotopyPlane& pl = h.plane();
+    double sc = pl.sOf(w, lambda);
+    const double dInf = pl.d.lpNorm<Eigen::Infinity>();
+    bool converged = false;
+    for (int it = 0; it < maxIterations && !converged; ++it) {
+        double gs = 0, gl = 0;
+        const double g = h.gGrad(sc, lambda, gs, gl);
+        const double ds = -g / gs;
+        if (!std::isfinite(ds)) return false;
+        sc += ds;
+        converged = std::abs(ds) * dInf < tolerance;
+    }
+    w = pl.goal + (1.0 - lambda) * pl.toStart + sc * pl.d;  // into w: no temporary
+    return converged;
+}
+
+// The band below lambda = 0 (lambdaMin <= lambda < 0). Each row there is a pose like any other, so the
+// branch is tracked on through it; it stops (returned_below_zero) when it leaves the band, when it comes
+// back to the start and closes (a closed branch would be tracked round again until the step limit), or when
+// one excursion below zero takes more than bandSteps spheres (a branch that wanders in the band must end
+// quickly, so that failing plans do not get slower).
+class BandWatch {
+public:
+    BandWatch(const Homotopy& h, const TrackOptions& o)
+        : m_h(h), m_o(o), m_v(h.dim()), m_chord(m_v), m_root(m_v) {}
+
+    double lowest() const { return m_lowest; }
+    int belowSteps() const { return m_below; }
+
+    /// After the accepted chord prev -> cur (full points, dim v + 1) of radius r: "" to go on, else why the
+    /// branch ends here.
+    std::string check(const Vec& prev, const Vec& cur, double r, int steps, int crossings) {
+        const double l0 = prev[m_v], l1 = cur[m_v];
+        m_lowest = std::min(m_lowest, l1);
+        if (l1 < 0.0) {
+            m_wasBelow = true;
+            ++m_below;
+        }
+        if (l1 < m_o.lambdaMin) return leftBand(l1, steps, crossings);
+        if (m_o.lambdaMin == 0.0) return {};  // no band: nothing else to watch
+        const bool near = nearStart(cur);
+        if (l1 < 0.0 && m_o.bandSteps > 0 && m_below > m_o.bandSteps) {
+            return describe("the branch wandered in the band: more than " + std::to_string(m_o.bandSteps) +
+                                " spheres below lambda = 0 (the band's step budget)",
+                            steps, crossings);
+        }
+        if (l1 >= 0.0 && l0 < 0.0 && crossesZeroAtStart(prev, cur, r)) {
+            return describe(
+                "the branch came back to the start and closed (it crossed lambda = 0 again at the "
+                "start pose)",
+                steps, crossings);
+        }
+        if (m_wasBelow && near)
+            return describe("the branch came back to the start and closed", steps, crossings);
+        return {};
+    }
+
+private:
+    std::string describe(const std::string& what, int steps, int crossings) const {
+        std::ostringstream why;
+        why << what << " after " << steps << " spheres and " << crossings
+            << " lambda = 1 crossings; band lambda >= " << m_o.lambdaMin << ", lowest lambda " << m_lowest;
+        return why.str();
+    }
+    std::string leftBand(double l1, int steps, int crossings) const {
+        std::ostringstream why;
+        if (m_o.lambdaMin == 0.0) {  // no band: the rule before the band existed, and its words
+            why << "the branch returned below lambda = 0 after " << steps << " spheres and " << crossings
+                << " lambda = 1 crossings";
+        } else {
+            why << "the branch left the band lambda >= " << m_o.lambdaMin << " (lambda = " << l1 << ") after "
+                << steps << " spheres and " << crossings << " lambda = 1 crossings";
+        }
+        return why.str();
+    }
+    // Back within half a nominal sphere of (start, 0) (full-space distance) after having been more than two
+    // spheres away: the branch is back where it began. Not the radius of the moment: the adaptive radius
+    // can be 10x larger and would call a branch that only passes near the start closed; and the first
+    // spheres, often halved, stay near the start without closing anything.
+    bool nearStart(const Vec& x) {
+        const double dl = x[m_v], r = m_o.radius;
+        const double d2 = (x.head(m_v) - m_h.start()).squaredNorm() + dl * dl;
+        if (d2 > 4 * r * r) m_wentAway = true;
+        return m_wentAway && d2 < 0.25 * r * r;
+    }
+    // The chord crosses lambda = 0 upwards; is the root of H(., 0) it crosses at the start pose? Solved
+    // exactly on the plane (the roots at lambda = 0 are isolated), with the chord's own crossing point as the
+    // fall-back when the solve does not converge.
+    bool crossesZeroAtStart(const Vec& prev, const Vec& cur, double r) {
+        const double tau = prev[m_v] / (prev[m_v] - cur[m_v]);
+        m_chord = prev.head(m_v) + tau * (cur.head(m_v) - prev.head(m_v));
+        m_root = m_chord;
+        if (planeRoot(m_h, m_root, 0.0, 50, 1e-12))
+            return (m_root - m_h.start()).lpNorm<Eigen::Infinity>() < 1e-6;
+        return m_wentAway && (m_chord - m_h.start()).norm() < r;
+    }
+
+    const Homotopy& m_h;
+    const TrackOptions& m_o;
+    int m_v;
+    double m_lowest = 0;
+    int m_below = 0;          // points below lambda = 0, every excursion
+    bool m_wasBelow = false;  // some point was below lambda = 0
+    bool m_wentAway = false;  // some point was more than two nominal spheres from (start, 0)
+    Vec m_chord, m_root;      // scratch of the lambda = 0 crossing (sized once: no allocation per step)
+};
+
 // The tracking loop, shared by both systems. State vectors live in the system's coordinates; the output,
-// the guard, the divergence test and the crossing solve use full (w, lambda) points.
+// the guard, the band, the divergence test and the crossing solve use full (w, lambda) points.
 template <class Sys>
-TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::vector<double>& flat,
-                     const StopFn& stop, const ProgressFn& progress, int segment) {
-    TrackResult res;
-    const int v = h.dim();
-    const auto stride = static_cast<size_t>(v) + 1;
-    TrackStats& st = res.stats;
-    st.minRadiusUsed = o.radius;
-    st.maxRadiusUsed = o.radius;
+class Run {
+public:
+    Run(const Homotopy& h, Sys& sys, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,
+        const ProgressFn& progress, int segment)
+        : m_h(h),
+          m_sys(sys),
+          m_o(o),
+          m_flat(flat),
+          m_stop(stop),
+          m_progress(progress),
+          m_segment(segment),
+          m_v(h.dim()),
+          m_stride(static_cast<size_t>(m_v) + 1),
+          m_st(m_res.stats),
+          m_guard(h),
+          m_band(h, o),
+          xcFull(m_v + 1),
+          xFull(m_v + 1),
+          wMid(m_v),
+          wNew(m_v) {
+        center = sys.makeState();
+        dir = predDir = x = xNew = dirPrev = xLin = center;
+    }
 
+    TrackResult run() {
+        m_st.minRadiusUsed = m_o.radius;
+        m_st.maxRadiusUsed = m_o.radius;
+        m_flat.clear();
+        if (m_flat.capacity() < m_stride * 256) m_flat.reserve(m_stride * 256);
+        m_sys.startPoint(center);
+        m_sys.toFull(center, xcFull);
+        xcFull.head(m_v) =
+            m_h.start();  // exactly the start pose (the plane map reproduces it only to rounding)
+        push(xcFull);
+        if (m_o.stepGuard) m_guard.reset(m_h.start());
+        m_sys.initialOrient(dir);
+        rCur = m_o.radius;
+        for (int step = 0; !m_done; ++step) {
+            if (!beginStep(step)) break;
+            const double r = acceptSphere();
+            if (m_done) break;
+            afterSphere(r);
+        }
+        m_res.lambdaMinReached = m_band.lowest();
+        m_res.belowZeroSteps = m_band.belowSteps();
+        return std::move(m_res);
+    }
+
+private:
     using State = typename Sys::State;
-    State center = sys.makeState(), dir = center, predDir = center, x = center, xNew = center,
-          dirPrev = center, xLin = center;
-    double hPrev = 0, hCur = 0;  // lengths of the last two chords (full-space metric)
-    int chords = 0;
-    Vec xcFull(v + 1), xFull(v + 1), wMid(v), wNew(v);
-    StepGuard guard(h);
 
-    flat.clear();
-    if (flat.capacity() < stride * 256) flat.reserve(stride * 256);
-    auto push = [&](const Vec& xf) {
-        const size_t at = flat.size();
-        flat.resize(at + stride);
-        std::copy_n(xf.data(), stride, flat.data() + at);
-    };
-    auto pointCount = [&] { return static_cast<int>(flat.size() / stride); };
+    void push(const Vec& xf) {
+        const size_t at = m_flat.size();
+        m_flat.resize(at + m_stride);
+        std::copy_n(xf.data(), m_stride, m_flat.data() + at);
+    }
+    int pointCount() const { return static_cast<int>(m_flat.size() / m_stride); }
+    int crossingCount() const { return static_cast<int>(m_res.crossings.size()); }
+    void finish(Status s, std::string why) {
+        m_res.status = s;
+        m_res.reason = std::move(why);
+        m_done = true;
+        if (m_progress) m_progress({m_segment, m_st.steps, m_flat.back(), crossingCount()});
+    }
 
-    sys.startPoint(center);
-    sys.toFull(center, xcFull);
-    xcFull.head(v) = h.start();  // exactly the start pose (the plane map reproduces it only to rounding)
-    push(xcFull);
-
-    auto finish = [&](Status s, std::string why) {
-        res.status = s;
-        res.reason = std::move(why);
-        if (progress) progress({segment, st.steps, flat.back(), static_cast<int>(res.crossings.size())});
-        return res;
-    };
-
-    if (o.stepGuard) guard.reset(h.start());
-    sys.initialOrient(dir);
-    double rCur = o.radius;
-
-    for (int step = 0;; ++step) {
-        if (step >= o.maxSteps) {
+    // Step limit, stop and progress, and the predictor direction: the tangent for the first two spheres
+    // (Euler), then the chord (vector). False when the run ends here.
+    bool beginStep(int step) {
+        if (step >= m_o.maxSteps) {
             std::ostringstream why;
-            why << "step limit " << o.maxSteps << " reached at lambda = " << sys.lambdaOf(center);
-            return finish(Status::MaxSteps, why.str());
+            why << "step limit " << m_o.maxSteps << " reached at lambda = " << m_sys.lambdaOf(center);
+            finish(Status::MaxSteps, why.str());
+            return false;
         }
-        if (step % o.progressEvery == 0) {
-            if (stop && stop()) return finish(Status::Cancelled, "cancelled by the caller");
-            if (progress)
-                progress({segment, st.steps, sys.lambdaOf(center), static_cast<int>(res.crossings.size())});
+        if (step % m_o.progressEvery == 0) {
+            if (m_stop && m_stop()) {
+                finish(Status::Cancelled, "cancelled by the caller");
+                return false;
+            }
+            if (m_progress) m_progress({m_segment, m_st.steps, m_sys.lambdaOf(center), crossingCount()});
         }
-        // Predictor direction: the tangent for the first two spheres (Euler), then the chord (vector).
         if (step < 2) {
-            sys.tangent(center, dir, predDir, st);
+            m_sys.tangent(center, dir, predDir, m_st);
         } else {
             predDir = dir;
         }
+        return true;
+    }
 
-        double r = o.adaptive ? rCur : o.radius;
-        bool accepted = false;
-        int iters = 0;
-        while (!accepted) {
-            if (r < o.minRadius) {
+    // Predicts, corrects and guards one sphere, halving the radius until a step is accepted; returns the
+    // radius taken (the run ends with corrector_failed below the smallest radius).
+    double acceptSphere() {
+        double r = m_o.adaptive ? rCur : m_o.radius;
+        for (;;) {
+            if (r < m_o.minRadius) {
                 std::ostringstream why;
-                why << "no step possible at radius " << o.minRadius << " after " << st.steps
-                    << " spheres, lambda = " << sys.lambdaOf(center);
-                return finish(Status::CorrectorFailed, why.str());
+                why << "no step possible at radius " << m_o.minRadius << " after " << m_st.steps
+                    << " spheres, lambda = " << m_sys.lambdaOf(center);
+                finish(Status::CorrectorFailed, why.str());
+                return r;
             }
             if (Sys::kQuadraticPredictor && chords >= 2) {
                 x = center + r * dir + (r * (r + hCur) / (hPrev + hCur)) * (dir - dirPrev);
             } else {
                 x = center + r * predDir;
             }
-            const bool ok = sys.correct(center, r, x, iters, st);
-            st.correctorIterations += iters;
+            int iters = 0;
+            const bool ok = m_sys.correct(center, r, x, iters, m_st);
+            m_st.correctorIterations += iters;
             xNew = x - center;
-            bool good = ok && sys.dot(xNew, dir) > 0;  // never reverse orientation
-            if (good && o.stepGuard) {
-                sys.toFull(x, xFull);
-                wNew = xFull.head(v);
-                wMid = 0.5 * (xcFull.head(v) + wNew);
-                if (guard.crossed(wNew, wMid)) {
+            bool good = ok && m_sys.dot(xNew, dir) > 0;  // never reverse orientation
+            if (good && m_o.stepGuard) {
+                m_sys.toFull(x, xFull);
+                wNew = xFull.head(m_v);
+                wMid = 0.5 * (xcFull.head(m_v) + wNew);
+                if (m_guard.crossed(wNew, wMid)) {
                     good = false;
-                    ++st.guardRejections;
+                    ++m_st.guardRejections;
                 }
             }
-            if (!good) {
-                ++st.rejected;
-                r *= 0.5;
-                continue;
-            }
-            accepted = true;
+            if (good) return r;
+            ++m_st.rejected;
+            r *= 0.5;
         }
-        st.minRadiusUsed = std::min(st.minRadiusUsed, r);
-        st.maxRadiusUsed = std::max(st.maxRadiusUsed, r);
-        if (o.adaptive) {
-            // The radius follows the curvature: the distance from the linear predictor (tangent or chord) to
-            // the corrected point, relative to r (about curvature * r / 2), in the full-space metric. It is
-            // the same number for both systems (the corrector's iteration count is not: Newton on the plane
-            // needs fewer), so the plane tracker takes the same radii as the full one.
-            xLin = center + r * predDir;
-            xLin -= x;
-            const double bend = std::sqrt(sys.dot(xLin, xLin)) / r;
-            rCur = bend < 0.05 ? std::min(r * 1.5, o.maxRadius) : (bend > 0.25 ? r * 0.7 : r);
-        }
+    }
 
-        if (!o.stepGuard) sys.toFull(x, xFull);  // the guard already mapped the accepted point
-        ++st.steps;
-        if (!xFull.allFinite() || xFull.lpNorm<Eigen::Infinity>() > o.divergenceBound) {
+    // The radius follows the curvature: the distance from the linear predictor (tangent or chord) to the
+    // corrected point, relative to r (about curvature * r / 2), in the full-space metric. It is the same
+    // number for both systems (the corrector's iteration count is not: Newton on the plane needs fewer), so
+    // the plane tracker takes the same radii as the full one.
+    void adapt(double r) {
+        xLin = center + r * predDir;
+        xLin -= x;
+        const double bend = std::sqrt(m_sys.dot(xLin, xLin)) / r;
+        rCur = bend < 0.05 ? std::min(r * 1.5, m_o.maxRadius) : (bend > 0.25 ? r * 0.7 : r);
+    }
+
+    // lambda = 1 crossing (either direction): every crossing is a root of f; is it the goal? Ends the run at
+    // the goal, at the first crossing (the paper's rule) or at the crossing limit.
+    void crossLambdaOne() {
+        const double l0 = xcFull[m_v], l1 = xFull[m_v];
+        if (!((l0 < 1.0 && l1 >= 1.0) || (l0 > 1.0 && l1 <= 1.0))) return;
+        const double tau = (1.0 - l0) / (l1 - l0);
+        Crossing c;
+        c.step = pointCount();
+        c.root = xcFull.head(m_v) + tau * (xFull.head(m_v) - xcFull.head(m_v));
+        c.converged = solveRoot(m_h, c.root);
+        c.goalDistance = (c.root - m_h.goal()).lpNorm<Eigen::Infinity>();
+        c.isGoal = c.converged && c.goalDistance < m_o.goalTolerance;
+        m_res.crossings.push_back(c);
+        if (c.isGoal) {
+            xFull.head(m_v) = m_h.goal();
+            xFull[m_v] = 1.0;
             push(xFull);
             std::ostringstream why;
-            why << "the curve left the bounded region after " << st.steps << " spheres";
-            return finish(Status::Diverged, why.str());
-        }
-
-        // lambda = 1 crossing (either direction): every crossing is a root of f; is it the goal?
-        const double l0 = xcFull[v], l1 = xFull[v];
-        if ((l0 < 1.0 && l1 >= 1.0) || (l0 > 1.0 && l1 <= 1.0)) {
-            const double tau = (1.0 - l0) / (l1 - l0);
-            Crossing c;
-            c.step = pointCount();
-            c.root = xcFull.head(v) + tau * (xFull.head(v) - xcFull.head(v));
-            c.converged = solveRoot(h, c.root);
-            c.goalDistance = (c.root - h.goal()).lpNorm<Eigen::Infinity>();
-            c.isGoal = c.converged && c.goalDistance < o.goalTolerance;
-            res.crossings.push_back(c);
-            if (c.isGoal) {
-                xFull.head(v) = h.goal();
-                xFull[v] = 1.0;
-                push(xFull);
-                std::ostringstream why;
-                why << "reached the goal at lambda = 1 crossing " << res.crossings.size() << " after "
-                    << st.steps << " spheres";
-                return finish(Status::ReachedGoal, why.str());
-            }
-            if (o.firstCrossing || static_cast<int>(res.crossings.size()) >= o.maxCrossings) {
-                xFull.head(v) = c.root;
-                xFull[v] = 1.0;
-                push(xFull);
-                std::ostringstream why;
-                why << "lambda = 1 crossing " << res.crossings.size() << " is another root of f, "
-                    << c.goalDistance << " rad from the goal"
-                    << (o.firstCrossing ? " (stopped at the first crossing)" : " (crossing limit)");
-                return finish(Status::OtherRoot, why.str());
-            }
-        }
-        push(xFull);
-        if (l1 < 0.0) {
+            why << "reached the goal at lambda = 1 crossing " << m_res.crossings.size() << " after "
+                << m_st.steps << " spheres";
+            finish(Status::ReachedGoal, why.str());
+        } else if (m_o.firstCrossing || crossingCount() >= m_o.maxCrossings) {
+            xFull.head(m_v) = c.root;
+            xFull[m_v] = 1.0;
+            push(xFull);
             std::ostringstream why;
-            why << "the branch returned below lambda = 0 after " << st.steps << " spheres and "
-                << res.crossings.size() << " lambda = 1 crossings";
-            return finish(Status::ReturnedBelowZero, why.str());
+            why << "lambda = 1 crossing " << m_res.crossings.size() << " is another root of f, "
+                << c.goalDistance << " rad from the goal"
+                << (m_o.firstCrossing ? " (stopped at the first crossing)" : " (crossing limit)");
+            finish(Status::OtherRoot, why.str());
+        }
+    }
+
+    // Everything after an accepted sphere of radius r: statistics, divergence, the lambda = 1 crossing, the
+    // band below lambda = 0, and the next chord.
+    void afterSphere(double r) {
+        m_st.minRadiusUsed = std::min(m_st.minRadiusUsed, r);
+        m_st.maxRadiusUsed = std::max(m_st.maxRadiusUsed, r);
+        if (m_o.adaptive) adapt(r);
+        if (!m_o.stepGuard) m_sys.toFull(x, xFull);  // the guard already mapped the accepted point
+        ++m_st.steps;
+        if (!xFull.allFinite() || xFull.lpNorm<Eigen::Infinity>() > m_o.divergenceBound) {
+            push(xFull);
+            std::ostringstream why;
+            why << "the curve left the bounded region after " << m_st.steps << " spheres";
+            finish(Status::Diverged, why.str());
+            return;
+        }
+        crossLambdaOne();
+        if (m_done) return;
+        push(xFull);
+        if (std::string why = m_band.check(xcFull, xFull, r, m_st.steps, crossingCount()); !why.empty()) {
+            finish(Status::ReturnedBelowZero, std::move(why));
+            return;
         }
         dirPrev = dir;
         hPrev = hCur;
-        hCur = std::sqrt(sys.dot(xNew, xNew));
+        hCur = std::sqrt(m_sys.dot(xNew, xNew));
         dir = xNew / hCur;
         ++chords;
         center = x;
         xcFull = xFull;
     }
+
+    const Homotopy& m_h;
+    Sys& m_sys;
+    const TrackOptions& m_o;
+    std::vector<double>& m_flat;
+    const StopFn& m_stop;
+    const ProgressFn& m_progress;
+    int m_segment;
+    int m_v;
+    size_t m_stride;
+    TrackResult m_res;
+    TrackStats& m_st;
+    StepGuard m_guard;
+    BandWatch m_band;
+    bool m_done = false;
+    State center, dir, predDir, x, xNew, dirPrev, xLin;
+    double hPrev = 0, hCur = 0;  // lengths of the last two chords (full-space metric)
+    int chords = 0;
+    double rCur = 0;
+    Vec xcFull, xFull, wMid, wNew;
+};
+
+template <class Sys>
+TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::vector<double>& flat,
+                     const StopFn& stop, const ProgressFn& progress, int segment) {
+    Run<Sys> run(h, sys, o, flat, stop, progress, segment);
+    return run.run();
 }
 
 }  // namespace
@@ -523,20 +698,7 @@ bool solveRoot(const Homotopy& h, Vec& w, int maxIterations, double tolerance) {
     // the homotopy plane at lambda = 1. So Newton's method runs on the scalar g(s, 1) = c s + W - Q from the
     // projection of w (Newton on the full f lands on that line after its first step and then takes the same
     // steps); no v x v system, no allocation.
-    const HomotopyPlane& pl = h.plane();
-    double sc = pl.d.dot(w - pl.goal);
-    const double dInf = pl.d.lpNorm<Eigen::Infinity>();
-    bool converged = false;
-    for (int it = 0; it < maxIterations && !converged; ++it) {
-        double gs = 0, gl = 0;
-        const double g = h.gGrad(sc, 1.0, gs, gl);
-        const double ds = -g / gs;
-        if (!std::isfinite(ds)) return false;
-        sc += ds;
-        converged = std::abs(ds) * dInf < tolerance;
-    }
-    w = pl.goal + sc * pl.d;
-    return converged;
+    return planeRoot(h, w, 1.0, maxIterations, tolerance);
 }
 
 TrackResult trackFlat(const Homotopy& h, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,

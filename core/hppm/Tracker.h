@@ -14,7 +14,8 @@ namespace hppm {
 enum class Status {
     ReachedGoal,        // the curve reached the goal and the exact verifier accepted the path
     OtherRoot,          // crossed lambda = 1 only at other roots of f (crossing limit or --first-crossing)
-    ReturnedBelowZero,  // the branch closed back to lambda < 0
+    ReturnedBelowZero,  // the branch left the band lambda >= lambdaMin, closed back at the start, or stayed
+                        // below lambda = 0 longer than the excursion budget
     Diverged,           // the curve ran off to infinity (or produced a non-finite value)
     CorrectorFailed,    // no step could be taken even at the smallest radius
     MaxSteps,           // the step limit was reached
@@ -54,6 +55,14 @@ struct TrackOptions {
     /// unknowns. The spheres are measured in full (w, lambda) space, so the points are the same curve; Newton
     /// corrector.
     bool plane = false;
+    /// The band below lambda = 0 that the branch may pass through (each row is a pose whatever lambda is):
+    /// tracking goes on while lambda >= lambdaMin (<= 0; 0 = stop at the first lambda < 0).
+    double lambdaMin = 0.0;
+    /// Spheres the branch may take below lambda = 0 (every excursion together) before it counts as
+    /// wandering in the band and stops (returned_below_zero); 0 = no limit. Chosen by measurement: the dips
+    /// that go on to a verified goal in 1300 soak scenes took 2 to 129 spheres below zero, while branches
+    /// that wander there take thousands (docs/reliability.md, "The band below lambda = 0").
+    int bandSteps = 150;
 };
 
 struct Crossing {
@@ -81,6 +90,8 @@ struct TrackResult {
     std::vector<Vec> points;  // (w, lambda), dim v + 1; points[0] = (start, 0); last = (goal, 1) on success
     std::vector<Crossing> crossings;
     TrackStats stats;
+    double lambdaMinReached = 0;  // the lowest lambda of any point (<= 0: the start is at 0)
+    int belowZeroSteps = 0;       // points with lambda < 0 (all excursions)
 };
 
 /// Tracks the curve H(x) = 0 from (start, 0). Euler predictor for the first two spheres, then the vector

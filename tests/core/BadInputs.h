@@ -194,6 +194,12 @@ inline std::vector<BadInput> badInputs() {
                  "planner.sphere_radius: must be > 0"});
     b.push_back({"negative margin", [] { return dump(withPlanner("safety_margin", -1)); },
                  "planner.safety_margin: must be >= 0"});
+    b.push_back({"positive lambda_min", [] { return dump(withPlanner("lambda_min", 0.5)); },
+                 "planner.lambda_min: must be <= 0"});
+    b.push_back({"deep lambda_min", [] { return dump(withPlanner("lambda_min", -11)); },
+                 "planner.lambda_min: must be >= -10"});
+    b.push_back({"text lambda_min", [] { return dump(withPlanner("lambda_min", "low")); },
+                 "planner.lambda_min: must be a number"});
     return b;
 }
 

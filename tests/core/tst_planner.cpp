@@ -196,9 +196,16 @@ private slots:
         }
         Scenario first = s, second = s;
         first.segments[1] = first.segments[0];
-        const PlanResult a = plan(first);
+        PlanOverrides noBand;  // the stop rule from before the band below lambda = 0
+        noBand.lambdaMin = 0.0;
+        const PlanResult a = plan(first, noBand);
         QVERIFY(!a.ok());
         QVERIFY2(QString::fromStdString(a.reason).startsWith("segment 2 of 2"), a.reason.c_str());
+        // With the band, segment 2 on segment 1's settings dips just below lambda = 0 and goes on to its
+        // goal.
+        const PlanResult a2 = plan(first);
+        QVERIFY2(a2.ok(), a2.reason.c_str());
+        QVERIFY(a2.segments.at(1).lambdaMinReached < 0 && a2.segments.at(0).lambdaMinReached == 0);
         second.segments[0] = second.segments[1];
         const PlanResult b = plan(second);
         QVERIFY(!b.ok());
@@ -206,7 +213,8 @@ private slots:
         // Without segments every segment uses the scenario-wide values (here the first segment's).
         Scenario shared = s;
         shared.segments.clear();
-        QVERIFY(!plan(shared).ok());
+        QVERIFY(!plan(shared, noBand).ok());
+        QVERIFY(plan(shared).ok());  // as `first`: the band lets segment 2 through
     }
 
     void adaptiveRadius_fewerSpheres_stillVerified() {

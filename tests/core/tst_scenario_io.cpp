@@ -100,6 +100,28 @@ private slots:
         QCOMPARE(io::toJson(*b.scenario), j);
     }
 
+    // planner.lambda_min is written only when it is not the default, so files without it (every file older
+    // than the band) load with the default and save byte for byte as before.
+    void lambdaMin_roundTrips_andIsWrittenOnlyWhenSet() {
+        Scenario a = test::builtin("case2");
+        QCOMPARE(a.planner.lambdaMin, PlannerSettings::kDefaultLambdaMin);
+        QVERIFY(!io::toJson(a).contains("lambda_min"));
+        for (double x : {-0.375, -10.0, 0.0, -1e-3}) {
+            a.planner.lambdaMin = x;
+            const QByteArray j = io::toJson(a);
+            QCOMPARE(j.contains("\"lambda_min\""), x != PlannerSettings::kDefaultLambdaMin);
+            const auto b = io::parseScenario(j, "rt");
+            QVERIFY2(b.ok(), b.error.c_str());
+            QCOMPARE(b.scenario->planner.lambdaMin, x);
+            QVERIFY(io::identical(a, *b.scenario));
+            QCOMPARE(io::toJson(*b.scenario), j);
+        }
+        // A different band is a different scenario.
+        Scenario c = a;
+        c.planner.lambdaMin = -0.5;
+        QVERIFY(!io::identical(a, c));
+    }
+
     void save_isAtomic_andLoadsBack() {
         QTemporaryDir dir;
         const QString path = dir.filePath("s.json");

@@ -1,13 +1,17 @@
 // The tracker's contract after the performance work: the same curve as before (recorded reference points),
 // the plane tracker traces the same points as the full tracker, and the loop allocates nothing per step.
 
+#include <QJsonArray>
 #include <QtTest>
+#include <limits>
 
 #include "../TestUtil.h"
 #include "AllocHook.h"
 #include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/Report.h"
+#include "hppm/io/ScenarioJson.h"
 
 using namespace hppm;
 
@@ -21,6 +25,14 @@ class TestTracker : public QObject {
     }
     // Largest difference between a plan's rows (and lambda) and a reference table; -1 if the row counts
     // differ.
+    static Scenario fixture(const char* file) {
+        const auto r = io::loadScenario(QStringLiteral(HPPM_FIXTURES "/") + QString::fromLatin1(file));
+        if (!r.ok()) qFatal("%s", r.error.c_str());
+        return *r.scenario;
+    }
+    static double lowestLambda(const PlanResult& r) {
+        return r.lambda.empty() ? 0.0 : *std::min_element(r.lambda.begin(), r.lambda.end());
+    }
     static double worstDifference(const PlanResult& r, const io::PathTable& t) {
         if (r.path.size() != t.rows.size()) return -1;
         double worst = 0;
@@ -54,11 +66,21 @@ private slots:
             o.adaptive = true;
             file = name + "-adaptive.csv";
         }
+        o.lambdaMin = 0.0;  // the references were recorded with the stop rule from before the band
         const PlanResult r = plan(s, o);
         const io::PathTable ref = reference(s, file);
         QCOMPARE(r.path.size(), ref.rows.size());
         const double worst = worstDifference(r, ref);
         QVERIFY2(worst >= 0 && worst < 1e-8, qPrintable(QString::number(worst)));
+        // With the default band the curve is the same up to there; case 3, which dips, goes on from it.
+        o.lambdaMin.reset();
+        const PlanResult b = plan(s, o);
+        QVERIFY(b.path.size() >= ref.rows.size());
+        QCOMPARE(b.path.size() > ref.rows.size(), name == "case3");
+        for (size_t i = 0; i < ref.rows.size(); ++i) {
+            QVERIFY((b.path[i] - ref.rows[i]).lpNorm<Eigen::Infinity>() < 1e-8);
+            QVERIFY(std::abs(b.lambda[i] - ref.lambda[i]) < 1e-8);
+        }
     }
 
     // Plane tracker vs full tracker directly, with and without the step guard and the adaptive radius, on
@@ -149,6 +171,109 @@ private slots:
         const long long few = allocations(10), many = allocations(100);
         QVERIFY2(few == many,
                  qPrintable(QString("%1 allocations for 10 steps, %2 for 100").arg(few).arg(many)));
+    }
+
+    // tests/fixtures/dip-below-zero.json (soak seed 266): the curve dips to lambda = -0.044 two spheres after
+    // the start, turns, and reaches the goal through free space. With the default band it plans and
+    // verifies; the rows below zero are poses like any other (the verifier checks them all).
+    void dipBelowZero_reachesTheGoal_withTheDefaultBand() {
+        const Scenario s = fixture("dip-below-zero.json");
+        QVERIFY(PlannerSettings::kDefaultLambdaMin < -0.044);
+        QCOMPARE(s.planner.lambdaMin, PlannerSettings::kDefaultLambdaMin);
+        const PlanResult r = plan(s);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        QVERIFY(r.verify.ok);
+        QVERIFY(r.verify.minClearance.clearance > 0);
+        const double low = lowestLambda(r);
+        QVERIFY2(low < -0.04 && low >= s.planner.lambdaMin, qPrintable(QString::number(low)));
+        QCOMPARE(r.lambdaMinReached, low);
+        QCOMPARE(r.segments.at(0).lambdaMinReached, low);
+        const auto below = std::count_if(r.lambda.begin(), r.lambda.end(), [](double l) { return l < 0; });
+        QVERIFY(below > 1);
+        QCOMPARE(static_cast<long>(r.segments.at(0).belowZeroSteps), static_cast<long>(below));
+        QVERIFY2(QString::fromStdString(r.reason).contains("down to lambda = -0.04"), r.reason.c_str());
+        // The report says how far below zero the curve went, overall and per segment.
+        const QJsonObject rep = io::planReport(s, r);
+        QCOMPARE(rep["lambda_min_reached"].toDouble(), low);
+        QCOMPARE(rep["lambda_min"].toDouble(), s.planner.lambdaMin);
+        const QJsonObject seg = rep["segments"].toArray().at(0).toObject();
+        QCOMPARE(seg["lambda_min_reached"].toDouble(), low);
+        QCOMPARE(seg["below_zero_spheres"].toInt(), static_cast<int>(below));
+        // Without the band (the rule before it): the first point below zero ends the run.
+        PlanOverrides noBand;
+        noBand.lambdaMin = 0.0;
+        const PlanResult old = plan(s, noBand);
+        QCOMPARE(statusName(old.status), "returned_below_zero");
+        QVERIFY2(QString::fromStdString(old.reason).startsWith("the branch returned below lambda = 0"),
+                 old.reason.c_str());
+        QVERIFY(old.lambda.back() < 0);
+        QVERIFY(old.path.size() < 10);
+    }
+
+    // A branch that goes deeper than the band ends returned_below_zero, and the reason names the band.
+    void branchLeavingTheBand_endsReturnedBelowZero_namingTheBand() {
+        const Scenario s = fixture("dip-below-zero.json");
+        PlanOverrides o;
+        o.lambdaMin = -0.02;
+        const PlanResult r = plan(s, o);
+        QCOMPARE(statusName(r.status), "returned_below_zero");
+        QVERIFY2(QString::fromStdString(r.reason).contains("left the band lambda >= -0.02"),
+                 r.reason.c_str());
+        QVERIFY(r.lambda.back() < -0.02);
+        for (size_t i = 0; i + 1 < r.lambda.size(); ++i) QVERIFY(r.lambda[i] >= -0.02);
+        QCOMPARE(r.lambdaMinReached, r.lambda.back());
+    }
+
+    // A branch that stays below zero longer than the band's budget ends there (it must not wander until the
+    // step limit). Tracked directly, with a budget smaller than the fixture's dip.
+    void branchWanderingInTheBand_endsAtTheBudget() {
+        const Scenario s = fixture("dip-below-zero.json");
+        const Homotopy h = segmentHomotopy(s, 0);
+        TrackOptions o = trackOptions(s.planner);
+        QVERIFY(o.bandSteps > 20);  // the default budget lets the fixture's dip through
+        o.bandSteps = 5;
+        const TrackResult r = track(h, o);
+        QCOMPARE(statusName(r.status), "returned_below_zero");
+        QVERIFY2(QString::fromStdString(r.reason).contains("wandered in the band: more than 5 spheres"),
+                 r.reason.c_str());
+        QCOMPARE(r.belowZeroSteps, 6);
+        QVERIFY(r.points.back()[h.dim()] < 0);
+        QVERIFY(r.points.back()[h.dim()] >= o.lambdaMin);
+    }
+
+    // tests/fixtures/closes-at-start.json (soak seed 90): the branch is a closed loop through the start.
+    // It comes back from below zero and crosses lambda = 0 at the start pose: the run ends there (it would
+    // go round again until the step limit), the reason says so, both trackers agree.
+    void closedBranch_endsWhereItComesBackToTheStart_data() {
+        QTest::addColumn<bool>("planeTracker");
+        QTest::newRow("plane") << true;
+        QTest::newRow("full") << false;
+    }
+    void closedBranch_endsWhereItComesBackToTheStart() {
+        QFETCH(bool, planeTracker);
+        const Scenario s = fixture("closes-at-start.json");
+        PlanOverrides o;
+        o.planeTracker = planeTracker;
+        const PlanResult r = plan(s, o);
+        QCOMPARE(statusName(r.status), "returned_below_zero");
+        QVERIFY2(QString::fromStdString(r.reason).contains("came back to the start and closed"),
+                 r.reason.c_str());
+        QVERIFY(r.path.size() > 100);
+        QVERIFY((r.path.back() - s.start).norm() < 2 * s.planner.sphereRadius);
+        QVERIFY(r.lambdaMinReached < 0 && r.lambdaMinReached > -0.01);
+        QVERIFY(r.totals.steps < 2000);
+    }
+
+    // The band floor is checked where the planner starts, whoever built the scenario.
+    void badLambdaMin_isInvalidInput_namingTheField() {
+        Scenario s = test::builtin("case1");
+        for (double bad : {0.5, -11.0, std::numeric_limits<double>::quiet_NaN()}) {
+            s.planner.lambdaMin = bad;
+            const PlanResult r = plan(s);
+            QCOMPARE(statusName(r.status), "invalid_input");
+            QVERIFY2(QString::fromStdString(r.reason).startsWith("planner.lambda_min: must be"),
+                     r.reason.c_str());
+        }
     }
 
     void gGrad_matchesFiniteDifferences() {

@@ -54,6 +54,9 @@ QJsonObject planReport(const Scenario& s, const PlanResult& r) {
     o["h_evaluations"] = static_cast<double>(r.totals.hEvaluations);
     o["jacobian_evaluations"] = static_cast<double>(r.totals.jacobianEvaluations);
     o["lambda_crossings"] = r.crossings;
+    // How far below lambda = 0 the curve went (0 = never), and the band it was allowed.
+    o["lambda_min"] = s.planner.lambdaMin;
+    o["lambda_min_reached"] = r.lambdaMinReached;
     o["seconds"] = r.seconds;
     o["rows"] = static_cast<int>(r.path.size());
     o["path_bytes"] = static_cast<double>(r.pathBytes);
@@ -67,6 +70,8 @@ QJsonObject planReport(const Scenario& s, const PlanResult& r) {
         j["reason"] = QString::fromStdString(g.reason);
         j["steps"] = g.stats.steps;
         j["lambda_crossings"] = g.crossings;
+        j["lambda_min_reached"] = g.lambdaMinReached;
+        j["below_zero_spheres"] = g.belowZeroSteps;
         j["first_row"] = g.firstRow;
         QJsonArray d;
         for (Eigen::Index i = 0; i < g.plane.d.size(); ++i) d.append(g.plane.d[i]);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <set>
 
+#include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
 
 namespace hppm::io {
@@ -324,9 +325,10 @@ Scenario parseObject(const QJsonObject& root) {
     pl.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
     if (root.contains(QLatin1String("planner"))) {
         const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
-        R::onlyKeys(po, "planner",
-                    {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector",
-                     "tracker", "adaptive_radius", "step_guard", "first_crossing", "max_crossings"});
+        R::onlyKeys(
+            po, "planner",
+            {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector", "tracker",
+             "adaptive_radius", "step_guard", "first_crossing", "max_crossings", "lambda_min"});
         if (po.contains(QLatin1String("aux")))
             pl.aux = parseAux(po.value(QLatin1String("aux")), "planner.aux", v);
         if (po.contains(QLatin1String("points_per_link"))) {
@@ -377,6 +379,11 @@ Scenario parseObject(const QJsonObject& root) {
         if (po.contains(QLatin1String("first_crossing"))) {
             pl.firstCrossing =
                 R::boolean(po.value(QLatin1String("first_crossing")), "planner.first_crossing");
+        }
+        if (po.contains(QLatin1String("lambda_min"))) {
+            pl.lambdaMin = R::number(po.value(QLatin1String("lambda_min")), "planner.lambda_min");
+            if (const std::string bad = lambdaMinIssue(pl.lambdaMin); !bad.empty())
+                R::fail("planner.lambda_min", bad);
         }
     }
     if (root.contains(QLatin1String("segments"))) {
@@ -609,6 +616,10 @@ QByteArray toJson(const Scenario& s) {
     o.append(p.stepGuard ? "true" : "false");
     o.append(",\n    \"first_crossing\": ");
     o.append(p.firstCrossing ? "true" : "false");
+    if (p.lambdaMin != PlannerSettings::kDefaultLambdaMin) {  // absent = the default: old files round-trip
+        o.append(",\n    \"lambda_min\": ");
+        num(o, p.lambdaMin);
+    }
     o.append(v2 ? "\n  },\n" : "\n  }\n");
     if (v2) {
         o.append("  \"segments\": [");
@@ -726,7 +737,7 @@ bool identical(const Scenario& a, const Scenario& b) {
            p.safetyMargin == q.safetyMargin && p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings &&
            p.corrector == q.corrector && p.planeTracker == q.planeTracker &&
            p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&
-           p.firstCrossing == q.firstCrossing;
+           p.firstCrossing == q.firstCrossing && p.lambdaMin == q.lambdaMin;
 }
 
 }  // namespace hppm::io
