@@ -35,7 +35,7 @@ struct PlannerSettings {
     /// The band below lambda = 0 the curve may pass through: tracking goes on while lambda >= lambdaMin
     /// (finite, in [-10, 0]; 0 = stop the first time lambda < 0).
     double lambdaMin = kDefaultLambdaMin;
-    static constexpr double kDefaultLambdaMin = -0.25;  // chosen by measurement (docs/reliability.md)
+    static constexpr double kDefaultLambdaMin = -0.2;  // chosen by measurement (docs/scenario-format.md)
 };
 
 /// Settings of one segment (start -> via 1, via k -> via k + 1, ..., last via -> goal) that replace the

@@ -61,7 +61,7 @@ struct TrackOptions {
     /// Spheres the branch may take below lambda = 0 (every excursion together) before it counts as
     /// wandering in the band and stops (returned_below_zero); 0 = no limit. Chosen by measurement: the dips
     /// that go on to a verified goal in 1300 soak scenes took 2 to 129 spheres below zero, while branches
-    /// that wander there take thousands (docs/reliability.md, "The band below lambda = 0").
+    /// that wander there take thousands (docs/scenario-format.md, "The band below lambda = 0").
     int bandSteps = 150;
 };
 

@@ -127,6 +127,37 @@ private slots:
         QVERIFY(found);
         view.setFrame(-1);
     }
+    // The plane view shades the band lambda_min <= lambda < 0 the tracker passes through and draws its floor;
+    // a deep band widens the window to show it whole; without a band nothing is drawn.
+    void planeView_drawsTheBandBelowZero() {
+        for (double band : {PlannerSettings::kDefaultLambdaMin, -2.0, 0.0}) {
+            ui::CSpaceView view;
+            view.setResolution(48);
+            QSignalSpy shown(&view, &ui::CSpaceView::sceneShown);
+            Scenario s = test::builtin("case1");
+            s.planner.lambdaMin = band;
+            view.setScenario(s);
+            view.setPlan(plan(s));
+            QTRY_VERIFY_WITH_TIMEOUT(!shown.isEmpty() && shown.last().at(0).toBool() && !view.isComputing(),
+                                     20000);
+            QCOMPARE(view.scene()->bandMin, band);
+            QVERIFY(view.scene()->grid.spec.y0 < band);
+            auto* plot = view.findChild<QCustomPlot*>();
+            int rects = 0;
+            for (int k = 0; k < plot->itemCount(); ++k) {
+                if (auto* r = qobject_cast<QCPItemRect*>(plot->item(k))) {
+                    ++rects;
+                    QCOMPARE(r->topLeft->coords().y(), 0.0);
+                    QCOMPARE(r->bottomRight->coords().y(), band);
+                }
+            }
+            bool legend = false;
+            for (int k = 0; k < plot->graphCount(); ++k)
+                legend = legend || plot->graph(k)->name().startsWith(QStringLiteral("band"));
+            QCOMPARE(rects, band < 0 ? 1 : 0);
+            QCOMPARE(legend, band < 0);
+        }
+    }
 };
 
 QTEST_MAIN(TestCSpaceView)

@@ -99,6 +99,157 @@ QCPGraph* marker(QCustomPlot* plot, const std::vector<Vec2>& pts, QCPScatterStyl
     return g;
 }
 
+// Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere.
+void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
+    const CSpaceGrid& g = scene.grid;
+    const GridSpec& sp = g.spec;
+    QCPColorMap* m = newMap(p, sp);
+    QCPColorGradient grey;
+    grey.clearColorStops();
+    grey.setColorStopAt(0, QColor(115, 115, 125));
+    grey.setColorStopAt(1, QColor(115, 115, 125));
+    m->setGradient(grey);
+    m->setDataRange(QCPRange(0, 1));
+    m->data()->fill(1.0);
+    m->data()->fillAlpha(0);
+    for (int iy = 0; iy < scene.rowsDone; ++iy) {
+        for (int ix = 0; ix < sp.nx; ++ix) {
+            if (g.mask[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 225);
+        }
+    }
+    m->setName(QStringLiteral("collision (exact)"));
+    // Legend entry: a grey square stands for the mask.
+    auto* proxy = p->addGraph();
+    proxy->setLineStyle(QCPGraph::lsNone);
+    proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(115, 115, 125)),
+                                           QBrush(QColor(115, 115, 125)), 10));
+    proxy->setName(QStringLiteral("collision (exact geometry)"));
+    m->removeFromLegend();
+}
+
+// The auto-tuner's channel: translucent green over the free cells reached from the start.
+void drawChannel(QCustomPlot* p, const CSpaceScene& scene) {
+    const CSpaceGrid& g = scene.grid;
+    const GridSpec& sp = g.spec;
+    QCPColorMap* m = newMap(p, sp);
+    QCPColorGradient green;
+    green.clearColorStops();
+    green.setColorStopAt(0, QColor(60, 170, 80));
+    green.setColorStopAt(1, QColor(60, 170, 80));
+    m->setGradient(green);
+    m->setDataRange(QCPRange(0, 1));
+    m->data()->fill(1.0);
+    m->data()->fillAlpha(0);
+    for (int iy = 0; iy < scene.rowsDone; ++iy) {
+        for (int ix = 0; ix < sp.nx; ++ix) {
+            if (scene.channel[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 110);
+        }
+    }
+    m->removeFromLegend();
+    auto* proxy = p->addGraph();
+    proxy->setLineStyle(QCPGraph::lsNone);
+    proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(60, 170, 80)),
+                                           QBrush(QColor(60, 170, 80, 110)), 10));
+    proxy->setName(QStringLiteral("channel: free cells reached from the start"));
+}
+
+// The band below lambda = 0 that the tracker passes through (planner.lambda_min <= lambda < 0): lightly
+// shaded, with its floor drawn as a dotted line, so the user sees where the curve may go.
+void drawBand(QCustomPlot* p, const GridSpec& sp, double bandMin) {
+    const QColor tint(70, 120, 210);
+    auto* band = new QCPItemRect(p);
+    band->topLeft->setCoords(sp.x0 - sp.dx(), 0.0);
+    band->bottomRight->setCoords(sp.x1 + sp.dx(), bandMin);
+    band->setPen(Qt::NoPen);
+    band->setBrush(QColor(tint.red(), tint.green(), tint.blue(), 45));
+    auto* floor = new QCPItemStraightLine(p);
+    floor->point1->setCoords(0, bandMin);
+    floor->point2->setCoords(1, bandMin);
+    floor->setPen(QPen(tint.darker(140), 1.2, Qt::DotLine));
+    auto* label = new QCPItemText(p);
+    label->position->setType(QCPItemPosition::ptPlotCoords);
+    label->position->setCoords(sp.x0, bandMin);
+    label->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
+    label->setText(QStringLiteral(" λ = λ_min = %1").arg(bandMin));
+    label->setColor(tint.darker(160));
+    label->setFont(QFont(p->font().family(), 10));
+    auto* proxy = p->addGraph();
+    proxy->setLineStyle(QCPGraph::lsNone);
+    proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(tint.darker(140)),
+                                           QBrush(QColor(tint.red(), tint.green(), tint.blue(), 60)), 10));
+    proxy->setName(QStringLiteral("band λ_min ≤ λ < 0 (tracked through)"));
+}
+
+// The lambda = 0 and lambda = 1 lines of the plane.
+void drawPlaneLines(QCustomPlot* p, const GridSpec& sp) {
+    for (double lam : {0.0, 1.0}) {
+        auto* line = new QCPItemStraightLine(p);
+        line->point1->setCoords(0, lam);
+        line->point2->setCoords(1, lam);
+        line->setPen(QPen(QColor(40, 40, 40), 1.2, Qt::DashLine));
+        auto* label = new QCPItemText(p);
+        label->position->setType(QCPItemPosition::ptPlotCoords);
+        label->position->setCoords(sp.x0, lam);
+        label->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom);
+        label->setText(lam == 0 ? QStringLiteral(" λ = 0") : QStringLiteral(" λ = 1"));
+        label->setFont(QFont(p->font().family(), 10));
+    }
+}
+
+// The auxiliary lines l_k = 0 with their labels.
+void drawAux(QCustomPlot* p, const CSpaceScene& scene) {
+    const GridSpec& sp = scene.grid.spec;
+    const QColor auxColor(106, 61, 154);
+    for (const SceneLine& l : scene.auxLines) {
+        if (l.a == 0 && l.b == 0) continue;
+        auto* line = new QCPItemStraightLine(p);
+        // Two points on a x + b y + c = 0.
+        const Vec2 n(l.a, l.b);
+        const Vec2 p0 = -l.c * n / n.squaredNorm();
+        const Vec2 p1 = p0 + Vec2(-l.b, l.a);
+        line->point1->setCoords(p0.x(), p0.y());
+        line->point2->setCoords(p1.x(), p1.y());
+        line->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
+        // Label where the line meets the window's edge (approximately: at its leftmost visible x).
+        auto* label = new QCPItemText(p);
+        double lx = sp.x0 + 0.06 * (sp.x1 - sp.x0);
+        double ly = std::abs(l.b) > 1e-12 ? -(l.a * lx + l.c) / l.b : 0.5 * (sp.y0 + sp.y1);
+        if (ly < sp.y0 || ly > sp.y1) {
+            ly = ly < sp.y0 ? sp.y0 + 0.06 * (sp.y1 - sp.y0) : sp.y1 - 0.06 * (sp.y1 - sp.y0);
+            lx = std::abs(l.a) > 1e-12 ? -(l.b * ly + l.c) / l.a : lx;
+        }
+        label->position->setCoords(lx, ly);
+        label->setText(l.label);
+        label->setColor(auxColor);
+        label->setFont(QFont(p->font().family(), 11, QFont::Bold));
+        label->setBrush(QColor(255, 255, 255, 200));
+    }
+    if (!scene.auxLines.empty()) {
+        auto* proxy = p->addGraph();
+        proxy->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
+        proxy->setName(QStringLiteral("aux lines l_k = 0"));
+    }
+}
+
+// Via, lambda = 1 crossing, start and goal markers.
+void drawMarkers(QCustomPlot* p, const CSpaceScene& scene) {
+    if (!scene.via.empty()) {
+        marker(p, scene.via, QCPScatterStyle::ssSquare, QColor(255, 255, 255), 10, QStringLiteral("via"));
+    }
+    if (!scene.crossings.empty()) {
+        marker(p, scene.crossings, QCPScatterStyle::ssCircle, QColor(255, 255, 255), 9,
+               QStringLiteral("λ = 1 crossings of the path"));
+    }
+    if (scene.start) {
+        marker(p, {*scene.start}, QCPScatterStyle::ssCircle, QColor(227, 26, 28), 13,
+               QStringLiteral("start"));
+    }
+    if (scene.goal) {
+        marker(p, {*scene.goal}, QCPScatterStyle::ssDiamond, QColor(31, 120, 220), 15,
+               QStringLiteral("goal"));
+    }
+}
+
 }  // namespace
 
 CSpacePlot::CSpacePlot(QCustomPlot* plot) : m_plot(plot) {
@@ -159,100 +310,15 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
         p->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, group);
         m_scale->setMarginGroup(QCP::msBottom | QCP::msTop, group);
     }
-    // Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere.
-    if (layers.mask && !g.mask.empty()) {
-        QCPColorMap* m = newMap(p, sp);
-        QCPColorGradient grey;
-        grey.clearColorStops();
-        grey.setColorStopAt(0, QColor(115, 115, 125));
-        grey.setColorStopAt(1, QColor(115, 115, 125));
-        m->setGradient(grey);
-        m->setDataRange(QCPRange(0, 1));
-        m->data()->fill(1.0);
-        m->data()->fillAlpha(0);
-        for (int iy = 0; iy < scene.rowsDone; ++iy) {
-            for (int ix = 0; ix < sp.nx; ++ix) {
-                if (g.mask[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 225);
-            }
-        }
-        m->setName(QStringLiteral("collision (exact)"));
-        // Legend entry: a grey square stands for the mask.
-        auto* proxy = p->addGraph();
-        proxy->setLineStyle(QCPGraph::lsNone);
-        proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(115, 115, 125)),
-                                               QBrush(QColor(115, 115, 125)), 10));
-        proxy->setName(QStringLiteral("collision (exact geometry)"));
-        m->removeFromLegend();
-    }
-    // The auto-tuner's channel: translucent green over the free cells reached from the start.
+    if (layers.mask && !scene.grid.mask.empty()) drawMask(p, scene);
     if (layers.mask && scene.channel.size() == static_cast<size_t>(sp.nx) * static_cast<size_t>(sp.ny)) {
-        QCPColorMap* m = newMap(p, sp);
-        QCPColorGradient green;
-        green.clearColorStops();
-        green.setColorStopAt(0, QColor(60, 170, 80));
-        green.setColorStopAt(1, QColor(60, 170, 80));
-        m->setGradient(green);
-        m->setDataRange(QCPRange(0, 1));
-        m->data()->fill(1.0);
-        m->data()->fillAlpha(0);
-        for (int iy = 0; iy < scene.rowsDone; ++iy) {
-            for (int ix = 0; ix < sp.nx; ++ix) {
-                if (scene.channel[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 110);
-            }
-        }
-        m->removeFromLegend();
-        auto* proxy = p->addGraph();
-        proxy->setLineStyle(QCPGraph::lsNone);
-        proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(60, 170, 80)),
-                                               QBrush(QColor(60, 170, 80, 110)), 10));
-        proxy->setName(QStringLiteral("channel: free cells reached from the start"));
+        drawChannel(p, scene);
     }
     if (complete && layers.markers && scene.planeLines) {
-        for (double lam : {0.0, 1.0}) {
-            auto* line = new QCPItemStraightLine(p);
-            line->point1->setCoords(0, lam);
-            line->point2->setCoords(1, lam);
-            line->setPen(QPen(QColor(40, 40, 40), 1.2, Qt::DashLine));
-            auto* label = new QCPItemText(p);
-            label->position->setType(QCPItemPosition::ptPlotCoords);
-            label->position->setCoords(sp.x0, lam);
-            label->setPositionAlignment(Qt::AlignLeft | Qt::AlignBottom);
-            label->setText(lam == 0 ? QStringLiteral(" λ = 0") : QStringLiteral(" λ = 1"));
-            label->setFont(QFont(p->font().family(), 10));
-        }
+        if (scene.bandMin < 0) drawBand(p, sp, scene.bandMin);
+        drawPlaneLines(p, sp);
     }
-    if (complete && layers.aux) {
-        const QColor auxColor(106, 61, 154);
-        for (const SceneLine& l : scene.auxLines) {
-            if (l.a == 0 && l.b == 0) continue;
-            auto* line = new QCPItemStraightLine(p);
-            // Two points on a x + b y + c = 0.
-            const Vec2 n(l.a, l.b);
-            const Vec2 p0 = -l.c * n / n.squaredNorm();
-            const Vec2 p1 = p0 + Vec2(-l.b, l.a);
-            line->point1->setCoords(p0.x(), p0.y());
-            line->point2->setCoords(p1.x(), p1.y());
-            line->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
-            // Label where the line meets the window's edge (approximately: at its leftmost visible x).
-            auto* label = new QCPItemText(p);
-            double lx = sp.x0 + 0.06 * (sp.x1 - sp.x0);
-            double ly = std::abs(l.b) > 1e-12 ? -(l.a * lx + l.c) / l.b : 0.5 * (sp.y0 + sp.y1);
-            if (ly < sp.y0 || ly > sp.y1) {
-                ly = ly < sp.y0 ? sp.y0 + 0.06 * (sp.y1 - sp.y0) : sp.y1 - 0.06 * (sp.y1 - sp.y0);
-                lx = std::abs(l.a) > 1e-12 ? -(l.b * ly + l.c) / l.a : lx;
-            }
-            label->position->setCoords(lx, ly);
-            label->setText(l.label);
-            label->setColor(auxColor);
-            label->setFont(QFont(p->font().family(), 11, QFont::Bold));
-            label->setBrush(QColor(255, 255, 255, 200));
-        }
-        if (!scene.auxLines.empty()) {
-            auto* proxy = p->addGraph();
-            proxy->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
-            proxy->setName(QStringLiteral("aux lines l_k = 0"));
-        }
-    }
+    if (complete && layers.aux) drawAux(p, scene);
     if (complete && layers.zeroSet && !scene.zeroSetBlocked.empty()) {
         // Branches inside the collision region (loops around the poles) drawn faintly: the free ones matter.
         polyline(p, scene.zeroSetBlocked, QPen(QColor(30, 30, 30, 90), 1.0),
@@ -268,23 +334,7 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     if (layers.path && !scene.path.empty()) {
         polyline(p, scene.path, QPen(QColor(31, 120, 220), 3.2), QStringLiteral("tracked path"));
     }
-    if (layers.markers) {
-        if (!scene.via.empty()) {
-            marker(p, scene.via, QCPScatterStyle::ssSquare, QColor(255, 255, 255), 10, QStringLiteral("via"));
-        }
-        if (!scene.crossings.empty()) {
-            marker(p, scene.crossings, QCPScatterStyle::ssCircle, QColor(255, 255, 255), 9,
-                   QStringLiteral("λ = 1 crossings of the path"));
-        }
-        if (scene.start) {
-            marker(p, {*scene.start}, QCPScatterStyle::ssCircle, QColor(227, 26, 28), 13,
-                   QStringLiteral("start"));
-        }
-        if (scene.goal) {
-            marker(p, {*scene.goal}, QCPScatterStyle::ssDiamond, QColor(31, 120, 220), 15,
-                   QStringLiteral("goal"));
-        }
-    }
+    if (layers.markers) drawMarkers(p, scene);
     m_frame = p->addGraph();
     m_frame->setLineStyle(QCPGraph::lsNone);
     m_frame->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCrossCircle, QPen(QColor(0, 160, 60), 2.5),

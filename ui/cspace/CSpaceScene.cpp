@@ -84,6 +84,9 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
         spec = *r.spec;
     } else if (r.plane) {
         spec = defaultPlaneSpec(h.plane(), rows, lambdas, r.size, r.size);
+        // The whole band below lambda = 0 in the window, with a margin (the default window shows 0.25).
+        const double band = s.planner.lambdaMin, margin = 0.05 * (spec.y1 - spec.y0);
+        if (band - margin < spec.y0) spec.y0 = band - margin;
     } else {
         spec.nx = spec.ny = r.size;
     }
@@ -92,6 +95,7 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
         sc.xLabel = QStringLiteral("s (rad, along d)");
         sc.yLabel = QStringLiteral("λ");
         sc.planeLines = true;
+        sc.bandMin = s.planner.lambdaMin;
         sc.title = QStringLiteral("%1 — homotopy plane of segment %2")
                        .arg(QString::fromStdString(s.name))
                        .arg(r.segment + 1);

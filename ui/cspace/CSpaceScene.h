@@ -42,6 +42,8 @@ struct CSpaceScene {
     std::vector<Vec2> via;
     std::vector<SceneLine> auxLines;  // l_k = 0 (joint slice of a 2-link arm)
     bool planeLines = false;          // lambda = 0 and lambda = 1 lines
+    double bandMin = 0;               // plane: the planner's lambda_min; the band bandMin <= lambda < 0 (the
+                                      // curve is tracked through it) is drawn when < 0
     QString title, xLabel, yLabel;
     QString note;  // second title line: plan status, start-goal connectivity of the plane
     // The auto-tuner's view of a candidate plane (empty otherwise): the free cells its flood fill reached
