@@ -13,13 +13,14 @@ namespace hppm::cli {
 
 namespace {
 // The lines after the status line: what the run did and what the verifier found.
-void printSummary(const Scenario& s, const PlanResult& r, double band) {
+void printSummary(const Scenario& s, const PlanResult& r) {
     std::printf("  scenario      %s\n", s.name.c_str());
     std::printf("  spheres       %d (rejected %d, guard %d)\n", r.totals.steps, r.totals.rejected,
                 r.totals.guardRejections);
     std::printf("  crossings     %d\n", r.crossings);
     if (r.lambdaMinReached < 0) {
-        std::printf("  below zero    down to lambda = %.6g (band lambda >= %g)\n", r.lambdaMinReached, band);
+        std::printf("  below zero    down to lambda = %.6g (band lambda >= %g)\n", r.lambdaMinReached,
+                    r.lambdaMin);
     }
     std::printf("  rows          %zu\n", r.path.size());
     std::printf("  time          %.3f ms\n", r.seconds * 1e3);
@@ -131,7 +132,7 @@ int cmdPlan(const QStringList& args) {
         }
     }
     std::printf("%s: %s\n", statusName(r.status), r.reason.c_str());
-    if (!p.isSet(quiet)) printSummary(s, r, ov.lambdaMin.value_or(s.planner.lambdaMin));
+    if (!p.isSet(quiet)) printSummary(s, r);
     return r.ok() ? kOk : kFailed;
 }
 

@@ -103,6 +103,7 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     const int v = s.dof();
     const auto wp = s.waypoints();
     const TrackOptions topt = trackOptions(s.planner, o);
+    res.lambdaMin = topt.lambdaMin;
     const int nseg = static_cast<int>(wp.size()) - 1;
     res.status = Status::ReachedGoal;
     const auto tTrack = std::chrono::steady_clock::now();

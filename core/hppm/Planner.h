@@ -33,6 +33,7 @@ struct PlanResult {
     TrackStats totals;
     int crossings = 0;
     double lambdaMinReached = 0;  // the lowest lambda of any segment's curve (<= 0)
+    double lambdaMin = 0;         // the band the run allowed (planner.lambda_min or its override)
     double seconds = 0;           // wall time of the run
     double trackSeconds = 0;      // wall time of the tracking (all segments, joining included), s
     double verifySeconds = 0;     // wall time of the exact verification, s

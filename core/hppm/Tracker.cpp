@@ -371,7 +371,7 @@ bool planeRoot(const Homotopy& h, Vec& w, double lambda, int maxIterations, doub
 // The band below lambda = 0 (lambdaMin <= lambda < 0). Each row there is a pose like any other, so the
 // branch is tracked on through it; it stops (returned_below_zero) when it leaves the band, when it comes
 // back to the start and closes (a closed branch would be tracked round again until the step limit), or when
-// one excursion below zero takes more than bandSteps spheres (a branch that wanders in the band must end
+// it has taken more than bandSteps spheres below zero in all (a branch that wanders in the band must end
 // quickly, so that failing plans do not get slower).
 class BandWatch {
 public:

@@ -196,6 +196,9 @@ private slots:
         const QJsonObject rep = io::planReport(s, r);
         QCOMPARE(rep["lambda_min_reached"].toDouble(), low);
         QCOMPARE(rep["lambda_min"].toDouble(), s.planner.lambdaMin);
+        PlanOverrides deeper;  // the report gives the band the run used, an override included
+        deeper.lambdaMin = -0.5;
+        QCOMPARE(io::planReport(s, plan(s, deeper))["lambda_min"].toDouble(), -0.5);
         const QJsonObject seg = rep["segments"].toArray().at(0).toObject();
         QCOMPARE(seg["lambda_min_reached"].toDouble(), low);
         QCOMPARE(seg["below_zero_spheres"].toInt(), static_cast<int>(below));

@@ -55,7 +55,7 @@ QJsonObject planReport(const Scenario& s, const PlanResult& r) {
     o["jacobian_evaluations"] = static_cast<double>(r.totals.jacobianEvaluations);
     o["lambda_crossings"] = r.crossings;
     // How far below lambda = 0 the curve went (0 = never), and the band it was allowed.
-    o["lambda_min"] = s.planner.lambdaMin;
+    o["lambda_min"] = r.lambdaMin;
     o["lambda_min_reached"] = r.lambdaMinReached;
     o["seconds"] = r.seconds;
     o["rows"] = static_cast<int>(r.path.size());
