@@ -151,7 +151,8 @@ private slots:
     void tunesViaScenarios_segmentBySegment_deterministically() {
         // crs-two-goals from scrambled settings: each segment gets its own aux rows, P and points (format
         // version 2), the joined plan verifies, and the tuned file round-trips and plans on its own.
-        const Scenario s = scrambled("crs-two-goals");
+        Scenario s = scrambled("crs-two-goals");
+        s.planner.lambdaMin = 0.0;  // with the band below lambda = 0 these settings plan as they are
         QVERIFY(!plan(s).ok());
         tune::TuneOptions o;
         o.seed = 1;
