@@ -33,14 +33,7 @@ CSpaceScene tuneCandidateScene(const Scenario& s, const tune::TuneProgress& p) {
     const tune::PlaneRaster& r = *p.raster;
     sc.request.plane = true;
     sc.request.layers = kLayerMask;
-    GridSpec spec;
-    spec.x0 = r.s(0);
-    spec.x1 = r.s(r.ns - 1);
-    spec.y0 = r.lambda(0);
-    spec.y1 = r.lambda(r.nl - 1);
-    spec.nx = r.ns;
-    spec.ny = r.nl;
-    sc.grid.spec = spec;
+    sc.grid.spec = tune::planeSpec(r);
     sc.grid.layers = kLayerMask;
     sc.grid.mask.assign(r.blocked.begin(), r.blocked.end());  // same row-major order: k * ns + i
     sc.rowsDone = r.nl;

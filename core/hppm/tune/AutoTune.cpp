@@ -23,6 +23,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using Clock = std::chrono::steady_clock;
 
+// Calls f(neighbour) for the 4-neighbours of cell c of an ns x nl grid (row-major) that lie inside it, until
+// f returns true; returns whether one did.
+template <class F>
+bool anyNeighbour(int ns, int nl, int c, F&& f) {
+    const int i = c % ns, k = c / ns;
+    if (i + 1 < ns && f(c + 1)) return true;
+    if (i > 0 && f(c - 1)) return true;
+    if (k + 1 < nl && f(c + ns)) return true;
+    return k > 0 && f(c - ns);
+}
+
 // Per-obstacle singular sums W_j(w) = sum over links and points of 1 / C_j (unit repulsion).
 void perObstacleField(const Arm& arm, const std::vector<ImplicitObstacle>& io, const std::vector<int>& n,
                       const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& tips,
@@ -52,17 +63,14 @@ std::vector<int> bfs(int ns, int nl, const std::vector<int>& seeds, const std::v
     while (!q.empty()) {
         const int c = q.front();
         q.pop();
-        const int i = c % ns, k = c / ns;
-        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        for (const auto& d : nb) {
-            const int ii = i + d[0], kk = k + d[1];
-            if (ii < 0 || kk < 0 || ii >= ns || kk >= nl) continue;
-            const auto cc = static_cast<size_t>(kk * ns + ii);
+        anyNeighbour(ns, nl, c, [&](int n) {
+            const auto cc = static_cast<size_t>(n);
             if (dist[cc] < 0 && passable[cc]) {
                 dist[cc] = dist[static_cast<size_t>(c)] + 1;
-                q.push(static_cast<int>(cc));
+                q.push(n);
             }
-        }
+            return false;
+        });
     }
     return dist;
 }
@@ -270,16 +278,12 @@ bool completeForFit(const Scenario& s, const Vec& start, const Vec& goal, const 
         if ((++steps & 1023) == 0 && stop && stop()) return false;
         const int c = stack.back();
         stack.pop_back();
-        const int i = c % r.ns, k = c / r.ns;
-        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        for (const auto& dd : nb) {
-            const int ii = i + dd[0], kk = k + dd[1];
-            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
-            const int cc = kk * r.ns + ii;
-            if (seen[static_cast<size_t>(cc)] || outsideBand(r, cc)) continue;
+        anyNeighbour(r.ns, r.nl, c, [&](int cc) {
+            if (seen[static_cast<size_t>(cc)] || outsideBand(r, cc)) return false;
             seen[static_cast<size_t>(cc)] = 1;
             if (!r.blocked[static_cast<size_t>(known(cc))]) stack.push_back(cc);
-        }
+            return false;
+        });
     }
     const int stride = lpStride(r, o);
     for (int k = r.startCell / r.ns; k < r.nl; k += stride) {
@@ -319,19 +323,16 @@ bool screenPlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec
         const int f = q[0].size() <= q[1].size() ? 0 : 1;
         const int c = q[f].front();
         q[f].pop();
-        const int i = c % r.ns, k = c / r.ns;
-        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        for (const auto& dd : nb) {
-            const int ii = i + dd[0], kk = k + dd[1];
-            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
-            const int cc = kk * r.ns + ii;
+        const bool met = anyNeighbour(r.ns, r.nl, c, [&](int cc) {
             const char sc = side[static_cast<size_t>(cc)];
-            if (sc == f + 1) continue;
+            if (sc == f + 1) return false;
             if (sc != 0) return true;  // the fronts meet
-            if (!free(cc)) continue;
+            if (!free(cc)) return false;
             side[static_cast<size_t>(cc)] = static_cast<char>(f + 1);
             q[f].push(cc);
-        }
+            return false;
+        });
+        if (met) return true;
     }
     return false;
 }
@@ -382,17 +383,12 @@ std::vector<int> cellPath(const PlaneRaster& r) {
     std::vector<int> path{r.startCell};
     int c = r.startCell;
     while (c != r.goalCell) {
-        const int i = c % r.ns, k = c / r.ns;
-        const int nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
-        for (const auto& d : nb) {
-            const int ii = i + d[0], kk = k + d[1];
-            if (ii < 0 || kk < 0 || ii >= r.ns || kk >= r.nl) continue;
-            const int cc = kk * r.ns + ii;
-            if (dist[static_cast<size_t>(cc)] == dist[static_cast<size_t>(c)] - 1) {
-                c = cc;
-                break;
-            }
-        }
+        const int here = dist[static_cast<size_t>(c)];
+        anyNeighbour(r.ns, r.nl, c, [&](int cc) {
+            if (dist[static_cast<size_t>(cc)] != here - 1) return false;
+            c = cc;
+            return true;
+        });
         path.push_back(c);
     }
     return path;
