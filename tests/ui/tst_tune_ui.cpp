@@ -209,6 +209,7 @@ private slots:
         ui::ScenarioDocument* doc = w.document();
         Scenario s = scrambled("crs-two-goals");
         s.segments.clear();
+        s.planner.lambdaMin = 0;  // the old stop rule: with the band, scrambled crs-two-goals plans as it is
         doc->reset(s, QString());
         QVERIFY(!plan(doc->scenario()).ok());
         QVERIFY(p.tuner->action()->isEnabled());
