@@ -99,24 +99,32 @@ QCPGraph* marker(QCustomPlot* plot, const std::vector<Vec2>& pts, QCPScatterStyl
     return g;
 }
 
-// Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere.
-void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
+// A one-colour overlay: `color` with the given alpha over the cells that `cells` marks, transparent
+// elsewhere.
+QCPColorMap* cellOverlay(QCustomPlot* p, const CSpaceScene& scene, const std::vector<std::uint8_t>& cells,
+                         const QColor& color, int alpha) {
     const CSpaceGrid& g = scene.grid;
     const GridSpec& sp = g.spec;
     QCPColorMap* m = newMap(p, sp);
-    QCPColorGradient grey;
-    grey.clearColorStops();
-    grey.setColorStopAt(0, QColor(115, 115, 125));
-    grey.setColorStopAt(1, QColor(115, 115, 125));
-    m->setGradient(grey);
+    QCPColorGradient flat;
+    flat.clearColorStops();
+    flat.setColorStopAt(0, color);
+    flat.setColorStopAt(1, color);
+    m->setGradient(flat);
     m->setDataRange(QCPRange(0, 1));
     m->data()->fill(1.0);
     m->data()->fillAlpha(0);
     for (int iy = 0; iy < scene.rowsDone; ++iy) {
         for (int ix = 0; ix < sp.nx; ++ix) {
-            if (g.mask[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 225);
+            if (cells[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, alpha);
         }
     }
+    return m;
+}
+
+// Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere.
+void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
+    QCPColorMap* m = cellOverlay(p, scene, scene.grid.mask, QColor(115, 115, 125), 225);
     m->setName(QStringLiteral("collision (exact)"));
     // Legend entry: a grey square stands for the mask.
     auto* proxy = p->addGraph();
@@ -129,22 +137,7 @@ void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
 
 // The auto-tuner's channel: translucent green over the free cells reached from the start.
 void drawChannel(QCustomPlot* p, const CSpaceScene& scene) {
-    const CSpaceGrid& g = scene.grid;
-    const GridSpec& sp = g.spec;
-    QCPColorMap* m = newMap(p, sp);
-    QCPColorGradient green;
-    green.clearColorStops();
-    green.setColorStopAt(0, QColor(60, 170, 80));
-    green.setColorStopAt(1, QColor(60, 170, 80));
-    m->setGradient(green);
-    m->setDataRange(QCPRange(0, 1));
-    m->data()->fill(1.0);
-    m->data()->fillAlpha(0);
-    for (int iy = 0; iy < scene.rowsDone; ++iy) {
-        for (int ix = 0; ix < sp.nx; ++ix) {
-            if (scene.channel[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, 110);
-        }
-    }
+    QCPColorMap* m = cellOverlay(p, scene, scene.channel, QColor(60, 170, 80), 110);
     m->removeFromLegend();
     auto* proxy = p->addGraph();
     proxy->setLineStyle(QCPGraph::lsNone);
