@@ -171,27 +171,9 @@ std::vector<SegmentSettings> parseSegments(const QJsonValue& value, qsizetype v,
     return out;
 }
 
-Scenario parseObject(const QJsonObject& root) {
+// "arm": the links, their parents (by name; checked for cycles) and the base.
+Arm parseArm(const QJsonObject& root) {
     using R = Reader;
-    R::onlyKeys(root, "",
-                {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles",
-                 "planner", "segments"});
-    if (R::string(R::required(root, "", "format"), "format") != "hppm-scenario") {
-        R::fail("format", "must be \"hppm-scenario\"");
-    }
-    const int version = R::integer(R::required(root, "", "version"), "version", 0, 1000000);
-    if (version != 1 && version != 2)
-        R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1 and 2)");
-    if (version == 1 && root.contains(QLatin1String("segments")))
-        R::fail("segments", "per-segment settings need \"version\": 2");
-
-    Scenario s;
-    if (root.contains(QLatin1String("name"))) s.name = R::string(root.value(QLatin1String("name")), "name");
-    if (root.contains(QLatin1String("description"))) {
-        s.description = R::string(root.value(QLatin1String("description")), "description");
-    }
-
-    // Arm
     const QJsonObject arm = R::object(R::required(root, "", "arm"), "arm");
     R::onlyKeys(arm, "arm", {"base", "links"});
     const Vec2 base = arm.contains(QLatin1String("base"))
@@ -211,7 +193,7 @@ Scenario parseObject(const QJsonObject& root) {
         R::onlyKeys(lo, p, {"name", "length", "parent"});
         Link l;
         l.name = lo.contains(QLatin1String("name")) ? R::string(lo.value(QLatin1String("name")), p + ".name")
-                                                    : "L" + std::to_string(i + 1);
+                                                    : std::string(1, 'L').append(std::to_string(i + 1));
         if (l.name.empty()) R::fail(p + ".name", "must not be empty");
         l.length = R::number(R::required(lo, p, "length"), p + ".length");
         if (l.length <= 0) R::fail(p + ".length", "must be > 0");
@@ -247,8 +229,12 @@ Scenario parseObject(const QJsonObject& root) {
         }
         if (q >= 0) R::fail(parents[i].first, "the parent links form a cycle");
     }
-    s.arm = Arm(base, ls);
-    const qsizetype v = links.size();
+    return Arm(base, ls);
+}
+
+// "start", "goal" and "via".
+void parsePoses(const QJsonObject& root, Scenario& s) {
+    using R = Reader;
 
     s.start = R::vector(R::required(root, "", "start"), "start", Limits::kMaxLinks);
     s.goal = R::vector(R::required(root, "", "goal"), "goal", Limits::kMaxLinks);
@@ -259,8 +245,12 @@ Scenario parseObject(const QJsonObject& root) {
         for (qsizetype i = 0; i < via.size(); ++i)
             s.via.push_back(R::vector(via[i], R::at("via", i), Limits::kMaxLinks));
     }
+}
 
-    // Obstacles
+// "obstacles".
+std::vector<Obstacle> parseObstacles(const QJsonObject& root) {
+    using R = Reader;
+    std::vector<Obstacle> out;
     if (root.contains(QLatin1String("obstacles"))) {
         const QJsonArray obs = R::array(root.value(QLatin1String("obstacles")), "obstacles");
         if (obs.size() > Limits::kMaxObstacles) {
@@ -316,11 +306,16 @@ Scenario parseObject(const QJsonObject& root) {
             } else {
                 R::fail(p + ".shape", "must be \"circle\" or \"superellipse\", is \"" + shape + "\"");
             }
-            s.obstacles.push_back(o);
+            out.push_back(o);
         }
     }
 
-    // Planner
+    return out;
+}
+
+// "planner" (points per link default to the paper's rule for these obstacles).
+void parsePlanner(const QJsonObject& root, Scenario& s, qsizetype v) {
+    using R = Reader;
     auto& pl = s.planner;
     pl.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
     if (root.contains(QLatin1String("planner"))) {
@@ -386,6 +381,33 @@ Scenario parseObject(const QJsonObject& root) {
                 R::fail("planner.lambda_min", bad);
         }
     }
+}
+
+Scenario parseObject(const QJsonObject& root) {
+    using R = Reader;
+    R::onlyKeys(root, "",
+                {"format", "version", "name", "description", "arm", "start", "goal", "via", "obstacles",
+                 "planner", "segments"});
+    if (R::string(R::required(root, "", "format"), "format") != "hppm-scenario") {
+        R::fail("format", "must be \"hppm-scenario\"");
+    }
+    const int version = R::integer(R::required(root, "", "version"), "version", 0, 1000000);
+    if (version != 1 && version != 2)
+        R::fail("version", "unsupported version " + std::to_string(version) + " (this build reads 1 and 2)");
+    if (version == 1 && root.contains(QLatin1String("segments")))
+        R::fail("segments", "per-segment settings need \"version\": 2");
+
+    Scenario s;
+    if (root.contains(QLatin1String("name"))) s.name = R::string(root.value(QLatin1String("name")), "name");
+    if (root.contains(QLatin1String("description"))) {
+        s.description = R::string(root.value(QLatin1String("description")), "description");
+    }
+
+    s.arm = parseArm(root);
+    const qsizetype v = s.arm.size();
+    parsePoses(root, s);
+    s.obstacles = parseObstacles(root);
+    parsePlanner(root, s, v);
     if (root.contains(QLatin1String("segments"))) {
         s.segments =
             parseSegments(root.value(QLatin1String("segments")), v, s.via.size(), s.obstacles.size());
