@@ -545,22 +545,14 @@ ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions) {
     return parseScenario(f.readAll(), pathOrName.toStdString(), checkCollisions);
 }
 
-QByteArray toJson(const Scenario& s) {
-    QByteArray o;
-    // Version 1 unless some segment has its own settings, so that every v1 file round-trips byte for byte.
-    const bool v2 = s.hasSegmentSettings();
-    o.append(v2 ? "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 2,\n  \"name\": "
-                : "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 1,\n  \"name\": ");
-    str(o, s.name);
-    if (!s.description.empty()) {
-        o.append(",\n  \"description\": ");
-        str(o, s.description);
-    }
+namespace {
+
+void writeArm(QByteArray& o, const Arm& arm) {
     o.append(",\n  \"arm\": {\n    \"base\": ");
-    pt(o, s.arm.base());
+    pt(o, arm.base());
     o.append(",\n    \"links\": [\n");
-    for (int i = 0; i < s.arm.size(); ++i) {
-        const auto& l = s.arm.link(i);
+    for (int i = 0; i < arm.size(); ++i) {
+        const auto& l = arm.link(i);
         o.append("      {\"name\": ");
         str(o, l.name);
         o.append(", \"length\": ");
@@ -570,11 +562,14 @@ QByteArray toJson(const Scenario& s) {
             if (l.parent < 0) {
                 o.append("null");
             } else {
-                str(o, s.arm.link(l.parent).name);
+                str(o, arm.link(l.parent).name);
             }
         }
-        o.append(i + 1 < s.arm.size() ? "},\n" : "}\n");
+        o.append(i + 1 < arm.size() ? "},\n" : "}\n");
     }
+}
+
+void writePoses(QByteArray& o, const Scenario& s) {
     o.append("    ]\n  },\n  \"start\": ");
     vec(o, s.start);
     o.append(",\n  \"goal\": ");
@@ -585,9 +580,12 @@ QByteArray toJson(const Scenario& s) {
         vec(o, s.via[i]);
     }
     o.append(s.via.empty() ? "],\n" : "\n  ],\n");
+}
+
+void writeObstacles(QByteArray& o, const std::vector<Obstacle>& obstacles) {
     o.append("  \"obstacles\": [");
-    for (size_t i = 0; i < s.obstacles.size(); ++i) {
-        const auto& ob = s.obstacles[i];
+    for (size_t i = 0; i < obstacles.size(); ++i) {
+        const auto& ob = obstacles[i];
         o.append(i ? ",\n    {\"name\": " : "\n    {\"name\": ");
         str(o, ob.name);
         if (ob.shape == Shape::Circle) {
@@ -607,8 +605,10 @@ QByteArray toJson(const Scenario& s) {
         num(o, ob.repulsion);
         o.append("}");
     }
-    o.append(s.obstacles.empty() ? "],\n" : "\n  ],\n");
-    const auto& p = s.planner;
+    o.append(obstacles.empty() ? "],\n" : "\n  ],\n");
+}
+
+void writePlanner(QByteArray& o, const PlannerSettings& p) {
     o.append("  \"planner\": {\n");
     if (p.aux) {
         o.append("    \"aux\": ");
@@ -642,38 +642,57 @@ QByteArray toJson(const Scenario& s) {
         o.append(",\n    \"lambda_min\": ");
         num(o, p.lambdaMin);
     }
-    o.append(v2 ? "\n  },\n" : "\n  }\n");
-    if (v2) {
-        o.append("  \"segments\": [");
-        for (size_t k = 0; k < s.segments.size(); ++k) {
-            const SegmentSettings& g = s.segments[k];
-            o.append(k ? ",\n    {" : "\n    {");
-            const char* sep = "";
-            if (g.aux) {
-                o.append("\"aux\": ");
-                auxRows(o, *g.aux, "\n             ");
-                sep = ",\n     ";
-            }
-            if (!g.repulsion.empty()) {
-                o.append(sep);
-                o.append("\"repulsion\": ");
-                vec(o,
-                    Eigen::Map<const Vec>(g.repulsion.data(), static_cast<Eigen::Index>(g.repulsion.size())));
-                sep = ",\n     ";
-            }
-            if (!g.pointsPerLink.empty()) {
-                o.append(sep);
-                o.append("\"points_per_link\": [");
-                for (size_t i = 0; i < g.pointsPerLink.size(); ++i) {
-                    if (i) o.append(", ");
-                    o.append(QByteArray::number(g.pointsPerLink[i]));
-                }
-                o.append("]");
-            }
-            o.append("}");
+}
+
+void writeSegments(QByteArray& o, const std::vector<SegmentSettings>& segments) {
+    o.append("  \"segments\": [");
+    for (size_t k = 0; k < segments.size(); ++k) {
+        const SegmentSettings& g = segments[k];
+        o.append(k ? ",\n    {" : "\n    {");
+        const char* sep = "";
+        if (g.aux) {
+            o.append("\"aux\": ");
+            auxRows(o, *g.aux, "\n             ");
+            sep = ",\n     ";
         }
-        o.append("\n  ]\n");
+        if (!g.repulsion.empty()) {
+            o.append(sep);
+            o.append("\"repulsion\": ");
+            vec(o, Eigen::Map<const Vec>(g.repulsion.data(), static_cast<Eigen::Index>(g.repulsion.size())));
+            sep = ",\n     ";
+        }
+        if (!g.pointsPerLink.empty()) {
+            o.append(sep);
+            o.append("\"points_per_link\": [");
+            for (size_t i = 0; i < g.pointsPerLink.size(); ++i) {
+                if (i) o.append(", ");
+                o.append(QByteArray::number(g.pointsPerLink[i]));
+            }
+            o.append("]");
+        }
+        o.append("}");
     }
+    o.append("\n  ]\n");
+}
+}  // namespace
+
+QByteArray toJson(const Scenario& s) {
+    QByteArray o;
+    // Version 1 unless some segment has its own settings, so that every v1 file round-trips byte for byte.
+    const bool v2 = s.hasSegmentSettings();
+    o.append(v2 ? "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 2,\n  \"name\": "
+                : "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 1,\n  \"name\": ");
+    str(o, s.name);
+    if (!s.description.empty()) {
+        o.append(",\n  \"description\": ");
+        str(o, s.description);
+    }
+    writeArm(o, s.arm);
+    writePoses(o, s);
+    writeObstacles(o, s.obstacles);
+    writePlanner(o, s.planner);
+    o.append(v2 ? "\n  },\n" : "\n  }\n");
+    if (v2) writeSegments(o, s.segments);
     o.append("}\n");
     return o;
 }
