@@ -2,6 +2,7 @@
 // Helpers shared by the tests.
 
 #include <QtTest>
+#include <random>
 
 #include "hppm/io/Builtins.h"
 #include "hppm/io/ScenarioJson.h"
@@ -13,6 +14,16 @@ inline Scenario builtin(const char* name) {
     const auto r = io::loadScenario(QString::fromLatin1(name));
     if (!r.ok()) qFatal("cannot load built-in %s: %s", name, r.error.c_str());
     return *r.scenario;
+}
+
+/// A random unit direction of the homotopy plane family of s: Gaussian, orthogonal to start - goal.
+template <class Rng>
+Vec randomPlaneDirection(const Scenario& s, Rng& rng) {
+    std::normal_distribution<double> g;
+    const Vec e = (s.start - s.goal).normalized();
+    Vec d(s.dof());
+    for (int i = 0; i < s.dof(); ++i) d[i] = g(rng);
+    return (d - e * e.dot(d)).normalized();
 }
 
 }  // namespace hppm::test

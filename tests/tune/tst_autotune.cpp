@@ -82,12 +82,8 @@ private slots:
             o.gridS = 121;
             o.gridLambda = 91;
             std::mt19937 rng(5);
-            std::normal_distribution<double> g;
-            const Vec e = (s.start - s.goal).normalized();
             for (int k = 0; k < 3; ++k) {
-                Vec d(s.dof());
-                for (int i = 0; i < s.dof(); ++i) d[i] = g(rng);
-                d = (d - e * e.dot(d)).normalized();
+                const Vec d = test::randomPlaneDirection(s, rng);
                 const tune::PlaneRaster full = tune::rasterizePlane(s, s.start, s.goal, d, o, {});
                 CSpaceGrid grid;
                 const CSpaceSampler sampler = CSpaceSampler::forScenario(s);

@@ -55,13 +55,9 @@ private slots:
         o.seed = 1;
         o.budgetSeconds = 600;
         std::mt19937_64 rng(7);
-        std::normal_distribution<double> g;
-        const Vec e = (s.start - s.goal).normalized();
         int connected = 0;
         for (int k = 0; k < 400; ++k) {
-            Vec d(s.dof());
-            for (int i = 0; i < s.dof(); ++i) d[i] = g(rng);
-            d = (d - e * e.dot(d)).normalized();
+            const Vec d = test::randomPlaneDirection(s, rng);
             tune::PlaneRaster r;
             connected += tune::screenPlane(s, s.start, s.goal, d, o, r, {});
         }
