@@ -183,7 +183,7 @@ private slots:
         QVERIFY(f.open(QIODevice::ReadOnly));
         const QByteArray text = f.readAll();
         QVERIFY(text.startsWith(";; hppm-studio RAPL-3 export"));
-        QCOMPARE(text.count("\n        {"), qsizetype(m_expected.size()));
+        QCOMPARE(text.count("joint_to_motor(jt, pos)"), qsizetype(m_expected.size()));
         QProcess q;
         q.start(QStringLiteral(HPPM_CLI), {"export", "case1", "--rapl3", out, "--speed", "99"});
         QVERIFY(q.waitForFinished(60000));

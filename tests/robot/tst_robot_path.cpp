@@ -8,8 +8,10 @@
 #include "../TestUtil.h"
 #include "hppm/Planner.h"
 #include "hppm/Verifier.h"
+#include "hppm/io/PathCsv.h"
 #include "hppm/robot/Approach.h"
 #include "hppm/robot/JointPath.h"
+#include "hppm/robot/PathTiming.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Rapl3.h"
 
@@ -148,7 +150,7 @@ private slots:
         QVERIFY(pp.timeoutMs(p, 1) >= int(p.timeoutMarginS * 1000));
     }
 
-    void rapl3_case1_hasHeaderJointArrayAndMoveLoop() {
+    void rapl3_case1_followsThePublicPrograms() {
         const PlanResult r = plan(test::builtin("case1"));
         const RobotProfile p = defaultProfile();
         const PreparedPath pp = *preparePath(p, r.path, 20).path;
@@ -158,20 +160,136 @@ private slots:
         QVERIFY(lines[0].startsWith(";; hppm-studio RAPL-3 export"));
         QVERIFY(text.contains(";; source scenario: Case study 1 (case1)"));
         QVERIFY(text.contains("every axis within its joint limits"));
-        QVERIFY(text.contains(QStringLiteral("float[%1][5] path = {").arg(pp.waypoints.size())));
-        // One array row per waypoint, the first the start, the last the goal, in degrees.
-        QStringList rows;
-        for (const QString& l : lines) {
-            if (l.trimmed().startsWith('{') && l.contains(',')) rows << l.trimmed();
+        // The forms of the public C500C programs: a float[8] joint array, a precision location set up from
+        // the arm before use, the point of control taken before any motion, robot_abort() to stop.
+        QVERIFY(text.contains("    float[8] jt\n"));
+        QVERIFY(!text.contains("float[5]") && !text.contains("{{") && !text.contains("] path"));
+        const auto at = [&](const char* s) { return text.indexOf(QLatin1String(s)); };
+        QVERIFY(at("ctl_get()") > 0);
+        QVERIFY(at("ctl_get()") < at("loc_class_set(pos, loc_precision)"));
+        QVERIFY(at("loc_class_set(pos, loc_precision)") < at("here(pos)"));
+        QVERIFY(at("here(pos)") < at("motor_to_joint(pos, jt)"));
+        QVERIFY(at("motor_to_joint(pos, jt)") < at("hppm_not_at_start(1,"));
+        QVERIFY(at("hppm_not_at_start(5,") < at("speed_set(20)"));
+        QVERIFY(at("speed_set(20)") < at("online(ON)") && at("online(ON)") < at("joint_to_motor(jt, pos)"));
+        QVERIFY(at("joint_to_motor(jt, pos)") < at("status = move(pos)"));
+        QVERIFY(text.lastIndexOf("status = move(pos)") < at("finish()"));
+        QVERIFY(text.contains("    robot_abort()\n"));
+        QCOMPARE(text.count("joint_to_motor(jt, pos)"), qsizetype(pp.waypoints.size()));
+        QCOMPARE(text.count("status = move(pos)"), qsizetype(pp.waypoints.size()));
+        // Waypoint 0 is the start (checked against the arm before anything moves), the last the goal.
+        QVERIFY(text.contains("    d = jt[1] - 26.565\n"));
+        QVERIFY(text.contains("    d = jt[2] + 71.565\n"));
+        const int first = at(";; waypoint 0 of");
+        QVERIFY(first > at("online(ON)"));
+        QVERIFY(text.mid(first).startsWith(
+            QStringLiteral(
+                ";; waypoint 0 of %1, path row 0, at 0.00 s\n    jt[0] = 0.000\n    jt[1] = 26.565\n"
+                "    jt[2] = -71.565\n    jt[3] = 90.000\n    jt[4] = 0.000\n")
+                .arg(pp.waypoints.size())));
+        const int last = text.lastIndexOf(";; waypoint ");
+        QVERIFY(text.mid(last).contains("    jt[1] = 63.435\n    jt[2] = -18.435\n    jt[3] = 0.000\n"));
+        QVERIFY(text.trimmed().endsWith("finish()\nend main"));
+    }
+
+    // Golden file: the export of a fixed path (Case 1's planned path, stored as CSV so a planner change
+    // does not move it) with the built-in profile at 20 %, byte for byte. To regenerate after an intended
+    // change of the output: HPPM_UPDATE_GOLDEN=1 build/tests/tst_robot_path rapl3_goldenFile (rewrites
+    // tests/fixtures/rapl3/case1.r3; review the diff before committing it).
+    void rapl3_goldenFile() {
+        const QString dir = QStringLiteral(HPPM_FIXTURES "/rapl3/");
+        const io::PathLoad path = io::loadPathCsv(dir + "case1-path.csv");
+        QVERIFY2(path.ok(), path.error.c_str());
+        QCOMPARE(path.table.rows.size(), size_t(147));
+        const RobotProfile p = defaultProfile();
+        const PrepareResult pr = preparePath(p, path.table.rows, 20);
+        QVERIFY2(pr.ok(), pr.error.c_str());
+        const QByteArray text = QByteArray::fromStdString(rapl3Program(
+            p, *pr.path, {"Case study 1 (case1), path tests/fixtures/rapl3/case1-path.csv", "built-in"}));
+        QFile golden(dir + "case1.r3");
+        if (qEnvironmentVariableIntValue("HPPM_UPDATE_GOLDEN") == 1) {
+            QVERIFY(golden.open(QIODevice::WriteOnly | QIODevice::Truncate));
+            golden.write(text);
+            QSKIP("golden file rewritten: review its diff");
         }
-        QCOMPARE(rows.size(), int(pp.waypoints.size()));
-        QCOMPARE(rows.first(), QStringLiteral("{0.000, 26.565, -71.565, 90.000, 0.000},"));
-        QCOMPARE(rows.last(), QStringLiteral("{0.000, 63.435, -18.435, 0.000, 0.000}"));
-        const int speed = text.indexOf("speed_set(20)"), online = text.indexOf("online(ON)"),
-                  j2m = text.indexOf("joint_to_motor(jt, target)"), move = text.indexOf("move(target)"),
-                  fin = text.indexOf("finish()");
-        QVERIFY(speed > 0 && speed < online && online < j2m && j2m < move && move < fin);
-        QVERIFY(text.trimmed().endsWith("end main"));
+        QVERIFY2(golden.open(QIODevice::ReadOnly), qPrintable(golden.fileName()));
+        const QByteArray want = golden.readAll();
+        if (text != want) {
+            // Name the first line that differs.
+            const QList<QByteArray> a = text.split('\n'), b = want.split('\n');
+            qsizetype i = 0;
+            while (i < a.size() && i < b.size() && a[i] == b[i]) ++i;
+            QFAIL(qPrintable(QStringLiteral("export differs from %1 at line %2:\n  got:  %3\n  want: %4")
+                                 .arg(golden.fileName())
+                                 .arg(i + 1)
+                                 .arg(QString::fromUtf8(i < a.size() ? a[i] : "<end>"),
+                                      QString::fromUtf8(i < b.size() ? b[i] : "<end>"))));
+        }
+    }
+
+    void rapl3_refusesWhatTheChecksRefuse() {
+        const RobotProfile p = defaultProfile();
+        PreparedPath pp = *preparePath(p, {w3(30, 0, 0), w3(60, 0, 0)}, 20).path;
+        QVERIFY(!rapl3Program(p, pp, {"s", "p"}).empty());
+        PreparedPath fast = pp;
+        fast.speedPct = p.speedCapPct + 1;
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, rapl3Program(p, fast, {"s", "p"}));
+        PreparedPath outside = pp;
+        outside.waypoints.back()[2] = p.axes[2].maxDeg + 1;  // elbow beyond its limit
+        try {
+            rapl3Program(p, outside, {"s", "p"});
+            QFAIL("a waypoint outside the joint limits was written");
+        } catch (const std::invalid_argument& e) {
+            QVERIFY2(QString::fromStdString(e.what()).contains("axis 3"), e.what());
+        }
+        PreparedPath empty = pp;
+        empty.waypoints.clear();
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, rapl3Program(p, empty, {"s", "p"}));
+    }
+
+    void rowTimes_matchThePredictionOfWhatIsSent() {
+        const PlanResult r = plan(test::builtin("case1"));
+        const RobotProfile p = defaultProfile();
+        for (const int speed : {5, 20, p.speedCapPct}) {
+            const PreparedPath pp = *preparePath(p, r.path, speed).path;
+            const std::vector<double> t = pathRowTimes(p, r.path, speed);
+            QCOMPARE(t.size(), r.path.size());
+            QCOMPARE(t.front(), 0.0);
+            QVERIFY2(std::abs(t.back() - pp.seconds) < 1e-9, qPrintable(QString::number(t.back())));
+            // Every sent row is reached at its waypoint's predicted time; time never runs back.
+            double clock = 0;
+            for (size_t k = 0; k < pp.waypoints.size(); ++k) {
+                clock += pp.moveSeconds[k];
+                if (pp.sourceRow[k] >= 0)
+                    QVERIFY(std::abs(t[static_cast<size_t>(pp.sourceRow[k])] - clock) < 1e-9);
+            }
+            for (size_t i = 1; i < t.size(); ++i) QVERIFY(t[i] >= t[i - 1]);
+        }
+        QVERIFY(pathRowTimes(p, r.path, 5).back() > pathRowTimes(p, r.path, 20).back());
+    }
+
+    void rowTimes_dropped_and_unmappable() {
+        const RobotProfile p = defaultProfile();
+        // A straight joint-space run: the decimation drops the middle rows; they get times in between, by
+        // distance (0.3 of the 1.5 deg is a fifth of the way).
+        const std::vector<Vec> line{w3(30, 0, 0), w3(30.3, 0, 0), w3(30.6, 0, 0), w3(31.5, 0, 0)};
+        const PreparedPath pp = *preparePath(p, line, 20).path;
+        QCOMPARE(pp.waypoints.size(), size_t(2));  // only the ends are sent
+        const std::vector<double> t = pathRowTimes(p, line, 20);
+        QCOMPARE(t.size(), size_t(4));
+        QVERIFY(std::abs(t[3] - pp.seconds) < 1e-12);
+        QVERIFY(std::abs(t[1] - pp.seconds / 5) < 1e-12 && std::abs(t[2] - 2 * pp.seconds / 5) < 1e-12);
+        // Beyond the joint limits it still has a time (the animation plays it), as preparePath refuses it.
+        const std::vector<Vec> outside{w3(30, 0, 0), w3(60, 0, 0), w3(60, 70, 0)};
+        QVERIFY(!preparePath(p, outside, 20).ok());
+        QCOMPARE(pathRowTimes(p, outside, 20).size(), size_t(3));
+        // What cannot be timed: too few links, speed above the cap, an empty path, a non-finite row.
+        QVERIFY(pathRowTimes(p, {Vec::Zero(2), Vec::Ones(2)}, 20).empty());
+        QVERIFY(pathRowTimes(p, line, p.speedCapPct + 1).empty());
+        QVERIFY(pathRowTimes(p, {}, 20).empty());
+        Vec bad = w3(1, 2, 3);
+        bad[0] = std::nan("");
+        QVERIFY(pathRowTimes(p, {w3(0, 0, 0), bad}, 20).empty());
     }
 
     void prepare_refusesSpeedAboveCap_andLimitViolations() {

@@ -151,7 +151,7 @@ private slots:
         QVERIFY(f.open(QIODevice::ReadOnly));
         const QByteArray text = f.readAll();
         QVERIFY(text.contains("source scenario: Case study 1 (studio)"));
-        QCOMPARE(text.count("\n        {"), qsizetype(m_expected.size()));
+        QCOMPARE(text.count("joint_to_motor(jt, pos)"), qsizetype(m_expected.size()));
     }
 
     void declinedConfirmation_sendsNothing() {

@@ -16,6 +16,7 @@ add_library(hppm_robot STATIC
   Sender.cpp Sender.h
   PtyServer.cpp PtyServer.h
   Rapl3.cpp Rapl3.h
+  PathTiming.cpp PathTiming.h
   Approach.cpp Approach.h
 )
 add_library(hppm::robot ALIAS hppm_robot)
