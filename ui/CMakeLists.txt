@@ -3,7 +3,7 @@ add_library(hppm_ui STATIC
   hppm/ui/Ik.cpp hppm/ui/Ik.h
   hppm/ui/ScenarioDocument.cpp hppm/ui/ScenarioDocument.h
   hppm/ui/PlanController.cpp hppm/ui/PlanController.h
-  hppm/ui/Animation.cpp hppm/ui/Animation.h
+  hppm/ui/Animation.cpp hppm/ui/Animation.h hppm/ui/RowTimer.h
   hppm/ui/WorkspaceView.cpp hppm/ui/WorkspaceView.h
   hppm/ui/ParameterPanel.cpp hppm/ui/ParameterPanel.h
   hppm/ui/PropertyPanel.cpp hppm/ui/PropertyPanel.h

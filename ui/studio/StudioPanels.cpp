@@ -3,13 +3,13 @@
 #include <QDockWidget>
 #include <QGuiApplication>
 #include <QMenu>
-#include <QMenuBar>
 #include <QScreen>
 #include <QScrollArea>
 
 #include "CSpaceView.h"
 #include "SerialPanel.h"
 #include "StudioTuner.h"
+#include "hppm/robot/PathTiming.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
@@ -92,15 +92,17 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         if (pose.size() == doc->scenario().dof())
             doc->setPose(asGoal ? PoseKind::Goal : PoseKind::Start, pose);
     });
-    for (QAction* a : w.menuBar()->actions()) {
-        if (!a->menu() || a->text() != QObject::tr("&File")) continue;
-        for (QAction* b : a->menu()->actions()) {
-            if (b->menu() && b->text() == QObject::tr("&Export")) {
-                QObject::connect(b->menu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered,
-                                 rp, &SerialPanel::exportRapl3Dialog);
-            }
-        }
-    }
+    QObject::connect(w.exportMenu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered, rp,
+                     &SerialPanel::exportRapl3Dialog);
+    // 1x playback and the plots' seconds axis: the robot's time as the panel's profile moves the path, at the
+    // speed the panel would send it (the profile's default until a path has been prepared).
+    w.setRowTimer(
+        [rp](const std::vector<hppm::Vec>& rows) {
+            const robot::RobotProfile& prof = rp->profile();
+            const auto& prepared = rp->preparedPath();
+            return robot::pathRowTimes(prof, rows, prepared ? prepared->speedPct : prof.defaultSpeedPct);
+        },
+        QObject::tr("the robot panel's profile at its speed"));
     p.tuner = new StudioTuner(w, p.cspace);
     w.setAutoTuneAction(p.tuner->action());  // the Result box offers it when a plan fails
     return p;

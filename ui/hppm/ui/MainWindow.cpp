@@ -280,6 +280,8 @@ void MainWindow::buildFileMenu(QMenu* file, QToolBar* tb) {
     // QKeySequence::SaveAs is empty on some desktops: the usual chord, always.
     aSaveAs->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
     auto* exp = file->addMenu(tr("&Export"));
+    exp->setObjectName(QStringLiteral("exportMenu"));
+    m_exportMenu = exp;
     exp->addAction(tr("Workspace as PNG/PDF/SVG…"), this, [this] { exportDialog(0); });
     exp->addAction(tr("Current plot as PNG/PDF/SVG…"), this, [this] { exportDialog(1); });
     exp->addAction(tr("Path as CSV…"), this, [this] { exportDialog(2); });
@@ -454,13 +456,17 @@ void MainWindow::buildAnimationBar(QMenu* play) {
     m_timeline->setToolTip(tr("Timeline: drag to scrub along the path"));
     at->addWidget(m_timeline);
     m_frameLabel = new QLabel(QStringLiteral(" 0 / 0 "), at);
-    m_frameLabel->setMinimumWidth(90);
+    // Wide enough for " 9999 / 9999 · 99.9 / 99.9 s ": the toolbar does not shift while playing.
+    m_frameLabel->setMinimumWidth(
+        m_frameLabel->fontMetrics().horizontalAdvance(QStringLiteral(" 9999 / 9999 · 99.9 / 99.9 s ")) + 8);
     at->addWidget(m_frameLabel);
     auto* speed = new QComboBox(at);
+    speed->setObjectName(QStringLiteral("playbackSpeed"));
+    m_speedBox = speed;
     const double speeds[] = {0.25, 0.5, 1, 2, 4, 8};
     for (double sp : speeds) speed->addItem(QStringLiteral("%1×").arg(sp), sp);
     speed->setCurrentIndex(2);
-    speed->setToolTip(tr("Playback speed (rows per frame)"));
+    speed->setToolTip(tr("Playback speed: 1× is one path row per frame (60 rows/s)"));
     connect(speed, &QComboBox::currentIndexChanged, this,
             [this, speed](int i) { m_anim->setSpeed(speed->itemData(i).toDouble()); });
     at->addWidget(speed);
@@ -586,6 +592,30 @@ void MainWindow::showPlayablePath(const hppm::PlanResult& r) {
     const int n = static_cast<int>(r.path.size());
     m_anim->setFrameCount(n);
     m_anim->setFrame(n - 1);
+    timePlayback();
+}
+
+void MainWindow::setRowTimer(RowTimer timer, const QString& what) {
+    m_rowTimer = std::move(timer);
+    m_rowTimerWhat = what;
+    m_plots->setRowTimer(m_rowTimer);
+    timePlayback();
+}
+
+void MainWindow::timePlayback() {
+    const PlanResult* played = m_verified ? &*m_verified : nullptr;
+    const bool fits = played && static_cast<int>(played->path.size()) == m_anim->frameCount();
+    m_anim->setRowTimes(m_rowTimer && fits ? m_rowTimer(played->path) : std::vector<double>{});
+    if (m_speedBox) {
+        m_speedBox->setToolTip(
+            m_anim->isRealTime()
+                ? tr("Playback speed: 1× is the robot's own time (%1), %2 s for this path")
+                      .arg(m_rowTimerWhat)
+                      .arg(m_anim->timeAt(m_anim->frameCount() - 1), 0, 'f', 1)
+                : tr("Playback speed: 1× is one path row per frame (60 rows/s)%1")
+                      .arg(m_rowTimer ? tr("; the robot profile cannot time this path") : QString()));
+    }
+    onFrame(m_anim->frame());
 }
 
 QString MainWindow::failureSummary() const {
@@ -616,7 +646,13 @@ void MainWindow::onFrame(int f) {
         const QSignalBlocker b(m_timeline);
         m_timeline->setValue(f);
     }
-    m_frameLabel->setText(QStringLiteral(" %1 / %2 ").arg(f).arg(std::max(0, m_anim->frameCount() - 1)));
+    const int last = std::max(0, m_anim->frameCount() - 1);
+    m_frameLabel->setText(m_anim->isRealTime() ? QStringLiteral(" %1 / %2 · %3 / %4 s ")
+                                                     .arg(f)
+                                                     .arg(last)
+                                                     .arg(m_anim->timeAt(f), 0, 'f', 1)
+                                                     .arg(m_anim->timeAt(last), 0, 'f', 1)
+                                               : QStringLiteral(" %1 / %2 ").arg(f).arg(last));
 }
 
 QString MainWindow::resultSummary() const {

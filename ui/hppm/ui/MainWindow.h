@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "hppm/Planner.h"
+#include "hppm/ui/RowTimer.h"
 
 class QDockWidget;
 class QLabel;
@@ -15,6 +16,7 @@ class QMenu;
 class QAction;
 class QPushButton;
 class QToolBar;
+class QComboBox;
 
 namespace hppm::ui {
 
@@ -41,6 +43,12 @@ public:
     PropertyPanel* propertyPanel() const { return m_props; }
     PlotPanel* plotPanel() const { return m_plots; }
     QSlider* timeline() const { return m_timeline; }
+    /// File > Export (other panels add their exports to it).
+    QMenu* exportMenu() const { return m_exportMenu; }
+    /// The robot's time along a path (the robot panel provides it): with it, the animation plays in real time
+    /// (1x = as long as the robot takes) and the plots offer a seconds axis; `what` says whose time it is
+    /// (for the speed box's tooltip). Null: rows per frame, rows axis only.
+    void setRowTimer(RowTimer timer, const QString& what);
     /// Adds a dock (e.g. the C-space view or the robot panel) and lists it in the View menu.
     void addPanel(QDockWidget* dock, Qt::DockWidgetArea area);
 
@@ -111,6 +119,8 @@ private:
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
     void onFrame(int f);
     void showPlayablePath(const hppm::PlanResult& r);
+    /// The animation's robot times for the playable path (none without a row timer).
+    void timePlayback();
     QString failureSummary() const;
     const hppm::PlanResult* exportedPath() const;
     void updateTitle();
@@ -137,6 +147,10 @@ private:
     QLabel* m_frameLabel = nullptr;
     QMenu* m_viewMenu = nullptr;
     QMenu* m_recentMenu = nullptr;
+    QMenu* m_exportMenu = nullptr;
+    QComboBox* m_speedBox = nullptr;
+    RowTimer m_rowTimer;
+    QString m_rowTimerWhat;
     QAction* m_playAction = nullptr;
     QStringList m_recent;
     std::vector<std::string> m_linkNames;
