@@ -6,6 +6,7 @@
 
 #include <QMenu>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QToolButton>
 #include <QtTest>
 
@@ -50,7 +51,7 @@ class TestPlayback : public QObject {
     // The robot's predicted time for the path on show, as the sender would move it.
     double robotSeconds() const {
         const robot::PrepareResult pr =
-            robot::preparePath(m_p.robot->profile(), shownPath(), m_p.robot->profile().defaultSpeedPct);
+            robot::preparePath(m_p.robot->profile(), shownPath(), m_p.robot->speedPct());
         return pr.ok() ? pr.path->seconds : -1;
     }
     // Plays from frame 0 at `speed` and returns the fake-clock seconds until the last frame shows, stepping
@@ -94,6 +95,15 @@ private slots:
         // 2x takes half as long; 0.5x twice as long.
         QVERIFY(std::abs(playToEnd(2.0) - robot / 2) <= kFrame + 1e-9);
         QVERIFY(std::abs(playToEnd(0.5) - robot * 2) <= kFrame + 1e-9);
+        // A slower send speed on the robot panel: 1x follows it.
+        auto* sendSpeed = m_p.robot->findChild<QSpinBox*>();
+        QVERIFY(sendSpeed);
+        a->setSpeed(1.0);
+        sendSpeed->setValue(10);
+        QCOMPARE(m_p.robot->speedPct(), 10);
+        QVERIFY(robotSeconds() > robot * 1.2);  // slower moves (the settle time per move stays)
+        QVERIFY(std::abs(a->playSeconds() - robotSeconds()) < 1e-9);
+        QVERIFY(std::abs(playToEnd(1.0) - robotSeconds()) <= kFrame + 1e-9);
         // The speed box says what 1x is.
         auto* speed = m_w->findChild<QComboBox*>(QStringLiteral("playbackSpeed"));
         QVERIFY(speed && speed->toolTip().contains(QStringLiteral("robot's own time")));

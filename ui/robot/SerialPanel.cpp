@@ -580,6 +580,11 @@ void SerialPanel::prepare() {
     }
     if (m_summary) m_summary->setText(pathSummary());
     updateEnabled();
+    emit pathPrepared();
+}
+
+int SerialPanel::speedPct() const {
+    return m_speed->value();
 }
 
 QString SerialPanel::transferStatus() const {

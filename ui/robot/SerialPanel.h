@@ -55,6 +55,8 @@ public:
     void setConfirmHandler(std::function<bool(const QString& summary)> confirm);
 
     bool isConnected() const;
+    /// The speed a transfer would run at, percent (the speed box).
+    int speedPct() const;
     /// The prepared path (after the checks) or nothing when there is no plan or it was refused.
     const std::optional<robot::PreparedPath>& preparedPath() const { return m_prepared; }
     /// What the checks said about the current plan ("147 waypoints, 11.1 s, limits OK" or the refusal).
@@ -94,6 +96,8 @@ signals:
     /// (asGoal = false) or goal pose. The main window applies it as an undoable edit.
     void teachRequested(hppm::Vec linkAngles, bool asGoal);
     void connectedChanged(bool connected);
+    /// The path, the profile or the speed changed and the path was checked again (preparedPath()).
+    void pathPrepared();
     /// A path transfer ended (also after abort or failure). Not emitted for the approach.
     void transferFinished(bool ok, const QString& message);
     /// A planned approach (absolute link angles, radians: first row = the arm's pose, last = the path's start

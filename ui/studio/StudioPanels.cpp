@@ -95,14 +95,13 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     QObject::connect(w.exportMenu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered, rp,
                      &SerialPanel::exportRapl3Dialog);
     // 1x playback and the plots' seconds axis: the robot's time as the panel's profile moves the path, at the
-    // speed the panel would send it (the profile's default until a path has been prepared).
+    // speed the panel would send it; a new speed or profile re-times them.
     w.setRowTimer(
         [rp](const std::vector<hppm::Vec>& rows) {
-            const robot::RobotProfile& prof = rp->profile();
-            const auto& prepared = rp->preparedPath();
-            return robot::pathRowTimes(prof, rows, prepared ? prepared->speedPct : prof.defaultSpeedPct);
+            return robot::pathRowTimes(rp->profile(), rows, rp->speedPct());
         },
         QObject::tr("the robot panel's profile at its speed"));
+    QObject::connect(rp, &SerialPanel::pathPrepared, &w, &MainWindow::retimePlayback);
     p.tuner = new StudioTuner(w, p.cspace);
     w.setAutoTuneAction(p.tuner->action());  // the Result box offers it when a plan fails
     return p;

@@ -598,7 +598,11 @@ void MainWindow::showPlayablePath(const hppm::PlanResult& r) {
 void MainWindow::setRowTimer(RowTimer timer, const QString& what) {
     m_rowTimer = std::move(timer);
     m_rowTimerWhat = what;
-    m_plots->setRowTimer(m_rowTimer);
+    retimePlayback();
+}
+
+void MainWindow::retimePlayback() {
+    m_plots->setRowTimer(m_rowTimer);  // re-times the seconds axis when it is shown
     timePlayback();
 }
 

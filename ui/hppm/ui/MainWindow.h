@@ -49,6 +49,8 @@ public:
     /// (1x = as long as the robot takes) and the plots offer a seconds axis; `what` says whose time it is
     /// (for the speed box's tooltip). Null: rows per frame, rows axis only.
     void setRowTimer(RowTimer timer, const QString& what);
+    /// Times the playable path again (the row timer's profile or speed changed).
+    void retimePlayback();
     /// Adds a dock (e.g. the C-space view or the robot panel) and lists it in the View menu.
     void addPanel(QDockWidget* dock, Qt::DockWidgetArea area);
 
