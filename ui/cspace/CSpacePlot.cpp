@@ -282,6 +282,34 @@ void CSpacePlot::fitTitle() {
     if (m_wrapped != m_title->text()) m_title->setText(m_wrapped);
 }
 
+void CSpacePlot::placeLegend(bool shown) {
+    // Inside the axes the legend covered the path, the goal and the collision region: it sits below them,
+    // in two columns. Hidden, it leaves the layout, so it takes no room.
+    QCustomPlot* p = m_plot;
+    QCPLegend* legend = p->legend;
+    if (legend->layout() && legend->layout() != p->plotLayout()) legend->layout()->take(legend);
+    const bool placed = legend->layout() == p->plotLayout();
+    if (!shown && placed) p->plotLayout()->take(legend);
+    if (!shown) {
+        p->plotLayout()->simplify();
+        legend->setVisible(false);
+        return;
+    }
+    if (!placed) {
+        legend->setWrap(2);
+        legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+        QFont f = legend->font();
+        f.setPointSize(8);
+        legend->setFont(f);
+        legend->setRowSpacing(-2);
+        legend->setBorderPen(Qt::NoPen);
+        legend->setBrush(Qt::NoBrush);
+        p->plotLayout()->addElement(2, 0, legend);
+        p->plotLayout()->setRowStretchFactor(2, 0.001);
+    }
+    legend->setVisible(true);
+}
+
 void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     QCustomPlot* p = m_plot;
     p->clearPlottables();
@@ -302,9 +330,7 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     p->yAxis->setLabel(scene.yLabel);
     p->xAxis->setRange(sp.x0 - 0.5 * sp.dx(), sp.x1 + 0.5 * sp.dx());
     p->yAxis->setRange(sp.y0 - 0.5 * sp.dy(), sp.y1 + 0.5 * sp.dy());
-    p->legend->setVisible(true);
-    p->legend->setBrush(QColor(255, 255, 255, 220));
-    p->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+    placeLegend(layers.legend);
 
     const bool complete = scene.rowsDone == sp.ny;
     // Heatmap and colour scale.

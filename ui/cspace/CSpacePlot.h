@@ -26,7 +26,7 @@ struct CSpaceLayers {
     bool path = true;
     bool markers = true;  // start, goal, via, lambda lines
     bool aux = true;
-    bool legend = true;  // the legend box (it can cover the path): CSpaceView hides it when false
+    bool legend = true;  // the legend, below the axes (it covers nothing); CSpaceView hides it when false
 };
 
 class CSpacePlot {
@@ -52,6 +52,8 @@ private:
     QString m_wrapped;               // the wrapped text fitTitle() set last
     QMetaObject::Connection m_wrap;  // beforeReplot -> fitTitle
     void fitTitle();
+    /// The legend below the axes (two columns), or out of the layout when hidden.
+    void placeLegend(bool shown);
 };
 
 }  // namespace hppm::ui
