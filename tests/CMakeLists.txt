@@ -10,6 +10,11 @@ function(hppm_add_test name)
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
 
+# Test support: code that only tests link, never the production libraries (an in-memory transport).
+add_library(hppm_test_support STATIC support/MockTransport.cpp support/MockTransport.h)
+target_include_directories(hppm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(hppm_test_support PUBLIC hppm::robot PRIVATE hppm_warnings)
+
 hppm_add_test(tst_planner SOURCES core/tst_planner.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_jacobian SOURCES core/tst_jacobian.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_kernel SOURCES core/tst_kernel.cpp LIBS hppm::io LABELS core)
@@ -59,7 +64,8 @@ hppm_add_test(tst_sim_robot SOURCES robot/tst_sim_robot.cpp LIBS hppm::robot LAB
 hppm_add_test(tst_robot_e2e SOURCES robot/tst_robot_e2e.cpp LIBS hppm::robot LABELS robot)
 target_compile_definitions(tst_robot_e2e PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_robot_e2e hppm)
-hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm::robot LABELS robot)
+hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm_test_support LABELS robot)
+hppm_add_test(tst_robot_session SOURCES robot/tst_robot_session.cpp LIBS hppm_test_support LABELS robot)
 if(TARGET hppm_robot_ui)
   hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot gui)
   target_compile_definitions(tst_serial_panel PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")  # `hppm sim --link`

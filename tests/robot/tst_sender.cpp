@@ -4,8 +4,8 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
+#include "MockTransport.h"
 #include "hppm/Planner.h"
-#include "hppm/robot/MockTransport.h"
 #include "hppm/robot/Sender.h"
 #include "hppm/robot/SimTransport.h"
 

@@ -1,5 +1,6 @@
 # hppm::robot — the CataLyst-5 link: robot profile, joint mapping and checks, the protocol codec, the
-# simulated controller, transports and the path sender. QtCore + QtSerialPort; never Qt Widgets.
+# simulated controller, transports, the path sender and the session that owns them. QtCore + QtSerialPort;
+# never Qt Widgets. (The in-memory MockTransport is test support: tests/support.)
 find_package(Qt6 6.4 REQUIRED COMPONENTS SerialPort)
 add_library(hppm_robot STATIC
   RobotProfile.cpp RobotProfile.h
@@ -8,12 +9,12 @@ add_library(hppm_robot STATIC
   Protocol.cpp Protocol.h
   SimRobot.cpp SimRobot.h
   Transport.h
-  MockTransport.cpp MockTransport.h
   SimSession.cpp SimSession.h
   SimTransport.cpp SimTransport.h
   SerialTransport.cpp SerialTransport.h
   RobotLink.cpp RobotLink.h
   Sender.cpp Sender.h
+  RobotSession.cpp RobotSession.h
   PtyServer.cpp PtyServer.h
   Rapl3.cpp Rapl3.h
   Approach.cpp Approach.h

@@ -1,4 +1,6 @@
-#include "hppm/robot/MockTransport.h"
+#include "MockTransport.h"
+
+#include <utility>
 
 namespace hppm::robot {
 

@@ -1,5 +1,6 @@
 #pragma once
-// An in-memory transport for unit tests: records what was written, delivers what the test feeds.
+// Test support (not in the production library): an in-memory transport for unit tests; records what was
+// written, delivers what the test feeds.
 
 #include "hppm/robot/Transport.h"
 
