@@ -20,6 +20,7 @@
 #include "SerialPanel.h"
 #include "hppm/Verifier.h"
 #include "hppm/robot/Protocol.h"
+#include "hppm/robot/RobotSession.h"
 #include "hppm/robot/SimTransport.h"
 
 using namespace hppm;
@@ -511,13 +512,13 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(bar->value() >= 5, 10000);
         button("Pause")->click();
         QTRY_VERIFY_WITH_TIMEOUT(status->text().startsWith("Paused at waypoint"), 5000);
-        const int k = p.sender()->lastAcked() + 1;
+        const int k = p.session()->lastAcked() + 1;
         QCOMPARE(status->text(), QString("Paused at waypoint %1 of 147 (path)").arg(k));
         QTest::qWait(100);
-        QCOMPARE(p.sender()->lastAcked() + 1, k);  // it stays paused
+        QCOMPARE(p.session()->lastAcked() + 1, k);  // it stays paused
         button("Resume")->click();
         QCOMPARE(status->text(), QString("Resumed (path): from waypoint %1 of 147").arg(k + 1));
-        QTRY_VERIFY_WITH_TIMEOUT(p.sender()->lastAcked() + 1 > k + 2, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(p.session()->lastAcked() + 1 > k + 2, 10000);
         QSignalSpy done(&p, &ui::SerialPanel::transferFinished);
         button("Abort")->click();
         QVERIFY(status->text().startsWith("Halted at waypoint"));
@@ -529,7 +530,7 @@ private slots:
               QString("Resumed (path): from waypoint %1").arg(k + 1), QString("Halted at waypoint")}) {
             QVERIFY2(console.contains(want), qPrintable(want));
         }
-        const QString xfer = p.sender()->transferLog().join('\n');
+        const QString xfer = p.session()->transferLog().join('\n');
         QVERIFY2(xfer.contains(QString("paused after waypoint %1").arg(k - 1)) &&
                      xfer.contains(QString("resumed after waypoint %1").arg(k - 1)) &&
                      xfer.contains("halted"),

@@ -3,11 +3,11 @@
 // console, robot state, Home/Ready/Halt, manual commands, and sending the planned path after an explicit
 // confirmation, with progress, pause/resume/abort and resume after a failure. Before asking to send, the
 // panel reads the arm's pose; when the arm is not where the transfer starts, it says so and offers a
-// planned, verified approach (sent only after its own confirmation). Works on the GUI thread only; the serial
-// port runs on its own thread behind hppm::robot::Transport.
+// planned, verified approach (sent only after its own confirmation). Views only: the connection, the link
+// and the sender belong to a hppm::robot::RobotSession, whose signals the panel shows. Works on the GUI
+// thread only; the serial port runs on its own thread behind hppm::robot::Transport.
 
 #include <QDockWidget>
-#include <QElapsedTimer>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -17,7 +17,6 @@
 #include "hppm/robot/Approach.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/RobotProfile.h"
-#include "hppm/robot/Sender.h"
 #include "hppm/robot/SimRobot.h"
 
 class QCheckBox;
@@ -30,7 +29,7 @@ class QPushButton;
 class QSpinBox;
 
 namespace hppm::robot {
-class RobotLink;
+class RobotSession;
 class SimTransport;
 class Transport;
 }  // namespace hppm::robot
@@ -48,7 +47,7 @@ public:
 
     /// Replaces the robot profile (disconnects first when connected).
     void setProfile(const robot::RobotProfile& p);
-    const robot::RobotProfile& profile() const { return m_profile; }
+    const robot::RobotProfile& profile() const;
     /// Options of the in-process simulator (time scale, faults); applies at the next connect.
     void setSimulatorOptions(const robot::SimOptions& o);
     /// Asks the user to confirm a send; returns true to send. Default: a modal dialog. Tests replace it.
@@ -59,11 +58,12 @@ public:
     const std::optional<robot::PreparedPath>& preparedPath() const { return m_prepared; }
     /// What the checks said about the current plan ("147 waypoints, 11.1 s, limits OK" or the refusal).
     QString pathSummary() const;
-    robot::Sender* sender() const { return m_sender.get(); }
+    /// The connection and its transfers (the panel only shows them and asks for them).
+    robot::RobotSession* session() const { return m_session.get(); }
     /// The in-process simulator while it is the transport (tests inspect its log), else nullptr.
-    robot::SimTransport* simulator() const { return m_sim.get(); }
+    robot::SimTransport* simulator() const;
     /// The planned approach waiting for its confirmation or being sent, if any.
-    const std::optional<robot::PreparedPath>& approachPath() const { return m_approachPath; }
+    const std::optional<robot::PreparedPath>& approachPath() const { return m_approach.path; }
     /// The transfer's state in words ("Paused at waypoint 34 of 147 (path)", ...).
     QString transferStatus() const;
     /// Every line of the console, with timestamps.
@@ -111,12 +111,14 @@ private:
     QWidget* buildConnectionBox(QWidget* body);
     QWidget* buildStateBox(QWidget* body);
     QWidget* buildPathBox(QWidget* body);
+    void connectSession();
     /// The port the field names: a listed port's device, or the typed text.
     QString portText() const;
     /// Shows (or clears, for "") a connection error under the port field and in the console.
     void showPortError(const QString& message);
-    /// Creates the transport for the chosen port; false (error shown) when the port is not usable.
-    bool openTransport();
+    /// The transport for the chosen port (nullptr, error shown, when the port is not usable); the simulator
+    /// the session still holds is reused (the arm keeps its pose).
+    std::unique_ptr<robot::Transport> makeTransport();
     void updateEnabled();
     void log(const QString& kind, const QString& text);
     void prepare();
@@ -124,24 +126,80 @@ private:
     void setStatus(const QString& text, bool toLog);
     void refuseSend(const QString& message);
     void requestSend(int from);
+    void onFreshPose(const robot::Joints& at, const QString& error);
     void checkPoseThenConfirm(int from, const robot::Joints& at);
     void startApproachPlanning(int from, const robot::Joints& at, const QString& away);
     void onApproachPlanned(int from, const QString& away, const robot::ApproachPlan& a);
+    bool confirmApproach(int from, const QString& away, const robot::ApproachPlan& a);
     void clearApproach();
     void confirmAndStart(int from, const QString& warning);
-    void onSenderState(robot::Sender::State state);
-    void onSenderFinished(bool ok, const QString& msg, int last);
+    int transferTotal() const;
+    QString transferWhat() const;
+    void onConnected(const QString& name);
+    void onDisconnected(const QString& reason);
+    void onTransferStarted(int from, int total);
+    void onProgress(int acked, int total, double elapsedS, double remainingS);
+    void onTransferFinished(bool ok, const QString& msg, int last);
+    void onApproachFinished(bool ok, const QString& shown);
     void queryState();
-    void onCommandFinished(const QString& line, const QStringList& reply, const QString& error);
-    void onTransportClosed(const QString& reason);
+    void onPose(const robot::Joints& j, bool measured);
     void showRobotPose(const robot::Joints& j);
     void teach(bool asGoal);
     void editProfile();
     void loadProfileFile();
     void saveTransferLog();
-    QString refuseManual(const QString& line) const;
 
-    robot::RobotProfile m_profile;
+    // The widgets, by the box they sit in.
+    struct ConnectionWidgets {
+        QComboBox* port = nullptr;
+        QComboBox* baud = nullptr;
+        QComboBox* parity = nullptr;
+        QComboBox* stop = nullptr;
+        QComboBox* flow = nullptr;
+        QPushButton* refresh = nullptr;
+        QPushButton* connect = nullptr;
+        QLabel* portError = nullptr;
+        QLabel* profile = nullptr;
+    };
+    struct RobotWidgets {
+        QLabel* joints = nullptr;
+        QLabel* state = nullptr;
+        QPushButton* home = nullptr;
+        QPushButton* ready = nullptr;
+        QPushButton* halt = nullptr;
+        QPushButton* readPose = nullptr;
+        QPushButton* teachStart = nullptr;
+        QPushButton* teachGoal = nullptr;
+    };
+    struct PathWidgets {
+        QLabel* summary = nullptr;
+        QSpinBox* speed = nullptr;
+        QCheckBox* approach = nullptr;  // allow an unplanned first move
+        QPushButton* send = nullptr;
+        QPushButton* pause = nullptr;
+        QPushButton* resume = nullptr;
+        QPushButton* abort = nullptr;
+        QPushButton* resumeFailed = nullptr;
+        QPushButton* exportRapl3 = nullptr;
+        QProgressBar* progress = nullptr;
+        QLabel* progressText = nullptr;
+        QLabel* status = nullptr;
+        QLabel* outcome = nullptr;
+    };
+    struct ConsoleWidgets {
+        QPlainTextEdit* view = nullptr;
+        QLineEdit* commandLine = nullptr;
+    };
+    /// The planned approach: being planned, waiting for its confirmation, or being sent.
+    struct ApproachState {
+        bool planning = false;  // on a worker thread
+        bool sending = false;   // the session's transfer is the approach
+        std::optional<robot::PreparedPath> path;
+        std::vector<Vec> rows;
+        int leadsTo = -1;  // the path transfer (its `from`) the approach leads to
+    };
+
+    std::unique_ptr<robot::RobotSession> m_session;  // transport, link and sender
     robot::SimOptions m_simOptions;
     std::function<bool(const QString&)> m_confirm;
     std::optional<Scenario> m_scenario;
@@ -149,60 +207,20 @@ private:
     std::optional<robot::PreparedPath> m_prepared;
     QString m_prepareError;
 
-    std::unique_ptr<robot::SimTransport> m_sim;  // persists across reconnects (the arm keeps its pose)
-    std::unique_ptr<robot::Transport> m_serial;
-    robot::Transport* m_transport = nullptr;  // m_sim or m_serial while connected
-    std::unique_ptr<robot::RobotLink> m_link;
-    std::unique_ptr<robot::Sender> m_sender;
-    std::optional<robot::Joints> m_lastPose;
     int m_resumeFrom = -1;
     int m_transferFrom = 0;            // `from` of the path transfer last started
-    std::optional<int> m_pendingSend;  // waiting for `w` before asking to send from this waypoint
-    int m_pendingSkip = 0;             // replies to `w` queued before that one
-    bool m_planningApproach = false;   // an approach is being planned on a worker thread
-    bool m_sendingApproach = false;    // the sender's transfer is the approach
+    std::optional<int> m_pendingSend;  // waiting for a fresh `w` before asking to send from this waypoint
     int m_connection = 0;      // bumped by every disconnect: a late approach from an old pose is dropped
     int m_planGeneration = 0;  // bumped by every prepare(): a late approach is dropped
-    std::optional<robot::PreparedPath> m_approachPath;
-    std::vector<Vec> m_approachRows;
-    int m_approachFor = -1;  // the path transfer (its `from`) the approach leads to
-    robot::Sender::State m_senderState = robot::Sender::State::Idle;
+    ApproachState m_approach;
     bool m_pendingTeach = false;
     bool m_pendingTeachGoal = false;
     QStringList m_consoleLines;
 
-    QComboBox* m_port = nullptr;
-    QComboBox* m_baud = nullptr;
-    QComboBox* m_parity = nullptr;
-    QComboBox* m_stop = nullptr;
-    QComboBox* m_flow = nullptr;
-    QPushButton* m_refresh = nullptr;
-    QLabel* m_portError = nullptr;
-    QPushButton* m_connect = nullptr;
-    QLabel* m_profileLabel = nullptr;
-    QLabel* m_joints = nullptr;
-    QLabel* m_state = nullptr;
-    QPushButton* m_home = nullptr;
-    QPushButton* m_ready = nullptr;
-    QPushButton* m_haltButton = nullptr;
-    QPushButton* m_readPose = nullptr;
-    QPushButton* m_teachStart = nullptr;
-    QPushButton* m_teachGoal = nullptr;
-    QLabel* m_summary = nullptr;
-    QSpinBox* m_speed = nullptr;
-    QCheckBox* m_approach = nullptr;
-    QPushButton* m_send = nullptr;
-    QPushButton* m_pause = nullptr;
-    QPushButton* m_resumeButton = nullptr;
-    QPushButton* m_abort = nullptr;
-    QPushButton* m_resumeFailed = nullptr;
-    QPushButton* m_export = nullptr;
-    QProgressBar* m_progress = nullptr;
-    QLabel* m_progressText = nullptr;
-    QLabel* m_status = nullptr;
-    QLabel* m_outcome = nullptr;
-    QPlainTextEdit* m_console = nullptr;
-    QLineEdit* m_commandLine = nullptr;
+    ConnectionWidgets m_conn;
+    RobotWidgets m_robot;
+    PathWidgets m_path;
+    ConsoleWidgets m_console;
 };
 
 }  // namespace hppm::ui
