@@ -1,4 +1,6 @@
 // hppm send: checks a path against the robot profile and sends it, one `ma` per waypoint, over a serial port.
+// The command line is parsed into a struct, the path is loaded and prepared (joint limits, speed cap), and
+// the transfer runs on a robot::RobotSession, the same one the studio's robot dock drives.
 
 #include <unistd.h>
 
@@ -8,13 +10,29 @@
 #include "Cli.h"
 #include "RobotPath.h"
 #include "hppm/robot/ProfileJson.h"
-#include "hppm/robot/Sender.h"
+#include "hppm/robot/RobotSession.h"
 #include "hppm/robot/SerialTransport.h"
 
 namespace hppm::cli {
 
-int cmdSend(const QStringList& args) {
-    QCommandLineParser p;
+namespace {
+
+// What the command line asks for.
+struct SendArgs {
+    QString input;     // SCENARIO or PATH.csv
+    QString scenario;  // --scenario: verify a path CSV against it
+    QString port;
+    QString log;  // --log FILE ("" = none)
+    QString fromText;
+    bool fromSet = false;
+    bool approach = false;
+    bool dry = false;
+    robot::RobotProfile profile;  // with --baud applied
+    int speedPct = 0;
+};
+
+// Parses the command line into `a`; returns -1 to go on, else the exit code (bad input, --help).
+int parseSendArgs(QCommandLineParser& p, const QStringList& args, SendArgs& a) {
     addHelp(p, QStringLiteral("hppm send SCENARIO|PATH.csv --port DEV: map the path to joint degrees, check "
                               "every waypoint against the\n"
                               "profile's joint limits and speed cap, and send it (speed, then one ma per "
@@ -73,79 +91,118 @@ int cmdSend(const QStringList& args) {
     if (isPathCsv(p.positionalArguments()[0]) && !p.isSet(scenarioOpt) && !p.isSet(unverified)) {
         return usageError(p, QStringLiteral("a path CSV needs --scenario S (to verify it) or --unverified"));
     }
-    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0], p.value(scenarioOpt));
+    a.input = p.positionalArguments()[0];
+    a.scenario = p.value(scenarioOpt);
+    a.port = p.value(port);
+    a.log = p.value(log);
+    a.fromSet = p.isSet(from);
+    a.fromText = p.value(from);
+    a.approach = p.isSet(approach);
+    a.dry = p.isSet(dry);
+    a.profile = rp;
+    a.speedPct = pct;
+    return -1;
+}
+
+void printChecks(const RobotPathInput& in, const robot::PreparedPath& path, const SendArgs& a) {
+    std::printf("path: %s\n", in.source.c_str());
+    std::printf(
+        "checks: %zu waypoints (from %d rows), joint limits OK, max step %.3f deg, speed %d %% (cap %d %%)\n",
+        path.waypoints.size(), path.sourceRows, path.maxStepDeg, a.speedPct, a.profile.speedCapPct);
+    std::printf("predicted duration: %.1f s\n", path.seconds);
+    std::fflush(stdout);
+}
+
+// One line that rewrites itself on a terminal; every 10th waypoint (and the last) in a log.
+void printProgress(bool tty, int acked, int total, double elapsedS, double remainingS) {
+    if (tty) {
+        std::printf("\rwaypoint %d/%d  elapsed %.1f s  remaining %.1f s   ", acked, total, elapsedS,
+                    remainingS);
+    } else if (acked % 10 == 0 || acked == total) {
+        std::printf("waypoint %d/%d  elapsed %.1f s  remaining %.1f s\n", acked, total, elapsedS, remainingS);
+    }
+    std::fflush(stdout);
+}
+
+// The outcome line (and how to resume); returns the exit code.
+int printOutcome(const SendArgs& a, bool tty, bool ok, const QString& msg, int last, int total) {
+    if (tty) std::printf("\n");
+    if (ok) {
+        std::printf("done: %s\n", qPrintable(msg));
+    } else {
+        std::printf("stopped: %s\n", qPrintable(msg));
+        if (last + 1 < total)
+            std::printf("resume: hppm send %s --port DEV --from %d\n", qPrintable(a.input), last + 1);
+    }
+    std::fflush(stdout);
+    return ok ? kOk : kFailed;
+}
+
+void writeTransferLog(const QString& file, const QStringList& lines) {
+    if (file.isEmpty()) return;
+    QFile f(file);
+    if (f.open(QIODevice::WriteOnly | QIODevice::Text)) {
+        f.write(lines.join(QLatin1Char('\n')).toUtf8() + '\n');
+    } else {
+        std::fprintf(stderr, "hppm: cannot write the transfer log %s\n", qPrintable(file));
+    }
+}
+
+// Opens the port and sends waypoints first..N-1; returns the exit code.
+int runTransfer(const SendArgs& a, const robot::PreparedPath& path, int first) {
+    robot::RobotSession session(a.profile);
+    const bool tty = isatty(STDOUT_FILENO) != 0;
+    int result = kFailed;
+    QObject::connect(&session, &robot::RobotSession::connectFailed, [&](const QString& m) {
+        std::fprintf(stderr, "hppm: cannot open %s\n", qPrintable(m));
+        result = kBadInput;
+        QCoreApplication::quit();
+    });
+    // Running this command is the user's explicit request to send.
+    QObject::connect(&session, &robot::RobotSession::connected,
+                     [&] { session.start(path, first, a.approach); });
+    QObject::connect(
+        &session, &robot::RobotSession::progress,
+        [&](int acked, int total, double el, double rem) { printProgress(tty, acked, total, el, rem); });
+    QObject::connect(
+        &session, &robot::RobotSession::transferFinished, [&](bool ok, const QString& msg, int last) {
+            result = printOutcome(a, tty, ok, msg, last, static_cast<int>(path.waypoints.size()));
+            QCoreApplication::quit();
+        });
+    QTimer::singleShot(0, &session, [&] {
+        session.open(std::make_unique<robot::SerialTransport>(a.port, a.profile.serial));
+    });
+    QCoreApplication::exec();
+    writeTransferLog(a.log, session.transferLog());
+    return result;
+}
+
+}  // namespace
+
+int cmdSend(const QStringList& args) {
+    QCommandLineParser p;
+    SendArgs a;
+    if (const int exit = parseSendArgs(p, args, a); exit >= 0) return exit;
+    const RobotPathInput in = loadRobotPath(a.input, a.scenario);
     if (!in.error.empty()) {
         std::fprintf(stderr, "hppm: %s\n", in.error.c_str());
         return in.planFailed ? kFailed : kBadInput;
     }
-    const robot::PrepareResult pr = robot::preparePath(rp, in.rows, pct);
+    const robot::PrepareResult pr = robot::preparePath(a.profile, in.rows, a.speedPct);
     if (!pr.ok()) return inputError("refused, nothing sent: " + pr.error);
     const robot::PreparedPath& path = *pr.path;
     int first = 0;
-    if (p.isSet(from)) {
+    if (a.fromSet) {
         bool ok = false;
-        first = p.value(from).toInt(&ok);
+        first = a.fromText.toInt(&ok);
         if (!ok || first < 0 || first >= static_cast<int>(path.waypoints.size())) {
             return usageError(
                 p, QStringLiteral("--from: must be a waypoint index 0..%1").arg(path.waypoints.size() - 1));
         }
     }
-    std::printf("path: %s\n", in.source.c_str());
-    std::printf(
-        "checks: %zu waypoints (from %d rows), joint limits OK, max step %.3f deg, speed %d %% (cap %d %%)\n",
-        path.waypoints.size(), path.sourceRows, path.maxStepDeg, pct, rp.speedCapPct);
-    std::printf("predicted duration: %.1f s\n", path.seconds);
-    std::fflush(stdout);
-    if (p.isSet(dry)) return kOk;
-
-    robot::SerialTransport transport(p.value(port), rp.serial);
-    robot::RobotLink link(&transport);
-    robot::Sender sender(&link, rp);
-    const bool tty = isatty(STDOUT_FILENO) != 0;
-    int result = kFailed;
-    QObject::connect(&transport, &robot::Transport::failed, [&](const QString& m) {
-        std::fprintf(stderr, "hppm: cannot open %s\n", qPrintable(m));
-        result = kBadInput;
-        QCoreApplication::quit();
-    });
-    QObject::connect(&transport, &robot::Transport::opened,
-                     [&] { sender.start(path, first, p.isSet(approach)); });
-    QObject::connect(&sender, &robot::Sender::progress, [&](int acked, int total, double el, double rem) {
-        // One line that rewrites itself on a terminal; every 10th waypoint (and the last) in a log.
-        if (tty) {
-            std::printf("\rwaypoint %d/%d  elapsed %.1f s  remaining %.1f s   ", acked, total, el, rem);
-        } else if (acked % 10 == 0 || acked == total) {
-            std::printf("waypoint %d/%d  elapsed %.1f s  remaining %.1f s\n", acked, total, el, rem);
-        }
-        std::fflush(stdout);
-    });
-    QObject::connect(&sender, &robot::Sender::finished, [&](bool ok, const QString& msg, int last) {
-        if (tty) std::printf("\n");
-        if (ok) {
-            std::printf("done: %s\n", qPrintable(msg));
-            result = kOk;
-        } else {
-            std::printf("stopped: %s\n", qPrintable(msg));
-            if (last + 1 < sender.total()) {
-                std::printf("resume: hppm send %s --port DEV --from %d\n",
-                            qPrintable(p.positionalArguments()[0]), last + 1);
-            }
-            result = kFailed;
-        }
-        std::fflush(stdout);
-        QCoreApplication::quit();
-    });
-    QTimer::singleShot(0, &transport, [&] { transport.open(); });
-    QCoreApplication::exec();
-    if (p.isSet(log)) {
-        QFile f(p.value(log));
-        if (f.open(QIODevice::WriteOnly | QIODevice::Text)) {
-            f.write(sender.transferLog().join(QLatin1Char('\n')).toUtf8() + '\n');
-        } else {
-            std::fprintf(stderr, "hppm: cannot write the transfer log %s\n", qPrintable(p.value(log)));
-        }
-    }
-    return result;
+    printChecks(in, path, a);
+    if (a.dry) return kOk;
+    return runTransfer(a, path, first);
 }
 
 }  // namespace hppm::cli

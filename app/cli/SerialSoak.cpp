@@ -25,7 +25,7 @@
 #include "hppm/Planner.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/robot/JointPath.h"
-#include "hppm/robot/Sender.h"
+#include "hppm/robot/RobotSession.h"
 #include "hppm/robot/SimTransport.h"
 
 namespace hppm::cli {
@@ -192,235 +192,314 @@ std::vector<std::string> executedMoves(const SimRobot& r) {
     return out;
 }
 
-// Runs one send to completion (or failure); adds to the totals; returns "" or why the send failed.
-std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0, 1);
-    const RobotProfile simProfile = defaultProfile();
-    SendPlan sp = makePlan(simProfile, rng);
-    const PreparedPath& path = sp.path;
-    const int n = static_cast<int>(path.waypoints.size());
-    std::vector<std::string> expected;
-    for (const Joints& j : path.waypoints) expected.push_back(formatMa(j));
+// One send: a RobotSession (the same one the studio's robot dock drives) over the in-process simulator,
+// attempts until the path is complete, each with at most one armed fault, checked after every stop and at
+// the end against the simulator's executed log.
+class SendRun {
+public:
+    SendRun(std::uint64_t seed, const Settings& cfg, Totals& tot);
+    // Runs to completion (or failure); adds to the totals; returns "" or why the send failed.
+    std::string run();
 
-    // The host expects the simulator's fast motion: timeouts scale with it, plus a short margin.
-    RobotProfile host = simProfile;
+private:
+    struct Outcome {
+        bool done = false, ok = false;
+        QString message;
+        int lastAcked = -1;
+    };
+    void connectSignals();
+    void countSend();
+    void armFault();
+    bool attempt();
+    void checkStop();
+    void recover();
+    void checkExecutedLog();
+    void report();
+
+    std::uint64_t m_seed;
+    const Settings& m_cfg;
+    Totals& m_tot;
+    std::mt19937_64 m_rng;
+    const RobotProfile m_simProfile = defaultProfile();
+    SendPlan m_sp;
+    int m_n = 0;
+    std::vector<std::string> m_expected;
+    double m_stallS = 0;
+    RobotSession m_session;
+    SimRobot* m_robot = nullptr;
+    QByteArray m_transcript;
+    long long m_maSent = 0;
+    Outcome m_out;
+    QEventLoop m_loop;
+    QTimer m_deadline;
+    QElapsedTimer m_clock;
+    std::string m_problem;
+    int m_from = 0;
+    size_t m_nextFault = 0;
+    std::string m_armed;   // the fault armed for the current attempt ("" = none)
+    int m_unknownAt = -1;  // the waypoint whose execution the host cannot know after a timeout (-1 = none)
+};
+
+// The host expects the simulator's fast motion: timeouts scale with it, plus a short margin.
+RobotProfile hostProfile(const Settings& cfg) {
+    RobotProfile host = defaultProfile();
     host.timeoutFactor *= cfg.timeScale;
     host.timeoutMarginS = cfg.marginS;
+    return host;
+}
+
+SendRun::SendRun(std::uint64_t seed, const Settings& cfg, Totals& tot)
+    : m_seed(seed), m_cfg(cfg), m_tot(tot), m_rng(seed), m_session(hostProfile(cfg)) {
+    m_sp = makePlan(m_simProfile, m_rng);
+    const PreparedPath& path = m_sp.path;
+    m_n = static_cast<int>(path.waypoints.size());
+    for (const Joints& j : path.waypoints) m_expected.push_back(formatMa(j));
+    // A stall outlasts the host's timeout for the longest move (the approach's included).
+    const RobotProfile& host = m_session.profile();
     double longestS = *std::max_element(path.moveSeconds.begin(), path.moveSeconds.end());
-    longestS = std::max(longestS,
-                        moveSeconds(simProfile, simProfile.readyDeg, path.waypoints.front(), path.speedPct));
-    const double stallS = host.timeoutFactor * longestS + host.timeoutMarginS + 0.25;
+    longestS = std::max(
+        longestS, moveSeconds(m_simProfile, m_simProfile.readyDeg, path.waypoints.front(), path.speedPct));
+    m_stallS = host.timeoutFactor * longestS + host.timeoutMarginS + 0.25;
 
     SimOptions so;
     so.timeScale = cfg.timeScale;
     so.seed = static_cast<unsigned>(seed);
-    so.garbageRate = sp.garbage;
-    SimTransport transport(simProfile, so, sp.delayMs);
-    SimRobot& robot = transport.session().robot();
-    if (!sp.approach) robot.place(path.waypoints.front());
-    RobotLink link(&transport);
-    Sender sender(&link, host);
-
-    ++tot.sends;
-    tot.waypoints += n;
-    tot.builtinSends += sp.source != "random";
-    tot.garbageSends += sp.garbage > 0;
-    tot.delaySends += sp.delayMs > 0;
-    tot.approachSends += sp.approach;
-
-    QByteArray transcript;
+    so.garbageRate = m_sp.garbage;
+    auto transport = std::make_unique<SimTransport>(m_simProfile, so, m_sp.delayMs);
+    m_robot = &transport->session().robot();
+    if (!m_sp.approach) m_robot->place(path.waypoints.front());
     if (!cfg.recordDir.isEmpty()) {
-        QObject::connect(&transport, &Transport::received, &transport,
-                         [&transcript](const QByteArray& b) { transcript += b; });
+        QObject::connect(transport.get(), &Transport::received, &m_session,
+                         [this](const QByteArray& b) { m_transcript += b; });
     }
-    long long maSent = 0;
-    QObject::connect(&link, &RobotLink::traffic, &link, [&maSent](const QString& kind, const QString& text) {
-        if (kind == QLatin1String("tx") && text.startsWith(QLatin1String("ma "))) ++maSent;
-    });
+    m_session.open(std::move(transport));  // the simulator answers at once
+    connectSignals();
+    countSend();
+}
 
-    bool done = false, ok = false;
-    QString message;
-    int lastAcked = -1;
-    QEventLoop loop;
-    QObject::connect(&sender, &Sender::finished, &loop, [&](bool k, const QString& m, int last) {
-        done = true;
-        ok = k;
-        message = m;
-        lastAcked = last;
-        loop.quit();
-    });
-    QTimer deadline;
-    deadline.setSingleShot(true);
-    QObject::connect(&deadline, &QTimer::timeout, &loop, &QEventLoop::quit);
+void SendRun::connectSignals() {
+    QObject::connect(&m_session, &RobotSession::traffic, &m_session,
+                     [this](const QString& kind, const QString& text) {
+                         if (kind == QLatin1String("tx") && text.startsWith(QLatin1String("ma "))) ++m_maSent;
+                     });
+    QObject::connect(&m_session, &RobotSession::transferFinished, &m_loop,
+                     [this](bool k, const QString& m, int last) {
+                         m_out = {true, k, m, last};
+                         m_loop.quit();
+                     });
+    m_deadline.setSingleShot(true);
+    QObject::connect(&m_deadline, &QTimer::timeout, &m_loop, &QEventLoop::quit);
+}
 
-    std::string problem;
-    QElapsedTimer clock;
-    clock.start();
-    transport.open();
-    int from = 0;
-    size_t nextFault = 0;
-    const size_t maxAttempts = sp.faults.size() + 6;
-    std::string armed;   // the fault armed for the current attempt ("" = none)
-    int unknownAt = -1;  // the waypoint whose execution the host cannot know after a timeout (-1 = none)
-    for (size_t attempt = 0;; ++attempt) {
-        if (attempt >= maxAttempts) {
-            problem = "did not complete within " + std::to_string(maxAttempts) + " attempts";
+void SendRun::countSend() {
+    ++m_tot.sends;
+    m_tot.waypoints += m_n;
+    m_tot.builtinSends += m_sp.source != "random";
+    m_tot.garbageSends += m_sp.garbage > 0;
+    m_tot.delaySends += m_sp.delayMs > 0;
+    m_tot.approachSends += m_sp.approach;
+}
+
+// Arms the next fault somewhere in what this attempt will send: 4 set-up commands, the moves, `w`.
+void SendRun::armFault() {
+    m_armed.clear();
+    const int remaining = m_n - m_from;
+    if (m_nextFault >= m_sp.faults.size() || remaining <= 0) return;
+    SimOptions o = m_robot->options();
+    Fault f = m_sp.faults[m_nextFault];
+    const int move = 1 + static_cast<int>(m_rng() % static_cast<unsigned>(remaining));
+    // A stalled move that does not move the arm cannot be told from one never executed (the pose is the
+    // same either way), so stalls go to moves that move.
+    const bool zeroFirst = m_from == 0 && !m_sp.approach;
+    if (f == Fault::Slow && zeroFirst && move == 1 && remaining == 1) f = Fault::ErrorReply;
+    switch (f) {
+        case Fault::Hangup:
+            o.dropAfter = m_robot->commandCount() + static_cast<int>(m_rng() % (5u + remaining));
             break;
-        }
-        // Arm the next fault somewhere in what this attempt will send: 4 set-up commands, the moves, `w`.
-        armed.clear();
-        SimOptions o = robot.options();
-        const int remaining = n - from;
-        if (nextFault < sp.faults.size() && remaining > 0) {
-            Fault f = sp.faults[nextFault];
-            const int move = 1 + static_cast<int>(rng() % static_cast<unsigned>(remaining));
-            // A stalled move that does not move the arm cannot be told from one never executed (the pose
-            // is the same either way), so stalls go to moves that move.
-            const bool zeroFirst = from == 0 && !sp.approach;
-            if (f == Fault::Slow && zeroFirst && move == 1 && remaining == 1) f = Fault::ErrorReply;
-            switch (f) {
-                case Fault::Hangup:
-                    o.dropAfter = robot.commandCount() + static_cast<int>(rng() % (5u + remaining));
-                    break;
-                case Fault::ErrorReply:
-                    o.failCommand = robot.motionCount() + move;
-                    break;
-                case Fault::PowerOff:
-                    o.powerOffAfter = robot.motionCount() + move - 1;
-                    break;
-                case Fault::Slow:
-                    o.slowCommand = robot.motionCount() + (zeroFirst && move == 1 ? 2 : move);
-                    o.slowSeconds = stallS;
-                    break;
-            }
-            robot.setOptions(o);
-            armed = faultName(f);
-            ++tot.injected[armed];
-            ++nextFault;
-        }
-        done = false;
-        sender.start(path, from, sp.approach && from == 0);
-        if (!done) {
-            const double leftMs = cfg.sendTimeoutS * 1000.0 - static_cast<double>(clock.elapsed());
-            deadline.start(static_cast<int>(std::max(1.0, leftMs)));
-            loop.exec();
-            deadline.stop();
-        }
-        if (!done) {
-            sender.abort();
-            ++tot.hangs;
-            problem = "HANG: no outcome within the " + QString::number(cfg.sendTimeoutS).toStdString() +
-                      " s send timeout";
+        case Fault::ErrorReply:
+            o.failCommand = m_robot->motionCount() + move;
             break;
-        }
-        const std::vector<std::string> ex = executedMoves(robot);
-        if (ok) {
-            if (!armed.empty()) ++tot.unfired;
+        case Fault::PowerOff:
+            o.powerOffAfter = m_robot->motionCount() + move - 1;
             break;
-        }
-        // Stopped: which way, and is the reported last acknowledgement what the robot did?
-        ++tot.stops;
-        const bool timeout = message.contains(QLatin1String("timeout"));
-        const std::string cause = timeout                                           ? "timeout"
-                                  : message.contains(QLatin1String("disconnected")) ? "disconnect"
-                                  : message.contains(QLatin1String("power"))        ? "power_off"
-                                                                                    : "error_reply";
-        ++tot.stopCause[cause];
-        if (armed.empty()) ++tot.unplannedStops;
-        const bool prefix =
-            ex.size() <= expected.size() && std::equal(ex.begin(), ex.end(), expected.begin());
-        const size_t acked = static_cast<size_t>(lastAcked + 1);
-        // Only a timeout leaves the robot's side unknown: the move may have run without its prompt arriving.
-        // It stays unknown through later stops that come before any move is sent (a resume cut short in
-        // its set-up), until a resume's `w` settles it.
-        const bool unknown = timeout || unknownAt == lastAcked + 1;
-        unknownAt = unknown ? lastAcked + 1 : -1;
-        const bool right = prefix && lastAcked == sender.lastAcked() &&
-                           message.contains(QStringLiteral("last acknowledged waypoint %1").arg(lastAcked)) &&
-                           (ex.size() == acked || (unknown && ex.size() == acked + 1));
-        if (!right) {
-            ++tot.wrongLastAck;
-            if (problem.empty())
-                problem = "wrong last acknowledged waypoint " + std::to_string(lastAcked) + " after '" +
-                          message.toStdString() + "': the robot executed " + std::to_string(ex.size()) +
-                          " moves";
-        }
-        // Clear the fault, restore power, reconnect when the line is down (or, after a timeout, when the plan
-        // says so), and resume after the last acknowledged waypoint.
-        o = robot.options();
-        o.dropAfter = o.failCommand = o.powerOffAfter = o.slowCommand = -1;
-        robot.setOptions(o);
-        robot.setPower(true);
-        const bool reconnect =
-            !transport.isOpen() || (timeout && nextFault > 0 && sp.reconnectAfter[nextFault - 1]);
-        if (reconnect) {
-            transport.close();
-            transport.open();
-            ++tot.reconnects;
-        }
-        ++tot.resumes;
-        from = lastAcked + 1;
+        case Fault::Slow:
+            o.slowCommand = m_robot->motionCount() + (zeroFirst && move == 1 ? 2 : move);
+            o.slowSeconds = m_stallS;
+            break;
     }
-    tot.maSent += maSent;
-    for (const QString& l : sender.transferLog()) {
-        if (l.contains(QLatin1String("was reached before the stop"))) ++tot.skippedReached;
-    }
+    m_robot->setOptions(o);
+    m_armed = faultName(f);
+    ++m_tot.injected[m_armed];
+    ++m_nextFault;
+}
 
-    // The executed log against the path: every waypoint once, in order.
-    const std::vector<std::string> ex = executedMoves(robot);
-    tot.executed += static_cast<long long>(ex.size());
+// One attempt from m_from; false when it ended the send (a hang, a refusal).
+bool SendRun::attempt() {
+    m_out.done = false;
+    if (!m_session.start(m_sp.path, m_from, m_sp.approach && m_from == 0)) {
+        m_problem = "the session refused to start: not connected";
+        return false;
+    }
+    if (!m_out.done) {
+        const double leftMs = m_cfg.sendTimeoutS * 1000.0 - static_cast<double>(m_clock.elapsed());
+        m_deadline.start(static_cast<int>(std::max(1.0, leftMs)));
+        m_loop.exec();
+        m_deadline.stop();
+    }
+    if (m_out.done) return true;
+    m_session.halt();
+    ++m_tot.hangs;
+    m_problem = "HANG: no outcome within the " + QString::number(m_cfg.sendTimeoutS).toStdString() +
+                " s send timeout";
+    return false;
+}
+
+// Stopped: which way, and is the reported last acknowledgement what the robot did?
+void SendRun::checkStop() {
+    const std::vector<std::string> ex = executedMoves(*m_robot);
+    const QString& message = m_out.message;
+    const int lastAcked = m_out.lastAcked;
+    ++m_tot.stops;
+    const bool timeout = message.contains(QLatin1String("timeout"));
+    const std::string cause = timeout                                           ? "timeout"
+                              : message.contains(QLatin1String("disconnected")) ? "disconnect"
+                              : message.contains(QLatin1String("power"))        ? "power_off"
+                                                                                : "error_reply";
+    ++m_tot.stopCause[cause];
+    if (m_armed.empty()) ++m_tot.unplannedStops;
+    const bool prefix =
+        ex.size() <= m_expected.size() && std::equal(ex.begin(), ex.end(), m_expected.begin());
+    const size_t acked = static_cast<size_t>(lastAcked + 1);
+    // Only a timeout leaves the robot's side unknown: the move may have run without its prompt arriving. It
+    // stays unknown through later stops that come before any move is sent (a resume cut short in its
+    // set-up), until a resume's `w` settles it.
+    const bool unknown = timeout || m_unknownAt == lastAcked + 1;
+    m_unknownAt = unknown ? lastAcked + 1 : -1;
+    const bool right = prefix && lastAcked == m_session.lastAcked() &&
+                       message.contains(QStringLiteral("last acknowledged waypoint %1").arg(lastAcked)) &&
+                       (ex.size() == acked || (unknown && ex.size() == acked + 1));
+    if (!right) {
+        ++m_tot.wrongLastAck;
+        if (m_problem.empty())
+            m_problem = "wrong last acknowledged waypoint " + std::to_string(lastAcked) + " after '" +
+                        message.toStdString() + "': the robot executed " + std::to_string(ex.size()) +
+                        " moves";
+    }
+}
+
+// Clears the fault, restores power, reconnects when the line is down (or, after a timeout, when the plan says
+// so), and resumes after the last acknowledged waypoint.
+void SendRun::recover() {
+    SimOptions o = m_robot->options();
+    o.dropAfter = o.failCommand = o.powerOffAfter = o.slowCommand = -1;
+    m_robot->setOptions(o);
+    m_robot->setPower(true);
+    const bool timeout = m_out.message.contains(QLatin1String("timeout"));
+    const bool reconnect =
+        !m_session.isConnected() || (timeout && m_nextFault > 0 && m_sp.reconnectAfter[m_nextFault - 1]);
+    if (reconnect) {
+        m_session.close();
+        m_session.reopen();
+        ++m_tot.reconnects;
+    }
+    ++m_tot.resumes;
+    m_from = m_out.lastAcked + 1;
+}
+
+// The executed log against the path: every waypoint once, in order.
+void SendRun::checkExecutedLog() {
+    const std::vector<std::string> ex = executedMoves(*m_robot);
+    m_tot.executed += static_cast<long long>(ex.size());
     std::map<std::string, int> count;
     for (const std::string& e : ex) ++count[e];
     long long lost = 0, dup = 0;
-    for (const std::string& e : expected) {
+    for (const std::string& e : m_expected) {
         const int c = count[e];
         lost += c == 0;
         dup += std::max(0, c - 1);
     }
     const long long stray =
-        static_cast<long long>(ex.size()) - (static_cast<long long>(expected.size()) - lost) - dup;
-    const bool inOrder = ex == expected;
-    if (problem.empty() && !ok) problem = "did not complete: " + message.toStdString();
-    if (ok && !(lost == 0 && dup == 0 && inOrder && stray == 0)) {
-        problem = "completed, but the executed log differs from the path: " + std::to_string(lost) +
-                  " lost, " + std::to_string(dup) + " duplicated, " + std::to_string(stray) +
-                  " not in the path" + (inOrder ? "" : ", out of order");
+        static_cast<long long>(ex.size()) - (static_cast<long long>(m_expected.size()) - lost) - dup;
+    const bool inOrder = ex == m_expected;
+    if (m_problem.empty() && !m_out.ok) m_problem = "did not complete: " + m_out.message.toStdString();
+    if (m_out.ok && !(lost == 0 && dup == 0 && inOrder && stray == 0)) {
+        m_problem = "completed, but the executed log differs from the path: " + std::to_string(lost) +
+                    " lost, " + std::to_string(dup) + " duplicated, " + std::to_string(stray) +
+                    " not in the path" + (inOrder ? "" : ", out of order");
     }
-    tot.lost += lost;
-    tot.duplicated += dup;
-    tot.outOfOrder += !inOrder && lost == 0 && dup == 0;
-    if (ok && problem.empty()) {
-        ++tot.completed;
-    } else {
-        ++tot.failedSends;
-        if (problem.empty()) problem = "failed";
-        QJsonObject f;
-        f["seed"] = static_cast<qint64>(seed);
-        f["problem"] = QString::fromStdString(problem);
-        f["source"] = QString::fromStdString(sp.source);
-        f["waypoints"] = n;
-        tot.failures.append(f);
-    }
-    if (!cfg.recordDir.isEmpty()) {
-        QFile out(QDir(cfg.recordDir).filePath(QStringLiteral("send-%1.bin").arg(seed)));
-        if (out.open(QIODevice::WriteOnly)) out.write(transcript);
-    }
-    if (cfg.verbose) {
-        std::string faults;
-        for (const Fault f : sp.faults) faults += std::string(faults.empty() ? "" : ",") + faultName(f);
-        std::printf("seed %llu: %s, %d waypoints at %d %%, faults [%s], garbage %.3f, delay %d ms%s: %s\n",
-                    static_cast<unsigned long long>(seed), sp.source.c_str(), n, path.speedPct,
-                    faults.c_str(), sp.garbage, sp.delayMs, sp.approach ? ", approach" : "",
-                    problem.empty() ? "ok" : problem.c_str());
-        std::fflush(stdout);
-    }
-    return problem;
+    m_tot.lost += lost;
+    m_tot.duplicated += dup;
+    m_tot.outOfOrder += !inOrder && lost == 0 && dup == 0;
 }
 
-}  // namespace
+// Counts the outcome, records a failure, writes the transcript and the verbose line.
+void SendRun::report() {
+    if (m_out.ok && m_problem.empty()) {
+        ++m_tot.completed;
+    } else {
+        ++m_tot.failedSends;
+        if (m_problem.empty()) m_problem = "failed";
+        QJsonObject f;
+        f["seed"] = static_cast<qint64>(m_seed);
+        f["problem"] = QString::fromStdString(m_problem);
+        f["source"] = QString::fromStdString(m_sp.source);
+        f["waypoints"] = m_n;
+        m_tot.failures.append(f);
+    }
+    if (!m_cfg.recordDir.isEmpty()) {
+        QFile out(QDir(m_cfg.recordDir).filePath(QStringLiteral("send-%1.bin").arg(m_seed)));
+        if (out.open(QIODevice::WriteOnly)) out.write(m_transcript);
+    }
+    if (!m_cfg.verbose) return;
+    std::string faults;
+    for (const Fault f : m_sp.faults) faults += std::string(faults.empty() ? "" : ",") + faultName(f);
+    std::printf("seed %llu: %s, %d waypoints at %d %%, faults [%s], garbage %.3f, delay %d ms%s: %s\n",
+                static_cast<unsigned long long>(m_seed), m_sp.source.c_str(), m_n, m_sp.path.speedPct,
+                faults.c_str(), m_sp.garbage, m_sp.delayMs, m_sp.approach ? ", approach" : "",
+                m_problem.empty() ? "ok" : m_problem.c_str());
+    std::fflush(stdout);
+}
 
-int cmdSerialSoak(const QStringList& args) {
+std::string SendRun::run() {
+    m_clock.start();
+    const size_t maxAttempts = m_sp.faults.size() + 6;
+    for (size_t a = 0;; ++a) {
+        if (a >= maxAttempts) {
+            m_problem = "did not complete within " + std::to_string(maxAttempts) + " attempts";
+            break;
+        }
+        armFault();
+        if (!attempt()) break;
+        if (m_out.ok) {
+            if (!m_armed.empty()) ++m_tot.unfired;
+            break;
+        }
+        checkStop();
+        recover();
+    }
+    m_tot.maSent += m_maSent;
+    for (const QString& l : m_session.transferLog()) {
+        if (l.contains(QLatin1String("was reached before the stop"))) ++m_tot.skippedReached;
+    }
+    checkExecutedLog();
+    report();
+    return m_problem;
+}
+
+std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
+    return SendRun(seed, cfg, tot).run();
+}
+
+// What the command line asks for.
+struct Options {
+    Settings cfg;
+    long long count = 0;
+    unsigned long long seed0 = 0;
+    QString json;  // "" = no JSON summary
+};
+
+// Parses the command line into `opt`; returns -1 to go on, else the exit code (bad input, --help).
+int parseOptions(const QStringList& args, Options& opt) {
     QCommandLineParser p;
     addHelp(p, QStringLiteral(
                    "hppm serial-soak: N path transfers (seeds S .. S+N-1) to the in-process simulated robot "
@@ -459,7 +538,10 @@ int cmdSerialSoak(const QStringList& args) {
     bool ok1 = false, ok2 = false, ok3 = false, ok4 = false, ok5 = false;
     const long long n = p.value(count).toLongLong(&ok1);
     const unsigned long long seed0 = p.value(seed).toULongLong(&ok2);
-    Settings cfg;
+    Settings& cfg = opt.cfg;
+    opt.count = n;
+    opt.seed0 = seed0;
+    opt.json = p.value(json);
     cfg.timeScale = p.value(timeScale).toDouble(&ok3);
     cfg.marginS = p.value(margin).toDouble(&ok4) / 1000.0;
     cfg.sendTimeoutS = p.value(sendTimeout).toDouble(&ok5);
@@ -475,21 +557,18 @@ int cmdSerialSoak(const QStringList& args) {
         return usageError(p, QStringLiteral("--send-timeout-s: must be in [1, 3600]"));
     if (!cfg.recordDir.isEmpty() && !QDir().mkpath(cfg.recordDir))
         return inputError(cfg.recordDir.toStdString() + ": cannot create the directory");
+    return -1;
+}
 
-    Totals tot;
-    QElapsedTimer wall;
-    wall.start();
-    for (long long i = 0; i < n; ++i) {
-        const std::uint64_t sd = seed0 + static_cast<std::uint64_t>(i);
-        const std::string problem = runSend(sd, cfg, tot);
-        if (!problem.empty())
-            std::fprintf(stderr, "hppm serial-soak: seed %llu: %s\n", static_cast<unsigned long long>(sd),
-                         problem.c_str());
-    }
-    const double secs = static_cast<double>(wall.elapsed()) / 1000.0;
-    const bool clean = tot.completed == tot.sends && tot.lost == 0 && tot.duplicated == 0 &&
-                       tot.outOfOrder == 0 && tot.wrongLastAck == 0 && tot.hangs == 0;
+// Whether the soak found nothing wrong.
+bool clean(const Totals& tot) {
+    return tot.completed == tot.sends && tot.lost == 0 && tot.duplicated == 0 && tot.outOfOrder == 0 &&
+           tot.wrongLastAck == 0 && tot.hangs == 0;
+}
 
+void printSummary(const Options& opt, Totals& tot, double secs) {
+    const unsigned long long seed0 = opt.seed0;
+    const long long n = opt.count;
     std::printf("serial soak: %lld sends (seeds %llu..%llu) in %.1f s\n", tot.sends, seed0,
                 seed0 + static_cast<unsigned long long>(n) - 1, secs);
     std::printf("  completed %lld, failed %lld, hung %lld\n", tot.completed, tot.failedSends, tot.hangs);
@@ -511,49 +590,74 @@ int cmdSerialSoak(const QStringList& args) {
                 tot.waypoints, tot.maSent, tot.executed, tot.skippedReached);
     std::printf("  lost %lld, duplicated %lld, out of order %lld, wrong last-ack %lld\n", tot.lost,
                 tot.duplicated, tot.outOfOrder, tot.wrongLastAck);
-    std::printf("%s\n", clean ? "OK: every transfer completed with the executed log matching its path"
-                              : "PROBLEMS (seeds above)");
+    std::printf("%s\n", clean(tot) ? "OK: every transfer completed with the executed log matching its path"
+                                   : "PROBLEMS (seeds above)");
+}
 
-    if (p.isSet(json)) {
-        QJsonObject o;
-        o["sends"] = tot.sends;
-        o["first_seed"] = static_cast<qint64>(seed0);
-        o["seconds"] = secs;
-        o["completed"] = tot.completed;
-        o["failed"] = tot.failedSends;
-        o["hangs"] = tot.hangs;
-        o["builtin_paths"] = tot.builtinSends;
-        o["approach_sends"] = tot.approachSends;
-        QJsonObject inj;
-        for (const Fault f : kFaults) inj[faultName(f)] = tot.injected[faultName(f)];
-        inj["garbage_sends"] = tot.garbageSends;
-        inj["delay_sends"] = tot.delaySends;
-        o["faults_injected"] = inj;
-        o["faults_not_reached"] = tot.unfired;
-        QJsonObject causes;
-        for (const auto& [k, v] : tot.stopCause) causes[QString::fromStdString(k)] = v;
-        o["stops"] = tot.stops;
-        o["stop_causes"] = causes;
-        o["unplanned_stops"] = tot.unplannedStops;
-        o["resumes"] = tot.resumes;
-        o["reconnects"] = tot.reconnects;
-        o["waypoints"] = tot.waypoints;
-        o["ma_sent"] = tot.maSent;
-        o["executed"] = tot.executed;
-        o["reached_not_resent"] = tot.skippedReached;
-        o["lost"] = tot.lost;
-        o["duplicated"] = tot.duplicated;
-        o["out_of_order"] = tot.outOfOrder;
-        o["wrong_last_ack"] = tot.wrongLastAck;
-        o["failures"] = tot.failures;
-        o["time_scale"] = cfg.timeScale;
-        o["timeout_margin_ms"] = cfg.marginS * 1000.0;
-        o["ok"] = clean;
-        QFile f(p.value(json));
-        if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(o).toJson(QJsonDocument::Indented)) < 0)
-            return inputError(p.value(json).toStdString() + ": cannot write");
+QJsonObject summaryJson(const Options& opt, Totals& tot, double secs) {
+    const unsigned long long seed0 = opt.seed0;
+    const Settings& cfg = opt.cfg;
+    QJsonObject o;
+    o["sends"] = tot.sends;
+    o["first_seed"] = static_cast<qint64>(seed0);
+    o["seconds"] = secs;
+    o["completed"] = tot.completed;
+    o["failed"] = tot.failedSends;
+    o["hangs"] = tot.hangs;
+    o["builtin_paths"] = tot.builtinSends;
+    o["approach_sends"] = tot.approachSends;
+    QJsonObject inj;
+    for (const Fault f : kFaults) inj[faultName(f)] = tot.injected[faultName(f)];
+    inj["garbage_sends"] = tot.garbageSends;
+    inj["delay_sends"] = tot.delaySends;
+    o["faults_injected"] = inj;
+    o["faults_not_reached"] = tot.unfired;
+    QJsonObject causes;
+    for (const auto& [k, v] : tot.stopCause) causes[QString::fromStdString(k)] = v;
+    o["stops"] = tot.stops;
+    o["stop_causes"] = causes;
+    o["unplanned_stops"] = tot.unplannedStops;
+    o["resumes"] = tot.resumes;
+    o["reconnects"] = tot.reconnects;
+    o["waypoints"] = tot.waypoints;
+    o["ma_sent"] = tot.maSent;
+    o["executed"] = tot.executed;
+    o["reached_not_resent"] = tot.skippedReached;
+    o["lost"] = tot.lost;
+    o["duplicated"] = tot.duplicated;
+    o["out_of_order"] = tot.outOfOrder;
+    o["wrong_last_ack"] = tot.wrongLastAck;
+    o["failures"] = tot.failures;
+    o["time_scale"] = cfg.timeScale;
+    o["timeout_margin_ms"] = cfg.marginS * 1000.0;
+    o["ok"] = clean(tot);
+    return o;
+}
+
+}  // namespace
+
+int cmdSerialSoak(const QStringList& args) {
+    Options opt;
+    if (const int exit = parseOptions(args, opt); exit >= 0) return exit;
+    Totals tot;
+    QElapsedTimer wall;
+    wall.start();
+    for (long long i = 0; i < opt.count; ++i) {
+        const std::uint64_t sd = opt.seed0 + static_cast<std::uint64_t>(i);
+        const std::string problem = runSend(sd, opt.cfg, tot);
+        if (!problem.empty())
+            std::fprintf(stderr, "hppm serial-soak: seed %llu: %s\n", static_cast<unsigned long long>(sd),
+                         problem.c_str());
     }
-    return clean ? kOk : kFailed;
+    const double secs = static_cast<double>(wall.elapsed()) / 1000.0;
+    printSummary(opt, tot, secs);
+    if (!opt.json.isEmpty()) {
+        QFile f(opt.json);
+        if (!f.open(QIODevice::WriteOnly) ||
+            f.write(QJsonDocument(summaryJson(opt, tot, secs)).toJson(QJsonDocument::Indented)) < 0)
+            return inputError(opt.json.toStdString() + ": cannot write");
+    }
+    return clean(tot) ? kOk : kFailed;
 }
 
 }  // namespace hppm::cli
