@@ -1,5 +1,16 @@
 # hppm_add_test(NAME SOURCES... [LIBS targets...] [LABELS labels...])
 # Builds a Qt Test executable that links the given library targets and registers it with CTest.
+#
+# Labels (ctest -L / -LE), one set; each test carries the labels of the areas it tests:
+#   core    model, field, tracker, verifier, collision rule, planner, scenario generator (hppm::core)
+#   io      scenario / path / report files (hppm::io)
+#   cspace  C-space grids, slices and views
+#   tune    the auto-tuner
+#   robot   the CataLyst-5 link: mapping, protocol, simulator, sender, session, the robot dock
+#   ui      needs Qt Widgets (studio, docks, views; built only with HPPM_BUILD_GUI)
+#   cli     the hppm command line itself: its options, messages, exit codes (runs the binary)
+#   bench   micro-benchmarks, run once as smoke tests (no timing is asserted)
+#   soak    the long planner soak; .ci/run's sanitizer pass leaves it out (-LE soak)
 function(hppm_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -18,8 +29,8 @@ target_link_libraries(hppm_test_support PUBLIC hppm::robot PRIVATE hppm_warnings
 hppm_add_test(tst_planner SOURCES core/tst_planner.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_jacobian SOURCES core/tst_jacobian.cpp LIBS hppm::io LABELS core)
 hppm_add_test(tst_kernel SOURCES core/tst_kernel.cpp LIBS hppm::io LABELS core)
-hppm_add_test(bench_field SOURCES core/bench_field.cpp LIBS hppm::io LABELS core)
-hppm_add_test(bench_collision SOURCES core/bench_collision.cpp LIBS hppm::io LABELS core)
+hppm_add_test(bench_field SOURCES core/bench_field.cpp LIBS hppm::io LABELS bench)
+hppm_add_test(bench_collision SOURCES core/bench_collision.cpp LIBS hppm::io LABELS bench)
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::io LABELS core)
 if(TARGET hppm_ui)
   # The workspace view's predicate (a free function of hppm::ui) joins the agreement test when it is built.
@@ -48,8 +59,8 @@ if(HPPM_BUILD_GUI)
 endif()
 hppm_add_test(tst_cspace SOURCES cspace/tst_cspace.cpp LIBS hppm::io LABELS cspace)
 if(TARGET hppm_cspace_ui)
-  hppm_add_test(tst_cspace_view SOURCES cspace/tst_cspace_view.cpp LIBS hppm::io hppm_cspace_ui LABELS gui)
-  hppm_add_test(tst_cspace_cli SOURCES cspace/tst_cspace_cli.cpp LIBS Qt6::Gui LABELS cli)
+  hppm_add_test(tst_cspace_view SOURCES cspace/tst_cspace_view.cpp LIBS hppm::io hppm_cspace_ui LABELS cspace ui)
+  hppm_add_test(tst_cspace_cli SOURCES cspace/tst_cspace_cli.cpp LIBS Qt6::Gui LABELS cspace cli)
   target_compile_definitions(tst_cspace_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
   add_dependencies(tst_cspace_cli hppm)
 endif()
@@ -61,13 +72,13 @@ endif()
 hppm_add_test(tst_robot_path SOURCES robot/tst_robot_path.cpp LIBS hppm::robot LABELS robot)
 hppm_add_test(tst_protocol SOURCES robot/tst_protocol.cpp LIBS hppm::robot LABELS robot)
 hppm_add_test(tst_sim_robot SOURCES robot/tst_sim_robot.cpp LIBS hppm::robot LABELS robot)
-hppm_add_test(tst_robot_e2e SOURCES robot/tst_robot_e2e.cpp LIBS hppm::robot LABELS robot)
+hppm_add_test(tst_robot_e2e SOURCES robot/tst_robot_e2e.cpp LIBS hppm::robot LABELS robot cli)
 target_compile_definitions(tst_robot_e2e PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_robot_e2e hppm)
 hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm_test_support LABELS robot)
 hppm_add_test(tst_robot_session SOURCES robot/tst_robot_session.cpp LIBS hppm_test_support LABELS robot)
 if(TARGET hppm_robot_ui)
-  hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot gui)
+  hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot ui)
   target_compile_definitions(tst_serial_panel PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")  # `hppm sim --link`
   add_dependencies(tst_serial_panel hppm)
 endif()
@@ -76,10 +87,11 @@ hppm_add_test(tst_tune_reach SOURCES tune/tst_tune_reach.cpp LIBS hppm::io hppm:
 hppm_add_test(tst_tune_suite SOURCES tune/tst_tune_suite.cpp LIBS hppm::io hppm::tune LABELS tune)
 target_compile_definitions(tst_tune_suite PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_tune_suite hppm)
-hppm_add_test(tst_scenario_gen SOURCES core/tst_scenario_gen.cpp LIBS hppm::io LABELS io)
+hppm_add_test(tst_scenario_gen SOURCES core/tst_scenario_gen.cpp LIBS hppm::io LABELS core io)
 # Planner soak (docs/reliability.md): 500 generated scenarios, bounded by a step and a time limit per run.
 add_test(NAME soak_500 COMMAND hppm soak --count 500 --seed 1 --max-steps 3000 --time-limit-ms 2000 --slowest 5)
 set_tests_properties(soak_500 PROPERTIES LABELS soak TIMEOUT 900)
 # Serial soak (docs/robot.md): 50 transfers to the in-process simulator with injected faults, resumed to the end.
+# About 15 s of mostly waiting, so it is not labelled soak: the sanitizer pass runs it too.
 add_test(NAME serial_soak_50 COMMAND hppm serial-soak --count 50 --seed 1)
 set_tests_properties(serial_soak_50 PROPERTIES LABELS robot TIMEOUT 300)
