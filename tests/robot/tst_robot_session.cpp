@@ -259,6 +259,38 @@ private slots:
         QCOMPARE(t->writtenData(), QByteArray("speed 10\r"));
     }
 
+    void setProfile_whileConnected_dropsTheOldSender_evenWhenTheLineClosesLate() {
+        // A serial port closes on its own thread: closed() arrives later.
+        class LateClose : public MockTransport {
+        public:
+            void close() override {
+                QTimer::singleShot(20, this, [this] { injectDisconnect(QString()); });
+            }
+        };
+        RobotSession s(defaultProfile());
+        Events ev(s);
+        s.open(std::make_unique<LateClose>());
+        QVERIFY(s.isConnected());
+        RobotProfile slow = defaultProfile();
+        slow.speedCapPct = 10;
+        s.setProfile(slow);
+        QCOMPARE(ev.log, (QStringList{"connected mock", "disconnected"}));
+        QVERIFY(!s.isConnected());
+        QVERIFY(!s.transport());  // nothing with the old profile is left to reopen
+        QVERIFY(!s.reopen());
+        QTest::qWait(50);  // the old line's late closed() changes nothing
+        QCOMPARE(ev.log.size(), 2);
+
+        auto owned = std::make_unique<MockTransport>();
+        MockTransport* t = owned.get();
+        s.open(std::move(owned));
+        QSignalSpy done(&s, &RobotSession::transferFinished);
+        QVERIFY(s.start(m_case1));  // at 20 %, above the new cap
+        QCOMPARE(done.count(), 1);
+        QVERIFY2(done[0][1].toString().contains("cap of 10 %"), qPrintable(done[0][1].toString()));
+        QVERIFY(t->writtenData().isEmpty());
+    }
+
     void freshPose_answersItsOwnRead_notOneQueuedBefore() {
         RobotSession s(defaultProfile());
         auto owned = std::make_unique<MockTransport>();

@@ -30,7 +30,14 @@ RobotSession::~RobotSession() {
 
 void RobotSession::setProfile(const RobotProfile& p) {
     close();
-    releaseTransport();
+    // A serial port closes asynchronously: the line is given up now, so that no sender with the old profile
+    // (its limits, its speed cap) is left to be reopened. The transport's late closed() no longer reaches us.
+    if (m_connection != Connection::Closed) {
+        m_connection = Connection::Closed;
+        m_freshPending = false;
+        emit disconnected(QString());
+    }
+    detach();
     m_profile = p;
 }
 

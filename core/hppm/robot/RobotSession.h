@@ -41,7 +41,8 @@ public:
     explicit RobotSession(RobotProfile profile, QObject* parent = nullptr);
     ~RobotSession() override;
 
-    /// Replaces the profile: closes the line and drops the transport (the next open starts afresh).
+    /// Replaces the profile: closes the line (disconnected() at once) and drops the transport, link and
+    /// sender, so every later transfer is checked against the new profile (the next open starts afresh).
     void setProfile(const RobotProfile& p);
     const RobotProfile& profile() const { return m_profile; }
 
