@@ -515,7 +515,7 @@ void SerialPanel::prepare() {
 }
 
 int SerialPanel::speedPct() const {
-    return m_speed->value();
+    return m_path.speed->value();
 }
 
 QString SerialPanel::transferStatus() const {
