@@ -655,6 +655,9 @@ bool SerialPanel::confirmApproach(int from, const QString& away, const ApproachP
             .arg(ap.seconds, 0, 'f', 1)
             .arg(ap.speedPct);
     m_path.outcome->setText(away + QLatin1Char(' ') + what);
+    setStatus(
+        tr("Approach planned to %1: waiting for your confirmation (nothing sent yet)").arg(targetName(from)),
+        false);
     log(QStringLiteral("info"), what);
     const QString question =
         tr("%1\n\nSend a planned approach first?\n\nApproach: %2 waypoints from the arm's pose to %3, "
