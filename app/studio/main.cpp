@@ -1,9 +1,10 @@
 // hppm-studio: the desktop app. `hppm-studio [SCENARIO]`, `--screenshot FILE.png [SCENARIO]` (render the
 // window after the first plan and exit) and `--bench-replan N [SCENARIO]` (re-plan latency after N repulsion
-// changes, request -> result drawn). `--screenshot-autotune PREFIX [SCENARIO]` runs Plan > Auto-tune and
-// writes PREFIX-running.png (progress dialog over the plane view) and PREFIX-result.png (the tuned plan).
-// The interactive studio autosaves unsaved changes (`--autosave SECONDS`, default 60, 0 = off) and offers to
-// restore what a crashed studio left.
+// changes, request -> result drawn, with a breakdown; see docs/studio.md) and `--bench-drag N [SCENARIO]` (a
+// simulated slider drag of a repulsion: the time between successive drawn results). `--screenshot-autotune
+// PREFIX [SCENARIO]` runs Plan > Auto-tune and writes PREFIX-running.png (progress dialog over the plane
+// view) and PREFIX-result.png (the tuned plan). The interactive studio autosaves unsaved changes (`--autosave
+// SECONDS`, default 60, 0 = off) and offers to restore what a crashed studio left.
 
 #include <qcustomplot.h>
 
@@ -15,6 +16,7 @@
 #include <QPainter>
 #include <QTimer>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -33,16 +35,87 @@ using hppm::ui::MainWindow;
 
 namespace {
 
+// A slider drag begins / ends (the studio's interactive re-plan mode).
+void dragPressed(MainWindow&) {}
+void dragReleased(MainWindow&) {}
+
+// Median / max / min of a sample, one line.
+void report(const char* what, std::vector<double> v) {
+    if (v.empty()) {
+        std::printf("%-30s (no sample)\n", what);
+        return;
+    }
+    std::sort(v.begin(), v.end());
+    const double med = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    std::printf("%-30s median %7.2f ms  max %7.2f ms  min %7.2f ms  (n = %zu)\n", what, med, v.back(),
+                v.front(), v.size());
+}
+
+double msOf(const QElapsedTimer& t) {
+    return static_cast<double>(t.nsecsElapsed()) * 1e-6;
+}
+
+// The samples of --bench-replan. Phase 1: N edits, each made as soon as the previous result is drawn (the
+// C-space grids of an edit are cancelled by the next one, as in a drag). Phase 2 ("settled"): a few edits,
+// each waiting until the C-space dock has drawn its refined grid.
+struct ReplanSamples {
+    std::vector<double> request, edit, planner, hand, draw, paint, rest;                // phase 1
+    std::vector<double> sEdit, sCoarse, sFine, passCoarse, passFine, csData, csReplot;  // phase 2
+};
+
+// Phase 2: `m` edits, each waiting for the C-space dock's refined pass (coarse and fine shown,
+// edit-relative).
+void settledPhase(MainWindow& w, hppm::ui::CSpaceView* cs, double p0, int m, ReplanSamples& out) {
+    auto* doc = w.document();
+    QElapsedTimer clock;
+    int k = 0;
+    bool fineSeen = false;
+    auto edit = [&] {
+        fineSeen = false;
+        clock.start();
+        doc->setRepulsion(0, p0 * (1.0 + 0.01 * ((k % 4) - 1.5)));
+    };
+    auto c1 = QObject::connect(&w, &MainWindow::planShown, &w, [&] { out.sEdit.push_back(msOf(clock)); });
+    auto c2 = QObject::connect(cs, &hppm::ui::CSpaceView::sceneShown, &w, [&](bool refined) {
+        (refined ? out.sFine : out.sCoarse).push_back(msOf(clock));
+        (refined ? out.passFine : out.passCoarse).push_back(cs->lastPassMs());
+        out.csData.push_back(cs->lastRedrawMs());
+        if (!refined || fineSeen) return;
+        fineSeen = true;
+        // Let the queued replot run, then take its time and go on.
+        QTimer::singleShot(0, &w, [&] {
+            out.csReplot.push_back(cs->lastReplotMs());
+            if (++k < m) {
+                edit();
+            } else {
+                QApplication::exit(0);
+            }
+        });
+    });
+    auto guard = new QTimer(&w);
+    QObject::connect(guard, &QTimer::timeout, &w, [] {
+        std::fprintf(stderr, "hppm-studio: the C-space grid did not arrive within 60 s\n");
+        QApplication::exit(1);
+    });
+    guard->start(60000);
+    edit();
+    QApplication::exec();
+    delete guard;
+    QObject::disconnect(c1);
+    QObject::disconnect(c2);
+}
+
 // Changes obstacle 0's repulsion N times (alternating +-1 % around its value, as a slider drag does), waits
-// for each result to be drawn and prints median and max of request -> drawn and edit -> drawn.
-int benchReplan(MainWindow& w, int n) {
+// for each result to be drawn and prints median and max of request -> drawn and edit -> drawn, with the
+// breakdown (planner, GUI drawing, C-space grid).
+int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
     auto* doc = w.document();
     if (doc->scenario().obstacles.empty()) {
         std::fprintf(stderr, "hppm-studio: --bench-replan needs a scenario with obstacles\n");
         return 2;
     }
     const double p0 = doc->scenario().obstacles[0].repulsion;
-    std::vector<double> requestMs, editMs, planMs, overheadMs;
+    ReplanSamples s;
     QElapsedTimer editClock;
     int done = -1;  // -1: waiting for the initial plan
     auto next = [&] {
@@ -50,12 +123,15 @@ int benchReplan(MainWindow& w, int n) {
         editClock.start();
         doc->setRepulsion(0, p0 * f);
     };
-    QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64, double latencyMs) {
+    auto conn = QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64, double latencyMs) {
         if (done >= 0) {
-            requestMs.push_back(latencyMs);
-            editMs.push_back(static_cast<double>(editClock.nsecsElapsed()) * 1e-6);
-            planMs.push_back(w.lastResult().seconds * 1e3);
-            overheadMs.push_back(latencyMs - planMs.back());
+            s.request.push_back(latencyMs);
+            s.edit.push_back(msOf(editClock));
+            s.planner.push_back(w.lastResult().seconds * 1e3);
+            s.hand.push_back(latencyMs - s.planner.back() - w.lastDrawMs());
+            s.draw.push_back(w.lastDrawMs());
+            s.paint.push_back(w.lastPaintMs());
+            s.rest.push_back(w.lastDrawMs() - w.lastPaintMs());
         }
         ++done;
         if (done < n) {
@@ -64,19 +140,97 @@ int benchReplan(MainWindow& w, int n) {
             QApplication::exit(0);
         }
     });
-    const int rc = QApplication::exec();
-    auto report = [](const char* what, std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        const double med = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-        std::printf("%-22s median %.2f ms  max %.2f ms  min %.2f ms  (n = %zu)\n", what, med, v.back(),
-                    v.front(), v.size());
-    };
+    int rc = QApplication::exec();
+    QObject::disconnect(conn);
+    if (rc == 0) settledPhase(w, cs, p0, 5, s);
     std::printf("re-plan after a repulsion change of %s on '%s':\n",
                 doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str());
-    report("request -> drawn", requestMs);
-    report("edit -> drawn", editMs);
-    report("planner alone", planMs);
-    report("thread hand-off + drawing", overheadMs);
+    report("request -> drawn", s.request);
+    report("edit -> drawn", s.edit);
+    report("  planner (worker)", s.planner);
+    report("  queue + hand-off", s.hand);
+    report("  drawing (GUI thread)", s.draw);
+    report("    workspace repaint", s.paint);
+    report("    plots, labels, rest", s.rest);
+    std::printf("settled edits (each waits for the refined C-space grid):\n");
+    report("edit -> drawn", s.sEdit);
+    report("edit -> C-space coarse shown", s.sCoarse);
+    report("edit -> C-space fine shown", s.sFine);
+    report("  coarse grid (worker)", s.passCoarse);
+    report("  fine grid (worker)", s.passFine);
+    report("  C-space data set (GUI)", s.csData);
+    report("  C-space replot (GUI)", s.csReplot);
+    return rc;
+}
+
+// Drags obstacle 0's repulsion like a slider: one edit every 16 ms (a 60 Hz mouse; edits the GUI thread
+// cannot take in time coalesce, as mouse moves do), log-spaced from P to P * factor and back, merged into one
+// undo step; then releases. Reports the time between successive drawn results during the drag and from the
+// release to the drawn full result.
+int benchDrag(MainWindow& w, int n, double factor) {
+    auto* doc = w.document();
+    if (doc->scenario().obstacles.empty()) {
+        std::fprintf(stderr, "hppm-studio: --bench-drag needs a scenario with obstacles\n");
+        return 2;
+    }
+    const double p0 = doc->scenario().obstacles[0].repulsion;
+    QElapsedTimer clock;
+    std::vector<double> drawnAt;  // ms since the drag's first edit
+    std::vector<int> failed;
+    int edits = 0, key = 0;
+    double releaseAt = -1, finalMs = -1;
+    bool started = false;
+    auto* timer = new QTimer(&w);
+    timer->setInterval(16);
+    QObject::connect(timer, &QTimer::timeout, &w, [&] {
+        if (edits == n) {
+            timer->stop();
+            releaseAt = msOf(clock);
+            dragReleased(w);
+            return;
+        }
+        const double t = static_cast<double>(edits) / std::max(1, n - 1);  // 0 .. 1
+        const double up = t < 0.5 ? 2 * t : 2 - 2 * t;                     // 0 .. 1 .. 0
+        doc->setRepulsion(0, p0 * std::pow(factor, up), key);
+        ++edits;
+    });
+    QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64 id) {
+        if (!started) {  // the initial plan: start dragging
+            started = true;
+            key = doc->newMergeKey();
+            dragPressed(w);
+            clock.start();
+            timer->start();
+            return;
+        }
+        if (releaseAt < 0) {
+            drawnAt.push_back(msOf(clock));
+            failed.push_back(w.lastResult().ok() ? 0 : 1);
+        } else if (id == w.planController()->latestRequest()) {
+            finalMs = msOf(clock) - releaseAt;
+            QApplication::exit(0);
+        }
+    });
+    QTimer::singleShot(120000, &w, [] {
+        std::fprintf(stderr, "hppm-studio: --bench-drag did not finish within 120 s\n");
+        QApplication::exit(1);
+    });
+    const int rc = QApplication::exec();
+    std::vector<double> gaps;
+    double prev = 0;
+    for (double t : drawnAt) {
+        gaps.push_back(t - prev);
+        prev = t;
+    }
+    int nFailed = 0;
+    for (int f : failed) nFailed += f;
+    std::printf("drag of %s's repulsion on '%s': %d edits every 16 ms, P = %g -> %g -> %g, then release\n",
+                doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str(), edits, p0,
+                p0 * factor, p0);
+    std::printf("results drawn during the drag: %zu (%d failed), drag lasted %.1f ms\n", drawnAt.size(),
+                nFailed, releaseAt);
+    report("gap between drawn results", gaps);
+    std::printf("%-30s %.2f ms\n", "release -> full result drawn", finalMs);
     return rc;
 }
 
@@ -164,6 +318,14 @@ int main(int argc, char** argv) {
     QCommandLineOption bench(QStringLiteral("bench-replan"),
                              QStringLiteral("measure the re-plan latency over N repulsion changes and exit"),
                              QStringLiteral("N"));
+    QCommandLineOption drag(
+        QStringLiteral("bench-drag"),
+        QStringLiteral("drag obstacle 0's repulsion over N edits (P -> P * F -> P, one every "
+                       "16 ms), report the gaps between drawn results, and exit"),
+        QStringLiteral("N"));
+    QCommandLineOption dragFactor(QStringLiteral("drag-factor"),
+                                  QStringLiteral("--bench-drag's factor F (default 1000)"),
+                                  QStringLiteral("F"), QStringLiteral("1000"));
     QCommandLineOption autosave(
         QStringLiteral("autosave"),
         QStringLiteral("autosave unsaved changes every SECONDS (default 60, 0 = off) for crash recovery"),
@@ -177,13 +339,13 @@ int main(int argc, char** argv) {
     QCommandLineOption tuneBudget(QStringLiteral("budget-s"),
                                   QStringLiteral("auto-tune time budget in seconds (default 30)"),
                                   QStringLiteral("S"), QStringLiteral("30"));
-    p.addOptions({shot, bench, autosave, tuneShot, tuneSeed, tuneBudget});
+    p.addOptions({shot, bench, drag, dragFactor, autosave, tuneShot, tuneSeed, tuneBudget});
     p.process(app);
     if (p.positionalArguments().size() > 1) {
         std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
         return 2;
     }
-    const bool headless = p.isSet(shot) || p.isSet(bench) || p.isSet(tuneShot);
+    const bool headless = p.isSet(shot) || p.isSet(bench) || p.isSet(drag) || p.isSet(tuneShot);
     MainWindow w(nullptr, !headless);
     const hppm::ui::StudioPanels panels = hppm::ui::attachStudioPanels(w);
     {
@@ -236,7 +398,18 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "hppm-studio: --bench-replan: N must be a positive integer\n");
             return 2;
         }
-        return benchReplan(w, n);
+        return benchReplan(w, panels.cspace, n);
+    }
+    if (p.isSet(drag)) {
+        bool ok = false, okF = false;
+        const int n = p.value(drag).toInt(&ok);
+        const double f = p.value(dragFactor).toDouble(&okF);
+        if (!ok || n < 2 || n > 100000 || !okF || !(f > 0) || f > 1e6) {
+            std::fprintf(stderr,
+                         "hppm-studio: --bench-drag: N must be an integer >= 2, --drag-factor in (0, 1e6]\n");
+            return 2;
+        }
+        return benchDrag(w, n, f);
     }
     if (p.isSet(tuneShot)) return screenshotAutotune(w, panels, p.value(tuneShot));
     if (p.isSet(shot)) {

@@ -4,6 +4,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QTimer>
@@ -116,6 +117,9 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     connect(m_heat, &QComboBox::currentIndexChanged, this, layersChanged);
     for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox, m_legendBox})
         connect(c, &QCheckBox::toggled, this, layersChanged);
+    connect(m_plot, &QCustomPlot::beforeReplot, this, [this] { m_replotClock.start(); });
+    connect(m_plot, &QCustomPlot::afterReplot, this,
+            [this] { m_lastReplotMs = static_cast<double>(m_replotClock.nsecsElapsed()) * 1e-6; });
     connect(m_plot, &QCustomPlot::mouseMove, this, &CSpaceView::onMouseMove);
     connect(m_plot, &QCustomPlot::mousePress, this, &CSpaceView::onMousePress);
     rebuildControls();
@@ -254,8 +258,14 @@ void CSpaceView::startPass(bool refined) {
     m_passGeneration = m_generation;
     m_passRefined = refined || req.size >= m_resolution;
     if (!m_overlay) m_status->setText(refined ? tr("Refining (%1 × %1)…").arg(req.size) : tr("Computing…"));
-    auto job = [s = *m_scenario, plan = m_plan, req, cancel = m_cancel] {
-        return computeScene(s, plan ? &*plan : nullptr, req, 2, [cancel] { return cancel->load(); });
+    m_passMs = std::make_shared<double>(0.0);
+    auto job = [s = *m_scenario, plan = m_plan, req, cancel = m_cancel, ms = m_passMs] {
+        QElapsedTimer clock;
+        clock.start();
+        CSpaceScene sc =
+            computeScene(s, plan ? &*plan : nullptr, req, 2, [cancel] { return cancel->load(); });
+        *ms = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
+        return sc;
     };
     m_watcher->setFuture(QtConcurrent::run(job));
 }
@@ -269,7 +279,11 @@ void CSpaceView::passFinished() {
     }
     if (!result.complete()) return;  // cancelled without a newer request (widget shutting down)
     m_scene = result;
+    m_lastPassMs = *m_passMs;
+    QElapsedTimer drawClock;
+    drawClock.start();
     redraw();
+    m_lastRedrawMs = static_cast<double>(drawClock.nsecsElapsed()) * 1e-6;
     const bool refined = m_passRefined;
     emit sceneShown(refined);
     if (!refined) {

@@ -3,6 +3,7 @@
 // QCustomPlot. Grids are computed on worker threads (QtConcurrent), a coarse pass first and then the refined
 // one; a new request cancels the running one (the newest wins). Only the GUI thread touches the widgets.
 
+#include <QElapsedTimer>
 #include <QFutureWatcher>
 #include <QWidget>
 #include <atomic>
@@ -53,6 +54,11 @@ public:
     const CSpaceScene* scene() const { return m_scene ? &*m_scene : nullptr; }
     /// True while a grid is being computed.
     bool isComputing() const { return m_watcher->isRunning(); }
+    /// Worker milliseconds of the last pass that was shown, and GUI-thread milliseconds drawing it (bench).
+    double lastPassMs() const { return m_lastPassMs; }
+    double lastRedrawMs() const { return m_lastRedrawMs; }
+    /// GUI-thread milliseconds of the plot's last replot (the drawing itself; show() queues it).
+    double lastReplotMs() const { return m_lastReplotMs; }
     /// The configuration under slice coordinates (x, y) of the current scene (dim v; empty without a scene).
     hppm::Vec poseAt(double x, double y) const;
 
@@ -94,7 +100,10 @@ private:
     int m_passGeneration = 0;
     bool m_passRefined = false;
     std::shared_ptr<std::atomic<bool>> m_cancel;
-    bool m_pending = false;  // a request arrived while a pass was still winding down
+    bool m_pending = false;            // a request arrived while a pass was still winding down
+    std::shared_ptr<double> m_passMs;  // written by the running pass's worker before it returns
+    double m_lastPassMs = 0, m_lastRedrawMs = 0, m_lastReplotMs = 0;
+    QElapsedTimer m_replotClock;
 
     QCustomPlot* m_plot = nullptr;
     std::unique_ptr<CSpacePlot> m_drawer;

@@ -11,6 +11,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDragEnterEvent>
+#include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGroupBox>
@@ -540,6 +541,8 @@ void MainWindow::requestPlan() {
 }
 
 void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
+    QElapsedTimer drawClock;
+    drawClock.start();
     m_result = r;
     m_hasResult = true;
     m_linkNames.clear();
@@ -572,12 +575,15 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
     m_statusResult->setText(r.ok() ? QStringLiteral("%1: %2").arg(QString::fromLatin1(statusName(r.status)),
                                                                   QString::fromStdString(r.reason))
                                    : e.what);
+    const qint64 paintStart = drawClock.nsecsElapsed();
     m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
+    m_lastPaintMs = static_cast<double>(drawClock.nsecsElapsed() - paintStart) * 1e-6;
     m_shownRequest = id;
     m_shownLatencyMs = m_plan->msSinceRequest(id);
     m_resultLabel->setText(resultSummary());
     m_autoTuneButton->setVisible(m_autoTuneAction && e.offerAutoTune);
     m_firstPlanShown = true;
+    m_lastDrawMs = static_cast<double>(drawClock.nsecsElapsed()) * 1e-6;
     emit planShown(id, m_shownLatencyMs);
 }
 

@@ -68,6 +68,10 @@ public:
     /// Request id of the result on screen, and ms from that request to the result drawn.
     quint64 shownRequest() const { return m_shownRequest; }
     double shownLatencyMs() const { return m_shownLatencyMs; }
+    /// GUI-thread milliseconds the last shown result took to draw (workspace, plots, labels), for the bench.
+    double lastDrawMs() const { return m_lastDrawMs; }
+    /// Of which the workspace's repaint.
+    double lastPaintMs() const { return m_lastPaintMs; }
 
     /// The action the Result box's Auto-tune button triggers when a plan fails (Plan > Auto-tune); null hides
     /// the button.
@@ -144,6 +148,7 @@ private:
     bool m_confirmDiscard = true;
     quint64 m_shownRequest = 0;
     double m_shownLatencyMs = 0;
+    double m_lastDrawMs = 0, m_lastPaintMs = 0;
     QString m_lastDir;
     bool m_hasResult = false;
     bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened
