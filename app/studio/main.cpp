@@ -35,9 +35,16 @@ using hppm::ui::MainWindow;
 
 namespace {
 
-// A slider drag begins / ends (the studio's interactive re-plan mode).
-void dragPressed(MainWindow&) {}
-void dragReleased(MainWindow&) {}
+// A slider drag begins / ends: the studio's interactive re-plan mode, as ParameterPanel::sliderDragged sets
+// it.
+// (--drag-full: not set, every edit of the drag is planned in full.)
+bool gDragFull = false;
+void dragPressed(MainWindow& w) {
+    if (!gDragFull) w.setInteractive(true);
+}
+void dragReleased(MainWindow& w) {
+    w.setInteractive(false);
+}
 
 // Median / max / min of a sample, one line.
 void report(const char* what, std::vector<double> v) {
@@ -177,8 +184,10 @@ int benchDrag(MainWindow& w, int n, double factor) {
     QElapsedTimer clock;
     std::vector<double> drawnAt;  // ms since the drag's first edit
     std::vector<int> failed;
-    int edits = 0, key = 0;
+    int edits = 0, key = 0, early = 0;
     double releaseAt = -1, finalMs = -1;
+    const char* finalStatus = "?";
+    bool finalFull = false;
     bool started = false;
     auto* timer = new QTimer(&w);
     timer->setInterval(16);
@@ -206,8 +215,11 @@ int benchDrag(MainWindow& w, int n, double factor) {
         if (releaseAt < 0) {
             drawnAt.push_back(msOf(clock));
             failed.push_back(w.lastResult().ok() ? 0 : 1);
+            if (w.planController()->lastEarlyStop() != hppm::ui::EarlyStop::None) ++early;
         } else if (id == w.planController()->latestRequest()) {
             finalMs = msOf(clock) - releaseAt;
+            finalStatus = hppm::statusName(w.lastResult().status);
+            finalFull = w.planController()->lastMode() == hppm::ui::PlanMode::Full;
             QApplication::exit(0);
         }
     });
@@ -227,10 +239,13 @@ int benchDrag(MainWindow& w, int n, double factor) {
     std::printf("drag of %s's repulsion on '%s': %d edits every 16 ms, P = %g -> %g -> %g, then release\n",
                 doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str(), edits, p0,
                 p0 * factor, p0);
-    std::printf("results drawn during the drag: %zu (%d failed), drag lasted %.1f ms\n", drawnAt.size(),
-                nFailed, releaseAt);
+    std::printf(
+        "results drawn during the drag: %zu (%d failed, %d stopped early); superseded results dropped: %d; "
+        "drag lasted %.1f ms\n",
+        drawnAt.size(), nFailed, early, w.planController()->droppedResults(), releaseAt);
     report("gap between drawn results", gaps);
-    std::printf("%-30s %.2f ms\n", "release -> full result drawn", finalMs);
+    std::printf("%-30s %.2f ms (%s run: %s)\n", "release -> result drawn", finalMs,
+                finalFull ? "full" : "interactive", finalStatus);
     return rc;
 }
 
@@ -326,6 +341,10 @@ int main(int argc, char** argv) {
     QCommandLineOption dragFactor(QStringLiteral("drag-factor"),
                                   QStringLiteral("--bench-drag's factor F (default 1000)"),
                                   QStringLiteral("F"), QStringLiteral("1000"));
+    QCommandLineOption dragFull(
+        QStringLiteral("drag-full"),
+        QStringLiteral("--bench-drag without the interactive mode (every edit planned "
+                       "in full)"));
     QCommandLineOption autosave(
         QStringLiteral("autosave"),
         QStringLiteral("autosave unsaved changes every SECONDS (default 60, 0 = off) for crash recovery"),
@@ -339,7 +358,7 @@ int main(int argc, char** argv) {
     QCommandLineOption tuneBudget(QStringLiteral("budget-s"),
                                   QStringLiteral("auto-tune time budget in seconds (default 30)"),
                                   QStringLiteral("S"), QStringLiteral("30"));
-    p.addOptions({shot, bench, drag, dragFactor, autosave, tuneShot, tuneSeed, tuneBudget});
+    p.addOptions({shot, bench, drag, dragFactor, dragFull, autosave, tuneShot, tuneSeed, tuneBudget});
     p.process(app);
     if (p.positionalArguments().size() > 1) {
         std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
@@ -409,6 +428,7 @@ int main(int argc, char** argv) {
                          "hppm-studio: --bench-drag: N must be an integer >= 2, --drag-factor in (0, 1e6]\n");
             return 2;
         }
+        gDragFull = p.isSet(dragFull);
         return benchDrag(w, n, f);
     }
     if (p.isSet(tuneShot)) return screenshotAutotune(w, panels, p.value(tuneShot));

@@ -226,7 +226,6 @@ private slots:
 
     void planController_newestRequestWins() {
         PlanController pc;
-        pc.setFinishOldRuns(false);  // every request cancels the running one: exactly one result
         QSignalSpy done(&pc, &PlanController::planFinished);
         Scenario s = test::builtin("case2");
         quint64 last = 0;
@@ -246,20 +245,63 @@ private slots:
         QVERIFY(r.path.back() == direct.path.back());
     }
 
-    void planController_letsAnOldRunFinish_newestComesLast() {
+    void planController_dropsAStaleResult_neverPairedWithANewerScenario() {
         PlanController pc;
         QSignalSpy done(&pc, &PlanController::planFinished);
-        pc.request(test::builtin("case1"));  // ~1 ms: sets the "last run" duration
+        Scenario a = test::builtin("case2");
+        const quint64 first = pc.request(a);
+        // The first run finishes on the worker while the GUI thread does not look: its result is ready but
+        // not yet delivered when the newer request is made.
+        pc.waitForIdle();
+        Scenario b = a;
+        b.obstacles[0].repulsion *= 100;  // a scenario whose plan differs (case2 fails there)
+        const quint64 second = pc.request(b);
+        QVERIFY(second > first);
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
-        Scenario s = test::builtin("case2");  // tens of ms
-        const quint64 first = pc.request(s);
-        QThread::msleep(5);  // now the running job is old compared with the last run: it is let finish
-        s.obstacles[0].repulsion *= 1.01;
-        const quint64 second = pc.request(s);
-        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 3, 30000);
-        QCOMPARE(done.at(1).at(1).value<quint64>(), first);
-        QCOMPARE(done.at(2).at(1).value<quint64>(), second);
-        QCOMPARE(done.at(2).at(0).value<PlanResult>().status, plan(s).status);
+        pc.waitForIdle();
+        QCoreApplication::processEvents();
+        QCOMPARE(done.count(), 1);  // the first result was dropped, not emitted late
+        QCOMPARE(done.at(0).at(1).value<quint64>(), second);
+        QCOMPARE(pc.latestRequest(), second);
+        QVERIFY(pc.droppedResults() >= 1);
+        const auto r = done.at(0).at(0).value<PlanResult>();
+        const PlanResult direct = plan(b);
+        QCOMPARE(r.status, direct.status);
+        QVERIFY(r.status != plan(a).status);  // the two scenarios' results are told apart
+        QCOMPARE(r.path.size(), direct.path.size());
+    }
+
+    void planController_interactiveRunStopsEarly_withANamedReason() {
+        PlanController pc;
+        QSignalSpy done(&pc, &PlanController::planFinished);
+        Scenario s = test::builtin("case2");
+        pc.request(s, {}, PlanMode::Interactive);  // a good run: it sets the step cap's base
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
+        QVERIFY(done.at(0).at(0).value<PlanResult>().ok());
+        QCOMPARE(pc.lastEarlyStop(), EarlyStop::None);
+        const int good = pc.lastGoodSteps();
+        QVERIFY(good > 0);
+        s.obstacles[0].repulsion *= 100;  // the branch is lost: a full run goes to max_steps (20000)
+        pc.request(s, {}, PlanMode::Interactive);
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 30000);
+        const auto r = done.at(1).at(0).value<PlanResult>();
+        QVERIFY(pc.lastEarlyStop() != EarlyStop::None);
+        QCOMPARE(pc.lastMode(), PlanMode::Interactive);
+        QVERIFY2(QString::fromStdString(r.reason).startsWith(QStringLiteral("interactive stop (")),
+                 r.reason.c_str());
+        QVERIFY(r.reason.find(earlyStopName(pc.lastEarlyStop())) != std::string::npos);
+        QVERIFY(r.status == Status::MaxSteps || r.status == Status::Cancelled);
+        if (pc.lastEarlyStop() == EarlyStop::StepCap) {
+            QCOMPARE(r.totals.steps, kInteractiveStepFactor * good + kInteractiveStepSlack);
+        }
+        QVERIFY(r.verify.reason.empty() && !r.verify.ok);  // a preview's failed attempt is not verified
+        // The same scenario in full runs to the scenario's own limit.
+        pc.request(s);
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 3, 60000);
+        const auto full = done.at(2).at(0).value<PlanResult>();
+        QCOMPARE(pc.lastEarlyStop(), EarlyStop::None);
+        QCOMPARE(full.status, Status::MaxSteps);
+        QCOMPARE(full.totals.steps, s.planner.maxSteps);
     }
 };
 

@@ -216,8 +216,7 @@ private slots:
     void repulsionChange_triggersOneNewestReplan_andViewShowsIt() {
         openAndPlan("case2");
         ParameterPanel* pp = m_w->parameterPanel();
-        // Deterministic: every change cancels the running plan (the default lets a nearly done one finish).
-        m_w->planController()->setFinishOldRuns(false);
+        // Every change cancels the running plan, and a superseded result is dropped: one result drawn.
         QSignalSpy shown(m_w.get(), &MainWindow::planShown);
         QSlider* slider = pp->repulsionSlider(2);  // E2
         QVERIFY(slider);

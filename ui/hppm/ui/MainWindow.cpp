@@ -106,6 +106,7 @@ QIcon MainWindow::icon(QStyle::StandardPixmap which) const {
 void MainWindow::forgetResults() {
     // A new scenario: the last verified path belonged to the old one.
     m_verified.reset();
+    m_plan->resetHistory();
     m_hasResult = false;
     m_workspace->clearResult();
     m_plots->clear();
@@ -174,6 +175,7 @@ MainWindow::~MainWindow() {
 
 void MainWindow::buildDocks() {
     m_params = new ParameterPanel(m_doc, this);
+    connect(m_params, &ParameterPanel::sliderDragged, this, &MainWindow::setInteractive);
     auto* side = new QWidget(this);
     auto* sideLay = new QVBoxLayout(side);
     sideLay->setContentsMargins(0, 0, 0, 0);
@@ -537,7 +539,14 @@ void MainWindow::addPanel(QDockWidget* dock, Qt::DockWidgetArea area) {
 }
 
 void MainWindow::requestPlan() {
-    m_plan->request(m_doc->scenario());
+    m_previewed = m_interactive;
+    m_plan->request(m_doc->scenario(), {}, m_interactive ? PlanMode::Interactive : PlanMode::Full);
+}
+
+void MainWindow::setInteractive(bool on) {
+    if (on == m_interactive) return;
+    m_interactive = on;
+    if (!on && m_previewed) requestPlan();  // the full run of the scenario the drag left
 }
 
 void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {

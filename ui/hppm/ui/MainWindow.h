@@ -73,6 +73,12 @@ public:
     /// Of which the workspace's repaint.
     double lastPaintMs() const { return m_lastPaintMs; }
 
+    /// A drag is under way (a repulsion slider is held): re-plans run as interactive previews, which stop
+    /// early when the branch is clearly lost (PlanMode::Interactive). Ending the drag re-plans in full when a
+    /// preview was requested meanwhile.
+    void setInteractive(bool on);
+    bool isInteractive() const { return m_interactive; }
+
     /// The action the Result box's Auto-tune button triggers when a plan fails (Plan > Auto-tune); null hides
     /// the button.
     void setAutoTuneAction(QAction* a);
@@ -149,6 +155,8 @@ private:
     quint64 m_shownRequest = 0;
     double m_shownLatencyMs = 0;
     double m_lastDrawMs = 0, m_lastPaintMs = 0;
+    bool m_interactive = false;
+    bool m_previewed = false;  // an interactive request was made since the last full one
     QString m_lastDir;
     bool m_hasResult = false;
     bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened

@@ -176,6 +176,9 @@ void ParameterPanel::rebuildRows() {
     for (size_t i = 0; i < m_rows.size() && i < m_rowNames.size(); ++i) {
         if (m_rows[i].lock->isChecked()) lockedNames.push_back(m_rowNames[i]);
     }
+    // A held slider is deleted below without a release: end its drag.
+    for (const Row& r : m_rows)
+        if (r.slider->isSliderDown()) emit sliderDragged(false);
     while (QLayoutItem* it = m_rowsLayout->takeAt(0)) {
         delete it->widget();
         delete it;
@@ -209,8 +212,11 @@ void ParameterPanel::rebuildRows() {
         m_rows.push_back({slider, spin, lock, 0});
         connect(lock, &QCheckBox::toggled, this, &ParameterPanel::locksChanged);
         m_rowNames.push_back(obs[i].name);
-        connect(slider, &QSlider::sliderPressed, this,
-                [this, idx] { m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey(); });
+        connect(slider, &QSlider::sliderPressed, this, [this, idx] {
+            m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey();
+            emit sliderDragged(true);
+        });
+        connect(slider, &QSlider::sliderReleased, this, [this] { emit sliderDragged(false); });
         connect(slider, &QSlider::valueChanged, this, [this, idx, slider](int v) {
             // One slider drag = one undo step; keyboard or wheel steps are single edits.
             const int key = slider->isSliderDown() ? m_rows[static_cast<size_t>(idx)].mergeKey : 0;

@@ -43,6 +43,8 @@ public:
 signals:
     /// A lock box was checked or unchecked.
     void locksChanged();
+    /// A repulsion slider was pressed (true) or released (false): a drag's edits are interactive previews.
+    void sliderDragged(bool down);
 
 public slots:
     /// Re-reads the document (rebuilds the obstacle rows only when obstacles were added or removed).
