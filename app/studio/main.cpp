@@ -66,7 +66,7 @@ double msOf(const QElapsedTimer& t) {
 // C-space grids of an edit are cancelled by the next one, as in a drag). Phase 2 ("settled"): a few edits,
 // each waiting until the C-space dock has drawn its refined grid.
 struct ReplanSamples {
-    std::vector<double> request, edit, planner, hand, draw, paint, rest;                // phase 1
+    std::vector<double> request, edit, all, planner, hand, draw, paint, rest;           // phase 1
     std::vector<double> sEdit, sCoarse, sFine, passCoarse, passFine, csData, csReplot;  // phase 2
 };
 
@@ -82,7 +82,7 @@ void settledPhase(MainWindow& w, hppm::ui::CSpaceView* cs, double p0, int m, Rep
         clock.start();
         doc->setRepulsion(0, p0 * (1.0 + 0.01 * ((k % 4) - 1.5)));
     };
-    auto c1 = QObject::connect(&w, &MainWindow::planShown, &w, [&] { out.sEdit.push_back(msOf(clock)); });
+    auto c1 = QObject::connect(&w, &MainWindow::pathDrawn, &w, [&] { out.sEdit.push_back(msOf(clock)); });
     auto c2 = QObject::connect(cs, &hppm::ui::CSpaceView::sceneShown, &w, [&](bool refined) {
         (refined ? out.sFine : out.sCoarse).push_back(msOf(clock));
         (refined ? out.passFine : out.passCoarse).push_back(cs->lastPassMs());
@@ -130,15 +130,18 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
         editClock.start();
         doc->setRepulsion(0, p0 * f);
     };
+    double drawnMs = 0;  // edit -> path drawn of the current edit
+    auto c0 = QObject::connect(&w, &MainWindow::pathDrawn, &w, [&] { drawnMs = msOf(editClock); });
     auto conn = QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64, double latencyMs) {
         if (done >= 0) {
             s.request.push_back(latencyMs);
-            s.edit.push_back(msOf(editClock));
+            s.edit.push_back(drawnMs);
+            s.all.push_back(msOf(editClock));
             s.planner.push_back(w.lastResult().seconds * 1e3);
             s.hand.push_back(latencyMs - s.planner.back() - w.lastDrawMs());
             s.draw.push_back(w.lastDrawMs());
             s.paint.push_back(w.lastPaintMs());
-            s.rest.push_back(w.lastDrawMs() - w.lastPaintMs());
+            s.rest.push_back(w.lastFinishMs());
         }
         ++done;
         if (done < n) {
@@ -149,6 +152,7 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
     });
     int rc = QApplication::exec();
     QObject::disconnect(conn);
+    QObject::disconnect(c0);
     if (rc == 0) settledPhase(w, cs, p0, 5, s);
     std::printf("re-plan after a repulsion change of %s on '%s':\n",
                 doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str());
@@ -156,9 +160,10 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
     report("edit -> drawn", s.edit);
     report("  planner (worker)", s.planner);
     report("  queue + hand-off", s.hand);
-    report("  drawing (GUI thread)", s.draw);
+    report("  drawing the path (GUI)", s.draw);
     report("    workspace repaint", s.paint);
-    report("    plots, labels, rest", s.rest);
+    report("edit -> plots and labels too", s.all);
+    report("  plots, labels (GUI, after)", s.rest);
     std::printf("settled edits (each waits for the refined C-space grid):\n");
     report("edit -> drawn", s.sEdit);
     report("edit -> C-space coarse shown", s.sCoarse);
@@ -203,7 +208,7 @@ int benchDrag(MainWindow& w, int n, double factor) {
         doc->setRepulsion(0, p0 * std::pow(factor, up), key);
         ++edits;
     });
-    QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64 id) {
+    QObject::connect(&w, &MainWindow::pathDrawn, &w, [&](quint64 id) {
         if (!started) {  // the initial plan: start dragging
             started = true;
             key = doc->newMergeKey();

@@ -13,10 +13,6 @@
 
 namespace hppm::ui {
 
-namespace {
-constexpr int kCoarseNodes = 64;
-}
-
 CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     auto* top = new QHBoxLayout;
     m_mode = new QComboBox(this);
@@ -146,6 +142,56 @@ void CSpaceView::setScenario(const hppm::Scenario& s) {
     requestCompute();
 }
 
+namespace {
+bool samePath(const hppm::PlanResult& a, const hppm::PlanResult& b) {
+    if (a.path.size() != b.path.size() || a.lambda != b.lambda || a.segment != b.segment) return false;
+    for (size_t i = 0; i < a.path.size(); ++i)
+        if (a.path[i].size() != b.path[i].size() || a.path[i] != b.path[i]) return false;
+    return a.status == b.status;
+}
+}  // namespace
+
+bool CSpaceView::controlsMatch(const hppm::Scenario& s) const {
+    if (!m_scenario || m_scenario->dof() != s.dof() || m_scenario->waypoints().size() != s.waypoints().size())
+        return false;
+    for (int k = 0; k < s.dof(); ++k)
+        if (m_scenario->arm.link(k).name != s.arm.link(k).name) return false;
+    return true;
+}
+
+void CSpaceView::setInputs(const hppm::Scenario& s, const hppm::PlanResult& plan, bool scenarioChanged) {
+    const bool same = !scenarioChanged && m_scenario && m_plan && samePath(*m_plan, plan) && m_scene;
+    const bool wasSuspended = m_suspended;
+    m_suspended = false;
+    if (same && !wasSuspended) return;  // nothing the grid depends on changed
+    if (same && !m_watcher->isRunning() && m_scene->complete() && m_scene->grid.spec.nx >= m_resolution) {
+        updateFrameMarker();  // the drawn refined scene is still right; only frame moves may be pending
+        return;
+    }
+    if (scenarioChanged || !m_scenario) {
+        const bool rebuild = !controlsMatch(s);
+        m_scenario = s;
+        m_sampler.emplace(CSpaceSampler::forScenario(s));
+        const int nseg = static_cast<int>(s.waypoints().size()) - 1;
+        m_segment = std::clamp(m_segment, 0, std::max(nseg - 1, 0));
+        if (m_i >= s.dof() || m_j >= s.dof() || m_i == m_j) {
+            m_i = 0;
+            m_j = std::min(1, s.dof() - 1);
+        }
+        if (rebuild) rebuildControls();
+    }
+    m_plan = plan;
+    if (m_frame >= static_cast<int>(plan.path.size())) m_frame = -1;
+    requestCompute();
+}
+
+void CSpaceView::suspend() {
+    m_suspended = true;
+    ++m_generation;                  // a pass in flight is of an older edit
+    if (m_cancel) *m_cancel = true;  // it stops at its next row and frees the cores for the planner
+    m_frameTimer->stop();
+}
+
 void CSpaceView::setPlan(const hppm::PlanResult& plan) {
     m_plan = plan;
     requestCompute();
@@ -159,6 +205,7 @@ void CSpaceView::clearPlan() {
 
 void CSpaceView::setFrame(int row) {
     m_frame = row;
+    if (m_suspended) return;  // the next scene draws it
     updateFrameMarker();
     // A joint pair of a longer arm holds the other angles at the frame: the slice itself moves.
     if (!m_plane && m_scenario && m_scenario->dof() > 2 && m_plan) m_frameTimer->start();
@@ -239,6 +286,7 @@ CSpaceRequest CSpaceView::currentRequest(bool refined) const {
 
 void CSpaceView::requestCompute() {
     ++m_generation;
+    m_suspended = false;
     if (!m_scenario) return;
     if (m_cancel) *m_cancel = true;  // the running pass stops at its next row
     if (m_watcher->isRunning()) {
@@ -274,7 +322,7 @@ void CSpaceView::passFinished() {
     const CSpaceScene result = m_watcher->result();
     if (m_pending || m_passGeneration != m_generation) {
         m_pending = false;
-        startPass(false);
+        if (!m_suspended) startPass(false);  // suspended: the next setInputs starts the newest
         return;
     }
     if (!result.complete()) return;  // cancelled without a newer request (widget shutting down)

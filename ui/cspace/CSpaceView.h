@@ -21,6 +21,9 @@ class QTimer;
 
 namespace hppm::ui {
 
+/// Nodes per side of the coarse pass (a quarter of the default refined 256).
+constexpr int kCoarseNodes = 64;
+
 class CSpaceView : public QWidget {
     Q_OBJECT
 public:
@@ -32,6 +35,15 @@ public:
     /// Draws this plan's path; a joint pair then holds the other angles at the current frame's row.
     void setPlan(const hppm::PlanResult& plan);
     void clearPlan();
+    /// The studio's entry, called once the newest plan's path is drawn: the scenario and its plan together.
+    /// Nothing is recomputed when neither changed (`scenarioChanged` false and the same path); otherwise the
+    /// grid is computed again on a worker, coarse (at most kCoarseNodes per side) and then refined, each
+    /// pass drawn when it arrives (sceneShown).
+    void setInputs(const hppm::Scenario& s, const hppm::PlanResult& plan, bool scenarioChanged);
+    /// A newer edit arrived: stops the running grid pass at its next row and starts nothing until the next
+    /// setInputs (the scene drawn stays; frame moves are kept and drawn with the next scene).
+    void suspend();
+    bool isSuspended() const { return m_suspended; }
     /// Moves the frame marker to path row `row` (an out-of-range row hides it).
     void setFrame(int row);
 
@@ -39,7 +51,7 @@ public:
     void showPlane(int segment);
     /// Shows the joint pair (i, j) (0-based angles).
     void showJoints(int i, int j);
-    /// Nodes per side of the refined pass (the coarse pass uses 64); 2..kMaxGridSide.
+    /// Nodes per side of the refined pass (the coarse pass uses kCoarseNodes); 2..kMaxGridSide.
     void setResolution(int nodes);
     void setLayers(const CSpaceLayers& layers);
 
@@ -76,6 +88,7 @@ protected:
 
 private:
     void rebuildControls();
+    bool controlsMatch(const hppm::Scenario& s) const;
     void requestCompute();
     void startPass(bool refined);
     void passFinished();
@@ -100,7 +113,8 @@ private:
     int m_passGeneration = 0;
     bool m_passRefined = false;
     std::shared_ptr<std::atomic<bool>> m_cancel;
-    bool m_pending = false;            // a request arrived while a pass was still winding down
+    bool m_pending = false;    // a request arrived while a pass was still winding down
+    bool m_suspended = false;  // suspend(): a newer edit is being planned; no pass starts until setInputs
     std::shared_ptr<double> m_passMs;  // written by the running pass's worker before it returns
     double m_lastPassMs = 0, m_lastRedrawMs = 0, m_lastReplotMs = 0;
     QElapsedTimer m_replotClock;

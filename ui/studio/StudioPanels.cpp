@@ -6,6 +6,7 @@
 #include <QMenuBar>
 #include <QScreen>
 #include <QScrollArea>
+#include <memory>
 
 #include "CSpaceView.h"
 #include "SerialPanel.h"
@@ -29,9 +30,27 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     ScenarioDocument* doc = w.document();
     CSpaceView* cs = p.cspace;
     cs->setScenario(doc->scenario());
-    QObject::connect(doc, &ScenarioDocument::changed, cs, [doc, cs] { cs->setScenario(doc->scenario()); });
-    QObject::connect(w.planController(), &PlanController::planFinished, cs,
-                     [cs](const hppm::PlanResult& r, quint64) { cs->setPlan(r); });
+    // Off the critical path: an edit only stops the running grid pass (the cores go to the planner); the grid
+    // of the new scenario is computed, coarse then refined, once its path is drawn. The newest result pairs
+    // with the document's scenario (PlanController drops superseded results).
+    auto scenarioChanged = std::make_shared<bool>(true);
+    QObject::connect(doc, &ScenarioDocument::changed, cs, [cs, scenarioChanged] {
+        *scenarioChanged = true;
+        cs->suspend();
+    });
+    MainWindow* win = &w;
+    QObject::connect(&w, &MainWindow::pathDrawn, cs, [win, doc, cs, scenarioChanged](quint64 id) {
+        if (id != win->planController()->latestRequest()) return;
+        QMetaObject::invokeMethod(
+            cs,
+            [win, doc, cs, scenarioChanged, id] {
+                // After the window's own plots (queued before this): still the newest?
+                if (id != win->planController()->latestRequest()) return;
+                cs->setInputs(doc->scenario(), win->lastResult(), *scenarioChanged);
+                *scenarioChanged = false;
+            },
+            Qt::QueuedConnection);
+    });
     QObject::connect(w.animation(), &Animation::frameChanged, cs, &CSpaceView::setFrame);
     WorkspaceView* ws = w.workspace();
     QObject::connect(cs, &CSpaceView::hovered, ws, [ws](const hppm::Vec& pose) {

@@ -110,6 +110,7 @@ void MainWindow::forgetResults() {
     m_hasResult = false;
     m_workspace->clearResult();
     m_plots->clear();
+    m_plotted = {};
     m_anim->setFrameCount(0);
     m_autoTuneButton->setVisible(false);
     m_resultLabel->setText(tr("Planning…"));
@@ -550,8 +551,27 @@ void MainWindow::setInteractive(bool on) {
 }
 
 void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
+    // The path and the workspace first (what "drawn" means in the latency figures); the plots, the labels and
+    // the docks that listen to pathDrawn (the C-space grid) follow in a later event-loop turn.
     QElapsedTimer drawClock;
     drawClock.start();
+    m_deferPlots = true;  // the plots' cursor moves with their data in finishShow
+    drawPath(r);
+    m_deferPlots = false;
+    const qint64 paintStart = drawClock.nsecsElapsed();
+    m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
+    m_lastPaintMs = static_cast<double>(drawClock.nsecsElapsed() - paintStart) * 1e-6;
+    m_shownRequest = id;
+    m_shownLatencyMs = m_plan->msSinceRequest(id);
+    m_firstPlanShown = true;
+    m_lastDrawMs = static_cast<double>(drawClock.nsecsElapsed()) * 1e-6;
+    // Queued before pathDrawn's listeners queue their own work: the plots come first.
+    QMetaObject::invokeMethod(
+        this, [this, id] { finishShow(id); }, Qt::QueuedConnection);
+    emit pathDrawn(id, m_shownLatencyMs);
+}
+
+void MainWindow::drawPath(const hppm::PlanResult& r) {
     m_result = r;
     m_hasResult = true;
     m_linkNames.clear();
@@ -564,7 +584,6 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
         m_workspace->clearFailedAttempt();
         m_workspace->setResultStale(false);
         showPlayablePath(*m_verified);
-        m_plots->setResults(&*m_verified, false, nullptr, m_linkNames);
     } else {
         // The failed attempt is drawn, dashed, next to the last verified path (a ghost), which the animation
         // and the exports keep using. Nothing to keep: the attempt alone, not playable.
@@ -577,22 +596,54 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
             m_workspace->setFailedAttempt(r);
             m_anim->setFrameCount(0);
         }
-        m_plots->setResults(m_verified ? &*m_verified : nullptr, true, &r, m_linkNames);
     }
     onFrame(m_anim->frame());
+}
+
+bool MainWindow::PlottedKey::same(const PlanResult* shown, bool isStale, const PlanResult* failed,
+                                  const std::vector<std::string>& linkNames) const {
+    auto eq = [](const std::vector<Vec>& a, const PlanResult* r) {
+        const std::vector<Vec> none;
+        const std::vector<Vec>& b = r ? r->path : none;
+        if (a.size() != b.size()) return false;
+        for (size_t i = 0; i < a.size(); ++i)
+            if (a[i].size() != b[i].size() || a[i] != b[i]) return false;
+        return true;
+    };
+    return valid && stale == isStale && names == linkNames && hasShown == (shown != nullptr) &&
+           hasFailed == (failed != nullptr) && eq(shownPath, shown) && eq(failedPath, failed);
+}
+
+void MainWindow::updatePlots() {
+    const PlanResult* shown = m_verified ? &*m_verified : nullptr;
+    const bool stale = !m_result.ok();
+    const PlanResult* failed = m_result.ok() ? nullptr : &m_result;
+    if (!m_plotted.same(shown, stale, failed, m_linkNames)) {  // their data only when a path changed
+        m_plots->setResults(shown, stale, failed, m_linkNames);
+        m_plotted = {true,
+                     stale,
+                     shown != nullptr,
+                     failed != nullptr,
+                     shown ? shown->path : std::vector<Vec>{},
+                     failed ? failed->path : std::vector<Vec>{},
+                     m_linkNames};
+    }
+    if (m_plots->cursorFrame() != m_anim->frame()) m_plots->setCursorFrame(m_anim->frame());
+}
+
+void MainWindow::finishShow(quint64 id) {
+    if (id != m_shownRequest || !m_hasResult) return;  // a newer result was drawn meanwhile: it finishes
+    QElapsedTimer clock;
+    clock.start();
+    const PlanResult& r = m_result;
+    updatePlots();
     const PlanExplanation e = explainPlan(m_doc->scenario(), r);
     m_statusResult->setText(r.ok() ? QStringLiteral("%1: %2").arg(QString::fromLatin1(statusName(r.status)),
                                                                   QString::fromStdString(r.reason))
                                    : e.what);
-    const qint64 paintStart = drawClock.nsecsElapsed();
-    m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
-    m_lastPaintMs = static_cast<double>(drawClock.nsecsElapsed() - paintStart) * 1e-6;
-    m_shownRequest = id;
-    m_shownLatencyMs = m_plan->msSinceRequest(id);
     m_resultLabel->setText(resultSummary());
     m_autoTuneButton->setVisible(m_autoTuneAction && e.offerAutoTune);
-    m_firstPlanShown = true;
-    m_lastDrawMs = static_cast<double>(drawClock.nsecsElapsed()) * 1e-6;
+    m_lastFinishMs = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
     emit planShown(id, m_shownLatencyMs);
 }
 
@@ -626,7 +677,7 @@ QString MainWindow::failureSummary() const {
 
 void MainWindow::onFrame(int f) {
     m_workspace->setFrame(f);
-    m_plots->setCursorFrame(f);
+    if (!m_deferPlots) m_plots->setCursorFrame(f);
     {
         const QSignalBlocker b(m_timeline);
         m_timeline->setValue(f);

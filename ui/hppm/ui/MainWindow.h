@@ -68,10 +68,12 @@ public:
     /// Request id of the result on screen, and ms from that request to the result drawn.
     quint64 shownRequest() const { return m_shownRequest; }
     double shownLatencyMs() const { return m_shownLatencyMs; }
-    /// GUI-thread milliseconds the last shown result took to draw (workspace, plots, labels), for the bench.
+    /// GUI-thread milliseconds the last result took to draw its path (until pathDrawn), for the bench.
     double lastDrawMs() const { return m_lastDrawMs; }
     /// Of which the workspace's repaint.
     double lastPaintMs() const { return m_lastPaintMs; }
+    /// GUI-thread milliseconds of the plots and labels after pathDrawn (until planShown).
+    double lastFinishMs() const { return m_lastFinishMs; }
 
     /// A drag is under way (a repulsion slider is held): re-plans run as interactive previews, which stop
     /// early when the branch is clearly lost (PlanMode::Interactive). Ending the drag re-plans in full when a
@@ -91,7 +93,12 @@ public:
     static QRect defaultGeometry(const QRect& available);
 
 signals:
-    /// A plan result has been drawn (workspace repainted, plots replotted).
+    /// The newest plan result's path is drawn in the workspace (repainted); `latencyMs` = request -> now.
+    /// The plots and labels follow in a later event-loop turn (planShown), and so do the docks listening
+    /// here.
+    void pathDrawn(quint64 requestId, double latencyMs);
+    /// A plan result has been drawn completely (workspace repainted, plots replotted, labels set). Not
+    /// emitted for a result that a newer one replaced before its plots were drawn.
     void planShown(quint64 requestId, double latencyMs);
     /// The window accepted a close: unsaved changes were saved or discarded (Autosave ends its session).
     void closeAccepted();
@@ -119,6 +126,9 @@ private:
     void forgetResults();
     void requestPlan();
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
+    void drawPath(const hppm::PlanResult& r);
+    void finishShow(quint64 id);
+    void updatePlots();
     void onFrame(int f);
     void showPlayablePath(const hppm::PlanResult& r);
     QString failureSummary() const;
@@ -154,7 +164,15 @@ private:
     bool m_confirmDiscard = true;
     quint64 m_shownRequest = 0;
     double m_shownLatencyMs = 0;
-    double m_lastDrawMs = 0, m_lastPaintMs = 0;
+    double m_lastDrawMs = 0, m_lastPaintMs = 0, m_lastFinishMs = 0;
+    bool m_deferPlots = false;  // drawPath runs: the plots' cursor waits for their data
+    struct PlottedKey {         // what the plots show now: their data is rebuilt only when it changes
+        bool valid = false, stale = false, hasShown = false, hasFailed = false;
+        std::vector<hppm::Vec> shownPath, failedPath;
+        std::vector<std::string> names;
+        bool same(const hppm::PlanResult* shown, bool isStale, const hppm::PlanResult* failed,
+                  const std::vector<std::string>& linkNames) const;
+    } m_plotted;
     bool m_interactive = false;
     bool m_previewed = false;  // an interactive request was made since the last full one
     QString m_lastDir;
