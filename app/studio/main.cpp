@@ -46,6 +46,17 @@ void dragReleased(MainWindow& w) {
     w.setInteractive(false);
 }
 
+// Counts the paint events a widget receives (the bench reports the workspace's paints per edit).
+class PaintCounter : public QObject {
+public:
+    using QObject::QObject;
+    int paints = 0;
+    bool eventFilter(QObject* o, QEvent* e) override {
+        if (e->type() == QEvent::Paint) ++paints;
+        return QObject::eventFilter(o, e);
+    }
+};
+
 // Median / max / min of a sample, one line.
 void report(const char* what, std::vector<double> v) {
     if (v.empty()) {
@@ -130,6 +141,8 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
         editClock.start();
         doc->setRepulsion(0, p0 * f);
     };
+    PaintCounter counter;
+    w.workspace()->installEventFilter(&counter);
     double drawnMs = 0;  // edit -> path drawn of the current edit
     auto c0 = QObject::connect(&w, &MainWindow::pathDrawn, &w, [&] { drawnMs = msOf(editClock); });
     auto conn = QObject::connect(&w, &MainWindow::planShown, &w, [&](quint64, double latencyMs) {
@@ -153,6 +166,8 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
     int rc = QApplication::exec();
     QObject::disconnect(conn);
     QObject::disconnect(c0);
+    w.workspace()->removeEventFilter(&counter);
+    const int paints = counter.paints;
     if (rc == 0) settledPhase(w, cs, p0, 5, s);
     std::printf("re-plan after a repulsion change of %s on '%s':\n",
                 doc->scenario().obstacles[0].name.c_str(), doc->scenario().name.c_str());
@@ -162,6 +177,8 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
     report("  queue + hand-off", s.hand);
     report("  drawing the path (GUI)", s.draw);
     report("    workspace repaint", s.paint);
+    std::printf("%-30s %.2f per edit\n", "    workspace paints",
+                static_cast<double>(paints) / std::max(1, n));
     report("edit -> plots and labels too", s.all);
     report("  plots, labels (GUI, after)", s.rest);
     std::printf("settled edits (each waits for the refined C-space grid):\n");
@@ -317,6 +334,56 @@ int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, cons
     return QApplication::exec();
 }
 
+// The bench modes' options: --bench-replan N, --bench-drag N [--drag-factor F] [--drag-full].
+void addBenchOptions(QCommandLineParser& p) {
+    QCommandLineOption bench(QStringLiteral("bench-replan"),
+                             QStringLiteral("measure the re-plan latency over N repulsion changes and exit"),
+                             QStringLiteral("N"));
+    QCommandLineOption drag(
+        QStringLiteral("bench-drag"),
+        QStringLiteral("drag obstacle 0's repulsion over N edits (P -> P * F -> P, one every "
+                       "16 ms), report the gaps between drawn results, and exit"),
+        QStringLiteral("N"));
+    QCommandLineOption dragFactor(QStringLiteral("drag-factor"),
+                                  QStringLiteral("--bench-drag's factor F (default 1000)"),
+                                  QStringLiteral("F"), QStringLiteral("1000"));
+    QCommandLineOption dragFull(
+        QStringLiteral("drag-full"),
+        QStringLiteral("--bench-drag without the interactive mode (every edit planned "
+                       "in full)"));
+    p.addOptions({bench, drag, dragFactor, dragFull});
+}
+
+bool isBench(const QCommandLineParser& p) {
+    return p.isSet(QStringLiteral("bench-replan")) || p.isSet(QStringLiteral("bench-drag"));
+}
+
+int runBench(const QCommandLineParser& p, MainWindow& w, const hppm::ui::StudioPanels& panels) {
+    const QString bench = QStringLiteral("bench-replan"), drag = QStringLiteral("bench-drag");
+    const QString dragFactor = QStringLiteral("drag-factor"), dragFull = QStringLiteral("drag-full");
+    if (p.isSet(bench)) {
+        bool ok = false;
+        const int n = p.value(bench).toInt(&ok);
+        if (!ok || n < 1 || n > 100000) {
+            std::fprintf(stderr, "hppm-studio: --bench-replan: N must be a positive integer\n");
+            return 2;
+        }
+        return benchReplan(w, panels.cspace, n);
+    }
+    bool ok = false, okF = false;
+    {
+        const int n = p.value(drag).toInt(&ok);
+        const double f = p.value(dragFactor).toDouble(&okF);
+        if (!ok || n < 2 || n > 100000 || !okF || !(f > 0) || f > 1e6) {
+            std::fprintf(stderr,
+                         "hppm-studio: --bench-drag: N must be an integer >= 2, --drag-factor in (0, 1e6]\n");
+            return 2;
+        }
+        gDragFull = p.isSet(dragFull);
+        return benchDrag(w, n, f);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -335,21 +402,6 @@ int main(int argc, char** argv) {
     QCommandLineOption shot(QStringLiteral("screenshot"),
                             QStringLiteral("render the window to FILE.png after the first plan and exit"),
                             QStringLiteral("FILE.png"));
-    QCommandLineOption bench(QStringLiteral("bench-replan"),
-                             QStringLiteral("measure the re-plan latency over N repulsion changes and exit"),
-                             QStringLiteral("N"));
-    QCommandLineOption drag(
-        QStringLiteral("bench-drag"),
-        QStringLiteral("drag obstacle 0's repulsion over N edits (P -> P * F -> P, one every "
-                       "16 ms), report the gaps between drawn results, and exit"),
-        QStringLiteral("N"));
-    QCommandLineOption dragFactor(QStringLiteral("drag-factor"),
-                                  QStringLiteral("--bench-drag's factor F (default 1000)"),
-                                  QStringLiteral("F"), QStringLiteral("1000"));
-    QCommandLineOption dragFull(
-        QStringLiteral("drag-full"),
-        QStringLiteral("--bench-drag without the interactive mode (every edit planned "
-                       "in full)"));
     QCommandLineOption autosave(
         QStringLiteral("autosave"),
         QStringLiteral("autosave unsaved changes every SECONDS (default 60, 0 = off) for crash recovery"),
@@ -363,13 +415,14 @@ int main(int argc, char** argv) {
     QCommandLineOption tuneBudget(QStringLiteral("budget-s"),
                                   QStringLiteral("auto-tune time budget in seconds (default 30)"),
                                   QStringLiteral("S"), QStringLiteral("30"));
-    p.addOptions({shot, bench, drag, dragFactor, dragFull, autosave, tuneShot, tuneSeed, tuneBudget});
+    p.addOptions({shot, autosave, tuneShot, tuneSeed, tuneBudget});
+    addBenchOptions(p);
     p.process(app);
     if (p.positionalArguments().size() > 1) {
         std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
         return 2;
     }
-    const bool headless = p.isSet(shot) || p.isSet(bench) || p.isSet(drag) || p.isSet(tuneShot);
+    const bool headless = p.isSet(shot) || isBench(p) || p.isSet(tuneShot);
     MainWindow w(nullptr, !headless);
     const hppm::ui::StudioPanels panels = hppm::ui::attachStudioPanels(w);
     {
@@ -415,27 +468,7 @@ int main(int argc, char** argv) {
         });
     }
 
-    if (p.isSet(bench)) {
-        bool ok = false;
-        const int n = p.value(bench).toInt(&ok);
-        if (!ok || n < 1 || n > 100000) {
-            std::fprintf(stderr, "hppm-studio: --bench-replan: N must be a positive integer\n");
-            return 2;
-        }
-        return benchReplan(w, panels.cspace, n);
-    }
-    if (p.isSet(drag)) {
-        bool ok = false, okF = false;
-        const int n = p.value(drag).toInt(&ok);
-        const double f = p.value(dragFactor).toDouble(&okF);
-        if (!ok || n < 2 || n > 100000 || !okF || !(f > 0) || f > 1e6) {
-            std::fprintf(stderr,
-                         "hppm-studio: --bench-drag: N must be an integer >= 2, --drag-factor in (0, 1e6]\n");
-            return 2;
-        }
-        gDragFull = p.isSet(dragFull);
-        return benchDrag(w, n, f);
-    }
+    if (isBench(p)) return runBench(p, w, panels);
     if (p.isSet(tuneShot)) return screenshotAutotune(w, panels, p.value(tuneShot));
     if (p.isSet(shot)) {
         const QString file = p.value(shot);

@@ -44,8 +44,9 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         QMetaObject::invokeMethod(
             cs,
             [win, doc, cs, scenarioChanged, id] {
-                // After the window's own plots (queued before this): still the newest?
-                if (id != win->planController()->latestRequest()) return;
+                // After the window's own plots (queued before this): still the newest? During a drag the grid
+                // waits for the release's full run (its replot would slow the path down).
+                if (id != win->planController()->latestRequest() || win->isInteractive()) return;
                 cs->setInputs(doc->scenario(), win->lastResult(), *scenarioChanged);
                 *scenarioChanged = false;
             },

@@ -29,6 +29,7 @@
 #include <QStatusBar>
 #include <QSvgGenerator>
 #include <QTextDocumentFragment>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -140,6 +141,16 @@ MainWindow::MainWindow(QWidget* parent, bool useSettings)
     statusBar()->addPermanentWidget(m_statusCursor);
 
     connect(m_doc, &ScenarioDocument::replaced, this, &MainWindow::forgetResults);
+    m_holdTimer = new QTimer(this);
+    m_holdTimer->setSingleShot(true);
+    m_holdTimer->setInterval(kWorkspaceHoldMs);
+    connect(m_holdTimer, &QTimer::timeout, this, [this] { holdWorkspace(false); });
+    m_plotsTimer = new QTimer(this);
+    m_plotsTimer->setSingleShot(true);
+    connect(m_plotsTimer, &QTimer::timeout, this, [this] {
+        m_plotsClock.invalidate();
+        finishShow(m_shownRequest);
+    });
     connect(m_doc, &ScenarioDocument::changed, this, &MainWindow::requestPlan);
     connect(m_doc, &ScenarioDocument::titleChanged, this, &MainWindow::updateTitle);
     connect(m_plan, &PlanController::planFinished, this, &MainWindow::onPlanFinished);
@@ -539,7 +550,22 @@ void MainWindow::addPanel(QDockWidget* dock, Qt::DockWidgetArea area) {
     m_viewMenu->addAction(dock->toggleViewAction());
 }
 
+void MainWindow::holdWorkspace(bool hold) {
+    // An edit's plan usually arrives within a few ms: the workspace then paints once, with the new scene and
+    // its new path, instead of once with the old path and again. kWorkspaceHoldMs bounds the wait (a slow
+    // plan still shows the edit right away).
+    if (hold == m_workspaceHeld) return;
+    m_workspaceHeld = hold;
+    m_workspace->setUpdatesEnabled(!hold);
+    if (hold) {
+        m_holdTimer->start();
+    } else {
+        m_holdTimer->stop();
+    }
+}
+
 void MainWindow::requestPlan() {
+    holdWorkspace(true);
     m_previewed = m_interactive;
     m_plan->request(m_doc->scenario(), {}, m_interactive ? PlanMode::Interactive : PlanMode::Full);
 }
@@ -558,6 +584,7 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
     m_deferPlots = true;  // the plots' cursor moves with their data in finishShow
     drawPath(r);
     m_deferPlots = false;
+    holdWorkspace(false);
     const qint64 paintStart = drawClock.nsecsElapsed();
     m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
     m_lastPaintMs = static_cast<double>(drawClock.nsecsElapsed() - paintStart) * 1e-6;
@@ -633,6 +660,14 @@ void MainWindow::updatePlots() {
 
 void MainWindow::finishShow(quint64 id) {
     if (id != m_shownRequest || !m_hasResult) return;  // a newer result was drawn meanwhile: it finishes
+    // During a drag the plots follow at most every kDragPlotsMs: the path in the workspace keeps the pace.
+    if (m_interactive && m_plotsClock.isValid() && m_plotsClock.elapsed() < kDragPlotsMs) {
+        if (!m_plotsTimer->isActive())
+            m_plotsTimer->start(static_cast<int>(kDragPlotsMs - m_plotsClock.elapsed()));
+        return;
+    }
+    m_plotsTimer->stop();
+    m_plotsClock.start();
     QElapsedTimer clock;
     clock.start();
     const PlanResult& r = m_result;

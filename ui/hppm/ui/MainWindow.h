@@ -1,6 +1,7 @@
 #pragma once
 // The studio's main window: workspace in the centre, parameter/property docks, plots, animation controls.
 
+#include <QElapsedTimer>
 #include <QIcon>
 #include <QMainWindow>
 #include <QStyle>
@@ -15,6 +16,7 @@ class QMenu;
 class QAction;
 class QPushButton;
 class QToolBar;
+class QTimer;
 
 namespace hppm::ui {
 
@@ -125,6 +127,7 @@ private:
     void applyGeometry(const QByteArray& saved);
     void forgetResults();
     void requestPlan();
+    void holdWorkspace(bool hold);
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
     void drawPath(const hppm::PlanResult& r);
     void finishShow(quint64 id);
@@ -165,6 +168,12 @@ private:
     quint64 m_shownRequest = 0;
     double m_shownLatencyMs = 0;
     double m_lastDrawMs = 0, m_lastPaintMs = 0, m_lastFinishMs = 0;
+    static constexpr int kWorkspaceHoldMs = 40;
+    bool m_workspaceHeld = false;  // an edit's paint waits for its plan (at most kWorkspaceHoldMs)
+    QTimer* m_holdTimer = nullptr;
+    static constexpr qint64 kDragPlotsMs = 100;
+    QTimer* m_plotsTimer = nullptr;  // a drag's plots, at most every kDragPlotsMs
+    QElapsedTimer m_plotsClock;
     bool m_deferPlots = false;  // drawPath runs: the plots' cursor waits for their data
     struct PlottedKey {         // what the plots show now: their data is rebuilt only when it changes
         bool valid = false, stale = false, hasShown = false, hasFailed = false;
