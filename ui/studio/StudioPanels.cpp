@@ -6,6 +6,7 @@
 #include <QMenuBar>
 #include <QScreen>
 #include <QScrollArea>
+#include <QTimer>
 #include <memory>
 
 #include "CSpaceView.h"
@@ -18,6 +19,10 @@
 #include "hppm/ui/WorkspaceView.h"
 
 namespace hppm::ui {
+
+namespace {
+constexpr int kGridDelayMs = 30;
+}
 
 StudioPanels attachStudioPanels(MainWindow& w) {
     StudioPanels p;
@@ -39,18 +44,21 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         cs->suspend();
     });
     MainWindow* win = &w;
-    QObject::connect(&w, &MainWindow::pathDrawn, cs, [win, doc, cs, scenarioChanged](quint64 id) {
-        if (id != win->planController()->latestRequest()) return;
-        QMetaObject::invokeMethod(
-            cs,
-            [win, doc, cs, scenarioChanged, id] {
-                // After the window's own plots (queued before this): still the newest? During a drag the grid
-                // waits for the release's full run (its replot would slow the path down).
-                if (id != win->planController()->latestRequest() || win->isInteractive()) return;
-                cs->setInputs(doc->scenario(), win->lastResult(), *scenarioChanged);
-                *scenarioChanged = false;
-            },
-            Qt::QueuedConnection);
+    // The grid starts kGridDelayMs after the path is drawn, when no newer edit came meanwhile: a burst of
+    // edits (a spin box held, keys) does not start grids that the next edit cancels at once.
+    auto* gridTimer = new QTimer(cs);
+    gridTimer->setSingleShot(true);
+    gridTimer->setInterval(kGridDelayMs);
+    QObject::connect(gridTimer, &QTimer::timeout, cs, [win, doc, cs, scenarioChanged] {
+        // Still the newest? During a drag the grid waits for the release's full run (its replot would slow
+        // the path down).
+        if (win->shownRequest() != win->planController()->latestRequest() || win->isInteractive()) return;
+        cs->setInputs(doc->scenario(), win->lastResult(), *scenarioChanged);
+        *scenarioChanged = false;
+    });
+    QObject::connect(doc, &ScenarioDocument::changed, gridTimer, &QTimer::stop);
+    QObject::connect(&w, &MainWindow::pathDrawn, gridTimer, [win, gridTimer](quint64 id) {
+        if (id == win->planController()->latestRequest()) gridTimer->start();
     });
     QObject::connect(w.animation(), &Animation::frameChanged, cs, &CSpaceView::setFrame);
     WorkspaceView* ws = w.workspace();
