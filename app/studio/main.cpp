@@ -218,6 +218,13 @@ int benchDrag(MainWindow& w, int n, double factor) {
             timer->stop();
             releaseAt = msOf(clock);
             dragReleased(w);
+            // No full run follows when every edit was planned in full (--drag-full) and the last is drawn.
+            if (w.shownRequest() == w.planController()->latestRequest() && !w.planController()->busy()) {
+                finalMs = 0;
+                finalStatus = hppm::statusName(w.lastResult().status);
+                finalFull = w.planController()->lastMode() == hppm::ui::PlanMode::Full;
+                QApplication::exit(0);
+            }
             return;
         }
         const double t = static_cast<double>(edits) / std::max(1, n - 1);  // 0 .. 1
