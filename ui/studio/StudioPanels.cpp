@@ -5,6 +5,8 @@
 #include <QMenu>
 #include <QScreen>
 #include <QScrollArea>
+#include <QTimer>
+#include <memory>
 
 #include "CSpaceView.h"
 #include "SerialPanel.h"
@@ -18,6 +20,10 @@
 
 namespace hppm::ui {
 
+namespace {
+constexpr int kGridDelayMs = 30;
+}
+
 StudioPanels attachStudioPanels(MainWindow& w) {
     StudioPanels p;
     auto* dock = new QDockWidget(QObject::tr("C-space"), &w);
@@ -29,9 +35,31 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     ScenarioDocument* doc = w.document();
     CSpaceView* cs = p.cspace;
     cs->setScenario(doc->scenario());
-    QObject::connect(doc, &ScenarioDocument::changed, cs, [doc, cs] { cs->setScenario(doc->scenario()); });
-    QObject::connect(w.planController(), &PlanController::planFinished, cs,
-                     [cs](const hppm::PlanResult& r, quint64) { cs->setPlan(r); });
+    // Off the critical path: an edit only stops the running grid pass (the cores go to the planner); the grid
+    // of the new scenario is computed, coarse then refined, once its path is drawn. The newest result pairs
+    // with the document's scenario (PlanController drops superseded results).
+    auto scenarioChanged = std::make_shared<bool>(true);
+    QObject::connect(doc, &ScenarioDocument::changed, cs, [cs, scenarioChanged] {
+        *scenarioChanged = true;
+        cs->suspend();
+    });
+    MainWindow* win = &w;
+    // The grid starts kGridDelayMs after the path is drawn, when no newer edit came meanwhile: a burst of
+    // edits (a spin box held, keys) does not start grids that the next edit cancels at once.
+    auto* gridTimer = new QTimer(cs);
+    gridTimer->setSingleShot(true);
+    gridTimer->setInterval(kGridDelayMs);
+    QObject::connect(gridTimer, &QTimer::timeout, cs, [win, doc, cs, scenarioChanged] {
+        // Still the newest? During a drag the grid waits for the release's full run (its replot would slow
+        // the path down).
+        if (win->shownRequest() != win->planController()->latestRequest() || win->isInteractive()) return;
+        cs->setInputs(doc->scenario(), win->lastResult(), *scenarioChanged);
+        *scenarioChanged = false;
+    });
+    QObject::connect(doc, &ScenarioDocument::changed, gridTimer, &QTimer::stop);
+    QObject::connect(&w, &MainWindow::pathDrawn, gridTimer, [win, gridTimer](quint64 id) {
+        if (id == win->planController()->latestRequest()) gridTimer->start();
+    });
     QObject::connect(w.animation(), &Animation::frameChanged, cs, &CSpaceView::setFrame);
     WorkspaceView* ws = w.workspace();
     QObject::connect(cs, &CSpaceView::hovered, ws, [ws](const hppm::Vec& pose) {

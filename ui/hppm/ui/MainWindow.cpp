@@ -11,6 +11,7 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDragEnterEvent>
+#include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGroupBox>
@@ -28,6 +29,7 @@
 #include <QStatusBar>
 #include <QSvgGenerator>
 #include <QTextDocumentFragment>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -105,9 +107,11 @@ QIcon MainWindow::icon(QStyle::StandardPixmap which) const {
 void MainWindow::forgetResults() {
     // A new scenario: the last verified path belonged to the old one.
     m_verified.reset();
+    m_plan->resetHistory();
     m_hasResult = false;
     m_workspace->clearResult();
     m_plots->clear();
+    m_plotted = {};
     m_anim->setFrameCount(0);
     m_autoTuneButton->setVisible(false);
     m_resultLabel->setText(tr("Planning…"));
@@ -137,6 +141,16 @@ MainWindow::MainWindow(QWidget* parent, bool useSettings)
     statusBar()->addPermanentWidget(m_statusCursor);
 
     connect(m_doc, &ScenarioDocument::replaced, this, &MainWindow::forgetResults);
+    m_holdTimer = new QTimer(this);
+    m_holdTimer->setSingleShot(true);
+    m_holdTimer->setInterval(kWorkspaceHoldMs);
+    connect(m_holdTimer, &QTimer::timeout, this, [this] { holdWorkspace(false); });
+    m_plotsTimer = new QTimer(this);
+    m_plotsTimer->setSingleShot(true);
+    connect(m_plotsTimer, &QTimer::timeout, this, [this] {
+        m_plotsClock.invalidate();
+        finishShow(m_shownRequest);
+    });
     connect(m_doc, &ScenarioDocument::changed, this, &MainWindow::requestPlan);
     connect(m_doc, &ScenarioDocument::titleChanged, this, &MainWindow::updateTitle);
     connect(m_plan, &PlanController::planFinished, this, &MainWindow::onPlanFinished);
@@ -173,6 +187,7 @@ MainWindow::~MainWindow() {
 
 void MainWindow::buildDocks() {
     m_params = new ParameterPanel(m_doc, this);
+    connect(m_params, &ParameterPanel::sliderDragged, this, &MainWindow::setInteractive);
     auto* side = new QWidget(this);
     auto* sideLay = new QVBoxLayout(side);
     sideLay->setContentsMargins(0, 0, 0, 0);
@@ -541,11 +556,55 @@ void MainWindow::addPanel(QDockWidget* dock, Qt::DockWidgetArea area) {
     m_viewMenu->addAction(dock->toggleViewAction());
 }
 
+void MainWindow::holdWorkspace(bool hold) {
+    // An edit's plan usually arrives within a few ms: the workspace then paints once, with the new scene and
+    // its new path, instead of once with the old path and again. kWorkspaceHoldMs bounds the wait (a slow
+    // plan still shows the edit right away).
+    if (hold == m_workspaceHeld) return;
+    m_workspaceHeld = hold;
+    m_workspace->setUpdatesEnabled(!hold);
+    if (hold) {
+        m_holdTimer->start();
+    } else {
+        m_holdTimer->stop();
+    }
+}
+
 void MainWindow::requestPlan() {
-    m_plan->request(m_doc->scenario());
+    holdWorkspace(true);
+    m_previewed = m_interactive;
+    m_plan->request(m_doc->scenario(), {}, m_interactive ? PlanMode::Interactive : PlanMode::Full);
+}
+
+void MainWindow::setInteractive(bool on) {
+    if (on == m_interactive) return;
+    m_interactive = on;
+    if (!on && m_previewed) requestPlan();  // the full run of the scenario the drag left
 }
 
 void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
+    // The path and the workspace first (what "drawn" means in the latency figures); the plots, the labels and
+    // the docks that listen to pathDrawn (the C-space grid) follow in a later event-loop turn.
+    QElapsedTimer drawClock;
+    drawClock.start();
+    m_deferPlots = true;  // the plots' cursor moves with their data in finishShow
+    drawPath(r);
+    m_deferPlots = false;
+    holdWorkspace(false);
+    const qint64 paintStart = drawClock.nsecsElapsed();
+    m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
+    m_lastPaintMs = static_cast<double>(drawClock.nsecsElapsed() - paintStart) * 1e-6;
+    m_shownRequest = id;
+    m_shownLatencyMs = m_plan->msSinceRequest(id);
+    m_firstPlanShown = true;
+    m_lastDrawMs = static_cast<double>(drawClock.nsecsElapsed()) * 1e-6;
+    // Queued before pathDrawn's listeners queue their own work: the plots come first.
+    QMetaObject::invokeMethod(
+        this, [this, id] { finishShow(id); }, Qt::QueuedConnection);
+    emit pathDrawn(id, m_shownLatencyMs);
+}
+
+void MainWindow::drawPath(const hppm::PlanResult& r) {
     m_result = r;
     m_hasResult = true;
     m_linkNames.clear();
@@ -558,7 +617,6 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
         m_workspace->clearFailedAttempt();
         m_workspace->setResultStale(false);
         showPlayablePath(*m_verified);
-        m_plots->setResults(&*m_verified, false, nullptr, m_linkNames);
     } else {
         // The failed attempt is drawn, dashed, next to the last verified path (a ghost), which the animation
         // and the exports keep using. Nothing to keep: the attempt alone, not playable.
@@ -571,19 +629,62 @@ void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {
             m_workspace->setFailedAttempt(r);
             m_anim->setFrameCount(0);
         }
-        m_plots->setResults(m_verified ? &*m_verified : nullptr, true, &r, m_linkNames);
     }
     onFrame(m_anim->frame());
+}
+
+bool MainWindow::PlottedKey::same(const PlanResult* shown, bool isStale, const PlanResult* failed,
+                                  const std::vector<std::string>& linkNames) const {
+    auto eq = [](const std::vector<Vec>& a, const PlanResult* r) {
+        const std::vector<Vec> none;
+        const std::vector<Vec>& b = r ? r->path : none;
+        if (a.size() != b.size()) return false;
+        for (size_t i = 0; i < a.size(); ++i)
+            if (a[i].size() != b[i].size() || a[i] != b[i]) return false;
+        return true;
+    };
+    return valid && stale == isStale && names == linkNames && hasShown == (shown != nullptr) &&
+           hasFailed == (failed != nullptr) && eq(shownPath, shown) && eq(failedPath, failed);
+}
+
+void MainWindow::updatePlots() {
+    const PlanResult* shown = m_verified ? &*m_verified : nullptr;
+    const bool stale = !m_result.ok();
+    const PlanResult* failed = m_result.ok() ? nullptr : &m_result;
+    if (!m_plotted.same(shown, stale, failed, m_linkNames)) {  // their data only when a path changed
+        m_plots->setResults(shown, stale, failed, m_linkNames);
+        m_plotted = {true,
+                     stale,
+                     shown != nullptr,
+                     failed != nullptr,
+                     shown ? shown->path : std::vector<Vec>{},
+                     failed ? failed->path : std::vector<Vec>{},
+                     m_linkNames};
+    }
+    if (m_plots->cursorFrame() != m_anim->frame()) m_plots->setCursorFrame(m_anim->frame());
+}
+
+void MainWindow::finishShow(quint64 id) {
+    if (id != m_shownRequest || !m_hasResult) return;  // a newer result was drawn meanwhile: it finishes
+    // During a drag the plots follow at most every kDragPlotsMs: the path in the workspace keeps the pace.
+    if (m_interactive && m_plotsClock.isValid() && m_plotsClock.elapsed() < kDragPlotsMs) {
+        if (!m_plotsTimer->isActive())
+            m_plotsTimer->start(static_cast<int>(kDragPlotsMs - m_plotsClock.elapsed()));
+        return;
+    }
+    m_plotsTimer->stop();
+    m_plotsClock.start();
+    QElapsedTimer clock;
+    clock.start();
+    const PlanResult& r = m_result;
+    updatePlots();
     const PlanExplanation e = explainPlan(m_doc->scenario(), r);
     m_statusResult->setText(r.ok() ? QStringLiteral("%1: %2").arg(QString::fromLatin1(statusName(r.status)),
                                                                   QString::fromStdString(r.reason))
                                    : e.what);
-    m_workspace->repaint();  // draw now, so the latency below is request -> result on screen
-    m_shownRequest = id;
-    m_shownLatencyMs = m_plan->msSinceRequest(id);
     m_resultLabel->setText(resultSummary());
     m_autoTuneButton->setVisible(m_autoTuneAction && e.offerAutoTune);
-    m_firstPlanShown = true;
+    m_lastFinishMs = static_cast<double>(clock.nsecsElapsed()) * 1e-6;
     emit planShown(id, m_shownLatencyMs);
 }
 
@@ -645,7 +746,7 @@ QString MainWindow::failureSummary() const {
 
 void MainWindow::onFrame(int f) {
     m_workspace->setFrame(f);
-    m_plots->setCursorFrame(f);
+    if (!m_deferPlots) m_plots->setCursorFrame(f);
     {
         const QSignalBlocker b(m_timeline);
         m_timeline->setValue(f);

@@ -1,6 +1,7 @@
 #pragma once
 // The studio's main window: workspace in the centre, parameter/property docks, plots, animation controls.
 
+#include <QElapsedTimer>
 #include <QIcon>
 #include <QMainWindow>
 #include <QStyle>
@@ -17,6 +18,7 @@ class QAction;
 class QPushButton;
 class QToolBar;
 class QComboBox;
+class QTimer;
 
 namespace hppm::ui {
 
@@ -78,6 +80,18 @@ public:
     /// Request id of the result on screen, and ms from that request to the result drawn.
     quint64 shownRequest() const { return m_shownRequest; }
     double shownLatencyMs() const { return m_shownLatencyMs; }
+    /// GUI-thread milliseconds the last result took to draw its path (until pathDrawn), for the bench.
+    double lastDrawMs() const { return m_lastDrawMs; }
+    /// Of which the workspace's repaint.
+    double lastPaintMs() const { return m_lastPaintMs; }
+    /// GUI-thread milliseconds of the plots and labels after pathDrawn (until planShown).
+    double lastFinishMs() const { return m_lastFinishMs; }
+
+    /// A drag is under way (a repulsion slider is held): re-plans run as interactive previews, which stop
+    /// early when the branch is clearly lost (PlanMode::Interactive). Ending the drag re-plans in full when a
+    /// preview was requested meanwhile.
+    void setInteractive(bool on);
+    bool isInteractive() const { return m_interactive; }
 
     /// The action the Result box's Auto-tune button triggers when a plan fails (Plan > Auto-tune); null hides
     /// the button.
@@ -91,7 +105,12 @@ public:
     static QRect defaultGeometry(const QRect& available);
 
 signals:
-    /// A plan result has been drawn (workspace repainted, plots replotted).
+    /// The newest plan result's path is drawn in the workspace (repainted); `latencyMs` = request -> now.
+    /// The plots and labels follow in a later event-loop turn (planShown), and so do the docks listening
+    /// here.
+    void pathDrawn(quint64 requestId, double latencyMs);
+    /// A plan result has been drawn completely (workspace repainted, plots replotted, labels set). Not
+    /// emitted for a result that a newer one replaced before its plots were drawn.
     void planShown(quint64 requestId, double latencyMs);
     /// The window accepted a close: unsaved changes were saved or discarded (Autosave ends its session).
     void closeAccepted();
@@ -118,7 +137,11 @@ private:
     void applyGeometry(const QByteArray& saved);
     void forgetResults();
     void requestPlan();
+    void holdWorkspace(bool hold);
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
+    void drawPath(const hppm::PlanResult& r);
+    void finishShow(quint64 id);
+    void updatePlots();
     void onFrame(int f);
     void showPlayablePath(const hppm::PlanResult& r);
     /// The animation's robot times for the playable path (none without a row timer).
@@ -160,6 +183,23 @@ private:
     bool m_confirmDiscard = true;
     quint64 m_shownRequest = 0;
     double m_shownLatencyMs = 0;
+    double m_lastDrawMs = 0, m_lastPaintMs = 0, m_lastFinishMs = 0;
+    static constexpr int kWorkspaceHoldMs = 40;
+    bool m_workspaceHeld = false;  // an edit's paint waits for its plan (at most kWorkspaceHoldMs)
+    QTimer* m_holdTimer = nullptr;
+    static constexpr qint64 kDragPlotsMs = 100;
+    QTimer* m_plotsTimer = nullptr;  // a drag's plots, at most every kDragPlotsMs
+    QElapsedTimer m_plotsClock;
+    bool m_deferPlots = false;  // drawPath runs: the plots' cursor waits for their data
+    struct PlottedKey {         // what the plots show now: their data is rebuilt only when it changes
+        bool valid = false, stale = false, hasShown = false, hasFailed = false;
+        std::vector<hppm::Vec> shownPath, failedPath;
+        std::vector<std::string> names;
+        bool same(const hppm::PlanResult* shown, bool isStale, const hppm::PlanResult* failed,
+                  const std::vector<std::string>& linkNames) const;
+    } m_plotted;
+    bool m_interactive = false;
+    bool m_previewed = false;  // an interactive request was made since the last full one
     QString m_lastDir;
     bool m_hasResult = false;
     bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened
