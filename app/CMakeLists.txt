@@ -1,3 +1,9 @@
+# What the hppm subcommands share beyond Cli.h: the progress line of the long commands.
+add_library(hppm_cli_support STATIC cli/Progress.cpp cli/Progress.h)
+target_include_directories(hppm_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(hppm_cli_support PRIVATE hppm_warnings)
+set_target_properties(hppm_cli_support PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
 # The hppm command-line tool: one file per subcommand under cli/, listed in cli/main.cpp.
 add_executable(hppm
   cli/main.cpp cli/Cli.h
@@ -13,7 +19,7 @@ add_executable(hppm
   cli/TuneSuite.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_warnings)
+target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_cli_support hppm_warnings)
 
 # The desktop studio (only with the GUI).
 if(HPPM_BUILD_GUI)
@@ -35,7 +41,7 @@ target_link_libraries(hppm PRIVATE hppm::sampling)  # hppm tune-suite compares w
 
 # hppm-bench: the benchmark (hppm bench execs it). Carries the allocation hook; --plot uses QCustomPlot.
 add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchScenarios.cpp cli/BenchScenarios.h)
-target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm_allochook hppm_warnings)
+target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm_allochook hppm_cli_support hppm_warnings)
 if(HPPM_BUILD_GUI)
   target_sources(hppm-bench PRIVATE cli/ScalingPlot.cpp)
   target_compile_definitions(hppm-bench PRIVATE HPPM_BENCH_PLOT)

@@ -27,6 +27,7 @@ hppm_add_test(tst_scenario_io SOURCES core/tst_scenario_io.cpp LIBS hppm::io LAB
 hppm_add_test(tst_cli SOURCES core/tst_cli.cpp LIBS hppm::io LABELS cli)
 target_compile_definitions(tst_cli PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_cli hppm)
+hppm_add_test(tst_progress SOURCES core/tst_progress.cpp LIBS hppm_cli_support LABELS cli)
 hppm_add_test(tst_tracker SOURCES core/tst_tracker.cpp LIBS hppm::io hppm_allochook LABELS core)
 hppm_add_test(tst_bench SOURCES core/tst_bench.cpp LIBS Qt6::Core LABELS cli)
 target_compile_definitions(tst_bench PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")

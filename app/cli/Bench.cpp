@@ -13,10 +13,12 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "AllocHook.h"
 #include "BenchScenarios.h"
 #include "Cli.h"
+#include "Progress.h"
 #include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
@@ -455,7 +457,46 @@ int runScaling(const std::vector<std::string>& planners, int repeat, const QStri
     return kOk;
 }
 
-int cmdBench(const QStringList& args) {
+namespace {
+
+const std::vector<std::string> kHppmPlanners{"hppm", "hppm-newton", "hppm-fast", "hppm-plane"};
+
+struct BenchArgs {
+    int repeat = 50, omplRepeat = 50;
+    double timeLimit = 10, maxStep = 0.02;
+    qulonglong seed = 1;
+    std::vector<std::string> planners;
+    bool scaling = false;
+    QString plot, json, csv;  // empty = not asked for
+    QStringList names;        // the scenarios (default: every built-in)
+};
+
+// The planners asked for by name (default: every one this build has); "" or the error.
+std::string parsePlanners(const QStringList& asked, std::vector<std::string>& out) {
+    if (asked.isEmpty()) {
+        out = kHppmPlanners;
+        for (const auto& b : sampling::baselinePlanners()) out.push_back("ompl:" + b);
+        return {};
+    }
+    const auto bl = sampling::baselinePlanners();
+    for (const QString& name : asked) {
+        const std::string n = name.toStdString();
+        const bool known = std::find(kHppmPlanners.begin(), kHppmPlanners.end(), n) != kHppmPlanners.end();
+        const bool ompl = n.rfind("ompl:", 0) == 0;
+        if (!known && !(ompl && std::find(bl.begin(), bl.end(), n.substr(5)) != bl.end())) {
+            if (ompl && !sampling::baselinesAvailable())
+                return "--planner: " + n + ": this build has no OMPL (install libompl-dev, reconfigure)";
+            return "--planner: unknown planner '" + n +
+                   "' (hppm, hppm-newton, hppm-fast, hppm-plane, ompl:RRTConnect, ompl:RRT, ompl:PRM, "
+                   "ompl:KPIECE1, ompl:BiTRRT)";
+        }
+        out.push_back(n);
+    }
+    return {};
+}
+
+// Parses and checks the options; an exit code when the command must stop here.
+std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
     QCommandLineParser p;
     addHelp(
         p,
@@ -505,121 +546,115 @@ int cmdBench(const QStringList& args) {
     p.addOptions({repeat, omplRepeat, planner, json, csv, timeLimit, step, seed, scaling, plot});
     p.process(args);
 
-    bool ok = false;
-    const int N = p.value(repeat).toInt(&ok);
-    if (!ok || N < 1 || N > 100000) return usageError(p, QStringLiteral("--repeat: must be an integer >= 1"));
-    int No = N;
-    if (p.isSet(omplRepeat)) {
-        No = p.value(omplRepeat).toInt(&ok);
-        if (!ok || No < 1) return usageError(p, QStringLiteral("--ompl-repeat: must be an integer >= 1"));
-    }
-    const double limit = p.value(timeLimit).toDouble(&ok);
-    if (!ok || !(limit > 0) || limit > 3600)
-        return usageError(p, QStringLiteral("--time-limit: must be in (0, 3600]"));
-    const double maxStep = p.value(step).toDouble(&ok);
-    if (!ok || !(maxStep > 0) || maxStep > 1)
-        return usageError(p, QStringLiteral("--step: must be in (0, 1]"));
-    const qulonglong seedValue = p.value(seed).toULongLong(&ok);
-    if (!ok || seedValue == 0) return usageError(p, QStringLiteral("--seed: must be a positive integer"));
-    if (p.isSet(plot) && !p.isSet(scaling)) return usageError(p, QStringLiteral("--plot needs --scaling"));
+    Options o(p);
+    a.repeat = o.number(repeat, 1, 100000);
+    a.omplRepeat = o.number(omplRepeat, closed(1, 100000), a.repeat);
+    a.timeLimit = o.number(timeLimit, leftOpen(0, 3600));
+    a.maxStep = o.number(step, leftOpen(0, 1));
+    a.seed = o.number(seed, atLeast<qulonglong>(1));
+    a.scaling = o.flag(scaling);
+    if (o.isSet(plot) && !a.scaling) o.reject(plot, "needs --scaling");
+    if (!o.ok()) return o.fail();
+    if (const std::string e = parsePlanners(p.values(planner), a.planners); !e.empty()) return inputError(e);
+    a.plot = p.value(plot);
+    a.json = p.value(json);
+    a.csv = p.value(csv);
+    a.names = p.positionalArguments();
+    if (a.names.isEmpty()) a.names = io::builtinScenarioNames();
+    return std::nullopt;
+}
 
-    std::vector<std::string> planners;
-    const std::vector<std::string> hppmPlanners{"hppm", "hppm-newton", "hppm-fast", "hppm-plane"};
-    if (p.isSet(planner)) {
-        for (const QString& name : p.values(planner)) {
-            const std::string n = name.toStdString();
-            const bool known = std::find(hppmPlanners.begin(), hppmPlanners.end(), n) != hppmPlanners.end();
-            const auto bl = sampling::baselinePlanners();
-            const bool isOmpl =
-                n.rfind("ompl:", 0) == 0 && std::find(bl.begin(), bl.end(), n.substr(5)) != bl.end();
-            if (!known && !isOmpl) {
-                if (n.rfind("ompl:", 0) == 0 && !sampling::baselinesAvailable()) {
-                    return inputError("--planner: " + n +
-                                      ": this build has no OMPL (install libompl-dev, reconfigure)");
-                }
-                return usageError(
-                    p, QStringLiteral("--planner: unknown planner '%1' (hppm, hppm-newton, hppm-fast, "
-                                      "hppm-plane, ompl:RRTConnect, ompl:RRT, ompl:PRM, ompl:KPIECE1, "
-                                      "ompl:BiTRRT)")
-                           .arg(name));
-            }
-            planners.push_back(n);
-        }
-    } else {
-        planners = hppmPlanners;
-        for (const auto& b : sampling::baselinePlanners()) planners.push_back("ompl:" + b);
-    }
-    sampling::seedBaselines(static_cast<unsigned long>(seedValue));
-
-    if (p.isSet(scaling)) {
-        std::vector<std::string> hp;
-        for (const auto& n : planners) {
-            if (isHppm(n)) hp.push_back(n);
-        }
-        return runScaling(hp.empty() ? hppmPlanners : hp, N, p.isSet(plot) ? p.value(plot) : QString(),
-                          p.isSet(json) ? p.value(json) : QString());
-    }
-
-    std::vector<Scenario> scenarios;
-    QStringList names = p.positionalArguments();
-    if (names.isEmpty()) {
-        names = io::builtinScenarioNames();
-    }
+// Loads and validates every scenario; "" or the error.
+std::string loadScenarios(const QStringList& names, std::vector<Scenario>& out) {
     for (const QString& n : names) {
         const auto load = io::loadScenario(n);
-        if (!load.ok()) return inputError(load.error);
-        if (auto issue = validateScenario(*load.scenario))
-            return inputError(n.toStdString() + ": " + issue->text());
-        scenarios.push_back(*load.scenario);
-        if (scenarios.back().name.empty()) scenarios.back().name = n.toStdString();
+        if (!load.ok()) return load.error;
+        if (auto issue = validateScenario(*load.scenario)) return n.toStdString() + ": " + issue->text();
+        out.push_back(*load.scenario);
+        if (out.back().name.empty()) out.back().name = n.toStdString();
     }
+    return {};
+}
 
+// One row: `planner` on `s`, N measured runs after a warm-up (hppm), or up to N OMPL runs.
+Row benchRow(const BenchArgs& a, const QString& name, const Scenario& s, const std::string& pl) {
+    Row row;
+    row.scenario = name.toStdString();
+    row.planner = pl;
+    row.dof = s.dof();
+    row.obstacles = static_cast<int>(s.obstacles.size());
+    const bool hppm = isHppm(pl);
+    const int reps = hppm ? a.repeat : a.omplRepeat;
+    if (hppm) runHppm(s, pl, a.maxStep);  // warm-up (caches, lazy initialisation)
+    for (int i = 0; i < reps; ++i) {
+        row.runs.push_back(hppm ? runHppm(s, pl, a.maxStep)
+                                : runOmpl(s, pl.substr(5), a.maxStep, a.timeLimit));
+        // A planner that cannot solve within the limit will not in the next runs either: stop early.
+        if (!hppm && !row.runs.back().verified && row.runs.back().totalSeconds >= a.timeLimit && i >= 2)
+            break;
+    }
+    return row;
+}
+
+// Every scenario x planner, with the progress line on a terminal.
+QJsonArray runTable(const BenchArgs& a, const std::vector<Scenario>& scenarios) {
     QJsonArray rows;
+    Progress progress("bench", static_cast<long long>(scenarios.size() * a.planners.size()));
+    long long done = 0;
     for (size_t si = 0; si < scenarios.size(); ++si) {
-        const Scenario& s = scenarios[si];
-        for (const auto& pl : planners) {
-            Row row;
-            row.scenario = names[static_cast<qsizetype>(si)].toStdString();
-            row.planner = pl;
-            row.dof = s.dof();
-            row.obstacles = static_cast<int>(s.obstacles.size());
-            const bool hppm = isHppm(pl);
-            const int reps = hppm ? N : No;
-            if (hppm) runHppm(s, pl, maxStep);  // warm-up (caches, lazy initialisation)
-            for (int i = 0; i < reps; ++i) {
-                row.runs.push_back(hppm ? runHppm(s, pl, maxStep) : runOmpl(s, pl.substr(5), maxStep, limit));
-                // A planner that cannot solve within the limit will not in the next runs either: stop early.
-                if (!hppm && !row.runs.back().verified && row.runs.back().totalSeconds >= limit && i >= 2)
-                    break;
-            }
-            rows.append(rowJson(row));
-            std::fflush(stdout);
+        const QString& name = a.names[static_cast<qsizetype>(si)];
+        for (const auto& pl : a.planners) {
+            progress.update(done, name.toStdString() + " / " + pl);
+            rows.append(rowJson(benchRow(a, name, scenarios[si], pl)));
+            ++done;
         }
     }
-    printTable(rows);
+    progress.finish();
+    return rows;
+}
 
+// The JSON and CSV files asked for; "" or the error.
+std::string writeBenchFiles(const BenchArgs& a, const QJsonArray& rows) {
     QJsonObject doc;
     doc["format"] = "hppm-bench";
-    doc["repeat"] = N;
-    doc["ompl_repeat"] = No;
-    doc["max_joint_step_rad"] = maxStep;
-    doc["ompl_time_limit_s"] = limit;
-    doc["ompl_seed"] = static_cast<double>(seedValue);
+    doc["repeat"] = a.repeat;
+    doc["ompl_repeat"] = a.omplRepeat;
+    doc["max_joint_step_rad"] = a.maxStep;
+    doc["ompl_time_limit_s"] = a.timeLimit;
+    doc["ompl_seed"] = static_cast<double>(a.seed);
     doc["ompl_version"] = QString::fromStdString(sampling::baselineVersion());
     doc["machine"] = QSysInfo::prettyProductName() + " " + QSysInfo::currentCpuArchitecture();
     doc["results"] = rows;
-    if (p.isSet(json)) {
+    if (!a.json.isEmpty()) {
         const QByteArray j = QJsonDocument(doc).toJson(QJsonDocument::Indented);
-        if (p.value(json) == QLatin1String("-")) {
+        if (a.json == QLatin1String("-")) {
             std::fwrite(j.constData(), 1, static_cast<size_t>(j.size()), stdout);
-        } else if (const auto err = io::saveBytes(j, p.value(json)); !err.empty()) {
-            return inputError(err);
+        } else if (auto err = io::saveBytes(j, a.json); !err.empty()) {
+            return err;
         }
     }
-    if (p.isSet(csv)) {
-        if (const auto err = io::saveBytes(csvOf(rows), p.value(csv)); !err.empty()) return inputError(err);
+    if (!a.csv.isEmpty()) return io::saveBytes(csvOf(rows), a.csv);
+    return {};
+}
+
+}  // namespace
+
+int cmdBench(const QStringList& args) {
+    BenchArgs a;
+    if (const auto exit = parseBenchArgs(args, a)) return *exit;
+    sampling::seedBaselines(static_cast<unsigned long>(a.seed));
+    if (a.scaling) {
+        std::vector<std::string> hp;
+        for (const auto& n : a.planners) {
+            if (isHppm(n)) hp.push_back(n);
+        }
+        return runScaling(hp.empty() ? kHppmPlanners : hp, a.repeat, a.plot, a.json);
     }
-    // Exit 1 when an hppm planner failed on a scenario where the paper-faithful one succeeds.
+    std::vector<Scenario> scenarios;
+    if (const std::string e = loadScenarios(a.names, scenarios); !e.empty()) return inputError(e);
+    const QJsonArray rows = runTable(a, scenarios);
+    printTable(rows);
+    if (const std::string e = writeBenchFiles(a, rows); !e.empty()) return inputError(e);
     return kOk;
 }
 

@@ -37,12 +37,10 @@ int cmdExport(const QStringList& args) {
     if (!p.isSet(rapl3)) return usageError(p, QStringLiteral("--rapl3 FILE is required"));
     const auto prof = robot::loadProfile(p.value(profile));
     if (!prof.ok()) return inputError(prof.error);
-    int pct = prof.profile->defaultSpeedPct;
-    if (p.isSet(speed)) {
-        bool ok = false;
-        pct = p.value(speed).toInt(&ok);
-        if (!ok) return usageError(p, QStringLiteral("--speed: must be an integer"));
-    }
+    Options o(p);
+    // The profile's speed cap is checked by preparePath (with the cap in its message).
+    const int pct = o.number(speed, closed(1, 100), prof.profile->defaultSpeedPct);
+    if (!o.ok()) return o.fail();
     if (isPathCsv(p.positionalArguments()[0]) && !p.isSet(scenarioOpt) && !p.isSet(unverified)) {
         return usageError(p, QStringLiteral("a path CSV needs --scenario S (to verify it) or --unverified"));
     }

@@ -70,44 +70,24 @@ int cmdPlan(const QStringList& args) {
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
+    Options o(p);
     PlanOverrides ov;
-    if (p.isSet(corr)) {
-        const QString c = p.value(corr);
-        if (c == QLatin1String("broyden")) {
-            ov.corrector = Corrector::Broyden;
-        } else if (c == QLatin1String("newton")) {
-            ov.corrector = Corrector::Newton;
-        } else {
-            return usageError(p, QStringLiteral("--corrector: must be broyden or newton, is '%1'").arg(c));
-        }
+    ov.corrector =
+        o.maybeChoice<Corrector>(corr, {{"broyden", Corrector::Broyden}, {"newton", Corrector::Newton}});
+    if (o.isSet(corr)) ov.planeTracker = false;  // a corrector is a choice of the full tracker
+    if (const auto t = o.maybeChoice<bool>(tracker, {{"plane", true}, {"full", false}})) {
+        if (*t && o.isSet(corr)) o.reject(corr, "only with --tracker full");
+        ov.planeTracker = *t;
     }
-    if (p.isSet(corr)) ov.planeTracker = false;  // a corrector is a choice of the full tracker
-    if (p.isSet(tracker)) {
-        const QString t = p.value(tracker);
-        if (t != QLatin1String("plane") && t != QLatin1String("full"))
-            return usageError(p, QStringLiteral("--tracker: must be plane or full, is '%1'").arg(t));
-        if (t == QLatin1String("plane") && p.isSet(corr))
-            return usageError(p, QStringLiteral("--corrector: only with --tracker full"));
-        ov.planeTracker = t == QLatin1String("plane");
+    if (o.flag(adaptive)) ov.adaptive = true;
+    if (o.flag(first)) ov.firstCrossing = true;
+    if (o.flag(noGuard)) ov.stepGuard = false;
+    ov.radius = o.maybe(radius, leftOpen(0, 1));
+    ov.lambdaMin = o.maybe(lambdaMin, Range<double>{});  // lambdaMinIssue says what is wrong
+    if (ov.lambdaMin) {
+        if (const std::string bad = lambdaMinIssue(*ov.lambdaMin); !bad.empty()) o.reject(lambdaMin, bad);
     }
-    if (p.isSet(adaptive)) ov.adaptive = true;
-    if (p.isSet(first)) ov.firstCrossing = true;
-    if (p.isSet(noGuard)) ov.stepGuard = false;
-    if (p.isSet(radius)) {
-        bool ok = false;
-        const double r = p.value(radius).toDouble(&ok);
-        if (!ok || !(r > 0) || r > 1)
-            return usageError(p, QStringLiteral("--radius: must be a number in (0, 1]"));
-        ov.radius = r;
-    }
-    if (p.isSet(lambdaMin)) {
-        bool ok = false;
-        const double x = p.value(lambdaMin).toDouble(&ok);
-        const std::string bad = ok ? lambdaMinIssue(x) : std::string("must be a number");
-        if (!bad.empty())
-            return usageError(p, QStringLiteral("--lambda-min: %1").arg(QString::fromStdString(bad)));
-        ov.lambdaMin = x;
-    }
+    if (!o.ok()) return o.fail();
 
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) {

@@ -55,34 +55,17 @@ int cmdSim(const QStringList& args) {
     p.process(args);
     if (!p.positionalArguments().isEmpty()) return usageError(p, QStringLiteral("sim takes no arguments"));
 
-    auto number = [&](const QCommandLineOption& o, double lo, double hi, double def, double& out) -> bool {
-        out = def;
-        if (!p.isSet(o)) return true;
-        bool ok = false;
-        out = p.value(o).toDouble(&ok);
-        return ok && out >= lo && out <= hi;
-    };
+    Options o(p);
     robot::SimOptions so;
-    double v = 0;
-    if (!number(scale, 1e-4, 100, 1, so.timeScale))
-        return usageError(p, QStringLiteral("--time-scale: must be in [0.0001, 100]"));
-    if (!number(drop, 0, 1e9, -1, v))
-        return usageError(p, QStringLiteral("--drop-after: must be an integer >= 0"));
-    so.dropAfter = static_cast<int>(v);
-    if (!number(garbage, 0, 1, 0, so.garbageRate))
-        return usageError(p, QStringLiteral("--garbage-rate: must be in [0, 1]"));
-    double delayMs = 0;
-    if (!number(delay, 0, 60000, 0, delayMs))
-        return usageError(p, QStringLiteral("--delay-ms: must be in [0, 60000]"));
-    if (!number(fail, 1, 1e9, -1, v))
-        return usageError(p, QStringLiteral("--fail-command: must be an integer >= 1"));
-    so.failCommand = static_cast<int>(v);
-    if (!number(power, 0, 1e9, -1, v))
-        return usageError(p, QStringLiteral("--power-off-after: must be an integer >= 0"));
-    so.powerOffAfter = static_cast<int>(v);
-    if (!number(seed, 0, 4e9, 1, v)) return usageError(p, QStringLiteral("--seed: must be an integer >= 0"));
-    so.seed = static_cast<unsigned>(v);
-    so.homed = !p.isSet(unhomed);
+    so.timeScale = o.number(scale, closed(1e-4, 100.0), 1.0);
+    so.dropAfter = o.number(drop, atLeast(0), -1);
+    so.garbageRate = o.number(garbage, closed(0.0, 1.0), 0.0);
+    const double delayMs = o.number(delay, closed(0.0, 60000.0), 0.0);
+    so.failCommand = o.number(fail, atLeast(1), -1);
+    so.powerOffAfter = o.number(power, atLeast(0), -1);
+    so.seed = o.number(seed, atLeast(0u), 1u);
+    so.homed = !o.flag(unhomed);
+    if (!o.ok()) return o.fail();
 
     const auto prof = robot::loadProfile(p.value(profile));
     if (!prof.ok()) return inputError(prof.error);

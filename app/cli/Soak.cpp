@@ -26,9 +26,11 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "Cli.h"
+#include "Progress.h"
 #include "hppm/Planner.h"
 #include "hppm/ScenarioGen.h"
 #include "hppm/io/PathCsv.h"
@@ -262,9 +264,19 @@ ChildOutcome runIsolated(RunFn run, double hangS) {
     return out;
 }
 
-}  // namespace
+struct SoakArgs {
+    long long n = 100;
+    unsigned long long seed0 = 1;
+    int steps = 3000;
+    double limitMs = 2000;
+    int nSlow = 10;
+    double hangS = 40;
+    QString dir, json;  // empty = not asked for
+    bool dumpAll = false, isolate = true, verbose = false;
+};
 
-int cmdSoak(const QStringList& args) {
+// Parses and checks the options; an exit code when the command must stop here.
+std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
     QCommandLineParser p;
     addHelp(p, QStringLiteral("hppm soak: plan N generated scenarios (seeds S .. S+N-1) with a step and time "
                               "limit and check that\n"
@@ -307,94 +319,94 @@ int cmdSoak(const QStringList& args) {
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("soak takes no positional arguments"));
 
-    bool ok1 = false, ok2 = false, ok3 = false, ok4 = false, ok5 = false;
-    const long long n = p.value(count).toLongLong(&ok1);
-    const unsigned long long seed0 = p.value(seed).toULongLong(&ok2);
-    const int steps = p.value(maxSteps).toInt(&ok3);
-    const double limitMs = p.value(timeLimit).toDouble(&ok4);
-    const int nSlow = p.value(slowest).toInt(&ok5);
-    if (!ok1 || n < 1) return usageError(p, QStringLiteral("--count: must be an integer >= 1"));
-    if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
-    if (!ok3 || steps < 1) return usageError(p, QStringLiteral("--max-steps: must be an integer >= 1"));
-    if (!ok4 || !(limitMs > 0)) return usageError(p, QStringLiteral("--time-limit-ms: must be > 0"));
-    if (!ok5 || nSlow < 0) return usageError(p, QStringLiteral("--slowest: must be an integer >= 0"));
-    double hangS = std::max(30.0, 20.0 * limitMs / 1000.0);
-    if (p.isSet(hang)) {
-        bool ok = false;
-        hangS = p.value(hang).toDouble(&ok);
-        if (!ok || !(hangS > 0)) return usageError(p, QStringLiteral("--hang-s: must be > 0"));
-    }
-    const QString dir = p.value(dumpDir);
-    if (!dir.isEmpty() && !QDir().mkpath(dir))
-        return inputError(dir.toStdString() + ": cannot create the directory");
+    Options o(p);
+    a.n = o.number(count, atLeast(1LL));
+    a.seed0 = o.number(seed, atLeast(0ULL));
+    a.steps = o.number(maxSteps, atLeast(1));
+    a.limitMs = o.number(timeLimit, positive());
+    a.nSlow = o.number(slowest, atLeast(0));
+    a.hangS = o.number(hang, positive(), std::max(30.0, 20.0 * a.limitMs / 1000.0));
+    if (!o.ok()) return o.fail();
+    a.dir = p.value(dumpDir);
+    if (!a.dir.isEmpty() && !QDir().mkpath(a.dir))
+        return inputError(a.dir.toStdString() + ": cannot create the directory");
+    a.json = p.value(json);
+    a.dumpAll = p.isSet(dumpAll);
+    a.isolate = !p.isSet(inProcess);
+    a.verbose = p.isSet(verbose);
+    return std::nullopt;
+}
 
-    for (int sig : {SIGSEGV, SIGABRT, SIGFPE, SIGILL, SIGBUS}) std::signal(sig, writeSeedAndDie);
-    g_running = true;
-    const bool isolate = !p.isSet(inProcess);
-    // In-process runs (for a debugger) get a watchdog thread instead of the parent's CPU-time limit.
-    std::unique_ptr<Watchdog> watchdog;
-    if (!isolate) watchdog = std::make_unique<Watchdog>(hangS);
-
+// Plans, checks, dumps the report (when asked) and returns "status\tcpu_ms\tsteps\tproblem\n".
+std::string planAndCheck(const SoakArgs& a, std::uint64_t sd, const Scenario& s, Watchdog* watchdog) {
     PlanOverrides ov;
-    ov.maxSteps = steps;
+    ov.maxSteps = a.steps;
+    const double start = threadCpuSeconds(), deadline = start + a.limitMs / 1000.0;
+    if (watchdog) watchdog->arm();
+    const PlanResult r = plan(s, ov, [deadline] { return threadCpuSeconds() >= deadline; });
+    if (watchdog) watchdog->disarm();
+    const double ms = (threadCpuSeconds() - start) * 1000.0;
+    std::string problem = checkRun(s, r, ov, ms, a.limitMs);
+    if (!a.dir.isEmpty() && (a.dumpAll || !problem.empty())) {
+        const QString base = QDir(a.dir).filePath(QStringLiteral("gen-%1").arg(sd));
+        QJsonObject rep = io::planReport(s, r);
+        rep["soak_problem"] = QString::fromStdString(problem);
+        const auto e = io::saveBytes(QJsonDocument(rep).toJson(QJsonDocument::Indented),
+                                     base + QStringLiteral("-report.json"));
+        if (!e.empty()) std::fprintf(stderr, "hppm soak: %s\n", e.c_str());
+    }
+    for (char& ch : problem) {
+        if (ch == '\n' || ch == '\t') ch = ' ';
+    }
+    return std::string(statusName(r.status)) + "\t" + std::to_string(ms) + "\t" +
+           std::to_string(r.totals.steps) + "\t" + problem + "\n";
+}
+
+// One case: generated, planned (in a forked child unless in-process), checked; dumped when asked.
+CaseRecord runCase(const SoakArgs& a, std::uint64_t sd, Watchdog* watchdog) {
+    g_currentSeed = sd;
+    const GeneratedScenario g = generateScenario(sd);
+    const Scenario& s = g.scenario;
+    CaseRecord c;
+    c.seed = sd;
+    c.links = s.dof();
+    c.obstacles = static_cast<int>(s.obstacles.size());
+    c.features = g.features;
+    std::string line;
+    if (a.isolate) {
+        const ChildOutcome oc = runIsolated([&] { return planAndCheck(a, sd, s, watchdog); }, a.hangS);
+        if (oc.finished) {
+            line = oc.line;
+        } else {
+            c.status = oc.problem.rfind("HANG", 0) == 0 ? "hang" : "crash";
+            c.problem = oc.problem;
+            c.ms = c.status == "hang" ? a.hangS * 1000.0 : 0.0;
+        }
+    } else {
+        line = planAndCheck(a, sd, s, watchdog);
+    }
+    if (!line.empty()) {
+        const QList<QByteArray> f = QByteArray::fromStdString(line).trimmed().split('\t');
+        c.status = f.value(0).toStdString();
+        c.ms = f.value(1).toDouble();
+        c.steps = f.value(2).toInt();
+        c.problem = f.size() > 3 ? f.mid(3).join(' ').toStdString() : std::string();
+    }
+    if (!a.dir.isEmpty() && (a.dumpAll || !c.problem.empty())) {
+        const QString base = QDir(a.dir).filePath(QStringLiteral("gen-%1").arg(sd));
+        const auto e = io::saveScenario(s, base + QStringLiteral(".json"));
+        if (!e.empty()) std::fprintf(stderr, "hppm soak: %s\n", e.c_str());
+    }
+    return c;
+}
+
+struct SoakTally {
     std::map<std::string, long long> histogram;
     std::vector<CaseRecord> cases;
-    cases.reserve(static_cast<size_t>(n));
     long long problems = 0, crashes = 0, hangs = 0, nans = 0, unverified = 0;
-    const auto t0 = Clock::now();
-    for (long long i = 0; i < n; ++i) {
-        const std::uint64_t sd = seed0 + static_cast<std::uint64_t>(i);
-        g_currentSeed = sd;
-        const GeneratedScenario g = generateScenario(sd);
-        const Scenario& s = g.scenario;
-        const bool dump = !dir.isEmpty() && p.isSet(dumpAll);
-        // Plans, checks, dumps (when asked) and returns "status\tcpu_ms\tsteps\tproblem\n".
-        auto runCase = [&]() -> std::string {
-            const double start = threadCpuSeconds(), deadline = start + limitMs / 1000.0;
-            if (watchdog) watchdog->arm();
-            const PlanResult r = plan(s, ov, [deadline] { return threadCpuSeconds() >= deadline; });
-            if (watchdog) watchdog->disarm();
-            const double ms = (threadCpuSeconds() - start) * 1000.0;
-            std::string problem = checkRun(s, r, ov, ms, limitMs);
-            if (!dir.isEmpty() && (dump || !problem.empty())) {
-                const QString base = QDir(dir).filePath(QStringLiteral("gen-%1").arg(sd));
-                QJsonObject rep = io::planReport(s, r);
-                rep["soak_problem"] = QString::fromStdString(problem);
-                const auto e = io::saveBytes(QJsonDocument(rep).toJson(QJsonDocument::Indented),
-                                             base + QStringLiteral("-report.json"));
-                if (!e.empty()) std::fprintf(stderr, "hppm soak: %s\n", e.c_str());
-            }
-            for (char& ch : problem) {
-                if (ch == '\n' || ch == '\t') ch = ' ';
-            }
-            return std::string(statusName(r.status)) + "\t" + std::to_string(ms) + "\t" +
-                   std::to_string(r.totals.steps) + "\t" + problem + "\n";
-        };
-        CaseRecord c;
-        c.seed = sd;
-        c.links = s.dof();
-        c.obstacles = static_cast<int>(s.obstacles.size());
-        c.features = g.features;
-        std::string line;
-        if (isolate) {
-            const ChildOutcome oc = runIsolated(runCase, hangS);
-            if (oc.finished) {
-                line = oc.line;
-            } else {
-                c.status = oc.problem.rfind("HANG", 0) == 0 ? "hang" : "crash";
-                c.problem = oc.problem;
-                c.ms = c.status == "hang" ? hangS * 1000.0 : 0.0;
-            }
-        } else {
-            line = runCase();
-        }
-        if (!line.empty()) {
-            const QList<QByteArray> f = QByteArray::fromStdString(line).trimmed().split('\t');
-            c.status = f.value(0).toStdString();
-            c.ms = f.value(1).toDouble();
-            c.steps = f.value(2).toInt();
-            c.problem = f.size() > 3 ? f.mid(3).join(' ').toStdString() : std::string();
-        }
+    double seconds = 0;
+
+    void add(CaseRecord c) {
         ++histogram[c.status];
         if (!c.problem.empty()) {
             ++problems;
@@ -404,82 +416,122 @@ int cmdSoak(const QStringList& args) {
                 c.problem.find("NaN") != std::string::npos)
                 ++nans;
             if (c.problem.find("UNVERIFIED") != std::string::npos) ++unverified;
-            std::fprintf(stderr, "PROBLEM seed %llu (%s): %s\n", static_cast<unsigned long long>(sd),
-                         g.features.c_str(), c.problem.c_str());
-        }
-        if (p.isSet(verbose)) {
-            std::printf("seed %llu  %-20s %8.1f ms cpu  %5d steps  %s\n", static_cast<unsigned long long>(sd),
-                        c.status.c_str(), c.ms, c.steps, g.features.c_str());
-        }
-        if (!dir.isEmpty() && (dump || !c.problem.empty())) {
-            const QString base = QDir(dir).filePath(QStringLiteral("gen-%1").arg(sd));
-            const auto e = io::saveScenario(s, base + QStringLiteral(".json"));
-            if (!e.empty()) std::fprintf(stderr, "hppm soak: %s\n", e.c_str());
-        }
-        if ((i + 1) % 1000 == 0 && i + 1 < n) {
-            std::fprintf(stderr, "soak: %lld / %lld done, %lld problem(s)\n", i + 1, n, problems);
         }
         cases.push_back(std::move(c));
     }
-    g_running = false;
-    const double totalS = std::chrono::duration<double>(Clock::now() - t0).count();
+    // The `k` slowest cases, slowest first.
+    std::vector<const CaseRecord*> slowest(int k) const {
+        std::vector<const CaseRecord*> order;
+        for (const auto& c : cases) order.push_back(&c);
+        std::sort(order.begin(), order.end(),
+                  [](const CaseRecord* x, const CaseRecord* y) { return x->ms > y->ms; });
+        order.resize(std::min(order.size(), static_cast<size_t>(k)));
+        return order;
+    }
+};
 
+// Every case in turn, with the progress line on a terminal (a plain line every 1000 cases otherwise).
+SoakTally runSoak(const SoakArgs& a) {
+    for (int sig : {SIGSEGV, SIGABRT, SIGFPE, SIGILL, SIGBUS}) std::signal(sig, writeSeedAndDie);
+    g_running = true;
+    // In-process runs (for a debugger) get a watchdog thread instead of the parent's CPU-time limit.
+    std::unique_ptr<Watchdog> watchdog;
+    if (!a.isolate) watchdog = std::make_unique<Watchdog>(a.hangS);
+    SoakTally t;
+    t.cases.reserve(static_cast<size_t>(a.n));
+    Progress progress("soak", a.n);
+    progress.setLogEvery(1000);
+    const auto t0 = Clock::now();
+    for (long long i = 0; i < a.n; ++i) {
+        const std::uint64_t sd = a.seed0 + static_cast<std::uint64_t>(i);
+        progress.update(i, "seed " + std::to_string(sd) + ", " + std::to_string(t.problems) + " problem(s)");
+        CaseRecord c = runCase(a, sd, watchdog.get());
+        if (!c.problem.empty() || a.verbose) progress.clear();
+        if (!c.problem.empty()) {
+            std::fprintf(stderr, "PROBLEM seed %llu (%s): %s\n", static_cast<unsigned long long>(sd),
+                         c.features.c_str(), c.problem.c_str());
+        }
+        if (a.verbose) {
+            std::printf("seed %llu  %-20s %8.1f ms cpu  %5d steps  %s\n", static_cast<unsigned long long>(sd),
+                        c.status.c_str(), c.ms, c.steps, c.features.c_str());
+            std::fflush(stdout);
+        }
+        t.add(std::move(c));
+    }
+    progress.finish();
+    g_running = false;
+    t.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return t;
+}
+
+void printSoakSummary(const SoakArgs& a, const SoakTally& t) {
     std::printf("soak: %lld scenarios (seeds %llu..%llu), max-steps %d, time limit %.0f ms, %.1f s total\n",
-                n, seed0, seed0 + static_cast<unsigned long long>(n) - 1, steps, limitMs, totalS);
+                a.n, a.seed0, a.seed0 + static_cast<unsigned long long>(a.n) - 1, a.steps, a.limitMs,
+                t.seconds);
     std::printf("status histogram:\n");
-    for (const auto& [name, k] : histogram) std::printf("  %-20s %6lld\n", name.c_str(), k);
+    for (const auto& [name, k] : t.histogram) std::printf("  %-20s %6lld\n", name.c_str(), k);
     std::printf(
         "problems: %lld (crashes %lld, hangs %lld, NaN %lld, unverified successes %lld, other %lld)\n",
-        problems, crashes, hangs, nans, unverified, problems - crashes - hangs - nans - unverified);
-    std::vector<const CaseRecord*> order;
-    for (const auto& c : cases) order.push_back(&c);
-    std::sort(order.begin(), order.end(),
-              [](const CaseRecord* a, const CaseRecord* b) { return a->ms > b->ms; });
-    order.resize(std::min(order.size(), static_cast<size_t>(nSlow)));
+        t.problems, t.crashes, t.hangs, t.nans, t.unverified,
+        t.problems - t.crashes - t.hangs - t.nans - t.unverified);
+    const auto order = t.slowest(a.nSlow);
     if (!order.empty()) std::printf("slowest:\n");
     for (const auto* c : order) {
         std::printf("  seed %-8llu %9.1f ms cpu  %-20s %6d steps  %s\n",
                     static_cast<unsigned long long>(c->seed), c->ms, c->status.c_str(), c->steps,
                     c->features.c_str());
     }
+}
 
-    if (p.isSet(json)) {
-        QJsonObject o;
-        o["format"] = "hppm-soak";
-        o["count"] = static_cast<double>(n);
-        o["first_seed"] = static_cast<double>(seed0);
-        o["max_steps"] = steps;
-        o["time_limit_ms"] = limitMs;
-        o["seconds"] = totalS;
-        QJsonObject h;
-        for (const auto& [name, k] : histogram) h[QString::fromStdString(name)] = static_cast<double>(k);
-        o["histogram"] = h;
-        o["problems"] = static_cast<double>(problems);
-        o["crashes"] = static_cast<double>(crashes);
-        o["hangs"] = static_cast<double>(hangs);
-        o["nans"] = static_cast<double>(nans);
-        o["unverified_successes"] = static_cast<double>(unverified);
-        QJsonArray slow, bad;
-        auto rec = [](const CaseRecord& c) {
-            QJsonObject x;
-            x["seed"] = static_cast<double>(c.seed);
-            x["status"] = QString::fromStdString(c.status);
-            x["ms"] = c.ms;
-            x["steps"] = c.steps;
-            x["features"] = QString::fromStdString(c.features);
-            if (!c.problem.empty()) x["problem"] = QString::fromStdString(c.problem);
-            return x;
-        };
-        for (const auto* c : order) slow.append(rec(*c));
-        for (const auto& c : cases) {
-            if (!c.problem.empty()) bad.append(rec(c));
-        }
-        o["slowest"] = slow;
-        o["problem_cases"] = bad;
-        const auto err = io::saveBytes(QJsonDocument(o).toJson(QJsonDocument::Indented), p.value(json));
-        if (!err.empty()) return inputError(err);
+QJsonObject caseJson(const CaseRecord& c) {
+    QJsonObject x;
+    x["seed"] = static_cast<double>(c.seed);
+    x["status"] = QString::fromStdString(c.status);
+    x["ms"] = c.ms;
+    x["steps"] = c.steps;
+    x["features"] = QString::fromStdString(c.features);
+    if (!c.problem.empty()) x["problem"] = QString::fromStdString(c.problem);
+    return x;
+}
+
+// The summary as JSON; "" or the error.
+std::string writeSoakJson(const SoakArgs& a, const SoakTally& t) {
+    QJsonObject o;
+    o["format"] = "hppm-soak";
+    o["count"] = static_cast<double>(a.n);
+    o["first_seed"] = static_cast<double>(a.seed0);
+    o["max_steps"] = a.steps;
+    o["time_limit_ms"] = a.limitMs;
+    o["seconds"] = t.seconds;
+    QJsonObject h;
+    for (const auto& [name, k] : t.histogram) h[QString::fromStdString(name)] = static_cast<double>(k);
+    o["histogram"] = h;
+    o["problems"] = static_cast<double>(t.problems);
+    o["crashes"] = static_cast<double>(t.crashes);
+    o["hangs"] = static_cast<double>(t.hangs);
+    o["nans"] = static_cast<double>(t.nans);
+    o["unverified_successes"] = static_cast<double>(t.unverified);
+    QJsonArray slow, bad;
+    for (const auto* c : t.slowest(a.nSlow)) slow.append(caseJson(*c));
+    for (const auto& c : t.cases) {
+        if (!c.problem.empty()) bad.append(caseJson(c));
     }
-    return problems == 0 ? kOk : kFailed;
+    o["slowest"] = slow;
+    o["problem_cases"] = bad;
+    return io::saveBytes(QJsonDocument(o).toJson(QJsonDocument::Indented), a.json);
+}
+
+}  // namespace
+
+int cmdSoak(const QStringList& args) {
+    SoakArgs a;
+    if (const auto exit = parseSoakArgs(args, a)) return *exit;
+    const SoakTally t = runSoak(a);
+    printSoakSummary(a, t);
+    if (!a.json.isEmpty()) {
+        if (const std::string err = writeSoakJson(a, t); !err.empty()) return inputError(err);
+    }
+    return t.problems == 0 ? kOk : kFailed;
 }
 
 }  // namespace hppm::cli

@@ -57,18 +57,12 @@ int cmdTune(const QStringList& args) {
         {out, budget, seed, scramble, verbose, keep, lpRows, split, noSplit, noGuide, guideS, guidePlanner});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
-    bool ok1 = false, ok2 = false;
-    const double b = p.value(budget).toDouble(&ok1);
-    const qulonglong sd = p.value(seed).toULongLong(&ok2);
-    if (!ok1 || !(b > 0) || b > 86400)
-        return usageError(p, QStringLiteral("--budget-s: must be a number in (0, 86400]"));
-    if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
-    bool ok3 = false;
-    const int rowCap = p.value(lpRows).toInt(&ok3);
-    if (!ok3 || rowCap < 0) return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
-    bool ok4 = false;
-    const double gs = p.value(guideS).toDouble(&ok4);
-    if (!ok4 || gs < 0 || gs > 3600) return usageError(p, QStringLiteral("--guide-s: must be in [0, 3600]"));
+    Options opt(p);
+    const double b = opt.number(budget, leftOpen(0, 86400));
+    const auto sd = opt.number(seed, atLeast<qulonglong>(0));
+    const int rowCap = opt.number(lpRows, atLeast(0));
+    const double gs = opt.number(guideS, closed(0.0, 3600.0));
+    if (!opt.ok()) return opt.fail();
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;

@@ -2,8 +2,6 @@
 // plain planning (default aux rows, the generator's P) reaches a verified path, how often `hppm tune` does
 // within its budget, the tuning time distribution, and OMPL RRTConnect on the same scenarios when built in.
 
-#include <unistd.h>
-
 #include <QDir>
 #include <QFile>
 #include <QJsonArray>
@@ -17,6 +15,7 @@
 #include <tuple>
 
 #include "Cli.h"
+#include "Progress.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/sampling/Sampling.h"
 #include "hppm/tune/AutoTune.h"
@@ -69,16 +68,6 @@ std::pair<double, double> pathMeasures(const std::vector<Vec>& rows) {
         step = std::max(step, (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>());
     }
     return {len, step};
-}
-
-bool parseFamily(const QString& t, tune::SuiteFamily& f) {
-    for (auto c : {tune::SuiteFamily::Connected, tune::SuiteFamily::UserLike, tune::SuiteFamily::Maze}) {
-        if (t == QString::fromLatin1(tune::familyName(c))) {
-            f = c;
-            return true;
-        }
-    }
-    return false;
 }
 
 QJsonObject timeStats(const std::vector<double>& t) {
@@ -197,31 +186,20 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("tune-suite takes no arguments"));
-    bool ok[5] = {};
-    a.n = p.value(count).toInt(&ok[0]);
-    a.sd = p.value(seed).toULongLong(&ok[1]);
-    a.b = p.value(budget).toDouble(&ok[2]);
-    a.pl = p.value(planLimit).toDouble(&ok[3]);
-    a.ol = p.value(omplLimit).toDouble(&ok[4]);
-    if (!ok[0] || a.n < 1 || a.n > 10000)
-        return usageError(p, QStringLiteral("--count: must be an integer in 1..10000"));
-    if (!ok[1]) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
-    if (!ok[2] || !(a.b > 0) || a.b > 86400)
-        return usageError(p, QStringLiteral("--budget-s: must be in (0, 86400]"));
-    if (!ok[3] || !(a.pl > 0) || a.pl > 86400)
-        return usageError(p, QStringLiteral("--plan-s: must be in (0, 86400]"));
-    if (!ok[4] || !(a.ol > 0) || a.ol > 86400)
-        return usageError(p, QStringLiteral("--ompl-s: must be in (0, 86400]"));
-    bool okRows = false;
-    a.rowCap = p.value(lpRows).toInt(&okRows);
-    if (!okRows || a.rowCap < 0)
-        return usageError(p, QStringLiteral("--lp-rows: must be a non-negative integer"));
-    if (!parseFamily(p.value(family), a.fam))
-        return usageError(p, QStringLiteral("--family: must be connected, user or maze"));
-    bool okSolv = false;
-    a.fo.omplSeconds = p.value(solvable).toDouble(&okSolv);
-    if (!okSolv || !(a.fo.omplSeconds > 0) || a.fo.omplSeconds > 3600)
-        return usageError(p, QStringLiteral("--solvable-s: must be in (0, 3600]"));
+    Options o(p);
+    a.n = o.number(count, 1, 10000);
+    a.sd = o.number(seed, atLeast<qulonglong>(0));
+    a.b = o.number(budget, leftOpen(0, 86400));
+    a.pl = o.number(planLimit, leftOpen(0, 86400));
+    a.ol = o.number(omplLimit, leftOpen(0, 86400));
+    a.rowCap = o.number(lpRows, atLeast(0));
+    a.fam = o.choice(family,
+                     {{"connected", tune::SuiteFamily::Connected},
+                      {"user", tune::SuiteFamily::UserLike},
+                      {"maze", tune::SuiteFamily::Maze}},
+                     tune::SuiteFamily::Connected);
+    a.fo.omplSeconds = o.number(solvable, leftOpen(0, 3600));
+    if (!o.ok()) return o.fail();
     if (p.isSet(save) && !QDir().mkpath(p.value(save)))
         return inputError("--save: cannot create " + p.value(save).toStdString());
     a.noSplit = p.isSet(noSplit);
@@ -411,7 +389,6 @@ int cmdTuneSuite(const QStringList& args) {
     if (const auto exit = parseSuiteArgs(args, a)) return *exit;
     const bool ompl = sampling::baselinesAvailable();
     if (ompl) sampling::seedBaselines(static_cast<unsigned long>(a.sd) + 1);
-    const bool tty = isatty(fileno(stderr));
     std::vector<Entry> entries;
     int missing = 0;
     const auto tAll = Clock::now();
@@ -425,6 +402,8 @@ int cmdTuneSuite(const QStringList& args) {
                 "ompl");
     // Entries whose generator found no scene within its caps are skipped and replaced by the next index, so
     // that the suite has `count` scenarios (up to 2 * count indices are tried).
+    Progress progress("tune-suite", a.n);
+    progress.setMinInterval(0);  // a stage takes seconds: show each
     for (int i = 0; static_cast<int>(entries.size()) < a.n && i < 2 * a.n; ++i) {
         Entry e;
         e.index = i;
@@ -448,7 +427,7 @@ int cmdTuneSuite(const QStringList& args) {
             if (!err.empty()) return inputError(err);
         }
         auto progressLine = [&](const char* what) {
-            if (tty) std::fprintf(stderr, "\r\033[K%d/%d %s: %s", i + 1, a.n, e.name.c_str(), what);
+            progress.update(static_cast<long long>(entries.size()), e.name + ": " + what);
         };
         progressLine("plain plan");
         runPlain(s, a, e);
@@ -458,10 +437,11 @@ int cmdTuneSuite(const QStringList& args) {
             progressLine("OMPL");
             runOmpl(s, a, e);
         }
-        if (tty) std::fprintf(stderr, "\r\033[K");
+        progress.clear();
         printRow(e);
         entries.push_back(e);
     }
+    progress.finish();
     const Totals t = tally(entries, missing);
     printSummary(a, entries, t, ompl, since(tAll));
     return a.json.isEmpty() ? kOk : writeJson(a, entries, t, ompl, since(tAll));

@@ -29,9 +29,9 @@ int cmdVerify(const QStringList& args) {
     p.process(args);
     if (p.positionalArguments().size() != 2)
         return usageError(p, QStringLiteral("verify takes SCENARIO PATH.csv"));
-    bool ok = false;
-    const double ms = p.value(maxStep).toDouble(&ok);
-    if (!ok || !(ms > 0)) return usageError(p, QStringLiteral("--max-step: must be a positive number"));
+    Options o(p);
+    const double ms = o.number(maxStep, positive());
+    if (!o.ok()) return o.fail();
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) {
         return inputError(load.error);
