@@ -10,7 +10,7 @@ add_executable(hppm
   cli/Plan.cpp
   cli/Verify.cpp
   cli/ListCat.cpp
-  cli/CSpace.cpp
+  cli/CSpace.cpp cli/CSpacePng.h
   cli/Sim.cpp cli/Send.cpp cli/Export.cpp cli/RobotPath.cpp cli/RobotPath.h
   cli/BenchExec.cpp
   cli/Tune.cpp
@@ -19,7 +19,7 @@ add_executable(hppm
   cli/TuneSuite.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_cli_support hppm_warnings)
+target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm::scene hppm_cli_support hppm_warnings)
 
 # The desktop studio (only with the GUI).
 if(HPPM_BUILD_GUI)
@@ -27,9 +27,14 @@ if(HPPM_BUILD_GUI)
   target_compile_definitions(hppm-studio PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hppm-studio PRIVATE hppm::studio hppm_warnings)
 endif()
-if(TARGET hppm_cspace_ui)  # hppm cspace draws with QCustomPlot (GUI builds only)
-  target_link_libraries(hppm PRIVATE hppm_cspace_ui)
-  target_compile_definitions(hppm PRIVATE HPPM_WITH_CSPACE_PLOT)
+# hppm-cspace-png: `hppm cspace` with the PNG, drawn with QCustomPlot like the studio's C-space dock (GUI
+# builds only). hppm runs it for --png, so hppm itself links no Qt Widgets.
+if(TARGET hppm_cspace_ui)
+  add_executable(hppm-cspace-png cli/CSpacePng.cpp cli/CSpacePng.h cli/CSpace.cpp cli/BenchExec.cpp cli/Cli.h)
+  target_compile_definitions(hppm-cspace-png PRIVATE HPPM_CSPACE_PNG)
+  target_link_libraries(hppm-cspace-png PRIVATE hppm::io hppm::scene hppm_cspace_ui hppm_cli_support
+                        hppm_warnings)
+  add_dependencies(hppm hppm-cspace-png)
 endif()
 
 # Heap accounting (replaces malloc/free) for measuring executables only: hppm-bench and allocation tests.

@@ -10,6 +10,7 @@ add_library(hppm_core STATIC
   hppm/Planner.cpp hppm/Planner.h
   hppm/CSpace.cpp hppm/CSpace.h
   hppm/ScenarioGen.cpp hppm/ScenarioGen.h
+  hppm/Ik.cpp hppm/Ik.h
 )
 add_library(hppm::core ALIAS hppm_core)
 target_include_directories(hppm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -33,6 +34,14 @@ file(GLOB HPPM_BUILTIN_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resourc
 qt_add_resources(hppm_io "hppm_builtin_scenarios" PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
                  FILES ${HPPM_BUILTIN_SCENARIOS})
 add_subdirectory(hppm/robot)
+
+# hppm::scene — what a C-space picture shows (CSpaceScene: grid layers, zero set, path, markers, labels) as
+# plain data, computed on any thread; QtCore only, so the hppm CLI and the studio's views share it.
+add_library(hppm_scene STATIC hppm/scene/CSpaceScene.cpp hppm/scene/CSpaceScene.h)
+add_library(hppm::scene ALIAS hppm_scene)
+target_include_directories(hppm_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_scene PUBLIC hppm_core Qt6::Core PRIVATE hppm_warnings)
+set_target_properties(hppm_scene PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 # hppm::sampling — sampling planners (OMPL) with the exact validity and motion checks: the benchmark's
 # baselines and the auto-tuner's guide paths. Without OMPL (-DHPPM_WITH_OMPL=OFF, or the sanitizer build, since

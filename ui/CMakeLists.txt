@@ -1,6 +1,5 @@
 # hppm::ui — the Qt Widgets studio: document model with undo, worker re-planning, views, plots, main window.
 add_library(hppm_ui STATIC
-  hppm/ui/Ik.cpp hppm/ui/Ik.h
   hppm/ui/ScenarioDocument.cpp hppm/ui/ScenarioDocument.h
   hppm/ui/PlanController.cpp hppm/ui/PlanController.h
   hppm/ui/Animation.cpp hppm/ui/Animation.h

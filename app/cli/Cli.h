@@ -223,8 +223,9 @@ int cmdSend(const QStringList& args);
 int cmdExport(const QStringList& args);
 int cmdCSpace(const QStringList& args);
 
-/// The application object for a command line: a QApplication (offscreen without a display) for cspace.
-std::unique_ptr<QCoreApplication> makeApplication(int& argc, char** argv);
+/// Runs the executable `name` next to this one with args[1..] (stdin, stdout and stderr passed through) and
+/// returns its exit code; `what` names the command in the error when it is missing or crashes.
+int execSibling(const char* name, const QStringList& args, const char* what);
 int cmdBenchExec(const QStringList& args);  // hppm bench: execs hppm-bench
 int cmdBench(const QStringList& args);      // the benchmark itself (in hppm-bench only)
 int cmdTune(const QStringList& args);

@@ -50,7 +50,7 @@ void printUsage(FILE* to) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const auto app = hppm::cli::makeApplication(argc, argv);  // a QApplication for cspace
+    QCoreApplication app(argc, argv);
     QCoreApplication::setApplicationName(QStringLiteral("hppm"));
     QCoreApplication::setApplicationVersion(QStringLiteral(HPPM_VERSION));
     QStringList args = QCoreApplication::arguments();

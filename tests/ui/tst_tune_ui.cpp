@@ -66,7 +66,7 @@ private slots:
         bool sizesAgree = true;
         connect(
             p.tuner->controller(), &ui::TuneController::progressed, this, [&](const tune::TuneProgress& pr) {
-                const ui::CSpaceScene* o = p.cspace->overlay();
+                const CSpaceScene* o = p.cspace->overlay();
                 if (!o || !pr.raster) return;
                 ++overlays;
                 // The overlay is exactly the tuner's raster: same cells blocked, the channel only in free

@@ -6,7 +6,7 @@
 
 #include "../TestUtil.h"
 #include "hppm/ui/Animation.h"
-#include "hppm/ui/Ik.h"
+#include "hppm/Ik.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"

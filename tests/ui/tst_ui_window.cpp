@@ -19,7 +19,7 @@
 #include "../TestUtil.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/ui/Animation.h"
-#include "hppm/ui/Ik.h"
+#include "hppm/Ik.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"

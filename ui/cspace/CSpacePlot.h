@@ -7,7 +7,7 @@
 #include <QString>
 #include <optional>
 
-#include "CSpaceScene.h"
+#include "hppm/scene/CSpaceScene.h"
 
 class QCustomPlot;
 class QCPColorMap;

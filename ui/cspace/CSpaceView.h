@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "CSpacePlot.h"
-#include "CSpaceScene.h"
+#include "hppm/scene/CSpaceScene.h"
 
 class QCheckBox;
 class QComboBox;

@@ -8,7 +8,7 @@
 #include <optional>
 #include <tuple>
 
-#include "CSpaceScene.h"
+#include "hppm/scene/CSpaceScene.h"
 #include "hppm/tune/AutoTune.h"
 
 class QAction;

@@ -10,7 +10,7 @@
 
 #include "hppm/CollisionChecker.h"
 #include "hppm/io/ScenarioJson.h"
-#include "hppm/ui/Ik.h"
+#include "hppm/Ik.h"
 
 namespace hppm::ui {
 

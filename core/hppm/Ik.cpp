@@ -1,8 +1,8 @@
-#include "hppm/ui/Ik.h"
+#include "hppm/Ik.h"
 
 #include <cmath>
 
-namespace hppm::ui {
+namespace hppm {
 
 std::vector<Vec2> linkTips(const Arm& arm, const Vec& w) {
     std::vector<Vec2> bases, tips;
@@ -66,4 +66,4 @@ bool isFinger(const Arm& arm, int link) {
     return false;
 }
 
-}  // namespace hppm::ui
+}  // namespace hppm

@@ -1,9 +1,9 @@
 #pragma once
-// Inverse kinematics for dragging a joint of a pose with the mouse (Qt-free, used by the workspace view).
+// Inverse kinematics for dragging a joint of a pose with the mouse (used by the studio's workspace view).
 
 #include "hppm/Arm.h"
 
-namespace hppm::ui {
+namespace hppm {
 
 /// Moves the tip of link `link` towards `target` (scenario units) by cyclic coordinate descent over the
 /// chain from the base to that link; every link hanging below a rotated joint turns with it (rigid).
@@ -20,4 +20,4 @@ int endEffectorLink(const Arm& arm);
 /// True for links that share their parent with another link (the gripper fingers, drawn brown).
 bool isFinger(const Arm& arm, int link);
 
-}  // namespace hppm::ui
+}  // namespace hppm

@@ -10,7 +10,7 @@
 #include "hppm/CSpace.h"
 #include "hppm/Planner.h"
 
-namespace hppm::ui {
+namespace hppm {
 
 /// Which slice of C-space to show.
 struct CSpaceRequest {
@@ -70,4 +70,4 @@ std::vector<std::vector<Vec2>> joinSegments(const std::vector<ZeroSegment>& segm
 /// Writes the grid as CSV: x,y,collision,log10W[,g] (one line per node, rows of y). Returns "" or an error.
 std::string writeSceneCsv(const CSpaceScene& scene, const QString& path);
 
-}  // namespace hppm::ui
+}  // namespace hppm

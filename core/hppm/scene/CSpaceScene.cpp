@@ -1,4 +1,4 @@
-#include "CSpaceScene.h"
+#include "hppm/scene/CSpaceScene.h"
 
 #include <QSaveFile>
 #include <QStringList>
@@ -7,7 +7,7 @@
 #include <map>
 #include <numbers>
 
-namespace hppm::ui {
+namespace hppm {
 
 namespace {
 
@@ -62,23 +62,23 @@ Vec2 sliceCoordinates(const CSpaceScene& scene, const Vec& w, double lambda) {
     return Vec2(wrapInto(w[r.i], g.x0, g.x1), wrapInto(w[r.j], g.y0, g.y1));
 }
 
-CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpaceRequest& r, int threads,
-                         const StopFn& stop) {
-    CSpaceScene sc;
-    sc.request = r;
-    const auto wp = s.waypoints();
-    const Homotopy h = segmentHomotopy(s, r.plane ? r.segment : 0);
-    // The tracked rows of the segment shown (the plane) or of the whole path (a joint pair).
-    std::vector<Vec> rows;
-    std::vector<double> lambdas;
-    if (plan) {
-        for (size_t k = 0; k < plan->path.size() && k < plan->lambda.size() && k < plan->segment.size();
-             ++k) {
-            if (r.plane && plan->segment[k] != r.segment) continue;
-            rows.push_back(plan->path[k]);
-            lambdas.push_back(plan->lambda[k]);
-        }
+namespace {
+
+// The tracked rows of the segment shown (the plane) or of the whole path (a joint pair).
+void trackedRows(const PlanResult* plan, const CSpaceRequest& r, std::vector<Vec>& rows,
+                 std::vector<double>& lambdas) {
+    if (!plan) return;
+    for (size_t k = 0; k < plan->path.size() && k < plan->lambda.size() && k < plan->segment.size(); ++k) {
+        if (r.plane && plan->segment[k] != r.segment) continue;
+        rows.push_back(plan->path[k]);
+        lambdas.push_back(plan->lambda[k]);
     }
+}
+
+// The grid window: the request's, or the plane around the path (with the band below lambda = 0), or a full
+// turn of both angles.
+GridSpec sceneSpec(const Scenario& s, const Homotopy& h, const CSpaceRequest& r, const std::vector<Vec>& rows,
+                   const std::vector<double>& lambdas) {
     GridSpec spec;
     if (r.spec) {
         spec = *r.spec;
@@ -90,6 +90,11 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
     } else {
         spec.nx = spec.ny = r.size;
     }
+    return spec;
+}
+
+// The slice, its axis labels and the title.
+void describeSlice(const Scenario& s, const Homotopy& h, const CSpaceRequest& r, CSpaceScene& sc) {
     if (r.plane) {
         sc.slice = CSpaceSlice::homotopyPlane(h);
         sc.xLabel = QStringLiteral("s (rad, along d)");
@@ -99,46 +104,42 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
         sc.title = QStringLiteral("%1 — homotopy plane of segment %2")
                        .arg(QString::fromStdString(s.name))
                        .arg(r.segment + 1);
-    } else {
-        const Vec at = r.at ? *r.at : wp[0];
-        sc.slice = CSpaceSlice::jointPair(at, r.i, r.j);
-        sc.xLabel = angleName(s, r.i);
-        sc.yLabel = angleName(s, r.j);
-        sc.title = QStringLiteral("%1 — joint pair w%2, w%3")
-                       .arg(QString::fromStdString(s.name))
-                       .arg(r.i + 1)
-                       .arg(r.j + 1);
-        if (s.dof() > 2) sc.title += QStringLiteral(" (other angles held)");
+        return;
     }
-    const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
-    unsigned layers = r.layers;
-    if (!r.plane) layers &= ~static_cast<unsigned>(kLayerG);
-    sc.rowsDone = computeGrid(sampler, sc.slice, spec, layers, sc.grid, threads, stop);
-    if (!sc.complete()) return sc;
-    if (layers & kLayerG) {
-        std::vector<ZeroSegment> freeSegs, blockedSegs;
-        const GridSpec& sp = sc.grid.spec;
-        for (const ZeroSegment& z : zeroSet(sc.grid)) {
-            // The cell holding the segment: any corner in collision puts it with the blocked branches.
-            const Vec2 mid = 0.5 * (z[0] + z[1]);
-            const int ix =
-                std::clamp(static_cast<int>(std::floor((mid.x() - sp.x0) / sp.dx())), 0, sp.nx - 2);
-            const int iy =
-                std::clamp(static_cast<int>(std::floor((mid.y() - sp.y0) / sp.dy())), 0, sp.ny - 2);
-            bool blocked = false;
-            if (!sc.grid.mask.empty()) {
-                for (int dy = 0; dy < 2; ++dy) {
-                    for (int dx = 0; dx < 2; ++dx)
-                        blocked = blocked || sc.grid.mask[sc.grid.index(ix + dx, iy + dy)];
-                }
-            }
-            (blocked ? blockedSegs : freeSegs).push_back(z);
-        }
-        sc.zeroSet = joinSegments(freeSegs);
-        sc.zeroSetBlocked = joinSegments(blockedSegs);
-    }
+    const Vec at = r.at ? *r.at : s.waypoints()[0];
+    sc.slice = CSpaceSlice::jointPair(at, r.i, r.j);
+    sc.xLabel = angleName(s, r.i);
+    sc.yLabel = angleName(s, r.j);
+    sc.title = QStringLiteral("%1 — joint pair w%2, w%3")
+                   .arg(QString::fromStdString(s.name))
+                   .arg(r.i + 1)
+                   .arg(r.j + 1);
+    if (s.dof() > 2) sc.title += QStringLiteral(" (other angles held)");
+}
 
-    // Path pieces, split where a wrapped angle jumps.
+// The zero set g = 0 as polylines, split into free branches and those in a cell with a corner in collision.
+void splitZeroSet(CSpaceScene& sc) {
+    std::vector<ZeroSegment> freeSegs, blockedSegs;
+    const GridSpec& sp = sc.grid.spec;
+    for (const ZeroSegment& z : zeroSet(sc.grid)) {
+        const Vec2 mid = 0.5 * (z[0] + z[1]);
+        const int ix = std::clamp(static_cast<int>(std::floor((mid.x() - sp.x0) / sp.dx())), 0, sp.nx - 2);
+        const int iy = std::clamp(static_cast<int>(std::floor((mid.y() - sp.y0) / sp.dy())), 0, sp.ny - 2);
+        bool blocked = false;
+        if (!sc.grid.mask.empty()) {
+            for (int dy = 0; dy < 2; ++dy) {
+                for (int dx = 0; dx < 2; ++dx)
+                    blocked = blocked || sc.grid.mask[sc.grid.index(ix + dx, iy + dy)];
+            }
+        }
+        (blocked ? blockedSegs : freeSegs).push_back(z);
+    }
+    sc.zeroSet = joinSegments(freeSegs);
+    sc.zeroSetBlocked = joinSegments(blockedSegs);
+}
+
+// The path in slice coordinates, in pieces split where a wrapped angle jumps, and its lambda = 1 crossings.
+void tracePath(const std::vector<Vec>& rows, const std::vector<double>& lambdas, CSpaceScene& sc) {
     std::vector<Vec2> piece;
     for (size_t k = 0; k < rows.size(); ++k) {
         const Vec2 p = sliceCoordinates(sc, rows[k], lambdas[k]);
@@ -149,54 +150,85 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
         piece.push_back(p);
     }
     if (!piece.empty()) sc.path.push_back(std::move(piece));
-    if (r.plane) {
-        for (size_t k = 1; k < rows.size(); ++k) {
-            const double a = lambdas[k - 1] - 1.0, b = lambdas[k] - 1.0;
-            if ((a < 0) == (b < 0)) continue;
-            const double t = a / (a - b);
-            const Vec2 pa = sliceCoordinates(sc, rows[k - 1], lambdas[k - 1]);
-            const Vec2 pb = sliceCoordinates(sc, rows[k], lambdas[k]);
-            sc.crossings.push_back(pa + t * (pb - pa));
-        }
+    if (!sc.request.plane) return;
+    for (size_t k = 1; k < rows.size(); ++k) {
+        const double a = lambdas[k - 1] - 1.0, b = lambdas[k] - 1.0;
+        if ((a < 0) == (b < 0)) continue;
+        const double t = a / (a - b);
+        const Vec2 pa = sliceCoordinates(sc, rows[k - 1], lambdas[k - 1]);
+        const Vec2 pb = sliceCoordinates(sc, rows[k], lambdas[k]);
+        sc.crossings.push_back(pa + t * (pb - pa));
     }
+}
 
+// Plane: start (0, 0), goal (0, 1) and the note (the segment's status, start-goal connectivity).
+void planeMarkers(const PlanResult* plan, CSpaceScene& sc) {
+    const int segment = sc.request.segment;
+    QStringList parts;
+    if (plan) {
+        const SegmentResult* seg = segment < static_cast<int>(plan->segments.size())
+                                       ? &plan->segments[static_cast<size_t>(segment)]
+                                       : nullptr;
+        parts << QStringLiteral("tracked: %1")
+                     .arg(QString::fromLatin1(statusName(seg ? seg->status : plan->status)));
+        if (seg) parts << QStringLiteral("%1 λ = 1 crossing(s)").arg(seg->crossings);
+    }
+    if (!sc.grid.mask.empty()) {
+        parts << (gridConnects(sc.grid, Vec2(0, 0), Vec2(0, 1))
+                      ? QStringLiteral("start and goal connected in free cells")
+                      : QStringLiteral("start and goal NOT connected in free cells"));
+    }
+    sc.note = parts.join(QStringLiteral("; "));
+    sc.start = Vec2(0.0, 0.0);
+    sc.goal = Vec2(0.0, 1.0);
+}
+
+// Joint pair: start, goal and via poses, and on a 2-link arm the aux lines l_k = 0.
+void jointMarkers(const Scenario& s, CSpaceScene& sc) {
+    const CSpaceRequest& r = sc.request;
+    const auto wp = s.waypoints();
+    sc.start = sliceCoordinates(sc, wp.front(), 0.0);
+    sc.goal = sliceCoordinates(sc, wp.back(), 1.0);
+    for (const Vec& v : s.via) sc.via.push_back(sliceCoordinates(sc, v, 0.0));
+    if (s.dof() != 2) return;
+    // l_k(w) = a_k . w + a0_k with a0 = -A goal (every line passes through the goal, Fig. 7b).
+    const Mat A = effectiveAux(s);
+    // The lines of the chosen segment: they cross at that segment's goal (a via pose or the goal).
+    const int seg = std::clamp(r.segment, 0, static_cast<int>(wp.size()) - 2);
+    const Vec& goal = wp[static_cast<size_t>(seg) + 1];
+    for (int k = 0; k < 2; ++k) {
+        SceneLine line;
+        line.a = A(k, r.i);
+        line.b = A(k, r.j);
+        line.c = -(A.row(k).dot(goal));
+        line.label = QStringLiteral("l%1 = 0").arg(k + 1);
+        sc.auxLines.push_back(line);
+    }
+}
+
+}  // namespace
+
+CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpaceRequest& r, int threads,
+                         const StopFn& stop) {
+    CSpaceScene sc;
+    sc.request = r;
+    const Homotopy h = segmentHomotopy(s, r.plane ? r.segment : 0);
+    std::vector<Vec> rows;
+    std::vector<double> lambdas;
+    trackedRows(plan, r, rows, lambdas);
+    const GridSpec spec = sceneSpec(s, h, r, rows, lambdas);
+    describeSlice(s, h, r, sc);
+    const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+    unsigned layers = r.layers;
+    if (!r.plane) layers &= ~static_cast<unsigned>(kLayerG);
+    sc.rowsDone = computeGrid(sampler, sc.slice, spec, layers, sc.grid, threads, stop);
+    if (!sc.complete()) return sc;
+    if (layers & kLayerG) splitZeroSet(sc);
+    tracePath(rows, lambdas, sc);
     if (r.plane) {
-        QStringList parts;
-        if (plan) {
-            const SegmentResult* seg = r.segment < static_cast<int>(plan->segments.size())
-                                           ? &plan->segments[static_cast<size_t>(r.segment)]
-                                           : nullptr;
-            parts << QStringLiteral("tracked: %1")
-                         .arg(QString::fromLatin1(statusName(seg ? seg->status : plan->status)));
-            if (seg) parts << QStringLiteral("%1 λ = 1 crossing(s)").arg(seg->crossings);
-        }
-        if (!sc.grid.mask.empty()) {
-            parts << (gridConnects(sc.grid, Vec2(0, 0), Vec2(0, 1))
-                          ? QStringLiteral("start and goal connected in free cells")
-                          : QStringLiteral("start and goal NOT connected in free cells"));
-        }
-        sc.note = parts.join(QStringLiteral("; "));
-        sc.start = Vec2(0.0, 0.0);
-        sc.goal = Vec2(0.0, 1.0);
+        planeMarkers(plan, sc);
     } else {
-        sc.start = sliceCoordinates(sc, wp.front(), 0.0);
-        sc.goal = sliceCoordinates(sc, wp.back(), 1.0);
-        for (const Vec& v : s.via) sc.via.push_back(sliceCoordinates(sc, v, 0.0));
-        if (s.dof() == 2) {
-            // l_k(w) = a_k . w + a0_k with a0 = -A goal (every line passes through the goal, Fig. 7b).
-            const Mat A = effectiveAux(s);
-            // The lines of the chosen segment: they cross at that segment's goal (a via pose or the goal).
-            const int seg = std::clamp(r.segment, 0, static_cast<int>(wp.size()) - 2);
-            const Vec& goal = wp[static_cast<size_t>(seg) + 1];
-            for (int k = 0; k < 2; ++k) {
-                SceneLine line;
-                line.a = A(k, r.i);
-                line.b = A(k, r.j);
-                line.c = -(A.row(k).dot(goal));
-                line.label = QStringLiteral("l%1 = 0").arg(k + 1);
-                sc.auxLines.push_back(line);
-            }
-        }
+        jointMarkers(s, sc);
     }
     return sc;
 }
@@ -266,4 +298,4 @@ std::string writeSceneCsv(const CSpaceScene& scene, const QString& path) {
     return {};
 }
 
-}  // namespace hppm::ui
+}  // namespace hppm
