@@ -16,6 +16,7 @@
 #include <QTimer>
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <vector>
 
 #include "AutoTuneDialog.h"
@@ -143,14 +144,18 @@ int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, cons
     return QApplication::exec();
 }
 
-}  // namespace
+struct StudioArgs {
+    QString scenario;         // empty: the built-in case1
+    QString shot, tuneShot;   // --screenshot FILE, --screenshot-autotune PREFIX
+    int benchReplan = 0;      // --bench-replan N (0 = no)
+    double autosaveS = 60;    // 0 = off
+    qulonglong tuneSeed = 1;  // Plan > Auto-tune
+    double tuneBudgetS = 30;
+    bool headless() const { return !shot.isEmpty() || benchReplan > 0 || !tuneShot.isEmpty(); }
+};
 
-int main(int argc, char** argv) {
-    QApplication app(argc, argv);
-    QApplication::setOrganizationName(QStringLiteral("HPPM"));
-    QApplication::setApplicationName(QStringLiteral("hppm-studio"));
-    QApplication::setApplicationVersion(QStringLiteral(HPPM_VERSION));
-
+// Parses and checks the command line; an exit code when the studio must not start.
+std::optional<int> parseStudioArgs(const QApplication& app, StudioArgs& a) {
     QCommandLineParser p;
     p.setApplicationDescription(
         QStringLiteral("HPPM Studio: plan collision-free paths of planar arms by homotopy "
@@ -179,80 +184,91 @@ int main(int argc, char** argv) {
                                   QStringLiteral("S"), QStringLiteral("30"));
     p.addOptions({shot, bench, autosave, tuneShot, tuneSeed, tuneBudget});
     p.process(app);
-    if (p.positionalArguments().size() > 1) {
-        std::fprintf(stderr, "hppm-studio: at most one SCENARIO\n");
+    auto fail = [](const char* msg) {
+        std::fprintf(stderr, "hppm-studio: %s\n", msg);
         return 2;
+    };
+    if (p.positionalArguments().size() > 1) return fail("at most one SCENARIO");
+    bool okSeed = false, okBudget = false, okAutosave = false;
+    a.tuneSeed = p.value(tuneSeed).toULongLong(&okSeed);
+    a.tuneBudgetS = p.value(tuneBudget).toDouble(&okBudget);
+    if (!okSeed || !okBudget || !(a.tuneBudgetS > 0) || a.tuneBudgetS > 86400)
+        return fail("--seed must be a non-negative integer, --budget-s in (0, 86400]");
+    a.autosaveS = p.value(autosave).toDouble(&okAutosave);
+    if (!okAutosave || !(a.autosaveS >= 0) || a.autosaveS > 86400)
+        return fail("--autosave: SECONDS must be a number from 0 to 86400");
+    if (p.isSet(bench)) {
+        bool ok = false;
+        a.benchReplan = p.value(bench).toInt(&ok);
+        if (!ok || a.benchReplan < 1 || a.benchReplan > 100000)
+            return fail("--bench-replan: N must be a positive integer");
     }
-    const bool headless = p.isSet(shot) || p.isSet(bench) || p.isSet(tuneShot);
+    if (!p.positionalArguments().isEmpty()) a.scenario = p.positionalArguments().first();
+    a.shot = p.value(shot);
+    a.tuneShot = p.value(tuneShot);
+    return std::nullopt;
+}
+
+// Autosaves every `seconds` and offers (on a real screen) to restore what a crashed studio left.
+void startAutosave(MainWindow& w, double seconds) {
+    hppm::ui::Autosave* a =
+        hppm::ui::attachAutosave(w, hppm::ui::RecoveryStore::defaultDir(), static_cast<int>(seconds * 1000));
+    // Without a real screen (offscreen, minimal) nobody could answer a modal box: keep the files.
+    const QString platform = QGuiApplication::platformName();
+    const bool canAsk = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
+    QTimer::singleShot(0, &w, [&w, a, canAsk] {
+        hppm::ui::RecoveryPrompt prompt;
+        if (canAsk) prompt = [&w](const hppm::ui::RecoveryEntry& e) { return hppm::ui::askRecovery(&w, e); };
+        hppm::ui::recoverInto(w, *a, prompt);
+    });
+}
+
+// --screenshot: grabs the window once the first plan is drawn and exits (1 after 120 s without a plan).
+int screenshotAfterFirstPlan(MainWindow& w, const QString& file) {
+    QObject::connect(&w, &MainWindow::planShown, &w, [&w, file] {
+        // Let queued replots and layout settle, then grab the whole window.
+        QTimer::singleShot(150, &w, [&w, file] {
+            const bool ok = w.grab().save(file);
+            if (!ok) std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(file));
+            QApplication::exit(ok ? 0 : 1);
+        });
+    });
+    QTimer::singleShot(120000, &w, [] {
+        std::fprintf(stderr, "hppm-studio: no plan result within 120 s\n");
+        QApplication::exit(1);
+    });
+    return QApplication::exec();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(QStringLiteral("HPPM"));
+    QApplication::setApplicationName(QStringLiteral("hppm-studio"));
+    QApplication::setApplicationVersion(QStringLiteral(HPPM_VERSION));
+    StudioArgs a;
+    if (const auto exit = parseStudioArgs(app, a)) return *exit;
+
+    const bool headless = a.headless();
     MainWindow w(nullptr, !headless);
     const hppm::ui::StudioPanels panels = hppm::ui::attachStudioPanels(w);
-    {
-        bool okSeed = false, okBudget = false;
-        const qulonglong seed = p.value(tuneSeed).toULongLong(&okSeed);
-        const double budget = p.value(tuneBudget).toDouble(&okBudget);
-        if (!okSeed || !okBudget || !(budget > 0) || budget > 86400) {
-            std::fprintf(stderr,
-                         "hppm-studio: --seed must be a non-negative integer, --budget-s in (0, 86400]\n");
-            return 2;
-        }
-        panels.tuner->setSeed(seed);
-        panels.tuner->setBudgetSeconds(budget);
-    }
+    panels.tuner->setSeed(a.tuneSeed);
+    panels.tuner->setBudgetSeconds(a.tuneBudgetS);
     if (headless) w.setConfirmDiscard(false);
-    if (!p.positionalArguments().isEmpty()) {
-        const QString err = w.openFile(p.positionalArguments().first());
+    if (!a.scenario.isEmpty()) {
+        const QString err = w.openFile(a.scenario);
         if (!err.isEmpty() && headless) {
             std::fprintf(stderr, "hppm-studio: %s\n", qPrintable(err));
             return 2;
         }
     }
-    bool autosaveOk = false;
-    const double autosaveS = p.value(autosave).toDouble(&autosaveOk);
-    if (!autosaveOk || !(autosaveS >= 0) || autosaveS > 86400) {
-        std::fprintf(stderr, "hppm-studio: --autosave: SECONDS must be a number from 0 to 86400\n");
-        return 2;
-    }
     if (headless) w.resize(1400, 900);
     w.show();
     // Headless runs edit nothing: they neither autosave nor touch what other studios left behind.
-    if (!headless && autosaveS > 0) {
-        hppm::ui::Autosave* a = hppm::ui::attachAutosave(w, hppm::ui::RecoveryStore::defaultDir(),
-                                                         static_cast<int>(autosaveS * 1000));
-        // Without a real screen (offscreen, minimal) nobody could answer a modal box: keep the files.
-        const QString platform = QGuiApplication::platformName();
-        const bool canAsk = platform != QLatin1String("offscreen") && platform != QLatin1String("minimal");
-        QTimer::singleShot(0, &w, [&w, a, canAsk] {
-            hppm::ui::RecoveryPrompt prompt;
-            if (canAsk)
-                prompt = [&w](const hppm::ui::RecoveryEntry& e) { return hppm::ui::askRecovery(&w, e); };
-            hppm::ui::recoverInto(w, *a, prompt);
-        });
-    }
-
-    if (p.isSet(bench)) {
-        bool ok = false;
-        const int n = p.value(bench).toInt(&ok);
-        if (!ok || n < 1 || n > 100000) {
-            std::fprintf(stderr, "hppm-studio: --bench-replan: N must be a positive integer\n");
-            return 2;
-        }
-        return benchReplan(w, n);
-    }
-    if (p.isSet(tuneShot)) return screenshotAutotune(w, panels, p.value(tuneShot));
-    if (p.isSet(shot)) {
-        const QString file = p.value(shot);
-        QObject::connect(&w, &MainWindow::planShown, &w, [&w, file] {
-            // Let queued replots and layout settle, then grab the whole window.
-            QTimer::singleShot(150, &w, [&w, file] {
-                const bool ok = w.grab().save(file);
-                if (!ok) std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(file));
-                QApplication::exit(ok ? 0 : 1);
-            });
-        });
-        QTimer::singleShot(120000, &w, [] {
-            std::fprintf(stderr, "hppm-studio: no plan result within 120 s\n");
-            QApplication::exit(1);
-        });
-    }
+    if (!headless && a.autosaveS > 0) startAutosave(w, a.autosaveS);
+    if (a.benchReplan > 0) return benchReplan(w, a.benchReplan);
+    if (!a.tuneShot.isEmpty()) return screenshotAutotune(w, panels, a.tuneShot);
+    if (!a.shot.isEmpty()) return screenshotAfterFirstPlan(w, a.shot);
     return QApplication::exec();
 }
