@@ -1,10 +1,16 @@
+# What the hppm subcommands share beyond Cli.h: the progress line of the long commands.
+add_library(hppm_cli_support STATIC cli/Progress.cpp cli/Progress.h)
+target_include_directories(hppm_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(hppm_cli_support PRIVATE hppm_warnings)
+set_target_properties(hppm_cli_support PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
 # The hppm command-line tool: one file per subcommand under cli/, listed in cli/main.cpp.
 add_executable(hppm
   cli/main.cpp cli/Cli.h
   cli/Plan.cpp
   cli/Verify.cpp
   cli/ListCat.cpp
-  cli/CSpace.cpp
+  cli/CSpace.cpp cli/CSpacePng.h
   cli/Sim.cpp cli/Send.cpp cli/Export.cpp cli/RobotPath.cpp cli/RobotPath.h
   cli/BenchExec.cpp
   cli/Tune.cpp
@@ -13,7 +19,7 @@ add_executable(hppm
   cli/TuneSuite.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm_warnings)
+target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm::scene hppm_cli_support hppm_warnings)
 
 # The desktop studio (only with the GUI).
 if(HPPM_BUILD_GUI)
@@ -21,9 +27,14 @@ if(HPPM_BUILD_GUI)
   target_compile_definitions(hppm-studio PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
   target_link_libraries(hppm-studio PRIVATE hppm::studio hppm_warnings)
 endif()
-if(TARGET hppm_cspace_ui)  # hppm cspace draws with QCustomPlot (GUI builds only)
-  target_link_libraries(hppm PRIVATE hppm_cspace_ui)
-  target_compile_definitions(hppm PRIVATE HPPM_WITH_CSPACE_PLOT)
+# hppm-cspace-png: `hppm cspace` with the PNG, drawn with QCustomPlot like the studio's C-space dock (GUI
+# builds only). hppm runs it for --png, so hppm itself links no Qt Widgets.
+if(TARGET hppm_cspace_ui)
+  add_executable(hppm-cspace-png cli/CSpacePng.cpp cli/CSpacePng.h cli/CSpace.cpp cli/BenchExec.cpp cli/Cli.h)
+  target_compile_definitions(hppm-cspace-png PRIVATE HPPM_CSPACE_PNG)
+  target_link_libraries(hppm-cspace-png PRIVATE hppm::io hppm::scene hppm_cspace_ui hppm_cli_support
+                        hppm_warnings)
+  add_dependencies(hppm hppm-cspace-png)
 endif()
 
 # Heap accounting (replaces malloc/free) for measuring executables only: hppm-bench and allocation tests.
@@ -35,7 +46,7 @@ target_link_libraries(hppm PRIVATE hppm::sampling)  # hppm tune-suite compares w
 
 # hppm-bench: the benchmark (hppm bench execs it). Carries the allocation hook; --plot uses QCustomPlot.
 add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchScenarios.cpp cli/BenchScenarios.h)
-target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm_allochook hppm_warnings)
+target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm_allochook hppm_cli_support hppm_warnings)
 if(HPPM_BUILD_GUI)
   target_sources(hppm-bench PRIVATE cli/ScalingPlot.cpp)
   target_compile_definitions(hppm-bench PRIVATE HPPM_BENCH_PLOT)
