@@ -491,7 +491,7 @@ std::string runSend(std::uint64_t seed, const Settings& cfg, Totals& tot) {
 }
 
 // What the command line asks for.
-struct Options {
+struct SoakOptions {
     Settings cfg;
     long long count = 0;
     unsigned long long seed0 = 0;
@@ -499,7 +499,7 @@ struct Options {
 };
 
 // Parses the command line into `opt`; returns -1 to go on, else the exit code (bad input, --help).
-int parseOptions(const QStringList& args, Options& opt) {
+int parseOptions(const QStringList& args, SoakOptions& opt) {
     QCommandLineParser p;
     addHelp(p, QStringLiteral(
                    "hppm serial-soak: N path transfers (seeds S .. S+N-1) to the in-process simulated robot "
@@ -566,7 +566,7 @@ bool clean(const Totals& tot) {
            tot.wrongLastAck == 0 && tot.hangs == 0;
 }
 
-void printSummary(const Options& opt, Totals& tot, double secs) {
+void printSummary(const SoakOptions& opt, Totals& tot, double secs) {
     const unsigned long long seed0 = opt.seed0;
     const long long n = opt.count;
     std::printf("serial soak: %lld sends (seeds %llu..%llu) in %.1f s\n", tot.sends, seed0,
@@ -594,7 +594,7 @@ void printSummary(const Options& opt, Totals& tot, double secs) {
                                    : "PROBLEMS (seeds above)");
 }
 
-QJsonObject summaryJson(const Options& opt, Totals& tot, double secs) {
+QJsonObject summaryJson(const SoakOptions& opt, Totals& tot, double secs) {
     const unsigned long long seed0 = opt.seed0;
     const Settings& cfg = opt.cfg;
     QJsonObject o;
@@ -637,7 +637,7 @@ QJsonObject summaryJson(const Options& opt, Totals& tot, double secs) {
 }  // namespace
 
 int cmdSerialSoak(const QStringList& args) {
-    Options opt;
+    SoakOptions opt;
     if (const int exit = parseOptions(args, opt); exit >= 0) return exit;
     Totals tot;
     QElapsedTimer wall;
