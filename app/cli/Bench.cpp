@@ -75,21 +75,6 @@ double pathLength(const std::vector<Vec>& rows) {
     return L;
 }
 
-// Joint-space-linear resampling: no angle changes by more than `step` between rows (the verifier checks
-// exactly these linear motions, so the resampled path is the same motion).
-void resample(const std::vector<Vec>& in, double step, std::vector<Vec>& out) {
-    out.clear();
-    if (in.empty()) return;
-    out.reserve(in.size() * 2);
-    out.push_back(in.front());
-    for (size_t i = 0; i + 1 < in.size(); ++i) {
-        const Vec d = in[i + 1] - in[i];
-        const int n = std::max(1, static_cast<int>(std::ceil(d.lpNorm<Eigen::Infinity>() / step - 1e-12)));
-        for (int k = 1; k <= n; ++k)
-            out.push_back(k == n ? in[i + 1] : Vec(in[i] + (static_cast<double>(k) / n) * d));
-    }
-}
-
 VerifyOptions verifyOptions(const Scenario& s, double step) {
     VerifyOptions vo;
     vo.margin = s.planner.safetyMargin;
@@ -116,35 +101,22 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
         o.planeTracker = true;
     }
     Run run;
-    std::vector<Vec> fine;
     bench::allocStart();
     const double c0 = cpuNow();
     const auto t0 = Clock::now();
-    PlanResult r = plan(s, o);
-    double verifySeconds = r.verifySeconds;
-    bool verified = r.ok();
-    VerifyResult vr = r.verify;
-    if (planner == "hppm-fast" && r.status == Status::ReachedGoal) {
-        // Large spheres: resample to the same max joint step as the others, then certify that path.
-        const auto tr = Clock::now();
-        resample(r.path, step, fine);
-        const double resampleSeconds = since(tr);
-        const auto tv = Clock::now();
-        vr = verifyPath(s.arm, s.obstacles, fine, &s.start, &s.goal, verifyOptions(s, step));
-        verifySeconds = since(tv);
-        verified = vr.ok;
-        r.trackSeconds += resampleSeconds;
-    }
-    const double total = planner == "hppm-fast" ? since(t0) - r.verifySeconds : since(t0);
-    run.cpuSeconds = cpuNow() - c0 - (planner == "hppm-fast" ? r.verifySeconds : 0.0);
+    // hppm-fast's large spheres are cut back to rows `step` apart inside plan(), and that path is verified.
+    const PlanResult r = plan(s, o);
+    run.totalSeconds = since(t0);
+    run.cpuSeconds = cpuNow() - c0;
     run.heap = bench::allocStop();
     run.retainedBytes = run.heap.live;
-    const std::vector<Vec>& rows = planner == "hppm-fast" && !fine.empty() ? fine : r.path;
+    const bool verified = r.ok();
+    const VerifyResult& vr = r.verify;
+    const std::vector<Vec>& rows = r.path;
     run.verified = verified;
-    run.status = verified ? "verified" : (r.ok() ? "unsafe" : statusName(r.status));
+    run.status = verified ? "verified" : statusName(r.status);
     run.planSeconds = r.trackSeconds;
-    run.verifySeconds = verifySeconds;
-    run.totalSeconds = total;
+    run.verifySeconds = r.verifySeconds;
     run.steps = r.totals.steps;
     run.correctorIterations = r.totals.correctorIterations;
     run.hEvaluations = r.totals.hEvaluations;
@@ -154,7 +126,7 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     run.pathLength = pathLength(rows);
     run.maxJointStep = vr.maxJointStep;
     run.minClearance = vr.minClearance.clearance;
-    run.reason = verified ? std::string() : (r.ok() ? vr.reason : r.reason);
+    run.reason = verified ? std::string() : r.reason;
     // The tracker's own working memory ("everything but the output path"): its first segment once more, its
     // output buffer reserved before counting starts, so the peak is the system, its scratch and the guard.
     {
@@ -502,7 +474,11 @@ int cmdBench(const QStringList& args) {
     QCommandLineOption plot(QStringLiteral("plot"),
                             QStringLiteral("with --scaling: write a PNG plot to FILE"),
                             QStringLiteral("FILE.png"));
-    p.addOptions({repeat, omplRepeat, planner, json, csv, timeLimit, step, seed, scaling, plot});
+    QCommandLineOption paper(
+        QStringLiteral("paper"),
+        QStringLiteral("only the paper's fixed-radius hppm planners (hppm, hppm-newton, hppm-plane) besides "
+                       "OMPL's; hppm-fast is the default planner's configuration (adaptive radius)"));
+    p.addOptions({repeat, omplRepeat, planner, json, csv, timeLimit, step, seed, scaling, plot, paper});
     p.process(args);
 
     bool ok = false;
@@ -524,7 +500,11 @@ int cmdBench(const QStringList& args) {
     if (p.isSet(plot) && !p.isSet(scaling)) return usageError(p, QStringLiteral("--plot needs --scaling"));
 
     std::vector<std::string> planners;
-    const std::vector<std::string> hppmPlanners{"hppm", "hppm-newton", "hppm-fast", "hppm-plane"};
+    std::vector<std::string> hppmPlanners{"hppm", "hppm-newton", "hppm-fast", "hppm-plane"};
+    if (p.isSet(paper)) {
+        if (p.isSet(planner)) return usageError(p, QStringLiteral("--paper: not with --planner"));
+        hppmPlanners = {"hppm", "hppm-newton", "hppm-plane"};
+    }
     if (p.isSet(planner)) {
         for (const QString& name : p.values(planner)) {
             const std::string n = name.toStdString();

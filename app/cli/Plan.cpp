@@ -50,7 +50,11 @@ int cmdPlan(const QStringList& args) {
     QCommandLineOption corr(QStringLiteral("corrector"), QStringLiteral("broyden (default) or newton"),
                             QStringLiteral("NAME"));
     QCommandLineOption adaptive(QStringLiteral("adaptive"),
-                                QStringLiteral("adaptive sphere radius (guarded)"));
+                                QStringLiteral("adaptive sphere radius (guarded; the default unless the "
+                                               "scenario says \"adaptive_radius\": false)"));
+    QCommandLineOption paper(QStringLiteral("paper"),
+                             QStringLiteral("the paper's fixed-radius mode: spheres of planner.sphere_radius "
+                                            "(Case 1: 146 spheres, Case 2: 325)"));
     QCommandLineOption first(QStringLiteral("first-crossing"),
                              QStringLiteral("stop at the first lambda = 1 crossing (the paper's rule)"));
     QCommandLineOption noGuard(QStringLiteral("no-guard"), QStringLiteral("disable the step guard"));
@@ -66,7 +70,7 @@ int cmdPlan(const QStringList& args) {
                        "0 = stop at the first lambda < 0; default: the scenario's planner.lambda_min)"),
         QStringLiteral("X"));
     QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
-    p.addOptions({out, report, corr, tracker, adaptive, first, noGuard, radius, lambdaMin, quiet});
+    p.addOptions({out, report, corr, tracker, adaptive, paper, first, noGuard, radius, lambdaMin, quiet});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
@@ -90,7 +94,10 @@ int cmdPlan(const QStringList& args) {
             return usageError(p, QStringLiteral("--corrector: only with --tracker full"));
         ov.planeTracker = t == QLatin1String("plane");
     }
+    if (p.isSet(adaptive) && p.isSet(paper))
+        return usageError(p, QStringLiteral("--paper and --adaptive exclude each other"));
     if (p.isSet(adaptive)) ov.adaptive = true;
+    if (p.isSet(paper)) setPaperMode(ov);
     if (p.isSet(first)) ov.firstCrossing = true;
     if (p.isSet(noGuard)) ov.stepGuard = false;
     if (p.isSet(radius)) {

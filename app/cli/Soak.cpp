@@ -301,8 +301,13 @@ int cmdSoak(const QStringList& args) {
                                  QStringLiteral("plan in this process (for a debugger) instead of one forked "
                                                 "child per case; a crash then ends the soak"));
     QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("one line per case"));
-    p.addOptions(
-        {count, seed, maxSteps, timeLimit, json, dumpDir, dumpAll, slowest, hang, inProcess, verbose});
+    QCommandLineOption paper(QStringLiteral("paper"),
+                             QStringLiteral("every scene in the paper's fixed-radius mode (the generator "
+                                            "otherwise draws the radius mode per scene)"));
+    QCommandLineOption adaptive(QStringLiteral("adaptive"),
+                                QStringLiteral("every scene with the adaptive radius (guarded)"));
+    p.addOptions({count, seed, maxSteps, timeLimit, json, dumpDir, dumpAll, slowest, hang, inProcess, verbose,
+                  paper, adaptive});
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("soak takes no positional arguments"));
@@ -335,8 +340,12 @@ int cmdSoak(const QStringList& args) {
     std::unique_ptr<Watchdog> watchdog;
     if (!isolate) watchdog = std::make_unique<Watchdog>(hangS);
 
+    if (p.isSet(paper) && p.isSet(adaptive))
+        return usageError(p, QStringLiteral("--paper and --adaptive exclude each other"));
     PlanOverrides ov;
     ov.maxSteps = steps;
+    if (p.isSet(paper)) setPaperMode(ov);
+    if (p.isSet(adaptive)) ov.adaptive = true;
     std::map<std::string, long long> histogram;
     std::vector<CaseRecord> cases;
     cases.reserve(static_cast<size_t>(n));

@@ -1,5 +1,6 @@
 #include "hppm/Planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -82,37 +83,63 @@ Homotopy segmentHomotopy(const Scenario& s, int k) {
                     segmentAux(s, k), wp[static_cast<size_t>(k)], wp[static_cast<size_t>(k) + 1]);
 }
 
-PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
-    const auto t0 = std::chrono::steady_clock::now();
-    PlanResult res;
-    auto elapsed = [&] {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
-    if (auto issue = validateScenario(s)) {
-        res.status = Status::InvalidInput;
-        res.reason = issue->text();
-        res.seconds = elapsed();
-        return res;
-    }
-    if (const std::string bad = lambdaMinIssue(o.lambdaMin.value_or(s.planner.lambdaMin)); !bad.empty()) {
-        res.status = Status::InvalidInput;
-        res.reason = "planner.lambda_min: " + bad;
-        res.seconds = elapsed();
-        return res;
-    }
-    const int v = s.dof();
-    const auto wp = s.waypoints();
-    const TrackOptions topt = trackOptions(s.planner, o);
-    res.lambdaMin = topt.lambdaMin;
-    const int nseg = static_cast<int>(wp.size()) - 1;
-    res.status = Status::ReachedGoal;
-    const auto tTrack = std::chrono::steady_clock::now();
-    std::vector<double> flat;  // one buffer for every segment's points (stride v + 1)
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The first issue that stops a run before it starts (scenario, band floor), or "".
+std::string inputIssue(const Scenario& s, const PlanOverrides& o) {
+    if (auto issue = validateScenario(s)) return issue->text();
+    if (const std::string bad = lambdaMinIssue(o.lambdaMin.value_or(s.planner.lambdaMin)); !bad.empty())
+        return "planner.lambda_min: " + bad;
+    return {};
+}
+
+// Appends a segment's tracked points (row-major, stride v + 1) to the path. The first point of a later
+// segment repeats the previous segment's last row and is dropped. step > 0: a motion whose largest angle
+// change exceeds `step` is cut into equal joint-space-linear pieces (the same motion, so the verifier
+// certifies the same thing), lambda interpolated alike; the adaptive radius's large spheres give the same
+// row spacing as the fixed radius that way.
+void appendRows(const std::vector<double>& flat, int v, int k, double step, PlanResult& res) {
     const auto stride = static_cast<size_t>(v) + 1;
+    const size_t npts = flat.size() / stride;
+    auto row = [&](size_t i) { return Eigen::Map<const Vec>(flat.data() + i * stride, v + 1); };
+    auto push = [&](const Vec& x) {
+        res.path.emplace_back(x.head(v));
+        res.lambda.push_back(x[v]);
+        res.segment.push_back(k);
+    };
+    res.path.reserve(res.path.size() + npts);
+    res.lambda.reserve(res.lambda.size() + npts);
+    res.segment.reserve(res.segment.size() + npts);
+    const bool skipFirst = k > 0 && !res.path.empty();
+    if (npts > 0 && !skipFirst) push(row(0));
+    Vec x(v + 1);
+    for (size_t i = 1; i < npts; ++i) {
+        const auto a = row(i - 1), b = row(i);
+        const double dw = (b.head(v) - a.head(v)).lpNorm<Eigen::Infinity>();
+        const int n = step > 0 ? std::max(1, static_cast<int>(std::ceil(dw / step - 1e-12))) : 1;
+        for (int j = 1; j < n; ++j) {
+            x = a + (static_cast<double>(j) / n) * (b - a);
+            push(x);
+        }
+        push(b);
+    }
+}
+
+// Tracks every segment into res (path, statuses, totals); stops at the first segment that fails.
+void trackSegments(const Scenario& s, const TrackOptions& topt, const StopFn& stop,
+                   const ProgressFn& progress, PlanResult& res) {
+    const int v = s.dof();
+    const int nseg = s.segmentCount();
+    // Adaptive spheres are cut back to the nominal radius's row spacing; fixed ones are that already.
+    const double step = topt.adaptive ? topt.radius : 0.0;
+    std::vector<double> flat;  // one buffer for every segment's points (stride v + 1)
     for (int k = 0; k < nseg; ++k) {
         const Homotopy h = segmentHomotopy(s, k);
         TrackResult tr = trackFlat(h, topt, flat, stop, progress, k);
-        const size_t npts = flat.size() / stride;
         SegmentResult seg;
         seg.status = tr.status;
         seg.reason = tr.reason;
@@ -123,15 +150,7 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
         seg.lambdaMinReached = tr.lambdaMinReached;
         seg.belowZeroSteps = tr.belowZeroSteps;
         res.lambdaMinReached = std::min(res.lambdaMinReached, tr.lambdaMinReached);
-        // Join: the first row of a later segment repeats the previous segment's last row; drop it.
-        res.path.reserve(res.path.size() + npts);
-        res.lambda.reserve(res.lambda.size() + npts);
-        res.segment.reserve(res.segment.size() + npts);
-        for (size_t i = (k > 0 && !res.path.empty()) ? 1 : 0; i < npts; ++i) {
-            res.path.emplace_back(Eigen::Map<const Vec>(flat.data() + i * stride, v));
-            res.lambda.push_back(flat[i * stride + static_cast<size_t>(v)]);
-            res.segment.push_back(k);
-        }
+        appendRows(flat, v, k, step, res);
         res.totals.steps += tr.stats.steps;
         res.totals.rejected += tr.stats.rejected;
         res.totals.guardRejections += tr.stats.guardRejections;
@@ -139,7 +158,7 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
         res.totals.hEvaluations += tr.stats.hEvaluations;
         res.totals.jacobianEvaluations += tr.stats.jacobianEvaluations;
         res.crossings += seg.crossings;
-        res.segments.push_back(seg);
+        res.segments.push_back(std::move(seg));
         if (tr.status != Status::ReachedGoal) {
             res.status = tr.status;
             std::ostringstream why;
@@ -149,36 +168,59 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
             break;
         }
     }
-    const auto tVerify = std::chrono::steady_clock::now();
-    res.trackSeconds = std::chrono::duration<double>(tVerify - tTrack).count();
+}
+
+// The exact verification of the joined path, and the run's final status and reason.
+void verifyAndConclude(const Scenario& s, const PlanOverrides& o, const TrackOptions& topt,
+                       const StopFn& stop, PlanResult& res) {
     VerifyOptions vo;
     vo.margin = s.planner.safetyMargin;
-    vo.maxJointStep = std::max(0.1, 2.0 * topt.maxRadius);
-    if (!topt.adaptive) vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
+    // The rows are at most the nominal radius apart in every mode (appendRows); a larger step is a gap.
+    vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
     if (o.verifyBudget) vo.sweptCheckBudget = *o.verifyBudget;
     vo.stop = stop;  // the swept check can be long near touching obstacles: it honours the caller's stop too
     if (o.verifyFailed || res.status == Status::ReachedGoal)
         res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
-    res.verifySeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tVerify).count();
-    if (res.status == Status::ReachedGoal) {
-        if (res.verify.cancelled) {
-            res.status = Status::Cancelled;
-            res.reason = "cancelled by the caller while verifying the path";
-        } else if (!res.verify.ok) {
-            res.status = Status::Unsafe;
-            res.reason =
-                "the curve reached the goal but the exact verifier rejects the path: " + res.verify.reason;
-        } else {
-            std::ostringstream why;
-            why << "reached the goal in " << res.totals.steps << " spheres, " << res.crossings
-                << " lambda = 1 crossing(s)";
-            if (res.lambdaMinReached < 0) why << ", down to lambda = " << res.lambdaMinReached;
-            why << "; verified, min clearance " << res.verify.minClearance.clearance;
-            res.reason = why.str();
-        }
+    if (res.status != Status::ReachedGoal) return;
+    if (res.verify.cancelled) {
+        res.status = Status::Cancelled;
+        res.reason = "cancelled by the caller while verifying the path";
+    } else if (!res.verify.ok) {
+        res.status = Status::Unsafe;
+        res.reason =
+            "the curve reached the goal but the exact verifier rejects the path: " + res.verify.reason;
+    } else {
+        std::ostringstream why;
+        why << "reached the goal in " << res.totals.steps << " spheres, " << res.crossings
+            << " lambda = 1 crossing(s)";
+        if (res.lambdaMinReached < 0) why << ", down to lambda = " << res.lambdaMinReached;
+        why << "; verified, min clearance " << res.verify.minClearance.clearance;
+        res.reason = why.str();
     }
-    res.pathBytes = res.path.size() * (static_cast<size_t>(v) + 2) * sizeof(double);
-    res.seconds = elapsed();
+}
+
+}  // namespace
+
+PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanResult res;
+    if (const std::string issue = inputIssue(s, o); !issue.empty()) {
+        res.status = Status::InvalidInput;
+        res.reason = issue;
+        res.seconds = secondsSince(t0);
+        return res;
+    }
+    const TrackOptions topt = trackOptions(s.planner, o);
+    res.lambdaMin = topt.lambdaMin;
+    res.status = Status::ReachedGoal;
+    const auto tTrack = std::chrono::steady_clock::now();
+    trackSegments(s, topt, stop, progress, res);
+    res.trackSeconds = secondsSince(tTrack);
+    const auto tVerify = std::chrono::steady_clock::now();
+    verifyAndConclude(s, o, topt, stop, res);
+    res.verifySeconds = secondsSince(tVerify);
+    res.pathBytes = res.path.size() * (static_cast<size_t>(s.dof()) + 2) * sizeof(double);
+    res.seconds = secondsSince(t0);
     return res;
 }
 

@@ -59,6 +59,13 @@ struct PlanOverrides {
     bool verifyFailed = true;
 };
 
+/// The paper's fixed-radius mode for one run (`--paper`, the studio's Plan > Paper mode): spheres of the
+/// scenario's planner.sphere_radius (0.02 in the paper), no adaptive radius. Cases 1 and 2 reach their goals
+/// in 146 and 325 spheres there. Everything else (tracker, corrector, guard) stays the scenario's.
+inline void setPaperMode(PlanOverrides& o) {
+    o.adaptive = false;
+}
+
 /// The problem with a band floor lambda_min (PlannerSettings::lambdaMin), or "" when it is valid: finite,
 /// <= 0 and >= kLambdaMinFloor.
 std::string lambdaMinIssue(double lambdaMin);

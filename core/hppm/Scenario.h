@@ -25,9 +25,11 @@ struct PlannerSettings {
     double safetyMargin = 0.0;   // inflates every obstacle (the paper's safeguard radius), scenario units
     int maxSteps = 20000;        // accepted spheres per segment before giving up
     Corrector corrector = Corrector::Broyden;
-    bool adaptiveRadius =
-        false;              // grow/shrink the radius (bounded, guarded); false = the paper's fixed radius
-    bool stepGuard = true;  // reject steps that carry a singular point across an obstacle boundary
+    /// Grow/shrink the radius from sphereRadius (bounded, guarded; the path is then cut back to rows
+    /// sphereRadius apart). The default, chosen on the soak and the suites (docs/scenario-format.md);
+    /// false = the paper's fixed radius (`--paper`, setPaperMode).
+    bool adaptiveRadius = true;
+    bool stepGuard = true;       // reject steps that carry a singular point across an obstacle boundary
     bool firstCrossing = false;  // the paper's stop rule: stop at the first lambda = 1 crossing
     int maxCrossings = 12;       // lambda = 1 crossings at other roots before giving up (other_root)
     bool planeTracker = true;    // track g(s, lambda) = 0 in the homotopy plane (same curve, 2 unknowns);

@@ -16,7 +16,7 @@ class TestCli : public QObject {
 private slots:
     void plan_builtin_exitsZero_andWritesCsvAndReport() {
         const QString csv = m_dir.filePath("c1.csv"), rep = m_dir.filePath("c1.json");
-        const Run r = hppm({"plan", "case1", "--out", csv, "--report", rep});
+        const Run r = hppm({"plan", "case1", "--paper", "--out", csv, "--report", rep});
         QCOMPARE(r.code, 0);
         QVERIFY(r.out.startsWith("reached_goal"));
         QFile f(rep);
@@ -27,6 +27,23 @@ private slots:
         QVERIFY(j["verify"].toObject()["ok"].toBool());
         // The CSV verifies.
         QCOMPARE(hppm({"verify", "case1", csv}).code, 0);
+    }
+
+    // Without --paper: the default planner (adaptive radius), fewer spheres; its CSV verifies with the
+    // default gap limit too. --paper and --adaptive together are a usage error.
+    void plan_defaultIsAdaptive_paperIsOneSwitchAway() {
+        const QString csv = m_dir.filePath("c1d.csv"), rep = m_dir.filePath("c1d.json");
+        const Run r = hppm({"plan", "case1", "--out", csv, "--report", rep, "--quiet"});
+        QCOMPARE(r.code, 0);
+        QFile f(rep);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const auto j = QJsonDocument::fromJson(f.readAll()).object();
+        QVERIFY2(j["steps"].toInt() > 0 && j["steps"].toInt() < 146,
+                 qPrintable(QString::number(j["steps"].toInt())));
+        QCOMPARE(hppm({"verify", "case1", csv}).code, 0);
+        const Run both = hppm({"plan", "case1", "--paper", "--adaptive"});
+        QCOMPARE(both.code, 2);
+        QVERIFY2(both.err.contains("--paper"), qPrintable(both.err));
     }
 
     void verify_rejectsAPathWithAGap() {

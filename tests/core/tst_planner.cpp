@@ -3,6 +3,7 @@
 #include <QtTest>
 #include <atomic>
 #include <numeric>
+#include <tuple>
 
 #include "../TestUtil.h"
 #include "hppm/Planner.h"
@@ -14,7 +15,9 @@ class TestPlanner : public QObject {
 private slots:
     void case1_paperSettings_reachesGoalIn146Spheres() {
         const Scenario s = test::builtin("case1");
-        const PlanResult r = plan(s);
+        PlanOverrides paper;
+        setPaperMode(paper);
+        const PlanResult r = plan(s, paper);
         QCOMPARE(statusName(r.status), "reached_goal");
         QVERIFY2(std::abs(r.totals.steps - 146) <= 3, qPrintable(QString::number(r.totals.steps)));
         QVERIFY(r.verify.ok);
@@ -26,7 +29,9 @@ private slots:
 
     void case2_reachesGoalOnlyAfterOtherRoots() {
         const Scenario s = test::builtin("case2");
-        const PlanResult r = plan(s);
+        PlanOverrides paper;
+        setPaperMode(paper);
+        const PlanResult r = plan(s, paper);
         QCOMPARE(statusName(r.status), "reached_goal");
         QVERIFY2(r.crossings > 1, qPrintable(QString::number(r.crossings)));
         QVERIFY2(std::abs(r.totals.steps - 323) <= 15, qPrintable(QString::number(r.totals.steps)));
@@ -75,6 +80,9 @@ private slots:
         n.corrector = Corrector::Newton;
         b.planeTracker = false;  // the correctors belong to the full tracker (the default is the plane one)
         n.planeTracker = false;
+        setPaperMode(
+            b);  // the same spheres: at a fixed radius (adaptive radii follow each corrector's points)
+        setPaperMode(n);
         const PlanResult rb = plan(s, b), rn = plan(s, n);
         QCOMPARE(rb.totals.steps, rn.totals.steps);
         QCOMPARE(rb.path.size(), rn.path.size());
@@ -128,8 +136,10 @@ private slots:
         const Scenario s = test::builtin("case2");
         std::atomic<int> calls{0};
         int progressCalls = 0;
+        PlanOverrides paper;  // 325 spheres: long enough for several stop checks
+        setPaperMode(paper);
         const PlanResult r = plan(
-            s, {}, [&] { return ++calls > 3; }, [&](const TrackProgress&) { ++progressCalls; });
+            s, paper, [&] { return ++calls > 3; }, [&](const TrackProgress&) { ++progressCalls; });
         QCOMPARE(statusName(r.status), "cancelled");
         QVERIFY(progressCalls >= 3);
         QVERIFY(r.totals.steps < 325);
@@ -215,6 +225,57 @@ private slots:
         shared.segments.clear();
         QVERIFY(!plan(shared, noBand).ok());
         QVERIFY(plan(shared).ok());  // as `first`: the band lets segment 2 through
+    }
+
+    // The paper's fixed-radius mode is one switch away from the (adaptive) default, with the paper's counts:
+    // exactly 146 spheres on Case 1 and 325 on Case 2 (3 crossings), rows at most one radius apart.
+    void paperMode_givesThePapersSphereCounts() {
+        for (const auto& [name, spheres, crossings] :
+             {std::tuple{"case1", 146, 1}, std::tuple{"case2", 325, 3}}) {
+            const Scenario s = test::builtin(name);
+            QVERIFY(s.planner.adaptiveRadius);  // the built-in says nothing: the default
+            PlanOverrides paper;
+            setPaperMode(paper);
+            const PlanResult r = plan(s, paper);
+            QVERIFY2(r.ok(), r.reason.c_str());
+            QCOMPARE(r.totals.steps, spheres);
+            QCOMPARE(r.crossings, crossings);
+            QCOMPARE(r.path.size(), static_cast<size_t>(spheres) + 1);  // one row per sphere, no resampling
+            QVERIFY(r.verify.maxJointStep <= s.planner.sphereRadius);
+            // The same as saying so in the scenario.
+            Scenario fixed = s;
+            fixed.planner.adaptiveRadius = false;
+            const PlanResult f = plan(fixed);
+            QCOMPARE(f.totals.steps, spheres);
+            QCOMPARE(f.path.size(), r.path.size());
+            for (size_t i = 0; i < f.path.size(); ++i) QCOMPARE((f.path[i] - r.path[i]).norm(), 0.0);
+        }
+    }
+
+    // The default planner: the adaptive radius (fewer spheres), its path cut back to rows at most one nominal
+    // radius apart (the same joint-space-linear motion), verified, from start to goal exactly.
+    void defaultPlanner_isAdaptive_rowsOneRadiusApart() {
+        for (const char* name : {"case1", "case2", "two-link", "crs-two-goals"}) {
+            const Scenario s = test::builtin(name);
+            PlanOverrides paper;
+            setPaperMode(paper);
+            const PlanResult r = plan(s), p = plan(s, paper);
+            QVERIFY2(r.ok(), qPrintable(QString("%1: %2").arg(name, r.reason.c_str())));
+            QVERIFY2(r.totals.steps < p.totals.steps / 2, name);
+            QVERIFY(r.verify.ok);
+            QVERIFY2(r.verify.maxJointStep <= s.planner.sphereRadius * (1 + 1e-12),
+                     qPrintable(QString("%1: %2").arg(name).arg(r.verify.maxJointStep)));
+            QVERIFY(r.path.size() > static_cast<size_t>(r.totals.steps));  // rows were added between spheres
+            QCOMPARE(r.path.size(), r.lambda.size());
+            QCOMPARE(r.path.size(), r.segment.size());
+            QCOMPARE((r.path.front() - s.start).norm(), 0.0);
+            QCOMPARE((r.path.back() - s.goal).norm(), 0.0);
+            for (size_t i = 1; i < r.segment.size(); ++i) QVERIFY(r.segment[i] >= r.segment[i - 1]);
+            for (size_t k = 0; k < r.segments.size(); ++k) {
+                const auto row = static_cast<size_t>(r.segments[k].firstRow);
+                QCOMPARE(r.segment[row], static_cast<int>(k));
+            }
+        }
     }
 
     void adaptiveRadius_fewerSpheres_stillVerified() {

@@ -100,6 +100,30 @@ private slots:
         QCOMPARE(io::toJson(*b.scenario), j);
     }
 
+    // A file that says nothing about the radius mode gets the default planner (the adaptive radius); one that
+    // says "adaptive_radius": false (every file saved before the default changed: the writer always writes
+    // it) keeps the paper's fixed radius. The writer states the mode explicitly either way.
+    void adaptiveRadius_absentMeansTheDefault_explicitIsKept() {
+        QJsonObject o = QJsonDocument::fromJson(*io::builtinScenarioJson("case1")).object();
+        QJsonObject pl = o["planner"].toObject();
+        QVERIFY(!pl.contains("adaptive_radius"));
+        const auto silent = io::parseScenario(test::dump(o), "silent.json");
+        QVERIFY2(silent.ok(), silent.error.c_str());
+        QVERIFY(silent.scenario->planner.adaptiveRadius);
+        QCOMPARE(silent.scenario->planner.adaptiveRadius, PlannerSettings{}.adaptiveRadius);
+        QVERIFY(io::toJson(*silent.scenario).contains("\"adaptive_radius\": true"));
+        for (const bool on : {false, true}) {
+            pl["adaptive_radius"] = on;
+            o["planner"] = pl;
+            const auto r = io::parseScenario(test::dump(o), "explicit.json");
+            QVERIFY2(r.ok(), r.error.c_str());
+            QCOMPARE(r.scenario->planner.adaptiveRadius, on);
+            const auto back = io::parseScenario(io::toJson(*r.scenario), "rt");
+            QVERIFY2(back.ok(), back.error.c_str());
+            QCOMPARE(back.scenario->planner.adaptiveRadius, on);
+        }
+    }
+
     // planner.lambda_min is written only when it is not the default, so files without it (every file older
     // than the band) load with the default and save byte for byte as before.
     void lambdaMin_roundTrips_andIsWrittenOnlyWhenSet() {

@@ -160,6 +160,7 @@ private slots:
             o.plane = plane;
             o.corrector = static_cast<Corrector>(corrector);
             o.maxSteps = steps;
+            o.adaptive = false;  // the paper's fixed radius: 100 spheres stay short of the goal
             bench::allocStart();
             const TrackResult r = trackFlat(h, o, flat, {}, {}, 0);
             const auto c = bench::allocStop();
