@@ -33,6 +33,16 @@ class TestTracker : public QObject {
     static double lowestLambda(const PlanResult& r) {
         return r.lambda.empty() ? 0.0 : *std::min_element(r.lambda.begin(), r.lambda.end());
     }
+    // The tracker's own points of a single-segment plan as rows (plan() adds rows between adaptive spheres).
+    static PlanResult trackerRows(const Scenario& s, const PlanOverrides& o) {
+        const TrackResult t = track(segmentHomotopy(s, 0), trackOptions(s.planner, o));
+        PlanResult r;
+        for (const Vec& x : t.points) {
+            r.path.emplace_back(x.head(s.dof()));
+            r.lambda.push_back(x[s.dof()]);
+        }
+        return r;
+    }
     static double worstDifference(const PlanResult& r, const io::PathTable& t) {
         if (r.path.size() != t.rows.size()) return -1;
         double worst = 0;
@@ -62,19 +72,24 @@ private slots:
         QString file = name + "-broyden.csv";
         o.planeTracker = mode == "plane";  // the other modes are the full tracker's
         if (mode == "newton") o.corrector = Corrector::Newton;
-        if (mode == "adaptive") {
+        const bool adaptive = mode == "adaptive";
+        if (adaptive) {
             o.adaptive = true;
             file = name + "-adaptive.csv";
+        } else {
+            setPaperMode(o);  // the references were recorded at the paper's fixed radius
         }
+        // The adaptive references are the tracker's points (plan() now adds rows between its spheres).
+        auto run = [&] { return adaptive ? trackerRows(s, o) : plan(s, o); };
         o.lambdaMin = 0.0;  // the references were recorded with the stop rule from before the band
-        const PlanResult r = plan(s, o);
+        const PlanResult r = run();
         const io::PathTable ref = reference(s, file);
         QCOMPARE(r.path.size(), ref.rows.size());
         const double worst = worstDifference(r, ref);
         QVERIFY2(worst >= 0 && worst < 1e-8, qPrintable(QString::number(worst)));
         // With the default band the curve is the same up to there; case 3, which dips, goes on from it.
         o.lambdaMin.reset();
-        const PlanResult b = plan(s, o);
+        const PlanResult b = run();
         QVERIFY(b.path.size() >= ref.rows.size());
         QCOMPARE(b.path.size() > ref.rows.size(), name == "case3");
         for (size_t i = 0; i < ref.rows.size(); ++i) {
