@@ -59,6 +59,29 @@ class TestUiWindow : public QObject {
 private slots:
     void cleanup() { m_w.reset(); }
 
+    // Plan > Paper mode: the studio plans with the default (adaptive) radius, and in the paper's fixed-radius
+    // mode when the action is checked (Case 1: 146 spheres), without editing the scenario.
+    void paperModeAction_plansAtTheFixedRadius_withoutEditingTheScenario() {
+        openAndPlan("case1");
+        QAction* paper = m_w->paperModeAction();
+        QVERIFY(paper && paper->isCheckable() && !paper->isChecked());
+        QVERIFY(m_w->findChild<QMenu*>(QStringLiteral("planMenu"))->actions().contains(paper));
+        QVERIFY2(m_w->lastResult().ok() && m_w->lastResult().totals.steps < 146,
+                 qPrintable(QString::number(m_w->lastResult().totals.steps)));
+        const int undo = m_w->document()->undoStack()->count();
+        paper->setChecked(true);
+        QTRY_VERIFY_WITH_TIMEOUT(m_w->shownRequest() == m_w->planController()->latestRequest() &&
+                                     m_w->lastResult().totals.steps == 146,
+                                 30000);
+        QVERIFY(m_w->lastResult().ok());
+        QCOMPARE(m_w->document()->undoStack()->count(), undo);
+        QVERIFY(m_w->document()->scenario().planner.adaptiveRadius);
+        paper->setChecked(false);
+        QTRY_VERIFY_WITH_TIMEOUT(m_w->shownRequest() == m_w->planController()->latestRequest() &&
+                                     m_w->lastResult().totals.steps < 146,
+                                 30000);
+    }
+
     void minimumSize_fitsALaptop_inEveryDockState() {
         openAndPlan("case2");
         const QList<QDockWidget*> docks = m_w->findChildren<QDockWidget*>();

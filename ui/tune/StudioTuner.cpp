@@ -82,16 +82,20 @@ StudioTuner::StudioTuner(MainWindow& w, CSpaceView* cspace)
     connect(m_action, &QAction::triggered, this, &StudioTuner::run);
     connect(m_settings, &QAction::triggered, this, &StudioTuner::editSettings);
 
-    // Plan menu before View; the action also goes on the main toolbar.
-    auto* plan = new QMenu(tr("&Plan"), &w);
-    plan->setObjectName(QStringLiteral("planMenu"));
+    // The window's Plan menu (before View; made here when the window has none); the action also goes on the
+    // main toolbar.
+    auto* plan = w.findChild<QMenu*>(QStringLiteral("planMenu"));
+    if (!plan) {
+        plan = new QMenu(tr("&Plan"), &w);
+        plan->setObjectName(QStringLiteral("planMenu"));
+        QAction* before = nullptr;
+        for (QAction* a : w.menuBar()->actions()) {
+            if (a->menu() && a->text() == tr("&View")) before = a;
+        }
+        w.menuBar()->insertMenu(before, plan);
+    }
     plan->addAction(m_action);
     plan->addAction(m_settings);
-    QAction* before = nullptr;
-    for (QAction* a : w.menuBar()->actions()) {
-        if (a->menu() && a->text() == tr("&View")) before = a;
-    }
-    w.menuBar()->insertMenu(before, plan);
     if (auto* tb = w.findChild<QToolBar*>(QStringLiteral("mainToolBar"))) {
         tb->addSeparator();
         tb->addAction(m_action);

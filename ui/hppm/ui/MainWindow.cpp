@@ -229,6 +229,8 @@ QWidget* MainWindow::buildResultBox(QWidget* parent) {
 void MainWindow::buildActions() {
     auto* file = menuBar()->addMenu(tr("&File"));
     auto* edit = menuBar()->addMenu(tr("&Edit"));
+    auto* planMenu = menuBar()->addMenu(tr("&Plan"));
+    planMenu->setObjectName(QStringLiteral("planMenu"));
     m_viewMenu = menuBar()->addMenu(tr("&View"));
     auto* play = menuBar()->addMenu(tr("&Play"));
     auto* tb = addToolBar(tr("Main"));
@@ -239,6 +241,7 @@ void MainWindow::buildActions() {
     buildEditMenu(edit, tb);
     buildTools(tb);
     buildViewMenu(tb);
+    buildPlanMenu(planMenu);
     buildAnimationBar(play);
     buildHelpMenu();
 }
@@ -406,6 +409,21 @@ void MainWindow::buildViewMenu(QToolBar* tb) {
     tb->addAction(aLegend);
 }
 
+void MainWindow::buildPlanMenu(QMenu* plan) {
+    m_paperMode = plan->addAction(tr("&Paper mode (fixed radius)"));
+    m_paperMode->setObjectName(QStringLiteral("paperModeAction"));
+    m_paperMode->setCheckable(true);
+    m_paperMode->setToolTip(tr(
+        "Plan with the paper's fixed sphere radius (planner.sphere_radius) instead of the adaptive radius: "
+        "Case 1 takes 146 spheres, Case 2 325. The scenario is not changed."));
+    if (m_useSettings) m_paperMode->setChecked(QSettings().value(QStringLiteral("paperMode")).toBool());
+    connect(m_paperMode, &QAction::toggled, this, [this](bool on) {
+        if (m_useSettings) QSettings().setValue(QStringLiteral("paperMode"), on);
+        requestPlan();
+    });
+    plan->addSeparator();
+}
+
 void MainWindow::buildAnimationBar(QMenu* play) {
     // Animation controls: always shown (not movable, not floatable, not hideable), above the status bar.
     auto* at = new QToolBar(tr("Animation"), this);
@@ -536,7 +554,9 @@ void MainWindow::addPanel(QDockWidget* dock, Qt::DockWidgetArea area) {
 }
 
 void MainWindow::requestPlan() {
-    m_plan->request(m_doc->scenario());
+    PlanOverrides o;
+    if (m_paperMode && m_paperMode->isChecked()) setPaperMode(o);
+    m_plan->request(m_doc->scenario(), o);
 }
 
 void MainWindow::onPlanFinished(const hppm::PlanResult& r, quint64 id) {

@@ -73,6 +73,9 @@ public:
     /// the button.
     void setAutoTuneAction(QAction* a);
     QPushButton* autoTuneButton() const { return m_autoTuneButton; }
+    /// Plan > Paper mode (checkable): plans in the paper's fixed-radius mode (setPaperMode) instead of the
+    /// scenario's radius mode, without editing the scenario. Remembered across sessions.
+    QAction* paperModeAction() const { return m_paperMode; }
 
     /// True when a window of client geometry g fits in the screen's available geometry (restored settings
     /// are used only then).
@@ -99,6 +102,7 @@ private:
     void buildEditMenu(QMenu* edit, QToolBar* tb);
     void buildTools(QToolBar* tb);
     void buildViewMenu(QToolBar* tb);
+    void buildPlanMenu(QMenu* plan);
     void buildAnimationBar(QMenu* play);
     void buildHelpMenu();
     QString shortcutsText() const;
@@ -137,6 +141,7 @@ private:
     QLabel* m_frameLabel = nullptr;
     QMenu* m_viewMenu = nullptr;
     QMenu* m_recentMenu = nullptr;
+    QAction* m_paperMode = nullptr;
     QAction* m_playAction = nullptr;
     QStringList m_recent;
     std::vector<std::string> m_linkNames;
