@@ -106,21 +106,28 @@ void appendRows(const std::vector<double>& flat, int v, int k, double step, Plan
     const auto stride = static_cast<size_t>(v) + 1;
     const size_t npts = flat.size() / stride;
     auto row = [&](size_t i) { return Eigen::Map<const Vec>(flat.data() + i * stride, v + 1); };
-    auto push = [&](const Vec& x) {
+    // Pieces per motion (1 at a fixed radius), counted first so that the path grows once.
+    auto pieces = [&](size_t i) {
+        if (step <= 0) return 1;
+        const double dw = (row(i).head(v) - row(i - 1).head(v)).lpNorm<Eigen::Infinity>();
+        return std::max(1, static_cast<int>(std::ceil(dw / step - 1e-12)));
+    };
+    const bool skipFirst = k > 0 && !res.path.empty();
+    size_t add = npts > 0 && !skipFirst ? 1 : 0;
+    for (size_t i = 1; i < npts; ++i) add += static_cast<size_t>(pieces(i));
+    res.path.reserve(res.path.size() + add);
+    res.lambda.reserve(res.lambda.size() + add);
+    res.segment.reserve(res.segment.size() + add);
+    auto push = [&](const auto& x) {
         res.path.emplace_back(x.head(v));
         res.lambda.push_back(x[v]);
         res.segment.push_back(k);
     };
-    res.path.reserve(res.path.size() + npts);
-    res.lambda.reserve(res.lambda.size() + npts);
-    res.segment.reserve(res.segment.size() + npts);
-    const bool skipFirst = k > 0 && !res.path.empty();
     if (npts > 0 && !skipFirst) push(row(0));
     Vec x(v + 1);
     for (size_t i = 1; i < npts; ++i) {
         const auto a = row(i - 1), b = row(i);
-        const double dw = (b.head(v) - a.head(v)).lpNorm<Eigen::Infinity>();
-        const int n = step > 0 ? std::max(1, static_cast<int>(std::ceil(dw / step - 1e-12))) : 1;
+        const int n = pieces(i);
         for (int j = 1; j < n; ++j) {
             x = a + (static_cast<double>(j) / n) * (b - a);
             push(x);
