@@ -113,7 +113,11 @@ private slots:
     void zeroSet_passesThroughEveryTrackedPoint() {
         QFETCH(QString, name);
         const Scenario s = test::builtin(name.toLatin1().constData());
-        const PlanResult r = plan(s);
+        // The paper's fixed radius: every row is a tracked point (the default's adaptive spheres get rows on
+        // the chords between them, which are the motion but not points of the curve).
+        PlanOverrides paper;
+        setPaperMode(paper);
+        const PlanResult r = plan(s, paper);
         QVERIFY2(r.ok(), r.reason.c_str());
         const Homotopy h = segmentHomotopy(s, 0);
         const GridSpec spec = defaultPlaneSpec(h.plane(), r.path, r.lambda, 256, 256);
