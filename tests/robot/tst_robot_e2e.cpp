@@ -194,7 +194,8 @@ private slots:
     void pathCsv_isVerifiedAgainstItsScenario_beforeSending() {
         const QString csv = m_dir.filePath("c1.csv");
         QProcess pl;
-        pl.start(QStringLiteral(HPPM_CLI), {"plan", "case1", "--out", csv, "--quiet"});
+        pl.start(QStringLiteral(HPPM_CLI),
+                 {"plan", "case1", "--paper", "--out", csv, "--quiet"});  // 147 rows
         QVERIFY(pl.waitForFinished(60000));
         QCOMPARE(pl.exitCode(), 0);
         QCOMPARE(send({csv, "--dry-run"}).code, 2);  // neither --scenario nor --unverified

@@ -98,7 +98,9 @@ private slots:
         qRegisterMetaType<hppm::Vec>();
         qRegisterMetaType<std::vector<hppm::Vec>>();
         m_s = test::builtin("case1");
-        m_plan = plan(m_s);
+        PlanOverrides paper;  // the paper's 146 spheres: the 147 waypoints the checks below count
+        setPaperMode(paper);
+        m_plan = plan(m_s, paper);
         QVERIFY(m_plan.ok());
         const auto pr = preparePath(defaultProfile(), m_plan.path, defaultProfile().defaultSpeedPct);
         QVERIFY(pr.ok());

@@ -220,6 +220,9 @@ private slots:
         tune::TuneOptions o;
         o.budgetSeconds = 600;
         Scenario s = scrambled("crs-two-goals");
+        // The paper's fixed radius: with the (default) adaptive one the tuner finishes this scene within 20
+        // polls of the stop predicate, so nothing would be left to cancel.
+        s.planner.adaptiveRadius = false;
         const auto r = tune::autoTune(s, o, [&] { return ++calls > 20; });
         QVERIFY(!r.ok);
         QVERIFY2(QString::fromStdString(r.reason).contains("cancelled"), r.reason.c_str());
