@@ -50,7 +50,11 @@ int cmdPlan(const QStringList& args) {
     QCommandLineOption corr(QStringLiteral("corrector"), QStringLiteral("broyden (default) or newton"),
                             QStringLiteral("NAME"));
     QCommandLineOption adaptive(QStringLiteral("adaptive"),
-                                QStringLiteral("adaptive sphere radius (guarded)"));
+                                QStringLiteral("adaptive sphere radius (guarded; the default unless the "
+                                               "scenario says \"adaptive_radius\": false)"));
+    QCommandLineOption paper(QStringLiteral("paper"),
+                             QStringLiteral("the paper's fixed-radius mode: spheres of planner.sphere_radius "
+                                            "(Case 1: 146 spheres, Case 2: 325)"));
     QCommandLineOption first(QStringLiteral("first-crossing"),
                              QStringLiteral("stop at the first lambda = 1 crossing (the paper's rule)"));
     QCommandLineOption noGuard(QStringLiteral("no-guard"), QStringLiteral("disable the step guard"));
@@ -66,7 +70,7 @@ int cmdPlan(const QStringList& args) {
                        "0 = stop at the first lambda < 0; default: the scenario's planner.lambda_min)"),
         QStringLiteral("X"));
     QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
-    p.addOptions({out, report, corr, tracker, adaptive, first, noGuard, radius, lambdaMin, quiet});
+    p.addOptions({out, report, corr, tracker, adaptive, paper, first, noGuard, radius, lambdaMin, quiet});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
@@ -79,7 +83,9 @@ int cmdPlan(const QStringList& args) {
         if (*t && o.isSet(corr)) o.reject(corr, "only with --tracker full");
         ov.planeTracker = *t;
     }
+    if (o.flag(adaptive) && o.flag(paper)) o.reject(paper, "--paper and --adaptive exclude each other");
     if (o.flag(adaptive)) ov.adaptive = true;
+    if (o.flag(paper)) setPaperMode(ov);
     if (o.flag(first)) ov.firstCrossing = true;
     if (o.flag(noGuard)) ov.stepGuard = false;
     ov.radius = o.maybe(radius, leftOpen(0, 1));

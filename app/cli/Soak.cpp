@@ -273,6 +273,7 @@ struct SoakArgs {
     double hangS = 40;
     QString dir, json;  // empty = not asked for
     bool dumpAll = false, isolate = true, verbose = false;
+    bool paper = false, adaptive = false;  // --paper / --adaptive: one radius mode for every scene
 };
 
 // Parses and checks the options; an exit code when the command must stop here.
@@ -313,8 +314,13 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
                                  QStringLiteral("plan in this process (for a debugger) instead of one forked "
                                                 "child per case; a crash then ends the soak"));
     QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("one line per case"));
-    p.addOptions(
-        {count, seed, maxSteps, timeLimit, json, dumpDir, dumpAll, slowest, hang, inProcess, verbose});
+    QCommandLineOption paper(QStringLiteral("paper"),
+                             QStringLiteral("every scene in the paper's fixed-radius mode (the generator "
+                                            "otherwise draws the radius mode per scene)"));
+    QCommandLineOption adaptive(QStringLiteral("adaptive"),
+                                QStringLiteral("every scene with the adaptive radius (guarded)"));
+    p.addOptions({count, seed, maxSteps, timeLimit, json, dumpDir, dumpAll, slowest, hang, inProcess, verbose,
+                  paper, adaptive});
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("soak takes no positional arguments"));
@@ -326,6 +332,9 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
     a.limitMs = o.number(timeLimit, positive());
     a.nSlow = o.number(slowest, atLeast(0));
     a.hangS = o.number(hang, positive(), std::max(30.0, 20.0 * a.limitMs / 1000.0));
+    a.paper = o.flag(paper);
+    a.adaptive = o.flag(adaptive);
+    if (a.paper && a.adaptive) o.reject(paper, "--paper and --adaptive exclude each other");
     if (!o.ok()) return o.fail();
     a.dir = p.value(dumpDir);
     if (!a.dir.isEmpty() && !QDir().mkpath(a.dir))
@@ -341,6 +350,8 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
 std::string planAndCheck(const SoakArgs& a, std::uint64_t sd, const Scenario& s, Watchdog* watchdog) {
     PlanOverrides ov;
     ov.maxSteps = a.steps;
+    if (a.paper) setPaperMode(ov);
+    if (a.adaptive) ov.adaptive = true;
     const double start = threadCpuSeconds(), deadline = start + a.limitMs / 1000.0;
     if (watchdog) watchdog->arm();
     const PlanResult r = plan(s, ov, [deadline] { return threadCpuSeconds() >= deadline; });
