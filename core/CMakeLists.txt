@@ -3,7 +3,7 @@ add_library(hppm_core STATIC
   hppm/Arm.cpp hppm/Arm.h
   hppm/Obstacle.cpp hppm/Obstacle.h
   hppm/Scenario.cpp hppm/Scenario.h
-  hppm/Homotopy.cpp hppm/Homotopy.h hppm/SinCos.h hppm/Numeric.h
+  hppm/Field.cpp hppm/Field.h hppm/Homotopy.cpp hppm/Homotopy.h hppm/SinCos.h hppm/Numeric.h
   hppm/Tracker.cpp hppm/Tracker.h
   hppm/Verifier.cpp hppm/Verifier.h
   hppm/CollisionChecker.cpp hppm/CollisionChecker.h hppm/PairBounds.h

@@ -155,17 +155,22 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     run.maxJointStep = vr.maxJointStep;
     run.minClearance = vr.minClearance.clearance;
     run.reason = verified ? std::string() : (r.ok() ? vr.reason : r.reason);
-    // The tracker's own working memory ("everything but the output path"): its first segment once more, its
-    // output buffer reserved before counting starts, so the peak is the system, its scratch and the guard.
+    // The tracker's working memory: its workspace and whatever a run on it allocates, on the first segment
+    // once more. Not counted: the model (the Homotopy, const and shareable between threads) and the output
+    // (points and result), which a first run sizes before counting starts.
     {
         const TrackOptions topt = trackOptions(s.planner, o);
+        const Homotopy h = segmentHomotopy(s, 0);
         std::vector<double> flat;
-        flat.reserve((std::max<size_t>(256, static_cast<size_t>(r.totals.steps)) + 16) *
-                     (static_cast<size_t>(s.dof()) + 1) * 2);
+        TrackResult tr;
+        {
+            TrackWorkspace sizing(h, topt);
+            trackInto(h, sizing, topt, flat, tr);
+        }
         bench::allocStart();
         {
-            const Homotopy h = segmentHomotopy(s, 0);
-            const TrackResult tr = trackFlat(h, topt, flat);
+            TrackWorkspace ws(h, topt);
+            trackInto(h, ws, topt, flat, tr);
         }
         run.trackerWorkingBytes = bench::allocStop().peak;
     }

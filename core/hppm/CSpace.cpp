@@ -57,61 +57,45 @@ void CSpaceGrid::allocate(const GridSpec& s, unsigned l) {
 struct CSpaceSampler::Scratch {
     Vec w;
     std::vector<Vec2> bases, tips;
+    FieldScratch field;
+    std::vector<double> pairs;
+    explicit Scratch(const FieldModel& m) : field(m), pairs(static_cast<std::size_t>(m.pairCount())) {}
 };
 
 CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstacles,
                              const std::vector<int>& pointsPerLink, double margin)
     : m_arm(arm),
       m_checker(arm, obstacles, margin),
-      m_points(pointsPerLink),
-      m_margin(std::max(margin, 0.0)) {
-    m_points.resize(static_cast<std::size_t>(arm.size()), 1);
-    m_implicit.reserve(obstacles.size());
-    for (const auto& o : obstacles) m_implicit.push_back(ImplicitObstacle::from(o, m_margin));
-    std::size_t pairs = 0;
-    for (int n : m_points) pairs += static_cast<std::size_t>(n) * obstacles.size();
+      m_margin(std::max(margin, 0.0)),
+      m_field(arm, obstacles, pointsPerLink, m_margin) {
+    const auto pairs = static_cast<std::size_t>(m_field.pairCount());
     m_poleKeys.resize(pairs);
     for (std::size_t k = 0; k < pairs; ++k) m_poleKeys[k] = splitmix64(k + 1);
+    for (int j = 0; j < m_field.obstacleCount(); ++j) {
+        const ImplicitObstacle& o = m_field.obstacles()[static_cast<std::size_t>(m_field.pairSlot(j))];
+        m_poleLive.push_back(o.P != 0 ? 1 : 0);
+    }
 }
 
 CSpaceSampler CSpaceSampler::forScenario(const Scenario& s) {
     return CSpaceSampler(s.arm, s.obstacles, s.planner.pointsPerLink, s.planner.safetyMargin);
 }
 
-double CSpaceSampler::fieldAndPoles(const Scratch& sc, std::uint64_t* poles) const {
-    double W = 0;
+double CSpaceSampler::fieldAndPoles(Scratch& sc, std::uint64_t* poles) const {
+    FieldOut out;
+    if (poles) out.pairs = sc.pairs.data();
+    const double W = m_field.eval(m_arm, sc.w.data(), sc.field, out);
+    if (!poles) return W;
+    // A pole key: the XOR of the keys of the pairs inside their obstacle (C < 0) whose P is not zero.
     std::uint64_t key = 0;
-    std::size_t pair = 0;
-    const std::size_t nObs = m_implicit.size();
-    for (int t = 0; t < m_arm.size(); ++t) {
-        const auto ti = static_cast<std::size_t>(t);
-        const Vec2& a = sc.bases[ti];
-        const Vec2 ab = sc.tips[ti] - a;
-        const int n = m_points[ti];
-        for (int k = 1; k <= n; ++k) {
-            const double q = static_cast<double>(k) / n;
-            const double px = a.x() + q * ab.x(), py = a.y() + q * ab.y();
-            const std::uint64_t* keys = m_poleKeys.data() + pair;
-            for (std::size_t j = 0; j < nObs; ++j) {
-                const ImplicitObstacle& o = m_implicit[j];
-                const double dx = px - o.cx, dy = py - o.cy;
-                double C;
-                if (o.shape == Shape::Circle) {
-                    C = dx * dx + dy * dy - o.r2;
-                } else if (o.e == 4) {  // the paper's exponent: two squarings instead of the generic loop
-                    const double u = dx * o.ia, v = dy * o.ib;
-                    const double u2 = u * u, v2 = v * v;
-                    C = u2 * u2 + v2 * v2 - 1.0;
-                } else {
-                    C = o.value(px, py);
-                }
-                W += o.P / C;
-                key ^= (C < 0 && o.P != 0) ? keys[j] : std::uint64_t{0};
-            }
-            pair += nObs;
-        }
+    const auto np = static_cast<std::size_t>(m_field.pointCount());
+    for (std::size_t j = 0; j < m_poleLive.size(); ++j) {
+        if (!m_poleLive[j]) continue;
+        const double* c = sc.pairs.data() + j * np;
+        const std::uint64_t* keys = m_poleKeys.data() + j * np;
+        for (std::size_t i = 0; i < np; ++i) key ^= c[i] < 0 ? keys[i] : std::uint64_t{0};
     }
-    if (poles) *poles = key;
+    *poles = key;
     return W;
 }
 
@@ -120,8 +104,8 @@ bool CSpaceSampler::collides(const Vec& w) const {
 }
 
 double CSpaceSampler::field(const Vec& w) const {
-    Scratch sc;
-    m_arm.linkEnds(w, sc.bases, sc.tips);
+    Scratch sc(m_field);
+    sc.w = w;
     return fieldAndPoles(sc, nullptr);
 }
 
@@ -133,7 +117,7 @@ int CSpaceSampler::fillRows(const CSpaceSlice& slice, CSpaceGrid& out, int rowBe
     const bool wantMask = (out.layers & kLayerMask) != 0;
     const bool wantField = (out.layers & kLayerField) != 0;
     const bool wantG = (out.layers & kLayerG) != 0 && slice.isPlane;
-    Scratch sc;
+    Scratch sc(m_field);
     sc.w.resize(m_arm.size());
     int done = 0;
     for (int iy = rowBegin; iy < rowEnd; ++iy) {

@@ -90,14 +90,14 @@ public:
 
 private:
     struct Scratch;
-    double fieldAndPoles(const Scratch& sc, std::uint64_t* poles) const;
+    double fieldAndPoles(Scratch& sc, std::uint64_t* poles) const;
 
     Arm m_arm;
     CollisionChecker m_checker;  // the mask
-    std::vector<ImplicitObstacle> m_implicit;
-    std::vector<int> m_points;
     double m_margin = 0;
-    std::vector<std::uint64_t> m_poleKeys;  // one random key per (singular point, obstacle) pair
+    FieldModel m_field;                     // the field kernel (the tracker's and the tuner's)
+    std::vector<std::uint64_t> m_poleKeys;  // one random key per (singular point, obstacle) pair, pair order
+    std::vector<char> m_poleLive;           // per pair block: its obstacle has P != 0 (a real pole)
 };
 
 /// Fills the whole grid with `threads` worker threads (std::thread, rows handed out dynamically; 1 = this

@@ -76,10 +76,29 @@ Scenario segmentScenario(const Scenario& s, int k) {
     return out;
 }
 
+namespace {
+// Waypoint i (start, via..., goal) as the scenario holds it.
+const Vec& waypoint(const Scenario& s, int i) {
+    if (i == 0) return s.start;
+    if (static_cast<size_t>(i) <= s.via.size()) return s.via[static_cast<size_t>(i) - 1];
+    return s.goal;
+}
+}  // namespace
+
 Homotopy segmentHomotopy(const Scenario& s, int k) {
-    const auto wp = s.waypoints();
-    return Homotopy(s.arm, segmentObstacles(s, k), segmentPointsPerLink(s, k), s.planner.safetyMargin,
-                    segmentAux(s, k), wp[static_cast<size_t>(k)], wp[static_cast<size_t>(k) + 1]);
+    // The model refers to the scenario's arm, poses and aux rows (nothing it holds is copied); only a derived
+    // default aux is kept by the homotopy.
+    const SegmentSettings* g = segmentSettings(s, k);
+    const std::vector<double> none;
+    const std::vector<double>& repulsion =
+        g && g->repulsion.size() == s.obstacles.size() ? g->repulsion : none;
+    const std::vector<int>& points = segmentPointsPerLink(s, k);
+    const Vec& from = waypoint(s, k);
+    const Vec& to = waypoint(s, k + 1);
+    const Mat* aux = g && g->aux ? &*g->aux : (s.planner.aux ? &*s.planner.aux : nullptr);
+    if (aux) return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, *aux, from, to, repulsion);
+    return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, defaultAux(s.start, s.goal), from, to,
+                    repulsion);
 }
 
 PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
@@ -109,9 +128,11 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     const auto tTrack = std::chrono::steady_clock::now();
     std::vector<double> flat;  // one buffer for every segment's points (stride v + 1)
     const auto stride = static_cast<size_t>(v) + 1;
+    TrackWorkspace ws;  // one workspace and result for every segment
+    TrackResult tr;
     for (int k = 0; k < nseg; ++k) {
         const Homotopy h = segmentHomotopy(s, k);
-        TrackResult tr = trackFlat(h, topt, flat, stop, progress, k);
+        trackInto(h, ws, topt, flat, tr, stop, progress, k);
         const size_t npts = flat.size() / stride;
         SegmentResult seg;
         seg.status = tr.status;

@@ -5,9 +5,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
-#include <sstream>
+#include <memory>
 
 #include "hppm/Numeric.h"
 
@@ -37,7 +38,66 @@ const char* statusName(Status s) {
     return "unknown";
 }
 
+template <class State>
+struct RunState {
+    State center, dir, predDir, x, xNew, dirPrev, xLin;
+};
+
+namespace detail {
+
+// The full system's vectors and matrices (v + 1 unknowns), sized once.
+struct FullScratch {
+    Vec Hv, F, Fn, dx, y, By, rhs, rowT, b;
+    Mat J, Jf, B;
+    Eigen::PartialPivLU<Mat> lu;
+    void resize(int v);
+    std::size_t bytes() const;
+};
+
+// Everything a run works in: the homotopy's evaluation scratch, the corrector's last pair values (its
+// explicit output for the step guard) and the guard's accepted ones, the full system's scratch and state
+// (the plane system's state is two numbers each, on the stack), the band's and the loop's full points.
+struct FullBuffers {
+    FullScratch scratch;
+    RunState<Vec> state;
+};
+struct TrackBuffers {
+    HomotopyWorkspace hw;
+    PairSample last;
+    std::vector<double> prev;
+    std::unique_ptr<FullBuffers> full;  // made for the full tracker only
+    Vec chord, root, wMid, wNew;        // dim v
+    Vec xcFull, xFull;                  // dim v + 1: the centre and the accepted point
+    void prepare(const Homotopy& h, const TrackOptions& o);
+    std::size_t bytes() const;
+};
+
+}  // namespace detail
+
 namespace {
+
+// A reason text built without the heap (snprintf into a fixed buffer, the numbers as an ostream writes
+// them: %g), so that a run on a reused workspace and result allocates nothing, not even at its end.
+class Why {
+public:
+    Why& operator<<(const char* t) { return put("%s", t); }
+    Why& operator<<(int i) { return put("%d", i); }
+    Why& operator<<(std::size_t i) { return put("%zu", i); }
+    Why& operator<<(double d) { return put("%g", d); }
+    const char* text() const { return m_buf; }
+
+private:
+    template <class T>
+    Why& put(const char* fmt, T value) {
+        if (m_n + 1 < sizeof m_buf) {
+            const int k = std::snprintf(m_buf + m_n, sizeof m_buf - m_n, fmt, value);
+            if (k > 0) m_n = std::min(m_n + static_cast<std::size_t>(k), sizeof m_buf - 1);
+        }
+        return *this;
+    }
+    char m_buf[512] = {};
+    std::size_t m_n = 0;
+};
 
 // The step guard: a step is rejected when the implicit value of some (singular point, obstacle) pair has a
 // different sign at the new configuration or at the chord's midpoint than at the last accepted one (a pole
@@ -49,18 +109,20 @@ namespace {
 // disc times that); otherwise the new configuration is evaluated.
 class StepGuard {
 public:
-    explicit StepGuard(const Homotopy& h)
-        : m_h(h), m_arm(h.arm()), m_prev(static_cast<size_t>(h.pairCount())) {}
+    /// `last` is the corrector's explicit output (the pair values of its last evaluation and their angles);
+    /// `prev` holds the last accepted configuration's values. Both live in the workspace.
+    StepGuard(const Homotopy& h, HomotopyWorkspace& ws, PairSample& last, std::vector<double>& prev)
+        : m_h(h), m_arm(h.arm()), m_ws(ws), m_last(last), m_prev(prev) {}
 
-    void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data()); }
+    void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data(), m_ws); }
 
     /// True if some pair changes sign between the last accepted configuration and `next` or `mid`. Nothing is
     /// committed on acceptance: a `next` that passes has the old signs, so its values replace the old ones
     /// here, and a rejected step keeps those signs.
     bool crossed(const Vec& next, const Vec& mid) {
         // The new configuration first, while the field's last values are still those of the corrector.
-        const double* last = m_h.lastPairValues();
-        const double* lastW = m_h.lastEvalAngles();
+        const double* last = m_last.values.data();
+        const double* lastW = m_last.angles.data();
         double motion = 0;
         for (int t = 0; t < m_arm.size(); ++t) motion += m_arm.link(t).length * std::abs(next[t] - lastW[t]);
         motion = motion * (1 + 1e-9) + 1e-300;
@@ -68,13 +130,15 @@ public:
             if (flips(last)) return true;
             std::copy(last, last + m_prev.size(), m_prev.begin());
         } else {
-            const double* exact = m_h.pairValues(next.data());
+            double* exact = m_last.values.data();
+            m_h.pairValues(next.data(), exact, m_ws);
             if (flips(exact)) return true;
             std::copy(exact, exact + m_prev.size(), m_prev.begin());
         }
         // The new configuration has the old one's signs, so m_prev may hold its values already (only their
-        // signs are compared); the midpoint goes into the field's own buffer, whose values are used up.
-        return flips(m_h.pairValues(mid.data()));
+        // signs are compared); the midpoint goes into the corrector's buffer, whose values are used up.
+        m_h.pairValues(mid.data(), m_last.values.data(), m_ws);
+        return flips(m_last.values.data());
     }
 
 private:
@@ -118,33 +182,38 @@ private:
 
     const Homotopy& m_h;
     const Arm& m_arm;
-    std::vector<double> m_prev;
+    HomotopyWorkspace& m_ws;
+    PairSample& m_last;
+    std::vector<double>& m_prev;
 };
 
-// The full system [H; S] in x = (w, lambda), v + 1 unknowns. All scratch is sized once in the constructor so
-// that a step allocates nothing.
+// The full system [H; S] in x = (w, lambda), v + 1 unknowns. All its scratch is the workspace's FullScratch
+// (sized once), so that a step allocates nothing.
 class FullSystem {
 public:
     using State = Vec;
     static constexpr bool kQuadraticPredictor = false;  // the paper's vector (chord) predictor
-    FullSystem(const Homotopy& h, const TrackOptions& o)
+    /// `pairs` (may be null): where the corrector's evaluations leave their pair values for the step guard.
+    FullSystem(const Homotopy& h, const TrackOptions& o, detail::FullScratch& sc, HomotopyWorkspace& ws,
+               PairSample* pairs)
         : m_h(h),
           m_o(o),
           m_v(h.dim()),
-          Hv(m_v),
-          F(m_v + 1),
-          Fn(m_v + 1),
-          dx(m_v + 1),
-          y(m_v + 1),
-          By(m_v + 1),
-          rhs(m_v + 1),
-          rowT(m_v + 1),
-          b(m_v + 1),
-          J(m_v, m_v + 1),
-          Jf(m_v + 1, m_v + 1),
-          B(m_v + 1, m_v + 1),
-          I(Mat::Identity(m_v + 1, m_v + 1)),
-          lu(m_v + 1) {}
+          m_ws(ws),
+          m_pairs(pairs),
+          Hv(sc.Hv),
+          F(sc.F),
+          Fn(sc.Fn),
+          dx(sc.dx),
+          y(sc.y),
+          By(sc.By),
+          rhs(sc.rhs),
+          rowT(sc.rowT),
+          b(sc.b),
+          J(sc.J),
+          Jf(sc.Jf),
+          B(sc.B),
+          lu(sc.lu) {}
 
     State makeState() const { return Vec::Zero(m_v + 1); }
     void startPoint(Vec& p) const {
@@ -159,7 +228,7 @@ public:
 
     // Unit tangent at p (null vector of the v x (v+1) Jacobian), oriented along `orient`.
     void tangent(const Vec& p, const Vec& orient, Vec& t, TrackStats& st) {
-        m_h.HJ(p, Hv, J);
+        m_h.HJ(p, Hv, J, m_ws);
         ++st.hEvaluations;
         ++st.jacobianEvaluations;
         Jf.topRows(m_v) = J;
@@ -184,13 +253,13 @@ public:
 
 private:
     void residual(const Vec& x, const Vec& center, double r, Vec& out, TrackStats& st) {
-        m_h.H(x, Hv);
+        m_h.H(x, Hv, m_ws, m_pairs);
         ++st.hEvaluations;
         out.head(m_v) = Hv;
         out[m_v] = (x - center).squaredNorm() - r * r;
     }
     void jacobian(const Vec& x, const Vec& center, double r, TrackStats& st) {
-        m_h.HJ(x, Hv, J);
+        m_h.HJ(x, Hv, J, m_ws, m_pairs);
         ++st.hEvaluations;
         ++st.jacobianEvaluations;
         F.head(m_v) = Hv;
@@ -219,7 +288,7 @@ private:
         jacobian(x, center, r, st);
         if (!F.allFinite()) return false;
         lu.compute(Jf);
-        B.noalias() = lu.solve(I);  // the inverse, solved against a stored identity: no temporaries
+        invertInPlace();
         if (!B.allFinite()) return false;
         for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
             dx.noalias() = B * F;
@@ -243,12 +312,24 @@ private:
         return false;
     }
 
+    // B = Jf^-1 from the LU: B = P I, then the two triangular solves in place (what lu.solve(I) does, without
+    // a stored identity and without the temporaries of lu.inverse()).
+    void invertInPlace() {
+        B.setZero();
+        const auto& p = lu.permutationP().indices();
+        for (Eigen::Index i = 0; i < B.cols(); ++i) B(p[i], i) = 1.0;
+        lu.matrixLU().triangularView<Eigen::UnitLower>().solveInPlace(B);
+        lu.matrixLU().triangularView<Eigen::Upper>().solveInPlace(B);
+    }
+
     const Homotopy& m_h;
     const TrackOptions& m_o;
     int m_v;
-    Vec Hv, F, Fn, dx, y, By, rhs, rowT, b;
-    Mat J, Jf, B, I;
-    Eigen::PartialPivLU<Mat> lu;
+    HomotopyWorkspace& m_ws;
+    PairSample* m_pairs;
+    Vec &Hv, &F, &Fn, &dx, &y, &By, &rhs, &rowT, &b;
+    Mat &J, &Jf, &B;
+    Eigen::PartialPivLU<Mat>& lu;
 };
 
 // The plane system: p = (s, lambda), x(p) = (goal + (1 - lambda)(start - goal) + s d, lambda) = x0 + M p with
@@ -261,7 +342,8 @@ public:
     // Two unknowns make a quadratic predictor through the last three points free; it starts the corrector
     // closer to the same sphere-curve intersection, so the points are unchanged and iterations are saved.
     static constexpr bool kQuadraticPredictor = true;
-    PlaneSystem(const Homotopy& h, const TrackOptions& o) : m_h(h), m_o(o), m_v(h.dim()), m_pl(h.plane()) {
+    PlaneSystem(const Homotopy& h, const TrackOptions& o, HomotopyWorkspace& ws, PairSample* pairs)
+        : m_h(h), m_o(o), m_v(h.dim()), m_pl(h.plane()), m_ws(ws), m_pairs(pairs) {
         m_g00 = m_pl.d.squaredNorm();
         m_g01 = -m_pl.d.dot(m_pl.toStart);
         m_g11 = m_pl.toStart.squaredNorm() + 1.0;
@@ -289,7 +371,7 @@ public:
 
     void tangent(const State& p, const State& orient, State& t, TrackStats& st) {
         double gs = 0, gl = 0;
-        m_h.gGrad(p[0], p[1], gs, gl);
+        m_h.gGrad(p[0], p[1], gs, gl, m_ws);
         ++st.hEvaluations;
         ++st.jacobianEvaluations;
         t[0] = gl;
@@ -306,7 +388,7 @@ public:
     bool correct(const State& center, double r, State& p, int& iters, TrackStats& st) {
         for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
             double gs = 0, gl = 0;
-            const double g = m_h.gGrad(p[0], p[1], gs, gl);
+            const double g = m_h.gGrad(p[0], p[1], gs, gl, m_ws, m_pairs);
             ++st.hEvaluations;
             ++st.jacobianEvaluations;
             const double e0 = p[0] - center[0], e1 = p[1] - center[1];
@@ -345,20 +427,23 @@ private:
     const TrackOptions& m_o;
     int m_v;
     const HomotopyPlane& m_pl;
+    HomotopyWorkspace& m_ws;
+    PairSample* m_pairs;
     double m_g00 = 1, m_g01 = 0, m_g11 = 1;
 };
 
 // Newton's method on the scalar g(s, lambda) = 0 along the plane's line at a fixed lambda, from the
 // projection of w (dim v) onto that line; w receives the root. Every root of H(., lambda) lies on that line:
 // the first v - 1 rows of H are the aux lines, zero exactly on the plane.
-bool planeRoot(const Homotopy& h, Vec& w, double lambda, int maxIterations, double tolerance) {
+bool planeRoot(const Homotopy& h, HomotopyWorkspace& ws, Vec& w, double lambda, int maxIterations,
+               double tolerance) {
     const HomotopyPlane& pl = h.plane();
     double sc = pl.sOf(w, lambda);
     const double dInf = pl.d.lpNorm<Eigen::Infinity>();
     bool converged = false;
     for (int it = 0; it < maxIterations && !converged; ++it) {
         double gs = 0, gl = 0;
-        const double g = h.gGrad(sc, lambda, gs, gl);
+        const double g = h.gGrad(sc, lambda, gs, gl, ws);
         const double ds = -g / gs;
         if (!std::isfinite(ds)) return false;
         sc += ds;
@@ -375,49 +460,48 @@ bool planeRoot(const Homotopy& h, Vec& w, double lambda, int maxIterations, doub
 // quickly, so that failing plans do not get slower).
 class BandWatch {
 public:
-    BandWatch(const Homotopy& h, const TrackOptions& o)
-        : m_h(h), m_o(o), m_v(h.dim()), m_chord(m_v), m_root(m_v) {}
+    BandWatch(const Homotopy& h, const TrackOptions& o, HomotopyWorkspace& ws, Vec& chord, Vec& root)
+        : m_h(h), m_o(o), m_v(h.dim()), m_ws(ws), m_chord(chord), m_root(root) {}
 
     double lowest() const { return m_lowest; }
     int belowSteps() const { return m_below; }
 
-    /// After the accepted chord prev -> cur (full points, dim v + 1) of radius r: "" to go on, else why the
-    /// branch ends here.
-    std::string check(const Vec& prev, const Vec& cur, double r, int steps, int crossings) {
+    /// After the accepted chord prev -> cur (full points, dim v + 1) of radius r: false to go on, else true
+    /// with why the branch ends here in `why`.
+    bool ends(const Vec& prev, const Vec& cur, double r, int steps, int crossings, Why& why) {
         const double l0 = prev[m_v], l1 = cur[m_v];
         m_lowest = std::min(m_lowest, l1);
         if (l1 < 0.0) {
             m_wasBelow = true;
             ++m_below;
         }
-        if (l1 < m_o.lambdaMin) return leftBand(l1, steps, crossings);
-        if (m_o.lambdaMin == 0.0) return {};  // no band: nothing else to watch
+        if (l1 < m_o.lambdaMin) return leftBand(l1, steps, crossings, why);
+        if (m_o.lambdaMin == 0.0) return false;  // no band: nothing else to watch
         const bool near = nearStart(cur);
         if (l1 < 0.0 && m_o.bandSteps > 0 && m_below > m_o.bandSteps) {
-            return describe("the branch wandered in the band: more than " + std::to_string(m_o.bandSteps) +
-                                " spheres below lambda = 0 (the band's step budget)",
-                            steps, crossings);
+            why << "the branch wandered in the band: more than " << m_o.bandSteps
+                << " spheres below lambda = 0 (the band's step budget)";
+            return describe(steps, crossings, why);
         }
         if (l1 >= 0.0 && l0 < 0.0 && crossesZeroAtStart(prev, cur, r)) {
-            return describe(
-                "the branch came back to the start and closed (it crossed lambda = 0 again at the "
-                "start pose)",
-                steps, crossings);
+            why << "the branch came back to the start and closed (it crossed lambda = 0 again at the start "
+                   "pose)";
+            return describe(steps, crossings, why);
         }
-        if (m_wasBelow && near)
-            return describe("the branch came back to the start and closed", steps, crossings);
-        return {};
+        if (m_wasBelow && near) {
+            why << "the branch came back to the start and closed";
+            return describe(steps, crossings, why);
+        }
+        return false;
     }
 
 private:
-    std::string describe(const std::string& what, int steps, int crossings) const {
-        std::ostringstream why;
-        why << what << " after " << steps << " spheres and " << crossings
+    bool describe(int steps, int crossings, Why& why) const {
+        why << " after " << steps << " spheres and " << crossings
             << " lambda = 1 crossings; band lambda >= " << m_o.lambdaMin << ", lowest lambda " << m_lowest;
-        return why.str();
+        return true;
     }
-    std::string leftBand(double l1, int steps, int crossings) const {
-        std::ostringstream why;
+    bool leftBand(double l1, int steps, int crossings, Why& why) const {
         if (m_o.lambdaMin == 0.0) {  // no band: the rule before the band existed, and its words
             why << "the branch returned below lambda = 0 after " << steps << " spheres and " << crossings
                 << " lambda = 1 crossings";
@@ -425,7 +509,7 @@ private:
             why << "the branch left the band lambda >= " << m_o.lambdaMin << " (lambda = " << l1 << ") after "
                 << steps << " spheres and " << crossings << " lambda = 1 crossings";
         }
-        return why.str();
+        return true;
     }
     // Back within half a nominal sphere of (start, 0) (full-space distance) after having been more than two
     // spheres away: the branch is back where it began. Not the radius of the moment: the adaptive radius
@@ -444,7 +528,7 @@ private:
         const double tau = prev[m_v] / (prev[m_v] - cur[m_v]);
         m_chord = prev.head(m_v) + tau * (cur.head(m_v) - prev.head(m_v));
         m_root = m_chord;
-        if (planeRoot(m_h, m_root, 0.0, 50, 1e-12))
+        if (planeRoot(m_h, m_ws, m_root, 0.0, 50, 1e-12))
             return (m_root - m_h.start()).lpNorm<Eigen::Infinity>() < 1e-6;
         return m_wentAway && (m_chord - m_h.start()).norm() < r;
     }
@@ -456,62 +540,72 @@ private:
     int m_below = 0;          // points below lambda = 0, every excursion
     bool m_wasBelow = false;  // some point was below lambda = 0
     bool m_wentAway = false;  // some point was more than two nominal spheres from (start, 0)
-    Vec m_chord, m_root;      // scratch of the lambda = 0 crossing (sized once: no allocation per step)
+    HomotopyWorkspace& m_ws;
+    Vec &m_chord, &m_root;  // scratch of the lambda = 0 crossing (the workspace's: no allocation per step)
 };
 
-// The tracking loop, shared by both systems. State vectors live in the system's coordinates; the output,
-// the guard, the band, the divergence test and the crossing solve use full (w, lambda) points.
+// The tracking loop, shared by both systems: one sphere after another, each the steps of eqs. 27-28:
+// predict a point on the next sphere, correct it onto the curve and the sphere, guard the step, then handle
+// what the accepted point crossed (lambda = 1, the band below 0). State vectors live in the system's
+// coordinates (the workspace's); the output, the guard, the band, the divergence test and the crossing
+// solve use full (w, lambda) points.
 template <class Sys>
 class Run {
 public:
-    Run(const Homotopy& h, Sys& sys, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,
-        const ProgressFn& progress, int segment)
+    using State = typename Sys::State;
+
+    Run(const Homotopy& h, Sys& sys, const TrackOptions& o, detail::TrackBuffers& b, RunState<State>& rs,
+        std::vector<double>& flat, TrackResult& res, const StopFn& stop, const ProgressFn& progress,
+        int segment)
         : m_h(h),
           m_sys(sys),
           m_o(o),
+          m_b(b),
+          m_rs(rs),
           m_flat(flat),
+          m_res(res),
           m_stop(stop),
           m_progress(progress),
           m_segment(segment),
           m_v(h.dim()),
           m_stride(static_cast<size_t>(m_v) + 1),
           m_st(m_res.stats),
-          m_guard(h),
-          m_band(h, o),
-          xcFull(m_v + 1),
-          xFull(m_v + 1),
-          wMid(m_v),
-          wNew(m_v) {
-        center = sys.makeState();
-        dir = predDir = x = xNew = dirPrev = xLin = center;
-    }
+          m_guard(h, b.hw, b.last, b.prev),
+          m_band(h, o, b.hw, b.chord, b.root) {}
 
-    TrackResult run() {
-        m_st.minRadiusUsed = m_o.radius;
-        m_st.maxRadiusUsed = m_o.radius;
-        m_flat.clear();
-        if (m_flat.capacity() < m_stride * 256) m_flat.reserve(m_stride * 256);
-        m_sys.startPoint(center);
-        m_sys.toFull(center, xcFull);
-        xcFull.head(m_v) =
-            m_h.start();  // exactly the start pose (the plane map reproduces it only to rounding)
-        push(xcFull);
-        if (m_o.stepGuard) m_guard.reset(m_h.start());
-        m_sys.initialOrient(dir);
-        rCur = m_o.radius;
+    void run() {
+        start();
         for (int step = 0; !m_done; ++step) {
             if (!beginStep(step)) break;
             const double r = acceptSphere();
             if (m_done) break;
             afterSphere(r);
         }
+        m_res.crossings.resize(m_nCross);
         m_res.lambdaMinReached = m_band.lowest();
         m_res.belowZeroSteps = m_band.belowSteps();
-        return std::move(m_res);
     }
 
 private:
-    using State = typename Sys::State;
+    // The result reset (its buffers kept), the first point (start, 0) and the orientation lambda increasing.
+    void start() {
+        m_res.status = Status::CorrectorFailed;
+        m_res.reason.clear();
+        m_res.points.clear();
+        m_st = TrackStats{};
+        m_st.minRadiusUsed = m_o.radius;
+        m_st.maxRadiusUsed = m_o.radius;
+        m_flat.clear();
+        if (m_flat.capacity() < m_stride * 256) m_flat.reserve(m_stride * 256);
+        m_sys.startPoint(m_rs.center);
+        m_sys.toFull(m_rs.center, m_b.xcFull);
+        // Exactly the start pose (the plane map reproduces it only to rounding).
+        m_b.xcFull.head(m_v) = m_h.start();
+        push(m_b.xcFull);
+        if (m_o.stepGuard) m_guard.reset(m_h.start());
+        m_sys.initialOrient(m_rs.dir);
+        rCur = m_o.radius;
+    }
 
     void push(const Vec& xf) {
         const size_t at = m_flat.size();
@@ -519,10 +613,10 @@ private:
         std::copy_n(xf.data(), m_stride, m_flat.data() + at);
     }
     int pointCount() const { return static_cast<int>(m_flat.size() / m_stride); }
-    int crossingCount() const { return static_cast<int>(m_res.crossings.size()); }
-    void finish(Status s, std::string why) {
+    int crossingCount() const { return static_cast<int>(m_nCross); }
+    void finish(Status s, const Why& why) {
         m_res.status = s;
-        m_res.reason = std::move(why);
+        m_res.reason.assign(why.text());
         m_done = true;
         if (m_progress) m_progress({m_segment, m_st.steps, m_flat.back(), crossingCount()});
     }
@@ -531,58 +625,67 @@ private:
     // (Euler), then the chord (vector). False when the run ends here.
     bool beginStep(int step) {
         if (step >= m_o.maxSteps) {
-            std::ostringstream why;
-            why << "step limit " << m_o.maxSteps << " reached at lambda = " << m_sys.lambdaOf(center);
-            finish(Status::MaxSteps, why.str());
+            Why why;
+            why << "step limit " << m_o.maxSteps << " reached at lambda = " << m_sys.lambdaOf(m_rs.center);
+            finish(Status::MaxSteps, why);
             return false;
         }
         if (step % m_o.progressEvery == 0) {
             if (m_stop && m_stop()) {
-                finish(Status::Cancelled, "cancelled by the caller");
+                finish(Status::Cancelled, Why() << "cancelled by the caller");
                 return false;
             }
-            if (m_progress) m_progress({m_segment, m_st.steps, m_sys.lambdaOf(center), crossingCount()});
+            if (m_progress) m_progress({m_segment, m_st.steps, m_sys.lambdaOf(m_rs.center), crossingCount()});
         }
         if (step < 2) {
-            m_sys.tangent(center, dir, predDir, m_st);
+            m_sys.tangent(m_rs.center, m_rs.dir, m_rs.predDir, m_st);
         } else {
-            predDir = dir;
+            m_rs.predDir = m_rs.dir;
         }
         return true;
     }
 
-    // Predicts, corrects and guards one sphere, halving the radius until a step is accepted; returns the
-    // radius taken (the run ends with corrector_failed below the smallest radius).
+    // The predictor: a point on the sphere of radius r around the centre (eq. 27) along the tangent or the
+    // chord, or (the plane system) on the parabola through the last three points.
+    void predict(double r) {
+        RunState<State>& q = m_rs;
+        if (Sys::kQuadraticPredictor && chords >= 2) {
+            q.x = q.center + r * q.dir + (r * (r + hCur) / (hPrev + hCur)) * (q.dir - q.dirPrev);
+        } else {
+            q.x = q.center + r * q.predDir;
+        }
+    }
+
+    // The step guard: no pair's implicit value changes sign between the centre and the corrected point or
+    // their midpoint (a pole was not jumped).
+    bool guardAccepts() {
+        m_sys.toFull(m_rs.x, m_b.xFull);
+        m_b.wNew = m_b.xFull.head(m_v);
+        m_b.wMid = 0.5 * (m_b.xcFull.head(m_v) + m_b.wNew);
+        if (!m_guard.crossed(m_b.wNew, m_b.wMid)) return true;
+        ++m_st.guardRejections;
+        return false;
+    }
+
+    // Predicts, corrects (eq. 28: [H; S] = 0) and guards one sphere, halving the radius until a step is
+    // accepted; returns the radius taken (the run ends with corrector_failed below the smallest radius).
     double acceptSphere() {
         double r = m_o.adaptive ? rCur : m_o.radius;
         for (;;) {
             if (r < m_o.minRadius) {
-                std::ostringstream why;
+                Why why;
                 why << "no step possible at radius " << m_o.minRadius << " after " << m_st.steps
-                    << " spheres, lambda = " << m_sys.lambdaOf(center);
-                finish(Status::CorrectorFailed, why.str());
+                    << " spheres, lambda = " << m_sys.lambdaOf(m_rs.center);
+                finish(Status::CorrectorFailed, why);
                 return r;
             }
-            if (Sys::kQuadraticPredictor && chords >= 2) {
-                x = center + r * dir + (r * (r + hCur) / (hPrev + hCur)) * (dir - dirPrev);
-            } else {
-                x = center + r * predDir;
-            }
+            predict(r);
             int iters = 0;
-            const bool ok = m_sys.correct(center, r, x, iters, m_st);
+            const bool ok = m_sys.correct(m_rs.center, r, m_rs.x, iters, m_st);
             m_st.correctorIterations += iters;
-            xNew = x - center;
-            bool good = ok && m_sys.dot(xNew, dir) > 0;  // never reverse orientation
-            if (good && m_o.stepGuard) {
-                m_sys.toFull(x, xFull);
-                wNew = xFull.head(m_v);
-                wMid = 0.5 * (xcFull.head(m_v) + wNew);
-                if (m_guard.crossed(wNew, wMid)) {
-                    good = false;
-                    ++m_st.guardRejections;
-                }
-            }
-            if (good) return r;
+            m_rs.xNew = m_rs.x - m_rs.center;
+            const bool forward = ok && m_sys.dot(m_rs.xNew, m_rs.dir) > 0;  // never reverse orientation
+            if (forward && (!m_o.stepGuard || guardAccepts())) return r;
             ++m_st.rejected;
             r *= 0.5;
         }
@@ -593,42 +696,52 @@ private:
     // number for both systems (the corrector's iteration count is not: Newton on the plane needs fewer), so
     // the plane tracker takes the same radii as the full one.
     void adapt(double r) {
-        xLin = center + r * predDir;
-        xLin -= x;
-        const double bend = std::sqrt(m_sys.dot(xLin, xLin)) / r;
+        m_rs.xLin = m_rs.center + r * m_rs.predDir;
+        m_rs.xLin -= m_rs.x;
+        const double bend = std::sqrt(m_sys.dot(m_rs.xLin, m_rs.xLin)) / r;
         rCur = bend < 0.05 ? std::min(r * 1.5, m_o.maxRadius) : (bend > 0.25 ? r * 0.7 : r);
+    }
+
+    // The root of f where the chord crosses lambda = 1, into the next crossing record (kept from an earlier
+    // run on the same result when there is one: its root vector is reused).
+    Crossing& solveCrossing(double l0, double l1) {
+        if (m_nCross == m_res.crossings.size()) m_res.crossings.emplace_back();
+        Crossing& c = m_res.crossings[m_nCross++];
+        const double tau = (1.0 - l0) / (l1 - l0);
+        const Vec& xc = m_b.xcFull;
+        const Vec& xf = m_b.xFull;
+        c.step = pointCount();
+        c.root.resize(m_v);
+        c.root = xc.head(m_v) + tau * (xf.head(m_v) - xc.head(m_v));
+        c.converged = solveRoot(m_h, m_b.hw, c.root);
+        c.goalDistance = (c.root - m_h.goal()).lpNorm<Eigen::Infinity>();
+        c.isGoal = c.converged && c.goalDistance < m_o.goalTolerance;
+        return c;
     }
 
     // lambda = 1 crossing (either direction): every crossing is a root of f; is it the goal? Ends the run at
     // the goal, at the first crossing (the paper's rule) or at the crossing limit.
     void crossLambdaOne() {
-        const double l0 = xcFull[m_v], l1 = xFull[m_v];
+        const double l0 = m_b.xcFull[m_v], l1 = m_b.xFull[m_v];
         if (!((l0 < 1.0 && l1 >= 1.0) || (l0 > 1.0 && l1 <= 1.0))) return;
-        const double tau = (1.0 - l0) / (l1 - l0);
-        Crossing c;
-        c.step = pointCount();
-        c.root = xcFull.head(m_v) + tau * (xFull.head(m_v) - xcFull.head(m_v));
-        c.converged = solveRoot(m_h, c.root);
-        c.goalDistance = (c.root - m_h.goal()).lpNorm<Eigen::Infinity>();
-        c.isGoal = c.converged && c.goalDistance < m_o.goalTolerance;
-        m_res.crossings.push_back(c);
+        const Crossing& c = solveCrossing(l0, l1);
         if (c.isGoal) {
-            xFull.head(m_v) = m_h.goal();
-            xFull[m_v] = 1.0;
-            push(xFull);
-            std::ostringstream why;
-            why << "reached the goal at lambda = 1 crossing " << m_res.crossings.size() << " after "
-                << m_st.steps << " spheres";
-            finish(Status::ReachedGoal, why.str());
+            m_b.xFull.head(m_v) = m_h.goal();
+            m_b.xFull[m_v] = 1.0;
+            push(m_b.xFull);
+            Why why;
+            why << "reached the goal at lambda = 1 crossing " << m_nCross << " after " << m_st.steps
+                << " spheres";
+            finish(Status::ReachedGoal, why);
         } else if (m_o.firstCrossing || crossingCount() >= m_o.maxCrossings) {
-            xFull.head(m_v) = c.root;
-            xFull[m_v] = 1.0;
-            push(xFull);
-            std::ostringstream why;
-            why << "lambda = 1 crossing " << m_res.crossings.size() << " is another root of f, "
-                << c.goalDistance << " rad from the goal"
+            m_b.xFull.head(m_v) = c.root;
+            m_b.xFull[m_v] = 1.0;
+            push(m_b.xFull);
+            Why why;
+            why << "lambda = 1 crossing " << m_nCross << " is another root of f, " << c.goalDistance
+                << " rad from the goal"
                 << (m_o.firstCrossing ? " (stopped at the first crossing)" : " (crossing limit)");
-            finish(Status::OtherRoot, why.str());
+            finish(Status::OtherRoot, why);
         }
     }
 
@@ -638,77 +751,164 @@ private:
         m_st.minRadiusUsed = std::min(m_st.minRadiusUsed, r);
         m_st.maxRadiusUsed = std::max(m_st.maxRadiusUsed, r);
         if (m_o.adaptive) adapt(r);
-        if (!m_o.stepGuard) m_sys.toFull(x, xFull);  // the guard already mapped the accepted point
+        if (!m_o.stepGuard) m_sys.toFull(m_rs.x, m_b.xFull);  // the guard already mapped the accepted point
         ++m_st.steps;
-        if (!xFull.allFinite() || xFull.lpNorm<Eigen::Infinity>() > m_o.divergenceBound) {
-            push(xFull);
-            std::ostringstream why;
-            why << "the curve left the bounded region after " << m_st.steps << " spheres";
-            finish(Status::Diverged, why.str());
+        if (!m_b.xFull.allFinite() || m_b.xFull.lpNorm<Eigen::Infinity>() > m_o.divergenceBound) {
+            push(m_b.xFull);
+            finish(Status::Diverged,
+                   Why() << "the curve left the bounded region after " << m_st.steps << " spheres");
             return;
         }
         crossLambdaOne();
         if (m_done) return;
-        push(xFull);
-        if (std::string why = m_band.check(xcFull, xFull, r, m_st.steps, crossingCount()); !why.empty()) {
-            finish(Status::ReturnedBelowZero, std::move(why));
+        push(m_b.xFull);
+        if (Why why; m_band.ends(m_b.xcFull, m_b.xFull, r, m_st.steps, crossingCount(), why)) {
+            finish(Status::ReturnedBelowZero, why);
             return;
         }
-        dirPrev = dir;
+        nextChord();
+    }
+
+    // The accepted point becomes the next sphere's centre; the chord to it the next predictor direction.
+    void nextChord() {
+        RunState<State>& q = m_rs;
+        q.dirPrev = q.dir;
         hPrev = hCur;
-        hCur = std::sqrt(m_sys.dot(xNew, xNew));
-        dir = xNew / hCur;
+        hCur = std::sqrt(m_sys.dot(q.xNew, q.xNew));
+        q.dir = q.xNew / hCur;
         ++chords;
-        center = x;
-        xcFull = xFull;
+        q.center = q.x;
+        m_b.xcFull = m_b.xFull;
     }
 
     const Homotopy& m_h;
     Sys& m_sys;
     const TrackOptions& m_o;
+    detail::TrackBuffers& m_b;
+    RunState<State>& m_rs;
     std::vector<double>& m_flat;
+    TrackResult& m_res;
     const StopFn& m_stop;
     const ProgressFn& m_progress;
     int m_segment;
     int m_v;
     size_t m_stride;
-    TrackResult m_res;
     TrackStats& m_st;
     StepGuard m_guard;
     BandWatch m_band;
     bool m_done = false;
-    State center, dir, predDir, x, xNew, dirPrev, xLin;
+    std::size_t m_nCross = 0;
     double hPrev = 0, hCur = 0;  // lengths of the last two chords (full-space metric)
     int chords = 0;
     double rCur = 0;
-    Vec xcFull, xFull, wMid, wNew;
 };
-
-template <class Sys>
-TrackResult runTrack(const Homotopy& h, Sys& sys, const TrackOptions& o, std::vector<double>& flat,
-                     const StopFn& stop, const ProgressFn& progress, int segment) {
-    Run<Sys> run(h, sys, o, flat, stop, progress, segment);
-    return run.run();
-}
 
 }  // namespace
 
-bool solveRoot(const Homotopy& h, Vec& w, int maxIterations, double tolerance) {
+namespace detail {
+
+void FullScratch::resize(int v) {
+    const Eigen::Index n = v + 1;
+    if (J.rows() == v && lu.rows() == n) return;
+    Hv.resize(v);
+    for (Vec* x : {&F, &Fn, &dx, &y, &By, &rhs, &rowT, &b}) x->resize(n);
+    J.resize(v, n);
+    Jf.resize(n, n);
+    B.resize(n, n);
+    lu = Eigen::PartialPivLU<Mat>(n);
+}
+
+std::size_t FullScratch::bytes() const {
+    if (J.size() == 0) return 0;
+    const auto n = static_cast<std::size_t>(Jf.rows());
+    // 9 vectors, J, Jf, B, and the LU's matrix, permutation and transpositions.
+    return (static_cast<std::size_t>(Hv.size()) + 8 * n + static_cast<std::size_t>(J.size()) + 3 * n * n) *
+               sizeof(double) +
+           2 * n * sizeof(int);
+}
+
+void TrackBuffers::prepare(const Homotopy& h, const TrackOptions& o) {
+    const int v = h.dim();
+    hw.resize(h);
+    if (o.stepGuard) {
+        last.resize(h);
+        prev.resize(static_cast<std::size_t>(h.pairCount()));
+    }
+    if (!o.plane) {
+        if (!full) full = std::make_unique<FullBuffers>();
+        full->scratch.resize(v);
+        RunState<Vec>& q = full->state;
+        for (Vec* x : {&q.center, &q.dir, &q.predDir, &q.x, &q.xNew, &q.dirPrev, &q.xLin}) x->setZero(v + 1);
+    }
+    for (Vec* x : {&chord, &root, &wMid, &wNew}) x->resize(v);
+    for (Vec* x : {&xcFull, &xFull}) x->resize(v + 1);
+}
+
+std::size_t TrackBuffers::bytes() const {
+    std::size_t n = hw.bytes() + last.bytes() + prev.capacity() * sizeof(double);
+    for (const Vec* x : {&chord, &root, &wMid, &wNew, &xcFull, &xFull})
+        n += static_cast<std::size_t>(x->size()) * sizeof(double);
+    if (full) {
+        n += sizeof(FullBuffers) + full->scratch.bytes();
+        const RunState<Vec>& q = full->state;
+        for (const Vec* x : {&q.center, &q.dir, &q.predDir, &q.x, &q.xNew, &q.dirPrev, &q.xLin})
+            n += static_cast<std::size_t>(x->size()) * sizeof(double);
+    }
+    return n;
+}
+
+}  // namespace detail
+
+TrackWorkspace::TrackWorkspace() : m(std::make_unique<detail::TrackBuffers>()) {}
+TrackWorkspace::TrackWorkspace(const Homotopy& h, const TrackOptions& o) : TrackWorkspace() {
+    prepare(h, o);
+}
+TrackWorkspace::~TrackWorkspace() = default;
+TrackWorkspace::TrackWorkspace(TrackWorkspace&&) noexcept = default;
+TrackWorkspace& TrackWorkspace::operator=(TrackWorkspace&&) noexcept = default;
+
+void TrackWorkspace::prepare(const Homotopy& h, const TrackOptions& o) {
+    m->prepare(h, o);
+}
+
+std::size_t TrackWorkspace::bytes() const {
+    return sizeof(detail::TrackBuffers) + m->bytes();
+}
+
+bool solveRoot(const Homotopy& h, HomotopyWorkspace& ws, Vec& w, int maxIterations, double tolerance) {
     // Every root of f lies on the line goal + s d: its first v - 1 rows are the aux lines, zero exactly on
     // the homotopy plane at lambda = 1. So Newton's method runs on the scalar g(s, 1) = c s + W - Q from the
     // projection of w (Newton on the full f lands on that line after its first step and then takes the same
     // steps); no v x v system, no allocation.
-    return planeRoot(h, w, 1.0, maxIterations, tolerance);
+    return planeRoot(h, ws, w, 1.0, maxIterations, tolerance);
+}
+
+bool solveRoot(const Homotopy& h, Vec& w, int maxIterations, double tolerance) {
+    HomotopyWorkspace ws(h);
+    return solveRoot(h, ws, w, maxIterations, tolerance);
+}
+
+void trackInto(const Homotopy& h, TrackWorkspace& ws, const TrackOptions& o, std::vector<double>& flat,
+               TrackResult& out, const StopFn& stop, const ProgressFn& progress, int segment) {
+    ws.prepare(h, o);
+    detail::TrackBuffers& b = ws.buffers();
+    PairSample* pairs = o.stepGuard ? &b.last : nullptr;
+    if (o.plane) {
+        PlaneSystem sys(h, o, b.hw, pairs);
+        RunState<PlaneSystem::State> rs;
+        Run<PlaneSystem>(h, sys, o, b, rs, flat, out, stop, progress, segment).run();
+    } else {
+        FullSystem sys(h, o, b.full->scratch, b.hw, pairs);
+        Run<FullSystem>(h, sys, o, b, b.full->state, flat, out, stop, progress, segment).run();
+    }
 }
 
 TrackResult trackFlat(const Homotopy& h, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,
                       const ProgressFn& progress, int segment) {
-    if (o.plane) {
-        PlaneSystem sys(h, o);
-        return runTrack(h, sys, o, flat, stop, progress, segment);
-    }
-    FullSystem sys(h, o);
-    return runTrack(h, sys, o, flat, stop, progress, segment);
+    TrackWorkspace ws(h, o);
+    TrackResult res;
+    trackInto(h, ws, o, flat, res, stop, progress, segment);
+    return res;
 }
 
 TrackResult track(const Homotopy& h, const TrackOptions& o, const StopFn& stop, const ProgressFn& progress,

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,32 @@ struct TrackResult {
     int belowZeroSteps = 0;       // points with lambda < 0 (all excursions)
 };
 
+namespace detail {
+struct TrackBuffers;
+}
+
+/// Everything a run of the tracker works in besides its model (the Homotopy, const and shareable) and its
+/// output: the homotopy's evaluation scratch, the corrector's vectors and matrices, the step guard's pair
+/// values and the loop's state. One per thread. Sized by prepare() for a homotopy and a tracker (allocates
+/// only when they need other sizes than it holds); bytes() + the plane system's few numbers on the stack are
+/// the tracker's working memory.
+class TrackWorkspace {
+public:
+    TrackWorkspace();
+    TrackWorkspace(const Homotopy& h, const TrackOptions& o);
+    ~TrackWorkspace();
+    TrackWorkspace(TrackWorkspace&&) noexcept;
+    TrackWorkspace& operator=(TrackWorkspace&&) noexcept;
+    void prepare(const Homotopy& h, const TrackOptions& o);
+    /// Bytes held (the buffers' heap and the workspace object itself).
+    std::size_t bytes() const;
+    /// The buffers (the tracker's own use).
+    detail::TrackBuffers& buffers() { return *m; }
+
+private:
+    std::unique_ptr<detail::TrackBuffers> m;
+};
+
 /// Tracks the curve H(x) = 0 from (start, 0). Euler predictor for the first two spheres, then the vector
 /// predictor; Broyden or Newton corrector on [H; S] (eq. 28). Never reverses orientation. Does not stop at
 /// the first lambda = 1 crossing unless options.firstCrossing: each crossing's root is solved exactly and
@@ -106,7 +133,16 @@ TrackResult track(const Homotopy& h, const TrackOptions& options, const StopFn& 
 TrackResult trackFlat(const Homotopy& h, const TrackOptions& options, std::vector<double>& flat,
                       const StopFn& stop = {}, const ProgressFn& progress = {}, int segment = 0);
 
+/// The run of track() on a workspace: the points row-major into `flat` (stride v + 1), the result into
+/// `out`. Both are reused (cleared, their capacity kept), so a run on a workspace, buffer and result that
+/// served a run like it (no more points, no more crossings) allocates nothing at all.
+void trackInto(const Homotopy& h, TrackWorkspace& ws, const TrackOptions& options, std::vector<double>& flat,
+               TrackResult& out, const StopFn& stop = {}, const ProgressFn& progress = {}, int segment = 0);
+
 /// Newton's method on f(w) = 0 from w0 (dim v). Returns true when converged; w holds the result.
 bool solveRoot(const Homotopy& h, Vec& w, int maxIterations = 50, double tolerance = 1e-12);
+/// solveRoot on a workspace (allocates nothing).
+bool solveRoot(const Homotopy& h, HomotopyWorkspace& ws, Vec& w, int maxIterations = 50,
+               double tolerance = 1e-12);
 
 }  // namespace hppm

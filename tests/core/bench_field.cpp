@@ -24,10 +24,13 @@ private slots:
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
         const Homotopy h = segmentHomotopy(s, 0);
+        HomotopyWorkspace ws(h);
+        PairSample pairs;  // the tracker's corrector asks for them (the step guard's values)
+        pairs.resize(h);
         double gs = 0, gl = 0, acc = 0, lambda = 0.3;
         QBENCHMARK {
             lambda += 1e-9;  // a new point every call, as in the corrector
-            acc += h.gGrad(0.01, lambda, gs, gl) + gs + gl;
+            acc += h.gGrad(0.01, lambda, gs, gl, ws, &pairs) + gs + gl;
         }
         QVERIFY(std::isfinite(acc));
     }
@@ -38,9 +41,10 @@ private slots:
         const Homotopy h = segmentHomotopy(s, 0);
         Vec w = s.start;
         std::vector<double> out(static_cast<size_t>(h.pairCount()));
+        HomotopyWorkspace ws(h);
         QBENCHMARK {
             w[0] += 1e-9;
-            h.pairValues(w.data(), out.data());
+            h.pairValues(w.data(), out.data(), ws);
         }
         QVERIFY(std::isfinite(out.front()));
     }

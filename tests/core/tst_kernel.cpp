@@ -79,8 +79,9 @@ private slots:
         QTest::addColumn<QString>("name");
         for (const QString& n : io::builtinScenarioNames()) QTest::newRow(qPrintable(n)) << n;
     }
-    // pairValues holds the same numbers as implicitValues (another order); a field evaluation leaves exactly
-    // pairValues at its angles in lastPairValues; and no value moves faster than its Lipschitz bound says.
+    // pairValues holds the same numbers as implicitValues (another order); a field evaluation asked for them
+    // gives exactly pairValues at its angles (its explicit output); and no value moves faster than its
+    // Lipschitz bound says.
     void pairValues() {
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
@@ -104,9 +105,14 @@ private slots:
             QVERIFY(x == y);
 
             Vec grad(v);
-            h.fieldGrad(w2, grad);
-            h.pairValues(h.lastEvalAngles(), b.data());
-            for (size_t i = 0; i < np; ++i) QCOMPARE(h.lastPairValues()[i], b[i]);
+            HomotopyWorkspace ws(h);
+            PairSample sample;
+            sample.resize(h);
+            const double W = h.fieldGrad(w2, grad, ws, &sample);
+            QCOMPARE(W, h.field(w2));  // asking for the pair values does not change the field
+            QVERIFY(sample.angles == w2);
+            h.pairValues(sample.angles.data(), b.data());
+            for (size_t i = 0; i < np; ++i) QCOMPARE(sample.values[i], b[i]);
 
             double motion = 0;
             for (int t = 0; t < v; ++t) motion += s.arm.link(t).length * std::abs(w2[t] - w[t]);

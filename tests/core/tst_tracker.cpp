@@ -173,6 +173,143 @@ private slots:
                  qPrintable(QString("%1 allocations for 10 steps, %2 for 100").arg(few).arg(many)));
     }
 
+    // The paper's mode (fixed radius 0.02, the paper's settings) gives exactly the recorded sphere counts on
+    // Cases 1 and 2 with either tracker: 146 spheres and 1 crossing, 325 spheres and 3 crossings.
+    void paperMode_exactSphereCounts_data() {
+        QTest::addColumn<QString>("name");
+        QTest::addColumn<bool>("plane");
+        QTest::addColumn<int>("spheres");
+        QTest::addColumn<int>("crossings");
+        for (bool plane : {true, false}) {
+            const char* t = plane ? "-plane" : "-full";
+            QTest::newRow(qPrintable(QString("case1") + t)) << "case1" << plane << 146 << 1;
+            QTest::newRow(qPrintable(QString("case2") + t)) << "case2" << plane << 325 << 3;
+        }
+    }
+    void paperMode_exactSphereCounts() {
+        QFETCH(QString, name);
+        QFETCH(bool, plane);
+        QFETCH(int, spheres);
+        QFETCH(int, crossings);
+        const Scenario s = test::builtin(qPrintable(name));
+        PlanOverrides o;
+        o.adaptive = false;
+        o.radius = 0.02;
+        o.planeTracker = plane;
+        o.corrector = Corrector::Broyden;
+        const PlanResult r = plan(s, o);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        QCOMPARE(r.totals.steps, spheres);
+        QCOMPARE(r.crossings, crossings);
+        QCOMPARE(r.totals.rejected, 0);
+        // One model shared by two workspaces: the same points, bit for bit.
+        const Homotopy h = segmentHomotopy(s, 0);
+        const TrackOptions t = trackOptions(s.planner, o);
+        TrackWorkspace a(h, t), b(h, t);
+        std::vector<double> fa, fb;
+        TrackResult ra, rb;
+        trackInto(h, a, t, fa, ra);
+        trackInto(h, b, t, fb, rb);
+        QCOMPARE(ra.stats.steps, spheres);
+        QVERIFY(fa == fb);
+        QCOMPARE(fa.size(), r.path.size() * static_cast<size_t>(s.dof() + 1));
+    }
+
+    // No heap allocation in a run on a reused workspace: once a workspace, a point buffer and a result have
+    // served a run, the same run (to the goal, crossings, reason text and all) and a shorter one allocate
+    // nothing.
+    void reusedWorkspace_runAllocatesNothing_data() {
+        QTest::addColumn<QString>("name");
+        QTest::addColumn<bool>("plane");
+        QTest::addColumn<bool>("adaptive");
+        for (const char* c : {"case1", "case2", "case3-tuned"}) {
+            QTest::newRow(qPrintable(QString(c) + "-plane")) << c << true << false;
+            QTest::newRow(qPrintable(QString(c) + "-full")) << c << false << false;
+            QTest::newRow(qPrintable(QString(c) + "-adaptive")) << c << true << true;
+        }
+    }
+    void reusedWorkspace_runAllocatesNothing() {
+        if (!bench::allocHookActive()) QSKIP("sanitizer build: ASan owns malloc, no allocation counts");
+        QFETCH(QString, name);
+        QFETCH(bool, plane);
+        QFETCH(bool, adaptive);
+        const Scenario s = test::builtin(qPrintable(name));
+        const Homotopy h = segmentHomotopy(s, 0);
+        TrackOptions o = trackOptions(s.planner);
+        o.plane = plane;
+        o.adaptive = adaptive;
+        TrackWorkspace ws(h, o);
+        std::vector<double> flat;
+        TrackResult first, again;
+        trackInto(h, ws, o, flat, first);  // set-up: sizes the point buffer and the result
+        QCOMPARE(statusName(first.status), "reached_goal");
+        const std::vector<double> points = flat;
+        again = first;
+        bench::allocStart();
+        trackInto(h, ws, o, flat, again);
+        const auto full = bench::allocStop();
+        QCOMPARE(full.allocations, 0LL);
+        QCOMPARE(statusName(again.status), "reached_goal");
+        QCOMPARE(again.reason, first.reason);
+        QCOMPARE(again.crossings.size(), first.crossings.size());
+        QVERIFY(flat == points);
+        TrackOptions shorter = o;
+        shorter.maxSteps = 10;
+        bench::allocStart();
+        trackInto(h, ws, shorter, flat, again);
+        const auto part = bench::allocStop();
+        QCOMPARE(part.allocations, 0LL);
+        QCOMPARE(statusName(again.status), "max_steps");
+        QVERIFY2(again.reason.rfind("step limit 10 reached at lambda = ", 0) == 0, again.reason.c_str());
+    }
+
+    // The tracker's working memory (its workspace and whatever a run on it allocates; the model and the
+    // output excluded), measured with the allocation hook: within the targets of 2 KB on Case 1 and 16 KB on
+    // the 20-link case3-tuned for the default (plane) tracker; the workspace reports the bytes it holds.
+    void workingMemory_withinTargets_data() {
+        QTest::addColumn<QString>("name");
+        QTest::addColumn<bool>("plane");
+        QTest::addColumn<long long>("limit");
+        QTest::newRow("case1-plane") << "case1" << true << 2048LL;
+        QTest::newRow("case3-tuned-plane") << "case3-tuned" << true << 16384LL;
+        QTest::newRow("case1-full") << "case1" << false << -1LL;
+        QTest::newRow("case3-tuned-full") << "case3-tuned" << false << -1LL;
+    }
+    void workingMemory_withinTargets() {
+        if (!bench::allocHookActive()) QSKIP("sanitizer build: ASan owns malloc, no allocation counts");
+        QFETCH(QString, name);
+        QFETCH(bool, plane);
+        QFETCH(long long, limit);
+        const Scenario s = test::builtin(qPrintable(name));
+        TrackOptions o = trackOptions(s.planner);
+        o.plane = plane;
+        bench::allocStart();
+        const Homotopy h = segmentHomotopy(s, 0);
+        const long long model = bench::allocStop().peak;
+        std::vector<double> flat;
+        TrackResult out;
+        {
+            TrackWorkspace sizing(h, o);
+            trackInto(h, sizing, o, flat, out);
+        }
+        bench::allocStart();
+        std::size_t held = 0;
+        {
+            TrackWorkspace ws(h, o);
+            held = ws.bytes();
+            trackInto(h, ws, o, flat, out);
+        }
+        const auto c = bench::allocStop();
+        qInfo(
+            "%s: tracker working memory %lld bytes peak (workspace reports %zu), %lld allocations; model "
+            "%lld "
+            "bytes",
+            qPrintable(QString::fromLatin1(QTest::currentDataTag())), c.peak, held, c.allocations, model);
+        QVERIFY(c.peak > 0);
+        QVERIFY2(static_cast<long long>(held) <= c.peak, "the workspace reports more than it allocated");
+        if (limit > 0) QVERIFY2(c.peak <= limit, qPrintable(QString::number(c.peak)));
+    }
+
     // tests/fixtures/dip-below-zero.json (soak seed 266): the curve dips to lambda = -0.044 two spheres after
     // the start, turns, and reaches the goal through free space. With the default band it plans and
     // verifies; the rows below zero are poses like any other (the verifier checks them all).

@@ -34,22 +34,27 @@ bool anyNeighbour(int ns, int nl, int c, F&& f) {
     return k > 0 && f(c - ns);
 }
 
-// Per-obstacle singular sums W_j(w) = sum over links and points of 1 / C_j (unit repulsion).
-void perObstacleField(const Arm& arm, const std::vector<ImplicitObstacle>& io, const std::vector<int>& n,
-                      const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& tips,
-                      std::vector<double>& out) {
-    arm.linkEnds(w, bases, tips);
-    out.assign(io.size(), 0.0);
-    for (int t = 0; t < arm.size(); ++t) {
-        const Vec2& a = bases[static_cast<size_t>(t)];
-        const Vec2 dv = tips[static_cast<size_t>(t)] - a;
-        const int nt = n[static_cast<size_t>(t)];
-        for (int k = 1; k <= nt; ++k) {
-            const Vec2 p = a + (static_cast<double>(k) / nt) * dv;
-            for (size_t j = 0; j < io.size(); ++j) out[j] += 1.0 / io[j].value(p.x(), p.y());
-        }
+// The per-obstacle singular sums W_j(w) = sum over links and points of 1 / C_j (unit repulsion): the field
+// kernel's per-obstacle output, with every P = 1.
+class PerObstacleField {
+public:
+    PerObstacleField(const Scenario& s, const std::vector<int>& points)
+        : m_arm(s.arm),
+          m_model(s.arm, s.obstacles, points, s.planner.safetyMargin,
+                  std::vector<double>(s.obstacles.size(), 1.0)),
+          m_scratch(m_model) {}
+    void operator()(const Vec& w, std::vector<double>& out) {
+        out.resize(static_cast<size_t>(m_model.obstacleCount()));
+        FieldOut o;
+        o.perObstacle = out.data();
+        m_model.eval(m_arm, w.data(), m_scratch, o);
     }
-}
+
+private:
+    const Arm& m_arm;
+    FieldModel m_model;
+    FieldScratch m_scratch;
+};
 
 // 4-neighbour breadth-first search over an ns x nl grid from the seed cells through passable cells:
 // the number of steps to each cell, -1 where it was not reached.
@@ -518,12 +523,11 @@ LinearProgram buildLp(const Scenario& s, const PlaneRaster& r, const Vec& d, con
     const int v = s.dof(), m = static_cast<int>(s.obstacles.size());
     const Vec delta = s.start - s.goal;
     const std::vector<int> npts(static_cast<size_t>(v), n);
-    std::vector<ImplicitObstacle> io;
-    for (const auto& ob : s.obstacles) io.push_back(ImplicitObstacle::from(ob, s.planner.safetyMargin));
-    std::vector<Vec2> bases, tips;
+    PerObstacleField perObstacle(s, npts);
     std::vector<double> Wj, Wgoal, Wstart;
-    perObstacleField(s.arm, io, npts, s.goal, bases, tips, Wgoal);
-    perObstacleField(s.arm, io, npts, s.start, bases, tips, Wstart);
+    perObstacle(s.goal, Wgoal);
+    perObstacle(s.start, Wstart);
+    Vec w(v);
     LinearProgram lp;
     cols.c = lp.addColumn(0.0, 1e-6, kInf);
     cols.pp.assign(static_cast<size_t>(m), -1);
@@ -543,7 +547,8 @@ LinearProgram buildLp(const Scenario& s, const PlaneRaster& r, const Vec& d, con
             const size_t c = static_cast<size_t>(k * r.ns + i);
             if (r.blocked[c] || f.barrier[c] || (!r.known.empty() && !r.known[c])) continue;
             const double lam = r.lambda(k), sc = r.s(i);
-            perObstacleField(s.arm, io, npts, Vec(s.goal + (1.0 - lam) * delta + sc * d), bases, tips, Wj);
+            w = s.goal + (1.0 - lam) * delta + sc * d;
+            perObstacle(w, Wj);
             const double sigma = f.left[c] ? -1.0 : 1.0;
             LinearProgram::Row row;
             row.index.push_back(cols.c);
