@@ -305,12 +305,14 @@ double FieldModel::evalT(const Arm& arm, const double* w, FieldScratch& sc, cons
     return W;
 }
 
-double FieldModel::eval(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out) const {
-    if (out.grad) {
-        return out.pairs ? evalT<true, true>(arm, w, sc, out) : evalT<true, false>(arm, w, sc, out);
-    }
-    return out.pairs ? evalT<false, true>(arm, w, sc, out) : evalT<false, false>(arm, w, sc, out);
-}
+template double FieldModel::evalT<true, true>(const Arm&, const double*, FieldScratch&,
+                                              const FieldOut&) const;
+template double FieldModel::evalT<true, false>(const Arm&, const double*, FieldScratch&,
+                                               const FieldOut&) const;
+template double FieldModel::evalT<false, true>(const Arm&, const double*, FieldScratch&,
+                                               const FieldOut&) const;
+template double FieldModel::evalT<false, false>(const Arm&, const double*, FieldScratch&,
+                                                const FieldOut&) const;
 
 void FieldModel::pairValues(const Arm& arm, const double* w, FieldScratch& sc, double* out) const {
     placePoints(arm, w, sc);

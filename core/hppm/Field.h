@@ -70,7 +70,12 @@ public:
     const std::vector<double>& pairInverseLipschitz() const { return m_pairInvLip; }
 
     /// W at angles w (dim v), and whatever `out` asks for. Allocates nothing (sc sized for this model).
-    double eval(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out = {}) const;
+    double eval(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out = {}) const {
+        if (out.grad) {
+            return out.pairs ? evalT<true, true>(arm, w, sc, out) : evalT<true, false>(arm, w, sc, out);
+        }
+        return out.pairs ? evalT<false, true>(arm, w, sc, out) : evalT<false, false>(arm, w, sc, out);
+    }
     /// The implicit values of every pair at w into out (pairCount() values, pair order); no division.
     void pairValues(const Arm& arm, const double* w, FieldScratch& sc, double* out) const;
     /// The pair values of pairValues' order rearranged point-major in the obstacles' own order:
@@ -78,7 +83,7 @@ public:
     void toPointMajor(const double* pairs, std::vector<double>& values) const;
 
 private:
-    template <bool WithGrad, bool WithPairs>
+    template <bool WithGrad, bool WithPairs>  // instantiated in Field.cpp for all four
     double evalT(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out) const;
     // The steps of one evaluation, inlined into it (one function, as the kernel was before it was split).
     template <bool WithGrad, bool WithPairs>

@@ -138,7 +138,8 @@ public:
 
 private:
     void derive();
-    double evalField(const double* w, HomotopyWorkspace& ws, double* grad, PairSample* pairs) const;
+    [[gnu::always_inline]] inline double evalField(const double* w, HomotopyWorkspace& ws, double* grad,
+                                                   PairSample* pairs) const;
 
     const Arm* m_arm;
     int m_v;

@@ -80,6 +80,7 @@ namespace {
 // them: %g), so that a run on a reused workspace and result allocates nothing, not even at its end.
 class Why {
 public:
+    Why() { m_buf[0] = '\0'; }
     Why& operator<<(const char* t) { return put("%s", t); }
     Why& operator<<(int i) { return put("%d", i); }
     Why& operator<<(std::size_t i) { return put("%zu", i); }
@@ -95,7 +96,7 @@ private:
         }
         return *this;
     }
-    char m_buf[512] = {};
+    char m_buf[512];  // only the first byte is set (in the constructor): a Why made every step costs nothing
     std::size_t m_n = 0;
 };
 
@@ -607,7 +608,7 @@ private:
         rCur = m_o.radius;
     }
 
-    void push(const Vec& xf) {
+    [[gnu::always_inline]] void push(const Vec& xf) {
         const size_t at = m_flat.size();
         m_flat.resize(at + m_stride);
         std::copy_n(xf.data(), m_stride, m_flat.data() + at);
