@@ -128,46 +128,48 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     const auto tTrack = std::chrono::steady_clock::now();
     std::vector<double> flat;  // one buffer for every segment's points (stride v + 1)
     const auto stride = static_cast<size_t>(v) + 1;
-    TrackWorkspace ws;  // one workspace and result for every segment
-    TrackResult tr;
-    for (int k = 0; k < nseg; ++k) {
-        const Homotopy h = segmentHomotopy(s, k);
-        trackInto(h, ws, topt, flat, tr, stop, progress, k);
-        const size_t npts = flat.size() / stride;
-        SegmentResult seg;
-        seg.status = tr.status;
-        seg.reason = tr.reason;
-        seg.stats = tr.stats;
-        seg.crossings = static_cast<int>(tr.crossings.size());
-        seg.plane = h.plane();
-        seg.firstRow = static_cast<int>(res.path.size());
-        seg.lambdaMinReached = tr.lambdaMinReached;
-        seg.belowZeroSteps = tr.belowZeroSteps;
-        res.lambdaMinReached = std::min(res.lambdaMinReached, tr.lambdaMinReached);
-        // Join: the first row of a later segment repeats the previous segment's last row; drop it.
-        res.path.reserve(res.path.size() + npts);
-        res.lambda.reserve(res.lambda.size() + npts);
-        res.segment.reserve(res.segment.size() + npts);
-        for (size_t i = (k > 0 && !res.path.empty()) ? 1 : 0; i < npts; ++i) {
-            res.path.emplace_back(Eigen::Map<const Vec>(flat.data() + i * stride, v));
-            res.lambda.push_back(flat[i * stride + static_cast<size_t>(v)]);
-            res.segment.push_back(k);
-        }
-        res.totals.steps += tr.stats.steps;
-        res.totals.rejected += tr.stats.rejected;
-        res.totals.guardRejections += tr.stats.guardRejections;
-        res.totals.correctorIterations += tr.stats.correctorIterations;
-        res.totals.hEvaluations += tr.stats.hEvaluations;
-        res.totals.jacobianEvaluations += tr.stats.jacobianEvaluations;
-        res.crossings += seg.crossings;
-        res.segments.push_back(seg);
-        if (tr.status != Status::ReachedGoal) {
-            res.status = tr.status;
-            std::ostringstream why;
-            if (nseg > 1) why << "segment " << k + 1 << " of " << nseg << ": ";
-            why << tr.reason;
-            res.reason = why.str();
-            break;
+    {                       // the tracking: its workspace and result are gone before the verification starts
+        TrackWorkspace ws;  // one workspace and result for every segment
+        TrackResult tr;
+        for (int k = 0; k < nseg; ++k) {
+            const Homotopy h = segmentHomotopy(s, k);
+            trackInto(h, ws, topt, flat, tr, stop, progress, k);
+            const size_t npts = flat.size() / stride;
+            SegmentResult seg;
+            seg.status = tr.status;
+            seg.reason = tr.reason;
+            seg.stats = tr.stats;
+            seg.crossings = static_cast<int>(tr.crossings.size());
+            seg.plane = h.plane();
+            seg.firstRow = static_cast<int>(res.path.size());
+            seg.lambdaMinReached = tr.lambdaMinReached;
+            seg.belowZeroSteps = tr.belowZeroSteps;
+            res.lambdaMinReached = std::min(res.lambdaMinReached, tr.lambdaMinReached);
+            // Join: the first row of a later segment repeats the previous segment's last row; drop it.
+            res.path.reserve(res.path.size() + npts);
+            res.lambda.reserve(res.lambda.size() + npts);
+            res.segment.reserve(res.segment.size() + npts);
+            for (size_t i = (k > 0 && !res.path.empty()) ? 1 : 0; i < npts; ++i) {
+                res.path.emplace_back(Eigen::Map<const Vec>(flat.data() + i * stride, v));
+                res.lambda.push_back(flat[i * stride + static_cast<size_t>(v)]);
+                res.segment.push_back(k);
+            }
+            res.totals.steps += tr.stats.steps;
+            res.totals.rejected += tr.stats.rejected;
+            res.totals.guardRejections += tr.stats.guardRejections;
+            res.totals.correctorIterations += tr.stats.correctorIterations;
+            res.totals.hEvaluations += tr.stats.hEvaluations;
+            res.totals.jacobianEvaluations += tr.stats.jacobianEvaluations;
+            res.crossings += seg.crossings;
+            res.segments.push_back(seg);
+            if (tr.status != Status::ReachedGoal) {
+                res.status = tr.status;
+                std::ostringstream why;
+                if (nseg > 1) why << "segment " << k + 1 << " of " << nseg << ": ";
+                why << tr.reason;
+                res.reason = why.str();
+                break;
+            }
         }
     }
     const auto tVerify = std::chrono::steady_clock::now();
