@@ -125,6 +125,17 @@ private slots:
         openAndPlan("case2");
         ui::ScenarioDocument* doc = m_w->document();
         ui::PlanController* pc = m_w->planController();
+        {
+            // The paper's fixed radius: there the failing region's full run goes to max_steps, the long
+            // failure a drag must cut short (the adaptive default leaves this one sooner, below lambda = 0).
+            PlannerSettings fixed = doc->scenario().planner;
+            fixed.adaptiveRadius = false;
+            QSignalSpy shown(m_w.get(), &MainWindow::planShown);
+            QVERIFY(doc->setPlanner(fixed, QStringLiteral("fixed radius")));
+            QTRY_VERIFY_WITH_TIMEOUT(!shown.isEmpty() && m_w->shownRequest() == pc->latestRequest(), 30000);
+            pc->waitForIdle();
+            QCoreApplication::processEvents();
+        }
         QSlider* slider = m_w->parameterPanel()->repulsionSlider(0);  // C1
         QVERIFY(slider);
         const double p0 = doc->scenario().obstacles[0].repulsion;

@@ -5,8 +5,8 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/ui/Animation.h"
 #include "hppm/Ik.h"
+#include "hppm/ui/Animation.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -275,6 +275,9 @@ private slots:
         PlanController pc;
         QSignalSpy done(&pc, &PlanController::planFinished);
         Scenario s = test::builtin("case2");
+        // The paper's fixed radius: there a lost branch runs to max_steps, the long failure an interactive
+        // run must cut short (the adaptive default leaves this one sooner, below lambda = 0).
+        s.planner.adaptiveRadius = false;
         pc.request(s, {}, PlanMode::Interactive);  // a good run: it sets the step cap's base
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
         QVERIFY(done.at(0).at(0).value<PlanResult>().ok());
