@@ -17,9 +17,9 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
+#include "hppm/Ik.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/ui/Animation.h"
-#include "hppm/Ik.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"

@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include "hppm/CollisionChecker.h"
-#include "hppm/io/ScenarioJson.h"
 #include "hppm/Ik.h"
+#include "hppm/io/ScenarioJson.h"
 
 namespace hppm::ui {
 
