@@ -125,7 +125,7 @@ private slots:
         PlotPanel* plots = m_w->plotPanel();
         QCustomPlot* joints = plots->plot(0);
         const int rows = static_cast<int>(shownPath().size());
-        QCOMPARE(joints->xAxis->label(), QStringLiteral("path row (sphere)"));
+        QCOMPARE(joints->xAxis->label(), QStringLiteral("path row"));
         QCOMPARE(joints->xAxis->range().upper, double(rows - 1));
         QToolButton* toggle = plots->xAxisToggle();
         QVERIFY(toggle->isEnabled());
@@ -151,7 +151,7 @@ private slots:
         // Back to rows.
         toggle->click();
         QCOMPARE(plots->xAxis(), PlotPanel::XAxis::Rows);
-        QCOMPARE(joints->xAxis->label(), QStringLiteral("path row (sphere)"));
+        QCOMPARE(joints->xAxis->label(), QStringLiteral("path row"));
         QCOMPARE(joints->xAxis->range().upper, double(rows - 1));
     }
 

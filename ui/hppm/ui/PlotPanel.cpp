@@ -31,7 +31,7 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent), m_tabs(new QTabWidget(t
     for (int i = 0; i < 3; ++i) {
         auto* p = new QCustomPlot(m_tabs);
         p->setMinimumHeight(160);
-        p->xAxis->setLabel(tr("path row (sphere)"));  // rebuild() relabels for the seconds axis
+        p->xAxis->setLabel(tr("path row"));  // rebuild() relabels for the seconds axis
         p->yAxis->setLabel(ylabels[i]);
         p->legend->setVisible(i < 2);
         QFont lf = p->legend->font();
@@ -227,7 +227,7 @@ void PlotPanel::rebuild() {
     for (int pi = 0; pi < 3; ++pi) {
         QCustomPlot* p = m_plots[static_cast<size_t>(pi)];
         p->clearGraphs();
-        p->xAxis->setLabel(secs ? tr("robot time (s)") : tr("path row (sphere)"));
+        p->xAxis->setLabel(secs ? tr("robot time (s)") : tr("path row"));
         if (shown) addGraphs(pi, *shown, m_shownTimes, m_stale ? Style::Stale : Style::Current);
         p->rescaleAxes();  // to the path the animation plays: a wild failed curve does not squash it
         if (drawFailed) addGraphs(pi, *failed, m_failedTimes, Style::Failed);
