@@ -22,9 +22,8 @@ struct SendArgs {
     QString input;     // SCENARIO or PATH.csv
     QString scenario;  // --scenario: verify a path CSV against it
     QString port;
-    QString log;  // --log FILE ("" = none)
-    QString fromText;
-    bool fromSet = false;
+    QString log;              // --log FILE ("" = none)
+    std::optional<int> from;  // --from K: first waypoint to send (checked against the path once loaded)
     bool approach = false;
     bool dry = false;
     robot::RobotProfile profile;  // with --baud applied
@@ -70,37 +69,28 @@ int parseSendArgs(QCommandLineParser& p, const QStringList& args, SendArgs& a) {
     p.process(args);
     if (p.positionalArguments().size() != 1)
         return usageError(p, QStringLiteral("send takes one SCENARIO or PATH.csv"));
-    if (!p.isSet(port) && !p.isSet(dry)) return usageError(p, QStringLiteral("--port is required"));
+    Options o(p);
+    if (!o.isSet(port) && !o.flag(dry)) o.reject(port, "required (or --dry-run)");
+    if (!o.ok()) return o.fail();
 
     const auto prof = robot::loadProfile(p.value(profile));
     if (!prof.ok()) return inputError(prof.error);
-    robot::RobotProfile rp = *prof.profile;
-    int pct = rp.defaultSpeedPct;
-    if (p.isSet(speed)) {
-        bool ok = false;
-        pct = p.value(speed).toInt(&ok);
-        if (!ok) return usageError(p, QStringLiteral("--speed: must be an integer"));
-    }
-    if (p.isSet(baud)) {
-        bool ok = false;
-        rp.serial.baud = p.value(baud).toInt(&ok);
-        if (const auto issue = robot::validateProfile(rp); !ok || issue) {
-            return usageError(p, QStringLiteral("--baud: must be 9600, 19200, 38400, 57600 or 115200"));
-        }
-    }
-    if (isPathCsv(p.positionalArguments()[0]) && !p.isSet(scenarioOpt) && !p.isSet(unverified)) {
-        return usageError(p, QStringLiteral("a path CSV needs --scenario S (to verify it) or --unverified"));
-    }
+    a.profile = *prof.profile;
+    // Any integer here: preparePath() refuses a speed outside the profile's cap, naming the cap.
+    a.speedPct = o.number(speed, Range<int>{}, a.profile.defaultSpeedPct);
+    const auto b = o.maybeChoice<int>(
+        baud, {{"9600", 9600}, {"19200", 19200}, {"38400", 38400}, {"57600", 57600}, {"115200", 115200}});
+    if (b) a.profile.serial.baud = *b;
+    a.from = o.maybe(from, atLeast(0));
     a.input = p.positionalArguments()[0];
+    if (isPathCsv(a.input) && !o.isSet(scenarioOpt) && !o.flag(unverified))
+        o.reject(scenarioOpt, "a path CSV needs a scenario to be verified against (or --unverified)");
+    if (!o.ok()) return o.fail();
     a.scenario = p.value(scenarioOpt);
     a.port = p.value(port);
     a.log = p.value(log);
-    a.fromSet = p.isSet(from);
-    a.fromText = p.value(from);
-    a.approach = p.isSet(approach);
-    a.dry = p.isSet(dry);
-    a.profile = rp;
-    a.speedPct = pct;
+    a.approach = o.flag(approach);
+    a.dry = o.flag(dry);
     return -1;
 }
 
@@ -191,15 +181,12 @@ int cmdSend(const QStringList& args) {
     const robot::PrepareResult pr = robot::preparePath(a.profile, in.rows, a.speedPct);
     if (!pr.ok()) return inputError("refused, nothing sent: " + pr.error);
     const robot::PreparedPath& path = *pr.path;
-    int first = 0;
-    if (a.fromSet) {
-        bool ok = false;
-        first = a.fromText.toInt(&ok);
-        if (!ok || first < 0 || first >= static_cast<int>(path.waypoints.size())) {
-            return usageError(
-                p, QStringLiteral("--from: must be a waypoint index 0..%1").arg(path.waypoints.size() - 1));
-        }
+    const int last = static_cast<int>(path.waypoints.size()) - 1;
+    if (a.from && *a.from > last) {
+        return inputError("--from: expected a waypoint index in [0, " + std::to_string(last) + "], got '" +
+                          std::to_string(*a.from) + "'");
     }
+    const int first = a.from.value_or(0);
     printChecks(in, path, a);
     if (a.dry) return kOk;
     return runTransfer(a, path, first);

@@ -22,6 +22,7 @@
 #include <set>
 
 #include "Cli.h"
+#include "Progress.h"
 #include "hppm/Planner.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/robot/JointPath.h"
@@ -535,26 +536,17 @@ int parseOptions(const QStringList& args, SoakOptions& opt) {
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("serial-soak takes no positional arguments"));
-    bool ok1 = false, ok2 = false, ok3 = false, ok4 = false, ok5 = false;
-    const long long n = p.value(count).toLongLong(&ok1);
-    const unsigned long long seed0 = p.value(seed).toULongLong(&ok2);
+    Options o(p);
     Settings& cfg = opt.cfg;
-    opt.count = n;
-    opt.seed0 = seed0;
+    opt.count = o.number(count, atLeast(1LL));
+    opt.seed0 = o.number(seed, atLeast(0ULL));
     opt.json = p.value(json);
-    cfg.timeScale = p.value(timeScale).toDouble(&ok3);
-    cfg.marginS = p.value(margin).toDouble(&ok4) / 1000.0;
-    cfg.sendTimeoutS = p.value(sendTimeout).toDouble(&ok5);
-    cfg.verbose = p.isSet(verbose);
+    cfg.timeScale = o.number(timeScale, closed(1e-6, 1.0));
+    cfg.marginS = o.number(margin, closed(50.0, 60000.0)) / 1000.0;
+    cfg.sendTimeoutS = o.number(sendTimeout, closed(1.0, 3600.0));
+    cfg.verbose = o.flag(verbose);
     cfg.recordDir = p.value(record);
-    if (!ok1 || n < 1) return usageError(p, QStringLiteral("--count: must be an integer >= 1"));
-    if (!ok2) return usageError(p, QStringLiteral("--seed: must be a non-negative integer"));
-    if (!ok3 || !(cfg.timeScale >= 1e-6 && cfg.timeScale <= 1))
-        return usageError(p, QStringLiteral("--time-scale: must be in [1e-6, 1]"));
-    if (!ok4 || !(cfg.marginS >= 0.05 && cfg.marginS <= 60))
-        return usageError(p, QStringLiteral("--timeout-margin-ms: must be in [50, 60000]"));
-    if (!ok5 || !(cfg.sendTimeoutS >= 1 && cfg.sendTimeoutS <= 3600))
-        return usageError(p, QStringLiteral("--send-timeout-s: must be in [1, 3600]"));
+    if (!o.ok()) return o.fail();
     if (!cfg.recordDir.isEmpty() && !QDir().mkpath(cfg.recordDir))
         return inputError(cfg.recordDir.toStdString() + ": cannot create the directory");
     return -1;
@@ -634,6 +626,24 @@ QJsonObject summaryJson(const SoakOptions& opt, Totals& tot, double secs) {
     return o;
 }
 
+// Every send in turn, with the progress line on a terminal (a plain line every 100 sends otherwise).
+void runSends(const SoakOptions& opt, Totals& tot) {
+    Progress progress("serial-soak", opt.count);
+    progress.setLogEvery(100);
+    for (long long i = 0; i < opt.count; ++i) {
+        const std::uint64_t sd = opt.seed0 + static_cast<std::uint64_t>(i);
+        progress.update(
+            i, "seed " + std::to_string(sd) + ", " + std::to_string(tot.failedSends) + " problem(s)");
+        if (opt.cfg.verbose) progress.clear();  // the send prints its own line
+        const std::string problem = runSend(sd, opt.cfg, tot);
+        if (problem.empty()) continue;
+        progress.clear();
+        std::fprintf(stderr, "hppm serial-soak: seed %llu: %s\n", static_cast<unsigned long long>(sd),
+                     problem.c_str());
+    }
+    progress.finish();
+}
+
 }  // namespace
 
 int cmdSerialSoak(const QStringList& args) {
@@ -642,13 +652,7 @@ int cmdSerialSoak(const QStringList& args) {
     Totals tot;
     QElapsedTimer wall;
     wall.start();
-    for (long long i = 0; i < opt.count; ++i) {
-        const std::uint64_t sd = opt.seed0 + static_cast<std::uint64_t>(i);
-        const std::string problem = runSend(sd, opt.cfg, tot);
-        if (!problem.empty())
-            std::fprintf(stderr, "hppm serial-soak: seed %llu: %s\n", static_cast<unsigned long long>(sd),
-                         problem.c_str());
-    }
+    runSends(opt, tot);
     const double secs = static_cast<double>(wall.elapsed()) / 1000.0;
     printSummary(opt, tot, secs);
     if (!opt.json.isEmpty()) {
