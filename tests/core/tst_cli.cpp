@@ -129,6 +129,48 @@ private slots:
         QCOMPARE(hppm({"plan", "no-such-file.json"}).code, 2);
     }
 
+    // serial-soak and send: a bad option exits 2 before any work, with one line naming the option, the
+    // problem and the value given.
+    void robotCommands_badOption_exitsTwo_namingIt_data() {
+        QTest::addColumn<QStringList>("args");
+        QTest::addColumn<QString>("message");
+        const auto row = [](const char* name, QStringList args, const char* message) {
+            QTest::newRow(name) << args << QString::fromLatin1(message);
+        };
+        row("soak count 0", {"serial-soak", "--count", "0"}, "--count: expected an integer >= 1, got '0'");
+        row("soak seed", {"serial-soak", "--seed", "-3"}, "--seed: expected an integer >= 0, got '-3'");
+        row("soak time scale", {"serial-soak", "--time-scale", "2"}, "--time-scale: expected a number in");
+        row("soak margin", {"serial-soak", "--timeout-margin-ms", "ten"},
+            "--timeout-margin-ms: expected a number in [50, 60000], got 'ten'");
+        row("soak send timeout", {"serial-soak", "--send-timeout-s", "0"},
+            "--send-timeout-s: expected a number in [1, 3600], got '0'");
+        row("send no port", {"send", "case1"}, "--port: required (or --dry-run)");
+        row("send speed", {"send", "case1", "--dry-run", "--speed", "fast"},
+            "--speed: expected an integer, got 'fast'");
+        row("send baud", {"send", "case1", "--dry-run", "--baud", "1234"},
+            "--baud: expected 9600, 19200, 38400, 57600 or 115200, got '1234'");
+        row("send from negative", {"send", "case1", "--dry-run", "--from", "-1"},
+            "--from: expected an integer >= 0, got '-1'");
+        row("send from past the end", {"send", "case1", "--dry-run", "--from", "100000"},
+            "--from: expected a waypoint index in [0, ");
+        row("send csv unverified", {"send", "path.csv", "--dry-run"}, "--scenario: a path CSV needs");
+    }
+    void robotCommands_badOption_exitsTwo_namingIt() {
+        QFETCH(QStringList, args);
+        QFETCH(QString, message);
+        const Run r = hppm(args);
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.err.startsWith("hppm: " + message), qPrintable(r.err));
+        QCOMPARE(r.err.count('\n'), 1);                // one line, no help text
+        QVERIFY2(r.out.isEmpty(), qPrintable(r.out));  // nothing checked, nothing sent
+    }
+    void send_goodOptions_dryRunExitsZero() {
+        const Run r =
+            hppm({"send", "case1", "--dry-run", "--baud", "115200", "--speed", "20", "--from", "3"});
+        QCOMPARE(r.code, 0);
+        QVERIFY2(r.out.contains("speed 20 %"), qPrintable(r.out));
+    }
+
     void list_and_cat_showTheBuiltins() {
         const Run l = hppm({"list"});
         QCOMPARE(l.code, 0);
