@@ -91,14 +91,14 @@ bool isHppm(const std::string& p) {
 // The HPPM planners. `step` is the max joint step the comparison is held to (the sphere radius).
 Run runHppm(const Scenario& s, const std::string& planner, double step) {
     PlanOverrides o;
-    o.radius = step;
+    o.sphereRadius = step;
     o.corrector = Corrector::Broyden;
-    o.adaptive = false;
+    o.adaptiveRadius = false;
     o.planeTracker = false;
     if (planner == "hppm-newton") o.corrector = Corrector::Newton;
     if (planner == "hppm-plane") o.planeTracker = true;
     if (planner == "hppm-fast") {
-        o.adaptive = true;
+        o.adaptiveRadius = true;
         o.stepGuard = true;
         o.planeTracker = true;
     }
@@ -133,18 +133,18 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     // once more. Not counted: the model (the Homotopy, const and shareable between threads) and the output
     // (points and result), which a first run sizes before counting starts.
     {
-        const TrackOptions topt = trackOptions(s.planner, o);
+        const PlannerSettings settings = applied(s.planner, o);
         const Homotopy h = segmentHomotopy(s, 0);
         std::vector<double> flat;
         TrackResult tr;
         {
-            TrackWorkspace sizing(h, topt);
-            trackInto(h, sizing, topt, flat, tr);
+            TrackWorkspace sizing(h, settings);
+            trackInto(h, sizing, settings, flat, tr);
         }
         bench::allocStart();
         {
-            TrackWorkspace ws(h, topt);
-            trackInto(h, ws, topt, flat, tr);
+            TrackWorkspace ws(h, settings);
+            trackInto(h, ws, settings, flat, tr);
         }
         run.trackerWorkingBytes = bench::allocStop().peak;
     }

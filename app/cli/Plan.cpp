@@ -84,11 +84,11 @@ int cmdPlan(const QStringList& args) {
         ov.planeTracker = *t;
     }
     if (o.flag(adaptive) && o.flag(paper)) o.reject(paper, "--paper and --adaptive exclude each other");
-    if (o.flag(adaptive)) ov.adaptive = true;
+    if (o.flag(adaptive)) ov.adaptiveRadius = true;
     if (o.flag(paper)) setPaperMode(ov);
     if (o.flag(first)) ov.firstCrossing = true;
     if (o.flag(noGuard)) ov.stepGuard = false;
-    ov.radius = o.maybe(radius, leftOpen(0, 1));
+    ov.sphereRadius = o.maybe(radius, leftOpen(0, 1));
     ov.lambdaMin = o.maybe(lambdaMin, Range<double>{});  // lambdaMinIssue says what is wrong
     if (ov.lambdaMin) {
         if (const std::string bad = lambdaMinIssue(*ov.lambdaMin); !bad.empty()) o.reject(lambdaMin, bad);

@@ -174,10 +174,10 @@ std::string checkRun(const Scenario& s, const PlanResult& r, const PlanOverrides
     }
     // Success: re-verify independently of the planner's own verdict.
     if (r.path.empty()) return "reached_goal with an empty path";
-    const TrackOptions t = trackOptions(s.planner, ov);
+    const PlannerSettings t = applied(s.planner, ov);
     VerifyOptions vo;
     vo.margin = s.planner.safetyMargin;
-    vo.maxJointStep = std::max(0.1, 2.0 * (t.adaptive ? t.maxRadius : t.radius));
+    vo.maxJointStep = std::max(0.1, 2.0 * (t.adaptiveRadius ? t.maxRadius() : t.sphereRadius));
     const VerifyResult v = verifyPath(s.arm, s.obstacles, r.path, &s.start, &s.goal, vo);
     if (!v.ok) return "UNVERIFIED SUCCESS: reached_goal but re-verification rejects the path: " + v.reason;
     // Every via pose is visited, in order.
@@ -351,7 +351,7 @@ std::string planAndCheck(const SoakArgs& a, std::uint64_t sd, const Scenario& s,
     PlanOverrides ov;
     ov.maxSteps = a.steps;
     if (a.paper) setPaperMode(ov);
-    if (a.adaptive) ov.adaptive = true;
+    if (a.adaptive) ov.adaptiveRadius = true;
     const double start = threadCpuSeconds(), deadline = start + a.limitMs / 1000.0;
     if (watchdog) watchdog->arm();
     const PlanResult r = plan(s, ov, [deadline] { return threadCpuSeconds() >= deadline; });

@@ -7,20 +7,21 @@
 
 namespace hppm {
 
-TrackOptions trackOptions(const PlannerSettings& s, const PlanOverrides& o) {
-    TrackOptions t;
-    t.radius = o.radius.value_or(s.sphereRadius);
-    t.maxRadius = std::max(10 * t.radius, 0.2);
-    t.minRadius = std::min(1e-6, t.radius * 1e-3);
-    t.adaptive = o.adaptive.value_or(s.adaptiveRadius);
-    t.corrector = o.corrector.value_or(s.corrector);
-    t.maxSteps = o.maxSteps.value_or(s.maxSteps);
-    t.stepGuard = o.stepGuard.value_or(s.stepGuard);
-    t.firstCrossing = o.firstCrossing.value_or(s.firstCrossing);
-    t.maxCrossings = s.maxCrossings;
-    t.plane = o.planeTracker.value_or(s.planeTracker);
-    t.lambdaMin = o.lambdaMin.value_or(s.lambdaMin);
-    return t;
+PlannerSettings applied(const PlannerSettings& s, const PlanOverrides& o) {
+    PlannerSettings r = s;
+    auto set = [](auto& field, const auto& value) {
+        if (value) field = *value;
+    };
+    set(r.sphereRadius, o.sphereRadius);
+    set(r.maxSteps, o.maxSteps);
+    set(r.corrector, o.corrector);
+    set(r.adaptiveRadius, o.adaptiveRadius);
+    set(r.stepGuard, o.stepGuard);
+    set(r.firstCrossing, o.firstCrossing);
+    set(r.maxCrossings, o.maxCrossings);
+    set(r.planeTracker, o.planeTracker);
+    set(r.lambdaMin, o.lambdaMin);
+    return r;
 }
 
 std::string lambdaMinIssue(double lambdaMin) {
@@ -108,12 +109,25 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The first issue that stops a run before it starts (scenario, band floor), or "".
-std::string inputIssue(const Scenario& s, const PlanOverrides& o) {
-    if (auto issue = validateScenario(s)) return issue->text();
-    if (const std::string bad = lambdaMinIssue(o.lambdaMin.value_or(s.planner.lambdaMin)); !bad.empty())
-        return "planner.lambda_min: " + bad;
+// The problem with the tracker's tunables (set in code only, never read from a file), or "".
+std::string tunablesIssue(const PlannerSettings& p) {
+    auto positive = [](double x) { return std::isfinite(x) && x > 0; };
+    if (!positive(p.goalTolerance)) return "goalTolerance: must be finite and > 0";
+    if (!positive(p.tolerance)) return "tolerance: must be finite and > 0";
+    if (!positive(p.divergenceBound)) return "divergenceBound: must be finite and > 0";
+    if (p.maxCorrectorIterations < 1) return "maxCorrectorIterations: must be >= 1";
+    if (p.progressEvery < 1) return "progressEvery: must be >= 1";
+    if (p.bandSteps < 0) return "bandSteps: must be >= 0 (0 = no limit)";
     return {};
+}
+
+// The first issue that stops a run before it starts (scenario, band floor, tunables), or "". `run` is the
+// scenario's settings with the run's overrides applied.
+std::string inputIssue(const Scenario& s, const PlannerSettings& run) {
+    if (auto issue = validateScenario(s)) return issue->text();
+    if (const std::string bad = lambdaMinIssue(run.lambdaMin); !bad.empty())
+        return "planner.lambda_min: " + bad;
+    return tunablesIssue(run);
 }
 
 // Appends a segment's tracked points (row-major, stride v + 1) to the path. The first point of a later
@@ -156,18 +170,18 @@ void appendRows(const std::vector<double>& flat, int v, int k, double step, Plan
 }
 
 // Tracks every segment into res (path, statuses, totals); stops at the first segment that fails.
-void trackSegments(const Scenario& s, const TrackOptions& topt, const StopFn& stop,
+void trackSegments(const Scenario& s, const PlannerSettings& settings, const StopFn& stop,
                    const ProgressFn& progress, PlanResult& res) {
     const int v = s.dof();
     const int nseg = s.segmentCount();
     // Adaptive spheres are cut back to the nominal radius's row spacing; fixed ones are that already.
-    const double step = topt.adaptive ? topt.radius : 0.0;
+    const double step = settings.adaptiveRadius ? settings.sphereRadius : 0.0;
     std::vector<double> flat;  // one buffer for every segment's points (stride v + 1)
     TrackWorkspace ws;         // one workspace and result for every segment (gone before the verification)
     TrackResult tr;
     for (int k = 0; k < nseg; ++k) {
         const Homotopy h = segmentHomotopy(s, k);
-        trackInto(h, ws, topt, flat, tr, stop, progress, k);
+        trackInto(h, ws, settings, flat, tr, stop, progress, k);
         SegmentResult seg;
         seg.status = tr.status;
         seg.reason = tr.reason;
@@ -199,12 +213,12 @@ void trackSegments(const Scenario& s, const TrackOptions& topt, const StopFn& st
 }
 
 // The exact verification of the joined path, and the run's final status and reason.
-void verifyAndConclude(const Scenario& s, const PlanOverrides& o, const TrackOptions& topt,
+void verifyAndConclude(const Scenario& s, const PlanOverrides& o, const PlannerSettings& settings,
                        const StopFn& stop, PlanResult& res) {
     VerifyOptions vo;
     vo.margin = s.planner.safetyMargin;
     // The rows are at most the nominal radius apart in every mode (appendRows); a larger step is a gap.
-    vo.maxJointStep = std::max(0.1, 2.0 * topt.radius);
+    vo.maxJointStep = std::max(0.1, 2.0 * settings.sphereRadius);
     if (o.verifyBudget) vo.sweptCheckBudget = *o.verifyBudget;
     vo.stop = stop;  // the swept check can be long near touching obstacles: it honours the caller's stop too
     if (o.verifyFailed || res.status == Status::ReachedGoal)
@@ -232,20 +246,20 @@ void verifyAndConclude(const Scenario& s, const PlanOverrides& o, const TrackOpt
 PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult res;
-    if (const std::string issue = inputIssue(s, o); !issue.empty()) {
+    const PlannerSettings settings = applied(s.planner, o);
+    if (const std::string issue = inputIssue(s, settings); !issue.empty()) {
         res.status = Status::InvalidInput;
         res.reason = issue;
         res.seconds = secondsSince(t0);
         return res;
     }
-    const TrackOptions topt = trackOptions(s.planner, o);
-    res.lambdaMin = topt.lambdaMin;
+    res.lambdaMin = settings.lambdaMin;
     res.status = Status::ReachedGoal;
     const auto tTrack = std::chrono::steady_clock::now();
-    trackSegments(s, topt, stop, progress, res);
+    trackSegments(s, settings, stop, progress, res);
     res.trackSeconds = secondsSince(tTrack);
     const auto tVerify = std::chrono::steady_clock::now();
-    verifyAndConclude(s, o, topt, stop, res);
+    verifyAndConclude(s, o, settings, stop, res);
     res.verifySeconds = secondsSince(tVerify);
     res.pathBytes = res.path.size() * (static_cast<size_t>(s.dof()) + 2) * sizeof(double);
     res.seconds = secondsSince(t0);

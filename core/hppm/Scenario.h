@@ -2,6 +2,7 @@
 // A planning problem as the user states it: arm, poses, obstacles and planner settings. Plain value type.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,6 +39,23 @@ struct PlannerSettings {
     /// (finite, in [-10, 0]; 0 = stop the first time lambda < 0).
     double lambdaMin = kDefaultLambdaMin;
     static constexpr double kDefaultLambdaMin = -0.2;  // chosen by measurement (docs/scenario-format.md)
+
+    // The tracker's tunables. Not in the scenario file (always these defaults when read); code and tests
+    // may change them for a run.
+    double goalTolerance = 1e-6;  // max |w - goal| (inf-norm) for a lambda = 1 root to count as the goal
+    double tolerance = 1e-11;     // corrector convergence: inf-norm of the Newton/Broyden step
+    int maxCorrectorIterations = 40;
+    double divergenceBound = 1e3;  // |w|, |lambda| beyond this = diverged
+    int progressEvery = 32;        // steps between progress callbacks and stop checks
+    /// Spheres the branch may take below lambda = 0 (every excursion together) before it counts as
+    /// wandering in the band and stops (returned_below_zero); 0 = no limit. Chosen by measurement: the dips
+    /// that go on to a verified goal in 1300 soak scenes took 2 to 129 spheres below zero, while branches
+    /// that wander there take thousands (docs/scenario-format.md, "The band below lambda = 0").
+    int bandSteps = 150;
+    /// Below this radius a failing step is a corrector failure (follows sphereRadius).
+    double minRadius() const { return std::min(1e-6, sphereRadius * 1e-3); }
+    /// The adaptive radius's upper bound (follows sphereRadius).
+    double maxRadius() const { return std::max(10 * sphereRadius, 0.2); }
 };
 
 /// Settings of one segment (start -> via 1, via k -> via k + 1, ..., last via -> goal) that replace the

@@ -68,7 +68,7 @@ struct TrackBuffers {
     std::unique_ptr<FullBuffers> full;  // made for the full tracker only
     Vec chord, root, wMid, wNew;        // dim v
     Vec xcFull, xFull;                  // dim v + 1: the centre and the accepted point
-    void prepare(const Homotopy& h, const TrackOptions& o);
+    void prepare(const Homotopy& h, const PlannerSettings& o);
     std::size_t bytes() const;
 };
 
@@ -195,7 +195,7 @@ public:
     using State = Vec;
     static constexpr bool kQuadraticPredictor = false;  // the paper's vector (chord) predictor
     /// `pairs` (may be null): where the corrector's evaluations leave their pair values for the step guard.
-    FullSystem(const Homotopy& h, const TrackOptions& o, detail::FullScratch& sc, HomotopyWorkspace& ws,
+    FullSystem(const Homotopy& h, const PlannerSettings& o, detail::FullScratch& sc, HomotopyWorkspace& ws,
                PairSample* pairs)
         : m_h(h),
           m_o(o),
@@ -324,7 +324,7 @@ private:
     }
 
     const Homotopy& m_h;
-    const TrackOptions& m_o;
+    const PlannerSettings& m_o;
     int m_v;
     HomotopyWorkspace& m_ws;
     PairSample* m_pairs;
@@ -343,7 +343,7 @@ public:
     // Two unknowns make a quadratic predictor through the last three points free; it starts the corrector
     // closer to the same sphere-curve intersection, so the points are unchanged and iterations are saved.
     static constexpr bool kQuadraticPredictor = true;
-    PlaneSystem(const Homotopy& h, const TrackOptions& o, HomotopyWorkspace& ws, PairSample* pairs)
+    PlaneSystem(const Homotopy& h, const PlannerSettings& o, HomotopyWorkspace& ws, PairSample* pairs)
         : m_h(h), m_o(o), m_v(h.dim()), m_pl(h.plane()), m_ws(ws), m_pairs(pairs) {
         m_g00 = m_pl.d.squaredNorm();
         m_g01 = -m_pl.d.dot(m_pl.toStart);
@@ -425,7 +425,7 @@ public:
 private:
     double lastStep = 0;
     const Homotopy& m_h;
-    const TrackOptions& m_o;
+    const PlannerSettings& m_o;
     int m_v;
     const HomotopyPlane& m_pl;
     HomotopyWorkspace& m_ws;
@@ -461,7 +461,7 @@ bool planeRoot(const Homotopy& h, HomotopyWorkspace& ws, Vec& w, double lambda, 
 // quickly, so that failing plans do not get slower).
 class BandWatch {
 public:
-    BandWatch(const Homotopy& h, const TrackOptions& o, HomotopyWorkspace& ws, Vec& chord, Vec& root)
+    BandWatch(const Homotopy& h, const PlannerSettings& o, HomotopyWorkspace& ws, Vec& chord, Vec& root)
         : m_h(h), m_o(o), m_v(h.dim()), m_ws(ws), m_chord(chord), m_root(root) {}
 
     double lowest() const { return m_lowest; }
@@ -517,7 +517,7 @@ private:
     // can be 10x larger and would call a branch that only passes near the start closed; and the first
     // spheres, often halved, stay near the start without closing anything.
     bool nearStart(const Vec& x) {
-        const double dl = x[m_v], r = m_o.radius;
+        const double dl = x[m_v], r = m_o.sphereRadius;
         const double d2 = (x.head(m_v) - m_h.start()).squaredNorm() + dl * dl;
         if (d2 > 4 * r * r) m_wentAway = true;
         return m_wentAway && d2 < 0.25 * r * r;
@@ -535,7 +535,7 @@ private:
     }
 
     const Homotopy& m_h;
-    const TrackOptions& m_o;
+    const PlannerSettings& m_o;
     int m_v;
     double m_lowest = 0;
     int m_below = 0;          // points below lambda = 0, every excursion
@@ -555,7 +555,7 @@ class Run {
 public:
     using State = typename Sys::State;
 
-    Run(const Homotopy& h, Sys& sys, const TrackOptions& o, detail::TrackBuffers& b, RunState<State>& rs,
+    Run(const Homotopy& h, Sys& sys, const PlannerSettings& o, detail::TrackBuffers& b, RunState<State>& rs,
         std::vector<double>& flat, TrackResult& res, const StopFn& stop, const ProgressFn& progress,
         int segment)
         : m_h(h),
@@ -594,8 +594,8 @@ private:
         m_res.reason.clear();
         m_res.points.clear();
         m_st = TrackStats{};
-        m_st.minRadiusUsed = m_o.radius;
-        m_st.maxRadiusUsed = m_o.radius;
+        m_st.minRadiusUsed = m_o.sphereRadius;
+        m_st.maxRadiusUsed = m_o.sphereRadius;
         m_flat.clear();
         if (m_flat.capacity() < m_stride * 256) m_flat.reserve(m_stride * 256);
         m_sys.startPoint(m_rs.center);
@@ -605,7 +605,7 @@ private:
         push(m_b.xcFull);
         if (m_o.stepGuard) m_guard.reset(m_h.start());
         m_sys.initialOrient(m_rs.dir);
-        rCur = m_o.radius;
+        rCur = m_o.sphereRadius;
     }
 
     [[gnu::always_inline]] void push(const Vec& xf) {
@@ -671,11 +671,11 @@ private:
     // Predicts, corrects (eq. 28: [H; S] = 0) and guards one sphere, halving the radius until a step is
     // accepted; returns the radius taken (the run ends with corrector_failed below the smallest radius).
     double acceptSphere() {
-        double r = m_o.adaptive ? rCur : m_o.radius;
+        double r = m_o.adaptiveRadius ? rCur : m_o.sphereRadius;
         for (;;) {
-            if (r < m_o.minRadius) {
+            if (r < m_o.minRadius()) {
                 Why why;
-                why << "no step possible at radius " << m_o.minRadius << " after " << m_st.steps
+                why << "no step possible at radius " << m_o.minRadius() << " after " << m_st.steps
                     << " spheres, lambda = " << m_sys.lambdaOf(m_rs.center);
                 finish(Status::CorrectorFailed, why);
                 return r;
@@ -700,7 +700,7 @@ private:
         m_rs.xLin = m_rs.center + r * m_rs.predDir;
         m_rs.xLin -= m_rs.x;
         const double bend = std::sqrt(m_sys.dot(m_rs.xLin, m_rs.xLin)) / r;
-        rCur = bend < 0.05 ? std::min(r * 1.5, m_o.maxRadius) : (bend > 0.25 ? r * 0.7 : r);
+        rCur = bend < 0.05 ? std::min(r * 1.5, m_o.maxRadius()) : (bend > 0.25 ? r * 0.7 : r);
     }
 
     // The root of f where the chord crosses lambda = 1, into the next crossing record (kept from an earlier
@@ -751,7 +751,7 @@ private:
     void afterSphere(double r) {
         m_st.minRadiusUsed = std::min(m_st.minRadiusUsed, r);
         m_st.maxRadiusUsed = std::max(m_st.maxRadiusUsed, r);
-        if (m_o.adaptive) adapt(r);
+        if (m_o.adaptiveRadius) adapt(r);
         if (!m_o.stepGuard) m_sys.toFull(m_rs.x, m_b.xFull);  // the guard already mapped the accepted point
         ++m_st.steps;
         if (!m_b.xFull.allFinite() || m_b.xFull.lpNorm<Eigen::Infinity>() > m_o.divergenceBound) {
@@ -784,7 +784,7 @@ private:
 
     const Homotopy& m_h;
     Sys& m_sys;
-    const TrackOptions& m_o;
+    const PlannerSettings& m_o;
     detail::TrackBuffers& m_b;
     RunState<State>& m_rs;
     std::vector<double>& m_flat;
@@ -828,14 +828,14 @@ std::size_t FullScratch::bytes() const {
            2 * n * sizeof(int);
 }
 
-void TrackBuffers::prepare(const Homotopy& h, const TrackOptions& o) {
+void TrackBuffers::prepare(const Homotopy& h, const PlannerSettings& o) {
     const int v = h.dim();
     hw.resize(h);
     if (o.stepGuard) {
         last.resize(h);
         prev.resize(static_cast<std::size_t>(h.pairCount()));
     }
-    if (!o.plane) {
+    if (!o.planeTracker) {
         if (!full) full = std::make_unique<FullBuffers>();
         full->scratch.resize(v);
         RunState<Vec>& q = full->state;
@@ -861,14 +861,14 @@ std::size_t TrackBuffers::bytes() const {
 }  // namespace detail
 
 TrackWorkspace::TrackWorkspace() : m(std::make_unique<detail::TrackBuffers>()) {}
-TrackWorkspace::TrackWorkspace(const Homotopy& h, const TrackOptions& o) : TrackWorkspace() {
+TrackWorkspace::TrackWorkspace(const Homotopy& h, const PlannerSettings& o) : TrackWorkspace() {
     prepare(h, o);
 }
 TrackWorkspace::~TrackWorkspace() = default;
 TrackWorkspace::TrackWorkspace(TrackWorkspace&&) noexcept = default;
 TrackWorkspace& TrackWorkspace::operator=(TrackWorkspace&&) noexcept = default;
 
-void TrackWorkspace::prepare(const Homotopy& h, const TrackOptions& o) {
+void TrackWorkspace::prepare(const Homotopy& h, const PlannerSettings& o) {
     m->prepare(h, o);
 }
 
@@ -889,12 +889,12 @@ bool solveRoot(const Homotopy& h, Vec& w, int maxIterations, double tolerance) {
     return solveRoot(h, ws, w, maxIterations, tolerance);
 }
 
-void trackInto(const Homotopy& h, TrackWorkspace& ws, const TrackOptions& o, std::vector<double>& flat,
+void trackInto(const Homotopy& h, TrackWorkspace& ws, const PlannerSettings& o, std::vector<double>& flat,
                TrackResult& out, const StopFn& stop, const ProgressFn& progress, int segment) {
     ws.prepare(h, o);
     detail::TrackBuffers& b = ws.buffers();
     PairSample* pairs = o.stepGuard ? &b.last : nullptr;
-    if (o.plane) {
+    if (o.planeTracker) {
         PlaneSystem sys(h, o, b.hw, pairs);
         RunState<PlaneSystem::State> rs;
         Run<PlaneSystem>(h, sys, o, b, rs, flat, out, stop, progress, segment).run();
@@ -904,15 +904,15 @@ void trackInto(const Homotopy& h, TrackWorkspace& ws, const TrackOptions& o, std
     }
 }
 
-TrackResult trackFlat(const Homotopy& h, const TrackOptions& o, std::vector<double>& flat, const StopFn& stop,
-                      const ProgressFn& progress, int segment) {
+TrackResult trackFlat(const Homotopy& h, const PlannerSettings& o, std::vector<double>& flat,
+                      const StopFn& stop, const ProgressFn& progress, int segment) {
     TrackWorkspace ws(h, o);
     TrackResult res;
     trackInto(h, ws, o, flat, res, stop, progress, segment);
     return res;
 }
 
-TrackResult track(const Homotopy& h, const TrackOptions& o, const StopFn& stop, const ProgressFn& progress,
+TrackResult track(const Homotopy& h, const PlannerSettings& o, const StopFn& stop, const ProgressFn& progress,
                   int segment) {
     std::vector<double> flat;
     TrackResult res = trackFlat(h, o, flat, stop, progress, segment);

@@ -37,35 +37,6 @@ struct TrackProgress {
 };
 using ProgressFn = std::function<void(const TrackProgress&)>;
 
-struct TrackOptions {
-    double radius = 0.02;     // nominal sphere radius
-    double minRadius = 1e-6;  // below this a failing step is a corrector failure
-    double maxRadius = 0.2;   // adaptive radius upper bound
-    bool adaptive = false;    // grow on fast convergence, shrink on failure
-    Corrector corrector = Corrector::Broyden;
-    int maxSteps = 20000;
-    bool stepGuard = true;
-    bool firstCrossing = false;
-    int maxCrossings = 12;
-    double goalTolerance = 1e-6;  // max |w - goal| (inf-norm) for a lambda = 1 root to count as the goal
-    double tolerance = 1e-11;     // corrector convergence: inf-norm of the Newton/Broyden step
-    int maxCorrectorIterations = 40;
-    double divergenceBound = 1e3;  // |w|, |lambda| beyond this = diverged
-    int progressEvery = 32;        // steps between progress callbacks and stop checks
-    /// Track the scalar g(s, lambda) = 0 in the homotopy plane (2 unknowns) instead of H = 0 in v + 1
-    /// unknowns. The spheres are measured in full (w, lambda) space, so the points are the same curve; Newton
-    /// corrector.
-    bool plane = false;
-    /// The band below lambda = 0 that the branch may pass through (each row is a pose whatever lambda is):
-    /// tracking goes on while lambda >= lambdaMin (<= 0; 0 = stop at the first lambda < 0).
-    double lambdaMin = 0.0;
-    /// Spheres the branch may take below lambda = 0 (every excursion together) before it counts as
-    /// wandering in the band and stops (returned_below_zero); 0 = no limit. Chosen by measurement: the dips
-    /// that go on to a verified goal in 1300 soak scenes took 2 to 129 spheres below zero, while branches
-    /// that wander there take thousands (docs/scenario-format.md, "The band below lambda = 0").
-    int bandSteps = 150;
-};
-
 struct Crossing {
     int step = 0;             // index of the point after the crossing
     Vec root;                 // root of f found near the crossing (dim v)
@@ -107,11 +78,11 @@ struct TrackBuffers;
 class TrackWorkspace {
 public:
     TrackWorkspace();
-    TrackWorkspace(const Homotopy& h, const TrackOptions& o);
+    TrackWorkspace(const Homotopy& h, const PlannerSettings& o);
     ~TrackWorkspace();
     TrackWorkspace(TrackWorkspace&&) noexcept;
     TrackWorkspace& operator=(TrackWorkspace&&) noexcept;
-    void prepare(const Homotopy& h, const TrackOptions& o);
+    void prepare(const Homotopy& h, const PlannerSettings& o);
     /// Bytes held (the buffers' heap and the workspace object itself).
     std::size_t bytes() const;
     /// The buffers (the tracker's own use).
@@ -124,20 +95,22 @@ private:
 /// Tracks the curve H(x) = 0 from (start, 0). Euler predictor for the first two spheres, then the vector
 /// predictor; Broyden or Newton corrector on [H; S] (eq. 28). Never reverses orientation. Does not stop at
 /// the first lambda = 1 crossing unless options.firstCrossing: each crossing's root is solved exactly and
-/// compared with the goal.
-TrackResult track(const Homotopy& h, const TrackOptions& options, const StopFn& stop = {},
+/// compared with the goal. `options` is the run's settings (a scenario's
+/// planner settings with a run's overrides applied: applied() in Planner.h).
+TrackResult track(const Homotopy& h, const PlannerSettings& options, const StopFn& stop = {},
                   const ProgressFn& progress = {}, int segment = 0);
 
 /// track() with the points written row-major into `flat` (stride v + 1) instead of result.points: the loop
 /// allocates nothing per step beyond the amortised growth of `flat` (reuse one buffer across runs for none).
-TrackResult trackFlat(const Homotopy& h, const TrackOptions& options, std::vector<double>& flat,
+TrackResult trackFlat(const Homotopy& h, const PlannerSettings& options, std::vector<double>& flat,
                       const StopFn& stop = {}, const ProgressFn& progress = {}, int segment = 0);
 
 /// The run of track() on a workspace: the points row-major into `flat` (stride v + 1), the result into
 /// `out`. Both are reused (cleared, their capacity kept), so a run on a workspace, buffer and result that
 /// served a run like it (no more points, no more crossings) allocates nothing at all.
-void trackInto(const Homotopy& h, TrackWorkspace& ws, const TrackOptions& options, std::vector<double>& flat,
-               TrackResult& out, const StopFn& stop = {}, const ProgressFn& progress = {}, int segment = 0);
+void trackInto(const Homotopy& h, TrackWorkspace& ws, const PlannerSettings& options,
+               std::vector<double>& flat, TrackResult& out, const StopFn& stop = {},
+               const ProgressFn& progress = {}, int segment = 0);
 
 /// Newton's method on f(w) = 0 from w0 (dim v). Returns true when converged; w holds the result.
 bool solveRoot(const Homotopy& h, Vec& w, int maxIterations = 50, double tolerance = 1e-12);

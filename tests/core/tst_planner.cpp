@@ -104,7 +104,7 @@ private slots:
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
         const Homotopy h = segmentHomotopy(s, 0);
-        const TrackResult t = track(h, trackOptions(s.planner));
+        const TrackResult t = track(h, s.planner);
         QVERIFY(t.points.size() > 10);
         const auto& pl = h.plane();
         QCOMPARE(pl.d.norm(), 1.0);
@@ -125,7 +125,7 @@ private slots:
     void tracker_neverReversesOrientation() {
         const Scenario s = test::builtin("case2");
         const Homotopy h = segmentHomotopy(s, 0);
-        const TrackResult t = track(h, trackOptions(s.planner));
+        const TrackResult t = track(h, s.planner);
         for (size_t i = 2; i + 1 < t.points.size(); ++i) {
             const Vec a = t.points[i] - t.points[i - 1], b = t.points[i + 1] - t.points[i];
             QVERIFY2(a.dot(b) > 0, qPrintable(QString::number(i)));
@@ -281,10 +281,70 @@ private slots:
     void adaptiveRadius_fewerSpheres_stillVerified() {
         const Scenario s = test::builtin("case1");
         PlanOverrides o;
-        o.adaptive = true;
+        o.adaptiveRadius = true;
         const PlanResult r = plan(s, o);
         QVERIFY2(r.ok(), r.reason.c_str());
         QVERIFY(r.totals.steps < 146);
+    }
+
+    // One settings struct: an override replaces exactly the field of the same name, and plan() runs with
+    // what applied() gives (the same run as the scenario edited to those values).
+    void applied_replacesOnlyTheSetFields() {
+        const Scenario s = test::builtin("case1");
+        PlanOverrides o;
+        QCOMPARE(applied(s.planner, o).sphereRadius, s.planner.sphereRadius);
+        QCOMPARE(applied(s.planner, o).adaptiveRadius, s.planner.adaptiveRadius);
+        o.sphereRadius = 0.05;
+        o.adaptiveRadius = !s.planner.adaptiveRadius;
+        o.planeTracker = !s.planner.planeTracker;
+        o.corrector = Corrector::Newton;
+        o.maxSteps = 77;
+        o.maxCrossings = 3;
+        o.lambdaMin = -0.5;
+        o.stepGuard = false;
+        o.firstCrossing = true;
+        const PlannerSettings a = applied(s.planner, o);
+        QCOMPARE(a.sphereRadius, 0.05);
+        QCOMPARE(a.adaptiveRadius, !s.planner.adaptiveRadius);
+        QCOMPARE(a.planeTracker, !s.planner.planeTracker);
+        QVERIFY(a.corrector == Corrector::Newton);
+        QCOMPARE(a.maxSteps, 77);
+        QCOMPARE(a.maxCrossings, 3);
+        QCOMPARE(a.lambdaMin, -0.5);
+        QCOMPARE(a.stepGuard, false);
+        QCOMPARE(a.firstCrossing, true);
+        QCOMPARE(a.pointsPerLink, s.planner.pointsPerLink);  // not overridable: the scenario's
+        QCOMPARE(a.safetyMargin, s.planner.safetyMargin);
+        QCOMPARE(a.maxRadius(), 0.5);  // the adaptive bounds follow the radius in use
+        QCOMPARE(a.minRadius(), 1e-6);
+        QCOMPARE(s.planner.maxRadius(), std::max(10 * s.planner.sphereRadius, 0.2));
+        // plan() with overrides = plan() of the scenario edited to the applied settings.
+        PlanOverrides paper;
+        setPaperMode(paper);
+        paper.sphereRadius = 0.03;
+        Scenario edited = s;
+        edited.planner = applied(s.planner, paper);
+        const PlanResult r1 = plan(s, paper), r2 = plan(edited);
+        QVERIFY2(r1.ok(), r1.reason.c_str());
+        QCOMPARE(r1.totals.steps, r2.totals.steps);
+        QCOMPARE(r1.path.size(), r2.path.size());
+        for (size_t i = 0; i < r1.path.size(); ++i) QVERIFY(r1.path[i] == r2.path[i]);
+        QVERIFY(r1.totals.steps < 146);  // a larger fixed radius: fewer spheres than the paper's 146
+    }
+
+    // The tracker's tunables are not in the file, but a run with a bad one ends as invalid input naming it
+    // instead of crashing (progressEvery 0 would divide by zero).
+    void badTunable_isInvalidInputNamingIt() {
+        Scenario s = test::builtin("case1");
+        s.planner.progressEvery = 0;
+        PlanResult r = plan(s);
+        QCOMPARE(statusName(r.status), "invalid_input");
+        QVERIFY2(r.reason.find("progressEvery") != std::string::npos, r.reason.c_str());
+        s = test::builtin("case1");
+        s.planner.tolerance = std::nan("");
+        r = plan(s);
+        QCOMPARE(statusName(r.status), "invalid_input");
+        QVERIFY2(r.reason.find("tolerance") != std::string::npos, r.reason.c_str());
     }
 
     void defaultAux_hasTheChosenNullSpace() {

@@ -35,7 +35,7 @@ class TestTracker : public QObject {
     }
     // The tracker's own points of a single-segment plan as rows (plan() adds rows between adaptive spheres).
     static PlanResult trackerRows(const Scenario& s, const PlanOverrides& o) {
-        const TrackResult t = track(segmentHomotopy(s, 0), trackOptions(s.planner, o));
+        const TrackResult t = track(segmentHomotopy(s, 0), applied(s.planner, o));
         PlanResult r;
         for (const Vec& x : t.points) {
             r.path.emplace_back(x.head(s.dof()));
@@ -74,7 +74,7 @@ private slots:
         if (mode == "newton") o.corrector = Corrector::Newton;
         const bool adaptive = mode == "adaptive";
         if (adaptive) {
-            o.adaptive = true;
+            o.adaptiveRadius = true;
             file = name + "-adaptive.csv";
         } else {
             setPaperMode(o);  // the references were recorded at the paper's fixed radius
@@ -120,8 +120,8 @@ private slots:
         PlanOverrides full, pl;
         full.stepGuard = guard;
         pl.stepGuard = guard;
-        full.adaptive = adaptive;
-        pl.adaptive = adaptive;
+        full.adaptiveRadius = adaptive;
+        pl.adaptiveRadius = adaptive;
         full.planeTracker = false;
         pl.planeTracker = true;
         const PlanResult a = plan(s, full), b = plan(s, pl);
@@ -171,11 +171,11 @@ private slots:
         std::vector<double> flat;
         flat.reserve(100000);
         auto allocations = [&](int steps) {
-            TrackOptions o = trackOptions(s.planner);
-            o.plane = plane;
+            PlannerSettings o = s.planner;
+            o.planeTracker = plane;
             o.corrector = static_cast<Corrector>(corrector);
             o.maxSteps = steps;
-            o.adaptive = false;  // the paper's fixed radius: 100 spheres stay short of the goal
+            o.adaptiveRadius = false;  // the paper's fixed radius: 100 spheres stay short of the goal
             bench::allocStart();
             const TrackResult r = trackFlat(h, o, flat, {}, {}, 0);
             const auto c = bench::allocStop();
@@ -209,8 +209,8 @@ private slots:
         QFETCH(int, crossings);
         const Scenario s = test::builtin(qPrintable(name));
         PlanOverrides o;
-        o.adaptive = false;
-        o.radius = 0.02;
+        o.adaptiveRadius = false;
+        o.sphereRadius = 0.02;
         o.planeTracker = plane;
         o.corrector = Corrector::Broyden;
         const PlanResult r = plan(s, o);
@@ -220,7 +220,7 @@ private slots:
         QCOMPARE(r.totals.rejected, 0);
         // One model shared by two workspaces: the same points, bit for bit.
         const Homotopy h = segmentHomotopy(s, 0);
-        const TrackOptions t = trackOptions(s.planner, o);
+        const PlannerSettings t = applied(s.planner, o);
         TrackWorkspace a(h, t), b(h, t);
         std::vector<double> fa, fb;
         TrackResult ra, rb;
@@ -251,9 +251,9 @@ private slots:
         QFETCH(bool, adaptive);
         const Scenario s = test::builtin(qPrintable(name));
         const Homotopy h = segmentHomotopy(s, 0);
-        TrackOptions o = trackOptions(s.planner);
-        o.plane = plane;
-        o.adaptive = adaptive;
+        PlannerSettings o = s.planner;
+        o.planeTracker = plane;
+        o.adaptiveRadius = adaptive;
         TrackWorkspace ws(h, o);
         std::vector<double> flat;
         TrackResult first, again;
@@ -269,7 +269,7 @@ private slots:
         QCOMPARE(again.reason, first.reason);
         QCOMPARE(again.crossings.size(), first.crossings.size());
         QVERIFY(flat == points);
-        TrackOptions shorter = o;
+        PlannerSettings shorter = o;
         shorter.maxSteps = 10;
         bench::allocStart();
         trackInto(h, ws, shorter, flat, again);
@@ -297,8 +297,8 @@ private slots:
         QFETCH(bool, plane);
         QFETCH(long long, limit);
         const Scenario s = test::builtin(qPrintable(name));
-        TrackOptions o = trackOptions(s.planner);
-        o.plane = plane;
+        PlannerSettings o = s.planner;
+        o.planeTracker = plane;
         bench::allocStart();
         const Homotopy h = segmentHomotopy(s, 0);
         const long long model = bench::allocStop().peak;
@@ -385,7 +385,7 @@ private slots:
     void branchWanderingInTheBand_endsAtTheBudget() {
         const Scenario s = fixture("dip-below-zero.json");
         const Homotopy h = segmentHomotopy(s, 0);
-        TrackOptions o = trackOptions(s.planner);
+        PlannerSettings o = s.planner;
         QVERIFY(o.bandSteps > 20);  // the default budget lets the fixture's dip through
         o.bandSteps = 5;
         const TrackResult r = track(h, o);
