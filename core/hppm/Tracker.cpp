@@ -571,6 +571,8 @@ public:
           m_v(h.dim()),
           m_stride(static_cast<size_t>(m_v) + 1),
           m_st(m_res.stats),
+          m_minRadius(o.minRadius()),
+          m_maxRadius(o.maxRadius()),
           m_guard(h, b.hw, b.last, b.prev),
           m_band(h, o, b.hw, b.chord, b.root) {}
 
@@ -673,9 +675,9 @@ private:
     double acceptSphere() {
         double r = m_o.adaptiveRadius ? rCur : m_o.sphereRadius;
         for (;;) {
-            if (r < m_o.minRadius()) {
+            if (r < m_minRadius) {
                 Why why;
-                why << "no step possible at radius " << m_o.minRadius() << " after " << m_st.steps
+                why << "no step possible at radius " << m_minRadius << " after " << m_st.steps
                     << " spheres, lambda = " << m_sys.lambdaOf(m_rs.center);
                 finish(Status::CorrectorFailed, why);
                 return r;
@@ -700,7 +702,7 @@ private:
         m_rs.xLin = m_rs.center + r * m_rs.predDir;
         m_rs.xLin -= m_rs.x;
         const double bend = std::sqrt(m_sys.dot(m_rs.xLin, m_rs.xLin)) / r;
-        rCur = bend < 0.05 ? std::min(r * 1.5, m_o.maxRadius()) : (bend > 0.25 ? r * 0.7 : r);
+        rCur = bend < 0.05 ? std::min(r * 1.5, m_maxRadius) : (bend > 0.25 ? r * 0.7 : r);
     }
 
     // The root of f where the chord crosses lambda = 1, into the next crossing record (kept from an earlier
@@ -795,6 +797,8 @@ private:
     int m_v;
     size_t m_stride;
     TrackStats& m_st;
+    double m_minRadius;  // the settings' radius bounds, computed once
+    double m_maxRadius;
     StepGuard m_guard;
     BandWatch m_band;
     bool m_done = false;
