@@ -22,7 +22,7 @@ function(hppm_add_test name)
 endfunction()
 
 # Test support: code that only tests link, never the production libraries (an in-memory transport).
-add_library(hppm_test_support STATIC support/MockTransport.cpp support/MockTransport.h)
+add_library(hppm_test_support STATIC support/MockTransport.cpp support/MockTransport.h support/SimLines.h)
 target_include_directories(hppm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(hppm_test_support PUBLIC hppm::robot PRIVATE hppm_warnings)
 

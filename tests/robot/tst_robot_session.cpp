@@ -6,6 +6,7 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
+#include "../support/SimLines.h"
 #include "MockTransport.h"
 #include "hppm/Planner.h"
 #include "hppm/robot/Protocol.h"
@@ -16,13 +17,7 @@ using namespace hppm;
 using namespace hppm::robot;
 
 namespace {
-QStringList maOf(const SimRobot& r) {
-    QStringList out;
-    for (const std::string& l : r.executed()) {
-        if (l.rfind("ma ", 0) == 0) out << QString::fromStdString(l);
-    }
-    return out;
-}
+using test::maOf;
 
 // Every state signal of a session, in order, as one word and its numbers ("started 0 147", "halted 19").
 struct Events {

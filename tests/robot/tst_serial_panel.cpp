@@ -17,6 +17,7 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
+#include "../support/SimLines.h"
 #include "SerialPanel.h"
 #include "hppm/Verifier.h"
 #include "hppm/robot/Protocol.h"
@@ -30,13 +31,7 @@ Q_DECLARE_METATYPE(hppm::Vec)
 Q_DECLARE_METATYPE(std::vector<hppm::Vec>)
 
 namespace {
-QStringList maOf(const SimRobot& r) {
-    QStringList out;
-    for (const std::string& l : r.executed()) {
-        if (l.rfind("ma ", 0) == 0) out << QString::fromStdString(l);
-    }
-    return out;
-}
+using test::maOf;
 QStringList maLinesOfFile(const QString& path) {
     QFile f(path);
     if (!f.open(QIODevice::ReadOnly)) return {};
