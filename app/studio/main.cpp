@@ -36,15 +36,12 @@ using hppm::ui::MainWindow;
 
 namespace {
 
-// A slider drag begins / ends: the studio's interactive re-plan mode, as ParameterPanel::sliderDragged sets
-// it.
-// (--drag-full: not set, every edit of the drag is planned in full.)
-bool gDragFull = false;
-void dragPressed(MainWindow& w) {
-    if (!gDragFull) w.setInteractive(true);
-}
-void dragReleased(MainWindow& w) {
-    w.setInteractive(false);
+// The benches edit obstacle 0's repulsion: its value, or none (and the message) when there is no obstacle.
+std::optional<double> benchRepulsion(MainWindow& w, const char* bench) {
+    const auto& obstacles = w.document()->scenario().obstacles;
+    if (!obstacles.empty()) return obstacles[0].repulsion;
+    std::fprintf(stderr, "hppm-studio: %s needs a scenario with obstacles\n", bench);
+    return std::nullopt;
 }
 
 // Counts the paint events a widget receives (the bench reports the workspace's paints per edit).
@@ -129,11 +126,9 @@ void settledPhase(MainWindow& w, hppm::ui::CSpaceView* cs, double p0, int m, Rep
 // breakdown (planner, GUI drawing, C-space grid).
 int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
     auto* doc = w.document();
-    if (doc->scenario().obstacles.empty()) {
-        std::fprintf(stderr, "hppm-studio: --bench-replan needs a scenario with obstacles\n");
-        return 2;
-    }
-    const double p0 = doc->scenario().obstacles[0].repulsion;
+    const std::optional<double> pStart = benchRepulsion(w, "--bench-replan");
+    if (!pStart) return 2;
+    const double p0 = *pStart;
     ReplanSamples s;
     QElapsedTimer editClock;
     int done = -1;  // -1: waiting for the initial plan
@@ -196,14 +191,14 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
 // Drags obstacle 0's repulsion like a slider: one edit every 16 ms (a 60 Hz mouse; edits the GUI thread
 // cannot take in time coalesce, as mouse moves do), log-spaced from P to P * factor and back, merged into one
 // undo step; then releases. Reports the time between successive drawn results during the drag and from the
-// release to the drawn full result.
-int benchDrag(MainWindow& w, int n, double factor) {
+// release to the drawn full result. The press and release set the interactive re-plan mode, as
+// ParameterPanel::sliderDragged does; with `full` (--drag-full) it stays off and every edit is planned in
+// full.
+int benchDrag(MainWindow& w, int n, double factor, bool full) {
     auto* doc = w.document();
-    if (doc->scenario().obstacles.empty()) {
-        std::fprintf(stderr, "hppm-studio: --bench-drag needs a scenario with obstacles\n");
-        return 2;
-    }
-    const double p0 = doc->scenario().obstacles[0].repulsion;
+    const std::optional<double> pStart = benchRepulsion(w, "--bench-drag");
+    if (!pStart) return 2;
+    const double p0 = *pStart;
     QElapsedTimer clock;
     std::vector<double> drawnAt;  // ms since the drag's first edit
     std::vector<int> failed;
@@ -218,7 +213,7 @@ int benchDrag(MainWindow& w, int n, double factor) {
         if (edits == n) {
             timer->stop();
             releaseAt = msOf(clock);
-            dragReleased(w);
+            w.setInteractive(false);
             // No full run follows when every edit was planned in full (--drag-full) and the last is drawn.
             if (w.shownRequest() == w.planController()->latestRequest() && !w.planController()->busy()) {
                 finalMs = 0;
@@ -237,7 +232,7 @@ int benchDrag(MainWindow& w, int n, double factor) {
         if (!started) {  // the initial plan: start dragging
             started = true;
             key = doc->newMergeKey();
-            dragPressed(w);
+            if (!full) w.setInteractive(true);
             clock.start();
             timer->start();
             return;
@@ -504,10 +499,7 @@ int main(int argc, char** argv) {
     // Headless runs edit nothing: they neither autosave nor touch what other studios left behind.
     if (!headless && a.autosaveS > 0) startAutosave(w, a.autosaveS);
     if (a.benchReplan > 0) return benchReplan(w, panels.cspace, a.benchReplan);
-    if (a.benchDrag > 0) {
-        gDragFull = a.dragFull;
-        return benchDrag(w, a.benchDrag, a.dragFactor);
-    }
+    if (a.benchDrag > 0) return benchDrag(w, a.benchDrag, a.dragFactor, a.dragFull);
     if (!a.tuneShot.isEmpty()) return screenshotAutotune(w, panels, a.tuneShot);
     if (!a.shot.isEmpty()) return screenshotAfterFirstPlan(w, a.shot);
     return QApplication::exec();
