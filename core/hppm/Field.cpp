@@ -166,6 +166,7 @@ FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
             const double q = static_cast<double>(k) / n;
             m_ptQ.push_back(q);
             m_ptQL.push_back(q * arm.link(t).length);
+            m_ptLink.push_back(t);
         }
     }
     for (const int slot : m_kernelOrder) m_kernelObs.push_back(m_obs[static_cast<std::size_t>(slot)]);
@@ -187,13 +188,11 @@ void FieldModel::placePoints(const Arm& arm, const double* w, FieldScratch& sc) 
     double* const px = sc.px;
     double* const py = sc.py;
     const Link* const links = arm.links().data();
-    const int* const first = m_linkFirst.data();
     const double* const ql = m_ptQL.data();
     const double x0 = arm.base().x(), y0 = arm.base().y();
     sinCos(w, sn, cs, m_v);
     for (const int t : arm.order()) {
         const auto ti = static_cast<std::size_t>(t);
-        const double c = cs[ti], s = sn[ti];
         const int p = links[ti].parent;
         double bx, by;
         if (p < 0) {
@@ -207,11 +206,13 @@ void FieldModel::placePoints(const Arm& arm, const double* w, FieldScratch& sc) 
         }
         bxs[ti] = bx;
         bys[ti] = by;
-        for (int i = first[ti], e = first[ti + 1]; i < e; ++i) {
-            const auto ui = static_cast<std::size_t>(i);
-            px[ui] = bx + ql[ui] * c;
-            py[ui] = by + ql[ui] * s;
-        }
+    }
+    // All points in one flat loop (a loop per link costs more in set-up than its few points do).
+    const int* const link = m_ptLink.data();
+    for (std::size_t i = 0, n = m_ptQL.size(); i < n; ++i) {
+        const auto t = static_cast<std::size_t>(link[i]);
+        px[i] = bxs[t] + ql[i] * cs[t];
+        py[i] = bys[t] + ql[i] * sn[t];
     }
 }
 

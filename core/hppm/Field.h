@@ -103,6 +103,7 @@ private:
     std::vector<double> m_ptQ;     // singular point i at k / n of its link
     std::vector<double> m_ptQL;    // k / n * the link's length
     std::vector<int> m_linkFirst;  // points of link t: [m_linkFirst[t], m_linkFirst[t + 1])
+    std::vector<int> m_ptLink;     // the link of singular point i
     std::vector<double> m_pairInvLip;
 };
 
