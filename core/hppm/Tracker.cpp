@@ -123,10 +123,11 @@ public:
     bool crossed(const Vec& next, const Vec& mid) {
         // The new configuration first, while the field's last values are still those of the corrector.
         const double* last = m_last.values.data();
-        const double motion = motionBound(next, m_last.angles.data());
-        // Every pair is at least `clear` (in motion units) from changing sign at `next`.
-        double clear = nearestBoundary(last) - motion;
-        if (clear > 0) {
+        const double* lastW = m_last.angles.data();
+        double motion = 0;
+        for (int t = 0; t < m_arm.size(); ++t) motion += m_arm.link(t).length * std::abs(next[t] - lastW[t]);
+        motion = motion * (1 + 1e-9) + 1e-300;
+        if (nearestBoundary(last) > motion) {
             if (flips(last)) return true;
             std::copy(last, last + m_prev.size(), m_prev.begin());
         } else {
@@ -134,11 +135,7 @@ public:
             m_h.pairValues(next.data(), exact, m_ws);
             if (flips(exact)) return true;
             std::copy(exact, exact + m_prev.size(), m_prev.begin());
-            clear = nearestBoundary(exact);
         }
-        // The midpoint is within half the step of `next`: when no pair can change sign over that distance, it
-        // has next's signs (the old ones) and needs no evaluation.
-        if (clear > motionBound(mid, next.data())) return false;
         // The new configuration has the old one's signs, so m_prev may hold its values already (only their
         // signs are compared); the midpoint goes into the corrector's buffer, whose values are used up.
         m_h.pairValues(mid.data(), m_last.values.data(), m_ws);
@@ -146,12 +143,6 @@ public:
     }
 
 private:
-    // How far any point of the arm moves from angles b to a, at most: sum_j L_j |a_j - b_j|, rounded up.
-    double motionBound(const Vec& a, const double* b) const {
-        double m = 0;
-        for (int t = 0; t < m_arm.size(); ++t) m += m_arm.link(t).length * std::abs(a[t] - b[t]);
-        return m * (1 + 1e-9) + 1e-300;
-    }
     // Two lanes at a time (hppm/Numeric.h: the comparisons and the minimum compile to branch-free vector
     // code).
     // Whether some value of c has another sign (> 0 or not) than the last accepted configuration's.
