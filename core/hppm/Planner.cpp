@@ -114,6 +114,7 @@ std::string tunablesIssue(const PlannerSettings& p) {
     auto positive = [](double x) { return std::isfinite(x) && x > 0; };
     if (!positive(p.goalTolerance)) return "goalTolerance: must be finite and > 0";
     if (!positive(p.tolerance)) return "tolerance: must be finite and > 0";
+    if (!positive(p.adaptiveTolerance)) return "adaptiveTolerance: must be finite and > 0";
     if (!positive(p.divergenceBound)) return "divergenceBound: must be finite and > 0";
     if (p.maxCorrectorIterations < 1) return "maxCorrectorIterations: must be >= 1";
     if (p.progressEvery < 1) return "progressEvery: must be >= 1";

@@ -43,7 +43,18 @@ struct PlannerSettings {
     // The tracker's tunables. Not in the scenario file (always these defaults when read); code and tests
     // may change them for a run.
     double goalTolerance = 1e-6;  // max |w - goal| (inf-norm) for a lambda = 1 root to count as the goal
-    double tolerance = 1e-11;     // corrector convergence: inf-norm of the Newton/Broyden step
+    /// Corrector convergence at the fixed radius (the paper's mode): inf-norm of the Newton/Broyden step.
+    double tolerance = 1e-11;
+    /// Corrector convergence with the adaptive radius. Its points are chord ends that are cut into rows and
+    /// certified by the exact verifier, so they need not be exact to 1e-11: 1e-7 keeps the success count of
+    /// the soak (seeds 1-900) and the suites and saves a fifth to a quarter of the corrector iterations
+    /// (docs/scenario-format.md, "The corrector's tolerance").
+    double adaptiveTolerance = 1e-7;
+    /// The corrector's tolerance on a sphere of radius r: `tolerance` at the fixed radius; with the adaptive
+    /// radius `adaptiveTolerance`, but at most r / 1000 (a halved sphere keeps its point well inside it).
+    double correctorTolerance(double r) const {
+        return adaptiveRadius ? std::min(adaptiveTolerance, 1e-3 * r) : tolerance;
+    }
     int maxCorrectorIterations = 40;
     double divergenceBound = 1e3;  // |w|, |lambda| beyond this = diverged
     int progressEvery = 32;        // steps between progress callbacks and stop checks

@@ -269,6 +269,7 @@ private:
         Jf.row(m_v) = 2.0 * (x - center).transpose();
     }
     bool newton(const Vec& center, double r, Vec& x, int& iters, TrackStats& st) {
+        const double tol = m_o.correctorTolerance(r);
         for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
             jacobian(x, center, r, st);
             if (!F.allFinite()) return false;
@@ -278,12 +279,13 @@ private:
             if (!dx.allFinite()) return false;
             x += dx;
             const double stepNorm = dx.lpNorm<Eigen::Infinity>();
-            if (stepNorm < m_o.tolerance) return true;
+            if (stepNorm < tol) return true;
             if (stepNorm > 10 * r + 1.0) return false;  // wildly off: let the caller shrink
         }
         return false;
     }
     bool broyden(const Vec& center, double r, Vec& x, int& iters, TrackStats& st) {
+        const double tol = m_o.correctorTolerance(r);
         // Initial Jacobian: analytic at the predictor; then Broyden's ("good") rank-one updates of its
         // inverse.
         jacobian(x, center, r, st);
@@ -300,7 +302,7 @@ private:
             if (stepNorm > 10 * r + 1.0) return false;
             residual(x, center, r, Fn, st);
             if (!Fn.allFinite()) return false;
-            if (stepNorm < m_o.tolerance) return true;
+            if (stepNorm < tol) return true;
             y = Fn - F;
             By.noalias() = B * y;
             const double denom = dx.dot(By);
@@ -387,6 +389,7 @@ public:
     }
 
     bool correct(const State& center, double r, State& p, int& iters, TrackStats& st) {
+        const double tol = m_o.correctorTolerance(r);
         for (iters = 1; iters <= m_o.maxCorrectorIterations; ++iters) {
             double gs = 0, gl = 0;
             const double g = m_h.gGrad(p[0], p[1], gs, gl, m_ws, m_pairs);
@@ -408,13 +411,13 @@ public:
             for (int i = 0; i < m_v; ++i) {
                 stepNorm = std::max(stepNorm, std::abs(m_pl.d[i] * d0 - m_pl.toStart[i] * d1));
             }
-            if (stepNorm < m_o.tolerance) return true;
+            if (stepNorm < tol) return true;
             if (stepNorm > 10 * r + 1.0) return false;
             // Quadratic convergence: once the steps contract (|dx_k| <= |dx_k-1| / 8, both small), the next
             // step is about |dx_k|^3 / |dx_k-1|^2; when that is below the tolerance, the point is already
             // converged to it and one evaluation is saved.
             if (iters >= 2 && stepNorm < 1e-4 && stepNorm * 8 <= lastStep &&
-                stepNorm * stepNorm * stepNorm < m_o.tolerance * lastStep * lastStep) {
+                stepNorm * stepNorm * stepNorm < tol * lastStep * lastStep) {
                 return true;
             }
             lastStep = stepNorm;

@@ -96,13 +96,17 @@ private slots:
 
     void everyTrackedPoint_liesOnThePlane_data() {
         QTest::addColumn<QString>("name");
-        QTest::newRow("case1") << "case1";
-        QTest::newRow("case2") << "case2";
-        QTest::newRow("case3") << "case3";
+        QTest::addColumn<bool>("paper");
+        for (const char* name : {"case1", "case2", "case3"}) {
+            QTest::addRow("%s", name) << name << false;
+            QTest::addRow("%s-paper", name) << name << true;
+        }
     }
     void everyTrackedPoint_liesOnThePlane() {
         QFETCH(QString, name);
-        const Scenario s = test::builtin(qPrintable(name));
+        QFETCH(bool, paper);
+        Scenario s = test::builtin(qPrintable(name));
+        if (paper) s.planner.adaptiveRadius = false;
         const Homotopy h = segmentHomotopy(s, 0);
         const TrackResult t = track(h, s.planner);
         QVERIFY(t.points.size() > 10);
@@ -116,10 +120,15 @@ private slots:
             const Vec w = x.head(h.dim());
             const double sCoord = pl.sOf(w, lambda);
             worstOff = std::max(worstOff, (w - pl.point(sCoord, lambda)).lpNorm<Eigen::Infinity>());
-            worstG = std::max(worstG, std::abs(h.g(sCoord, lambda)));
+            // The distance to the curve, to first order: |g| / |grad g|.
+            double gs = 0, gl = 0;
+            const double g = h.gGrad(sCoord, lambda, gs, gl);
+            worstG = std::max(worstG, std::abs(g) / std::hypot(gs, gl));
         }
         QVERIFY2(worstOff < 1e-9, qPrintable(QString::number(worstOff)));
-        QVERIFY2(worstG < 1e-7, qPrintable(QString::number(worstG)));
+        // Within the corrector's tolerance of the curve (1e-11 in the paper's mode, 1e-7 adaptive).
+        const double tol = s.planner.correctorTolerance(s.planner.sphereRadius);
+        QVERIFY2(worstG < 10 * tol, qPrintable(QString::number(worstG)));
     }
 
     void tracker_neverReversesOrientation() {
@@ -345,6 +354,40 @@ private slots:
         r = plan(s);
         QCOMPARE(statusName(r.status), "invalid_input");
         QVERIFY2(r.reason.find("tolerance") != std::string::npos, r.reason.c_str());
+        s = test::builtin("case1");
+        s.planner.adaptiveTolerance = -1;
+        r = plan(s);
+        QCOMPARE(statusName(r.status), "invalid_input");
+        QVERIFY2(r.reason.find("adaptiveTolerance") != std::string::npos, r.reason.c_str());
+    }
+
+    // The adaptive radius's looser corrector tolerance takes the same spheres to the same verified goal with
+    // fewer corrector iterations; the fixed radius keeps the paper's tolerance.
+    void adaptiveTolerance_sameSpheres_fewerIterations_data() {
+        QTest::addColumn<QString>("name");
+        for (const char* name : {"case1", "case2", "crs-two-goals", "two-link"})
+            QTest::addRow("%s", name) << name;
+    }
+    void adaptiveTolerance_sameSpheres_fewerIterations() {
+        QFETCH(QString, name);
+        Scenario s = test::builtin(qPrintable(name));
+        QVERIFY(s.planner.adaptiveRadius);
+        QCOMPARE(s.planner.correctorTolerance(s.planner.sphereRadius), s.planner.adaptiveTolerance);
+        const PlanResult loose = plan(s);
+        s.planner.adaptiveTolerance = s.planner.tolerance;
+        const PlanResult tight = plan(s);
+        QVERIFY2(loose.ok() && tight.ok(), (loose.reason + " / " + tight.reason).c_str());
+        QCOMPARE(loose.totals.steps, tight.totals.steps);
+        QVERIFY2(loose.totals.correctorIterations < tight.totals.correctorIterations,
+                 qPrintable(QString("%1 vs %2")
+                                .arg(loose.totals.correctorIterations)
+                                .arg(tight.totals.correctorIterations)));
+        s.planner.adaptiveRadius = false;
+        QCOMPARE(s.planner.correctorTolerance(s.planner.sphereRadius), s.planner.tolerance);
+        // A halved sphere keeps its point well inside it: at most r / 1000.
+        s.planner.adaptiveRadius = true;
+        s.planner.adaptiveTolerance = 1e-7;
+        QCOMPARE(s.planner.correctorTolerance(1e-6), 1e-9);
     }
 
     void defaultAux_hasTheChosenNullSpace() {

@@ -111,12 +111,16 @@ private slots:
     void verification_honoursTheStopPredicate() {
         const auto load = io::loadScenario(QStringLiteral(HPPM_FIXTURES "/soak-seed55-slow-verify.json"));
         QVERIFY2(load.ok(), load.error.c_str());
+        // This scene's branch runs to the step limit at the corrector's fixed-radius tolerance (at the
+        // adaptive one it fails early, at lambda = 0.63): a long path whose verification is slow.
+        Scenario s = *load.scenario;
+        s.planner.adaptiveTolerance = s.planner.tolerance;
         PlanOverrides ov;
         ov.maxSteps = 3000;
         int calls = 0;
         bool trackerDone = false;
         // The tracker polls every 32 steps (< 100 calls for 3000 steps); afterwards only the verifier polls.
-        const PlanResult r = plan(*load.scenario, ov, [&] {
+        const PlanResult r = plan(s, ov, [&] {
             if (++calls > 200) trackerDone = true;
             return trackerDone;
         });
