@@ -158,6 +158,15 @@ FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
         if (kind == 1) m_nSuper4 = static_cast<int>(m_kernelOrder.size()) - m_nCircles;
     }
     m_linkFirst.assign(static_cast<std::size_t>(m_v) + 1, 0);
+    std::size_t points = 0;
+    for (int t = 0; t < m_v; ++t) {
+        const auto ti = static_cast<std::size_t>(t);
+        points += static_cast<std::size_t>(ti < pointsPerLink.size() ? std::max(pointsPerLink[ti], 0) : 1);
+    }
+    m_ptQ.reserve(points);  // one allocation each, not one per doubling
+    m_ptQL.reserve(points);
+    m_ptLink.reserve(points);
+    m_kernelObs.reserve(m_obs.size());
     for (int t = 0; t < m_v; ++t) {
         const auto ti = static_cast<std::size_t>(t);
         const int n = ti < pointsPerLink.size() ? pointsPerLink[ti] : 1;
