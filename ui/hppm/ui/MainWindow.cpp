@@ -632,25 +632,30 @@ void MainWindow::drawPath(const hppm::PlanResult& r) {
     // A kept path of another arm (a link added or removed since) cannot be drawn or exported.
     if (m_verified && !m_verified->path.empty() && m_verified->path.front().size() != m_doc->scenario().dof())
         m_verified.reset();
+    bool framed = false;  // showPlayablePath shows the current frame (timePlayback): once is enough
     if (r.ok()) {
         m_verified = r;
         m_workspace->clearFailedAttempt();
         m_workspace->setResultStale(false);
         showPlayablePath(*m_verified);
+        framed = true;
     } else {
         // The failed attempt is drawn, dashed, next to the last verified path (a ghost), which the animation
         // and the exports keep using. Nothing to keep: the attempt alone, not playable.
         m_workspace->setFailedAttempt(r);
         if (m_verified) {
-            if (!m_workspace->hasResult()) showPlayablePath(*m_verified);
             m_workspace->setResultStale(true);
+            if (!m_workspace->hasResult()) {
+                showPlayablePath(*m_verified);
+                framed = true;
+            }
         } else {
             m_workspace->clearResult();
             m_workspace->setFailedAttempt(r);
             m_anim->setFrameCount(0);
         }
     }
-    onFrame(m_anim->frame());
+    if (!framed) onFrame(m_anim->frame());
 }
 
 bool MainWindow::PlottedKey::same(const PlanResult* shown, bool isStale, const PlanResult* failed,
