@@ -157,20 +157,20 @@ FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
         if (kind == 0) m_nCircles = static_cast<int>(m_kernelOrder.size());
         if (kind == 1) m_nSuper4 = static_cast<int>(m_kernelOrder.size()) - m_nCircles;
     }
+    // Each link's first point (the counts' running sum), then the points, each array allocated once.
     m_linkFirst.assign(static_cast<std::size_t>(m_v) + 1, 0);
-    std::size_t points = 0;
     for (int t = 0; t < m_v; ++t) {
         const auto ti = static_cast<std::size_t>(t);
-        points += static_cast<std::size_t>(ti < pointsPerLink.size() ? std::max(pointsPerLink[ti], 0) : 1);
+        m_linkFirst[ti + 1] = m_linkFirst[ti] + (ti < pointsPerLink.size() ? pointsPerLink[ti] : 1);
     }
-    m_ptQ.reserve(points);  // one allocation each, not one per doubling
+    const auto points = static_cast<std::size_t>(std::max(m_linkFirst.back(), 0));
+    m_ptQ.reserve(points);
     m_ptQL.reserve(points);
     m_ptLink.reserve(points);
     m_kernelObs.reserve(m_obs.size());
     for (int t = 0; t < m_v; ++t) {
         const auto ti = static_cast<std::size_t>(t);
-        const int n = ti < pointsPerLink.size() ? pointsPerLink[ti] : 1;
-        m_linkFirst[ti + 1] = m_linkFirst[ti] + n;
+        const int n = m_linkFirst[ti + 1] - m_linkFirst[ti];
         for (int k = 1; k <= n; ++k) {
             const double q = static_cast<double>(k) / n;
             m_ptQ.push_back(q);
