@@ -127,10 +127,10 @@ CSpaceView::~CSpaceView() {
     m_watcher->waitForFinished();
 }
 
-void CSpaceView::setScenario(const hppm::Scenario& s) {
+// The scenario becomes the view's: a sampler for it, and the segment and joint pair kept where they still
+// fit.
+void CSpaceView::adoptScenario(const hppm::Scenario& s) {
     m_scenario = s;
-    m_plan.reset();
-    m_frame = -1;
     m_sampler.emplace(CSpaceSampler::forScenario(s));
     const int nseg = static_cast<int>(s.waypoints().size()) - 1;
     m_segment = std::clamp(m_segment, 0, std::max(nseg - 1, 0));
@@ -138,6 +138,12 @@ void CSpaceView::setScenario(const hppm::Scenario& s) {
         m_i = 0;
         m_j = std::min(1, s.dof() - 1);
     }
+}
+
+void CSpaceView::setScenario(const hppm::Scenario& s) {
+    adoptScenario(s);
+    m_plan.reset();
+    m_frame = -1;
     rebuildControls();
     requestCompute();
 }
@@ -170,14 +176,7 @@ void CSpaceView::setInputs(const hppm::Scenario& s, const hppm::PlanResult& plan
     }
     if (scenarioChanged || !m_scenario) {
         const bool rebuild = !controlsMatch(s);
-        m_scenario = s;
-        m_sampler.emplace(CSpaceSampler::forScenario(s));
-        const int nseg = static_cast<int>(s.waypoints().size()) - 1;
-        m_segment = std::clamp(m_segment, 0, std::max(nseg - 1, 0));
-        if (m_i >= s.dof() || m_j >= s.dof() || m_i == m_j) {
-            m_i = 0;
-            m_j = std::min(1, s.dof() - 1);
-        }
+        adoptScenario(s);
         if (rebuild) rebuildControls();
     }
     m_plan = plan;

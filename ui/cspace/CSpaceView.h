@@ -87,6 +87,7 @@ protected:
     void leaveEvent(QEvent* e) override;
 
 private:
+    void adoptScenario(const hppm::Scenario& s);
     void rebuildControls();
     bool controlsMatch(const hppm::Scenario& s) const;
     void requestCompute();
