@@ -32,7 +32,7 @@ endif()
 if(TARGET hppm_cspace_ui)
   add_executable(hppm-cspace-png cli/CSpacePng.cpp cli/CSpacePng.h cli/CSpace.cpp cli/BenchExec.cpp cli/Cli.h)
   target_compile_definitions(hppm-cspace-png PRIVATE HPPM_CSPACE_PNG)
-  target_link_libraries(hppm-cspace-png PRIVATE hppm::io hppm::scene hppm_cspace_ui hppm_cli_support
+  target_link_libraries(hppm-cspace-png PRIVATE hppm::io hppm::scene hppm::pictures hppm_cspace_ui hppm_cli_support
                         hppm_warnings)
   add_dependencies(hppm hppm-cspace-png)
 endif()
@@ -50,7 +50,7 @@ target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm_allochook 
 if(HPPM_BUILD_GUI)
   target_sources(hppm-bench PRIVATE cli/ScalingPlot.cpp)
   target_compile_definitions(hppm-bench PRIVATE HPPM_BENCH_PLOT)
-  target_link_libraries(hppm-bench PRIVATE Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
+  target_link_libraries(hppm-bench PRIVATE hppm::pictures Qt6::Widgets Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6)
 else()
   target_sources(hppm-bench PRIVATE cli/ScalingPlotNone.cpp)
 endif()

@@ -24,6 +24,8 @@ add_library(hppm_io STATIC
   hppm/io/PathCsv.cpp hppm/io/PathCsv.h
   hppm/io/Report.cpp hppm/io/Report.h
   hppm/io/Builtins.cpp hppm/io/Builtins.h
+  hppm/io/SafeWrite.cpp hppm/io/SafeWrite.h
+  hppm/io/Save.cpp hppm/io/Save.h
 )
 add_library(hppm::io ALIAS hppm_io)
 target_include_directories(hppm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -40,7 +42,7 @@ add_subdirectory(hppm/robot)
 add_library(hppm_scene STATIC hppm/scene/CSpaceScene.cpp hppm/scene/CSpaceScene.h)
 add_library(hppm::scene ALIAS hppm_scene)
 target_include_directories(hppm_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_scene PUBLIC hppm_core Qt6::Core PRIVATE hppm_warnings)
+target_link_libraries(hppm_scene PUBLIC hppm_core Qt6::Core PRIVATE hppm_io hppm_warnings)
 set_target_properties(hppm_scene PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 # hppm::sampling — sampling planners (OMPL) with the exact validity and motion checks: the benchmark's

@@ -22,6 +22,7 @@
 #include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/sampling/Sampling.h"
 
@@ -410,7 +411,7 @@ int runScaling(const std::vector<std::string>& planners, int repeat, const QStri
                 .toJson(QJsonDocument::Indented);
         if (jsonFile == QLatin1String("-")) {
             std::fwrite(j.constData(), 1, static_cast<size_t>(j.size()), stdout);
-        } else if (const auto err = io::saveBytes(j, jsonFile); !err.empty()) {
+        } else if (const auto err = io::saveJson(j, jsonFile); !err.empty()) {
             return inputError(err);
         }
     }
@@ -614,7 +615,7 @@ std::string writeBenchFiles(const BenchArgs& a, const QJsonArray& rows) {
         const QByteArray j = QJsonDocument(doc).toJson(QJsonDocument::Indented);
         if (a.json == QLatin1String("-")) {
             std::fwrite(j.constData(), 1, static_cast<size_t>(j.size()), stdout);
-        } else if (auto err = io::saveBytes(j, a.json); !err.empty()) {
+        } else if (auto err = io::saveJson(j, a.json); !err.empty()) {
             return err;
         }
     }

@@ -9,6 +9,7 @@
 
 #include "CSpacePlot.h"
 #include "Cli.h"
+#include "hppm/ui/PictureSave.h"
 
 namespace hppm::cli {
 
@@ -22,8 +23,7 @@ std::string writeCSpacePng(const CSpaceScene& scene, CSpaceHeat heat, int width,
     plot.resize(width, height);
     ui::CSpacePlot drawer(&plot);
     drawer.show(scene, layers);
-    if (!plot.savePng(file, width, height)) return file.toStdString() + ": cannot write PNG";
-    return {};
+    return ui::savePng(plot.toPixmap(width, height).toImage(), file);
 }
 
 }  // namespace hppm::cli

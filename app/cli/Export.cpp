@@ -3,6 +3,7 @@
 #include "Cli.h"
 #include "RobotPath.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/Save.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Rapl3.h"
 

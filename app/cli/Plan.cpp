@@ -7,6 +7,7 @@
 #include "hppm/Planner.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
+#include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 
 namespace hppm::cli {
@@ -112,7 +113,7 @@ int cmdPlan(const QStringList& args) {
     }
     if (p.isSet(report)) {
         const QByteArray j = QJsonDocument(io::planReport(s, r)).toJson(QJsonDocument::Indented);
-        const auto err = io::saveBytes(j, p.value(report));
+        const auto err = io::saveJson(j, p.value(report));
         if (!err.empty()) {
             return inputError(err);
         }

@@ -3,6 +3,7 @@
 #include <qcustomplot.h>
 
 #include "BenchScenarios.h"
+#include "hppm/ui/PictureSave.h"
 
 namespace hppm::cli {
 
@@ -50,8 +51,7 @@ std::string plotScaling(const std::vector<ScalingSeries>& series, const QString&
             r->axis(t)->setRange(rg.lower / 1.5, rg.upper * 1.5);
         }
     }
-    if (!plot.savePng(file, 1200, 500)) return file.toStdString() + ": cannot write the PNG";
-    return {};
+    return ui::savePng(plot.toPixmap(1200, 500).toImage(), file);
 }
 
 }  // namespace hppm::cli

@@ -9,6 +9,7 @@
 
 #include "Cli.h"
 #include "RobotPath.h"
+#include "hppm/io/Save.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/RobotSession.h"
 #include "hppm/robot/SerialTransport.h"
@@ -130,12 +131,9 @@ int printOutcome(const SendArgs& a, bool tty, bool ok, const QString& msg, int l
 
 void writeTransferLog(const QString& file, const QStringList& lines) {
     if (file.isEmpty()) return;
-    QFile f(file);
-    if (f.open(QIODevice::WriteOnly | QIODevice::Text)) {
-        f.write(lines.join(QLatin1Char('\n')).toUtf8() + '\n');
-    } else {
-        std::fprintf(stderr, "hppm: cannot write the transfer log %s\n", qPrintable(file));
-    }
+    if (const std::string err = io::saveBytes(lines.join(QLatin1Char('\n')).toUtf8() + '\n', file);
+        !err.empty())
+        std::fprintf(stderr, "hppm: transfer log: %s\n", err.c_str());
 }
 
 // Opens the port and sends waypoints first..N-1; returns the exit code.

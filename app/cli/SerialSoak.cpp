@@ -24,6 +24,7 @@
 #include "Cli.h"
 #include "Progress.h"
 #include "hppm/Planner.h"
+#include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/RobotSession.h"
@@ -448,8 +449,9 @@ void SendRun::report() {
         m_tot.failures.append(f);
     }
     if (!m_cfg.recordDir.isEmpty()) {
-        QFile out(QDir(m_cfg.recordDir).filePath(QStringLiteral("send-%1.bin").arg(m_seed)));
-        if (out.open(QIODevice::WriteOnly)) out.write(m_transcript);
+        const QString out = QDir(m_cfg.recordDir).filePath(QStringLiteral("send-%1.bin").arg(m_seed));
+        if (const std::string err = io::saveBytes(m_transcript, out); !err.empty())
+            std::fprintf(stderr, "hppm: %s\n", err.c_str());
     }
     if (!m_cfg.verbose) return;
     std::string faults;
@@ -656,10 +658,8 @@ int cmdSerialSoak(const QStringList& args) {
     const double secs = static_cast<double>(wall.elapsed()) / 1000.0;
     printSummary(opt, tot, secs);
     if (!opt.json.isEmpty()) {
-        QFile f(opt.json);
-        if (!f.open(QIODevice::WriteOnly) ||
-            f.write(QJsonDocument(summaryJson(opt, tot, secs)).toJson(QJsonDocument::Indented)) < 0)
-            return inputError(opt.json.toStdString() + ": cannot write");
+        const QByteArray j = QJsonDocument(summaryJson(opt, tot, secs)).toJson(QJsonDocument::Indented);
+        if (const std::string err = io::saveJson(j, opt.json); !err.empty()) return inputError(err);
     }
     return clean(tot) ? kOk : kFailed;
 }

@@ -35,6 +35,7 @@
 #include "hppm/ScenarioGen.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
+#include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 
 namespace hppm::cli {
@@ -362,8 +363,8 @@ std::string planAndCheck(const SoakArgs& a, std::uint64_t sd, const Scenario& s,
         const QString base = QDir(a.dir).filePath(QStringLiteral("gen-%1").arg(sd));
         QJsonObject rep = io::planReport(s, r);
         rep["soak_problem"] = QString::fromStdString(problem);
-        const auto e = io::saveBytes(QJsonDocument(rep).toJson(QJsonDocument::Indented),
-                                     base + QStringLiteral("-report.json"));
+        const auto e = io::saveJson(QJsonDocument(rep).toJson(QJsonDocument::Indented),
+                                    base + QStringLiteral("-report.json"));
         if (!e.empty()) std::fprintf(stderr, "hppm soak: %s\n", e.c_str());
     }
     for (char& ch : problem) {
@@ -529,7 +530,7 @@ std::string writeSoakJson(const SoakArgs& a, const SoakTally& t) {
     }
     o["slowest"] = slow;
     o["problem_cases"] = bad;
-    return io::saveBytes(QJsonDocument(o).toJson(QJsonDocument::Indented), a.json);
+    return io::saveJson(QJsonDocument(o).toJson(QJsonDocument::Indented), a.json);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 
 #include "Cli.h"
 #include "Progress.h"
+#include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/sampling/Sampling.h"
 #include "hppm/tune/AutoTune.h"
@@ -375,10 +376,8 @@ int writeJson(const SuiteArgs& a, const std::vector<Entry>& entries, const Total
     root["ompl_s"] = a.ol;
     root["summary"] = sum;
     root["scenarios"] = rows;
-    QFile f(a.json);
-    const QByteArray data = QJsonDocument(root).toJson();
-    if (!f.open(QIODevice::WriteOnly) || f.write(data) != data.size())
-        return inputError(a.json.toStdString() + ": cannot write");
+    if (const std::string err = io::saveJson(QJsonDocument(root).toJson(), a.json); !err.empty())
+        return inputError(err);
     return kOk;
 }
 

@@ -7,6 +7,7 @@
 #include "hppm/Planner.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
+#include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 
 namespace hppm::cli {
@@ -46,7 +47,7 @@ int cmdVerify(const QStringList& args) {
     vo.maxJointStep = ms;
     const auto v = verifyPath(s.arm, s.obstacles, path.table.rows, &s.start, &s.goal, vo);
     if (p.isSet(report)) {
-        const auto err = io::saveBytes(QJsonDocument(io::verifyReport(s, v)).toJson(), p.value(report));
+        const auto err = io::saveJson(QJsonDocument(io::verifyReport(s, v)).toJson(), p.value(report));
         if (!err.empty()) {
             return inputError(err);
         }

@@ -28,6 +28,7 @@
 #include "TuneController.h"
 #include "hppm/ui/Autosave.h"
 #include "hppm/ui/MainWindow.h"
+#include "hppm/ui/PictureSave.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
@@ -301,8 +302,8 @@ int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, cons
             // may end within the next event-loop turn.
             for (QCustomPlot* plot : panels.cspace->findChildren<QCustomPlot*>()) plot->replot();
             const QString f = prefix + QStringLiteral("-running.png");
-            if (!grabWithDialog(w, t->dialog()).save(f))
-                std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(f));
+            if (const std::string err = hppm::ui::savePng(grabWithDialog(w, t->dialog()), f); !err.empty())
+                std::fprintf(stderr, "hppm-studio: %s\n", err.c_str());
         });
     QObject::connect(
         t, &hppm::ui::StudioTuner::tuneFinished, &w, [&w, t, prefix](bool ok, bool, const QString& why) {
@@ -311,8 +312,9 @@ int screenshotAutotune(MainWindow& w, const hppm::ui::StudioPanels& panels, cons
                 // Let the C-space dock compute the tuned plane, then grab.
                 QTimer::singleShot(ok ? 2500 : 300, &w, [&w, t, prefix, ok] {
                     const QString f = prefix + QStringLiteral("-result.png");
-                    const bool saved = grabWithDialog(w, t->messageBox()).save(f);
-                    if (!saved) std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(f));
+                    const std::string err = hppm::ui::savePng(grabWithDialog(w, t->messageBox()), f);
+                    const bool saved = err.empty();
+                    if (!saved) std::fprintf(stderr, "hppm-studio: %s\n", err.c_str());
                     QApplication::exit(saved && ok ? 0 : 1);
                 });
             };
@@ -459,8 +461,9 @@ int screenshotAfterFirstPlan(MainWindow& w, const QString& file) {
     QObject::connect(&w, &MainWindow::planShown, &w, [&w, file] {
         // Let queued replots and layout settle, then grab the whole window.
         QTimer::singleShot(150, &w, [&w, file] {
-            const bool ok = w.grab().save(file);
-            if (!ok) std::fprintf(stderr, "hppm-studio: cannot write %s\n", qPrintable(file));
+            const std::string err = hppm::ui::savePng(w.grab().toImage(), file);
+            const bool ok = err.empty();
+            if (!ok) std::fprintf(stderr, "hppm-studio: %s\n", err.c_str());
             QApplication::exit(ok ? 0 : 1);
         });
     });

@@ -21,6 +21,7 @@
 #include <cstdio>
 
 #include "../TestUtil.h"
+#include "hppm/io/SafeWrite.h"
 #include "hppm/ui/Autosave.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -165,6 +166,36 @@ private slots:
         QCOMPARE(info.value(QStringLiteral("pid")).toInteger(), QCoreApplication::applicationPid());
         QVERIFY(QDateTime::fromString(info.value(QStringLiteral("savedAt")).toString(), Qt::ISODateWithMs)
                     .isValid());
+    }
+
+    void fullDisk_autosaveFails_withASignal_andKeepsTheLastGoodRecoveryFile() {
+        // Issue #26: with HOME full, the session file and its .bak became 0 bytes without a warning.
+        ScenarioDocument doc;
+        QCOMPARE(doc.load(m_scenario), QString());
+        Autosave a(&doc, m_dir, kNoTimer);
+        modify(doc);
+        a.tick();
+        doc.setRepulsion(1, 0.5);
+        a.tick();
+        QCOMPARE(a.writeCount(), 2);
+        const QString file = a.recoveryFile();
+        const QByteArray good = readAll(file), goodBak = readAll(file + QStringLiteral(".bak"));
+        QVERIFY(!good.isEmpty() && !goodBak.isEmpty());
+        QSignalSpy failed(&a, &Autosave::failed);
+        doc.setRepulsion(1, 0.25);
+        io::fault::inject(io::fault::Injection{io::fault::Step::Write, ENOSPC, 0});
+        a.tick();
+        io::fault::inject(std::nullopt);
+        QCOMPARE(failed.count(), 1);
+        QVERIFY2(failed.at(0).at(0).toString().contains(QStringLiteral("the disk is full")),
+                 qPrintable(failed.at(0).at(0).toString()));
+        QCOMPARE(a.writeCount(), 2);
+        QCOMPARE(readAll(file), good);
+        QCOMPARE(readAll(file + QStringLiteral(".bak")), goodBak);
+        // The next tick, with space again, writes the edit that failed.
+        a.tick();
+        QCOMPARE(a.writeCount(), 3);
+        QVERIFY(io::identical(*io::loadScenario(file, false).scenario, doc.scenario()));
     }
 
     void timer_writesAfterTheInterval() {

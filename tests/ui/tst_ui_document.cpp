@@ -6,6 +6,7 @@
 
 #include "../TestUtil.h"
 #include "hppm/Ik.h"
+#include "hppm/io/SafeWrite.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
@@ -131,6 +132,40 @@ private slots:
         QCOMPARE(other.load(path), QString());
         QVERIFY(io::identical(other.scenario(), doc.scenario()));
         QCOMPARE(other.filePath(), QFileInfo(path).absoluteFilePath());
+    }
+
+    void saveOnAFullDisk_reportsTheDisk_staysModified_andKeepsFileAndBackup() {
+        // Issue #26: Save on a full disk said "Saved" and left the file and its backup empty.
+        QTemporaryDir dir;
+        const QString path = dir.filePath(QStringLiteral("arm.json"));
+        ScenarioDocument doc;
+        QVERIFY(doc.load(QStringLiteral("case2")).isEmpty());
+        QCOMPARE(doc.saveAs(path), QString());
+        QVERIFY(doc.setRepulsion(0, -0.0005));
+        QCOMPARE(doc.saveAs(path), QString());  // now arm.json.bak holds the first version
+        QFile f(path), b(path + QStringLiteral(".bak"));
+        QVERIFY(f.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+        const QByteArray file = f.readAll(), backup = b.readAll();
+        f.close();
+        b.close();
+        QVERIFY(doc.setRepulsion(0, -0.0007));
+        QSignalSpy title(&doc, &ScenarioDocument::titleChanged);
+        QString err;
+        for (const io::fault::Step step : {io::fault::Step::Write, io::fault::Step::Sync}) {
+            io::fault::inject(io::fault::Injection{step, ENOSPC, 0});
+            err = doc.saveAs(path);
+            io::fault::inject(std::nullopt);
+            QVERIFY2(err.contains(QStringLiteral("the disk is full (No space left on device)")),
+                     qPrintable(err));
+            QVERIFY(err.contains(path));
+            QVERIFY(doc.isModified());  // the title keeps its '*'
+            QCOMPARE(title.count(), 0);
+            QVERIFY(f.open(QIODevice::ReadOnly) && b.open(QIODevice::ReadOnly));
+            QCOMPARE(f.readAll(), file);
+            QCOMPARE(b.readAll(), backup);
+            f.close();
+            b.close();
+        }
     }
 
     void brokenFile_leavesScenarioUntouched_data() {

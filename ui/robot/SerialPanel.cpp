@@ -27,6 +27,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/Save.h"
 #include "hppm/robot/Approach.h"
 #include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Rapl3.h"
@@ -840,12 +841,11 @@ void SerialPanel::saveTransferLog() {
     const QString path =
         QFileDialog::getSaveFileName(this, tr("Save transfer log"), QStringLiteral("transfer.log"));
     if (path.isEmpty()) return;
-    QFile f(path);
-    if (!f.open(QIODevice::WriteOnly | QIODevice::Text)) {
-        log(QStringLiteral("err"), tr("cannot write %1: %2").arg(path, f.errorString()));
-        return;
+    const std::string err = io::saveBytes(m_consoleLines.join(QLatin1Char('\n')).toUtf8() + '\n', path);
+    if (!err.empty()) {
+        log(QStringLiteral("err"), QString::fromStdString(err));
+        QMessageBox::warning(this, tr("Save transfer log"), QString::fromStdString(err));
     }
-    f.write(m_consoleLines.join(QLatin1Char('\n')).toUtf8() + '\n');
 }
 
 void SerialPanel::loadProfileFile() {

@@ -1,7 +1,6 @@
 #include "hppm/io/PathCsv.h"
 
 #include <QFile>
-#include <QSaveFile>
 #include <charconv>
 #include <cmath>
 
@@ -115,19 +114,6 @@ PathLoad loadPathCsv(const QString& path, const Arm* arm) {
         return r;
     }
     return parsePathCsv(f.readAll(), path.toStdString(), arm);
-}
-
-std::string saveBytes(const QByteArray& data, const QString& path) {
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly))
-        return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
-    if (f.write(data) != data.size()) {
-        f.cancelWriting();
-        return path.toStdString() + ": write failed: " + f.errorString().toStdString();
-    }
-    if (!f.commit())
-        return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
-    return {};
 }
 
 }  // namespace hppm::io

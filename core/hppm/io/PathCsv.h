@@ -28,7 +28,4 @@ QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vect
 PathLoad parsePathCsv(const QByteArray& text, const std::string& source, const Arm* arm = nullptr);
 PathLoad loadPathCsv(const QString& path, const Arm* arm = nullptr);
 
-/// Atomic write (QSaveFile). Returns an error message or "".
-std::string saveBytes(const QByteArray& data, const QString& path);
-
 }  // namespace hppm::io

@@ -5,7 +5,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QSaveFile>
+#include <QtGlobal>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -13,6 +13,7 @@
 
 #include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
+#include "hppm/io/Save.h"
 
 namespace hppm::io {
 
@@ -698,40 +699,21 @@ QByteArray toJson(const Scenario& s) {
 }
 
 QString backupPath(const QString& path) {
-    return path + QStringLiteral(".bak");
+    return QString::fromStdString(backupPathOf(path.toStdString()));
 }
 
 std::string saveScenario(const Scenario& s, const QString& path) {
-    const QByteArray data = toJson(s);
-    // Keep the previous version as <path>.bak (written atomically too) before replacing the file. When the
-    // file already holds exactly these bytes the backup is left alone, so saving twice does not lose it.
-    QFile old(path);
-    if (old.exists()) {
-        if (!old.open(QIODevice::ReadOnly)) {
-            return path.toStdString() +
-                   ": cannot read the current file to back it up: " + old.errorString().toStdString();
-        }
-        const QByteArray previous = old.readAll();
-        old.close();
-        if (previous != data) {
-            QSaveFile b(backupPath(path));
-            if (!b.open(QIODevice::WriteOnly) || b.write(previous) != previous.size() || !b.commit()) {
-                return backupPath(path).toStdString() +
-                       ": cannot write the backup (the file was not changed): " +
-                       b.errorString().toStdString();
-            }
-        }
-    }
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly))
-        return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
-    if (f.write(data) != data.size()) {
-        f.cancelWriting();
-        return path.toStdString() + ": write failed: " + f.errorString().toStdString();
-    }
-    if (!f.commit())
-        return path.toStdString() + ": could not replace the file: " + f.errorString().toStdString();
-    return {};
+    SafeWriteOptions o;
+    o.keepBackup = true;
+    // The saved file must load again (structure and values; a start that collides may be saved).
+    o.check = [&path](std::string_view back) -> std::string {
+        const ScenarioLoad l = parseScenario(QByteArray(back.data(), static_cast<qsizetype>(back.size())),
+                                             path.toStdString(), false);
+        return l.ok() ? std::string() : l.error;
+    };
+    const WriteOutcome r = saveFile(toJson(s), path, o);
+    if (!r.warning.empty()) qWarning("%s", r.warning.c_str());
+    return r.message;
 }
 
 bool identical(const Scenario& a, const Scenario& b) {

@@ -28,9 +28,10 @@ ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions = true
 /// parseScenario(toJson(s)) == s exactly.
 QByteArray toJson(const Scenario& s);
 
-/// Atomic save (QSaveFile): the old file stays intact if anything fails. An existing file with different
-/// content is first copied (atomically) to backupPath(path), so the previous version survives one save.
-/// Returns an error message or "".
+/// Saves through writeFileSafely (hppm/io/SafeWrite.h): nothing is replaced until the new bytes are synced,
+/// read back and parsed again as a scenario; an existing file with different content is kept as
+/// backupPath(path) by a hard link. The old file and its backup stay byte-identical when anything fails.
+/// Returns "" or the message naming the file, the cause ("the disk is full ...") and the step.
 std::string saveScenario(const Scenario& s, const QString& path);
 
 /// Where saveScenario keeps the previous version of `path`: "<path>.bak".

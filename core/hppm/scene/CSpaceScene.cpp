@@ -1,11 +1,12 @@
 #include "hppm/scene/CSpaceScene.h"
 
-#include <QSaveFile>
 #include <QStringList>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
+
+#include "hppm/io/Save.h"
 
 namespace hppm {
 
@@ -290,12 +291,7 @@ std::string writeSceneCsv(const CSpaceScene& scene, const QString& path) {
             out += '\n';
         }
     }
-    QSaveFile f(path);
-    if (!f.open(QIODevice::WriteOnly))
-        return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
-    f.write(out);
-    if (!f.commit()) return path.toStdString() + ": cannot write: " + f.errorString().toStdString();
-    return {};
+    return io::saveBytes(out, path);
 }
 
 }  // namespace hppm

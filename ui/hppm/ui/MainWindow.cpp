@@ -19,7 +19,6 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QPdfWriter>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QScreen>
@@ -27,7 +26,6 @@
 #include <QSettings>
 #include <QSlider>
 #include <QStatusBar>
-#include <QSvgGenerator>
 #include <QTextDocumentFragment>
 #include <QTimer>
 #include <QToolBar>
@@ -37,8 +35,10 @@
 
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/Save.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/ParameterPanel.h"
+#include "hppm/ui/PictureSave.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/PlanExplain.h"
 #include "hppm/ui/PlotPanel.h"
@@ -902,54 +902,48 @@ void MainWindow::rebuildRecentMenu() {
 QString MainWindow::exportWorkspace(const QString& path) {
     const QString suf = suffixOf(path);
     const QSize sz = m_workspace->size();
+    std::string err;
+    auto paint = [&](QPaintDevice& d) {
+        QPainter p;
+        if (!p.begin(&d)) return false;
+        m_workspace->paintScene(p, sz);
+        return true;
+    };
     if (suf == QLatin1String("png")) {
-        return m_workspace->grab().save(path) ? QString() : tr("%1: cannot write the image").arg(path);
+        err = savePng(m_workspace->grab().toImage(), path);
+    } else if (suf == QLatin1String("pdf")) {
+        err = savePdf(path, sz, paint);
+    } else if (suf == QLatin1String("svg")) {
+        err = saveSvg(path, sz, tr("HPPM Studio workspace"), paint);
+    } else {
+        return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
     }
-    if (suf == QLatin1String("pdf")) {
-        QPdfWriter w(path);
-        w.setPageSize(QPageSize(QSizeF(sz), QPageSize::Point));
-        w.setPageMargins(QMarginsF(0, 0, 0, 0));
-        w.setResolution(72);
-        QPainter p;
-        if (!p.begin(&w)) return tr("%1: cannot write the PDF").arg(path);
-        m_workspace->paintScene(p, sz);
-        return {};
-    }
-    if (suf == QLatin1String("svg")) {
-        QSvgGenerator g;
-        g.setFileName(path);
-        g.setSize(sz);
-        g.setViewBox(QRect(QPoint(0, 0), sz));
-        g.setTitle(tr("HPPM Studio workspace"));
-        QPainter p;
-        if (!p.begin(&g)) return tr("%1: cannot write the SVG").arg(path);
-        m_workspace->paintScene(p, sz);
-        return {};
-    }
-    return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
+    return QString::fromStdString(err);
 }
 
 QString MainWindow::exportPlot(const QString& path) {
     QCustomPlot* plot = m_plots->currentPlot();
     const QString suf = suffixOf(path);
     const int w = std::max(400, plot->width()), h = std::max(250, plot->height());
-    bool ok = false;
-    if (suf == QLatin1String("png")) {
-        ok = plot->savePng(path, w, h);
-    } else if (suf == QLatin1String("pdf")) {
-        ok = plot->savePdf(path, w, h);
-    } else if (suf == QLatin1String("svg")) {
-        QSvgGenerator g;
-        g.setFileName(path);
-        g.setSize(QSize(w, h));
-        g.setViewBox(QRect(0, 0, w, h));
+    std::string err;
+    auto paint = [&](QPaintDevice& d) {
         QCPPainter p;
-        ok = p.begin(&g);
-        if (ok) plot->toPainter(&p, w, h);
+        if (!p.begin(&d)) return false;
+        p.setMode(QCPPainter::pmVectorized);
+        p.setMode(QCPPainter::pmNoCaching);
+        plot->toPainter(&p, w, h);
+        return true;
+    };
+    if (suf == QLatin1String("png")) {
+        err = savePng(plot->toPixmap(w, h).toImage(), path);
+    } else if (suf == QLatin1String("pdf")) {
+        err = savePdf(path, QSize(w, h), paint);
+    } else if (suf == QLatin1String("svg")) {
+        err = saveSvg(path, QSize(w, h), {}, paint);
     } else {
         return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
     }
-    return ok ? QString() : tr("%1: cannot write the plot").arg(path);
+    return QString::fromStdString(err);
 }
 
 const hppm::PlanResult* MainWindow::exportedPath() const {

@@ -14,6 +14,7 @@
 #include <algorithm>
 
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/Save.h"
 
 namespace hppm::ui {
 
@@ -104,7 +105,7 @@ QString RecoveryStore::write(const Scenario& s, const QString& originalPath, con
     info[QStringLiteral("pid")] = QCoreApplication::applicationPid();
     info[QStringLiteral("app")] =
         QCoreApplication::applicationName() + QLatin1Char(' ') + QCoreApplication::applicationVersion();
-    return QString::fromStdString(io::saveBytes(QJsonDocument(info).toJson(), pathOf(m_id, ".info")));
+    return QString::fromStdString(io::saveJson(QJsonDocument(info).toJson(), pathOf(m_id, ".info")));
 }
 
 bool RecoveryStore::hasFile() const {
