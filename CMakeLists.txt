@@ -43,11 +43,7 @@ qt_standard_project_setup()
 
 add_subdirectory(core)
 if(HPPM_BUILD_GUI)
-  add_subdirectory(ui)
-  add_subdirectory(ui/cspace)  # C-space views (hppm_cspace_ui); also used by hppm cspace
-  add_subdirectory(ui/robot)   # the CataLyst-5 serial panel (hppm_robot_ui)
-  add_subdirectory(ui/tune)    # the studio's Auto-tune (hppm_tune_ui)
-  add_subdirectory(ui/studio)  # the assembled studio: main window + docks
+  add_subdirectory(ui)  # hppm::ui, the C-space, robot and Auto-tune docks, and the assembled studio
 endif()
 add_subdirectory(app)
 

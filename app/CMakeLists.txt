@@ -19,7 +19,7 @@ add_executable(hppm
   cli/TuneSuite.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hppm PRIVATE hppm::io hppm::robot hppm::tune hppm::scene hppm_cli_support hppm_warnings)
+target_link_libraries(hppm PRIVATE hppm::io hppm::serial hppm::tune hppm::scene hppm_cli_support hppm_warnings)
 
 # The desktop studio (only with the GUI).
 if(HPPM_BUILD_GUI)

@@ -1,56 +1,102 @@
-# hppm::core — the numerical core: Eigen and the standard library only, so it can be embedded anywhere.
-add_library(hppm_core STATIC
-  hppm/Arm.cpp hppm/Arm.h
-  hppm/Obstacle.cpp hppm/Obstacle.h
-  hppm/Scenario.cpp hppm/Scenario.h
-  hppm/Field.cpp hppm/Field.h hppm/Homotopy.cpp hppm/Homotopy.h hppm/SinCos.h hppm/Numeric.h
-  hppm/Tracker.cpp hppm/Tracker.h
-  hppm/Verifier.cpp hppm/Verifier.h
-  hppm/CollisionChecker.cpp hppm/CollisionChecker.h hppm/PairBounds.h
-  hppm/Planner.cpp hppm/Planner.h
-  hppm/CSpace.cpp hppm/CSpace.h
-  hppm/ScenarioGen.cpp hppm/ScenarioGen.h
-  hppm/Ik.cpp hppm/Ik.h
-)
-add_library(hppm::core ALIAS hppm_core)
-target_include_directories(hppm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-find_package(Threads REQUIRED)  # CSpace's computeGrid splits rows over std::thread workers
-target_link_libraries(hppm_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE hppm_warnings)
-set_target_properties(hppm_core PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+# core/: the embeddable part of HPPM Studio (no Qt Widgets anywhere). One folder per concern, each a library
+# target; dependencies run one way, from the bottom up:
+#
+#   model      arm, obstacles, scenario, IK                         Eigen, std
+#   geometry   collision rule, pair bounds, exact verifier, scenario validity      <- model
+#   method     field kernel, homotopy, tracker, planner                          <- geometry
+#   tools      C-space grids, scenario generator                                 <- method
+#   robot      CataLyst-5 profile, joint mapping, protocol codec, simulator, RAPL-3, approach  <- method
+#   io         scenario / path / report / profile files, built-ins, safe writes  <- method, robot (QtCore)
+#   scene      what a C-space picture shows                                      <- tools, io (QtCore)
+#   serial     transports, the robot link, sender, session, pty                  <- robot (QtCore, QtSerialPort)
+#   sampling   OMPL planners with the exact checks                               <- geometry (OMPL)
+#   tune       the auto-tuner and the suites                                     <- tools, sampling (GLPK)
+#
+# hppm::core is model + geometry + method + tools: what a program that only plans links.
+function(hppm_core_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(hppm_${name} STATIC ${L_SOURCES})
+  add_library(hppm::${name} ALIAS hppm_${name})
+  target_include_directories(hppm_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(hppm_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} hppm_warnings)
+endfunction()
 
-# hppm::io — file formats (scenario JSON, path CSV, report JSON, built-in scenarios); QtCore only.
-add_library(hppm_io STATIC
+find_package(Threads REQUIRED)  # CSpace's computeGrid splits rows over std::thread workers
+
+hppm_core_library(model PUBLIC Eigen3::Eigen SOURCES
+  hppm/model/Arm.cpp hppm/model/Arm.h
+  hppm/model/Obstacle.cpp hppm/model/Obstacle.h
+  hppm/model/Scenario.cpp hppm/model/Scenario.h
+  hppm/model/Ik.cpp hppm/model/Ik.h
+  hppm/model/Numeric.h hppm/model/SinCos.h
+)
+hppm_core_library(geometry PUBLIC hppm_model SOURCES
+  hppm/geometry/CollisionChecker.cpp hppm/geometry/CollisionChecker.h hppm/geometry/PairBounds.h
+  hppm/geometry/Verifier.cpp hppm/geometry/Verifier.h
+  hppm/geometry/Validity.cpp hppm/geometry/Validity.h
+)
+hppm_core_library(method PUBLIC hppm_geometry SOURCES
+  hppm/method/Field.cpp hppm/method/Field.h
+  hppm/method/Homotopy.cpp hppm/method/Homotopy.h
+  hppm/method/Tracker.cpp hppm/method/Tracker.h
+  hppm/method/Planner.cpp hppm/method/Planner.h
+)
+hppm_core_library(tools PUBLIC hppm_method Threads::Threads SOURCES
+  hppm/tools/CSpace.cpp hppm/tools/CSpace.h
+  hppm/tools/ScenarioGen.cpp hppm/tools/ScenarioGen.h
+)
+add_library(hppm_core INTERFACE)
+add_library(hppm::core ALIAS hppm_core)
+target_link_libraries(hppm_core INTERFACE hppm_tools)
+
+hppm_core_library(robot PUBLIC hppm_method SOURCES
+  hppm/robot/RobotProfile.cpp hppm/robot/RobotProfile.h
+  hppm/robot/JointPath.cpp hppm/robot/JointPath.h
+  hppm/robot/PathTiming.cpp hppm/robot/PathTiming.h
+  hppm/robot/Protocol.cpp hppm/robot/Protocol.h
+  hppm/robot/SimRobot.cpp hppm/robot/SimRobot.h
+  hppm/robot/Rapl3.cpp hppm/robot/Rapl3.h
+  hppm/robot/Approach.cpp hppm/robot/Approach.h
+)
+foreach(t model geometry method tools robot)
+  set_target_properties(hppm_${t} PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+endforeach()
+
+hppm_core_library(io PUBLIC hppm_method hppm_robot Qt6::Core SOURCES
   hppm/io/ScenarioJson.cpp hppm/io/ScenarioJson.h
   hppm/io/PathCsv.cpp hppm/io/PathCsv.h
   hppm/io/Report.cpp hppm/io/Report.h
+  hppm/io/ProfileJson.cpp hppm/io/ProfileJson.h
   hppm/io/Builtins.cpp hppm/io/Builtins.h
   hppm/io/SafeWrite.cpp hppm/io/SafeWrite.h
   hppm/io/Save.cpp hppm/io/Save.h
 )
-add_library(hppm::io ALIAS hppm_io)
-target_include_directories(hppm_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_io PUBLIC hppm_core Qt6::Core PRIVATE hppm_warnings)
-
 # The built-in scenarios travel inside every binary that links hppm::io (":/scenarios/case1.json").
 file(GLOB HPPM_BUILTIN_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/scenarios/*.json)
 qt_add_resources(hppm_io "hppm_builtin_scenarios" PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
                  FILES ${HPPM_BUILTIN_SCENARIOS})
-add_subdirectory(hppm/robot)
 
-# hppm::scene — what a C-space picture shows (CSpaceScene: grid layers, zero set, path, markers, labels) as
-# plain data, computed on any thread; QtCore only, so the hppm CLI and the studio's views share it.
-add_library(hppm_scene STATIC hppm/scene/CSpaceScene.cpp hppm/scene/CSpaceScene.h)
-add_library(hppm::scene ALIAS hppm_scene)
-target_include_directories(hppm_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_scene PUBLIC hppm_core Qt6::Core PRIVATE hppm_io hppm_warnings)
+hppm_core_library(scene PUBLIC hppm_tools Qt6::Core PRIVATE hppm_io SOURCES
+  hppm/scene/CSpaceScene.cpp hppm/scene/CSpaceScene.h)
 set_target_properties(hppm_scene PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
+find_package(Qt6 6.4 REQUIRED COMPONENTS SerialPort)
+hppm_core_library(serial PUBLIC hppm_robot Qt6::Core Qt6::SerialPort SOURCES
+  hppm/serial/Transport.h
+  hppm/serial/SimSession.cpp hppm/serial/SimSession.h
+  hppm/serial/SimTransport.cpp hppm/serial/SimTransport.h
+  hppm/serial/SerialTransport.cpp hppm/serial/SerialTransport.h
+  hppm/serial/RobotLink.cpp hppm/serial/RobotLink.h
+  hppm/serial/Sender.cpp hppm/serial/Sender.h
+  hppm/serial/RobotSession.cpp hppm/serial/RobotSession.h
+  hppm/serial/PtyServer.cpp hppm/serial/PtyServer.h
+)
 
 # hppm::sampling — sampling planners (OMPL) with the exact validity and motion checks: the benchmark's
 # baselines and the auto-tuner's guide paths. Without OMPL (-DHPPM_WITH_OMPL=OFF, or the sanitizer build, since
 # Debian's OMPL is not built with ASan) a stub offers none. Only libompl itself is linked: OMPL_LIBRARIES also
 # lists Boost development libraries that libompl.so already pulls in at run time and that need not be installed.
-add_library(hppm_sampling STATIC hppm/sampling/Sampling.h hppm/sampling/Sampling.cpp)
-add_library(hppm::sampling ALIAS hppm_sampling)
+hppm_core_library(sampling PUBLIC hppm_geometry SOURCES hppm/sampling/Sampling.h hppm/sampling/Sampling.cpp)
 if(HPPM_WITH_OMPL AND NOT HPPM_SANITIZE)
   find_package(ompl REQUIRED)
   find_library(HPPM_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
@@ -62,21 +108,17 @@ else()
   target_sources(hppm_sampling PRIVATE hppm/sampling/SamplingNone.cpp)
   message(STATUS "hppm::sampling: built without OMPL (no baselines, no guide paths for the tuner)")
 endif()
-target_include_directories(hppm_sampling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_sampling PUBLIC hppm_core PRIVATE hppm_warnings)
 set_target_properties(hppm_sampling PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 # hppm::tune — the auto-tuner (plane search, LP fit of the repulsion values). The LP solver (GLPK) sits
 # behind tune/LinearProgram.h so it can be swapped.
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
-add_library(hppm_tune STATIC
+hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${GLPK_LIBRARY} SOURCES
   hppm/tune/AutoTune.cpp hppm/tune/AutoTune.h
   hppm/tune/Guide.cpp hppm/tune/Guide.h
   hppm/tune/Suite.cpp hppm/tune/Suite.h
   hppm/tune/LinearProgram.h hppm/tune/GlpkSolver.cpp
 )
-add_library(hppm::tune ALIAS hppm_tune)
-target_include_directories(hppm_tune PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${GLPK_INCLUDE_DIR})
-target_link_libraries(hppm_tune PUBLIC hppm_core hppm_sampling PRIVATE ${GLPK_LIBRARY} hppm_warnings)
+target_include_directories(hppm_tune PRIVATE ${GLPK_INCLUDE_DIR})
 set_target_properties(hppm_tune PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)

@@ -24,3 +24,41 @@ target_include_directories(hppm_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hppm_ui PUBLIC hppm::io hppm::pictures Qt6::Widgets Qt6::Concurrent Qt6::Svg Qt6::PrintSupport
                       QCustomPlotQt6::QCustomPlotQt6 PRIVATE hppm_warnings)
 set_target_properties(hppm_ui PROPERTIES AUTOMOC ON)
+
+# hppm_cspace_ui — C-space pictures: QCustomPlot drawing (CSpacePlot) of a hppm::scene CSpaceScene and the
+# CSpaceView widget. hppm-cspace-png links it for `hppm cspace --png`.
+add_library(hppm_cspace_ui STATIC
+  hppm/ui/cspace/CSpacePlot.cpp hppm/ui/cspace/CSpacePlot.h
+  hppm/ui/cspace/CSpaceView.cpp hppm/ui/cspace/CSpaceView.h
+)
+add_library(hppm::cspace_ui ALIAS hppm_cspace_ui)
+target_include_directories(hppm_cspace_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_cspace_ui PUBLIC hppm::core hppm::scene Qt6::Core Qt6::Gui Qt6::Widgets Qt6::Concurrent
+                      QCustomPlotQt6::QCustomPlotQt6 PRIVATE hppm_warnings)
+set_target_properties(hppm_cspace_ui PROPERTIES AUTOMOC ON)
+
+# hppm_robot_ui — the robot dock (SerialPanel) for the studio; the link itself lives in hppm::serial.
+add_library(hppm_robot_ui STATIC hppm/ui/robot/SerialPanel.cpp hppm/ui/robot/SerialPanel.h)
+add_library(hppm::robot_ui ALIAS hppm_robot_ui)
+target_include_directories(hppm_robot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_robot_ui PUBLIC hppm::serial hppm::io Qt6::Widgets PRIVATE Qt6::Concurrent hppm_warnings)
+set_target_properties(hppm_robot_ui PROPERTIES AUTOMOC ON)
+
+# hppm_tune_ui — the studio's Auto-tune: worker-thread runner (TuneController), progress dialog, and the
+# action that applies the tuned scenario as one undoable edit (StudioTuner).
+add_library(hppm_tune_ui STATIC
+  hppm/ui/tune/TuneController.cpp hppm/ui/tune/TuneController.h
+  hppm/ui/tune/AutoTuneDialog.cpp hppm/ui/tune/AutoTuneDialog.h
+  hppm/ui/tune/StudioTuner.cpp hppm/ui/tune/StudioTuner.h
+)
+add_library(hppm::tune_ui ALIAS hppm_tune_ui)
+target_include_directories(hppm_tune_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_tune_ui PUBLIC hppm::ui hppm_cspace_ui hppm::tune PRIVATE hppm_warnings)
+set_target_properties(hppm_tune_ui PROPERTIES AUTOMOC ON)
+
+# hppm_studio — the assembled studio: main window (hppm::ui) plus the docks of the other UI targets.
+add_library(hppm_studio STATIC hppm/ui/studio/StudioPanels.cpp hppm/ui/studio/StudioPanels.h)
+add_library(hppm::studio ALIAS hppm_studio)
+target_include_directories(hppm_studio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_studio PUBLIC hppm::ui hppm_cspace_ui hppm_robot_ui hppm_tune_ui PRIVATE hppm_warnings)
+set_target_properties(hppm_studio PROPERTIES AUTOMOC ON)

@@ -19,11 +19,12 @@
 #include "BenchScenarios.h"
 #include "Cli.h"
 #include "Progress.h"
-#include "hppm/Planner.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 #include "hppm/sampling/Sampling.h"
 
 namespace hppm::cli {

@@ -3,7 +3,7 @@
 // C-space dock, by hppm-cspace-png (this file built with HPPM_CSPACE_PNG and CSpacePng.cpp): `hppm cspace
 // --png` runs it with the same arguments, so hppm itself does not link Qt Widgets.
 
-#include "hppm/CSpace.h"
+#include "hppm/tools/CSpace.h"
 
 #include <algorithm>
 #include <chrono>
@@ -14,8 +14,8 @@
 #include "CSpacePng.h"
 #include "Cli.h"
 #include "Progress.h"
-#include "hppm/Planner.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 #include "hppm/scene/CSpaceScene.h"
 
 namespace hppm::cli {

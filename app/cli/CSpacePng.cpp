@@ -7,9 +7,9 @@
 
 #include <QApplication>
 
-#include "CSpacePlot.h"
 #include "Cli.h"
 #include "hppm/ui/PictureSave.h"
+#include "hppm/ui/cspace/CSpacePlot.h"
 
 namespace hppm::cli {
 

@@ -3,8 +3,8 @@
 #include "Cli.h"
 #include "RobotPath.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/ProfileJson.h"
 #include "hppm/io/Save.h"
-#include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Rapl3.h"
 
 namespace hppm::cli {

@@ -4,11 +4,11 @@
 #include <cmath>
 
 #include "Cli.h"
-#include "hppm/Planner.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::cli {
 

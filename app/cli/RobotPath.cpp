@@ -1,8 +1,8 @@
 #include "RobotPath.h"
 
-#include "hppm/Planner.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::cli {
 

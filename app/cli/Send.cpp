@@ -9,10 +9,10 @@
 
 #include "Cli.h"
 #include "RobotPath.h"
+#include "hppm/io/ProfileJson.h"
 #include "hppm/io/Save.h"
-#include "hppm/robot/ProfileJson.h"
-#include "hppm/robot/RobotSession.h"
-#include "hppm/robot/SerialTransport.h"
+#include "hppm/serial/RobotSession.h"
+#include "hppm/serial/SerialTransport.h"
 
 namespace hppm::cli {
 

@@ -23,12 +23,12 @@
 
 #include "Cli.h"
 #include "Progress.h"
-#include "hppm/Planner.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 #include "hppm/robot/JointPath.h"
-#include "hppm/robot/RobotSession.h"
-#include "hppm/robot/SimTransport.h"
+#include "hppm/serial/RobotSession.h"
+#include "hppm/serial/SimTransport.h"
 
 namespace hppm::cli {
 

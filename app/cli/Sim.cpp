@@ -6,8 +6,8 @@
 #include <csignal>
 
 #include "Cli.h"
-#include "hppm/robot/ProfileJson.h"
-#include "hppm/robot/PtyServer.h"
+#include "hppm/io/ProfileJson.h"
+#include "hppm/serial/PtyServer.h"
 
 namespace hppm::cli {
 

@@ -31,12 +31,12 @@
 
 #include "Cli.h"
 #include "Progress.h"
-#include "hppm/Planner.h"
-#include "hppm/ScenarioGen.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/ScenarioGen.h"
 
 namespace hppm::cli {
 

@@ -21,17 +21,17 @@
 #include <optional>
 #include <vector>
 
-#include "AutoTuneDialog.h"
-#include "CSpaceView.h"
-#include "StudioPanels.h"
-#include "StudioTuner.h"
-#include "TuneController.h"
 #include "hppm/ui/Autosave.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PictureSave.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
+#include "hppm/ui/cspace/CSpaceView.h"
+#include "hppm/ui/studio/StudioPanels.h"
+#include "hppm/ui/tune/AutoTuneDialog.h"
+#include "hppm/ui/tune/StudioTuner.h"
+#include "hppm/ui/tune/TuneController.h"
 
 using hppm::ui::MainWindow;
 

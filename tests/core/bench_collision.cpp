@@ -9,9 +9,9 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/CSpace.h"
-#include "hppm/CollisionChecker.h"
-#include "hppm/Planner.h"
+#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/CSpace.h"
 
 using namespace hppm;
 

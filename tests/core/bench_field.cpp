@@ -7,8 +7,8 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
-#include "hppm/SinCos.h"
+#include "hppm/method/Planner.h"
+#include "hppm/model/SinCos.h"
 
 using namespace hppm;
 

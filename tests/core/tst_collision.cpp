@@ -9,10 +9,11 @@
 #include <random>
 
 #include "../TestUtil.h"
-#include "hppm/CSpace.h"
-#include "hppm/CollisionChecker.h"
-#include "hppm/Verifier.h"
+#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
+#include "hppm/geometry/Verifier.h"
 #include "hppm/io/Builtins.h"
+#include "hppm/tools/CSpace.h"
 #ifdef HPPM_TEST_UI
 #include "hppm/ui/WorkspaceView.h"
 #endif

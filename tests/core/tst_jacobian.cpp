@@ -4,7 +4,7 @@
 #include <random>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 using namespace hppm;
 

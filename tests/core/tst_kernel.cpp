@@ -8,8 +8,8 @@
 #include <random>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
-#include "hppm/SinCos.h"
+#include "hppm/method/Planner.h"
+#include "hppm/model/SinCos.h"
 
 using namespace hppm;
 

@@ -6,7 +6,7 @@
 #include <tuple>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 using namespace hppm;
 

@@ -6,8 +6,9 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
-#include "hppm/ScenarioGen.h"
+#include "hppm/geometry/Validity.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/ScenarioGen.h"
 
 using namespace hppm;
 

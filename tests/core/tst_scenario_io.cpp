@@ -5,8 +5,9 @@
 
 #include "../TestUtil.h"
 #include "BadInputs.h"
-#include "hppm/Planner.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/method/Planner.h"
 
 using namespace hppm;
 

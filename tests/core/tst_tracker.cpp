@@ -7,11 +7,11 @@
 
 #include "../TestUtil.h"
 #include "AllocHook.h"
-#include "hppm/Planner.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 
 using namespace hppm;
 

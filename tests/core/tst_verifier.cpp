@@ -6,8 +6,8 @@
 #include <random>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
-#include "hppm/ScenarioGen.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/ScenarioGen.h"
 
 using namespace hppm;
 

@@ -6,8 +6,8 @@
 #include <random>
 
 #include "../TestUtil.h"
-#include "hppm/CSpace.h"
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/CSpace.h"
 
 using namespace hppm;
 

@@ -6,7 +6,7 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "CSpaceView.h"
+#include "hppm/ui/cspace/CSpaceView.h"
 
 using namespace hppm;
 

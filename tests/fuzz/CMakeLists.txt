@@ -4,9 +4,9 @@ foreach(target fuzz_scenario fuzz_pathcsv)
   target_link_libraries(${target} PRIVATE hppm::io hppm_warnings)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
-# The robot profile reader and the serial codec (robot -> host): hppm::robot (QtSerialPort).
+# The robot profile reader (hppm::io) and the serial codec (robot -> host, hppm::robot).
 foreach(target fuzz_profile fuzz_protocol)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE hppm::robot hppm_warnings)
+  target_link_libraries(${target} PRIVATE hppm::io hppm::robot hppm_warnings)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "hppm/robot/ProfileJson.h"
+#include "hppm/io/ProfileJson.h"
 
 namespace {
 

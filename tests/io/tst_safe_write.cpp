@@ -20,12 +20,12 @@
 #include <random>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/SafeWrite.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Planner.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/Rapl3.h"
 #include "hppm/robot/RobotProfile.h"

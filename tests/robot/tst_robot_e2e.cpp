@@ -7,9 +7,9 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
+#include "hppm/io/ProfileJson.h"
+#include "hppm/method/Planner.h"
 #include "hppm/robot/JointPath.h"
-#include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Protocol.h"
 
 using namespace hppm;

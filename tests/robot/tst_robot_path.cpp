@@ -6,13 +6,14 @@
 #include <numbers>
 
 #include "../TestUtil.h"
-#include "hppm/Planner.h"
-#include "hppm/Verifier.h"
+#include "hppm/geometry/Validity.h"
+#include "hppm/geometry/Verifier.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/ProfileJson.h"
+#include "hppm/method/Planner.h"
 #include "hppm/robot/Approach.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/robot/PathTiming.h"
-#include "hppm/robot/ProfileJson.h"
 #include "hppm/robot/Rapl3.h"
 
 using namespace hppm;

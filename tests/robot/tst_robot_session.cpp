@@ -8,10 +8,10 @@
 #include "../TestUtil.h"
 #include "../support/SimLines.h"
 #include "MockTransport.h"
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 #include "hppm/robot/Protocol.h"
-#include "hppm/robot/RobotSession.h"
-#include "hppm/robot/SimTransport.h"
+#include "hppm/serial/RobotSession.h"
+#include "hppm/serial/SimTransport.h"
 
 using namespace hppm;
 using namespace hppm::robot;

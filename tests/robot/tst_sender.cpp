@@ -5,9 +5,9 @@
 
 #include "../TestUtil.h"
 #include "MockTransport.h"
-#include "hppm/Planner.h"
-#include "hppm/robot/Sender.h"
-#include "hppm/robot/SimTransport.h"
+#include "hppm/method/Planner.h"
+#include "hppm/serial/Sender.h"
+#include "hppm/serial/SimTransport.h"
 
 using namespace hppm;
 using namespace hppm::robot;

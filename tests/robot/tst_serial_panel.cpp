@@ -18,11 +18,11 @@
 
 #include "../TestUtil.h"
 #include "../support/SimLines.h"
-#include "SerialPanel.h"
-#include "hppm/Verifier.h"
+#include "hppm/geometry/Verifier.h"
 #include "hppm/robot/Protocol.h"
-#include "hppm/robot/RobotSession.h"
-#include "hppm/robot/SimTransport.h"
+#include "hppm/serial/RobotSession.h"
+#include "hppm/serial/SimTransport.h"
+#include "hppm/ui/robot/SerialPanel.h"
 
 using namespace hppm;
 using namespace hppm::robot;

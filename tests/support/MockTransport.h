@@ -2,7 +2,7 @@
 // Test support (not in the production library): an in-memory transport for unit tests; records what was
 // written, delivers what the test feeds.
 
-#include "hppm/robot/Transport.h"
+#include "hppm/serial/Transport.h"
 
 namespace hppm::robot {
 

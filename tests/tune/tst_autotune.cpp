@@ -5,6 +5,7 @@
 #include <random>
 
 #include "../TestUtil.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/tune/AutoTune.h"
 
 using namespace hppm;

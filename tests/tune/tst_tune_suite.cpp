@@ -10,7 +10,8 @@
 
 #include "../CliRun.h"
 #include "../TestUtil.h"
-#include "hppm/Verifier.h"
+#include "hppm/geometry/Validity.h"
+#include "hppm/geometry/Verifier.h"
 #include "hppm/tune/Suite.h"
 
 using namespace hppm;

@@ -10,13 +10,13 @@
 #include <QToolButton>
 #include <QtTest>
 
-#include "SerialPanel.h"
-#include "StudioPanels.h"
 #include "hppm/robot/JointPath.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/PlotPanel.h"
+#include "hppm/ui/robot/SerialPanel.h"
+#include "hppm/ui/studio/StudioPanels.h"
 
 using namespace hppm;
 using namespace hppm::ui;

@@ -8,14 +8,14 @@
 #include <QSlider>
 #include <QtTest>
 
-#include "CSpaceView.h"
-#include "StudioPanels.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/PlotPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
+#include "hppm/ui/cspace/CSpaceView.h"
+#include "hppm/ui/studio/StudioPanels.h"
 
 using namespace hppm;
 using hppm::ui::MainWindow;

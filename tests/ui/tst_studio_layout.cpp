@@ -11,8 +11,8 @@
 #include <QToolBar>
 #include <QtTest>
 
-#include "StudioPanels.h"
 #include "hppm/ui/MainWindow.h"
+#include "hppm/ui/studio/StudioPanels.h"
 
 using namespace hppm;
 

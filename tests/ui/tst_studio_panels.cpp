@@ -5,12 +5,12 @@
 #include <QSignalSpy>
 #include <QtTest>
 
-#include "CSpaceView.h"
-#include "SerialPanel.h"
-#include "StudioPanels.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
+#include "hppm/ui/cspace/CSpaceView.h"
+#include "hppm/ui/robot/SerialPanel.h"
+#include "hppm/ui/studio/StudioPanels.h"
 
 using namespace hppm;
 

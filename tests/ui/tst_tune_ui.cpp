@@ -14,16 +14,16 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "AutoTuneDialog.h"
-#include "CSpaceView.h"
-#include "StudioPanels.h"
-#include "StudioTuner.h"
-#include "TuneController.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
+#include "hppm/ui/cspace/CSpaceView.h"
+#include "hppm/ui/studio/StudioPanels.h"
+#include "hppm/ui/tune/AutoTuneDialog.h"
+#include "hppm/ui/tune/StudioTuner.h"
+#include "hppm/ui/tune/TuneController.h"
 
 using namespace hppm;
 

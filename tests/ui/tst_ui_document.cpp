@@ -5,8 +5,8 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/Ik.h"
 #include "hppm/io/SafeWrite.h"
+#include "hppm/model/Ik.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"

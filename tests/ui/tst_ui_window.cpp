@@ -17,8 +17,8 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/Ik.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/model/Ik.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"

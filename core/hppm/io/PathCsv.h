@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::io {
 

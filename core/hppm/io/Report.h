@@ -3,7 +3,7 @@
 
 #include <QJsonObject>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::io {
 

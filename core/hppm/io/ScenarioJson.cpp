@@ -11,9 +11,10 @@
 #include <cmath>
 #include <set>
 
-#include "hppm/Planner.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/Save.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::io {
 
@@ -461,23 +462,6 @@ void pt(QByteArray& out, const Vec2& p) {
 }
 
 }  // namespace
-
-std::vector<int> defaultPointsPerLink(const Arm& arm, const std::vector<Obstacle>& obstacles) {
-    double dmin = std::numeric_limits<double>::infinity();
-    for (const auto& o : obstacles) {
-        dmin = std::min(dmin, o.shape == Shape::Circle ? 2 * o.radius : 2 * o.semiAxes.minCoeff());
-    }
-    std::vector<int> n;
-    for (const auto& l : arm.links()) {
-        if (!std::isfinite(dmin) || dmin <= 0) {
-            n.push_back(5);
-        } else {
-            const double k = std::ceil(l.length / dmin - 1e-9);
-            n.push_back(static_cast<int>(std::clamp(k, 1.0, static_cast<double>(Limits::kMaxPointsPerLink))));
-        }
-    }
-    return n;
-}
 
 ScenarioLoad parseScenario(const QByteArray& json, const std::string& source, bool checkCollisions) {
     ScenarioLoad r;

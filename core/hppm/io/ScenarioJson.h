@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "hppm/Scenario.h"
+#include "hppm/model/Scenario.h"
 
 namespace hppm::io {
 
@@ -36,10 +36,6 @@ std::string saveScenario(const Scenario& s, const QString& path);
 
 /// Where saveScenario keeps the previous version of `path`: "<path>.bak".
 QString backupPath(const QString& path);
-
-/// The paper's rule for the number of singular points: ceil(L / d_min) per link, with d_min the smallest
-/// obstacle diameter (circles 2r, superellipses 2 min(a, b)); at least 1. 5 per link without obstacles.
-std::vector<int> defaultPointsPerLink(const Arm& arm, const std::vector<Obstacle>& obstacles);
 
 /// Exact equality of two scenarios (every value, bit for bit).
 bool identical(const Scenario& a, const Scenario& b);

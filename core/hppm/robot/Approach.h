@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "hppm/Planner.h"
-#include "hppm/Scenario.h"
+#include "hppm/method/Planner.h"
+#include "hppm/model/Scenario.h"
 #include "hppm/robot/JointPath.h"
 
 namespace hppm::robot {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hppm/Arm.h"
+#include "hppm/model/Arm.h"
 #include "hppm/robot/RobotProfile.h"
 
 namespace hppm::robot {

@@ -19,8 +19,8 @@
 #include <limits>
 #include <numbers>
 
-#include "hppm/CollisionChecker.h"
-#include "hppm/Verifier.h"
+#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Verifier.h"
 #include "hppm/sampling/Sampling.h"
 
 namespace ob = ompl::base;

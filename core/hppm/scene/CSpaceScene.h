@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "hppm/CSpace.h"
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/CSpace.h"
 
 namespace hppm {
 

@@ -12,7 +12,8 @@
 #include <sstream>
 #include <thread>
 
-#include "hppm/CollisionChecker.h"
+#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/tune/Guide.h"
 
 namespace hppm::tune {

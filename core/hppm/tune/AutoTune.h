@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "hppm/CSpace.h"
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
+#include "hppm/tools/CSpace.h"
 #include "hppm/tune/LinearProgram.h"
 
 namespace hppm::tune {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hppm/Scenario.h"
+#include "hppm/model/Scenario.h"
 
 namespace hppm::tune {
 

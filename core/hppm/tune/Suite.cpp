@@ -6,28 +6,14 @@
 #include <limits>
 #include <sstream>
 
-#include "hppm/Verifier.h"
+#include "hppm/geometry/Validity.h"
+#include "hppm/geometry/Verifier.h"
 #include "hppm/sampling/Sampling.h"
 #include "hppm/tune/AutoTune.h"
 
 namespace hppm::tune {
 
 namespace {
-
-// The paper's rule (the same as io::defaultPointsPerLink, which lives in the Qt-side io target):
-// ceil(L / d_min) per link, d_min the smallest obstacle diameter, 5 without obstacles.
-std::vector<int> paperPoints(const Scenario& s) {
-    double dmin = std::numeric_limits<double>::infinity();
-    for (const auto& o : s.obstacles) {
-        dmin = std::min(dmin, o.shape == Shape::Circle ? 2 * o.radius : 2 * o.semiAxes.minCoeff());
-    }
-    std::vector<int> n;
-    for (const auto& l : s.arm.links()) {
-        const double k = std::isfinite(dmin) && dmin > 0 ? std::ceil(l.length / dmin - 1e-9) : 5.0;
-        n.push_back(static_cast<int>(std::clamp(k, 1.0, static_cast<double>(Limits::kMaxPointsPerLink))));
-    }
-    return n;
-}
 
 // A standard normal from the portable generator (Box-Muller), so that the suite is the same everywhere.
 double gaussian(GenRng& rng) {
@@ -73,7 +59,7 @@ std::optional<SuiteScenario> suiteScenario(std::uint64_t seed, int index, const 
         s.planner = plain;
         s.via.clear();
         s.segments.clear();
-        s.planner.pointsPerLink = paperPoints(s);
+        s.planner.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
         s.name = "suite-" + std::to_string(seed) + "-" + std::to_string(index);
         if ((s.start - s.goal).lpNorm<Eigen::Infinity>() < 1e-3 || validateScenario(s)) continue;
 
@@ -212,7 +198,7 @@ Obstacle randomObstacle(GenRng& rng, const Vec2& c, double size, int index) {
 void plainSettings(Scenario& s) {
     PlannerSettings plain;
     s.planner = plain;
-    s.planner.pointsPerLink = paperPoints(s);
+    s.planner.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
 }
 
 // A user-like candidate: obstacles sitting on the arm along its straight motion (so the line is blocked),

@@ -8,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "hppm/ScenarioGen.h"
-#include "hppm/Tracker.h"
+#include "hppm/method/Tracker.h"
+#include "hppm/tools/ScenarioGen.h"
 
 namespace hppm::tune {
 

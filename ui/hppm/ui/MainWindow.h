@@ -7,7 +7,7 @@
 #include <QStyle>
 #include <optional>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 #include "hppm/ui/RowTimer.h"
 
 class QDockWidget;

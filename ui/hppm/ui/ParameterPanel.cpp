@@ -17,7 +17,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hppm/Homotopy.h"
+#include "hppm/method/Homotopy.h"
 
 namespace hppm::ui {
 

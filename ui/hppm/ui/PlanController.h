@@ -11,7 +11,7 @@
 #include <memory>
 #include <optional>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 Q_DECLARE_METATYPE(hppm::PlanResult)
 

@@ -4,7 +4,7 @@
 
 #include <QString>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::ui {
 

@@ -6,7 +6,7 @@
 #include <QWidget>
 #include <optional>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 #include "hppm/ui/RowTimer.h"
 
 class QCustomPlot;

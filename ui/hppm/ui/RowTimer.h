@@ -5,7 +5,7 @@
 #include <functional>
 #include <vector>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 
 namespace hppm::ui {
 

@@ -5,7 +5,7 @@
 #include <QString>
 #include <QUndoStack>
 
-#include "hppm/Scenario.h"
+#include "hppm/model/Scenario.h"
 
 namespace hppm::ui {
 

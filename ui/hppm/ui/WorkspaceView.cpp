@@ -8,9 +8,9 @@
 #include <QWheelEvent>
 #include <cmath>
 
-#include "hppm/CollisionChecker.h"
-#include "hppm/Ik.h"
+#include "hppm/geometry/CollisionChecker.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/model/Ik.h"
 
 namespace hppm::ui {
 

@@ -9,7 +9,7 @@
 #include <QWidget>
 #include <optional>
 
-#include "hppm/Planner.h"
+#include "hppm/method/Planner.h"
 #include "hppm/ui/ScenarioDocument.h"
 
 namespace hppm::ui {

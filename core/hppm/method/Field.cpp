@@ -1,0 +1,364 @@
+#include "hppm/method/Field.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hppm/model/Numeric.h"
+#include "hppm/model/SinCos.h"
+
+namespace hppm {
+
+namespace {
+
+// C = |p - c|^2 - r^2, grad C = 2 (p - c); the gradient terms carry -P.
+struct CircleOp {
+    double cx, cy, r2, P, m2P;
+    explicit CircleOp(const ImplicitObstacle& o) : cx(o.cx), cy(o.cy), r2(o.r2), P(o.P), m2P(-2 * o.P) {}
+    void operator()(D2 x, D2 y, D2& C, D2& tx, D2& ty) const {
+        const D2 dx = x - cx, dy = y - cy;
+        C = dx * dx + dy * dy - r2;
+        tx = dx * m2P;
+        ty = dy * m2P;
+    }
+};
+
+// C = u^4 + v^4 - 1 with u = (x - cx) / a, v = (y - cy) / b; grad C = 4 (u^3 / a, v^3 / b).
+struct Super4Op {
+    double cx, cy, ia, ib, P, kx, ky;  // kx = -4 P / a, ky = -4 P / b
+    explicit Super4Op(const ImplicitObstacle& o)
+        : cx(o.cx), cy(o.cy), ia(o.ia), ib(o.ib), P(o.P), kx(-4 * o.P * o.ia), ky(-4 * o.P * o.ib) {}
+    void operator()(D2 x, D2 y, D2& C, D2& tx, D2& ty) const {
+        const D2 u = (x - cx) * ia, v = (y - cy) * ib;
+        const D2 u2 = u * u, v2 = v * v;
+        C = u2 * u2 + v2 * v2 - 1.0;
+        tx = (u2 * u) * kx;
+        ty = (v2 * v) * ky;
+    }
+};
+
+// Other exponents: lane by lane through the obstacle's own function.
+template <bool WithGrad>
+struct SuperNOp {
+    const ImplicitObstacle* o;
+    double P;
+    explicit SuperNOp(const ImplicitObstacle& ob) : o(&ob), P(ob.P) {}
+    void operator()(D2 x, D2 y, D2& C, D2& tx, D2& ty) const {
+        for (int l = 0; l < 2; ++l) {
+            double vx = 0, vy = 0;
+            C[l] = WithGrad ? o->valueGrad(x[l], y[l], vx, vy) : o->value(x[l], y[l]);
+            tx[l] = -P * vx;
+            ty[l] = -P * vy;
+        }
+    }
+};
+
+// One obstacle over all points, two points at a time: P / C added to W (the pairs' part, then the odd last
+// point) and, when own is not null, the obstacle's own sum into *own; -P / C^2 grad C into the points'
+// gradients (the first obstacle stores them, the others add), C into c. The obstacle's constants stay in
+// registers for the whole loop.
+template <bool WithGrad, bool WithPairs, class Op>
+[[gnu::always_inline]] inline void sweep(const Op op, const double* __restrict px,
+                                         const double* __restrict py, double* __restrict gx,
+                                         double* __restrict gy, double* __restrict c, std::size_t np,
+                                         bool first, double& W, double* own) {
+    D2 Wv{};
+    std::size_t i = 0;
+    for (; i + 2 <= np; i += 2) {
+        D2 C, tx, ty;
+        op(load2(px + i), load2(py + i), C, tx, ty);
+        if constexpr (WithPairs) store2(c + i, C);
+        const D2 inv = 1.0 / C;
+        Wv += inv * op.P;
+        if constexpr (WithGrad) {
+            const D2 ii = inv * inv;
+            if (first) {
+                store2(gx + i, ii * tx);
+                store2(gy + i, ii * ty);
+            } else {
+                store2(gx + i, load2(gx + i) + ii * tx);
+                store2(gy + i, load2(gy + i) + ii * ty);
+            }
+        }
+    }
+    double sum = Wv[0] + Wv[1];
+    W += sum;
+    if (i < np) {
+        D2 C, tx, ty;
+        op(D2{px[i], px[i]}, D2{py[i], py[i]}, C, tx, ty);
+        if constexpr (WithPairs) c[i] = C[0];
+        const double inv = 1.0 / C[0];
+        const double tail = inv * op.P;
+        W += tail;
+        sum += tail;
+        if constexpr (WithGrad) {
+            const double ii = inv * inv;
+            gx[i] = (first ? 0.0 : gx[i]) + ii * tx[0];
+            gy[i] = (first ? 0.0 : gy[i]) + ii * ty[0];
+        }
+    }
+    if (own) *own = sum;
+}
+
+// Lipschitz constant of an obstacle's implicit function over the disc the arm can reach (radius: distance
+// from the base to the centre plus the arm's total length).
+double lipschitz(const Arm& arm, const ImplicitObstacle& o) {
+    const double D = std::hypot(arm.base().x() - o.cx, arm.base().y() - o.cy) + arm.totalLength();
+    if (o.shape == Shape::Circle) return 2 * D;
+    const double ea = o.e * ImplicitObstacle::ipow(D * o.ia, o.e - 1) * o.ia;
+    const double eb = o.e * ImplicitObstacle::ipow(D * o.ib, o.e - 1) * o.ib;
+    return std::hypot(ea, eb);
+}
+
+}  // namespace
+
+void FieldScratch::resize(const FieldModel& m) {
+    m_v = static_cast<std::size_t>(m.dim());
+    m_np = static_cast<std::size_t>(m.pointCount());
+    m_buf.assign(8 * m_v + 4 * m_np, 0.0);
+    carve();
+}
+
+FieldScratch& FieldScratch::operator=(const FieldScratch& o) {
+    m_buf = o.m_buf;
+    m_v = o.m_v;
+    m_np = o.m_np;
+    carve();
+    return *this;
+}
+
+void FieldScratch::carve() {
+    double* b = m_buf.data();
+    for (double** p : {&cos, &sin, &bx, &by, &gx, &gy, &hx, &hy}) {
+        *p = b;
+        b += m_v;
+    }
+    for (double** p : {&px, &py, &pgx, &pgy}) {
+        *p = b;
+        b += m_np;
+    }
+}
+
+FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
+                       const std::vector<int>& pointsPerLink, double margin,
+                       const std::vector<double>& repulsion)
+    : m_v(arm.size()) {
+    m_obs.reserve(obstacles.size());
+    for (const auto& o : obstacles) m_obs.push_back(ImplicitObstacle::from(o, margin));
+    if (repulsion.size() == m_obs.size()) {
+        for (std::size_t j = 0; j < m_obs.size(); ++j) m_obs[j].P = repulsion[j];
+    }
+    m_kernelOrder.reserve(m_obs.size());
+    for (int kind = 0; kind < 3; ++kind) {
+        for (std::size_t j = 0; j < m_obs.size(); ++j) {
+            const ImplicitObstacle& o = m_obs[j];
+            const int k = o.shape == Shape::Circle ? 0 : (o.e == 4 ? 1 : 2);
+            if (k == kind) m_kernelOrder.push_back(static_cast<int>(j));
+        }
+        if (kind == 0) m_nCircles = static_cast<int>(m_kernelOrder.size());
+        if (kind == 1) m_nSuper4 = static_cast<int>(m_kernelOrder.size()) - m_nCircles;
+    }
+    // Each link's first point (the counts' running sum), then the points, each array allocated once.
+    m_linkFirst.assign(static_cast<std::size_t>(m_v) + 1, 0);
+    for (int t = 0; t < m_v; ++t) {
+        const auto ti = static_cast<std::size_t>(t);
+        m_linkFirst[ti + 1] = m_linkFirst[ti] + (ti < pointsPerLink.size() ? pointsPerLink[ti] : 1);
+    }
+    const auto points = static_cast<std::size_t>(std::max(m_linkFirst.back(), 0));
+    m_ptQ.reserve(points);
+    m_ptQL.reserve(points);
+    m_ptLink.reserve(points);
+    m_kernelObs.reserve(m_obs.size());
+    for (int t = 0; t < m_v; ++t) {
+        const auto ti = static_cast<std::size_t>(t);
+        const int n = m_linkFirst[ti + 1] - m_linkFirst[ti];
+        for (int k = 1; k <= n; ++k) {
+            const double q = static_cast<double>(k) / n;
+            m_ptQ.push_back(q);
+            m_ptQL.push_back(q * arm.link(t).length);
+            m_ptLink.push_back(t);
+        }
+    }
+    for (const int slot : m_kernelOrder) m_kernelObs.push_back(m_obs[static_cast<std::size_t>(slot)]);
+    m_pairInvLip.reserve(m_obs.size());
+    for (const int slot : m_kernelOrder)
+        m_pairInvLip.push_back(1.0 / lipschitz(arm, m_obs[static_cast<std::size_t>(slot)]));
+}
+
+int FieldModel::pointsOnLink(int t) const {
+    const auto ti = static_cast<std::size_t>(t);
+    return m_linkFirst[ti + 1] - m_linkFirst[ti];
+}
+
+void FieldModel::placePoints(const Arm& arm, const double* w, FieldScratch& sc) const {
+    double* const cs = sc.cos;
+    double* const sn = sc.sin;
+    double* const bxs = sc.bx;
+    double* const bys = sc.by;
+    double* const px = sc.px;
+    double* const py = sc.py;
+    const Link* const links = arm.links().data();
+    const double* const ql = m_ptQL.data();
+    const double x0 = arm.base().x(), y0 = arm.base().y();
+    sinCos(w, sn, cs, m_v);
+    for (const int t : arm.order()) {
+        const auto ti = static_cast<std::size_t>(t);
+        const int p = links[ti].parent;
+        double bx, by;
+        if (p < 0) {
+            bx = x0;
+            by = y0;
+        } else {
+            const auto pi = static_cast<std::size_t>(p);
+            const double L = links[pi].length;
+            bx = bxs[pi] + L * cs[pi];
+            by = bys[pi] + L * sn[pi];
+        }
+        bxs[ti] = bx;
+        bys[ti] = by;
+    }
+    // All points in one flat loop (a loop per link costs more in set-up than its few points do).
+    const int* const link = m_ptLink.data();
+    for (std::size_t i = 0, n = m_ptQL.size(); i < n; ++i) {
+        const auto t = static_cast<std::size_t>(link[i]);
+        px[i] = bxs[t] + ql[i] * cs[t];
+        py[i] = bys[t] + ql[i] * sn[t];
+    }
+}
+
+template <bool WithGrad, bool WithPairs>
+double FieldModel::sweepAll(FieldScratch& sc, const FieldOut& out) const {
+    const std::size_t np = m_ptQ.size();
+    const double* px = sc.px;
+    const double* py = sc.py;
+    double* gx = sc.pgx;
+    double* gy = sc.pgy;
+    double W = 0;
+    bool first = true;
+    const int nObs = obstacleCount();
+    const int* const order = m_kernelOrder.data();
+    const ImplicitObstacle* const obs = m_kernelObs.data();
+    for (int j = 0; j < nObs; ++j) {
+        const ImplicitObstacle& o = obs[j];
+        double* c = WithPairs ? out.pairs + static_cast<std::size_t>(j) * np : nullptr;
+        double* own = out.perObstacle ? out.perObstacle + order[j] : nullptr;
+        if (j < m_nCircles) {
+            sweep<WithGrad, WithPairs>(CircleOp(o), px, py, gx, gy, c, np, first, W, own);
+        } else if (j < m_nCircles + m_nSuper4) {
+            sweep<WithGrad, WithPairs>(Super4Op(o), px, py, gx, gy, c, np, first, W, own);
+        } else {
+            sweep<WithGrad, WithPairs>(SuperNOp<WithGrad>(o), px, py, gx, gy, c, np, first, W, own);
+        }
+        first = false;
+    }
+    if constexpr (WithGrad) {
+        if (first) {  // no obstacles
+            std::fill_n(gx, np, 0.0);
+            std::fill_n(gy, np, 0.0);
+        }
+    }
+    return W;
+}
+
+void FieldModel::chainGradient(const Arm& arm, FieldScratch& sc, double* grad) const {
+    const double* gx = sc.pgx;
+    const double* gy = sc.pgy;
+    double* const Gx = sc.gx;
+    double* const Gy = sc.gy;
+    double* const Hx = sc.hx;
+    double* const Hy = sc.hy;
+    const double* cs = sc.cos;
+    const double* sn = sc.sin;
+    const Link* const links = arm.links().data();
+    const int* const first = m_linkFirst.data();
+    const double* const q = m_ptQ.data();
+    // Per link: the sum of its points' gradients (Gx) and of q times them (Hx).
+    for (int t = 0; t < m_v; ++t) {
+        const auto ti = static_cast<std::size_t>(t);
+        double Sx = 0, Sy = 0, Tx = 0, Ty = 0;
+        for (int k = first[ti], e = first[ti + 1]; k < e; ++k) {
+            const auto uk = static_cast<std::size_t>(k);
+            Sx += gx[uk];
+            Sy += gy[uk];
+            Tx += q[uk] * gx[uk];
+            Ty += q[uk] * gy[uk];
+        }
+        Gx[ti] = Sx;
+        Gy[ti] = Sy;
+        Hx[ti] = Tx;
+        Hy[ti] = Ty;
+    }
+    // Reverse pass: a link's angle moves its own points (weighted by k/n) and every point of its subtree.
+    // Gx/Gy: subtree sum of t (own points + descendants), complete once all children are done. Hx/Hy: own
+    // weighted sum + descendants' sums (children add their subtree sums into it).
+    const auto& order = arm.order();
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        const int t = *it;
+        const auto ti = static_cast<std::size_t>(t);
+        const double L = links[ti].length;
+        grad[t] = -sn[ti] * L * Hx[ti] + cs[ti] * L * Hy[ti];
+        const int p = links[ti].parent;
+        if (p >= 0) {
+            const auto pi = static_cast<std::size_t>(p);
+            Gx[pi] += Gx[ti];
+            Gy[pi] += Gy[ti];
+            Hx[pi] += Gx[ti];
+            Hy[pi] += Gy[ti];
+        }
+    }
+}
+
+template <bool WithGrad, bool WithPairs>
+double FieldModel::evalT(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out) const {
+    placePoints(arm, w, sc);
+    const double W = sweepAll<WithGrad, WithPairs>(sc, out);
+    if constexpr (WithGrad) chainGradient(arm, sc, out.grad);
+    return W;
+}
+
+template double FieldModel::evalT<true, true>(const Arm&, const double*, FieldScratch&,
+                                              const FieldOut&) const;
+template double FieldModel::evalT<true, false>(const Arm&, const double*, FieldScratch&,
+                                               const FieldOut&) const;
+template double FieldModel::evalT<false, true>(const Arm&, const double*, FieldScratch&,
+                                               const FieldOut&) const;
+template double FieldModel::evalT<false, false>(const Arm&, const double*, FieldScratch&,
+                                                const FieldOut&) const;
+
+void FieldModel::pairValues(const Arm& arm, const double* w, FieldScratch& sc, double* out) const {
+    placePoints(arm, w, sc);
+    const std::size_t np = m_ptQ.size();
+    const double* __restrict px = sc.px;
+    const double* __restrict py = sc.py;
+    double* __restrict o = out;
+    const int nObs = obstacleCount();
+    for (int j = 0; j < nObs; ++j, o += np) {
+        const ImplicitObstacle& ob = m_kernelObs[static_cast<std::size_t>(j)];
+        if (j < m_nCircles) {
+            const double cx = ob.cx, cy = ob.cy, r2 = ob.r2;
+            for (std::size_t i = 0; i < np; ++i) {
+                const double dx = px[i] - cx, dy = py[i] - cy;
+                o[i] = dx * dx + dy * dy - r2;
+            }
+        } else if (j < m_nCircles + m_nSuper4) {
+            const double cx = ob.cx, cy = ob.cy, ia = ob.ia, ib = ob.ib;
+            for (std::size_t i = 0; i < np; ++i) {
+                const double u = (px[i] - cx) * ia, v = (py[i] - cy) * ib;
+                const double u2 = u * u, v2 = v * v;
+                o[i] = u2 * u2 + v2 * v2 - 1.0;
+            }
+        } else {
+            for (std::size_t i = 0; i < np; ++i) o[i] = ob.value(px[i], py[i]);
+        }
+    }
+}
+
+void FieldModel::toPointMajor(const double* pairs, std::vector<double>& values) const {
+    const std::size_t m = m_obs.size(), np = m_ptQ.size();
+    values.resize(np * m);
+    for (std::size_t j = 0; j < m; ++j) {
+        const auto slot = static_cast<std::size_t>(m_kernelOrder[j]);
+        for (std::size_t i = 0; i < np; ++i) values[i * m + slot] = pairs[j * np + i];
+    }
+}
+
+}  // namespace hppm
