@@ -347,18 +347,21 @@ private slots:
         const QByteArray previous = io::toJson(case1());
         writeRaw(target, previous);
         disk.fill();
-        for (const QStringList& args : {QStringList{"tune", "case1", "--out", target, "--budget-s", "20"},
+        for (const QStringList& args : {QStringList{"tune", "case1", "--out", target, "--budget-s", "300"},
                                         QStringList{"plan", "case1", "--out", target},
                                         QStringList{"plan", "case1", "--report", target}}) {
             QProcess p;
             p.start(QStringLiteral(HPPM_CLI), args);
-            QVERIFY(p.waitForFinished(60000));
+            QVERIFY(p.waitForFinished(400000));  // the tune may be slow on a loaded machine: a big budget
             const QString err = QString::fromUtf8(p.readAllStandardError());
+            const QString out = QString::fromUtf8(p.readAllStandardOutput());
+            // The tune itself must succeed (else the save was never tried and the test proves nothing).
+            if (args[0] == QLatin1String("tune"))
+                QVERIFY2(out.contains(QStringLiteral("tuned:")), qPrintable(args.join(' ') + ": " + out + err));
             QVERIFY2(p.exitCode() != 0, qPrintable(args.join(' ') + ": exit 0 on a full disk"));
             QVERIFY2(err.contains(QStringLiteral("the disk is full (No space left on device)")),
                      qPrintable(err));
-            QVERIFY2(!QString::fromUtf8(p.readAllStandardOutput()).contains(QStringLiteral("wrote")),
-                     qPrintable(args.join(' ')));
+            QVERIFY2(!out.contains(QStringLiteral("wrote")), qPrintable(args.join(' ')));
             QCOMPARE(readAll(target), previous);
         }
         QCOMPARE(readAll(target + ".bak"), QByteArray("<missing>"));
