@@ -357,7 +357,8 @@ private slots:
             const QString out = QString::fromUtf8(p.readAllStandardOutput());
             // The tune itself must succeed (else the save was never tried and the test proves nothing).
             if (args[0] == QLatin1String("tune"))
-                QVERIFY2(out.contains(QStringLiteral("tuned:")), qPrintable(args.join(' ') + ": " + out + err));
+                QVERIFY2(out.contains(QStringLiteral("tuned:")),
+                         qPrintable(args.join(' ') + ": " + out + err));
             QVERIFY2(p.exitCode() != 0, qPrintable(args.join(' ') + ": exit 0 on a full disk"));
             QVERIFY2(err.contains(QStringLiteral("the disk is full (No space left on device)")),
                      qPrintable(err));
