@@ -115,7 +115,15 @@ set_target_properties(hppm_sampling PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC O
 find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
 find_library(GLPK_LIBRARY glpk REQUIRED)
 hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${GLPK_LIBRARY} SOURCES
-  hppm/tune/AutoTune.cpp hppm/tune/AutoTune.h
+  hppm/tune/TuneOptions.h hppm/tune/AutoTune.h hppm/tune/Pipeline.h
+  hppm/tune/Raster.cpp hppm/tune/Raster.h
+  hppm/tune/Channel.cpp
+  hppm/tune/RepulsionLp.cpp
+  hppm/tune/PlaneFit.cpp
+  hppm/tune/PlaneSearch.cpp
+  hppm/tune/GuideJob.cpp hppm/tune/GuideJob.h
+  hppm/tune/Split.cpp
+  hppm/tune/AutoTune.cpp
   hppm/tune/Guide.cpp hppm/tune/Guide.h
   hppm/tune/Suite.cpp hppm/tune/Suite.h
   hppm/tune/LinearProgram.h hppm/tune/GlpkSolver.cpp

@@ -12,49 +12,10 @@
 #include "hppm/method/Planner.h"
 #include "hppm/tools/CSpace.h"
 #include "hppm/tune/LinearProgram.h"
+#include "hppm/tune/Raster.h"
+#include "hppm/tune/TuneOptions.h"
 
 namespace hppm::tune {
-
-struct TuneOptions {
-    std::uint64_t seed = 1;
-    double budgetSeconds = 30;      // wall-time budget for the whole search
-    int maxPlanes = 100000;         // candidate directions to screen at most
-    int gridS = 0, gridLambda = 0;  // plane raster (s x lambda cells); 0 = about 0.025 rad per cell
-    double sRange = 0;  // s in [-sRange, sRange] (rad along the unit d); 0 = max(3, |start - goal|)
-    double lambdaMin = -0.2, lambdaMax = 1.3;
-    int lpSamples = 3000;                          // about this many free cells become LP rows
-    std::vector<int> pointCandidates{2, 3, 4, 5};  // singular points per link, smallest first
-    std::vector<bool> lockRepulsion;  // per obstacle: keep the scenario's P (empty = none locked)
-    int maxTrackSteps = 8000;         // per candidate plan
-    /// Report after every screened plane and attach the plane's raster, channel and target path to the
-    /// progress (the studio's live plane view); off, progress is reported every 16 planes (the CLI line).
-    bool reportPlanes = false;
-    /// Cap on the LP's sign rows (0 = none). Without it a small raster (few links) gives every free cell a
-    /// row, about 12000 for case 1, and the simplex then takes seconds per candidate.
-    int lpMaxRows = 0;
-    /// First plan with the scenario's own settings and return them when they already verify (scenarios
-    /// with via poses always do this per segment). Off: the search runs regardless.
-    bool keepWorkingSettings = false;
-    /// Guide paths: a sampling planner's (OMPL RRTConnect, exact motion checks) collision-free path proposes
-    /// the first planes (the plane that best holds it, then perturbations of it) and, when no plane of a
-    /// segment serves, the via poses (insertVias). Without OMPL in the build the search is the random one.
-    bool useGuide = true;
-    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(6 s, a quarter of the budget)
-    /// Planes (the default aux rows' plane, then random ones) searched while the guide path is planned on a
-    /// second thread; then the guide's planes. A count, not a time, so that the result depends on the seed
-    /// only.
-    int planesBeforeGuide = 32;
-    std::string guidePlanner = "RRTConnect";  // an OMPL planner name (sampling::baselinePlanners())
-    /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
-    /// best plane and tune the halves, recursively (the result has via poses and format version 2).
-    bool insertVias = true;
-    int maxVias = 24;                 // via poses the splitting may insert at most
-    int guidePerturbations = 6;       // perturbed copies of the guide plane tried before random planes
-    int randomPlanesBeforeSplit = 4;  // random planes a splittable segment tries before it is split
-    int threads = 0;                  // rasterizePlane's threads; 0 = every core
-};
-
-struct PlaneRaster;
 
 struct TuneProgress {
     std::string stage;
@@ -94,43 +55,6 @@ struct TuneResult {
 
 /// The aux rows for a chosen plane direction (defined in the core, next to defaultAux).
 using hppm::auxForDirection;
-
-/// The (s, lambda) raster of a candidate plane: blocked[k * gridS + i] is true when the configuration at
-/// (s_i, lambda_k) is within the safety margin of an obstacle (exact geometry); owner = that obstacle.
-struct PlaneRaster {
-    int ns = 0, nl = 0;
-    double s0 = 0, ds = 0, l0 = 0, dl = 0;
-    std::vector<char> blocked;
-    std::vector<int> owner;
-    /// Lazy screening evaluates only the cells its flood fills reach: known[c] = 0 for the others (whose
-    /// blocked value is then 0, unknown). Empty = every cell known.
-    std::vector<char> known;
-    int startCell = -1, goalCell = -1;
-    double s(int i) const { return s0 + ds * i; }
-    double lambda(int k) const { return l0 + dl * k; }
-};
-/// The plane of a raster as a C-space slice, w = start + s d + lambda (goal - start), and its cells as the
-/// nodes of a C-space grid: the tuner's raster and CSpace's mask of the same plane are one raster (same
-/// poses, same collision rule).
-CSpaceSlice planeSlice(const Vec& start, const Vec& goal, const Vec& d);
-GridSpec planeSpec(const PlaneRaster& r);
-
-/// The whole raster (every cell), its mask computed by CSpace's computeGrid on planeSlice / planeSpec.
-PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d,
-                           const TuneOptions& o, const StopFn& stop);
-
-/// Free cells connected to the start cell (4-neighbour flood fill); empty when the start cell is blocked.
-std::vector<char> floodFill(const PlaneRaster& r);
-
-/// A shortest 4-neighbour path of free cells from the start cell to the goal cell (cell indices, start
-/// first); empty when the flood fill does not connect them.
-std::vector<int> cellPath(const PlaneRaster& r);
-
-/// Screens a plane lazily: flood fills from the start cell and from the goal cell at once, through free cells
-/// with lambda >= 0 that do not cross the line s = 0 above the goal, computing a cell's collision state only
-/// when a fill reaches it. Returns whether the fills meet; `r` holds the cells evaluated (r.known).
-bool screenPlane(const Scenario& s, const Vec& start, const Vec& goal, const Vec& d, const TuneOptions& o,
-                 PlaneRaster& r, const StopFn& stop);
 
 /// Tunes every segment of a scenario (start -> goal, or start -> via... -> goal): for each, a guide path, the
 /// planes it proposes, then random planes; a segment that no plane serves is split at a guide vertex and its

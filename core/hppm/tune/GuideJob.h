@@ -1,0 +1,35 @@
+#pragma once
+// Internal to hppm::tune: the guide path of one segment, planned on a second thread while the tuner screens
+// its first planes (docs/autotune.md, step 2).
+
+#include <atomic>
+#include <future>
+#include <string>
+#include <vector>
+
+#include "hppm/tune/Guide.h"
+#include "hppm/tune/Pipeline.h"
+
+namespace hppm::tune::detail {
+
+// The guide path of one segment (OMPL RRTConnect, seeded), planned on a second thread while the caller
+// searches: the constructor launches it, get() waits for it (ending it early when the run is cancelled or out
+// of time) and records it in the run. The planner thread reads only its own copy of the segment and a flag.
+class GuideJob {
+public:
+    GuideJob(const Scenario& seg, std::uint64_t seed, Run& run);
+    ~GuideJob();
+    GuideJob(const GuideJob&) = delete;
+    GuideJob& operator=(const GuideJob&) = delete;
+    void cancel() { m_stop = true; }
+    std::vector<Vec> get();
+
+private:
+    const Scenario m_seg;
+    Run& m_run;
+    std::string m_planner;
+    std::atomic<bool> m_stop{false};
+    std::future<Guide> m_future;
+};
+
+}  // namespace hppm::tune::detail

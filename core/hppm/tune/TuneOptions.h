@@ -1,0 +1,49 @@
+#pragma once
+// The auto-tuner's options (hppm::tune::autoTune, AutoTune.h): budget, seed, raster, LP, guide and splitting.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hppm::tune {
+
+struct TuneOptions {
+    std::uint64_t seed = 1;
+    double budgetSeconds = 30;      // wall-time budget for the whole search
+    int maxPlanes = 100000;         // candidate directions to screen at most
+    int gridS = 0, gridLambda = 0;  // plane raster (s x lambda cells); 0 = about 0.025 rad per cell
+    double sRange = 0;  // s in [-sRange, sRange] (rad along the unit d); 0 = max(3, |start - goal|)
+    double lambdaMin = -0.2, lambdaMax = 1.3;
+    int lpSamples = 3000;                          // about this many free cells become LP rows
+    std::vector<int> pointCandidates{2, 3, 4, 5};  // singular points per link, smallest first
+    std::vector<bool> lockRepulsion;  // per obstacle: keep the scenario's P (empty = none locked)
+    int maxTrackSteps = 8000;         // per candidate plan
+    /// Report after every screened plane and attach the plane's raster, channel and target path to the
+    /// progress (the studio's live plane view); off, progress is reported every 16 planes (the CLI line).
+    bool reportPlanes = false;
+    /// Cap on the LP's sign rows (0 = none). Without it a small raster (few links) gives every free cell a
+    /// row, about 12000 for case 1, and the simplex then takes seconds per candidate.
+    int lpMaxRows = 0;
+    /// First plan with the scenario's own settings and return them when they already verify (scenarios
+    /// with via poses always do this per segment). Off: the search runs regardless.
+    bool keepWorkingSettings = false;
+    /// Guide paths: a sampling planner's (OMPL RRTConnect, exact motion checks) collision-free path proposes
+    /// the first planes (the plane that best holds it, then perturbations of it) and, when no plane of a
+    /// segment serves, the via poses (insertVias). Without OMPL in the build the search is the random one.
+    bool useGuide = true;
+    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(6 s, a quarter of the budget)
+    /// Planes (the default aux rows' plane, then random ones) searched while the guide path is planned on a
+    /// second thread; then the guide's planes. A count, not a time, so that the result depends on the seed
+    /// only.
+    int planesBeforeGuide = 32;
+    std::string guidePlanner = "RRTConnect";  // an OMPL planner name (sampling::baselinePlanners())
+    /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
+    /// best plane and tune the halves, recursively (the result has via poses and format version 2).
+    bool insertVias = true;
+    int maxVias = 24;                 // via poses the splitting may insert at most
+    int guidePerturbations = 6;       // perturbed copies of the guide plane tried before random planes
+    int randomPlanesBeforeSplit = 4;  // random planes a splittable segment tries before it is split
+    int threads = 0;                  // rasterizePlane's threads; 0 = every core
+};
+
+}  // namespace hppm::tune
