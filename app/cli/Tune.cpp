@@ -89,6 +89,7 @@ int cmdTune(const QStringList& args) {
     if (tty) std::fprintf(stderr, "\n");
     if (p.isSet(verbose)) {
         for (const auto& l : res.log) std::printf("  %s\n", l.c_str());
+        std::printf("where the time went (wall seconds):\n%s", res.stages.table().c_str());
     }
     if (!res.ok) {
         std::printf("not tuned: %s\n", res.reason.c_str());

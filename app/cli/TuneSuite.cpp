@@ -59,6 +59,7 @@ struct Entry {
     double omplSeconds = 0;
     double omplLength = 0, omplMaxStep = 0;
     std::string omplStatus;
+    tune::TuneStages stages;  // where the tuning time went
 };
 
 // Joint-space length (sum of 2-norms of the steps) and largest single-angle step of a path, radians.
@@ -121,6 +122,59 @@ void printTunedDetails(const std::vector<Entry>& entries) {
             lenRatio.size(), percentile(lenRatio, 0.5), percentile(lenRatio, 0.9), percentile(oStep, 0.5));
 }
 
+// Per stage over all tuning runs: the sum, its share of all tuning time, and the median and p90 per run.
+struct StageSummary {
+    std::string key, name;
+    double sum = 0, share = 0, median = 0, p90 = 0;
+};
+
+std::vector<StageSummary> stageSummary(const std::vector<Entry>& entries) {
+    std::vector<StageSummary> out;
+    if (entries.empty()) return out;
+    double all = 0;
+    for (const auto& e : entries) all += e.stages.total;
+    const size_t n = entries.front().stages.rows().size();
+    for (size_t k = 0; k < n; ++k) {
+        StageSummary st;
+        std::vector<double> v;
+        for (const auto& e : entries) {
+            const auto row = e.stages.rows()[k];
+            st.key = row.key;
+            st.name = row.name;
+            v.push_back(row.seconds);
+            st.sum += row.seconds;
+        }
+        st.share = all > 0 ? st.sum / all : 0;
+        st.median = percentile(v, 0.5);
+        st.p90 = percentile(v, 0.9);
+        out.push_back(st);
+    }
+    return out;
+}
+
+void printStageSummary(const std::vector<Entry>& entries) {
+    const auto rows = stageSummary(entries);
+    if (rows.empty()) return;
+    std::printf("where the tuning time went (all runs, wall):\n  %-48s %9s %7s %10s %10s\n", "stage", "sum s",
+                "share", "median ms", "p90 ms");
+    for (const auto& r : rows)
+        std::printf("  %-48s %9.3f %6.1f%% %10.2f %10.2f\n", r.name.c_str(), r.sum, 100 * r.share,
+                    1e3 * r.median, 1e3 * r.p90);
+}
+
+QJsonObject stageSummaryJson(const std::vector<Entry>& entries) {
+    QJsonObject o;
+    for (const auto& r : stageSummary(entries)) {
+        QJsonObject st;
+        st["sum_s"] = r.sum;
+        st["share"] = r.share;
+        st["median_s"] = r.median;
+        st["p90_s"] = r.p90;
+        o[QString::fromStdString(r.key)] = st;
+    }
+    return o;
+}
+
 struct SuiteArgs {
     int n = 50;
     qulonglong sd = 1;
@@ -170,12 +224,13 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
         QStringLiteral("family"),
         QStringLiteral(
             "connected (plane-certified, the default), user (user-like scenes kept when OMPL\n"
-            "RRTConnect solves them within --solvable-s) or maze (10-20 link mazes built around a\n"
-            "verified detour)"),
+            "RRTConnect solves them within --solvable-s), maze (10-20 link mazes built around a\n"
+            "verified detour) or clutter (the harder user family: 5-10 links, 5-9 obstacles, boxed-in\n"
+            "start and goal; kept when OMPL solves them)"),
         QStringLiteral("F"), QStringLiteral("connected"));
     QCommandLineOption solvable(
         QStringLiteral("solvable-s"),
-        QStringLiteral("user family: OMPL's time limit for keeping a scene (default 10)"),
+        QStringLiteral("user and clutter families: OMPL's time limit for keeping a scene (default 10)"),
         QStringLiteral("T"), QStringLiteral("10"));
     QCommandLineOption json(QStringLiteral("json"),
                             QStringLiteral("write every result and the summary to FILE"),
@@ -197,7 +252,8 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
     a.fam = o.choice(family,
                      {{"connected", tune::SuiteFamily::Connected},
                       {"user", tune::SuiteFamily::UserLike},
-                      {"maze", tune::SuiteFamily::Maze}},
+                      {"maze", tune::SuiteFamily::Maze},
+                      {"clutter", tune::SuiteFamily::Clutter}},
                      tune::SuiteFamily::Connected);
     a.fo.omplSeconds = o.number(solvable, leftOpen(0, 3600));
     if (!o.ok()) return o.fail();
@@ -236,6 +292,7 @@ void runTune(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.candidates = tr.counts.candidatesTracked;
     e.tuneReason = tr.reason;
     e.vias = tr.viasInserted;
+    e.stages = tr.stages;
     if (tr.ok) std::tie(e.tuneLength, e.tuneMaxStep) = pathMeasures(tr.plan.path);
 }
 
@@ -308,6 +365,7 @@ void printSummary(const SuiteArgs& a, const std::vector<Entry>& entries, const T
                 a.noSplit ? " --no-split" : "", a.b, t.tuneOk, m, pct(t.tuneOk), t.rescued);
     std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", t.either, m, pct(t.either));
     printTunedDetails(entries);
+    printStageSummary(entries);
     std::printf("tuning time, tuned ones: %s\n", timeText(t.tuneOkTimes).c_str());
     std::printf("tuning time, all runs:   %s\n", timeText(t.tuneAll).c_str());
     if (ompl) {
@@ -338,6 +396,16 @@ QJsonObject entryJson(const Entry& e) {
     r["vias_inserted"] = e.vias;
     r["tune_path_length"] = e.tuneLength;
     r["tune_max_joint_step"] = e.tuneMaxStep;
+    QJsonObject st;
+    for (const auto& row : e.stages.rows())
+        st[QString::fromLatin1(row.key) + QStringLiteral("_s")] = row.seconds;
+    st["total_s"] = e.stages.total;
+    st["planes"] = e.stages.planes;
+    st["lps"] = e.stages.lps;
+    st["lp_rows"] = e.stages.lpRows;
+    st["lp_failed"] = e.stages.lpFailed;
+    st["candidates"] = e.stages.candidates;
+    r["stages"] = st;
     if (e.omplRun) {
         r["ompl_ok"] = e.omplOk;
         r["ompl_status"] = QString::fromStdString(e.omplStatus);
@@ -363,6 +431,7 @@ int writeJson(const SuiteArgs& a, const std::vector<Entry>& entries, const Total
     sum["tune_time_tuned"] = timeStats(t.tuneOkTimes);
     sum["tune_time_all"] = timeStats(t.tuneAll);
     if (ompl) sum["ompl_ok"] = t.omplOk;
+    sum["stages"] = stageSummaryJson(entries);
     sum["total_s"] = seconds;
     QJsonObject root;
     root["seed"] = QString::number(a.sd);

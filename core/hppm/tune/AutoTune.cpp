@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "hppm/geometry/Validity.h"
@@ -68,7 +69,8 @@ void logStraightLine(const Scenario& s, Run& run) {
 std::optional<Piece> ownSettings(const Scenario& seg, Run& run) {
     Scenario probe = seg;
     probe.planner.maxSteps = std::min(probe.planner.maxSteps, run.o.maxTrackSteps);
-    PlanResult pr = plan(probe, {}, [&] { return run.expired(); });
+    PlanResult pr = run.timedPlan(
+        probe, {}, [&] { return run.expired(); }, run.res.stages.check);
     run.log(pr.ok() ? "plans with its current settings (" + pr.reason + ")"
                     : "its current settings fail (" + std::string(statusName(pr.status)) + "); tuning it");
     if (!pr.ok()) return std::nullopt;
@@ -103,6 +105,7 @@ TuneResult finish(Run& run, bool ok, const std::string& why) {
     if (!why.empty()) s << "; " << why;
     run.res.ok = ok;
     run.res.reason = s.str();
+    run.res.stages.total = run.elapsed();
     run.report(ok ? "done" : "failed");
     return std::move(run.res);
 }
@@ -120,7 +123,10 @@ TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
         run.res.reason = "needs at least 2 links";
         return std::move(run.res);
     }
-    logStraightLine(s, run);
+    {
+        StageTimer st(run.res.stages.check);
+        logStraightLine(s, run);
+    }
     const int nseg = s.segmentCount();
     std::vector<Piece> pieces;
     for (int k = 0; k < nseg; ++k) {
@@ -146,13 +152,51 @@ TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
     }
     run.deadline = kInf;
     Scenario tuned = assemble(s, pieces);
-    PlanResult pr = plan(tuned, {}, [&] { return run.cancelled(); });
+    PlanResult pr = run.timedPlan(
+        tuned, {}, [&] { return run.cancelled(); }, run.res.stages.check);
     if (!pr.ok()) return finish(run, false, "every segment tuned, but the joined plan fails: " + pr.reason);
     std::ostringstream why;
     why << pr.totals.steps << " spheres, min clearance " << pr.verify.minClearance.clearance;
     run.res.scenario = std::move(tuned);
     run.res.plan = std::move(pr);
     return finish(run, true, why.str());
+}
+
+std::vector<TuneStages::Row> TuneStages::rows() const {
+    return {
+        {"check", "checks (validation, straight line, joined plan)", check, -1, "", true},
+        {"screen", "screening planes", screen, planes, "planes", true},
+        {"fill", "a connected plane's cells for the fit", fill, connected, "planes", true},
+        {"channel", "channel, target path, sides", channel, -1, "", true},
+        {"lp_build", "LP rows", lpBuild, lpRows, "rows", true},
+        {"lp_solve", "LP solver", lpSolve, lps, "LPs", true},
+        {"track", "tracking candidates", track, candidates, "candidates", true},
+        {"verify", "verifying candidates", verify, -1, "", true},
+        {"split", "splitting (via poses)", split, splits, "vias", true},
+        {"guide_wait", "waiting for the guide path", guideWait, -1, "", true},
+        {"guide", "guide planner (second thread)", guide, -1, "", false},
+    };
+}
+
+std::string TuneStages::table() const {
+    std::ostringstream t;
+    char line[160];
+    std::snprintf(line, sizeof line, "%-48s %9s %7s  %s\n", "stage", "s", "share", "count");
+    t << line;
+    double sum = 0;
+    for (const Row& r : rows()) {
+        if (r.searchThread) sum += r.seconds;
+        const std::string count = r.count >= 0 ? std::to_string(r.count) + " " + r.unit : "";
+        std::snprintf(line, sizeof line, "%-48s %9.4f %6.1f%%  %s\n", r.name, r.seconds,
+                      total > 0 ? 100.0 * r.seconds / total : 0.0, count.c_str());
+        t << line;
+    }
+    std::snprintf(line, sizeof line, "%-48s %9.4f %6.1f%%\n", "other (the search's own bookkeeping)",
+                  std::max(0.0, total - sum), total > 0 ? 100.0 * std::max(0.0, total - sum) / total : 0.0);
+    t << line;
+    std::snprintf(line, sizeof line, "%-48s %9.4f\n", "total", total);
+    t << line;
+    return t.str();
 }
 
 TuneResult tuneSegments(const Scenario& s, const TuneOptions& o, const StopFn& stop,

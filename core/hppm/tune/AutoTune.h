@@ -40,6 +40,38 @@ struct TuneProgress {
 };
 using TuneProgressFn = std::function<void(const TuneProgress&)>;
 
+/// Where a tuning run's time went, stage by stage of the pipeline (wall seconds; docs/autotune.md). The guide
+/// path is planned on a second thread beside the search: `guide` is its planner's own time and `guideWait`
+/// the time the search stood waiting for it, so the stages of the calling thread add up to about `total`.
+struct TuneStages {
+    double check = 0;      // validation, the straight-line check, own settings, the joined plan at the end
+    double screen = 0;     // screening planes (lazy two-ended flood fills)
+    double fill = 0;       // a connected plane's free component and the LP's sample cells
+    double channel = 0;    // walls, target path, sides
+    double lpBuild = 0;    // the LP's rows (per-obstacle field evaluations)
+    double lpSolve = 0;    // the LP solver
+    double track = 0;      // candidates' plans without their verification (set-up, tracking, crossings)
+    double verify = 0;     // candidates' exact verification
+    double split = 0;      // splitting: choosing via poses, straight pieces' last resort
+    double guideWait = 0;  // the search waiting for the guide path
+    double guide = 0;      // the guide planner (on its own thread)
+    double total = 0;      // the whole run
+    int planes = 0, connected = 0, lps = 0, lpRows = 0, lpFailed = 0, candidates = 0, splits = 0;
+
+    struct Row {
+        const char* key;   // a short name ("lp_solve"), also the JSON key
+        const char* name;  // what it is
+        double seconds;
+        int count;          // how many (planes, LPs, candidates, ...); -1 = none
+        const char* unit;   // what count counts
+        bool searchThread;  // part of the calling thread's time (the guide is not)
+    };
+    /// Every stage in pipeline order.
+    std::vector<Row> rows() const;
+    /// The stages as an aligned text table (stage, seconds, share of the total, count).
+    std::string table() const;
+};
+
 struct TuneResult {
     bool ok = false;
     Scenario scenario;             // the tuned scenario (valid only when ok)
@@ -51,6 +83,7 @@ struct TuneResult {
     bool guideFound = false;  // a guide path was found
     double guideSeconds = 0;  // time spent finding it
     std::vector<Vec> guide;   // the guide path (start .. goal), empty when none
+    TuneStages stages;        // where the time went
 };
 
 /// The aux rows for a chosen plane direction (defined in the core, next to defaultAux).

@@ -26,11 +26,16 @@ GuideJob::~GuideJob() {
 std::vector<Vec> GuideJob::get() {
     if (!m_future.valid()) return {};
     m_run.report("waiting for the guide path");
-    while (m_future.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
-        if (m_run.expired()) m_stop = true;
+    Guide g;
+    {
+        StageTimer wait(m_run.res.stages.guideWait);
+        while (m_future.wait_for(std::chrono::milliseconds(10)) != std::future_status::ready) {
+            if (m_run.expired()) m_stop = true;
+        }
+        g = m_future.get();
     }
-    const Guide g = m_future.get();
     m_run.res.guideSeconds += g.seconds;
+    m_run.res.stages.guide += g.seconds;
     if (!g.found) {
         m_run.log("no guide path: " + g.reason);
         return {};

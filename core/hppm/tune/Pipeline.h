@@ -12,6 +12,7 @@
 //
 // Every stage reads and writes one Run: the clock and budget, the counts, the log and the locks.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -57,6 +58,30 @@ struct Run {
         if (progress) progress(res.counts);
     }
     void log(const std::string& l) { res.log.push_back(l); }
+    /// plan() timed by stage: its verification goes to stages.verify, the rest to `rest` (the tracking, or
+    /// the checks for the segment's own settings and the joined result).
+    PlanResult timedPlan(const Scenario& s, const PlanOverrides& po, const StopFn& st, double& rest) {
+        const auto t = Clock::now();
+        PlanResult pr = plan(s, po, st);
+        const double all = std::chrono::duration<double>(Clock::now() - t).count();
+        res.stages.verify += pr.verifySeconds;
+        rest += std::max(0.0, all - pr.verifySeconds);
+        return pr;
+    }
+};
+
+// Adds the wall time of its scope to one stage.
+class StageTimer {
+public:
+    explicit StageTimer(double& stage) : m_stage(stage) {}
+    ~StageTimer() { m_stage += seconds(); }
+    StageTimer(const StageTimer&) = delete;
+    StageTimer& operator=(const StageTimer&) = delete;
+    double seconds() const { return std::chrono::duration<double>(Clock::now() - m_t0).count(); }
+
+private:
+    double& m_stage;
+    Clock::time_point m_t0 = Clock::now();
 };
 
 // ---- Raster.cpp: the raster helpers the later stages share.

@@ -31,7 +31,9 @@ PlanResult repairGraze(Scenario& cand, PlanResult pr, double pmax, Run& run) {
         if (run.pieceExpired()) break;
         P = f * base;
         ++run.res.counts.candidatesTracked;
-        PlanResult tr = plan(cand, candidateOverrides(), [&] { return run.pieceExpired(); });
+        ++run.res.stages.candidates;
+        PlanResult tr = run.timedPlan(
+            cand, candidateOverrides(), [&] { return run.pieceExpired(); }, run.res.stages.track);
         run.log("    " + cand.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(P) + ": " +
                 statusName(tr.status) + " (" + tr.reason + ")");
         if (tr.ok()) return tr;
@@ -57,10 +59,13 @@ std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const
     const Variant variants[] = {{0, 1.0, "plain"}, {2, 1.0, "obstacles inflated"}};
     for (const Variant& var : variants) {
         if (run.pieceExpired()) break;
-        const std::vector<char> walls = planeWalls(r, var.grow);
         Fit f;
-        if (!channelAndTarget(r, walls, f)) continue;
-        sides(r, static_cast<int>(s.obstacles.size()), f);
+        {
+            StageTimer st(run.res.stages.channel);
+            const std::vector<char> walls = planeWalls(r, var.grow);
+            if (!channelAndTarget(r, walls, f)) continue;
+            sides(r, static_cast<int>(s.obstacles.size()), f);
+        }
         if (run.o.reportPlanes) {  // the target path in plane coordinates, for the studio's view
             run.res.counts.channel = std::make_shared<const std::vector<char>>(f.reach);
             run.res.counts.targetPath.clear();
@@ -72,23 +77,33 @@ std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const
             if (run.pieceExpired()) break;
             LpColumns cols;
             int samples = 0;
-            LinearProgram lp = buildLp(s, r, d, f, n, var.marginScale, run, cols, samples);
+            LinearProgram lp;
+            {
+                StageTimer st(run.res.stages.lpBuild);
+                lp = buildLp(s, r, d, f, n, var.marginScale, run, cols, samples);
+            }
             lp.timeLimitSeconds = std::max(0.01, std::min(run.o.budgetSeconds, run.deadline) - run.elapsed());
             const double tl = run.elapsed();
             const LpSolution sol = run.solver->solve(lp);
             const double lpSeconds = run.elapsed() - tl;
+            run.res.stages.lpSolve += lpSeconds;
+            ++run.res.stages.lps;
+            run.res.stages.lpRows += samples;
             const std::string tag =
                 "  plane " + std::to_string(plane) + " (" + var.name + "), n = " + std::to_string(n);
             if (!sol.optimal) {
+                ++run.res.stages.lpFailed;
                 run.log(tag + ": LP failed (" + sol.message + ")");
                 continue;
             }
             double pmax = 0;
             Scenario cand = candidateFrom(s, d, sol, cols, f, n, run, pmax);
             ++run.res.counts.candidatesTracked;
+            ++run.res.stages.candidates;
             run.report("tracking a candidate");
             const double tp = run.elapsed();
-            PlanResult pr = plan(cand, candidateOverrides(), [&] { return run.pieceExpired(); });
+            PlanResult pr = run.timedPlan(
+                cand, candidateOverrides(), [&] { return run.pieceExpired(); }, run.res.stages.track);
             run.log(tag + ", " + std::to_string(samples) + " LP rows (" + fmt(lpSeconds) + " s), plan " +
                     fmt(run.elapsed() - tp) + " s, c = " + fmt(sol.x[static_cast<size_t>(cols.c)]) + ": " +
                     statusName(pr.status) + " (" + pr.reason + ")");
@@ -109,7 +124,12 @@ std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, c
     const int plane = run.res.counts.planesTried++;
     PlaneRaster r;
     const double t0 = run.elapsed();
-    const bool connected = screenPlane(s, s.start, s.goal, d, run.o, r, [&] { return run.pieceExpired(); });
+    ++run.res.stages.planes;
+    bool connected = false;
+    {
+        StageTimer st(run.res.stages.screen);
+        connected = screenPlane(s, s.start, s.goal, d, run.o, r, [&] { return run.pieceExpired(); });
+    }
     int cells = 0;
     for (char k : r.known) cells += k;
     run.res.counts.cellsEvaluated += cells;
@@ -129,9 +149,13 @@ std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, c
         return std::nullopt;
     }
     ++run.res.counts.planesConnected;
+    ++run.res.stages.connected;
     const double tf = run.elapsed();
-    if (!completeForFit(s, s.start, s.goal, d, run.o, r, [&] { return run.pieceExpired(); }))
-        return std::nullopt;
+    {
+        StageTimer st(run.res.stages.fill);
+        if (!completeForFit(s, s.start, s.goal, d, run.o, r, [&] { return run.pieceExpired(); }))
+            return std::nullopt;
+    }
     int more = -cells;
     for (char k : r.known) more += k;
     run.res.counts.cellsEvaluated += more;

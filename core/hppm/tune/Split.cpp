@@ -36,11 +36,29 @@ std::optional<Piece> straightPiece(const Scenario& seg, Run& run) {
     }
     cand.planner.maxSteps = std::max(cand.planner.maxSteps, run.o.maxTrackSteps);
     ++run.res.counts.candidatesTracked;
-    PlanResult pr = plan(cand, {}, [&] { return run.expired(); });
+    PlanResult pr = run.timedPlan(
+        cand, {}, [&] { return run.expired(); }, run.res.stages.split);
     run.log("  straight line with weak poles: " + std::string(statusName(pr.status)) + " (" + pr.reason +
             ")");
     if (!pr.ok()) return std::nullopt;
     return Piece{std::move(cand), std::move(pr)};
+}
+
+// Where a segment that no plane serves is split: the guide vertex farthest from the guide's best plane.
+int chooseVia(const Scenario& seg, const std::vector<Vec>& guide, Run& run) {
+    StageTimer st(run.res.stages.split);
+    ++run.res.stages.splits;
+    const Vec d = bestPlaneDirection(seg.start, seg.goal, guide)
+                      .value_or(Vec(defaultAux(seg.start, seg.goal).row(seg.dof() - 1).transpose()));
+    const int k = farthestFromPlane(seg.start, seg.goal, d, guide);
+    const Vec& w = guide[static_cast<size_t>(k)];
+    ++run.res.viasInserted;
+    run.res.counts.vias.push_back(w);
+    run.log("no plane serves this segment: via pose at guide vertex " + std::to_string(k) + " of " +
+            std::to_string(guide.size() - 1) + " (" + fmt(distanceFromPlane(seg.start, seg.goal, d, w)) +
+            " rad off its best plane)");
+    run.report("inserted a via pose");
+    return k;
 }
 
 }  // namespace
@@ -70,16 +88,8 @@ bool tunePiece(const Scenario& seg, const std::vector<Vec>& guide, std::uint64_t
         if (straight) out.push_back(std::move(*straight));
         return straight.has_value();
     }
-    const Vec d = bestPlaneDirection(seg.start, seg.goal, guide)
-                      .value_or(Vec(defaultAux(seg.start, seg.goal).row(seg.dof() - 1).transpose()));
-    const int k = farthestFromPlane(seg.start, seg.goal, d, guide);
+    const int k = chooseVia(seg, guide, run);
     const Vec& w = guide[static_cast<size_t>(k)];
-    ++run.res.viasInserted;
-    run.res.counts.vias.push_back(w);
-    run.log("no plane serves this segment: via pose at guide vertex " + std::to_string(k) + " of " +
-            std::to_string(guide.size() - 1) + " (" + fmt(distanceFromPlane(seg.start, seg.goal, d, w)) +
-            " rad off its best plane)");
-    run.report("inserted a via pose");
     const std::vector<Vec> g1(guide.begin(), guide.begin() + k + 1), g2(guide.begin() + k, guide.end());
     return tunePiece(subSegment(seg, seg.start, w), g1, 2 * seed + 1, run, out) &&
            tunePiece(subSegment(seg, w, seg.goal), g2, 2 * seed + 2, run, out);

@@ -29,6 +29,38 @@ VerifyResult verifyRows(const Scenario& s, const std::vector<Vec>& rows, const S
     return verifyPath(s.arm, s.obstacles, rows, &s.start, &s.goal, vo);
 }
 
+// Certificate 2: a path of free cells in one of `planes` random planes through start and goal (a coarse
+// raster, so the path is then checked exactly: a raster can miss a thin wall between two cells). Fills
+// out.certificate and out.certificatePlane when one verifies.
+void planeCertificate(const Scenario& s, std::uint64_t gs, int planes, const StopFn& expired,
+                      SuiteScenario& out) {
+    GenRng dirs(gs ^ 0x5DEECE66DULL);
+    const Vec e = (s.start - s.goal).normalized();
+    TuneOptions ro;
+    ro.gridS = 161;
+    ro.gridLambda = 121;
+    for (int k = 0; k < planes && out.certificate.empty(); ++k) {
+        if (expired()) return;
+        Vec d(s.dof());
+        for (int i = 0; i < s.dof(); ++i) d[i] = gaussian(dirs);
+        d -= e * e.dot(d);
+        if (d.norm() < 1e-9) continue;
+        d.normalize();
+        const PlaneRaster r = rasterizePlane(s, s.start, s.goal, d, ro, expired);
+        const std::vector<int> cells = cellPath(r);
+        if (cells.empty()) continue;
+        std::vector<Vec> rows;
+        for (int c : cells)
+            rows.push_back(s.goal + (1.0 - r.lambda(c / r.ns)) * (s.start - s.goal) + r.s(c % r.ns) * d);
+        rows.front() = s.start;
+        rows.back() = s.goal;
+        if (verifyRows(s, rows, expired).ok) {
+            out.certificatePlane = k;
+            out.certificate = std::move(rows);
+        }
+    }
+}
+
 }  // namespace
 
 std::optional<SuiteScenario> suiteScenario(std::uint64_t seed, int index, const SuiteOptions& o,
@@ -73,35 +105,9 @@ std::optional<SuiteScenario> suiteScenario(std::uint64_t seed, int index, const 
             out.straightLineFree = true;
             out.certificate = {s.start, s.goal};
         } else {
-            // Certificate 2: a path of free cells in a random plane through start and goal (a coarse raster,
-            // so the path is then checked exactly: a raster can miss a thin wall between two cells).
-            GenRng dirs(gs ^ 0x5DEECE66DULL);
-            const Vec e = (s.start - s.goal).normalized();
-            TuneOptions ro;
-            ro.gridS = 161;
-            ro.gridLambda = 121;
-            for (int k = 0; k < o.certificatePlanes && out.certificate.empty(); ++k) {
-                if (expired()) return std::nullopt;
-                Vec d(s.dof());
-                for (int i = 0; i < s.dof(); ++i) d[i] = gaussian(dirs);
-                d -= e * e.dot(d);
-                if (d.norm() < 1e-9) continue;
-                d.normalize();
-                const PlaneRaster r = rasterizePlane(s, s.start, s.goal, d, ro, expired);
-                const std::vector<int> cells = cellPath(r);
-                if (cells.empty()) continue;
-                std::vector<Vec> rows;
-                for (int c : cells) {
-                    rows.push_back(s.goal + (1.0 - r.lambda(c / r.ns)) * (s.start - s.goal) +
-                                   r.s(c % r.ns) * d);
-                }
-                rows.front() = s.start;
-                rows.back() = s.goal;
-                if (verifyRows(s, rows, expired).ok) {
-                    out.certificatePlane = k;
-                    out.certificate = std::move(rows);
-                }
-            }
+            // Certificate 2: a path of free cells in a random plane through start and goal.
+            planeCertificate(s, gs, o.certificatePlanes, expired, out);
+            if (out.certificate.empty() && expired()) return std::nullopt;
             if (out.certificate.empty()) continue;
         }
         std::ostringstream why;
@@ -232,6 +238,42 @@ std::optional<Scenario> userLikeCandidate(GenRng& rng) {
     return s;
 }
 
+// A cluttered candidate (the harder user family): 5-10 links, 5-9 circles and superellipses, most of them on
+// the arm along its straight motion (so the line is blocked), the rest near the arm at the start or the goal
+// (clear of both poses by 0.01): the start and goal are boxed in, not only the middle of the motion.
+std::optional<Scenario> clutteredCandidate(GenRng& rng) {
+    const int n = rng.integer(5, 10);
+    Scenario s;
+    s.arm = randomArm(rng, n);
+    s.start = smoothPose(rng, n, 1.0);
+    s.goal = s.start;
+    for (int i = 0; i < n; ++i) s.goal[i] += rng.uniform(-1.8, 1.8);
+    const int m = rng.integer(5, 9);
+    std::vector<Vec2> bases, tips;
+    for (int tries = 0; static_cast<int>(s.obstacles.size()) < m && tries < 400; ++tries) {
+        const double pick = rng.uniform();
+        const double tau = pick < 0.6 ? rng.uniform(0.15, 0.85) : (pick < 0.8 ? 0.0 : 1.0);
+        s.arm.linkEnds(s.start + tau * (s.goal - s.start), bases, tips);
+        const int t = rng.integer(0, n - 1);
+        const double u = rng.uniform(0.2, 1.0);
+        const Vec2 p = bases[static_cast<size_t>(t)] +
+                       u * (tips[static_cast<size_t>(t)] - bases[static_cast<size_t>(t)]);
+        const double size = rng.uniform(0.025, 0.07);
+        // On the arm in the middle of the motion; beside it (one to two sizes off) at the start and goal.
+        const double off = tau > 0 && tau < 1 ? rng.uniform(-1, 1) * size : rng.uniform(1.0, 2.0) * size;
+        const double a = rng.uniform(-kPi, kPi);
+        const Vec2 c = p + off * Vec2(std::cos(a), std::sin(a));
+        Obstacle o = randomObstacle(rng, c, size, static_cast<int>(s.obstacles.size()));
+        std::vector<Obstacle> one{o};
+        if (configurationClearance(s.arm, one, s.start, 0).clearance <= 0.01) continue;
+        if (configurationClearance(s.arm, one, s.goal, 0).clearance <= 0.01) continue;
+        s.obstacles.push_back(o);
+    }
+    if (static_cast<int>(s.obstacles.size()) < 5) return std::nullopt;
+    plainSettings(s);
+    return s;
+}
+
 // A maze candidate: a detour start -> mid -> goal and small circles close to (but clear of) its sweep,
 // half of them on the straight motion's sweep so that the straight line is blocked.
 std::optional<Scenario> mazeCandidate(GenRng& rng, std::vector<Vec>& detour) {
@@ -281,6 +323,8 @@ const char* familyName(SuiteFamily f) {
             return "user";
         case SuiteFamily::Maze:
             return "maze";
+        case SuiteFamily::Clutter:
+            return "clutter";
     }
     return "?";
 }
@@ -289,13 +333,15 @@ std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t se
                                             const FamilyOptions& o, const StopFn& stop) {
     if (family == SuiteFamily::Connected) return suiteScenario(seed, index, {}, stop);
     GenRng seeds(seed * 0xA24BAED4963EE407ULL + static_cast<std::uint64_t>(index) * 0x9FB21C651E98DF25ULL +
-                 (family == SuiteFamily::Maze ? 11 : 13));
+                 (family == SuiteFamily::Maze ? 11 : (family == SuiteFamily::Clutter ? 17 : 13)));
     for (int a = 0; a < o.maxAttempts; ++a) {
         if (stop && stop()) return std::nullopt;
         const std::uint64_t gs = seeds.next();
         GenRng rng(gs);
         std::vector<Vec> detour;
-        auto cand = family == SuiteFamily::Maze ? mazeCandidate(rng, detour) : userLikeCandidate(rng);
+        auto cand = family == SuiteFamily::Maze      ? mazeCandidate(rng, detour)
+                    : family == SuiteFamily::Clutter ? clutteredCandidate(rng)
+                                                     : userLikeCandidate(rng);
         if (!cand || validateScenario(*cand)) continue;
         Scenario& s = *cand;
         if (verifyRows(s, {s.start, s.goal}, stop).ok) continue;  // the straight line must be blocked

@@ -53,6 +53,10 @@ enum class SuiteFamily {
     /// pose -> goal) within a few hundredths of its swept arm, the straight line blocked. The detour is the
     /// certificate, checked by the exact verifier: solvable by construction, not by any planner.
     Maze,
+    /// The harder user family: 5-10 links, 5-9 circles and superellipses, most on the arm along the straight
+    /// motion (blocked), the rest beside the arm at the start or the goal (boxed-in ends). Kept, as UserLike,
+    /// only when OMPL RRTConnect finds a verified path within FamilyOptions::omplSeconds.
+    Clutter,
 };
 const char* familyName(SuiteFamily f);
 
@@ -62,8 +66,8 @@ struct FamilyOptions {
 };
 
 /// Entry `index` of a family's suite of `seed` (deterministic up to OMPL's time limit for UserLike). Names:
-/// "user-<seed>-<index>", "maze-<seed>-<index>". The certificate is OMPL's path (UserLike) or the detour
-/// (Maze). Connected delegates to suiteScenario.
+/// "user-<seed>-<index>", "maze-<seed>-<index>", "clutter-<seed>-<index>". The certificate is OMPL's path
+/// (UserLike) or the detour (Maze). Connected delegates to suiteScenario.
 std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t seed, int index,
                                             const FamilyOptions& o = {}, const StopFn& stop = {});
 
