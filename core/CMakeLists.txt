@@ -2,7 +2,7 @@
 # target; dependencies run one way, from the bottom up:
 #
 #   model      arm, obstacles, scenario, IK                         Eigen, std
-#   geometry   collision rule, pair bounds, exact verifier, scenario validity      <- model
+#   geometry   the validity seam and its parts, shapes, exact verifier              <- model
 #   method     field kernel, homotopy, tracker, planner                          <- geometry
 #   tools      C-space grids, scenario generator                                 <- method
 #   robot      CataLyst-5 profile, joint mapping, protocol codec, simulator, RAPL-3, approach  <- method
@@ -31,7 +31,8 @@ hppm_core_library(model PUBLIC Eigen3::Eigen SOURCES
   hppm/model/Numeric.h hppm/model/SinCos.h
 )
 hppm_core_library(geometry PUBLIC hppm_model SOURCES
-  hppm/geometry/CollisionChecker.cpp hppm/geometry/CollisionChecker.h hppm/geometry/PairBounds.h
+  hppm/geometry/Constraint.h hppm/geometry/PairBounds.h hppm/geometry/Shapes.h
+  hppm/geometry/ObstacleConstraint.cpp hppm/geometry/ObstacleConstraint.h
   hppm/geometry/Verifier.cpp hppm/geometry/Verifier.h
   hppm/geometry/Validity.cpp hppm/geometry/Validity.h
 )

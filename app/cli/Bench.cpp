@@ -79,9 +79,8 @@ double pathLength(const std::vector<Vec>& rows) {
     return L;
 }
 
-VerifyOptions verifyOptions(const Scenario& s, double step) {
+VerifyOptions verifyOptions(double step) {
     VerifyOptions vo;
-    vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = step * (1 + 1e-9);
     return vo;
 }
@@ -166,7 +165,7 @@ Run runOmpl(const Scenario& s, const std::string& planner, double step, double t
     double verifySeconds = 0;
     if (b.solved) {
         const auto tv = Clock::now();
-        vr = verifyPath(s.arm, s.obstacles, b.path, &s.start, &s.goal, verifyOptions(s, step));
+        vr = Validity::forScenario(s).verify(b.path, &s.start, &s.goal, verifyOptions(step));
         verifySeconds = since(tv);
     }
     run.totalSeconds = since(t0);

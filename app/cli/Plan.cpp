@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "Cli.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
@@ -27,7 +28,7 @@ void printSummary(const Scenario& s, const PlanResult& r) {
     std::printf("  time          %.3f ms\n", r.seconds * 1e3);
     if (std::isfinite(r.verify.minClearance.clearance)) {
         std::printf("  clearance     %.6g at %s\n", r.verify.minClearance.clearance,
-                    describe(s.arm, s.obstacles, r.verify.minClearance).c_str());
+                    Validity::forScenario(s).describe(r.verify.minClearance).c_str());
     }
     std::printf("  max step      %.6g rad\n", r.verify.maxJointStep);
     if (!r.path.empty()) {

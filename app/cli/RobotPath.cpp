@@ -1,5 +1,6 @@
 #include "RobotPath.h"
 
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/method/Planner.h"
@@ -30,9 +31,7 @@ RobotPathInput loadRobotPath(const QString& arg, const QString& scenario) {
         in.rows = l.table.rows;
         in.source = "path file " + arg.toStdString();
         if (s) {
-            VerifyOptions vo;
-            vo.margin = s->planner.safetyMargin;
-            const VerifyResult v = verifyPath(s->arm, s->obstacles, in.rows, &s->start, &s->goal, vo);
+            const VerifyResult v = Validity::forScenario(*s).verify(in.rows, &s->start, &s->goal, {});
             if (!v.ok) {
                 in.error = arg.toStdString() + " does not verify against " + scenario.toStdString() + ": " +
                            v.reason;

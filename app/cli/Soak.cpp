@@ -31,6 +31,7 @@
 
 #include "Cli.h"
 #include "Progress.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
@@ -177,9 +178,8 @@ std::string checkRun(const Scenario& s, const PlanResult& r, const PlanOverrides
     if (r.path.empty()) return "reached_goal with an empty path";
     const PlannerSettings t = applied(s.planner, ov);
     VerifyOptions vo;
-    vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = std::max(0.1, 2.0 * (t.adaptiveRadius ? t.maxRadius() : t.sphereRadius));
-    const VerifyResult v = verifyPath(s.arm, s.obstacles, r.path, &s.start, &s.goal, vo);
+    const VerifyResult v = Validity::forScenario(s).verify(r.path, &s.start, &s.goal, vo);
     if (!v.ok) return "UNVERIFIED SUCCESS: reached_goal but re-verification rejects the path: " + v.reason;
     // Every via pose is visited, in order.
     size_t row = 0;

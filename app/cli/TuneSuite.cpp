@@ -16,6 +16,7 @@
 
 #include "Cli.h"
 #include "Progress.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/sampling/Sampling.h"
@@ -306,9 +307,8 @@ void runOmpl(const Scenario& s, const SuiteArgs& a, Entry& e) {
     bool verified = false;
     if (br.solved) {
         VerifyOptions vo;
-        vo.margin = s.planner.safetyMargin;
         vo.maxJointStep = bo.maxJointStep * (1 + 1e-9);
-        verified = verifyPath(s.arm, s.obstacles, br.path, &s.start, &s.goal, vo).ok;
+        verified = Validity::forScenario(s).verify(br.path, &s.start, &s.goal, vo).ok;
     }
     e.omplRun = true;
     e.omplSeconds = since(to0);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "Cli.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
@@ -43,9 +44,9 @@ int cmdVerify(const QStringList& args) {
         return inputError(path.error);
     }
     VerifyOptions vo;
-    vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = ms;
-    const auto v = verifyPath(s.arm, s.obstacles, path.table.rows, &s.start, &s.goal, vo);
+    const Validity validity = Validity::forScenario(s);
+    const auto v = validity.verify(path.table.rows, &s.start, &s.goal, vo);
     if (p.isSet(report)) {
         const auto err = io::saveJson(QJsonDocument(io::verifyReport(s, v)).toJson(), p.value(report));
         if (!err.empty()) {
@@ -55,7 +56,7 @@ int cmdVerify(const QStringList& args) {
     if (v.ok) {
         std::printf("ok: %zu rows, collision-free, min clearance %.6g at %s, max joint step %.6g rad\n",
                     path.table.rows.size(), v.minClearance.clearance,
-                    describe(s.arm, s.obstacles, v.minClearance).c_str(), v.maxJointStep);
+                    validity.describe(v.minClearance).c_str(), v.maxJointStep);
         return kOk;
     }
     std::printf("rejected: %s\n", v.reason.c_str());

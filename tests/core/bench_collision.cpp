@@ -1,4 +1,4 @@
-// Micro-benchmarks of the collision rule (Qt's QBENCHMARK; no timing is asserted): CollisionChecker::isValid
+// Micro-benchmarks of the validity seam (Qt's QBENCHMARK; no timing is asserted): Validity::isValid
 // and blockingObstacle per pose, on the poses the auto-tuner rasterises (a 64 x 64 grid over the homotopy
 // plane of the first segment, s in [-pi, pi], lambda in [-0.25, 1.25]), one pose per call. For comparison,
 // the tuner's own test as it is today (AutoTune.cpp's blockingObstacle, copied here: per-call half extents,
@@ -9,7 +9,7 @@
 #include <QtTest>
 
 #include "../TestUtil.h"
-#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/method/Planner.h"
 #include "hppm/tools/CSpace.h"
 
@@ -67,7 +67,7 @@ private slots:
     void isValid() {
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
-        const CollisionChecker c = CollisionChecker::forScenario(s);
+        const Validity c = Validity::forScenario(s);
         const std::vector<Vec> poses = planePoses(s);
         int valid = 0;
         for (const Vec& w : poses) valid += c.isValid(w);
@@ -88,7 +88,7 @@ private slots:
     void blockingObstacle() {
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
-        const CollisionChecker c = CollisionChecker::forScenario(s);
+        const Validity c = Validity::forScenario(s);
         const std::vector<Vec> poses = planePoses(s);
         // The tuner's raster owner is unchanged on these poses: the same obstacle (or -1) as its own test.
         std::vector<Vec2> bases, tips;

@@ -1,15 +1,15 @@
-// One collision rule: on poses within 1e-3 of the collision boundary of every built-in scenario (and of
+// One validity seam: on poses within 1e-3 of the collision boundary of every built-in scenario (and of
 // superellipse scenarios with a safety margin), scenario validation, the verifier's configuration check, the
-// C-space mask, CollisionChecker (isValid, blockingObstacle, firstCollision, clearance),
-// configurationClearance and the workspace view's predicate all give the same answer. Boundary points come
+// C-space mask, Validity (isValid, blockingObstacle, firstViolation, clearance), configurationClearance and
+// the workspace view's predicate all give the same answer. Boundary points come
 // from bisecting random joint-space lines between a valid and an invalid pose; the samples are the bracket's
 // ends (within 1e-12 of the boundary) and random poses within 1e-3 (inf-norm) of it.
 
 #include <QtTest>
 #include <random>
+#include <thread>
 
 #include "../TestUtil.h"
-#include "hppm/geometry/CollisionChecker.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/geometry/Verifier.h"
 #include "hppm/io/Builtins.h"
@@ -53,12 +53,12 @@ bool verifierAccepts(const Scenario& s, const Vec& w) {
 }
 
 // The first colliding (link, obstacle) pair in link order, from the per-link test.
-CollisionPair bruteFirst(const CollisionChecker& c, const Vec& w) {
+Violation bruteFirst(const Validity& c, const Vec& w) {
     std::vector<Vec2> bases, tips;
     c.arm().linkEnds(w, bases, tips);
     for (int t = 0; t < c.arm().size(); ++t) {
         const int j = c.segmentBlockingObstacle(bases[static_cast<size_t>(t)], tips[static_cast<size_t>(t)]);
-        if (j >= 0) return {t, j};
+        if (j >= 0) return {Constraint::Obstacle, t, j, -1};
     }
     return {};
 }
@@ -77,8 +77,8 @@ class TestCollision : public QObject {
 
     // Every predicate on pose w; returns the checker's verdict. QVERIFY needs a void function: failures are
     // reported through `ok`.
-    static bool agree(const Scenario& s, const CollisionChecker& checker, const CSpaceSampler& sampler,
-                      const Vec& w, QString& why) {
+    static bool agree(const Scenario& s, const Validity& checker, const CSpaceSampler& sampler, const Vec& w,
+                      QString& why) {
         const bool valid = checker.isValid(w);
         auto differs = [&](const char* what, bool accepts) {
             if (accepts == valid) return false;
@@ -97,18 +97,18 @@ class TestCollision : public QObject {
 #ifdef HPPM_TEST_UI
         if (differs("workspace view", !ui::poseCollision(s, w).has_value())) return false;
         if (const auto pc = ui::poseCollision(s, w)) {
-            const CollisionPair first = checker.firstCollision(w);
+            const Violation first = checker.firstViolation(w);
             if (pc->link != first.link || pc->obstacle != first.obstacle) {
                 why = QStringLiteral("workspace view names another pair");
                 return false;
             }
         }
 #endif
-        const CollisionPair first = checker.firstCollision(w), brute = bruteFirst(checker, w);
+        const Violation first = checker.firstViolation(w), brute = bruteFirst(checker, w);
         if (first.link != brute.link || first.obstacle != brute.obstacle ||
             checker.blockingObstacle(w) != first.obstacle) {
             why =
-                QStringLiteral("blockingObstacle %1 / firstCollision (%2, %3) is not the first pair (%4, %5)")
+                QStringLiteral("blockingObstacle %1 / firstViolation (%2, %3) is not the first pair (%4, %5)")
                     .arg(checker.blockingObstacle(w))
                     .arg(first.link)
                     .arg(first.obstacle)
@@ -119,8 +119,7 @@ class TestCollision : public QObject {
         return true;
     }
 
-    static std::vector<Vec> validSeeds(const Scenario& s, const CollisionChecker& checker,
-                                       std::mt19937_64& rng) {
+    static std::vector<Vec> validSeeds(const Scenario& s, const Validity& checker, std::mt19937_64& rng) {
         std::vector<Vec> seeds;
         for (const Vec& w : s.waypoints())
             if (checker.isValid(w)) seeds.push_back(w);
@@ -134,8 +133,7 @@ class TestCollision : public QObject {
     }
 
     // A boundary bracket: lo valid, hi invalid, |hi - lo| tiny, on a random line from a valid seed.
-    static bool bracket(const CollisionChecker& checker, const Vec& seed, std::mt19937_64& rng, Vec& lo,
-                        Vec& hi) {
+    static bool bracket(const Validity& checker, const Vec& seed, std::mt19937_64& rng, Vec& lo, Vec& hi) {
         std::normal_distribution<double> gauss(0, 1);
         Vec dir(seed.size());
         for (int i = 0; i < seed.size(); ++i) dir[i] = gauss(rng);
@@ -155,7 +153,7 @@ class TestCollision : public QObject {
     }
 
     static Counts run(const Scenario& s) {
-        const CollisionChecker checker = CollisionChecker::forScenario(s);
+        const Validity checker = Validity::forScenario(s);
         const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
         std::mt19937_64 rng(0xC0111DE ^ std::hash<std::string>{}(s.name));  // each scenario its own lines
         std::vector<Vec> seeds = validSeeds(s, checker, rng);
@@ -220,11 +218,11 @@ private slots:
         s.start = s.goal = Vec::Constant(1, 0.25);
         s.planner.pointsPerLink = {1};
         const Vec& w = s.start;
-        const double lower = CollisionChecker::forScenario(s).clearance(w).clearance;  // margin 0
+        const double lower = Validity::forScenario(s).clearance(w).clearance;  // margin 0
         QVERIFY(lower > 0 && lower < 0.1);
         for (const double margin : {lower, std::nextafter(lower, 0.0), 0.5 * lower}) {
             s.planner.safetyMargin = margin;
-            const CollisionChecker c = CollisionChecker::forScenario(s);
+            const Validity c = Validity::forScenario(s);
             const bool expected = margin < lower;
             QCOMPARE(c.isValid(w), expected);
             QCOMPARE(c.blockingObstacle(w), expected ? -1 : 0);
@@ -239,16 +237,66 @@ private slots:
     }
 
     void aPoseOfTheWrongSizeIsAnError() {
-        const CollisionChecker c = CollisionChecker::forScenario(test::builtin("two-link"));
+        const Validity c = Validity::forScenario(test::builtin("two-link"));
         QVERIFY_THROWS_EXCEPTION(std::invalid_argument, c.isValid(Vec::Zero(3)));
         QVERIFY_THROWS_EXCEPTION(std::invalid_argument, c.blockingObstacle(Vec::Zero(1)));
         QVERIFY_THROWS_EXCEPTION(std::invalid_argument, c.clearance(Vec::Zero(3)));
         QVERIFY(!c.motionValid(Vec::Zero(3), Vec::Zero(3)));  // the verifier rejects the rows
     }
 
+    // The seam names what binds: the obstacle pair of the smallest clearance (and nothing without obstacles),
+    // the verifier's minimum names the same kind, and copies made before any support table was built give
+    // the same answers from several threads at once (the tables are built once, under a lock, and shared).
+    void clearanceNamesWhatBinds() {
+        const Scenario s = test::builtin("case2");
+        const Validity v = Validity::forScenario(s);
+        const ClearanceAt c = v.clearance(s.goal);
+        QCOMPARE(c.kind, Constraint::Obstacle);
+        QVERIFY(c.link >= 0 && c.obstacle >= 0 && c.otherLink < 0);
+        const ClearanceAt brute = configurationClearance(s.arm, s.obstacles, s.goal, s.planner.safetyMargin);
+        QCOMPARE(c.link, brute.link);
+        QCOMPARE(c.obstacle, brute.obstacle);
+        QCOMPARE(c.clearance, brute.clearance);
+        const VerifyResult r = v.verify({s.goal}, nullptr, nullptr, {});
+        QCOMPARE(r.minClearance.kind, Constraint::Obstacle);
+        QCOMPARE(r.minClearance.link, c.link);
+        QCOMPARE(r.minClearance.obstacle, c.obstacle);
+        QVERIFY(v.describe(c).find(s.obstacles[static_cast<size_t>(c.obstacle)].name) != std::string::npos);
+
+        Scenario bare = s;
+        bare.obstacles.clear();
+        const ClearanceAt none = Validity::forScenario(bare).clearance(s.goal);
+        QCOMPARE(none.kind, Constraint::None);
+        QVERIFY(std::isinf(none.clearance) && none.clearance > 0);
+
+        // Near-boundary poses of a superellipse scene, evaluated by 4 threads on copies of one fresh object.
+        const Scenario m = withMargin("case3-tuned", 0.05);
+        std::vector<Vec> poses;
+        std::mt19937_64 rng(7);
+        std::normal_distribution<double> gauss(0, 0.3);
+        for (int k = 0; k < 64; ++k) {
+            Vec w = m.goal;
+            for (int i = 0; i < w.size(); ++i) w[i] += gauss(rng);
+            poses.push_back(w);
+        }
+        std::vector<double> expected;
+        for (const Vec& w : poses) expected.push_back(Validity::forScenario(m).clearance(w).clearance);
+        const Validity shared = Validity::forScenario(m);
+        std::vector<std::vector<double>> got(4);
+        std::vector<std::thread> threads;
+        for (size_t t = 0; t < got.size(); ++t) {
+            threads.emplace_back([&, t] {
+                const Validity copy = shared;
+                for (const Vec& w : poses) got[t].push_back(copy.clearance(w).clearance);
+            });
+        }
+        for (auto& t : threads) t.join();
+        for (const auto& g : got) QCOMPARE(g, expected);
+    }
+
     void motionValid_isTheVerifiersSweptCheck() {
         const Scenario s = test::builtin("two-link");
-        const CollisionChecker c = CollisionChecker::forScenario(s);
+        const Validity c = Validity::forScenario(s);
         QVERIFY(c.motionValid(s.start, s.start));
         // A full turn of the first link sweeps the second one through the obstacle; each end is valid.
         Vec a = s.start, b = s.start;

@@ -1,7 +1,7 @@
 #pragma once
 // Certified clearance bounds of one link segment against one obstacle: the arithmetic that the collision
-// rule (CollisionChecker) and the exact verifier (Verifier.cpp) share, so that both decide every pair with
-// the very same floating-point operations. Internal to hppm::core.
+// rule (ObstacleConstraint, through Shapes.h) and the exact verifier (Verifier.cpp) share, so that both
+// decide every pair with the very same floating-point operations. Internal to hppm::core.
 //
 // The rule: a pair is clear iff some certified lower bound of (distance - margin) is > 0. For a circle the
 // bound is the exact distance. For a superellipse it is the largest of a chain of bounds, cheapest first

@@ -1,22 +1,190 @@
 #include "hppm/geometry/Validity.h"
 
+#include <array>
+#include <limits>
+#include <numbers>
 #include <sstream>
+#include <stdexcept>
 
-#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/model/SinCos.h"
 
 namespace hppm {
 
-std::optional<ScenarioIssue> validateScenario(const Scenario& s) {
-    if (auto e = validateStructure(s)) return e;
-    // The one collision rule: configurationClearance is CollisionChecker::clearance, whose sign is isValid's
-    // (clearance > 0 iff valid). It is used here instead of building a checker because every plan validates
-    // its scenario, and a checker's support tables cost more than these few poses.
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Arms up to this many links keep their link ends on the stack; longer ones (validation allows 256) in a
+// vector of the call.
+constexpr int kStackLinks = 64;
+
+}  // namespace
+
+Validity::Validity(const Arm& arm, const std::vector<Obstacle>& obstacles, double margin)
+    : m_arm(arm), m_obstacles(obstacles, margin) {
+    const auto v = static_cast<size_t>(arm.size());
+    m_order = arm.order();
+    m_parent.resize(v);
+    m_len.resize(v);
+    for (int t = 0; t < arm.size(); ++t) {
+        m_parent[static_cast<size_t>(t)] = arm.link(t).parent;
+        m_len[static_cast<size_t>(t)] = arm.link(t).length;
+    }
+}
+
+Validity Validity::forScenario(const Scenario& s) {
+    return Validity(s.arm, s.obstacles, s.planner.safetyMargin);
+}
+
+void Validity::checkDim(const Vec& w) const {
+    if (w.size() != m_arm.size()) {
+        throw std::invalid_argument("Validity: pose has " + std::to_string(w.size()) + " angles, the arm " +
+                                    std::to_string(m_arm.size()) + " links");
+    }
+}
+
+// Calls fn(bases, tips) with the link ends of w (the arithmetic of Arm::linkEnds and of the verifier's rows)
+// in buffers of this call.
+template <class Fn>
+auto Validity::withEnds(const Vec& w, Fn&& fn) const {
+    checkDim(w);
+    const int v = m_arm.size();
+    auto compute = [&](Vec2* bases, Vec2* tips) {
+        const double* wd = w.data();
+        for (int t : m_order) {
+            const auto ut = static_cast<size_t>(t);
+            const int p = m_parent[ut];
+            const Vec2 b = p < 0 ? m_arm.base() : tips[p];
+            bases[t] = b;
+            double s, c;
+            sinCos(wd[t], s, c);
+            tips[t] = b + m_len[ut] * Vec2(c, s);
+        }
+        return fn(static_cast<const Vec2*>(bases), static_cast<const Vec2*>(tips));
+    };
+    if (v <= kStackLinks) {
+        std::array<Vec2, kStackLinks> bases, tips;
+        return compute(bases.data(), tips.data());
+    }
+    std::vector<Vec2> bases(static_cast<size_t>(v)), tips(static_cast<size_t>(v));
+    return compute(bases.data(), tips.data());
+}
+
+bool Validity::isValid(const Vec& w) const {
+    return withEnds(w, [&](const Vec2* b, const Vec2* t) { return isValid(w, b, t); });
+}
+
+bool Validity::isValid(const Vec& w, const Vec2* bases, const Vec2* tips) const {
+    checkDim(w);
+    return m_obstacles.scan(bases, tips, m_arm.size(), false) < 0;
+}
+
+Violation Validity::firstViolation(const Vec& w) const {
+    return withEnds(w, [&](const Vec2* b, const Vec2* t) { return firstViolation(w, b, t); });
+}
+
+Violation Validity::firstViolation(const Vec& w, const Vec2* bases, const Vec2* tips) const {
+    checkDim(w);
+    Violation out;
+    const int p = m_obstacles.scan(bases, tips, m_arm.size(), true);
+    if (p >= 0) {
+        const int m = m_obstacles.size();
+        out.kind = Constraint::Obstacle;
+        out.link = p / m;
+        out.obstacle = p % m;
+    }
+    return out;
+}
+
+std::vector<char> Validity::violatingLinks(const Vec& w) const {
+    std::vector<char> out(static_cast<size_t>(dim()), 0);
+    withEnds(w, [&](const Vec2* bases, const Vec2* tips) {
+        for (int t = 0; t < dim(); ++t)
+            out[static_cast<size_t>(t)] = m_obstacles.segmentBlocking(bases[t], tips[t]) >= 0 ? 1 : 0;
+        return 0;
+    });
+    return out;
+}
+
+int Validity::blockingObstacle(const Vec& w) const {
+    return firstViolation(w).obstacle;
+}
+
+ClearanceAt Validity::clearance(const Vec& w) const {
+    return withEnds(w,
+                    [&](const Vec2* b, const Vec2* t) { return m_obstacles.clearance(b, t, m_arm.size()); });
+}
+
+bool Validity::motionValid(const Vec& a, const Vec& b) const {
+    VerifyOptions opt;
+    opt.maxJointStep = kInf;
+    return verify({a, b}, nullptr, nullptr, opt).collisionFree;
+}
+
+VerifyResult Validity::verify(const std::vector<Vec>& rows, const Vec* start, const Vec* goal,
+                              const VerifyOptions& options) const {
+    return verifyPath(*this, rows, start, goal, options);
+}
+
+AngleBox Validity::searchBox(const std::vector<Vec>& waypoints) const {
+    const int v = dim();
+    AngleBox box{Vec::Constant(v, kInf), Vec::Constant(v, -kInf)};
+    for (const Vec& w : waypoints) {
+        checkDim(w);
+        box.lo = box.lo.cwiseMin(w);
+        box.hi = box.hi.cwiseMax(w);
+    }
+    box.lo.array() -= std::numbers::pi;
+    box.hi.array() += std::numbers::pi;
+    return box;
+}
+
+std::string Validity::describe(const ClearanceAt& c) const {
+    std::ostringstream s;
+    if (c.row >= 0) {
+        s << "row " << c.row;
+        if (c.tau > 0) s << " (+" << c.tau << " towards row " << c.row + 1 << ")";
+        s << ", ";
+    }
+    auto linkName = [&](int t) { return t >= 0 && t < m_arm.size() ? m_arm.link(t).name : std::string("?"); };
+    switch (c.kind) {
+        case Constraint::None:
+        case Constraint::Obstacle:
+            s << "link " << linkName(c.link) << ", obstacle "
+              << (c.obstacle >= 0 && c.obstacle < m_obstacles.size()
+                      ? obstacles()[static_cast<size_t>(c.obstacle)].name
+                      : std::string("?"));
+            break;
+        case Constraint::JointMin:
+        case Constraint::JointMax:
+            s << "joint " << linkName(c.link) << " at its "
+              << (c.kind == Constraint::JointMin ? "min" : "max") << "imum";
+            break;
+        case Constraint::Links:
+            s << "links " << linkName(c.link) << " and " << linkName(c.otherLink);
+            break;
+    }
+    return s.str();
+}
+
+std::optional<ScenarioIssue> validatePoses(const Scenario& s, const Validity& v) {
     auto poseIssue = [&](const std::string& field, const Vec& w) -> std::optional<ScenarioIssue> {
-        const ClearanceAt c = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
-        if (c.link < 0 || c.clearance > 0) return std::nullopt;
+        const ClearanceAt c = v.clearance(w);
+        if (c.kind == Constraint::None || c.clearance > 0) return std::nullopt;
         std::ostringstream m;
-        m << "link " << s.arm.link(c.link).name << " collides with obstacle "
-          << s.obstacles[static_cast<size_t>(c.obstacle)].name << " (clearance " << c.clearance << ")";
+        switch (c.kind) {
+            case Constraint::None:
+            case Constraint::Obstacle:
+                m << "link " << s.arm.link(c.link).name << " collides with obstacle "
+                  << s.obstacles[static_cast<size_t>(c.obstacle)].name << " (clearance " << c.clearance
+                  << ")";
+                break;
+            case Constraint::JointMin:
+            case Constraint::JointMax:
+            case Constraint::Links:
+                m << v.describe(c) << " (clearance " << c.clearance << ")";
+                break;
+        }
         return ScenarioIssue{field, m.str()};
     };
     if (auto e = poseIssue("start", s.start)) return e;
@@ -25,6 +193,27 @@ std::optional<ScenarioIssue> validateScenario(const Scenario& s) {
     }
     if (auto e = poseIssue("goal", s.goal)) return e;
     return std::nullopt;
+}
+
+std::optional<ScenarioIssue> validateScenario(const Scenario& s) {
+    if (auto e = validateStructure(s)) return e;
+    return validatePoses(s, Validity::forScenario(s));
+}
+
+std::optional<ScenarioIssue> validateScenario(const Scenario& s, const Validity& v) {
+    if (auto e = validateStructure(s)) return e;
+    return validatePoses(s, v);
+}
+
+}  // namespace hppm
+
+namespace hppm {
+
+ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& obstacles, const Vec& w,
+                                   double margin) {
+    std::vector<Vec2> bases, tips;
+    arm.linkEnds(w, bases, tips);
+    return ObstacleConstraint(obstacles, margin).clearance(bases.data(), tips.data(), arm.size());
 }
 
 }  // namespace hppm

@@ -7,8 +7,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "hppm/geometry/CollisionChecker.h"
 #include "hppm/geometry/PairBounds.h"
+#include "hppm/geometry/Shapes.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/model/SinCos.h"
 
 namespace hppm {
@@ -19,18 +20,6 @@ using detail::segDist;
 using detail::SupportTable;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Distance from the box |x - c| <= h to the point of segment [a, b] nearest to c: an upper bound on the
-// segment-box distance, cheap enough to rank many pairs.
-inline double nearPointBoxDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& h) {
-    const Vec2 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double t = std::clamp(len2 > 0 ? (c - a).dot(ab) / len2 : 0.0, 0.0, 1.0);
-    const Vec2 p = a + t * ab;
-    const double dx = std::max(std::abs(p.x() - c.x()) - h.x(), 0.0);
-    const double dy = std::max(std::abs(p.y() - c.y()) - h.y(), 0.0);
-    return std::sqrt(dx * dx + dy * dy);
-}
 
 // The bisection's budget (VerifyOptions::sweptCheckBudget). The automatic one is far above what real paths
 // need (the most seen: 4.2 million checks in one motion of a planner soak path whose goal touches an
@@ -53,9 +42,14 @@ long long sweptBudget(const VerifyOptions& opt, size_t rows, size_t pairs) {
 // could need wait until the end, when the minimum is known.
 class PathVerifier {
 public:
-    PathVerifier(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<Vec>& rows,
-                 const VerifyOptions& opt, VerifyResult& r)
-        : m_arm(arm), m_obs(obstacles), m_rows(rows), m_opt(opt), m_r(r) {}
+    PathVerifier(const Validity& val, const std::vector<Vec>& rows, const VerifyOptions& opt, VerifyResult& r)
+        : m_arm(val.arm()),
+          m_part(val.obstacleConstraint()),
+          m_obs(val.obstacles()),
+          m_margin(val.margin()),
+          m_rows(rows),
+          m_opt(opt),
+          m_r(r) {}
 
     void run();
 
@@ -80,20 +74,14 @@ private:
         int row;
         int pair;
     };
-    struct Prep {
-        double outer = 0;  // superellipse: radius of the circumscribed circle
-        int table = -1;    // superellipse: index into m_tables
-    };
 
     void pass();
     void seed();
     double sweep(size_t i, std::vector<double>& D) const;
     void endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, std::vector<Vec2>& bases,
                   std::vector<Vec2>& tips, int& done) const;
-    const SupportTable& table(int j);
+    const SupportTable& table(int j) const { return m_part.table(j); }
     double evalPair(int p, const Vec2& a, const Vec2& b, double need, int row, double tau);
-    [[gnu::noinline]] double evalSuperellipse(int p, const Vec2& a, const Vec2& b, double need, int row,
-                                              double tau);
     void record(int pair, double cl, double err, int row, double tau);
     void addCandidate(const Candidate& c);
     void resolve(const Candidate& c);
@@ -105,7 +93,9 @@ private:
     double best() const { return std::min({m_r.minClearance.clearance, m_minUpper, m_seed}); }
 
     const Arm& m_arm;
+    const ObstacleConstraint& m_part;  // the seam's obstacle part: shapes, prepared data, support tables
     const std::vector<Obstacle>& m_obs;
+    const double m_margin;
     const std::vector<Vec>& m_rows;
     const VerifyOptions& m_opt;
     VerifyResult& m_r;
@@ -113,13 +103,7 @@ private:
     int m_v = 0, m_m = 0;
     std::vector<int> m_order, m_pos, m_parent;
     std::vector<double> m_len;
-    std::vector<Prep> m_prep;
     std::vector<Vec2> m_bases, m_tips, m_scratchBases, m_scratchTips;
-    struct LazyTable {
-        SupportTable h{};
-        bool built = false;
-    };
-    std::vector<LazyTable> m_tables;  // built the first time a pair needs them
     // Row skipping: a pair evaluated at row r0 with clearance c is at least c - (S_t(i) - S_t(r0)) at row i,
     // S_t the running sum of link t's swept bounds. It needs no evaluation while that stays above
     // thr_t = max(m_halfD_t, best()): it then cannot trigger a bisection (m_halfD_t is at least half of every
@@ -181,60 +165,33 @@ void PathVerifier::endsUpTo(int pos, const Vec& wa, const Vec* wb, double tau, s
     done = std::max(done, pos);
 }
 
-const SupportTable& PathVerifier::table(int j) {
-    LazyTable& t = m_tables[static_cast<size_t>(m_prep[static_cast<size_t>(j)].table)];
-    if (!t.built) {
-        detail::fillSupport(m_obs[static_cast<size_t>(j)], t.h);
-        t.built = true;
-    }
-    return t.h;
-}
-
 void PathVerifier::record(int pair, double cl, double err, int row, double tau) {
-    if (cl < m_r.minClearance.clearance) m_r.minClearance = {cl, err, row, tau, pair / m_m, pair % m_m};
+    if (cl < m_r.minClearance.clearance)
+        m_r.minClearance = {cl, err, row, tau, pair / m_m, pair % m_m, -1, Constraint::Obstacle};
     if (cl <= 0 && !m_r.firstCollision)
-        m_r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m_m, pair % m_m};
+        m_r.firstCollision = ClearanceAt{cl, err, row, tau, pair / m_m, pair % m_m, -1, Constraint::Obstacle};
 }
 
 // Clearance of pair p at the configuration whose link t has ends a, b; `need` is the bound that the swept
-// check compares it with. Circles are exact and cheap. A superellipse returns a cheap certified lower bound
-// when that already beats both `need` and best() (so that neither the certification nor the reported minimum
-// can depend on the exact value); when it beats only `need`, the place becomes a candidate for an exact
-// distance at the end; otherwise the exact distance is computed now.
+// check compares it with. The shape's verifier value (hppm/geometry/Shapes.h): exact when that is cheap
+// (circles); otherwise a cheap certified lower bound when that already beats both `need` and best() (so that
+// neither the certification nor the reported minimum can depend on the exact value); when it beats only
+// `need`, the place becomes a candidate for an exact distance at the end; else the exact bound now. The
+// chain is the collision rule's (PairBounds.h), so a row collides here iff the seam says so.
 double PathVerifier::evalPair(int p, const Vec2& a, const Vec2& b, double need, int row, double tau) {
     ++m_r.distanceChecks;
     const int j = p % m_m;
-    const Obstacle& o = m_obs[static_cast<size_t>(j)];
-    const double margin = m_opt.margin;
-    if (o.shape == Shape::Circle) {
-        const double d = segDist(o.center, a, b) - o.radius;
-        const double cl = d - margin;  // detail::circleClearance, written out for the error bound
-        record(p, cl, std::max(d, 0.0) - d, row, tau);
-        return cl;
+    const auto uj = static_cast<size_t>(j);
+    const detail::PairValue v = detail::ShapeOps::verifierValue(
+        m_obs[uj], m_part.prep(j), [&]() -> const SupportTable& { return table(j); }, a, b, m_margin, need,
+        std::max(need, best()));
+    if (v.kind == detail::BoundKind::Exact) {
+        record(p, v.value, v.error, row, tau);
+    } else if (v.kind == detail::BoundKind::Candidate) {
+        m_minUpper = std::min(m_minUpper, v.upper);
+        addCandidate({v.value, tau, row, p});
     }
-    // Most superellipse pairs end at the chain's first bound; it is repeated here to spare them the call.
-    const double bounds = detail::boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
-    if (bounds > std::max(need, best())) return bounds;
-    return evalSuperellipse(p, a, b, need, row, tau);
-}
-
-// The superellipse part of evalPair, out of line so that the circle path stays a small function: the chain
-// the collision rule uses (PairBounds.h), so that a row collides here iff CollisionChecker says so.
-double PathVerifier::evalSuperellipse(int p, const Vec2& a, const Vec2& b, double need, int row, double tau) {
-    const int j = p % m_m;
-    const Obstacle& o = m_obs[static_cast<size_t>(j)];
-    const double margin = m_opt.margin;
-    const detail::SuperBound sb = detail::superellipseBound(
-        o, m_prep[static_cast<size_t>(j)].outer, [&]() -> const SupportTable& { return table(j); }, a, b,
-        margin, need, std::max(need, best()));
-    if (sb.kind == detail::BoundKind::Candidate) {
-        m_minUpper = std::min(
-            m_minUpper, detail::supportUpper(o, table(j), a - o.center, b - o.center, sb.axis) - margin);
-        addCandidate({sb.value, tau, row, p});
-    } else if (sb.kind == detail::BoundKind::Exact) {
-        record(p, sb.value, sb.error, row, tau);
-    }
-    return sb.value;
+    return v.value;
 }
 
 // An upper bound on the minimum before the pass: exact clearances of circles and support-point distances of
@@ -260,12 +217,12 @@ void PathVerifier::seed() {
             const Vec2& a = m_scratchBases[static_cast<size_t>(t)];
             const Vec2& b = m_scratchTips[static_cast<size_t>(t)];
             for (int j = 0; j < m_m; ++j) {
-                const Obstacle& o = m_obs[static_cast<size_t>(j)];
-                if (o.shape == Shape::Circle) {
-                    m_seed = std::min(m_seed, segDist(o.center, a, b) - o.radius - m_opt.margin);
+                double value;
+                if (detail::ShapeOps::cheapUpper(m_obs[static_cast<size_t>(j)], a, b, m_margin, value)) {
+                    m_seed = std::min(m_seed, value);
                     continue;
                 }
-                const Near c{nearPointBoxDistance(a, b, o.center, o.semiAxes), i, t * m_m + j};
+                const Near c{value, i, t * m_m + j};
                 if (held < kNear) {
                     near[held++] = c;
                     std::push_heap(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(held), less);
@@ -282,13 +239,10 @@ void PathVerifier::seed() {
         const auto ut = static_cast<size_t>(t);
         int done = -1;
         endsUpTo(m_pos[ut], m_rows[near[k].row], nullptr, 0.0, m_scratchBases, m_scratchTips, done);
-        const Vec2 A = m_scratchBases[ut] - m_obs[static_cast<size_t>(j)].center;
-        const Vec2 B = m_scratchTips[ut] - m_obs[static_cast<size_t>(j)].center;
-        double lo;
-        const SupportTable& h = table(j);
-        m_seed = std::min(m_seed, detail::supportUpper(m_obs[static_cast<size_t>(j)], h, A, B,
-                                                       detail::bestAxis(h, A, B, lo)) -
-                                      m_opt.margin);
+        m_seed = std::min(
+            m_seed, detail::ShapeOps::upper(
+                        m_obs[static_cast<size_t>(j)], [&]() -> const SupportTable& { return table(j); },
+                        m_scratchBases[ut], m_scratchTips[ut], m_margin));
     }
 }
 
@@ -332,9 +286,9 @@ void PathVerifier::resolve(const Candidate& c) {
              m_scratchTips, done);
     // The candidate's cheap bound is folded in, as the chain does (the rule's value does not depend on when
     // the exact bound is computed).
-    const detail::SuperBound sb = detail::resolveBound(m_obs[static_cast<size_t>(j)], m_scratchBases[ut],
-                                                       m_scratchTips[ut], m_opt.margin, c.lower);
-    record(c.pair, sb.value, sb.error, c.row, c.tau);
+    const detail::PairValue v = detail::ShapeOps::resolve(m_obs[static_cast<size_t>(j)], m_scratchBases[ut],
+                                                          m_scratchTips[ut], m_margin, c.lower);
+    record(c.pair, v.value, v.error, c.row, c.tau);
 }
 
 bool PathVerifier::stopRequested() {
@@ -540,14 +494,6 @@ void PathVerifier::run() {
     m_tips.resize(nv);
     m_scratchBases.resize(nv);
     m_scratchTips.resize(nv);
-    m_prep.resize(static_cast<size_t>(m_m));
-    int nt = 0;
-    for (size_t j = 0; j < m_obs.size(); ++j) {
-        if (m_obs[j].shape != Shape::Superellipse) continue;
-        m_prep[j].outer = std::hypot(m_obs[j].semiAxes.x(), m_obs[j].semiAxes.y());
-        m_prep[j].table = nt++;
-    }
-    m_tables.resize(static_cast<size_t>(nt));
     // Each addition to S rounds by at most half an ulp of S, and S stays below a skipped pair's key.
     m_slackRel = 2.0 * (static_cast<double>(m_rows.size()) + 4.0) * std::numeric_limits<double>::epsilon();
     m_S.resize(nv);
@@ -578,21 +524,19 @@ void PathVerifier::run() {
 }  // namespace
 
 std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c) {
-    std::ostringstream s;
-    if (c.row >= 0) {
-        s << "row " << c.row;
-        if (c.tau > 0) s << " (+" << c.tau << " towards row " << c.row + 1 << ")";
-        s << ", ";
-    }
-    s << "link " << (c.link >= 0 ? arm.link(c.link).name : std::string("?")) << ", obstacle "
-      << (c.obstacle >= 0 ? obstacles[static_cast<size_t>(c.obstacle)].name : std::string("?"));
-    return s.str();
+    return Validity(arm, obstacles, 0.0).describe(c);
 }
 
 VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<Vec>& rows,
                         const Vec* start, const Vec* goal, const VerifyOptions& opt) {
+    return verifyPath(Validity(arm, obstacles, opt.margin), rows, start, goal, opt);
+}
+
+VerifyResult verifyPath(const Validity& val, const std::vector<Vec>& rows, const Vec* start, const Vec* goal,
+                        const VerifyOptions& opt) {
     VerifyResult r;
-    const int v = arm.size();
+    const int v = val.dim();
+    const std::vector<Obstacle>& obstacles = val.obstacles();
     r.minClearance.clearance = kInf;
     if (rows.empty()) {
         r.reason = "the path has no rows";
@@ -617,7 +561,7 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
         }
         r.collisionFree = true;
     } else {
-        PathVerifier(arm, obstacles, rows, opt, r).run();  // the largest joint step comes with it
+        PathVerifier(val, rows, opt, r).run();  // the largest joint step comes with it
         r.collisionFree = !r.firstCollision && !r.cancelled && r.uncheckedMotions == 0 && !r.budgetExhausted;
     }
     r.gapFree = std::isfinite(r.maxJointStep) && r.maxJointStep <= opt.maxJointStep;
@@ -628,7 +572,7 @@ VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, 
     if (r.cancelled) {
         why << "verification cancelled by the caller after " << r.distanceChecks << " distance checks";
     } else if (r.firstCollision) {
-        why << "collision at " << describe(arm, obstacles, *r.firstCollision) << " (clearance "
+        why << "collision at " << val.describe(*r.firstCollision) << " (clearance "
             << r.firstCollision->clearance << ")";
     } else if (!r.gapFree) {
         why << "gap after row " << r.maxJointStepRow << ": a joint moves " << r.maxJointStep << " rad (limit "

@@ -6,12 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "hppm/geometry/Constraint.h"
 #include "hppm/model/Scenario.h"
 
 namespace hppm {
 
+class Validity;
+
 struct VerifyOptions {
-    double margin = 0.0;  // required clearance (the scenario's safety margin), scenario units
+    /// Required clearance of the bare-obstacle overload below (scenario units); a Validity carries its own
+    /// margin and ignores this.
+    double margin = 0.0;
     /// A larger change of any angle between consecutive rows is a gap, radians. A motion with a gap (or a
     /// non-finite step) is not swept-checked at all: its bisection could take forever (a 1e300 rad step).
     double maxJointStep = 0.1;
@@ -25,15 +30,6 @@ struct VerifyOptions {
     /// Polled during the swept-motion check (every few thousand distance checks); returning true stops the
     /// verification with ok = false and `cancelled` set. Near-touching motions can need millions of checks.
     std::function<bool()> stop;
-};
-
-struct ClearanceAt {
-    double clearance = 0;   // distance - margin (certified lower bound), scenario units
-    double errorBound = 0;  // upper - lower bound of the distance at this place
-    int row = -1;           // path row (for motions: the row the motion starts from)
-    double tau = 0;         // position within the motion row -> row + 1, in [0, 1]
-    int link = -1;
-    int obstacle = -1;
 };
 
 struct VerifyResult {
@@ -61,16 +57,24 @@ struct VerifyResult {
     std::string reason;      // empty when ok
 };
 
-/// Checks configuration rows (each dim v, absolute link angles) against the obstacles.
-/// start/goal may be null to skip the endpoint checks.
+/// Checks configuration rows (each dim v, absolute link angles) against every constraint of `validity` (the
+/// seam, hppm/geometry/Validity.h: what a scenario's path is verified with). start/goal may be null to skip
+/// the endpoint checks.
+VerifyResult verifyPath(const Validity& validity, const std::vector<Vec>& rows, const Vec* start,
+                        const Vec* goal, const VerifyOptions& options);
+
+/// The same against a bare obstacle list inflated by options.margin, nothing else (tests and tools that have
+/// no scenario; it builds the Validity of the arm and those obstacles).
 VerifyResult verifyPath(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<Vec>& rows,
                         const Vec* start, const Vec* goal, const VerifyOptions& options);
 
-/// Clearance of one configuration: the smallest (distance - margin) over links and obstacles.
+/// Obstacle clearance of one configuration against a bare obstacle list: the smallest (distance - margin)
+/// over links and obstacles (the obstacle part of the seam; generators that place obstacles one by one).
 ClearanceAt configurationClearance(const Arm& arm, const std::vector<Obstacle>& obstacles, const Vec& w,
                                    double margin);
 
-/// Human-readable place: "row 12 (tau 0.50), link L2, obstacle C1".
+/// Human-readable place against a bare obstacle list: "row 12 (+0.5 towards row 13), link L2, obstacle C1"
+/// (Validity::describe names every kind of constraint).
 std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c);
 
 }  // namespace hppm

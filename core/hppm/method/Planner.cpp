@@ -141,10 +141,11 @@ std::string tunablesIssue(const PlannerSettings& p) {
     return {};
 }
 
-// The first issue that stops a run before it starts (scenario, band floor, tunables), or "". `run` is the
-// scenario's settings with the run's overrides applied.
-std::string inputIssue(const Scenario& s, const PlannerSettings& run) {
-    if (auto issue = validateScenario(s)) return issue->text();
+// The first issue that stops a run before it starts (poses, band floor, tunables; the structure is checked
+// before `val`, the scenario's validity seam, is built), or "". `run` is the scenario's settings with the
+// run's overrides applied.
+std::string inputIssue(const Scenario& s, const Validity& val, const PlannerSettings& run) {
+    if (auto issue = validatePoses(s, val)) return issue->text();
     if (const std::string bad = lambdaMinIssue(run.lambdaMin); !bad.empty())
         return "planner.lambda_min: " + bad;
     return tunablesIssue(run);
@@ -233,16 +234,15 @@ void trackSegments(const Scenario& s, const PlannerSettings& settings, const Sto
 }
 
 // The exact verification of the joined path, and the run's final status and reason.
-void verifyAndConclude(const Scenario& s, const PlanOverrides& o, const PlannerSettings& settings,
-                       const StopFn& stop, PlanResult& res) {
+void verifyAndConclude(const Scenario& s, const Validity& val, const PlanOverrides& o,
+                       const PlannerSettings& settings, const StopFn& stop, PlanResult& res) {
     VerifyOptions vo;
-    vo.margin = s.planner.safetyMargin;
     // The rows are at most the nominal radius apart in every mode (appendRows); a larger step is a gap.
     vo.maxJointStep = std::max(0.1, 2.0 * settings.sphereRadius);
     if (o.verifyBudget) vo.sweptCheckBudget = *o.verifyBudget;
     vo.stop = stop;  // the swept check can be long near touching obstacles: it honours the caller's stop too
     if (o.verifyFailed || res.status == Status::ReachedGoal)
-        res.verify = verifyPath(s.arm, s.obstacles, res.path, &s.start, &s.goal, vo);
+        res.verify = val.verify(res.path, &s.start, &s.goal, vo);
     if (res.status != Status::ReachedGoal) return;
     if (res.verify.cancelled) {
         res.status = Status::Cancelled;
@@ -267,7 +267,14 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult res;
     const PlannerSettings settings = applied(s.planner, o);
-    if (const std::string issue = inputIssue(s, settings); !issue.empty()) {
+    if (auto issue = validateStructure(s)) {
+        res.status = Status::InvalidInput;
+        res.reason = issue->text();
+        res.seconds = secondsSince(t0);
+        return res;
+    }
+    const Validity val = Validity::forScenario(s);  // the one validity seam of this run
+    if (const std::string issue = inputIssue(s, val, settings); !issue.empty()) {
         res.status = Status::InvalidInput;
         res.reason = issue;
         res.seconds = secondsSince(t0);
@@ -279,7 +286,7 @@ PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, c
     trackSegments(s, settings, stop, progress, res);
     res.trackSeconds = secondsSince(tTrack);
     const auto tVerify = std::chrono::steady_clock::now();
-    verifyAndConclude(s, o, settings, stop, res);
+    verifyAndConclude(s, val, o, settings, stop, res);
     res.verifySeconds = secondsSince(tVerify);
     res.pathBytes = res.path.size() * (static_cast<size_t>(s.dof()) + 2) * sizeof(double);
     res.seconds = secondsSince(t0);

@@ -17,10 +17,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
-#include "hppm/geometry/CollisionChecker.h"
-#include "hppm/geometry/Verifier.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/sampling/Sampling.h"
 
 namespace ob = ompl::base;
@@ -37,18 +35,17 @@ Vec toVec(const ob::State* s, int v) {
     return w;
 }
 
-// Every motion is the joint-space-linear interpolation, checked by the exact swept-motion verifier.
+// Every motion is the joint-space-linear interpolation, checked by the seam's exact motion check (the one
+// the shortcut below uses too).
 class ExactMotionValidator : public ob::MotionValidator {
 public:
-    ExactMotionValidator(const ob::SpaceInformationPtr& si, const Scenario& s, std::atomic<long long>& count)
-        : ob::MotionValidator(si), m_s(s), m_count(count) {
-        m_opt.margin = s.planner.safetyMargin;
-        m_opt.maxJointStep = std::numeric_limits<double>::infinity();
-    }
+    ExactMotionValidator(const ob::SpaceInformationPtr& si, const Validity& validity,
+                         std::atomic<long long>& count)
+        : ob::MotionValidator(si), m_validity(validity), m_count(count) {}
     bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
         ++m_count;
-        const std::vector<Vec> rows{toVec(s1, m_s.dof()), toVec(s2, m_s.dof())};
-        const bool ok = verifyPath(m_s.arm, m_s.obstacles, rows, nullptr, nullptr, m_opt).collisionFree;
+        const int v = m_validity.dim();
+        const bool ok = m_validity.motionValid(toVec(s1, v), toVec(s2, v));
         if (ok) {
             ++valid_;
         } else {
@@ -69,9 +66,8 @@ public:
     }
 
 private:
-    const Scenario& m_s;
+    const Validity& m_validity;
     std::atomic<long long>& m_count;  // PRM checks from a roadmap thread and the solving thread
-    VerifyOptions m_opt;
 };
 
 // The first (at most two) link angles as KPIECE1's projection. OMPL's own default for spaces of one or two
@@ -131,23 +127,18 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
     r.seed = o.seed ? o.seed : ompl::RNG::getSeed();
     const int v = s.dof();
     const auto wp = s.waypoints();
-    // Bounds: every angle may move pi beyond the range its waypoints span.
+    const Validity validity = Validity::forScenario(s);  // the seam: bounds, every state and motion check
+    const AngleBox box = validity.searchBox(wp);
     ob::RealVectorBounds bounds(static_cast<unsigned>(v));
     for (int i = 0; i < v; ++i) {
-        double lo = wp.front()[i], hi = lo;
-        for (const Vec& w : wp) {
-            lo = std::min(lo, w[i]);
-            hi = std::max(hi, w[i]);
-        }
-        bounds.setLow(static_cast<unsigned>(i), lo - std::numbers::pi);
-        bounds.setHigh(static_cast<unsigned>(i), hi + std::numbers::pi);
+        bounds.setLow(static_cast<unsigned>(i), box.lo[i]);
+        bounds.setHigh(static_cast<unsigned>(i), box.hi[i]);
     }
     std::vector<Vec> raw;
-    const CollisionChecker checker = CollisionChecker::forScenario(s);
     double remaining = o.timeLimit;
-    std::atomic<long long> validity{0}, motions{0};
+    std::atomic<long long> validityChecks{0}, motions{0};
     auto finish = [&] {  // the counters are atomic: PRM checks from a roadmap thread and the solving thread
-        r.validityChecks = validity.load();
+        r.validityChecks = validityChecks.load();
         r.motionChecks = motions.load();
         return r;
     };
@@ -163,10 +154,10 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         og::SimpleSetup ss(space);
         const ob::SpaceInformationPtr si = ss.getSpaceInformation();
         ss.setStateValidityChecker([&](const ob::State* st) {
-            ++validity;
-            return checker.isValid(toVec(st, v));  // the one collision rule
+            ++validityChecks;
+            return validity.isValid(toVec(st, v));
         });
-        si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, s, motions));
+        si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, validity, motions));
         ob::ScopedState<> a(space), b(space);
         for (int i = 0; i < v; ++i) {
             a[static_cast<unsigned>(i)] = wp[k][i];
@@ -201,13 +192,9 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         std::vector<Vec> states;
         for (std::size_t i = 0; i < path.getStateCount(); ++i) states.push_back(toVec(path.getState(i), v));
         if (o.simplify && o.seed) {
-            VerifyOptions vo;
-            vo.margin = s.planner.safetyMargin;
-            vo.maxJointStep = std::numeric_limits<double>::infinity();
             states = shortcut(states, [&](const Vec& x, const Vec& y) {
                 ++motions;
-                const std::vector<Vec> rows{x, y};
-                return verifyPath(s.arm, s.obstacles, rows, nullptr, nullptr, vo).collisionFree;
+                return validity.motionValid(x, y);
             });
         }
         for (std::size_t i = (k == 0 ? 0 : 1); i < states.size(); ++i) raw.push_back(states[i]);

@@ -62,12 +62,8 @@ struct CSpaceSampler::Scratch {
     explicit Scratch(const FieldModel& m) : field(m), pairs(static_cast<std::size_t>(m.pairCount())) {}
 };
 
-CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstacles,
-                             const std::vector<int>& pointsPerLink, double margin)
-    : m_arm(arm),
-      m_checker(arm, obstacles, margin),
-      m_margin(std::max(margin, 0.0)),
-      m_field(arm, obstacles, pointsPerLink, m_margin) {
+CSpaceSampler::CSpaceSampler(const Validity& validity, const std::vector<int>& pointsPerLink)
+    : m_validity(validity), m_field(validity.arm(), validity.obstacles(), pointsPerLink, validity.margin()) {
     const auto pairs = static_cast<std::size_t>(m_field.pairCount());
     m_poleKeys.resize(pairs);
     for (std::size_t k = 0; k < pairs; ++k) m_poleKeys[k] = splitmix64(k + 1);
@@ -78,13 +74,13 @@ CSpaceSampler::CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstac
 }
 
 CSpaceSampler CSpaceSampler::forScenario(const Scenario& s) {
-    return CSpaceSampler(s.arm, s.obstacles, s.planner.pointsPerLink, s.planner.safetyMargin);
+    return CSpaceSampler(Validity::forScenario(s), s.planner.pointsPerLink);
 }
 
 double CSpaceSampler::fieldAndPoles(Scratch& sc, std::uint64_t* poles) const {
     FieldOut out;
     if (poles) out.pairs = sc.pairs.data();
-    const double W = m_field.eval(m_arm, sc.w.data(), sc.field, out);
+    const double W = m_field.eval(m_validity.arm(), sc.w.data(), sc.field, out);
     if (!poles) return W;
     // A pole key: the XOR of the keys of the pairs inside their obstacle (C < 0) whose P is not zero.
     std::uint64_t key = 0;
@@ -100,7 +96,7 @@ double CSpaceSampler::fieldAndPoles(Scratch& sc, std::uint64_t* poles) const {
 }
 
 bool CSpaceSampler::collides(const Vec& w) const {
-    return !m_checker.isValid(w);
+    return !m_validity.isValid(w);
 }
 
 double CSpaceSampler::field(const Vec& w) const {
@@ -118,7 +114,8 @@ int CSpaceSampler::fillRows(const CSpaceSlice& slice, CSpaceGrid& out, int rowBe
     const bool wantField = (out.layers & kLayerField) != 0;
     const bool wantG = (out.layers & kLayerG) != 0 && slice.isPlane;
     Scratch sc(m_field);
-    sc.w.resize(m_arm.size());
+    const Arm& arm = m_validity.arm();
+    sc.w.resize(arm.size());
     int done = 0;
     for (int iy = rowBegin; iy < rowEnd; ++iy) {
         if (stop && stop()) break;
@@ -127,9 +124,11 @@ int CSpaceSampler::fillRows(const CSpaceSlice& slice, CSpaceGrid& out, int rowBe
         for (int ix = 0; ix < spec.nx; ++ix) {
             const double x = spec.x(ix);
             sc.w = rowOrigin + x * slice.ux;
-            m_arm.linkEnds(sc.w, sc.bases, sc.tips);
             const std::size_t idx = out.index(ix, iy);
-            if (wantMask) out.mask[idx] = m_checker.isValid(sc.bases, sc.tips) ? 0 : 1;
+            if (wantMask) {
+                arm.linkEnds(sc.w, sc.bases, sc.tips);
+                out.mask[idx] = m_validity.isValid(sc.w, sc.bases.data(), sc.tips.data()) ? 0 : 1;
+            }
             if (wantField || wantG) {
                 std::uint64_t key = 0;
                 const double W = fieldAndPoles(sc, &key);

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/method/Homotopy.h"
 #include "hppm/method/Tracker.h"
 
@@ -55,7 +55,7 @@ enum CSpaceLayer : unsigned {
 struct CSpaceGrid {
     GridSpec spec;
     unsigned layers = 0;
-    std::vector<std::uint8_t> mask;    // 1 = in collision (CollisionChecker's rule, with the safety margin)
+    std::vector<std::uint8_t> mask;    // 1 = invalid (the validity seam's rule: Validity::isValid)
     std::vector<float> logField;       // log10 |W| (-inf where W = 0)
     std::vector<double> g;             // g(s, lambda); plane slices only
     std::vector<std::uint64_t> poles;  // hash of the signs of every (singular point, obstacle) implicit value
@@ -71,15 +71,15 @@ struct CSpaceGrid {
 /// (all scratch lives in the calls).
 class CSpaceSampler {
 public:
-    /// `pointsPerLink` may be shorter than the arm (missing counts are 1, as in Homotopy); margin >= 0.
-    CSpaceSampler(const Arm& arm, const std::vector<Obstacle>& obstacles,
-                  const std::vector<int>& pointsPerLink, double margin);
+    /// The mask is `validity`'s rule; the field uses its obstacles and margin. `pointsPerLink` may be shorter
+    /// than the arm (missing counts are 1, as in Homotopy).
+    CSpaceSampler(const Validity& validity, const std::vector<int>& pointsPerLink);
     static CSpaceSampler forScenario(const Scenario& s);
 
-    const Arm& arm() const { return m_arm; }
-    /// The collision rule: exactly !checker().isValid(w) (what validation and the verifier decide).
+    const Arm& arm() const { return m_validity.arm(); }
+    /// The mask's rule: exactly !validity().isValid(w) (what validation and the verifier decide).
     bool collides(const Vec& w) const;
-    const CollisionChecker& checker() const { return m_checker; }
+    const Validity& validity() const { return m_validity; }
     /// The singularity field W(w) (eq. 23); equals Homotopy::field for the same points and margin.
     double field(const Vec& w) const;
 
@@ -92,9 +92,7 @@ private:
     struct Scratch;
     double fieldAndPoles(Scratch& sc, std::uint64_t* poles) const;
 
-    Arm m_arm;
-    CollisionChecker m_checker;  // the mask
-    double m_margin = 0;
+    Validity m_validity;                    // the mask (the seam)
     FieldModel m_field;                     // the field kernel (the tracker's and the tuner's)
     std::vector<std::uint64_t> m_poleKeys;  // one random key per (singular point, obstacle) pair, pair order
     std::vector<char> m_poleLive;           // per pair block: its obstacle has P != 0 (a real pole)

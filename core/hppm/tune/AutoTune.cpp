@@ -56,9 +56,7 @@ void logStraightLine(const Scenario& s, Run& run) {
     const int n = std::max(2, static_cast<int>(std::ceil(delta.lpNorm<Eigen::Infinity>() / 0.02)) + 1);
     for (int i = 0; i < n; ++i)
         line.push_back(s.start + (s.goal - s.start) * (static_cast<double>(i) / (n - 1)));
-    VerifyOptions vo;
-    vo.margin = s.planner.safetyMargin;
-    const VerifyResult vr = verifyPath(s.arm, s.obstacles, line, &s.start, &s.goal, vo);
+    const VerifyResult vr = Validity::forScenario(s).verify(line, &s.start, &s.goal, VerifyOptions{});
     run.log(vr.collisionFree ? "the straight joint-space line is collision-free"
                              : (vr.firstCollision ? "the straight joint-space line collides: "
                                                   : "the straight joint-space line is not certified: ") +

@@ -5,7 +5,7 @@
 #include <queue>
 #include <thread>
 
-#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/tune/Pipeline.h"
 
 namespace hppm::tune {
@@ -76,24 +76,22 @@ GridSpec planeSpec(const PlaneRaster& r) {
 
 namespace {
 
-// Evaluates cells of one plane: the collision rule (CollisionChecker) and the obstacle that causes it. The
+// Evaluates cells of one plane: the validity seam's rule (Validity) and the obstacle that causes it. The
 // cells are the nodes of the C-space grid of the same plane (planeSlice, planeSpec) and each pose is computed
 // the way CSpaceSampler::fillRows computes it, so the tuner's raster and the C-space mask are one raster: the
 // same poses, the same rule, bit for bit (tst_autotune).
 struct CellProbe {
-    CollisionChecker checker;
+    Validity validity;
     CSpaceSlice slice;
     GridSpec spec;
     Vec row, w;
     CellProbe(const Scenario& sc, const Vec& start, const Vec& goal, const Vec& dir, const PlaneRaster& r)
-        : checker(CollisionChecker::forScenario(sc)),
-          slice(planeSlice(start, goal, dir)),
-          spec(planeSpec(r)) {}
+        : validity(Validity::forScenario(sc)), slice(planeSlice(start, goal, dir)), spec(planeSpec(r)) {}
     void eval(PlaneRaster& r, int c) {
         const int i = c % r.ns, k = c / r.ns;
         row = slice.origin + spec.y(k) * slice.uy;
         w = row + spec.x(i) * slice.ux;
-        const int j = checker.blockingObstacle(w);
+        const int j = validity.blockingObstacle(w);
         r.blocked[static_cast<size_t>(c)] = j >= 0;
         r.owner[static_cast<size_t>(c)] = j;
     }
@@ -247,7 +245,7 @@ PlaneRaster rasterizePlane(const Scenario& s, const Vec& start, const Vec& goal,
             r.blocked[c] = grid.mask[grid.index(i, k)];
             if (!r.blocked[c]) continue;
             w = row + spec.x(i) * slice.ux;
-            r.owner[c] = sampler.checker().blockingObstacle(w);
+            r.owner[c] = sampler.validity().blockingObstacle(w);
         }
     }
     return r;

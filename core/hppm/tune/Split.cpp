@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 
-#include "hppm/geometry/Verifier.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/tune/Guide.h"
 #include "hppm/tune/Pipeline.h"
 
@@ -106,6 +106,7 @@ std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goa
     const Vec e = delta.normalized();
     std::mt19937_64 rng(o.seed ^ 0xA5A5A5A5ULL);
     std::normal_distribution<double> gauss;
+    const Validity validity = Validity::forScenario(s);
     TuneOptions ro = o;
     ro.gridS = 161;  // coarse: the pose is checked exactly below
     ro.gridLambda = 121;
@@ -121,8 +122,7 @@ std::optional<Vec> splitPose(const Scenario& s, const Vec& start, const Vec& goa
         // The free cell half way along the channel, and the exact clearance with a margin to spare.
         const int c = cells[cells.size() / 2];
         const Vec w = goal + (1.0 - r.lambda(c / r.ns)) * delta + r.s(c % r.ns) * *du;
-        const ClearanceAt cl = configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin);
-        if (cl.link < 0 || cl.clearance > 0) return w;
+        if (validity.isValid(w)) return w;
     }
     return std::nullopt;
 }

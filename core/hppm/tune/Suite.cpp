@@ -23,10 +23,9 @@ double gaussian(GenRng& rng) {
 
 VerifyResult verifyRows(const Scenario& s, const std::vector<Vec>& rows, const StopFn& stop) {
     VerifyOptions vo;
-    vo.margin = s.planner.safetyMargin;
     vo.maxJointStep = 1e9;  // a certificate may take long straight motions: each is checked exactly
     vo.stop = stop;
-    return verifyPath(s.arm, s.obstacles, rows, &s.start, &s.goal, vo);
+    return Validity::forScenario(s).verify(rows, &s.start, &s.goal, vo);
 }
 
 // Certificate 2: a path of free cells in one of `planes` random planes through start and goal (a coarse

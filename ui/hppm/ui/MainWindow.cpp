@@ -33,6 +33,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Save.h"
@@ -789,7 +790,6 @@ QString MainWindow::resultSummary() const {
     if (!m_hasResult) return tr("No result yet.");
     if (!m_result.ok()) return failureSummary();
     const PlanResult& r = m_result;
-    const Scenario& s = m_doc->scenario();
     QString t;
     const bool ok = r.ok();
     t += QStringLiteral("<b style='color:%1'>%2</b><br>")
@@ -809,7 +809,7 @@ QString MainWindow::resultSummary() const {
     if (std::isfinite(r.verify.minClearance.clearance) && r.verify.minClearance.link >= 0) {
         t += tr("Min exact clearance: %1 at %2<br>")
                  .arg(r.verify.minClearance.clearance, 0, 'g', 4)
-                 .arg(QString::fromStdString(describe(s.arm, s.obstacles, r.verify.minClearance))
+                 .arg(QString::fromStdString(m_doc->validity().describe(r.verify.minClearance))
                           .toHtmlEscaped());
     }
     // Before the verifier ran (row -1) there is no step to report.

@@ -95,8 +95,18 @@ bool ScenarioDocument::edit(const Scenario& edited, const QString& text, int mer
     return true;
 }
 
-void ScenarioDocument::applyFromCommand(const Scenario& s) {
+void ScenarioDocument::setScenario(const Scenario& s) {
     m_scenario = s;
+    m_validity.reset();
+}
+
+const Validity& ScenarioDocument::validity() const {
+    if (!m_validity) m_validity = std::make_unique<const Validity>(Validity::forScenario(m_scenario));
+    return *m_validity;
+}
+
+void ScenarioDocument::applyFromCommand(const Scenario& s) {
+    setScenario(s);
     emit changed();
 }
 
@@ -249,7 +259,7 @@ bool ScenarioDocument::setLinkLength(int index, double length, int mergeKey) {
 }
 
 void ScenarioDocument::reset(const Scenario& s, const QString& filePath) {
-    m_scenario = s;
+    setScenario(s);
     m_filePath = filePath;
     m_builtinName.clear();
     m_recovered = false;

@@ -4,7 +4,9 @@
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
+#include <memory>
 
+#include "hppm/geometry/Validity.h"
 #include "hppm/model/Scenario.h"
 
 namespace hppm::ui {
@@ -22,6 +24,8 @@ public:
     ~ScenarioDocument() override;
 
     const Scenario& scenario() const { return m_scenario; }
+    /// The validity seam of the current scenario revision (built on first use after each change; GUI thread).
+    const Validity& validity() const;
     QString filePath() const { return m_filePath; }
     /// File name for titles: the file's name, or the built-in's name, or "untitled"; "(recovered)" added
     /// while the document holds an unsaved recovered autosave.
@@ -84,7 +88,10 @@ signals:
     void titleChanged();
 
 private:
+    void setScenario(const Scenario& s);
+
     Scenario m_scenario;
+    mutable std::unique_ptr<const Validity> m_validity;  // of m_scenario; null until asked for
     QString m_filePath;
     QString m_builtinName;
     QString m_lastError;

@@ -8,7 +8,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
-#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/model/Ik.h"
 
@@ -64,10 +64,33 @@ std::vector<Vec2> obstacleOutline(const Obstacle& o, double margin, int segments
 
 std::optional<PoseCollision> poseCollision(const Scenario& s, const Vec& w) {
     if (w.size() != s.dof()) return std::nullopt;
-    // The one collision rule (CollisionChecker): what validation rejects is drawn in collision.
-    const CollisionPair c = CollisionChecker::forScenario(s).firstCollision(w);
-    if (c.valid()) return std::nullopt;
-    return PoseCollision{c.link, c.obstacle};
+    // The validity seam: what validation rejects is drawn in collision.
+    const Violation v = Validity::forScenario(s).firstViolation(w);
+    if (v.valid()) return std::nullopt;
+    return v;
+}
+
+QString violationText(const Scenario& s, const Violation& v) {
+    auto link = [&](int t) {
+        return t >= 0 && t < s.dof() ? QString::fromStdString(s.arm.link(t).name) : QStringLiteral("?");
+    };
+    switch (v.kind) {
+        case Constraint::None:
+            return {};
+        case Constraint::Obstacle:
+            return QObject::tr("link %1 collides with %2")
+                .arg(link(v.link),
+                     v.obstacle >= 0 && static_cast<size_t>(v.obstacle) < s.obstacles.size()
+                         ? QString::fromStdString(s.obstacles[static_cast<size_t>(v.obstacle)].name)
+                         : QStringLiteral("?"));
+        case Constraint::JointMin:
+            return QObject::tr("joint %1 is below its minimum").arg(link(v.link));
+        case Constraint::JointMax:
+            return QObject::tr("joint %1 is above its maximum").arg(link(v.link));
+        case Constraint::Links:
+            return QObject::tr("links %1 and %2 collide").arg(link(v.link), link(v.otherLink));
+    }
+    return {};
 }
 
 WorkspaceView::WorkspaceView(ScenarioDocument* doc, QWidget* parent) : QWidget(parent), m_doc(doc) {
@@ -95,11 +118,9 @@ void WorkspaceView::updateCollisions() {
     const Scenario& s = m_doc->scenario();
     QStringList parts;
     auto check = [&](const Vec& w, const QString& what) {
-        if (auto c = poseCollision(s, w)) {
-            parts << tr("%1: link %2 collides with %3")
-                         .arg(what, QString::fromStdString(s.arm.link(c->link).name),
-                              QString::fromStdString(s.obstacles[static_cast<size_t>(c->obstacle)].name));
-        }
+        if (w.size() != s.dof()) return;
+        const Violation v = m_doc->validity().firstViolation(w);
+        if (!v.valid()) parts << tr("%1: %2").arg(what, violationText(s, v));
     };
     check(s.start, tr("start"));
     check(s.goal, tr("goal"));
@@ -300,12 +321,13 @@ void WorkspaceView::drawArm(QPainter& p, const Vec& w, const QColor& color, doub
     if (w.size() != s.dof()) return;
     std::vector<Vec2> bases, tips;
     s.arm.linkEnds(w, bases, tips);
-    const CollisionChecker checker = CollisionChecker::forScenario(s);  // the one collision rule
+    std::vector<char> bad;
+    if (checkCollision) bad = m_doc->validity().violatingLinks(w);  // the validity seam
     for (int l = 0; l < s.dof(); ++l) {
         const auto a = bases[static_cast<size_t>(l)], b = tips[static_cast<size_t>(l)];
         QColor c = fingersBrown && isFinger(s.arm, l) ? kGripperColor : color;
         double lw = width;
-        if (checkCollision && checker.segmentBlockingObstacle(a, b) >= 0) {
+        if (checkCollision && bad[static_cast<size_t>(l)]) {
             c = kCollisionColor;
             lw = width + 1;
         }

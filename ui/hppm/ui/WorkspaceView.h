@@ -161,11 +161,10 @@ private:
 /// Outline of an obstacle inflated by margin, as a polygon in scenario units.
 std::vector<Vec2> obstacleOutline(const Obstacle& o, double margin, int segments = 96);
 
-/// First link/obstacle collision of pose w (with the safety margin), or nothing.
-struct PoseCollision {
-    int link = -1;
-    int obstacle = -1;
-};
+/// The first violated constraint of pose w (the validity seam's firstViolation), or nothing.
+using PoseCollision = Violation;
 std::optional<PoseCollision> poseCollision(const Scenario& s, const Vec& w);
+/// What a violation means, for the status line: "link L2 collides with C1".
+QString violationText(const Scenario& s, const Violation& v);
 
 }  // namespace hppm::ui
