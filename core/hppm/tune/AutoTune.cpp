@@ -35,18 +35,57 @@ SegmentSettings settingsOf(const Scenario& t) {
     return g;
 }
 
-// One segment: the default plane and a few random planes while the guide path is planned beside them; then
-// the planes the guide proposes, random ones, and via poses (tunePiece).
+// One segment: the guide path is planned on a second thread while the default plane and the first few random
+// planes (TuneOptions::planesBeforeGuide) are tried; then the guide's planes, the random ones after them
+// (those tried ahead while the guide was still being planned come first) and via poses (tunePiece).
 bool tuneSegment(const Scenario& seg, std::uint64_t seed, Run& run, std::vector<Piece>& out) {
     GuideJob guide(seg, seed, run);
-    if (auto hit = searchPlanes(seg, {}, seed, run.o.planesBeforeGuide, run)) {
+    RandomPlanes randoms(seg, seed);
+    if (auto hit = searchPlanes(seg, {}, seed, 1 + run.o.planesBeforeGuide, run, randoms)) {
         guide.cancel();
         out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
         return true;
     }
+    bool aheadHit = false;
+    while (!aheadHit && guide.running() && !run.pieceExpired()) aheadHit = randoms.tryAhead(seg, run);
     if (run.pieceExpired()) return false;
     const std::vector<Vec> g = guide.get();
-    return tunePiece(seg, g, seed ^ 0x9E3779B97F4A7C15ULL, run, out);
+    return tunePiece(seg, g, seed ^ 0x9E3779B97F4A7C15ULL, run, out, &randoms, true);
+}
+
+// The plane direction of aux rows: the unit vector spanning the null space of the first v - 1 rows.
+std::optional<Vec> auxDirection(const Mat& aux, const Vec& start, const Vec& goal) {
+    const auto v = aux.rows();
+    if (v < 2 || aux.cols() != v || (start - goal).norm() == 0) return std::nullopt;
+    const Eigen::HouseholderQR<Mat> qr(aux.topRows(v - 1).transpose());
+    const Vec d = qr.householderQ() * Vec::Unit(v, v - 1);
+    return orthogonalUnit(d, (start - goal).normalized());
+}
+
+// The incremental re-tune: the last good settings as they are (a graze repaired), then their plane re-fitted
+// with their point count first. Nothing when neither verifies (the usual search follows).
+std::optional<Piece> warmStart(const Scenario& seg, const TuneHint& h, Run& run) {
+    const auto v = static_cast<Eigen::Index>(seg.dof());
+    if (h.aux.rows() != v || h.repulsion.size() != seg.obstacles.size() ||
+        h.pointsPerLink.size() != static_cast<size_t>(v))
+        return std::nullopt;
+    Scenario warm = seg;
+    warm.planner.aux = h.aux;
+    warm.planner.pointsPerLink = h.pointsPerLink;
+    for (size_t j = 0; j < warm.obstacles.size(); ++j) {
+        if (!run.locked[j]) warm.obstacles[j].repulsion = h.repulsion[j];
+    }
+    warm.planner.maxSteps = std::max(warm.planner.maxSteps, run.o.maxTrackSteps);
+    if (auto hit = trackAndRepair(warm, "warm start: the last good settings", run)) {
+        hit->first.planner.maxSteps = std::max(seg.planner.maxSteps, hit->second.totals.steps * 2);
+        return Piece{std::move(hit->first), std::move(hit->second)};
+    }
+    const auto d = auxDirection(h.aux, seg.start, seg.goal);
+    if (!d || run.pieceExpired()) return std::nullopt;
+    run.log("warm start: re-fitting the last good plane");
+    const int n = *std::max_element(h.pointsPerLink.begin(), h.pointsPerLink.end());
+    if (auto hit = tryDirection(seg, *d, run, n)) return Piece{std::move(hit->first), std::move(hit->second)};
+    return std::nullopt;
 }
 
 // Logs whether the straight joint-space line start -> goal is free: it tells how hard the problem is.
@@ -56,7 +95,9 @@ void logStraightLine(const Scenario& s, Run& run) {
     const int n = std::max(2, static_cast<int>(std::ceil(delta.lpNorm<Eigen::Infinity>() / 0.02)) + 1);
     for (int i = 0; i < n; ++i)
         line.push_back(s.start + (s.goal - s.start) * (static_cast<double>(i) / (n - 1)));
-    const VerifyResult vr = Validity::forScenario(s).verify(line, &s.start, &s.goal, VerifyOptions{});
+    VerifyOptions vo;
+    vo.stop = [&] { return run.expired(); };
+    const VerifyResult vr = Validity::forScenario(s).verify(line, &s.start, &s.goal, vo);
     run.log(vr.collisionFree ? "the straight joint-space line is collision-free"
                              : (vr.firstCollision ? "the straight joint-space line collides: "
                                                   : "the straight joint-space line is not certified: ") +
@@ -139,6 +180,12 @@ TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
         if (nseg > 1 || o.keepWorkingSettings || zeroLength) own = ownSettings(seg, run);
         bool ok = own.has_value();
         if (own) pieces.push_back(std::move(*own));
+        if (!ok && !zeroLength && nseg == 1 && o.hint && !run.expired()) {
+            if (auto warm = warmStart(seg, *o.hint, run)) {
+                pieces.push_back(std::move(*warm));
+                ok = true;
+            }
+        }
         if (!ok && !zeroLength && !run.expired()) {
             ok = tuneSegment(seg, o.seed + static_cast<std::uint64_t>(k), run, pieces);
         }
@@ -150,8 +197,10 @@ TuneResult autoTune(const Scenario& s, const TuneOptions& o, const StopFn& stop,
     }
     run.deadline = kInf;
     Scenario tuned = assemble(s, pieces);
+    // The joined plan certifies what is returned; the budget holds (B + 0.4 s at most) even for it.
     PlanResult pr = run.timedPlan(
-        tuned, {}, [&] { return run.cancelled(); }, run.res.stages.check);
+        tuned, {}, [&] { return run.cancelled() || run.elapsed() > o.budgetSeconds + 0.4; },
+        run.res.stages.check);
     if (!pr.ok()) return finish(run, false, "every segment tuned, but the joined plan fails: " + pr.reason);
     std::ostringstream why;
     why << pr.totals.steps << " spheres, min clearance " << pr.verify.minClearance.clearance;
@@ -168,32 +217,38 @@ std::vector<TuneStages::Row> TuneStages::rows() const {
         {"channel", "channel, target path, sides", channel, -1, "", true},
         {"lp_build", "LP rows", lpBuild, lpRows, "rows", true},
         {"lp_solve", "LP solver", lpSolve, lps, "LPs", true},
-        {"track", "tracking candidates", track, candidates, "candidates", true},
-        {"verify", "verifying candidates", verify, -1, "", true},
+        {"candidate_wait", "waiting for candidates (tracked on lanes)", candidateWait, candidates,
+         "candidates", true},
         {"split", "splitting (via poses)", split, splits, "vias", true},
         {"guide_wait", "waiting for the guide path", guideWait, -1, "", true},
-        {"guide", "guide planner (second thread)", guide, -1, "", false},
+        {"track", "  lanes: tracking candidates", track, candidates, "candidates", false},
+        {"verify", "  lanes: verifying candidates", verify, -1, "", false},
+        {"guide", "  guide planner (its own thread)", guide, -1, "", false},
     };
 }
 
 std::string TuneStages::table() const {
     std::ostringstream t;
     char line[160];
-    std::snprintf(line, sizeof line, "%-48s %9s %7s  %s\n", "stage", "s", "share", "count");
+    auto put = [&](const char* name, double sec, const std::string& count) {
+        std::snprintf(line, sizeof line, "%-48s %9.4f %6.1f%%  %s\n", name, sec,
+                      total > 0 ? 100.0 * sec / total : 0.0, count.c_str());
+        t << line;
+    };
+    std::snprintf(line, sizeof line, "%-48s %9s %7s  %s\n", "stage (calling thread)", "s", "share", "count");
     t << line;
     double sum = 0;
+    bool lanes = false;
     for (const Row& r : rows()) {
+        if (!r.searchThread && !lanes) {  // the calling thread's rest, then the other threads' own time
+            lanes = true;
+            put("other (the calling thread's bookkeeping)", std::max(0.0, total - sum), "");
+            std::snprintf(line, sizeof line, "%-48s %9.4f\n", "total", total);
+            t << line << "beside it (own time, summed):\n";
+        }
         if (r.searchThread) sum += r.seconds;
-        const std::string count = r.count >= 0 ? std::to_string(r.count) + " " + r.unit : "";
-        std::snprintf(line, sizeof line, "%-48s %9.4f %6.1f%%  %s\n", r.name, r.seconds,
-                      total > 0 ? 100.0 * r.seconds / total : 0.0, count.c_str());
-        t << line;
+        put(r.name, r.seconds, r.count >= 0 ? std::to_string(r.count) + " " + r.unit : "");
     }
-    std::snprintf(line, sizeof line, "%-48s %9.4f %6.1f%%\n", "other (the search's own bookkeeping)",
-                  std::max(0.0, total - sum), total > 0 ? 100.0 * std::max(0.0, total - sum) / total : 0.0);
-    t << line;
-    std::snprintf(line, sizeof line, "%-48s %9.4f\n", "total", total);
-    t << line;
     return t.str();
 }
 

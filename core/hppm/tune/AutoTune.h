@@ -40,22 +40,25 @@ struct TuneProgress {
 };
 using TuneProgressFn = std::function<void(const TuneProgress&)>;
 
-/// Where a tuning run's time went, stage by stage of the pipeline (wall seconds; docs/autotune.md). The guide
-/// path is planned on a second thread beside the search: `guide` is its planner's own time and `guideWait`
-/// the time the search stood waiting for it, so the stages of the calling thread add up to about `total`.
+/// Where a tuning run's time went, stage by stage of the pipeline (wall seconds; docs/autotune.md). The
+/// calling thread's stages add up to about `total`. The candidates are tracked and verified on lanes beside
+/// it
+/// (`track`, `verify`: their own time, summed over candidates; `candidateWait`: the calling thread waiting
+/// for their outcomes), and the guide path is planned on a thread of its own (`guide`; `guideWait`).
 struct TuneStages {
-    double check = 0;      // validation, the straight-line check, own settings, the joined plan at the end
-    double screen = 0;     // screening planes (lazy two-ended flood fills)
-    double fill = 0;       // a connected plane's free component and the LP's sample cells
-    double channel = 0;    // walls, target path, sides
-    double lpBuild = 0;    // the LP's rows (per-obstacle field evaluations)
-    double lpSolve = 0;    // the LP solver
-    double track = 0;      // candidates' plans without their verification (set-up, tracking, crossings)
-    double verify = 0;     // candidates' exact verification
-    double split = 0;      // splitting: choosing via poses, straight pieces' last resort
-    double guideWait = 0;  // the search waiting for the guide path
-    double guide = 0;      // the guide planner (on its own thread)
-    double total = 0;      // the whole run
+    double check = 0;    // validation, the straight-line check, own settings, the joined plan at the end
+    double screen = 0;   // screening planes (lazy two-ended flood fills)
+    double fill = 0;     // a connected plane's free component and the LP's sample cells
+    double channel = 0;  // walls, target path, sides
+    double lpBuild = 0;  // the LP's rows (per-obstacle field evaluations)
+    double lpSolve = 0;  // the LP solver
+    double candidateWait = 0;  // waiting for candidates' outcomes
+    double split = 0;          // splitting: choosing via poses, straight pieces' last resort
+    double guideWait = 0;      // waiting for the guide path
+    double track = 0;          // candidates' plans without their verification (set-up, tracking, crossings)
+    double verify = 0;         // candidates' exact verification
+    double guide = 0;          // the guide planner
+    double total = 0;          // the whole run
     int planes = 0, connected = 0, lps = 0, lpRows = 0, lpFailed = 0, candidates = 0, splits = 0;
 
     struct Row {

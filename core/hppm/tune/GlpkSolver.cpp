@@ -22,7 +22,7 @@ public:
     LpSolution solve(const LinearProgram& lp) override {
         LpSolution sol;
         glp_prob* p = glp_create_prob();
-        glp_set_obj_dir(p, GLP_MIN);
+        glp_set_obj_dir(p, lp.maximise ? GLP_MAX : GLP_MIN);
         glp_add_cols(p, lp.columns);
         for (int j = 0; j < lp.columns; ++j) {
             const auto ju = static_cast<size_t>(j);
@@ -64,6 +64,9 @@ public:
         sol.objective = glp_get_obj_val(p);
         sol.x.resize(static_cast<size_t>(lp.columns));
         for (int j = 0; j < lp.columns; ++j) sol.x[static_cast<size_t>(j)] = glp_get_col_prim(p, j + 1);
+        sol.rowDual.resize(lp.rows.size());
+        for (size_t i = 0; i < lp.rows.size(); ++i)
+            sol.rowDual[i] = glp_get_row_dual(p, static_cast<int>(i) + 1);
         glp_delete_prob(p);
         return sol;
     }

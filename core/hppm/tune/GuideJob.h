@@ -3,6 +3,7 @@
 // its first planes (docs/autotune.md, step 2).
 
 #include <atomic>
+#include <chrono>
 #include <future>
 #include <string>
 #include <vector>
@@ -22,6 +23,10 @@ public:
     GuideJob(const GuideJob&) = delete;
     GuideJob& operator=(const GuideJob&) = delete;
     void cancel() { m_stop = true; }
+    // The planner is still at work (false once it is done, or when no guide was asked for).
+    bool running() const {
+        return m_future.valid() && m_future.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
+    }
     std::vector<Vec> get();
 
 private:

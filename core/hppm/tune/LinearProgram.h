@@ -7,7 +7,7 @@
 
 namespace hppm::tune {
 
-/// minimise cost . x  subject to  rowLo <= A x <= rowHi,  colLo <= x <= colHi.
+/// minimise (or maximise) cost . x  subject to  rowLo <= A x <= rowHi,  colLo <= x <= colHi.
 /// Use +-infinity (std::numeric_limits<double>::infinity()) for a free bound.
 struct LinearProgram {
     int columns = 0;
@@ -19,6 +19,7 @@ struct LinearProgram {
     };
     std::vector<Row> rows;
     double timeLimitSeconds = 0;  // the solver gives up (optimal = false) after this long; 0 = no limit
+    bool maximise = false;
 
     int addColumn(double c, double lo, double hi) {
         cost.push_back(c);
@@ -31,6 +32,7 @@ struct LinearProgram {
 struct LpSolution {
     bool optimal = false;
     std::vector<double> x;
+    std::vector<double> rowDual;  // per row, d(objective) / d(bound of the row that binds); 0 when slack
     double objective = 0;
     std::string message;
 };

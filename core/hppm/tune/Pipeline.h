@@ -58,14 +58,11 @@ struct Run {
         if (progress) progress(res.counts);
     }
     void log(const std::string& l) { res.log.push_back(l); }
-    /// plan() timed by stage: its verification goes to stages.verify, the rest to `rest` (the tracking, or
-    /// the checks for the segment's own settings and the joined result).
-    PlanResult timedPlan(const Scenario& s, const PlanOverrides& po, const StopFn& st, double& rest) {
+    /// plan() on the calling thread, its time added to one stage (the checks, a straight piece).
+    PlanResult timedPlan(const Scenario& s, const PlanOverrides& po, const StopFn& st, double& stage) {
         const auto t = Clock::now();
         PlanResult pr = plan(s, po, st);
-        const double all = std::chrono::duration<double>(Clock::now() - t).count();
-        res.stages.verify += pr.verifySeconds;
-        rest += std::max(0.0, all - pr.verifySeconds);
+        stage += std::chrono::duration<double>(Clock::now() - t).count();
         return pr;
     }
 };
@@ -129,39 +126,97 @@ void sides(const PlaneRaster& r, int obstacles, Fit& f);
 
 // ---- RepulsionLp.cpp: the linear program and the candidate it describes.
 
-// The LP's columns: c, then P+ and P- per unlocked obstacle (bounded by its vote), then one slack per row.
+// The LP's sample rows of one plane and point count: at each sampled free cell i, sigma_i g_i >= lo_i is
+// wanted, with g(s, lambda) = c s + sum_j P_j psi_j(s, lambda) linear in (c, P); a slack of cost weight_i
+// pays for a miss. sigma = -1 left of the target path, +1 right of it.
+struct LpRows {
+    int m = 0;                   // obstacles
+    std::vector<double> cs;      // sigma_i s_i: the coefficient of c
+    std::vector<double> psi;     // sigma_i psi_ij, row-major (size() x m); a locked obstacle's is in lo
+    std::vector<double> lo;      // the wanted margin, less the locked obstacles' fixed part
+    std::vector<double> weight;  // the slack's cost: 1 in the channel, 0.2 outside
+    int size() const { return static_cast<int>(cs.size()); }
+};
+
+// The rows at the LP's sample lattice of free cells (lpStride), each with its field values.
+LpRows sampleRows(const Scenario& s, const PlaneRaster& r, const Vec& d, const Fit& f, int n,
+                  double marginScale, const Run& run);
+
+// The LP's columns in its primal form: c, then P+ and P- per unlocked obstacle (bounded by its vote), then
+// one slack per row.
 struct LpColumns {
     int c = -1;
     std::vector<int> pp, pm;
 };
 
-// The linear program in (c, P+, P-, slack): sigma_i g_i + xi_i >= margin_i on sampled free cells, with
-// g(s, lambda) = c s + sum_j P_j psi_j(s, lambda) linear in (c, P). marginScale scales the wanted margin.
-LinearProgram buildLp(const Scenario& s, const PlaneRaster& r, const Vec& d, const Fit& f, int n,
-                      double marginScale, const Run& run, LpColumns& cols, int& samples);
+// The LP in its primal form: minimise sum_i weight_i xi_i + mu sum_j |P_j| subject to
+// cs_i c + sum_j psi_ij P_j + xi_i >= lo_i, xi >= 0, c >= 1e-6, and each P_j's sign as its vote allows.
+LinearProgram primalLp(const LpRows& rows, const std::vector<int>& vote, const std::vector<bool>& locked,
+                       LpColumns& cols);
+// Its dual: one row per unknown (c, each unlocked P_j), one bounded column per sample; the same optimum.
+LinearProgram dualLp(const LpRows& rows, const std::vector<int>& vote, const std::vector<bool>& locked);
+
+enum class LpForm { Primal, Dual };
+
+// The LP's solution: c and every P (0 for the locked ones, whose P the scenario keeps).
+struct RepulsionFit {
+    bool ok = false;
+    double c = 0;
+    std::vector<double> P;
+    double objective = 0;
+    std::string message;  // why the solver failed
+};
+RepulsionFit solveRepulsion(const LpRows& rows, const std::vector<int>& vote, const std::vector<bool>& locked,
+                            LpSolver& solver, double timeLimitSeconds, LpForm form = LpForm::Dual);
 
 // The scenario the LP's solution describes: aux rows for d with its c, every unlocked P (each keeps a real,
 // if weak, pole), n points per link. pmax = the largest |P| of the solution.
-Scenario candidateFrom(const Scenario& s, const Vec& d, const LpSolution& sol, const LpColumns& cols,
-                       const Fit& f, int n, const Run& run, double& pmax);
+Scenario candidateFrom(const Scenario& s, const Vec& d, const RepulsionFit& fit, const Fit& f, int n,
+                       const Run& run, double& pmax);
 
 // ---- PlaneFit.cpp: one plane's candidates.
 
 using Hit = std::optional<std::pair<Scenario, PlanResult>>;  // a tuned scenario and its verified plan
 
 // Screens one direction and, when its plane connects start and goal, fills its raster and fits it: for each
-// LP variant and point count a candidate is tracked, verified and a graze repaired. The first verified wins.
-Hit tryDirection(const Scenario& s, const Vec& d, Run& run);
+// LP variant and point count (firstPoints first, when it is one of them) a candidate is tracked, verified and
+// a graze repaired. The first verified wins.
+Hit tryDirection(const Scenario& s, const Vec& d, Run& run, int firstPoints = 0);
+
+// Tracks and verifies one candidate as it is, and repairs a graze (the pole that collides made stronger).
+Hit trackAndRepair(Scenario cand, const std::string& tag, Run& run);
 
 // ---- PlaneSearch.cpp: the planes of a segment.
 
 // A unit direction orthogonal to the unit e.
 std::optional<Vec> orthogonalUnit(Vec d, const Vec& e);
 
+// The random planes of a segment in their seeded order. Planes may be tried ahead of their turn (while the
+// guide path is planned): their outcomes wait until the search reaches them, so the result does not depend on
+// how many were tried ahead.
+class RandomPlanes {
+public:
+    RandomPlanes(const Scenario& s, std::uint64_t seed);
+    const Vec& direction(int k);  // the k-th random direction (unit, orthogonal to start - goal)
+    // Tries the first plane not yet tried and keeps its outcome; true when it verifies.
+    bool tryAhead(const Scenario& s, Run& run);
+    // The next plane in order: its kept outcome, or a try now.
+    Hit tryNext(const Scenario& s, Run& run);
+    int next = 0;  // the next plane in order
+
+private:
+    Vec m_e;
+    std::mt19937_64 m_rng;
+    int m_dof;
+    std::vector<Vec> m_dirs;
+    std::vector<std::optional<Hit>> m_ahead;  // m_ahead[k]: the outcome of plane k when tried ahead
+};
+
 // Searches one segment's planes until one verifies, the piece's own limit passes or (maxPlanes >= 0) that
-// many planes were screened: the guide's planes first, then random ones.
+// many planes were screened: the guide's plane and perturbations of it (seeded by `seed`), the default aux
+// rows' plane (withDefault), then the random planes in their order.
 Hit searchPlanes(const Scenario& s, const std::vector<Vec>& guide, std::uint64_t seed, int maxPlanes,
-                 Run& run);
+                 Run& run, RandomPlanes& randoms, bool withDefault = true);
 
 // ---- Split.cpp: via poses.
 
@@ -173,7 +228,9 @@ struct Piece {
 
 // Tunes seg (start -> goal) along its guide path: its planes first; when none serves and the guide has an
 // interior vertex, split there (the vertex farthest from the best plane) and tune both halves.
+// `randoms` (may be null: the piece's own) are its random planes; the default plane is tried unless
+// `defaultTried`.
 bool tunePiece(const Scenario& seg, const std::vector<Vec>& guide, std::uint64_t seed, Run& run,
-               std::vector<Piece>& out);
+               std::vector<Piece>& out, RandomPlanes* randoms = nullptr, bool defaultTried = false);
 
 }  // namespace hppm::tune::detail

@@ -2,6 +2,11 @@
 // and a graze repaired; and the screening of one direction that leads to them.
 
 #include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <deque>
+#include <future>
+#include <thread>
 
 #include "hppm/tune/Pipeline.h"
 
@@ -18,47 +23,133 @@ PlanOverrides candidateOverrides() {
     return po;
 }
 
-// A candidate whose curve reached the goal but grazes an obstacle: strengthen that pole, keeping its sign
-// (flipping it loses the branch: the sign came from the side its cells lie on).
-PlanResult repairGraze(Scenario& cand, PlanResult pr, double pmax, Run& run) {
-    if (pr.status != Status::Unsafe || !pr.verify.firstCollision) return pr;
-    const int j = pr.verify.firstCollision->obstacle;
-    if (j < 0 || run.locked[static_cast<size_t>(j)]) return pr;
-    auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
-    const double P0 = P;
-    const double base = std::abs(P0) > 1e-3 * pmax ? P0 : (P0 < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
-    for (double f : {1.6, 2.5, 4.0, 6.4}) {
-        if (run.pieceExpired()) break;
-        P = f * base;
-        ++run.res.counts.candidatesTracked;
-        ++run.res.stages.candidates;
-        PlanResult tr = run.timedPlan(
-            cand, candidateOverrides(), [&] { return run.pieceExpired(); }, run.res.stages.track);
-        run.log("    " + cand.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(P) + ": " +
-                statusName(tr.status) + " (" + tr.reason + ")");
-        if (tr.ok()) return tr;
-        if (tr.status != Status::Unsafe) break;  // the branch is lost: stronger will not help
-        pr = std::move(tr);
+// One candidate's outcome, kept apart from the run while it is tracked on a lane of its own: its log lines,
+// counts and stage times join the run when its turn comes (in the candidates' order, so the log and the
+// result do not depend on which lane finished first).
+struct Outcome {
+    Scenario cand;
+    PlanResult plan;
+    std::vector<std::string> log;
+    int tracked = 0;
+    double track = 0, verify = 0;
+};
+
+// Tracks and verifies one candidate and repairs a graze: a candidate whose curve reached the goal but grazes
+// an obstacle gets that pole strengthened, keeping its sign (flipping it loses the branch: the sign came from
+// the side its cells lie on). Touches nothing of the run but what it reads; `stop` ends it.
+Outcome trackCandidate(Scenario cand, double pmax, const std::string& tag, const std::vector<bool>& locked,
+                       const StopFn& stop) {
+    Outcome out;
+    auto track = [&](const Scenario& c) {
+        ++out.tracked;
+        const auto t = Clock::now();
+        PlanResult pr = plan(c, candidateOverrides(), stop);
+        out.verify += pr.verifySeconds;
+        out.track +=
+            std::max(0.0, std::chrono::duration<double>(Clock::now() - t).count() - pr.verifySeconds);
+        return pr;
+    };
+    out.plan = track(cand);
+    out.log.push_back(tag + ", plan " + fmt(out.plan.trackSeconds + out.plan.verifySeconds) +
+                      " s: " + statusName(out.plan.status) + " (" + out.plan.reason + ")");
+    const auto& hit = out.plan.verify.firstCollision;
+    const int j = out.plan.status == Status::Unsafe && hit ? hit->obstacle : -1;
+    if (j >= 0 && !locked[static_cast<size_t>(j)]) {
+        auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
+        const double P0 = P;
+        const double base = std::abs(P0) > 1e-3 * pmax ? P0 : (P0 < 0 ? -0.05 : 0.05) * std::max(pmax, 1e-9);
+        for (double f : {1.6, 2.5, 4.0, 6.4}) {
+            if (stop && stop()) break;
+            P = f * base;
+            PlanResult tr = track(cand);
+            out.log.push_back("    " + cand.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(P) + ": " +
+                              statusName(tr.status) + " (" + tr.reason + ")");
+            const bool lost = !tr.ok() && tr.status != Status::Unsafe;  // stronger will not help
+            out.plan = std::move(tr);
+            if (out.plan.ok() || lost) break;
+        }
+        if (!out.plan.ok()) P = P0;
     }
-    P = P0;
-    return pr;
+    out.cand = std::move(cand);
+    return out;
 }
 
+// The candidates in flight: at most `lanes` tracked at once, each on its own thread, taken in the order they
+// were started. The first verified one in that order wins, and the later ones are stopped.
+class Lanes {
+public:
+    Lanes(Run& run, double planeDeadline) : m_run(run), m_deadline(planeDeadline) {}
+    ~Lanes() {
+        m_stop = true;
+        for (auto& f : m_flight) f.wait();
+    }
+    Lanes(const Lanes&) = delete;
+    Lanes& operator=(const Lanes&) = delete;
+    // Starts tracking a candidate (the caller checks full() first, or takes a result).
+    void start(Scenario cand, double pmax, std::string tag) {
+        const double limit = m_run.elapsed() + candidateShare(m_run.o);
+        const Run* run = &m_run;
+        const std::atomic<bool>* stop = &m_stop;
+        const double deadline = std::min(limit, m_deadline);
+        m_flight.push_back(std::async(std::launch::async, [=, c = std::move(cand), t = std::move(tag)] {
+            return trackCandidate(c, pmax, t, run->locked, [=] {
+                return stop->load() || run->expired() || run->elapsed() > deadline;
+            });
+        }));
+    }
+    bool full() const { return static_cast<int>(m_flight.size()) >= lanes(m_run.o); }
+    bool empty() const { return m_flight.empty(); }
+    // Waits for the oldest candidate and joins its outcome to the run; its result when it verified.
+    Hit takeOldest() {
+        Outcome o;
+        {
+            StageTimer st(m_run.res.stages.candidateWait);
+            o = m_flight.front().get();
+        }
+        m_flight.pop_front();
+        m_run.res.counts.candidatesTracked += o.tracked;
+        m_run.res.stages.candidates += o.tracked;
+        m_run.res.stages.track += o.track;
+        m_run.res.stages.verify += o.verify;
+        for (auto& l : o.log) m_run.log(std::move(l));
+        if (!o.plan.ok()) return std::nullopt;
+        m_stop = true;  // the later ones lose
+        return std::make_pair(std::move(o.cand), std::move(o.plan));
+    }
+
+private:
+    static int lanes(const TuneOptions& o) {
+        const int hw = static_cast<int>(std::thread::hardware_concurrency());
+        return std::max(1, o.threads > 0 ? o.threads : std::min(2, std::max(1, hw)));
+    }
+    static double candidateShare(const TuneOptions& o) {
+        return std::max(0.05, o.candidateShare * o.budgetSeconds);
+    }
+    Run& m_run;
+    double m_deadline;
+    std::atomic<bool> m_stop{false};
+    std::deque<std::future<Outcome>> m_flight;
+};
+
 // Every candidate one connected plane offers: for each LP variant (the obstacles the LP sees as they are,
-// then inflated by two cells, then a doubled margin) and each point count, the LP's fit is tracked and
-// verified, and a graze repaired. The first verified candidate wins.
-std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const PlaneRaster& r, const Vec& d,
-                                                        int plane, Run& run) {
+// then inflated by two cells) and each point count, the LP's fit is tracked and verified, and a graze
+// repaired. The LPs are solved on the calling thread, the candidates tracked on up to two lanes beside it;
+// the first verified candidate in that order wins. The plane gets at most TuneOptions::planeShare of the
+// budget, each LP at most lpShare, each candidate at most candidateShare.
+Hit fitPlane(const Scenario& s, const PlaneRaster& r, const Vec& d, int plane, int firstPoints, Run& run) {
     struct Variant {
         int grow;
         double marginScale;
         const char* name;
     };
-    // (A doubled LP margin was tried as a third variant: on Case 3 it never verified where these two failed,
-    // and each of its LP solves costs 0.1-0.7 s.)
+    // (A doubled LP margin was tried as a third variant: on Case 3 it never verified where these two failed.)
     const Variant variants[] = {{0, 1.0, "plain"}, {2, 1.0, "obstacles inflated"}};
+    const double planeDeadline =
+        std::min(run.deadline, run.elapsed() + std::max(0.1, run.o.planeShare * run.o.budgetSeconds));
+    auto planeExpired = [&] { return run.pieceExpired() || run.elapsed() > planeDeadline; };
+    Lanes lanes(run, planeDeadline);
     for (const Variant& var : variants) {
-        if (run.pieceExpired()) break;
+        if (planeExpired()) break;
         Fit f;
         {
             StageTimer st(run.res.stages.channel);
@@ -73,46 +164,44 @@ std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const
                 run.res.counts.targetPath.emplace_back(r.s(0) + r.ds * ci, r.l0 + r.dl * ck);
             run.report("target path found; fitting repulsion");
         }
-        for (int n : run.o.pointCandidates) {
-            if (run.pieceExpired()) break;
-            LpColumns cols;
-            int samples = 0;
-            LinearProgram lp;
+        std::vector<int> points = run.o.pointCandidates;
+        if (const auto it = std::find(points.begin(), points.end(), firstPoints); it != points.end())
+            std::rotate(points.begin(), it, it + 1);  // the warm start's count first
+        for (int n : points) {
+            if (planeExpired()) break;
+            const std::string tag =
+                "  plane " + std::to_string(plane) + " (" + var.name + "), n = " + std::to_string(n);
+            LpRows rows;
             {
                 StageTimer st(run.res.stages.lpBuild);
-                lp = buildLp(s, r, d, f, n, var.marginScale, run, cols, samples);
+                rows = sampleRows(s, r, d, f, n, var.marginScale, run);
             }
-            lp.timeLimitSeconds = std::max(0.01, std::min(run.o.budgetSeconds, run.deadline) - run.elapsed());
+            const double lpLimit =
+                std::max(0.005, std::min(run.o.lpShare * run.o.budgetSeconds, planeDeadline - run.elapsed()));
             const double tl = run.elapsed();
-            const LpSolution sol = run.solver->solve(lp);
+            const RepulsionFit fit = solveRepulsion(rows, f.vote, run.locked, *run.solver, lpLimit);
             const double lpSeconds = run.elapsed() - tl;
             run.res.stages.lpSolve += lpSeconds;
             ++run.res.stages.lps;
-            run.res.stages.lpRows += samples;
-            const std::string tag =
-                "  plane " + std::to_string(plane) + " (" + var.name + "), n = " + std::to_string(n);
-            if (!sol.optimal) {
+            run.res.stages.lpRows += rows.size();
+            if (!fit.ok) {
                 ++run.res.stages.lpFailed;
-                run.log(tag + ": LP failed (" + sol.message + ")");
+                run.log(tag + ": LP failed (" + fit.message + ", " + fmt(lpSeconds) + " s)");
                 continue;
             }
             double pmax = 0;
-            Scenario cand = candidateFrom(s, d, sol, cols, f, n, run, pmax);
-            ++run.res.counts.candidatesTracked;
-            ++run.res.stages.candidates;
+            Scenario cand = candidateFrom(s, d, fit, f, n, run, pmax);
             run.report("tracking a candidate");
-            const double tp = run.elapsed();
-            PlanResult pr = run.timedPlan(
-                cand, candidateOverrides(), [&] { return run.pieceExpired(); }, run.res.stages.track);
-            run.log(tag + ", " + std::to_string(samples) + " LP rows (" + fmt(lpSeconds) + " s), plan " +
-                    fmt(run.elapsed() - tp) + " s, c = " + fmt(sol.x[static_cast<size_t>(cols.c)]) + ": " +
-                    statusName(pr.status) + " (" + pr.reason + ")");
-            pr = repairGraze(cand, std::move(pr), pmax, run);
-            if (pr.ok()) {
-                cand.planner.maxSteps = std::max(s.planner.maxSteps, pr.totals.steps * 2);
-                return std::make_pair(std::move(cand), std::move(pr));
+            lanes.start(std::move(cand), pmax,
+                        tag + ", " + std::to_string(rows.size()) + " LP rows (" + fmt(lpSeconds) +
+                            " s), c = " + fmt(fit.c));
+            while (lanes.full()) {
+                if (auto hit = lanes.takeOldest()) return hit;
             }
         }
+    }
+    while (!lanes.empty()) {
+        if (auto hit = lanes.takeOldest()) return hit;
     }
     return std::nullopt;
 }
@@ -120,7 +209,16 @@ std::optional<std::pair<Scenario, PlanResult>> fitPlane(const Scenario& s, const
 }  // namespace
 
 // Screens one direction and, when its plane connects start and goal, fills its raster and fits it.
-std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, const Vec& d, Run& run) {
+Hit trackAndRepair(Scenario cand, const std::string& tag, Run& run) {
+    double pmax = 0;
+    for (const auto& ob : cand.obstacles) pmax = std::max(pmax, std::abs(ob.repulsion));
+    Lanes lanes(run, run.deadline);
+    lanes.start(std::move(cand), pmax, tag);
+    return lanes.takeOldest();
+}
+
+std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, const Vec& d, Run& run,
+                                                            int firstPoints) {
     const int plane = run.res.counts.planesTried++;
     PlaneRaster r;
     const double t0 = run.elapsed();
@@ -163,7 +261,9 @@ std::optional<std::pair<Scenario, PlanResult>> tryDirection(const Scenario& s, c
             fmt(run.elapsed() - tf) + " s");
     if (run.o.reportPlanes) run.res.counts.raster = std::make_shared<const PlaneRaster>(r);
     run.report("plane connects; fitting repulsion");
-    return fitPlane(s, r, d, plane, run);
+    Hit hit = fitPlane(s, r, d, plane, firstPoints, run);
+    if (hit) hit->first.planner.maxSteps = std::max(s.planner.maxSteps, hit->second.totals.steps * 2);
+    return hit;
 }
 
 }  // namespace hppm::tune::detail

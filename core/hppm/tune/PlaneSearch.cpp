@@ -13,14 +13,46 @@ std::optional<Vec> orthogonalUnit(Vec d, const Vec& e) {
     return Vec(d.normalized());
 }
 
+RandomPlanes::RandomPlanes(const Scenario& s, std::uint64_t seed)
+    : m_e((s.start - s.goal).normalized()), m_rng(seed), m_dof(s.dof()) {}
+
+const Vec& RandomPlanes::direction(int k) {
+    std::normal_distribution<double> gauss;
+    while (static_cast<int>(m_dirs.size()) <= k) {
+        Vec d(m_dof);
+        for (int i = 0; i < m_dof; ++i) d[i] = gauss(m_rng);
+        if (const auto du = orthogonalUnit(d, m_e)) m_dirs.push_back(*du);
+    }
+    return m_dirs[static_cast<size_t>(k)];
+}
+
+bool RandomPlanes::tryAhead(const Scenario& s, Run& run) {
+    const int k = std::max(next, static_cast<int>(m_ahead.size()));
+    m_ahead.resize(static_cast<size_t>(k) + 1);
+    m_ahead[static_cast<size_t>(k)] = tryDirection(s, direction(k), run);
+    return m_ahead[static_cast<size_t>(k)]->has_value();
+}
+
+Hit RandomPlanes::tryNext(const Scenario& s, Run& run) {
+    const int k = next++;
+    if (k < static_cast<int>(m_ahead.size()) && m_ahead[static_cast<size_t>(k)]) {
+        Hit h = std::move(*m_ahead[static_cast<size_t>(k)]);
+        m_ahead[static_cast<size_t>(k)].reset();
+        if (h) run.log("random plane " + std::to_string(k) + " (tried while the guide was planned) verifies");
+        return h;
+    }
+    return tryDirection(s, direction(k), run);
+}
+
 namespace {
 
 // The directions a segment tries before random ones: the plane that best holds its guide path, then
-// perturbations of it (seeded), then the default aux rows' plane.
-std::vector<Vec> proposedDirections(const Scenario& s, const std::vector<Vec>& guide, std::mt19937_64& rng,
-                                    const TuneOptions& o) {
+// perturbations of it (seeded), then (withDefault) the default aux rows' plane.
+std::vector<Vec> proposedDirections(const Scenario& s, const std::vector<Vec>& guide, std::uint64_t seed,
+                                    const TuneOptions& o, bool withDefault) {
     std::vector<Vec> out;
     const Vec e = (s.start - s.goal).normalized();
+    std::mt19937_64 rng(seed ^ 0x6A09E667F3BCC909ULL);
     std::normal_distribution<double> gauss;
     if (const auto dg = guide.size() >= 2 ? bestPlaneDirection(s.start, s.goal, guide) : std::nullopt) {
         out.push_back(*dg);
@@ -31,6 +63,7 @@ std::vector<Vec> proposedDirections(const Scenario& s, const std::vector<Vec>& g
             if (const auto dk = orthogonalUnit(*dg + sigma * noise.normalized(), e)) out.push_back(*dk);
         }
     }
+    if (!withDefault) return out;
     const Mat A = defaultAux(s.start, s.goal);
     if (const auto d0 = orthogonalUnit(A.row(s.dof() - 1).transpose(), e)) out.push_back(*d0);
     return out;
@@ -38,26 +71,17 @@ std::vector<Vec> proposedDirections(const Scenario& s, const std::vector<Vec>& g
 
 }  // namespace
 
-// Searches one segment's planes until one verifies, the piece's own limit passes or (maxPlanes >= 0) that
-// many planes were screened.
-std::optional<std::pair<Scenario, PlanResult>> searchPlanes(const Scenario& s, const std::vector<Vec>& guide,
-                                                            std::uint64_t seed, int maxPlanes, Run& run) {
-    std::mt19937_64 rng(seed);
-    std::normal_distribution<double> gauss;
-    const Vec e = (s.start - s.goal).normalized();
+Hit searchPlanes(const Scenario& s, const std::vector<Vec>& guide, std::uint64_t seed, int maxPlanes,
+                 Run& run, RandomPlanes& randoms, bool withDefault) {
     int tried = 0;
-    for (const Vec& d : proposedDirections(s, guide, rng, run.o)) {
+    for (const Vec& d : proposedDirections(s, guide, seed, run.o, withDefault)) {
         if (run.pieceExpired() || (maxPlanes >= 0 && tried >= maxPlanes)) return std::nullopt;
         ++tried;
         if (auto hit = tryDirection(s, d, run)) return hit;
     }
     while (!run.pieceExpired() && (maxPlanes < 0 || tried < maxPlanes) && tried < run.o.maxPlanes) {
-        Vec d(s.dof());
-        for (int i = 0; i < s.dof(); ++i) d[i] = gauss(rng);
-        const auto du = orthogonalUnit(d, e);
-        if (!du) continue;
         ++tried;
-        if (auto hit = tryDirection(s, *du, run)) return hit;
+        if (auto hit = randoms.tryNext(s, run)) return hit;
     }
     return std::nullopt;
 }

@@ -66,7 +66,7 @@ int chooseVia(const Scenario& seg, const std::vector<Vec>& guide, Run& run) {
 // Tunes seg (start -> goal) along its guide path: its planes first; when none serves and the guide has an
 // interior vertex, split there (the vertex farthest from the best plane) and tune both halves.
 bool tunePiece(const Scenario& seg, const std::vector<Vec>& guide, std::uint64_t seed, Run& run,
-               std::vector<Piece>& out) {
+               std::vector<Piece>& out, RandomPlanes* randoms, bool defaultTried) {
     const bool splittable = run.o.insertVias && guide.size() >= 3 && run.res.viasInserted < run.o.maxVias;
     const double outer = run.deadline;
     int maxPlanes = -1;
@@ -75,7 +75,8 @@ bool tunePiece(const Scenario& seg, const std::vector<Vec>& guide, std::uint64_t
         run.deadline = std::min(outer, run.elapsed() + 0.35 * left);
         maxPlanes = run.o.guidePerturbations + 2 + run.o.randomPlanesBeforeSplit;
     }
-    auto hit = searchPlanes(seg, guide, seed, maxPlanes, run);
+    RandomPlanes own(seg, seed);
+    auto hit = searchPlanes(seg, guide, seed, maxPlanes, run, randoms ? *randoms : own, !defaultTried);
     run.deadline = outer;
     if (hit) {
         out.push_back(Piece{std::move(hit->first), std::move(hit->second)});

@@ -2,10 +2,22 @@
 // The auto-tuner's options (hppm::tune::autoTune, AutoTune.h): budget, seed, raster, LP, guide and splitting.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hppm/model/Scenario.h"
+
 namespace hppm::tune {
+
+/// A warm start for the incremental re-tune (the studio, after an edit broke a tuned plan): the last settings
+/// that planned the scene. The tuner first plans with them and repairs a graze, then re-fits their plane (the
+/// plane of their aux rows, their point count first), and only then searches as usual.
+struct TuneHint {
+    Mat aux;                         // v x v
+    std::vector<double> repulsion;   // per obstacle
+    std::vector<int> pointsPerLink;  // per link
+};
 
 struct TuneOptions {
     std::uint64_t seed = 1;
@@ -31,11 +43,12 @@ struct TuneOptions {
     /// the first planes (the plane that best holds it, then perturbations of it) and, when no plane of a
     /// segment serves, the via poses (insertVias). Without OMPL in the build the search is the random one.
     bool useGuide = true;
-    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(6 s, a quarter of the budget)
-    /// Planes (the default aux rows' plane, then random ones) searched while the guide path is planned on a
-    /// second thread; then the guide's planes. A count, not a time, so that the result depends on the seed
-    /// only.
-    int planesBeforeGuide = 32;
+    double guideSeconds = 0;  // the guide planner's time limit; 0 = min(1 s, an eighth of the budget)
+    /// Random planes tried after the default aux rows' plane while the guide path is planned on a second
+    /// thread, before the guide's planes (a count, not a time, so that the result depends on the seed only).
+    /// More random planes are tried while the guide is still at work, but their outcomes count only after the
+    /// guide's planes.
+    int planesBeforeGuide = 4;
     std::string guidePlanner = "RRTConnect";  // an OMPL planner name (sampling::baselinePlanners())
     /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
     /// best plane and tune the halves, recursively (the result has via poses and format version 2).
@@ -43,7 +56,13 @@ struct TuneOptions {
     int maxVias = 24;                 // via poses the splitting may insert at most
     int guidePerturbations = 6;       // perturbed copies of the guide plane tried before random planes
     int randomPlanesBeforeSplit = 4;  // random planes a splittable segment tries before it is split
-    int threads = 0;                  // rasterizePlane's threads; 0 = every core
+    int threads =
+        0;  // rasterizePlane's threads and the candidates tracked at once; 0 = every core (at most 2)
+    /// Shares of the budget that bound each stage, so that no single plane, candidate or LP can eat the run:
+    /// a connected plane's candidates together, one candidate's plan (graze repairs included), one LP solve.
+    double planeShare = 0.25, candidateShare = 0.1, lpShare = 0.05;
+    /// The last good settings (incremental re-tune); used for a scenario without via poses.
+    std::optional<TuneHint> hint;
 };
 
 }  // namespace hppm::tune
