@@ -50,6 +50,8 @@ add_library(hppm_tune_ui STATIC
   hppm/ui/tune/TuneController.cpp hppm/ui/tune/TuneController.h
   hppm/ui/tune/AutoTuneDialog.cpp hppm/ui/tune/AutoTuneDialog.h
   hppm/ui/tune/StudioTuner.cpp hppm/ui/tune/StudioTuner.h
+  hppm/ui/tune/Retuner.cpp hppm/ui/tune/Retuner.h
+  hppm/ui/tune/RetuneBench.cpp hppm/ui/tune/RetuneBench.h
 )
 add_library(hppm::tune_ui ALIAS hppm_tune_ui)
 target_include_directories(hppm_tune_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -153,6 +153,47 @@ std::vector<StageSummary> stageSummary(const std::vector<Entry>& entries) {
     return out;
 }
 
+// Time to the first verified path on a new scene: plain planning, then (when it fails) hppm tune; next to
+// OMPL RRTConnect on the same scenes (its solve, interpolation and the exact check).
+struct FirstPath {
+    std::vector<double> hppm, ompl;  // seconds, verified runs only
+    int hppmOk = 0, omplOk = 0;
+    double overrun = 0;  // the largest tuning time beyond the budget (s; <= 0: the budget held)
+};
+
+FirstPath firstPath(const std::vector<Entry>& entries, double budget) {
+    FirstPath f;
+    f.overrun = -budget;
+    for (const auto& e : entries) {
+        f.overrun = std::max(f.overrun, e.tuneSeconds - budget);
+        if (e.plainOk || e.tuneOk) {
+            ++f.hppmOk;
+            f.hppm.push_back(e.plainOk ? e.plainSeconds : e.plainSeconds + e.tuneSeconds);
+        }
+        if (e.omplOk) {
+            ++f.omplOk;
+            f.ompl.push_back(e.omplSeconds);
+        }
+    }
+    return f;
+}
+
+void printFirstPath(const std::vector<Entry>& entries, double budget, bool ompl) {
+    const FirstPath f = firstPath(entries, budget);
+    const auto m = entries.size();
+    std::printf("first verified path (plain, then tune): %d / %zu, %s\n", f.hppmOk, m,
+                timeText(f.hppm).c_str());
+    if (ompl) {
+        std::printf("first verified path (OMPL RRTConnect):  %d / %zu, %s\n", f.omplOk, m,
+                    timeText(f.ompl).c_str());
+        if (!f.hppm.empty() && !f.ompl.empty())
+            std::printf("median ratio hppm / OMPL: %.1fx\n",
+                        percentile(f.hppm, 0.5) / percentile(f.ompl, 0.5));
+    }
+    std::printf("budget: the longest tuning run ended %.3f s %s the budget\n", std::abs(f.overrun),
+                f.overrun > 0 ? "after" : "before");
+}
+
 void printStageSummary(const std::vector<Entry>& entries) {
     const auto rows = stageSummary(entries);
     if (rows.empty()) return;
@@ -365,6 +406,7 @@ void printSummary(const SuiteArgs& a, const std::vector<Entry>& entries, const T
                 a.noSplit ? " --no-split" : "", a.b, t.tuneOk, m, pct(t.tuneOk), t.rescued);
     std::printf("plain planning, else hppm tune: %d / %d verified (%.0f %%)\n", t.either, m, pct(t.either));
     printTunedDetails(entries);
+    printFirstPath(entries, a.b, ompl);
     printStageSummary(entries);
     std::printf("tuning time, tuned ones: %s\n", timeText(t.tuneOkTimes).c_str());
     std::printf("tuning time, all runs:   %s\n", timeText(t.tuneAll).c_str());
@@ -432,6 +474,14 @@ int writeJson(const SuiteArgs& a, const std::vector<Entry>& entries, const Total
     sum["tune_time_all"] = timeStats(t.tuneAll);
     if (ompl) sum["ompl_ok"] = t.omplOk;
     sum["stages"] = stageSummaryJson(entries);
+    const FirstPath fp = firstPath(entries, a.b);
+    QJsonObject first;
+    first["hppm_ok"] = fp.hppmOk;
+    first["hppm"] = timeStats(fp.hppm);
+    first["ompl_ok"] = fp.omplOk;
+    first["ompl"] = timeStats(fp.ompl);
+    first["budget_overrun_s"] = fp.overrun;
+    sum["first_verified_path"] = first;
     sum["total_s"] = seconds;
     QJsonObject root;
     root["seed"] = QString::number(a.sd);

@@ -1,10 +1,12 @@
 // hppm-studio: the desktop app. `hppm-studio [SCENARIO]`, `--screenshot FILE.png [SCENARIO]` (render the
 // window after the first plan and exit) and `--bench-replan N [SCENARIO]` (re-plan latency after N repulsion
-// changes, request -> result drawn, with a breakdown; see docs/studio.md) and `--bench-drag N [SCENARIO]` (a
-// simulated slider drag of a repulsion: the time between successive drawn results). `--screenshot-autotune
-// PREFIX [SCENARIO]` runs Plan > Auto-tune and writes PREFIX-running.png (progress dialog over the plane
-// view) and PREFIX-result.png (the tuned plan). The interactive studio autosaves unsaved changes (`--autosave
-// SECONDS`, default 60, 0 = off) and offers to restore what a crashed studio left.
+// changes, request -> result drawn, with a breakdown; see docs/studio.md), `--bench-drag N [SCENARIO]` (a
+// simulated slider drag of a repulsion: the time between successive drawn results) and `--bench-retune N
+// [SCENARIO]` (edits that break a tuned plan, re-tuned incrementally; docs/autotune.md).
+// `--screenshot-autotune PREFIX [SCENARIO]` runs Plan > Auto-tune and writes PREFIX-running.png (progress
+// dialog over the plane view) and PREFIX-result.png (the tuned plan). The interactive studio autosaves
+// unsaved changes (`--autosave SECONDS`, default 60, 0 = off) and offers to restore what a crashed studio
+// left.
 
 #include <qcustomplot.h>
 
@@ -30,6 +32,7 @@
 #include "hppm/ui/cspace/CSpaceView.h"
 #include "hppm/ui/studio/StudioPanels.h"
 #include "hppm/ui/tune/AutoTuneDialog.h"
+#include "hppm/ui/tune/RetuneBench.h"
 #include "hppm/ui/tune/StudioTuner.h"
 #include "hppm/ui/tune/TuneController.h"
 
@@ -356,7 +359,12 @@ void addBenchOptions(QCommandLineParser& p) {
         QStringLiteral("drag-full"),
         QStringLiteral("--bench-drag without the interactive mode (every edit planned "
                        "in full)"));
-    p.addOptions({bench, drag, dragFactor, dragFull});
+    QCommandLineOption retune(
+        QStringLiteral("bench-retune"),
+        QStringLiteral("move an obstacle by 5 % of its size N times; re-tune each edit that breaks the plan; "
+                       "report edit -> re-tuned path drawn, and exit"),
+        QStringLiteral("N"));
+    p.addOptions({bench, drag, dragFactor, dragFull, retune});
 }
 
 struct StudioArgs {
@@ -364,13 +372,14 @@ struct StudioArgs {
     QString shot, tuneShot;    // --screenshot FILE, --screenshot-autotune PREFIX
     int benchReplan = 0;       // --bench-replan N (0 = no)
     int benchDrag = 0;         // --bench-drag N (0 = no)
+    int benchRetune = 0;       // --bench-retune N (0 = no)
     double dragFactor = 1000;  // --drag-factor F
     bool dragFull = false;     // --drag-full
     double autosaveS = 60;     // 0 = off
     qulonglong tuneSeed = 1;   // Plan > Auto-tune
     double tuneBudgetS = 30;
     bool headless() const {
-        return !shot.isEmpty() || benchReplan > 0 || benchDrag > 0 || !tuneShot.isEmpty();
+        return !shot.isEmpty() || benchReplan > 0 || benchDrag > 0 || benchRetune > 0 || !tuneShot.isEmpty();
     }
 };
 
@@ -381,6 +390,12 @@ const char* parseBenchArgs(const QCommandLineParser& p, StudioArgs& a) {
         a.benchReplan = p.value(QStringLiteral("bench-replan")).toInt(&ok);
         if (!ok || a.benchReplan < 1 || a.benchReplan > 100000)
             return "--bench-replan: N must be a positive integer";
+    }
+    if (p.isSet(QStringLiteral("bench-retune"))) {
+        bool ok = false;
+        a.benchRetune = p.value(QStringLiteral("bench-retune")).toInt(&ok);
+        if (!ok || a.benchRetune < 1 || a.benchRetune > 100000)
+            return "--bench-retune: N must be a positive integer";
     }
     if (p.isSet(QStringLiteral("bench-drag"))) {
         bool ok = false, okF = false;
@@ -503,6 +518,7 @@ int main(int argc, char** argv) {
     if (!headless && a.autosaveS > 0) startAutosave(w, a.autosaveS);
     if (a.benchReplan > 0) return benchReplan(w, panels.cspace, a.benchReplan);
     if (a.benchDrag > 0) return benchDrag(w, a.benchDrag, a.dragFactor, a.dragFull);
+    if (a.benchRetune > 0) return hppm::ui::benchRetune(w, *panels.tuner, a.benchRetune);
     if (!a.tuneShot.isEmpty()) return screenshotAutotune(w, panels, a.tuneShot);
     if (!a.shot.isEmpty()) return screenshotAfterFirstPlan(w, a.shot);
     return QApplication::exec();

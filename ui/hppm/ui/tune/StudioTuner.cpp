@@ -23,6 +23,7 @@
 #include "hppm/ui/WorkspaceView.h"
 #include "hppm/ui/cspace/CSpaceView.h"
 #include "hppm/ui/tune/AutoTuneDialog.h"
+#include "hppm/ui/tune/Retuner.h"
 #include "hppm/ui/tune/TuneController.h"
 
 namespace hppm::ui {
@@ -96,6 +97,16 @@ StudioTuner::StudioTuner(MainWindow& w, CSpaceView* cspace)
     }
     plan->addAction(m_action);
     plan->addAction(m_settings);
+    m_retuner = new Retuner(w);
+    m_retuneAction = new QAction(tr("&Re-tune after edits"), this);
+    m_retuneAction->setObjectName(QStringLiteral("retuneAction"));
+    m_retuneAction->setCheckable(true);
+    m_retuneAction->setChecked(m_retuner->enabled());
+    m_retuneAction->setToolTip(
+        tr("When an edit of the scene breaks a plan that verified, re-tune from the last good settings (one "
+           "undo step)"));
+    connect(m_retuneAction, &QAction::toggled, m_retuner, &Retuner::setEnabled);
+    plan->addAction(m_retuneAction);
     if (auto* tb = w.findChild<QToolBar*>(QStringLiteral("mainToolBar"))) {
         tb->addSeparator();
         tb->addAction(m_action);
@@ -148,6 +159,7 @@ bool StudioTuner::run() {
     if (ParameterPanel* pp = m_w.parameterPanel()) o.lockRepulsion = pp->repulsionLocks();
     o.lockRepulsion.resize(s.obstacles.size(), false);
     m_input = s;
+    m_retuner->cancel();  // one tuner at a time
     if (!m_ctl->start(s, o)) return false;
     updateEnabled();
     auto* dlg = new AutoTuneDialog(m_budget, m_seed, &m_w);

@@ -20,6 +20,7 @@ class MainWindow;
 class CSpaceView;
 class TuneController;
 class AutoTuneDialog;
+class Retuner;
 
 /// The live plane picture of a tuner progress report: its raster as the collision mask, the flood-filled
 /// channel, the target path, start (0, 0) and goal (0, 1). Needs p.raster (TuneOptions::reportPlanes).
@@ -35,6 +36,9 @@ public:
 
     QAction* action() const { return m_action; }
     QAction* settingsAction() const { return m_settings; }
+    /// Plan > Re-tune after edits (checkable, on): the incremental re-tune of a plan an edit broke.
+    QAction* retuneAction() const { return m_retuneAction; }
+    Retuner* retuner() const { return m_retuner; }
     TuneController* controller() const { return m_ctl; }
     /// The progress dialog of the running job (null when idle).
     AutoTuneDialog* dialog() const;
@@ -70,6 +74,8 @@ private:
     TuneController* m_ctl;
     QAction* m_action = nullptr;
     QAction* m_settings = nullptr;
+    QAction* m_retuneAction = nullptr;
+    Retuner* m_retuner = nullptr;
     QPointer<AutoTuneDialog> m_dialog;
     QPointer<QMessageBox> m_box;
     // What the C-space overlay shows now (raster, channel, target path size): unchanged pictures are not

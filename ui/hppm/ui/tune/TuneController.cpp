@@ -19,13 +19,13 @@ TuneController::~TuneController() {
     waitForIdle();
 }
 
-bool TuneController::start(const Scenario& s, const tune::TuneOptions& o) {
+bool TuneController::start(const Scenario& s, const tune::TuneOptions& o, bool reportPlanes) {
     if (m_running) return false;
     m_stop = std::make_shared<std::atomic<bool>>(false);
     m_mail = std::make_shared<Mailbox>();
     m_running = true;
     tune::TuneOptions opt = o;
-    opt.reportPlanes = true;
+    opt.reportPlanes = reportPlanes;
     auto stop = m_stop;
     auto mail = m_mail;
     m_timer.start();

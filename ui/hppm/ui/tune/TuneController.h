@@ -26,9 +26,9 @@ public:
     explicit TuneController(QObject* parent = nullptr);
     ~TuneController() override;  // cancels a running job and waits for it
 
-    /// Starts tuning a copy of `s`. Returns false (and starts nothing) while a run is busy.
-    /// reportPlanes is switched on, so the progress carries each plane's raster for the live view.
-    bool start(const Scenario& s, const tune::TuneOptions& o);
+    /// Starts tuning a copy of `s`. Returns false (and starts nothing) while a run is busy. With
+    /// `reportPlanes` (the Auto-tune dialog's live view) the progress carries each plane's raster.
+    bool start(const Scenario& s, const tune::TuneOptions& o, bool reportPlanes = true);
     /// Asks the running job to stop (its StopFn returns true); finished() follows with cancelled = true.
     void cancel();
     bool busy() const { return m_running; }
