@@ -1,6 +1,7 @@
 #include "hppm/ui/tune/Retuner.h"
 
 #include <QStatusBar>
+#include <QUndoStack>
 
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/ui/MainWindow.h"
@@ -65,8 +66,10 @@ void Retuner::onPlanShown() {
         if (s.segmentCount() == 1) m_good = settingsHint(s);
         return;
     }
-    // Broken by an edit of the scene (the settings are still the good ones): re-tune from them.
+    // Broken by an edit of the scene (the settings are still the good ones): re-tune from them. Not after an
+    // Undo (there is something to redo): that is the user going back, not forward.
     if (!m_enabled || m_ctl->busy() || !m_good || s.segmentCount() != 1 ||
+        m_w.document()->undoStack()->canRedo() ||
         m_good->pointsPerLink.size() != static_cast<size_t>(s.dof()) || !hasSettings(s, *m_good))
         return;
     tune::TuneOptions o;
