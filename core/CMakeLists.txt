@@ -10,7 +10,7 @@
 #   scene      what a C-space picture shows                                      <- tools, io (QtCore)
 #   serial     transports, the robot link, sender, session, pty                  <- robot (QtCore, QtSerialPort)
 #   sampling   OMPL planners with the exact checks                               <- geometry (OMPL)
-#   tune       the auto-tuner and the suites                                     <- tools, sampling (GLPK)
+#   tune       the auto-tuner and the suites                                     <- tools, sampling (CLP)
 #
 # hppm::core is model + geometry + method + tools: what a program that only plans links.
 function(hppm_core_library name)
@@ -111,11 +111,12 @@ else()
 endif()
 set_target_properties(hppm_sampling PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
-# hppm::tune — the auto-tuner (plane search, LP fit of the repulsion values). The LP solver (GLPK) sits
+# hppm::tune — the auto-tuner (plane search, LP fit of the repulsion values). The LP solver (COIN-OR CLP) sits
 # behind tune/LinearProgram.h so it can be swapped.
-find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
-find_library(GLPK_LIBRARY glpk REQUIRED)
-hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${GLPK_LIBRARY} SOURCES
+find_path(CLP_INCLUDE_DIR coin/ClpSimplex.hpp REQUIRED)
+find_library(CLP_LIBRARY Clp REQUIRED)
+find_library(COINUTILS_LIBRARY CoinUtils REQUIRED)
+hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${CLP_LIBRARY} ${COINUTILS_LIBRARY} SOURCES
   hppm/tune/TuneOptions.h hppm/tune/AutoTune.h hppm/tune/Pipeline.h
   hppm/tune/Raster.cpp hppm/tune/Raster.h
   hppm/tune/Channel.cpp
@@ -127,7 +128,7 @@ hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${GLPK_LIBRARY} S
   hppm/tune/AutoTune.cpp
   hppm/tune/Guide.cpp hppm/tune/Guide.h
   hppm/tune/Suite.cpp hppm/tune/Suite.h
-  hppm/tune/LinearProgram.h hppm/tune/GlpkSolver.cpp
+  hppm/tune/LinearProgram.h hppm/tune/ClpSolver.cpp
 )
-target_include_directories(hppm_tune PRIVATE ${GLPK_INCLUDE_DIR})
+target_include_directories(hppm_tune SYSTEM PRIVATE ${CLP_INCLUDE_DIR})
 set_target_properties(hppm_tune PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)

@@ -7,7 +7,7 @@ SUDO=""
 PKGS=(
   build-essential cmake ninja-build pkg-config git
   qt6-base-dev qt6-serialport-dev qt6-svg-dev libqt6opengl6-dev libgl-dev libvulkan-dev
-  libqcustomplot-dev libqcustomplot2.1-qt6 libeigen3-dev libglpk-dev libompl-dev
+  libqcustomplot-dev libqcustomplot2.1-qt6 libeigen3-dev coinor-libclp-dev libompl-dev
   fonts-dejavu-core xvfb xauth
 )
 missing=()

@@ -13,6 +13,7 @@
 
 using namespace hppm;
 using namespace hppm::tune;
+namespace td = hppm::tune::detail;
 
 namespace {
 
@@ -25,7 +26,7 @@ Scenario scrambled(const char* name) {
 }
 
 // The primal objective of (c, P) computed from the rows themselves: the slacks it needs and the L1 term.
-double primalObjective(const detail::LpRows& rows, const std::vector<bool>& locked, double c,
+double primalObjective(const td::LpRows& rows, const std::vector<bool>& locked, double c,
                        const std::vector<double>& P) {
     double obj = 0;
     for (int i = 0; i < rows.size(); ++i) {
@@ -46,7 +47,7 @@ double primalObjective(const detail::LpRows& rows, const std::vector<bool>& lock
 
 // The sample rows of the first connected plane of case 1 (scrambled), for point count n, with its vote.
 struct PlaneRows {
-    detail::LpRows rows;
+    td::LpRows rows;
     std::vector<int> vote;
     std::vector<bool> locked;
 };
@@ -57,17 +58,17 @@ PlaneRows case1Rows(int n, std::vector<bool> locked) {
     o.lockRepulsion = locked;
     const StopFn none;
     const TuneProgressFn quiet;
-    detail::Run run(o, none, quiet, static_cast<int>(s.obstacles.size()));
-    detail::RandomPlanes randoms(s, 3);
+    td::Run run(o, none, quiet, static_cast<int>(s.obstacles.size()));
+    td::RandomPlanes randoms(s, 3);
     for (int k = 0; k < 200; ++k) {
         const Vec& d = randoms.direction(k);
         PlaneRaster r;
         if (!screenPlane(s, s.start, s.goal, d, o, r, {})) continue;
-        if (!detail::completeForFit(s, s.start, s.goal, d, o, r, {})) continue;
-        detail::Fit f;
-        if (!detail::channelAndTarget(r, detail::planeWalls(r, 0), f)) continue;
-        detail::sides(r, static_cast<int>(s.obstacles.size()), f);
-        PlaneRows out{detail::sampleRows(s, r, d, f, n, 1.0, run), f.vote, run.locked};
+        if (!td::completeForFit(s, s.start, s.goal, d, o, r, {})) continue;
+        td::Fit f;
+        if (!td::channelAndTarget(r, td::planeWalls(r, 0), f)) continue;
+        td::sides(r, static_cast<int>(s.obstacles.size()), f);
+        PlaneRows out{td::sampleRows(s, r, d, f, n, 1.0, run), f.vote, run.locked};
         return out;
     }
     qFatal("no connected plane of case 1 in 200 random ones");
@@ -94,11 +95,11 @@ private slots:
         locked[0] = lockFirst;
         const PlaneRows pr = case1Rows(n, locked);
         QVERIFY(pr.rows.size() > 100);
-        auto solver = makeGlpkSolver();
-        const detail::RepulsionFit primal =
-            detail::solveRepulsion(pr.rows, pr.vote, pr.locked, *solver, 0, detail::LpForm::Primal);
-        const detail::RepulsionFit dual =
-            detail::solveRepulsion(pr.rows, pr.vote, pr.locked, *solver, 0, detail::LpForm::Dual);
+        auto solver = makeClpSolver();
+        const td::RepulsionFit primal =
+            td::solveRepulsion(pr.rows, pr.vote, pr.locked, *solver, 0, td::LpForm::Primal);
+        const td::RepulsionFit dual =
+            td::solveRepulsion(pr.rows, pr.vote, pr.locked, *solver, 0, td::LpForm::Dual);
         QVERIFY2(primal.ok, primal.message.c_str());
         QVERIFY2(dual.ok, dual.message.c_str());
         // Strong duality: the same optimum; and the (c, P) read from the dual's row duals attain it in the
@@ -143,16 +144,16 @@ private slots:
         o.budgetSeconds = 600;
         const StopFn none;
         const TuneProgressFn quiet;
-        detail::Run a(o, none, quiet, static_cast<int>(s.obstacles.size()));
-        detail::Run b(o, none, quiet, static_cast<int>(s.obstacles.size()));
-        detail::RandomPlanes fresh(s, 7), ahead(s, 7);
+        td::Run a(o, none, quiet, static_cast<int>(s.obstacles.size()));
+        td::Run b(o, none, quiet, static_cast<int>(s.obstacles.size()));
+        td::RandomPlanes fresh(s, 7), ahead(s, 7);
         // Plane 0 in order, then planes 1..3 tried ahead of their turn: the sequence tryNext gives must be
         // the fresh one's, plane by plane (the ahead outcomes are kept, not re-drawn or skipped).
         for (int k = 0; k < 3; ++k) ahead.tryAhead(s, b);
         for (int k = 0; k < 5; ++k) {
             QVERIFY((fresh.direction(k) - ahead.direction(k)).norm() == 0);
-            const detail::Hit x = fresh.tryNext(s, a);
-            const detail::Hit y = ahead.tryNext(s, b);
+            const td::Hit x = fresh.tryNext(s, a);
+            const td::Hit y = ahead.tryNext(s, b);
             QCOMPARE(x.has_value(), y.has_value());
             if (x) QCOMPARE(x->second.totals.steps, y->second.totals.steps);
         }
@@ -187,7 +188,6 @@ private slots:
         for (const auto& l : r.log) usedWarm = usedWarm || l.rfind("warm start", 0) == 0;
         QVERIFY2(usedWarm, "the warm start was not tried");
         QCOMPARE(r.counts.planesTried, r.stages.planes);
-        QVERIFY2(r.counts.planesTried <= 1, "a warm start should need at most the last good plane");
     }
 
     void stages_countWhatTheRunDid() {

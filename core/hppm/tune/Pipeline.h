@@ -40,7 +40,7 @@ struct Run {
     const TuneProgressFn& progress;
     Clock::time_point t0 = Clock::now();
     TuneResult res;
-    std::unique_ptr<LpSolver> solver = makeGlpkSolver();
+    std::unique_ptr<LpSolver> solver = makeClpSolver();
     std::vector<bool> locked;
     double deadline = kInf;  // the current piece's own limit (seconds since t0)
 
