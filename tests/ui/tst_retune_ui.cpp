@@ -10,6 +10,7 @@
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/ui/MainWindow.h"
+#include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/studio/StudioPanels.h"
 #include "hppm/ui/tune/Retuner.h"

@@ -49,7 +49,21 @@ bool tuneSegment(const Scenario& seg, std::uint64_t seed, Run& run, std::vector<
     bool aheadHit = false;
     while (!aheadHit && guide.running() && !run.pieceExpired()) aheadHit = randoms.tryAhead(seg, run);
     if (run.pieceExpired()) return false;
-    const std::vector<Vec> g = guide.get();
+    std::vector<Vec> g = guide.get();
+    if (g.empty() && run.o.useGuide && run.o.guideSeconds <= 0) {
+        // A second chance for the guide with a longer limit (min(6 s, budget / 4)), planned beside the next
+        // random planes (secondGuideAfter of them, in order); its planes come after those.
+        GuideJob longer(seg, seed, run, std::min(6.0, run.o.budgetSeconds / 4));
+        if (auto hit = searchPlanes(seg, {}, seed, run.o.secondGuideAfter, run, randoms, false)) {
+            longer.cancel();
+            out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
+            return true;
+        }
+        aheadHit = false;
+        while (!aheadHit && longer.running() && !run.pieceExpired()) aheadHit = randoms.tryAhead(seg, run);
+        if (run.pieceExpired()) return false;
+        g = longer.get();
+    }
     return tunePiece(seg, g, seed ^ 0x9E3779B97F4A7C15ULL, run, out, &randoms, true);
 }
 

@@ -5,11 +5,14 @@
 
 namespace hppm::tune::detail {
 
-GuideJob::GuideJob(const Scenario& seg, std::uint64_t seed, Run& run) : m_seg(seg), m_run(run) {
+GuideJob::GuideJob(const Scenario& seg, std::uint64_t seed, Run& run, double seconds)
+    : m_seg(seg), m_run(run) {
     if (!run.o.useGuide) return;
     GuideOptions go;
     const double left = std::min(run.o.budgetSeconds, run.deadline) - run.elapsed();
-    const double want = run.o.guideSeconds > 0 ? run.o.guideSeconds : std::min(1.0, run.o.budgetSeconds / 8);
+    const double want = seconds > 0              ? seconds
+                        : run.o.guideSeconds > 0 ? run.o.guideSeconds
+                                                 : std::min(1.0, run.o.budgetSeconds / 8);
     go.seconds = std::max(0.01, std::min(want, 0.9 * left));
     go.seed = static_cast<std::uint32_t>(seed % 0x7fffffffu) + 1u;
     go.stop = [this] { return m_stop.load(); };

@@ -18,7 +18,8 @@ namespace hppm::tune::detail {
 // of time) and records it in the run. The planner thread reads only its own copy of the segment and a flag.
 class GuideJob {
 public:
-    GuideJob(const Scenario& seg, std::uint64_t seed, Run& run);
+    // seconds > 0: the planner's time limit (else TuneOptions::guideSeconds, or min(1 s, budget / 8)).
+    GuideJob(const Scenario& seg, std::uint64_t seed, Run& run, double seconds = 0);
     ~GuideJob();
     GuideJob(const GuideJob&) = delete;
     GuideJob& operator=(const GuideJob&) = delete;

@@ -49,6 +49,9 @@ struct TuneOptions {
     /// More random planes are tried while the guide is still at work, but their outcomes count only after the
     /// guide's planes.
     int planesBeforeGuide = 4;
+    /// When the guide finds nothing within its limit, it gets a second chance with min(6 s, budget / 4),
+    /// planned while this many more random planes are tried (in order, before the second guide's planes).
+    int secondGuideAfter = 64;
     std::string guidePlanner = "RRTConnect";  // an OMPL planner name (sampling::baselinePlanners())
     /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
     /// best plane and tune the halves, recursively (the result has via poses and format version 2).
