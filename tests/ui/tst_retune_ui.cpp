@@ -58,7 +58,9 @@ private slots:
         QVERIFY(waitShown(w));
         QVERIFY(w.lastResult().ok());
         ui::Retuner* rt = p.tuner->retuner();
-        QVERIFY(rt && rt->enabled() && rt->lastGood());
+        QVERIFY(rt && rt->enabled());
+        // The plan is shown in full (planShown) a turn after it is drawn: then it is the last good one.
+        QVERIFY(QTest::qWaitFor([&] { return rt->lastGood().has_value(); }, kWaitMs));
         const auto edited = breakingMove(good);
         QVERIFY2(edited, "no small move of obstacle 0 breaks case 2's plan");
         QSignalSpy started(rt, &ui::Retuner::started);

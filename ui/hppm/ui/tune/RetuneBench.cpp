@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "hppm/geometry/Validity.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -56,6 +57,7 @@ struct Bench {
     int edit = 0, held = 0, broke = 0, applied = 0, notApplied = 0, invalid = 0;
     enum class Phase { First, Edited, Retuning, RetunedPlan, Restoring } phase = Phase::First;
     std::vector<double> heldMs, retunedMs, tunerMs;
+    std::vector<std::string> why;  // the reasons of re-tunes that were not applied
 
     void next() {
         if (edit >= n) {
@@ -65,7 +67,8 @@ struct Bench {
         const Scenario e = moved(original, edit++);
         phase = Phase::Edited;
         clock.start();
-        if (!w.document()->edit(e, QStringLiteral("Move obstacle"))) {  // moved onto the start or goal
+        // An obstacle moved onto the start, a via or the goal leaves no path to re-tune: not a sample.
+        if (validateScenario(e) || !w.document()->edit(e, QStringLiteral("Move obstacle"))) {
             ++invalid;
             QTimer::singleShot(0, &w, [this] { next(); });
         }
@@ -102,7 +105,7 @@ struct Bench {
                 return;
         }
     }
-    void onRetuned(bool ok, double ms) {
+    void onRetuned(bool ok, const QString& reason, double ms) {
         if (phase != Phase::Retuning) return;
         tunerMs.push_back(ms);
         if (ok) {
@@ -110,6 +113,7 @@ struct Bench {
             phase = Phase::RetunedPlan;  // the applied settings are planned and drawn next
         } else {
             ++notApplied;
+            why.push_back(reason.toStdString());
             QTimer::singleShot(0, &w, [this] { restore(); });
         }
     }
@@ -127,7 +131,7 @@ int benchRetune(MainWindow& w, StudioTuner& tuner, int n) {
     Bench b(w, *rt, n);
     auto c1 = QObject::connect(&w, &MainWindow::planShown, &w, [&b] { b.onShown(); });
     auto c2 = QObject::connect(rt, &Retuner::finished, &w,
-                               [&b](bool ok, const QString&, double ms) { b.onRetuned(ok, ms); });
+                               [&b](bool ok, const QString& why, double ms) { b.onRetuned(ok, why, ms); });
     QTimer::singleShot(600000, &w, [] {
         std::fprintf(stderr, "hppm-studio: --bench-retune did not finish within 600 s\n");
         QApplication::exit(1);
@@ -136,14 +140,15 @@ int benchRetune(MainWindow& w, StudioTuner& tuner, int n) {
     QObject::disconnect(c1);
     QObject::disconnect(c2);
     std::printf(
-        "re-tune after an obstacle moved by 5 %% of its size on '%s': %d edits (%d refused: onto a "
-        "pose)\n",
+        "re-tune after an obstacle moved by 5 %% of its size on '%s': %d edits (%d skipped: onto the start, "
+        "a via or the goal)\n",
         b.original.name.c_str(), b.edit, b.invalid);
     std::printf("edits the plan survived: %d; edits that broke it: %d, re-tuned and applied: %d, not: %d\n",
                 b.held, b.broke, b.applied, b.notApplied);
     line("edit -> plan drawn (the plan survived)", b.heldMs);
     line("edit -> re-tuned verified path drawn", b.retunedMs);
     line("  re-tune (worker, start -> result)", b.tunerMs);
+    for (const std::string& reason : b.why) std::printf("  not applied: %s\n", reason.c_str());
     return rc;
 }
 

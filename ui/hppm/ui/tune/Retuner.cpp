@@ -67,9 +67,10 @@ void Retuner::onPlanShown() {
         return;
     }
     // Broken by an edit of the scene (the settings are still the good ones): re-tune from them. Not after an
-    // Undo (there is something to redo): that is the user going back, not forward.
-    if (!m_enabled || m_ctl->busy() || !m_good || s.segmentCount() != 1 ||
-        m_w.document()->undoStack()->canRedo() ||
+    // Undo (there is something to redo): that is the user going back, not forward; not when the edit left no
+    // path at all (an obstacle on the start or the goal: the plan's input is invalid).
+    if (!m_enabled || m_ctl->busy() || !m_good || m_w.lastResult().status == Status::InvalidInput ||
+        s.segmentCount() != 1 || m_w.document()->undoStack()->canRedo() ||
         m_good->pointsPerLink.size() != static_cast<size_t>(s.dof()) || !hasSettings(s, *m_good))
         return;
     tune::TuneOptions o;
