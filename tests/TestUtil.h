@@ -16,6 +16,15 @@ inline Scenario builtin(const char* name) {
     return *r.scenario;
 }
 
+/// A built-in scenario with its tuned settings thrown away: every repulsion 0.01, no aux rows, no segments.
+inline Scenario scrambled(const char* name) {
+    Scenario s = builtin(name);
+    for (auto& o : s.obstacles) o.repulsion = 0.01;
+    s.planner.aux.reset();
+    s.segments.clear();
+    return s;
+}
+
 /// A random unit direction of the homotopy plane family of s: Gaussian, orthogonal to start - goal.
 template <class Rng>
 Vec randomPlaneDirection(const Scenario& s, Rng& rng) {

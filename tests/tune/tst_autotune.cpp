@@ -10,15 +10,7 @@
 
 using namespace hppm;
 
-namespace {
-Scenario scrambled(const char* name) {
-    Scenario s = test::builtin(name);
-    for (auto& o : s.obstacles) o.repulsion = 0.01;
-    s.planner.aux.reset();
-    s.segments.clear();
-    return s;
-}
-}  // namespace
+using test::scrambled;
 
 class TestAutoTune : public QObject {
     Q_OBJECT

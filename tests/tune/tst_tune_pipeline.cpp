@@ -17,13 +17,7 @@ namespace td = hppm::tune::detail;
 
 namespace {
 
-Scenario scrambled(const char* name) {
-    Scenario s = test::builtin(name);
-    for (auto& o : s.obstacles) o.repulsion = 0.01;
-    s.planner.aux.reset();
-    s.segments.clear();
-    return s;
-}
+using test::scrambled;
 
 // The primal objective of (c, P) computed from the rows themselves: the slacks it needs and the L1 term.
 double primalObjective(const td::LpRows& rows, const std::vector<bool>& locked, double c,

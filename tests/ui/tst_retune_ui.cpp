@@ -42,22 +42,34 @@ bool waitShown(ui::MainWindow& w) {
         kWaitMs);
 }
 
+// A shown studio window with its panels (and so its tuner and re-tuner).
+struct Studio {
+    ui::MainWindow window{nullptr, false};
+    ui::StudioPanels panels;
+    Studio() {
+        window.setConfirmDiscard(false);
+        panels = ui::attachStudioPanels(window);
+        window.show();
+    }
+    // Opens s and waits for its verified plan.
+    bool open(const Scenario& s) {
+        window.document()->reset(s, QString());
+        return waitShown(window) && window.lastResult().ok();
+    }
+};
+
 }  // namespace
 
 class TestRetuneUi : public QObject {
     Q_OBJECT
 private slots:
     void anEditThatBreaksThePlan_isReTuned_asOneUndoStep() {
-        ui::MainWindow w(nullptr, false);
-        w.setConfirmDiscard(false);
-        const ui::StudioPanels p = ui::attachStudioPanels(w);
-        w.show();
-        ui::ScenarioDocument* doc = w.document();
         const Scenario good = test::builtin("case2");
-        doc->reset(good, QString());
-        QVERIFY(waitShown(w));
-        QVERIFY(w.lastResult().ok());
-        ui::Retuner* rt = p.tuner->retuner();
+        Studio st;
+        QVERIFY(st.open(good));
+        ui::MainWindow& w = st.window;
+        ui::ScenarioDocument* doc = w.document();
+        ui::Retuner* rt = st.panels.tuner->retuner();
         QVERIFY(rt && rt->enabled());
         // The plan is shown in full (planShown) a turn after it is drawn: then it is the last good one.
         QVERIFY(QTest::qWaitFor([&] { return rt->lastGood().has_value(); }, kWaitMs));
@@ -89,15 +101,11 @@ private slots:
     }
 
     void anEditOfTheSettings_isLeftAlone() {
-        ui::MainWindow w(nullptr, false);
-        w.setConfirmDiscard(false);
-        const ui::StudioPanels p = ui::attachStudioPanels(w);
-        w.show();
-        ui::ScenarioDocument* doc = w.document();
+        Studio st;
         const Scenario good = test::builtin("case2");
-        doc->reset(good, QString());
-        QVERIFY(waitShown(w));
-        QVERIFY(w.lastResult().ok());
+        QVERIFY(st.open(good));
+        ui::MainWindow& w = st.window;
+        ui::ScenarioDocument* doc = w.document();
         // A repulsion value that breaks the plan: the user tuning by hand.
         double broken = 0;
         for (double f : {-1.0, 1e3, -1e3, 1e-6}) {
@@ -109,7 +117,7 @@ private slots:
             }
         }
         QVERIFY(broken != 0);
-        QSignalSpy started(p.tuner->retuner(), &ui::Retuner::started);
+        QSignalSpy started(st.panels.tuner->retuner(), &ui::Retuner::started);
         QVERIFY(doc->setRepulsion(0, broken));
         QVERIFY(waitShown(w));
         QVERIFY(!w.lastResult().ok());
