@@ -321,7 +321,10 @@ private slots:
         longMove.moveSeconds = {0, 7};
         t.open();
         s.start(longMove);
-        QTRY_VERIFY_WITH_TIMEOUT(t.session().robot().moving(), 10000);
+        // The move to waypoint 0 (where the arm is) only settles: wait for the long move itself.
+        QTRY_VERIFY_WITH_TIMEOUT(
+            t.session().robot().moving() && t.session().robot().position(t.session().now())[1] < 89.99,
+            10000);
         QTest::qWait(2 * SimSession::kPollMs);
         s.abort();
         // Ctrl-Z reached the controller synchronously: stopped before the next poll ran.

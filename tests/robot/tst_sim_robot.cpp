@@ -38,21 +38,61 @@ private slots:
         o.timeScale = 0.5;
         SimRobot r(p, o);
         const Joints target{0, 60, -30, 10, 0};
-        const double t =
-            (moveSeconds(p, p.readyDeg, target, 20) - p.moveOverheadS) * 0.5;  // 60 deg at 42 deg/s
-        QVERIFY(t > 0.1);
+        // 60 deg at 42 deg/s, then the profile's settle time: the prompt comes when moveSeconds says.
+        const double motion = (moveSeconds(p, p.readyDeg, target, 20) - p.moveOverheadS) * 0.5;
+        const double t = moveSeconds(p, p.readyDeg, target, 20) * 0.5;
+        QVERIFY(motion > 0.1 && t > motion);
         QCOMPARE(run(r, formatMa(target), 0), formatMa(target) + "\r\n");  // echo only: still moving
-        r.tick(t * 0.5);
+        r.tick(motion * 0.5);
         QVERIFY(r.moving());
         QVERIFY(r.takeOutput().empty());
-        const Joints mid = r.position(t * 0.5);
+        const Joints mid = r.position(motion * 0.5);
         QVERIFY(std::abs(mid[1] - 75) < 1e-9);  // halfway from 90 to 60
+        QCOMPARE(r.position(motion), target);   // there; settling
         r.tick(t * 0.999);
         QVERIFY(r.takeOutput().empty());
         r.tick(t);
         QCOMPARE(r.takeOutput(), std::string("$ "));
         QCOMPARE(r.position(t), target);
         QCOMPARE(r.executed().back(), formatMa(target));
+    }
+
+    void aWholePath_takesThePredictedTime() {
+        // The transfer the sender makes (one `ma` per waypoint, each sent when the last prompt came) takes
+        // the time preparePath predicts: 9.8 s predicted once took 5.9 s on the simulator.
+        const RobotProfile p = defaultProfile();
+        std::vector<hppm::Vec> rows;
+        for (int k = 0; k <= 40; ++k) {
+            // Shoulder 29 -> 86 deg, elbow -46 -> -34 deg, wrist 17 -> 0 deg: inside the limits.
+            const double a = 0.025 * k;
+            hppm::Vec w(3);
+            w << 0.5 + a, 0.5 + a - 0.8 + 0.2 * a, 0.5 + a - 0.8 + 0.2 * a + 0.3 - 0.3 * a;
+            rows.push_back(w);
+        }
+        const PrepareResult pr = preparePath(p, rows, 20);
+        QVERIFY2(pr.ok(), pr.error.c_str());
+        QVERIFY(pr.path->waypoints.size() > 20);
+        SimRobot r(p, {});
+        r.place(pr.path->waypoints.front());
+        double now = 0;
+        for (size_t k = 1; k < pr.path->waypoints.size(); ++k) {
+            const std::string ma = formatMa(pr.path->waypoints[k]);
+            r.feed(ma + "\r", now);
+            r.takeOutput();
+            // The prompt comes at the end of the motion: find it to a microsecond.
+            double lo = now, hi = now + 60;
+            while (hi - lo > 1e-6) {
+                const double mid = 0.5 * (lo + hi);
+                SimRobot probe = r;
+                probe.tick(mid);
+                (probe.takeOutput().find("$ ") != std::string::npos ? hi : lo) = mid;
+            }
+            now = hi;
+            r.tick(now);
+            QVERIFY(r.takeOutput().find("$ ") != std::string::npos);
+        }
+        QVERIFY2(std::abs(now - pr.path->seconds) < 1e-4 * pr.path->seconds,
+                 qPrintable(QString("simulated %1 s, predicted %2 s").arg(now).arg(pr.path->seconds)));
     }
 
     void typeAhead_waitsForTheMotion() {
@@ -146,9 +186,7 @@ private slots:
         r.tick(100);
         QCOMPARE(r.takeOutput(), std::string("$ "));
         const Joints target{0, 70, -70, 0, 0};
-        const double t = 100 + (moveSeconds(defaultProfile(), {0, 80, -80, 0, 0}, target, 20) -
-                                defaultProfile().moveOverheadS) *
-                                   0.5;
+        const double t = 100 + moveSeconds(defaultProfile(), {0, 80, -80, 0, 0}, target, 20) * 0.5;
         QCOMPARE(run(r, formatMa(target), 100), formatMa(target) + "\r\n");
         r.tick(t + 2.9);  // the move itself is over, but the stall is not
         QVERIFY(r.takeOutput().empty());

@@ -188,6 +188,15 @@ int PreparedPath::timeoutMs(const RobotProfile& p, int k) const {
     return static_cast<int>(std::ceil((p.timeoutFactor * t + p.timeoutMarginS) * 1000));
 }
 
+StartCheck checkTransferStart(const PreparedPath& p, int from, const Joints& at) {
+    StartCheck c;
+    if (p.waypoints.empty()) return c;
+    c.waypoint = std::clamp(from - 1, 0, static_cast<int>(p.waypoints.size()) - 1);
+    c.offDeg = maxJointDelta(at, p.waypoints[static_cast<size_t>(c.waypoint)]);
+    c.toleranceDeg = from <= 0 ? kAtWaypointDeg : p.maxStepDeg + kAtWaypointDeg;
+    return c;
+}
+
 double PreparedPath::remainingSeconds(int k) const {
     double r = 0;
     for (size_t i = static_cast<size_t>(std::max(k + 1, 0)); i < moveSeconds.size(); ++i) r += moveSeconds[i];

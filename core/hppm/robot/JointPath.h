@@ -64,6 +64,22 @@ struct PreparedPath {
     double remainingSeconds(int k) const;
 };
 
+/// How far (degrees, any axis) the arm may stand from a waypoint and still count as standing at it: the
+/// robot reports three decimals of a target it parsed with three.
+constexpr double kAtWaypointDeg = 0.05;
+
+/// Is the arm where a transfer of a path from waypoint `from` must start? At the path's start (from = 0:
+/// within kAtWaypointDeg of waypoint 0), or, resuming after waypoint from - 1, anywhere on the move that was
+/// not acknowledged (within maxStepDeg + kAtWaypointDeg of waypoint from - 1). The one rule of the sender,
+/// the studio's transfer workflow and its "Move to start".
+struct StartCheck {
+    int waypoint = 0;         // the waypoint the arm is measured against: max(from - 1, 0)
+    double offDeg = 0;        // the arm's largest joint distance from it, degrees
+    double toleranceDeg = 0;  // how far it may be
+    bool atStart() const { return offDeg <= toleranceDeg; }
+};
+StartCheck checkTransferStart(const PreparedPath& p, int from, const Joints& at);
+
 struct PrepareResult {
     std::optional<PreparedPath> path;
     std::optional<LimitViolation> violation;  // set when refused for a joint limit

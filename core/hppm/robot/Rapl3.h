@@ -19,7 +19,7 @@ struct Rapl3Source {
 
 /// How far (degrees, any axis) the arm may stand from waypoint 0 when the program starts; farther, the
 /// program stops before moving (the move to the start is not planned). The sender's tolerance.
-constexpr double kRapl3StartToleranceDeg = 0.05;
+constexpr double kRapl3StartToleranceDeg = kAtWaypointDeg;
 
 /// The program text (LF line ends). The header comment records source, profile and the checks passed.
 /// The program takes the point of control, reads the arm's pose, stops unless the arm is at waypoint 0,

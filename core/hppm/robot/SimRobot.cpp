@@ -51,7 +51,8 @@ void SimRobot::place(const Joints& j) {
 
 Joints SimRobot::position(double now) const {
     if (!m_moving) return m_pos;
-    const double t = m_t1 > m_t0 ? std::clamp((now - m_t0) / (m_t1 - m_t0), 0.0, 1.0) : 1.0;
+    // The arm moves until m_tArrive, then settles (the profile's overhead) until m_t1.
+    const double t = m_tArrive > m_t0 ? std::clamp((now - m_t0) / (m_tArrive - m_t0), 0.0, 1.0) : 1.0;
     Joints j{};
     for (size_t i = 0; i < kAxes; ++i) j[i] = m_from[i] + t * (m_to[i] - m_from[i]);
     return j;
@@ -162,8 +163,11 @@ void SimRobot::startMove(const Joints& target, double now) {
     for (size_t i = 0; i < kAxes; ++i) {
         t = std::max(t, std::abs(m_to[i] - m_from[i]) / (m_profile.axes[i].maxSpeedDegS * f));
     }
+    // The profile's settle time too, as moveSeconds() predicts it: on the simulator the predicted time of a
+    // transfer is the time it takes.
     m_t0 = now;
-    m_t1 = now + t * m_opt.timeScale;
+    m_tArrive = now + t * m_opt.timeScale;
+    m_t1 = m_tArrive + m_profile.moveOverheadS * m_opt.timeScale;
     m_moving = true;
 }
 

@@ -96,7 +96,7 @@ private:
     Joints m_pos{};
     Joints m_from{};
     Joints m_to{};
-    double m_t0 = 0, m_t1 = 0;
+    double m_t0 = 0, m_tArrive = 0, m_t1 = 0;  // motion from t0 to tArrive, then the settle time to t1
     bool m_moving = false;
     bool m_busy = false;       // a blocking command is running: the prompt returns when it ends
     bool m_finishing = false;  // `finish` waits for the online queue

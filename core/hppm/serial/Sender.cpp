@@ -162,12 +162,11 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
             if (!parsed) return fail(QStringLiteral("no JOINTS line in the reply to 'w'"));
             // Where must the arm be? At the start, or (resuming) anywhere on the last unacknowledged move.
-            const Joints& expect = m_path.waypoints[static_cast<size_t>(std::max(m_from - 1, 0))];
-            const double tol = m_from == 0 ? 0.05 : m_path.maxStepDeg + 0.05;
-            const double off = maxJointDelta(at, expect);
+            const StartCheck where = checkTransferStart(m_path, m_from, at);
+            const double off = where.offDeg;
             m_firstMoveS =
                 moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_from)], m_path.speedPct);
-            if (off > tol && !m_approach) {
+            if (!where.atStart() && !m_approach) {
                 return fail(
                     QStringLiteral("the arm is %1 deg away from waypoint %2 (the path's %3); move it there "
                                    "first or allow the approach move")
@@ -175,7 +174,7 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
                         .arg(std::max(m_from - 1, 0))
                         .arg(m_from == 0 ? QStringLiteral("start") : QStringLiteral("resume point")));
             }
-            if (off > tol)
+            if (!where.atStart())
                 note(QStringLiteral("info"), QStringLiteral("approach move of %1 deg").arg(off, 0, 'f', 3));
             m_attemptStart = at;
             m_elapsed.restart();
