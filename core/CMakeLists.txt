@@ -8,7 +8,7 @@
 #   robot      CataLyst-5 profile, joint mapping, protocol codec, simulator, RAPL-3, approach  <- method
 #   io         scenario / path / report / profile files, built-ins, safe writes  <- method, robot (QtCore)
 #   scene      what a C-space picture shows                                      <- tools, io (QtCore)
-#   serial     transports, the robot link, sender, session, pty                  <- robot (QtCore, QtSerialPort)
+#   serial     transports, the robot link, sender, session, transfer workflow, pty  <- robot (QtCore, QtSerialPort)
 #   sampling   OMPL planners with the exact checks                               <- geometry (OMPL)
 #   tune       the auto-tuner and the suites                                     <- tools, sampling (CLP)
 #
@@ -82,7 +82,8 @@ hppm_core_library(scene PUBLIC hppm_tools Qt6::Core PRIVATE hppm_io SOURCES
 set_target_properties(hppm_scene PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 find_package(Qt6 6.4 REQUIRED COMPONENTS SerialPort)
-hppm_core_library(serial PUBLIC hppm_robot Qt6::Core Qt6::SerialPort SOURCES
+find_package(Qt6 6.4 REQUIRED COMPONENTS Concurrent)
+hppm_core_library(serial PUBLIC hppm_robot Qt6::Core Qt6::SerialPort PRIVATE Qt6::Concurrent SOURCES
   hppm/serial/Transport.h
   hppm/serial/SimSession.cpp hppm/serial/SimSession.h
   hppm/serial/SimTransport.cpp hppm/serial/SimTransport.h
@@ -90,6 +91,7 @@ hppm_core_library(serial PUBLIC hppm_robot Qt6::Core Qt6::SerialPort SOURCES
   hppm/serial/RobotLink.cpp hppm/serial/RobotLink.h
   hppm/serial/Sender.cpp hppm/serial/Sender.h
   hppm/serial/RobotSession.cpp hppm/serial/RobotSession.h
+  hppm/serial/TransferWorkflow.cpp hppm/serial/TransferWorkflow.h
   hppm/serial/PtyServer.cpp hppm/serial/PtyServer.h
 )
 

@@ -91,6 +91,7 @@ target_compile_definitions(tst_robot_e2e PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")
 add_dependencies(tst_robot_e2e hppm)
 hppm_add_test(tst_sender SOURCES robot/tst_sender.cpp LIBS hppm_test_support LABELS robot)
 hppm_add_test(tst_robot_session SOURCES robot/tst_robot_session.cpp LIBS hppm_test_support LABELS robot)
+hppm_add_test(tst_transfer_workflow SOURCES robot/tst_transfer_workflow.cpp LIBS hppm_test_support LABELS robot)
 if(TARGET hppm_robot_ui)
   hppm_add_test(tst_serial_panel SOURCES robot/tst_serial_panel.cpp LIBS hppm_robot_ui LABELS robot ui)
   target_compile_definitions(tst_serial_panel PRIVATE HPPM_CLI="$<TARGET_FILE:hppm>")  # `hppm sim --link`

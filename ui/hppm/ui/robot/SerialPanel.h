@@ -1,11 +1,11 @@
 #pragma once
 // The robot dock: connection (serial ports, any typed device path, or the in-process simulated robot), live
 // console, robot state, Home/Ready/Halt, manual commands, and sending the planned path after an explicit
-// confirmation, with progress, pause/resume/abort and resume after a failure. Before asking to send, the
-// panel reads the arm's pose; when the arm is not where the transfer starts, it says so and offers a
-// planned, verified approach (sent only after its own confirmation). Views only: the connection, the link
-// and the sender belong to a hppm::robot::RobotSession, whose signals the panel shows. Works on the GUI
-// thread only; the serial port runs on its own thread behind hppm::robot::Transport.
+// confirmation, with progress, pause/resume/abort and resume after a failure, and Move to start. Views only:
+// the connection, the link and the sender belong to a hppm::robot::RobotSession, and the send workflow (the
+// pose read first, the planned approach, the confirmations, the resume point) to a
+// hppm::robot::TransferWorkflow; the panel shows what they say and asks the user. Works on the GUI thread
+// only; the serial port runs on its own thread behind hppm::robot::Transport.
 
 #include <QDockWidget>
 #include <functional>
@@ -21,6 +21,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QPlainTextEdit;
@@ -32,6 +33,7 @@ namespace hppm::robot {
 class RobotSession;
 class SimTransport;
 class Transport;
+class TransferWorkflow;
 }  // namespace hppm::robot
 
 namespace hppm::ui {
@@ -57,15 +59,17 @@ public:
     /// The speed a transfer would run at, percent (the speed box).
     int speedPct() const;
     /// The prepared path (after the checks) or nothing when there is no plan or it was refused.
-    const std::optional<robot::PreparedPath>& preparedPath() const { return m_prepared; }
+    const std::optional<robot::PreparedPath>& preparedPath() const;
     /// What the checks said about the current plan ("147 waypoints, 11.1 s, limits OK" or the refusal).
     QString pathSummary() const;
     /// The connection and its transfers (the panel only shows them and asks for them).
     robot::RobotSession* session() const { return m_session.get(); }
     /// The in-process simulator while it is the transport (tests inspect its log), else nullptr.
     robot::SimTransport* simulator() const;
+    /// The send workflow (prepared path, approach, confirmations, resume point).
+    robot::TransferWorkflow* workflow() const { return m_workflow.get(); }
     /// The planned approach waiting for its confirmation or being sent, if any.
-    const std::optional<robot::PreparedPath>& approachPath() const { return m_approach.path; }
+    const std::optional<robot::PreparedPath>& approachPath() const;
     /// The transfer's state in words ("Paused at waypoint 34 of 147 (path)", ...).
     QString transferStatus() const;
     /// Every line of the console, with timestamps.
@@ -84,6 +88,8 @@ public slots:
     void sendPath();
     /// After a failure: the same from the waypoint after the last acknowledged one (asks again).
     void resumePath();
+    /// Plans the approach from the arm's pose to the path's start and, after its confirmation, sends it.
+    void moveToStart();
     /// Writes the prepared path as a RAPL-3 program; returns an error message or "".
     QString exportRapl3(const QString& path);
     /// Asks for a file name, then exportRapl3 (for a menu item).
@@ -112,10 +118,14 @@ signals:
 
 private:
     void buildUi();
+    QHBoxLayout* buildConnectionBar(QWidget* body);
+    QHBoxLayout* buildTransferBar(QWidget* body);
+    QWidget* buildConsole(QWidget* parent);
     QWidget* buildConnectionBox(QWidget* body);
     QWidget* buildStateBox(QWidget* body);
     QWidget* buildPathBox(QWidget* body);
     void connectSession();
+    void connectWorkflow();
     /// The port the field names: a listed port's device, or the typed text.
     QString portText() const;
     /// Shows (or clears, for "") a connection error under the port field and in the console.
@@ -125,29 +135,15 @@ private:
     std::unique_ptr<robot::Transport> makeTransport();
     void updateEnabled();
     void log(const QString& kind, const QString& text);
-    void prepare();
-    QString targetName(int from) const;
-    void setStatus(const QString& text, bool toLog);
-    void refuseSend(const QString& message);
-    void requestSend(int from);
-    void onFreshPose(const robot::Joints& at, const QString& error);
-    void checkPoseThenConfirm(int from, const robot::Joints& at);
-    void startApproachPlanning(int from, const robot::Joints& at, const QString& away);
-    void onApproachPlanned(int from, const QString& away, const robot::ApproachPlan& a);
-    bool confirmApproach(int from, const QString& away, const robot::ApproachPlan& a);
-    void clearApproach();
-    void confirmAndStart(int from, const QString& warning);
-    int transferTotal() const;
-    QString transferWhat() const;
     void onConnected(const QString& name);
     void onDisconnected(const QString& reason);
     void onTransferStarted(int from, int total);
     void onProgress(int acked, int total, double elapsedS, double remainingS);
-    void onTransferFinished(bool ok, const QString& msg, int last);
-    void onApproachFinished(bool ok, const QString& shown);
     void queryState();
     void onPose(const robot::Joints& j, bool measured);
     void showRobotPose(const robot::Joints& j);
+    /// Says so (under the joints, and in the console) when the arm's pose collides in the scenario.
+    void warnIfColliding(const robot::Joints& j);
     void teach(bool asGoal);
     void editProfile();
     void loadProfileFile();
@@ -168,6 +164,7 @@ private:
     struct RobotWidgets {
         QLabel* joints = nullptr;
         QLabel* state = nullptr;
+        QLabel* warning = nullptr;  // the arm's pose collides in the scene
         QPushButton* home = nullptr;
         QPushButton* ready = nullptr;
         QPushButton* halt = nullptr;
@@ -180,6 +177,7 @@ private:
         QSpinBox* speed = nullptr;
         QCheckBox* approach = nullptr;  // allow an unplanned first move
         QPushButton* send = nullptr;
+        QPushButton* moveToStart = nullptr;
         QPushButton* pause = nullptr;
         QPushButton* resume = nullptr;
         QPushButton* abort = nullptr;
@@ -194,29 +192,10 @@ private:
         QPlainTextEdit* view = nullptr;
         QLineEdit* commandLine = nullptr;
     };
-    /// The planned approach: being planned, waiting for its confirmation, or being sent.
-    struct ApproachState {
-        bool planning = false;  // on a worker thread
-        bool sending = false;   // the session's transfer is the approach
-        std::optional<robot::PreparedPath> path;
-        std::vector<Vec> rows;
-        int leadsTo = -1;  // the path transfer (its `from`) the approach leads to
-    };
-
     std::unique_ptr<robot::RobotSession> m_session;  // transport, link and sender
+    std::unique_ptr<robot::TransferWorkflow> m_workflow;
     robot::SimOptions m_simOptions;
-    std::function<bool(const QString&)> m_confirm;
     std::optional<Scenario> m_scenario;
-    std::vector<Vec> m_rows;
-    std::optional<robot::PreparedPath> m_prepared;
-    QString m_prepareError;
-
-    int m_resumeFrom = -1;
-    int m_transferFrom = 0;            // `from` of the path transfer last started
-    std::optional<int> m_pendingSend;  // waiting for a fresh `w` before asking to send from this waypoint
-    int m_connection = 0;      // bumped by every disconnect: a late approach from an old pose is dropped
-    int m_planGeneration = 0;  // bumped by every prepare(): a late approach is dropped
-    ApproachState m_approach;
     bool m_pendingTeach = false;
     bool m_pendingTeachGoal = false;
     QStringList m_consoleLines;
