@@ -151,10 +151,10 @@ int benchReplan(MainWindow& w, hppm::ui::CSpaceView* cs, int n) {
             s.edit.push_back(drawnMs);
             s.all.push_back(msOf(editClock));
             s.planner.push_back(w.lastResult().seconds * 1e3);
-            s.hand.push_back(latencyMs - s.planner.back() - w.lastDrawMs());
-            s.draw.push_back(w.lastDrawMs());
-            s.paint.push_back(w.lastPaintMs());
-            s.rest.push_back(w.lastFinishMs());
+            s.hand.push_back(latencyMs - s.planner.back() - w.timings().drawMs);
+            s.draw.push_back(w.timings().drawMs);
+            s.paint.push_back(w.timings().paintMs);
+            s.rest.push_back(w.timings().finishMs);
         }
         ++done;
         if (done < n) {

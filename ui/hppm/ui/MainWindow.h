@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "hppm/method/Planner.h"
+#include "hppm/ui/DrawTimings.h"
 #include "hppm/ui/RowTimer.h"
 
 class QDockWidget;
@@ -19,6 +20,7 @@ class QPushButton;
 class QToolBar;
 class QComboBox;
 class QTimer;
+class QTextBrowser;
 
 namespace hppm::ui {
 
@@ -29,6 +31,7 @@ class WorkspaceView;
 class ParameterPanel;
 class PropertyPanel;
 class PlotPanel;
+class PlanHistory;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -44,6 +47,8 @@ public:
     ParameterPanel* parameterPanel() const { return m_params; }
     PropertyPanel* propertyPanel() const { return m_props; }
     PlotPanel* plotPanel() const { return m_plots; }
+    /// The plan results of the scenario on screen (the newest, the last verified); views observe it.
+    PlanHistory* history() const { return m_history; }
     QSlider* timeline() const { return m_timeline; }
     /// File > Export (other panels add their exports to it).
     QMenu* exportMenu() const { return m_exportMenu; }
@@ -68,24 +73,19 @@ public:
     /// Why the path that exportPathCsv writes is not a verified path of the scene on screen ("" when it is).
     QString exportWarning() const;
     /// The last verified path of this scenario, kept while later plans fail (null: none yet).
-    const hppm::PlanResult* lastVerified() const { return m_verified ? &*m_verified : nullptr; }
+    const hppm::PlanResult* lastVerified() const;
     /// The newest plan result, failed or not (an empty InvalidInput result before the first).
-    const hppm::PlanResult& lastResult() const { return m_result; }
+    const hppm::PlanResult& lastResult() const;
     /// `path` with the extension of `selectedFilter` ("PNG (*.png)") when it has none.
     static QString withFilterSuffix(const QString& path, const QString& selectedFilter);
     /// The result summary shown in the Result box (also copied by Edit > Copy result summary).
     QString resultSummary() const;
     /// When false, New/Open/Close discard unsaved changes without asking (tests).
     void setConfirmDiscard(bool on) { m_confirmDiscard = on; }
-    /// Request id of the result on screen, and ms from that request to the result drawn.
-    quint64 shownRequest() const { return m_shownRequest; }
-    double shownLatencyMs() const { return m_shownLatencyMs; }
-    /// GUI-thread milliseconds the last result took to draw its path (until pathDrawn), for the bench.
-    double lastDrawMs() const { return m_lastDrawMs; }
-    /// Of which the workspace's repaint.
-    double lastPaintMs() const { return m_lastPaintMs; }
-    /// GUI-thread milliseconds of the plots and labels after pathDrawn (until planShown).
-    double lastFinishMs() const { return m_lastFinishMs; }
+    /// Request id of the result on screen.
+    quint64 shownRequest() const;
+    /// How long the result on screen took: request -> drawn, and the GUI time of its parts (the benches).
+    const DrawTimings& timings() const { return m_timings; }
 
     /// A drag is under way (a repulsion slider is held): re-plans run as interactive previews, which stop
     /// early when the branch is clearly lost (PlanMode::Interactive). Ending the drag re-plans in full when a
@@ -135,6 +135,9 @@ private:
     void buildAnimationBar(QMenu* play);
     void buildHelpMenu();
     QString shortcutsText() const;
+    /// The scenario with the settings the planner runs it with (Plan > Paper mode applied).
+    Scenario plannedScenario() const;
+    PlanOverrides overrides() const;
     QString aboutText() const;
     QAction* stableUndoAction(QAction* stackAction, const QIcon& icon, const QString& shortText);
     QIcon icon(QStyle::StandardPixmap which) const;
@@ -143,15 +146,13 @@ private:
     void requestPlan();
     void holdWorkspace(bool hold);
     void onPlanFinished(const hppm::PlanResult& r, quint64 id);
-    void drawPath(const hppm::PlanResult& r);
+    void drawPath();
     void finishShow(quint64 id);
     void updatePlots();
     void onFrame(int f);
     void showPlayablePath(const hppm::PlanResult& r);
     /// The animation's robot times for the playable path (none without a row timer).
     void timePlayback();
-    QString failureSummary() const;
-    const hppm::PlanResult* exportedPath() const;
     void updateTitle();
     bool maybeDiscard();
     void addRecent(const QString& path);
@@ -166,7 +167,7 @@ private:
     ParameterPanel* m_params = nullptr;
     PropertyPanel* m_props = nullptr;
     PlotPanel* m_plots = nullptr;
-    QLabel* m_resultLabel = nullptr;
+    QTextBrowser* m_resultLabel = nullptr;
     QPushButton* m_autoTuneButton = nullptr;
     QAction* m_autoTuneAction = nullptr;
     QLabel* m_statusResult = nullptr;
@@ -186,9 +187,8 @@ private:
     std::vector<std::string> m_linkNames;
     bool m_useSettings;
     bool m_confirmDiscard = true;
-    quint64 m_shownRequest = 0;
-    double m_shownLatencyMs = 0;
-    double m_lastDrawMs = 0, m_lastPaintMs = 0, m_lastFinishMs = 0;
+    PlanHistory* m_history;
+    DrawTimings m_timings;
     static constexpr int kWorkspaceHoldMs = 40;
     bool m_workspaceHeld = false;  // an edit's paint waits for its plan (at most kWorkspaceHoldMs)
     QTimer* m_holdTimer = nullptr;
@@ -197,19 +197,15 @@ private:
     QElapsedTimer m_plotsClock;
     bool m_deferPlots = false;  // drawPath runs: the plots' cursor waits for their data
     struct PlottedKey {         // what the plots show now: their data is rebuilt only when it changes
-        bool valid = false, stale = false, hasShown = false, hasFailed = false;
-        std::vector<hppm::Vec> shownPath, failedPath;
+        quint64 verified = 0, failed = 0;
         std::vector<std::string> names;
-        bool same(const hppm::PlanResult* shown, bool isStale, const hppm::PlanResult* failed,
-                  const std::vector<std::string>& linkNames) const;
+        bool valid = false;
+        bool operator==(const PlottedKey&) const = default;
     } m_plotted;
     bool m_interactive = false;
     bool m_previewed = false;  // an interactive request was made since the last full one
     QString m_lastDir;
-    bool m_hasResult = false;
     bool m_firstPlanShown = false;  // a plan has been drawn since the scenario was opened
-    hppm::PlanResult m_result;
-    std::optional<hppm::PlanResult> m_verified;  // the last verified path, kept while later plans fail
 };
 
 }  // namespace hppm::ui

@@ -47,7 +47,10 @@ PlanExplanation explainUnsafe(const Scenario& s, const PlanResult& r) {
                "to check that the motion is clear.")
                 .arg(v.maxJointStep, 0, 'g', 3)
                 .arg(v.maxJointStepRow);
-        e.next = tr("Lower the sphere radius or turn on Adaptive radius (Planner), or try Auto-tune.");
+        e.next = s.planner.adaptiveRadius
+                     ? tr("Lower the sphere radius (Planner; the adaptive radius starts from it), or try "
+                          "Auto-tune.")
+                     : tr("Lower the sphere radius or turn on Adaptive radius (Planner), or try Auto-tune.");
     } else {
         e.what = tr("The curve reaches the goal, but the exact check could not certify the whole motion.");
         e.next = tr("Try Auto-tune, or add a small safety margin (Planner).");
@@ -79,7 +82,9 @@ PlanExplanation explainCurveFailure(const Scenario& s, const PlanResult& r) {
         case Status::CorrectorFailed:
             e.what =
                 tr("The tracker got stuck: the curve turns too sharply here for even the smallest step.");
-            e.next = tr("Turn on Adaptive radius or lower the sphere radius (Planner). ");
+            e.next = s.planner.adaptiveRadius
+                         ? tr("Lower the sphere radius (Planner; the adaptive radius starts from it). ")
+                         : tr("Turn on Adaptive radius or lower the sphere radius (Planner). ");
             break;
         default:  // MaxSteps
             e.what =

@@ -15,8 +15,10 @@ struct PlanExplanation {
     bool offerAutoTune = false;  // the Result box offers the Auto-tune button
 };
 
-/// Explains `r`, the plan of `s`. Every Status has its own sentence; failures of the homotopy curve name the
-/// obstacle nearest the arm where the curve failed, an unsafe path names the obstacle it hits.
+/// Explains `r`, the plan of `s` with the settings that ran (the paper mode's fixed radius applied, say: the
+/// advice names only settings that would change something). Every Status has its own sentence; failures of
+/// the homotopy curve name the obstacle nearest the arm where the curve failed, an unsafe path names the
+/// obstacle it hits.
 PlanExplanation explainPlan(const Scenario& s, const PlanResult& r);
 
 /// The obstacle nearest to any link of the arm at pose w (dim s.dof()), -1 without obstacles or for a

@@ -13,7 +13,7 @@
 #include <QSerialPortInfo>
 #include <QSpinBox>
 
-#include "hppm/geometry/CollisionChecker.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/robot/Approach.h"
 #include "hppm/serial/RobotSession.h"
 #include "hppm/serial/SerialTransport.h"
@@ -280,14 +280,17 @@ void SerialPanel::warnIfColliding(const Joints& j) {
     QString text;
     if (m_scenario && approachObstacle(profile(), j, m_scenario->dof()).empty()) {
         const Vec w = jointsToLinkAngles(profile(), j, m_scenario->dof());
-        const CollisionPair c = CollisionChecker::forScenario(*m_scenario).firstCollision(w);
-        if (!c.valid() && c.link >= 0 && c.obstacle >= 0) {
-            text =
-                tr("The arm's pose collides in the scene: link %1 is within the safety margin of %2. No "
-                   "approach can be planned from here; move the arm clear first (a manual command or the "
-                   "pendant).")
-                    .arg(QString::fromStdString(m_scenario->arm.link(c.link).name),
-                         QString::fromStdString(m_scenario->obstacles[static_cast<size_t>(c.obstacle)].name));
+        const Validity validity = Validity::forScenario(*m_scenario);
+        const Violation v = validity.firstViolation(w);
+        if (!v.valid()) {
+            ClearanceAt at;
+            at.kind = v.kind;
+            at.link = v.link;
+            at.obstacle = v.obstacle;
+            at.otherLink = v.otherLink;
+            text = tr("The arm's pose is not valid in the scene (%1). No approach can be planned from here; "
+                      "move the arm clear first (a manual command or the pendant).")
+                       .arg(QString::fromStdString(validity.describe(at)));
         }
     }
     if (text == m_robot.warning->text()) return;

@@ -4,7 +4,6 @@
 #include <QGuiApplication>
 #include <QMenu>
 #include <QScreen>
-#include <QScrollArea>
 #include <QTimer>
 #include <memory>
 
@@ -12,6 +11,7 @@
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlanController.h"
+#include "hppm/ui/PlanHistory.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
 #include "hppm/ui/cspace/CSpaceView.h"
@@ -80,14 +80,7 @@ StudioPanels attachStudioPanels(MainWindow& w) {
     p.robot = new SerialPanel(&w);
     p.robot->setObjectName(QStringLiteral("robotDock"));
     w.addPanel(p.robot, Qt::BottomDockWidgetArea);
-    // The robot panel is tall: scroll it, and share the plots' place as a tab instead of squeezing them.
-    if (QWidget* inner = p.robot->widget()) {
-        auto* scroll = new QScrollArea(p.robot);
-        scroll->setWidgetResizable(true);
-        scroll->setFrameShape(QFrame::NoFrame);
-        scroll->setWidget(inner);
-        p.robot->setWidget(scroll);
-    }
+    // The robot panel shares the plots' place as a tab (its bars with HALT and Send never scroll away).
     if (auto* plots = w.findChild<QDockWidget*>(QStringLiteral("plotsDock"))) {
         w.tabifyDockWidget(plots, p.robot);
         plots->raise();
@@ -107,8 +100,12 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         w.resizeDocks({dock}, {560}, Qt::Horizontal);  // room for the plane picture beside the workspace
     }
     SerialPanel* rp = p.robot;
-    QObject::connect(w.planController(), &PlanController::planFinished, rp,
-                     [doc, rp](const hppm::PlanResult& r, quint64) { rp->setPlan(doc->scenario(), r); });
+    // The panel follows the plan history (a new result, or nothing after File > New), after the path is
+    // drawn: mapping the path for the robot is not on the way to the screen.
+    PlanHistory* history = w.history();
+    QObject::connect(
+        history, &PlanHistory::changed, rp,
+        [doc, rp, history] { rp->setPlan(doc->scenario(), history->latest()); }, Qt::QueuedConnection);
     // The planned approach and the live robot pose are drawn in the workspace (empty = withdrawn /
     // disconnected).
     WorkspaceView* view = w.workspace();
