@@ -5,23 +5,38 @@ add_library(hppm::pictures ALIAS hppm_pictures)
 target_include_directories(hppm_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hppm_pictures PUBLIC hppm::io Qt6::Gui Qt6::Svg PRIVATE hppm_warnings)
 
+# hppm::widgets — controls every dock uses: number fields that read and show 1e-7, and the wheel guard
+# (scrolling a dock never changes the value under the pointer). Qt Widgets only.
+add_library(hppm_widgets STATIC
+  hppm/ui/widgets/NumberBox.cpp hppm/ui/widgets/NumberBox.h
+  hppm/ui/widgets/WheelGuard.cpp hppm/ui/widgets/WheelGuard.h
+)
+add_library(hppm::widgets ALIAS hppm_widgets)
+target_include_directories(hppm_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hppm_widgets PUBLIC Qt6::Widgets PRIVATE hppm_warnings)
+set_target_properties(hppm_widgets PROPERTIES AUTOMOC ON)
+
 # hppm::ui — the Qt Widgets studio: document model with undo, worker re-planning, views, plots, main window.
 add_library(hppm_ui STATIC
   hppm/ui/ScenarioDocument.cpp hppm/ui/ScenarioDocument.h
   hppm/ui/PlanController.cpp hppm/ui/PlanController.h
   hppm/ui/Animation.cpp hppm/ui/Animation.h hppm/ui/RowTimer.h
-  hppm/ui/WorkspaceView.cpp hppm/ui/WorkspaceView.h
+  hppm/ui/WorkspaceView.cpp hppm/ui/WorkspacePaint.cpp hppm/ui/WorkspaceEdit.cpp hppm/ui/WorkspaceView.h
+  hppm/ui/WorkspaceStyle.h
   hppm/ui/ParameterPanel.cpp hppm/ui/ParameterPanel.h
+  hppm/ui/RepulsionSlider.cpp hppm/ui/RepulsionSlider.h
   hppm/ui/PropertyPanel.cpp hppm/ui/PropertyPanel.h
   hppm/ui/PlotPanel.cpp hppm/ui/PlotPanel.h
-  hppm/ui/MainWindow.cpp hppm/ui/MainWindow.h
+  hppm/ui/MainWindow.cpp hppm/ui/MainWindowMenus.cpp hppm/ui/MainWindowFiles.cpp hppm/ui/MainWindow.h
+  hppm/ui/PlanHistory.cpp hppm/ui/PlanHistory.h hppm/ui/DrawTimings.h
+  hppm/ui/ResultText.cpp hppm/ui/ResultText.h
   hppm/ui/PlanExplain.cpp hppm/ui/PlanExplain.h
   hppm/ui/RecoveryStore.cpp hppm/ui/RecoveryStore.h
   hppm/ui/Autosave.cpp hppm/ui/Autosave.h
 )
 add_library(hppm::ui ALIAS hppm_ui)
 target_include_directories(hppm_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_ui PUBLIC hppm::io hppm::pictures Qt6::Widgets Qt6::Concurrent Qt6::Svg Qt6::PrintSupport
+target_link_libraries(hppm_ui PUBLIC hppm::io hppm::pictures hppm::widgets Qt6::Widgets Qt6::Concurrent Qt6::Svg Qt6::PrintSupport
                       QCustomPlotQt6::QCustomPlotQt6 PRIVATE hppm_warnings)
 set_target_properties(hppm_ui PROPERTIES AUTOMOC ON)
 
@@ -38,10 +53,11 @@ target_link_libraries(hppm_cspace_ui PUBLIC hppm::core hppm::scene Qt6::Core Qt6
 set_target_properties(hppm_cspace_ui PROPERTIES AUTOMOC ON)
 
 # hppm_robot_ui — the robot dock (SerialPanel) for the studio; the link itself lives in hppm::serial.
-add_library(hppm_robot_ui STATIC hppm/ui/robot/SerialPanel.cpp hppm/ui/robot/SerialPanel.h)
+add_library(hppm_robot_ui STATIC hppm/ui/robot/SerialPanel.cpp hppm/ui/robot/SerialPanelUi.cpp
+            hppm/ui/robot/SerialPanel.h)
 add_library(hppm::robot_ui ALIAS hppm_robot_ui)
 target_include_directories(hppm_robot_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hppm_robot_ui PUBLIC hppm::serial hppm::io Qt6::Widgets PRIVATE Qt6::Concurrent hppm_warnings)
+target_link_libraries(hppm_robot_ui PUBLIC hppm::serial hppm::io hppm::widgets Qt6::Widgets PRIVATE hppm_warnings)
 set_target_properties(hppm_robot_ui PROPERTIES AUTOMOC ON)
 
 # hppm_tune_ui — the studio's Auto-tune: worker-thread runner (TuneController), progress dialog, and the

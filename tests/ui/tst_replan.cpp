@@ -12,6 +12,7 @@
 #include "hppm/ui/ParameterPanel.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/PlotPanel.h"
+#include "hppm/ui/RepulsionSlider.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/WorkspaceView.h"
 #include "hppm/ui/cspace/CSpaceView.h"
@@ -150,7 +151,15 @@ private slots:
         QSignalSpy drawn(m_w.get(), &MainWindow::pathDrawn);
         slider->setSliderDown(true);  // press
         QVERIFY(m_w->isInteractive());
-        slider->setValue(target);  // drag
+        // Drag: P x 300 is beyond the slider's window (one decade either side), so hold it at the end until
+        // the window has moved on, then go to the target.
+        for (int guard = 0; guard < 400 && !(slider->value() == target && target < slider->maximum() - 1);
+             ++guard) {
+            slider->setValue(std::clamp(target, slider->minimum(), slider->maximum()));
+            if (slider->value() != target || target >= slider->maximum() - 1)
+                QTest::qWait(ui::RepulsionSlider::kEdgeMs + 5);
+        }
+        QCOMPARE(slider->value(), target);
         QTRY_VERIFY_WITH_TIMEOUT(
             !drawn.isEmpty() && drawn.last().at(0).value<quint64>() == pc->latestRequest(), 30000);
         QCOMPARE(pc->lastMode(), ui::PlanMode::Interactive);

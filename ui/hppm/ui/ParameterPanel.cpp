@@ -18,6 +18,8 @@
 #include <cmath>
 
 #include "hppm/method/Homotopy.h"
+#include "hppm/ui/RepulsionSlider.h"
+#include "hppm/ui/widgets/NumberBox.h"
 
 namespace hppm::ui {
 
@@ -52,16 +54,13 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
 
     auto* pl = new QGroupBox(tr("Planner"), this);
     auto* form = new QFormLayout(pl);
-    m_points = new QSpinBox(pl);
+    m_points = new StepSpinBox(pl);
     m_points->setRange(1, Limits::kMaxPointsPerLink);
     m_points->setKeyboardTracking(false);
     m_points->setToolTip(tr("Singular points on every link (sets all links)"));
     form->addRow(tr("Points per link"), m_points);
-    m_radius = new QDoubleSpinBox(pl);
+    m_radius = new NumberBox(pl);
     m_radius->setRange(0.0005, 1.0);
-    m_radius->setDecimals(4);
-    m_radius->setSingleStep(0.005);
-    m_radius->setKeyboardTracking(false);
     form->addRow(tr("Sphere radius"), m_radius);
     m_corrector = new QComboBox(pl);
     m_corrector->addItems({tr("Plane (2 unknowns)"), tr("Full, Broyden"), tr("Full, Newton")});
@@ -75,14 +74,11 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
     checks->addWidget(m_adaptive);
     checks->addWidget(m_guard);
     form->addRow(checks);
-    m_margin = new QDoubleSpinBox(pl);
+    m_margin = new NumberBox(pl);
     m_margin->setRange(0, 100);
-    m_margin->setDecimals(3);
-    m_margin->setSingleStep(0.01);
-    m_margin->setKeyboardTracking(false);
     m_margin->setSuffix(tr(" units"));
     form->addRow(tr("Safety margin"), m_margin);
-    m_maxSteps = new QSpinBox(pl);
+    m_maxSteps = new StepSpinBox(pl);
     m_maxSteps->setRange(1, Limits::kMaxSteps);
     m_maxSteps->setKeyboardTracking(false);
     form->addRow(tr("Max spheres"), m_maxSteps);
@@ -103,13 +99,18 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
     lay->addWidget(aux);
     lay->addStretch(1);
 
-    connect(m_points, &QSpinBox::valueChanged, this, [this] { applyPlanner(tr("Points per link")); });
-    connect(m_radius, &QDoubleSpinBox::valueChanged, this, [this] { applyPlanner(tr("Sphere radius")); });
+    // A run of steps (arrows, buttons, wheel) of one box is one undo step; a typed value is its own.
+    connect(m_points, &QSpinBox::valueChanged, this,
+            [this] { applyPlanner(tr("Points per link"), m_points->isStepping() ? m_points : nullptr); });
+    connect(m_radius, &QDoubleSpinBox::valueChanged, this,
+            [this] { applyPlanner(tr("Sphere radius"), m_radius->isStepping() ? m_radius : nullptr); });
     connect(m_corrector, &QComboBox::currentIndexChanged, this, [this] { applyPlanner(tr("Tracker")); });
     connect(m_adaptive, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Adaptive radius")); });
     connect(m_guard, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Step guard")); });
-    connect(m_margin, &QDoubleSpinBox::valueChanged, this, [this] { applyPlanner(tr("Safety margin")); });
-    connect(m_maxSteps, &QSpinBox::valueChanged, this, [this] { applyPlanner(tr("Max spheres")); });
+    connect(m_margin, &QDoubleSpinBox::valueChanged, this,
+            [this] { applyPlanner(tr("Safety margin"), m_margin->isStepping() ? m_margin : nullptr); });
+    connect(m_maxSteps, &QSpinBox::valueChanged, this,
+            [this] { applyPlanner(tr("Max spheres"), m_maxSteps->isStepping() ? m_maxSteps : nullptr); });
     connect(m_aux, &QTableWidget::cellChanged, this, [this](int r, int c) {
         bool ok = false;
         const double val = m_aux->item(r, c)->text().toDouble(&ok);
@@ -154,7 +155,7 @@ void ParameterPanel::setRepulsionLocked(int i, bool locked) {
     if (QCheckBox* b = lockBox(i)) b->setChecked(locked);
 }
 
-void ParameterPanel::applyPlanner(const QString& text) {
+void ParameterPanel::applyPlanner(const QString& text, const QObject* stepper) {
     PlannerSettings p = m_doc->scenario().planner;
     p.pointsPerLink.assign(static_cast<size_t>(m_doc->scenario().dof()), m_points->value());
     p.sphereRadius = m_radius->value();
@@ -168,7 +169,7 @@ void ParameterPanel::applyPlanner(const QString& text) {
     // Re-apply a points value only when the user changed it (links may have different counts).
     const auto& old = m_doc->scenario().planner.pointsPerLink;
     if (!old.empty() && text != tr("Points per link")) p.pointsPerLink = old;
-    m_doc->setPlanner(p, text);
+    m_doc->setPlanner(p, text, stepper ? m_doc->stepMergeKey(stepper) : 0);
 }
 
 void ParameterPanel::rebuildRows() {
@@ -192,16 +193,12 @@ void ParameterPanel::rebuildRows() {
         name->setStyleSheet(obs[i].shape == Shape::Circle
                                 ? QStringLiteral("color: rgb(128,0,160); font-weight: bold")
                                 : QStringLiteral("color: rgb(90,90,90); font-weight: bold"));
-        auto* slider = new QSlider(Qt::Horizontal, m_rowsHost);
-        slider->setRange(-1000, 1000);
+        auto* slider = new RepulsionSlider(m_rowsHost);
         slider->setMinimumWidth(110);
-        slider->setToolTip(tr("Signed log scale: centre = 0, ends = ±1e3, near the centre ±1e-7"));
-        auto* spin = new QDoubleSpinBox(m_rowsHost);
+        auto* spin = new NumberBox(m_rowsHost);
         spin->setRange(-1000, 1000);
-        spin->setDecimals(7);
-        spin->setSingleStep(0.01);
-        spin->setKeyboardTracking(false);
         spin->setMinimumWidth(95);
+        spin->setToolTip(tr("Repulsion P: any value from -1000 to 1000, e.g. 1e-7 or -3.1e-6"));
         m_rowsLayout->addWidget(name, idx, 0);
         m_rowsLayout->addWidget(slider, idx, 1);
         auto* lock = new QCheckBox(tr("lock"), m_rowsHost);
@@ -212,20 +209,30 @@ void ParameterPanel::rebuildRows() {
         m_rows.push_back({slider, spin, lock, 0});
         connect(lock, &QCheckBox::toggled, this, &ParameterPanel::locksChanged);
         m_rowNames.push_back(obs[i].name);
-        connect(slider, &QSlider::sliderPressed, this, [this, idx] {
-            m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey();
-            emit sliderDragged(true);
-        });
-        connect(slider, &QSlider::sliderReleased, this, [this] { emit sliderDragged(false); });
-        connect(slider, &QSlider::valueChanged, this, [this, idx, slider](int v) {
-            // One slider drag = one undo step; keyboard or wheel steps are single edits.
-            const int key = slider->isSliderDown() ? m_rows[static_cast<size_t>(idx)].mergeKey : 0;
-            m_doc->setRepulsion(idx, sliderToRepulsion(v), key);
-        });
-        connect(spin, &QDoubleSpinBox::valueChanged, this,
-                [this, idx](double v) { m_doc->setRepulsion(idx, v); });
+        connectRow(idx);
     }
     m_rowsLayout->setColumnStretch(1, 1);
+}
+
+void ParameterPanel::connectRow(int idx) {
+    const Row& row = m_rows[static_cast<size_t>(idx)];
+    RepulsionSlider* slider = row.slider;
+    NumberBox* spin = row.spin;
+    connect(slider, &QSlider::sliderPressed, this, [this, idx] {
+        m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey();
+        emit sliderDragged(true);
+    });
+    connect(slider, &QSlider::sliderReleased, this, [this] { emit sliderDragged(false); });
+    connect(slider, &RepulsionSlider::edited, this, [this, idx, slider](double p, bool step) {
+        // One slider drag = one undo step, and so is a run of key or wheel steps; a set value is its own.
+        const int key = slider->isSliderDown() ? m_rows[static_cast<size_t>(idx)].mergeKey
+                        : step                 ? m_doc->stepMergeKey(slider)
+                                               : 0;
+        m_doc->setRepulsion(idx, p, key);
+    });
+    connect(spin, &QDoubleSpinBox::valueChanged, this, [this, idx, spin](double v) {
+        m_doc->setRepulsion(idx, v, spin->isStepping() ? m_doc->stepMergeKey(spin) : 0);
+    });
 }
 
 void ParameterPanel::rebuildAux() {
@@ -241,7 +248,9 @@ void ParameterPanel::rebuildAux() {
                 it = new QTableWidgetItem;
                 m_aux->setItem(r, c, it);
             }
-            it->setText(QString::number(a(r, c), 'g', 6));
+            // Round-off beside the row's other entries (7.8e-17 next to 1) reads as 0.
+            const double rowMax = a.row(r).cwiseAbs().maxCoeff();
+            it->setText(formatNumber(a(r, c), 6, 1e-12 * std::max(1.0, rowMax)));
             it->setForeground(s.planner.aux ? QColor(0, 0, 0) : QColor(120, 120, 120));
         }
     }
@@ -257,10 +266,8 @@ void ParameterPanel::refresh() {
     for (size_t i = 0; i < s.obstacles.size(); ++i) {
         Row& r = m_rows[i];
         const double p = s.obstacles[i].repulsion;
-        if (sliderToRepulsion(r.slider->value()) != p && !r.slider->isSliderDown()) {
-            const QSignalBlocker b(r.slider);
-            r.slider->setValue(repulsionToSlider(p));
-        }
+        if (sliderToRepulsion(r.slider->value()) != p && !r.slider->isSliderDown())
+            r.slider->showRepulsion(p);
         if (r.spin->value() != p) {
             const QSignalBlocker b(r.spin);
             r.spin->setValue(p);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/widgets/NumberBox.h"
 
 class QSlider;
 class QDoubleSpinBox;
@@ -17,6 +18,8 @@ class QVBoxLayout;
 class QGridLayout;
 
 namespace hppm::ui {
+
+class RepulsionSlider;
 
 /// Slider position (-1000 .. 1000) of a repulsion P: sign(P) * (1 + 999 (log10|P| + 7) / 10), so the useful
 /// range 1e-7 .. 1e3 spans each half (one tick = 2.3 %); 0 is P = 0.
@@ -52,27 +55,29 @@ public slots:
 
 private:
     struct Row {
-        QSlider* slider;
-        QDoubleSpinBox* spin;
+        RepulsionSlider* slider;
+        NumberBox* spin;
         QCheckBox* lock;
         int mergeKey = 0;
     };
     void rebuildRows();
+    void connectRow(int idx);
     void rebuildAux();
-    void applyPlanner(const QString& text);
+    /// `stepper`: the box whose step run this change belongs to (merged into one undo step), or null.
+    void applyPlanner(const QString& text, const QObject* stepper = nullptr);
 
     ScenarioDocument* m_doc;
     QGridLayout* m_rowsLayout;
     QWidget* m_rowsHost;
     std::vector<Row> m_rows;
     std::vector<std::string> m_rowNames;
-    QSpinBox* m_points;
-    QDoubleSpinBox* m_radius;
+    StepSpinBox* m_points;
+    NumberBox* m_radius;
     QComboBox* m_corrector;
     QCheckBox* m_adaptive;
     QCheckBox* m_guard;
-    QDoubleSpinBox* m_margin;
-    QSpinBox* m_maxSteps;
+    NumberBox* m_margin;
+    StepSpinBox* m_maxSteps;
     QTableWidget* m_aux;
 };
 

@@ -11,18 +11,19 @@
 #include <QPushButton>
 #include <QSignalBlocker>
 #include <QSpinBox>
+#include <QStackedWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "hppm/ui/widgets/NumberBox.h"
+
 namespace hppm::ui {
 
 namespace {
-QDoubleSpinBox* number(QWidget* parent, double lo, double hi, int decimals) {
-    auto* s = new QDoubleSpinBox(parent);
+NumberBox* number(QWidget* parent, double lo, double hi) {
+    auto* s = new NumberBox(parent);
     s->setRange(lo, hi);
-    s->setDecimals(decimals);
-    s->setKeyboardTracking(false);
     return s;
 }
 enum Col { kName, kLength, kParent, kStart, kGoal, kCols };
@@ -33,31 +34,53 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     lay->setContentsMargins(4, 4, 4, 4);
     m_obsBox = new QGroupBox(tr("Obstacle"), this);
     auto* form = new QFormLayout(m_obsBox);
+    m_form = form;
     m_name = new QLineEdit(m_obsBox);
     m_name->setObjectName(QStringLiteral("obstacleName"));
     m_shape = new QComboBox(m_obsBox);
     m_shape->addItems({tr("circle"), tr("superellipse")});
     m_shape->setObjectName(QStringLiteral("obstacleShape"));
     const double big = Limits::kMaxCoordinate;
-    m_cx = number(m_obsBox, -big, big, 4);
-    m_cy = number(m_obsBox, -big, big, 4);
-    m_radius = number(m_obsBox, 1e-4, big, 4);
-    m_a = number(m_obsBox, 1e-4, big, 4);
-    m_b = number(m_obsBox, 1e-4, big, 4);
-    m_exp = new QSpinBox(m_obsBox);
+    m_cx = number(m_obsBox, -big, big);
+    m_cy = number(m_obsBox, -big, big);
+    m_radius = number(m_obsBox, 1e-4, big);
+    m_a = number(m_obsBox, 1e-4, big);
+    m_b = number(m_obsBox, 1e-4, big);
+    m_exp = new StepSpinBox(m_obsBox);
     m_exp->setRange(2, Limits::kMaxExponent);
     m_exp->setSingleStep(2);
     m_exp->setKeyboardTracking(false);
-    m_rep = number(m_obsBox, -1e3, 1e3, 7);
+    m_rep = number(m_obsBox, -1e3, 1e3);
     form->addRow(tr("Name"), m_name);
     form->addRow(tr("Shape"), m_shape);
     form->addRow(tr("Centre x"), m_cx);
     form->addRow(tr("Centre y"), m_cy);
-    form->addRow(tr("Radius"), m_radius);
-    form->addRow(tr("Semi-axis a"), m_a);
-    form->addRow(tr("Semi-axis b"), m_b);
-    form->addRow(tr("Exponent (even)"), m_exp);
+    // The shape's own fields, on pages as tall as the tallest: choosing another obstacle moves nothing.
+    m_shapeFields = new QStackedWidget(m_obsBox);
+    auto* circlePage = new QWidget(m_shapeFields);
+    auto* circleForm = new QFormLayout(circlePage);
+    circleForm->addRow(tr("Radius"), m_radius);
+    auto* superPage = new QWidget(m_shapeFields);
+    auto* superForm = new QFormLayout(superPage);
+    superForm->addRow(tr("Semi-axis a"), m_a);
+    superForm->addRow(tr("Semi-axis b"), m_b);
+    superForm->addRow(tr("Exponent (even)"), m_exp);
     form->addRow(tr("Repulsion P"), m_rep);
+    form->insertRow(4, m_shapeFields);
+    m_shapeFields->addWidget(circlePage);
+    m_shapeFields->addWidget(superPage);
+    // One label column for the three forms.
+    int labelWidth = 0;
+    for (const QString& t : {tr("Centre x"), tr("Semi-axis a"), tr("Exponent (even)"), tr("Repulsion P")})
+        labelWidth = std::max(labelWidth, fontMetrics().horizontalAdvance(t) + 8);
+    for (QFormLayout* f : {form, circleForm, superForm}) {
+        f->setContentsMargins(f == form ? f->contentsMargins() : QMargins());
+        for (int r = 0; r < f->rowCount(); ++r) {
+            if (QLayoutItem* l = f->itemAt(r, QFormLayout::LabelRole)) {
+                if (QWidget* w = l->widget()) w->setMinimumWidth(labelWidth);
+            }
+        }
+    }
     lay->addWidget(m_obsBox);
 
     auto* arm = new QGroupBox(tr("Links and poses"), this);
@@ -80,12 +103,15 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     armLay->addLayout(buttons);
     lay->addWidget(arm, 1);
 
-    connect(m_name, &QLineEdit::editingFinished, this, &PropertyPanel::applyObstacle);
-    connect(m_shape, &QComboBox::currentIndexChanged, this, &PropertyPanel::applyObstacle);
-    for (QDoubleSpinBox* s : {m_cx, m_cy, m_radius, m_a, m_b, m_rep}) {
-        connect(s, &QDoubleSpinBox::valueChanged, this, &PropertyPanel::applyObstacle);
+    connect(m_name, &QLineEdit::editingFinished, this, [this] { applyObstacle(); });
+    connect(m_shape, &QComboBox::currentIndexChanged, this, [this] { applyObstacle(); });
+    // A run of steps (arrows, buttons, wheel) of one box is one undo step; a typed value is its own.
+    for (NumberBox* b : {m_cx, m_cy, m_radius, m_a, m_b, m_rep}) {
+        connect(b, &QDoubleSpinBox::valueChanged, this,
+                [this, b] { applyObstacle(b->isStepping() ? b : nullptr); });
     }
-    connect(m_exp, &QSpinBox::valueChanged, this, &PropertyPanel::applyObstacle);
+    connect(m_exp, &QSpinBox::valueChanged, this,
+            [this] { applyObstacle(m_exp->isStepping() ? m_exp : nullptr); });
     connect(m_links, &QTableWidget::cellChanged, this, &PropertyPanel::applyLinkCell);
     connect(m_degrees, &QCheckBox::toggled, this, &PropertyPanel::refresh);
     connect(add, &QPushButton::clicked, this, [this] {
@@ -114,21 +140,7 @@ void PropertyPanel::refresh() {
         const QSignalBlocker b0(m_name), b1(m_shape), b2(m_cx), b3(m_cy), b4(m_radius), b5(m_a), b6(m_b),
             b7(m_exp), b8(m_rep);
         if (m_obstacle >= 0) {
-            const Obstacle& o = s.obstacles[static_cast<size_t>(m_obstacle)];
-            m_obsBox->setTitle(tr("Obstacle %1").arg(QString::fromStdString(o.name)));
-            m_name->setText(QString::fromStdString(o.name));
-            m_shape->setCurrentIndex(o.shape == Shape::Circle ? 0 : 1);
-            m_cx->setValue(o.center.x());
-            m_cy->setValue(o.center.y());
-            m_radius->setValue(o.radius);
-            m_a->setValue(o.semiAxes.x());
-            m_b->setValue(o.semiAxes.y());
-            m_exp->setValue(o.exponent);
-            m_rep->setValue(o.repulsion);
-            m_radius->setEnabled(o.shape == Shape::Circle);
-            m_a->setEnabled(o.shape != Shape::Circle);
-            m_b->setEnabled(o.shape != Shape::Circle);
-            m_exp->setEnabled(o.shape != Shape::Circle);
+            showObstacle(s.obstacles[static_cast<size_t>(m_obstacle)]);
         } else {
             // No obstacle (none selected, or a new scenario): empty fields, not the last one's values.
             m_obsBox->setTitle(tr("Obstacle (click one in the workspace)"));
@@ -137,17 +149,18 @@ void PropertyPanel::refresh() {
             for (QAbstractSpinBox* b :
                  std::initializer_list<QAbstractSpinBox*>{m_cx, m_cy, m_radius, m_a, m_b, m_exp, m_rep})
                 b->clear();
+            m_shapeFields->setCurrentIndex(0);
         }
     }
     const QSignalBlocker bl(m_links);
-    const double k = m_degrees->isChecked() ? 180.0 / M_PI : 1.0;
+    const bool degrees = m_degrees->isChecked();
     m_links->setRowCount(s.dof());
     for (int i = 0; i < s.dof(); ++i) {
         const Link& l = s.arm.link(i);
         const QString parent = l.parent < 0 ? tr("base") : QString::fromStdString(s.arm.link(l.parent).name);
-        const QString cells[kCols] = {QString::fromStdString(l.name), QString::number(l.length, 'g', 8),
-                                      parent, QString::number(s.start[i] * k, 'g', 8),
-                                      QString::number(s.goal[i] * k, 'g', 8)};
+        // Angles to a thousandth of a degree (or 1e-5 rad): what a user reads and types.
+        const QString cells[kCols] = {QString::fromStdString(l.name), formatNumber(l.length), parent,
+                                      formatAngle(s.start[i], degrees), formatAngle(s.goal[i], degrees)};
         for (int c = 0; c < kCols; ++c) {
             auto* it = m_links->item(i, c);
             if (it == nullptr) {
@@ -159,7 +172,22 @@ void PropertyPanel::refresh() {
     }
 }
 
-void PropertyPanel::applyObstacle() {
+void PropertyPanel::showObstacle(const Obstacle& o) {
+    m_obsBox->setTitle(tr("Obstacle %1").arg(QString::fromStdString(o.name)));
+    m_name->setText(QString::fromStdString(o.name));
+    m_shape->setCurrentIndex(o.shape == Shape::Circle ? 0 : 1);
+    m_cx->setValue(o.center.x());
+    m_cy->setValue(o.center.y());
+    m_radius->setValue(o.radius);
+    m_a->setValue(o.semiAxes.x());
+    m_b->setValue(o.semiAxes.y());
+    m_exp->setValue(o.exponent);
+    m_rep->setValue(o.repulsion);
+    // Only the fields of its shape: a circle has a radius, no semi-axes and no exponent.
+    m_shapeFields->setCurrentIndex(o.shape == Shape::Circle ? 0 : 1);
+}
+
+void PropertyPanel::applyObstacle(const QObject* stepper) {
     const Scenario& s = m_doc->scenario();
     if (m_obstacle < 0 || m_obstacle >= static_cast<int>(s.obstacles.size())) return;
     Obstacle o = s.obstacles[static_cast<size_t>(m_obstacle)];
@@ -171,7 +199,8 @@ void PropertyPanel::applyObstacle() {
     o.semiAxes = Vec2(m_a->value(), m_b->value());
     o.exponent = m_exp->value() % 2 == 0 ? m_exp->value() : m_exp->value() + 1;
     o.repulsion = m_rep->value();
-    if (!m_doc->setObstacle(m_obstacle, o, tr("Edit %1").arg(QString::fromStdString(o.name)))) refresh();
+    const int key = stepper ? m_doc->stepMergeKey(stepper) : 0;
+    if (!m_doc->setObstacle(m_obstacle, o, tr("Edit %1").arg(QString::fromStdString(o.name)), key)) refresh();
 }
 
 void PropertyPanel::applyLinkCell(int row, int column) {

@@ -7,13 +7,16 @@
 
 class QLineEdit;
 class QComboBox;
-class QDoubleSpinBox;
-class QSpinBox;
+class QFormLayout;
+class QStackedWidget;
 class QTableWidget;
 class QGroupBox;
 class QCheckBox;
 
 namespace hppm::ui {
+
+class NumberBox;
+class StepSpinBox;
 
 class PropertyPanel : public QWidget {
     Q_OBJECT
@@ -28,16 +31,20 @@ public slots:
     void refresh();
 
 private:
-    void applyObstacle();
+    /// `stepper`: the box whose run of steps this change belongs to (one undo step), or null.
+    void applyObstacle(const QObject* stepper = nullptr);
+    void showObstacle(const Obstacle& o);
     void applyLinkCell(int row, int column);
 
     ScenarioDocument* m_doc;
     int m_obstacle = -1;
     QGroupBox* m_obsBox;
+    QFormLayout* m_form;
+    QStackedWidget* m_shapeFields;  // page 0: a circle's radius; page 1: a superellipse's semi-axes, exponent
     QLineEdit* m_name;
     QComboBox* m_shape;
-    QDoubleSpinBox *m_cx, *m_cy, *m_radius, *m_a, *m_b, *m_rep;
-    QSpinBox* m_exp;
+    NumberBox *m_cx, *m_cy, *m_radius, *m_a, *m_b, *m_rep;
+    StepSpinBox* m_exp;
     QTableWidget* m_links;
     QCheckBox* m_degrees;
 };

@@ -81,6 +81,16 @@ QString ScenarioDocument::baseName() const {
     return tr("untitled");
 }
 
+int ScenarioDocument::stepMergeKey(const QObject* source) {
+    if (source != m_stepSource || !m_stepClock.isValid() || m_stepClock.elapsed() >= kStepMergeMs ||
+        m_stepKey == 0) {
+        m_stepSource = source;
+        m_stepKey = newMergeKey();
+    }
+    m_stepClock.start();
+    return m_stepKey;
+}
+
 bool ScenarioDocument::edit(const Scenario& edited, const QString& text, int mergeKey) {
     Scenario after = edited;
     reconcileSegments(

@@ -1,6 +1,7 @@
 #pragma once
 // The open scenario: a core Scenario value, its file, the modified flag and the undo stack of every edit.
 
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <QUndoStack>
@@ -44,6 +45,11 @@ public:
     QString lastError() const { return m_lastError; }
     /// A fresh key for a merge group (call on mouse press / slider press).
     int newMergeKey() { return ++m_mergeCounter; }
+    /// The merge key for a run of small steps of one control (spin-box arrows and buttons, wheel ticks,
+    /// slider keys): the same key while the steps of `source` come less than kStepMergeMs apart, a fresh one
+    /// after a pause or from another control. A run of steps is then one undo step, as a drag is.
+    int stepMergeKey(const QObject* source);
+    static constexpr qint64 kStepMergeMs = 1000;
 
     // Convenience edits; each is one undo step (or merges under mergeKey).
     bool addObstacle(const Obstacle& o);
@@ -97,6 +103,9 @@ private:
     QString m_lastError;
     QUndoStack m_undo;
     int m_mergeCounter = 0;
+    const QObject* m_stepSource = nullptr;  // the control of the last step run (stepMergeKey)
+    int m_stepKey = 0;
+    QElapsedTimer m_stepClock;
     bool m_recovered = false;
 };
 
