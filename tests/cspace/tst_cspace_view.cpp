@@ -121,10 +121,18 @@ private slots:
         view.setFrame(10);  // must not crash; the marker is drawn at the row's plane coordinates
         auto* plot = view.findChild<QCustomPlot*>();
         bool found = false;
+        int frameIndex = -1, goalIndex = -1;
         for (int k = 0; k < plot->graphCount(); ++k) {
-            if (plot->graph(k)->name() == QLatin1String("frame")) found = plot->graph(k)->dataCount() == 1;
+            if (plot->graph(k)->name() == QLatin1String("current frame")) {
+                found = plot->graph(k)->dataCount() == 1;
+                frameIndex = k;
+                QVERIFY(plot->legend->hasItemWithPlottable(plot->graph(k)));            // named in the legend
+                QCOMPARE(plot->graph(k)->scatterStyle().brush().style(), Qt::NoBrush);  // a ring
+            }
+            if (plot->graph(k)->name() == QLatin1String("goal")) goalIndex = k;
         }
         QVERIFY(found);
+        QVERIFY2(goalIndex > frameIndex, "the goal is drawn over the frame marker");
         view.setFrame(-1);
     }
     // The plane view shades the band lambda_min <= lambda < 0 the tracker passes through and draws its floor;

@@ -2,9 +2,11 @@
 
 #include <QStringList>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <thread>
 
 #include "hppm/io/Save.h"
 
@@ -207,6 +209,134 @@ void jointMarkers(const Scenario& s, CSpaceScene& sc) {
     }
 }
 
+// Does every row of the path shown lie in the slice? Then its segments are motions in the slice.
+bool pathInSlice(const CSpaceScene& sc, const std::vector<Vec>& rows, const std::vector<double>& lambdas) {
+    if (rows.empty()) return false;
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const Vec2 p = sliceCoordinates(sc, rows[k], lambdas[k]);
+        // Angles of a joint pair are wrapped into the window: the same pose a turn away.
+        const Vec d = sc.slice.point(p.x(), p.y()) - rows[k];
+        for (Eigen::Index i = 0; i < d.size(); ++i) {
+            const double e = sc.request.plane ? d[i] : std::remainder(d[i], kTwoPi);
+            if (std::abs(e) > 1e-7) return false;
+        }
+    }
+    return true;
+}
+
+// The node whose cell holds slice point p (clamped to the grid).
+std::pair<int, int> cellOf(const GridSpec& sp, const Vec2& p) {
+    const int ix = std::clamp(static_cast<int>(std::lround((p.x() - sp.x0) / sp.dx())), 0, sp.nx - 1);
+    const int iy = std::clamp(static_cast<int>(std::lround((p.y() - sp.y0) / sp.dy())), 0, sp.ny - 1);
+    return {ix, iy};
+}
+
+// Calls f(x, y) at points along every path piece, at most a quarter sub-cell apart.
+template <class F>
+void alongPath(const CSpaceScene& sc, int k, F&& f) {
+    const GridSpec& sp = sc.grid.spec;
+    const double h = 0.25 * std::min(sp.dx(), sp.dy()) / k;
+    for (const auto& piece : sc.path) {
+        for (size_t i = 0; i + 1 < piece.size(); ++i) {
+            const Vec2 a = piece[i], b = piece[i + 1];
+            const int n = std::clamp(static_cast<int>(std::ceil((b - a).norm() / h)), 1, 1 << 20);
+            for (int j = 0; j <= n; ++j) f(a + (static_cast<double>(j) / n) * (b - a));
+        }
+        if (piece.size() == 1) f(piece.front());
+    }
+}
+
+// The cells to refine: at the boundary of the collision region (a node whose 8 neighbours do not all agree
+// with it) and along the path.
+std::vector<std::pair<int, int>> cellsToRefine(const CSpaceScene& sc, int k) {
+    const CSpaceGrid& g = sc.grid;
+    const GridSpec& sp = g.spec;
+    std::vector<char> pick(g.mask.size(), 0);
+    for (int iy = 0; iy < sp.ny; ++iy) {
+        for (int ix = 0; ix < sp.nx; ++ix) {
+            const std::uint8_t m = g.mask[g.index(ix, iy)];
+            for (int dy = -1; dy <= 1 && !pick[g.index(ix, iy)]; ++dy) {
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int jx = ix + dx, jy = iy + dy;
+                    if (jx < 0 || jy < 0 || jx >= sp.nx || jy >= sp.ny) continue;
+                    if (g.mask[g.index(jx, jy)] != m) pick[g.index(ix, iy)] = 1;
+                }
+            }
+        }
+    }
+    alongPath(sc, k, [&](const Vec2& p) {
+        const auto [ix, iy] = cellOf(sp, p);
+        pick[g.index(ix, iy)] = 1;
+    });
+    std::vector<std::pair<int, int>> cells;
+    for (int iy = 0; iy < sp.ny; ++iy) {
+        for (int ix = 0; ix < sp.nx; ++ix)
+            if (pick[g.index(ix, iy)]) cells.emplace_back(ix, iy);
+    }
+    return cells;
+}
+
+// Samples the cells' sub-cells with `threads` workers; false when stopped.
+bool sampleCells(const CSpaceSampler& sampler, CSpaceScene& sc, const std::vector<std::pair<int, int>>& cells,
+                 int k, int threads, const StopFn& stop) {
+    const GridSpec& sp = sc.grid.spec;
+    sc.refined.assign(cells.size(), RefinedCell{});
+    std::atomic<size_t> next{0};
+    std::atomic<bool> stopped{false};
+    auto work = [&] {
+        for (size_t c = next++; c < cells.size() && !stopped; c = next++) {
+            if ((c & 63) == 0 && stop && stop()) stopped = true;
+            RefinedCell& cell = sc.refined[c];
+            cell.ix = cells[c].first;
+            cell.iy = cells[c].second;
+            cell.sub.resize(static_cast<size_t>(k * k));
+            for (int b = 0; b < k; ++b) {
+                const double y = sp.y(cell.iy) + ((b + 0.5) / k - 0.5) * sp.dy();
+                for (int a = 0; a < k; ++a) {
+                    const double x = sp.x(cell.ix) + ((a + 0.5) / k - 0.5) * sp.dx();
+                    cell.sub[static_cast<size_t>(b * k + a)] = sampler.collides(sc.slice.point(x, y)) ? 1 : 0;
+                }
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    return !stopped;
+}
+
+// Refines the mask (CSpaceScene::maskRefine); a verified path in the slice marks the sub-cells it crosses
+// free. Leaves the scene unrefined when stopped.
+void refineMask(const CSpaceSampler& sampler, const PlanResult* plan, const std::vector<Vec>& rows,
+                const std::vector<double>& lambdas, CSpaceScene& sc, int threads, const StopFn& stop) {
+    const int k = kMaskRefine;
+    const GridSpec& sp = sc.grid.spec;
+    if (sc.grid.mask.empty() || sp.nx < 2 || sp.ny < 2) return;
+    const std::vector<std::pair<int, int>> cells = cellsToRefine(sc, k);
+    if (!sampleCells(sampler, sc, cells, k, std::max(1, threads), stop)) {
+        sc.refined.clear();
+        return;
+    }
+    sc.maskRefine = k;
+    const bool inSlice = sc.request.plane || sc.slice.origin.size() == 2;
+    if (!plan || !plan->ok() || !inSlice || !pathInSlice(sc, rows, lambdas)) return;
+    std::map<std::pair<int, int>, size_t> where;
+    for (size_t c = 0; c < sc.refined.size(); ++c) where[{sc.refined[c].ix, sc.refined[c].iy}] = c;
+    alongPath(sc, k, [&](const Vec2& p) {
+        const auto [ix, iy] = cellOf(sp, p);
+        const auto it = where.find({ix, iy});
+        if (it == where.end()) return;
+        const int a =
+            std::clamp(static_cast<int>(std::floor(((p.x() - sp.x(ix)) / sp.dx() + 0.5) * k)), 0, k - 1);
+        const int b =
+            std::clamp(static_cast<int>(std::floor(((p.y() - sp.y(iy)) / sp.dy() + 0.5) * k)), 0, k - 1);
+        std::uint8_t& v = sc.refined[it->second].sub[static_cast<size_t>(b * k + a)];
+        if (v) ++sc.witnessedFree;
+        v = 0;
+    });
+}
+
 }  // namespace
 
 CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpaceRequest& r, int threads,
@@ -226,6 +356,7 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
     if (!sc.complete()) return sc;
     if (layers & kLayerG) splitZeroSet(sc);
     tracePath(rows, lambdas, sc);
+    if (layers & kLayerMask) refineMask(sampler, plan, rows, lambdas, sc, threads, stop);
     if (r.plane) {
         planeMarkers(plan, sc);
     } else {

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <QString>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -29,6 +30,13 @@ struct SceneLine {
     QString label;
 };
 
+/// A cell of the collision mask sampled finer than the grid: the cell around node (ix, iy) (half a node
+/// spacing each side), refine x refine samples, row-major from its lower left corner (1 = collision).
+struct RefinedCell {
+    int ix = 0, iy = 0;
+    std::vector<std::uint8_t> sub;
+};
+
 struct CSpaceScene {
     CSpaceRequest request;
     CSpaceSlice slice;
@@ -50,14 +58,25 @@ struct CSpaceScene {
     // from the start (row-major like grid.mask) and its target path through them, in slice coordinates.
     std::vector<std::uint8_t> channel;
     std::vector<std::vector<Vec2>> targetPath;
+    /// The mask where one cell is too coarse to tell: the cells the path crosses and those at the boundary of
+    /// the collision region, sampled maskRefine x maskRefine times (0 = not refined). A verified path that
+    /// lies in the slice (the plane of its own segment, or the whole C-space of a 2-link arm) certifies the
+    /// sub-cells it crosses free: the verifier checked that motion, so it is never drawn across collision.
+    int maskRefine = 0;
+    std::vector<RefinedCell> refined;
+    /// Sub-cells sampled in collision that the verified path crosses (a free slit thinner than a sub-cell).
+    int witnessedFree = 0;
     bool complete() const { return rowsDone == grid.spec.ny; }
 };
 
 /// Checks a request against a scenario; returns an error naming the option ("joints: ...") or "".
 std::string checkRequest(const Scenario& s, const CSpaceRequest& r);
 
-/// Computes the scene (any thread; `threads` workers for the grid). `plan` may be null (no path drawn).
-/// The request must pass checkRequest.
+/// Sub-samples per cell side of the refined mask (CSpaceScene::maskRefine).
+constexpr int kMaskRefine = 4;
+
+/// Computes the scene (any thread; `threads` workers for the grid and the refined mask). `plan` may be null
+/// (no path drawn). The request must pass checkRequest.
 CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpaceRequest& r, int threads,
                          const StopFn& stop = {});
 

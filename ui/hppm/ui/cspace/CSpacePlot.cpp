@@ -122,16 +122,54 @@ QCPColorMap* cellOverlay(QCustomPlot* p, const CSpaceScene& scene, const std::ve
     return m;
 }
 
-// Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere.
+// Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere. Where
+// the scene refined it (along the path, at the boundary), each cell is drawn from its sub-samples.
 void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
-    QCPColorMap* m = cellOverlay(p, scene, scene.grid.mask, QColor(115, 115, 125), 225);
+    const QColor grey(115, 115, 125);
+    const int k = scene.maskRefine;
+    QCPColorMap* m = nullptr;
+    if (k > 1) {
+        const CSpaceGrid& g = scene.grid;
+        const GridSpec& sp = g.spec;
+        GridSpec fine = sp;
+        fine.nx = sp.nx * k;
+        fine.ny = sp.ny * k;
+        // The fine cells tile the coarse ones: the first centre a fine half-cell inside the coarse cell.
+        fine.x0 = sp.x0 - 0.5 * sp.dx() + 0.5 * sp.dx() / k;
+        fine.x1 = sp.x1 + 0.5 * sp.dx() - 0.5 * sp.dx() / k;
+        fine.y0 = sp.y0 - 0.5 * sp.dy() + 0.5 * sp.dy() / k;
+        fine.y1 = sp.y1 + 0.5 * sp.dy() - 0.5 * sp.dy() / k;
+        m = newMap(p, fine);
+        QCPColorGradient flat;
+        flat.clearColorStops();
+        flat.setColorStopAt(0, grey);
+        flat.setColorStopAt(1, grey);
+        m->setGradient(flat);
+        m->setDataRange(QCPRange(0, 1));
+        m->data()->fill(1.0);
+        m->data()->fillAlpha(0);
+        for (int iy = 0; iy < scene.rowsDone; ++iy) {
+            for (int ix = 0; ix < sp.nx; ++ix) {
+                if (!g.mask[g.index(ix, iy)]) continue;
+                for (int b = 0; b < k; ++b)
+                    for (int a = 0; a < k; ++a) m->data()->setAlpha(ix * k + a, iy * k + b, 225);
+            }
+        }
+        for (const RefinedCell& c : scene.refined) {
+            for (int b = 0; b < k; ++b)
+                for (int a = 0; a < k; ++a)
+                    m->data()->setAlpha(c.ix * k + a, c.iy * k + b,
+                                        c.sub[static_cast<size_t>(b * k + a)] ? 225 : 0);
+        }
+    } else {
+        m = cellOverlay(p, scene, scene.grid.mask, grey, 225);
+    }
     m->setName(QStringLiteral("collision (exact)"));
     // Legend entry: a grey square stands for the mask.
     auto* proxy = p->addGraph();
     proxy->setLineStyle(QCPGraph::lsNone);
-    proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(115, 115, 125)),
-                                           QBrush(QColor(115, 115, 125)), 10));
-    proxy->setName(QStringLiteral("collision (exact geometry)"));
+    proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(grey), QBrush(grey), 10));
+    proxy->setName(QStringLiteral("collision (exact)"));
     m->removeFromLegend();
 }
 
@@ -280,6 +318,25 @@ void CSpacePlot::fitTitle() {
     }
     m_wrapped = lines.join(QLatin1Char('\n'));
     if (m_wrapped != m_title->text()) m_title->setText(m_wrapped);
+    fitLegend();
+}
+
+void CSpacePlot::fitLegend() {
+    // Two columns when they fit the plot's width, else one: no entry is ever cut ("exact geometr").
+    QCPLegend* legend = m_plot->legend;
+    if (!legend->visible() || legend->layout() != m_plot->plotLayout()) return;
+    const QFontMetrics fm(legend->font());
+    int widest = 0;
+    for (int i = 0; i < legend->itemCount(); ++i) {
+        if (auto* item = qobject_cast<QCPPlottableLegendItem*>(legend->item(i)))
+            widest = std::max(widest, fm.horizontalAdvance(item->plottable()->name()));
+    }
+    const int column = widest + legend->iconSize().width() + legend->iconTextPadding() + 24;
+    const int wrap = 2 * column <= m_plot->width() - 16 ? 2 : 1;
+    if (legend->wrap() != wrap) {
+        legend->setWrap(wrap);
+        legend->setFillOrder(legend->fillOrder(), true);  // re-flows the entries
+    }
 }
 
 void CSpacePlot::placeLegend(bool shown) {
@@ -384,13 +441,15 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     if (layers.path && !scene.path.empty()) {
         polyline(p, scene.path, QPen(QColor(31, 120, 220), 3.2), QStringLiteral("tracked path"));
     }
-    if (layers.markers) drawMarkers(p, scene);
+    // The animation's frame: a hollow ring under the start and goal markers (at the last frame it sits on
+    // the goal, which stays visible inside it), named in the legend.
     m_frame = p->addGraph();
     m_frame->setLineStyle(QCPGraph::lsNone);
-    m_frame->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssCrossCircle, QPen(QColor(0, 160, 60), 2.5),
-                                             QBrush(Qt::white), 16));
-    m_frame->setName(QStringLiteral("frame"));
-    m_frame->removeFromLegend();
+    m_frame->setScatterStyle(
+        QCPScatterStyle(QCPScatterStyle::ssCircle, QPen(QColor(0, 160, 60), 2.5), Qt::NoBrush, 22));
+    m_frame->setName(QStringLiteral("current frame"));
+    if (!layers.path) m_frame->removeFromLegend();
+    if (layers.markers) drawMarkers(p, scene);
     p->replot(QCustomPlot::rpQueuedReplot);
 }
 

@@ -52,6 +52,8 @@ private:
     QString m_wrapped;               // the wrapped text fitTitle() set last
     QMetaObject::Connection m_wrap;  // beforeReplot -> fitTitle
     void fitTitle();
+    /// The legend in two columns when they fit the width, else one.
+    void fitLegend();
     /// The legend below the axes (two columns), or out of the layout when hidden.
     void placeLegend(bool shown);
 };

@@ -55,7 +55,8 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     layersRow->addStretch(1);
 
     m_plot = new QCustomPlot(this);
-    m_plot->setMinimumSize(320, 260);
+    // Room for the title, the legend below the axes and a plane at least ~240 px tall.
+    m_plot->setMinimumSize(320, 370);
     m_plot->setMouseTracking(true);
     m_drawer = std::make_unique<CSpacePlot>(m_plot);
     m_status = new QLabel(this);
