@@ -4,6 +4,7 @@
 
 #include <QSignalSpy>
 #include <QtTest>
+#include <map>
 
 #include "../TestUtil.h"
 #include "hppm/ui/cspace/CSpaceView.h"
@@ -12,7 +13,89 @@ using namespace hppm;
 
 class TestCSpaceView : public QObject {
     Q_OBJECT
+    // Is slice point p grey in the picture: the refined sub-cell where the scene refined that cell, else the
+    // grid's node?
+    static bool drawnCollision(const CSpaceScene& sc,
+                               const std::map<std::pair<int, int>, const RefinedCell*>& fine, const Vec2& p) {
+        const GridSpec& sp = sc.grid.spec;
+        const int ix = std::clamp(int(std::lround((p.x() - sp.x0) / sp.dx())), 0, sp.nx - 1);
+        const int iy = std::clamp(int(std::lround((p.y() - sp.y0) / sp.dy())), 0, sp.ny - 1);
+        const auto it = fine.find({ix, iy});
+        if (it == fine.end()) return sc.grid.mask[sc.grid.index(ix, iy)] != 0;
+        const int k = sc.maskRefine;
+        const int a = std::clamp(int(std::floor(((p.x() - sp.x(ix)) / sp.dx() + 0.5) * k)), 0, k - 1);
+        const int b = std::clamp(int(std::floor(((p.y() - sp.y(iy)) / sp.dy() + 0.5) * k)), 0, k - 1);
+        return it->second->sub[size_t(b * k + a)] != 0;
+    }
+
 private slots:
+    // Case 1's verified path runs through a free slit about a 500th of the plane wide: drawn from the 64-node
+    // grid alone (the dock's first pass) it crosses grey. As drawn now (the mask refined along the path), no
+    // point of it is grey, and the refined samples elsewhere are the exact collision rule at their centres.
+    void verifiedPath_isNeverDrawnOverCollision_data() {
+        QTest::addColumn<int>("size");
+        QTest::addColumn<bool>("coarseCrossesGrey");
+        QTest::newRow("coarse pass, 64 nodes") << 64 << true;  // what the dock draws first
+        QTest::newRow("refined pass, 256 nodes") << 256 << false;
+    }
+    void verifiedPath_isNeverDrawnOverCollision() {
+        QFETCH(int, size);
+        QFETCH(bool, coarseCrossesGrey);
+        const Scenario s = test::builtin("case1");
+        const PlanResult r = plan(s);
+        QVERIFY(r.ok());
+        CSpaceRequest req;
+        req.plane = true;
+        req.size = size;
+        const CSpaceScene sc = computeScene(s, &r, req, 2);
+        QCOMPARE(sc.maskRefine, kMaskRefine);
+        std::map<std::pair<int, int>, const RefinedCell*> fine;
+        for (const RefinedCell& c : sc.refined) fine[{c.ix, c.iy}] = &c;
+        const GridSpec& sp = sc.grid.spec;
+        int coarseHits = 0, drawnHits = 0, points = 0;
+        for (const auto& piece : sc.path) {
+            for (size_t i = 0; i + 1 < piece.size(); ++i) {
+                for (int j = 0; j < 64; ++j) {
+                    const Vec2 p = piece[i] + (j / 64.0) * (piece[i + 1] - piece[i]);
+                    const int ix = std::clamp(int(std::lround((p.x() - sp.x0) / sp.dx())), 0, sp.nx - 1);
+                    const int iy = std::clamp(int(std::lround((p.y() - sp.y0) / sp.dy())), 0, sp.ny - 1);
+                    coarseHits += sc.grid.mask[sc.grid.index(ix, iy)] ? 1 : 0;
+                    drawnHits += drawnCollision(sc, fine, p) ? 1 : 0;
+                    ++points;
+                }
+            }
+        }
+        qInfo(
+            "%d path points: %d on grey grid cells, %d on grey as drawn; %zu cells refined, %d sub-cells "
+            "witnessed free by the path",
+            points, coarseHits, drawnHits, sc.refined.size(), sc.witnessedFree);
+        if (coarseCrossesGrey)
+            QVERIFY2(coarseHits > 0, "the grid alone draws the path over grey (the case this guards)");
+        QCOMPARE(drawnHits, 0);
+        const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+        const int k = sc.maskRefine;
+        int checked = 0, witnessed = 0;
+        for (size_t c = 0; c < sc.refined.size(); ++c) {
+            const RefinedCell& cell = sc.refined[c];
+            for (int b = 0; b < k; ++b) {
+                for (int a = 0; a < k; ++a) {
+                    const double x = sp.x(cell.ix) + ((a + 0.5) / k - 0.5) * sp.dx();
+                    const double y = sp.y(cell.iy) + ((b + 0.5) / k - 0.5) * sp.dy();
+                    const bool hit = sampler.collides(sc.slice.point(x, y));
+                    // Only a sub-cell the verified path crosses may be drawn free over a collision sample.
+                    if (hit && !cell.sub[size_t(b * k + a)]) {
+                        ++witnessed;
+                        continue;
+                    }
+                    QCOMPARE(bool(cell.sub[size_t(b * k + a)]), hit);
+                    ++checked;
+                }
+            }
+        }
+        QVERIFY(checked > 1000);
+        QCOMPARE(witnessed, sc.witnessedFree);
+    }
+
     void coarsePassFirst_thenRefined() {
         ui::CSpaceView view;
         view.resize(800, 600);

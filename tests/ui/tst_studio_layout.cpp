@@ -6,6 +6,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QLabel>
 #include <QLayout>
 #include <QStatusBar>
 #include <QToolBar>
@@ -115,13 +116,18 @@ private slots:
         QVERIFY(plot);
         auto* title = qobject_cast<QCPTextElement*>(plot->plotLayout()->element(0, 0));
         QVERIFY(title);
-        QTRY_VERIFY_WITH_TIMEOUT(title->text().contains(QStringLiteral("reached_goal")), 30000);
+        // The note (status, connectivity) is the status line under the plot, which wraps; the title wraps
+        // too.
+        auto* status = cs->findChild<QLabel*>(QStringLiteral("cspaceStatus"));
+        QVERIFY(status);
+        QTRY_VERIFY_WITH_TIMEOUT(status->text().contains(QStringLiteral("reached_goal")), 30000);
+        QVERIFY(status->wordWrap());
         QCoreApplication::processEvents();
         plot->replot();  // wraps to the width the plot has now
         const QFontMetrics fm(title->font());
         const int room = plot->axisRect()->outerRect().width();
         const QStringList lines = title->text().split(QLatin1Char('\n'));
-        QVERIFY2(lines.size() >= 3, qPrintable(title->text()));  // the title, and the note wrapped
+        QVERIFY(!lines.isEmpty());
         for (const QString& line : lines)
             QVERIFY2(fm.horizontalAdvance(line) <= room,
                      qPrintable(QStringLiteral("'%1' is %2 px, the plot column %3 px")

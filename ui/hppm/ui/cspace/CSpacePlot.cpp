@@ -181,7 +181,7 @@ void drawChannel(QCustomPlot* p, const CSpaceScene& scene) {
     proxy->setLineStyle(QCPGraph::lsNone);
     proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(QColor(60, 170, 80)),
                                            QBrush(QColor(60, 170, 80, 110)), 10));
-    proxy->setName(QStringLiteral("channel: free cells reached from the start"));
+    proxy->setName(QStringLiteral("channel (free, from the start)"));
 }
 
 // The band below lambda = 0 that the tracker passes through (planner.lambda_min <= lambda < 0): lightly
@@ -208,7 +208,7 @@ void drawBand(QCustomPlot* p, const GridSpec& sp, double bandMin) {
     proxy->setLineStyle(QCPGraph::lsNone);
     proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(tint.darker(140)),
                                            QBrush(QColor(tint.red(), tint.green(), tint.blue(), 60)), 10));
-    proxy->setName(QStringLiteral("band λ_min ≤ λ < 0 (tracked through)"));
+    proxy->setName(QStringLiteral("band λ_min ≤ λ < 0"));
 }
 
 // The lambda = 0 and lambda = 1 lines of the plane.
@@ -269,7 +269,7 @@ void drawMarkers(QCustomPlot* p, const CSpaceScene& scene) {
     }
     if (!scene.crossings.empty()) {
         marker(p, scene.crossings, QCPScatterStyle::ssCircle, QColor(255, 255, 255), 9,
-               QStringLiteral("λ = 1 crossings of the path"));
+               QStringLiteral("λ = 1 crossings"));
     }
     if (scene.start) {
         marker(p, {*scene.start}, QCPScatterStyle::ssCircle, QColor(227, 26, 28), 13,
@@ -379,7 +379,7 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     p->plotLayout()->simplify();
     QString title = scene.title;
     if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
-    if (!scene.note.isEmpty()) title += QLatin1Char('\n') + scene.note;
+    if (!scene.note.isEmpty() && layers.noteInTitle) title += QLatin1Char('\n') + scene.note;
     m_title->setText(title);
     const CSpaceGrid& g = scene.grid;
     const GridSpec& sp = g.spec;
@@ -429,17 +429,17 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
     if (complete && layers.zeroSet && !scene.zeroSetBlocked.empty()) {
         // Branches inside the collision region (loops around the poles) drawn faintly: the free ones matter.
         polyline(p, scene.zeroSetBlocked, QPen(QColor(30, 30, 30, 90), 1.0),
-                 QStringLiteral("g = 0 inside collision"));
+                 QStringLiteral("g = 0 (in collision)"));
     }
     if (complete && layers.zeroSet && !scene.zeroSet.empty()) {
-        polyline(p, scene.zeroSet, QPen(QColor(0, 0, 0), 1.4), QStringLiteral("g = 0, every branch (free)"));
+        polyline(p, scene.zeroSet, QPen(QColor(0, 0, 0), 1.4), QStringLiteral("g = 0 (free)"));
     }
     if (layers.path && !scene.targetPath.empty()) {
         polyline(p, scene.targetPath, QPen(QColor(200, 0, 160), 2.4, Qt::DashLine),
                  QStringLiteral("auto-tune target path"));
     }
     if (layers.path && !scene.path.empty()) {
-        polyline(p, scene.path, QPen(QColor(31, 120, 220), 3.2), QStringLiteral("tracked path"));
+        polyline(p, scene.path, QPen(QColor(31, 120, 220), 2.4), QStringLiteral("tracked path"));
     }
     // The animation's frame: a hollow ring under the start and goal markers (at the last frame it sits on
     // the goal, which stays visible inside it), named in the legend.

@@ -27,6 +27,7 @@ struct CSpaceLayers {
     bool markers = true;  // start, goal, via, lambda lines
     bool aux = true;
     bool legend = true;  // the legend, below the axes (it covers nothing); CSpaceView hides it when false
+    bool noteInTitle = true;  // the scene's note as a second title line (CSpaceView shows it below instead)
 };
 
 class CSpacePlot {

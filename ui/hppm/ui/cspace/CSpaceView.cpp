@@ -36,6 +36,8 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     m_legendBox = new QCheckBox(tr("Legend"), this);
     m_legendBox->setToolTip(tr("Show or hide the plot's legend"));
     for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox, m_legendBox}) c->setChecked(true);
+    m_layers.noteInTitle =
+        false;  // the note goes in the status line below the plot: the plane keeps its room
     // Two rows of controls, each as wide in both modes: the dock keeps its width when the mode changes.
     for (QComboBox* b : {m_segmentBox, m_iBox, m_jBox}) {
         b->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
@@ -60,7 +62,12 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     m_plot->setMouseTracking(true);
     m_drawer = std::make_unique<CSpacePlot>(m_plot);
     m_status = new QLabel(this);
+    m_status->setObjectName(QStringLiteral("cspaceStatus"));
     m_status->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    m_status->setWordWrap(true);
+    // Two lines kept: the plot does not move when a longer status comes.
+    m_status->setFixedHeight(2 * m_status->fontMetrics().lineSpacing() + 4);
+    m_status->setAlignment(Qt::AlignLeft | Qt::AlignTop);
 
     auto* lay = new QVBoxLayout(this);
     lay->setContentsMargins(4, 4, 4, 4);
@@ -233,6 +240,7 @@ void CSpaceView::setResolution(int nodes) {
 
 void CSpaceView::setLayers(const CSpaceLayers& layers) {
     m_layers = layers;
+    m_layers.noteInTitle = false;
     m_updatingControls = true;
     m_heat->setCurrentIndex(layers.heat == Heat::Field ? 0 : layers.heat == Heat::GSign ? 1 : 2);
     m_maskBox->setChecked(layers.mask);
@@ -345,11 +353,8 @@ void CSpaceView::passFinished() {
                            .arg(100.0 * static_cast<double>(hits) /
                                     static_cast<double>(std::max<size_t>(m_scene->grid.mask.size(), 1)),
                                 0, 'f', 1);
-        if (m_plane) {
-            text += gridConnects(m_scene->grid, Vec2(0, 0), Vec2(0, 1))
-                        ? tr("; start and goal connected in free cells")
-                        : tr("; start and goal NOT connected in free cells");
-        }
+        // The plane's note (the tracked status, the start-goal connectivity) leads; then the grid.
+        if (m_plane && !m_scene->note.isEmpty()) text = m_scene->note + QStringLiteral(" · ") + text;
         m_status->setText(text);
     }
 }

@@ -98,6 +98,9 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         }
     } else if (real) {
         w.resizeDocks({dock}, {560}, Qt::Horizontal);  // room for the plane picture beside the workspace
+        // And most of the column's height: the parameters scroll, the plane needs room to be read.
+        if (auto* params = w.findChild<QDockWidget*>(QStringLiteral("parametersDock")))
+            w.resizeDocks({params, dock}, {40, 60}, Qt::Vertical);
     }
     SerialPanel* rp = p.robot;
     // The panel follows the plan history (a new result, or nothing after File > New), after the path is
