@@ -39,9 +39,13 @@ int parseSendArgs(QCommandLineParser& p, const QStringList& args, SendArgs& a) {
                               "waypoint, each acknowledged by\n"
                               "the prompt). Running this command is the explicit request to move the arm. "
                               "Exit 0 = the arm reached the\n"
-                              "goal, 1 = the transfer stopped (the last acknowledged waypoint is printed; "
-                              "resume with --from), 2 = bad\n"
-                              "input or refused by the checks (nothing was sent)."));
+                              "goal, 1 = the transfer stopped after moves went out (the last acknowledged "
+                              "waypoint is printed; resume\n"
+                              "with --from), 2 = nothing was sent: bad input, refused by a check (limits, "
+                              "speed cap, verification,\n"
+                              "power, homing, the arm not where the path starts) or no robot answering. "
+                              "With --from K --approach an arm\n"
+                              "that is elsewhere first moves back to waypoint K-1, the last acknowledged."));
     p.addPositionalArgument(QStringLiteral("path"),
                             QStringLiteral("scenario (file or built-in name) or path CSV"));
     const QCommandLineOption port(QStringLiteral("port"), QStringLiteral("serial device"),
@@ -115,18 +119,27 @@ void printProgress(bool tty, int acked, int total, double elapsedS, double remai
     std::fflush(stdout);
 }
 
-// The outcome line (and how to resume); returns the exit code.
-int printOutcome(const SendArgs& a, bool tty, bool ok, const QString& msg, int last, int total) {
+// The outcome line (and how to resume); returns the exit code: 0 at the goal, 2 when no motion command
+// went out (refused by a check, or no robot answering), 1 when the transfer stopped after moves went out.
+int printOutcome(const SendArgs& a, bool tty, robot::Sender::Outcome outcome, const QString& msg, int last,
+                 int total) {
+    using O = robot::Sender::Outcome;
     if (tty) std::printf("\n");
-    if (ok) {
-        std::printf("done: %s\n", qPrintable(msg));
-    } else {
-        std::printf("stopped: %s\n", qPrintable(msg));
-        if (last + 1 < total)
-            std::printf("resume: hppm send %s --port DEV --from %d\n", qPrintable(a.input), last + 1);
-    }
     std::fflush(stdout);
-    return ok ? kOk : kFailed;
+    if (outcome == O::Done) {
+        std::printf("done: %s\n", qPrintable(msg));
+        std::fflush(stdout);
+        return kOk;
+    }
+    if (outcome == O::NothingSent) {
+        std::fprintf(stderr, "hppm: not sent: %s\n", qPrintable(msg));
+        return kBadInput;
+    }
+    std::printf("stopped: %s\n", qPrintable(msg));
+    if (last + 1 < total)
+        std::printf("resume: hppm send %s --port DEV --from %d\n", qPrintable(a.input), last + 1);
+    std::fflush(stdout);
+    return kFailed;
 }
 
 void writeTransferLog(const QString& file, const QStringList& lines) {
@@ -149,14 +162,19 @@ int runTransfer(const SendArgs& a, const robot::PreparedPath& path, int first) {
     // Running this command is the user's explicit request to send.
     QObject::connect(&session, &robot::RobotSession::connected,
                      [&] { session.start(path, first, a.approach); });
+    QObject::connect(&session, &robot::RobotSession::transferNotice, [&](const QString& text) {
+        std::printf("%s\n", qPrintable(text));
+        std::fflush(stdout);
+    });
     QObject::connect(
         &session, &robot::RobotSession::progress,
         [&](int acked, int total, double el, double rem) { printProgress(tty, acked, total, el, rem); });
-    QObject::connect(
-        &session, &robot::RobotSession::transferFinished, [&](bool ok, const QString& msg, int last) {
-            result = printOutcome(a, tty, ok, msg, last, static_cast<int>(path.waypoints.size()));
-            QCoreApplication::quit();
-        });
+    QObject::connect(&session, &robot::RobotSession::transferFinished,
+                     [&](bool, const QString& msg, int last) {
+                         result = printOutcome(a, tty, session.transferOutcome(), msg, last,
+                                               static_cast<int>(path.waypoints.size()));
+                         QCoreApplication::quit();
+                     });
     QTimer::singleShot(0, &session, [&] {
         session.open(std::make_unique<robot::SerialTransport>(a.port, a.profile.serial));
     });
@@ -172,10 +190,8 @@ int cmdSend(const QStringList& args) {
     SendArgs a;
     if (const int exit = parseSendArgs(p, args, a); exit >= 0) return exit;
     const RobotPathInput in = loadRobotPath(a.input, a.scenario);
-    if (!in.error.empty()) {
-        std::fprintf(stderr, "hppm: %s\n", in.error.c_str());
-        return in.planFailed ? kFailed : kBadInput;
-    }
+    // A path that does not plan or verify is refused like any other check: nothing is sent (exit 2).
+    if (!in.error.empty()) return inputError("refused, nothing sent: " + in.error);
     const robot::PrepareResult pr = robot::preparePath(a.profile, in.rows, a.speedPct);
     if (!pr.ok()) return inputError("refused, nothing sent: " + pr.error);
     const robot::PreparedPath& path = *pr.path;
@@ -187,6 +203,11 @@ int cmdSend(const QStringList& args) {
     const int first = a.from.value_or(0);
     printChecks(in, path, a);
     if (a.dry) return kOk;
+    // The panel's rule: a bare name is /dev/NAME, a link is followed, and a file that cannot be a serial port
+    // is named as such (not "Inappropriate ioctl for device").
+    QString why;
+    a.port = robot::resolvePortDevice(a.port, &why);
+    if (a.port.isEmpty()) return inputError("--" + why.toStdString());
     return runTransfer(a, path, first);
 }
 

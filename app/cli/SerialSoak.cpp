@@ -377,8 +377,13 @@ void SendRun::checkStop() {
     // set-up), until a resume's `w` settles it.
     const bool unknown = timeout || m_unknownAt == lastAcked + 1;
     m_unknownAt = unknown ? lastAcked + 1 : -1;
-    const bool right = prefix && lastAcked == m_session.lastAcked() &&
-                       message.contains(QStringLiteral("last acknowledged waypoint %1").arg(lastAcked)) &&
+    // The message names the last acknowledged waypoint, or says that none was (never "waypoint -1").
+    const bool named = lastAcked >= 0
+                           ? message.contains(QStringLiteral("last acknowledged waypoint %1").arg(lastAcked))
+                           : (message.contains(QLatin1String("nothing was sent")) ||
+                              message.contains(QLatin1String("no waypoint was acknowledged"))) &&
+                                 !message.contains(QLatin1String("waypoint -1"));
+    const bool right = prefix && lastAcked == m_session.lastAcked() && named &&
                        (ex.size() == acked || (unknown && ex.size() == acked + 1));
     if (!right) {
         ++m_tot.wrongLastAck;

@@ -1,6 +1,10 @@
 // End to end over a real pseudo-terminal: `hppm sim` (QProcess) serves the simulated controller, `hppm send`
 // drives it through QSerialPort. The simulator's executed-command log is the ground truth.
 
+#include <fcntl.h>
+#include <stdlib.h>
+#include <unistd.h>
+
 #include <QProcess>
 #include <QRegularExpression>
 #include <QTemporaryDir>
@@ -101,6 +105,9 @@ private slots:
         const Run first = send({"case1", "--port", sim.link, "--approach"});
         QVERIFY2(first.code == 1, qPrintable(first.out));
         QVERIFY2(first.out.contains("disconnected"), qPrintable(first.out));
+        // Issue #26: a hang-up read "Inappropriate ioctl for device"; it names the cause now.
+        QVERIFY2(first.out.contains("the line was hung up") && !first.out.contains("ioctl"),
+                 qPrintable(first.out));
         // 60 commands = echo on, status, speed, w, then 56 ma: waypoints 0..55 acknowledged.
         const int last = lastAcked(first.out);
         QCOMPARE(last, 55);
@@ -213,18 +220,73 @@ private slots:
         g.write(lines.mid(0, 60).join('\n'));
         g.close();
         const Run bad = send({cut, "--port", "/dev/null", "--scenario", "case1"});
-        QCOMPARE(bad.code, 1);
-        QVERIFY2(bad.out.contains("does not verify"), qPrintable(bad.out));
+        QCOMPARE(bad.code, 2);  // refused by a check, nothing sent: exit 2, as documented
+        QVERIFY2(bad.out.contains("refused, nothing sent") && bad.out.contains("does not verify"),
+                 qPrintable(bad.out));
     }
 
     void notAtStart_withoutApproach_sendsNoMove() {
         Sim sim;
         startSim(sim, "start", {});
         const Run r = send({"case1", "--port", sim.link});
+        const Run resume = send({"case1", "--port", sim.link, "--from", "41"});
         stopSim(sim);
-        QCOMPARE(r.code, 1);
-        QVERIFY2(r.out.contains("away from waypoint 0"), qPrintable(r.out));
+        // Issue #26: these refusals exited 1; nothing was sent, so the documented code is 2.
+        QCOMPARE(r.code, 2);
+        QVERIFY2(r.out.contains("hppm: not sent: the arm is") && r.out.contains("away from waypoint 0") &&
+                     r.out.contains("nothing was sent"),
+                 qPrintable(r.out));
+        QCOMPARE(resume.code, 2);
+        QVERIFY2(resume.out.contains("away from waypoint 40 (the last acknowledged"), qPrintable(resume.out));
         QVERIFY(maLines(sim.log).isEmpty());
+    }
+
+    // Issue #26: `--from 41 --approach` refused with "67.520 deg away from waypoint 40" but, allowed, sent
+    // waypoint 41 first. The approach goes to waypoint 40 (the last acknowledged) and the output says so.
+    void resumeWithApproach_goesBackToTheLastAckedWaypoint_first() {
+        Sim sim;
+        startSim(sim, "resume", {});
+        const Run r = send({"case1", "--port", sim.link, "--from", "41", "--approach"});
+        stopSim(sim);
+        QVERIFY2(r.code == 0, qPrintable(r.out));
+        QVERIFY2(
+            r.out.contains("approach: the arm is ") &&
+                r.out.contains(" deg away from waypoint 40 (the last acknowledged); it moves back there "
+                               "first in one unplanned joint move, then the path resumes with waypoint 41"),
+            qPrintable(r.out));
+        QCOMPARE(maLines(sim.log), m_expected.mid(40));  // 40 first, then 41 .. the goal, each once
+        QVERIFY2(r.out.contains(QStringLiteral("done: sent waypoint 40 again as the approach, then waypoints "
+                                               "41..%1; the arm is at the goal")
+                                    .arg(m_expected.size() - 1)),
+                 qPrintable(r.out));
+    }
+
+    // Issue #26: a port that is not a tty and a silent port are named as such; nothing is sent (exit 2).
+    void badAndSilentPorts_areNamed_exit2() {
+        const Run null = send({"case1", "--port", "/dev/null"});
+        QCOMPARE(null.code, 2);
+        QVERIFY2(null.out.contains("--port: /dev/null is a character device but not a serial device (not a "
+                                   "terminal)") &&
+                     !null.out.contains("ioctl"),
+                 qPrintable(null.out));
+        const QString plain = m_dir.filePath("plain.txt");
+        QFile f(plain);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.close();
+        const Run file = send({"case1", "--port", plain});
+        QCOMPARE(file.code, 2);
+        QVERIFY2(file.out.contains(plain + " is a regular file, not a serial device"), qPrintable(file.out));
+        // A pseudo-terminal nobody answers on: the first command times out with nothing received.
+        const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+        QVERIFY(master >= 0 && ::grantpt(master) == 0 && ::unlockpt(master) == 0);
+        const QString device = QString::fromLocal8Bit(::ptsname(master));
+        const Run silent = send({"case1", "--port", device});
+        ::close(master);
+        QCOMPARE(silent.code, 2);
+        QVERIFY2(silent.out.contains("the robot does not answer on " + device) &&
+                     silent.out.contains("nothing was received") && silent.out.contains("nothing was sent") &&
+                     !silent.out.contains("waypoint -1"),
+                 qPrintable(silent.out));
     }
 };
 

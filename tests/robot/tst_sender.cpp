@@ -311,6 +311,130 @@ private slots:
         QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
     }
 
+    // Issue #26: `--from 41 --approach` with the arm at its ready pose said "67.520 deg away from waypoint
+    // 40" and then sent waypoint 41 first: the arm went straight from ready to 41, skipping the verified move
+    // 40 -> 41. The approach must go to the last acknowledged waypoint, and the sender must say so.
+    void resumeWithApproach_movesBackToTheLastAckedWaypointFirst() {
+        SimTransport t(defaultProfile(), fast());  // at the ready pose, far from the path
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        QSignalSpy notes(&s, &Sender::notice);
+        QSignalSpy prog(&s, &Sender::progress);
+        t.open();
+        const int from = 41;
+        s.start(m_case1, from, true);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[0][0].toBool(), qPrintable(fin[0][1].toString()));
+        QCOMPARE(s.outcome(), Sender::Outcome::Done);
+        const std::vector<std::string> all = expectedMa(m_case1);
+        const std::vector<std::string> want(all.begin() + (from - 1), all.end());  // 40, 41, ..., the goal
+        QCOMPARE(maOf(t.session().robot()), want);
+        QCOMPARE(notes.count(), 1);
+        const QString note = notes[0][0].toString();
+        QVERIFY2(note.contains("away from waypoint 40 (the last acknowledged)") &&
+                     note.contains("then the path resumes with waypoint 41"),
+                 qPrintable(note));
+        QVERIFY(s.transferLog().join('\n').contains(note));
+        // Progress never counts past what was acknowledged: the approach ends at 41 of N (waypoint 40).
+        QCOMPARE(prog[0][0].toInt(), from);
+        QCOMPARE(prog.last()[0].toInt(), int(all.size()));
+    }
+
+    // The same at the start: the approach goes to waypoint 0 and the whole path follows, each waypoint once.
+    void approachAtTheStart_sendsEveryWaypointOnce_andSaysSo() {
+        SimTransport t(defaultProfile(), fast());
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        QSignalSpy notes(&s, &Sender::notice);
+        t.open();
+        s.start(m_case1, 0, true);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[0][0].toBool(), qPrintable(fin[0][1].toString()));
+        QCOMPARE(maOf(t.session().robot()), expectedMa(m_case1));
+        QCOMPARE(notes.count(), 1);
+        QVERIFY2(notes[0][0].toString().contains("from the path's start (waypoint 0)"),
+                 qPrintable(notes[0][0].toString()));
+    }
+
+    // A stop during the resume's approach move: the next resume approaches again (it does not count the
+    // unfinished approach as waypoint 40, nor send 41 from wherever the arm was cut off).
+    void resumeApproachCutOff_thenResume_endsWithTheRestOnce() {
+        SimOptions o = fast();
+        o.dropAfter = 4;  // echo on, status, speed, w pass; the line drops when the approach move arrives
+        SimTransport t(defaultProfile(), o);
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1, 41, true);
+        QVERIFY(fin.wait(30000));
+        QVERIFY(!fin[0][0].toBool());
+        QCOMPARE(fin[0][2].toInt(), 40);
+        QCOMPARE(s.outcome(), Sender::Outcome::Stopped);  // a motion command went out
+        QVERIFY(maOf(t.session().robot()).empty());       // ... but the robot never executed it
+        t.open();
+        s.start(m_case1, 41, true);
+        QVERIFY(fin.wait(30000));
+        QVERIFY2(fin[1][0].toBool(), qPrintable(fin[1][1].toString()));
+        const std::vector<std::string> all = expectedMa(m_case1);
+        QCOMPARE(maOf(t.session().robot()), std::vector<std::string>(all.begin() + 40, all.end()));
+    }
+
+    // Refusals say that nothing was sent (never "last acknowledged waypoint -1") and report NothingSent,
+    // which `hppm send` turns into exit 2.
+    void refusals_sayNothingWasSent_andReportNothingSent() {
+        SimTransport t(defaultProfile(), fast());  // at ready: not at the start
+        RobotLink link(&t);
+        Sender s(&link, defaultProfile());
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(5000));
+        QString m = fin[0][1].toString();
+        QVERIFY2(m.contains("away from waypoint 0 (the path's start)") && m.contains("nothing was sent"),
+                 qPrintable(m));
+        QVERIFY2(!m.contains("waypoint -1"), qPrintable(m));
+        QCOMPARE(s.outcome(), Sender::Outcome::NothingSent);
+        QVERIFY(!s.motionSent());
+        s.start(m_case1, 41);
+        QVERIFY(fin.wait(5000));
+        m = fin[1][1].toString();
+        QVERIFY2(m.contains("away from waypoint 40 (the last acknowledged, where the resume starts)") &&
+                     m.contains("nothing was sent; last acknowledged waypoint 40 of"),
+                 qPrintable(m));
+        QCOMPARE(s.outcome(), Sender::Outcome::NothingSent);
+        QVERIFY(maOf(t.session().robot()).empty());
+    }
+
+    // Issue #26: a silent port said "'echo on': timeout: no prompt within 2000 ms; last acknowledged
+    // waypoint -1". Nothing came back at all: say that no robot answers, and what to check.
+    void silentPort_saysTheRobotDoesNotAnswer() {
+        RobotProfile host = defaultProfile();
+        host.timeoutMarginS = 0.05;
+        MockTransport t;
+        RobotLink link(&t);
+        Sender s(&link, host);
+        QSignalSpy fin(&s, &Sender::finished);
+        t.open();
+        s.start(m_case1);
+        QVERIFY(fin.wait(5000));
+        const QString m = fin[0][1].toString();
+        QVERIFY2(
+            m.contains("the robot does not answer on mock: nothing was received in reply to 'echo on'") &&
+                m.contains("57600 baud, 8N1") && m.endsWith("; nothing was sent"),
+            qPrintable(m));
+        QCOMPARE(s.outcome(), Sender::Outcome::NothingSent);
+        // Line noise only (a wrong baud rate): the link's timeout says so.
+        QSignalSpy done(&link, &RobotLink::commandFinished);
+        link.command("w", 50);
+        t.feedReceived(QByteArray("\x86\x9f\x01\xfe", 4));
+        QVERIFY(done.wait(5000));
+        QVERIFY2(done.last()[2].toString().contains("only line noise was received: 4 unreadable bytes"),
+                 qPrintable(done.last()[2].toString()));
+    }
+
     void abort_haltsAMovingSimulatedArm_withinOnePoll() {
         SimTransport t(defaultProfile(), {});  // real time: a long move
         RobotLink link(&t);

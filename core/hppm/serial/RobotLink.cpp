@@ -6,8 +6,8 @@ namespace hppm::robot {
 
 RobotLink::RobotLink(Transport* transport, QObject* parent) : QObject(parent), m_transport(transport) {
     m_timeout.setSingleShot(true);
-    connect(&m_timeout, &QTimer::timeout, this,
-            [this] { finish(QStringLiteral("timeout: no prompt within %1 ms").arg(m_activeTimeoutMs)); });
+    connect(&m_timeout, &QTimer::timeout, this, [this] { finish(timeoutWords()); });
+    connect(m_transport, &Transport::opened, this, [this] { m_rxSinceOpen = 0; });
     connect(m_transport, &Transport::received, this, &RobotLink::onReceived);
     connect(m_transport, &Transport::closed, this, &RobotLink::onClosed);
 }
@@ -36,10 +36,26 @@ void RobotLink::sendNext() {
         m_exchange.begin(p.line.toStdString(), p.echo);
         m_decoder.setPending(p.line.toStdString());
         m_activeTimeoutMs = p.timeoutMs;
+        m_rxActive = 0;
+        m_droppedAtStart = m_decoder.droppedBytes();
+        m_lineSeen = false;
         m_timeout.start(p.timeoutMs);
         emit traffic(QStringLiteral("tx"), p.line);
         m_transport->write(QByteArray::fromStdString(bytes));
     }
+}
+
+QString RobotLink::timeoutWords() const {
+    const QString base = QStringLiteral("timeout: no prompt within %1 ms").arg(m_activeTimeoutMs);
+    if (m_rxActive == 0) return base + QStringLiteral(" (nothing was received)");
+    const long noise = m_decoder.droppedBytes() - m_droppedAtStart;
+    if (!m_lineSeen && noise > 0) {
+        return base + QStringLiteral(
+                          " (only line noise was received: %1 unreadable bytes; is the baud rate "
+                          "right?)")
+                          .arg(noise);
+    }
+    return base;
 }
 
 void RobotLink::finish(const QString& error) {
@@ -74,9 +90,12 @@ void RobotLink::clearQueue() {
 }
 
 void RobotLink::onReceived(const QByteArray& bytes) {
+    m_rxSinceOpen += bytes.size();
+    if (m_active) m_rxActive += bytes.size();
     std::vector<Event> events;
     m_decoder.feed(std::string_view(bytes.constData(), static_cast<size_t>(bytes.size())), events);
     for (const Event& e : events) {
+        if (m_active && e.kind != Event::Kind::Noise) m_lineSeen = true;
         if (e.kind != Event::Kind::Prompt) {
             emit traffic(e.kind == Event::Kind::Error   ? QStringLiteral("err")
                          : e.kind == Event::Kind::Noise ? QStringLiteral("noise")

@@ -29,6 +29,9 @@ public:
     bool idle() const { return !m_active && m_queue.empty(); }
     /// How many commands equal to `line` are outstanding or queued (each will still be reported).
     int outstanding(const QString& line) const;
+    /// No byte at all has come in since the transport last opened (a silent port: no robot, or the wrong
+    /// cable).
+    bool silentSinceOpen() const { return m_rxSinceOpen == 0; }
 
 signals:
     /// `error` is empty when the prompt came back without an error line.
@@ -45,6 +48,7 @@ private:
     };
     void sendNext();
     void finish(const QString& error);
+    QString timeoutWords() const;
     void onReceived(const QByteArray& bytes);
     void onClosed(const QString& reason);
 
@@ -55,6 +59,11 @@ private:
     bool m_active = false;
     QTimer m_timeout;
     int m_activeTimeoutMs = 0;
+    qint64 m_rxSinceOpen = 0;
+    // What the outstanding command received: bytes, and bytes the decoder dropped as noise.
+    qint64 m_rxActive = 0;
+    long m_droppedAtStart = 0;
+    bool m_lineSeen = false;  // a line (echo, reply, error) came back for it
 };
 
 }  // namespace hppm::robot

@@ -61,6 +61,7 @@ void RobotSession::attach(std::unique_ptr<Transport> transport) {
     connect(m_sender.get(), &Sender::stateChanged, this, &RobotSession::onSenderState);
     connect(m_sender.get(), &Sender::progress, this, &RobotSession::onSenderProgress);
     connect(m_sender.get(), &Sender::finished, this, &RobotSession::onSenderFinished);
+    connect(m_sender.get(), &Sender::notice, this, &RobotSession::transferNotice);
 }
 
 void RobotSession::detach() {

@@ -79,6 +79,8 @@ public:
     bool transferActive() const {
         return transferState() == Sender::State::Running || transferState() == Sender::State::Paused;
     }
+    /// How the last transfer ended: NothingSent when no motion command went out (a refusal, a silent line).
+    Sender::Outcome transferOutcome() const { return m_sender ? m_sender->outcome() : Sender::Outcome::None; }
     /// The last waypoint the robot acknowledged in the last transfer (-1 = none).
     int lastAcked() const { return m_sender ? m_sender->lastAcked() : -1; }
     /// The path of the last transfer started.
@@ -120,6 +122,9 @@ signals:
     void freshPose(const hppm::robot::Joints& at, const QString& error);
 
     void transferStarted(int from, int total);
+    /// What the user must know as a transfer starts (Sender::notice): an approach move and its target, a
+    /// waypoint found reached before the stop and not sent again.
+    void transferNotice(const QString& text);
     /// After every acknowledged waypoint: 1-based count, elapsed and predicted remaining seconds.
     void progress(int acked, int total, double elapsedS, double remainingS);
     void transferPaused(int lastAcked);

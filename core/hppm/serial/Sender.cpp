@@ -32,8 +32,11 @@ void Sender::start(const PreparedPath& path, int from, bool approach) {
     m_from = std::clamp(from, 0, total());
     m_next = m_from;
     m_lastAcked = m_from - 1;
+    m_firstMove = m_from;
     m_approach = approach;
     m_pauseRequested = false;
+    m_motionSent = false;
+    m_outcome = Outcome::None;
     note(QStringLiteral("info"), QStringLiteral("send waypoints %1..%2 of %3 at speed %4 %")
                                      .arg(m_from)
                                      .arg(total() - 1)
@@ -78,10 +81,13 @@ void Sender::abort() {
     m_link->halt();
     if (m_state == State::Running) rememberInFlight();
     m_step = Step::None;
+    m_outcome = Outcome::Aborted;
     note(QStringLiteral("info"),
          QStringLiteral("aborted by the user: halted after waypoint %1 of %2").arg(m_lastAcked).arg(total()));
     setState(State::Aborted);
-    emit finished(false, QStringLiteral("aborted; last acknowledged waypoint %1").arg(m_lastAcked),
+    emit finished(false,
+                  m_lastAcked >= 0 ? QStringLiteral("aborted; last acknowledged waypoint %1").arg(m_lastAcked)
+                                   : QStringLiteral("aborted; no waypoint was acknowledged"),
                   m_lastAcked);
 }
 
@@ -93,21 +99,53 @@ void Sender::rememberInFlight() {
     m_inFlight = -1;
     if (m_step != Step::Move || m_next >= total()) return;
     m_inFlight = m_next;
-    m_inFlightFrom = m_next == m_from ? m_attemptStart : m_path.waypoints[static_cast<size_t>(m_next - 1)];
+    m_inFlightFrom =
+        m_next == m_firstMove ? m_attemptStart : m_path.waypoints[static_cast<size_t>(m_next - 1)];
 }
 
 void Sender::fail(const QString& message) {
     rememberInFlight();
     m_step = Step::None;
-    const QString m =
-        message + QStringLiteral("; last acknowledged waypoint %1 of %2").arg(m_lastAcked).arg(total());
+    m_outcome = m_motionSent ? Outcome::Stopped : Outcome::NothingSent;
+    // "-1" names no waypoint: say what happened instead.
+    const QString last = QStringLiteral("last acknowledged waypoint %1 of %2").arg(m_lastAcked).arg(total());
+    QString m = message;
+    if (!m_motionSent) {
+        m += QStringLiteral("; nothing was sent") +
+             (m_lastAcked >= 0 ? QStringLiteral("; ") + last : QString());
+    } else {
+        m += m_lastAcked >= 0 ? QStringLiteral("; ") + last
+                              : QStringLiteral("; no waypoint was acknowledged (of %1)").arg(total());
+    }
     note(QStringLiteral("fail"), m);
     setState(State::Failed);
     emit finished(false, m, m_lastAcked);
 }
 
+void Sender::say(const QString& text) {
+    note(QStringLiteral("info"), text);
+    emit notice(text);
+}
+
+QString Sender::setupFailure(const QString& line, const QString& error) const {
+    // Nothing at all came back since the line opened: no robot is listening (or not at this baud rate).
+    if (m_link->silentSinceOpen() && error.startsWith(QLatin1String("timeout"))) {
+        return QStringLiteral(
+                   "the robot does not answer on %1: nothing was received in reply to '%2' (is the "
+                   "controller "
+                   "switched on and its serial cable connected, and is it set to %3 baud, %4%5%6?)")
+            .arg(m_link->transport()->name(), line)
+            .arg(m_profile.serial.baud)
+            .arg(m_profile.serial.dataBits)
+            .arg(QChar::fromLatin1(m_profile.serial.parity))
+            .arg(m_profile.serial.stopBits);
+    }
+    return QStringLiteral("'%1': %2").arg(line, error);
+}
+
 void Sender::succeed(const QString& message) {
     m_step = Step::None;
+    m_outcome = Outcome::Done;
     note(QStringLiteral("done"), message);
     setState(State::Done);
     emit finished(true, message, m_lastAcked);
@@ -120,8 +158,9 @@ void Sender::issue(const QString& line, int timeoutMs, bool echo) {
 
 void Sender::sendMove(int k) {
     m_step = Step::Move;
+    m_motionSent = true;
     const double predicted =
-        k == m_from && m_firstMoveS > 0 ? m_firstMoveS : m_path.moveSeconds[static_cast<size_t>(k)];
+        k == m_firstMove && m_firstMoveS > 0 ? m_firstMoveS : m_path.moveSeconds[static_cast<size_t>(k)];
     const int timeout =
         static_cast<int>(std::ceil((m_profile.timeoutFactor * predicted + m_profile.timeoutMarginS) * 1000));
     issue(QString::fromStdString(formatMa(m_path.waypoints[static_cast<size_t>(k)])), timeout);
@@ -136,7 +175,7 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
         if (m_step == Step::Move) {
             fail(QStringLiteral("waypoint %1 (%2): %3").arg(m_next).arg(line, error));
         } else {
-            fail(QStringLiteral("'%1': %2").arg(line, error));
+            fail(setupFailure(line, error));
         }
         return;
     }
@@ -168,14 +207,33 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
                 moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_from)], m_path.speedPct);
             if (!where.atStart() && !m_approach) {
                 return fail(
-                    QStringLiteral("the arm is %1 deg away from waypoint %2 (the path's %3); move it there "
-                                   "first or allow the approach move")
+                    QStringLiteral("the arm is %1 deg away from waypoint %2 (%3); move it there first or "
+                                   "allow the approach move")
                         .arg(off, 0, 'f', 3)
                         .arg(std::max(m_from - 1, 0))
-                        .arg(m_from == 0 ? QStringLiteral("start") : QStringLiteral("resume point")));
+                        .arg(m_from == 0 ? QStringLiteral("the path's start")
+                                         : QStringLiteral("the last acknowledged, where the resume starts")));
             }
-            if (!where.atStart())
-                note(QStringLiteral("info"), QStringLiteral("approach move of %1 deg").arg(off, 0, 'f', 3));
+            const bool approaching = !where.atStart();
+            if (approaching) {
+                // The unplanned move goes to the pose the arm should stand at: the path's start, or the last
+                // acknowledged waypoint. From there the path goes on along its verified moves.
+                m_firstMove = where.waypoint;
+                m_next = m_firstMove;
+                m_firstMoveS = moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_firstMove)],
+                                           m_path.speedPct);
+                say(m_from == 0
+                        ? QStringLiteral(
+                              "approach: the arm is %1 deg away from the path's start (waypoint 0); "
+                              "it moves there first in one unplanned joint move")
+                              .arg(off, 0, 'f', 3)
+                        : QStringLiteral("approach: the arm is %1 deg away from waypoint %2 (the last "
+                                         "acknowledged); it moves back there first in one unplanned joint "
+                                         "move, then the path resumes with waypoint %3")
+                              .arg(off, 0, 'f', 3)
+                              .arg(m_firstMove)
+                              .arg(m_from));
+            }
             m_attemptStart = at;
             m_elapsed.restart();
             const int lost = std::exchange(m_inFlight, -1);
@@ -183,7 +241,7 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             // pose) means the move to k ran and only its prompt was lost. That needs no memory, so it also
             // holds for `hppm send --from` in a new process. Resuming at 0, only this Sender knows where
             // the arm was before its first move.
-            if (m_from < total() && (m_from > 0 || lost == 0)) {
+            if (!approaching && m_from < total() && (m_from > 0 || lost == 0)) {
                 // `w` is answered only once motion has ended. The robot reports a pose with three decimals
                 // of a target it parsed with three: 0.002 deg apart is the same pose.
                 constexpr double kSameDeg = 0.002;
@@ -191,10 +249,9 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
                 const Joints& before =
                     m_from > 0 ? m_path.waypoints[static_cast<size_t>(m_from - 1)] : m_inFlightFrom;
                 if (maxJointDelta(at, target) <= kSameDeg && maxJointDelta(before, target) > kSameDeg) {
-                    note(QStringLiteral("info"),
-                         QStringLiteral("waypoint %1 was reached before the stop (its prompt was lost); not "
-                                        "sent again")
-                             .arg(m_from));
+                    say(QStringLiteral("waypoint %1 was reached before the stop (its prompt was lost); not "
+                                       "sent again")
+                            .arg(m_from));
                     m_lastAcked = m_from;
                     m_next = m_from + 1;
                     emit progress(m_lastAcked + 1, total(), 0.0, m_path.remainingSeconds(m_lastAcked));
@@ -233,7 +290,15 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             if (off > 0.01)
                 return fail(
                     QStringLiteral("the arm reports a pose %1 deg away from the goal").arg(off, 0, 'g', 3));
-            succeed(QStringLiteral("sent %1 waypoints; the arm is at the goal").arg(total() - m_from));
+            // Every waypoint sent, counted once; an approach back to the last acknowledged one is said.
+            succeed(
+                m_firstMove < m_from
+                    ? QStringLiteral("sent waypoint %1 again as the approach, then waypoints %2..%3; the arm "
+                                     "is at the goal")
+                          .arg(m_firstMove)
+                          .arg(m_from)
+                          .arg(total() - 1)
+                    : QStringLiteral("sent %1 waypoints; the arm is at the goal").arg(total() - m_from));
             return;
         }
         case Step::None:

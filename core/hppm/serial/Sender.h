@@ -19,12 +19,19 @@ class Sender : public QObject {
 public:
     enum class State { Idle, Running, Paused, Done, Failed, Aborted };
     Q_ENUM(State)
+    /// How the last transfer ended, for exit codes: NothingSent = it ended before a motion command went out
+    /// (a check refused it: limits, speed cap, power, homing, the arm's pose; or the line failed during the
+    /// set-up: no answer, a hang-up), so the arm did not move; Stopped = it ended after moves went out.
+    enum class Outcome { None, Done, NothingSent, Stopped, Aborted };
+    Q_ENUM(Outcome)
 
     Sender(RobotLink* link, RobotProfile profile, QObject* parent = nullptr);
 
-    /// Sends waypoints from..N-1 (`from` = 0: the whole path). `approach` allows the first move to start
-    /// from wherever the arm is (an unplanned joint move); without it the arm must already be at the path's
-    /// start (or, when resuming, between waypoints from-1 and from). Only an explicit user action calls this.
+    /// Sends waypoints from..N-1 (`from` = 0: the whole path). Without `approach` the arm must already be
+    /// at the path's start (or, when resuming, on the move from waypoint from-1 to from). `approach` allows
+    /// one unplanned joint move from wherever the arm is to that pose first: to waypoint 0, or, resuming, to
+    /// waypoint from-1, the last acknowledged (never straight to waypoint from, which would skip the
+    /// verified move from-1 -> from); notice() says so. Only an explicit user action calls this.
     void start(const PreparedPath& path, int from = 0, bool approach = false);
     /// Stops after the waypoint now moving is acknowledged; resume() continues.
     void pause();
@@ -33,6 +40,9 @@ public:
     void abort();
 
     State state() const { return m_state; }
+    Outcome outcome() const { return m_outcome; }
+    /// Whether the transfer now running (or the last one) sent a motion command.
+    bool motionSent() const { return m_motionSent; }
     /// Index of the last waypoint the robot acknowledged, -1 = none.
     int lastAcked() const { return m_lastAcked; }
     int total() const { return static_cast<int>(m_path.waypoints.size()); }
@@ -46,6 +56,9 @@ signals:
     void stateChanged(hppm::robot::Sender::State state);
     /// The transfer ended; `lastAcked` is the waypoint to resume after.
     void finished(bool ok, const QString& message, int lastAcked);
+    /// Something the user must know about the transfer as it starts (also in the log): an approach move and
+    /// where it goes, a waypoint found reached before the stop and not sent again.
+    void notice(const QString& text);
 
 private:
     enum class Step { None, Echo, Status, Speed, Where, Move, Final };
@@ -53,6 +66,9 @@ private:
     void sendMove(int k);
     void issue(const QString& line, int timeoutMs, bool echo = true);
     void fail(const QString& message);
+    void say(const QString& text);
+    /// The failure of a set-up command (`echo on` ... `w`) in words: a silent line says so.
+    QString setupFailure(const QString& line, const QString& error) const;
     void rememberInFlight();
     void succeed(const QString& message);
     void setState(State s);
@@ -66,7 +82,10 @@ private:
     int m_from = 0;
     int m_next = 0;
     int m_lastAcked = -1;
+    int m_firstMove = 0;  // the first waypoint this attempt sends (from, or from-1 for a resume's approach)
     bool m_approach = false;
+    bool m_motionSent = false;
+    Outcome m_outcome = Outcome::None;
     bool m_pauseRequested = false;
     double m_firstMoveS = 0;
     // The move that was outstanding when the last transfer stopped (-1 = none) and the pose the arm was at

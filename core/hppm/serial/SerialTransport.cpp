@@ -1,11 +1,35 @@
 #include "hppm/serial/SerialTransport.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
+#include <QFile>
 #include <QFileInfo>
 #include <QSerialPort>
+#include <cerrno>
+#include <cstring>
 
 namespace hppm::robot {
+
+QString whyNotASerialPort(const QString& device) {
+    const QByteArray path = QFile::encodeName(device);
+    struct stat st {};
+    if (::stat(path.constData(), &st) != 0) {
+        return errno == ENOENT ? QStringLiteral("does not exist")
+                               : QString::fromLocal8Bit(std::strerror(errno));
+    }
+    if (S_ISDIR(st.st_mode)) return QStringLiteral("is a folder, not a serial device");
+    if (S_ISREG(st.st_mode)) return QStringLiteral("is a regular file, not a serial device");
+    if (!S_ISCHR(st.st_mode)) return QStringLiteral("is not a serial device (not a character device)");
+    // A character device that is no terminal (/dev/null, /dev/zero) has no line settings: Qt's open fails
+    // with "Inappropriate ioctl for device".
+    const int fd = ::open(path.constData(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return {};  // the open that follows reports why
+    const bool tty = ::isatty(fd) == 1;
+    ::close(fd);
+    return tty ? QString() : QStringLiteral("is a character device but not a serial device (not a terminal)");
+}
 
 QString resolvePortDevice(const QString& typed, QString* error) {
     auto refuse = [&](const QString& why) {
@@ -22,10 +46,9 @@ QString resolvePortDevice(const QString& typed, QString* error) {
     }
     if (!fi.exists()) return refuse(QStringLiteral("%1 does not exist").arg(path));
     const QString device = fi.canonicalFilePath();
-    struct stat st {};
-    if (::stat(device.toLocal8Bit().constData(), &st) != 0 || !S_ISCHR(st.st_mode)) {
+    if (const QString why = whyNotASerialPort(device); !why.isEmpty()) {
         const QString shown = device == path ? path : QStringLiteral("%1 (-> %2)").arg(path, device);
-        return refuse(QStringLiteral("%1 is not a serial device (not a character device)").arg(shown));
+        return refuse(QStringLiteral("%1 %2").arg(shown, why));
     }
     return device;
 }
@@ -54,7 +77,7 @@ public slots:
                                : m_settings.flow == "software" ? QSerialPort::SoftwareControl
                                                                : QSerialPort::NoFlowControl);
         if (!m_port->open(QIODevice::ReadWrite)) {
-            emit failed(m_name + QStringLiteral(": ") + m_port->errorString());
+            emit failed(m_name + QStringLiteral(": ") + openFailure());
             return;
         }
         emit opened();
@@ -76,12 +99,55 @@ signals:
     void failed(const QString& message);
 
 private:
+    // As QSerialPort does: a bare name is a device in /dev.
+    QString devicePath() const {
+        return m_name.contains(QLatin1Char('/')) ? m_name : QStringLiteral("/dev/") + m_name;
+    }
+
+    // Why the open failed, in words (Qt's errno text is misleading here: "Inappropriate ioctl for device"
+    // for a file that is not a terminal).
+    QString openFailure() const {
+        const QString device = devicePath();
+        if (const QString why = whyNotASerialPort(device); !why.isEmpty()) return why;
+        const QString qt = m_port->errorString();
+        switch (m_port->error()) {
+            case QSerialPort::DeviceNotFoundError:
+                return QStringLiteral("does not exist");
+            case QSerialPort::PermissionError:
+                if (::access(QFile::encodeName(device).constData(), R_OK | W_OK) != 0) {
+                    return QStringLiteral(
+                        "permission denied: this user may not open it (on Debian, add the user to the "
+                        "'dialout' group and log in again)");
+                }
+                return QStringLiteral("in use by another program (%1)").arg(qt);
+            case QSerialPort::OpenError:
+                return QStringLiteral("already open");
+            default:
+                return qt.isEmpty() ? QStringLiteral("cannot be opened") : qt;
+        }
+    }
+
     void onError(QSerialPort::SerialPortError e) {
         if (e == QSerialPort::NoError || e == QSerialPort::TimeoutError || !m_port->isOpen()) return;
-        // Any other error on an open port (a hang-up reads as ResourceError) ends the session.
-        const QString why = m_port->errorString();
+        // Any other error on an open port ends the session. A hang-up reads as ResourceError or, when the
+        // read found the end of the line, ReadError, with whatever errno was left over ("Inappropriate ioctl
+        // for device"): name the cause instead.
+        const QString qt = m_port->errorString();
         m_port->close();
-        emit closed(why.isEmpty() ? QStringLiteral("serial error") : why);
+        QString why;
+        if (e == QSerialPort::ResourceError || e == QSerialPort::ReadError) {
+            why = QFileInfo::exists(devicePath())
+                      ? QStringLiteral(
+                            "the line was hung up: the other end closed it (the controller switched off or "
+                            "reset, the cable pulled, or the program serving the port ended)")
+                      : QStringLiteral(
+                            "the line was hung up: the device %1 is gone (unplugged, or the program serving "
+                            "it ended)")
+                            .arg(devicePath());
+        } else {
+            why = QStringLiteral("serial port error: %1").arg(qt.isEmpty() ? QStringLiteral("unknown") : qt);
+        }
+        emit closed(why);
     }
 
     QString m_name;

@@ -16,6 +16,10 @@ class SerialWorker;
 /// naming the path, when it is empty, does not exist, is a dangling link or is not a character device.
 QString resolvePortDevice(const QString& typed, QString* error);
 
+/// Why `device` cannot be a serial port, in words ("does not exist", "is a regular file, not a serial
+/// device", "is a character device but not a serial device (not a terminal)"); "" when it may be one.
+QString whyNotASerialPort(const QString& device);
+
 class SerialTransport : public Transport {
     Q_OBJECT
 public:
