@@ -69,7 +69,7 @@ hppm_core_library(io PUBLIC hppm_method hppm_robot Qt6::Core SOURCES
   hppm/io/Report.cpp hppm/io/Report.h
   hppm/io/ProfileJson.cpp hppm/io/ProfileJson.h
   hppm/io/Builtins.cpp hppm/io/Builtins.h
-  hppm/io/SafeWrite.cpp hppm/io/SafeWrite.h
+  hppm/io/SafeWrite.cpp hppm/io/SafeWrite.h hppm/io/AppendFile.h
   hppm/io/Save.cpp hppm/io/Save.h
 )
 # The built-in scenarios travel inside every binary that links hppm::io (":/scenarios/case1.json").

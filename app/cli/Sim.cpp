@@ -6,6 +6,7 @@
 #include <csignal>
 
 #include "Cli.h"
+#include "hppm/io/AppendFile.h"
 #include "hppm/io/ProfileJson.h"
 #include "hppm/serial/PtyServer.h"
 
@@ -71,15 +72,20 @@ int cmdSim(const QStringList& args) {
     if (!prof.ok()) return inputError(prof.error);
 
     robot::SimSession session(*prof.profile, so, static_cast<int>(delayMs));
-    QFile logFile;
+    // The executed log is the ground truth of the tests: a line it could not take (a full disk) is said at
+    // once and makes the exit code 1, never a silently shorter log.
+    io::AppendFile logFile;
+    bool logFailed = false;
     if (p.isSet(log)) {
-        logFile.setFileName(p.value(log));
-        if (!logFile.open(QIODevice::WriteOnly | QIODevice::Append | QIODevice::Text)) {
-            return inputError(p.value(log).toStdString() + ": " + logFile.errorString().toStdString());
-        }
-        session.robot().onExecuted = [&logFile](const std::string& line) {
-            logFile.write(QByteArray::fromStdString(line + "\n"));
-            logFile.flush();  // a test reads it while the simulator runs
+        if (const io::WriteOutcome r = logFile.open(QFile::encodeName(p.value(log)).toStdString()); !r.ok())
+            return inputError(r.message);
+        session.robot().onExecuted = [&logFile, &logFailed](const std::string& line) {
+            // One write per line, unbuffered: a test reads it while the simulator runs.
+            const io::WriteOutcome r = logFile.append(line + "\n");
+            if (!r.ok() && !logFailed) {
+                logFailed = true;
+                std::fprintf(stderr, "hppm: --log: %s\n", r.message.c_str());
+            }
         };
     }
     robot::PtyServer server(&session, p.value(link));
@@ -104,7 +110,7 @@ int cmdSim(const QStringList& args) {
     });
     stopPoll.start(50);
     QCoreApplication::exec();
-    return kOk;
+    return logFailed ? kFailed : kOk;
 }
 
 }  // namespace hppm::cli

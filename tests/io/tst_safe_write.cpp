@@ -20,6 +20,8 @@
 #include <random>
 
 #include "../TestUtil.h"
+#include "../support/TinyDisk.h"
+#include "hppm/io/AppendFile.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/SafeWrite.h"
@@ -38,6 +40,8 @@
 #endif
 
 using namespace hppm;
+using test::canMount;
+using test::TinyDisk;
 namespace fault = hppm::io::fault;
 
 namespace {
@@ -58,6 +62,7 @@ struct Writer {
     const char* name;
     bool keepsBackup;
     std::function<std::string(const QString& path)> write;
+    bool appends = false;  // an append-only log (io::AppendFile): only the open and write steps apply
 };
 
 const Scenario& case1() {
@@ -94,6 +99,19 @@ std::vector<Writer> writers() {
                      return io::saveBytes(
                          QByteArray::fromStdString(robot::rapl3Program(prof, pp, {"case1", "built-in"})), p);
                  }});
+    // `hppm sim --log`: the executed-command log grows a line at a time.
+    w.push_back({"append log (hppm sim --log)", false,
+                 [](const QString& p) {
+                     io::AppendFile log;
+                     if (io::WriteOutcome r = log.open(QFile::encodeName(p).toStdString()); !r.ok())
+                         return r.message;
+                     // Over a page (a full disk may still take what fits in the file's last page) and over
+                     // the 100 bytes of the matrix's short write.
+                     std::string lines;
+                     for (int i = 0; i < 200; ++i) lines += "ma 0.000 90.000 -90.000 0.000 0.000\n";
+                     return log.append(lines).message;
+                 },
+                 true});
 #ifdef HPPM_TEST_PICTURES
     auto image = [] {
         QImage img(64, 48, QImage::Format_ARGB32);
@@ -150,39 +168,6 @@ QStringList listing(const QString& dir) {
 struct Injected {
     explicit Injected(fault::Injection i) { fault::inject(i); }
     ~Injected() { fault::inject(std::nullopt); }
-};
-
-bool canMount() {
-    return ::geteuid() == 0;
-}
-
-/// A tmpfs of `kb` KiB mounted at a fresh folder (root only); unmounted at destruction.
-struct TinyDisk {
-    QTemporaryDir dir;
-    bool mounted = false;
-    std::string error;
-    explicit TinyDisk(int kb) {
-        const std::string opts = "size=" + std::to_string(kb) + "k";
-        if (::mount("tmpfs", dir.path().toLocal8Bit().constData(), "tmpfs", 0, opts.c_str()) == 0)
-            mounted = true;
-        else
-            error = std::strerror(errno);
-    }
-    ~TinyDisk() {
-        if (mounted) ::umount2(dir.path().toLocal8Bit().constData(), MNT_DETACH);
-    }
-    QString path(const char* name) const { return dir.filePath(QString::fromLatin1(name)); }
-    /// Fills the disk to the last byte.
-    void fill() const {
-        QFile f(path("fill"));
-        if (!f.open(QIODevice::WriteOnly | QIODevice::Unbuffered)) return;
-        const QByteArray block(512, 'x');
-        while (f.write(block) == block.size()) {
-        }
-        QByteArray one(1, 'x');
-        while (f.write(one) == 1) {
-        }
-    }
 };
 
 }  // namespace
@@ -257,7 +242,9 @@ private slots:
                     w.keepsBackup ? io::toJson(test::builtin("two-link")) : "previous";
                 writeRaw(target, previous);
                 writeRaw(bak, "older");
-                const bool stepUsed = fc.injection.step != fault::Step::Backup || w.keepsBackup;
+                const fault::Step step = fc.injection.step;
+                const bool stepUsed = w.appends ? step == fault::Step::Open || step == fault::Step::Write
+                                                : step != fault::Step::Backup || w.keepsBackup;
                 std::string err;
                 {
                     const Injected inj(fc.injection);
@@ -288,7 +275,7 @@ private slots:
             }
         }
         qInfo("fault matrix (writer | fault | result), %d cells:\n%s", cells, qPrintable(matrix.join('\n')));
-        QVERIFY(cells >= 5 * 14);
+        QVERIFY(cells >= 6 * 14);
     }
 
     void dirSyncFailure_isReportedAndTheBackupHoldsThePrevious() {
@@ -368,14 +355,59 @@ private slots:
         QCOMPARE(readAll(target + ".bak"), QByteArray("<missing>"));
     }
 
+    // The CLI tells a missing folder, a full disk, a read-only file system and a permission error apart in
+    // words (exit 2, the file named, nothing reported as written), on real file systems (root: CI).
+    void cli_fourFaults_areToldApartInWords() {
+        if (!canMount()) QSKIP("needs root to mount a tmpfs and to run as another user (CI runs as root)");
+        struct Case {
+            QString target;
+            const char* words;
+            QStringList prefix;  // the command that runs hppm (setpriv for the permission case)
+        };
+        QTemporaryDir base;
+        std::vector<Case> cases;
+        cases.push_back({base.filePath("no/such/folder/p.csv"), "does not exist", {}});
+        TinyDisk full(16);
+        if (!full.mounted) QSKIP(qPrintable(QString::fromStdString("mount tmpfs: " + full.error)));
+        full.fill();
+        cases.push_back({full.path("p.csv"), "the disk is full (No space left on device)", {}});
+        TinyDisk ro(64);
+        QVERIFY(ro.mounted && ro.makeReadOnly());
+        cases.push_back({ro.path("p.csv"), "the file system is read-only (Read-only file system)", {}});
+        // A folder root owns and others may only enter: `nobody` may not write there.
+        QVERIFY(QFile::setPermissions(base.path(), QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner |
+                                                       QFile::ReadOther | QFile::ExeOther));
+        QVERIFY(QDir(base.path()).mkdir(QStringLiteral("locked")));
+        cases.push_back({base.filePath("locked/p.csv"),
+                         "permission denied (Permission denied)",
+                         {"setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"}});
+        for (const Case& c : cases) {
+            QProcess p;
+            QStringList args = c.prefix;
+            args << QStringLiteral(HPPM_CLI) << "plan"
+                 << "case1"
+                 << "--quiet"
+                 << "--out" << c.target;
+            p.start(args.takeFirst(), args);
+            QVERIFY(p.waitForFinished(60000));
+            const QString err = QString::fromUtf8(p.readAllStandardError());
+            QVERIFY2(p.exitCode() == 2,
+                     qPrintable(c.target + ": exit " + QString::number(p.exitCode()) + err));
+            QVERIFY2(err.startsWith(QStringLiteral("hppm: ") + c.target + QStringLiteral(": not saved: ")) &&
+                         err.contains(QLatin1String(c.words)),
+                     qPrintable(err));
+            QVERIFY(!QFileInfo::exists(c.target));
+            qInfo("%s -> %s", qPrintable(c.target), qPrintable(err.trimmed()));
+        }
+    }
+
     void readOnlyMount_saysReadOnly() {
         if (!canMount()) QSKIP("needs root to mount a tmpfs read-only");
         TinyDisk disk(64);
         if (!disk.mounted) QSKIP(qPrintable(QString::fromStdString("mount tmpfs: " + disk.error)));
         const QString target = disk.path("s.json");
         writeRaw(target, "previous");
-        QVERIFY(::mount(nullptr, disk.dir.path().toLocal8Bit().constData(), nullptr, MS_REMOUNT | MS_RDONLY,
-                        nullptr) == 0);
+        QVERIFY(disk.makeReadOnly());
         const std::string err = io::saveScenario(case1(), target);
         QVERIFY2(err.find("the file system is read-only") != std::string::npos, err.c_str());
         QCOMPARE(readAll(target), QByteArray("previous"));

@@ -15,6 +15,8 @@
 #include <cstring>
 #include <mutex>
 
+#include "hppm/io/AppendFile.h"
+
 namespace hppm::io {
 
 namespace {
@@ -328,14 +330,15 @@ WriteOutcome Writer::plainWrite() {
     return {};
 }
 
-WriteOutcome Writer::run() {
+/// The target's folder is missing or not a folder (or cannot be looked at): the outcome, else nullopt.
+std::optional<WriteOutcome> folderProblem(const std::string& shown, const std::string& dir) {
     struct stat dirSt {};
-    if (::stat(m_dir.c_str(), &dirSt) != 0) {
+    if (::stat(dir.c_str(), &dirSt) != 0) {
         WriteOutcome r;
         r.osError = errno;
         r.fault = errno == ENOENT ? WriteFault::MissingFolder : classify(errno);
-        r.message = m_shown + ": not saved: " +
-                    (errno == ENOENT ? "the folder " + m_dir + " does not exist" : describeOsError(errno)) +
+        r.message = shown + ": not saved: " +
+                    (errno == ENOENT ? "the folder " + dir + " does not exist" : describeOsError(errno)) +
                     "; nothing was written";
         return r;
     }
@@ -343,9 +346,14 @@ WriteOutcome Writer::run() {
         WriteOutcome r;
         r.osError = ENOTDIR;
         r.fault = WriteFault::MissingFolder;
-        r.message = m_shown + ": not saved: " + m_dir + " is not a folder; nothing was written";
+        r.message = shown + ": not saved: " + dir + " is not a folder; nothing was written";
         return r;
     }
+    return std::nullopt;
+}
+
+WriteOutcome Writer::run() {
+    if (auto problem = folderProblem(m_shown, m_dir)) return *problem;
     struct stat st {};
     if (::stat(m_target.c_str(), &st) == 0) {
         if (S_ISDIR(st.st_mode)) {
@@ -442,6 +450,69 @@ WriteOutcome writeFileSafely(const std::string& path, std::string_view bytes,
         return r;
     }
     return Writer(path, bytes, options).run();
+}
+
+AppendFile::~AppendFile() {
+    if (m_fd >= 0) ::close(m_fd);
+}
+
+WriteOutcome AppendFile::open(const std::string& path) {
+    m_path = path;
+    m_failed = {};
+    auto fail = [&](int err) {
+        struct stat st {};
+        m_failed.fault = classify(err);
+        m_failed.osError = err;
+        m_failed.message = path + ": not saved: " + describeOsError(err) + " while opening it to append" +
+                           (::stat(path.c_str(), &st) == 0 ? "; the previous version is unchanged"
+                                                           : "; nothing was written");
+        return m_failed;
+    };
+    if (auto problem = folderProblem(path, folderOf(resolveTarget(path)))) return m_failed = *problem;
+    if (const int e = injected(fault::Step::Open)) return fail(e);
+    m_fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0666);
+    if (m_fd < 0) return fail(errno);
+    return {};
+}
+
+WriteOutcome AppendFile::append(std::string_view bytes) {
+    if (!m_failed.ok()) return m_failed;
+    if (m_fd < 0) {
+        m_failed.fault = WriteFault::Other;
+        m_failed.message = m_path + ": not saved: the file is not open";
+        return m_failed;
+    }
+    // A failed append is cut back to where it began: the log keeps whole entries only.
+    struct stat st {};
+    const off_t before = ::fstat(m_fd, &st) == 0 ? st.st_size : -1;
+    const auto f = currentFault();
+    size_t done = 0;
+    while (done < bytes.size()) {
+        size_t chunk = bytes.size() - done;
+        int err = 0;
+        if (f && f->step == fault::Step::Write) {
+            const auto allowed = static_cast<size_t>(std::max<long long>(0, f->afterBytes));
+            if (done >= allowed) err = f->error;
+            chunk = std::min(chunk, allowed - std::min(allowed, done));
+        }
+        if (err == 0) {
+            const ssize_t n = ::write(m_fd, bytes.data() + done, chunk);
+            if (n < 0 && errno == EINTR) continue;
+            if (n > 0) {
+                done += static_cast<size_t>(n);
+                continue;
+            }
+            err = n < 0 ? errno : EIO;
+        }
+        const bool cut = done > 0 && (before < 0 || ::ftruncate(m_fd, before) != 0);
+        m_failed.fault = classify(err);
+        m_failed.osError = err;
+        m_failed.message = m_path + ": not saved: " + describeOsError(err) + " while appending; " +
+                           (cut ? "its last entry is cut short" : "the previous version is unchanged") +
+                           " and nothing more is written to it";
+        return m_failed;
+    }
+    return {};
 }
 
 std::string backupPathOf(const std::string& path) {
