@@ -5,19 +5,25 @@
 
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QLayout>
 #include <QLineEdit>
 #include <QMenu>
+#include <QMessageBox>
 #include <QMimeData>
+#include <QPointer>
 #include <QSignalSpy>
 #include <QSlider>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QToolBar>
 #include <QtTest>
 
 #include "../TestUtil.h"
+#include "../support/TinyDisk.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/SafeWrite.h"
 #include "hppm/model/Ik.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
@@ -35,6 +41,76 @@ using namespace hppm::ui;
 namespace {
 QPoint px(const WorkspaceView* v, const Vec2& p) {
     return v->toScreen(p).toPoint();
+}
+
+QByteArray readAll(const QString& path) {
+    QFile f(path);
+    return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray("<missing>");
+}
+
+// Answers the modal dialogs of File > Save As… and File > Export as a user would: the file dialog gets
+// `path`, the unverified-path warning is answered Save, a message box is read and closed. A dialog is
+// answered once it has been up for three polls, through a queued call (answered while exec() is still
+// showing it, before its event loop runs, it would hide and exec() would wait for ever), and again at every
+// poll until it closes.
+class ModalDriver : public QObject {
+public:
+    explicit ModalDriver(QString path) : m_path(std::move(path)) {
+        connect(&m_timer, &QTimer::timeout, this, &ModalDriver::poll);
+        m_timer.start(10);
+    }
+    int fileDialogs = 0;
+    QString boxTitle, boxText;
+
+private:
+    void poll() {
+        QWidget* m = QApplication::activeModalWidget();
+        m_seen = m != nullptr && m == m_last && m->isVisible() ? m_seen + 1 : 0;
+        m_last = m;
+        const bool first = m_seen == 3;
+        if (m_seen < 3) return;  // and again every poll until it closes (a file dialog may not take it yet)
+        if (auto* fd = qobject_cast<QFileDialog*>(m)) {
+            fileDialogs += first ? 1 : 0;
+            fd->setOption(QFileDialog::DontConfirmOverwrite);
+            QTimer::singleShot(0, fd, [fd, path = m_path] {
+                // As a user types it: the folder, then the name in the name field (selectFile() of a file in
+                // another folder may leave only the folder selected while that folder loads).
+                const QFileInfo target(path);
+                if (fd->directory().absolutePath() != target.absolutePath())
+                    fd->setDirectory(target.absolutePath());
+                if (auto* name = fd->findChild<QLineEdit*>(QStringLiteral("fileNameEdit")))
+                    name->setText(target.fileName());
+                static_cast<QDialog*>(fd)->accept();  // QFileDialog::accept, through the public slot
+            });
+        } else if (auto* box = qobject_cast<QMessageBox*>(m)) {
+            if (QAbstractButton* go = box->button(QMessageBox::Save)) {  // "Export an unverified path?"
+                QMetaObject::invokeMethod(go, "click", Qt::QueuedConnection);
+                return;
+            }
+            boxTitle = box->windowTitle();
+            boxText = box->text();
+            QMetaObject::invokeMethod(box, "done", Qt::QueuedConnection, Q_ARG(int, QMessageBox::Ok));
+        }
+    }
+    QString m_path;
+    QTimer m_timer;
+    QPointer<QWidget> m_last;
+    int m_seen = 0;
+};
+
+QAction* actionNamed(QWidget* w, const QString& text) {
+    for (QAction* a : w->findChildren<QAction*>()) {
+        if (a->text() == text) return a;
+    }
+    return nullptr;
+}
+
+// The status bar's result label says "Saved …" / "Exported …" after a save or an export.
+bool statusClaims(MainWindow& w, const QString& word) {
+    for (const QLabel* l : w.statusBar()->findChildren<QLabel*>()) {
+        if (l->text().startsWith(word)) return true;
+    }
+    return false;
 }
 }  // namespace
 
@@ -507,6 +583,116 @@ private slots:
         const auto table = io::loadPathCsv(csv, &m_w->document()->scenario().arm);
         QVERIFY2(table.ok(), table.error.c_str());
         QCOMPARE(table.table.rows.size(), m_w->workspace()->result().path.size());
+    }
+
+    // Issue #26, end to end through File > Save As…, File > Save and File > Export > Path as CSV… (the file
+    // dialog's answer, the safe write, the message box): a full disk, a read-only file system, a missing
+    // folder and a permission error are told apart in words, the file and its backup stay byte-identical,
+    // the title keeps its '*', and the status bar never says "Saved" or "Exported".
+    void saveAsSaveAndExport_onEachFault_nameTheCause_andKeepTheFile() {
+        openAndPlan("case1");
+        QTemporaryDir dir;
+        QVERIFY(QDir(dir.path()).mkdir(QStringLiteral("sub")));
+        const QString file = dir.filePath(QStringLiteral("sub/arm.json"));
+        QAction* saveAs = actionNamed(m_w.get(), QStringLiteral("Save &As…"));
+        QAction* save = actionNamed(m_w.get(), QStringLiteral("&Save"));
+        QAction* exportCsv = actionNamed(m_w.get(), QStringLiteral("Path as CSV…"));
+        QVERIFY(saveAs && save && exportCsv);
+        {  // A good Save As, then an edit saved again: arm.json.bak holds the first version.
+            ModalDriver d(file);
+            saveAs->trigger();
+            QCOMPARE(d.fileDialogs, 1);
+            QCOMPARE(d.boxText, QString());
+            QVERIFY(statusClaims(*m_w, QStringLiteral("Saved")));
+            QVERIFY(m_w->document()->setRepulsion(0, 0.0123));
+            save->trigger();
+        }
+        const QByteArray saved = readAll(file), backup = readAll(file + QStringLiteral(".bak"));
+        QVERIFY(saved != backup && backup != "<missing>");
+        const QString csv = dir.filePath(QStringLiteral("sub/path.csv"));
+        {
+            ModalDriver d(csv);
+            exportCsv->trigger();
+            QVERIFY2(d.boxText.isEmpty(), qPrintable(d.boxText));
+        }
+        const QByteArray exported = readAll(csv);
+        QVERIFY(exported.size() > 100);
+        QVERIFY(m_w->document()->setRepulsion(0, 0.0456));
+        QVERIFY(m_w->isWindowModified());
+        // The re-plan's status replaces "Exported …".
+        QTRY_VERIFY_WITH_TIMEOUT(!statusClaims(*m_w, QStringLiteral("Exported")), 30000);
+
+        using S = io::fault::Step;
+        const struct {
+            io::fault::Injection fault;
+            const char* words;
+        } faults[] = {{{S::Write, ENOSPC, 0}, "the disk is full (No space left on device)"},
+                      {{S::Open, EROFS, 0}, "the file system is read-only"},
+                      {{S::Open, EACCES, 0}, "permission denied"}};
+        for (const auto& f : faults) {
+            for (QAction* a : {saveAs, exportCsv}) {
+                const bool isSave = a == saveAs;
+                ModalDriver d(isSave ? file : csv);
+                io::fault::inject(f.fault);
+                a->trigger();
+                io::fault::inject(std::nullopt);
+                QCOMPARE(d.fileDialogs, 1);
+                QCOMPARE(d.boxTitle,
+                         isSave ? QStringLiteral("Could not save") : QStringLiteral("Export failed"));
+                QVERIFY2(d.boxText.contains(QLatin1String(f.words)) &&
+                             d.boxText.contains(isSave ? file : csv) &&
+                             d.boxText.contains(QStringLiteral("the previous version is unchanged")),
+                         qPrintable(d.boxText));
+                QVERIFY(!statusClaims(*m_w, QStringLiteral("Saved")));
+                QVERIFY(!statusClaims(*m_w, QStringLiteral("Exported")));
+                QVERIFY(m_w->isWindowModified());
+                QCOMPARE(readAll(file), saved);
+                QCOMPARE(readAll(file + QStringLiteral(".bak")), backup);
+                QCOMPARE(readAll(csv), exported);
+            }
+        }
+        // A folder that went away: File > Save (no dialog: the document has its file) says so.
+        QVERIFY(QDir(dir.filePath(QStringLiteral("sub"))).removeRecursively());
+        {
+            ModalDriver d(file);
+            save->trigger();
+            QCOMPARE(d.fileDialogs, 0);
+            QVERIFY2(d.boxText.contains(QStringLiteral("the folder ") + dir.filePath(QStringLiteral("sub")) +
+                                        QStringLiteral(" does not exist")),
+                     qPrintable(d.boxText));
+            QVERIFY(m_w->isWindowModified());
+            QVERIFY(!QFileInfo::exists(file));
+        }
+
+        // The reproduction of issue #26 in the studio: a real 16 KiB disk filled to the last byte (root, CI).
+        if (!test::canMount()) QSKIP("a real full disk needs root to mount a tmpfs (CI runs as root)");
+        test::TinyDisk disk(16);
+        QVERIFY2(disk.mounted, disk.error.c_str());
+        const QString prev = disk.path("prev.json");
+        QCOMPARE(m_w->document()->saveAs(prev), QString());
+        const QByteArray before = readAll(prev);
+        disk.fill();
+        QVERIFY(m_w->document()->setRepulsion(0, 0.0789));
+        {
+            ModalDriver full(prev);
+            save->trigger();
+            QVERIFY2(
+                full.boxText.contains(prev + QStringLiteral(": not saved: the disk is full (No space left "
+                                                            "on device)")),
+                qPrintable(full.boxText));
+            QVERIFY(m_w->isWindowModified());
+            QVERIFY(!statusClaims(*m_w, QStringLiteral("Saved")));
+            QCOMPARE(readAll(prev), before);
+            QCOMPARE(readAll(prev + QStringLiteral(".bak")), QByteArray("<missing>"));
+        }
+        // The path CSV said "Writing canceled by application" on a full disk before the safe write.
+        const QString fullCsv = disk.path("path.csv");
+        ModalDriver exportFull(fullCsv);
+        exportCsv->trigger();
+        QCOMPARE(exportFull.boxTitle, QStringLiteral("Export failed"));
+        QVERIFY2(exportFull.boxText.contains(fullCsv + QStringLiteral(": not saved: the disk is full")),
+                 qPrintable(exportFull.boxText));
+        QVERIFY(!QFileInfo::exists(fullCsv));
     }
 
     void sliderDrag_isOneUndoStep() {
