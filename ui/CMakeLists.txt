@@ -33,6 +33,7 @@ add_library(hppm_ui STATIC
   hppm/ui/PlanExplain.cpp hppm/ui/PlanExplain.h
   hppm/ui/RecoveryStore.cpp hppm/ui/RecoveryStore.h
   hppm/ui/Autosave.cpp hppm/ui/Autosave.h
+  hppm/ui/StartupOpen.cpp hppm/ui/StartupOpen.h
 )
 add_library(hppm::ui ALIAS hppm_ui)
 target_include_directories(hppm_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

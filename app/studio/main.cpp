@@ -28,6 +28,7 @@
 #include "hppm/ui/PictureSave.h"
 #include "hppm/ui/PlanController.h"
 #include "hppm/ui/ScenarioDocument.h"
+#include "hppm/ui/StartupOpen.h"
 #include "hppm/ui/WorkspaceView.h"
 #include "hppm/ui/cspace/CSpaceView.h"
 #include "hppm/ui/studio/StudioPanels.h"
@@ -457,7 +458,8 @@ std::optional<int> parseStudioArgs(const QApplication& app, StudioArgs& a) {
     return std::nullopt;
 }
 
-// Autosaves every `seconds` and offers (on a real screen) to restore what a crashed studio left.
+// Autosaves every `seconds` (0 = off) and offers (on a real screen) to restore what a crashed studio left:
+// also with autosave off, since sessions of earlier studios may be waiting.
 void startAutosave(MainWindow& w, double seconds) {
     hppm::ui::Autosave* a =
         hppm::ui::attachAutosave(w, hppm::ui::RecoveryStore::defaultDir(), static_cast<int>(seconds * 1000));
@@ -505,17 +507,17 @@ int main(int argc, char** argv) {
     panels.tuner->setSeed(a.tuneSeed);
     panels.tuner->setBudgetSeconds(a.tuneBudgetS);
     if (headless) w.setConfirmDiscard(false);
-    if (!a.scenario.isEmpty()) {
-        const QString err = w.openFile(a.scenario);
-        if (!err.isEmpty() && headless) {
-            std::fprintf(stderr, "hppm-studio: %s\n", qPrintable(err));
-            return 2;
-        }
+    // A file named on the command line that cannot be opened: never a silent Case 1 in its place.
+    const QString openError = a.scenario.isEmpty() ? QString() : w.openFile(a.scenario);
+    if (!openError.isEmpty()) {
+        std::fprintf(stderr, "hppm-studio: %s\n", qPrintable(openError));
+        if (headless) return 2;
     }
     if (headless) w.resize(1400, 900);
     w.show();
+    if (!openError.isEmpty()) hppm::ui::reportStartupOpenFailure(w, a.scenario, openError);
     // Headless runs edit nothing: they neither autosave nor touch what other studios left behind.
-    if (!headless && a.autosaveS > 0) startAutosave(w, a.autosaveS);
+    if (!headless) startAutosave(w, a.autosaveS);
     if (a.benchReplan > 0) return benchReplan(w, panels.cspace, a.benchReplan);
     if (a.benchDrag > 0) return benchDrag(w, a.benchDrag, a.dragFactor, a.dragFull);
     if (a.benchRetune > 0) return hppm::ui::benchRetune(w, *panels.tuner, a.benchRetune);

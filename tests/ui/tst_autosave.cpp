@@ -13,12 +13,14 @@
 #include <QMessageBox>
 #include <QProcess>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QSysInfo>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cstdio>
+#include <map>
 
 #include "../TestUtil.h"
 #include "hppm/io/SafeWrite.h"
@@ -500,6 +502,162 @@ private slots:
         QCOMPARE(doc.displayName(), QStringLiteral("case1 (recovered)"));
         QVERIFY(doc.isModified());
         QVERIFY(io::identical(doc.scenario(), modified(QStringLiteral("case1"))));
+        // Issue #26: Undo was disabled after restoring a built-in. The built-in is the undo base, as a file
+        // on disk is for a file's recovery: Undo shows it, Redo brings the recovery back.
+        QVERIFY(doc.undoStack()->canUndo());
+        doc.undoStack()->undo();
+        QVERIFY(io::identical(doc.scenario(), test::builtin("case1")));
+        doc.undoStack()->redo();
+        QVERIFY(io::identical(doc.scenario(), modified(QStringLiteral("case1"))));
+    }
+
+    // Issue #26: a corrupt recovery file was quarantined although its .bak (the autosave before) was whole.
+    void damagedRecoveryFile_offersItsBackup_andKeepsTheDamagedOneAside() {
+        QString file;
+        Scenario older;
+        {
+            ScenarioDocument doc;
+            QCOMPARE(doc.load(m_scenario), QString());
+            Autosave a(&doc, m_dir, kNoTimer);
+            modify(doc);
+            a.tick();
+            older = doc.scenario();
+            doc.setRepulsion(1, 0.5);
+            a.tick();  // the first autosave is now the .bak
+            QCOMPARE(a.writeCount(), 2);
+            file = a.recoveryFile();
+        }
+        QFile::resize(file, 10);  // the last autosave cut short
+        const QByteArray damaged = readAll(file);
+        ScenarioDocument doc;
+        Autosave a(&doc, m_dir, kNoTimer);
+        RecoveryEntry seen;
+        const RecoveryOutcome out = a.recover([&](const RecoveryEntry& e) {
+            seen = e;
+            return RecoveryChoice::Restore;
+        });
+        QCOMPARE(out.offered, 1);
+        QVERIFY(out.restored);
+        QVERIFY(seen.fromBackup);
+        QVERIFY2(!seen.damage.empty(), seen.damage.c_str());
+        QVERIFY(io::identical(doc.scenario(), older));
+        QVERIFY(io::identical(*io::loadScenario(a.recoveryFile(), false).scenario, older));
+        QCOMPARE(out.problems.size(), 1);
+        QVERIFY2(out.problems.first().contains(QStringLiteral("was offered instead")) &&
+                     out.problems.first().contains(QStringLiteral("was moved to")),
+                 qPrintable(out.problems.first()));
+        QCOMPARE(out.setAsidePaths.size(), 1);
+        QCOMPARE(readAll(out.setAsidePaths.first()), damaged);  // kept byte for byte, never deleted
+        QVERIFY(!QFileInfo::exists(file));
+        // Both files damaged: nothing to offer, and both are kept aside.
+        QString second;
+        {
+            ScenarioDocument d2;
+            QCOMPARE(d2.load(m_scenario), QString());
+            Autosave b(&d2, m_dir + QStringLiteral("-2"), kNoTimer);
+            modify(d2);
+            b.tick();
+            d2.setRepulsion(1, 0.5);
+            b.tick();
+            second = b.recoveryFile();
+        }
+        QFile::resize(second, 10);
+        QFile::resize(second + QStringLiteral(".bak"), 7);
+        ScenarioDocument d3;
+        Autosave c(&d3, m_dir + QStringLiteral("-2"), kNoTimer);
+        const RecoveryOutcome none = c.recover([](const RecoveryEntry&) -> RecoveryChoice {
+            qFatal("an unreadable recovery file must not be offered");
+        });
+        QCOMPARE(none.offered, 0);
+        QCOMPARE(none.setAsidePaths.size(), 1);
+        QVERIFY(QFileInfo::exists(none.setAsidePaths.first() + QStringLiteral(".bak")));
+    }
+
+    // Issue #26: 8 kills of a studio, "Later" each time, left 8 sessions (164 MB for a 12 MB scene). The
+    // newest sessions within the bounds are kept; older ones are deleted and named.
+    void orphans_stayBoundedByCountAndSize_oldestDroppedWithANote() {
+        const RecoveryLimits limits;  // the studio's: 5 sessions, 100 MB
+        QStringList droppedAll;
+        for (int kill = 0; kill < 8; ++kill) {
+            {  // a studio that dies with unsaved changes
+                ScenarioDocument doc;
+                QCOMPARE(doc.load(m_scenario), QString());
+                Autosave a(&doc, m_dir, kNoTimer);
+                modify(doc);
+                doc.setRepulsion(1, 0.01 * (kill + 1));
+                a.tick();
+            }
+            ScenarioDocument doc;  // the next start: "Later"
+            Autosave a(&doc, m_dir, kNoTimer);
+            const RecoveryOutcome out = a.recover([](const RecoveryEntry&) { return RecoveryChoice::Later; });
+            QCOMPARE(out.offered, 1);
+            QCOMPARE(out.dropped.size(), kill < limits.maxSessions ? 0 : 1);
+            droppedAll << out.dropped;
+            if (!out.dropped.isEmpty()) {
+                QVERIFY2(out.droppedNote.contains(QStringLiteral("1 older unsaved session deleted")) &&
+                             out.droppedNote.contains(QStringLiteral("at most 5 sessions")) &&
+                             out.droppedNote.contains(QFileInfo(m_scenario).fileName()),
+                         qPrintable(out.droppedNote));
+            }
+            QCOMPARE(sessionFiles(m_dir).filter(QRegularExpression(QStringLiteral("\\.json$"))).size(),
+                     std::min(kill + 1, limits.maxSessions));
+        }
+        QCOMPARE(droppedAll.size(), 3);
+        // The ones kept are the newest: the last kill's edit is what the next start offers first.
+        ScenarioDocument doc;
+        Autosave a(&doc, m_dir, kNoTimer);
+        const RecoveryOutcome out = a.recover([](const RecoveryEntry&) { return RecoveryChoice::Restore; });
+        QVERIFY(out.restored);
+        QCOMPARE(doc.scenario().obstacles[1].repulsion, 0.01 * 8);
+        // The size bound: room for the two newest of the 4 left and half of the third -> 2 kept, 2 dropped.
+        a.endSession();                    // the restored document's slot is not an orphan anyway
+        std::map<qint64, qint64> bytesOf;  // session start (ms, from its id) -> its files' bytes
+        for (const QString& f : sessionFiles(m_dir)) {
+            if (!f.endsWith(QStringLiteral(".lock")))
+                bytesOf[f.section('-', 2, 2).section('.', 0, 0).toLongLong()] +=
+                    QFileInfo(m_dir + '/' + f).size();
+        }
+        QCOMPARE(bytesOf.size(), size_t(4));
+        auto newest = bytesOf.rbegin();
+        const qint64 two = newest->second + std::next(newest)->second;
+        ScenarioDocument d2;
+        Autosave b(&d2, m_dir, kNoTimer);
+        b.setLimits({10, two + std::next(newest, 2)->second / 2});
+        const RecoveryOutcome sized = b.recover([](const RecoveryEntry&) { return RecoveryChoice::Later; });
+        QCOMPARE(sized.dropped.size(), 2);
+        QVERIFY2(sized.droppedNote.contains(QStringLiteral("2 older unsaved sessions deleted")),
+                 qPrintable(sized.droppedNote));
+        QCOMPARE(sessionFiles(m_dir).filter(QRegularExpression(QStringLiteral("\\.json$"))).size(), 2);
+    }
+
+    // Issue #26: `--autosave 0` also skipped the recovery offer. Off means no timer; what earlier studios
+    // left is still offered, and a restored scenario is kept in this session's slot until it is saved.
+    void autosaveOff_stillOffersOrphans_andNeverTicksOnItsOwn() {
+        {
+            ScenarioDocument doc;
+            QCOMPARE(doc.load(m_scenario), QString());
+            Autosave a(&doc, m_dir, kNoTimer);
+            modify(doc);
+            a.tick();
+        }
+        ScenarioDocument doc;
+        Autosave a(&doc, m_dir, 0);
+        QCOMPARE(a.error(), QString());
+        QCOMPARE(a.intervalMs(), 0);
+        const RecoveryOutcome out = a.recover([](const RecoveryEntry&) { return RecoveryChoice::Restore; });
+        QCOMPARE(out.offered, 1);
+        QVERIFY(out.restored);
+        QVERIFY(io::identical(doc.scenario(), modified(m_scenario)));
+        const QString kept = a.recoveryFile();
+        QVERIFY(QFileInfo::exists(kept));  // a crash now still loses nothing
+        QCOMPARE(a.writeCount(), 1);
+        const QByteArray before = readAll(kept);
+        doc.setRepulsion(1, 0.75);
+        QTest::qWait(60);  // no timer: nothing is written (a 1 ms timer would have written it)
+        QCOMPARE(a.writeCount(), 1);
+        QCOMPARE(readAll(kept), before);
+        QCOMPARE(doc.saveAs(m_scenario), QString());
+        QVERIFY(!QFileInfo::exists(kept));
     }
 
     void askRecovery_namesTheScenarioAndTime_andMapsTheButtons() {

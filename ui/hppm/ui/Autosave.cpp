@@ -22,10 +22,12 @@ Autosave::Autosave(ScenarioDocument* doc, const QString& dir, int intervalMs, QO
     }
     connect(m_doc, &ScenarioDocument::changed, this, [this] { m_dirty = true; });
     connect(m_doc->undoStack(), &QUndoStack::cleanChanged, this, &Autosave::onCleanChanged);
-    connect(&m_timer, &QTimer::timeout, this, &Autosave::tick);
-    m_timer.setInterval(std::max(1, intervalMs));
-    m_timer.start();
     m_dirty = m_doc->isModified();
+    m_off = intervalMs <= 0;
+    if (m_off) return;  // autosave off: the store stays open for recover() only
+    connect(&m_timer, &QTimer::timeout, this, &Autosave::tick);
+    m_timer.setInterval(intervalMs);
+    m_timer.start();
 }
 
 void Autosave::onCleanChanged(bool clean) {
@@ -58,25 +60,87 @@ void Autosave::endSession() {
     m_store.clear();
 }
 
+namespace {
+QString whenOf(const RecoveryEntry& e) {
+    return e.savedAt.toLocalTime().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss"));
+}
+QString sizeText(qint64 bytes) {
+    if (bytes < (1 << 20)) return QString::number((bytes + 1023) / 1024) + QStringLiteral(" KB");
+    return QString::number(static_cast<double>(bytes) / (1 << 20), 'f', 1) + QStringLiteral(" MB");
+}
+}  // namespace
+
+void Autosave::quarantine(const RecoveryEntry& e, RecoveryOutcome& out) {
+    QString err;
+    const QString moved = m_store.setAside(e, &err);
+    out.problems << (moved.isEmpty()
+                         ? tr("The recovery file %1 cannot be read (%2) and cannot be moved aside (%3); "
+                              "it stays where it is.")
+                               .arg(e.scenarioFile, QString::fromStdString(e.load.error), err)
+                         : tr("%1 cannot be read: %2. It was moved to %3; nothing was restored from it.")
+                               .arg(e.name.isEmpty() ? tr("An autosaved scenario")
+                                                     : tr("The autosave of %1").arg(e.name),
+                                    QString::fromStdString(e.load.error), moved));
+    if (!moved.isEmpty()) out.setAsidePaths << moved;
+}
+
+void Autosave::dropBeyondLimits(std::vector<RecoveryEntry>& orphans, RecoveryOutcome& out) {
+    // Newest first: keep the newest sessions that fit both bounds (the newest always), drop all older ones.
+    // Unreadable ones do not count: they are moved aside, never deleted.
+    std::vector<RecoveryEntry> kept;
+    int count = 0;
+    qint64 bytes = 0;
+    bool full = false;
+    for (RecoveryEntry& e : orphans) {
+        if (!e.load.ok()) {
+            kept.push_back(std::move(e));
+            continue;
+        }
+        full =
+            full || (count > 0 && (count + 1 > m_limits.maxSessions || bytes + e.bytes > m_limits.maxBytes));
+        if (!full) {
+            ++count;
+            bytes += e.bytes;
+            kept.push_back(std::move(e));
+            continue;
+        }
+        out.dropped << tr("%1 from %2 (%3)").arg(e.name, whenOf(e), sizeText(e.bytes));
+        out.droppedBytes += e.bytes;
+        m_store.discard(e);
+    }
+    orphans = std::move(kept);
+    if (out.dropped.isEmpty()) return;
+    const auto n = out.dropped.size();
+    out.droppedNote =
+        (n == 1 ? tr("1 older unsaved session deleted") : tr("%1 older unsaved sessions deleted").arg(n)) +
+        tr(" (%1) to keep at most %2 sessions and %3 of recovery files: %4.")
+            .arg(sizeText(out.droppedBytes))
+            .arg(m_limits.maxSessions)
+            .arg(sizeText(m_limits.maxBytes), out.dropped.join(QStringLiteral("; ")));
+}
+
 RecoveryOutcome Autosave::recover(const RecoveryPrompt& prompt) {
     RecoveryOutcome out;
     bool asking = static_cast<bool>(prompt);
-    for (const RecoveryEntry& e : m_store.claimOrphans()) {
+    std::vector<RecoveryEntry> orphans = m_store.claimOrphans();
+    dropBeyondLimits(orphans, out);
+    for (const RecoveryEntry& e : orphans) {
         if (!e.load.ok()) {
-            QString err;
-            const QString moved = m_store.setAside(e, &err);
-            out.problems
-                << (moved.isEmpty()
-                        ? tr("The recovery file %1 cannot be read (%2) and cannot be moved aside (%3); "
-                             "it stays where it is.")
-                              .arg(e.scenarioFile, QString::fromStdString(e.load.error), err)
-                        : tr("%1 cannot be read: %2. It was moved to %3; nothing was restored from it.")
-                              .arg(e.name.isEmpty() ? tr("An autosaved scenario")
-                                                    : tr("The autosave of %1").arg(e.name),
-                                   QString::fromStdString(e.load.error), moved));
-            if (!moved.isEmpty()) out.setAsidePaths << moved;
+            quarantine(e, out);
             continue;
         }
+        // A damaged last autosave whose previous one loads: that one is offered, and the damaged file is
+        // kept (moved aside) once the user has restored or discarded the session.
+        auto setAsideDamaged = [&] {
+            QString err;
+            const QString moved = m_store.setAside(e, &err);
+            out.problems << tr("The last autosave of %1 cannot be read: %2. The autosave before it, from %3, "
+                               "was offered instead; the damaged file %4.")
+                                .arg(e.name, QString::fromStdString(e.damage), whenOf(e),
+                                     moved.isEmpty() ? tr("stays where it is (%1)").arg(err)
+                                                     : tr("was moved to %1").arg(moved));
+            if (!moved.isEmpty()) out.setAsidePaths << moved;
+        };
         if (!asking) {
             m_store.release(e);
             ++out.kept;
@@ -89,10 +153,12 @@ RecoveryOutcome Autosave::recover(const RecoveryPrompt& prompt) {
                 // Our own slot takes it over before the orphan goes, so a crash right now loses nothing.
                 m_dirty = true;
                 tick();
-                if (m_store.hasFile()) {
-                    m_store.discard(e);
-                } else {
+                if (!m_store.hasFile()) {
                     m_store.release(e);
+                } else if (e.fromBackup) {
+                    setAsideDamaged();
+                } else {
+                    m_store.discard(e);
                 }
                 out.restored = true;
                 out.restoredName = e.name;
@@ -100,7 +166,11 @@ RecoveryOutcome Autosave::recover(const RecoveryPrompt& prompt) {
                 break;
             }
             case RecoveryChoice::Discard:
-                m_store.discard(e);
+                if (e.fromBackup) {
+                    setAsideDamaged();
+                } else {
+                    m_store.discard(e);
+                }
                 ++out.discarded;
                 break;
             case RecoveryChoice::Later:
@@ -114,7 +184,7 @@ RecoveryOutcome Autosave::recover(const RecoveryPrompt& prompt) {
 }
 
 RecoveryChoice askRecovery(QWidget* parent, const RecoveryEntry& e) {
-    const QString when = e.savedAt.toLocalTime().toString(QStringLiteral("yyyy-MM-dd HH:mm:ss"));
+    const QString when = whenOf(e);
     QMessageBox box(QMessageBox::Question, QObject::tr("Recover unsaved changes"),
                     QObject::tr("Recover unsaved changes to %1 from %2?").arg(e.name, when),
                     QMessageBox::NoButton, parent);
@@ -124,6 +194,10 @@ RecoveryChoice askRecovery(QWidget* parent, const RecoveryEntry& e) {
              : QObject::tr("HPPM Studio (process %1) ended without saving %2.")
                    .arg(e.pid)
                    .arg(QDir::toNativeSeparators(e.originalPath))) +
+        (e.fromBackup ? QStringLiteral("\n\n") +
+                            QObject::tr("Its last autosave is damaged (%1); this is the one before it.")
+                                .arg(QString::fromStdString(e.damage))
+                      : QString()) +
         QStringLiteral("\n\n") +
         QObject::tr("Restore opens the autosaved scenario as unsaved changes. Discard deletes the autosave. "
                     "Later keeps it for the next start."));
@@ -158,12 +232,16 @@ RecoveryOutcome recoverInto(MainWindow& w, Autosave& a, const RecoveryPrompt& pr
             QObject::tr("Recovered unsaved changes to %1: save them to keep them").arg(out.restoredName),
             15000);
     }
-    if (!out.problems.isEmpty()) {
-        for (const QString& p : out.problems) qWarning("hppm: %s", qPrintable(p));
-        w.statusBar()->showMessage(out.problems.join(QLatin1Char(' ')), 30000);
+    QStringList said = out.problems;
+    if (!out.droppedNote.isEmpty()) said << out.droppedNote;
+    if (!said.isEmpty()) {
+        for (const QString& p : said) qWarning("hppm: %s", qPrintable(p));
+        w.statusBar()->showMessage(said.join(QLatin1Char(' ')), 30000);
         if (prompt && w.isVisible()) {
-            auto* box = new QMessageBox(QMessageBox::Warning, QObject::tr("Recovery file unreadable"),
-                                        out.problems.join(QStringLiteral("\n\n")), QMessageBox::Ok, &w);
+            auto* box = new QMessageBox(QMessageBox::Warning,
+                                        out.problems.isEmpty() ? QObject::tr("Old recovery files deleted")
+                                                               : QObject::tr("Recovery file unreadable"),
+                                        said.join(QStringLiteral("\n\n")), QMessageBox::Ok, &w);
             box->setAttribute(Qt::WA_DeleteOnClose);
             box->open();  // non-modal: startup goes on
         }

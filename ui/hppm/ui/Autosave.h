@@ -24,6 +24,14 @@ enum class RecoveryChoice {
 /// Asks about one orphaned session; the studio shows a message box, tests answer directly.
 using RecoveryPrompt = std::function<RecoveryChoice(const RecoveryEntry&)>;
 
+/// How many orphaned sessions recover() keeps: the newest that fit both bounds (always the newest one);
+/// older ones are deleted and reported. Each kill of a studio with unsaved changes (and "Later" at the next
+/// start) leaves one session: without a bound they pile up (164 MB after 8 kills of a 12 MB scene).
+struct RecoveryLimits {
+    int maxSessions = 5;
+    qint64 maxBytes = qint64(100) << 20;  // the sessions' files: scenario, previous autosave, sidecar
+};
+
 /// What recover() did.
 struct RecoveryOutcome {
     int offered = 0;  // sessions the prompt was asked about
@@ -31,8 +39,11 @@ struct RecoveryOutcome {
     QString restoredName;  // the restored document's name
     int discarded = 0;
     int kept = 0;               // left for a later start (Later, no prompt, or one already restored)
-    QStringList problems;       // one clear message per unreadable recovery file
+    QStringList problems;       // one clear message per unreadable (or damaged) recovery file
     QStringList setAsidePaths;  // where the unreadable ones were moved
+    QStringList dropped;        // the older sessions deleted to keep within RecoveryLimits, one line each
+    qint64 droppedBytes = 0;
+    QString droppedNote;  // one sentence saying what was dropped and why ("" when nothing was)
 };
 
 /// While the document has unsaved changes, writes it every intervalMs (60 s in the studio) to this
@@ -43,11 +54,15 @@ class Autosave : public QObject {
     Q_OBJECT
 public:
     /// Opens a slot in `dir` (RecoveryStore::defaultDir() in the studio) and starts the timer. If the slot
-    /// cannot be opened, error() says why and nothing is autosaved (the studio still works).
+    /// cannot be opened, error() says why and nothing is autosaved (the studio still works). intervalMs <= 0
+    /// turns autosave off (`--autosave 0`): no timer, but recover() still offers what earlier studios left,
+    /// and a restored scenario is still written once to this session's slot, so a crash cannot lose it.
     Autosave(ScenarioDocument* doc, const QString& dir, int intervalMs = 60000, QObject* parent = nullptr);
 
     QString error() const { return m_error; }
-    int intervalMs() const { return m_timer.interval(); }
+    /// The autosave period; 0 = autosave is off.
+    int intervalMs() const { return m_off ? 0 : m_timer.interval(); }
+    void setLimits(const RecoveryLimits& limits) { m_limits = limits; }
     RecoveryStore& store() { return m_store; }
     /// This session's recovery file ("" when there is none at the moment).
     QString recoveryFile() const { return m_store.hasFile() ? m_store.scenarioFile() : QString(); }
@@ -55,9 +70,12 @@ public:
     int writeCount() const { return m_writes; }
 
     /// Offers each orphaned session (newest first) through `prompt`; a null prompt asks nothing and keeps
-    /// them all. After one Restore or a Later the rest are kept for the next start. An unreadable recovery
-    /// file is moved aside (RecoveryStore::setAside) and reported in the outcome, never deleted. Call it at
-    /// startup, before any edit: a Restore replaces the document.
+    /// them all. After one Restore or a Later the rest are kept for the next start. Sessions beyond the
+    /// limits (setLimits) are deleted first, oldest first, and listed in the outcome. A damaged recovery file
+    /// whose previous autosave loads is offered from that backup (the damaged one is moved aside once the
+    /// user restores or discards it); an unreadable one is moved aside (RecoveryStore::setAside) and
+    /// reported in the outcome, never deleted. Call it at startup, before any edit: a Restore replaces the
+    /// document.
     RecoveryOutcome recover(const RecoveryPrompt& prompt);
 
 public slots:
@@ -73,6 +91,10 @@ signals:
 
 private:
     void onCleanChanged(bool clean);
+    /// Deletes the sessions beyond m_limits (`orphans` newest first) and says so in `out`.
+    void dropBeyondLimits(std::vector<RecoveryEntry>& orphans, RecoveryOutcome& out);
+    /// An unreadable orphan: moved aside, and the message.
+    void quarantine(const RecoveryEntry& e, RecoveryOutcome& out);
 
     ScenarioDocument* m_doc;
     RecoveryStore m_store;
@@ -80,6 +102,8 @@ private:
     QString m_error;
     bool m_dirty = false;  // changed since the last autosave
     bool m_ended = false;
+    bool m_off = false;  // intervalMs <= 0: no timer
+    RecoveryLimits m_limits;
     int m_writes = 0;
 };
 

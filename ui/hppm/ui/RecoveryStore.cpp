@@ -173,6 +173,20 @@ std::vector<RecoveryEntry> RecoveryStore::claimOrphans() {
         }
         // Collisions in the start or goal are allowed, as in the editor (ScenarioDocument::load).
         e.load = io::loadScenario(json, false);
+        const QString bak = pathOf(id, ".json.bak");
+        if (!e.load.ok() && QFileInfo::exists(bak)) {
+            // The last autosave is damaged (a disk that filled up or failed under it): the one before it
+            // may still be whole.
+            io::ScenarioLoad older = io::loadScenario(bak, false);
+            if (older.ok()) {
+                e.fromBackup = true;
+                e.damage = e.load.error;
+                e.load = std::move(older);
+                e.savedAt = QFileInfo(bak).lastModified().toUTC();
+            }
+        }
+        for (const char* suffix : {".json", ".json.bak", ".info"})
+            e.bytes += QFileInfo(pathOf(id, suffix)).size();
         if (e.name.isEmpty() && e.load.ok()) {  // no sidecar: the scenario's own name
             e.name = e.load.scenario->name.empty() ? QStringLiteral("untitled")
                                                    : QString::fromStdString(e.load.scenario->name);

@@ -23,6 +23,11 @@ struct RecoveryEntry {
     QDateTime savedAt;      // when the autosave was written (UTC)
     qint64 pid = 0;         // the studio process that wrote it
     io::ScenarioLoad load;  // the autosaved scenario, or why it cannot be read
+    /// The last autosave could not be read but the one before it (<id>.json.bak) could: `load` and
+    /// `savedAt` are the backup's, `damage` says what is wrong with the last one.
+    bool fromBackup = false;
+    std::string damage;
+    qint64 bytes = 0;  // the session's files on disk (scenario, backup, sidecar)
 };
 
 /// Files of session <id> in the directory: <id>.lock (a QLockFile held while the studio runs), <id>.json
@@ -57,9 +62,10 @@ public:
     /// Deletes this session's files (scenario, backup, sidecar); the lock stays while the session goes on.
     void clear();
 
-    /// Sessions whose owner is gone, newest first, each with its scenario loaded (or the load error). Each
-    /// one returned stays locked by this store until discard(), setAside() or release(), so a second studio
-    /// starting meanwhile does not offer it too. Stale locks without a scenario file are removed.
+    /// Sessions whose owner is gone, newest first, each with its scenario loaded (or the load error; when
+    /// the last autosave is damaged its backup is tried, see RecoveryEntry::fromBackup). Each one returned
+    /// stays locked by this store until discard(), setAside() or release(), so a second studio starting
+    /// meanwhile does not offer it too. Stale locks without a scenario file are removed.
     std::vector<RecoveryEntry> claimOrphans();
     /// Deletes an orphan's files and releases it.
     void discard(const RecoveryEntry& e);

@@ -295,8 +295,13 @@ QString ScenarioDocument::load(const QString& pathOrName) {
 
 void ScenarioDocument::restoreRecovered(const Scenario& s, const QString& filePath, const QString& name) {
     const QString path = filePath.isEmpty() ? QString() : QFileInfo(filePath).absoluteFilePath();
-    const io::ScenarioLoad base =
-        !path.isEmpty() && QFileInfo(path).isFile() ? io::loadScenario(path, false) : io::ScenarioLoad{};
+    // The undo base: the file as it is on disk, or the built-in the recovered edits were made to.
+    const std::optional<QByteArray> builtin =
+        path.isEmpty() ? io::builtinScenarioJson(name) : std::optional<QByteArray>();
+    const io::ScenarioLoad base = !path.isEmpty() && QFileInfo(path).isFile() ? io::loadScenario(path, false)
+                                  : builtin
+                                      ? io::parseScenario(*builtin, "builtin:" + name.toStdString(), false)
+                                      : io::ScenarioLoad{};
     reset(base.ok() ? *base.scenario : s, path);
     if (base.ok() && !edit(s, tr("Recovered changes"))) reset(s, path);  // edit refuses only invalid ones
     if (path.isEmpty()) m_builtinName = name;

@@ -75,8 +75,9 @@ public:
     /// ("" on success).
     QString load(const QString& pathOrName);
     /// Opens an autosaved scenario after a crash as unsaved changes belonging to `filePath` ("" = none;
-    /// then `name` titles it). If that file still loads it becomes the undo base, so Undo shows the file
-    /// as saved and the recovery is one undo step; either way the document is modified until it is saved.
+    /// then `name` titles it). If that file still loads (or, with no file, `name` is a built-in) it becomes
+    /// the undo base, so Undo shows the file as saved and the recovery is one undo step; either way the
+    /// document is modified until it is saved.
     void restoreRecovered(const Scenario& s, const QString& filePath, const QString& name);
     /// Saves atomically to path (and adopts it as the file path). Returns an error or "".
     QString saveAs(const QString& path);
