@@ -313,6 +313,9 @@ private slots:
         // The paper's fixed radius: there a lost branch runs to max_steps, the long failure an interactive
         // run must cut short (the adaptive default leaves this one sooner, below lambda = 0).
         s.planner.adaptiveRadius = false;
+        // The step cap is what this test is about: a wall-time cap far above any run's time, so that a loaded
+        // machine (or a sanitizer build) cannot cut the good run short. The time cap has its own test below.
+        pc.setInteractiveTimeCapMs(600000);
         pc.request(s, {}, PlanMode::Interactive);  // a good run: it sets the step cap's base
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
         QVERIFY(done.at(0).at(0).value<PlanResult>().ok());
@@ -323,15 +326,12 @@ private slots:
         pc.request(s, {}, PlanMode::Interactive);
         QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 30000);
         const auto r = done.at(1).at(0).value<PlanResult>();
-        QVERIFY(pc.lastEarlyStop() != EarlyStop::None);
+        QCOMPARE(pc.lastEarlyStop(), EarlyStop::StepCap);
         QCOMPARE(pc.lastMode(), PlanMode::Interactive);
-        QVERIFY2(QString::fromStdString(r.reason).startsWith(QStringLiteral("interactive stop (")),
+        QVERIFY2(QString::fromStdString(r.reason).startsWith(QStringLiteral("interactive stop (step_cap)")),
                  r.reason.c_str());
-        QVERIFY(r.reason.find(earlyStopName(pc.lastEarlyStop())) != std::string::npos);
-        QVERIFY(r.status == Status::MaxSteps || r.status == Status::Cancelled);
-        if (pc.lastEarlyStop() == EarlyStop::StepCap) {
-            QCOMPARE(r.totals.steps, kInteractiveStepFactor * good + kInteractiveStepSlack);
-        }
+        QCOMPARE(r.status, Status::MaxSteps);
+        QCOMPARE(r.totals.steps, kInteractiveStepFactor * good + kInteractiveStepSlack);
         QVERIFY(r.verify.reason.empty() && !r.verify.ok);  // a preview's failed attempt is not verified
         // The same scenario in full runs to the scenario's own limit.
         pc.request(s);
@@ -340,6 +340,32 @@ private slots:
         QCOMPARE(pc.lastEarlyStop(), EarlyStop::None);
         QCOMPARE(full.status, Status::MaxSteps);
         QCOMPARE(full.totals.steps, s.planner.maxSteps);
+    }
+
+    void planController_interactiveTimeCap_stopsALongRun_andNamesIt() {
+        PlanController pc;
+        QSignalSpy done(&pc, &PlanController::planFinished);
+        Scenario s = test::builtin("case2");
+        s.planner.adaptiveRadius = false;
+        s.obstacles[0].repulsion *= 100;  // the lost branch: a full run tracks 20000 spheres
+        // No good run before it, so there is no step cap: only the wall-time cap can stop it. A cap of 1 ms
+        // is far below the run's time on any machine (the full run below takes well over 10 ms even
+        // unloaded).
+        pc.setInteractiveTimeCapMs(1);
+        pc.request(s, {}, PlanMode::Interactive);
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 60000);
+        const auto r = done.at(0).at(0).value<PlanResult>();
+        QCOMPARE(pc.lastEarlyStop(), EarlyStop::TimeCap);
+        QCOMPARE(r.status, Status::Cancelled);
+        QVERIFY2(QString::fromStdString(r.reason).startsWith(QStringLiteral("interactive stop (time_cap)")),
+                 r.reason.c_str());
+        QVERIFY2(r.reason.find("after 1 ms") != std::string::npos, r.reason.c_str());
+        QVERIFY(r.totals.steps < s.planner.maxSteps);
+        // A full run is never time-capped, whatever the interactive cap.
+        pc.request(s);
+        QTRY_COMPARE_WITH_TIMEOUT(done.count(), 2, 60000);
+        QCOMPARE(pc.lastEarlyStop(), EarlyStop::None);
+        QCOMPARE(done.at(1).at(0).value<PlanResult>().status, Status::MaxSteps);
     }
 };
 

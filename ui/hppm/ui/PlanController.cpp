@@ -81,13 +81,13 @@ void PlanController::waitForIdle() {
 void PlanController::start(Job job) {
     m_stop = std::make_shared<std::atomic<bool>>(false);
     m_running = true;
-    m_run = {job.id, job.mode, job.stepCap, job.stepBase};
+    m_run = {job.id, job.mode, job.stepCap, job.stepBase, m_timeCapMs};
     emit planStarted(job.id);
     const bool capped = job.mode == PlanMode::Interactive;
-    m_watcher.setFuture(QtConcurrent::run(&m_pool, [job = std::move(job), stop = m_stop, capped]() {
+    const auto limit = std::chrono::duration<double, std::milli>(m_run.timeCapMs);
+    m_watcher.setFuture(QtConcurrent::run(&m_pool, [job = std::move(job), stop = m_stop, capped, limit]() {
         Outcome out;
         const auto t0 = std::chrono::steady_clock::now();
-        const auto limit = std::chrono::duration<double, std::milli>(kInteractiveMs);
         auto stopFn = [&] {
             if (stop->load(std::memory_order_relaxed)) return true;
             if (capped && std::chrono::steady_clock::now() - t0 > limit) {
@@ -108,7 +108,7 @@ EarlyStop PlanController::nameEarlyStop(PlanResult& r, bool timeCapped) const {
     const char* tail = "; the full run follows when the drag ends";
     if (timeCapped) {
         r.reason = "interactive stop (" + std::string(earlyStopName(EarlyStop::TimeCap)) +
-                   "): still tracking after " + std::to_string(static_cast<int>(kInteractiveMs)) +
+                   "): still tracking after " + std::to_string(static_cast<int>(m_run.timeCapMs)) +
                    " ms, at " + std::to_string(r.totals.steps) + " spheres" + tail;
         return EarlyStop::TimeCap;
     }

@@ -27,7 +27,7 @@ enum class PlanMode {
 enum class EarlyStop {
     None,
     StepCap,  // more spheres than kInteractiveStepFactor x the last good run's (+ kInteractiveStepSlack)
-    TimeCap,  // still tracking after kInteractiveMs of wall time
+    TimeCap,  // still tracking after interactiveTimeCapMs() (default kInteractiveMs) of wall time
 };
 const char* earlyStopName(EarlyStop e);  // "none", "step_cap", "time_cap"
 
@@ -62,6 +62,10 @@ public:
     int lastGoodSteps() const { return m_lastGoodSteps; }
     /// Forgets the last good run (a new scenario was opened: its step count says nothing about this one).
     void resetHistory() { m_lastGoodSteps = 0; }
+    /// The interactive wall-time cap for requests made from now on (default kInteractiveMs). Tests set it so
+    /// that what they check does not depend on how loaded the machine is.
+    void setInteractiveTimeCapMs(double ms) { m_timeCapMs = ms; }
+    double interactiveTimeCapMs() const { return m_timeCapMs; }
     /// Results dropped so far: superseded by a newer request (or cancel()) before they could be emitted.
     int droppedResults() const { return m_dropped; }
     /// Blocks until no job runs (for shutdown and tests).
@@ -99,6 +103,7 @@ private:
         quint64 id = 0;
         PlanMode mode = PlanMode::Full;
         int stepCap = 0, stepBase = 0;
+        double timeCapMs = kInteractiveMs;
     } m_run;  // the running (or last) job, without its scenario
     bool m_running = false;
     quint64 m_latest = 0;
@@ -108,6 +113,7 @@ private:
     PlanMode m_lastMode = PlanMode::Full;
     int m_lastGoodSteps = 0;
     int m_dropped = 0;
+    double m_timeCapMs = kInteractiveMs;
 };
 
 }  // namespace hppm::ui
