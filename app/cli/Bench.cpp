@@ -26,6 +26,7 @@
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/method/Planner.h"
 #include "hppm/sampling/Sampling.h"
+#include "hppm/tune/AutoTune.h"
 
 namespace hppm::cli {
 
@@ -60,6 +61,7 @@ struct Run {
     double pathLength = 0, maxJointStep = 0, minClearance = std::numeric_limits<double>::quiet_NaN();
     unsigned long seed = 0;
     std::string reason;
+    std::optional<tune::TuneStages> stages;  // hppm-tune: where the run's time went
 };
 
 struct Stats {
@@ -87,6 +89,21 @@ VerifyOptions verifyOptions(double step) {
 
 bool isHppm(const std::string& p) {
     return p.rfind("hppm", 0) == 0;
+}
+
+// hppm-tune: a new scene's first verified path, as a user meets it (the scene's own settings with the
+// default planner, then hppm tune when they fail). Like an OMPL run it starts cold: no warm-up.
+constexpr const char* kTunePlanner = "hppm-tune";
+bool isCold(const std::string& p) {
+    return !isHppm(p) || p == kTunePlanner;
+}
+
+// The path measures every planner's run reports, from its rows and their verification.
+void setPath(Run& run, const Scenario& s, const std::vector<Vec>& rows, const VerifyResult& vr) {
+    run.rows = rows.size();
+    run.pathBytes = rows.size() * static_cast<size_t>(s.dof()) * sizeof(double);
+    run.pathLength = pathLength(rows);
+    run.maxJointStep = vr.maxJointStep;
 }
 
 // The HPPM planners. `step` is the max joint step the comparison is held to (the sphere radius).
@@ -124,10 +141,7 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
     run.correctorIterations = r.totals.correctorIterations;
     run.hEvaluations = r.totals.hEvaluations;
     run.jacobianEvaluations = r.totals.jacobianEvaluations;
-    run.rows = rows.size();
-    run.pathBytes = rows.size() * static_cast<size_t>(s.dof()) * sizeof(double);
-    run.pathLength = pathLength(rows);
-    run.maxJointStep = vr.maxJointStep;
+    setPath(run, s, rows, vr);
     run.minClearance = vr.minClearance.clearance;
     run.reason = verified ? std::string() : r.reason;
     // The tracker's working memory: its workspace and whatever a run on it allocates, on the first segment
@@ -149,6 +163,40 @@ Run runHppm(const Scenario& s, const std::string& planner, double step) {
         }
         run.trackerWorkingBytes = bench::allocStop().peak;
     }
+    return run;
+}
+
+// hppm-tune with tuner seed `seed` (each run its own, as each OMPL run has its own): autoTune with
+// keepWorkingSettings, so the scene's own settings are planned first within the same budget.
+Run runTune(const Scenario& scene, double step, double budget, std::uint64_t seed) {
+    Scenario s = scene;
+    s.planner.sphereRadius = step;
+    tune::TuneOptions to;
+    to.seed = seed;
+    to.budgetSeconds = budget;
+    to.lpMaxRows = 3000;  // as hppm tune-suite
+    to.keepWorkingSettings = true;
+    Run run;
+    bench::allocStart();
+    const double c0 = cpuNow();
+    const auto t0 = Clock::now();
+    const tune::TuneResult tr = tune::autoTune(s, to);
+    run.totalSeconds = since(t0);
+    run.cpuSeconds = cpuNow() - c0;
+    run.heap = bench::allocStop();
+    run.retainedBytes = run.heap.live;
+    run.verified = tr.ok && tr.plan.ok();
+    run.status = run.verified ? "verified" : "not_tuned";
+    run.planSeconds = run.totalSeconds - tr.plan.verifySeconds;
+    run.verifySeconds = tr.plan.verifySeconds;
+    run.steps = tr.plan.totals.steps;
+    if (run.verified) {
+        setPath(run, s, tr.plan.path, tr.plan.verify);
+        run.minClearance = tr.plan.verify.minClearance.clearance;
+    }
+    run.seed = static_cast<unsigned long>(seed);
+    run.reason = run.verified ? std::string() : tr.reason;
+    run.stages = tr.stages;
     return run;
 }
 
@@ -179,10 +227,7 @@ Run runOmpl(const Scenario& s, const std::string& planner, double step, double t
     run.steps = b.rawStates;
     run.validityChecks = b.validityChecks;
     run.motionChecks = b.motionChecks;
-    run.rows = b.path.size();
-    run.pathBytes = b.path.size() * static_cast<size_t>(s.dof()) * sizeof(double);
-    run.pathLength = pathLength(b.path);
-    run.maxJointStep = vr.maxJointStep;
+    setPath(run, s, b.path, vr);
     if (b.solved) run.minClearance = vr.minClearance.clearance;
     run.seed = b.seed;
     run.reason = b.solved ? (vr.ok ? std::string() : vr.reason) : b.reason;
@@ -245,6 +290,8 @@ QJsonObject rowJson(const Row& row) {
     if (rep->validityChecks >= 0) {
         o["validity_checks"] = static_cast<double>(rep->validityChecks);
         o["motion_checks"] = static_cast<double>(rep->motionChecks);
+    }
+    if (rep->validityChecks >= 0 || rep->stages) {  // OMPL's seeds, hppm-tune's tuner seeds
         QJsonArray seeds;
         for (const Run& r : row.runs) seeds.append(static_cast<double>(r.seed));
         o["seeds"] = seeds;
@@ -261,6 +308,15 @@ QJsonObject rowJson(const Row& row) {
     o["path_length_rad"] = num(rep->pathLength);
     o["max_joint_step_rad"] = num(rep->maxJointStep);
     o["min_clearance"] = num(rep->minClearance);
+    // hppm-tune: each stage's seconds summed over the runs (the calling thread's stages add up to the total;
+    // the lanes' tracking and verification and the guide planner ran beside it).
+    if (rep->stages) {
+        QJsonObject sums;
+        for (const Run& r : row.runs) {
+            for (const auto& sr : r.stages->rows()) sums[sr.key] = sums[sr.key].toDouble() + sr.seconds;
+        }
+        o["tune_stages_s"] = sums;
+    }
     return o;
 }
 
@@ -312,6 +368,77 @@ void printTable(const QJsonArray& rows) {
                 : "-",
             o["path_bytes"].toDouble() / 1024, o["path_length_rad"].toDouble(NAN),
             o["max_joint_step_rad"].toDouble(NAN), o["min_clearance"].toDouble(NAN));
+    }
+}
+
+// A value at quantile q (0..1) of v, by the nearest rank; NaN when empty.
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    const auto k = static_cast<size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
+}
+
+// Over the scenarios, per planner: scenarios with a verified run, the median and p90 of the scenarios'
+// median times to the first verified path, and (hppm-tune) the stages summed over every run.
+QJsonArray summaryJson(const std::vector<std::string>& planners, const QJsonArray& rows) {
+    QJsonArray out;
+    for (const auto& pl : planners) {
+        const QString name = QString::fromStdString(pl);
+        std::vector<double> wall, cpu;
+        int scenes = 0, runs = 0, verified = 0;
+        QJsonObject stages;
+        for (const auto& rv : rows) {
+            const QJsonObject o = rv.toObject();
+            if (o["planner"].toString() != name) continue;
+            ++scenes;
+            runs += o["runs"].toInt();
+            verified += o["verified"].toInt();
+            if (o["verified"].toInt() > 0) {
+                wall.push_back(o["time_to_verified_path_ms"].toObject()["median"].toDouble());
+                cpu.push_back(o["cpu_ms"].toObject()["median"].toDouble());
+            }
+            const QJsonObject st = o["tune_stages_s"].toObject();
+            for (auto it = st.begin(); it != st.end(); ++it)
+                stages[it.key()] = stages[it.key()].toDouble() + it.value().toDouble();
+        }
+        QJsonObject s{{"planner", name},
+                      {"scenarios", scenes},
+                      {"scenarios_verified", static_cast<int>(wall.size())},
+                      {"runs", runs},
+                      {"runs_verified", verified},
+                      {"median_ms", num(quantile(wall, 0.5))},
+                      {"p90_ms", num(quantile(wall, 0.9))},
+                      {"max_ms", num(quantile(wall, 1.0))},
+                      {"cpu_median_ms", num(quantile(cpu, 0.5))}};
+        if (!stages.isEmpty()) s["tune_stages_s"] = stages;
+        out.append(s);
+    }
+    return out;
+}
+
+void printSummary(const QJsonArray& summary) {
+    std::printf("\nover the scenarios (each scenario's median time to the first verified path):\n");
+    std::printf("%-16s %12s %12s %10s %10s %10s %12s\n", "planner", "scenarios", "runs", "median ms",
+                "p90 ms", "max ms", "cpu med ms");
+    for (const auto& v : summary) {
+        const QJsonObject o = v.toObject();
+        const QString sc = QString("%1/%2").arg(o["scenarios_verified"].toInt()).arg(o["scenarios"].toInt());
+        const QString rn = QString("%1/%2").arg(o["runs_verified"].toInt()).arg(o["runs"].toInt());
+        std::printf("%-16s %12s %12s %10s %10s %10s %12s\n", qPrintable(o["planner"].toString()),
+                    qPrintable(sc), qPrintable(rn), fmtMs(o["median_ms"].toDouble(NAN)).c_str(),
+                    fmtMs(o["p90_ms"].toDouble(NAN)).c_str(), fmtMs(o["max_ms"].toDouble(NAN)).c_str(),
+                    fmtMs(o["cpu_median_ms"].toDouble(NAN)).c_str());
+    }
+    for (const auto& v : summary) {
+        const QJsonObject o = v.toObject();
+        if (!o.contains("tune_stages_s")) continue;
+        std::printf("\n%s, where the time went (s, summed over every run):\n",
+                    qPrintable(o["planner"].toString()));
+        const QJsonObject st = o["tune_stages_s"].toObject();
+        tune::TuneStages order;  // the stages in pipeline order, named as hppm tune --verbose names them
+        for (const auto& r : order.rows())
+            std::printf("  %-44s %9.3f\n", r.name, st[QString::fromLatin1(r.key)].toDouble());
     }
 }
 
@@ -442,6 +569,7 @@ const std::vector<std::string> kHppmPlanners{"hppm", "hppm-newton", "hppm-fast",
 struct BenchArgs {
     int repeat = 50, omplRepeat = 50;
     double timeLimit = 10, maxStep = 0.02;
+    double tuneBudget = 20;  // hppm-tune's budget per run
     qulonglong seed = 1;
     std::vector<std::string> planners;
     bool scaling = false;
@@ -460,13 +588,15 @@ std::string parsePlanners(const QStringList& asked, std::vector<std::string>& ou
     const auto bl = sampling::baselinePlanners();
     for (const QString& name : asked) {
         const std::string n = name.toStdString();
-        const bool known = std::find(kHppmPlanners.begin(), kHppmPlanners.end(), n) != kHppmPlanners.end();
+        const bool known = std::find(kHppmPlanners.begin(), kHppmPlanners.end(), n) != kHppmPlanners.end() ||
+                           n == kTunePlanner;
         const bool ompl = n.rfind("ompl:", 0) == 0;
         if (!known && !(ompl && std::find(bl.begin(), bl.end(), n.substr(5)) != bl.end())) {
             if (ompl && !sampling::baselinesAvailable())
                 return "--planner: " + n + ": this build has no OMPL (install libompl-dev, reconfigure)";
             return "--planner: unknown planner '" + n +
-                   "' (hppm, hppm-newton, hppm-fast, hppm-plane, ompl:RRTConnect, ompl:RRT, ompl:PRM, "
+                   "' (hppm, hppm-newton, hppm-fast, hppm-plane, hppm-tune, ompl:RRTConnect, ompl:RRT, "
+                   "ompl:PRM, "
                    "ompl:KPIECE1, ompl:BiTRRT)";
         }
         out.push_back(n);
@@ -490,14 +620,20 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
             "clearance.\n"
             "Planners: hppm, hppm-newton, hppm-fast, hppm-plane, and ompl:RRTConnect, ompl:RRT, ompl:PRM,\n"
             "ompl:KPIECE1, ompl:BiTRRT when built with OMPL. --scaling runs the generated corridor family "
-            "instead."));
+            "instead.\n"
+            "hppm-tune (only when asked for): a new scene's first verified path, its own settings planned "
+            "first,\n"
+            "then hppm tune within --tune-budget-s; cold like OMPL (no warm-up), its per-stage times in the "
+            "JSON.\n"
+            "With several scenarios: per planner, the median over the scenarios of each one's median."));
     p.addPositionalArgument(QStringLiteral("scenario"), QStringLiteral("scenario files or built-in names"),
                             QStringLiteral("[SCENARIO...]"));
     QCommandLineOption repeat(QStringLiteral("repeat"),
                               QStringLiteral("measured runs per planner (default 50)"), QStringLiteral("N"),
                               QStringLiteral("50"));
     QCommandLineOption omplRepeat(QStringLiteral("ompl-repeat"),
-                                  QStringLiteral("measured runs per OMPL planner (default: --repeat)"),
+                                  QStringLiteral("measured runs per OMPL planner and of hppm-tune (default: "
+                                                 "--repeat)"),
                                   QStringLiteral("N"));
     QCommandLineOption planner(QStringLiteral("planner"),
                                QStringLiteral("planner to run (repeatable; default all)"),
@@ -514,8 +650,14 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
         QStringLiteral("step"),
         QStringLiteral("max joint step every path is held to = the hppm sphere radius (default 0.02)"),
         QStringLiteral("RAD"), QStringLiteral("0.02"));
-    QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("OMPL base seed (default 1)"),
-                            QStringLiteral("N"), QStringLiteral("1"));
+    QCommandLineOption tuneBudget(
+        QStringLiteral("tune-budget-s"),
+        QStringLiteral("hppm-tune: the tuning budget per run, seconds (default 20)"), QStringLiteral("B"),
+        QStringLiteral("20"));
+    QCommandLineOption seed(
+        QStringLiteral("seed"),
+        QStringLiteral("OMPL base seed; hppm-tune's run i uses tuner seed S + i (default 1)"),
+        QStringLiteral("N"), QStringLiteral("1"));
     QCommandLineOption scaling(
         QStringLiteral("scaling"),
         QStringLiteral("run the scaling family (corridor, links 3..80, obstacles 1..32)"));
@@ -526,13 +668,15 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
         QStringLiteral("paper"),
         QStringLiteral("only the paper's fixed-radius hppm planners (hppm, hppm-newton, hppm-plane) besides "
                        "OMPL's; hppm-fast is the default planner's configuration (adaptive radius)"));
-    p.addOptions({repeat, omplRepeat, planner, json, csv, timeLimit, step, seed, scaling, plot, paper});
+    p.addOptions(
+        {repeat, omplRepeat, planner, json, csv, timeLimit, tuneBudget, step, seed, scaling, plot, paper});
     p.process(args);
 
     Options o(p);
     a.repeat = o.number(repeat, 1, 100000);
     a.omplRepeat = o.number(omplRepeat, closed(1, 100000), a.repeat);
     a.timeLimit = o.number(timeLimit, leftOpen(0, 3600));
+    a.tuneBudget = o.number(tuneBudget, leftOpen(0, 3600));
     a.maxStep = o.number(step, leftOpen(0, 1));
     a.seed = o.number(seed, atLeast<qulonglong>(1));
     a.scaling = o.flag(scaling);
@@ -570,14 +714,19 @@ Row benchRow(const BenchArgs& a, const QString& name, const Scenario& s, const s
     row.dof = s.dof();
     row.obstacles = static_cast<int>(s.obstacles.size());
     const bool hppm = isHppm(pl);
-    const int reps = hppm ? a.repeat : a.omplRepeat;
-    if (hppm) runHppm(s, pl, a.maxStep);  // warm-up (caches, lazy initialisation)
+    const int reps = isCold(pl) ? a.omplRepeat : a.repeat;
+    if (!isCold(pl)) runHppm(s, pl, a.maxStep);  // warm-up (caches, lazy initialisation)
+    const bool tuner = pl == kTunePlanner;
     for (int i = 0; i < reps; ++i) {
-        row.runs.push_back(hppm ? runHppm(s, pl, a.maxStep)
-                                : runOmpl(s, pl.substr(5), a.maxStep, a.timeLimit));
+        if (tuner) {
+            row.runs.push_back(runTune(s, a.maxStep, a.tuneBudget, a.seed + static_cast<qulonglong>(i)));
+        } else {
+            row.runs.push_back(hppm ? runHppm(s, pl, a.maxStep)
+                                    : runOmpl(s, pl.substr(5), a.maxStep, a.timeLimit));
+        }
         // A planner that cannot solve within the limit will not in the next runs either: stop early.
-        if (!hppm && !row.runs.back().verified && row.runs.back().totalSeconds >= a.timeLimit && i >= 2)
-            break;
+        const double limit = tuner ? a.tuneBudget : a.timeLimit;
+        if (isCold(pl) && !row.runs.back().verified && row.runs.back().totalSeconds >= limit && i >= 2) break;
     }
     return row;
 }
@@ -607,6 +756,8 @@ std::string writeBenchFiles(const BenchArgs& a, const QJsonArray& rows) {
     doc["ompl_repeat"] = a.omplRepeat;
     doc["max_joint_step_rad"] = a.maxStep;
     doc["ompl_time_limit_s"] = a.timeLimit;
+    doc["tune_budget_s"] = a.tuneBudget;
+    if (a.names.size() > 1) doc["summary"] = summaryJson(a.planners, rows);
     doc["ompl_seed"] = static_cast<double>(a.seed);
     doc["ompl_version"] = QString::fromStdString(sampling::baselineVersion());
     doc["machine"] = QSysInfo::prettyProductName() + " " + QSysInfo::currentCpuArchitecture();
@@ -640,6 +791,7 @@ int cmdBench(const QStringList& args) {
     if (const std::string e = loadScenarios(a.names, scenarios); !e.empty()) return inputError(e);
     const QJsonArray rows = runTable(a, scenarios);
     printTable(rows);
+    if (a.names.size() > 1) printSummary(summaryJson(a.planners, rows));
     if (const std::string e = writeBenchFiles(a, rows); !e.empty()) return inputError(e);
     return kOk;
 }

@@ -75,6 +75,68 @@ private slots:
         QVERIFY(probe.out.contains("ompl:RRTConnect"));
     }
 
+    // hppm-tune: a new scene's first verified path. A scene whose own settings fail is tuned (its LP stage
+    // ran); one whose own settings verify keeps them (plain planning first: no LP at all). Each run has its
+    // own tuner seed, and the summary over the scenarios is written.
+    void bench_tune_firstPath_plainFirst_thenTuned() {
+        const Run cat = hppm({"cat", "case1"});
+        QVERIFY2(cat.code == 0, qPrintable(cat.err));
+        QJsonObject scene = QJsonDocument::fromJson(cat.out.toUtf8()).object();
+        QJsonArray obstacles = scene["obstacles"].toArray();
+        for (qsizetype j = 0; j < obstacles.size(); ++j) {
+            QJsonObject ob = obstacles[j].toObject();
+            ob["repulsion"] = 0.01;
+            obstacles[j] = ob;
+        }
+        scene["obstacles"] = obstacles;
+        QJsonObject planner = scene["planner"].toObject();
+        planner.remove("aux");
+        scene["planner"] = planner;
+        scene["name"] = "case1-untuned";
+        const QString untuned = m_dir.filePath("case1-untuned.json"), json = m_dir.filePath("tune.json");
+        {
+            QFile f(untuned);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(QJsonDocument(scene).toJson());
+        }
+        const Run plain = hppm({"plan", untuned});
+        QVERIFY2(plain.code != 0,
+                 "the untuned case 1 must fail plain planning for this test to mean anything");
+        const Run r = hppm({"bench", untuned, "case2", "--planner", "hppm-tune", "--ompl-repeat", "2",
+                            "--tune-budget-s", "120", "--seed", "7", "--json", json});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        QVERIFY(r.out.contains("over the scenarios"));
+        QVERIFY(r.out.contains("where the time went"));
+        const QJsonObject doc = readJson(json);
+        const QJsonArray rows = doc["results"].toArray();
+        QCOMPARE(rows.size(), 2);
+        for (const auto& v : rows) {
+            const QJsonObject o = v.toObject();
+            const QString what = o["scenario"].toString();
+            QCOMPARE(o["planner"].toString(), QStringLiteral("hppm-tune"));
+            QCOMPARE(o["runs"].toInt(), 2);
+            QVERIFY2(o["verified"].toInt() == 2, qPrintable(what + ": " + o["reason"].toString()));
+            QVERIFY2(o["min_clearance"].toDouble() > 0, qPrintable(what));
+            QVERIFY2(o["max_joint_step_rad"].toDouble() <= 0.02 + 1e-12, qPrintable(what));
+            QCOMPARE(o["seeds"].toArray(), (QJsonArray{7, 8}));
+            const QJsonObject st = o["tune_stages_s"].toObject();
+            QVERIFY2(st["check"].toDouble() > 0, qPrintable(what));
+            if (what == "case2") {
+                QCOMPARE(st["lp_solve"].toDouble(), 0.0);  // its own settings verify: kept, nothing tuned
+                QCOMPARE(st["screen"].toDouble(), 0.0);
+            } else {
+                QVERIFY2(st["lp_solve"].toDouble() > 0, qPrintable(what));  // tuned
+            }
+        }
+        const QJsonArray summary = doc["summary"].toArray();
+        QCOMPARE(summary.size(), 1);
+        const QJsonObject s = summary[0].toObject();
+        QCOMPARE(s["scenarios_verified"].toInt(), 2);
+        QCOMPARE(s["runs_verified"].toInt(), 4);
+        QVERIFY(s["median_ms"].toDouble() > 0);
+        QVERIFY(s["tune_stages_s"].toObject()["lp_solve"].toDouble() > 0);
+    }
+
     void bench_scaling_writesTheTable() {
         const QString json = m_dir.filePath("scaling.json");
         const Run r =
@@ -102,6 +164,9 @@ private slots:
         QCOMPARE(hppm({"bench", "--planner", "nope"}).code, 2);
         QCOMPARE(hppm({"bench", "no-such-scenario.json", "--repeat", "1"}).code, 2);
         QCOMPARE(hppm({"bench", "--plot", "x.png"}).code, 2);
+        const Run budget = hppm({"bench", "case1", "--planner", "hppm-tune", "--tune-budget-s", "0"});
+        QCOMPARE(budget.code, 2);
+        QVERIFY2(budget.err.contains("--tune-budget-s"), qPrintable(budget.err));
     }
 };
 
