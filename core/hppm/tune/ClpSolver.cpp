@@ -36,6 +36,10 @@ public:
                            idx.data(), starts.data(), nullptr);
         m.loadProblem(A, clo.data(), chi.data(), lp.cost.data(), rlo.data(), rhi.data());
         m.setOptimizationDirection(lp.maximise ? -1 : 1);
+        // No scaling: on the tuner's dual LPs CLP's default scaling made one LP in twenty take ~1800
+        // iterations (~75 ms) and stop at a slightly worse "optimum"; unscaled, the same LPs take at most 241
+        // iterations and reach an optimum at least as good (265 LPs, docs/bench-results/clp-scaling.txt).
+        m.scaling(0);
         if (lp.timeLimitSeconds > 0) m.setMaximumSeconds(lp.timeLimitSeconds);
         m.dual();
         sol.optimal = m.status() == 0;

@@ -43,8 +43,8 @@ public:
     virtual LpSolution solve(const LinearProgram& lp) = 0;
 };
 
-/// COIN-OR CLP's dual simplex (coinor-libclp). It replaced GLPK: on the tuner's LPs in their dual form it is
-/// about 45 times faster (docs/autotune.md, "The LP solver").
+/// COIN-OR CLP's dual simplex (coinor-libclp), unscaled. It replaced GLPK: on the tuner's LPs in their dual
+/// form it is about 45 times faster (docs/autotune.md, "The LP solver").
 std::unique_ptr<LpSolver> makeClpSolver();
 
 }  // namespace hppm::tune
