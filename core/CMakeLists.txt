@@ -19,6 +19,12 @@ function(hppm_core_library name)
   add_library(hppm::${name} ALIAS hppm_${name})
   target_include_directories(hppm_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(hppm_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} hppm_warnings)
+  if(HPPM_BUILD_PYTHON)
+    # The Python module is a shared object that links these static libraries. No semantic interposition:
+    # position-independent code that still inlines and calls its own functions directly, as without -fPIC.
+    set_target_properties(hppm_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(hppm_${name} PRIVATE -fno-semantic-interposition)
+  endif()
 endfunction()
 
 find_package(Threads REQUIRED)  # CSpace's computeGrid splits rows over std::thread workers

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The C++ format check: every .cpp and .h under core/ ui/ app/ tests/ must match the root .clang-format.
+# The C++ format check: every .cpp and .h under core/ ui/ app/ tests/ python/ must match the root .clang-format.
 #   scripts/format.sh          check (clang-format --dry-run -Werror); exit 1 naming the files that are off
 #   scripts/format.sh --fix    format them in place (clang-format -i)
 # Installs clang-format (Debian 12: clang-format 14, the version the tree is formatted with) when it is
@@ -13,7 +13,7 @@ if ! command -v clang-format >/dev/null 2>&1; then
   $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
   $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends clang-format >/dev/null
 fi
-mapfile -d '' files < <(find core ui app tests \( -name '*.cpp' -o -name '*.h' \) -print0 | sort -z)
+mapfile -d '' files < <(find core ui app tests python \( -name '*.cpp' -o -name '*.h' \) -print0 | sort -z)
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   echo "format: ${#files[@]} files formatted ($(clang-format --version))"
