@@ -11,6 +11,7 @@
 #   serial     transports, the robot link, sender, session, transfer workflow, pty  <- robot (QtCore, QtSerialPort)
 #   sampling   OMPL planners with the exact checks                               <- geometry (OMPL)
 #   tune       the auto-tuner and the suites                                     <- tools, sampling (CLP)
+#   ompl       HPPM as an OMPL planner (in sampling/)                            <- sampling, method, tune
 #
 # hppm::core is model + geometry + method + tools: what a program that only plans links.
 function(hppm_core_library name)
@@ -109,9 +110,11 @@ hppm_core_library(sampling PUBLIC hppm_geometry SOURCES hppm/sampling/Sampling.h
 if(HPPM_WITH_OMPL AND NOT HPPM_SANITIZE)
   find_package(ompl REQUIRED)
   find_library(HPPM_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
-  target_sources(hppm_sampling PRIVATE hppm/sampling/SamplingOmpl.cpp)
-  target_include_directories(hppm_sampling SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-  target_link_libraries(hppm_sampling PRIVATE ${HPPM_OMPL_LIBRARY})
+  # OmplChain.h (the chain as an OMPL problem) is public, so OMPL's headers are too.
+  target_sources(hppm_sampling PRIVATE hppm/sampling/SamplingOmpl.cpp hppm/sampling/OmplChain.cpp
+                 hppm/sampling/OmplChain.h)
+  target_include_directories(hppm_sampling SYSTEM PUBLIC ${OMPL_INCLUDE_DIR})
+  target_link_libraries(hppm_sampling PUBLIC ${HPPM_OMPL_LIBRARY})
   message(STATUS "hppm::sampling: OMPL ${OMPL_VERSION}")
 else()
   target_sources(hppm_sampling PRIVATE hppm/sampling/SamplingNone.cpp)
@@ -140,3 +143,11 @@ hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${CLP_LIBRARY} ${
 )
 target_include_directories(hppm_tune SYSTEM PRIVATE ${CLP_INCLUDE_DIR})
 set_target_properties(hppm_tune PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
+# hppm::ompl — HPPM as an OMPL planner (hppm/sampling/HppmPlanner.h: an ompl::base::Planner on the chain space
+# of OmplChain.h), for ompl::tools::Benchmark and OMPL users. Only with OMPL.
+if(TARGET hppm_sampling AND HPPM_WITH_OMPL AND NOT HPPM_SANITIZE)
+  hppm_core_library(ompl PUBLIC hppm_sampling hppm_method PRIVATE hppm_tune SOURCES
+    hppm/sampling/HppmPlanner.cpp hppm/sampling/HppmPlanner.h)
+  set_target_properties(hppm_ompl PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+endif()

@@ -260,7 +260,7 @@ PyVerify runVerify(const Scenario& scenario, const pyb::handle& path, double max
     PyVerify out;
     {
         pyb::gil_scoped_release nogil;
-        out.v = verifyPath(s->arm, s->obstacles, rows, &s->start, &s->goal, vo);
+        out.v = Validity::forScenario(*s).verify(rows, &s->start, &s->goal, vo);  // the validity seam
     }
     stop.rethrow();
     out.scenario = std::move(s);

@@ -11,6 +11,8 @@
 #   cli     the hppm command line itself: its options, messages, exit codes (runs the binary)
 #   bench   micro-benchmarks, run once as smoke tests (no timing is asserted)
 #   soak    the long planner soak; .ci/run's sanitizer pass leaves it out (-LE soak)
+#   ompl    HPPM as an OMPL planner and the OMPL benchmark logs (built with OMPL only)
+#   python  the hppm Python module's pytest suite (python/tests; built with HPPM_BUILD_PYTHON)
 function(hppm_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -71,6 +73,14 @@ if(HPPM_BUILD_GUI)
   # The documented headless mode: render the window after the first plan and exit 0.
   add_test(NAME studio_screenshot COMMAND hppm-studio --screenshot ${CMAKE_CURRENT_BINARY_DIR}/studio-shot.png case1)
   set_tests_properties(studio_screenshot PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endif()
+if(TARGET hppm_ompl)
+  # HPPM in ompl::tools::Benchmark; its logs are read by py_ompl_log (python/tests) through the fixture.
+  set(HPPM_OMPL_LOG_DIR ${CMAKE_CURRENT_BINARY_DIR}/ompl-logs)
+  hppm_add_test(tst_ompl_planner SOURCES core/tst_ompl_planner.cpp support/HornChain.h
+                LIBS hppm::ompl hppm::io hppm_test_support LABELS core ompl)
+  target_compile_definitions(tst_ompl_planner PRIVATE HPPM_OMPL_LOG_DIR="${HPPM_OMPL_LOG_DIR}")
+  set_tests_properties(tst_ompl_planner PROPERTIES FIXTURES_SETUP ompl_logs)
 endif()
 hppm_add_test(tst_cspace SOURCES cspace/tst_cspace.cpp LIBS hppm::core hppm::io LABELS cspace)
 if(TARGET hppm_cspace_ui)

@@ -1,4 +1,4 @@
-// OMPL baselines: RealVectorStateSpace over the absolute link angles, exact validity and motion checks.
+// OMPL baselines on the chain space of OmplChain.h: the seam's validity and exact motion checks.
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProjectionEvaluator.h>
@@ -19,6 +19,7 @@
 #include <limits>
 
 #include "hppm/geometry/Validity.h"
+#include "hppm/sampling/OmplChain.h"
 #include "hppm/sampling/Sampling.h"
 
 namespace ob = ompl::base;
@@ -27,48 +28,6 @@ namespace og = ompl::geometric;
 namespace hppm::sampling {
 
 namespace {
-
-Vec toVec(const ob::State* s, int v) {
-    const auto* rv = s->as<ob::RealVectorStateSpace::StateType>();
-    Vec w(v);
-    for (int i = 0; i < v; ++i) w[i] = rv->values[i];
-    return w;
-}
-
-// Every motion is the joint-space-linear interpolation, checked by the seam's exact motion check (the one
-// the shortcut below uses too).
-class ExactMotionValidator : public ob::MotionValidator {
-public:
-    ExactMotionValidator(const ob::SpaceInformationPtr& si, const Validity& validity,
-                         std::atomic<long long>& count)
-        : ob::MotionValidator(si), m_validity(validity), m_count(count) {}
-    bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-        ++m_count;
-        const int v = m_validity.dim();
-        const bool ok = m_validity.motionValid(toVec(s1, v), toVec(s2, v));
-        if (ok) {
-            ++valid_;
-        } else {
-            ++invalid_;
-        }
-        return ok;
-    }
-    // The verifier's bisection does not find the earliest collision, so the last valid state reported is the
-    // motion's (valid) start: conservative and exact.
-    bool checkMotion(const ob::State* s1, const ob::State* s2,
-                     std::pair<ob::State*, double>& lastValid) const override {
-        const bool ok = checkMotion(s1, s2);
-        if (!ok) {
-            if (lastValid.first) si_->copyState(lastValid.first, s1);
-            lastValid.second = 0.0;
-        }
-        return ok;
-    }
-
-private:
-    const Validity& m_validity;
-    std::atomic<long long>& m_count;  // PRM checks from a roadmap thread and the solving thread
-};
 
 // The first (at most two) link angles as KPIECE1's projection. OMPL's own default for spaces of one or two
 // dimensions (the identity projection) trips an Eigen size assertion in Debian's OMPL 1.5, which keeps
@@ -127,24 +86,18 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
     r.seed = o.seed ? o.seed : ompl::RNG::getSeed();
     const int v = s.dof();
     const auto wp = s.waypoints();
-    const Validity validity = Validity::forScenario(s);  // the seam: bounds, every state and motion check
-    const AngleBox box = validity.searchBox(wp);
-    ob::RealVectorBounds bounds(static_cast<unsigned>(v));
-    for (int i = 0; i < v; ++i) {
-        bounds.setLow(static_cast<unsigned>(i), box.lo[i]);
-        bounds.setHigh(static_cast<unsigned>(i), box.hi[i]);
-    }
+    // The seam: the search box, every state and motion check (shared with HppmPlanner through OmplChain.h).
+    const auto validity = std::make_shared<const Validity>(Validity::forScenario(s));
     std::vector<Vec> raw;
     double remaining = o.timeLimit;
-    std::atomic<long long> validityChecks{0}, motions{0};
+    const auto counts = std::make_shared<CheckCounts>();
     auto finish = [&] {  // the counters are atomic: PRM checks from a roadmap thread and the solving thread
-        r.validityChecks = validityChecks.load();
-        r.motionChecks = motions.load();
+        r.validityChecks = counts->validity.load();
+        r.motionChecks = counts->motions.load();
         return r;
     };
     for (size_t k = 0; k + 1 < wp.size(); ++k) {
-        auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(v));
-        space->setBounds(bounds);
+        const auto space = chainStateSpace(*validity, wp);
         if (o.seed) {
             const std::uint32_t segSeed = o.seed + 7919u * static_cast<std::uint32_t>(k);
             space->setStateSamplerAllocator([segSeed](const ob::StateSpace* sp) -> ob::StateSamplerPtr {
@@ -153,16 +106,10 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         }
         og::SimpleSetup ss(space);
         const ob::SpaceInformationPtr si = ss.getSpaceInformation();
-        ss.setStateValidityChecker([&](const ob::State* st) {
-            ++validityChecks;
-            return validity.isValid(toVec(st, v));
-        });
-        si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, validity, motions));
+        setChainChecks(si, validity, counts);
         ob::ScopedState<> a(space), b(space);
-        for (int i = 0; i < v; ++i) {
-            a[static_cast<unsigned>(i)] = wp[k][i];
-            b[static_cast<unsigned>(i)] = wp[k + 1][i];
-        }
+        fromVec(wp[k], a.get());
+        fromVec(wp[k + 1], b.get());
         ss.setStartAndGoalStates(a, b);
         auto pl = makePlanner(planner, si);
         if (!pl) {
@@ -193,8 +140,8 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         for (std::size_t i = 0; i < path.getStateCount(); ++i) states.push_back(toVec(path.getState(i), v));
         if (o.simplify && o.seed) {
             states = shortcut(states, [&](const Vec& x, const Vec& y) {
-                ++motions;
-                return validity.motionValid(x, y);
+                ++counts->motions;
+                return validity->motionValid(x, y);
             });
         }
         for (std::size_t i = (k == 0 ? 0 : 1); i < states.size(); ++i) raw.push_back(states[i]);
