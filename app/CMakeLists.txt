@@ -47,6 +47,7 @@ target_link_libraries(hppm PRIVATE hppm::sampling)  # hppm tune-suite compares w
 # hppm-bench: the benchmark (hppm bench execs it). Carries the allocation hook; --plot uses QCustomPlot.
 add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchScenarios.cpp cli/BenchScenarios.h)
 target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm::tune hppm_allochook hppm_cli_support hppm_warnings)
+target_compile_definitions(hppm-bench PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 if(HPPM_BUILD_GUI)
   target_sources(hppm-bench PRIVATE cli/ScalingPlot.cpp)
   target_compile_definitions(hppm-bench PRIVATE HPPM_BENCH_PLOT)

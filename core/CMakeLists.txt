@@ -78,6 +78,7 @@ hppm_core_library(io PUBLIC hppm_method hppm_robot Qt6::Core SOURCES
   hppm/io/Builtins.cpp hppm/io/Builtins.h
   hppm/io/SafeWrite.cpp hppm/io/SafeWrite.h hppm/io/AppendFile.h
   hppm/io/Save.cpp hppm/io/Save.h
+  hppm/io/BenchmarkLog.cpp hppm/io/BenchmarkLog.h
 )
 # The built-in scenarios travel inside every binary that links hppm::io (":/scenarios/case1.json").
 file(GLOB HPPM_BUILTIN_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/scenarios/*.json)

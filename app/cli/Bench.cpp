@@ -2,7 +2,9 @@
 // HPPM planners and of OMPL's sampling planners, side by side in one run. Runs inside hppm-bench, the
 // executable that carries the allocation hook (app/bench/AllocHook); `hppm bench` execs it.
 
+#include <QDateTime>
 #include <QFile>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -20,6 +22,7 @@
 #include "Cli.h"
 #include "Progress.h"
 #include "hppm/geometry/Validity.h"
+#include "hppm/io/BenchmarkLog.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Save.h"
@@ -573,9 +576,9 @@ struct BenchArgs {
     qulonglong seed = 1;
     std::vector<std::string> planners;
     bool scaling = false;
-    bool paper = false;       // --paper: only the fixed-radius hppm planners
-    QString plot, json, csv;  // empty = not asked for
-    QStringList names;        // the scenarios (default: every built-in)
+    bool paper = false;                // --paper: only the fixed-radius hppm planners
+    QString plot, json, csv, omplLog;  // empty = not asked for
+    QStringList names;                 // the scenarios (default: every built-in)
 };
 
 // The planners asked for by name (default: every one this build has); "" or the error.
@@ -668,8 +671,13 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
         QStringLiteral("paper"),
         QStringLiteral("only the paper's fixed-radius hppm planners (hppm, hppm-newton, hppm-plane) besides "
                        "OMPL's; hppm-fast is the default planner's configuration (adaptive radius)"));
-    p.addOptions(
-        {repeat, omplRepeat, planner, json, csv, timeLimit, tuneBudget, step, seed, scaling, plot, paper});
+    QCommandLineOption omplLog(
+        QStringLiteral("ompl-log"),
+        QStringLiteral("write the runs in OMPL's benchmark log format to FILE (ompl_benchmark_statistics, "
+                       "Planner Arena); one file per scenario: FILE, or FILE-<scenario>.log with several"),
+        QStringLiteral("FILE"));
+    p.addOptions({repeat, omplRepeat, planner, json, csv, timeLimit, tuneBudget, step, seed, scaling, plot,
+                  paper, omplLog});
     p.process(args);
 
     Options o(p);
@@ -681,6 +689,7 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
     a.seed = o.number(seed, atLeast<qulonglong>(1));
     a.scaling = o.flag(scaling);
     if (o.isSet(plot) && !a.scaling) o.reject(plot, "needs --scaling");
+    if (o.isSet(omplLog) && a.scaling) o.reject(omplLog, "not with --scaling");
     a.paper = o.flag(paper);
     if (a.paper && o.isSet(planner)) o.reject(paper, "not with --planner");
     if (!o.ok()) return o.fail();
@@ -689,6 +698,7 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
     a.plot = p.value(plot);
     a.json = p.value(json);
     a.csv = p.value(csv);
+    a.omplLog = p.value(omplLog);
     a.names = p.positionalArguments();
     if (a.names.isEmpty()) a.names = io::builtinScenarioNames();
     return std::nullopt;
@@ -731,21 +741,113 @@ Row benchRow(const BenchArgs& a, const QString& name, const Scenario& s, const s
     return row;
 }
 
-// Every scenario x planner, with the progress line on a terminal.
-QJsonArray runTable(const BenchArgs& a, const std::vector<Scenario>& scenarios) {
+// Every scenario x planner, with the progress line on a terminal. `raw` gets the runs, `seconds` the time
+// spent on each scenario.
+QJsonArray runTable(const BenchArgs& a, const std::vector<Scenario>& scenarios, std::vector<Row>& raw,
+                    std::vector<double>& seconds) {
     QJsonArray rows;
     Progress progress("bench", static_cast<long long>(scenarios.size() * a.planners.size()));
     long long done = 0;
     for (size_t si = 0; si < scenarios.size(); ++si) {
         const QString& name = a.names[static_cast<qsizetype>(si)];
+        const auto t0 = Clock::now();
         for (const auto& pl : a.planners) {
             progress.update(done, name.toStdString() + " / " + pl);
-            rows.append(rowJson(benchRow(a, name, scenarios[si], pl)));
+            raw.push_back(benchRow(a, name, scenarios[si], pl));
+            rows.append(rowJson(raw.back()));
             ++done;
         }
+        seconds.push_back(since(t0));
     }
     progress.finish();
     return rows;
+}
+
+// OMPL's benchmark log of one scenario's rows (io/BenchmarkLog.h); docs/bench.md lists the properties.
+const std::vector<std::string> kLogStatuses{
+    "verified", "unsafe",           "not_solved", "other_root", "returned_below_zero",
+    "diverged", "corrector_failed", "max_steps",  "cancelled",  "invalid_input"};
+
+io::BenchmarkLog omplLog(const BenchArgs& a, const Scenario& s, const QString& name,
+                         const std::vector<Row>& rows, double seconds, const std::string& date) {
+    io::BenchmarkLog log;
+    log.version = HPPM_VERSION;
+    log.experiment = name.toStdString();
+    log.experimentProperties = {{"links INTEGER", std::to_string(s.dof())},
+                                {"obstacles INTEGER", std::to_string(s.obstacles.size())}};
+    log.host = QSysInfo::machineHostName().toStdString();
+    log.date = date;
+    log.setup = "hppm bench " + name.toStdString() + ": --repeat " + std::to_string(a.repeat) +
+                " --ompl-repeat " + std::to_string(a.omplRepeat) + " --step " + io::logNumber(a.maxStep) +
+                " --time-limit " + io::logNumber(a.timeLimit) + " --seed " + std::to_string(a.seed) +
+                "; OMPL " + (sampling::baselineVersion().empty() ? "none" : sampling::baselineVersion()) +
+                "\n" + io::toJson(s).toStdString();
+    log.cpuinfo = (QSysInfo::prettyProductName() + " " + QSysInfo::currentCpuArchitecture()).toStdString();
+    log.seed = static_cast<unsigned long>(a.seed);
+    log.timeLimit = a.timeLimit;
+    log.runsPerPlanner = a.repeat;
+    log.totalSeconds = seconds;
+    log.enums = {{"hppm_status", kLogStatuses}};
+    for (const Row& row : rows) {
+        io::BenchmarkLog::Planner p;
+        p.name = row.planner;
+        p.common = {{"max_joint_step", io::logNumber(a.maxStep)}};
+        if (!isHppm(row.planner)) p.common.push_back({"time_limit", io::logNumber(a.timeLimit)});
+        p.properties = {"time REAL",
+                        "solved BOOLEAN",
+                        "approximate solution BOOLEAN",
+                        "correct solution BOOLEAN",
+                        "hppm_status ENUM",
+                        "plan time REAL",
+                        "verify time REAL",
+                        "cpu time REAL",
+                        "memory REAL",
+                        "solution length REAL",
+                        "solution clearance REAL",
+                        "solution segments INTEGER",
+                        "steps INTEGER"};
+        for (const Run& r : row.runs) {
+            const auto st = std::find(kLogStatuses.begin(), kLogStatuses.end(), r.status);
+            const std::string ok = r.verified ? "1" : "0";
+            p.runs.push_back({io::logNumber(r.totalSeconds), ok, "0", ok,
+                              std::to_string(st - kLogStatuses.begin()), io::logNumber(r.planSeconds),
+                              io::logNumber(r.verifySeconds), io::logNumber(r.cpuSeconds),
+                              io::logNumber(static_cast<double>(r.heap.peak) / (1024.0 * 1024.0)),
+                              r.verified ? io::logNumber(r.pathLength) : "",
+                              r.verified ? io::logNumber(r.minClearance) : "",
+                              r.rows > 0 ? std::to_string(r.rows - 1) : "", std::to_string(r.steps)});
+        }
+        log.planners.push_back(std::move(p));
+    }
+    return log;
+}
+
+// Where scenario k's log goes: the file itself for one scenario, FILE-<name>.log for several.
+QString omplLogPath(const QString& file, const QString& name, size_t scenarios) {
+    if (scenarios == 1) return file;
+    QString stem = file;
+    if (stem.endsWith(QLatin1String(".log"))) stem.chop(4);
+    QString safe = QFileInfo(name).completeBaseName();
+    for (QChar& c : safe) {
+        if (!c.isLetterOrNumber() && c != QLatin1Char('-') && c != QLatin1Char('_')) c = QLatin1Char('_');
+    }
+    return stem + QLatin1Char('-') + safe + QStringLiteral(".log");
+}
+
+std::string writeOmplLogs(const BenchArgs& a, const std::vector<Scenario>& scenarios,
+                          const std::vector<Row>& raw, const std::vector<double>& seconds,
+                          const std::string& date) {
+    const size_t per = a.planners.size();
+    for (size_t si = 0; si < scenarios.size(); ++si) {
+        const QString& name = a.names[static_cast<qsizetype>(si)];
+        const std::vector<Row> rows(raw.begin() + static_cast<long>(si * per),
+                                    raw.begin() + static_cast<long>((si + 1) * per));
+        const QString path = omplLogPath(a.omplLog, name, scenarios.size());
+        const auto text = io::benchmarkLogText(omplLog(a, scenarios[si], name, rows, seconds[si], date));
+        if (auto err = io::saveBytes(text, path); !err.empty()) return err;
+        std::printf("wrote %s (OMPL benchmark log)\n", qPrintable(path));
+    }
+    return {};
 }
 
 // The JSON and CSV files asked for; "" or the error.
@@ -789,10 +891,17 @@ int cmdBench(const QStringList& args) {
     }
     std::vector<Scenario> scenarios;
     if (const std::string e = loadScenarios(a.names, scenarios); !e.empty()) return inputError(e);
-    const QJsonArray rows = runTable(a, scenarios);
+    const std::string date = QDateTime::currentDateTime().toString(Qt::ISODate).toStdString();
+    std::vector<Row> raw;
+    std::vector<double> seconds;
+    const QJsonArray rows = runTable(a, scenarios, raw, seconds);
     printTable(rows);
     if (a.names.size() > 1) printSummary(summaryJson(a.planners, rows));
     if (const std::string e = writeBenchFiles(a, rows); !e.empty()) return inputError(e);
+    if (!a.omplLog.isEmpty()) {
+        if (const std::string e = writeOmplLogs(a, scenarios, raw, seconds, date); !e.empty())
+            return inputError(e);
+    }
     return kOk;
 }
 
