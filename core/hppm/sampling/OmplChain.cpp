@@ -1,6 +1,5 @@
 #include "hppm/sampling/OmplChain.h"
 
-
 namespace ob = ompl::base;
 
 namespace hppm::sampling {
@@ -77,7 +76,8 @@ std::shared_ptr<ob::RealVectorStateSpace> chainStateSpace(const Validity& validi
 void setChainChecks(const ob::SpaceInformationPtr& si, std::shared_ptr<const Validity> validity,
                     std::shared_ptr<CheckCounts> counts) {
     si->setStateValidityChecker(std::make_shared<ChainValidityChecker>(si, validity, counts));
-    si->setMotionValidator(std::make_shared<ExactMotionValidator>(si, std::move(validity), std::move(counts)));
+    si->setMotionValidator(
+        std::make_shared<ExactMotionValidator>(si, std::move(validity), std::move(counts)));
 }
 
 std::shared_ptr<ompl::geometric::SimpleSetup> chainSetup(const Scenario& s,
