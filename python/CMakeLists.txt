@@ -5,7 +5,8 @@
 pybind11_add_module(hppm_python MODULE Module.cpp Convert.cpp Convert.h Run.cpp Run.h)
 set_target_properties(hppm_python PROPERTIES OUTPUT_NAME hppm LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                       AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
-target_compile_definitions(hppm_python PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(hppm_python PRIVATE HPPM_VERSION="${PROJECT_VERSION}"
+                           HPPM_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}")
 target_link_libraries(hppm_python PRIVATE hppm::io hppm::scene hppm::tune hppm_warnings)
 # The stub is the IDE's view of the module (docstrings come from the module itself).
 add_custom_command(TARGET hppm_python POST_BUILD

@@ -414,6 +414,22 @@ PyCSpace runCSpace(const Scenario& scenario, CSpaceRequest r, const pyb::object&
     return out;
 }
 
+/// The arrays need NumPy in the interpreter that imports the module. The usual reason it is missing: another
+/// python3 (a pyenv shim, a venv) than the one the module was built for; say which one that was.
+void requireNumpy() {
+    try {
+        pyb::module_::import("numpy");
+    } catch (pyb::error_already_set& e) {
+        if (!e.matches(PyExc_ImportError)) throw;
+        const auto exe = pyb::module_::import("sys").attr("executable").cast<std::string>();
+        throw pyb::import_error("hppm needs NumPy, which " + exe + " cannot import (" + e.what() +
+                                "); the module was built for " HPPM_PYTHON_EXECUTABLE
+                                ": run it with that interpreter (Debian: python3-numpy), or configure the "
+                                "build with -DPython3_EXECUTABLE=" +
+                                exe);
+    }
+}
+
 }  // namespace
 
 }  // namespace hppm::py
@@ -432,6 +448,7 @@ PYBIND11_MODULE(hppm, m) {
         "time\n"
         "limit or Ctrl-C. Bad input raises hppm.ScenarioError (a ValueError) with the hppm CLI's message.";
     m.attr("__version__") = HPPM_VERSION;
+    requireNumpy();
     registerExceptions(m);
 
     pyb::class_<CancelToken, std::shared_ptr<CancelToken>>(

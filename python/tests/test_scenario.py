@@ -1,6 +1,8 @@
 """Loading, editing and saving scenarios; the errors name the field like the CLI."""
 
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -134,3 +136,13 @@ def test_bad_options_name_the_option():
         s.planner.corrector = "euler"
     with pytest.raises(ValueError, match="^shape: "):
         hppm.Obstacle(shape="square")
+
+
+def test_import_without_numpy_names_the_interpreter_it_was_built_for():
+    # numpy = None in sys.modules makes `import numpy` fail as it does in an interpreter without NumPy.
+    code = "import sys; sys.modules['numpy'] = None; import hppm"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode != 0
+    last = r.stderr.strip().splitlines()[-1]
+    assert last.startswith("ImportError: hppm needs NumPy, which " + sys.executable + " cannot import"), last
+    assert "the module was built for " in last and "-DPython3_EXECUTABLE=" in last
