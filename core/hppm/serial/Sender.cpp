@@ -195,115 +195,122 @@ void Sender::onFinished(const QString& line, const QStringList& reply, const QSt
             m_step = Step::Where;
             issue(QStringLiteral("w"), t);
             return;
-        case Step::Where: {
-            Joints at{};
-            bool parsed = false;
-            for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
-            if (!parsed) return fail(QStringLiteral("no JOINTS line in the reply to 'w'"));
-            // Where must the arm be? At the start, or (resuming) anywhere on the last unacknowledged move.
-            const StartCheck where = checkTransferStart(m_path, m_from, at);
-            const double off = where.offDeg;
-            m_firstMoveS =
-                moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_from)], m_path.speedPct);
-            if (!where.atStart() && !m_approach) {
-                return fail(
-                    QStringLiteral("the arm is %1 deg away from waypoint %2 (%3); move it there first or "
+        case Step::Where:
+            return onWhere(reply, t);
+        case Step::Move:
+            return onMoveAcknowledged(t);
+        case Step::Final:
+            return onFinal(reply);
+        case Step::None:
+            return;
+    }
+}
+
+bool Sender::parseReplyJoints(const QStringList& reply, Joints& at) {
+    bool parsed = false;
+    for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
+    return parsed;
+}
+
+void Sender::onWhere(const QStringList& reply, int t) {
+    Joints at{};
+    const bool parsed = parseReplyJoints(reply, at);
+    if (!parsed) return fail(QStringLiteral("no JOINTS line in the reply to 'w'"));
+    // Where must the arm be? At the start, or (resuming) anywhere on the last unacknowledged move.
+    const StartCheck where = checkTransferStart(m_path, m_from, at);
+    const double off = where.offDeg;
+    m_firstMoveS = moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_from)], m_path.speedPct);
+    if (!where.atStart() && !m_approach) {
+        return fail(QStringLiteral("the arm is %1 deg away from waypoint %2 (%3); move it there first or "
                                    "allow the approach move")
                         .arg(off, 0, 'f', 3)
                         .arg(std::max(m_from - 1, 0))
                         .arg(m_from == 0 ? QStringLiteral("the path's start")
                                          : QStringLiteral("the last acknowledged, where the resume starts")));
-            }
-            const bool approaching = !where.atStart();
-            if (approaching) {
-                // The unplanned move goes to the pose the arm should stand at: the path's start, or the last
-                // acknowledged waypoint. From there the path goes on along its verified moves.
-                m_firstMove = where.waypoint;
-                m_next = m_firstMove;
-                m_firstMoveS = moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_firstMove)],
-                                           m_path.speedPct);
-                say(m_from == 0
-                        ? QStringLiteral(
-                              "approach: the arm is %1 deg away from the path's start (waypoint 0); "
-                              "it moves there first in one unplanned joint move")
-                              .arg(off, 0, 'f', 3)
-                        : QStringLiteral("approach: the arm is %1 deg away from waypoint %2 (the last "
-                                         "acknowledged); it moves back there first in one unplanned joint "
-                                         "move, then the path resumes with waypoint %3")
-                              .arg(off, 0, 'f', 3)
-                              .arg(m_firstMove)
-                              .arg(m_from));
-            }
-            m_attemptStart = at;
-            m_elapsed.restart();
-            const int lost = std::exchange(m_inFlight, -1);
-            // Resuming after waypoint k-1: the arm stood there, so finding it at waypoint k (a different
-            // pose) means the move to k ran and only its prompt was lost. That needs no memory, so it also
-            // holds for `hppm send --from` in a new process. Resuming at 0, only this Sender knows where
-            // the arm was before its first move.
-            if (!approaching && m_from < total() && (m_from > 0 || lost == 0)) {
-                // `w` is answered only once motion has ended. The robot reports a pose with three decimals
-                // of a target it parsed with three: 0.002 deg apart is the same pose.
-                constexpr double kSameDeg = 0.002;
-                const Joints& target = m_path.waypoints[static_cast<size_t>(m_from)];
-                const Joints& before =
-                    m_from > 0 ? m_path.waypoints[static_cast<size_t>(m_from - 1)] : m_inFlightFrom;
-                if (maxJointDelta(at, target) <= kSameDeg && maxJointDelta(before, target) > kSameDeg) {
-                    say(QStringLiteral("waypoint %1 was reached before the stop (its prompt was lost); not "
-                                       "sent again")
-                            .arg(m_from));
-                    m_lastAcked = m_from;
-                    m_next = m_from + 1;
-                    emit progress(m_lastAcked + 1, total(), 0.0, m_path.remainingSeconds(m_lastAcked));
-                    if (m_next >= total()) {
-                        m_step = Step::Final;
-                        issue(QStringLiteral("w"), t);
-                        return;
-                    }
-                }
-            }
-            sendMove(m_next);
-            return;
-        }
-        case Step::Move: {
-            m_lastAcked = m_next;
-            ++m_next;
-            const double elapsed = static_cast<double>(m_elapsed.elapsed()) / 1000.0;
-            emit progress(m_lastAcked + 1, total(), elapsed, m_path.remainingSeconds(m_lastAcked));
-            if (m_next >= total()) {
-                m_step = Step::Final;
-                issue(QStringLiteral("w"), t);
-            } else if (m_pauseRequested) {
-                m_step = Step::Move;
-                note(QStringLiteral("info"), QStringLiteral("paused after waypoint %1").arg(m_lastAcked));
-                setState(State::Paused);
-            } else {
-                sendMove(m_next);
-            }
-            return;
-        }
-        case Step::Final: {
-            Joints at{};
-            bool parsed = false;
-            for (const QString& r : reply) parsed = parsed || parseJointsLine(r.toStdString(), at);
-            const double off = parsed ? maxJointDelta(at, m_path.waypoints.back()) : 1e9;
-            if (off > 0.01)
-                return fail(
-                    QStringLiteral("the arm reports a pose %1 deg away from the goal").arg(off, 0, 'g', 3));
-            // Every waypoint sent, counted once; an approach back to the last acknowledged one is said.
-            succeed(
-                m_firstMove < m_from
-                    ? QStringLiteral("sent waypoint %1 again as the approach, then waypoints %2..%3; the arm "
-                                     "is at the goal")
-                          .arg(m_firstMove)
-                          .arg(m_from)
-                          .arg(total() - 1)
-                    : QStringLiteral("sent %1 waypoints; the arm is at the goal").arg(total() - m_from));
-            return;
-        }
-        case Step::None:
-            return;
     }
+    const bool approaching = !where.atStart();
+    if (approaching) {
+        // The unplanned move goes to the pose the arm should stand at: the path's start, or the last
+        // acknowledged waypoint. From there the path goes on along its verified moves.
+        m_firstMove = where.waypoint;
+        m_next = m_firstMove;
+        m_firstMoveS =
+            moveSeconds(m_profile, at, m_path.waypoints[static_cast<size_t>(m_firstMove)], m_path.speedPct);
+        say(m_from == 0
+                ? QStringLiteral("approach: the arm is %1 deg away from the path's start (waypoint 0); "
+                                 "it moves there first in one unplanned joint move")
+                      .arg(off, 0, 'f', 3)
+                : QStringLiteral("approach: the arm is %1 deg away from waypoint %2 (the last "
+                                 "acknowledged); it moves back there first in one unplanned joint "
+                                 "move, then the path resumes with waypoint %3")
+                      .arg(off, 0, 'f', 3)
+                      .arg(m_firstMove)
+                      .arg(m_from));
+    }
+    m_attemptStart = at;
+    m_elapsed.restart();
+    const int lost = std::exchange(m_inFlight, -1);
+    // Resuming after waypoint k-1: the arm stood there, so finding it at waypoint k (a different
+    // pose) means the move to k ran and only its prompt was lost. That needs no memory, so it also
+    // holds for `hppm send --from` in a new process. Resuming at 0, only this Sender knows where
+    // the arm was before its first move.
+    if (!approaching && m_from < total() && (m_from > 0 || lost == 0) && reachedBeforeTheStop(at, t)) return;
+    sendMove(m_next);
+}
+
+bool Sender::reachedBeforeTheStop(const Joints& at, int t) {
+    // `w` is answered only once motion has ended. The robot reports a pose with three decimals
+    // of a target it parsed with three: 0.002 deg apart is the same pose.
+    constexpr double kSameDeg = 0.002;
+    const Joints& target = m_path.waypoints[static_cast<size_t>(m_from)];
+    const Joints& before = m_from > 0 ? m_path.waypoints[static_cast<size_t>(m_from - 1)] : m_inFlightFrom;
+    if (maxJointDelta(at, target) <= kSameDeg && maxJointDelta(before, target) > kSameDeg) {
+        say(QStringLiteral("waypoint %1 was reached before the stop (its prompt was lost); not "
+                           "sent again")
+                .arg(m_from));
+        m_lastAcked = m_from;
+        m_next = m_from + 1;
+        emit progress(m_lastAcked + 1, total(), 0.0, m_path.remainingSeconds(m_lastAcked));
+        if (m_next >= total()) {
+            m_step = Step::Final;
+            issue(QStringLiteral("w"), t);
+            return true;
+        }
+    }
+    return false;
+}
+
+void Sender::onMoveAcknowledged(int t) {
+    m_lastAcked = m_next;
+    ++m_next;
+    const double elapsed = static_cast<double>(m_elapsed.elapsed()) / 1000.0;
+    emit progress(m_lastAcked + 1, total(), elapsed, m_path.remainingSeconds(m_lastAcked));
+    if (m_next >= total()) {
+        m_step = Step::Final;
+        issue(QStringLiteral("w"), t);
+    } else if (m_pauseRequested) {
+        m_step = Step::Move;
+        note(QStringLiteral("info"), QStringLiteral("paused after waypoint %1").arg(m_lastAcked));
+        setState(State::Paused);
+    } else {
+        sendMove(m_next);
+    }
+}
+
+void Sender::onFinal(const QStringList& reply) {
+    Joints at{};
+    const bool parsed = parseReplyJoints(reply, at);
+    const double off = parsed ? maxJointDelta(at, m_path.waypoints.back()) : 1e9;
+    if (off > 0.01)
+        return fail(QStringLiteral("the arm reports a pose %1 deg away from the goal").arg(off, 0, 'g', 3));
+    // Every waypoint sent, counted once; an approach back to the last acknowledged one is said.
+    succeed(m_firstMove < m_from
+                ? QStringLiteral("sent waypoint %1 again as the approach, then waypoints %2..%3; the arm "
+                                 "is at the goal")
+                      .arg(m_firstMove)
+                      .arg(m_from)
+                      .arg(total() - 1)
+                : QStringLiteral("sent %1 waypoints; the arm is at the goal").arg(total() - m_from));
 }
 
 }  // namespace hppm::robot

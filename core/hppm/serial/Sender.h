@@ -63,6 +63,12 @@ signals:
 private:
     enum class Step { None, Echo, Status, Speed, Where, Move, Final };
     void onFinished(const QString& line, const QStringList& reply, const QString& error);
+    // The steps of onFinished, one per command answered; t is the command timeout in ms.
+    void onWhere(const QStringList& reply, int t);  // the arm's pose: check the start, approach, then move
+    bool reachedBeforeTheStop(const Joints& at, int t);  // resume: the lost prompt's move did run (counted)
+    void onMoveAcknowledged(int t);
+    void onFinal(const QStringList& reply);
+    static bool parseReplyJoints(const QStringList& reply, Joints& at);
     void sendMove(int k);
     void issue(const QString& line, int timeoutMs, bool echo = true);
     void fail(const QString& message);
