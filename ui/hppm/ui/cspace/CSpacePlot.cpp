@@ -99,12 +99,8 @@ QCPGraph* marker(QCustomPlot* plot, const std::vector<Vec2>& pts, QCPScatterStyl
     return g;
 }
 
-// A one-colour overlay: `color` with the given alpha over the cells that `cells` marks, transparent
-// elsewhere.
-QCPColorMap* cellOverlay(QCustomPlot* p, const CSpaceScene& scene, const std::vector<std::uint8_t>& cells,
-                         const QColor& color, int alpha) {
-    const CSpaceGrid& g = scene.grid;
-    const GridSpec& sp = g.spec;
+// A map of one colour, fully transparent: the caller sets each cell's alpha.
+QCPColorMap* flatMap(QCustomPlot* p, const GridSpec& sp, const QColor& color) {
     QCPColorMap* m = newMap(p, sp);
     QCPColorGradient flat;
     flat.clearColorStops();
@@ -114,6 +110,16 @@ QCPColorMap* cellOverlay(QCustomPlot* p, const CSpaceScene& scene, const std::ve
     m->setDataRange(QCPRange(0, 1));
     m->data()->fill(1.0);
     m->data()->fillAlpha(0);
+    return m;
+}
+
+// A one-colour overlay: `color` with the given alpha over the cells that `cells` marks, transparent
+// elsewhere.
+QCPColorMap* cellOverlay(QCustomPlot* p, const CSpaceScene& scene, const std::vector<std::uint8_t>& cells,
+                         const QColor& color, int alpha) {
+    const CSpaceGrid& g = scene.grid;
+    const GridSpec& sp = g.spec;
+    QCPColorMap* m = flatMap(p, sp, color);
     for (int iy = 0; iy < scene.rowsDone; ++iy) {
         for (int ix = 0; ix < sp.nx; ++ix) {
             if (cells[g.index(ix, iy)]) m->data()->setAlpha(ix, iy, alpha);
@@ -139,15 +145,7 @@ void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
         fine.x1 = sp.x1 + 0.5 * sp.dx() - 0.5 * sp.dx() / k;
         fine.y0 = sp.y0 - 0.5 * sp.dy() + 0.5 * sp.dy() / k;
         fine.y1 = sp.y1 + 0.5 * sp.dy() - 0.5 * sp.dy() / k;
-        m = newMap(p, fine);
-        QCPColorGradient flat;
-        flat.clearColorStops();
-        flat.setColorStopAt(0, grey);
-        flat.setColorStopAt(1, grey);
-        m->setGradient(flat);
-        m->setDataRange(QCPRange(0, 1));
-        m->data()->fill(1.0);
-        m->data()->fillAlpha(0);
+        m = flatMap(p, fine, grey);
         for (int iy = 0; iy < scene.rowsDone; ++iy) {
             for (int ix = 0; ix < sp.nx; ++ix) {
                 if (!g.mask[g.index(ix, iy)]) continue;
