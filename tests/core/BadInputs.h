@@ -200,6 +200,36 @@ inline std::vector<BadInput> badInputs() {
                  "planner.lambda_min: must be >= -10"});
     b.push_back({"text lambda_min", [] { return dump(withPlanner("lambda_min", "low")); },
                  "planner.lambda_min: must be a number"});
+    b.push_back({"limits lo >= hi",
+                 [] {
+                     return dump(withArmLink(1, "limits", QJsonArray{0.5, 0.2}));
+                 },
+                 "arm.links[1].limits: lo must be < hi (is [0.5, 0.2])"});
+    b.push_back({"limits not a pair", [] { return dump(withArmLink(1, "limits", QJsonArray{0.5})); },
+                 "arm.links[1].limits: must be [lo, hi] (radians)"});
+    b.push_back({"limits not numbers",
+                 [] {
+                     return dump(withArmLink(2, "limits", QJsonArray{"a", 1}));
+                 },
+                 "arm.links[2].limits[0]: must be a number"});
+    b.push_back({"limits too wide",
+                 [] {
+                     return dump(withArmLink(0, "limits", QJsonArray{-20, 1}));
+                 },
+                 "arm.links[0].limits: must be two finite angles within [-4 pi, 4 pi] radians"});
+    // case1's start has L1 at 0.4636 rad, its goal at 1.1071 rad (from +x).
+    b.push_back({"start outside its limits",
+                 [] {
+                     return dump(withArmLink(0, "limits", QJsonArray{0.5, 1.5}));
+                 },
+                 "start: joint L1 = 0.463648 rad (relative to +x) is below its minimum 0.5 rad"});
+    b.push_back({"goal outside its limits",
+                 [] {
+                     return dump(withArmLink(0, "limits", QJsonArray{0, 1}));
+                 },
+                 "goal: joint L1 = 1.10715 rad (relative to +x) is above its maximum 1 rad"});
+    b.push_back({"text limit_repulsion", [] { return dump(withPlanner("limit_repulsion", "high")); },
+                 "planner.limit_repulsion: must be a number"});
     return b;
 }
 

@@ -1,6 +1,7 @@
 #include "hppm/geometry/Validity.h"
 
 #include <array>
+#include <iomanip>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -21,7 +22,7 @@ constexpr int kStackLinks = 64;
 }  // namespace
 
 Validity::Validity(const Arm& arm, const std::vector<Obstacle>& obstacles, double margin)
-    : m_arm(arm), m_obstacles(obstacles, margin) {
+    : m_arm(arm), m_limits(arm), m_obstacles(obstacles, margin) {
     const auto v = static_cast<size_t>(arm.size());
     m_order = arm.order();
     m_parent.resize(v);
@@ -71,12 +72,15 @@ auto Validity::withEnds(const Vec& w, Fn&& fn) const {
 }
 
 bool Validity::isValid(const Vec& w) const {
-    return withEnds(w, [&](const Vec2* b, const Vec2* t) { return isValid(w, b, t); });
+    checkDim(w);
+    if (!m_limits.contains(w.data())) return false;  // cheap, and no link ends needed
+    return withEnds(w,
+                    [&](const Vec2* b, const Vec2* t) { return m_obstacles.scan(b, t, dim(), false) < 0; });
 }
 
 bool Validity::isValid(const Vec& w, const Vec2* bases, const Vec2* tips) const {
     checkDim(w);
-    return m_obstacles.scan(bases, tips, m_arm.size(), false) < 0;
+    return m_limits.contains(w.data()) && m_obstacles.scan(bases, tips, m_arm.size(), false) < 0;
 }
 
 Violation Validity::firstViolation(const Vec& w) const {
@@ -85,7 +89,8 @@ Violation Validity::firstViolation(const Vec& w) const {
 
 Violation Validity::firstViolation(const Vec& w, const Vec2* bases, const Vec2* tips) const {
     checkDim(w);
-    Violation out;
+    Violation out = m_limits.firstViolation(w.data());
+    if (!out.valid()) return out;
     const int p = m_obstacles.scan(bases, tips, m_arm.size(), true);
     if (p >= 0) {
         const int m = m_obstacles.size();
@@ -103,6 +108,10 @@ std::vector<char> Validity::violatingLinks(const Vec& w) const {
             out[static_cast<size_t>(t)] = m_obstacles.segmentBlocking(bases[t], tips[t]) >= 0 ? 1 : 0;
         return 0;
     });
+    for (const JointLimitConstraint::Joint& j : m_limits.joints()) {
+        const double r = m_arm.relativeAngle(w, j.link);
+        if (!(r > j.lo && r < j.hi)) out[static_cast<size_t>(j.link)] = 1;
+    }
     return out;
 }
 
@@ -111,8 +120,11 @@ int Validity::blockingObstacle(const Vec& w) const {
 }
 
 ClearanceAt Validity::clearance(const Vec& w) const {
-    return withEnds(w,
-                    [&](const Vec2* b, const Vec2* t) { return m_obstacles.clearance(b, t, m_arm.size()); });
+    const ClearanceAt obstacles =
+        withEnds(w, [&](const Vec2* b, const Vec2* t) { return m_obstacles.clearance(b, t, m_arm.size()); });
+    if (m_limits.empty()) return obstacles;
+    const ClearanceAt joints = m_limits.clearance(w.data());
+    return joints.clearance <= obstacles.clearance ? joints : obstacles;
 }
 
 bool Validity::motionValid(const Vec& a, const Vec& b) const {
@@ -136,6 +148,13 @@ AngleBox Validity::searchBox(const std::vector<Vec>& waypoints) const {
     }
     box.lo.array() -= std::numbers::pi;
     box.hi.array() += std::numbers::pi;
+    if (m_limits.empty()) return box;
+    std::vector<double> lo, hi;
+    m_limits.impliedBounds(v, lo, hi);
+    for (int i = 0; i < v; ++i) {
+        box.lo[i] = std::max(box.lo[i], lo[static_cast<size_t>(i)]);
+        box.hi[i] = std::min(box.hi[i], hi[static_cast<size_t>(i)]);
+    }
     return box;
 }
 
@@ -159,6 +178,10 @@ std::string Validity::describe(const ClearanceAt& c) const {
         case Constraint::JointMax:
             s << "joint " << linkName(c.link) << " at its "
               << (c.kind == Constraint::JointMin ? "min" : "max") << "imum";
+            if (c.link >= 0 && c.link < dim() && m_arm.link(c.link).limits) {
+                const JointRange& r = *m_arm.link(c.link).limits;
+                s << " " << (c.kind == Constraint::JointMin ? r.lo : r.hi) << " rad";
+            }
             break;
         case Constraint::Links:
             s << "links " << linkName(c.link) << " and " << linkName(c.otherLink);
@@ -180,7 +203,17 @@ std::optional<ScenarioIssue> validatePoses(const Scenario& s, const Validity& v)
                   << ")";
                 break;
             case Constraint::JointMin:
-            case Constraint::JointMax:
+            case Constraint::JointMax: {
+                const Link& l = s.arm.link(c.link);
+                const bool below = c.kind == Constraint::JointMin;
+                const double r = s.arm.relativeAngle(w, c.link), bound = below ? l.limits->lo : l.limits->hi;
+                constexpr double kDeg = 180 / std::numbers::pi;
+                m << "joint " << l.name << " = " << r << " rad (relative to "
+                  << (l.parent < 0 ? std::string("+x") : s.arm.link(l.parent).name) << ") is "
+                  << (below ? "below its minimum " : "above its maximum ") << bound << " rad (" << std::fixed
+                  << std::setprecision(3) << r * kDeg << (below ? " < " : " > ") << bound * kDeg << " deg)";
+                break;
+            }
             case Constraint::Links:
                 m << v.describe(c) << " (clearance " << c.clearance << ")";
                 break;

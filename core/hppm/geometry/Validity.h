@@ -1,7 +1,8 @@
 #pragma once
 // The one validity seam of HPPM Studio (in the spirit of OMPL's SpaceInformation with its
 // StateValidityChecker and MotionValidator): one immutable object per scenario revision, built from
-// constraint parts — the obstacles with the safety margin (ObstacleConstraint) — that answers
+// constraint parts — the joint limits of the arm's links (JointLimitConstraint) and the obstacles with the
+// safety margin (ObstacleConstraint) — that answers
 // "is this pose valid", "how much clearance does it have and what binds", and "is this joint-space-linear
 // motion valid" for every part of the program: scenario validation, the planner's verification, the C-space
 // masks, the auto-tuner's raster, the OMPL baselines and guide paths, the studio's colouring and the robot
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "hppm/geometry/Constraint.h"
+#include "hppm/geometry/JointLimits.h"
 #include "hppm/geometry/ObstacleConstraint.h"
 #include "hppm/geometry/Verifier.h"
 #include "hppm/model/Scenario.h"
@@ -30,13 +32,16 @@ struct AngleBox {
 class Validity {
 public:
     Validity() = default;
-    /// The arm and its obstacles inflated by `margin` (>= 0; a negative or non-finite margin is taken as 0).
+    /// The arm (with its links' joint limits) and its obstacles inflated by `margin` (>= 0; a negative or
+    /// non-finite margin is taken as 0).
     Validity(const Arm& arm, const std::vector<Obstacle>& obstacles, double margin);
-    /// The scenario's constraints: its arm, obstacles and planner.safetyMargin.
+    /// The scenario's constraints: its arm (and its limits), obstacles and planner.safetyMargin.
     static Validity forScenario(const Scenario& s);
 
     const Arm& arm() const { return m_arm; }
     int dim() const { return m_arm.size(); }
+    /// The joint-limit part.
+    const JointLimitConstraint& limits() const { return m_limits; }
     /// The obstacle part.
     const ObstacleConstraint& obstacleConstraint() const { return m_obstacles; }
     const std::vector<Obstacle>& obstacles() const { return m_obstacles.obstacles(); }
@@ -47,8 +52,8 @@ public:
     bool isValid(const Vec& w) const;
     /// The same with the link ends of w already computed (Arm::linkEnds of this arm: dim() each).
     bool isValid(const Vec& w, const Vec2* bases, const Vec2* tips) const;
-    /// The first violated constraint in a fixed order (kind None when w is valid): obstacle pairs link by
-    /// link in link order, obstacles in obstacle order within a link.
+    /// The first violated constraint in a fixed order (kind None when w is valid): joints in link order, then
+    /// obstacle pairs link by link in link order, obstacles in obstacle order within a link.
     Violation firstViolation(const Vec& w) const;
     /// The same with the link ends already computed.
     Violation firstViolation(const Vec& w, const Vec2* bases, const Vec2* tips) const;
@@ -73,7 +78,8 @@ public:
     VerifyResult verify(const std::vector<Vec>& rows, const Vec* start, const Vec* goal,
                         const VerifyOptions& options) const;
     /// The box a sampling planner searches for a path through `waypoints` (each dim()): every angle within
-    /// pi of the range its waypoints span.
+    /// pi of the range its waypoints span, and within the bounds the joint limits imply (a chain of limited
+    /// joints bounds each absolute angle by the sums of their ranges).
     AngleBox searchBox(const std::vector<Vec>& waypoints) const;
 
     /// Human-readable place and constraint: "row 12 (+0.5 towards row 13), link L2, obstacle C1".
@@ -87,6 +93,7 @@ private:
     Arm m_arm;
     std::vector<int> m_order, m_parent;
     std::vector<double> m_len;
+    JointLimitConstraint m_limits;
     ObstacleConstraint m_obstacles;
 };
 

@@ -521,6 +521,21 @@ void PathVerifier::run() {
     pass();
 }
 
+// Every row against the joint limits. A motion between two rows inside its limits is inside all along (the
+// relative angles are linear in the absolute ones), so the rows certify the motions. The first violation is
+// reported unless the obstacle pass found an earlier one (a row comes after the motion that ends at it and
+// before the motion that leaves it); the minimum is taken over every row.
+void limitRows(const JointLimitConstraint& limits, const std::vector<Vec>& rows, VerifyResult& r) {
+    for (size_t i = 0; i < rows.size(); ++i) {
+        ClearanceAt c = limits.clearance(rows[i].data());
+        c.row = static_cast<int>(i);
+        if (c.clearance < r.minClearance.clearance) r.minClearance = c;
+        if (c.clearance > 0) continue;
+        const ClearanceAt* f = r.firstCollision ? &*r.firstCollision : nullptr;
+        if (!f || c.row <= (f->tau > 0 ? f->row + 1 : f->row)) r.firstCollision = c;
+    }
+}
+
 }  // namespace
 
 std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c) {
@@ -564,6 +579,10 @@ VerifyResult verifyPath(const Validity& val, const std::vector<Vec>& rows, const
         PathVerifier(val, rows, opt, r).run();  // the largest joint step comes with it
         r.collisionFree = !r.firstCollision && !r.cancelled && r.uncheckedMotions == 0 && !r.budgetExhausted;
     }
+    if (!val.limits().empty() && !r.cancelled) {
+        limitRows(val.limits(), rows, r);
+        r.collisionFree = r.collisionFree && !r.firstCollision;
+    }
     r.gapFree = std::isfinite(r.maxJointStep) && r.maxJointStep <= opt.maxJointStep;
 
     r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
@@ -572,8 +591,10 @@ VerifyResult verifyPath(const Validity& val, const std::vector<Vec>& rows, const
     if (r.cancelled) {
         why << "verification cancelled by the caller after " << r.distanceChecks << " distance checks";
     } else if (r.firstCollision) {
-        why << "collision at " << val.describe(*r.firstCollision) << " (clearance "
-            << r.firstCollision->clearance << ")";
+        const Constraint k = r.firstCollision->kind;
+        why << (k == Constraint::JointMin || k == Constraint::JointMax ? "outside a joint limit at "
+                                                                       : "collision at ")
+            << val.describe(*r.firstCollision) << " (clearance " << r.firstCollision->clearance << ")";
     } else if (!r.gapFree) {
         why << "gap after row " << r.maxJointStepRow << ": a joint moves " << r.maxJointStep << " rad (limit "
             << opt.maxJointStep << ")";

@@ -192,7 +192,7 @@ Arm parseArm(const QJsonObject& root) {
     for (qsizetype i = 0; i < links.size(); ++i) {
         const std::string p = R::at("arm.links", i);
         const QJsonObject lo = R::object(links[i], p);
-        R::onlyKeys(lo, p, {"name", "length", "parent"});
+        R::onlyKeys(lo, p, {"name", "length", "parent", "limits"});
         Link l;
         l.name = lo.contains(QLatin1String("name")) ? R::string(lo.value(QLatin1String("name")), p + ".name")
                                                     : std::string(1, 'L').append(std::to_string(i + 1));
@@ -200,6 +200,12 @@ Arm parseArm(const QJsonObject& root) {
         l.length = R::number(R::required(lo, p, "length"), p + ".length");
         if (l.length <= 0) R::fail(p + ".length", "must be > 0");
         l.parent = static_cast<int>(i) - 1;
+        if (lo.contains(QLatin1String("limits"))) {
+            const QJsonArray r = R::array(lo.value(QLatin1String("limits")), p + ".limits");
+            if (r.size() != 2) R::fail(p + ".limits", "must be [lo, hi] (radians)");
+            l.limits = JointRange{R::number(r[0], R::at(p + ".limits", 0)),
+                                  R::number(r[1], R::at(p + ".limits", 1))};
+        }
         ls.push_back(l);
         parents.emplace_back(p + ".parent", lo.contains(QLatin1String("parent"))
                                                 ? lo.value(QLatin1String("parent"))
@@ -322,10 +328,10 @@ void parsePlanner(const QJsonObject& root, Scenario& s, qsizetype v) {
     pl.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
     if (root.contains(QLatin1String("planner"))) {
         const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
-        R::onlyKeys(
-            po, "planner",
-            {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector", "tracker",
-             "adaptive_radius", "step_guard", "first_crossing", "max_crossings", "lambda_min"});
+        R::onlyKeys(po, "planner",
+                    {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector",
+                     "tracker", "adaptive_radius", "step_guard", "first_crossing", "max_crossings",
+                     "lambda_min", "limit_repulsion"});
         if (po.contains(QLatin1String("aux")))
             pl.aux = parseAux(po.value(QLatin1String("aux")), "planner.aux", v);
         if (po.contains(QLatin1String("points_per_link"))) {
@@ -381,6 +387,12 @@ void parsePlanner(const QJsonObject& root, Scenario& s, qsizetype v) {
             pl.lambdaMin = R::number(po.value(QLatin1String("lambda_min")), "planner.lambda_min");
             if (const std::string bad = lambdaMinIssue(pl.lambdaMin); !bad.empty())
                 R::fail("planner.lambda_min", bad);
+        }
+        if (po.contains(QLatin1String("limit_repulsion"))) {
+            pl.limitRepulsion =
+                R::number(po.value(QLatin1String("limit_repulsion")), "planner.limit_repulsion");
+            if (std::abs(pl.limitRepulsion) > 1e6)
+                R::fail("planner.limit_repulsion", "must be within [-1e6, 1e6]");
         }
     }
 }
@@ -550,6 +562,13 @@ void writeArm(QByteArray& o, const Arm& arm) {
                 str(o, arm.link(l.parent).name);
             }
         }
+        if (l.limits) {
+            o.append(", \"limits\": [");
+            num(o, l.limits->lo);
+            o.append(", ");
+            num(o, l.limits->hi);
+            o.append("]");
+        }
         o.append(i + 1 < arm.size() ? "},\n" : "}\n");
     }
 }
@@ -626,6 +645,10 @@ void writePlanner(QByteArray& o, const PlannerSettings& p) {
     if (p.lambdaMin != PlannerSettings::kDefaultLambdaMin) {  // absent = the default: old files round-trip
         o.append(",\n    \"lambda_min\": ");
         num(o, p.lambdaMin);
+    }
+    if (p.limitRepulsion != PlannerSettings::kDefaultLimitRepulsion) {  // absent = the default
+        o.append(",\n    \"limit_repulsion\": ");
+        num(o, p.limitRepulsion);
     }
 }
 
@@ -708,7 +731,8 @@ bool identical(const Scenario& a, const Scenario& b) {
     if (a.arm.size() != b.arm.size() || a.arm.base() != b.arm.base()) return false;
     for (int i = 0; i < a.arm.size(); ++i) {
         const auto &la = a.arm.link(i), &lb = b.arm.link(i);
-        if (la.name != lb.name || la.length != lb.length || la.parent != lb.parent) return false;
+        if (la.name != lb.name || la.length != lb.length || la.parent != lb.parent || la.limits != lb.limits)
+            return false;
     }
     if (!sameVec(a.start, b.start) || !sameVec(a.goal, b.goal) || a.via.size() != b.via.size()) return false;
     for (size_t i = 0; i < a.via.size(); ++i) {
@@ -744,7 +768,8 @@ bool identical(const Scenario& a, const Scenario& b) {
            p.safetyMargin == q.safetyMargin && p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings &&
            p.corrector == q.corrector && p.planeTracker == q.planeTracker &&
            p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&
-           p.firstCrossing == q.firstCrossing && p.lambdaMin == q.lambdaMin;
+           p.firstCrossing == q.firstCrossing && p.lambdaMin == q.lambdaMin &&
+           p.limitRepulsion == q.limitRepulsion;
 }
 
 }  // namespace hppm::io

@@ -140,8 +140,14 @@ void FieldScratch::carve() {
 
 FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
                        const std::vector<int>& pointsPerLink, double margin,
-                       const std::vector<double>& repulsion)
-    : m_v(arm.size()) {
+                       const std::vector<double>& repulsion, double limitRepulsion)
+    : m_v(arm.size()), m_limitP(limitRepulsion) {
+    if (arm.hasLimits()) {
+        for (int t = 0; t < m_v; ++t) {
+            const Link& l = arm.link(t);
+            if (l.limits) m_limits.push_back({t, l.parent, l.limits->lo, l.limits->hi});
+        }
+    }
     m_obs.reserve(obstacles.size());
     for (const auto& o : obstacles) m_obs.push_back(ImplicitObstacle::from(o, margin));
     if (repulsion.size() == m_obs.size()) {
@@ -307,11 +313,32 @@ void FieldModel::chainGradient(const Arm& arm, FieldScratch& sc, double* grad) c
     }
 }
 
+// The joint-limit terms P (1 / (r - lo) + 1 / (hi - r)) added to W (and their gradient to grad, after the
+// chain rule has written it): r = w_k - w_parent is linear in w, so dr/dw_k = 1 and dr/dw_parent = -1.
+template <bool WithGrad>
+double FieldModel::addLimits(const double* w, const FieldOut& out) const {
+    double sum = 0;
+    for (const LimitTerm& t : m_limits) {
+        const double r = t.parent < 0 ? w[t.link] : w[t.link] - w[t.parent];
+        const double ia = 1.0 / (r - t.lo), ib = 1.0 / (t.hi - r);
+        sum += ia + ib;
+        if constexpr (WithGrad) {
+            if (m_limitP == 0) continue;
+            const double d = m_limitP * (ib * ib - ia * ia);
+            out.grad[t.link] += d;
+            if (t.parent >= 0) out.grad[t.parent] -= d;
+        }
+    }
+    if (out.limits) *out.limits = sum;
+    return m_limitP != 0 ? m_limitP * sum : 0.0;  // P = 0: no term (not 0 * inf on a bound)
+}
+
 template <bool WithGrad, bool WithPairs>
 double FieldModel::evalT(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out) const {
     placePoints(arm, w, sc);
-    const double W = sweepAll<WithGrad, WithPairs>(sc, out);
+    double W = sweepAll<WithGrad, WithPairs>(sc, out);
     if constexpr (WithGrad) chainGradient(arm, sc, out.grad);
+    if (!m_limits.empty() && (m_limitP != 0 || out.limits)) W += addLimits<WithGrad>(w, out);
     return W;
 }
 

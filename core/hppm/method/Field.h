@@ -43,6 +43,8 @@ struct FieldOut {
     double* grad = nullptr;   // dW/dw, dim v
     double* pairs = nullptr;  // C of every pair, pairCount() values in pair order (FieldModel::pairSlot)
     double* perObstacle = nullptr;  // sum over points of P_j / C_j, obstacleCount() values, obstacles' order
+    double* limits =
+        nullptr;  // the joint-limit terms without their repulsion: sum of 1/(r - lo) + 1/(hi - r)
 };
 
 /// The obstacles (inflated by the margin) and the singular points of an arm, laid out for the kernel.
@@ -52,9 +54,11 @@ class FieldModel {
 public:
     FieldModel() = default;
     /// `pointsPerLink` may be shorter than the arm (missing counts are 1). `repulsion`: one P per obstacle
-    /// that replaces the obstacles' own (a segment's values), or empty.
+    /// that replaces the obstacles' own (a segment's values), or empty. Every link with joint limits adds
+    /// singular terms on its limit hyperplanes, as the obstacles have on their boundaries:
+    /// limitRepulsion * (1 / (r - lo) + 1 / (hi - r)), r the link's angle relative to its parent's.
     FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<int>& pointsPerLink,
-               double margin, const std::vector<double>& repulsion = {});
+               double margin, const std::vector<double>& repulsion = {}, double limitRepulsion = 0.0);
 
     int dim() const { return m_v; }
     int pointCount() const { return static_cast<int>(m_ptQ.size()); }
@@ -68,6 +72,13 @@ public:
     int pairSlot(int j) const { return m_kernelOrder[static_cast<std::size_t>(j)]; }
     /// 1 / (Lipschitz constant of the implicit function of pair block j over the disc the arm can reach).
     const std::vector<double>& pairInverseLipschitz() const { return m_pairInvLip; }
+    /// The joints with limits (their singular terms) and the terms' repulsion.
+    struct LimitTerm {
+        int link = -1, parent = -1;
+        double lo = 0, hi = 0;
+    };
+    const std::vector<LimitTerm>& limitTerms() const { return m_limits; }
+    double limitRepulsion() const { return m_limitP; }
 
     /// W at angles w (dim v), and whatever `out` asks for. Allocates nothing (sc sized for this model).
     double eval(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out = {}) const {
@@ -90,6 +101,8 @@ private:
     [[gnu::always_inline]] inline double sweepAll(FieldScratch& sc, const FieldOut& out) const;
     [[gnu::always_inline]] inline void placePoints(const Arm& arm, const double* w, FieldScratch& sc) const;
     [[gnu::always_inline]] inline void chainGradient(const Arm& arm, FieldScratch& sc, double* grad) const;
+    template <bool WithGrad>
+    double addLimits(const double* w, const FieldOut& out) const;
 
     int m_v = 0;
     std::vector<ImplicitObstacle> m_obs;
@@ -105,6 +118,8 @@ private:
     std::vector<int> m_linkFirst;  // points of link t: [m_linkFirst[t], m_linkFirst[t + 1])
     std::vector<int> m_ptLink;     // the link of singular point i
     std::vector<double> m_pairInvLip;
+    std::vector<LimitTerm> m_limits;  // link order
+    double m_limitP = 0;
 };
 
 }  // namespace hppm

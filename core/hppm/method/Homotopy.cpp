@@ -75,10 +75,11 @@ std::size_t HomotopyWorkspace::bytes() const {
 
 Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
                    const std::vector<int>& pointsPerLink, double margin, const Mat& aux, const Vec& start,
-                   const Vec& goal, const std::vector<double>& repulsion)
+                   const Vec& goal, const std::vector<double>& repulsion, double limitRepulsion)
     : m_arm(&arm),
       m_v(arm.size()),
-      m_field(arm, obstacles, pointsPerLink, margin, repulsion),
+      m_field(arm, obstacles, pointsPerLink, margin, repulsion, limitRepulsion),
+      m_limits(arm),
       m_aux(&aux),
       m_start(&start),
       m_goal(&goal) {
@@ -87,10 +88,11 @@ Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
 
 Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
                    const std::vector<int>& pointsPerLink, double margin, Mat&& aux, const Vec& start,
-                   const Vec& goal, const std::vector<double>& repulsion)
+                   const Vec& goal, const std::vector<double>& repulsion, double limitRepulsion)
     : m_arm(&arm),
       m_v(arm.size()),
-      m_field(arm, obstacles, pointsPerLink, margin, repulsion),
+      m_field(arm, obstacles, pointsPerLink, margin, repulsion, limitRepulsion),
+      m_limits(arm),
       m_ownAux(std::move(aux)),
       m_aux(&*m_ownAux),
       m_start(&start),
@@ -102,6 +104,7 @@ Homotopy::Homotopy(const Homotopy& o)
     : m_arm(o.m_arm),
       m_v(o.m_v),
       m_field(o.m_field),
+      m_limits(o.m_limits),
       m_ownAux(o.m_ownAux),
       m_aux(m_ownAux ? &*m_ownAux : o.m_aux),
       m_start(o.m_start),

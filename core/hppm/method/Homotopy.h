@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "hppm/geometry/JointLimits.h"
 #include "hppm/method/Field.h"
 #include "hppm/model/Scenario.h"
 
@@ -67,14 +68,15 @@ public:
 class Homotopy {
 public:
     /// `aux` is referred to (it must outlive the homotopy). `repulsion`: one P per obstacle replacing the
-    /// obstacles' own (a segment's values), or empty.
+    /// obstacles' own (a segment's values), or empty. `limitRepulsion`: the P of the singular terms on the
+    /// joint-limit hyperplanes of the arm's limited links (FieldModel).
     Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<int>& pointsPerLink,
              double margin, const Mat& aux, const Vec& start, const Vec& goal,
-             const std::vector<double>& repulsion = {});
+             const std::vector<double>& repulsion = {}, double limitRepulsion = 0.0);
     /// `aux` is derived (defaultAux): the homotopy keeps it.
     Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<int>& pointsPerLink,
              double margin, Mat&& aux, const Vec& start, const Vec& goal,
-             const std::vector<double>& repulsion = {});
+             const std::vector<double>& repulsion = {}, double limitRepulsion = 0.0);
     Homotopy(const Homotopy& o);
     Homotopy& operator=(const Homotopy&) = delete;
 
@@ -88,6 +90,8 @@ public:
     const Vec& fStart() const { return m_fStart; }
     const HomotopyPlane& plane() const { return m_plane; }
     const FieldModel& fieldModel() const { return m_field; }
+    /// The arm's joint limits, the validity seam's part (the step guard keeps every step inside them).
+    const JointLimitConstraint& limits() const { return m_limits; }
     int pointsOnLink(int t) const { return m_field.pointsOnLink(t); }
     int singularPointCount() const { return m_field.pointCount(); }
     const std::vector<ImplicitObstacle>& implicitObstacles() const { return m_field.obstacles(); }
@@ -144,6 +148,7 @@ private:
     const Arm* m_arm;
     int m_v;
     FieldModel m_field;
+    JointLimitConstraint m_limits;
     std::optional<Mat> m_ownAux;  // a derived aux (defaultAux), else empty and m_aux is the caller's
     const Mat* m_aux;
     const Vec* m_start;

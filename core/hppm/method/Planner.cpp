@@ -117,9 +117,12 @@ Homotopy segmentHomotopy(const Scenario& s, int k) {
     const Vec& from = waypoint(s, k);
     const Vec& to = waypoint(s, k + 1);
     const Mat* aux = g && g->aux ? &*g->aux : (s.planner.aux ? &*s.planner.aux : nullptr);
-    if (aux) return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, *aux, from, to, repulsion);
+    const double limitP = s.planner.limitRepulsion;
+    if (aux)
+        return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, *aux, from, to, repulsion,
+                        limitP);
     return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, defaultAux(s.start, s.goal), from, to,
-                    repulsion);
+                    repulsion, limitP);
 }
 
 namespace {

@@ -100,14 +100,14 @@ private:
     std::size_t m_n = 0;
 };
 
-// The step guard: a step is rejected when the implicit value of some (singular point, obstacle) pair has a
-// different sign at the new configuration or at the chord's midpoint than at the last accepted one (a pole
-// was crossed in between). Every pair is evaluated, at the cost of a few operations each on the field's
-// point arrays (Homotopy::pairValues: no division). The new configuration's values usually come for free:
-// the corrector's last field evaluation stored them, at a configuration within the last corrector step of
-// the new one. They are used when no pair can change sign over that distance (a point moves at most
-// sum_j L_j |dw_j|, and an implicit function changes by at most its Lipschitz constant over the reachable
-// disc times that); otherwise the new configuration is evaluated.
+// The step guard: a step is rejected when it leaves the joint limits, or when the implicit value of some
+// (singular point, obstacle) pair has a different sign at the new configuration or at the chord's midpoint
+// than at the last accepted one (a pole was crossed in between). Every pair is evaluated, at the cost of a
+// few operations each on the field's point arrays (Homotopy::pairValues: no division). The new
+// configuration's values usually come for free: the corrector's last field evaluation stored them, at a
+// configuration within the last corrector step of the new one. They are used when no pair can change sign
+// over that distance (a point moves at most sum_j L_j |dw_j|, and an implicit function changes by at most its
+// Lipschitz constant over the reachable disc times that); otherwise the new configuration is evaluated.
 class StepGuard {
 public:
     /// `last` is the corrector's explicit output (the pair values of its last evaluation and their angles);
@@ -121,6 +121,10 @@ public:
     /// committed on acceptance: a `next` that passes has the old signs, so its values replace the old ones
     /// here, and a rejected step keeps those signs.
     bool crossed(const Vec& next, const Vec& mid) {
+        // The joint limits, the validity seam's part: a step may not leave them (their hyperplanes carry the
+        // field's limit poles; the accepted configurations are inside, so leaving is crossing).
+        const JointLimitConstraint& limits = m_h.limits();
+        if (!limits.empty() && (!limits.contains(next.data()) || !limits.contains(mid.data()))) return true;
         // The new configuration first, while the field's last values are still those of the corrector.
         const double* last = m_last.values.data();
         const double* lastW = m_last.angles.data();

@@ -37,6 +37,12 @@ double Arm::totalLength() const {
     return s;
 }
 
+bool Arm::hasLimits() const {
+    for (const auto& l : m_links)
+        if (l.limits) return true;
+    return false;
+}
+
 void Arm::linkEnds(const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& tips) const {
     const size_t n = m_links.size();
     bases.resize(n);

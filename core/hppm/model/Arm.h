@@ -2,7 +2,9 @@
 // Planar arm model: a tree of rigid links whose configuration is given by absolute link angles.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hppm {
@@ -10,10 +12,23 @@ namespace hppm {
 using Vec = Eigen::VectorXd;
 using Vec2 = Eigen::Vector2d;
 
+/// A joint's range: the link's angle relative to its parent's (the first link's relative to +x), radians.
+/// A pose is inside iff lo < relative angle < hi (open, like the obstacles' rule: at the bound is outside).
+struct JointRange {
+    double lo = 0;
+    double hi = 0;
+    bool operator==(const JointRange&) const = default;
+};
+
 struct Link {
+    Link() = default;
+    Link(std::string n, double len, int par, std::optional<JointRange> lim = std::nullopt)
+        : name(std::move(n)), length(len), parent(par), limits(lim) {}
+
     std::string name;
-    double length = 1.0;  // scenario units, > 0
-    int parent = -1;      // index of the link whose tip is this link's base; -1 = the arm's base
+    double length = 1.0;               // scenario units, > 0
+    int parent = -1;                   // index of the link whose tip is this link's base; -1 = the arm's base
+    std::optional<JointRange> limits;  // none = the joint turns freely
 };
 
 /// Immutable description of a planar arm. Angles w (dim size()) are absolute link angles in radians from +x,
@@ -34,6 +49,13 @@ public:
     const std::vector<int>& ancestors(int t) const { return m_ancestors[static_cast<size_t>(t)]; }
     /// Sum of all link lengths (an upper bound on the reach from the base).
     double totalLength() const;
+    /// True when some link has joint limits.
+    bool hasLimits() const;
+    /// Link i's angle relative to its parent's (the first link's: w[i] itself), radians. w dim size().
+    double relativeAngle(const Vec& w, int i) const {
+        const int p = m_links[static_cast<size_t>(i)].parent;
+        return p < 0 ? w[i] : w[i] - w[p];
+    }
 
     /// Base and tip of every link for configuration w (dim size()). Vectors are resized to size().
     void linkEnds(const Vec& w, std::vector<Vec2>& bases, std::vector<Vec2>& tips) const;

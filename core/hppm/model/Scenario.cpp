@@ -6,6 +6,10 @@
 
 namespace hppm {
 
+namespace {
+constexpr double kMaxLimit = 4 * 3.14159265358979323846;  // joint limits, radians
+}  // namespace
+
 std::vector<Vec> Scenario::waypoints() const {
     std::vector<Vec> w;
     w.reserve(via.size() + 2);
@@ -167,6 +171,18 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
             if (s.arm.link(j).name == l.name)
                 return ScenarioIssue{f + ".name", "duplicate link name '" + l.name + "'"};
         }
+        if (l.limits) {
+            const JointRange& r = *l.limits;
+            if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || std::abs(r.lo) > kMaxLimit ||
+                std::abs(r.hi) > kMaxLimit) {
+                return ScenarioIssue{f + ".limits", "must be two finite angles within [-4 pi, 4 pi] radians"};
+            }
+            if (!(r.lo < r.hi)) {
+                std::ostringstream m;
+                m << "lo must be < hi (is [" << r.lo << ", " << r.hi << "])";
+                return ScenarioIssue{f + ".limits", m.str()};
+            }
+        }
     }
     if (static_cast<int>(s.obstacles.size()) > Limits::kMaxObstacles) {
         return ScenarioIssue{"obstacles",
@@ -225,6 +241,8 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
                              "is too large (cap " + std::to_string(Limits::kMaxSteps) + ")"};
     }
     if (p.maxCrossings < 1) return ScenarioIssue{"planner.max_crossings", "must be >= 1"};
+    if (!std::isfinite(p.limitRepulsion) || std::abs(p.limitRepulsion) > 1e6)
+        return ScenarioIssue{"planner.limit_repulsion", "must be finite, within [-1e6, 1e6]"};
     if (p.aux) {
         if (auto e = checkAux("planner.aux", *p.aux, v)) return e;
     }

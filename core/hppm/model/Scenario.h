@@ -24,7 +24,13 @@ struct PlannerSettings {
     std::vector<int> pointsPerLink;
     double sphereRadius = 0.02;  // hypersphere radius r_s in (w, lambda) space
     double safetyMargin = 0.0;   // inflates every obstacle (the paper's safeguard radius), scenario units
-    int maxSteps = 20000;        // accepted spheres per segment before giving up
+    /// The signed P of the singular terms on the joint-limit hyperplanes (P / (r - lo) + P / (hi - r) per
+    /// limited link), which keep the curve inside the limits as the obstacles' poles keep it outside them.
+    /// Used only when some link has limits. The default is small, so the curve turns only close to a limit
+    /// (0.1, 0.01 and 0.001 turn the tests' curves the same way; the sign picks the way along the limit).
+    static constexpr double kDefaultLimitRepulsion = 0.01;
+    double limitRepulsion = kDefaultLimitRepulsion;
+    int maxSteps = 20000;  // accepted spheres per segment before giving up
     Corrector corrector = Corrector::Broyden;
     /// Grow/shrink the radius from sphereRadius (bounded, guarded; the path is then cut back to rows
     /// sphereRadius apart). The default, chosen on the soak and the suites (docs/scenario-format.md);

@@ -62,8 +62,10 @@ struct CSpaceSampler::Scratch {
     explicit Scratch(const FieldModel& m) : field(m), pairs(static_cast<std::size_t>(m.pairCount())) {}
 };
 
-CSpaceSampler::CSpaceSampler(const Validity& validity, const std::vector<int>& pointsPerLink)
-    : m_validity(validity), m_field(validity.arm(), validity.obstacles(), pointsPerLink, validity.margin()) {
+CSpaceSampler::CSpaceSampler(const Validity& validity, const std::vector<int>& pointsPerLink,
+                             double limitRepulsion)
+    : m_validity(validity),
+      m_field(validity.arm(), validity.obstacles(), pointsPerLink, validity.margin(), {}, limitRepulsion) {
     const auto pairs = static_cast<std::size_t>(m_field.pairCount());
     m_poleKeys.resize(pairs);
     for (std::size_t k = 0; k < pairs; ++k) m_poleKeys[k] = splitmix64(k + 1);
@@ -71,10 +73,14 @@ CSpaceSampler::CSpaceSampler(const Validity& validity, const std::vector<int>& p
         const ImplicitObstacle& o = m_field.obstacles()[static_cast<std::size_t>(m_field.pairSlot(j))];
         m_poleLive.push_back(o.P != 0 ? 1 : 0);
     }
+    if (limitRepulsion != 0) {
+        for (std::size_t k = 0; k < 2 * m_field.limitTerms().size(); ++k)
+            m_limitKeys.push_back(splitmix64(pairs + k + 1));
+    }
 }
 
 CSpaceSampler CSpaceSampler::forScenario(const Scenario& s) {
-    return CSpaceSampler(Validity::forScenario(s), s.planner.pointsPerLink);
+    return CSpaceSampler(Validity::forScenario(s), s.planner.pointsPerLink, s.planner.limitRepulsion);
 }
 
 double CSpaceSampler::fieldAndPoles(Scratch& sc, std::uint64_t* poles) const {
@@ -90,6 +96,14 @@ double CSpaceSampler::fieldAndPoles(Scratch& sc, std::uint64_t* poles) const {
         const double* c = sc.pairs.data() + j * np;
         const std::uint64_t* keys = m_poleKeys.data() + j * np;
         for (std::size_t i = 0; i < np; ++i) key ^= c[i] < 0 ? keys[i] : std::uint64_t{0};
+    }
+    // The joint-limit poles: which side of each limit hyperplane the pose is on.
+    const auto& limits = m_field.limitTerms();
+    for (std::size_t k = 0; k < m_limitKeys.size() / 2; ++k) {
+        const auto& t = limits[k];
+        const double r = t.parent < 0 ? sc.w[t.link] : sc.w[t.link] - sc.w[t.parent];
+        key ^= r < t.lo ? m_limitKeys[2 * k] : std::uint64_t{0};
+        key ^= r > t.hi ? m_limitKeys[2 * k + 1] : std::uint64_t{0};
     }
     *poles = key;
     return W;

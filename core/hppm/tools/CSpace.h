@@ -71,9 +71,10 @@ struct CSpaceGrid {
 /// (all scratch lives in the calls).
 class CSpaceSampler {
 public:
-    /// The mask is `validity`'s rule; the field uses its obstacles and margin. `pointsPerLink` may be shorter
-    /// than the arm (missing counts are 1, as in Homotopy).
-    CSpaceSampler(const Validity& validity, const std::vector<int>& pointsPerLink);
+    /// The mask is `validity`'s rule; the field uses its obstacles, margin and joint limits (with
+    /// `limitRepulsion`, as Homotopy). `pointsPerLink` may be shorter than the arm (missing counts are 1).
+    CSpaceSampler(const Validity& validity, const std::vector<int>& pointsPerLink,
+                  double limitRepulsion = 0.0);
     static CSpaceSampler forScenario(const Scenario& s);
 
     const Arm& arm() const { return m_validity.arm(); }
@@ -92,10 +93,11 @@ private:
     struct Scratch;
     double fieldAndPoles(Scratch& sc, std::uint64_t* poles) const;
 
-    Validity m_validity;                    // the mask (the seam)
-    FieldModel m_field;                     // the field kernel (the tracker's and the tuner's)
-    std::vector<std::uint64_t> m_poleKeys;  // one random key per (singular point, obstacle) pair, pair order
-    std::vector<char> m_poleLive;           // per pair block: its obstacle has P != 0 (a real pole)
+    Validity m_validity;                     // the mask (the seam)
+    FieldModel m_field;                      // the field kernel (the tracker's and the tuner's)
+    std::vector<std::uint64_t> m_poleKeys;   // one random key per (singular point, obstacle) pair, pair order
+    std::vector<char> m_poleLive;            // per pair block: its obstacle has P != 0 (a real pole)
+    std::vector<std::uint64_t> m_limitKeys;  // two per limited joint (below lo, above hi), when P != 0
 };
 
 /// Fills the whole grid with `threads` worker threads (std::thread, rows handed out dynamically; 1 = this

@@ -91,9 +91,9 @@ struct CellProbe {
         const int i = c % r.ns, k = c / r.ns;
         row = slice.origin + spec.y(k) * slice.uy;
         w = row + spec.x(i) * slice.ux;
-        const int j = validity.blockingObstacle(w);
-        r.blocked[static_cast<size_t>(c)] = j >= 0;
-        r.owner[static_cast<size_t>(c)] = j;
+        const Violation v = validity.firstViolation(w);  // joint limits and obstacles
+        r.blocked[static_cast<size_t>(c)] = !v.valid();
+        r.owner[static_cast<size_t>(c)] = v.obstacle;
     }
 };
 

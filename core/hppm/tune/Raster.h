@@ -12,7 +12,8 @@
 namespace hppm::tune {
 
 /// The (s, lambda) raster of a candidate plane: blocked[k * gridS + i] is true when the configuration at
-/// (s_i, lambda_k) is within the safety margin of an obstacle (exact geometry); owner = that obstacle.
+/// (s_i, lambda_k) is invalid under the validity seam (outside a joint limit, or within the safety margin of
+/// an obstacle: exact geometry); owner = that obstacle (-1 for a joint limit).
 struct PlaneRaster {
     int ns = 0, nl = 0;
     double s0 = 0, ds = 0, l0 = 0, dl = 0;

@@ -12,7 +12,7 @@ namespace hppm::tune::detail {
 namespace {
 
 // The per-obstacle singular sums W_j(w) = sum over links and points of 1 / C_j (unit repulsion): the field
-// kernel's per-obstacle output, with every P = 1.
+// kernel's per-obstacle output, with every P = 1; and the joint-limit terms' sum (their P is not the LP's).
 class PerObstacleField {
 public:
     PerObstacleField(const Scenario& s, const std::vector<int>& points)
@@ -20,10 +20,12 @@ public:
           m_model(s.arm, s.obstacles, points, s.planner.safetyMargin,
                   std::vector<double>(s.obstacles.size(), 1.0)),
           m_scratch(m_model) {}
-    void operator()(const Vec& w, std::vector<double>& out) {
+    void operator()(const Vec& w, std::vector<double>& out, double& limits) {
         out.resize(static_cast<size_t>(m_model.obstacleCount()));
         FieldOut o;
         o.perObstacle = out.data();
+        limits = 0;
+        o.limits = &limits;
         m_model.eval(m_arm, w.data(), m_scratch, o);
     }
 
@@ -42,8 +44,10 @@ LpRows sampleRows(const Scenario& s, const PlaneRaster& r, const Vec& d, const F
     const std::vector<int> npts(static_cast<size_t>(v), n);
     PerObstacleField perObstacle(s, npts);
     std::vector<double> Wj, Wgoal, Wstart, psi(static_cast<size_t>(m));
-    perObstacle(s.goal, Wgoal);
-    perObstacle(s.start, Wstart);
+    double Lj = 0, Lgoal = 0, Lstart = 0;  // the joint-limit terms (0 without limits)
+    perObstacle(s.goal, Wgoal, Lgoal);
+    perObstacle(s.start, Wstart, Lstart);
+    const double limitP = s.arm.hasLimits() ? s.planner.limitRepulsion : 0.0;
     Vec w(v);
     LpRows rows;
     rows.m = m;
@@ -55,10 +59,12 @@ LpRows sampleRows(const Scenario& s, const PlaneRaster& r, const Vec& d, const F
             if (r.blocked[c] || f.barrier[c] || (!r.known.empty() && !r.known[c])) continue;
             const double lam = r.lambda(k), sc = r.s(i);
             w = s.goal + (1.0 - lam) * delta + sc * d;
-            perObstacle(w, Wj);
+            perObstacle(w, Wj, Lj);
             const double sigma = f.left[c] ? -1.0 : 1.0;
-            double fixed = 0;
-            bool sane = true;
+            // The joint-limit terms are in g with their fixed P, as a locked obstacle's are.
+            const double psiL = sigma * (Lj - Lgoal - (1.0 - lam) * (Lstart - Lgoal));
+            double fixed = limitP != 0 ? limitP * psiL : 0.0;
+            bool sane = limitP == 0 || (std::isfinite(psiL) && std::abs(psiL) < 1e12);
             for (int j = 0; j < m; ++j) {
                 const auto ju = static_cast<size_t>(j);
                 psi[ju] = sigma * (Wj[ju] - Wgoal[ju] - (1.0 - lam) * (Wstart[ju] - Wgoal[ju]));
