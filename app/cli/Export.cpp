@@ -45,7 +45,7 @@ int cmdExport(const QStringList& args) {
     if (isPathCsv(p.positionalArguments()[0]) && !p.isSet(scenarioOpt) && !p.isSet(unverified)) {
         return usageError(p, QStringLiteral("a path CSV needs --scenario S (to verify it) or --unverified"));
     }
-    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0], p.value(scenarioOpt));
+    const RobotPathInput in = loadRobotPath(p.positionalArguments()[0], p.value(scenarioOpt), &*prof.profile);
     if (!in.error.empty()) {
         std::fprintf(stderr, "hppm: %s\n", in.error.c_str());
         return in.planFailed ? kFailed : kBadInput;

@@ -4,8 +4,10 @@
 #include <cmath>
 
 #include "Cli.h"
+#include "RobotPath.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/ProfileJson.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
@@ -72,7 +74,12 @@ int cmdPlan(const QStringList& args) {
                        "0 = stop at the first lambda < 0; default: the scenario's planner.lambda_min)"),
         QStringLiteral("X"));
     QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
-    p.addOptions({out, report, corr, tracker, adaptive, paper, first, noGuard, radius, lambdaMin, quiet});
+    QCommandLineOption profile(QStringLiteral("profile"),
+                               QStringLiteral("plan within the joint limits of this robot profile (JSON; the "
+                                              "scenario's links get the profile's axis limits)"),
+                               QStringLiteral("FILE"));
+    p.addOptions(
+        {out, report, corr, tracker, adaptive, paper, first, noGuard, radius, lambdaMin, quiet, profile});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
@@ -101,7 +108,13 @@ int cmdPlan(const QStringList& args) {
     if (!load.ok()) {
         return inputError(load.error);
     }
-    const Scenario& s = *load.scenario;
+    Scenario s = *load.scenario;
+    if (p.isSet(profile)) {
+        const auto prof = robot::loadProfile(p.value(profile));
+        if (!prof.ok()) return inputError(prof.error);
+        if (const std::string bad = applyProfile(*prof.profile, p.positionalArguments()[0], s); !bad.empty())
+            return inputError(bad);
+    }
     const PlanResult r = plan(s, ov);
     if (r.status == Status::InvalidInput) {
         return inputError(r.reason);

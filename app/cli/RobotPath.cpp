@@ -4,14 +4,25 @@
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/method/Planner.h"
+#include "hppm/robot/JointPath.h"
 
 namespace hppm::cli {
+
+std::string applyProfile(const robot::RobotProfile& profile, const QString& name, Scenario& s) {
+    const std::string from = "profile '" + profile.name + "'";
+    if (const std::string why = robot::applyProfileLimits(profile, s.arm); !why.empty())
+        return from + ": " + why;
+    if (const auto issue = validateScenario(s))
+        return name.toStdString() + " within the joint limits of " + from + ": " + issue->text();
+    return {};
+}
 
 bool isPathCsv(const QString& arg) {
     return arg.endsWith(QLatin1String(".csv"), Qt::CaseInsensitive);
 }
 
-RobotPathInput loadRobotPath(const QString& arg, const QString& scenario) {
+RobotPathInput loadRobotPath(const QString& arg, const QString& scenario,
+                             const robot::RobotProfile* profile) {
     RobotPathInput in;
     if (isPathCsv(arg)) {
         std::optional<Scenario> s;
@@ -22,6 +33,10 @@ RobotPathInput loadRobotPath(const QString& arg, const QString& scenario) {
                 return in;
             }
             s = *load.scenario;
+            if (profile) {
+                in.error = applyProfile(*profile, scenario, *s);
+                if (!in.error.empty()) return in;
+            }
         }
         const io::PathLoad l = io::loadPathCsv(arg, s ? &s->arm : nullptr);
         if (!l.ok()) {
@@ -49,7 +64,12 @@ RobotPathInput loadRobotPath(const QString& arg, const QString& scenario) {
         in.error = load.error;
         return in;
     }
-    const PlanResult r = plan(*load.scenario);
+    Scenario s = *load.scenario;
+    if (profile) {
+        in.error = applyProfile(*profile, arg, s);
+        if (!in.error.empty()) return in;
+    }
+    const PlanResult r = plan(s);
     if (!r.ok()) {
         in.error = std::string("planning ") + arg.toStdString() + " failed: " + statusName(r.status) + ": " +
                    r.reason;
@@ -57,8 +77,9 @@ RobotPathInput loadRobotPath(const QString& arg, const QString& scenario) {
         return in;
     }
     in.rows = r.path;
-    in.source = load.scenario->name + " (" + arg.toStdString() +
-                "), planned: " + std::to_string(r.path.size()) + " rows, verified";
+    in.source = s.name + " (" + arg.toStdString() + "), planned" +
+                (profile ? " within the profile's joint limits" : "") + ": " + std::to_string(r.path.size()) +
+                " rows, verified";
     return in;
 }
 

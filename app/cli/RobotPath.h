@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hppm/model/Scenario.h"
+#include "hppm/robot/RobotProfile.h"
 
 namespace hppm::cli {
 
@@ -17,8 +18,15 @@ struct RobotPathInput {
 };
 
 /// PATH.csv is read and, when `scenario` is given, certified against it with the exact verifier (a path that
-/// fails is refused); anything else is a scenario (file or built-in), planned with hppm::plan.
-RobotPathInput loadRobotPath(const QString& arg, const QString& scenario = {});
+/// fails is refused); anything else is a scenario (file or built-in), planned with hppm::plan. `profile`
+/// (may be null): the robot's joint limits are put on the scenario's links first (applyProfileLimits), so the
+/// path is planned, or certified, within them.
+RobotPathInput loadRobotPath(const QString& arg, const QString& scenario = {},
+                             const robot::RobotProfile* profile = nullptr);
+
+/// `s` (loaded from `name`) with the joint limits of `profile` on its links, validated again with them: "" or
+/// the error line ("case1 within the joint limits of profile P: start: joint L2 = ... is above its maximum").
+std::string applyProfile(const robot::RobotProfile& profile, const QString& name, Scenario& s);
 
 /// True when `arg` names a path CSV rather than a scenario.
 bool isPathCsv(const QString& arg);

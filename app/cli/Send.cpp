@@ -189,7 +189,9 @@ int cmdSend(const QStringList& args) {
     QCommandLineParser p;
     SendArgs a;
     if (const int exit = parseSendArgs(p, args, a); exit >= 0) return exit;
-    const RobotPathInput in = loadRobotPath(a.input, a.scenario);
+    // The path is planned (or a CSV certified) within the profile's joint limits: the sender's own limit
+    // check below is the second line of defence, never the first.
+    const RobotPathInput in = loadRobotPath(a.input, a.scenario, &a.profile);
     // A path that does not plan or verify is refused like any other check: nothing is sent (exit 2).
     if (!in.error.empty()) return inputError("refused, nothing sent: " + in.error);
     const robot::PrepareResult pr = robot::preparePath(a.profile, in.rows, a.speedPct);

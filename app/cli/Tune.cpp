@@ -7,6 +7,8 @@
 #include <cstdio>
 
 #include "Cli.h"
+#include "RobotPath.h"
+#include "hppm/io/ProfileJson.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/tune/AutoTune.h"
 
@@ -53,8 +55,12 @@ int cmdTune(const QStringList& args) {
     QCommandLineOption guidePlanner(QStringLiteral("guide-planner"),
                                     QStringLiteral("OMPL planner of the guide path (default RRTConnect)"),
                                     QStringLiteral("NAME"), QStringLiteral("RRTConnect"));
-    p.addOptions(
-        {out, budget, seed, scramble, verbose, keep, lpRows, split, noSplit, noGuide, guideS, guidePlanner});
+    QCommandLineOption profile(QStringLiteral("profile"),
+                               QStringLiteral("tune within the joint limits of this robot profile (JSON; the "
+                                              "tuned file keeps them on its links)"),
+                               QStringLiteral("FILE"));
+    p.addOptions({out, budget, seed, scramble, verbose, keep, lpRows, split, noSplit, noGuide, guideS,
+                  guidePlanner, profile});
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     Options opt(p);
@@ -66,6 +72,12 @@ int cmdTune(const QStringList& args) {
     const auto load = io::loadScenario(p.positionalArguments()[0]);
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;
+    if (p.isSet(profile)) {
+        const auto prof = robot::loadProfile(p.value(profile));
+        if (!prof.ok()) return inputError(prof.error);
+        if (const std::string bad = applyProfile(*prof.profile, p.positionalArguments()[0], s); !bad.empty())
+            return inputError(bad);
+    }
     if (p.isSet(scramble)) {
         for (auto& o : s.obstacles) o.repulsion = 0.01;
         s.planner.aux.reset();

@@ -171,6 +171,37 @@ private slots:
         QVERIFY2(r.out.contains("speed 20 %"), qPrintable(r.out));
     }
 
+    // --profile F plans (and tunes) within the profile's joint limits: case1 fits the built-in CataLyst-5
+    // profile ({} in a file), its path verifies within them, and `hppm send` on it is not refused; case2's
+    // start has its elbow straight (0 deg, the built-in maximum is 0): exit 2 naming the pose and the joint,
+    // as does a profile that does not load.
+    void plan_withinAProfile_exitsZero_orNamesTheJoint() {
+        const QString prof = m_dir.filePath("p.json"), bad = m_dir.filePath("bad-profile.json");
+        for (const auto& [path, text] :
+             {std::pair{prof, QByteArray("{}")}, std::pair{bad, QByteArray(R"({"speed_cap_pct": 0})")}}) {
+            QFile f(path);
+            QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+            f.write(text);
+        }
+        const QString csv = m_dir.filePath("c1-limits.csv");
+        const Run r = hppm({"plan", "case1", "--profile", prof, "--out", csv, "--quiet"});
+        QVERIFY2(r.code == 0, qPrintable(r.err));
+        const Run s = hppm({"send", csv, "--scenario", "case1", "--profile", prof, "--dry-run"});
+        QVERIFY2(s.code == 0 && s.out.contains("joint limits OK"), qPrintable(s.out + s.err));
+        const Run c2 = hppm({"plan", "case2", "--profile", prof});
+        QCOMPARE(c2.code, 2);
+        QVERIFY2(c2.err.startsWith("hppm: case2 within the joint limits of profile 'CRS CataLyst-5") &&
+                     c2.err.contains("start: joint L2 = 0 rad") && c2.err.contains("above its maximum"),
+                 qPrintable(c2.err));
+        QCOMPARE(c2.err.count('\n'), 1);
+        const Run t = hppm({"tune", "case2", "--profile", prof, "--out", m_dir.filePath("t.json")});
+        QCOMPARE(t.code, 2);
+        QVERIFY2(t.err.contains("start: joint L2"), qPrintable(t.err));
+        const Run b = hppm({"plan", "case1", "--profile", bad});
+        QCOMPARE(b.code, 2);
+        QVERIFY2(b.err.contains("speed_cap_pct"), qPrintable(b.err));
+    }
+
     void list_and_cat_showTheBuiltins() {
         const Run l = hppm({"list"});
         QCOMPARE(l.code, 0);

@@ -69,7 +69,9 @@ class TestRobotE2e : public QObject {
 
 private slots:
     void initTestCase() {
-        const Scenario s = test::builtin("case1");
+        // `hppm send case1` plans within the (built-in) profile's joint limits.
+        Scenario s = test::builtin("case1");
+        QCOMPARE(robot::applyProfileLimits(robot::defaultProfile(), s.arm), std::string());
         const PlanResult r = plan(s);
         QVERIFY(r.ok());
         const robot::RobotProfile p = robot::defaultProfile();
@@ -157,6 +159,9 @@ private slots:
         QCOMPARE(maLines(sim.log), m_expected);
     }
 
+    // The sender's own limit check is the second line of defence: a path planned without the profile's
+    // limits (a CSV sent --unverified) that leaves them is refused before anything is sent. The scenario
+    // itself is planned within them: it goes or the planner says why, never a limit refusal.
     void limitViolation_isRefusedBeforeAnythingIsSent() {
         robot::RobotProfile p = robot::defaultProfile();
         p.axes[2].minDeg = -100;  // case1's elbow passes -108 deg mid-path
@@ -165,9 +170,15 @@ private slots:
         QVERIFY(f.open(QIODevice::WriteOnly));
         f.write(robot::profileJson(p));
         f.close();
+        const QString csv = m_dir.filePath("free.csv");
+        QProcess pl;
+        pl.start(QStringLiteral(HPPM_CLI), {"plan", "case1", "--out", csv, "--quiet"});
+        QVERIFY(pl.waitForFinished(60000));
+        QCOMPARE(pl.exitCode(), 0);
         Sim sim;
         startSim(sim, "limit", {});
-        const Run r = send({"case1", "--port", sim.link, "--profile", prof, "--approach"});
+        const Run r = send({csv, "--unverified", "--port", sim.link, "--profile", prof, "--approach"});
+        const Run within = send({"case1", "--dry-run", "--profile", prof});
         QTest::qWait(100);
         stopSim(sim);
         QCOMPARE(r.code, 2);
@@ -175,6 +186,14 @@ private slots:
                      r.out.contains("waypoint "),
                  qPrintable(r.out));
         QCOMPARE(QFileInfo(sim.log).size(), qint64(0));  // the simulator executed nothing
+        // Never refused for a limit: it goes, or the planner says why (refused as any failed plan is).
+        QVERIFY2(!within.out.contains("joint limit") && !within.out.contains("axis 3"), qPrintable(within.out));
+        QVERIFY2(within.code == 0 || within.out.contains("planning case1 failed"), qPrintable(within.out));
+        // A path CSV verified against its scenario is verified within the profile's limits.
+        const Run csvIn = send({csv, "--dry-run", "--scenario", "case1", "--profile", prof});
+        QCOMPARE(csvIn.code, 2);  // refused by a check, nothing sent
+        QVERIFY2(csvIn.out.contains("outside a joint limit") && csvIn.out.contains("joint L2 at its minimum"),
+                 qPrintable(csvIn.out));
         const Run fast = send({"case1", "--port", sim.link, "--speed", "90"});
         QCOMPARE(fast.code, 2);
         QVERIFY(fast.out.contains("speed cap"));

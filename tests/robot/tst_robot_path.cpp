@@ -98,6 +98,62 @@ private slots:
         QVERIFY(!checkLimits(p, path).has_value());
     }
 
+    // The profile's limits on the scenario's links: for sign +1 and -1, with offsets, a relative angle is
+    // inside the link's range iff the axis reading mapToJoints gives is inside [min_deg, max_deg] (checked
+    // on a grid across each bound, the 1e-9 rad shrink aside); links no axis drives keep their own limits; an
+    // axis that reads a link relative to a link that is not its parent is refused, naming the axis; a path
+    // planned within the limits passes the sender's own limit check.
+    void applyProfileLimits_mapsEveryAxisRange() {
+        RobotProfile p = defaultProfile();
+        p.axes[2].sign = -1;
+        p.axes[2].offsetDeg = 5;    // elbow = -(rel - 5): rel in [5 - 0, 5 + 130] deg
+        p.axes[3].offsetDeg = -20;  // wrist = rel + 20: rel in [-130, 90] deg
+        Scenario s = test::builtin("case1");
+        std::vector<Link> links = s.arm.links();
+        links.push_back(Link("L4", 0.3, 2, JointRange{-0.5, 0.5}));  // no axis drives it
+        s.arm = Arm(s.arm.base(), links);
+        Arm a = s.arm;
+        QCOMPARE(applyProfileLimits(p, a), std::string());
+        QCOMPARE(a.link(3).limits, (std::optional<JointRange>{JointRange{-0.5, 0.5}}));
+        for (int k = 0; k < 3; ++k) {
+            const AxisConfig& ax = p.axes[static_cast<size_t>(k + 1)];
+            QCOMPARE(ax.link, k);
+            const JointRange r = *a.link(k).limits;
+            for (double deg = -180; deg <= 180; deg += 0.25) {
+                Vec w = Vec::Zero(4);
+                for (int i = 0; i < 4; ++i)
+                    w[i] = (i >= k ? deg : 0) * kRad;  // link k at `deg` from link k-1
+                const double rel = a.relativeAngle(w, k);
+                QVERIFY(std::abs(rel - deg * kRad) < 1e-12);
+                if (std::abs(rel - r.lo) < 1e-8 || std::abs(rel - r.hi) < 1e-8) continue;
+                const double j = mapToJoints(p, w)[static_cast<size_t>(k + 1)];
+                const bool axisInside = j >= ax.minDeg && j <= ax.maxDeg && std::abs(deg) < 180;
+                QVERIFY2((rel > r.lo && rel < r.hi) == axisInside,
+                         qPrintable(QString("link %1 at %2 deg: axis %3 deg, range [%4, %5] rad")
+                                        .arg(k)
+                                        .arg(deg)
+                                        .arg(j)
+                                        .arg(r.lo)
+                                        .arg(r.hi)));
+            }
+        }
+        // The fingers of a gripper: link 2's parent is link 0, but the profile reads it from link 1.
+        std::vector<Link> g = test::builtin("case1").arm.links();
+        g[2].parent = 0;
+        Arm fingers(s.arm.base(), g);
+        const std::string why = applyProfileLimits(p, fingers);
+        QVERIFY2(why.find("axis 4 (wrist pitch)") == 0 && why.find("L3") != std::string::npos, why.c_str());
+
+        // case1 planned within the built-in profile's limits: the sender's check passes.
+        Scenario c = test::builtin("case1");
+        const RobotProfile d = defaultProfile();
+        QCOMPARE(applyProfileLimits(d, c.arm), std::string());
+        const PlanResult r = plan(c);
+        QVERIFY2(r.ok(), r.reason.c_str());
+        const PrepareResult pr = preparePath(d, r.path, 20);
+        QVERIFY2(pr.ok(), pr.error.c_str());
+    }
+
     void resample_splitsLongMoves_evenly() {
         std::vector<int> src;
         const auto out = resamplePath({Joints{0, 0, 0, 0, 0}, Joints{0, 10, -5, 0, 0}}, 2.0, 0.01, &src);

@@ -62,6 +62,12 @@ ApproachPlan planApproach(const Scenario& s, const RobotProfile& p, const Joints
     sc.goal = target;
     sc.via.clear();
     sc.segments.clear();
+    // Planned within the robot's joint limits (not planned freely and refused afterwards): the limit check
+    // of preparePath below is the second line of defence.
+    if (std::string why = applyProfileLimits(p, sc.arm); !why.empty()) {
+        out.error = "the profile's joint limits do not fit the scenario's arm: " + why;
+        return out;
+    }
     const PlanResult r = planVerified(sc);
     if (!r.ok()) {
         out.error = "the planner found no verified approach: " + r.reason;

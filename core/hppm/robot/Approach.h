@@ -28,9 +28,10 @@ struct ApproachPlan {
 std::string approachObstacle(const RobotProfile& p, const Joints& at, int links);
 
 /// Plans `at` -> `target` on a copy of `s` (start = the arm's pose as link angles, goal = `target`, no via
-/// poses, no per-segment settings). The default aux rows are tried first, then the scenario's own. The plan
-/// must reach the goal and pass the verifier; the path is then prepared at `speedPct`, and must start at
-/// `at` and end at `targetJoints` (both within 0.01 deg).
+/// poses, no per-segment settings) within the profile's joint limits (applyProfileLimits). The default aux
+/// rows are tried first, then the scenario's own. The plan must reach the goal and pass the verifier; the
+/// path is then prepared at `speedPct`, and must start at `at` and end at `targetJoints` (both within 0.01
+/// deg).
 ApproachPlan planApproach(const Scenario& s, const RobotProfile& p, const Joints& at, const Vec& target,
                           const Joints& targetJoints, int speedPct);
 

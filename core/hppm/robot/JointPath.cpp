@@ -82,6 +82,37 @@ Vec jointsToLinkAngles(const RobotProfile& p, const Joints& j, int links) {
     return w;
 }
 
+std::string applyProfileLimits(const RobotProfile& p, Arm& arm) {
+    std::vector<Link> links = arm.links();
+    constexpr double kShrink = 1e-9;  // radians: far above the rounding of the mapping (1e-13 deg)
+    for (size_t i = 0; i < kAxes; ++i) {
+        const AxisConfig& a = p.axes[i];
+        if (a.link < 0 || a.link >= arm.size()) continue;
+        const std::string axis = "axis " + std::to_string(i + 1) + " (" + a.name + ")";
+        const auto k = static_cast<size_t>(a.link);
+        if (links[k].parent != a.link - 1) {
+            return axis + " drives link " + links[k].name +
+                   ", whose angle the profile reads relative to the previous link, but its parent is " +
+                   (links[k].parent < 0 ? std::string("the base")
+                                        : links[static_cast<size_t>(links[k].parent)].name);
+        }
+        // joint = sign (rel - offset)  <=>  rel = offset + joint / sign.
+        double lo = a.offsetDeg + (a.sign > 0 ? a.minDeg : -a.maxDeg);
+        double hi = a.offsetDeg + (a.sign > 0 ? a.maxDeg : -a.minDeg);
+        lo = std::max(lo, -180.0);
+        hi = std::min(hi, 180.0);
+        lo = lo / kDeg + kShrink;
+        hi = hi / kDeg - kShrink;
+        if (!(lo < hi)) {
+            return axis + ": its range [" + fmt3(a.minDeg) + ", " + fmt3(a.maxDeg) +
+                   "] deg leaves no angle of link " + links[k].name + " within (-180, 180] deg";
+        }
+        links[k].limits = JointRange{lo, hi};
+    }
+    arm = Arm(arm.base(), std::move(links));
+    return {};
+}
+
 std::string LimitViolation::text(const RobotProfile& p) const {
     const AxisConfig& a = p.axes[static_cast<size_t>(std::clamp(axis - 1, 0, kAxes - 1))];
     return "waypoint " + std::to_string(waypoint) + ": axis " + std::to_string(axis) + " (" + a.name +

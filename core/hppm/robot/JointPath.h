@@ -23,6 +23,14 @@ std::vector<Joints> mapPath(const RobotProfile& p, const std::vector<Vec>& rows)
 /// planar axes (used by "teach"). Links no axis drives keep their angle relative to the previous link at 0.
 Vec jointsToLinkAngles(const RobotProfile& p, const Joints& j, int links);
 
+/// Puts the profile's joint limits on the arm's links, so that a path planned within them is never refused
+/// for a limit when it is sent: for every axis that drives link k, the range of the link's angle relative to
+/// link k - 1 (which must be its parent) that maps into [min_deg, max_deg] through the axis's sign and
+/// offset, intersected with (-180, 180] deg (where mapToJoints reads it unwrapped) and shrunk by 1e-9 rad
+/// against rounding, in radians. Links no axis drives keep their own limits. Returns "" or why it cannot (an
+/// axis drives a link whose parent is not the previous link, or its range is empty), naming the axis.
+std::string applyProfileLimits(const RobotProfile& p, Arm& arm);
+
 struct LimitViolation {
     int waypoint = -1;  // index of the offending row (0-based)
     int axis = -1;      // 1-based axis number
