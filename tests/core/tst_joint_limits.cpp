@@ -244,7 +244,7 @@ private slots:
         const FieldModel m(s.arm, {}, {2, 2, 2}, 0.0, {}, P);
         QCOMPARE(m.limitTerms().size(), size_t(2));
         FieldScratch sc(m);
-        const Vec w = (s.start + s.goal) / 2;
+        const Vec w = 0.7 * s.start + 0.3 * s.goal;  // not the ranges' middle (where the gradient is 0)
         double expected = 0;
         for (int k = 0; k < s.dof(); ++k) {
             const Link& l = s.arm.link(k);
