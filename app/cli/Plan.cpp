@@ -7,7 +7,6 @@
 #include "RobotPath.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
-#include "hppm/io/ProfileJson.h"
 #include "hppm/io/Report.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
@@ -110,10 +109,8 @@ int cmdPlan(const QStringList& args) {
     }
     Scenario s = *load.scenario;
     if (p.isSet(profile)) {
-        const auto prof = robot::loadProfile(p.value(profile));
-        if (!prof.ok()) return inputError(prof.error);
-        if (const std::string bad = applyProfile(*prof.profile, p.positionalArguments()[0], s); !bad.empty())
-            return inputError(bad);
+        const std::string bad = applyProfileFile(p.value(profile), p.positionalArguments()[0], s);
+        if (!bad.empty()) return inputError(bad);
     }
     const PlanResult r = plan(s, ov);
     if (r.status == Status::InvalidInput) {

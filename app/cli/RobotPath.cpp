@@ -2,6 +2,7 @@
 
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
+#include "hppm/io/ProfileJson.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/method/Planner.h"
 #include "hppm/robot/JointPath.h"
@@ -15,6 +16,12 @@ std::string applyProfile(const robot::RobotProfile& profile, const QString& name
     if (const auto issue = validateScenario(s))
         return name.toStdString() + " within the joint limits of " + from + ": " + issue->text();
     return {};
+}
+
+std::string applyProfileFile(const QString& profilePath, const QString& name, Scenario& s) {
+    const auto prof = robot::loadProfile(profilePath);
+    if (!prof.ok()) return prof.error;
+    return applyProfile(*prof.profile, name, s);
 }
 
 bool isPathCsv(const QString& arg) {

@@ -28,6 +28,9 @@ RobotPathInput loadRobotPath(const QString& arg, const QString& scenario = {},
 /// the error line ("case1 within the joint limits of profile P: start: joint L2 = ... is above its maximum").
 std::string applyProfile(const robot::RobotProfile& profile, const QString& name, Scenario& s);
 
+/// applyProfile with the profile read from `profilePath` (its own load error names the file and field).
+std::string applyProfileFile(const QString& profilePath, const QString& name, Scenario& s);
+
 /// True when `arg` names a path CSV rather than a scenario.
 bool isPathCsv(const QString& arg);
 

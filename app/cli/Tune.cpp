@@ -8,7 +8,6 @@
 
 #include "Cli.h"
 #include "RobotPath.h"
-#include "hppm/io/ProfileJson.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/tune/AutoTune.h"
 
@@ -73,10 +72,8 @@ int cmdTune(const QStringList& args) {
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;
     if (p.isSet(profile)) {
-        const auto prof = robot::loadProfile(p.value(profile));
-        if (!prof.ok()) return inputError(prof.error);
-        if (const std::string bad = applyProfile(*prof.profile, p.positionalArguments()[0], s); !bad.empty())
-            return inputError(bad);
+        const std::string bad = applyProfileFile(p.value(profile), p.positionalArguments()[0], s);
+        if (!bad.empty()) return inputError(bad);
     }
     if (p.isSet(scramble)) {
         for (auto& o : s.obstacles) o.repulsion = 0.01;

@@ -187,7 +187,8 @@ private slots:
                  qPrintable(r.out));
         QCOMPARE(QFileInfo(sim.log).size(), qint64(0));  // the simulator executed nothing
         // Never refused for a limit: it goes, or the planner says why (refused as any failed plan is).
-        QVERIFY2(!within.out.contains("joint limit") && !within.out.contains("axis 3"), qPrintable(within.out));
+        QVERIFY2(!within.out.contains("joint limit") && !within.out.contains("axis 3"),
+                 qPrintable(within.out));
         QVERIFY2(within.code == 0 || within.out.contains("planning case1 failed"), qPrintable(within.out));
         // A path CSV verified against its scenario is verified within the profile's limits.
         const Run csvIn = send({csv, "--dry-run", "--scenario", "case1", "--profile", prof});
