@@ -30,6 +30,7 @@ add_library(hppm_ui STATIC
   hppm/ui/MainWindow.cpp hppm/ui/MainWindowMenus.cpp hppm/ui/MainWindowFiles.cpp hppm/ui/MainWindow.h
   hppm/ui/PlanHistory.cpp hppm/ui/PlanHistory.h hppm/ui/DrawTimings.h
   hppm/ui/ResultText.cpp hppm/ui/ResultText.h
+  hppm/ui/GuideWindow.cpp hppm/ui/GuideWindow.h
   hppm/ui/PlanExplain.cpp hppm/ui/PlanExplain.h
   hppm/ui/RecoveryStore.cpp hppm/ui/RecoveryStore.h
   hppm/ui/Autosave.cpp hppm/ui/Autosave.h
@@ -40,6 +41,13 @@ target_include_directories(hppm_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hppm_ui PUBLIC hppm::io hppm::pictures hppm::widgets Qt6::Widgets Qt6::Concurrent Qt6::Svg Qt6::PrintSupport
                       QCustomPlotQt6::QCustomPlotQt6 PRIVATE hppm_warnings)
 set_target_properties(hppm_ui PROPERTIES AUTOMOC ON)
+# Help > User guide: the guides travel in the binary; their pictures are read from the source tree's docs/.
+# All of docs/*.md, so that the guides' links between each other work.
+set(HPPM_GUIDE_PAGES studio robot autotune cspace scenario-format reliability bench)
+list(TRANSFORM HPPM_GUIDE_PAGES PREPEND ${PROJECT_SOURCE_DIR}/docs/)
+list(TRANSFORM HPPM_GUIDE_PAGES APPEND .md)
+qt_add_resources(hppm_ui "hppm_guide" PREFIX "/guide" BASE ${PROJECT_SOURCE_DIR}/docs FILES ${HPPM_GUIDE_PAGES})
+target_compile_definitions(hppm_ui PRIVATE HPPM_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 
 # hppm_cspace_ui — C-space pictures: QCustomPlot drawing (CSpacePlot) of a hppm::scene CSpaceScene and the
 # CSpaceView widget. hppm-cspace-png links it for `hppm cspace --png`.

@@ -144,7 +144,18 @@ private slots:
         QTemporaryDir dir;
         QVERIFY(!p.exportRapl3(dir.filePath("none.r3")).isEmpty());  // no plan yet
         p.setPlan(m_s, m_plan);
+        QSignalSpy said(&p, &ui::SerialPanel::exported);
         QCOMPARE(p.exportRapl3(dir.filePath("c1.r3")), QString());
+        // Confirmed where the user looks: the file, the number of moves and the predicted time.
+        QCOMPARE(said.count(), 1);
+        const QString msg = said[0][0].toString();
+        QVERIFY2(msg.contains(QDir::toNativeSeparators(dir.filePath("c1.r3"))) &&
+                     msg.contains(QStringLiteral("%1 moves").arg(m_expected.size())) &&
+                     msg.contains(QStringLiteral("predicted")),
+                 qPrintable(msg));
+        QCOMPARE(p.findChild<QLabel*>(QStringLiteral("transferOutcome"))->text(), msg);
+        QVERIFY(!p.exportRapl3(dir.filePath("no/such/dir/c1.r3")).isEmpty());
+        QCOMPARE(said.count(), 1);  // a failed write says nothing was written
         QFile f(dir.filePath("c1.r3"));
         QVERIFY(f.open(QIODevice::ReadOnly));
         const QByteArray text = f.readAll();

@@ -3,6 +3,7 @@
 
 #include <qcustomplot.h>
 
+#include <QDialog>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -17,7 +18,9 @@
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTextBrowser>
 #include <QToolBar>
+#include <QUndoStack>
 #include <QtTest>
 
 #include "../TestUtil.h"
@@ -693,6 +696,143 @@ private slots:
         QVERIFY2(exportFull.boxText.contains(fullCsv + QStringLiteral(": not saved: the disk is full")),
                  qPrintable(exportFull.boxText));
         QVERIFY(!QFileInfo::exists(fullCsv));
+    }
+
+    // File > Export at the size the user chose: the PNG has those pixels and the resolution in its header;
+    // the workspace is drawn scaled into it, not cut or left blank; the CSV says what its columns are.
+    void exports_atTheChosenSize_andTheCsvSaysWhatItHolds() {
+        openAndPlan("case1");
+        QTemporaryDir dir;
+        const QSize def = m_w->defaultExportSize(1);
+        QVERIFY2(def.width() >= 1200 && def.width() >= m_w->plotPanel()->currentPlot()->width(),
+                 qPrintable(QStringLiteral("%1").arg(def.width())));
+        const QString pl = dir.filePath(QStringLiteral("plot.png"));
+        QCOMPARE(m_w->exportPlot(pl, ImageOptions{QSize(1600, 900), 300}), QString());
+        const QImage plot(pl);
+        QCOMPARE(plot.size(), QSize(1600, 900));
+        QVERIFY(std::abs(plot.dotsPerMeterX() - 300 / 0.0254) < 2);
+        const QString ws = dir.filePath(QStringLiteral("ws.png"));
+        QCOMPARE(m_w->exportWorkspace(ws, ImageOptions{QSize(2000, 1000), 96}), QString());
+        const QImage img(ws);
+        QCOMPARE(img.size(), QSize(2000, 1000));
+        QVERIFY(std::abs(img.dotsPerMeterY() - 96 / 0.0254) < 2);
+        // The arm's base (origin) is drawn where the view has it, scaled: dark pixels near there, and the
+        // picture is not the screen grab (a grab keeps the widget's size).
+        const QSize view = m_w->workspace()->size();
+        const double k = std::min(2000.0 / view.width(), 1000.0 / view.height());
+        const QPointF o = m_w->workspace()->toScreen(Vec2(0, 0)) * k +
+                          QPointF((2000 - k * view.width()) / 2, (1000 - k * view.height()) / 2);
+        int dark = 0;
+        for (int dy = -8; dy <= 8; ++dy)
+            for (int dx = -8; dx <= 8; ++dx) dark += qGray(img.pixel(int(o.x()) + dx, int(o.y()) + dy)) < 128;
+        QVERIFY2(dark > 5, qPrintable(QStringLiteral("%1 dark pixels at the base").arg(dark)));
+        const QString svg = dir.filePath(QStringLiteral("ws.svg"));
+        QCOMPARE(m_w->exportWorkspace(svg, ImageOptions{QSize(640, 480), 150}), QString());
+        QFile sf(svg);
+        QVERIFY(sf.open(QIODevice::ReadOnly));
+        QVERIFY(sf.readAll().contains("viewBox=\"0 0 640 480\""));
+        const QString csv = dir.filePath(QStringLiteral("path.csv"));
+        QCOMPARE(m_w->exportPathCsv(csv), QString());
+        QFile cf(csv);
+        QVERIFY(cf.open(QIODevice::ReadOnly));
+        const QByteArray first = cf.readLine();
+        QVERIFY2(first.startsWith("# HPPM path of Case study 1") && first.contains("absolute angle") &&
+                     first.contains("radians"),
+                 first.constData());
+        QCOMPARE(cf.readLine(), QByteArray("lambda,L1,L2,L3\n"));
+    }
+
+    // The workspace's context menu: what is under the pointer, each action one undo step.
+    void contextMenu_offersWhatIsUnderThePointer() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        auto texts = [](QMenu* m) {
+            QStringList t;
+            for (QAction* a : m->actions())
+                if (!a->isSeparator()) t << a->text();
+            delete m;
+            return t;
+        };
+        auto trigger = [](QMenu* m, const QString& text) {
+            bool found = false;
+            for (QAction* a : m->actions()) {
+                if (a->text() == text) {
+                    a->trigger();
+                    found = true;
+                }
+            }
+            delete m;
+            return found;
+        };
+        const Obstacle c1 = doc->scenario().obstacles[0];
+        QVERIFY(texts(v->contextMenu(v->toScreen(c1.center))).contains(QStringLiteral("Delete C1")));
+        QCOMPARE(v->selectedObstacle(), 0);
+        const int undo = doc->undoStack()->count();
+        QVERIFY(trigger(v->contextMenu(v->toScreen(c1.center)), QStringLiteral("Make C1 a superellipse")));
+        const Obstacle e = doc->scenario().obstacles[0];
+        QCOMPARE(e.shape, Shape::Superellipse);
+        QCOMPARE(e.semiAxes, Vec2(c1.radius, c1.radius));  // about the same size
+        QCOMPARE(doc->undoStack()->count(), undo + 1);
+        // Empty space: add a circle there.
+        const Vec2 empty(-1.5, 3.0);
+        QVERIFY(trigger(v->contextMenu(v->toScreen(empty)), QStringLiteral("Add a circle here")));
+        QCOMPARE(doc->scenario().obstacles.size(), size_t(3));
+        QVERIFY((doc->scenario().obstacles[2].center - empty).norm() < 0.02);
+        QCOMPARE(v->selectedObstacle(), 2);
+        // A link of a pose: add a link after it.
+        const Scenario s = doc->scenario();
+        std::vector<Vec2> bases, tips;
+        s.arm.linkEnds(s.start, bases, tips);
+        const QPointF mid = (v->toScreen(bases[1]) + v->toScreen(tips[1])) / 2;
+        const QStringList onLink = texts(v->contextMenu(mid));
+        QVERIFY2(onLink.contains(QStringLiteral("Add a link after L2")), qPrintable(onLink.join(',')));
+        QVERIFY(trigger(v->contextMenu(mid), QStringLiteral("Add a link after L2")));
+        QCOMPARE(doc->scenario().dof(), 4);
+        doc->undoStack()->undo();
+        QCOMPARE(doc->scenario().dof(), 3);
+    }
+
+    // Discoverable without the toolbar: the tools in the Edit menu with one-letter keys that act in the
+    // workspace only (an 'e' typed in a number field stays an 'e'); examples by name; Help > User guide.
+    void menus_toolsExamplesAndGuide() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        v->setFocus();
+        QTest::keyClick(v, Qt::Key_E);
+        QCOMPARE(v->tool(), WorkspaceView::Tool::AddSuperellipse);
+        QTest::keyClick(v, Qt::Key_S);
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        auto* box = m_w->parameterPanel()->findChild<QLineEdit*>();
+        QVERIFY(box);
+        box->setFocus();
+        QTest::keyClick(box, Qt::Key_E);
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        auto* table = m_w->parameterPanel()->findChild<QTableWidget*>();  // a table searches by letter
+        QVERIFY(table);
+        table->setFocus();
+        QTest::keyClick(table, Qt::Key_C);
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        QMenu* examples = nullptr;
+        for (QMenu* m : m_w->findChildren<QMenu*>())
+            if (m->title() == QStringLiteral("E&xamples")) examples = m;
+        QVERIFY(examples);
+        QStringList names;
+        for (QAction* a : examples->actions()) names << a->text();
+        QVERIFY2(names.contains(QStringLiteral("Case study 1 — 3 links, 2 obstacles")),
+                 qPrintable(names.join(',')));
+        auto* guide = m_w->findChild<QAction*>(QStringLiteral("guideAction"));
+        QVERIFY(guide);
+        QCOMPARE(guide->shortcut(), QKeySequence(QKeySequence::HelpContents));
+        guide->trigger();
+        guide->trigger();  // one window, raised
+        const auto windows = m_w->findChildren<QDialog*>(QStringLiteral("guideWindow"));
+        QCOMPARE(windows.size(), qsizetype(1));
+        auto* browser = windows[0]->findChild<QTextBrowser*>();
+        QVERIFY(browser);
+        QVERIFY2(browser->toPlainText().contains(QStringLiteral("HPPM Studio")),
+                 qPrintable(browser->toPlainText().left(200)));
+        delete windows[0];
     }
 
     void sliderDrag_isOneUndoStep() {

@@ -14,8 +14,15 @@ void num(QByteArray& out, double d) {
 }
 }  // namespace
 
-QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vector<double>& lambda) {
-    QByteArray out("lambda");
+QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vector<double>& lambda,
+                   const std::string& comment) {
+    QByteArray out;
+    if (!comment.empty()) {
+        QByteArray line = QByteArray::fromStdString(comment);
+        line.replace('\n', ' ').replace('\r', ' ');  // one comment line, whatever the scenario's name holds
+        out += "# " + line + '\n';
+    }
+    out += "lambda";
     for (const auto& l : arm.links()) out.append(',').append(QByteArray::fromStdString(l.name));
     out.append('\n');
     for (size_t i = 0; i < rows.size(); ++i) {

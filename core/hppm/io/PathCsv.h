@@ -22,7 +22,10 @@ struct PathLoad {
     bool ok() const { return error.empty(); }
 };
 
-QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vector<double>& lambda);
+/// The path as CSV. A non-empty `comment` is written first as a '#' line (readers skip those), e.g. what the
+/// columns mean; without one the bytes are those `hppm plan --out` has always written.
+QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vector<double>& lambda,
+                   const std::string& comment = {});
 
 /// Parses a path CSV; when `arm` is given the header must name its links in order.
 PathLoad parsePathCsv(const QByteArray& text, const std::string& source, const Arm* arm = nullptr);

@@ -158,6 +158,13 @@ MainWindow::MainWindow(QWidget* parent, bool useSettings)
     connect(m_anim, &Animation::frameChanged, this, &MainWindow::onFrame);
     connect(m_plots, &PlotPanel::frameRequested, m_anim, &Animation::setFrame);
     connect(m_workspace, &WorkspaceView::selectionChanged, m_props, &PropertyPanel::setObstacle);
+    connect(m_workspace, &WorkspaceView::propertiesRequested, this, [this](int obstacle) {
+        if (obstacle >= 0) m_props->setObstacle(obstacle);
+        if (auto* dock = findChild<QDockWidget*>(QStringLiteral("propertiesDock"))) {
+            dock->show();
+            dock->raise();
+        }
+    });
     connect(m_workspace, &WorkspaceView::collisionMessage, m_statusCollision, &QLabel::setText);
     connect(m_workspace, &WorkspaceView::cursorMoved, this, [this](double x, double y) {
         m_statusCursor->setText(QStringLiteral("x %1  y %2").arg(x, 0, 'f', 3).arg(y, 0, 'f', 3));

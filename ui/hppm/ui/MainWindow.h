@@ -4,6 +4,7 @@
 #include <QElapsedTimer>
 #include <QIcon>
 #include <QMainWindow>
+#include <QSize>
 #include <QStyle>
 #include <optional>
 
@@ -32,6 +33,13 @@ class ParameterPanel;
 class PropertyPanel;
 class PlotPanel;
 class PlanHistory;
+
+/// An exported picture's size in pixels (PDF and SVG: points) and, for PNG, its resolution (stored in the
+/// file).
+struct ImageOptions {
+    QSize size;  // invalid: the view's size (workspace) or MainWindow::defaultExportSize (plot)
+    int dpi = 150;
+};
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -65,8 +73,10 @@ public:
     /// status bar and a non-modal message box, and returned ("" on success).
     QString openFile(const QString& pathOrName);
     /// Exports by suffix: workspace .png/.pdf/.svg; plot .png/.pdf/.svg; path .csv. Return an error or "".
-    QString exportWorkspace(const QString& path);
-    QString exportPlot(const QString& path);
+    QString exportWorkspace(const QString& path, ImageOptions options = {});
+    QString exportPlot(const QString& path, ImageOptions options = {});
+    /// What the export dialog offers first: at least 1200 px wide, never smaller than on screen.
+    QSize defaultExportSize(int what) const;
     /// The path CSV is the last verified path (while the current plan failed, that of an earlier version of
     /// the scene), or, when there is none, the failed attempt: exportWarning() says so.
     QString exportPathCsv(const QString& path);
@@ -129,7 +139,7 @@ private:
     QWidget* buildResultBox(QWidget* parent);
     void buildFileMenu(QMenu* file, QToolBar* tb);
     void buildEditMenu(QMenu* edit, QToolBar* tb);
-    void buildTools(QToolBar* tb);
+    void buildTools(QMenu* edit, QToolBar* tb);
     void buildViewMenu(QToolBar* tb);
     void buildPlanMenu(QMenu* plan);
     void buildAnimationBar(QMenu* play);
@@ -159,6 +169,7 @@ private:
     void rebuildRecentMenu();
     void saveFile(bool askPath);
     void exportDialog(int what);
+    std::optional<ImageOptions> askImageOptions(int what, const QString& path);
 
     ScenarioDocument* m_doc;
     PlanController* m_plan;

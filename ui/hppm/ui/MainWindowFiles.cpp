@@ -2,15 +2,19 @@
 #include <qcustomplot.h>
 
 #include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QDragEnterEvent>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFormLayout>
 #include <QLabel>
 #include <QMenu>
 #include <QMessageBox>
 #include <QMimeData>
 #include <QRegularExpression>
 #include <QSettings>
+#include <QSpinBox>
 
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Save.h"
@@ -112,32 +116,57 @@ void MainWindow::rebuildRecentMenu() {
     m_recentMenu->setEnabled(!m_recent.isEmpty());
 }
 
-QString MainWindow::exportWorkspace(const QString& path) {
+QSize MainWindow::defaultExportSize(int what) const {
+    // At least print-sized, and never smaller than on screen: the plot's legend is laid out for the size
+    // drawn, so a screen-sized plot could cut it.
+    const QSize screen = what == 0 ? m_workspace->size() : m_plots->currentPlot()->size();
+    return screen.expandedTo(what == 0 ? QSize(1200, 900) : QSize(1200, 700));
+}
+
+QString MainWindow::exportWorkspace(const QString& path, ImageOptions o) {
     const QString suf = suffixOf(path);
-    const QSize sz = m_workspace->size();
-    std::string err;
+    if (!o.size.isValid()) o.size = m_workspace->size();
+    const QSize view = m_workspace->size();
+    // The scene as on screen, scaled to fit the picture (lines and text grow with it), centred.
+    const double k = std::min(o.size.width() / double(view.width()), o.size.height() / double(view.height()));
+    auto paintScaled = [&](QPainter& p) {
+        p.translate((o.size.width() - k * view.width()) / 2.0, (o.size.height() - k * view.height()) / 2.0);
+        p.scale(k, k);
+        m_workspace->paintScene(p, view);
+    };
     auto paint = [&](QPaintDevice& d) {
         QPainter p;
         if (!p.begin(&d)) return false;
-        m_workspace->paintScene(p, sz);
+        paintScaled(p);
         return true;
     };
+    std::string err;
     if (suf == QLatin1String("png")) {
-        err = savePng(m_workspace->grab().toImage(), path);
+        QImage img(o.size, QImage::Format_ARGB32_Premultiplied);
+        img.fill(Qt::white);
+        {
+            QPainter p(&img);
+            p.setRenderHint(QPainter::Antialiasing);
+            paintScaled(p);
+        }
+        img.setDotsPerMeterX(static_cast<int>(std::lround(o.dpi / 0.0254)));
+        img.setDotsPerMeterY(static_cast<int>(std::lround(o.dpi / 0.0254)));
+        err = savePng(img, path);
     } else if (suf == QLatin1String("pdf")) {
-        err = savePdf(path, sz, paint);
+        err = savePdf(path, o.size, paint);
     } else if (suf == QLatin1String("svg")) {
-        err = saveSvg(path, sz, tr("HPPM Studio workspace"), paint);
+        err = saveSvg(path, o.size, tr("HPPM Studio workspace"), paint);
     } else {
         return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
     }
     return QString::fromStdString(err);
 }
 
-QString MainWindow::exportPlot(const QString& path) {
+QString MainWindow::exportPlot(const QString& path, ImageOptions o) {
     QCustomPlot* plot = m_plots->currentPlot();
     const QString suf = suffixOf(path);
-    const int w = std::max(400, plot->width()), h = std::max(250, plot->height());
+    if (!o.size.isValid()) o.size = defaultExportSize(1);
+    const int w = std::max(400, o.size.width()), h = std::max(250, o.size.height());
     std::string err;
     auto paint = [&](QPaintDevice& d) {
         QCPPainter p;
@@ -148,7 +177,10 @@ QString MainWindow::exportPlot(const QString& path) {
         return true;
     };
     if (suf == QLatin1String("png")) {
-        err = savePng(plot->toPixmap(w, h).toImage(), path);
+        QImage img = plot->toPixmap(w, h).toImage();  // laid out again at this size: the legend fits
+        img.setDotsPerMeterX(static_cast<int>(std::lround(o.dpi / 0.0254)));
+        img.setDotsPerMeterY(static_cast<int>(std::lround(o.dpi / 0.0254)));
+        err = savePng(img, path);
     } else if (suf == QLatin1String("pdf")) {
         err = savePdf(path, QSize(w, h), paint);
     } else if (suf == QLatin1String("svg")) {
@@ -157,6 +189,49 @@ QString MainWindow::exportPlot(const QString& path) {
         return tr("%1: unknown image type '%2' (use .png, .pdf or .svg)").arg(path, suf);
     }
     return QString::fromStdString(err);
+}
+
+std::optional<ImageOptions> MainWindow::askImageOptions(int what, const QString& path) {
+    QDialog dlg(this);
+    dlg.setWindowTitle(what == 0 ? tr("Workspace image size") : tr("Plot image size"));
+    auto* form = new QFormLayout(&dlg);
+    const QSize def = defaultExportSize(what);
+    auto* width = new QSpinBox(&dlg);
+    auto* height = new QSpinBox(&dlg);
+    for (QSpinBox* b : {width, height}) {
+        b->setRange(100, 20000);
+        b->setSuffix(tr(" px"));
+    }
+    width->setValue(def.width());
+    height->setValue(def.height());
+    auto* dpi = new QSpinBox(&dlg);
+    dpi->setRange(36, 1200);
+    dpi->setValue(150);
+    dpi->setSuffix(tr(" dpi"));
+    dpi->setToolTip(tr("Stored in the PNG: the size it prints at"));
+    auto* print = new QLabel(&dlg);
+    print->setObjectName(QStringLiteral("printSize"));
+    auto updatePrint = [=] {
+        print->setText(tr("prints %1 × %2 cm")
+                           .arg(2.54 * width->value() / dpi->value(), 0, 'f', 1)
+                           .arg(2.54 * height->value() / dpi->value(), 0, 'f', 1));
+    };
+    for (QSpinBox* b : {width, height, dpi}) connect(b, &QSpinBox::valueChanged, &dlg, updatePrint);
+    updatePrint();
+    form->addRow(tr("Width"), width);
+    form->addRow(tr("Height"), height);
+    if (suffixOf(path) == QLatin1String("png")) {
+        form->addRow(tr("Resolution"), dpi);
+        form->addRow(QString(), print);
+    } else {
+        print->hide();
+    }
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dlg);
+    connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
+    form->addRow(buttons);
+    if (dlg.exec() != QDialog::Accepted) return std::nullopt;
+    return ImageOptions{QSize(width->value(), height->value()), dpi->value()};
 }
 
 QString MainWindow::exportWarning() const {
@@ -176,8 +251,12 @@ QString MainWindow::exportWarning() const {
 QString MainWindow::exportPathCsv(const QString& path) {
     const PlanResult* r = m_history->exported();
     if (!r) return tr("there is no path to export yet");
+    // Said in the file: the angles are absolute link angles, not joint angles (the reader skips '#' lines).
+    const std::string about = "HPPM path of " + m_doc->scenario().name +
+                              ": lambda = the homotopy parameter; one column per link = its absolute angle "
+                              "from +x, radians (not the joint angle relative to the parent)";
     return QString::fromStdString(
-        io::saveBytes(io::pathCsv(m_doc->scenario().arm, r->path, r->lambda), path));
+        io::saveBytes(io::pathCsv(m_doc->scenario().arm, r->path, r->lambda, about), path));
 }
 
 QString MainWindow::withFilterSuffix(const QString& path, const QString& selectedFilter) {
@@ -191,8 +270,11 @@ QString MainWindow::withFilterSuffix(const QString& path, const QString& selecte
 
 void MainWindow::exportDialog(int what) {
     const QString filter = what == 2 ? tr("CSV (*.csv)") : tr("PNG (*.png);;PDF (*.pdf);;SVG (*.svg)");
+    const QString title = what == 0   ? tr("Export the workspace as an image")
+                          : what == 1 ? tr("Export the plot as an image")
+                                      : tr("Export the path as CSV");
     QString selected;
-    QString path = QFileDialog::getSaveFileName(this, tr("Export"), m_lastDir, filter, &selected);
+    QString path = QFileDialog::getSaveFileName(this, title, m_lastDir, filter, &selected);
     if (path.isEmpty()) return;
     path = withFilterSuffix(path, selected.isEmpty() ? filter : selected);
     const QString warning = what == 2 ? exportWarning() : QString();
@@ -200,8 +282,10 @@ void MainWindow::exportDialog(int what) {
                                                    QMessageBox::Save | QMessageBox::Cancel,
                                                    QMessageBox::Cancel) != QMessageBox::Save)
         return;
-    const QString err = what == 0   ? exportWorkspace(path)
-                        : what == 1 ? exportPlot(path)
+    std::optional<ImageOptions> image;
+    if (what != 2 && !(image = askImageOptions(what, path))) return;
+    const QString err = what == 0   ? exportWorkspace(path, *image)
+                        : what == 1 ? exportPlot(path, *image)
                                     : exportPathCsv(path);
     if (!err.isEmpty()) {
         QMessageBox::warning(this, tr("Export failed"), err);

@@ -17,7 +17,9 @@
 #include <cmath>
 
 #include "hppm/io/Builtins.h"
+#include "hppm/io/ScenarioJson.h"
 #include "hppm/ui/Animation.h"
+#include "hppm/ui/GuideWindow.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/PlotPanel.h"
 #include "hppm/ui/ScenarioDocument.h"
@@ -38,7 +40,7 @@ void MainWindow::buildActions() {
     tb->setIconSize(QSize(16, 16));
     buildFileMenu(file, tb);
     buildEditMenu(edit, tb);
-    buildTools(tb);
+    buildTools(edit, tb);
     buildViewMenu(tb);
     buildPlanMenu(planMenu);
     buildAnimationBar(play);
@@ -69,10 +71,20 @@ void MainWindow::buildFileMenu(QMenu* file, QToolBar* tb) {
     aOpen->setShortcut(QKeySequence::Open);
     auto* examples = file->addMenu(tr("E&xamples"));
     for (const QString& n : io::builtinScenarioNames()) {
-        examples->addAction(n, this, [this, n] {
+        // By name, with what is in it: "Case study 2 — 6 links, 3 obstacles"; the id in the tooltip.
+        QString text = n;
+        if (const io::ScenarioLoad l = io::loadScenario(n, false); l.ok()) {
+            text = tr("%1 — %2 links, %3 obstacles")
+                       .arg(QString::fromStdString(l.scenario->name))
+                       .arg(l.scenario->dof())
+                       .arg(l.scenario->obstacles.size());
+        }
+        QAction* a = examples->addAction(text, this, [this, n] {
             if (maybeDiscard()) openFile(n);
         });
+        a->setToolTip(tr("The built-in scenario '%1' (hppm-studio %1, hppm cat %1)").arg(n));
     }
+    examples->setToolTipsVisible(true);
     m_recentMenu = file->addMenu(tr("Open &Recent"));
     file->addSeparator();
     QAction* aSave =
@@ -157,7 +169,7 @@ QAction* MainWindow::stableUndoAction(QAction* stackAction, const QIcon& ic, con
     return a;
 }
 
-void MainWindow::buildTools(QToolBar* tb) {
+void MainWindow::buildTools(QMenu* edit, QToolBar* tb) {
     auto* tools = new QActionGroup(this);
     QAction* tSel = tools->addAction(tr("Select / move"));
     QAction* tCircle = tools->addAction(tr("Add circle"));
@@ -167,8 +179,17 @@ void MainWindow::buildTools(QToolBar* tb) {
     tSel->setToolTip(
         tr("Drag obstacles to move them, handles to resize, joints to pose the arm; drag empty "
            "space to pan"));
-    tCircle->setToolTip(tr("Drag from the centre outwards to add a circle"));
-    tSuper->setToolTip(tr("Drag from the centre to a corner to add a superellipse"));
+    tCircle->setToolTip(tr("Drag from the centre outwards to add a circle (C; a click adds one)"));
+    tSuper->setToolTip(tr("Drag from the centre to a corner to add a superellipse (E; a click adds one)"));
+    // One-letter shortcuts while the workspace has the focus only: elsewhere an 'e' is typed (1e-7), a 'c'
+    // searches a table.
+    tSel->setShortcut(QKeySequence(Qt::Key_S));
+    tCircle->setShortcut(QKeySequence(Qt::Key_C));
+    tSuper->setShortcut(QKeySequence(Qt::Key_E));
+    for (QAction* a : tools->actions()) {
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        m_workspace->addAction(a);
+    }
     connect(tSel, &QAction::triggered, this, [this] { m_workspace->setTool(WorkspaceView::Tool::Select); });
     connect(tCircle, &QAction::triggered, this,
             [this] { m_workspace->setTool(WorkspaceView::Tool::AddCircle); });
@@ -182,6 +203,17 @@ void MainWindow::buildTools(QToolBar* tb) {
     });
     tb->addSeparator();
     tb->addActions(tools->actions());
+    // The same tools in the Edit menu, and the links, which the Properties dock also edits.
+    edit->addSeparator();
+    edit->addActions(tools->actions());
+    edit->addSeparator();
+    QAction* addLink = edit->addAction(tr("Add a &link at the tip"), this,
+                                       [this] { m_doc->addLink(m_doc->scenario().dof() - 1, 0.5); });
+    addLink->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_L));
+    addLink->setToolTip(tr("A new link of length 0.5 at the arm's tip, straight on in every pose"));
+    edit->addAction(tr("Remove the &last link"), this, [this] {
+        if (m_doc->scenario().dof() > 1) m_doc->removeLink(m_doc->scenario().dof() - 1);
+    });
 }
 
 void MainWindow::buildViewMenu(QToolBar* tb) {
@@ -245,8 +277,14 @@ void MainWindow::buildAnimationBar(QMenu* play) {
     QAction* aFwd = play->addAction(icon(QStyle::SP_MediaSeekForward), tr("Step forward"), m_anim,
                                     &Animation::stepForward);
     aFwd->setShortcut(QKeySequence(Qt::Key_Right));
-    QAction* aLoop = play->addAction(tr("Loop"));
+    // A button with an icon that stays pressed while on, not a word beside the speed box.
+    QAction* aLoop = play->addAction(icon(QStyle::SP_BrowserReload), tr("Loop"));
+    aLoop->setObjectName(QStringLiteral("loopAction"));
     aLoop->setCheckable(true);
+    aLoop->setShortcut(QKeySequence(Qt::Key_L));
+    aLoop->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    aLoop->setToolTip(tr("Loop: play from the start again at the end (L)"));
+    m_workspace->addAction(aLoop);
     connect(aLoop, &QAction::toggled, m_anim, &Animation::setLoop);
     // Space and the arrows drive the animation while the workspace or the plots have the focus; elsewhere
     // they keep their usual meaning (moving in a table, pressing a button, stepping a slider).
@@ -296,6 +334,11 @@ void MainWindow::buildAnimationBar(QMenu* play) {
 void MainWindow::buildHelpMenu() {
     auto* help = menuBar()->addMenu(tr("&Help"));
     help->setObjectName(QStringLiteral("helpMenu"));
+    QAction* guide = help->addAction(tr("&User guide"), this, [this] { showGuide(this); });
+    guide->setObjectName(QStringLiteral("guideAction"));
+    guide->setShortcut(QKeySequence::HelpContents);
+    help->addAction(tr("&Robot guide (sending a path)"), this,
+                    [this] { showGuide(this, QStringLiteral("robot.md")); });
     QAction* keys = help->addAction(tr("&Keyboard shortcuts"), this, [this] {
         auto* box = new QMessageBox(QMessageBox::NoIcon, tr("Keyboard shortcuts"), shortcutsText(),
                                     QMessageBox::Close, this);
@@ -303,7 +346,7 @@ void MainWindow::buildHelpMenu() {
         box->setAttribute(Qt::WA_DeleteOnClose);
         box->open();
     });
-    keys->setShortcut(QKeySequence::HelpContents);
+    keys->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Slash));
     help->addAction(tr("&About HPPM Studio"), this, [this] {
         auto* box = new QMessageBox(QMessageBox::Information, tr("About HPPM Studio"), aboutText(),
                                     QMessageBox::Close, this);

@@ -2,6 +2,7 @@
 
 #include <qcustomplot.h>
 
+#include <QStyle>
 #include <QTabWidget>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -64,7 +65,10 @@ PlotPanel::PlotPanel(QWidget* parent) : QWidget(parent), m_tabs(new QTabWidget(t
     m_axisToggle = new QToolButton(m_tabs);
     m_axisToggle->setObjectName(QStringLiteral("plotXAxisToggle"));
     m_axisToggle->setCheckable(true);
-    m_axisToggle->setAutoRaise(true);
+    // A button that looks like one (a raised frame and an icon), not a label in the tab bar's corner.
+    m_axisToggle->setAutoRaise(false);
+    m_axisToggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    m_axisToggle->setIcon(style()->standardIcon(QStyle::SP_BrowserReload));
     connect(m_axisToggle, &QToolButton::toggled, this,
             [this](bool on) { setXAxis(on ? XAxis::Seconds : XAxis::Rows); });
     m_tabs->setCornerWidget(m_axisToggle, Qt::TopRightCorner);
@@ -135,6 +139,7 @@ void PlotPanel::updateToggle() {
     m_axisToggle->setChecked(secs);
     m_axisToggle->setEnabled(static_cast<bool>(m_timer));
     m_axisToggle->setText(secs ? tr("x: seconds") : tr("x: rows"));
+    m_axisToggle->setIcon(style()->standardIcon(QStyle::SP_BrowserReload));
     m_axisToggle->setToolTip(
         !m_timer ? tr("The x axis is the path row (no robot profile to time the path)")
         : secs

@@ -1,5 +1,6 @@
 // The workspace view's editing with the mouse and the keyboard (every edit an undoable document change).
 #include <QKeyEvent>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QWheelEvent>
 #include <cmath>
@@ -75,14 +76,12 @@ void WorkspaceView::mousePressEvent(QMouseEvent* e) {
         if (pickJoint(s.via[i], PoseKind::Via, static_cast<int>(i))) return;
     }
     // 3. An obstacle body: select it and move it. The topmost (last drawn) wins.
-    for (int i = static_cast<int>(s.obstacles.size()) - 1; i >= 0; --i) {
-        if (insideObstacle(s.obstacles[static_cast<size_t>(i)], m_pressWorld)) {
-            setSelectedObstacle(i);
-            m_drag = Drag::MoveObstacle;
-            m_grabOffset = s.obstacles[static_cast<size_t>(i)].center - m_pressWorld;
-            m_mergeKey = m_doc->newMergeKey();
-            return;
-        }
+    if (const int i = obstacleAt(m_pressWorld); i >= 0) {
+        setSelectedObstacle(i);
+        m_drag = Drag::MoveObstacle;
+        m_grabOffset = s.obstacles[static_cast<size_t>(i)].center - m_pressWorld;
+        m_mergeKey = m_doc->newMergeKey();
+        return;
     }
     // 4. Empty space: deselect and pan.
     setSelectedObstacle(-1);
@@ -139,6 +138,11 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
 void WorkspaceView::mouseReleaseEvent(QMouseEvent* e) {
     const Drag d = m_drag;
     m_drag = Drag::None;
+    // A right click (no drag) opens the context menu of what is under it; a right drag pans.
+    if (e->button() == Qt::RightButton && QLineF(m_pressPos, e->position()).length() < 4) {
+        showContextMenu(e->position());
+        return;
+    }
     if (d == Drag::Legend) {
         const bool left = e->position().x() < width() / 2.0, top = e->position().y() < height() / 2.0;
         setLegendCorner(top ? (left ? Qt::TopLeftCorner : Qt::TopRightCorner)
@@ -146,21 +150,106 @@ void WorkspaceView::mouseReleaseEvent(QMouseEvent* e) {
         setCursor(m_tool == Tool::Select ? Qt::ArrowCursor : Qt::CrossCursor);
     }
     if (d == Drag::Add) {
-        const Vec2 w = toWorld(e->position());
-        Obstacle o;
-        o.shape = m_tool == Tool::AddCircle ? Shape::Circle : Shape::Superellipse;
-        o.center = m_pressWorld;
-        // A click without a drag adds a default-size obstacle.
+        // A click without a drag adds a default-size obstacle; a drag sizes it.
         const bool click = QLineF(m_pressPos, e->position()).length() < 4;
-        o.radius = click ? 0.3 : std::max(0.01, (w - m_pressWorld).norm());
-        o.semiAxes = click ? Vec2(0.5, 0.2) : (w - m_pressWorld).cwiseAbs().cwiseMax(Vec2(0.01, 0.01));
-        o.exponent = 4;
-        o.repulsion = 0.1;
-        if (m_doc->addObstacle(o))
-            setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
+        addObstacleAt(m_tool == Tool::AddCircle ? Shape::Circle : Shape::Superellipse, m_pressWorld,
+                      click ? std::nullopt : std::optional<Vec2>(toWorld(e->position())));
         setTool(Tool::Select);
     }
     update();
+}
+
+int WorkspaceView::obstacleAt(const Vec2& w) const {
+    const Scenario& s = m_doc->scenario();
+    for (int i = static_cast<int>(s.obstacles.size()) - 1; i >= 0; --i) {  // the topmost (last drawn) wins
+        if (insideObstacle(s.obstacles[static_cast<size_t>(i)], w)) return i;
+    }
+    return -1;
+}
+
+int WorkspaceView::linkAt(const QPointF& pos) const {
+    const Scenario& s = m_doc->scenario();
+    std::vector<Vec> poses{s.start, s.goal};
+    poses.insert(poses.end(), s.via.begin(), s.via.end());
+    for (const Vec& w : poses) {
+        if (w.size() != s.dof()) continue;
+        std::vector<Vec2> bases, tips;
+        s.arm.linkEnds(w, bases, tips);
+        for (int l = s.dof() - 1; l >= 0; --l) {
+            const QPointF a = toScreen(bases[static_cast<size_t>(l)]),
+                          b = toScreen(tips[static_cast<size_t>(l)]);
+            const Vec2 pa(a.x(), a.y()), pb(b.x(), b.y()), pp(pos.x(), pos.y());
+            if (pointSegmentDistance(pp, pa, pb) <= kJointPickPx) return l;
+        }
+    }
+    return -1;
+}
+
+QMenu* WorkspaceView::contextMenu(const QPointF& pos) {
+    const Scenario& s = m_doc->scenario();
+    const Vec2 w = toWorld(pos);
+    auto* menu = new QMenu(this);
+    menu->setAttribute(Qt::WA_DeleteOnClose);
+    if (const int i = obstacleAt(w); i >= 0) {
+        setSelectedObstacle(i);
+        const Obstacle& o = s.obstacles[static_cast<size_t>(i)];
+        const QString name = QString::fromStdString(o.name);
+        menu->addAction(tr("Duplicate %1").arg(name), this, [this, i] {
+            if (m_doc->duplicateObstacle(i))
+                setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
+        });
+        menu->addAction(
+            tr("Make %1 a %2").arg(name, o.shape == Shape::Circle ? tr("superellipse") : tr("circle")), this,
+            [this, i] {
+                // Of about the same size: the circle's radius the larger semi-axis, the
+                // superellipse's semi-axes the radius.
+                Obstacle c = m_doc->scenario().obstacles[static_cast<size_t>(i)];
+                if (c.shape == Shape::Circle) {
+                    c.shape = Shape::Superellipse;
+                    c.semiAxes = Vec2(c.radius, c.radius);
+                } else {
+                    c.shape = Shape::Circle;
+                    c.radius = c.semiAxes.maxCoeff();
+                }
+                m_doc->setObstacle(i, c, tr("Change the shape of %1").arg(QString::fromStdString(c.name)));
+            });
+        menu->addAction(tr("Edit %1 in Properties…").arg(name), this,
+                        [this, i] { emit propertiesRequested(i); });
+        menu->addSeparator();
+        menu->addAction(tr("Delete %1").arg(name), this, [this, i] {
+            setSelectedObstacle(-1);
+            m_doc->removeObstacle(i);
+        });
+    } else if (const int l = linkAt(pos); l >= 0) {
+        const QString name = QString::fromStdString(s.arm.link(l).name);
+        menu->addAction(tr("Add a link after %1").arg(name), this, [this, l] { m_doc->addLink(l, 0.5); });
+        QAction* del =
+            menu->addAction(tr("Remove link %1").arg(name), this, [this, l] { m_doc->removeLink(l); });
+        del->setEnabled(s.dof() > 1);
+        menu->addAction(tr("Edit the links in Properties…"), this, [this] { emit propertiesRequested(-1); });
+    } else {
+        menu->addAction(tr("Add a circle here"), this, [this, w] { addObstacleAt(Shape::Circle, w); });
+        menu->addAction(tr("Add a superellipse here"), this,
+                        [this, w] { addObstacleAt(Shape::Superellipse, w); });
+    }
+    menu->addSeparator();
+    menu->addAction(tr("Fit to view"), this, &WorkspaceView::fitToView);
+    return menu;
+}
+
+void WorkspaceView::showContextMenu(const QPointF& pos) {
+    contextMenu(pos)->popup(mapToGlobal(pos.toPoint()));
+}
+
+void WorkspaceView::addObstacleAt(Shape shape, const Vec2& center, std::optional<Vec2> corner) {
+    Obstacle o;
+    o.shape = shape;
+    o.center = center;
+    o.radius = corner ? std::max(0.01, (*corner - center).norm()) : 0.3;
+    o.semiAxes = corner ? (*corner - center).cwiseAbs().cwiseMax(Vec2(0.01, 0.01)) : Vec2(0.5, 0.2);
+    o.exponent = 4;
+    o.repulsion = 0.1;
+    if (m_doc->addObstacle(o)) setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
 }
 
 void WorkspaceView::wheelEvent(QWheelEvent* e) {
@@ -177,6 +266,11 @@ void WorkspaceView::keyPressEvent(QKeyEvent* e) {
         const int i = m_selected;
         setSelectedObstacle(-1);
         m_doc->removeObstacle(i);
+        return;
+    }
+    if (e->key() == Qt::Key_Menu) {
+        const QPoint at = mapFromGlobal(QCursor::pos());
+        showContextMenu(rect().contains(at) ? QPointF(at) : QPointF(width() / 2.0, height() / 2.0));
         return;
     }
     if (e->key() == Qt::Key_Escape) {

@@ -12,6 +12,8 @@
 #include "hppm/method/Planner.h"
 #include "hppm/ui/ScenarioDocument.h"
 
+class QMenu;
+
 namespace hppm::ui {
 
 class WorkspaceView : public QWidget {
@@ -74,6 +76,11 @@ public:
     QPointF toScreen(const Vec2& p) const;
     Vec2 toWorld(const QPointF& p) const;
 
+    /// The context menu at `pos` (widget coordinates) for what is there: an obstacle (duplicate, change
+    /// shape, properties, delete), a link of a pose (add a link after it, remove it), or empty space (add a
+    /// circle or a superellipse there); a right click or the Menu key opens it. The caller owns the menu.
+    QMenu* contextMenu(const QPointF& pos);
+
     /// Draws the whole scene into any painter (exports use it for PDF and SVG).
     void paintScene(QPainter& p, const QSize& size) const;
     /// The collision text for the current scenario ("" when start, goal and via poses are clear).
@@ -88,6 +95,8 @@ signals:
     /// Collisions of the start/goal/via poses, naming link and obstacle; "" when none.
     void collisionMessage(const QString& text);
     void cursorMoved(double x, double y);
+    /// "Edit in Properties…" from the context menu: obstacle `index` (-1: the links).
+    void propertiesRequested(int obstacle);
 
 protected:
     void paintEvent(QPaintEvent*) override;
@@ -107,6 +116,11 @@ private:
         bool dashed;
     };
     void onDocumentChanged();
+    int obstacleAt(const Vec2& world) const;
+    int linkAt(const QPointF& pos) const;
+    void showContextMenu(const QPointF& pos);
+    /// A new obstacle centred at `center`, sized by a drag to `corner` or of a default size; selected.
+    void addObstacleAt(Shape shape, const Vec2& center, std::optional<Vec2> corner = std::nullopt);
     void updateCollisions();
     void drawArm(QPainter& p, const Vec& w, const QColor& color, double width, bool checkCollision,
                  bool fingersBrown) const;

@@ -90,9 +90,10 @@ public slots:
     void resumePath();
     /// Plans the approach from the arm's pose to the path's start and, after its confirmation, sends it.
     void moveToStart();
-    /// Writes the prepared path as a RAPL-3 program; returns an error message or "".
+    /// Writes the prepared path as a RAPL-3 program; returns an error message or "". On success it says what
+    /// it wrote (where, how many moves, the predicted time) in the console, the path box and exported().
     QString exportRapl3(const QString& path);
-    /// Asks for a file name, then exportRapl3 (for a menu item).
+    /// Asks for a file name, then exportRapl3 (for a menu item); a note box confirms the file.
     void exportRapl3Dialog();
     /// Sends one typed command line (refused when it would break the profile's limits or speed cap).
     void sendManual(const QString& line);
@@ -115,6 +116,8 @@ signals:
     /// the pose cannot be drawn in the plane (an out-of-plane axis off its fixed value, or links the profile
     /// does not drive).
     void robotPoseChanged(const hppm::Vec& linkAngles);
+    /// A file was written (the RAPL-3 program): what and where, for a status bar.
+    void exported(const QString& message);
 
 private:
     void buildUi();

@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QDialog>
 #include <QDialogButtonBox>
+#include <QDir>
 #include <QFileDialog>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -299,7 +300,21 @@ QString SerialPanel::exportRapl3(const QString& path) {
     if (!prepared) return m_workflow->prepareError();
     const std::string scenario = m_scenario ? m_scenario->name : std::string("path");
     const std::string text = rapl3Program(profile(), *prepared, {scenario + " (studio)", profile().name});
-    return QString::fromStdString(io::saveBytes(QByteArray::fromStdString(text), path));
+    if (const std::string err = io::saveBytes(QByteArray::fromStdString(text), path); !err.empty())
+        return QString::fromStdString(err);
+    // Said where the user looks: the console, the path box and (exported()) the status bar.
+    const PreparedPath& p = *prepared;
+    const QString done =
+        tr("Wrote %1: a RAPL-3 program of %2 moves at %3 % (predicted %4 s). It is not compiled "
+           "yet: r3c on the controller compiles it.")
+            .arg(QDir::toNativeSeparators(path))
+            .arg(p.waypoints.size())
+            .arg(p.speedPct)
+            .arg(p.seconds, 0, 'f', 1);
+    log(QStringLiteral("info"), done);
+    m_path.outcome->setText(done);
+    emit exported(done);
+    return {};
 }
 
 void SerialPanel::exportRapl3Dialog() {
@@ -307,7 +322,14 @@ void SerialPanel::exportRapl3Dialog() {
         this, tr("Export RAPL-3 program"), QStringLiteral("path.r3"), tr("RAPL-3 programs (*.r3)"));
     if (path.isEmpty()) return;
     const QString err = exportRapl3(path);
-    if (!err.isEmpty()) QMessageBox::warning(this, tr("Export RAPL-3"), err);
+    if (!err.isEmpty()) {
+        QMessageBox::warning(this, tr("Export RAPL-3 program"), err);
+        return;
+    }
+    auto* box = new QMessageBox(QMessageBox::Information, tr("RAPL-3 program written"),
+                                m_path.outcome->text(), QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();  // not modal: nothing waits on it
 }
 
 void SerialPanel::saveTransferLog() {

@@ -4,6 +4,7 @@
 #include <QGuiApplication>
 #include <QMenu>
 #include <QScreen>
+#include <QStatusBar>
 #include <QTimer>
 #include <memory>
 
@@ -120,8 +121,10 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         if (pose.size() == doc->scenario().dof())
             doc->setPose(asGoal ? PoseKind::Goal : PoseKind::Start, pose);
     });
-    QObject::connect(w.exportMenu()->addAction(QObject::tr("RAPL-3 program...")), &QAction::triggered, rp,
-                     &SerialPanel::exportRapl3Dialog);
+    QObject::connect(w.exportMenu()->addAction(QObject::tr("Path as a RAPL-3 program…")), &QAction::triggered,
+                     rp, &SerialPanel::exportRapl3Dialog);
+    QObject::connect(rp, &SerialPanel::exported, &w,
+                     [&w](const QString& m) { w.statusBar()->showMessage(m, 10000); });
     // 1x playback and the plots' seconds axis: the robot's time as the panel's profile moves the path, at the
     // speed the panel would send it; a new speed or profile re-times them.
     w.setRowTimer(
