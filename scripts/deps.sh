@@ -11,7 +11,7 @@ PKGS=(
   qt6-base-dev qt6-serialport-dev qt6-svg-dev libqt6opengl6-dev libgl-dev libvulkan-dev
   libqcustomplot-dev libqcustomplot2.1-qt6 libeigen3-dev coinor-libclp-dev libompl-dev
   python3-dev pybind11-dev python3-numpy python3-matplotlib python3-pytest ompl-demos
-  fonts-dejavu-core xvfb xauth
+  fonts-dejavu-core xvfb xauth openbox xdotool
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -91,6 +91,10 @@ if(TARGET hppm_cspace_ui)
   add_dependencies(tst_cspace_cli hppm)
 endif()
 if(TARGET hppm_studio)
+  # The journey on a real X server: built here, run by scripts/journey.sh (Xvfb + openbox + xdotool), not by
+  # ctest (which runs offscreen).
+  add_executable(tst_journey journey/tst_journey.cpp)
+  target_link_libraries(tst_journey PRIVATE Qt6::Test hppm::studio hppm_warnings)
   hppm_add_test(tst_studio_panels SOURCES ui/tst_studio_panels.cpp LIBS hppm::studio LABELS ui)
   hppm_add_test(tst_tune_ui SOURCES ui/tst_tune_ui.cpp LIBS hppm::studio LABELS ui tune)
   hppm_add_test(tst_retune_ui SOURCES ui/tst_retune_ui.cpp LIBS hppm::studio LABELS ui tune)
