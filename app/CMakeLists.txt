@@ -15,6 +15,7 @@ add_executable(hppm
   cli/BenchExec.cpp
   cli/Tune.cpp
   cli/Soak.cpp
+  cli/SendPlan.cpp
   cli/SerialSoak.cpp
   cli/TuneSuite.cpp
 )
