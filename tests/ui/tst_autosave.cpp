@@ -23,6 +23,7 @@
 #include <map>
 
 #include "../TestUtil.h"
+#include "../support/DeadPid.h"
 #include "hppm/io/SafeWrite.h"
 #include "hppm/ui/Autosave.h"
 #include "hppm/ui/MainWindow.h"
@@ -58,16 +59,6 @@ QStringList sessionFiles(const QString& dir) {
     return QDir(dir).entryList({QStringLiteral("session-*")}, QDir::Files, QDir::Name);
 }
 
-// A pid that was just in use and has exited (so no process has it now, barring immediate reuse).
-qint64 deadPid() {
-    QProcess p;
-    p.start(QStringLiteral("true"), {});
-    if (!p.waitForStarted()) qFatal("cannot start true");
-    const qint64 pid = p.processId();
-    p.waitForFinished();
-    return pid;
-}
-
 void writeLock(const QString& path, qint64 pid, const QString& app) {
     QFile f(path);
     if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate)) qFatal("cannot write %s", qPrintable(path));
@@ -89,12 +80,25 @@ int crashChild(const QString& dir, const QString& scenario) {
 
 }  // namespace
 
+using hppm::test::deadPid;
+
 class TestAutosave : public QObject {
     Q_OBJECT
     QTemporaryDir m_tmp;
     QString m_dir;       // the recovery directory of this test
     QString m_scenario;  // a scenario file (case1) the documents belong to
     QProcess* m_child = nullptr;
+
+    // A studio that opened m_scenario, edited it, autosaved and ended without a clean shutdown (its
+    // session is left behind, as after a crash); returns its recovery file.
+    QString leaveModifiedSession() {
+        ScenarioDocument doc;
+        if (!doc.load(m_scenario).isEmpty()) return {};
+        Autosave a(&doc, m_dir, kNoTimer);
+        modify(doc);
+        a.tick();
+        return a.recoveryFile();
+    }
 
     // Starts a crash child and waits for its first autosave; returns its recovery file.
     QString startChild() {
@@ -385,15 +389,8 @@ private slots:
     }
 
     void corruptRecoveryFile_isMovedAsideWithAMessage_neverOfferedOrDeleted() {
-        QString file;
-        {
-            ScenarioDocument doc;
-            QCOMPARE(doc.load(m_scenario), QString());
-            Autosave a(&doc, m_dir, kNoTimer);
-            modify(doc);
-            a.tick();
-            file = a.recoveryFile();
-        }
+        const QString file = leaveModifiedSession();
+        QVERIFY(!file.isEmpty());
         const QByteArray garbage = "{\"format\": \"hppm-scenario\", \"version\": 1, \"arm\": [tr";
         {
             QFile f(file);
@@ -746,15 +743,8 @@ private slots:
     }
 
     void window_unreadableRecoveryFile_isReportedAndStartupGoesOn() {
-        QString file;
-        {
-            ScenarioDocument doc;
-            QCOMPARE(doc.load(m_scenario), QString());
-            Autosave a(&doc, m_dir, kNoTimer);
-            modify(doc);
-            a.tick();
-            file = a.recoveryFile();
-        }
+        const QString file = leaveModifiedSession();
+        QVERIFY(!file.isEmpty());
         QFile::resize(file, 10);  // cut short, as a full disk could
         MainWindow w(nullptr, false);
         Autosave* a = attachAutosave(w, m_dir, kNoTimer);

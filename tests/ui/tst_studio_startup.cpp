@@ -10,6 +10,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "../support/DeadPid.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ScenarioDocument.h"
 #include "hppm/ui/StartupOpen.h"
@@ -42,17 +43,9 @@ QStringList errLines(const QString& err) {
     return out;
 }
 
-// A pid that was just in use and has exited.
-qint64 deadPid() {
-    QProcess p;
-    p.start(QStringLiteral("true"), {});
-    if (!p.waitForStarted()) qFatal("cannot start true");
-    const qint64 pid = p.processId();
-    p.waitForFinished();
-    return pid;
-}
-
 }  // namespace
+
+using hppm::test::deadPid;
 
 class TestStudioStartup : public QObject {
     Q_OBJECT
