@@ -129,7 +129,7 @@ set_target_properties(hppm_sampling PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC O
 find_path(CLP_INCLUDE_DIR coin/ClpSimplex.hpp REQUIRED)
 find_library(CLP_LIBRARY Clp REQUIRED)
 find_library(COINUTILS_LIBRARY CoinUtils REQUIRED)
-hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE ${CLP_LIBRARY} ${COINUTILS_LIBRARY} SOURCES
+hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE hppm_robot ${CLP_LIBRARY} ${COINUTILS_LIBRARY} SOURCES
   hppm/tune/TuneOptions.h hppm/tune/AutoTune.h hppm/tune/Pipeline.h
   hppm/tune/Raster.cpp hppm/tune/Raster.h
   hppm/tune/Channel.cpp

@@ -58,6 +58,7 @@ struct Entry {
     double tuneLength = 0, tuneMaxStep = 0;  // the tuned path: joint-space length, largest joint step (rad)
     bool omplRun = false, omplOk = false;
     double omplSeconds = 0;
+    int outside = 0;  // rows of the verified paths (plain, tuned, OMPL) outside the file's joint limits
     double omplLength = 0, omplMaxStep = 0;
     std::string omplStatus;
     tune::TuneStages stages;  // where the tuning time went
@@ -267,12 +268,13 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
         QStringLiteral(
             "connected (plane-certified, the default), user (user-like scenes kept when OMPL\n"
             "RRTConnect solves them within --solvable-s), maze (10-20 link mazes built around a\n"
-            "verified detour) or clutter (the harder user family: 5-10 links, 5-9 obstacles, boxed-in\n"
-            "start and goal; kept when OMPL solves them)"),
+            "verified detour), clutter (the harder user family: 5-10 links, 5-9 obstacles, boxed-in\n"
+            "start and goal; kept when OMPL solves them) or limits (3 links within the CataLyst-5\n"
+            "profile's joint limits; kept when OMPL, with the same limits, solves them)"),
         QStringLiteral("F"), QStringLiteral("connected"));
     QCommandLineOption solvable(
         QStringLiteral("solvable-s"),
-        QStringLiteral("user and clutter families: OMPL's time limit for keeping a scene (default 10)"),
+        QStringLiteral("user, clutter and limits: OMPL's time limit for keeping a scene (default 10)"),
         QStringLiteral("T"), QStringLiteral("10"));
     QCommandLineOption json(QStringLiteral("json"),
                             QStringLiteral("write every result and the summary to FILE"),
@@ -295,7 +297,8 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
                      {{"connected", tune::SuiteFamily::Connected},
                       {"user", tune::SuiteFamily::UserLike},
                       {"maze", tune::SuiteFamily::Maze},
-                      {"clutter", tune::SuiteFamily::Clutter}},
+                      {"clutter", tune::SuiteFamily::Clutter},
+                      {"limits", tune::SuiteFamily::Limits}},
                      tune::SuiteFamily::Connected);
     a.fo.omplSeconds = o.number(solvable, leftOpen(0, 3600));
     if (!o.ok()) return o.fail();
@@ -308,6 +311,25 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
     return std::nullopt;
 }
 
+// Rows outside the file's joint limits, by plain arithmetic (the relative angle w[k] - w[parent] against
+// Link::limits, no validity seam). Rows inside certify the motions between them (the limits are linear in
+// the angles).
+int rowsOutsideLimits(const Scenario& s, const std::vector<Vec>& rows) {
+    int n = 0;
+    for (const Vec& w : rows) {
+        for (int k = 0; k < s.dof(); ++k) {
+            const Link& l = s.arm.link(k);
+            if (!l.limits) continue;
+            const double r = w[k] - (l.parent < 0 ? 0.0 : w[l.parent]);
+            if (!(r > l.limits->lo && r < l.limits->hi)) {
+                ++n;
+                break;
+            }
+        }
+    }
+    return n;
+}
+
 // Plain planning with the scenario's own (untuned) settings, within the plain time limit.
 void runPlain(const Scenario& s, const SuiteArgs& a, Entry& e) {
     const auto tp = Clock::now();
@@ -315,6 +337,7 @@ void runPlain(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.plainSeconds = since(tp);
     e.plainOk = pr.ok();
     e.plainStatus = since(tp) > a.pl && !pr.ok() ? "time_limit" : statusName(pr.status);
+    if (pr.ok()) e.outside += rowsOutsideLimits(s, pr.path);
 }
 
 // hppm tune within the budget.
@@ -336,6 +359,7 @@ void runTune(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.vias = tr.viasInserted;
     e.stages = tr.stages;
     if (tr.ok) std::tie(e.tuneLength, e.tuneMaxStep) = pathMeasures(tr.plan.path);
+    if (tr.ok) e.outside += rowsOutsideLimits(s, tr.plan.path);  // the suite's limits, not the tuned copy's
 }
 
 // OMPL RRTConnect, its path checked by the same exact verifier.
@@ -356,6 +380,7 @@ void runOmpl(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.omplOk = verified;
     e.omplStatus = verified ? "verified" : (br.solved ? "unsafe" : "not_solved");
     if (verified) std::tie(e.omplLength, e.omplMaxStep) = pathMeasures(br.path);
+    if (verified) e.outside += rowsOutsideLimits(s, br.path);
 }
 
 void printRow(const Entry& e) {
@@ -372,6 +397,7 @@ void printRow(const Entry& e) {
 
 struct Totals {
     int m = 0, missing = 0, plainOk = 0, tuneOk = 0, omplOk = 0, lineFree = 0, rescued = 0, either = 0;
+    int outside = 0;
     std::vector<double> tuneAll, tuneOkTimes;
 };
 
@@ -386,6 +412,7 @@ Totals tally(const std::vector<Entry>& entries, int missing) {
         t.lineFree += e.straightLineFree;
         t.rescued += e.tuneOk && !e.plainOk;
         t.either += e.tuneOk || e.plainOk;
+        t.outside += e.outside;
         t.tuneAll.push_back(e.tuneSeconds);
         if (e.tuneOk) t.tuneOkTimes.push_back(e.tuneSeconds);
     }
@@ -415,6 +442,10 @@ void printSummary(const SuiteArgs& a, const std::vector<Entry>& entries, const T
     } else {
         std::printf("OMPL: not built in\n");
     }
+    std::printf(
+        "independent limit check (plain arithmetic on the file's limits): %d rows outside, in the "
+        "verified paths\n",
+        t.outside);
     std::printf("total %.1f s\n", seconds);
 }
 
@@ -438,6 +469,7 @@ QJsonObject entryJson(const Entry& e) {
     r["vias_inserted"] = e.vias;
     r["tune_path_length"] = e.tuneLength;
     r["tune_max_joint_step"] = e.tuneMaxStep;
+    r["rows_outside_limits"] = e.outside;
     QJsonObject st;
     for (const auto& row : e.stages.rows())
         st[QString::fromLatin1(row.key) + QStringLiteral("_s")] = row.seconds;
@@ -470,6 +502,7 @@ int writeJson(const SuiteArgs& a, const std::vector<Entry>& entries, const Total
     sum["tune_ok"] = t.tuneOk;
     sum["tune_rescued"] = t.rescued;
     sum["plain_or_tune_ok"] = t.either;
+    sum["rows_outside_limits"] = t.outside;
     sum["tune_time_tuned"] = timeStats(t.tuneOkTimes);
     sum["tune_time_all"] = timeStats(t.tuneAll);
     if (ompl) sum["ompl_ok"] = t.omplOk;

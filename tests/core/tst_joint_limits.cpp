@@ -11,8 +11,11 @@
 #include "hppm/geometry/Validity.h"
 #include "hppm/method/Field.h"
 #include "hppm/method/Planner.h"
+#include "hppm/robot/JointPath.h"
+#include "hppm/sampling/Sampling.h"
 #include "hppm/tools/CSpace.h"
 #include "hppm/tune/AutoTune.h"
+#include "hppm/tune/Suite.h"
 
 using namespace hppm;
 
@@ -340,6 +343,56 @@ private slots:
         const PlanResult p = plan(t.scenario);
         QVERIFY2(p.ok(), p.reason.c_str());
         for (const Vec& w : p.path) QCOMPARE(plainFirstOutside(s.arm, w), -1);
+    }
+
+    // Limits and limit_repulsion survive a save and a load byte for byte; limit_repulsion is written only
+    // when it is not the default; a different range is a different scenario.
+    void limits_roundTripThroughTheFile() {
+        Scenario s = limitedCase1();
+        s.planner.limitRepulsion = -0.25;
+        const QByteArray j = io::toJson(s);
+        QVERIFY(j.contains("\"limits\": [") && j.contains("\"limit_repulsion\": -0.25"));
+        const auto b = io::parseScenario(j, "rt");
+        QVERIFY2(b.ok(), b.error.c_str());
+        QVERIFY(io::identical(s, *b.scenario));
+        QCOMPARE(io::toJson(*b.scenario), j);
+        for (int k = 0; k < s.dof(); ++k) QCOMPARE(b.scenario->arm.link(k).limits, s.arm.link(k).limits);
+        Scenario c = s;
+        c.planner.limitRepulsion = PlannerSettings::kDefaultLimitRepulsion;
+        QVERIFY(!io::toJson(c).contains("limit_repulsion"));
+        Scenario d = s;
+        d.arm = withLimits(s.arm, {JointRange{-1, 1}});
+        QVERIFY(!io::identical(s, d));
+    }
+
+    // The limits family of hppm tune-suite: every scene carries the CataLyst-5 profile's limits (as
+    // applyProfileLimits puts them), its start and goal are inside by the plain rule, its straight motion is
+    // blocked, and the OMPL path that keeps it in the suite stays inside: by the plain rule and by the
+    // sender's own refusal (robot::checkLimits on the joint degrees, the second line of defence).
+    void limitsFamily_scenesAreWithinTheRobotsLimits() {
+        if (!sampling::baselinesAvailable()) QSKIP("OMPL is not built in");
+        tune::FamilyOptions fo;
+        fo.omplSeconds = 5;
+        for (int i = 0; i < 3; ++i) {
+            const auto e = tune::familyScenario(tune::SuiteFamily::Limits, 1, i, fo);
+            QVERIFY(e);
+            const Scenario& s = e->scenario;
+            QCOMPARE(s.dof(), 3);
+            Arm again = s.arm;
+            QCOMPARE(robot::applyProfileLimits(robot::defaultProfile(), again), std::string());
+            for (int k = 0; k < 3; ++k) {
+                QVERIFY(s.arm.link(k).limits);
+                QCOMPARE(s.arm.link(k).limits, again.link(k).limits);
+            }
+            QCOMPARE(plainFirstOutside(s.arm, s.start), -1);
+            QCOMPARE(plainFirstOutside(s.arm, s.goal), -1);
+            QVERIFY(!Validity::forScenario(s).motionValid(s.start, s.goal));
+            QVERIFY(e->certificate.size() >= 2);
+            for (const Vec& w : e->certificate) QCOMPARE(plainFirstOutside(s.arm, w), -1);
+            const auto refused = robot::checkLimits(robot::defaultProfile(),
+                                                    robot::mapPath(robot::defaultProfile(), e->certificate));
+            QVERIFY2(!refused, refused ? refused->text(robot::defaultProfile()).c_str() : "");
+        }
     }
 };
 

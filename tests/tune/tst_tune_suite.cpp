@@ -12,6 +12,7 @@
 #include "../TestUtil.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/geometry/Verifier.h"
+#include "hppm/sampling/Sampling.h"
 #include "hppm/tune/Suite.h"
 
 using namespace hppm;
@@ -80,10 +81,57 @@ private slots:
         QCOMPARE(sum["plain_ok"].toInt(), plainOk);
         QCOMPARE(sum["tune_ok"].toInt(), tuneOk);
         QCOMPARE(sum["tune_time_all"].toObject()["n"].toInt(), rows.size());
+        QCOMPARE(sum["rows_outside_limits"].toInt(), 0);  // no limits in this family: nothing is outside
         // Bad input is named.
         const CliRun bad = runHppm({"tune-suite", "--count", "0"});
         QCOMPARE(bad.code, 2);
         QVERIFY(bad.err.contains("--count"));
+    }
+
+    // --family limits: every saved scene carries the CataLyst-5 limits on its three links with start and goal
+    // inside (read back from the file, checked by plain arithmetic), and the independent check of the
+    // verified paths is reported, per scene and in total, with no row outside.
+    void cli_limitsFamily_keepsEveryPathInside() {
+        if (!sampling::baselinesAvailable()) QSKIP("OMPL is not built in");
+        QTemporaryDir dir;
+        const QString json = dir.filePath("suite.json");
+        const CliRun r = runHppm(
+            {"tune-suite", "--family", "limits", "--count", "3", "--seed", "2", "--budget-s", "3", "--plan-s",
+             "1", "--ompl-s", "1", "--solvable-s", "3", "--json", json, "--save", dir.filePath("scen")},
+            600000);
+        QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+        QVERIFY2(
+            r.out.contains("independent limit check (plain arithmetic on the file's limits): 0 rows outside"),
+            qPrintable(r.out));
+        QFile f(json);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QJsonObject root = QJsonDocument::fromJson(f.readAll()).object();
+        const QJsonArray rows = root["scenarios"].toArray();
+        QCOMPARE(rows.size(), 3);
+        int outside = 0, ok = 0;
+        constexpr double kDeg = 180 / 3.14159265358979323846;
+        const double lo[] = {0, -130, -110}, hi[] = {110, 0, 110};  // the CataLyst-5's shoulder, elbow, wrist
+        for (const auto& v : rows) {
+            const QJsonObject e = v.toObject();
+            outside += e["rows_outside_limits"].toInt();
+            ok += e["plain_ok"].toBool() || e["tune_ok"].toBool() || e["ompl_ok"].toBool();
+            const auto load = io::loadScenario(dir.filePath("scen/" + e["name"].toString() + ".json"), true);
+            QVERIFY2(load.ok(), load.error.c_str());
+            const Scenario& s = *load.scenario;
+            QCOMPARE(s.dof(), 3);
+            for (int k = 0; k < 3; ++k) {
+                QVERIFY(s.arm.link(k).limits);
+                QVERIFY(std::abs(s.arm.link(k).limits->lo * kDeg - lo[k]) < 1e-6);
+                QVERIFY(std::abs(s.arm.link(k).limits->hi * kDeg - hi[k]) < 1e-6);
+                for (const Vec* w : {&s.start, &s.goal}) {
+                    const double rel = (*w)[k] - (k == 0 ? 0.0 : (*w)[k - 1]);
+                    QVERIFY(rel * kDeg > lo[k] && rel * kDeg < hi[k]);
+                }
+            }
+        }
+        QCOMPARE(root["summary"].toObject()["rows_outside_limits"].toInt(), outside);
+        QCOMPARE(outside, 0);
+        QVERIFY(ok > 0);  // some path was checked
     }
 };
 

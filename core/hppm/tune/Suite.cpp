@@ -8,6 +8,8 @@
 
 #include "hppm/geometry/Validity.h"
 #include "hppm/geometry/Verifier.h"
+#include "hppm/robot/JointPath.h"
+#include "hppm/robot/RobotProfile.h"
 #include "hppm/sampling/Sampling.h"
 #include "hppm/tune/AutoTune.h"
 
@@ -206,16 +208,10 @@ void plainSettings(Scenario& s) {
     s.planner.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
 }
 
-// A user-like candidate: obstacles sitting on the arm along its straight motion (so the line is blocked),
-// clear of the start and goal poses.
-std::optional<Scenario> userLikeCandidate(GenRng& rng) {
-    const int n = rng.integer(3, 7);
-    Scenario s;
-    s.arm = randomArm(rng, n);
-    s.start = smoothPose(rng, n, 1.2);
-    s.goal = s.start;
-    for (int i = 0; i < n; ++i) s.goal[i] += rng.uniform(-1.6, 1.6);
-    const int m = rng.integer(2, 5);
+// m obstacles sitting on the arm along its straight motion (so the line is blocked), clear of the start and
+// goal poses; false when fewer than 2 fit.
+bool blockTheMotion(GenRng& rng, Scenario& s, int m) {
+    const int n = s.dof();
     std::vector<Vec2> bases, tips;
     for (int tries = 0; static_cast<int>(s.obstacles.size()) < m && tries < 200; ++tries) {
         const double tau = rng.uniform(0.2, 0.8);
@@ -232,7 +228,42 @@ std::optional<Scenario> userLikeCandidate(GenRng& rng) {
         if (configurationClearance(s.arm, one, s.goal, 0).clearance <= 0.01) continue;
         s.obstacles.push_back(o);
     }
-    if (static_cast<int>(s.obstacles.size()) < 2) return std::nullopt;
+    return static_cast<int>(s.obstacles.size()) >= 2;
+}
+
+// A user-like candidate: obstacles on the arm along its straight motion.
+std::optional<Scenario> userLikeCandidate(GenRng& rng) {
+    const int n = rng.integer(3, 7);
+    Scenario s;
+    s.arm = randomArm(rng, n);
+    s.start = smoothPose(rng, n, 1.2);
+    s.goal = s.start;
+    for (int i = 0; i < n; ++i) s.goal[i] += rng.uniform(-1.6, 1.6);
+    if (!blockTheMotion(rng, s, rng.integer(2, 5))) return std::nullopt;
+    plainSettings(s);
+    return s;
+}
+
+// A candidate within the CataLyst-5 profile's limits: 3 links, start and goal drawn inside the ranges (5 %
+// of each range away from its bounds), obstacles on the straight motion.
+std::optional<Scenario> limitsCandidate(GenRng& rng) {
+    Scenario s;
+    s.arm = randomArm(rng, 3);
+    if (!robot::applyProfileLimits(robot::defaultProfile(), s.arm).empty()) return std::nullopt;
+    auto inside = [&] {
+        Vec w(3);
+        double a = 0;
+        for (int k = 0; k < 3; ++k) {
+            const JointRange& r = *s.arm.link(k).limits;
+            const double pad = 0.05 * (r.hi - r.lo);
+            a += rng.uniform(r.lo + pad, r.hi - pad);
+            w[k] = a;
+        }
+        return w;
+    };
+    s.start = inside();
+    s.goal = inside();
+    if (!blockTheMotion(rng, s, rng.integer(2, 5))) return std::nullopt;
     plainSettings(s);
     return s;
 }
@@ -324,6 +355,8 @@ const char* familyName(SuiteFamily f) {
             return "maze";
         case SuiteFamily::Clutter:
             return "clutter";
+        case SuiteFamily::Limits:
+            return "limits";
     }
     return "?";
 }
@@ -332,7 +365,10 @@ std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t se
                                             const FamilyOptions& o, const StopFn& stop) {
     if (family == SuiteFamily::Connected) return suiteScenario(seed, index, {}, stop);
     GenRng seeds(seed * 0xA24BAED4963EE407ULL + static_cast<std::uint64_t>(index) * 0x9FB21C651E98DF25ULL +
-                 (family == SuiteFamily::Maze ? 11 : (family == SuiteFamily::Clutter ? 17 : 13)));
+                 (family == SuiteFamily::Maze      ? 11
+                  : family == SuiteFamily::Clutter ? 17
+                  : family == SuiteFamily::Limits  ? 19
+                                                   : 13));
     for (int a = 0; a < o.maxAttempts; ++a) {
         if (stop && stop()) return std::nullopt;
         const std::uint64_t gs = seeds.next();
@@ -340,6 +376,7 @@ std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t se
         std::vector<Vec> detour;
         auto cand = family == SuiteFamily::Maze      ? mazeCandidate(rng, detour)
                     : family == SuiteFamily::Clutter ? clutteredCandidate(rng)
+                    : family == SuiteFamily::Limits  ? limitsCandidate(rng)
                                                      : userLikeCandidate(rng);
         if (!cand || validateScenario(*cand)) continue;
         Scenario& s = *cand;

@@ -57,6 +57,12 @@ enum class SuiteFamily {
     /// motion (blocked), the rest beside the arm at the start or the goal (boxed-in ends). Kept, as UserLike,
     /// only when OMPL RRTConnect finds a verified path within FamilyOptions::omplSeconds.
     Clutter,
+    /// The robot's limits: 3-link arms (the CataLyst-5's shoulder, elbow and wrist) with the built-in
+    /// profile's joint limits on their links (robot::applyProfileLimits), start and goal drawn inside them,
+    /// 2-5 circles and superellipses on the arm along the straight motion (blocked). Kept, as UserLike, only
+    /// when OMPL RRTConnect, with the same validity (the limits included) and state-space bounds, finds a
+    /// verified path.
+    Limits,
 };
 const char* familyName(SuiteFamily f);
 
@@ -66,8 +72,8 @@ struct FamilyOptions {
 };
 
 /// Entry `index` of a family's suite of `seed` (deterministic up to OMPL's time limit for UserLike). Names:
-/// "user-<seed>-<index>", "maze-<seed>-<index>", "clutter-<seed>-<index>". The certificate is OMPL's path
-/// (UserLike) or the detour (Maze). Connected delegates to suiteScenario.
+/// "user-<seed>-<index>", "maze-<seed>-<index>", "clutter-<seed>-<index>", "limits-<seed>-<index>". The
+/// certificate is OMPL's path (UserLike) or the detour (Maze). Connected delegates to suiteScenario.
 std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t seed, int index,
                                             const FamilyOptions& o = {}, const StopFn& stop = {});
 
