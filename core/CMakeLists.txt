@@ -33,6 +33,7 @@ find_package(Threads REQUIRED)  # CSpace's computeGrid splits rows over std::thr
 hppm_core_library(model PUBLIC Eigen3::Eigen SOURCES
   hppm/model/Arm.cpp hppm/model/Arm.h
   hppm/model/Obstacle.cpp hppm/model/Obstacle.h
+  hppm/model/Shape.cpp hppm/model/Shape.h
   hppm/model/Scenario.cpp hppm/model/Scenario.h
   hppm/model/Ik.cpp hppm/model/Ik.h
   hppm/model/Numeric.h hppm/model/SinCos.h

@@ -35,6 +35,7 @@ hppm_add_test(bench_field SOURCES core/bench_field.cpp LIBS hppm::core hppm::io 
 hppm_add_test(bench_collision SOURCES core/bench_collision.cpp LIBS hppm::core hppm::io LABELS bench)
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::core hppm::io LABELS core)
 hppm_add_test(tst_joint_limits SOURCES core/tst_joint_limits.cpp LIBS hppm::core hppm::io hppm::tune LABELS core tune)
+hppm_add_test(tst_shapes SOURCES core/tst_shapes.cpp LIBS hppm::core hppm::io LABELS core)
 if(TARGET hppm_ui)
   # The workspace view's predicate (a free function of hppm::ui) joins the agreement test when it is built.
   hppm_add_test(tst_collision SOURCES core/tst_collision.cpp LIBS hppm::core hppm::io hppm::ui LABELS core)

@@ -599,8 +599,7 @@ std::string parsePlanners(const QStringList& asked, std::vector<std::string>& ou
                 return "--planner: " + n + ": this build has no OMPL (install libompl-dev, reconfigure)";
             return "--planner: unknown planner '" + n +
                    "' (hppm, hppm-newton, hppm-fast, hppm-plane, hppm-tune, ompl:RRTConnect, ompl:RRT, "
-                   "ompl:PRM, "
-                   "ompl:KPIECE1, ompl:BiTRRT)";
+                   "ompl:PRM, ompl:KPIECE1, ompl:BiTRRT, ompl:EST)";
         }
         out.push_back(n);
     }
@@ -622,8 +621,8 @@ std::optional<int> parseBenchArgs(const QStringList& args, BenchArgs& a) {
             "and working memory (allocation hook), path bytes, joint-space length, max joint step, exact "
             "clearance.\n"
             "Planners: hppm, hppm-newton, hppm-fast, hppm-plane, and ompl:RRTConnect, ompl:RRT, ompl:PRM,\n"
-            "ompl:KPIECE1, ompl:BiTRRT when built with OMPL. --scaling runs the generated corridor family "
-            "instead.\n"
+            "ompl:KPIECE1, ompl:BiTRRT, ompl:EST when built with OMPL. --scaling runs the generated corridor "
+            "family instead.\n"
             "hppm-tune (only when asked for): a new scene's first verified path, its own settings planned "
             "first,\n"
             "then hppm tune within --tune-budget-s; cold like OMPL (no warm-up), its per-stage times in the "

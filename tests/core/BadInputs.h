@@ -7,7 +7,9 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QStringList>
+#include <cmath>
 #include <functional>
+#include <numbers>
 #include <vector>
 
 #include "hppm/io/Builtins.h"
@@ -44,6 +46,13 @@ inline QJsonObject withObstacle(int i, const char* key, const QJsonValue& v) {
     QJsonArray obs = o["obstacles"].toArray();
     QJsonObject ob = obs[i].toObject();
     ob[key] = v;
+    obs[i] = ob;
+    o["obstacles"] = obs;
+    return o;
+}
+inline QJsonObject withObstacleObject(int i, const QJsonObject& ob) {
+    QJsonObject o = case1Object();
+    QJsonArray obs = o["obstacles"].toArray();
     obs[i] = ob;
     o["obstacles"] = obs;
     return o;
@@ -129,7 +138,60 @@ inline std::vector<BadInput> badInputs() {
                  },
                  "obstacles[2].exponent: must be an even integer >= 2, is 3"});
     b.push_back({"unknown shape", [] { return dump(withObstacle(0, "shape", "square")); },
-                 "obstacles[0].shape: must be \"circle\" or \"superellipse\""});
+                 "obstacles[0].shape: must be \"circle\", \"superellipse\", \"wall\" or \"polygon\""});
+    // The new shapes' own checks (hppm/model/Shape.h checkShape), each naming its key.
+    auto pts = [](std::initializer_list<std::pair<double, double>> v) {
+        QJsonArray a;
+        for (const auto& [x, y] : v) a.append(QJsonArray{x, y});
+        return a;
+    };
+    b.push_back({"polygon with two vertices",
+                 [pts] {
+                     return dump(withObstacleObject(
+                         0, {{"shape", "polygon"}, {"vertices", pts({{2, 2}, {3, 2}})}, {"repulsion", 1}}));
+                 },
+                 "obstacles[0].vertices: a polygon needs at least 3 vertices, has 2"});
+    b.push_back({"non-convex polygon",
+                 [pts] {
+                     return dump(
+                         withObstacleObject(0, {{"shape", "polygon"},
+                                                {"vertices", pts({{2, 2}, {4, 2}, {3, 2.5}, {4, 4}, {2, 4}})},
+                                                {"repulsion", 1}}));
+                 },
+                 "obstacles[0].vertices[2]: the polygon is not convex"});
+    b.push_back(
+        {"self-intersecting polygon",
+         [pts] {
+             // A pentagram: it turns the same way at every vertex, but twice around.
+             QJsonArray v;
+             for (int k = 0; k < 5; ++k) {
+                 const double t = 4 * std::numbers::pi * k / 5;
+                 v.append(QJsonArray{3 + std::cos(t), 3 + std::sin(t)});
+             }
+             return dump(withObstacleObject(0, {{"shape", "polygon"}, {"vertices", v}, {"repulsion", 1}}));
+         },
+         "obstacles[0].vertices: the polygon is self-intersecting"});
+    b.push_back({"wall of zero length",
+                 [pts] {
+                     return dump(withObstacleObject(
+                         0, {{"shape", "wall"}, {"ends", pts({{2, 2}, {2, 2}})}, {"repulsion", 1}}));
+                 },
+                 "obstacles[0].ends: the wall has zero length"});
+    b.push_back({"wall of negative thickness",
+                 [pts] {
+                     return dump(withObstacleObject(0, {{"shape", "wall"},
+                                                        {"ends", pts({{2, 2}, {3, 2}})},
+                                                        {"thickness", -0.1},
+                                                        {"repulsion", 1}}));
+                 },
+                 "obstacles[0].thickness: must be >= 0"});
+    b.push_back(
+        {"radius on a wall",
+         [pts] {
+             return dump(withObstacleObject(
+                 0, {{"shape", "wall"}, {"ends", pts({{2, 2}, {3, 2}})}, {"radius", 1}, {"repulsion", 1}}));
+         },
+         "obstacles[0].radius: applies to circles only"});
     b.push_back({"start wrong length",
                  [] {
                      auto o = case1Object();

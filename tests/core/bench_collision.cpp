@@ -11,6 +11,7 @@
 #include "../TestUtil.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/method/Planner.h"
+#include "hppm/model/Shape.h"
 #include "hppm/tools/CSpace.h"
 
 using namespace hppm;
@@ -42,11 +43,9 @@ int tunerReference(const Arm& arm, const std::vector<Obstacle>& obs, double marg
         const Vec2 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
         for (size_t j = 0; j < obs.size(); ++j) {
             const Obstacle& o = obs[j];
-            const Vec2 h = halfExtents(o) + Vec2::Constant(margin);
-            if (lo.x() > o.center.x() + h.x() || hi.x() < o.center.x() - h.x() ||
-                lo.y() > o.center.y() + h.y() || hi.y() < o.center.y() - h.y()) {
+            const Box2 box = extents(o, margin);
+            if (lo.x() > box.hi.x() || hi.x() < box.lo.x() || lo.y() > box.hi.y() || hi.y() < box.lo.y())
                 continue;
-            }
             const SegmentDistance d = segmentDistance(o, a, b);
             if (d.intersects || d.lower <= margin) return static_cast<int>(j);
         }

@@ -116,7 +116,8 @@ ClearanceAt ObstacleConstraint::clearance(const Vec2* bases, const Vec2* tips, i
     for (int t = 0; t < links; ++t) {
         for (int j = 0; j < m; ++j) {
             cands[t * m + j] = {
-                detail::ShapeOps::rankLower(m_obstacles[static_cast<size_t>(j)], bases[t], tips[t], m_margin),
+                detail::ShapeOps::rankLower(m_obstacles[static_cast<size_t>(j)],
+                                            m_prep[static_cast<size_t>(j)], bases[t], tips[t], m_margin),
                 t, j};
         }
     }

@@ -21,14 +21,18 @@
 
 namespace hppm::detail {
 
-// The same arithmetic as pointSegmentDistance (Obstacle.cpp), inlined: it is the innermost call.
+// pointSegmentDistance (Obstacle.h, inline): the innermost call.
 inline double segDist(const Vec2& p, const Vec2& a, const Vec2& b) {
-    const Vec2 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
-    t = std::clamp(t, 0.0, 1.0);
-    return (a + t * ab - p).norm();
+    return pointSegmentDistance(p, a, b);
 }
+
+/// A superellipse in the frame its bounds are computed in: centre c (the obstacle's centre when its axes are
+/// the world's; 0 when the segment has been turned into the shape's own axes), semi-axes h, exponent e.
+struct SuperGeom {
+    Vec2 c;
+    Vec2 h;
+    int e;
+};
 
 /// Exact clearance (distance - margin) of segment [a, b] to a circle.
 inline double circleClearance(const Obstacle& o, const Vec2& a, const Vec2& b, double margin) {
@@ -119,10 +123,10 @@ inline double superSupport(double a, double b, double q, double nx, double ny) {
     return m * std::pow(std::pow(mx / m, q) + std::pow(my / m, q), 1.0 / q);
 }
 
-/// Support values of superellipse o along every axis.
+/// Support values of superellipse g along every axis (of its own frame).
 using SupportTable = std::array<double, kAxes>;
-inline void fillSupport(const Obstacle& o, SupportTable& h) {
-    const double a = o.semiAxes.x(), b = o.semiAxes.y(), q = o.exponent / (o.exponent - 1.0);
+inline void fillSupport(const SuperGeom& g, SupportTable& h) {
+    const double a = g.h.x(), b = g.h.y(), q = g.e / (g.e - 1.0);
     const Axes& ax = axes();
     std::array<double, kQuarter + 1> hq{};
     for (size_t k = 0; k <= static_cast<size_t>(kQuarter); ++k)
@@ -150,10 +154,10 @@ inline size_t bestAxis(const SupportTable& h, const Vec2& A, const Vec2& B, doub
     return arg;
 }
 
-// The largest gap between segment [A, B] (relative to the centre) and superellipse o over the axes within
+// The largest gap between segment [A, B] (relative to the centre) and superellipse g over the axes within
 // one table step of `axis` (golden-section search; every axis's gap is a lower bound on the distance).
-inline double refinedGap(const Obstacle& o, const Vec2& A, const Vec2& B, size_t axis) {
-    const double a = o.semiAxes.x(), b = o.semiAxes.y(), q = o.exponent / (o.exponent - 1.0);
+inline double refinedGap(const SuperGeom& g, const Vec2& A, const Vec2& B, size_t axis) {
+    const double a = g.h.x(), b = g.h.y(), q = g.e / (g.e - 1.0);
     auto gap = [&](double th) {
         double s, c;
         sinCos(th, s, c);
@@ -165,15 +169,15 @@ inline double refinedGap(const Obstacle& o, const Vec2& A, const Vec2& B, size_t
     return std::max(gp.f1, gp.f2);
 }
 
-// Distance from segment [A, B] (relative to the centre) to the support point of superellipse o along
+// Distance from segment [A, B] (relative to the centre) to the support point of superellipse g along
 // `axis`: a point of the shape, so an upper bound on the distance.
-inline double supportUpper(const Obstacle& o, const SupportTable& h, const Vec2& A, const Vec2& B,
+inline double supportUpper(const SuperGeom& g, const SupportTable& h, const Vec2& A, const Vec2& B,
                            size_t axis) {
     const Axes& ax = axes();
-    const double q = o.exponent / (o.exponent - 1.0);
-    const double mx = o.semiAxes.x() * ax.nx[axis], my = o.semiAxes.y() * ax.ny[axis];
-    const Vec2 sp(o.semiAxes.x() * std::copysign(std::pow(std::abs(mx) / h[axis], q - 1), mx),
-                  o.semiAxes.y() * std::copysign(std::pow(std::abs(my) / h[axis], q - 1), my));
+    const double q = g.e / (g.e - 1.0);
+    const double mx = g.h.x() * ax.nx[axis], my = g.h.y() * ax.ny[axis];
+    const Vec2 sp(g.h.x() * std::copysign(std::pow(std::abs(mx) / h[axis], q - 1), mx),
+                  g.h.y() * std::copysign(std::pow(std::abs(my) / h[axis], q - 1), my));
     return segDist(sp, A, B);
 }
 
@@ -196,22 +200,22 @@ struct SuperBound {
     size_t axis = 0;  // Candidate: the best table axis (for supportUpper)
 };
 
-/// The superellipse chain for segment [a, b] against obstacle o (outer = hypot of its semi-axes; table()
+/// The superellipse chain for segment [a, b] against superellipse g (outer = hypot of its semi-axes; table()
 /// returns its support table, called only when the axes are needed): stops at the first bound above `want`;
 /// the exact bound is computed unless some bound is above `need` (need = inf: always, unless above want).
 /// The pair is clear iff the returned value is > 0, for any need, want >= 0: a bound above 0 either ends the
 /// chain or is folded into every value computed after it, so the decision does not depend on them.
 template <class TableFn>
-SuperBound superellipseBound(const Obstacle& o, double outer, TableFn&& table, const Vec2& a, const Vec2& b,
+SuperBound superellipseBound(const SuperGeom& g, double outer, TableFn&& table, const Vec2& a, const Vec2& b,
                              double margin, double need, double want) {
-    const double bounds = boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    const double bounds = boundsBoxDistance(a, b, g.c, g.h) - margin;
     if (bounds > want) return {bounds, 0, BoundKind::Above, 0};
-    const double circle = segDist(o.center, a, b) - outer - margin;
+    const double circle = segDist(g.c, a, b) - outer - margin;
     if (circle > want) return {circle, 0, BoundKind::Above, 0};
-    const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    const double box = segmentBoxDistance(a, b, g.c, g.h) - margin;
     if (box > want) return {box, 0, BoundKind::Above, 0};
     const double cheap = std::max({bounds, circle, box});
-    const Vec2 A = a - o.center, B = b - o.center;
+    const Vec2 A = a - g.c, B = b - g.c;
     const SupportTable& h = table();
     // Every fourth axis first: the maximum over any set of axes is a lower bound, and usually this one
     // already decides.
@@ -223,18 +227,19 @@ SuperBound superellipseBound(const Obstacle& o, double outer, TableFn&& table, c
     if (lo > want) return {lo, 0, BoundKind::Above, 0};
     // Before an exact distance, a golden-section refinement of the best axis: near a superellipse's corner
     // the table can be 30 % below the distance, and this often settles it for a tenth of the cost.
-    if (lo <= need) lo = std::max(lo, refinedGap(o, A, B, arg) - margin);
+    if (lo <= need) lo = std::max(lo, refinedGap(g, A, B, arg) - margin);
     if (lo > want) return {lo, 0, BoundKind::Above, 0};
     if (lo > need) return {lo, 0, BoundKind::Candidate, arg};
-    const SegmentDistance d = segmentDistance(o, a, b);
+    const SegmentDistance d = superellipseSegmentDistance(g.h, g.e, A, B);
     const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
     return {fold(cl, lo), d.upper - d.lower, BoundKind::Exact, arg};
 }
 
 /// The exact certified lower bound of a candidate place (what superellipseBound with need = -inf returns):
 /// `lower` is the candidate's cheap bound, folded in so that the decision does not depend on the path taken.
-inline SuperBound resolveBound(const Obstacle& o, const Vec2& a, const Vec2& b, double margin, double lower) {
-    const SegmentDistance d = segmentDistance(o, a, b);
+inline SuperBound resolveBound(const SuperGeom& g, const Vec2& a, const Vec2& b, double margin,
+                               double lower) {
+    const SegmentDistance d = superellipseSegmentDistance(g.h, g.e, a - g.c, b - g.c);
     const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
     return {fold(cl, lower), d.upper - d.lower, BoundKind::Exact, 0};
 }
@@ -246,25 +251,25 @@ inline SuperBound resolveBound(const Obstacle& o, const Vec2& a, const Vec2& b, 
 /// than refinedGap refines one, so the axis bounds exceed it by rounding at most), and they are folded in
 /// exactly then: value > 0 iff some bound of superellipseBound's chain is > 0.
 template <class TableFn>
-SuperBound exactBound(const Obstacle& o, double outer, TableFn&& table, const Vec2& a, const Vec2& b,
+SuperBound exactBound(const SuperGeom& g, double outer, TableFn&& table, const Vec2& a, const Vec2& b,
                       double margin, double want) {
-    const double bounds = boundsBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    const double bounds = boundsBoxDistance(a, b, g.c, g.h) - margin;
     if (bounds > want) return {bounds, 0, BoundKind::Above, 0};
-    const double circle = segDist(o.center, a, b) - outer - margin;
+    const double circle = segDist(g.c, a, b) - outer - margin;
     if (circle > want) return {circle, 0, BoundKind::Above, 0};
-    const double box = segmentBoxDistance(a, b, o.center, o.semiAxes) - margin;
+    const double box = segmentBoxDistance(a, b, g.c, g.h) - margin;
     if (box > want) return {box, 0, BoundKind::Above, 0};
-    const SegmentDistance d = segmentDistance(o, a, b);
+    const Vec2 A = a - g.c, B = b - g.c;
+    const SegmentDistance d = superellipseSegmentDistance(g.h, g.e, A, B);
     const double cl = d.intersects ? std::min(d.lower, 0.0) - margin : d.lower - margin;
     const double value = fold(cl, std::max({bounds, circle, box}));
-    const Vec2 A = a - o.center, B = b - o.center;
     // Rounding of the bounds is about 1e-16 of these magnitudes; 1e-9 of them is far outside it.
     const double tol =
         1e-9 * (1.0 + A.lpNorm<Eigen::Infinity>() + B.lpNorm<Eigen::Infinity>() + outer + margin);
     if (value > 0 || cl < -tol) return {value, d.upper - d.lower, BoundKind::Exact, 0};
     double lo;
     const size_t arg = bestAxis(table(), A, B, lo);
-    const double axes = std::max(lo, refinedGap(o, A, B, arg)) - margin;
+    const double axes = std::max(lo, refinedGap(g, A, B, arg)) - margin;
     return {fold(value, axes), d.upper - d.lower, BoundKind::Exact, arg};
 }
 

@@ -218,7 +218,8 @@ void PathVerifier::seed() {
             const Vec2& b = m_scratchTips[static_cast<size_t>(t)];
             for (int j = 0; j < m_m; ++j) {
                 double value;
-                if (detail::ShapeOps::cheapUpper(m_obs[static_cast<size_t>(j)], a, b, m_margin, value)) {
+                if (detail::ShapeOps::cheapUpper(m_obs[static_cast<size_t>(j)], m_part.prep(j), a, b,
+                                                 m_margin, value)) {
                     m_seed = std::min(m_seed, value);
                     continue;
                 }
@@ -239,10 +240,10 @@ void PathVerifier::seed() {
         const auto ut = static_cast<size_t>(t);
         int done = -1;
         endsUpTo(m_pos[ut], m_rows[near[k].row], nullptr, 0.0, m_scratchBases, m_scratchTips, done);
-        m_seed = std::min(
-            m_seed, detail::ShapeOps::upper(
-                        m_obs[static_cast<size_t>(j)], [&]() -> const SupportTable& { return table(j); },
-                        m_scratchBases[ut], m_scratchTips[ut], m_margin));
+        m_seed = std::min(m_seed, detail::ShapeOps::upper(
+                                      m_obs[static_cast<size_t>(j)], m_part.prep(j),
+                                      [&]() -> const SupportTable& { return table(j); }, m_scratchBases[ut],
+                                      m_scratchTips[ut], m_margin));
     }
 }
 
@@ -286,8 +287,9 @@ void PathVerifier::resolve(const Candidate& c) {
              m_scratchTips, done);
     // The candidate's cheap bound is folded in, as the chain does (the rule's value does not depend on when
     // the exact bound is computed).
-    const detail::PairValue v = detail::ShapeOps::resolve(m_obs[static_cast<size_t>(j)], m_scratchBases[ut],
-                                                          m_scratchTips[ut], m_margin, c.lower);
+    const detail::PairValue v =
+        detail::ShapeOps::resolve(m_obs[static_cast<size_t>(j)], m_part.prep(j), m_scratchBases[ut],
+                                  m_scratchTips[ut], m_margin, c.lower);
     record(c.pair, v.value, v.error, c.row, c.tau);
 }
 

@@ -1,5 +1,8 @@
 #include "hppm/io/ScenarioJson.h"
 
+// A table of shape operations (hppm/model/Shape.h): a switch that misses a shape is an error, default or not.
+#pragma GCC diagnostic error "-Wswitch-enum"
+
 #include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -15,6 +18,7 @@
 #include "hppm/io/Builtins.h"
 #include "hppm/io/Save.h"
 #include "hppm/method/Planner.h"
+#include "hppm/model/Shape.h"
 
 namespace hppm::io {
 
@@ -255,6 +259,85 @@ void parsePoses(const QJsonObject& root, Scenario& s) {
     }
 }
 
+// The file format's part of the table of shapes: the keys each shape reads (the others must be absent).
+// Geometry beyond types (convex, zero length, ...) is checked by validateStructure (hppm/model/Shape.h).
+void parseShape(const QJsonObject& oo, const std::string& p, Obstacle& o) {
+    using R = Reader;
+    struct Key {
+        const char* key;
+        const char* owners;  // for the message
+        std::initializer_list<Shape> shapes;
+    };
+    static const Key keys[] = {
+        {"center", "circles and superellipses", {Shape::Circle, Shape::Superellipse}},
+        {"radius", "circles", {Shape::Circle}},
+        {"semi_axes", "superellipses", {Shape::Superellipse}},
+        {"paper_alpha_beta", "superellipses", {Shape::Superellipse}},
+        {"exponent", "superellipses", {Shape::Superellipse}},
+        {"angle", "superellipses", {Shape::Superellipse}},
+        {"ends", "walls", {Shape::Wall}},
+        {"thickness", "walls", {Shape::Wall}},
+        {"vertices", "polygons", {Shape::Polygon}},
+    };
+    for (const Key& k : keys) {
+        if (!oo.contains(QLatin1String(k.key))) continue;
+        if (std::find(k.shapes.begin(), k.shapes.end(), o.shape) == k.shapes.end())
+            R::fail(R::key(p, QString::fromLatin1(k.key)), std::string("applies to ") + k.owners + " only");
+    }
+    auto points = [&](const char* key, qsizetype cap) {
+        const std::string f = R::key(p, QString::fromLatin1(key));
+        const QJsonArray a = R::array(R::required(oo, p, key), f);
+        if (a.size() > cap) R::fail(f, "too many points (cap " + std::to_string(cap) + ")");
+        std::vector<Vec2> v;
+        for (qsizetype k = 0; k < a.size(); ++k) v.push_back(R::point(a[k], R::at(f, k)));
+        return v;
+    };
+    switch (o.shape) {
+        case Shape::Circle:
+            o.center = R::point(R::required(oo, p, "center"), p + ".center");
+            o.radius = R::number(R::required(oo, p, "radius"), p + ".radius");
+            if (o.radius <= 0) R::fail(p + ".radius", "must be > 0");
+            return;
+        case Shape::Superellipse: {
+            o.center = R::point(R::required(oo, p, "center"), p + ".center");
+            o.exponent =
+                oo.contains(QLatin1String("exponent"))
+                    ? R::integer(oo.value(QLatin1String("exponent")), p + ".exponent", -1000000, 1000000)
+                    : 4;
+            if (o.exponent < 2 || o.exponent % 2 != 0) {
+                R::fail(p + ".exponent", "must be an even integer >= 2, is " + std::to_string(o.exponent));
+            }
+            const bool hasAxes = oo.contains(QLatin1String("semi_axes"));
+            const bool hasAB = oo.contains(QLatin1String("paper_alpha_beta"));
+            if (hasAxes == hasAB)
+                R::fail(p + ".semi_axes", "give exactly one of semi_axes or paper_alpha_beta");
+            if (hasAxes) {
+                o.semiAxes = R::point(oo.value(QLatin1String("semi_axes")), p + ".semi_axes");
+                if (o.semiAxes.minCoeff() <= 0) R::fail(p + ".semi_axes", "both semi-axes must be > 0");
+            } else {
+                const Vec2 ab =
+                    R::point(oo.value(QLatin1String("paper_alpha_beta")), p + ".paper_alpha_beta");
+                if (ab.minCoeff() <= 0) R::fail(p + ".paper_alpha_beta", "alpha and beta must be > 0");
+                // The paper's tables read R = dx^e / alpha + dy^e / beta - 1: semi-axes alpha^(1/e),
+                // beta^(1/e).
+                o.semiAxes = Vec2(std::pow(ab.x(), 1.0 / o.exponent), std::pow(ab.y(), 1.0 / o.exponent));
+            }
+            if (oo.contains(QLatin1String("angle")))
+                o.angle = R::number(oo.value(QLatin1String("angle")), p + ".angle");
+            return;
+        }
+        case Shape::Wall:
+            o.vertices = points("ends", 2);
+            if (o.vertices.size() != 2) R::fail(p + ".ends", "must be two points [[x0, y0], [x1, y1]]");
+            if (oo.contains(QLatin1String("thickness")))
+                o.thickness = R::number(oo.value(QLatin1String("thickness")), p + ".thickness");
+            return;
+        case Shape::Polygon:
+            o.vertices = points("vertices", Limits::kMaxPolygonVertices);
+            return;
+    }
+}
+
 // "obstacles".
 std::vector<Obstacle> parseObstacles(const QJsonObject& root) {
     using R = Reader;
@@ -269,51 +352,20 @@ std::vector<Obstacle> parseObstacles(const QJsonObject& root) {
             const QJsonObject oo = R::object(obs[i], p);
             R::onlyKeys(oo, p,
                         {"name", "shape", "center", "radius", "semi_axes", "paper_alpha_beta", "exponent",
-                         "repulsion"});
+                         "angle", "ends", "thickness", "vertices", "repulsion"});
             Obstacle o;
             o.name = oo.contains(QLatin1String("name"))
                          ? R::string(oo.value(QLatin1String("name")), p + ".name")
                          : "O" + std::to_string(i + 1);
             const std::string shape = R::string(R::required(oo, p, "shape"), p + ".shape");
-            o.center = R::point(R::required(oo, p, "center"), p + ".center");
-            o.repulsion = R::number(R::required(oo, p, "repulsion"), p + ".repulsion");
-            if (shape == "circle") {
-                o.shape = Shape::Circle;
-                for (const char* k : {"semi_axes", "paper_alpha_beta", "exponent"}) {
-                    if (oo.contains(QLatin1String(k)))
-                        R::fail(R::key(p, QString::fromLatin1(k)), "applies to superellipses only");
-                }
-                o.radius = R::number(R::required(oo, p, "radius"), p + ".radius");
-                if (o.radius <= 0) R::fail(p + ".radius", "must be > 0");
-            } else if (shape == "superellipse") {
-                o.shape = Shape::Superellipse;
-                if (oo.contains(QLatin1String("radius"))) R::fail(p + ".radius", "applies to circles only");
-                o.exponent =
-                    oo.contains(QLatin1String("exponent"))
-                        ? R::integer(oo.value(QLatin1String("exponent")), p + ".exponent", -1000000, 1000000)
-                        : 4;
-                if (o.exponent < 2 || o.exponent % 2 != 0) {
-                    R::fail(p + ".exponent",
-                            "must be an even integer >= 2, is " + std::to_string(o.exponent));
-                }
-                const bool hasAxes = oo.contains(QLatin1String("semi_axes"));
-                const bool hasAB = oo.contains(QLatin1String("paper_alpha_beta"));
-                if (hasAxes == hasAB)
-                    R::fail(p + ".semi_axes", "give exactly one of semi_axes or paper_alpha_beta");
-                if (hasAxes) {
-                    o.semiAxes = R::point(oo.value(QLatin1String("semi_axes")), p + ".semi_axes");
-                    if (o.semiAxes.minCoeff() <= 0) R::fail(p + ".semi_axes", "both semi-axes must be > 0");
-                } else {
-                    const Vec2 ab =
-                        R::point(oo.value(QLatin1String("paper_alpha_beta")), p + ".paper_alpha_beta");
-                    if (ab.minCoeff() <= 0) R::fail(p + ".paper_alpha_beta", "alpha and beta must be > 0");
-                    // The paper's tables read R = dx^e / alpha + dy^e / beta - 1: semi-axes alpha^(1/e),
-                    // beta^(1/e).
-                    o.semiAxes = Vec2(std::pow(ab.x(), 1.0 / o.exponent), std::pow(ab.y(), 1.0 / o.exponent));
-                }
-            } else {
-                R::fail(p + ".shape", "must be \"circle\" or \"superellipse\", is \"" + shape + "\"");
+            const std::optional<Shape> known = shapeFromName(shape);
+            if (!known) {
+                R::fail(p + ".shape", "must be \"circle\", \"superellipse\", \"wall\" or \"polygon\", is \"" +
+                                          shape + "\"");
             }
+            o.shape = *known;
+            o.repulsion = R::number(R::required(oo, p, "repulsion"), p + ".repulsion");
+            parseShape(oo, p, o);
             out.push_back(o);
         }
     }
@@ -473,6 +525,15 @@ void pt(QByteArray& out, const Vec2& p) {
     out.append(']');
 }
 
+void points(QByteArray& out, const std::vector<Vec2>& v) {
+    out.append("[");
+    for (size_t k = 0; k < v.size(); ++k) {
+        if (k) out.append(", ");
+        pt(out, v[k]);
+    }
+    out.append("]");
+}
+
 }  // namespace
 
 ScenarioLoad parseScenario(const QByteArray& json, const std::string& source, bool checkCollisions) {
@@ -592,18 +653,38 @@ void writeObstacles(QByteArray& o, const std::vector<Obstacle>& obstacles) {
         const auto& ob = obstacles[i];
         o.append(i ? ",\n    {\"name\": " : "\n    {\"name\": ");
         str(o, ob.name);
-        if (ob.shape == Shape::Circle) {
-            o.append(", \"shape\": \"circle\", \"center\": ");
-            pt(o, ob.center);
-            o.append(", \"radius\": ");
-            num(o, ob.radius);
-        } else {
-            o.append(", \"shape\": \"superellipse\", \"center\": ");
-            pt(o, ob.center);
-            o.append(", \"semi_axes\": ");
-            pt(o, ob.semiAxes);
-            o.append(", \"exponent\": ");
-            o.append(QByteArray::number(ob.exponent));
+        o.append(", \"shape\": \"");
+        o.append(shapeName(ob.shape));
+        o.append("\"");
+        switch (ob.shape) {
+            case Shape::Circle:
+                o.append(", \"center\": ");
+                pt(o, ob.center);
+                o.append(", \"radius\": ");
+                num(o, ob.radius);
+                break;
+            case Shape::Superellipse:
+                o.append(", \"center\": ");
+                pt(o, ob.center);
+                o.append(", \"semi_axes\": ");
+                pt(o, ob.semiAxes);
+                o.append(", \"exponent\": ");
+                o.append(QByteArray::number(ob.exponent));
+                if (ob.angle != 0) {  // files from before the angle existed are written as they were
+                    o.append(", \"angle\": ");
+                    num(o, ob.angle);
+                }
+                break;
+            case Shape::Wall:
+                o.append(", \"ends\": ");
+                points(o, ob.vertices);
+                o.append(", \"thickness\": ");
+                num(o, ob.thickness);
+                break;
+            case Shape::Polygon:
+                o.append(", \"vertices\": ");
+                points(o, ob.vertices);
+                break;
         }
         o.append(", \"repulsion\": ");
         num(o, ob.repulsion);
@@ -743,9 +824,20 @@ bool identical(const Scenario& a, const Scenario& b) {
         const auto &x = a.obstacles[i], &y = b.obstacles[i];
         if (x.name != y.name || x.shape != y.shape || x.center != y.center || x.repulsion != y.repulsion)
             return false;
-        if (x.shape == Shape::Circle && x.radius != y.radius) return false;
-        if (x.shape == Shape::Superellipse && (x.semiAxes != y.semiAxes || x.exponent != y.exponent))
-            return false;
+        switch (x.shape) {
+            case Shape::Circle:
+                if (x.radius != y.radius) return false;
+                break;
+            case Shape::Superellipse:
+                if (x.semiAxes != y.semiAxes || x.exponent != y.exponent || x.angle != y.angle) return false;
+                break;
+            case Shape::Wall:
+                if (x.vertices != y.vertices || x.thickness != y.thickness) return false;
+                break;
+            case Shape::Polygon:
+                if (x.vertices != y.vertices) return false;
+                break;
+        }
     }
     auto sameAux = [](const std::optional<Mat>& x, const std::optional<Mat>& y) {
         if (x.has_value() != y.has_value()) return false;

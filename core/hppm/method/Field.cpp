@@ -1,7 +1,11 @@
 #include "hppm/method/Field.h"
 
+// A table of shape operations (hppm/model/Shape.h): a switch that misses a shape is an error, default or not.
+#pragma GCC diagnostic error "-Wswitch-enum"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hppm/model/Numeric.h"
 #include "hppm/model/SinCos.h"
@@ -33,6 +37,65 @@ struct Super4Op {
         C = u2 * u2 + v2 * v2 - 1.0;
         tx = (u2 * u) * kx;
         ty = (v2 * v) * ky;
+    }
+};
+
+// A turned superellipse of exponent 4: the same in its own axes u = (c dx + s dy) / a, v = (c dy - s dx) / b;
+// the gradient turned back.
+struct TurnedSuper4Op {
+    double cx, cy, ia, ib, cs, sn, P, kx, ky;
+    explicit TurnedSuper4Op(const ImplicitObstacle& o)
+        : cx(o.cx),
+          cy(o.cy),
+          ia(o.ia),
+          ib(o.ib),
+          cs(o.cs),
+          sn(o.sn),
+          P(o.P),
+          kx(-4 * o.P * o.ia),
+          ky(-4 * o.P * o.ib) {}
+    void operator()(D2 x, D2 y, D2& C, D2& tx, D2& ty) const {
+        const D2 dx = x - cx, dy = y - cy;
+        const D2 u = (cs * dx + sn * dy) * ia, v = (cs * dy - sn * dx) * ib;
+        const D2 u2 = u * u, v2 = v * v;
+        C = u2 * u2 + v2 * v2 - 1.0;
+        const D2 tu = (u2 * u) * kx, tv = (v2 * v) * ky;
+        tx = cs * tu - sn * tv;
+        ty = sn * tu + cs * tv;
+    }
+};
+
+// A wall: C = |p - q|^2 - R^2 with q the nearest point of the segment a + t d, t in [0, 1]; grad C = 2 (p -
+// q).
+struct WallOp {
+    double ax, ay, dx, dy, il2, r2, P, m2P;
+    explicit WallOp(const ImplicitObstacle& o)
+        : ax(o.cx), ay(o.cy), dx(o.dx), dy(o.dy), il2(o.il2), r2(o.r2), P(o.P), m2P(-2 * o.P) {}
+    void operator()(D2 x, D2 y, D2& C, D2& tx, D2& ty) const {
+        const D2 ux = x - ax, uy = y - ay;
+        D2 t = (ux * dx + uy * dy) * il2;
+        const D2 zero{}, one{1.0, 1.0};
+        t = t < zero ? zero : t;
+        t = t > one ? one : t;
+        const D2 qx = ux - t * dx, qy = uy - t * dy;
+        C = qx * qx + qy * qy - r2;
+        tx = qx * m2P;
+        ty = qy * m2P;
+    }
+};
+
+// A polygon: lane by lane (the nearest edge differs between lanes) through its own function.
+struct PolygonOp {
+    const ImplicitObstacle* o;
+    double P;
+    explicit PolygonOp(const ImplicitObstacle& ob) : o(&ob), P(ob.P) {}
+    void operator()(D2 x, D2 y, D2& C, D2& tx, D2& ty) const {
+        double gx0, gy0, gx1, gy1;
+        const double c0 = o->polygonValueGrad(x[0], y[0], gx0, gy0);
+        const double c1 = o->polygonValueGrad(x[1], y[1], gx1, gy1);
+        C = D2{c0, c1};
+        tx = D2{gx0, gx1} * -P;
+        ty = D2{gy0, gy1} * -P;
     }
 };
 
@@ -99,17 +162,62 @@ template <bool WithGrad, bool WithPairs, class Op>
     if (own) *own = sum;
 }
 
-// Lipschitz constant of an obstacle's implicit function over the disc the arm can reach (radius: distance
-// from the base to the centre plus the arm's total length).
+// Lipschitz constant of an obstacle's implicit function over the disc the arm can reach: D bounds the
+// distance from a reachable point to the obstacle's centre (circle, superellipse: from the base to it plus
+// the arm's total length) or to every point of the obstacle (wall, polygon: the farthest end or vertex).
 double lipschitz(const Arm& arm, const ImplicitObstacle& o) {
-    const double D = std::hypot(arm.base().x() - o.cx, arm.base().y() - o.cy) + arm.totalLength();
-    if (o.shape == Shape::Circle) return 2 * D;
-    const double ea = o.e * ImplicitObstacle::ipow(D * o.ia, o.e - 1) * o.ia;
-    const double eb = o.e * ImplicitObstacle::ipow(D * o.ib, o.e - 1) * o.ib;
-    return std::hypot(ea, eb);
+    const Vec2 base = arm.base();
+    const double reach = arm.totalLength();
+    switch (o.shape) {
+        case Shape::Circle: {
+            const double D = std::hypot(base.x() - o.cx, base.y() - o.cy) + reach;
+            return 2 * D;
+        }
+        case Shape::Superellipse: {
+            // |grad R| in the shape's axes: the rotation changes neither the bound on |x'|, |y'| nor the
+            // norm.
+            const double D = std::hypot(base.x() - o.cx, base.y() - o.cy) + reach;
+            const double ea = o.e * ImplicitObstacle::ipow(D * o.ia, o.e - 1) * o.ia;
+            const double eb = o.e * ImplicitObstacle::ipow(D * o.ib, o.e - 1) * o.ib;
+            return std::hypot(ea, eb);
+        }
+        case Shape::Wall: {
+            // |grad C| = 2 |p - q| <= 2 (the farthest end from the base + the reach).
+            const double D = std::max(std::hypot(base.x() - o.cx, base.y() - o.cy),
+                                      std::hypot(base.x() - o.cx - o.dx, base.y() - o.cy - o.dy)) +
+                             reach;
+            return 2 * D;
+        }
+        case Shape::Polygon: {
+            // |grad C| = 2 |s - m + rho| |grad s| with |grad s| = 1 and |s| <= the farthest vertex + the
+            // reach.
+            double far = 0;
+            for (const PolygonEdge& e : o.edges)
+                far = std::max(far, std::hypot(base.x() - e.vx, base.y() - e.vy));
+            return 2 * (far + reach + o.m + o.rho);
+        }
+    }
+    return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
+
+FieldKernel kernelOf(const ImplicitObstacle& o) {
+    switch (o.shape) {
+        case Shape::Circle:
+            return FieldKernel::Circle;
+        case Shape::Superellipse:
+            if (o.e != 4) return FieldKernel::Other;
+            return o.rotated() ? FieldKernel::TurnedSuper4 : FieldKernel::Super4;
+        case Shape::Wall:
+            return FieldKernel::Wall;
+        case Shape::Polygon:
+            return FieldKernel::Polygon;
+    }
+    return FieldKernel::Other;
+}
+
+namespace {}  // namespace
 
 void FieldScratch::resize(const FieldModel& m) {
     m_v = static_cast<std::size_t>(m.dim());
@@ -154,15 +262,13 @@ FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
         for (std::size_t j = 0; j < m_obs.size(); ++j) m_obs[j].P = repulsion[j];
     }
     m_kernelOrder.reserve(m_obs.size());
-    for (int kind = 0; kind < 3; ++kind) {
+    for (int kind = 0; kind < kFieldKernels; ++kind) {
+        m_kindStart[static_cast<std::size_t>(kind)] = static_cast<int>(m_kernelOrder.size());
         for (std::size_t j = 0; j < m_obs.size(); ++j) {
-            const ImplicitObstacle& o = m_obs[j];
-            const int k = o.shape == Shape::Circle ? 0 : (o.e == 4 ? 1 : 2);
-            if (k == kind) m_kernelOrder.push_back(static_cast<int>(j));
+            if (static_cast<int>(kernelOf(m_obs[j])) == kind) m_kernelOrder.push_back(static_cast<int>(j));
         }
-        if (kind == 0) m_nCircles = static_cast<int>(m_kernelOrder.size());
-        if (kind == 1) m_nSuper4 = static_cast<int>(m_kernelOrder.size()) - m_nCircles;
     }
+    m_kindStart[kFieldKernels] = static_cast<int>(m_kernelOrder.size());
     // Each link's first point (the counts' running sum), then the points, each array allocated once.
     m_linkFirst.assign(static_cast<std::size_t>(m_v) + 1, 0);
     for (int t = 0; t < m_v; ++t) {
@@ -240,21 +346,38 @@ double FieldModel::sweepAll(FieldScratch& sc, const FieldOut& out) const {
     double* gy = sc.pgy;
     double W = 0;
     bool first = true;
-    const int nObs = obstacleCount();
     const int* const order = m_kernelOrder.data();
     const ImplicitObstacle* const obs = m_kernelObs.data();
-    for (int j = 0; j < nObs; ++j) {
-        const ImplicitObstacle& o = obs[j];
-        double* c = WithPairs ? out.pairs + static_cast<std::size_t>(j) * np : nullptr;
-        double* own = out.perObstacle ? out.perObstacle + order[j] : nullptr;
-        if (j < m_nCircles) {
-            sweep<WithGrad, WithPairs>(CircleOp(o), px, py, gx, gy, c, np, first, W, own);
-        } else if (j < m_nCircles + m_nSuper4) {
-            sweep<WithGrad, WithPairs>(Super4Op(o), px, py, gx, gy, c, np, first, W, own);
-        } else {
-            sweep<WithGrad, WithPairs>(SuperNOp<WithGrad>(o), px, py, gx, gy, c, np, first, W, own);
+    // One kernel per kind of implicit function, the obstacles of a kind in a row.
+    for (int kind = 0; kind < kFieldKernels; ++kind) {
+        for (int j = m_kindStart[static_cast<std::size_t>(kind)],
+                 e = m_kindStart[static_cast<std::size_t>(kind) + 1];
+             j < e; ++j) {
+            const ImplicitObstacle& o = obs[j];
+            double* c = WithPairs ? out.pairs + static_cast<std::size_t>(j) * np : nullptr;
+            double* own = out.perObstacle ? out.perObstacle + order[j] : nullptr;
+            switch (static_cast<FieldKernel>(kind)) {
+                case FieldKernel::Circle:
+                    sweep<WithGrad, WithPairs>(CircleOp(o), px, py, gx, gy, c, np, first, W, own);
+                    break;
+                case FieldKernel::Super4:
+                    sweep<WithGrad, WithPairs>(Super4Op(o), px, py, gx, gy, c, np, first, W, own);
+                    break;
+                case FieldKernel::TurnedSuper4:
+                    sweep<WithGrad, WithPairs>(TurnedSuper4Op(o), px, py, gx, gy, c, np, first, W, own);
+                    break;
+                case FieldKernel::Wall:
+                    sweep<WithGrad, WithPairs>(WallOp(o), px, py, gx, gy, c, np, first, W, own);
+                    break;
+                case FieldKernel::Polygon:
+                    sweep<WithGrad, WithPairs>(PolygonOp(o), px, py, gx, gy, c, np, first, W, own);
+                    break;
+                case FieldKernel::Other:
+                    sweep<WithGrad, WithPairs>(SuperNOp<WithGrad>(o), px, py, gx, gy, c, np, first, W, own);
+                    break;
+            }
+            first = false;
         }
-        first = false;
     }
     if constexpr (WithGrad) {
         if (first) {  // no obstacles
@@ -351,30 +474,69 @@ template double FieldModel::evalT<false, true>(const Arm&, const double*, FieldS
 template double FieldModel::evalT<false, false>(const Arm&, const double*, FieldScratch&,
                                                 const FieldOut&) const;
 
+namespace {
+
+// The implicit values alone (no division): the step guard's numbers.
+template <class Op>
+void valuesOf(const Op op, const double* __restrict px, const double* __restrict py, double* __restrict o,
+              std::size_t np) {
+    std::size_t i = 0;
+    for (; i + 2 <= np; i += 2) {
+        D2 C, tx, ty;
+        op(load2(px + i), load2(py + i), C, tx, ty);
+        store2(o + i, C);
+    }
+    if (i < np) {
+        D2 C, tx, ty;
+        op(D2{px[i], px[i]}, D2{py[i], py[i]}, C, tx, ty);
+        o[i] = C[0];
+    }
+}
+
+}  // namespace
+
 void FieldModel::pairValues(const Arm& arm, const double* w, FieldScratch& sc, double* out) const {
     placePoints(arm, w, sc);
     const std::size_t np = m_ptQ.size();
     const double* __restrict px = sc.px;
     const double* __restrict py = sc.py;
     double* __restrict o = out;
-    const int nObs = obstacleCount();
-    for (int j = 0; j < nObs; ++j, o += np) {
-        const ImplicitObstacle& ob = m_kernelObs[static_cast<std::size_t>(j)];
-        if (j < m_nCircles) {
-            const double cx = ob.cx, cy = ob.cy, r2 = ob.r2;
-            for (std::size_t i = 0; i < np; ++i) {
-                const double dx = px[i] - cx, dy = py[i] - cy;
-                o[i] = dx * dx + dy * dy - r2;
+    for (int kind = 0; kind < kFieldKernels; ++kind) {
+        for (int j = m_kindStart[static_cast<std::size_t>(kind)],
+                 e = m_kindStart[static_cast<std::size_t>(kind) + 1];
+             j < e; ++j, o += np) {
+            const ImplicitObstacle& ob = m_kernelObs[static_cast<std::size_t>(j)];
+            switch (static_cast<FieldKernel>(kind)) {
+                case FieldKernel::Circle: {
+                    const double cx = ob.cx, cy = ob.cy, r2 = ob.r2;
+                    for (std::size_t i = 0; i < np; ++i) {
+                        const double dx = px[i] - cx, dy = py[i] - cy;
+                        o[i] = dx * dx + dy * dy - r2;
+                    }
+                    break;
+                }
+                case FieldKernel::Super4: {
+                    const double cx = ob.cx, cy = ob.cy, ia = ob.ia, ib = ob.ib;
+                    for (std::size_t i = 0; i < np; ++i) {
+                        const double u = (px[i] - cx) * ia, v = (py[i] - cy) * ib;
+                        const double u2 = u * u, v2 = v * v;
+                        o[i] = u2 * u2 + v2 * v2 - 1.0;
+                    }
+                    break;
+                }
+                case FieldKernel::TurnedSuper4:
+                    valuesOf(TurnedSuper4Op(ob), px, py, o, np);
+                    break;
+                case FieldKernel::Wall:
+                    valuesOf(WallOp(ob), px, py, o, np);
+                    break;
+                case FieldKernel::Polygon:
+                    valuesOf(PolygonOp(ob), px, py, o, np);
+                    break;
+                case FieldKernel::Other:
+                    for (std::size_t i = 0; i < np; ++i) o[i] = ob.value(px[i], py[i]);
+                    break;
             }
-        } else if (j < m_nCircles + m_nSuper4) {
-            const double cx = ob.cx, cy = ob.cy, ia = ob.ia, ib = ob.ib;
-            for (std::size_t i = 0; i < np; ++i) {
-                const double u = (px[i] - cx) * ia, v = (py[i] - cy) * ib;
-                const double u2 = u * u, v2 = v * v;
-                o[i] = u2 * u2 + v2 * v2 - 1.0;
-            }
-        } else {
-            for (std::size_t i = 0; i < np; ++i) o[i] = ob.value(px[i], py[i]);
         }
     }
 }

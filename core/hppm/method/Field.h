@@ -4,6 +4,7 @@
 // request, the gradient dW/dw, the implicit value C of every (singular point, obstacle) pair (the step
 // guard's numbers and the C-space's pole keys), and W split per obstacle (the tuner's LP is linear in P).
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -12,6 +13,19 @@
 namespace hppm {
 
 class FieldModel;
+
+/// The field's kernels, one per kind of implicit function (FieldModel groups the obstacles by kind, in this
+/// order, so that its inner loops have no shape branch).
+enum class FieldKernel {
+    Circle,        // |p - c|^2 - r^2
+    Super4,        // a superellipse of exponent 4 in the world's axes (the paper's)
+    TurnedSuper4,  // one of exponent 4, turned
+    Wall,          // squared distance to a segment - R^2
+    Polygon,       // (s - m)(s - m + 2 rho), lane by lane
+    Other,         // other superellipses, lane by lane through ImplicitObstacle::valueGrad
+};
+inline constexpr int kFieldKernels = 6;
+FieldKernel kernelOf(const ImplicitObstacle& o);
 
 /// The scratch of field evaluations on one thread: the links' sines, cosines, bases and gradient sums and
 /// every singular point's position and dW/dp, in one block. Sized once for a model (resize allocates only
@@ -67,7 +81,8 @@ public:
     int pairCount() const { return pointCount() * obstacleCount(); }
     /// The obstacles in their own order.
     const std::vector<ImplicitObstacle>& obstacles() const { return m_obs; }
-    /// Pairs are obstacle-major in the kernel's order (circles, superellipses of exponent 4, the others):
+    /// Pairs are obstacle-major in the kernel's order (FieldKernel's: circles, superellipses of exponent 4,
+    /// turned ones, walls, polygons, the other superellipses):
     /// block j (values j * pointCount() ...) belongs to obstacle pairSlot(j); points in link order.
     int pairSlot(int j) const { return m_kernelOrder[static_cast<std::size_t>(j)]; }
     /// 1 / (Lipschitz constant of the implicit function of pair block j over the disc the arm can reach).
@@ -106,15 +121,15 @@ private:
 
     int m_v = 0;
     std::vector<ImplicitObstacle> m_obs;
-    // The obstacles grouped by kind, so that the inner loop has no shape branch and no exponent loop: the
-    // slots (indices into m_obs) of the circles, then of the superellipses of exponent 4 (the paper's), then
-    // of all others. The field runs obstacle by obstacle over all singular points, laid out as arrays, so
-    // the compiler vectorises the loop over points.
+    // The obstacles grouped by kind (FieldKernel), so that the inner loop has no shape branch and no exponent
+    // loop: the slots (indices into m_obs) of the circles, then of the superellipses of exponent 4 (the
+    // paper's), and so on. The field runs obstacle by obstacle over all singular points, laid out as arrays,
+    // so the compiler vectorises the loop over points.
     std::vector<int> m_kernelOrder;
-    std::vector<ImplicitObstacle> m_kernelObs;  // m_obs in that order (the sweep reads them in a row)
-    int m_nCircles = 0, m_nSuper4 = 0;
-    std::vector<double> m_ptQ;     // singular point i at k / n of its link
-    std::vector<double> m_ptQL;    // k / n * the link's length
+    std::vector<ImplicitObstacle> m_kernelObs;         // m_obs in that order (the sweep reads them in a row)
+    std::array<int, kFieldKernels + 1> m_kindStart{};  // kind k: kernel positions [start[k], start[k + 1])
+    std::vector<double> m_ptQ;                         // singular point i at k / n of its link
+    std::vector<double> m_ptQL;                        // k / n * the link's length
     std::vector<int> m_linkFirst;  // points of link t: [m_linkFirst[t], m_linkFirst[t + 1])
     std::vector<int> m_ptLink;     // the link of singular point i
     std::vector<double> m_pairInvLip;

@@ -6,13 +6,14 @@
 #include <sstream>
 
 #include "hppm/geometry/Validity.h"
+#include "hppm/model/Shape.h"
 
 namespace hppm {
 
 std::vector<int> defaultPointsPerLink(const Arm& arm, const std::vector<Obstacle>& obstacles) {
     double dmin = std::numeric_limits<double>::infinity();
     for (const auto& o : obstacles) {
-        dmin = std::min(dmin, o.shape == Shape::Circle ? 2 * o.radius : 2 * o.semiAxes.minCoeff());
+        dmin = std::min(dmin, featureSize(o));
     }
     std::vector<int> n;
     for (const auto& l : arm.links()) {

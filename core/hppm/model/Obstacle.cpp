@@ -1,8 +1,12 @@
 #include "hppm/model/Obstacle.h"
 
+// A table of shape operations (hppm/model/Shape.h): a switch that misses a shape is an error, default or not.
+#pragma GCC diagnostic error "-Wswitch-enum"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "hppm/model/Numeric.h"
@@ -16,27 +20,105 @@ ImplicitObstacle ImplicitObstacle::from(const Obstacle& o, double margin) {
     r.cx = o.center.x();
     r.cy = o.center.y();
     r.P = o.repulsion;
-    if (o.shape == Shape::Circle) {
-        r.r2 = (o.radius + margin) * (o.radius + margin);
-    } else {
-        r.ia = 1.0 / (o.semiAxes.x() + margin);
-        r.ib = 1.0 / (o.semiAxes.y() + margin);
-        r.e = o.exponent;
+    switch (o.shape) {
+        case Shape::Circle:
+            r.r2 = (o.radius + margin) * (o.radius + margin);
+            break;
+        case Shape::Superellipse:
+            r.ia = 1.0 / (o.semiAxes.x() + margin);
+            r.ib = 1.0 / (o.semiAxes.y() + margin);
+            r.e = o.exponent;
+            if (o.angle != 0) sinCos(o.angle, r.sn, r.cs);
+            break;
+        case Shape::Wall: {
+            const Vec2 a = o.vertices.size() > 0 ? o.vertices[0] : Vec2::Zero();
+            const Vec2 b = o.vertices.size() > 1 ? o.vertices[1] : a;
+            const double R = 0.5 * o.thickness + margin;
+            r.cx = a.x();
+            r.cy = a.y();
+            r.dx = b.x() - a.x();
+            r.dy = b.y() - a.y();
+            const double l2 = r.dx * r.dx + r.dy * r.dy;
+            r.il2 = l2 > 0 ? 1.0 / l2 : 0.0;
+            r.r2 = R * R;
+            break;
+        }
+        case Shape::Polygon: {
+            const std::vector<Vec2> v = counterClockwise(o.vertices);
+            const size_t n = v.size();
+            Vec2 centroid = Vec2::Zero();
+            for (const Vec2& p : v) centroid += p;
+            if (n > 0) centroid /= static_cast<double>(n);
+            double circum = 0;
+            for (const Vec2& p : v) circum = std::max(circum, (p - centroid).norm());
+            r.cx = centroid.x();
+            r.cy = centroid.y();
+            r.m = margin;
+            r.rho = circum + margin;
+            r.edges.reserve(n);
+            for (size_t i = 0; i < n; ++i) {
+                const Vec2 p = v[i], q = v[(i + 1) % n];
+                const double len = (q - p).norm();
+                if (!(len > 0)) continue;  // validation rejects coincident vertices
+                const Vec2 e = (q - p) / len;
+                const Vec2 nn(e.y(), -e.x());  // outward for a counter-clockwise polygon
+                r.edges.push_back({p.x(), p.y(), e.x(), e.y(), nn.x(), nn.y(), nn.dot(p), len});
+            }
+            break;
+        }
     }
     return r;
 }
 
-double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
-    const Vec2 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
-    t = std::clamp(t, 0.0, 1.0);
-    return (a + t * ab - p).norm();
+// s = max over edges of the signed distance to the edge's line (exact inside a convex polygon); outside, the
+// nearest point of the polygon lies on that edge (the edge of largest s is adjacent to the nearest feature),
+// so the exact distance is the one to that edge's segment.
+double ImplicitObstacle::polygonValueGrad(double x, double y, double& gx, double& gy) const {
+    if (edges.empty()) {
+        gx = gy = 0;
+        return 1;
+    }
+    const PolygonEdge* best = edges.data();
+    double s = best->nx * x + best->ny * y - best->c;
+    for (size_t i = 1; i < edges.size(); ++i) {
+        const PolygonEdge& g = edges[i];
+        const double si = g.nx * x + g.ny * y - g.c;
+        if (si > s) {
+            s = si;
+            best = &g;
+        }
+    }
+    const double t = best->ex * (x - best->vx) + best->ey * (y - best->vy);
+    const double ex = std::min(t, 0.0) + std::max(t - best->len, 0.0);
+    const double d = ex == 0 ? s : std::copysign(std::sqrt(s * s + ex * ex), s);
+    const double dm = d - m;
+    // grad s = (s n + ex e) / d (outside: (p - q) / |p - q|; inside and on edges: n).
+    const double k = 2 * (dm + rho);
+    if (ex == 0 || d == 0) {
+        gx = k * best->nx;
+        gy = k * best->ny;
+    } else {
+        const double id = 1.0 / d;
+        gx = k * (s * best->nx + ex * best->ex) * id;
+        gy = k * (s * best->ny + ex * best->ey) * id;
+    }
+    return dm * (dm + 2 * rho);
 }
 
-Vec2 halfExtents(const Obstacle& o) {
-    if (o.shape == Shape::Circle) return Vec2(o.radius, o.radius);
-    return o.semiAxes;
+double signedArea2(const std::vector<Vec2>& v) {
+    double s = 0;
+    for (size_t i = 0, n = v.size(); i < n; ++i) {
+        const Vec2& p = v[i];
+        const Vec2& q = v[(i + 1) % n];
+        s += p.x() * q.y() - p.y() * q.x();
+    }
+    return s;
+}
+
+std::vector<Vec2> counterClockwise(const std::vector<Vec2>& vertices) {
+    std::vector<Vec2> v = vertices;
+    if (signedArea2(v) < 0) std::reverse(v.begin(), v.end());
+    return v;
 }
 
 namespace {
@@ -79,20 +161,47 @@ double gap(const SuperellipseGeom& g, const Vec2& A, const Vec2& B, double theta
     return std::min(nx * A.x() + ny * A.y(), nx * B.x() + ny * B.y()) - g.support(nx, ny);
 }
 
+SegmentDistance exact(double v) {
+    SegmentDistance d;
+    d.lower = v;
+    d.upper = std::max(v, 0.0);
+    d.intersects = v <= 0;
+    return d;
+}
+
 }  // namespace
 
 SegmentDistance segmentDistance(const Obstacle& o, const Vec2& a, const Vec2& b) {
-    SegmentDistance d;
-    if (o.shape == Shape::Circle) {
-        const double v = pointSegmentDistance(o.center, a, b) - o.radius;
-        d.lower = v;
-        d.upper = std::max(v, 0.0);
-        d.intersects = v <= 0;
-        return d;
+    switch (o.shape) {
+        case Shape::Circle:
+            return exact(pointSegmentDistance(o.center, a, b) - o.radius);
+        case Shape::Superellipse: {
+            if (o.angle == 0)
+                return superellipseSegmentDistance(o.semiAxes, o.exponent, a - o.center, b - o.center);
+            // Its own axes: the distance is invariant under the rotation.
+            double s, c;
+            sinCos(o.angle, s, c);
+            const auto local = [&](const Vec2& p) {
+                const Vec2 r = p - o.center;
+                return Vec2(c * r.x() + s * r.y(), c * r.y() - s * r.x());
+            };
+            return superellipseSegmentDistance(o.semiAxes, o.exponent, local(a), local(b));
+        }
+        case Shape::Wall: {
+            if (o.vertices.size() != 2) return exact(-std::numeric_limits<double>::infinity());
+            return exact(segmentSegmentDistance(a, b, o.vertices[0], o.vertices[1]) - 0.5 * o.thickness);
+        }
+        case Shape::Polygon:
+            return exact(segmentPolygonDistance(a, b, o.vertices, signedArea2(o.vertices) < 0 ? -1.0 : 1.0));
     }
-    const SuperellipseGeom g{o.semiAxes.x(), o.semiAxes.y(), static_cast<double>(o.exponent),
-                             static_cast<double>(o.exponent) / (o.exponent - 1.0)};
-    const Vec2 A = a - o.center, B = b - o.center;
+    return exact(-std::numeric_limits<double>::infinity());
+}
+
+SegmentDistance superellipseSegmentDistance(const Vec2& semiAxes, int exponent, const Vec2& A,
+                                            const Vec2& B) {
+    SegmentDistance d;
+    const SuperellipseGeom g{semiAxes.x(), semiAxes.y(), static_cast<double>(exponent),
+                             static_cast<double>(exponent) / (exponent - 1.0)};
 
     // The distance is the largest separation over all axes (convex sets). The gap is continuous but not
     // unimodal in the angle: sample, then refine the best samples by golden-section search.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "hppm/model/Shape.h"
+
 namespace hppm {
 
 namespace {
@@ -191,30 +193,8 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
     for (size_t j = 0; j < s.obstacles.size(); ++j) {
         const auto& o = s.obstacles[j];
         const std::string f = idx("obstacles", j);
-        if (!finite2(o.center) || o.center.cwiseAbs().maxCoeff() > Limits::kMaxCoordinate) {
-            return ScenarioIssue{f + ".center", "must be two finite coordinates within 1e6"};
-        }
         if (!std::isfinite(o.repulsion)) return ScenarioIssue{f + ".repulsion", "must be finite"};
-        if (o.shape == Shape::Circle) {
-            if (!std::isfinite(o.radius) || o.radius <= 0) return ScenarioIssue{f + ".radius", "must be > 0"};
-            if (o.radius > Limits::kMaxCoordinate)
-                return ScenarioIssue{f + ".radius", "is absurdly large (> 1e6)"};
-        } else {
-            if (!finite2(o.semiAxes) || o.semiAxes.minCoeff() <= 0) {
-                return ScenarioIssue{f + ".semi_axes", "both semi-axes must be > 0"};
-            }
-            if (o.semiAxes.maxCoeff() > Limits::kMaxCoordinate) {
-                return ScenarioIssue{f + ".semi_axes", "is absurdly large (> 1e6)"};
-            }
-            if (o.exponent < 2 || o.exponent % 2 != 0) {
-                return ScenarioIssue{f + ".exponent",
-                                     "must be an even integer >= 2, is " + std::to_string(o.exponent)};
-            }
-            if (o.exponent > Limits::kMaxExponent) {
-                return ScenarioIssue{f + ".exponent",
-                                     "is too large (cap " + std::to_string(Limits::kMaxExponent) + ")"};
-            }
-        }
+        if (auto e = checkShape(o, f)) return e;
         for (size_t k = 0; k < j; ++k) {
             if (s.obstacles[k].name == o.name)
                 return ScenarioIssue{f + ".name", "duplicate obstacle name '" + o.name + "'"};

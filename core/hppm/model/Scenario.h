@@ -119,6 +119,7 @@ struct Limits {
     static constexpr int kMaxVia = 256;
     static constexpr int kMaxSteps = 10'000'000;
     static constexpr int kMaxExponent = 64;
+    static constexpr int kMaxPolygonVertices = 64;
     static constexpr double kMaxCoordinate = 1e6;
 };
 

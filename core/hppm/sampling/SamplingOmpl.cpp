@@ -5,6 +5,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/config.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/kpiece/KPIECE1.h>
 #include <ompl/geometric/planners/prm/PRM.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
@@ -60,6 +61,7 @@ ob::PlannerPtr makePlanner(const std::string& name, const ob::SpaceInformationPt
     if (name == "PRM") return std::make_shared<og::PRM>(si);
     if (name == "KPIECE1") return std::make_shared<og::KPIECE1>(si);
     if (name == "BiTRRT") return std::make_shared<og::BiTRRT>(si);
+    if (name == "EST") return std::make_shared<og::EST>(si);  // one of OMPL's planar-chain benchmark's
     return nullptr;
 }
 
@@ -72,7 +74,7 @@ std::string baselineVersion() {
     return OMPL_VERSION;
 }
 std::vector<std::string> baselinePlanners() {
-    return {"RRTConnect", "RRT", "PRM", "KPIECE1", "BiTRRT"};
+    return {"RRTConnect", "RRT", "PRM", "KPIECE1", "BiTRRT", "EST"};
 }
 
 void seedBaselines(unsigned long seed) {
@@ -113,7 +115,7 @@ BaselineResult planBaseline(const Scenario& s, const std::string& planner, const
         ss.setStartAndGoalStates(a, b);
         auto pl = makePlanner(planner, si);
         if (!pl) {
-            r.reason = "ompl:" + planner + ": unknown planner (RRTConnect, RRT, PRM, KPIECE1, BiTRRT)";
+            r.reason = "ompl:" + planner + ": unknown planner (RRTConnect, RRT, PRM, KPIECE1, BiTRRT, EST)";
             return finish();
         }
         // Set on the planner: the space's setup() re-registers its own default projection.

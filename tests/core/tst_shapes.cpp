@@ -1,0 +1,420 @@
+// The shapes people draw (a turned superellipse or box, a wall, a convex polygon) against a brute-force
+// reference that shares no code with them: dense samples of each boundary (or a wall's skeleton), an inside
+// test of its own, and point-to-segment distances. Every verdict of the validity seam, every bound of the
+// exact distance, the verifier's certificate and the sign and gradient of the field's implicit function must
+// agree with it, with and without a safety margin.
+
+#include <QtTest>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <random>
+
+#include "hppm/geometry/Validity.h"
+#include "hppm/geometry/Verifier.h"
+#include "hppm/io/ScenarioJson.h"
+#include "hppm/model/Obstacle.h"
+#include "hppm/model/Shape.h"
+
+using namespace hppm;
+
+Q_DECLARE_METATYPE(hppm::Obstacle)
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Vec2 turn(const Vec2& v, double a) {
+    return Vec2(std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y());
+}
+
+// The reference: boundary samples (for a wall, its skeleton's), the largest gap between neighbours, an inside
+// test, and the amount the samples' distance is shifted by (a wall's half width).
+struct Reference {
+    std::vector<Vec2> samples;
+    double spacing = 0;
+    double offset = 0;
+    std::function<bool(const Vec2&)> inside;
+
+    // Bounds [lo, hi] of the distance from segment [a, b] to the shape (a wall's may be negative: its
+    // skeleton's distance minus its half width).
+    std::pair<double, double> distance(const Vec2& a, const Vec2& b) const {
+        for (int k = 0; k <= 400; ++k) {
+            if (inside(a + (k / 400.0) * (b - a))) return {offset > 0 ? -offset : 0.0, 0.0};
+        }
+        double best = 1e300;
+        for (const Vec2& q : samples) best = std::min(best, pointSegmentDistance(q, a, b));
+        return {best - 0.5 * spacing - offset, best - offset};
+    }
+};
+
+void finishSpacing(Reference& r, bool closed) {
+    const size_t n = r.samples.size();
+    for (size_t i = 0; i + (closed ? 0 : 1) < n; ++i)
+        r.spacing = std::max(r.spacing, (r.samples[(i + 1) % n] - r.samples[i]).norm());
+}
+
+Reference referenceOf(const Obstacle& o) {
+    Reference r;
+    const int N = 20000;
+    switch (o.shape) {
+        case Shape::Circle:
+        case Shape::Superellipse: {
+            // Rays from the centre, uniform in angle, in the shape's own axes; then turned.
+            const double a = o.shape == Shape::Circle ? o.radius : o.semiAxes.x();
+            const double b = o.shape == Shape::Circle ? o.radius : o.semiAxes.y();
+            const int e = o.shape == Shape::Circle ? 2 : o.exponent;
+            for (int i = 0; i < N; ++i) {
+                const double t = 2 * kPi * i / N, c = std::cos(t), s = std::sin(t);
+                const double rad =
+                    std::pow(std::pow(std::abs(c) / a, e) + std::pow(std::abs(s) / b, e), -1.0 / e);
+                r.samples.push_back(o.center + turn(rad * Vec2(c, s), o.angle));
+            }
+            finishSpacing(r, true);
+            r.inside = [o, a, b, e](const Vec2& p) {
+                const Vec2 l = turn(p - o.center, -o.angle);
+                return std::pow(std::abs(l.x()) / a, e) + std::pow(std::abs(l.y()) / b, e) < 1.0;
+            };
+            break;
+        }
+        case Shape::Wall: {
+            const Vec2 p = o.vertices[0], q = o.vertices[1];
+            for (int i = 0; i <= N; ++i) r.samples.push_back(p + (static_cast<double>(i) / N) * (q - p));
+            finishSpacing(r, false);
+            r.offset = 0.5 * o.thickness;
+            r.inside = [](const Vec2&) { return false; };  // the skeleton's distance minus the width decides
+            break;
+        }
+        case Shape::Polygon: {
+            const size_t n = o.vertices.size();
+            for (size_t k = 0; k < n; ++k) {
+                const Vec2 p = o.vertices[k], q = o.vertices[(k + 1) % n];
+                for (int i = 0; i < N / static_cast<int>(n); ++i)
+                    r.samples.push_back(p + (static_cast<double>(i) * static_cast<double>(n) / N) * (q - p));
+            }
+            finishSpacing(r, true);
+            const std::vector<Vec2> v = o.vertices;
+            r.inside = [v](const Vec2& p) {  // even-odd ray casting
+                bool in = false;
+                for (size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+                    if ((v[i].y() > p.y()) != (v[j].y() > p.y()) &&
+                        p.x() < (v[j].x() - v[i].x()) * (p.y() - v[i].y()) / (v[j].y() - v[i].y()) + v[i].x())
+                        in = !in;
+                }
+                return in;
+            };
+            break;
+        }
+    }
+    return r;
+}
+
+Obstacle superellipse(Vec2 c, Vec2 h, int e, double angle) {
+    Obstacle o;
+    o.name = "S";
+    o.shape = Shape::Superellipse;
+    o.center = c;
+    o.semiAxes = h;
+    o.exponent = e;
+    o.angle = angle;
+    return o;
+}
+Obstacle wall(Vec2 a, Vec2 b, double thickness) {
+    Obstacle o;
+    o.name = "W";
+    o.shape = Shape::Wall;
+    o.vertices = {a, b};
+    o.thickness = thickness;
+    return o;
+}
+Obstacle polygon(std::vector<Vec2> v) {
+    Obstacle o;
+    o.name = "P";
+    o.shape = Shape::Polygon;
+    o.vertices = std::move(v);
+    return o;
+}
+
+// A link from base at absolute angle th: the one-link arm whose segment is [base, base + len (cos, sin)].
+Arm oneLink(const Vec2& base, double len) {
+    return Arm(base, {Link{"L1", len, -1}});
+}
+
+// A random segment near the shape: half of them start next to its boundary.
+template <class Rng>
+std::pair<Vec2, double> randomLink(const Obstacle& o, const Reference& ref, Rng& rng, double& len) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const Box2 box = extents(o, 0.3);
+    Vec2 base;
+    if (u(rng) < 0.5) {
+        const Vec2& q =
+            ref.samples[static_cast<size_t>(u(rng) * static_cast<double>(ref.samples.size() - 1))];
+        base = q + Vec2(u(rng) - 0.5, u(rng) - 0.5) * 0.3;
+    } else {
+        base = box.lo + Vec2(u(rng) * (box.hi - box.lo).x(), u(rng) * (box.hi - box.lo).y());
+    }
+    len = 0.05 + 1.2 * u(rng);
+    return {base, 2 * kPi * u(rng)};
+}
+
+}  // namespace
+
+class TestShapes : public QObject {
+    Q_OBJECT
+
+    static void addShapes() {
+        QTest::addColumn<Obstacle>("obstacle");
+        QTest::addColumn<double>("margin");
+        const std::vector<std::pair<const char*, Obstacle>> shapes{
+            {"turned box (e=16)", superellipse(Vec2(1.0, 0.5), Vec2(0.6, 0.2), 16, 0.6)},
+            {"turned superellipse (e=4)", superellipse(Vec2(-0.4, 0.8), Vec2(0.3, 0.5), 4, -2.2)},
+            {"wall of width 0", wall(Vec2(-0.5, -0.2), Vec2(0.7, 0.9), 0.0)},
+            {"thick wall", wall(Vec2(0.2, -0.6), Vec2(1.4, -0.1), 0.15)},
+            {"pentagon (ccw)",
+             polygon({Vec2(0, 0), Vec2(0.8, -0.1), Vec2(1.1, 0.5), Vec2(0.5, 1.0), Vec2(-0.2, 0.6)})},
+            {"triangle (cw)", polygon({Vec2(0.3, 0.3), Vec2(0.6, -0.5), Vec2(-0.4, -0.2)})},
+        };
+        for (const auto& [name, o] : shapes) {
+            for (const double m : {0.0, 0.07})
+                QTest::newRow(qPrintable(QStringLiteral("%1, margin %2").arg(QLatin1String(name)).arg(m)))
+                    << o << m;
+        }
+    }
+
+private slots:
+    void seamAgreesWithBruteForce_data() { addShapes(); }
+    // The seam's verdict (isValid), its clearance and the exact distance's bounds (segmentDistance) bracket
+    // the reference; a segment the reference says touches is never valid, one it says is clear always is.
+    void seamAgreesWithBruteForce() {
+        QFETCH(Obstacle, obstacle);
+        QFETCH(double, margin);
+        QVERIFY(!checkShape(obstacle, "o"));
+        const Reference ref = referenceOf(obstacle);
+        std::mt19937 rng(7);
+        const double tol = 1e-9;
+        int touching = 0, clear = 0, undecided = 0;
+        for (int trial = 0; trial < 1500; ++trial) {
+            double len;
+            const auto [base, th] = randomLink(obstacle, ref, rng, len);
+            const Arm arm = oneLink(base, len);
+            const Vec w = Vec::Constant(1, th);
+            const Vec2 a = base, b = base + len * Vec2(std::cos(th), std::sin(th));
+            const auto [lo, hi] = ref.distance(a, b);
+            const Validity v(arm, {obstacle}, margin);
+            const bool valid = v.isValid(w);
+            if (hi - margin < -tol) {
+                ++touching;
+                QVERIFY2(!valid,
+                         qPrintable(QStringLiteral("trial %1: the reference touches (%2), the seam says "
+                                                   "valid")
+                                        .arg(trial)
+                                        .arg(hi - margin)));
+            } else if (lo - margin > tol) {
+                ++clear;
+                QVERIFY2(valid, qPrintable(QStringLiteral("trial %1: the reference is clear by %2, the seam "
+                                                          "says blocked")
+                                               .arg(trial)
+                                               .arg(lo - margin)));
+            } else {
+                ++undecided;
+            }
+            const ClearanceAt c = v.clearance(w);
+            QVERIFY2(c.clearance <= std::max(hi, 0.0) - margin + tol,
+                     qPrintable(QStringLiteral("trial %1: clearance %2 above the reference's %3")
+                                    .arg(trial)
+                                    .arg(c.clearance)
+                                    .arg(hi - margin)));
+            QVERIFY2(c.clearance + margin + c.errorBound >= std::max(lo, 0.0) - tol,
+                     qPrintable(QStringLiteral("trial %1: upper bound %2 below the reference's %3")
+                                    .arg(trial)
+                                    .arg(c.clearance + margin + c.errorBound)
+                                    .arg(lo)));
+            QCOMPARE(valid, c.clearance > 0);
+            const SegmentDistance d = segmentDistance(obstacle, a, b);
+            QVERIFY(d.lower <= std::max(hi, 0.0) + tol);
+            QVERIFY(d.upper >= std::max(lo, 0.0) - tol);
+            if (hi < -tol) QVERIFY(d.intersects);
+            if (lo > tol) QVERIFY(!d.intersects);
+        }
+        qInfo(
+            "1500 segments: %d touching, %d clear, %d within the reference's sampling error (%zu boundary "
+            "samples, spacing %.2g)",
+            touching, clear, undecided, ref.samples.size(), ref.spacing);
+        QVERIFY(touching > 150 && clear > 150);  // both verdicts are exercised
+    }
+
+    void verifierNeverCertifiesATouch_data() { addShapes(); }
+    // A link swinging through a small angle: the reference samples the motion densely. A motion it sees touch
+    // is never certified; one clear by more than the sampling error always is.
+    void verifierNeverCertifiesATouch() {
+        QFETCH(Obstacle, obstacle);
+        QFETCH(double, margin);
+        const Reference ref = referenceOf(obstacle);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(-0.4, 0.4);
+        int touching = 0, clear = 0;
+        for (int trial = 0; trial < 300; ++trial) {
+            double len;
+            const auto [base, th] = randomLink(obstacle, ref, rng, len);
+            const double sweep = u(rng);
+            const int rows = 1 + static_cast<int>(std::ceil(std::abs(sweep) / 0.05));
+            std::vector<Vec> path;
+            for (int k = 0; k <= rows; ++k) path.push_back(Vec::Constant(1, th + sweep * k / rows));
+            VerifyOptions opts;
+            opts.margin = margin;
+            const VerifyResult r = verifyPath(oneLink(base, len), {obstacle}, path, nullptr, nullptr, opts);
+            const int S = 300;
+            double worstHi = 1e300, worstLo = 1e300;
+            for (int k = 0; k <= S; ++k) {
+                const double a = th + sweep * k / S;
+                const auto [lo, hi] = ref.distance(base, base + len * Vec2(std::cos(a), std::sin(a)));
+                worstHi = std::min(worstHi, hi);
+                worstLo = std::min(worstLo, lo);
+            }
+            // Between two motion samples the link's tip moves len * |sweep| / S.
+            const double slack = len * std::abs(sweep) / S;
+            if (worstHi - margin < -1e-9) {
+                ++touching;
+                QVERIFY2(!r.collisionFree,
+                         qPrintable(QStringLiteral("trial %1: certified, the reference touches "
+                                                   "by %2")
+                                        .arg(trial)
+                                        .arg(worstHi - margin)));
+            } else if (worstLo - slack - margin > 1e-6) {
+                ++clear;
+                QVERIFY2(r.collisionFree,
+                         qPrintable(QStringLiteral("trial %1: not certified (%2), the reference "
+                                                   "is clear by %3")
+                                        .arg(trial)
+                                        .arg(QString::fromStdString(r.reason))
+                                        .arg(worstLo - slack - margin)));
+            }
+        }
+        qInfo("300 motions: %d touching, %d clear", touching, clear);
+        QVERIFY(touching > 30 && clear > 30);
+    }
+
+    void implicitFunctionHasTheShapesSign_data() { addShapes(); }
+    // The field's implicit function C (ImplicitObstacle, inflated by the margin): negative inside, positive
+    // outside, and its gradient is C's (central differences) where it is smooth.
+    void implicitFunctionHasTheShapesSign() {
+        QFETCH(Obstacle, obstacle);
+        QFETCH(double, margin);
+        const Reference ref = referenceOf(obstacle);
+        const ImplicitObstacle f = ImplicitObstacle::from(obstacle, margin);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> u(0, 1);
+        const Box2 box = extents(obstacle, 0.5);
+        int inside = 0, outside = 0, gradients = 0;
+        for (int trial = 0; trial < 3000; ++trial) {
+            const Vec2 p = box.lo + Vec2(u(rng) * (box.hi - box.lo).x(), u(rng) * (box.hi - box.lo).y());
+            const auto [lo, hi] = ref.distance(p, p);
+            double gx, gy;
+            const double c = f.valueGrad(p.x(), p.y(), gx, gy);
+            QCOMPARE(c, f.value(p.x(), p.y()));
+            if (hi - margin < -1e-9) {
+                ++inside;
+                QVERIFY2(c < 0, qPrintable(QStringLiteral("C = %1 inside (%2)").arg(c).arg(hi - margin)));
+            } else if (lo - margin > 1e-9) {
+                ++outside;
+                QVERIFY2(c > 0, qPrintable(QStringLiteral("C = %1 outside (%2)").arg(c).arg(lo - margin)));
+                if (lo - margin > 1e-3) {
+                    ++gradients;
+                    const double h = 1e-6;
+                    const double nx = (f.value(p.x() + h, p.y()) - f.value(p.x() - h, p.y())) / (2 * h);
+                    const double ny = (f.value(p.x(), p.y() + h) - f.value(p.x(), p.y() - h)) / (2 * h);
+                    const double scale = 1.0 + std::hypot(gx, gy);
+                    QVERIFY2(std::abs(nx - gx) <= 1e-5 * scale && std::abs(ny - gy) <= 1e-5 * scale,
+                             qPrintable(QStringLiteral("gradient (%1, %2), differences (%3, %4)")
+                                            .arg(gx)
+                                            .arg(gy)
+                                            .arg(nx)
+                                            .arg(ny)));
+                }
+            }
+        }
+        qInfo("3000 points: %d inside, %d outside (%d gradients)", inside, outside, gradients);
+        QVERIFY(outside > 500 && gradients > 500);
+        if (obstacle.shape != Shape::Wall || obstacle.thickness + margin > 0) QVERIFY(inside > 50);
+    }
+
+    void chainHorn_isOmplsBenchmark_data() {
+        QTest::addColumn<int>("n");
+        for (const int n : {10, 15, 20})
+            QTest::newRow(qPrintable(QStringLiteral("chain-horn-%1").arg(n))) << n;
+    }
+    // The built-in rebuilt from the facts of OMPL's demos/KinematicChainBenchmark.cpp (createHornEnvironment,
+    // main): links, walls, start and goal (OMPL's relative angles summed into ours); start and goal valid.
+    void chainHorn_isOmplsBenchmark() {
+        QFETCH(int, n);
+        const io::ScenarioLoad l = io::loadScenario(QStringLiteral("chain-horn-%1").arg(n));
+        QVERIFY2(l.ok(), l.error.c_str());
+        const Scenario& s = *l.scenario;
+        const double w = 1.0 / n, eps = std::log(n) / n;
+        QCOMPARE(s.dof(), n);
+        QCOMPARE(s.arm.base(), Vec2::Zero());
+        for (int i = 0; i < n; ++i) {
+            QCOMPARE(s.arm.link(i).parent, i - 1);
+            // OMPL's validity checker adds a 0.001 stub beyond the tip, along the last link.
+            QCOMPARE(s.arm.link(i).length, i + 1 < n ? w : w + 0.001);
+        }
+        std::vector<std::pair<Vec2, Vec2>> walls;
+        for (const double sign : {-1.0, 1.0}) {
+            const double scale = w * (1.0 - sign * kPi * eps);
+            Vec2 p(w, sign * eps);
+            double th = 0;
+            for (int i = 0; i < n - 1; ++i) {
+                th += kPi / n;
+                const Vec2 q = p + scale * Vec2(std::cos(th), std::sin(th));
+                walls.emplace_back(p, q);
+                p = q;
+            }
+        }
+        QCOMPARE(s.obstacles.size(), walls.size());
+        for (size_t k = 0; k < walls.size(); ++k) {
+            const Obstacle& o = s.obstacles[k];
+            QCOMPARE(o.shape, Shape::Wall);
+            QCOMPARE(o.thickness, 0.0);
+            QVERIFY((o.vertices[0] - walls[k].first).norm() < 1e-12);
+            QVERIFY((o.vertices[1] - walls[k].second).norm() < 1e-12);
+        }
+        double relStart = 0, relGoal = 0;
+        for (int i = 0; i < n; ++i) {
+            relStart += i == 0 ? 0.0 : kPi / n;
+            relGoal += i == 0 ? kPi - 0.001 : 0.0;
+            QVERIFY(std::abs(s.start[i] - relStart) < 1e-12);
+            QVERIFY(std::abs(s.goal[i] - relGoal) < 1e-12);
+        }
+        const Validity v = Validity::forScenario(s);
+        QVERIFY(v.isValid(s.start));
+        QVERIFY(v.isValid(s.goal));
+        // The horn is a narrow passage: the start turned by 1 rad about the base hits a wall.
+        Vec nudged = s.start;
+        for (int i = 0; i < n; ++i) nudged[i] += 1.0;
+        QVERIFY(!v.isValid(nudged));
+    }
+
+    // Each new shape writes and reads back identical, and validation names the bad key.
+    void fileRoundTrip() {
+        Scenario s = io::loadScenario(QStringLiteral("case1")).scenario.value();
+        s.obstacles = {superellipse(Vec2(2.5, 1.5), Vec2(0.4, 0.1), 16, 0.3),
+                       wall(Vec2(3, -1), Vec2(3.5, 0), 0), wall(Vec2(-1, 2), Vec2(0, 2.5), 0.05),
+                       polygon({Vec2(-2, -2), Vec2(-1.5, -2.2), Vec2(-1.2, -1.5), Vec2(-1.9, -1.4)})};
+        for (size_t k = 0; k < s.obstacles.size(); ++k) {
+            s.obstacles[k].name = "O" + std::to_string(k);
+            s.obstacles[k].repulsion = 0.01 * static_cast<double>(k + 1);
+        }
+        const QByteArray json = io::toJson(s);
+        const io::ScenarioLoad back = io::parseScenario(json, "round trip", false);
+        QVERIFY2(back.ok(), back.error.c_str());
+        QVERIFY(io::identical(s, *back.scenario));
+        QCOMPARE(io::toJson(*back.scenario), json);
+        // A superellipse without an angle is written as before the angle existed.
+        Scenario plain = s;
+        plain.obstacles = {superellipse(Vec2(2.5, 1.5), Vec2(0.4, 0.1), 4, 0.0)};
+        QVERIFY(!io::toJson(plain).contains("angle"));
+    }
+};
+
+QTEST_APPLESS_MAIN(TestShapes)
+#include "tst_shapes.moc"
