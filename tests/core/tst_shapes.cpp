@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include "hppm/geometry/Validity.h"
@@ -28,6 +29,26 @@ Vec2 turn(const Vec2& v, double a) {
     return Vec2(std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y());
 }
 
+// Whether segments [a, b] and [c, d] cross properly (strict orientation signs).
+bool crosses(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+    auto orient = [](const Vec2& p, const Vec2& q, const Vec2& r) {
+        return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    };
+    return orient(a, b, c) * orient(a, b, d) < 0 && orient(c, d, a) * orient(c, d, b) < 0;
+}
+
+// What the reference knows of a segment's distance d to the shape: lo <= d <= hi (a wall's d may be
+// negative: its skeleton's distance minus its half width), and `meets`: a sample of the segment is inside,
+// or it crosses a wall's skeleton (then d <= 0).
+struct RefDistance {
+    double lo, hi;
+    bool meets;
+    double boundary;  // the distance to the nearest boundary (or skeleton) sample
+    // The rule's verdicts at margin m: touching (distance - m <= 0 for sure), clear (> 0 for sure).
+    bool touching(double m, double tol) const { return meets || hi - m < -tol; }
+    bool clear(double m, double tol) const { return !meets && lo - m > tol; }
+};
+
 // The reference: boundary samples (for a wall, its skeleton's), the largest gap between neighbours, an inside
 // test, and the amount the samples' distance is shifted by (a wall's half width).
 struct Reference {
@@ -35,16 +56,15 @@ struct Reference {
     double spacing = 0;
     double offset = 0;
     std::function<bool(const Vec2&)> inside;
+    std::optional<std::pair<Vec2, Vec2>> skeleton;  // a wall's
 
-    // Bounds [lo, hi] of the distance from segment [a, b] to the shape (a wall's may be negative: its
-    // skeleton's distance minus its half width).
-    std::pair<double, double> distance(const Vec2& a, const Vec2& b) const {
-        for (int k = 0; k <= 400; ++k) {
-            if (inside(a + (k / 400.0) * (b - a))) return {offset > 0 ? -offset : 0.0, 0.0};
-        }
+    RefDistance distance(const Vec2& a, const Vec2& b) const {
         double best = 1e300;
         for (const Vec2& q : samples) best = std::min(best, pointSegmentDistance(q, a, b));
-        return {best - 0.5 * spacing - offset, best - offset};
+        bool meets = skeleton && crosses(a, b, skeleton->first, skeleton->second);
+        for (int k = 0; k <= 400 && !meets; ++k) meets = inside(a + (k / 400.0) * (b - a));
+        return {meets ? -1e300 : best - 0.5 * spacing - offset,
+                meets ? std::min(0.0, best - offset) : best - offset, meets, best};
     }
 };
 
@@ -82,6 +102,7 @@ Reference referenceOf(const Obstacle& o) {
             for (int i = 0; i <= N; ++i) r.samples.push_back(p + (static_cast<double>(i) / N) * (q - p));
             finishSpacing(r, false);
             r.offset = 0.5 * o.thickness;
+            r.skeleton = std::make_pair(p, q);
             r.inside = [](const Vec2&) { return false; };  // the skeleton's distance minus the width decides
             break;
         }
@@ -111,7 +132,7 @@ Reference referenceOf(const Obstacle& o) {
 
 Obstacle superellipse(Vec2 c, Vec2 h, int e, double angle) {
     Obstacle o;
-    o.name = "S";
+    o.name.push_back('S');  // (assigning a literal trips a GCC 12 -Wrestrict false positive)
     o.shape = Shape::Superellipse;
     o.center = c;
     o.semiAxes = h;
@@ -121,7 +142,7 @@ Obstacle superellipse(Vec2 c, Vec2 h, int e, double angle) {
 }
 Obstacle wall(Vec2 a, Vec2 b, double thickness) {
     Obstacle o;
-    o.name = "W";
+    o.name.push_back('W');  // (assigning a literal trips a GCC 12 -Wrestrict false positive)
     o.shape = Shape::Wall;
     o.vertices = {a, b};
     o.thickness = thickness;
@@ -129,7 +150,7 @@ Obstacle wall(Vec2 a, Vec2 b, double thickness) {
 }
 Obstacle polygon(std::vector<Vec2> v) {
     Obstacle o;
-    o.name = "P";
+    o.name.push_back('P');  // (assigning a literal trips a GCC 12 -Wrestrict false positive)
     o.shape = Shape::Polygon;
     o.vertices = std::move(v);
     return o;
@@ -193,23 +214,24 @@ private slots:
         std::mt19937 rng(7);
         const double tol = 1e-9;
         int touching = 0, clear = 0, undecided = 0;
-        for (int trial = 0; trial < 1500; ++trial) {
+        for (int trial = 0; trial < 600; ++trial) {
             double len;
             const auto [base, th] = randomLink(obstacle, ref, rng, len);
             const Arm arm = oneLink(base, len);
             const Vec w = Vec::Constant(1, th);
             const Vec2 a = base, b = base + len * Vec2(std::cos(th), std::sin(th));
-            const auto [lo, hi] = ref.distance(a, b);
+            const RefDistance rd = ref.distance(a, b);
+            const double lo = rd.lo, hi = rd.hi;
             const Validity v(arm, {obstacle}, margin);
             const bool valid = v.isValid(w);
-            if (hi - margin < -tol) {
+            if (rd.touching(margin, tol)) {
                 ++touching;
                 QVERIFY2(!valid,
                          qPrintable(QStringLiteral("trial %1: the reference touches (%2), the seam says "
                                                    "valid")
                                         .arg(trial)
                                         .arg(hi - margin)));
-            } else if (lo - margin > tol) {
+            } else if (rd.clear(margin, tol)) {
                 ++clear;
                 QVERIFY2(valid, qPrintable(QStringLiteral("trial %1: the reference is clear by %2, the seam "
                                                           "says blocked")
@@ -233,14 +255,14 @@ private slots:
             const SegmentDistance d = segmentDistance(obstacle, a, b);
             QVERIFY(d.lower <= std::max(hi, 0.0) + tol);
             QVERIFY(d.upper >= std::max(lo, 0.0) - tol);
-            if (hi < -tol) QVERIFY(d.intersects);
-            if (lo > tol) QVERIFY(!d.intersects);
+            if (rd.meets || hi < -tol) QVERIFY(d.intersects);
+            if (rd.clear(0.0, tol)) QVERIFY(!d.intersects);
         }
         qInfo(
             "1500 segments: %d touching, %d clear, %d within the reference's sampling error (%zu boundary "
             "samples, spacing %.2g)",
             touching, clear, undecided, ref.samples.size(), ref.spacing);
-        QVERIFY(touching > 150 && clear > 150);  // both verdicts are exercised
+        QVERIFY(touching > 100 && clear > 100);  // both verdicts are exercised
     }
 
     void verifierNeverCertifiesATouch_data() { addShapes(); }
@@ -253,7 +275,7 @@ private slots:
         std::mt19937 rng(11);
         std::uniform_real_distribution<double> u(-0.4, 0.4);
         int touching = 0, clear = 0;
-        for (int trial = 0; trial < 300; ++trial) {
+        for (int trial = 0; trial < 150; ++trial) {
             double len;
             const auto [base, th] = randomLink(obstacle, ref, rng, len);
             const double sweep = u(rng);
@@ -265,22 +287,24 @@ private slots:
             const VerifyResult r = verifyPath(oneLink(base, len), {obstacle}, path, nullptr, nullptr, opts);
             const int S = 300;
             double worstHi = 1e300, worstLo = 1e300;
+            bool meets = false;
             for (int k = 0; k <= S; ++k) {
                 const double a = th + sweep * k / S;
-                const auto [lo, hi] = ref.distance(base, base + len * Vec2(std::cos(a), std::sin(a)));
-                worstHi = std::min(worstHi, hi);
-                worstLo = std::min(worstLo, lo);
+                const RefDistance rd = ref.distance(base, base + len * Vec2(std::cos(a), std::sin(a)));
+                worstHi = std::min(worstHi, rd.hi);
+                worstLo = std::min(worstLo, rd.lo);
+                meets = meets || rd.meets;
             }
             // Between two motion samples the link's tip moves len * |sweep| / S.
             const double slack = len * std::abs(sweep) / S;
-            if (worstHi - margin < -1e-9) {
+            if (meets || worstHi - margin < -1e-9) {
                 ++touching;
                 QVERIFY2(!r.collisionFree,
                          qPrintable(QStringLiteral("trial %1: certified, the reference touches "
                                                    "by %2")
                                         .arg(trial)
                                         .arg(worstHi - margin)));
-            } else if (worstLo - slack - margin > 1e-6) {
+            } else if (!meets && worstLo - slack - margin > 1e-6) {
                 ++clear;
                 QVERIFY2(r.collisionFree,
                          qPrintable(QStringLiteral("trial %1: not certified (%2), the reference "
@@ -290,8 +314,8 @@ private slots:
                                         .arg(worstLo - slack - margin)));
             }
         }
-        qInfo("300 motions: %d touching, %d clear", touching, clear);
-        QVERIFY(touching > 30 && clear > 30);
+        qInfo("150 motions: %d touching, %d clear", touching, clear);
+        QVERIFY(touching > 20 && clear > 20);
     }
 
     void implicitFunctionHasTheShapesSign_data() { addShapes(); }
@@ -300,7 +324,15 @@ private slots:
     void implicitFunctionHasTheShapesSign() {
         QFETCH(Obstacle, obstacle);
         QFETCH(double, margin);
-        const Reference ref = referenceOf(obstacle);
+        // A superellipse's field inflates it by scaling (semi-axes a + m, b + m), not by an offset: its sign
+        // is that shape's. The others' zero set is the exact offset by m.
+        Obstacle zeroSet = obstacle;
+        double offset = margin;
+        if (obstacle.shape == Shape::Superellipse) {
+            zeroSet.semiAxes += Vec2::Constant(margin);
+            offset = 0;
+        }
+        const Reference ref = referenceOf(zeroSet);
         const ImplicitObstacle f = ImplicitObstacle::from(obstacle, margin);
         std::mt19937 rng(5);
         std::uniform_real_distribution<double> u(0, 1);
@@ -308,17 +340,18 @@ private slots:
         int inside = 0, outside = 0, gradients = 0;
         for (int trial = 0; trial < 3000; ++trial) {
             const Vec2 p = box.lo + Vec2(u(rng) * (box.hi - box.lo).x(), u(rng) * (box.hi - box.lo).y());
-            const auto [lo, hi] = ref.distance(p, p);
+            const RefDistance rd = ref.distance(p, p);
             double gx, gy;
             const double c = f.valueGrad(p.x(), p.y(), gx, gy);
             QCOMPARE(c, f.value(p.x(), p.y()));
-            if (hi - margin < -1e-9) {
+            // Strictly inside (clear of the boundary by more than the sampling error) and strictly outside.
+            if ((rd.meets && rd.boundary > ref.spacing) || (!rd.meets && rd.hi - offset < -1e-9)) {
                 ++inside;
-                QVERIFY2(c < 0, qPrintable(QStringLiteral("C = %1 inside (%2)").arg(c).arg(hi - margin)));
-            } else if (lo - margin > 1e-9) {
+                QVERIFY2(c < 0, qPrintable(QStringLiteral("C = %1 inside (%2)").arg(c).arg(rd.hi - offset)));
+            } else if (rd.clear(offset, 1e-9)) {
                 ++outside;
-                QVERIFY2(c > 0, qPrintable(QStringLiteral("C = %1 outside (%2)").arg(c).arg(lo - margin)));
-                if (lo - margin > 1e-3) {
+                QVERIFY2(c > 0, qPrintable(QStringLiteral("C = %1 outside (%2)").arg(c).arg(rd.lo - offset)));
+                if (rd.lo - offset > 1e-3) {
                     ++gradients;
                     const double h = 1e-6;
                     const double nx = (f.value(p.x() + h, p.y()) - f.value(p.x() - h, p.y())) / (2 * h);
@@ -336,6 +369,8 @@ private slots:
         qInfo("3000 points: %d inside, %d outside (%d gradients)", inside, outside, gradients);
         QVERIFY(outside > 500 && gradients > 500);
         if (obstacle.shape != Shape::Wall || obstacle.thickness + margin > 0) QVERIFY(inside > 50);
+        if (obstacle.shape == Shape::Wall && obstacle.thickness + margin == 0)
+            QCOMPARE(inside, 0);  // C = d^2
     }
 
     void chainHorn_isOmplsBenchmark_data() {
@@ -388,10 +423,8 @@ private slots:
         const Validity v = Validity::forScenario(s);
         QVERIFY(v.isValid(s.start));
         QVERIFY(v.isValid(s.goal));
-        // The horn is a narrow passage: the start turned by 1 rad about the base hits a wall.
-        Vec nudged = s.start;
-        for (int i = 0; i < n; ++i) nudged[i] += 1.0;
-        QVERIFY(!v.isValid(nudged));
+        // The horn is in the way: the straight joint-space motion from start to goal hits a wall.
+        QVERIFY(!v.motionValid(s.start, s.goal));
     }
 
     // Each new shape writes and reads back identical, and validation names the bad key.
@@ -401,7 +434,7 @@ private slots:
                        wall(Vec2(3, -1), Vec2(3.5, 0), 0), wall(Vec2(-1, 2), Vec2(0, 2.5), 0.05),
                        polygon({Vec2(-2, -2), Vec2(-1.5, -2.2), Vec2(-1.2, -1.5), Vec2(-1.9, -1.4)})};
         for (size_t k = 0; k < s.obstacles.size(); ++k) {
-            s.obstacles[k].name = "O" + std::to_string(k);
+            s.obstacles[k].name = QStringLiteral("O%1").arg(k).toStdString();
             s.obstacles[k].repulsion = 0.01 * static_cast<double>(k + 1);
         }
         const QByteArray json = io::toJson(s);

@@ -19,6 +19,7 @@
 
 #include "hppm/method/Homotopy.h"
 #include "hppm/ui/RepulsionSlider.h"
+#include "hppm/ui/WorkspaceStyle.h"
 #include "hppm/ui/widgets/NumberBox.h"
 
 namespace hppm::ui {
@@ -190,9 +191,9 @@ void ParameterPanel::rebuildRows() {
     for (size_t i = 0; i < obs.size(); ++i) {
         const int idx = static_cast<int>(i);
         auto* name = new QLabel(QString::fromStdString(obs[i].name), m_rowsHost);
-        name->setStyleSheet(obs[i].shape == Shape::Circle
-                                ? QStringLiteral("color: rgb(128,0,160); font-weight: bold")
-                                : QStringLiteral("color: rgb(90,90,90); font-weight: bold"));
+        const QColor ink = obs[i].shape == Shape::Superellipse ? QColor(90, 90, 90)  // darker than its fill
+                                                               : workspace::shapeColor(obs[i].shape);
+        name->setStyleSheet(QStringLiteral("color: %1; font-weight: bold").arg(ink.name()));
         auto* slider = new RepulsionSlider(m_rowsHost);
         slider->setMinimumWidth(110);
         auto* spin = new NumberBox(m_rowsHost);

@@ -14,8 +14,10 @@
 #include <QStackedWidget>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
+#include "hppm/model/Shape.h"
 #include "hppm/ui/widgets/NumberBox.h"
 
 namespace hppm::ui {
@@ -38,7 +40,7 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     m_name = new QLineEdit(m_obsBox);
     m_name->setObjectName(QStringLiteral("obstacleName"));
     m_shape = new QComboBox(m_obsBox);
-    m_shape->addItems({tr("circle"), tr("superellipse")});
+    for (const Shape k : kShapes) m_shape->addItem(tr(shapeName(k)));
     m_shape->setObjectName(QStringLiteral("obstacleShape"));
     const double big = Limits::kMaxCoordinate;
     m_cx = number(m_obsBox, -big, big);
@@ -69,6 +71,7 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     form->insertRow(4, m_shapeFields);
     m_shapeFields->addWidget(circlePage);
     m_shapeFields->addWidget(superPage);
+    m_shapeFields->addWidget(new QWidget(m_shapeFields));  // page 2: a wall or polygon (its ends, vertices)
     // One label column for the three forms.
     int labelWidth = 0;
     for (const QString& t : {tr("Centre x"), tr("Semi-axis a"), tr("Exponent (even)"), tr("Repulsion P")})
@@ -175,16 +178,19 @@ void PropertyPanel::refresh() {
 void PropertyPanel::showObstacle(const Obstacle& o) {
     m_obsBox->setTitle(tr("Obstacle %1").arg(QString::fromStdString(o.name)));
     m_name->setText(QString::fromStdString(o.name));
-    m_shape->setCurrentIndex(o.shape == Shape::Circle ? 0 : 1);
-    m_cx->setValue(o.center.x());
-    m_cy->setValue(o.center.y());
+    m_shape->setCurrentIndex(
+        static_cast<int>(std::find(kShapes.begin(), kShapes.end(), o.shape) - kShapes.begin()));
+    // A wall's or polygon's "centre" is its anchor (its middle, its vertex centroid): editing it moves it.
+    const Vec2 c = anchor(o);
+    m_cx->setValue(c.x());
+    m_cy->setValue(c.y());
     m_radius->setValue(o.radius);
     m_a->setValue(o.semiAxes.x());
     m_b->setValue(o.semiAxes.y());
     m_exp->setValue(o.exponent);
     m_rep->setValue(o.repulsion);
     // Only the fields of its shape: a circle has a radius, no semi-axes and no exponent.
-    m_shapeFields->setCurrentIndex(o.shape == Shape::Circle ? 0 : 1);
+    m_shapeFields->setCurrentIndex(o.shape == Shape::Circle ? 0 : o.shape == Shape::Superellipse ? 1 : 2);
 }
 
 void PropertyPanel::applyObstacle(const QObject* stepper) {
@@ -193,11 +199,17 @@ void PropertyPanel::applyObstacle(const QObject* stepper) {
     Obstacle o = s.obstacles[static_cast<size_t>(m_obstacle)];
     const std::string name = m_name->text().trimmed().toStdString();
     if (!name.empty()) o.name = name;
-    o.shape = m_shape->currentIndex() == 0 ? Shape::Circle : Shape::Superellipse;
-    o.center = Vec2(m_cx->value(), m_cy->value());
-    o.radius = m_radius->value();
-    o.semiAxes = Vec2(m_a->value(), m_b->value());
-    o.exponent = m_exp->value() % 2 == 0 ? m_exp->value() : m_exp->value() + 1;
+    const int k = m_shape->currentIndex();
+    const Shape shape =
+        k >= 0 && k < static_cast<int>(kShapes.size()) ? kShapes[static_cast<size_t>(k)] : o.shape;
+    if (shape != o.shape) {
+        o = reshaped(o, shape);  // one of that shape in the same place; the fields refresh from it
+    } else {
+        translate(o, Vec2(m_cx->value(), m_cy->value()) - anchor(o));
+        o.radius = m_radius->value();
+        o.semiAxes = Vec2(m_a->value(), m_b->value());
+        o.exponent = m_exp->value() % 2 == 0 ? m_exp->value() : m_exp->value() + 1;
+    }
     o.repulsion = m_rep->value();
     const int key = stepper ? m_doc->stepMergeKey(stepper) : 0;
     if (!m_doc->setObstacle(m_obstacle, o, tr("Edit %1").arg(QString::fromStdString(o.name)), key)) refresh();

@@ -5,6 +5,7 @@
 
 #include "hppm/io/Builtins.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/model/Shape.h"
 
 namespace hppm::ui {
 
@@ -124,7 +125,21 @@ bool ScenarioDocument::addObstacle(const Obstacle& o) {
     Scenario s = m_scenario;
     s.obstacles.push_back(o);
     if (s.obstacles.back().name.empty()) {
-        const char* prefix = o.shape == Shape::Circle ? "C" : "E";
+        const char* prefix = "O";
+        switch (o.shape) {
+            case Shape::Circle:
+                prefix = "C";
+                break;
+            case Shape::Superellipse:
+                prefix = "E";
+                break;
+            case Shape::Wall:
+                prefix = "W";
+                break;
+            case Shape::Polygon:
+                prefix = "P";
+                break;
+        }
         for (int k = 1;; ++k) {
             const std::string n = QStringLiteral("%1%2").arg(QLatin1String(prefix)).arg(k).toStdString();
             bool used = false;
@@ -150,7 +165,7 @@ bool ScenarioDocument::duplicateObstacle(int index) {
     if (!validObstacleIndex(m_scenario, index)) return false;
     Obstacle o = m_scenario.obstacles[static_cast<size_t>(index)];
     o.name.clear();
-    o.center += Vec2(0.3, -0.3);
+    translate(o, Vec2(0.3, -0.3));
     return addObstacle(o);
 }
 
@@ -164,7 +179,7 @@ bool ScenarioDocument::setObstacle(int index, const Obstacle& o, const QString& 
 bool ScenarioDocument::moveObstacle(int index, const Vec2& center, int mergeKey) {
     if (!validObstacleIndex(m_scenario, index)) return false;
     Obstacle o = m_scenario.obstacles[static_cast<size_t>(index)];
-    o.center = center;
+    translate(o, center - anchor(o));
     return setObstacle(index, o, tr("Move %1").arg(QString::fromStdString(o.name)), mergeKey);
 }
 

@@ -56,6 +56,7 @@ public:
     bool removeObstacle(int index);
     bool duplicateObstacle(int index);
     bool setObstacle(int index, const Obstacle& o, const QString& text, int mergeKey = 0);
+    /// Moves the obstacle so that its anchor (hppm/model/Shape.h: a centre, a wall's middle) is at `center`.
     bool moveObstacle(int index, const Vec2& center, int mergeKey = 0);
     /// Sets obstacle `index`'s repulsion P (the signed strength of its poles).
     bool setRepulsion(int index, double repulsion, int mergeKey = 0);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hppm/model/Ik.h"
+#include "hppm/model/Shape.h"
 #include "hppm/ui/WorkspaceStyle.h"
 #include "hppm/ui/WorkspaceView.h"
 
@@ -14,8 +15,9 @@ namespace hppm::ui {
 using namespace workspace;
 
 namespace {
-bool insideObstacle(const Obstacle& o, const Vec2& p) {
-    return ImplicitObstacle::from(o, 0.0).value(p.x(), p.y()) <= 0;
+// Within `slack` (a few pixels) counts: a wall of zero width has no inside.
+bool insideObstacle(const Obstacle& o, const Vec2& p, double slack) {
+    return contains(o, p, slack);
 }
 
 }  // namespace
@@ -79,7 +81,7 @@ void WorkspaceView::mousePressEvent(QMouseEvent* e) {
     if (const int i = obstacleAt(m_pressWorld); i >= 0) {
         setSelectedObstacle(i);
         m_drag = Drag::MoveObstacle;
-        m_grabOffset = s.obstacles[static_cast<size_t>(i)].center - m_pressWorld;
+        m_grabOffset = anchor(s.obstacles[static_cast<size_t>(i)]) - m_pressWorld;
         m_mergeKey = m_doc->newMergeKey();
         return;
     }
@@ -116,7 +118,10 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
         case Drag::ResizeB: {
             if (m_selected < 0) return;
             Obstacle o = s.obstacles[static_cast<size_t>(m_selected)];
-            const Vec2 d = w - o.center;
+            // In the shape's own axes (a turned superellipse's).
+            const Vec2 r = w - o.center;
+            const Vec2 d(std::cos(o.angle) * r.x() + std::sin(o.angle) * r.y(),
+                         std::cos(o.angle) * r.y() - std::sin(o.angle) * r.x());
             if (m_drag == Drag::ResizeRadius) o.radius = std::max(0.01, d.norm());
             if (m_drag == Drag::ResizeA) o.semiAxes.x() = std::max(0.01, std::abs(d.x()));
             if (m_drag == Drag::ResizeB) o.semiAxes.y() = std::max(0.01, std::abs(d.y()));
@@ -162,7 +167,7 @@ void WorkspaceView::mouseReleaseEvent(QMouseEvent* e) {
 int WorkspaceView::obstacleAt(const Vec2& w) const {
     const Scenario& s = m_doc->scenario();
     for (int i = static_cast<int>(s.obstacles.size()) - 1; i >= 0; --i) {  // the topmost (last drawn) wins
-        if (insideObstacle(s.obstacles[static_cast<size_t>(i)], w)) return i;
+        if (insideObstacle(s.obstacles[static_cast<size_t>(i)], w, 3.0 / m_scale)) return i;
     }
     return -1;
 }

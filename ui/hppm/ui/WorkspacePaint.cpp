@@ -6,6 +6,7 @@
 
 #include "hppm/geometry/Validity.h"
 #include "hppm/model/Ik.h"
+#include "hppm/model/Shape.h"
 #include "hppm/ui/WorkspaceStyle.h"
 #include "hppm/ui/WorkspaceView.h"
 
@@ -137,7 +138,7 @@ void WorkspaceView::drawObstacles(QPainter& p) const {
     const Scenario& s = m_doc->scenario();
     for (size_t i = 0; i < s.obstacles.size(); ++i) {
         const Obstacle& o = s.obstacles[i];
-        const QColor c = o.shape == Shape::Circle ? kCircleColor : kSuperColor;
+        const QColor c = shapeColor(o.shape);
         QPolygonF poly;
         for (const Vec2& q : obstacleOutline(o, 0)) poly << toScreen(q);
         QColor fill = c;
@@ -163,7 +164,7 @@ void WorkspaceView::drawObstacles(QPainter& p) const {
             p.setBrush(Qt::NoBrush);
         }
         p.setPen(c.darker(150));
-        const QPointF sc = toScreen(o.center);
+        const QPointF sc = toScreen(anchor(o));
         p.drawText(QRectF(sc.x() - 40, sc.y() - 8, 80, 16), Qt::AlignCenter, QString::fromStdString(o.name));
     }
 }

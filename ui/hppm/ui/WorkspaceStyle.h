@@ -4,10 +4,29 @@
 
 #include <QColor>
 
+#include "hppm/model/Obstacle.h"
+
 namespace hppm::ui::workspace {
 
 inline const QColor kCircleColor(128, 0, 160);
 inline const QColor kSuperColor(120, 120, 120);
+inline const QColor kWallColor(150, 75, 20);
+inline const QColor kPolygonColor(0, 120, 110);
+
+/// The colour of each obstacle shape (the repulsion panel's names too).
+inline QColor shapeColor(Shape s) {
+    switch (s) {
+        case Shape::Circle:
+            return kCircleColor;
+        case Shape::Superellipse:
+            return kSuperColor;
+        case Shape::Wall:
+            return kWallColor;
+        case Shape::Polygon:
+            return kPolygonColor;
+    }
+    return kSuperColor;
+}
 inline const QColor kStartColor(215, 25, 28);
 inline const QColor kGoalColor(30, 80, 220);
 inline const QColor kViaColor(230, 140, 0);

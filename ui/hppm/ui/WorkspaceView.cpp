@@ -6,6 +6,7 @@
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/model/Ik.h"
+#include "hppm/model/Shape.h"
 #include "hppm/ui/WorkspaceStyle.h"
 
 namespace hppm::ui {
@@ -13,22 +14,7 @@ namespace hppm::ui {
 using namespace workspace;
 
 std::vector<Vec2> obstacleOutline(const Obstacle& o, double margin, int segments) {
-    std::vector<Vec2> pts;
-    pts.reserve(static_cast<size_t>(segments));
-    for (int i = 0; i < segments; ++i) {
-        const double t = 2 * M_PI * i / segments;
-        const double c = std::cos(t), s = std::sin(t);
-        if (o.shape == Shape::Circle) {
-            pts.emplace_back(o.center + (o.radius + margin) * Vec2(c, s));
-        } else {
-            // x = a sgn(cos t)|cos t|^(2/e): the standard parametrisation of |x/a|^e + |y/b|^e = 1.
-            const double k = 2.0 / o.exponent;
-            pts.emplace_back(
-                o.center.x() + (o.semiAxes.x() + margin) * std::copysign(std::pow(std::abs(c), k), c),
-                o.center.y() + (o.semiAxes.y() + margin) * std::copysign(std::pow(std::abs(s), k), s));
-        }
-    }
-    return pts;
+    return outline(o, margin, segments);  // the shape table's (hppm/model/Shape.h)
 }
 
 std::optional<PoseCollision> poseCollision(const Scenario& s, const Vec& w) {
@@ -232,9 +218,9 @@ void WorkspaceView::fitToView() {
     for (const Vec& w : s.via) addPose(w);
     for (const Vec2& t : m_trace) box.extend(t);
     for (const Obstacle& o : s.obstacles) {
-        const Vec2 h = halfExtents(o) + Vec2::Constant(s.planner.safetyMargin);
-        box.extend(o.center - h);
-        box.extend(o.center + h);
+        const Box2 b = extents(o, s.planner.safetyMargin);
+        box.extend(b.lo);
+        box.extend(b.hi);
     }
     const Vec2 size = box.sizes().cwiseMax(Vec2(1.0, 1.0));
     m_center = box.center();
@@ -259,8 +245,20 @@ std::vector<QPointF> WorkspaceView::handles(int obstacle) const {
     const auto& obs = m_doc->scenario().obstacles;
     if (obstacle < 0 || obstacle >= static_cast<int>(obs.size())) return {};
     const Obstacle& o = obs[static_cast<size_t>(obstacle)];
-    if (o.shape == Shape::Circle) return {toScreen(o.center + Vec2(o.radius, 0))};
-    return {toScreen(o.center + Vec2(o.semiAxes.x(), 0)), toScreen(o.center + Vec2(0, o.semiAxes.y()))};
+    // Walls and polygons have no resize handles yet (they move as a whole); a turned superellipse's handles
+    // sit on its own axes.
+    switch (o.shape) {
+        case Shape::Circle:
+            return {toScreen(o.center + Vec2(o.radius, 0))};
+        case Shape::Superellipse: {
+            const Vec2 ea(std::cos(o.angle), std::sin(o.angle)), eb(-ea.y(), ea.x());
+            return {toScreen(o.center + o.semiAxes.x() * ea), toScreen(o.center + o.semiAxes.y() * eb)};
+        }
+        case Shape::Wall:
+        case Shape::Polygon:
+            return {};
+    }
+    return {};
 }
 
 }  // namespace hppm::ui
