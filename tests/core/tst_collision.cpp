@@ -214,7 +214,13 @@ private slots:
     void marginAtTheCertifiedLowerBound() {
         Scenario s;
         s.arm = Arm(Vec2::Zero(), {Link{"L", 1.0, -1}});
-        s.obstacles = {Obstacle{"S", Shape::Superellipse, Vec2(1.45, 0.45), 1.0, Vec2(0.5, 0.3), 4, 0.0}};
+        Obstacle o;
+        o.name = "S";
+        o.shape = Shape::Superellipse;
+        o.center = Vec2(1.45, 0.45);
+        o.semiAxes = Vec2(0.5, 0.3);
+        o.exponent = 4;
+        s.obstacles = {o};
         s.start = s.goal = Vec::Constant(1, 0.25);
         s.planner.pointsPerLink = {1};
         const Vec& w = s.start;
