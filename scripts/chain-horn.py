@@ -42,7 +42,7 @@ def horn(n):
         "description": (
             "OMPL's planar kinematic-chain benchmark (demos/KinematicChainBenchmark.cpp, Gipson and Moll, Rice "
             "University): %d links of length 1/%d curled inside a horn of two walls of %d zero-thickness "
-            "segments each (eps = ln N / N = %.6g), to be pulled out and laid straight along the negative x "
+            "pieces each (eps = ln N / N = %.6g), to be pulled out and laid straight along the negative x "
             "axis. OMPL's 0.001 tip stub is part of the last link. OMPL also forbids self-collision; hppm's "
             "validity has no link-link constraint yet, so a path here may let two links cross."
             % (n, n, n - 1, eps)),
