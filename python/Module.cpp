@@ -26,6 +26,7 @@
 #include "hppm/io/Report.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/method/Planner.h"
+#include "hppm/model/Shape.h"
 #include "hppm/scene/CSpaceScene.h"
 #include "hppm/tune/AutoTune.h"
 
@@ -96,14 +97,10 @@ void check(const Scenario& s, bool poses = true) {
     if (issue) raiseScenarioError(issue->text(), issue->field);
 }
 
-const char* shapeName(Shape s) {
-    return s == Shape::Circle ? "circle" : "superellipse";
-}
-
+// The shape table's names (hppm/model/Shape.h): "circle", "superellipse", "wall", "polygon".
 Shape shapeFrom(const std::string& n) {
-    if (n == "circle") return Shape::Circle;
-    if (n == "superellipse") return Shape::Superellipse;
-    throw pyb::value_error("shape: expected 'circle' or 'superellipse', got '" + n + "'");
+    if (const std::optional<Shape> k = shapeFromName(n)) return *k;
+    throw pyb::value_error("shape: expected 'circle', 'superellipse', 'wall' or 'polygon', got '" + n + "'");
 }
 
 // ---- results ------------------------------------------------------------------------------------------
@@ -490,8 +487,10 @@ PYBIND11_MODULE(hppm, m) {
                    (l.parent == kPreviousLink ? std::string("None") : std::to_string(l.parent)) + ")";
         });
 
-    pyb::class_<Obstacle>(m, "Obstacle",
-                          "A circle or a superellipse ((x/a)^e + (y/b)^e <= 1) with its signed repulsion P.")
+    pyb::class_<Obstacle>(
+        m, "Obstacle",
+        "A circle, a superellipse ((x'/a)^e + (y'/b)^e <= 1 in its axes turned by angle), a "
+        "wall (a segment, thickness >= 0) or a convex polygon, with its signed repulsion P.")
         .def(pyb::init([](std::string shape, Vec2 center, double radius, Vec2 semiAxes, int exponent,
                           double repulsion, std::string name) {
                  Obstacle o;
@@ -531,14 +530,42 @@ PYBIND11_MODULE(hppm, m) {
             },
             "center"_a, "semi_axes"_a, "exponent"_a = 4, "repulsion"_a = 0.0, "name"_a = "",
             "A superellipse obstacle (even exponent >= 2).")
+        .def_static(
+            "wall",
+            [](Vec2 a, Vec2 b, double thickness, double repulsion, std::string name) {
+                Obstacle o;
+                o.shape = Shape::Wall;
+                o.vertices = {a, b};
+                o.thickness = thickness;
+                o.repulsion = repulsion;
+                o.name = std::move(name);
+                return o;
+            },
+            "a"_a, "b"_a, "thickness"_a = 0.0, "repulsion"_a = 0.0, "name"_a = "",
+            "A wall from a to b: the points within thickness / 2 of the segment (0: the segment).")
+        .def_static(
+            "polygon",
+            [](std::vector<Vec2> vertices, double repulsion, std::string name) {
+                Obstacle o;
+                o.shape = Shape::Polygon;
+                o.vertices = std::move(vertices);
+                o.repulsion = repulsion;
+                o.name = std::move(name);
+                return o;
+            },
+            "vertices"_a, "repulsion"_a = 0.0, "name"_a = "", "A convex polygon (its vertices in order).")
         .def_property(
-            "shape", [](const Obstacle& o) { return shapeName(o.shape); },
-            [](Obstacle& o, const std::string& n) { o.shape = shapeFrom(n); }, "'circle' or 'superellipse'.")
+            "shape", [](const Obstacle& o) { return hppm::shapeName(o.shape); },
+            [](Obstacle& o, const std::string& n) { o.shape = shapeFrom(n); },
+            "'circle', 'superellipse', 'wall' or 'polygon'.")
         .def_readwrite("name", &Obstacle::name)
         .def_readwrite("center", &Obstacle::center)
         .def_readwrite("radius", &Obstacle::radius)
         .def_readwrite("semi_axes", &Obstacle::semiAxes)
         .def_readwrite("exponent", &Obstacle::exponent)
+        .def_readwrite("angle", &Obstacle::angle, "A superellipse's axes turned counter-clockwise (radians).")
+        .def_readwrite("thickness", &Obstacle::thickness, "A wall's full width (>= 0).")
+        .def_readwrite("vertices", &Obstacle::vertices, "A wall's two ends or a polygon's vertices.")
         .def_readwrite("repulsion", &Obstacle::repulsion, "The signed P of the field (paper eq. 23).")
         .def("__repr__", [](const Obstacle& o) {
             auto pair = [](const Vec2& p) {
@@ -546,11 +573,25 @@ PYBIND11_MODULE(hppm, m) {
             };
             const std::string tail =
                 ", repulsion=" + std::to_string(o.repulsion) + ", name='" + o.name + "')";
-            if (o.shape == Shape::Circle)
-                return "Obstacle.circle(center=" + pair(o.center) + ", radius=" + std::to_string(o.radius) +
-                       tail;
-            return "Obstacle.superellipse(center=" + pair(o.center) + ", semi_axes=" + pair(o.semiAxes) +
-                   ", exponent=" + std::to_string(o.exponent) + tail;
+            switch (o.shape) {
+                case Shape::Circle:
+                    return "Obstacle.circle(center=" + pair(o.center) +
+                           ", radius=" + std::to_string(o.radius) + tail;
+                case Shape::Superellipse:
+                    return "Obstacle.superellipse(center=" + pair(o.center) +
+                           ", semi_axes=" + pair(o.semiAxes) + ", exponent=" + std::to_string(o.exponent) +
+                           (o.angle != 0 ? ", angle=" + std::to_string(o.angle) : std::string()) + tail;
+                case Shape::Wall:
+                    return "Obstacle.wall(a=" + (o.vertices.size() > 0 ? pair(o.vertices[0]) : "?") +
+                           ", b=" + (o.vertices.size() > 1 ? pair(o.vertices[1]) : "?") +
+                           ", thickness=" + std::to_string(o.thickness) + tail;
+                case Shape::Polygon: {
+                    std::string v = "[";
+                    for (size_t k = 0; k < o.vertices.size(); ++k) v += (k ? ", " : "") + pair(o.vertices[k]);
+                    return "Obstacle.polygon(vertices=" + v + "]" + tail;
+                }
+            }
+            return std::string("Obstacle(?)");
         });
 
     pyb::class_<PlannerSettings>(

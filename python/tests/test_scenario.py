@@ -62,6 +62,27 @@ def test_edit_obstacles_links_poses_and_settings():
     assert hppm.plan(s).ok
 
 
+def test_walls_polygons_and_turned_boxes_edit_and_round_trip():
+    s = hppm.Scenario.builtin("chain-horn-10")
+    assert {o.shape for o in s.obstacles} == {"wall"}
+    assert s.obstacles[0].thickness == 0.0 and len(s.obstacles[0].vertices) == 2
+    obs = s.obstacles
+    obs.append(hppm.Obstacle.polygon([(2, 2), (3, 2), (2.5, 3)], repulsion=0.1, name="P"))
+    box = hppm.Obstacle.superellipse(center=(-3, 3), semi_axes=(0.4, 0.1), exponent=16, name="B")
+    box.angle = 0.5
+    obs.append(box)
+    obs.append(hppm.Obstacle.wall((3, -3), (4, -2), thickness=0.05, name="W"))
+    s.obstacles = obs
+    d = s.to_dict()
+    assert d["obstacles"][-3]["shape"] == "polygon" and d["obstacles"][-3]["vertices"][2] == [2.5, 3]
+    assert d["obstacles"][-2]["angle"] == 0.5
+    assert d["obstacles"][-1]["ends"] == [[3, -3], [4, -2]] and d["obstacles"][-1]["thickness"] == 0.05
+    assert hppm.Scenario.from_dict(d) == s
+    assert "Obstacle.wall(" in repr(s.obstacles[-1]) and "Obstacle.polygon(" in repr(s.obstacles[-3])
+    with pytest.raises(ValueError, match="'wall' or 'polygon', got 'blob'"):
+        s.obstacles[0].shape = "blob"
+
+
 def test_base_edit_moves_the_arm():
     s = hppm.Scenario.builtin("two-link")
     s.base = (1.0, 2.0)

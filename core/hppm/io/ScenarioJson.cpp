@@ -356,7 +356,8 @@ std::vector<Obstacle> parseObstacles(const QJsonObject& root) {
             Obstacle o;
             o.name = oo.contains(QLatin1String("name"))
                          ? R::string(oo.value(QLatin1String("name")), p + ".name")
-                         : "O" + std::to_string(i + 1);
+                         // (QString: GCC 12 -O3 sees a false -Wrestrict in "O" + std::string here.)
+                         : QStringLiteral("O%1").arg(i + 1).toStdString();
             const std::string shape = R::string(R::required(oo, p, "shape"), p + ".shape");
             const std::optional<Shape> known = shapeFromName(shape);
             if (!known) {
