@@ -46,7 +46,7 @@ hppm_core_library(geometry PUBLIC hppm_model SOURCES
   hppm/geometry/Validity.cpp hppm/geometry/Validity.h
 )
 hppm_core_library(method PUBLIC hppm_geometry SOURCES
-  hppm/method/Field.cpp hppm/method/Field.h
+  hppm/method/Field.cpp hppm/method/Field.h hppm/method/FieldFloor.h
   hppm/method/Homotopy.cpp hppm/method/Homotopy.h
   hppm/method/Tracker.cpp hppm/method/Tracker.h
   hppm/method/Planner.cpp hppm/method/Planner.h

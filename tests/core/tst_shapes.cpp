@@ -14,6 +14,8 @@
 #include "hppm/geometry/Validity.h"
 #include "hppm/geometry/Verifier.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/method/Field.h"
+#include "hppm/method/FieldFloor.h"
 #include "hppm/model/Obstacle.h"
 #include "hppm/model/Shape.h"
 
@@ -24,6 +26,10 @@ Q_DECLARE_METATYPE(hppm::Obstacle)
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// Random segments per shape and margin (the seam's verdict and clearance), and random swept motions (the
+// verifier's certificate), each against the brute-force reference.
+constexpr int kSegments = 600;
+constexpr int kMotions = 150;
 
 Vec2 turn(const Vec2& v, double a) {
     return Vec2(std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y());
@@ -214,7 +220,7 @@ private slots:
         std::mt19937 rng(7);
         const double tol = 1e-9;
         int touching = 0, clear = 0, undecided = 0;
-        for (int trial = 0; trial < 600; ++trial) {
+        for (int trial = 0; trial < kSegments; ++trial) {
             double len;
             const auto [base, th] = randomLink(obstacle, ref, rng, len);
             const Arm arm = oneLink(base, len);
@@ -259,9 +265,9 @@ private slots:
             if (rd.clear(0.0, tol)) QVERIFY(!d.intersects);
         }
         qInfo(
-            "1500 segments: %d touching, %d clear, %d within the reference's sampling error (%zu boundary "
+            "%d segments: %d touching, %d clear, %d within the reference's sampling error (%zu boundary "
             "samples, spacing %.2g)",
-            touching, clear, undecided, ref.samples.size(), ref.spacing);
+            kSegments, touching, clear, undecided, ref.samples.size(), ref.spacing);
         QVERIFY(touching > 100 && clear > 100);  // both verdicts are exercised
     }
 
@@ -275,7 +281,7 @@ private slots:
         std::mt19937 rng(11);
         std::uniform_real_distribution<double> u(-0.4, 0.4);
         int touching = 0, clear = 0;
-        for (int trial = 0; trial < 150; ++trial) {
+        for (int trial = 0; trial < kMotions; ++trial) {
             double len;
             const auto [base, th] = randomLink(obstacle, ref, rng, len);
             const double sweep = u(rng);
@@ -314,7 +320,7 @@ private slots:
                                         .arg(worstLo - slack - margin)));
             }
         }
-        qInfo("150 motions: %d touching, %d clear", touching, clear);
+        qInfo("%d motions: %d touching, %d clear", kMotions, touching, clear);
         QVERIFY(touching > 20 && clear > 20);
     }
 
@@ -425,6 +431,36 @@ private slots:
         QVERIFY(v.isValid(s.goal));
         // The horn is in the way: the straight joint-space motion from start to goal hits a wall.
         QVERIFY(!v.motionValid(s.start, s.goal));
+    }
+
+    // A zero-width wall with no margin (OMPL's benchmarks) has no inside of its own (C = d^2 >= 0), so the
+    // field gives it one of half-width kWallFieldFloor * the arm's length: the step guard's sign test sees a
+    // singular point next to the segment. A thicker wall keeps its own width; the seam keeps the exact wall.
+    void zeroWidthWallHasAFieldInside() {
+        const Arm arm = oneLink(Vec2::Zero(), 1.0);  // one singular point, at the tip (1, 0) at w = 0
+        const double floor = kWallFieldFloor * arm.totalLength();
+        const Vec w = Vec::Zero(1);
+        auto tipValue = [&](const Obstacle& o) {
+            const FieldModel f(arm, {o}, {1}, 0.0);
+            FieldScratch sc;
+            sc.resize(f);
+            double c = 0;
+            f.pairValues(arm, w.data(), sc, &c);
+            return c;
+        };
+        for (const double gap : {0.2, 0.6, 0.95}) {
+            // A vertical wall `gap` floors beside the tip: inside the field's floor, yet valid.
+            const Obstacle near = wall(Vec2(1 + gap * floor, -0.5), Vec2(1 + gap * floor, 0.5), 0.0);
+            QVERIFY(Validity(arm, {near}, 0.0).isValid(w));
+            const double c = tipValue(near);
+            QVERIFY2(c < 0, qPrintable(QStringLiteral("gap %1 floor: C = %2").arg(gap).arg(c)));
+            QCOMPARE(c, std::pow(gap * floor, 2) - floor * floor);
+        }
+        QVERIFY(tipValue(wall(Vec2(1 + 2 * floor, -0.5), Vec2(1 + 2 * floor, 0.5), 0.0)) > 0);
+        // A wall thicker than the floor: its own half width.
+        const double t = 6 * floor;
+        const double c = tipValue(wall(Vec2(1 + 2 * floor, -0.5), Vec2(1 + 2 * floor, 0.5), t));
+        QCOMPARE(c, std::pow(2 * floor, 2) - std::pow(t / 2, 2));
     }
 
     // Each new shape writes and reads back identical, and validation names the bad key.

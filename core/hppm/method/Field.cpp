@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "hppm/method/FieldFloor.h"
 #include "hppm/model/Numeric.h"
 #include "hppm/model/SinCos.h"
 
@@ -162,6 +163,51 @@ template <bool WithGrad, bool WithPairs, class Op>
     if (own) *own = sum;
 }
 
+// fn(kind, begin, end) for each non-empty run of obstacles of one kernel (FieldModel groups them by
+// FieldKernel, in its order). The scan stops at the last obstacle: a scene of circles only (the paper's)
+// pays one comparison, not one per kind.
+template <class Fn>
+[[gnu::always_inline]] inline void forEachRun(const std::array<int, kFieldKernels + 1>& start, Fn&& fn) {
+    const int n = start[kFieldKernels];
+    std::size_t kind = 0;
+    for (int j = 0; j < n;) {
+        while (start[kind + 1] <= j) ++kind;
+        const int e = start[kind + 1];
+        fn(static_cast<FieldKernel>(kind), j, e);
+        j = e;
+    }
+}
+
+// The kernels of the shapes beyond the paper's (turned superellipses, walls, polygons, other exponents) for
+// obstacles [b, e) of one kind, out of line so that the paper's circles and superellipses keep their loop.
+template <bool WithGrad, bool WithPairs>
+[[gnu::noinline]] void sweepRest(FieldKernel kind, const ImplicitObstacle* obs, const int* order, int b,
+                                 int e, const double* px, const double* py, double* gx, double* gy,
+                                 const FieldOut& out, std::size_t np, bool first, double& W) {
+    for (int j = b; j < e; ++j, first = false) {
+        const ImplicitObstacle& o = obs[j];
+        double* c = WithPairs ? out.pairs + static_cast<std::size_t>(j) * np : nullptr;
+        double* own = out.perObstacle ? out.perObstacle + order[j] : nullptr;
+        switch (kind) {
+            case FieldKernel::TurnedSuper4:
+                sweep<WithGrad, WithPairs>(TurnedSuper4Op(o), px, py, gx, gy, c, np, first, W, own);
+                break;
+            case FieldKernel::Wall:
+                sweep<WithGrad, WithPairs>(WallOp(o), px, py, gx, gy, c, np, first, W, own);
+                break;
+            case FieldKernel::Polygon:
+                sweep<WithGrad, WithPairs>(PolygonOp(o), px, py, gx, gy, c, np, first, W, own);
+                break;
+            case FieldKernel::Other:
+                sweep<WithGrad, WithPairs>(SuperNOp<WithGrad>(o), px, py, gx, gy, c, np, first, W, own);
+                break;
+            case FieldKernel::Circle:  // inline in sweepAll
+            case FieldKernel::Super4:
+                break;
+        }
+    }
+}
+
 // Lipschitz constant of an obstacle's implicit function over the disc the arm can reach: D bounds the
 // distance from a reachable point to the obstacle's centre (circle, superellipse: from the base to it plus
 // the arm's total length) or to every point of the obstacle (wall, polygon: the farthest end or vertex).
@@ -217,8 +263,6 @@ FieldKernel kernelOf(const ImplicitObstacle& o) {
     return FieldKernel::Other;
 }
 
-namespace {}  // namespace
-
 void FieldScratch::resize(const FieldModel& m) {
     m_v = static_cast<std::size_t>(m.dim());
     m_np = static_cast<std::size_t>(m.pointCount());
@@ -257,7 +301,13 @@ FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
         }
     }
     m_obs.reserve(obstacles.size());
-    for (const auto& o : obstacles) m_obs.push_back(ImplicitObstacle::from(o, margin));
+    // A wall thinner than the field's floor gets that inside (hppm/method/FieldFloor.h).
+    const double wallFloor = kWallFieldFloor * arm.totalLength();
+    for (const auto& o : obstacles) {
+        m_obs.push_back(ImplicitObstacle::from(o, margin));
+        ImplicitObstacle& f = m_obs.back();
+        if (f.shape == Shape::Wall) f.r2 = std::max(f.r2, wallFloor * wallFloor);
+    }
     if (repulsion.size() == m_obs.size()) {
         for (std::size_t j = 0; j < m_obs.size(); ++j) m_obs[j].P = repulsion[j];
     }
@@ -348,37 +398,32 @@ double FieldModel::sweepAll(FieldScratch& sc, const FieldOut& out) const {
     bool first = true;
     const int* const order = m_kernelOrder.data();
     const ImplicitObstacle* const obs = m_kernelObs.data();
-    // One kernel per kind of implicit function, the obstacles of a kind in a row.
-    for (int kind = 0; kind < kFieldKernels; ++kind) {
-        for (int j = m_kindStart[static_cast<std::size_t>(kind)],
-                 e = m_kindStart[static_cast<std::size_t>(kind) + 1];
-             j < e; ++j) {
-            const ImplicitObstacle& o = obs[j];
-            double* c = WithPairs ? out.pairs + static_cast<std::size_t>(j) * np : nullptr;
-            double* own = out.perObstacle ? out.perObstacle + order[j] : nullptr;
-            switch (static_cast<FieldKernel>(kind)) {
+    auto pairsOf = [&](int j) { return WithPairs ? out.pairs + static_cast<std::size_t>(j) * np : nullptr; };
+    auto ownOf = [&](int j) { return out.perObstacle ? out.perObstacle + order[j] : nullptr; };
+    // One kernel per kind of implicit function, the obstacles of a kind in a row; the paper's two inline.
+    // (always_inline: out of line, the lambda costs the paper's scenes a call and a frame per evaluation.)
+    forEachRun(
+        m_kindStart, [&](FieldKernel kind, int b, int e) __attribute__((always_inline)) {
+            switch (kind) {
                 case FieldKernel::Circle:
-                    sweep<WithGrad, WithPairs>(CircleOp(o), px, py, gx, gy, c, np, first, W, own);
-                    break;
+                    for (int j = b; j < e; ++j, first = false)
+                        sweep<WithGrad, WithPairs>(CircleOp(obs[j]), px, py, gx, gy, pairsOf(j), np, first, W,
+                                                   ownOf(j));
+                    return;
                 case FieldKernel::Super4:
-                    sweep<WithGrad, WithPairs>(Super4Op(o), px, py, gx, gy, c, np, first, W, own);
-                    break;
+                    for (int j = b; j < e; ++j, first = false)
+                        sweep<WithGrad, WithPairs>(Super4Op(obs[j]), px, py, gx, gy, pairsOf(j), np, first, W,
+                                                   ownOf(j));
+                    return;
                 case FieldKernel::TurnedSuper4:
-                    sweep<WithGrad, WithPairs>(TurnedSuper4Op(o), px, py, gx, gy, c, np, first, W, own);
-                    break;
                 case FieldKernel::Wall:
-                    sweep<WithGrad, WithPairs>(WallOp(o), px, py, gx, gy, c, np, first, W, own);
-                    break;
                 case FieldKernel::Polygon:
-                    sweep<WithGrad, WithPairs>(PolygonOp(o), px, py, gx, gy, c, np, first, W, own);
-                    break;
                 case FieldKernel::Other:
-                    sweep<WithGrad, WithPairs>(SuperNOp<WithGrad>(o), px, py, gx, gy, c, np, first, W, own);
-                    break;
+                    sweepRest<WithGrad, WithPairs>(kind, obs, order, b, e, px, py, gx, gy, out, np, first, W);
+                    first = false;
+                    return;
             }
-            first = false;
-        }
-    }
+        });
     if constexpr (WithGrad) {
         if (first) {  // no obstacles
             std::fill_n(gx, np, 0.0);
@@ -500,45 +545,44 @@ void FieldModel::pairValues(const Arm& arm, const double* w, FieldScratch& sc, d
     const std::size_t np = m_ptQ.size();
     const double* __restrict px = sc.px;
     const double* __restrict py = sc.py;
-    double* __restrict o = out;
-    for (int kind = 0; kind < kFieldKernels; ++kind) {
-        for (int j = m_kindStart[static_cast<std::size_t>(kind)],
-                 e = m_kindStart[static_cast<std::size_t>(kind) + 1];
-             j < e; ++j, o += np) {
-            const ImplicitObstacle& ob = m_kernelObs[static_cast<std::size_t>(j)];
-            switch (static_cast<FieldKernel>(kind)) {
-                case FieldKernel::Circle: {
-                    const double cx = ob.cx, cy = ob.cy, r2 = ob.r2;
-                    for (std::size_t i = 0; i < np; ++i) {
-                        const double dx = px[i] - cx, dy = py[i] - cy;
-                        o[i] = dx * dx + dy * dy - r2;
+    forEachRun(
+        m_kindStart, [&](FieldKernel kind, int b, int e) __attribute__((always_inline)) {
+            for (int j = b; j < e; ++j) {
+                const ImplicitObstacle& ob = m_kernelObs[static_cast<std::size_t>(j)];
+                double* __restrict o = out + static_cast<std::size_t>(j) * np;
+                switch (kind) {
+                    case FieldKernel::Circle: {
+                        const double cx = ob.cx, cy = ob.cy, r2 = ob.r2;
+                        for (std::size_t i = 0; i < np; ++i) {
+                            const double dx = px[i] - cx, dy = py[i] - cy;
+                            o[i] = dx * dx + dy * dy - r2;
+                        }
+                        break;
                     }
-                    break;
-                }
-                case FieldKernel::Super4: {
-                    const double cx = ob.cx, cy = ob.cy, ia = ob.ia, ib = ob.ib;
-                    for (std::size_t i = 0; i < np; ++i) {
-                        const double u = (px[i] - cx) * ia, v = (py[i] - cy) * ib;
-                        const double u2 = u * u, v2 = v * v;
-                        o[i] = u2 * u2 + v2 * v2 - 1.0;
+                    case FieldKernel::Super4: {
+                        const double cx = ob.cx, cy = ob.cy, ia = ob.ia, ib = ob.ib;
+                        for (std::size_t i = 0; i < np; ++i) {
+                            const double u = (px[i] - cx) * ia, v = (py[i] - cy) * ib;
+                            const double u2 = u * u, v2 = v * v;
+                            o[i] = u2 * u2 + v2 * v2 - 1.0;
+                        }
+                        break;
                     }
-                    break;
+                    case FieldKernel::TurnedSuper4:
+                        valuesOf(TurnedSuper4Op(ob), px, py, o, np);
+                        break;
+                    case FieldKernel::Wall:
+                        valuesOf(WallOp(ob), px, py, o, np);
+                        break;
+                    case FieldKernel::Polygon:
+                        valuesOf(PolygonOp(ob), px, py, o, np);
+                        break;
+                    case FieldKernel::Other:
+                        for (std::size_t i = 0; i < np; ++i) o[i] = ob.value(px[i], py[i]);
+                        break;
                 }
-                case FieldKernel::TurnedSuper4:
-                    valuesOf(TurnedSuper4Op(ob), px, py, o, np);
-                    break;
-                case FieldKernel::Wall:
-                    valuesOf(WallOp(ob), px, py, o, np);
-                    break;
-                case FieldKernel::Polygon:
-                    valuesOf(PolygonOp(ob), px, py, o, np);
-                    break;
-                case FieldKernel::Other:
-                    for (std::size_t i = 0; i < np; ++i) o[i] = ob.value(px[i], py[i]);
-                    break;
             }
-        }
-    }
+        });
 }
 
 void FieldModel::toPointMajor(const double* pairs, std::vector<double>& values) const {
