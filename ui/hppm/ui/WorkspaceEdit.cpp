@@ -203,21 +203,15 @@ QMenu* WorkspaceView::contextMenu(const QPointF& pos) {
             if (m_doc->duplicateObstacle(i))
                 setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
         });
-        menu->addAction(
-            tr("Make %1 a %2").arg(name, o.shape == Shape::Circle ? tr("superellipse") : tr("circle")), this,
-            [this, i] {
-                // Of about the same size: the circle's radius the larger semi-axis, the
-                // superellipse's semi-axes the radius.
-                Obstacle c = m_doc->scenario().obstacles[static_cast<size_t>(i)];
-                if (c.shape == Shape::Circle) {
-                    c.shape = Shape::Superellipse;
-                    c.semiAxes = Vec2(c.radius, c.radius);
-                } else {
-                    c.shape = Shape::Circle;
-                    c.radius = c.semiAxes.maxCoeff();
-                }
+        // Another shape in the same place, of about the same size (the shape table's reshaped: a circle's
+        // radius becomes the superellipse's semi-axes).
+        for (const Shape k : kShapes) {
+            if (k == o.shape) continue;
+            menu->addAction(tr("Make %1 a %2").arg(name, tr(shapeName(k))), this, [this, i, k] {
+                const Obstacle c = reshaped(m_doc->scenario().obstacles[static_cast<size_t>(i)], k);
                 m_doc->setObstacle(i, c, tr("Change the shape of %1").arg(QString::fromStdString(c.name)));
             });
+        }
         menu->addAction(tr("Edit %1 in Properties…").arg(name), this,
                         [this, i] { emit propertiesRequested(i); });
         menu->addSeparator();
