@@ -1,6 +1,7 @@
 // The analytic Jacobian of H (and the field gradient) matches central finite differences.
 
 #include <QtTest>
+#include <algorithm>
 #include <random>
 
 #include "../TestUtil.h"
@@ -21,18 +22,23 @@ private slots:
         const Homotopy h = segmentHomotopy(s, 0);
         const int v = h.dim();
         std::mt19937 rng(1234);
-        std::uniform_real_distribution<double> ang(-3.1, 3.1), lam(-0.2, 1.2);
+        std::uniform_real_distribution<double> ang(-3.1, 3.1), lam(-0.2, 1.2), near(-0.05, 0.05);
         std::vector<double> vals;
+        // Away from the poles, where central differences themselves are meaningless: |C| >= 0.05 at the case
+        // studies' scale, less in a smaller scene (a circle's or a wall's C is a squared length).
+        const double L = s.arm.totalLength();
+        const double pole = 0.05 * std::min(1.0, L * L / 9.0);
         int tested = 0;
-        for (int trial = 0; trial < 400 && tested < 25; ++trial) {
+        for (int trial = 0; trial < 800 && tested < 25; ++trial) {
             Vec x(v + 1);
-            for (int i = 0; i < v; ++i) x[i] = ang(rng);
+            // Poses at random, then around the start and goal (a scene mostly near a wall: chain-horn-N).
+            const Vec& around = trial % 2 ? s.start : s.goal;
+            for (int i = 0; i < v; ++i) x[i] = trial < 400 ? ang(rng) : around[i] + near(rng);
             x[v] = lam(rng);
-            // Stay away from the poles, where central differences themselves are meaningless.
             h.implicitValues(x.head(v), vals);
             double minAbs = 1e300;
             for (double c : vals) minAbs = std::min(minAbs, std::abs(c));
-            if (minAbs < 0.05) continue;
+            if (minAbs < pole) continue;
             ++tested;
             Vec Hx(v);
             Mat J(v, v + 1);
