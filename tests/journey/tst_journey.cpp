@@ -1,13 +1,12 @@
 // The studio's journey on a real X server (Xvfb + openbox, run by scripts/journey.sh): every input is a real
 // X event from xdotool (pointer moves, clicks, drags, wheel ticks, keys), the window is maximized by the
 // window manager at the screen's size; the test reads the outcome from the widgets and the document.
-//   1. A scene from scratch with the mouse: File > New, two obstacles drawn with the Add tools, the goal's
-//   tip
-//      dragged; every step one undo step.
+//   1. A scene from scratch with the mouse: File > New, two obstacles drawn with the Add tools, the
+//      goal's tip dragged; every step one undo step.
 //   2. Make it fail (a repulsion typed into its box) and recover with the Result box's Auto-tune.
-//   3. Send to the simulated robot: the scene from scratch is refused (its path leaves the arm's joint
-//   limits);
-//      Case 1 from File > Examples; Connect, Move to start (the planned approach, confirmed), Send path.
+//   3. A fourth link and the robot's joint limits from the robot dock: the plan stays within them and the
+//      robot accepts it. Back to three links (the robot drives three), the limits from the Plan menu;
+//      Connect, Move to start (the planned approach, confirmed), Send path: no limit refusal.
 //   4. Scroll every dock with the wheel over each of its controls: no value changes (no undo step, no robot
 //      setting, no combo box index).
 // JOURNEY_SHOTS=DIR writes a screenshot of the screen after each step (import -window root).
@@ -26,6 +25,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScreen>
+#include <QScrollArea>
 #include <QScrollBar>
 #include <QSpinBox>
 #include <QTabBar>
@@ -242,7 +242,7 @@ private slots:
         shot(QStringLiteral("journey-2-failed"));
         QSignalSpy tuned(m_p.tuner, &ui::StudioTuner::tuneFinished);
         click(tune);
-        QVERIFY(tuned.wait(120000));
+        QTRY_VERIFY_WITH_TIMEOUT(tuned.count() > 0, 120000);  // a fast tune ends before the click returns
         QVERIFY2(tuned[0][0].toBool(), qPrintable(tuned[0][2].toString()));
         waitPlanned();
         QVERIFY(m_w->lastResult().ok());
@@ -250,7 +250,40 @@ private slots:
         shot(QStringLiteral("journey-2-tuned"));
     }
 
-    void sendToTheSimulatedRobot_withMoveToStart() {
+    // The plan of the scene on screen, with the Result box's Auto-tune when it does not plan as it is.
+    void planOrAutoTune(const QString& what) {
+        waitPlanned();
+        if (m_w->lastResult().ok()) return;
+        step(QStringLiteral("%1: %2; Auto-tune")
+                 .arg(what, QString::fromLatin1(statusName(m_w->lastResult().status))));
+        raiseDock(QStringLiteral("parametersDock"));
+        QPushButton* tune = m_w->autoTuneButton();
+        QTRY_VERIFY(tune->isVisible() && tune->isEnabled());
+        QSignalSpy tuned(m_p.tuner, &ui::StudioTuner::tuneFinished);
+        click(tune);
+        QTRY_VERIFY_WITH_TIMEOUT(tuned.count() > 0, 120000);  // a fast tune ends before the click returns
+        QVERIFY2(tuned[0][0].toBool(), qPrintable(tuned[0][2].toString()));
+        waitPlanned();
+        raiseDock(QStringLiteral("robotDock"));
+    }
+
+    // The verified path stays inside the CataLyst-5's ranges (relative angles of links 1-3, plain
+    // arithmetic on the numbers of the robot's data sheet), and the robot dock accepts it.
+    void withinTheCatalystsLimits() {
+        QVERIFY2(m_w->lastResult().ok(), m_w->lastResult().reason.c_str());
+        const double lo[3] = {0, -130, -110}, hi[3] = {110, 0, 110};
+        for (const Vec& row : m_w->lastResult().path) {
+            for (int k = 0; k < 3; ++k) {
+                const double rel = (row[k] - (k > 0 ? row[k - 1] : 0.0)) * 180 / M_PI;
+                QVERIFY2(rel > lo[k] && rel < hi[k],
+                         qPrintable(QStringLiteral("L%1 at %2 deg").arg(k + 1).arg(rel)));
+            }
+        }
+        QTRY_VERIFY2(m_p.robot->preparedPath().has_value(),
+                     qPrintable(m_p.robot->workflow()->prepareError()));
+    }
+
+    void withinTheRobotsLimits_sentWithMoveToStart() {
         raiseDock(QStringLiteral("robotDock"));
         ui::SerialPanel* rp = m_p.robot;
         QStringList asked;
@@ -258,55 +291,58 @@ private slots:
             asked << q;
             return true;
         });
-        // The scene from scratch starts at the default arm's joint limits (shoulder 0, elbow 0) and its path
-        // leaves them: the robot refuses it before anything could be sent, and says which axis.
-        QTRY_VERIFY(!rp->workflow()->prepareError().isEmpty());
-        QVERIFY2(rp->workflow()->prepareError().contains(QStringLiteral("joint limit")),
-                 qPrintable(rp->workflow()->prepareError()));
-        QVERIFY(!rp->findChild<QPushButton*>(QStringLiteral("send"))->isEnabled());
-        step(QStringLiteral("the scene from scratch: %1").arg(rp->workflow()->prepareError()));
-        // Case 1, which fits the arm, from File > Examples with the mouse.
-        QMenu* examples = nullptr;
-        for (QMenu* m : m_w->findChildren<QMenu*>())
-            if (m->title() == QStringLiteral("E&xamples")) examples = m;
-        QVERIFY(examples);
-        QMenu* file = qobject_cast<QMenu*>(examples->parentWidget());
-        QVERIFY(file);
-        QMenuBar* bar = m_w->menuBar();
-        moveTo(bar->mapToGlobal(bar->actionGeometry(file->menuAction()).center()));
-        xdo({QStringLiteral("click"), QStringLiteral("1")});
-        QTRY_VERIFY(file->isVisible());
-        moveTo(file->mapToGlobal(file->actionGeometry(examples->menuAction()).center()));
-        xdo({QStringLiteral("click"), QStringLiteral("1")});
-        QTRY_VERIFY(examples->isVisible());
-        QAction* case1 = nullptr;
-        for (QAction* a : examples->actions())
-            if (a->toolTip().contains(QStringLiteral("'case1'"))) case1 = a;
-        QVERIFY(case1);
-        QVERIFY2(case1->text().startsWith(QStringLiteral("Case study 1")), qPrintable(case1->text()));
-        moveTo(examples->mapToGlobal(examples->actionGeometry(case1).center()));
-        xdo({QStringLiteral("click"), QStringLiteral("1")});
-        QTRY_COMPARE(QString::fromStdString(doc()->scenario().name), QStringLiteral("Case study 1"));
+        // A fourth link from the Edit menu's key (the workspace has the focus).
+        click(toolButton(QStringLiteral("Select / move")));
+        click(m_w->workspace());
+        const int undo = doc()->undoStack()->count();
+        keys(QStringLiteral("ctrl+shift+l"));
+        QTRY_COMPARE(doc()->scenario().dof(), 4);
         waitPlanned();
-        QVERIFY(m_w->lastResult().ok());
-        QTRY_VERIFY2(rp->preparedPath().has_value(), qPrintable(rp->workflow()->prepareError()));
+        step(QStringLiteral("4 links, free joints: %1; the robot: %2")
+                 .arg(QString::fromLatin1(statusName(m_w->lastResult().status)),
+                      rp->preparedPath() ? QStringLiteral("accepted") : rp->workflow()->prepareError()));
+        // The robot's joint limits on the scene, from the robot dock's button: one undo step, a new plan.
+        auto* apply = rp->findChild<QPushButton*>(QStringLiteral("applyLimits"));
+        QVERIFY(apply);
+        rp->findChild<QScrollArea*>(QStringLiteral("robotDetails"))->ensureWidgetVisible(apply);
+        QTest::qWait(100);
+        QVERIFY(shown(apply));
+        click(apply);
+        QTRY_VERIFY(doc()->scenario().arm.hasLimits());
+        QCOMPARE(doc()->undoStack()->count(), undo + 2);
+        planOrAutoTune(QStringLiteral("4 links within the limits"));
+        withinTheCatalystsLimits();
+        step(QStringLiteral("4 links within the robot's limits: %1; the robot: %2")
+                 .arg(QString::fromStdString(m_w->lastResult().reason), rp->pathSummary()));
+        shot(QStringLiteral("journey-3-limits-4links"));
+        // The profile drives three planar links: the fourth one's pose is not known to the robot, so no
+        // approach can be planned for it. Back to three links (Ctrl+Z until the link is gone), and the
+        // limits again, from the Plan menu with the mouse this time.
+        while (doc()->scenario().dof() == 4) keys(QStringLiteral("ctrl+z"));
+        QTRY_VERIFY(!doc()->scenario().arm.hasLimits());
+        QAction* menuApply = m_w->findChild<QAction*>(QStringLiteral("applyRobotLimits"));
+        auto* plan = m_w->findChild<QMenu*>(QStringLiteral("planMenu"));
+        QVERIFY(menuApply && plan);
+        QMenuBar* bar = m_w->menuBar();
+        moveTo(bar->mapToGlobal(bar->actionGeometry(plan->menuAction()).center()));
+        xdo({QStringLiteral("click"), QStringLiteral("1")});
+        QTRY_VERIFY(plan->isVisible());
+        moveTo(plan->mapToGlobal(plan->actionGeometry(menuApply).center()));
+        xdo({QStringLiteral("click"), QStringLiteral("1")});
+        QTRY_VERIFY(doc()->scenario().arm.hasLimits());
+        planOrAutoTune(QStringLiteral("3 links within the limits"));
+        withinTheCatalystsLimits();
+        step(QStringLiteral("3 links within the robot's limits: %1; the robot: %2")
+                 .arg(QString::fromStdString(m_w->lastResult().reason), rp->pathSummary()));
+        shot(QStringLiteral("journey-3-limits"));
         click(rp->findChild<QPushButton*>(QStringLiteral("connect")));
         QTRY_VERIFY_WITH_TIMEOUT(rp->isConnected(), 10000);
         // HALT, Send, the progress and the console are on screen whenever connected.
         for (const char* name : {"halt", "send", "moveToStart", "progress", "console"})
             QVERIFY2(shown(rp->findChild<QWidget*>(QString::fromLatin1(name))), name);
         shot(QStringLiteral("journey-3-connected"));
-        // The simulated arm stands at Ready, where L3 is inside C1: the dock says so (no approach can start
-        // there), and a manual command from the console moves it clear.
-        auto* warning = rp->findChild<QWidget*>(QStringLiteral("robotWarning"));
-        QTRY_VERIFY_WITH_TIMEOUT(shown(warning), 10000);
-        click(rp->findChild<QWidget*>(QStringLiteral("commandLine")));
-        type(QStringLiteral("jointto 2 30"));
-        keys(QStringLiteral("Return"));
-        QTRY_VERIFY_WITH_TIMEOUT(
-            rp->session()->lastPose() && std::abs((*rp->session()->lastPose())[1] - 30) < 0.01, 20000);
-        QTRY_VERIFY_WITH_TIMEOUT(!warning->isVisible(), 10000);
-        step(QStringLiteral("the arm moved clear of C1 by 'jointto 2 30' from the console"));
+        // The simulated arm stands at Ready, not at the path's start: Move to start plans the approach
+        // (within the limits) and sends it after one confirmation; then Send the path after the second.
         click(rp->findChild<QPushButton*>(QStringLiteral("moveToStart")));
         QTRY_VERIFY_WITH_TIMEOUT(rp->transferStatus().startsWith(QStringLiteral("Approach done")) ||
                                      rp->transferStatus().startsWith(QStringLiteral("Not sent")),
@@ -321,6 +357,7 @@ private slots:
         QVERIFY2(done[0][0].toBool(), qPrintable(done[0][1].toString()));
         QCOMPARE(asked.size(), 2);  // the path's own confirmation; no approach needed now
         QVERIFY(!asked[1].contains(QStringLiteral("approach")));
+        QVERIFY(!rp->consoleLines().join('\n').contains(QStringLiteral("joint limit")));
         step(rp->transferStatus());
         shot(QStringLiteral("journey-3-sent"));
     }

@@ -209,6 +209,29 @@ void jointMarkers(const Scenario& s, CSpaceScene& sc) {
     }
 }
 
+// The joint limits' lines: the relative angle r_k = w_k - w_parent is affine in (x, y) on the slice.
+void limitMarkers(const Scenario& s, CSpaceScene& sc) {
+    const CSpaceSlice& sl = sc.slice;
+    auto degrees = [](double rad) {
+        const double d = rad * 180.0 / std::numbers::pi;
+        const double whole = std::round(d);
+        return std::abs(d - whole) < 0.05 ? QString::number(whole, 'f', 0) : QString::number(d, 'f', 1);
+    };
+    for (int k = 0; k < s.dof(); ++k) {
+        const Link& l = s.arm.link(k);
+        if (!l.limits) continue;
+        const int p = l.parent;
+        auto rel = [&](const Vec& v) { return p < 0 ? v[k] : v[k] - v[p]; };
+        const double a = rel(sl.ux), b = rel(sl.uy), r0 = rel(sl.origin);
+        if (std::abs(a) < 1e-12 && std::abs(b) < 1e-12) continue;  // constant here: the mask says it all
+        const QString name = QString::fromStdString(l.name);
+        sc.limitLines.push_back(
+            {a, b, r0 - l.limits->lo, QStringLiteral("%1 min %2°").arg(name, degrees(l.limits->lo))});
+        sc.limitLines.push_back(
+            {-a, -b, l.limits->hi - r0, QStringLiteral("%1 max %2°").arg(name, degrees(l.limits->hi))});
+    }
+}
+
 // Does every row of the path shown lie in the slice? Then its segments are motions in the slice.
 bool pathInSlice(const CSpaceScene& sc, const std::vector<Vec>& rows, const std::vector<double>& lambdas) {
     if (rows.empty()) return false;
@@ -349,6 +372,7 @@ CSpaceScene computeScene(const Scenario& s, const PlanResult* plan, const CSpace
     trackedRows(plan, r, rows, lambdas);
     const GridSpec spec = sceneSpec(s, h, r, rows, lambdas);
     describeSlice(s, h, r, sc);
+    limitMarkers(s, sc);
     const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
     unsigned layers = r.layers;
     if (!r.plane) layers &= ~static_cast<unsigned>(kLayerG);

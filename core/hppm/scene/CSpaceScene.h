@@ -49,9 +49,13 @@ struct CSpaceScene {
     std::optional<Vec2> start, goal;
     std::vector<Vec2> via;
     std::vector<SceneLine> auxLines;  // l_k = 0 (joint slice of a 2-link arm)
-    bool planeLines = false;          // lambda = 0 and lambda = 1 lines
-    double bandMin = 0;               // plane: the planner's lambda_min; the band bandMin <= lambda < 0 (the
-                                      // curve is tracked through it) is drawn when < 0
+    /// The joint limits' bounds in the slice, exact (a relative angle is affine in the slice coordinates):
+    /// for each limited joint whose angle changes over the slice, its lines angle = lo and angle = hi, each
+    /// oriented so that a x + b y + c > 0 on the side within the range ("L2 min -130°", "L2 max 0°").
+    std::vector<SceneLine> limitLines;
+    bool planeLines = false;  // lambda = 0 and lambda = 1 lines
+    double bandMin = 0;       // plane: the planner's lambda_min; the band bandMin <= lambda < 0 (the
+                              // curve is tracked through it) is drawn when < 0
     QString title, xLabel, yLabel;
     QString note;  // second title line: plan status, start-goal connectivity of the plane
     // The auto-tuner's view of a candidate plane (empty otherwise): the free cells its flood fill reached

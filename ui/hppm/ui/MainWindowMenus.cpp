@@ -53,8 +53,14 @@ void MainWindow::buildFileMenu(QMenu* file, QToolBar* tb) {
         Scenario s;
         s.name = "untitled";
         s.arm = Arm(Vec2::Zero(), {Link{"L1", 1.5, -1}, Link{"L2", 1.0, 0}, Link{"L3", 0.5, 1}});
+        // Nearly stretched out along +x, then nearly straight up; the elbow slightly bent downwards in both:
+        // both poses well inside the CataLyst-5's limits (shoulder 0..110, elbow -130..0, wrist -110..110
+        // deg, relative angles), so Apply the robot's joint limits keeps them valid.
+        constexpr double kDeg = M_PI / 180;
         s.start = Vec::Zero(3);
-        s.goal = Vec::Constant(3, M_PI / 2);
+        s.start << 5 * kDeg, -5 * kDeg, -5 * kDeg;  // relative 5, -10, 0
+        s.goal = Vec::Zero(3);
+        s.goal << 95 * kDeg, 85 * kDeg, 85 * kDeg;  // relative 95, -10, 0
         s.planner.pointsPerLink = {5, 5, 5};
         m_workspace->setSelectedObstacle(-1);
         m_doc->reset(s, QString());

@@ -23,6 +23,56 @@ double niceStep(double raw) {
 
 }  // namespace
 
+std::vector<JointArc> jointLimitArcs(const Scenario& s, const Vec& w) {
+    std::vector<JointArc> arcs;
+    if (w.size() != s.dof() || !s.arm.hasLimits()) return arcs;
+    std::vector<Vec2> bases, tips;
+    s.arm.linkEnds(w, bases, tips);
+    for (int k = 0; k < s.dof(); ++k) {
+        const Link& l = s.arm.link(k);
+        if (!l.limits) continue;
+        const double ref = l.parent < 0 ? 0.0 : w[l.parent];
+        const double r = s.arm.relativeAngle(w, k);
+        arcs.push_back({k, bases[static_cast<size_t>(k)], ref + l.limits->lo, ref + l.limits->hi, w[k],
+                        r > l.limits->lo && r < l.limits->hi});
+    }
+    return arcs;
+}
+
+void WorkspaceView::drawJointLimits(QPainter& p) const {
+    const Scenario& s = m_doc->scenario();
+    if (!s.arm.hasLimits()) return;
+    const Vec* w = &s.start;
+    if (m_drag == Drag::Pose) {
+        w = m_dragPose == PoseKind::Start                ? &s.start
+            : m_dragPose == PoseKind::Goal               ? &s.goal
+            : m_dragVia < static_cast<int>(s.via.size()) ? &s.via[static_cast<size_t>(m_dragVia)]
+                                                         : &s.start;
+    } else if (m_result && !m_result->path.empty()) {
+        w = &m_result->path[static_cast<size_t>(
+            std::clamp<int>(m_frame, 0, static_cast<int>(m_result->path.size()) - 1))];
+    }
+    for (const JointArc& a : jointLimitArcs(s, *w)) {
+        // A wedge at the joint, a third of the link long (16 to 40 px), out to the range's two ends.
+        const double px = std::clamp(0.33 * s.arm.link(a.link).length * m_scale, 16.0, 40.0);
+        const double r = px / m_scale;
+        const int n = std::clamp(static_cast<int>(std::ceil((a.to - a.from) / 0.05)), 2, 400);
+        QPainterPath wedge(toScreen(a.centre));
+        for (int i = 0; i <= n; ++i) {
+            const double t = a.from + (a.to - a.from) * i / n;
+            wedge.lineTo(toScreen(a.centre + r * Vec2(std::cos(t), std::sin(t))));
+        }
+        wedge.closeSubpath();
+        const QColor c = a.inside ? kLimitColor : kCollisionColor;
+        QColor fill = c;
+        fill.setAlpha(45);
+        p.setPen(QPen(c, 1.2));
+        p.setBrush(fill);
+        p.drawPath(wedge);
+        p.setBrush(Qt::NoBrush);
+    }
+}
+
 void WorkspaceView::drawOverlays(QPainter& p) const {
     // The guide path and the planned approach: the arm at each given row (thin) and the end-effector trace of
     // the joint-space-linear motions between them (dashed); the live robot pose as a teal ghost.
@@ -103,6 +153,7 @@ void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
     drawFailedAttempt(p);
     drawPath(p);
     drawOverlays(p);
+    drawJointLimits(p);
     drawPosesAndFrame(p);
     drawAddShape(p);
     if (m_showLegend) drawLegend(p, size);
@@ -268,6 +319,7 @@ std::vector<WorkspaceView::LegendItem> WorkspaceView::legendItems() const {
                                   {kGripperColor, tr("gripper"), false, false},
                                   {QColor(0, 150, 60), tr("singular points"), true, false},
                                   {kCollisionColor, tr("collision (dashed)"), false, true}};
+    if (m_doc->scenario().arm.hasLimits()) items.push_back({kLimitColor, tr("joint limits"), true, false});
     if (m_stale) items.push_back({kStaleColor, tr("last verified path"), false, false});
     if (m_failed) items.push_back({kFailedColor, tr("failed attempt"), false, true});
     if (!m_guide.empty()) items.push_back({QColor(190, 0, 170), tr("Auto-tune guide path"), false, true});

@@ -34,6 +34,7 @@ inline const QColor kPathColor(0, 0, 0);
 inline const QColor kGripperColor(139, 69, 19);
 inline const QColor kCollisionColor(255, 0, 0);
 inline const QColor kSelectColor(0, 170, 220);
+inline const QColor kLimitColor(214, 96, 0);          // joint limits: the range's wedge at each joint
 inline const QColor kStaleColor(120, 150, 200, 150);  // the last verified path, kept as a ghost
 inline const QColor kFailedColor(200, 60, 0, 200);    // a failed attempt: thin, dashed
 inline constexpr double kHandlePx = 6;                // side of a resize handle

@@ -133,6 +133,8 @@ private:
     void drawFailedAttempt(QPainter& p) const;
     void drawPath(QPainter& p) const;
     void drawPosesAndFrame(QPainter& p) const;
+    /// The joint limits' arcs at the pose the user works on: the one being dragged, else the frame's.
+    void drawJointLimits(QPainter& p) const;
     void drawAddShape(QPainter& p) const;
     void drawLegend(QPainter& p, const QSize& size) const;
     std::vector<LegendItem> legendItems() const;
@@ -171,6 +173,18 @@ private:
     int m_dragVia = 0;
     int m_dragLink = -1;
 };
+
+/// A joint's range at a pose, as the workspace draws it (an arc at the joint): link `link`'s absolute angle
+/// may lie strictly between `from` and `to` (radians from +x: its parent's angle at the pose plus the
+/// limits); `angle` is its angle at the pose, `inside` whether that is within the range.
+struct JointArc {
+    int link = -1;
+    Vec2 centre = Vec2::Zero();
+    double from = 0, to = 0, angle = 0;
+    bool inside = true;
+};
+/// The arcs of every link with limits at pose w (dim of the arm), link order; none without limits.
+std::vector<JointArc> jointLimitArcs(const Scenario& s, const Vec& w);
 
 /// Outline of an obstacle inflated by margin, as a polygon in scenario units.
 std::vector<Vec2> obstacleOutline(const Obstacle& o, double margin, int segments = 96);

@@ -128,13 +128,51 @@ QCPColorMap* cellOverlay(QCustomPlot* p, const CSpaceScene& scene, const std::ve
     return m;
 }
 
+// Is slice point (x, y) outside some joint's range (on the outer side of a limit line)?
+bool outsideLimits(const CSpaceScene& scene, double x, double y) {
+    for (const SceneLine& l : scene.limitLines)
+        if (l.a * x + l.b * y + l.c <= 0) return true;
+    return false;
+}
+
 // Collision mask: grey where some link is within the margin of some obstacle, transparent elsewhere. Where
-// the scene refined it (along the path, at the boundary), each cell is drawn from its sub-samples.
+// the scene refined it (along the path, at the boundary), each cell is drawn from its sub-samples. Cells
+// outside a joint's range are left to drawLimits (hatched, not grey): grey is a collision.
 void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
     const QColor grey(115, 115, 125);
     const int k = scene.maskRefine;
     QCPColorMap* m = nullptr;
-    if (k > 1) {
+    if (!scene.limitLines.empty()) {
+        const CSpaceGrid& g = scene.grid;
+        const GridSpec& sp = g.spec;
+        const int f = std::max(k, 1);
+        GridSpec fine = sp;
+        fine.nx = sp.nx * f;
+        fine.ny = sp.ny * f;
+        fine.x0 = sp.x0 - 0.5 * sp.dx() + 0.5 * sp.dx() / f;
+        fine.x1 = sp.x1 + 0.5 * sp.dx() - 0.5 * sp.dx() / f;
+        fine.y0 = sp.y0 - 0.5 * sp.dy() + 0.5 * sp.dy() / f;
+        fine.y1 = sp.y1 + 0.5 * sp.dy() - 0.5 * sp.dy() / f;
+        m = flatMap(p, fine, grey);
+        auto put = [&](int fx, int fy, bool collides) {
+            const bool out = outsideLimits(scene, fine.x(fx), fine.y(fy));
+            m->data()->setAlpha(fx, fy, collides && !out ? 225 : 0);
+        };
+        for (int iy = 0; iy < scene.rowsDone; ++iy) {
+            for (int ix = 0; ix < sp.nx; ++ix) {
+                if (!g.mask[g.index(ix, iy)]) continue;
+                for (int b = 0; b < f; ++b)
+                    for (int a = 0; a < f; ++a) put(ix * f + a, iy * f + b, true);
+            }
+        }
+        if (k > 1) {
+            for (const RefinedCell& c : scene.refined) {
+                for (int b = 0; b < k; ++b)
+                    for (int a = 0; a < k; ++a)
+                        put(c.ix * k + a, c.iy * k + b, c.sub[static_cast<size_t>(b * k + a)] != 0);
+            }
+        }
+    } else if (k > 1) {
         const CSpaceGrid& g = scene.grid;
         const GridSpec& sp = g.spec;
         GridSpec fine = sp;
@@ -225,39 +263,116 @@ void drawPlaneLines(QCustomPlot* p, const GridSpec& sp) {
     }
 }
 
+// The part of the line a x + b y + c = 0 inside the window (false when it misses it).
+bool clipToWindow(const GridSpec& sp, const SceneLine& l, Vec2& from, Vec2& to) {
+    std::vector<Vec2> hits;
+    if (std::abs(l.b) > 1e-12) {
+        for (const double x : {sp.x0, sp.x1}) {
+            const double y = -(l.a * x + l.c) / l.b;
+            if (y >= sp.y0 && y <= sp.y1) hits.emplace_back(x, y);
+        }
+    }
+    if (std::abs(l.a) > 1e-12) {
+        for (const double y : {sp.y0, sp.y1}) {
+            const double x = -(l.b * y + l.c) / l.a;
+            if (x >= sp.x0 && x <= sp.x1) hits.emplace_back(x, y);
+        }
+    }
+    if (hits.size() < 2) return false;
+    from = hits.front();
+    to = hits.front();
+    for (const Vec2& h : hits)
+        if ((h - hits.front()).norm() > (to - from).norm()) to = h;
+    return true;
+}
+
+// The line a x + b y + c = 0 across the plot, with its label near the window's left edge (or where it
+// enters the window at the top or bottom); with `along` in (0, 1), at that fraction of its visible part.
+void sceneLine(QCustomPlot* p, const GridSpec& sp, const SceneLine& l, const QPen& pen, const QColor& text,
+               int pointSize, double along = 0) {
+    auto* line = new QCPItemStraightLine(p);
+    // Two points on a x + b y + c = 0.
+    const Vec2 n(l.a, l.b);
+    const Vec2 p0 = -l.c * n / n.squaredNorm();
+    const Vec2 p1 = p0 + Vec2(-l.b, l.a);
+    line->point1->setCoords(p0.x(), p0.y());
+    line->point2->setCoords(p1.x(), p1.y());
+    line->setPen(pen);
+    auto* label = new QCPItemText(p);
+    double lx = sp.x0 + 0.06 * (sp.x1 - sp.x0);
+    double ly = std::abs(l.b) > 1e-12 ? -(l.a * lx + l.c) / l.b : 0.5 * (sp.y0 + sp.y1);
+    if (ly < sp.y0 || ly > sp.y1) {
+        ly = ly < sp.y0 ? sp.y0 + 0.06 * (sp.y1 - sp.y0) : sp.y1 - 0.06 * (sp.y1 - sp.y0);
+        lx = std::abs(l.a) > 1e-12 ? -(l.b * ly + l.c) / l.a : lx;
+    }
+    Vec2 from, to;
+    if (along > 0 && clipToWindow(sp, l, from, to)) {
+        lx = from.x() + along * (to.x() - from.x());
+        ly = from.y() + along * (to.y() - from.y());
+    }
+    label->position->setCoords(lx, ly);
+    label->setText(l.label);
+    label->setColor(text);
+    label->setFont(QFont(p->font().family(), pointSize, QFont::Bold));
+    label->setBrush(QColor(255, 255, 255, 200));
+}
+
 // The auxiliary lines l_k = 0 with their labels.
 void drawAux(QCustomPlot* p, const CSpaceScene& scene) {
-    const GridSpec& sp = scene.grid.spec;
     const QColor auxColor(106, 61, 154);
     for (const SceneLine& l : scene.auxLines) {
-        if (l.a == 0 && l.b == 0) continue;
-        auto* line = new QCPItemStraightLine(p);
-        // Two points on a x + b y + c = 0.
-        const Vec2 n(l.a, l.b);
-        const Vec2 p0 = -l.c * n / n.squaredNorm();
-        const Vec2 p1 = p0 + Vec2(-l.b, l.a);
-        line->point1->setCoords(p0.x(), p0.y());
-        line->point2->setCoords(p1.x(), p1.y());
-        line->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
-        // Label where the line meets the window's edge (approximately: at its leftmost visible x).
-        auto* label = new QCPItemText(p);
-        double lx = sp.x0 + 0.06 * (sp.x1 - sp.x0);
-        double ly = std::abs(l.b) > 1e-12 ? -(l.a * lx + l.c) / l.b : 0.5 * (sp.y0 + sp.y1);
-        if (ly < sp.y0 || ly > sp.y1) {
-            ly = ly < sp.y0 ? sp.y0 + 0.06 * (sp.y1 - sp.y0) : sp.y1 - 0.06 * (sp.y1 - sp.y0);
-            lx = std::abs(l.a) > 1e-12 ? -(l.b * ly + l.c) / l.a : lx;
-        }
-        label->position->setCoords(lx, ly);
-        label->setText(l.label);
-        label->setColor(auxColor);
-        label->setFont(QFont(p->font().family(), 11, QFont::Bold));
-        label->setBrush(QColor(255, 255, 255, 200));
+        if (l.a != 0 || l.b != 0)
+            sceneLine(p, scene.grid.spec, l, QPen(auxColor, 1.6, Qt::DashDotLine), auxColor, 11);
     }
     if (!scene.auxLines.empty()) {
         auto* proxy = p->addGraph();
         proxy->setPen(QPen(auxColor, 1.6, Qt::DashDotLine));
         proxy->setName(QStringLiteral("aux lines l_k = 0"));
     }
+}
+
+// The window's part where a x + b y + c <= 0 (outside a joint's range): the window rectangle clipped by the
+// half-plane (Sutherland-Hodgman with one edge), counter-clockwise; empty when the window is inside.
+std::vector<Vec2> outsidePart(const GridSpec& sp, const SceneLine& l) {
+    const double x0 = sp.x0 - sp.dx(), x1 = sp.x1 + sp.dx(), y0 = sp.y0 - sp.dy(), y1 = sp.y1 + sp.dy();
+    const std::vector<Vec2> box{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    auto f = [&](const Vec2& q) { return l.a * q.x() + l.b * q.y() + l.c; };
+    std::vector<Vec2> out;
+    for (size_t i = 0; i < box.size(); ++i) {
+        const Vec2& u = box[i];
+        const Vec2& v = box[(i + 1) % box.size()];
+        const double fu = f(u), fv = f(v);
+        if (fu <= 0) out.push_back(u);
+        if ((fu < 0) != (fv < 0) && fu != fv) out.push_back(u + fu / (fu - fv) * (v - u));
+    }
+    return out;
+}
+
+// The joint limits: each bound a dashed line with its label (spread along the lines so that they do not sit
+// on each other), the side outside the range hatched (it reads over the heatmap and the mask alike).
+void drawLimits(QCustomPlot* p, const CSpaceScene& scene) {
+    if (scene.limitLines.empty()) return;
+    const QColor limitColor(0, 110, 130);
+    const QBrush hatch(QColor(limitColor.red(), limitColor.green(), limitColor.blue(), 150),
+                       Qt::BDiagPattern);
+    const GridSpec& sp = scene.grid.spec;
+    constexpr double kAlong[] = {0.2, 0.8, 0.35, 0.65, 0.5};
+    for (size_t i = 0; i < scene.limitLines.size(); ++i) {
+        const SceneLine& l = scene.limitLines[i];
+        const std::vector<Vec2> part = outsidePart(sp, l);
+        if (part.size() >= 3) {
+            std::vector<Vec2> ring = part;
+            ring.push_back(part.front());
+            QCPCurve* c = polyline(p, {ring}, Qt::NoPen, QString());
+            c->setBrush(hatch);
+            c->removeFromLegend();
+        }
+        sceneLine(p, sp, l, QPen(limitColor, 1.8, Qt::DashLine), limitColor.darker(120), 9, kAlong[i % 5]);
+    }
+    auto* proxy = p->addGraph();
+    proxy->setLineStyle(QCPGraph::lsNone);
+    proxy->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssSquare, QPen(limitColor, 1.5), hatch, 10));
+    proxy->setName(QStringLiteral("outside the joint limits"));
 }
 
 // Via, lambda = 1 crossing, start and goal markers.
@@ -424,6 +539,7 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
         drawPlaneLines(p, sp);
     }
     if (complete && layers.aux) drawAux(p, scene);
+    if (layers.markers) drawLimits(p, scene);
     if (complete && layers.zeroSet && !scene.zeroSetBlocked.empty()) {
         // Branches inside the collision region (loops around the poles) drawn faintly: the free ones matter.
         polyline(p, scene.zeroSetBlocked, QPen(QColor(30, 30, 30, 90), 1.0),

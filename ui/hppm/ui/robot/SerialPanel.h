@@ -118,6 +118,9 @@ signals:
     void robotPoseChanged(const hppm::Vec& linkAngles);
     /// A file was written (the RAPL-3 program): what and where, for a status bar.
     void exported(const QString& message);
+    /// "Apply limits to the scene": the user asks that the scenario be planned within this profile's joint
+    /// limits (the studio applies them as one undoable edit).
+    void applyLimitsRequested();
 
 private:
     void buildUi();

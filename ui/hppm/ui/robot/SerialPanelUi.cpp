@@ -282,6 +282,11 @@ QWidget* SerialPanel::buildPathBox(QWidget* body) {
     m_path.outcome->setTextInteractionFlags(Qt::TextSelectableByMouse);
     auto* saveLog = new QPushButton(tr("Save transfer log…"), path);
     m_path.exportRapl3 = new QPushButton(tr("Export RAPL-3…"), path);
+    auto* applyLimits = new QPushButton(tr("Apply limits to the scene"), path);
+    applyLimits->setObjectName(QStringLiteral("applyLimits"));
+    applyLimits->setToolTip(
+        tr("Put this profile's joint limits on the scenario's links (one undo step): the plan then stays "
+           "within them and the robot does not refuse it for a limit"));
     pl->addWidget(m_path.summary, 0, 0, 1, 2);
     pl->addWidget(m_path.approach, 1, 0, 1, 2);
     pl->addWidget(m_path.progressText, 2, 0, 1, 2);
@@ -289,6 +294,8 @@ QWidget* SerialPanel::buildPathBox(QWidget* body) {
     pl->addWidget(m_path.resumeFailed, 4, 0);
     pl->addWidget(saveLog, 4, 1);
     pl->addWidget(m_path.exportRapl3, 5, 0);
+    pl->addWidget(applyLimits, 5, 1);
+    connect(applyLimits, &QPushButton::clicked, this, &SerialPanel::applyLimitsRequested);
     connect(m_path.resumeFailed, &QPushButton::clicked, this, &SerialPanel::resumePath);
     connect(saveLog, &QPushButton::clicked, this, &SerialPanel::saveTransferLog);
     connect(m_path.exportRapl3, &QPushButton::clicked, this, &SerialPanel::exportRapl3Dialog);

@@ -1,13 +1,16 @@
 #include "hppm/ui/studio/StudioPanels.h"
 
+#include <QAction>
 #include <QDockWidget>
 #include <QGuiApplication>
 #include <QMenu>
 #include <QScreen>
 #include <QStatusBar>
 #include <QTimer>
+#include <cmath>
 #include <memory>
 
+#include "hppm/robot/JointPath.h"
 #include "hppm/robot/PathTiming.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
@@ -23,6 +26,76 @@ namespace hppm::ui {
 
 namespace {
 constexpr int kGridDelayMs = 30;
+
+QString degrees(double rad) {
+    return QString::number(std::round(rad * 180.0 / M_PI * 10) / 10, 'g', 4);
+}
+
+// Plan > Apply the robot's joint limits / Remove the joint limits, and the robot dock's button.
+void addLimitActions(MainWindow& w, SerialPanel* rp) {
+    ScenarioDocument* doc = w.document();
+    auto* plan = w.findChild<QMenu*>(QStringLiteral("planMenu"));
+    auto* apply = new QAction(QObject::tr("Apply the &robot's joint limits"), &w);
+    apply->setObjectName(QStringLiteral("applyRobotLimits"));
+    apply->setToolTip(QObject::tr(
+        "Put the robot panel's profile's joint limits on the scenario's links (one undo step): the plan "
+        "stays within them, and the robot does not refuse it for a limit"));
+    auto* remove = new QAction(QObject::tr("Remove the joint &limits"), &w);
+    remove->setObjectName(QStringLiteral("removeJointLimits"));
+    remove->setToolTip(QObject::tr("Let every joint of the scenario's arm turn freely (one undo step)"));
+    if (plan) {
+        plan->addAction(apply);
+        plan->addAction(remove);
+        plan->addSeparator();
+    }
+    QObject::connect(apply, &QAction::triggered, &w, [&w, doc, rp] {
+        w.statusBar()->showMessage(applyRobotLimits(*doc, rp->profile()), 15000);
+    });
+    QObject::connect(rp, &SerialPanel::applyLimitsRequested, apply, &QAction::trigger);
+    QObject::connect(remove, &QAction::triggered, doc, [doc] {
+        Scenario s = doc->scenario();
+        std::vector<Link> links = s.arm.links();
+        for (Link& l : links) l.limits.reset();
+        s.arm = Arm(s.arm.base(), std::move(links));
+        doc->edit(s, QObject::tr("Remove the joint limits"));
+    });
+    auto enable = [doc, remove] { remove->setEnabled(doc->scenario().arm.hasLimits()); };
+    QObject::connect(doc, &ScenarioDocument::changed, remove, enable);
+    enable();
+}
+
+}  // namespace
+
+QString applyRobotLimits(ScenarioDocument& doc, const robot::RobotProfile& profile) {
+    Scenario s = doc.scenario();
+    const QString name = QString::fromStdString(profile.name);
+    if (const std::string why = robot::applyProfileLimits(profile, s.arm); !why.empty())
+        return QObject::tr("The joint limits of %1 do not fit this arm: %2")
+            .arg(name, QString::fromStdString(why));
+    QStringList ranges;
+    for (const Link& l : s.arm.links()) {
+        if (l.limits) {
+            ranges << QObject::tr("%1 %2…%3°")
+                          .arg(QString::fromStdString(l.name), degrees(l.limits->lo), degrees(l.limits->hi));
+        }
+    }
+    if (ranges.isEmpty())
+        return QObject::tr("%1 drives none of this arm's links: no limits to apply").arg(name);
+    QString text;
+    bool same = true;
+    for (int k = 0; k < s.dof(); ++k)
+        same = same && s.arm.link(k).limits == doc.scenario().arm.link(k).limits;
+    if (same) {
+        text = QObject::tr("Already within the joint limits of %1: %2")
+                   .arg(name, ranges.join(QStringLiteral(", ")));
+    } else if (doc.edit(s, QObject::tr("Apply the joint limits of %1").arg(name))) {
+        text = QObject::tr("Joint limits of %1: %2").arg(name, ranges.join(QStringLiteral(", ")));
+    } else {
+        return doc.lastError();
+    }
+    if (const auto issue = validateScenario(s))
+        text += QObject::tr(" — %1: move it inside the limits").arg(QString::fromStdString(issue->text()));
+    return text;
 }
 
 StudioPanels attachStudioPanels(MainWindow& w) {
@@ -133,6 +206,7 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         },
         QObject::tr("the robot panel's profile at its speed"));
     QObject::connect(rp, &SerialPanel::pathPrepared, &w, &MainWindow::retimePlayback);
+    addLimitActions(w, rp);
     p.tuner = new StudioTuner(w, p.cspace);
     w.setAutoTuneAction(p.tuner->action());  // the Result box offers it when a plan fails
     return p;
