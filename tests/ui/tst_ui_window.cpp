@@ -28,6 +28,7 @@
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/SafeWrite.h"
 #include "hppm/model/Ik.h"
+#include "hppm/model/Shape.h"
 #include "hppm/ui/Animation.h"
 #include "hppm/ui/MainWindow.h"
 #include "hppm/ui/ParameterPanel.h"
@@ -282,6 +283,155 @@ private slots:
         QVERIFY(std::abs(doc->scenario().obstacles[1].radius - 0.8) < 3.0 / v->viewScale());
         QCOMPARE(doc->scenario().obstacles[1].center, o.center);
         QCOMPARE(doc->undoStack()->count(), 1);
+    }
+
+    // Add wall: a drag from one end to the other adds a wall; its end's handle moves that end only; the
+    // property table's thickness widens it without moving its ends. Each is one undo step.
+    void wallTool_drawsAWall_itsEndHandleAndThicknessEditIt() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Scenario before = doc->scenario();
+        QAction* tool = actionNamed(m_w.get(), QStringLiteral("Add wall"));
+        QVERIFY(tool);
+        tool->trigger();
+        QCOMPARE(v->tool(), WorkspaceView::Tool::AddWall);
+        const Vec2 a(-2.0, 1.5), b(-1.0, 2.0);
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, a));
+        QTest::mouseMove(v, px(v, 0.5 * (a + b)));
+        QTest::mouseMove(v, px(v, b));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, b));
+        QCOMPARE(doc->scenario().obstacles.size(), before.obstacles.size() + 1);
+        const auto idx = before.obstacles.size();
+        const Obstacle w = doc->scenario().obstacles[idx];
+        QCOMPARE(w.shape, Shape::Wall);
+        QCOMPARE(w.name, std::string("W1"));
+        QCOMPARE(w.vertices.size(), size_t{2});
+        QVERIFY((w.vertices[0] - a).norm() < 2.0 / v->viewScale());
+        QVERIFY((w.vertices[1] - b).norm() < 2.0 / v->viewScale());
+        QCOMPARE(v->selectedObstacle(), static_cast<int>(idx));
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        // The second end's handle: that end follows the mouse, the first stays.
+        const Vec2 b2(-0.8, 2.6);
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, w.vertices[1]));
+        QTest::mouseMove(v, px(v, 0.5 * (w.vertices[1] + b2)));
+        QTest::mouseMove(v, px(v, b2));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, b2));
+        const Obstacle moved = doc->scenario().obstacles[idx];
+        QCOMPARE(moved.vertices[0], w.vertices[0]);
+        QVERIFY2(
+            (moved.vertices[1] - b2).norm() < 2.0 / v->viewScale(),
+            qPrintable(
+                QStringLiteral("end at (%1, %2)").arg(moved.vertices[1].x()).arg(moved.vertices[1].y())));
+        // The property table shows the wall's fields; its thickness box sets the width, the ends stay.
+        PropertyPanel* props = m_w->propertyPanel();
+        QCOMPARE(props->obstacle(), static_cast<int>(idx));
+        auto* thickness = props->findChild<QDoubleSpinBox*>(QStringLiteral("wallThickness"));
+        auto* length = props->findChild<QDoubleSpinBox*>(QStringLiteral("wallLength"));
+        QVERIFY(thickness && length);
+        QVERIFY(thickness->isVisibleTo(props));
+        QVERIFY(std::abs(length->value() - (moved.vertices[1] - moved.vertices[0]).norm()) < 1e-9);
+        thickness->setValue(0.12);
+        QCOMPARE(doc->scenario().obstacles[idx].thickness, 0.12);
+        QCOMPARE(doc->scenario().obstacles[idx].vertices, moved.vertices);
+        QCOMPARE(doc->undoStack()->count(), 3);  // add, drag, thickness
+        while (doc->undoStack()->canUndo()) doc->undoStack()->undo();
+        QVERIFY(io::identical(doc->scenario(), before));
+    }
+
+    // Add polygon: each click adds a corner, the polygon is their convex hull (a click inside is dropped),
+    // Enter closes it. A corner dragged inwards far enough to make it non-convex stops at the last convex
+    // shape; dragged outwards it follows. Escape drops a polygon being drawn.
+    void polygonTool_clicksCorners_enterCloses_cornerDragsStayConvex() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        const Scenario before = doc->scenario();
+        QAction* tool = actionNamed(m_w.get(), QStringLiteral("Add polygon"));
+        QVERIFY(tool);
+        tool->trigger();
+        const std::vector<Vec2> clicks{Vec2(-2.6, -1.6), Vec2(-1.6, -1.7), Vec2(-2.1, -1.2), Vec2(-1.5, -0.7),
+                                       Vec2(-2.5, -0.6)};  // the third is inside the others' hull
+        for (const Vec2& c : clicks) QTest::mouseClick(v, Qt::LeftButton, {}, px(v, c));
+        QCOMPARE(v->polygonCorners().size(), clicks.size());
+        QCOMPARE(doc->scenario().obstacles.size(), before.obstacles.size());  // nothing added yet
+        QTest::keyClick(v, Qt::Key_Return);
+        QCOMPARE(doc->scenario().obstacles.size(), before.obstacles.size() + 1);
+        const auto idx = before.obstacles.size();
+        const Obstacle poly = doc->scenario().obstacles[idx];
+        QCOMPARE(poly.shape, Shape::Polygon);
+        QCOMPARE(poly.name, std::string("P1"));
+        QCOMPARE(poly.vertices.size(), size_t{4});
+        QVERIFY(!checkShape(poly, "polygon"));
+        QCOMPARE(v->selectedObstacle(), static_cast<int>(idx));
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        QVERIFY(v->polygonCorners().empty());
+        // A corner dragged across the opposite edge: every step on the way that keeps it convex is taken,
+        // the rest refused, so it ends convex and short of the drop.
+        const Vec2 corner = poly.vertices[0], far = anchor(poly) + 1.5 * (anchor(poly) - corner);
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, corner));
+        for (int k = 1; k <= 10; ++k) QTest::mouseMove(v, px(v, corner + 0.1 * k * (far - corner)));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, far));
+        const Obstacle dragged = doc->scenario().obstacles[idx];
+        QVERIFY(!checkShape(dragged, "polygon"));
+        QVERIFY((dragged.vertices[0] - corner).norm() > 1e-3);  // it moved...
+        QVERIFY((dragged.vertices[0] - far).norm() > 0.1);      // ...but not across
+        // Outwards it follows the mouse.
+        const Vec2 out = dragged.vertices[0] + 0.4 * (dragged.vertices[0] - anchor(dragged)).normalized();
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, dragged.vertices[0]));
+        QTest::mouseMove(v, px(v, out));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, out));
+        QVERIFY((doc->scenario().obstacles[idx].vertices[0] - out).norm() < 2.0 / v->viewScale());
+        QCOMPARE(doc->undoStack()->count(), 3);  // add, the refused-then-convex drag, the outward drag
+        // Escape drops a polygon being drawn.
+        tool->trigger();
+        QTest::mouseClick(v, Qt::LeftButton, {}, px(v, Vec2(-2.5, 1.0)));
+        QTest::mouseClick(v, Qt::LeftButton, {}, px(v, Vec2(-2.0, 1.2)));
+        QCOMPARE(v->polygonCorners().size(), size_t{2});
+        QTest::keyClick(v, Qt::Key_Escape);
+        QVERIFY(v->polygonCorners().empty());
+        QCOMPARE(v->tool(), WorkspaceView::Tool::Select);
+        QCOMPARE(doc->scenario().obstacles.size(), before.obstacles.size() + 1);
+    }
+
+    // A superellipse's round handle turns it about its centre; the property table's angle shows the turn
+    // in degrees and sets it.
+    void superellipse_roundHandleTurnsIt_angleFieldSetsIt() {
+        openAndPlan("case1");
+        WorkspaceView* v = m_w->workspace();
+        ScenarioDocument* doc = m_w->document();
+        Obstacle box;
+        box.shape = Shape::Superellipse;
+        box.center = Vec2(-2.0, -1.2);
+        box.semiAxes = Vec2(0.5, 0.2);
+        box.exponent = 16;
+        QVERIFY(doc->addObstacle(box));
+        const int idx = static_cast<int>(doc->scenario().obstacles.size()) - 1;
+        v->setSelectedObstacle(idx);
+        const Obstacle o = doc->scenario().obstacles[static_cast<size_t>(idx)];
+        const std::vector<Handle> hs = handles(o);
+        const auto turn =
+            std::find_if(hs.begin(), hs.end(), [](const Handle& h) { return h.kind == HandleKind::Rotate; });
+        QVERIFY(turn != hs.end());
+        const double deg = 30;
+        const double c = std::cos(deg * M_PI / 180), s = std::sin(deg * M_PI / 180);
+        const Vec2 r = turn->at - o.center;
+        const Vec2 to = o.center + Vec2(c * r.x() - s * r.y(), s * r.x() + c * r.y());
+        QTest::mousePress(v, Qt::LeftButton, {}, px(v, turn->at));
+        QTest::mouseMove(v, px(v, 0.5 * (turn->at + to)));
+        QTest::mouseMove(v, px(v, to));
+        QTest::mouseRelease(v, Qt::LeftButton, {}, px(v, to));
+        const Obstacle turned = doc->scenario().obstacles[static_cast<size_t>(idx)];
+        // One pixel at the handle's distance from the centre is 1 / (|r| * scale) radians.
+        const double tol = 2.0 / (r.norm() * v->viewScale());
+        QVERIFY2(std::abs(turned.angle - deg * M_PI / 180) < tol, qPrintable(QString::number(turned.angle)));
+        QCOMPARE(turned.center, o.center);
+        QCOMPARE(turned.semiAxes, o.semiAxes);
+        auto* angle = m_w->propertyPanel()->findChild<QDoubleSpinBox*>(QStringLiteral("obstacleAngle"));
+        QVERIFY(angle && angle->isVisibleTo(m_w->propertyPanel()));
+        QVERIFY(std::abs(angle->value() - turned.angle * 180 / M_PI) < 1e-9);
+        angle->setValue(-45);
+        QVERIFY(std::abs(doc->scenario().obstacles[static_cast<size_t>(idx)].angle + M_PI / 4) < 1e-12);
     }
 
     void deleteKey_removesSelectedObstacle_undoRestores() {

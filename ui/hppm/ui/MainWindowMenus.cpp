@@ -15,6 +15,8 @@
 #include <QToolBar>
 #include <QUndoStack>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "hppm/io/Builtins.h"
 #include "hppm/io/ScenarioJson.h"
@@ -180,32 +182,45 @@ void MainWindow::buildTools(QMenu* edit, QToolBar* tb) {
     QAction* tSel = tools->addAction(tr("Select / move"));
     QAction* tCircle = tools->addAction(tr("Add circle"));
     QAction* tSuper = tools->addAction(tr("Add superellipse"));
+    QAction* tWall = tools->addAction(tr("Add wall"));
+    QAction* tPolygon = tools->addAction(tr("Add polygon"));
     for (QAction* a : tools->actions()) a->setCheckable(true);
     tSel->setChecked(true);
     tSel->setToolTip(
-        tr("Drag obstacles to move them, handles to resize, joints to pose the arm; drag empty "
+        tr("Drag obstacles to move them, handles to resize or turn them, joints to pose the arm; drag empty "
            "space to pan"));
     tCircle->setToolTip(tr("Drag from the centre outwards to add a circle (C; a click adds one)"));
-    tSuper->setToolTip(tr("Drag from the centre to a corner to add a superellipse (E; a click adds one)"));
+    tSuper->setToolTip(
+        tr("Drag from the centre to a corner to add a superellipse (E; a click adds one; a high exponent "
+           "makes a box, the round handle turns it)"));
+    tWall->setToolTip(tr("Drag from one end to the other to add a wall (W; its side handle sets the width)"));
+    tPolygon->setToolTip(
+        tr("Click the corners of a convex polygon (G); a double click, Enter or a click on the first corner "
+           "closes it, Esc drops it"));
     // One-letter shortcuts while the workspace has the focus only: elsewhere an 'e' is typed (1e-7), a 'c'
     // searches a table.
     tSel->setShortcut(QKeySequence(Qt::Key_S));
     tCircle->setShortcut(QKeySequence(Qt::Key_C));
     tSuper->setShortcut(QKeySequence(Qt::Key_E));
+    tWall->setShortcut(QKeySequence(Qt::Key_W));
+    tPolygon->setShortcut(QKeySequence(Qt::Key_G));
     for (QAction* a : tools->actions()) {
         a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
         m_workspace->addAction(a);
     }
-    connect(tSel, &QAction::triggered, this, [this] { m_workspace->setTool(WorkspaceView::Tool::Select); });
-    connect(tCircle, &QAction::triggered, this,
-            [this] { m_workspace->setTool(WorkspaceView::Tool::AddCircle); });
-    connect(tSuper, &QAction::triggered, this,
-            [this] { m_workspace->setTool(WorkspaceView::Tool::AddSuperellipse); });
-    connect(m_workspace, &WorkspaceView::toolChanged, this, [tSel, tCircle, tSuper](WorkspaceView::Tool t) {
-        (t == WorkspaceView::Tool::Select      ? tSel
-         : t == WorkspaceView::Tool::AddCircle ? tCircle
-                                               : tSuper)
-            ->setChecked(true);
+    const std::vector<std::pair<QAction*, WorkspaceView::Tool>> byTool{
+        {tSel, WorkspaceView::Tool::Select},
+        {tCircle, WorkspaceView::Tool::AddCircle},
+        {tSuper, WorkspaceView::Tool::AddSuperellipse},
+        {tWall, WorkspaceView::Tool::AddWall},
+        {tPolygon, WorkspaceView::Tool::AddPolygon},
+    };
+    for (const auto& [action, tool] : byTool)
+        connect(action, &QAction::triggered, this, [this, t = tool] { m_workspace->setTool(t); });
+    connect(m_workspace, &WorkspaceView::toolChanged, this, [byTool](WorkspaceView::Tool t) {
+        for (const auto& [action, tool] : byTool) {
+            if (tool == t) action->setChecked(true);
+        }
     });
     tb->addSeparator();
     tb->addActions(tools->actions());

@@ -7,6 +7,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalBlocker>
@@ -29,6 +30,20 @@ NumberBox* number(QWidget* parent, double lo, double hi) {
     return s;
 }
 enum Col { kName, kLength, kParent, kStart, kGoal, kCols };
+
+// A wall's length and direction (radians, first end to second); zeros for other shapes.
+struct WallFields {
+    double length = 0, angle = 0;
+};
+WallFields wallFields(const Obstacle& o) {
+    if (o.shape != Shape::Wall || o.vertices.size() != 2) return {};
+    const Vec2 d = o.vertices[1] - o.vertices[0];
+    return {d.norm(), std::atan2(d.y(), d.x())};
+}
+// Whether a box's value is another number than the one it was shown (beyond its rounding).
+bool differs(double box, double shown) {
+    return std::abs(box - shown) > 1e-6 * std::max(1.0, std::abs(shown));
+}
 }  // namespace
 
 PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(parent), m_doc(doc) {
@@ -52,6 +67,19 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     m_exp->setRange(2, Limits::kMaxExponent);
     m_exp->setSingleStep(2);
     m_exp->setKeyboardTracking(false);
+    m_angle = number(m_obsBox, -360, 360);
+    m_angle->setToolTip(tr("The superellipse's axes turned counter-clockwise, degrees"));
+    m_wallLength = number(m_obsBox, 1e-4, big);
+    m_wallAngle = number(m_obsBox, -360, 360);
+    m_wallAngle->setToolTip(tr("The wall's direction from its first end to its second, degrees"));
+    m_thickness = number(m_obsBox, 0, big);
+    m_thickness->setToolTip(tr("The wall's full width (0: a segment)"));
+    m_angle->setObjectName(QStringLiteral("obstacleAngle"));
+    m_wallLength->setObjectName(QStringLiteral("wallLength"));
+    m_wallAngle->setObjectName(QStringLiteral("wallAngle"));
+    m_thickness->setObjectName(QStringLiteral("wallThickness"));
+    m_corners = new QLabel(m_obsBox);
+    m_corners->setWordWrap(true);
     m_rep = number(m_obsBox, -1e3, 1e3);
     form->addRow(tr("Name"), m_name);
     form->addRow(tr("Shape"), m_shape);
@@ -67,16 +95,26 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     superForm->addRow(tr("Semi-axis a"), m_a);
     superForm->addRow(tr("Semi-axis b"), m_b);
     superForm->addRow(tr("Exponent (even)"), m_exp);
+    superForm->addRow(tr("Angle (deg)"), m_angle);
+    auto* wallPage = new QWidget(m_shapeFields);
+    auto* wallForm = new QFormLayout(wallPage);
+    wallForm->addRow(tr("Length"), m_wallLength);
+    wallForm->addRow(tr("Angle (deg)"), m_wallAngle);
+    wallForm->addRow(tr("Thickness"), m_thickness);
+    auto* polygonPage = new QWidget(m_shapeFields);
+    auto* polygonForm = new QFormLayout(polygonPage);
+    polygonForm->addRow(m_corners);
     form->addRow(tr("Repulsion P"), m_rep);
     form->insertRow(4, m_shapeFields);
     m_shapeFields->addWidget(circlePage);
     m_shapeFields->addWidget(superPage);
-    m_shapeFields->addWidget(new QWidget(m_shapeFields));  // page 2: a wall or polygon (its ends, vertices)
+    m_shapeFields->addWidget(wallPage);
+    m_shapeFields->addWidget(polygonPage);
     // One label column for the three forms.
     int labelWidth = 0;
     for (const QString& t : {tr("Centre x"), tr("Semi-axis a"), tr("Exponent (even)"), tr("Repulsion P")})
         labelWidth = std::max(labelWidth, fontMetrics().horizontalAdvance(t) + 8);
-    for (QFormLayout* f : {form, circleForm, superForm}) {
+    for (QFormLayout* f : {form, circleForm, superForm, wallForm, polygonForm}) {
         f->setContentsMargins(f == form ? f->contentsMargins() : QMargins());
         for (int r = 0; r < f->rowCount(); ++r) {
             if (QLayoutItem* l = f->itemAt(r, QFormLayout::LabelRole)) {
@@ -109,7 +147,8 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     connect(m_name, &QLineEdit::editingFinished, this, [this] { applyObstacle(); });
     connect(m_shape, &QComboBox::currentIndexChanged, this, [this] { applyObstacle(); });
     // A run of steps (arrows, buttons, wheel) of one box is one undo step; a typed value is its own.
-    for (NumberBox* b : {m_cx, m_cy, m_radius, m_a, m_b, m_rep}) {
+    for (NumberBox* b :
+         {m_cx, m_cy, m_radius, m_a, m_b, m_angle, m_wallLength, m_wallAngle, m_thickness, m_rep}) {
         connect(b, &QDoubleSpinBox::valueChanged, this,
                 [this, b] { applyObstacle(b->isStepping() ? b : nullptr); });
     }
@@ -141,7 +180,7 @@ void PropertyPanel::refresh() {
     m_obsBox->setEnabled(m_obstacle >= 0);
     {
         const QSignalBlocker b0(m_name), b1(m_shape), b2(m_cx), b3(m_cy), b4(m_radius), b5(m_a), b6(m_b),
-            b7(m_exp), b8(m_rep);
+            b7(m_exp), b8(m_rep), b9(m_angle), b10(m_wallLength), b11(m_wallAngle), b12(m_thickness);
         if (m_obstacle >= 0) {
             showObstacle(s.obstacles[static_cast<size_t>(m_obstacle)]);
         } else {
@@ -150,7 +189,8 @@ void PropertyPanel::refresh() {
             m_name->clear();
             m_shape->setCurrentIndex(-1);
             for (QAbstractSpinBox* b :
-                 std::initializer_list<QAbstractSpinBox*>{m_cx, m_cy, m_radius, m_a, m_b, m_exp, m_rep})
+                 std::initializer_list<QAbstractSpinBox*>{m_cx, m_cy, m_radius, m_a, m_b, m_exp, m_angle,
+                                                          m_wallLength, m_wallAngle, m_thickness, m_rep})
                 b->clear();
             m_shapeFields->setCurrentIndex(0);
         }
@@ -189,8 +229,18 @@ void PropertyPanel::showObstacle(const Obstacle& o) {
     m_b->setValue(o.semiAxes.y());
     m_exp->setValue(o.exponent);
     m_rep->setValue(o.repulsion);
+    m_angle->setValue(o.angle * 180.0 / M_PI);
+    const WallFields wf = wallFields(o);
+    m_wallLength->setValue(wf.length);
+    m_wallAngle->setValue(wf.angle * 180.0 / M_PI);
+    m_thickness->setValue(o.thickness);
+    m_corners->setText(o.shape == Shape::Polygon ? tr("%n corners: drag them in the view (the round handle "
+                                                      "turns it, the other square one scales it)",
+                                                      nullptr, static_cast<int>(o.vertices.size()))
+                                                 : QString());
     // Only the fields of its shape: a circle has a radius, no semi-axes and no exponent.
-    m_shapeFields->setCurrentIndex(o.shape == Shape::Circle ? 0 : o.shape == Shape::Superellipse ? 1 : 2);
+    m_shapeFields->setCurrentIndex(
+        static_cast<int>(std::find(kShapes.begin(), kShapes.end(), o.shape) - kShapes.begin()));
 }
 
 void PropertyPanel::applyObstacle(const QObject* stepper) {
@@ -209,6 +259,27 @@ void PropertyPanel::applyObstacle(const QObject* stepper) {
         o.radius = m_radius->value();
         o.semiAxes = Vec2(m_a->value(), m_b->value());
         o.exponent = m_exp->value() % 2 == 0 ? m_exp->value() : m_exp->value() + 1;
+        switch (o.shape) {
+            case Shape::Superellipse:
+                if (differs(m_angle->value(), o.angle * 180.0 / M_PI))
+                    o.angle = m_angle->value() * M_PI / 180.0;
+                break;
+            case Shape::Wall: {
+                // The ends follow the length and angle about the middle only when one of them was edited
+                // (the boxes show rounded values: rewriting the ends from them would move them).
+                const WallFields wf = wallFields(o);
+                const double len = m_wallLength->value(), angle = m_wallAngle->value() * M_PI / 180.0;
+                if (differs(len, wf.length) || differs(angle, wf.angle)) {
+                    const Vec2 mid = anchor(o), half = 0.5 * len * Vec2(std::cos(angle), std::sin(angle));
+                    o.vertices = {mid - half, mid + half};
+                }
+                o.thickness = m_thickness->value();
+                break;
+            }
+            case Shape::Circle:
+            case Shape::Polygon:
+                break;
+        }
     }
     o.repulsion = m_rep->value();
     const int key = stepper ? m_doc->stepMergeKey(stepper) : 0;

@@ -12,6 +12,7 @@ class QStackedWidget;
 class QTableWidget;
 class QGroupBox;
 class QCheckBox;
+class QLabel;
 
 namespace hppm::ui {
 
@@ -40,10 +41,14 @@ private:
     int m_obstacle = -1;
     QGroupBox* m_obsBox;
     QFormLayout* m_form;
-    QStackedWidget* m_shapeFields;  // page 0: a circle's radius; page 1: a superellipse's semi-axes, exponent
+    // One page per shape (kShapes' order): a circle's radius; a superellipse's semi-axes, exponent and angle;
+    // a wall's length, angle and thickness; a polygon's corner count (its corners are dragged in the view).
+    QStackedWidget* m_shapeFields;
     QLineEdit* m_name;
     QComboBox* m_shape;
-    NumberBox *m_cx, *m_cy, *m_radius, *m_a, *m_b, *m_rep;
+    NumberBox *m_cx, *m_cy, *m_radius, *m_a, *m_b, *m_angle, *m_rep;
+    NumberBox *m_wallLength, *m_wallAngle, *m_thickness;
+    QLabel* m_corners;
     StepSpinBox* m_exp;
     QTableWidget* m_links;
     QCheckBox* m_degrees;

@@ -43,16 +43,27 @@ void WorkspaceView::mousePressEvent(QMouseEvent* e) {
         setCursor(Qt::ClosedHandCursor);
         return;
     }
+    if (m_tool == Tool::AddPolygon) {
+        // A click on the first corner closes the polygon; any other adds a corner.
+        if (m_polygonClicks.size() >= 3 &&
+            QLineF(toScreen(m_polygonClicks.front()), e->position()).length() <= kHandlePx) {
+            finishPolygon();
+        } else {
+            m_polygonClicks.push_back(m_pressWorld);
+        }
+        update();
+        return;
+    }
     if (m_tool != Tool::Select) {
         m_drag = Drag::Add;
         return;
     }
-    // 1. Resize handles of the selected obstacle.
-    const auto hs = handles(m_selected);
-    for (size_t i = 0; i < hs.size(); ++i) {
-        if (QLineF(hs[i], e->position()).length() <= kHandlePx) {
-            const Obstacle& o = s.obstacles[static_cast<size_t>(m_selected)];
-            m_drag = o.shape == Shape::Circle ? Drag::ResizeRadius : (i == 0 ? Drag::ResizeA : Drag::ResizeB);
+    // 1. The handles of the selected obstacle: resize, turn, move a wall's end or a polygon's corner.
+    for (const Handle& h : handles(m_selected)) {
+        if (QLineF(toScreen(h.at), e->position()).length() <= kHandlePx) {
+            m_drag = Drag::Handle;
+            m_dragHandle = h;
+            m_dragOrigin = s.obstacles[static_cast<size_t>(m_selected)];
             m_mergeKey = m_doc->newMergeKey();
             return;
         }
@@ -98,6 +109,7 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
     const Scenario& s = m_doc->scenario();
     switch (m_drag) {
         case Drag::None:
+            if (m_tool == Tool::AddPolygon && !m_polygonClicks.empty()) update();  // the rubber band
             return;
         case Drag::Pan: {
             const QPointF d = e->position() - m_pressPos;
@@ -113,20 +125,16 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
         case Drag::MoveObstacle:
             m_doc->moveObstacle(m_selected, w + m_grabOffset, m_mergeKey);
             return;
-        case Drag::ResizeRadius:
-        case Drag::ResizeA:
-        case Drag::ResizeB: {
+        case Drag::Handle: {
             if (m_selected < 0) return;
-            Obstacle o = s.obstacles[static_cast<size_t>(m_selected)];
-            // In the shape's own axes (a turned superellipse's).
-            const Vec2 r = w - o.center;
-            const Vec2 d(std::cos(o.angle) * r.x() + std::sin(o.angle) * r.y(),
-                         std::cos(o.angle) * r.y() - std::sin(o.angle) * r.x());
-            if (m_drag == Drag::ResizeRadius) o.radius = std::max(0.01, d.norm());
-            if (m_drag == Drag::ResizeA) o.semiAxes.x() = std::max(0.01, std::abs(d.x()));
-            if (m_drag == Drag::ResizeB) o.semiAxes.y() = std::max(0.01, std::abs(d.y()));
-            m_doc->setObstacle(m_selected, o, tr("Resize %1").arg(QString::fromStdString(o.name)),
-                               m_mergeKey);
+            // From the obstacle as the drag found it; a drag that would make it invalid (a polygon that stops
+            // being convex, a wall of zero length) keeps the last valid one.
+            const std::optional<Obstacle> o = dragHandle(m_dragOrigin, m_dragHandle, w);
+            if (!o) return;
+            const QString what = m_dragHandle.kind == HandleKind::Rotate   ? tr("Turn %1")
+                                 : m_dragHandle.kind == HandleKind::Vertex ? tr("Move a corner of %1")
+                                                                           : tr("Resize %1");
+            m_doc->setObstacle(m_selected, *o, what.arg(QString::fromStdString(o->name)), m_mergeKey);
             return;
         }
         case Drag::Pose: {
@@ -157,7 +165,7 @@ void WorkspaceView::mouseReleaseEvent(QMouseEvent* e) {
     if (d == Drag::Add) {
         // A click without a drag adds a default-size obstacle; a drag sizes it.
         const bool click = QLineF(m_pressPos, e->position()).length() < 4;
-        addObstacleAt(m_tool == Tool::AddCircle ? Shape::Circle : Shape::Superellipse, m_pressWorld,
+        addObstacleAt(toolShape(), m_pressWorld,
                       click ? std::nullopt : std::optional<Vec2>(toWorld(e->position())));
         setTool(Tool::Select);
     }
@@ -227,9 +235,9 @@ QMenu* WorkspaceView::contextMenu(const QPointF& pos) {
         del->setEnabled(s.dof() > 1);
         menu->addAction(tr("Edit the links in Properties…"), this, [this] { emit propertiesRequested(-1); });
     } else {
-        menu->addAction(tr("Add a circle here"), this, [this, w] { addObstacleAt(Shape::Circle, w); });
-        menu->addAction(tr("Add a superellipse here"), this,
-                        [this, w] { addObstacleAt(Shape::Superellipse, w); });
+        for (const Shape k : kShapes)
+            menu->addAction(tr("Add a %1 here").arg(tr(shapeName(k))), this,
+                            [this, w, k] { addObstacleAt(k, w); });
     }
     menu->addSeparator();
     menu->addAction(tr("Fit to view"), this, &WorkspaceView::fitToView);
@@ -241,14 +249,34 @@ void WorkspaceView::showContextMenu(const QPointF& pos) {
 }
 
 void WorkspaceView::addObstacleAt(Shape shape, const Vec2& center, std::optional<Vec2> corner) {
-    Obstacle o;
-    o.shape = shape;
-    o.center = center;
-    o.radius = corner ? std::max(0.01, (*corner - center).norm()) : 0.3;
-    o.semiAxes = corner ? (*corner - center).cwiseAbs().cwiseMax(Vec2(0.01, 0.01)) : Vec2(0.5, 0.2);
-    o.exponent = 4;
+    // The shape table's drawn shape: without a corner, one of the default size (a circle of radius 0.3, a
+    // superellipse of semi-axes 0.5 and 0.2, a wall of length 0.5, a hexagon of radius 0.3).
+    Obstacle o = drawnShape(shape, center, corner.value_or(center));
     o.repulsion = 0.1;
     if (m_doc->addObstacle(o)) setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
+}
+
+void WorkspaceView::mouseDoubleClickEvent(QMouseEvent* e) {
+    // The press before this event has added the double click's point already.
+    if (m_tool == Tool::AddPolygon && e->button() == Qt::LeftButton) {
+        finishPolygon();
+        return;
+    }
+    QWidget::mouseDoubleClickEvent(e);
+}
+
+void WorkspaceView::finishPolygon() {
+    std::vector<Vec2> clicks;
+    clicks.swap(m_polygonClicks);
+    Obstacle o;
+    o.shape = Shape::Polygon;
+    o.vertices = convexHull(clicks);
+    o.repulsion = 0.1;
+    // Fewer than three distinct corners (or a sliver): nothing is added.
+    if (!checkShape(o, "polygon") && m_doc->addObstacle(o))
+        setSelectedObstacle(static_cast<int>(m_doc->scenario().obstacles.size()) - 1);
+    setTool(Tool::Select);
+    update();
 }
 
 void WorkspaceView::wheelEvent(QWheelEvent* e) {
@@ -270,6 +298,10 @@ void WorkspaceView::keyPressEvent(QKeyEvent* e) {
     if (e->key() == Qt::Key_Menu) {
         const QPoint at = mapFromGlobal(QCursor::pos());
         showContextMenu(rect().contains(at) ? QPointF(at) : QPointF(width() / 2.0, height() / 2.0));
+        return;
+    }
+    if ((e->key() == Qt::Key_Return || e->key() == Qt::Key_Enter) && m_tool == Tool::AddPolygon) {
+        finishPolygon();
         return;
     }
     if (e->key() == Qt::Key_Escape) {

@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <QPainter>
 #include <QPainterPath>
+#include <algorithm>
 #include <cmath>
 
 #include "hppm/geometry/Validity.h"
@@ -194,7 +195,7 @@ void WorkspaceView::drawObstacles(QPainter& p) const {
         for (const Vec2& q : obstacleOutline(o, 0)) poly << toScreen(q);
         QColor fill = c;
         fill.setAlpha(90);
-        p.setPen(QPen(c, 1.5));
+        p.setPen(QPen(c, o.shape == Shape::Wall ? 2.5 : 1.5));  // a wall of width 0 is its outline
         p.setBrush(fill);
         p.drawPolygon(poly);
         p.setBrush(Qt::NoBrush);
@@ -209,8 +210,15 @@ void WorkspaceView::drawObstacles(QPainter& p) const {
             p.drawPolygon(poly);
             p.setPen(QPen(kSelectColor, 1));
             p.setBrush(Qt::white);
-            for (const QPointF& h : handles(static_cast<int>(i))) {
-                p.drawRect(QRectF(h.x() - kHandlePx / 2, h.y() - kHandlePx / 2, kHandlePx, kHandlePx));
+            // A round handle turns the obstacle; a square one resizes it or moves a corner or an end.
+            for (const Handle& h : handles(static_cast<int>(i))) {
+                const QPointF q = toScreen(h.at);
+                const QRectF r(q.x() - kHandlePx / 2, q.y() - kHandlePx / 2, kHandlePx, kHandlePx);
+                if (h.kind == HandleKind::Rotate) {
+                    p.drawEllipse(r);
+                } else {
+                    p.drawRect(r);
+                }
             }
             p.setBrush(Qt::NoBrush);
         }
@@ -298,14 +306,26 @@ void WorkspaceView::drawPosesAndFrame(QPainter& p) const {
 
 void WorkspaceView::drawAddShape(QPainter& p) const {
     // The shape being added.
+    if (m_tool == Tool::AddPolygon && !m_polygonClicks.empty()) {
+        // The corners so far and the cursor, and the polygon they would make (their convex hull).
+        std::vector<Vec2> pts = m_polygonClicks;
+        pts.push_back(m_dragWorld);
+        QPolygonF hull;
+        for (const Vec2& q : convexHull(pts)) hull << toScreen(q);
+        p.setPen(QPen(kSelectColor, 1.5, Qt::DashLine));
+        p.drawPolygon(hull);
+        p.setPen(QPen(kSelectColor, 1));
+        p.setBrush(Qt::white);
+        for (const Vec2& q : m_polygonClicks) {
+            const QPointF c = toScreen(q);
+            p.drawRect(QRectF(c.x() - kHandlePx / 2, c.y() - kHandlePx / 2, kHandlePx, kHandlePx));
+        }
+        p.setBrush(Qt::NoBrush);
+        return;
+    }
     if (m_drag != Drag::Add) return;
-    Obstacle o;
-    o.shape = m_tool == Tool::AddCircle ? Shape::Circle : Shape::Superellipse;
-    o.center = m_pressWorld;
-    o.radius = std::max(1e-3, (m_dragWorld - m_pressWorld).norm());
-    o.semiAxes = (m_dragWorld - m_pressWorld).cwiseAbs().cwiseMax(Vec2(1e-3, 1e-3));
     QPolygonF poly;
-    for (const Vec2& q : obstacleOutline(o, 0)) poly << toScreen(q);
+    for (const Vec2& q : outline(drawnShape(toolShape(), m_pressWorld, m_dragWorld), 0)) poly << toScreen(q);
     p.setPen(QPen(kSelectColor, 1.5, Qt::DashLine));
     p.drawPolygon(poly);
 }
@@ -319,6 +339,15 @@ std::vector<WorkspaceView::LegendItem> WorkspaceView::legendItems() const {
                                   {kGripperColor, tr("gripper"), false, false},
                                   {QColor(0, 150, 60), tr("singular points"), true, false},
                                   {kCollisionColor, tr("collision (dashed)"), false, true}};
+    // Walls and polygons only when the scene has some (the paper's scenes keep the paper's legend).
+    const auto& obs = m_doc->scenario().obstacles;
+    auto has = [&](Shape k) {
+        return std::any_of(obs.begin(), obs.end(), [k](const Obstacle& o) { return o.shape == k; });
+    };
+    const bool walls = has(Shape::Wall);
+    if (walls) items.insert(items.begin() + 2, {kWallColor, tr("wall"), false, false});
+    if (has(Shape::Polygon))
+        items.insert(items.begin() + (walls ? 3 : 2), {kPolygonColor, tr("polygon obstacle"), true, false});
     if (m_doc->scenario().arm.hasLimits()) items.push_back({kLimitColor, tr("joint limits"), true, false});
     if (m_stale) items.push_back({kStaleColor, tr("last verified path"), false, false});
     if (m_failed) items.push_back({kFailedColor, tr("failed attempt"), false, true});

@@ -178,7 +178,9 @@ void WorkspaceView::clearGhostPose() {
 void WorkspaceView::setTool(Tool t) {
     if (t == m_tool) return;
     m_tool = t;
+    m_polygonClicks.clear();  // another tool drops a polygon being drawn
     setCursor(t == Tool::Select ? Qt::ArrowCursor : Qt::CrossCursor);
+    update();
     emit toolChanged(t);
 }
 
@@ -241,24 +243,25 @@ Vec2 WorkspaceView::toWorld(const QPointF& p) const {
     return {m_center.x() + (p.x() - cx) / m_scale, m_center.y() - (p.y() - cy) / m_scale};
 }
 
-std::vector<QPointF> WorkspaceView::handles(int obstacle) const {
+std::vector<Handle> WorkspaceView::handles(int obstacle) const {
     const auto& obs = m_doc->scenario().obstacles;
     if (obstacle < 0 || obstacle >= static_cast<int>(obs.size())) return {};
-    const Obstacle& o = obs[static_cast<size_t>(obstacle)];
-    // Walls and polygons have no resize handles yet (they move as a whole); a turned superellipse's handles
-    // sit on its own axes.
-    switch (o.shape) {
-        case Shape::Circle:
-            return {toScreen(o.center + Vec2(o.radius, 0))};
-        case Shape::Superellipse: {
-            const Vec2 ea(std::cos(o.angle), std::sin(o.angle)), eb(-ea.y(), ea.x());
-            return {toScreen(o.center + o.semiAxes.x() * ea), toScreen(o.center + o.semiAxes.y() * eb)};
-        }
-        case Shape::Wall:
-        case Shape::Polygon:
-            return {};
+    return hppm::handles(obs[static_cast<size_t>(obstacle)]);
+}
+
+Shape WorkspaceView::toolShape() const {
+    switch (m_tool) {
+        case Tool::AddCircle:
+            return Shape::Circle;
+        case Tool::AddWall:
+            return Shape::Wall;
+        case Tool::AddPolygon:
+            return Shape::Polygon;
+        case Tool::Select:
+        case Tool::AddSuperellipse:
+            break;
     }
-    return {};
+    return Shape::Superellipse;
 }
 
 }  // namespace hppm::ui

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "hppm/method/Planner.h"
+#include "hppm/model/Shape.h"
 #include "hppm/ui/ScenarioDocument.h"
 
 class QMenu;
@@ -19,7 +20,9 @@ namespace hppm::ui {
 class WorkspaceView : public QWidget {
     Q_OBJECT
 public:
-    enum class Tool { Select, AddCircle, AddSuperellipse };
+    /// AddWall: drag from one end to the other. AddPolygon: each click adds a corner (the polygon is their
+    /// convex hull); a double click, Enter or a click on the first corner closes it, Escape drops it.
+    enum class Tool { Select, AddCircle, AddSuperellipse, AddWall, AddPolygon };
 
     explicit WorkspaceView(ScenarioDocument* doc, QWidget* parent = nullptr);
 
@@ -85,6 +88,8 @@ public:
     void paintScene(QPainter& p, const QSize& size) const;
     /// The collision text for the current scenario ("" when start, goal and via poses are clear).
     QString collisionText() const { return m_collisionText; }
+    /// The corners of the polygon being drawn (Tool::AddPolygon), in scenario units.
+    const std::vector<Vec2>& polygonCorners() const { return m_polygonClicks; }
 
 public slots:
     void setFrame(int f);
@@ -104,11 +109,12 @@ protected:
     void mousePressEvent(QMouseEvent* e) override;
     void mouseMoveEvent(QMouseEvent* e) override;
     void mouseReleaseEvent(QMouseEvent* e) override;
+    void mouseDoubleClickEvent(QMouseEvent* e) override;
     void wheelEvent(QWheelEvent* e) override;
     void keyPressEvent(QKeyEvent* e) override;
 
 private:
-    enum class Drag { None, Pan, MoveObstacle, ResizeRadius, ResizeA, ResizeB, Pose, Add, Legend };
+    enum class Drag { None, Pan, MoveObstacle, Handle, Pose, Add, Legend };
     struct LegendItem {
         QColor color;
         QString text;
@@ -124,7 +130,12 @@ private:
     void updateCollisions();
     void drawArm(QPainter& p, const Vec& w, const QColor& color, double width, bool checkCollision,
                  bool fingersBrown) const;
-    std::vector<QPointF> handles(int obstacle) const;
+    /// The obstacle's editor handles (hppm/model/Shape.h), none for another index.
+    std::vector<Handle> handles(int obstacle) const;
+    /// The shape the active Add tool draws.
+    Shape toolShape() const;
+    /// Adds the polygon of the corners clicked so far (their convex hull) and returns to Select.
+    void finishPolygon();
     std::vector<Vec2> tipTrace(const PlanResult& r) const;
     std::vector<Vec2> tipTrace(const std::vector<Vec>& rows) const;
     void drawOverlays(QPainter& p) const;
@@ -172,6 +183,9 @@ private:
     PoseKind m_dragPose = PoseKind::Start;
     int m_dragVia = 0;
     int m_dragLink = -1;
+    Handle m_dragHandle{HandleKind::Radius, 0, Vec2::Zero()};
+    Obstacle m_dragOrigin;              // the obstacle as it was when a handle drag began
+    std::vector<Vec2> m_polygonClicks;  // Tool::AddPolygon: the corners clicked so far
 };
 
 /// A joint's range at a pose, as the workspace draws it (an arc at the joint): link `link`'s absolute angle
