@@ -224,8 +224,24 @@ private slots:
         shot(QStringLiteral("journey-1-scene"));
     }
 
+    // Where the parameters dock's controls are on screen (global top-left of each slider, box and button):
+    // a result must never move them (issue #23 item 4: a click would land between widgets).
+    QList<QPoint> parameterControls() const {
+        QList<QPoint> at;
+        auto* dock = m_w->findChild<QDockWidget*>(QStringLiteral("parametersDock"));
+        for (QWidget* w : dock->findChildren<QWidget*>()) {
+            if ((qobject_cast<QAbstractSlider*>(w) && !qobject_cast<QScrollBar*>(w)) ||
+                qobject_cast<QAbstractSpinBox*>(w) || qobject_cast<QPushButton*>(w) ||
+                qobject_cast<QComboBox*>(w))
+                if (w->isVisible()) at << w->mapToGlobal(QPoint(0, 0));
+        }
+        return at;
+    }
+
     void makeItFail_andRecoverWithAutoTune() {
         raiseDock(QStringLiteral("parametersDock"));
+        const QList<QPoint> controls = parameterControls();
+        QVERIFY(controls.size() > 8);
         ui::ParameterPanel* pp = m_w->parameterPanel();
         QAbstractSpinBox* box = pp->repulsionSpin(0);
         QVERIFY(box);
@@ -239,6 +255,10 @@ private slots:
         QVERIFY2(!m_w->lastResult().ok(), "a repulsion of 1e3 on the circle should not plan");
         QPushButton* tune = m_w->autoTuneButton();
         QTRY_VERIFY(tune->isVisible() && tune->isEnabled());
+        // The failure's long advice and the Auto-tune button moved nothing (the button is an extra control).
+        QList<QPoint> failed = parameterControls();
+        failed.removeOne(tune->mapToGlobal(QPoint(0, 0)));
+        QCOMPARE(failed, controls);
         shot(QStringLiteral("journey-2-failed"));
         QSignalSpy tuned(m_p.tuner, &ui::StudioTuner::tuneFinished);
         click(tune);
@@ -246,6 +266,7 @@ private slots:
         QVERIFY2(tuned[0][0].toBool(), qPrintable(tuned[0][2].toString()));
         waitPlanned();
         QVERIFY(m_w->lastResult().ok());
+        QCOMPARE(parameterControls(), controls);
         step(QStringLiteral("Auto-tune recovered: %1").arg(QString::fromStdString(m_w->lastResult().reason)));
         shot(QStringLiteral("journey-2-tuned"));
     }

@@ -12,6 +12,7 @@
 #include <QProcess>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QScrollBar>
 #include <QSignalSpy>
 #include <QtTest>
@@ -543,6 +544,44 @@ private slots:
                      xfer.contains(QString("resumed after waypoint %1").arg(k - 1)) &&
                      xfer.contains("halted"),
                  qPrintable(xfer));
+    }
+
+    void details_fitTheirColumn_atALaptopsWidth() {
+        // At 1366x768 the dock is about 840 px wide (the details column half of it): nothing in the details
+        // is wider than its column (no horizontal scroll bar, no cut line), even with the longest texts.
+        ui::SerialPanel p;
+        RobotProfile prof = defaultProfile();
+        prof.name = "CRS CataLyst-5 on the lab bench, elbow re-calibrated 2026-12-01 (A255-class defaults)";
+        p.setProfile(prof);
+        p.setPlan(m_s, m_plan);
+        connectSim(p, fast());
+        // The arm at Ready collides in case1 (L3 in C1): the long red warning is shown.
+        auto* warning = p.findChild<QLabel*>("robotWarning");
+        QTRY_VERIFY_WITH_TIMEOUT(!warning->text().isEmpty(), 5000);
+        p.resize(840, 230);
+        p.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&p));
+        auto* scroll = p.findChild<QScrollArea*>("robotDetails");
+        QVERIFY(scroll && scroll->widget());
+        QTRY_VERIFY(warning->isVisible());
+        QVERIFY2(scroll->widget()->width() <= scroll->viewport()->width(),
+                 qPrintable(QStringLiteral("details %1 px wide in a %2 px column")
+                                .arg(scroll->widget()->width())
+                                .arg(scroll->viewport()->width())));
+        QVERIFY(!scroll->horizontalScrollBar()->isVisible());
+        for (const char* name : {"robotWarning", "robotJoints", "robotState", "pathSummary", "profileName"}) {
+            auto* l = p.findChild<QLabel*>(name);
+            QVERIFY2(l, name);
+            const int right = l->mapTo(scroll->viewport(), QPoint(l->width(), 0)).x();
+            QVERIFY2(right <= scroll->viewport()->width(), qPrintable(QStringLiteral("%1 ends at %2 of %3 px")
+                                                                          .arg(name)
+                                                                          .arg(right)
+                                                                          .arg(scroll->viewport()->width())));
+            // And its text is not cut: wrapped lines fit its height.
+            if (l->wordWrap() && !l->text().isEmpty())
+                QVERIFY2(l->height() >= l->heightForWidth(l->width()), name);
+        }
+        p.disconnectRobot();
     }
 
     void robotPose_isEmittedAfterReads_andAlongTheTransfer_andClearedOnDisconnect() {

@@ -65,6 +65,9 @@ void SerialPanel::buildUi() {
     scroll->setWidget(details);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
+    // The details follow the column's width (their labels wrap); they scroll up and down only, so no line
+    // is ever cut on the right.
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     split->addWidget(scroll);
     split->addWidget(buildConsole(split));
     split->setStretchFactor(0, 1);
@@ -203,6 +206,8 @@ QWidget* SerialPanel::buildConnectionBox(QWidget* body) {
     m_conn.flow->addItem(tr("RTS/CTS"), QStringLiteral("hardware"));
     m_conn.flow->addItem(tr("XON/XOFF"), QStringLiteral("software"));
     m_conn.profile = new QLabel(conn);
+    m_conn.profile->setObjectName(QStringLiteral("profileName"));
+    m_conn.profile->setWordWrap(true);  // a long profile name wraps instead of widening the column
     auto* loadProfile = new QPushButton(tr("Profile…"), conn);
     auto* editProfileButton = new QPushButton(tr("Edit…"), conn);
     cl->addWidget(m_conn.portError, 0, 0, 1, 4);
@@ -214,9 +219,12 @@ QWidget* SerialPanel::buildConnectionBox(QWidget* body) {
     cl->addWidget(m_conn.stop, 2, 1);
     cl->addWidget(new QLabel(tr("Flow"), conn), 2, 2);
     cl->addWidget(m_conn.flow, 2, 3);
-    cl->addWidget(m_conn.profile, 3, 0, 1, 2);
-    cl->addWidget(loadProfile, 3, 2);
-    cl->addWidget(editProfileButton, 3, 3);
+    cl->addWidget(m_conn.profile, 3, 0, 1, 4);
+    auto* profileButtons = new QHBoxLayout;
+    profileButtons->addWidget(loadProfile);
+    profileButtons->addWidget(editProfileButton);
+    profileButtons->addStretch(1);
+    cl->addLayout(profileButtons, 4, 0, 1, 4);
     connect(loadProfile, &QPushButton::clicked, this, &SerialPanel::loadProfileFile);
     connect(editProfileButton, &QPushButton::clicked, this, &SerialPanel::editProfile);
     return conn;
