@@ -27,9 +27,18 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 // Random segments per shape and margin (the seam's verdict and clearance), and random swept motions (the
-// verifier's certificate), each against the brute-force reference.
+// verifier's certificate, the reference looking at kMotionPoses poses of each), each against the brute-force
+// reference. The sanitizer build (CI's second pass, ~10x slower) runs fewer of the same trials: the full
+// count took 97 s per row there, past QtTest's 300 s watchdog for the 12 rows of one function.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_UNDEFINED__)
+constexpr int kSegments = 200;
+constexpr int kMotions = 80;
+constexpr int kMotionPoses = 100;
+#else
 constexpr int kSegments = 600;
 constexpr int kMotions = 150;
+constexpr int kMotionPoses = 300;
+#endif
 
 Vec2 turn(const Vec2& v, double a) {
     return Vec2(std::cos(a) * v.x() - std::sin(a) * v.y(), std::sin(a) * v.x() + std::cos(a) * v.y());
@@ -268,7 +277,8 @@ private slots:
             "%d segments: %d touching, %d clear, %d within the reference's sampling error (%zu boundary "
             "samples, spacing %.2g)",
             kSegments, touching, clear, undecided, ref.samples.size(), ref.spacing);
-        QVERIFY(touching > 100 && clear > 100);  // both verdicts are exercised
+        // Both verdicts are exercised: at least a sixth of the segments each (100 of 600).
+        QVERIFY(touching > kSegments / 6 && clear > kSegments / 6);
     }
 
     void verifierNeverCertifiesATouch_data() { addShapes(); }
@@ -291,7 +301,7 @@ private slots:
             VerifyOptions opts;
             opts.margin = margin;
             const VerifyResult r = verifyPath(oneLink(base, len), {obstacle}, path, nullptr, nullptr, opts);
-            const int S = 300;
+            const int S = kMotionPoses;
             double worstHi = 1e300, worstLo = 1e300;
             bool meets = false;
             for (int k = 0; k <= S; ++k) {
@@ -321,7 +331,7 @@ private slots:
             }
         }
         qInfo("%d motions: %d touching, %d clear", kMotions, touching, clear);
-        QVERIFY(touching > 20 && clear > 20);
+        QVERIFY(touching > kMotions * 2 / 15 && clear > kMotions * 2 / 15);  // 20 of 150
     }
 
     void implicitFunctionHasTheShapesSign_data() { addShapes(); }
