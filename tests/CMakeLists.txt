@@ -36,6 +36,9 @@ hppm_add_test(bench_collision SOURCES core/bench_collision.cpp LIBS hppm::core h
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::core hppm::io LABELS core)
 hppm_add_test(tst_joint_limits SOURCES core/tst_joint_limits.cpp LIBS hppm::core hppm::io hppm::tune LABELS core tune)
 hppm_add_test(tst_shapes SOURCES core/tst_shapes.cpp LIBS hppm::core hppm::io LABELS core)
+# Its brute-force references run ~3.5 CPU-minutes under ASan (fewer trials there, see the file); QtTest's
+# 300 s watchdog per function would abort it on a loaded machine.
+set_tests_properties(tst_shapes PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=900000")
 if(TARGET hppm_ui)
   # The workspace view's predicate (a free function of hppm::ui) joins the agreement test when it is built.
   hppm_add_test(tst_collision SOURCES core/tst_collision.cpp LIBS hppm::core hppm::io hppm::ui LABELS core)
