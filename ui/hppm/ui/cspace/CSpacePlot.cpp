@@ -9,6 +9,19 @@ namespace hppm::ui {
 
 namespace {
 
+// The grid with each cell of `sp` cut into f x f: the fine cells tile the coarse ones, the first centre a
+// fine half-cell inside the coarse cell.
+GridSpec finerGrid(const GridSpec& sp, int f) {
+    GridSpec fine = sp;
+    fine.nx = sp.nx * f;
+    fine.ny = sp.ny * f;
+    fine.x0 = sp.x0 - 0.5 * sp.dx() + 0.5 * sp.dx() / f;
+    fine.x1 = sp.x1 + 0.5 * sp.dx() - 0.5 * sp.dx() / f;
+    fine.y0 = sp.y0 - 0.5 * sp.dy() + 0.5 * sp.dy() / f;
+    fine.y1 = sp.y1 + 0.5 * sp.dy() - 0.5 * sp.dy() / f;
+    return fine;
+}
+
 // Pale yellow (weak field, far from every pole) to dark red (near the singular points), so the grey mask,
 // the black zero set and the blue path stay readable on top of it.
 QCPColorGradient fieldGradient() {
@@ -146,13 +159,7 @@ void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
         const CSpaceGrid& g = scene.grid;
         const GridSpec& sp = g.spec;
         const int f = std::max(k, 1);
-        GridSpec fine = sp;
-        fine.nx = sp.nx * f;
-        fine.ny = sp.ny * f;
-        fine.x0 = sp.x0 - 0.5 * sp.dx() + 0.5 * sp.dx() / f;
-        fine.x1 = sp.x1 + 0.5 * sp.dx() - 0.5 * sp.dx() / f;
-        fine.y0 = sp.y0 - 0.5 * sp.dy() + 0.5 * sp.dy() / f;
-        fine.y1 = sp.y1 + 0.5 * sp.dy() - 0.5 * sp.dy() / f;
+        const GridSpec fine = finerGrid(sp, f);
         m = flatMap(p, fine, grey);
         auto put = [&](int fx, int fy, bool collides) {
             const bool out = outsideLimits(scene, fine.x(fx), fine.y(fy));
@@ -175,14 +182,7 @@ void drawMask(QCustomPlot* p, const CSpaceScene& scene) {
     } else if (k > 1) {
         const CSpaceGrid& g = scene.grid;
         const GridSpec& sp = g.spec;
-        GridSpec fine = sp;
-        fine.nx = sp.nx * k;
-        fine.ny = sp.ny * k;
-        // The fine cells tile the coarse ones: the first centre a fine half-cell inside the coarse cell.
-        fine.x0 = sp.x0 - 0.5 * sp.dx() + 0.5 * sp.dx() / k;
-        fine.x1 = sp.x1 + 0.5 * sp.dx() - 0.5 * sp.dx() / k;
-        fine.y0 = sp.y0 - 0.5 * sp.dy() + 0.5 * sp.dy() / k;
-        fine.y1 = sp.y1 + 0.5 * sp.dy() - 0.5 * sp.dy() / k;
+        const GridSpec fine = finerGrid(sp, k);
         m = flatMap(p, fine, grey);
         for (int iy = 0; iy < scene.rowsDone; ++iy) {
             for (int ix = 0; ix < sp.nx; ++ix) {
