@@ -35,6 +35,7 @@ hppm_core_library(model PUBLIC Eigen3::Eigen SOURCES
   hppm/model/Obstacle.cpp hppm/model/Obstacle.h
   hppm/model/Shape.cpp hppm/model/Shape.h
   hppm/model/Scenario.cpp hppm/model/Scenario.h
+  hppm/model/PlannerSettings.cpp hppm/model/PlannerSettings.h hppm/model/Issue.h
   hppm/model/Ik.cpp hppm/model/Ik.h
   hppm/model/Numeric.h hppm/model/SinCos.h
 )
@@ -73,7 +74,7 @@ foreach(t model geometry method tools robot)
 endforeach()
 
 hppm_core_library(io PUBLIC hppm_method hppm_robot Qt6::Core SOURCES
-  hppm/io/ScenarioJson.cpp hppm/io/ScenarioJson.h
+  hppm/io/ScenarioJson.cpp hppm/io/ScenarioJsonWrite.cpp hppm/io/ScenarioJson.h
   hppm/io/PathCsv.cpp hppm/io/PathCsv.h
   hppm/io/Report.cpp hppm/io/Report.h
   hppm/io/ProfileJson.cpp hppm/io/ProfileJson.h

@@ -17,6 +17,7 @@
 #include <optional>
 #include <thread>
 #include <tuple>
+#include <type_traits>
 
 #include "Convert.h"
 #include "Run.h"
@@ -176,6 +177,45 @@ struct PlanArgs {
     std::optional<int> maxSteps;
 };
 
+// The range of the number setting `member` (its row of the settings table).
+template <typename T>
+setting::Range<T> rangeOf(T PlannerSettings::*member) {
+    setting::Range<T> r;
+    forEachSetting([&](const auto& row) {
+        if constexpr (std::is_same_v<decltype(row.member), T PlannerSettings::*>) {
+            if (row.member == member) r = row.rule;
+        }
+    });
+    return r;
+}
+
+// A number option of plan() in its setting's range (the table's, as `hppm plan` checks it): the file
+// reader's words under the option's name ("radius: must be > 0, is 0").
+template <typename T>
+std::optional<T> checkedOption(const char* option, const std::optional<T>& value,
+                               T PlannerSettings::*member) {
+    if (value) {
+        if (const auto issue = checkRange(option, *value, rangeOf(member)))
+            throw pyb::value_error(issue->text());
+    }
+    return value;
+}
+
+// The tracking of a tracker / corrector pair, as `hppm plan --tracker` / `--corrector` (a corrector is a
+// choice of the full tracker, so it implies tracker='full').
+std::optional<Tracking> trackingOf(const std::optional<std::string>& tracker,
+                                   const std::optional<std::string>& corrector) {
+    if (corrector && *corrector != "broyden" && *corrector != "newton")
+        throw pyb::value_error("corrector: expected 'broyden' or 'newton', got '" + *corrector + "'");
+    if (tracker && *tracker != "plane" && *tracker != "full")
+        throw pyb::value_error("tracker: expected 'plane' or 'full', got '" + *tracker + "'");
+    if (tracker && *tracker == "plane" && corrector)
+        throw pyb::value_error("corrector: only with tracker='full'");
+    if (corrector) return *corrector == "newton" ? Tracking::FullNewton : Tracking::FullBroyden;
+    if (tracker) return *tracker == "plane" ? Tracking::Plane : Tracking::FullBroyden;
+    return std::nullopt;
+}
+
 PlanOverrides overrides(const PlanArgs& a) {
     PlanOverrides o;
     if (a.paper && a.adaptive.value_or(false))
@@ -184,40 +224,10 @@ PlanOverrides overrides(const PlanArgs& a) {
     if (a.adaptive) o.adaptiveRadius = *a.adaptive;
     if (a.firstCrossing) o.firstCrossing = *a.firstCrossing;
     if (a.stepGuard) o.stepGuard = *a.stepGuard;
-    if (a.corrector) {
-        if (*a.corrector == "broyden") {
-            o.corrector = Corrector::Broyden;
-        } else if (*a.corrector == "newton") {
-            o.corrector = Corrector::Newton;
-        } else {
-            throw pyb::value_error("corrector: expected 'broyden' or 'newton', got '" + *a.corrector + "'");
-        }
-        o.planeTracker = false;  // a corrector is a choice of the full tracker, as in `hppm plan`
-    }
-    if (a.tracker) {
-        if (*a.tracker != "plane" && *a.tracker != "full")
-            throw pyb::value_error("tracker: expected 'plane' or 'full', got '" + *a.tracker + "'");
-        if (*a.tracker == "plane" && a.corrector)
-            throw pyb::value_error("corrector: only with tracker='full'");
-        o.planeTracker = *a.tracker == "plane";
-    }
-    if (a.radius) {
-        if (!(*a.radius > 0 && *a.radius <= 1))
-            throw pyb::value_error("radius: expected a number in (0, 1], got " + std::to_string(*a.radius));
-        o.sphereRadius = *a.radius;
-    }
-    if (a.lambdaMin) {
-        if (const std::string bad = lambdaMinIssue(*a.lambdaMin); !bad.empty())
-            throw pyb::value_error("lambda_min: " + bad);
-        o.lambdaMin = *a.lambdaMin;
-    }
-    if (a.maxSteps) {
-        if (*a.maxSteps < 1 || *a.maxSteps > Limits::kMaxSteps)
-            throw pyb::value_error("max_steps: expected an integer in [1, " +
-                                   std::to_string(Limits::kMaxSteps) + "], got " +
-                                   std::to_string(*a.maxSteps));
-        o.maxSteps = *a.maxSteps;
-    }
+    if (const auto t = trackingOf(a.tracker, a.corrector)) o.tracking = *t;
+    o.sphereRadius = checkedOption("radius", a.radius, &PlannerSettings::sphereRadius);
+    o.lambdaMin = checkedOption("lambda_min", a.lambdaMin, &PlannerSettings::lambdaMin);
+    o.maxSteps = checkedOption("max_steps", a.maxSteps, &PlannerSettings::maxSteps);
     return o;
 }
 
@@ -594,36 +604,36 @@ PYBIND11_MODULE(hppm, m) {
             return std::string("Obstacle(?)");
         });
 
-    pyb::class_<PlannerSettings>(
+    pyb::class_<PlannerSettings> planner(
         m, "PlannerSettings",
-        "The scenario's planner settings (the file's \"planner\" object, same names).\n"
-        "scenario.planner is a view: setting a field edits the scenario. Assign a\n"
-        "whole new list to points_per_link (appending to the returned list edits a copy).")
+        "The scenario's planner settings (the file's \"planner\" object, same names: one attribute per\n"
+        "row of `hppm settings`). scenario.planner is a view: setting a field edits the scenario. Assign a\n"
+        "whole new list to points_per_link (appending to the returned list edits a copy). A value is\n"
+        "checked when the scenario is planned or checked (the file reader's rule and words).");
+    planner
         .def_readwrite("aux", &PlannerSettings::aux, "v x v aux rows (NumPy array), or None for the default.")
-        .def_readwrite("points_per_link", &PlannerSettings::pointsPerLink)
-        .def_readwrite("sphere_radius", &PlannerSettings::sphereRadius)
-        .def_readwrite("safety_margin", &PlannerSettings::safetyMargin)
-        .def_readwrite("max_steps", &PlannerSettings::maxSteps)
+        .def_readwrite("points_per_link", &PlannerSettings::pointsPerLink);
+    forEachFileSetting([&](const auto& row) {
+        using T = typename std::decay_t<decltype(row)>::Type;
+        if constexpr (!std::is_same_v<T, Tracking>) planner.def_readwrite(row.key, row.member, row.help);
+    });
+    planner
+        .def_property(
+            "tracker", [](const PlannerSettings& p) { return p.fullTracker() ? "full" : "plane"; },
+            [](PlannerSettings& p, const std::string& n) {
+                const Tracking t = *trackingOf(n, std::nullopt);
+                if (t == Tracking::Plane || !p.fullTracker()) p.tracking = t;  // 'full' keeps the corrector
+            },
+            "'plane' (g(s, lambda) = 0 in the homotopy plane) or 'full' (the paper's [H; S]).")
         .def_property(
             "corrector",
-            [](const PlannerSettings& p) { return p.corrector == Corrector::Newton ? "newton" : "broyden"; },
-            [](PlannerSettings& p, const std::string& n) {
-                if (n != "broyden" && n != "newton")
-                    throw pyb::value_error("corrector: expected 'broyden' or 'newton', got '" + n + "'");
-                p.corrector = n == "newton" ? Corrector::Newton : Corrector::Broyden;
-            })
-        .def_property(
-            "tracker", [](const PlannerSettings& p) { return p.planeTracker ? "plane" : "full"; },
-            [](PlannerSettings& p, const std::string& n) {
-                if (n != "plane" && n != "full")
-                    throw pyb::value_error("tracker: expected 'plane' or 'full', got '" + n + "'");
-                p.planeTracker = n == "plane";
-            })
-        .def_readwrite("adaptive_radius", &PlannerSettings::adaptiveRadius)
-        .def_readwrite("step_guard", &PlannerSettings::stepGuard)
-        .def_readwrite("first_crossing", &PlannerSettings::firstCrossing)
-        .def_readwrite("max_crossings", &PlannerSettings::maxCrossings)
-        .def_readwrite("lambda_min", &PlannerSettings::lambdaMin);
+            [](const PlannerSettings& p) {
+                return p.tracking == Tracking::FullNewton ? "newton" : "broyden";
+            },
+            [](PlannerSettings& p, const std::string& n) { p.tracking = *trackingOf(std::nullopt, n); },
+            "The full tracker's corrector, 'broyden' (the paper's) or 'newton'; setting it sets "
+            "tracker='full'\n"
+            "(a corrector means nothing to the plane tracker, which reads 'broyden').");
 
     pyb::class_<Scenario>(
         m, "Scenario",

@@ -75,13 +75,14 @@ class PlannerSettings:
     sphere_radius: float
     safety_margin: float
     max_steps: int
-    corrector: str  # 'broyden' | 'newton'
+    corrector: str  # 'broyden' | 'newton' (the full tracker's; setting it sets tracker = 'full')
     tracker: str  # 'plane' | 'full'
     adaptive_radius: bool
     step_guard: bool
     first_crossing: bool
     max_crossings: int
     lambda_min: float
+    limit_repulsion: float
 
 class Scenario:
     """A planning problem: arm, start / via / goal poses (absolute link angles, rad), obstacles, settings."""

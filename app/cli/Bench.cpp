@@ -113,15 +113,14 @@ void setPath(Run& run, const Scenario& s, const std::vector<Vec>& rows, const Ve
 Run runHppm(const Scenario& s, const std::string& planner, double step) {
     PlanOverrides o;
     o.sphereRadius = step;
-    o.corrector = Corrector::Broyden;
+    o.tracking = Tracking::FullBroyden;
     o.adaptiveRadius = false;
-    o.planeTracker = false;
-    if (planner == "hppm-newton") o.corrector = Corrector::Newton;
-    if (planner == "hppm-plane") o.planeTracker = true;
+    if (planner == "hppm-newton") o.tracking = Tracking::FullNewton;
+    if (planner == "hppm-plane") o.tracking = Tracking::Plane;
     if (planner == "hppm-fast") {
         o.adaptiveRadius = true;
         o.stepGuard = true;
-        o.planeTracker = true;
+        o.tracking = Tracking::Plane;
     }
     Run run;
     bench::allocStart();

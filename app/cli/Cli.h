@@ -93,7 +93,7 @@ struct OptionKey {
 ///     const double b = o.number("budget-s", leftOpen(0, 86400));  // doubles take a Range
 ///     const auto frame = o.maybe<int>("frame", atLeast(0));        // nullopt when not given
 ///     const Heat h = o.choice("heat", {{"field", Heat::Field}, {"none", Heat::None}}, Heat::Field);
-///     const auto c = o.maybeChoice<Corrector>("corrector", {{"broyden", Corrector::Broyden}, ...});
+///     const auto t = o.maybeChoice<bool>("tracker", {{"plane", false}, {"full", true}});
 ///     if (!o.ok()) return o.fail();                                 // one line on stderr, exit 2
 class Options {
 public:
@@ -147,7 +147,7 @@ public:
     E choice(const OptionKey& key, Names<E> names, E fallback) {
         return maybeChoice<E>(key, names).value_or(fallback);
     }
-    /// The same without a fallback (name the type: maybeChoice<Corrector>(...)); nullopt when absent.
+    /// The same without a fallback (name the type: maybeChoice<bool>(...)); nullopt when absent.
     template <typename E>
     std::optional<E> maybeChoice(const OptionKey& key, Names<E> names) {
         if (!isSet(key)) return std::nullopt;

@@ -5,6 +5,7 @@
 
 #include "Cli.h"
 #include "RobotPath.h"
+#include "RunOptions.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
@@ -50,57 +51,19 @@ int cmdPlan(const QStringList& args) {
                            QStringLiteral("PATH"));
     QCommandLineOption report(QStringLiteral("report"), QStringLiteral("write the JSON report to FILE"),
                               QStringLiteral("FILE"));
-    QCommandLineOption corr(QStringLiteral("corrector"), QStringLiteral("broyden (default) or newton"),
-                            QStringLiteral("NAME"));
-    QCommandLineOption adaptive(QStringLiteral("adaptive"),
-                                QStringLiteral("adaptive sphere radius (guarded; the default unless the "
-                                               "scenario says \"adaptive_radius\": false)"));
-    QCommandLineOption paper(QStringLiteral("paper"),
-                             QStringLiteral("the paper's fixed-radius mode: spheres of planner.sphere_radius "
-                                            "(Case 1: 146 spheres, Case 2: 325)"));
-    QCommandLineOption first(QStringLiteral("first-crossing"),
-                             QStringLiteral("stop at the first lambda = 1 crossing (the paper's rule)"));
-    QCommandLineOption noGuard(QStringLiteral("no-guard"), QStringLiteral("disable the step guard"));
-    QCommandLineOption tracker(
-        QStringLiteral("tracker"),
-        QStringLiteral("plane (default: g(s, lambda) = 0, 2 unknowns) or full ([H; S] with "
-                       "--corrector; the paper's tracker)"),
-        QStringLiteral("NAME"));
-    QCommandLineOption radius(QStringLiteral("radius"), QStringLiteral("sphere radius"), QStringLiteral("R"));
-    QCommandLineOption lambdaMin(
-        QStringLiteral("lambda-min"),
-        QStringLiteral("band below lambda = 0 to track through: go on while lambda >= X (X in [-10, 0]; "
-                       "0 = stop at the first lambda < 0; default: the scenario's planner.lambda_min)"),
-        QStringLiteral("X"));
     QCommandLineOption quiet(QStringLiteral("quiet"), QStringLiteral("print only the status line"));
     QCommandLineOption profile(QStringLiteral("profile"),
                                QStringLiteral("plan within the joint limits of this robot profile (JSON; the "
                                               "scenario's links get the profile's axis limits)"),
                                QStringLiteral("FILE"));
-    p.addOptions(
-        {out, report, corr, tracker, adaptive, paper, first, noGuard, radius, lambdaMin, quiet, profile});
+    p.addOptions({out, report, quiet, profile});
+    const RunOptions runOptions(p);
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("plan takes one SCENARIO"));
 
     Options o(p);
     PlanOverrides ov;
-    ov.corrector =
-        o.maybeChoice<Corrector>(corr, {{"broyden", Corrector::Broyden}, {"newton", Corrector::Newton}});
-    if (o.isSet(corr)) ov.planeTracker = false;  // a corrector is a choice of the full tracker
-    if (const auto t = o.maybeChoice<bool>(tracker, {{"plane", true}, {"full", false}})) {
-        if (*t && o.isSet(corr)) o.reject(corr, "only with --tracker full");
-        ov.planeTracker = *t;
-    }
-    if (o.flag(adaptive) && o.flag(paper)) o.reject(paper, "--paper and --adaptive exclude each other");
-    if (o.flag(adaptive)) ov.adaptiveRadius = true;
-    if (o.flag(paper)) setPaperMode(ov);
-    if (o.flag(first)) ov.firstCrossing = true;
-    if (o.flag(noGuard)) ov.stepGuard = false;
-    ov.sphereRadius = o.maybe(radius, leftOpen(0, 1));
-    ov.lambdaMin = o.maybe(lambdaMin, Range<double>{});  // lambdaMinIssue says what is wrong
-    if (ov.lambdaMin) {
-        if (const std::string bad = lambdaMinIssue(*ov.lambdaMin); !bad.empty()) o.reject(lambdaMin, bad);
-    }
+    runOptions.read(o, ov);
     if (!o.ok()) return o.fail();
 
     const auto load = io::loadScenario(p.positionalArguments()[0]);

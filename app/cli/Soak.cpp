@@ -31,6 +31,7 @@
 
 #include "Cli.h"
 #include "Progress.h"
+#include "RunOptions.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/Report.h"
@@ -268,13 +269,12 @@ ChildOutcome runIsolated(RunFn run, double hangS) {
 struct SoakArgs {
     long long n = 100;
     unsigned long long seed0 = 1;
-    int steps = 3000;
+    SettingOverrides run;  // the planner options (RunOptions): --max-steps defaults to 3000 here
     double limitMs = 2000;
     int nSlow = 10;
     double hangS = 40;
     QString dir, json;  // empty = not asked for
     bool dumpAll = false, isolate = true, verbose = false;
-    bool paper = false, adaptive = false;  // --paper / --adaptive: one radius mode for every scene
 };
 
 // Parses and checks the options; an exit code when the command must stop here.
@@ -290,9 +290,6 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
                              QStringLiteral("N"), QStringLiteral("100"));
     QCommandLineOption seed(QStringLiteral("seed"), QStringLiteral("first seed (default 1)"),
                             QStringLiteral("S"), QStringLiteral("1"));
-    QCommandLineOption maxSteps(QStringLiteral("max-steps"),
-                                QStringLiteral("step limit per segment (default 3000)"), QStringLiteral("K"),
-                                QStringLiteral("3000"));
     QCommandLineOption timeLimit(QStringLiteral("time-limit-ms"),
                                  QStringLiteral("CPU-time deadline per scenario, ms (default 2000)"),
                                  QStringLiteral("T"), QStringLiteral("2000"));
@@ -315,13 +312,12 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
                                  QStringLiteral("plan in this process (for a debugger) instead of one forked "
                                                 "child per case; a crash then ends the soak"));
     QCommandLineOption verbose(QStringLiteral("verbose"), QStringLiteral("one line per case"));
-    QCommandLineOption paper(QStringLiteral("paper"),
-                             QStringLiteral("every scene in the paper's fixed-radius mode (the generator "
-                                            "otherwise draws the radius mode per scene)"));
-    QCommandLineOption adaptive(QStringLiteral("adaptive"),
-                                QStringLiteral("every scene with the adaptive radius (guarded)"));
-    p.addOptions({count, seed, maxSteps, timeLimit, json, dumpDir, dumpAll, slowest, hang, inProcess, verbose,
-                  paper, adaptive});
+    p.addOptions({count, seed, timeLimit, json, dumpDir, dumpAll, slowest, hang, inProcess, verbose});
+    // The planner settings for every scene (the generator draws them per scene otherwise); the step limit
+    // defaults to 3000 so that a failing scene ends soon.
+    SettingOverrides fallback;
+    fallback.maxSteps = 3000;
+    const RunOptions runOptions(p, fallback);
     p.process(args);
     if (!p.positionalArguments().isEmpty())
         return usageError(p, QStringLiteral("soak takes no positional arguments"));
@@ -329,13 +325,10 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
     Options o(p);
     a.n = o.number(count, atLeast(1LL));
     a.seed0 = o.number(seed, atLeast(0ULL));
-    a.steps = o.number(maxSteps, atLeast(1));
     a.limitMs = o.number(timeLimit, positive());
     a.nSlow = o.number(slowest, atLeast(0));
     a.hangS = o.number(hang, positive(), std::max(30.0, 20.0 * a.limitMs / 1000.0));
-    a.paper = o.flag(paper);
-    a.adaptive = o.flag(adaptive);
-    if (a.paper && a.adaptive) o.reject(paper, "--paper and --adaptive exclude each other");
+    runOptions.read(o, a.run);
     if (!o.ok()) return o.fail();
     a.dir = p.value(dumpDir);
     if (!a.dir.isEmpty() && !QDir().mkpath(a.dir))
@@ -350,9 +343,7 @@ std::optional<int> parseSoakArgs(const QStringList& args, SoakArgs& a) {
 // Plans, checks, dumps the report (when asked) and returns "status\tcpu_ms\tsteps\tproblem\n".
 std::string planAndCheck(const SoakArgs& a, std::uint64_t sd, const Scenario& s, Watchdog* watchdog) {
     PlanOverrides ov;
-    ov.maxSteps = a.steps;
-    if (a.paper) setPaperMode(ov);
-    if (a.adaptive) ov.adaptiveRadius = true;
+    static_cast<SettingOverrides&>(ov) = a.run;
     const double start = threadCpuSeconds(), deadline = start + a.limitMs / 1000.0;
     if (watchdog) watchdog->arm();
     const PlanResult r = plan(s, ov, [deadline] { return threadCpuSeconds() >= deadline; });
@@ -478,7 +469,7 @@ SoakTally runSoak(const SoakArgs& a) {
 
 void printSoakSummary(const SoakArgs& a, const SoakTally& t) {
     std::printf("soak: %lld scenarios (seeds %llu..%llu), max-steps %d, time limit %.0f ms, %.1f s total\n",
-                a.n, a.seed0, a.seed0 + static_cast<unsigned long long>(a.n) - 1, a.steps, a.limitMs,
+                a.n, a.seed0, a.seed0 + static_cast<unsigned long long>(a.n) - 1, *a.run.maxSteps, a.limitMs,
                 t.seconds);
     std::printf("status histogram:\n");
     for (const auto& [name, k] : t.histogram) std::printf("  %-20s %6lld\n", name.c_str(), k);
@@ -512,7 +503,7 @@ std::string writeSoakJson(const SoakArgs& a, const SoakTally& t) {
     o["format"] = "hppm-soak";
     o["count"] = static_cast<double>(a.n);
     o["first_seed"] = static_cast<double>(a.seed0);
-    o["max_steps"] = a.steps;
+    o["max_steps"] = *a.run.maxSteps;
     o["time_limit_ms"] = a.limitMs;
     o["seconds"] = t.seconds;
     QJsonObject h;

@@ -4,12 +4,24 @@
 // the workspace view's predicate all give the same answer. Boundary points come
 // from bisecting random joint-space lines between a valid and an invalid pose; the samples are the bracket's
 // ends (within 1e-12 of the boundary) and random poses within 1e-3 (inf-norm) of it.
+//
+// Those predicates are three computations, not seven: validation, clearance and configurationClearance are
+// one (ObstacleConstraint::clearance); isValid, blockingObstacle, firstViolation, the C-space mask and the
+// workspace view are the seam's scan; the verifier runs its own pair loop. All three share the pair
+// arithmetic of PairBounds.h and Shapes.h, so agreeing with each other proves nothing about it: every sample
+// is also held against an exact clearance written out in this test (ReferenceClearance: the exact segment
+// distance to a circle, and to a superellipse its convex implicit function's minimum along the link and the
+// distance to its boundary curve), within the certified bound's own error.
 
 #include <QtTest>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <thread>
 
 #include "../TestUtil.h"
+#include "../support/PlainField.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/geometry/Verifier.h"
 #include "hppm/io/Builtins.h"
@@ -63,6 +75,120 @@ Violation bruteFirst(const Validity& c, const Vec& w) {
     return {};
 }
 
+// Distance from p to segment [a, b].
+double pointSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double len2 = d.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (a + t * d - p).norm();
+}
+
+// The minimum of a unimodal function on [lo, hi] (golden-section search to the last bits) and its argument.
+template <class F>
+double unimodalMin(F f, double lo, double hi, double* at = nullptr) {
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    while (hi - lo > 1e-14 * (1 + std::abs(lo))) {
+        const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+        if (f(m1) < f(m2)) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    if (at) *at = 0.5 * (lo + hi);
+    return f(0.5 * (lo + hi));
+}
+
+// The exact clearance of a pose, written out here: the least distance - margin over every link and obstacle,
+// the links placed by the test's own kinematics (tests/support/PlainField.h); -infinity when some link
+// reaches into an obstacle deeper than rounding (1e-9). A circle's distance is exact. A superellipse |x -
+// xc|^e / A^e + |y - yc|^e / B^e <= 1: its implicit function is convex along a link, so its minimum there
+// decides whether they meet; otherwise the distance to its boundary curve (xc + A c^(2/e), yc + B s^(2/e),
+// signed powers of cos and sin), sampled once per obstacle and refined around the nearest sample. Pairs
+// farther than the best so far by the circumscribed circle are skipped.
+class ReferenceClearance {
+public:
+    explicit ReferenceClearance(const Scenario& s) : m_s(s), m_arm(test::plainArm(s)) {
+        for (const Obstacle& o : s.obstacles) {
+            std::vector<Vec2> pts;
+            if (o.shape == Shape::Superellipse) {
+                for (int k = 0; k < kSamples; ++k) pts.push_back(boundary(o, k * step()));
+            }
+            m_samples.push_back(std::move(pts));
+        }
+    }
+
+    double operator()(const Vec& w) const {
+        // Every pair with a cheap lower bound on its distance (to the circumscribed circle), the nearest
+        // first; the exact distance only while a pair could still be the nearest.
+        struct Pair {
+            double bound;
+            Vec2 a, b;
+            size_t obstacle;
+        };
+        std::vector<Pair> pairs;
+        for (int t = 0; t < m_s.dof(); ++t) {
+            double bx = m_arm.x0, by = m_arm.y0, tx = 0, ty = 0;
+            const int parent = m_arm.parent[static_cast<size_t>(t)];
+            if (parent >= 0) test::plainTip(m_arm, w, parent, bx, by);
+            test::plainTip(m_arm, w, t, tx, ty);
+            for (size_t j = 0; j < m_s.obstacles.size(); ++j) {
+                const Obstacle& o = m_s.obstacles[j];
+                const double outer = o.shape == Shape::Circle ? o.radius : o.semiAxes.norm();
+                pairs.push_back({pointSegment(o.center, Vec2(bx, by), Vec2(tx, ty)) - outer, Vec2(bx, by),
+                                 Vec2(tx, ty), j});
+            }
+        }
+        std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.bound < y.bound; });
+        double best = std::numeric_limits<double>::infinity();
+        for (const Pair& p : pairs) {
+            if (p.bound - m_s.planner.safetyMargin > best) break;
+            const double d = distance(p.obstacle, p.a, p.b);
+            if (d < 0) return -std::numeric_limits<double>::infinity();  // deeper than rounding
+            best = std::min(best, d - m_s.planner.safetyMargin);
+        }
+        return best;
+    }
+
+private:
+    static constexpr int kSamples = 1024;
+    static double step() { return 2 * M_PI / kSamples; }
+    static Vec2 boundary(const Obstacle& o, double th) {
+        const double c = std::cos(th), sn = std::sin(th), e = o.exponent;
+        return o.center + Vec2(o.semiAxes.x() * std::copysign(std::pow(std::abs(c), 2.0 / e), c),
+                               o.semiAxes.y() * std::copysign(std::pow(std::abs(sn), 2.0 / e), sn));
+    }
+    // Distance from segment [a, b] to obstacle j: 0 when they touch or meet within rounding (1e-9), -1 when
+    // the segment reaches into the obstacle deeper than that.
+    double distance(size_t j, const Vec2& a, const Vec2& b) const {
+        const Obstacle& o = m_s.obstacles[j];
+        if (o.shape == Shape::Circle) {
+            const double d = pointSegment(o.center, a, b) - o.radius;
+            return d < -1e-9 ? -1.0 : std::max(d, 0.0);
+        }
+        auto implicit = [&](double t) {
+            const Vec2 p = a + t * (b - a);
+            return std::pow(std::abs(p.x() - o.center.x()) / o.semiAxes.x(), o.exponent) +
+                   std::pow(std::abs(p.y() - o.center.y()) / o.semiAxes.y(), o.exponent) - 1.0;
+        };
+        const double inside = std::min({implicit(0.0), implicit(1.0), unimodalMin(implicit, 0.0, 1.0)});
+        if (inside < -1e-9) return -1.0;
+        if (inside <= 0) return 0.0;
+        const std::vector<Vec2>& pts = m_samples[j];
+        size_t k = 0;
+        for (size_t i = 1; i < pts.size(); ++i)
+            if (pointSegment(pts[i], a, b) < pointSegment(pts[k], a, b)) k = i;
+        const double th = static_cast<double>(k) * step();
+        const double refined = unimodalMin([&](double x) { return pointSegment(boundary(o, x), a, b); },
+                                           th - step(), th + step());
+        return std::min(refined, pointSegment(pts[k], a, b));
+    }
+
+    const Scenario& m_s;
+    test::PlainArm m_arm;
+    std::vector<std::vector<Vec2>> m_samples;  // per obstacle: its boundary, sampled (superellipses)
+};
+
 Scenario withMargin(const char* name, double margin) {
     Scenario s = test::builtin(name);
     s.name += "+margin";
@@ -77,8 +203,8 @@ class TestCollision : public QObject {
 
     // Every predicate on pose w; returns the checker's verdict. QVERIFY needs a void function: failures are
     // reported through `ok`.
-    static bool agree(const Scenario& s, const Validity& checker, const CSpaceSampler& sampler, const Vec& w,
-                      QString& why) {
+    static bool agree(const Scenario& s, const Validity& checker, const CSpaceSampler& sampler,
+                      const ReferenceClearance& reference, const Vec& w, QString& why) {
         const bool valid = checker.isValid(w);
         auto differs = [&](const char* what, bool accepts) {
             if (accepts == valid) return false;
@@ -94,6 +220,23 @@ class TestCollision : public QObject {
         if (differs("configurationClearance",
                     configurationClearance(s.arm, s.obstacles, w, s.planner.safetyMargin).clearance > 0))
             return false;
+        // The exact clearance: -infinity (a link meets an obstacle) only for an invalid pose; otherwise
+        // within the certified bounds of the nearest pair, lower <= exact <= lower + error (exact for
+        // circles).
+        const double exact = reference(w);
+        const ClearanceAt bound = checker.clearance(w);
+        const bool meets = std::isinf(exact);
+        if (meets
+                ? valid
+                : !(exact >= bound.clearance - 1e-9 && exact <= bound.clearance + bound.errorBound + 1e-9)) {
+            why = QStringLiteral(
+                      "the exact clearance is %1 (certified lower bound %2, error %3), isValid says %4")
+                      .arg(exact, 0, 'g', 12)
+                      .arg(bound.clearance, 0, 'g', 12)
+                      .arg(bound.errorBound, 0, 'g', 3)
+                      .arg(valid ? "valid" : "invalid");
+            return false;
+        }
 #ifdef HPPM_TEST_UI
         if (differs("workspace view", !ui::poseCollision(s, w).has_value())) return false;
         if (const auto pc = ui::poseCollision(s, w)) {
@@ -155,6 +298,7 @@ class TestCollision : public QObject {
     static Counts run(const Scenario& s) {
         const Validity checker = Validity::forScenario(s);
         const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+        const ReferenceClearance reference(s);
         std::mt19937_64 rng(0xC0111DE ^ std::hash<std::string>{}(s.name));  // each scenario its own lines
         std::vector<Vec> seeds = validSeeds(s, checker, rng);
         if (seeds.empty()) qFatal("%s: no valid pose found", s.name.c_str());
@@ -163,7 +307,7 @@ class TestCollision : public QObject {
         QString why;
         auto check = [&](const Vec& w) {
             ++n.samples;
-            if (!agree(s, checker, sampler, w, why)) {
+            if (!agree(s, checker, sampler, reference, w, why)) {
                 qWarning().noquote() << QString::fromStdString(s.name) << why;
                 return false;
             }

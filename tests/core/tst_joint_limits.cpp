@@ -260,7 +260,7 @@ private slots:
         FieldOut out;
         out.grad = grad.data();
         out.limits = &sum;
-        const double W = m.eval(s.arm, w.data(), sc, out);
+        const double W = m.eval(w.data(), sc, out);
         QVERIFY(std::abs(sum - expected) < 1e-12 * expected);
         QVERIFY(std::abs(W - P * expected) < 1e-12 * W);
         for (int i = 0; i < 3; ++i) {
@@ -268,7 +268,7 @@ private slots:
             Vec a = w, b = w;
             a[i] -= h;
             b[i] += h;
-            const double fd = (m.eval(s.arm, b.data(), sc) - m.eval(s.arm, a.data(), sc)) / (2 * h);
+            const double fd = (m.eval(b.data(), sc) - m.eval(a.data(), sc)) / (2 * h);
             QVERIFY2(std::abs(fd - grad[i]) < 1e-6 * std::max(1.0, std::abs(fd)),
                      qPrintable(QString("d/dw%1: %2 vs %3").arg(i).arg(grad[i]).arg(fd)));
         }
@@ -276,7 +276,7 @@ private slots:
         const FieldModel none(bare, {}, {2, 2, 2}, 0.0, {}, P);
         QVERIFY(none.limitTerms().empty());
         FieldScratch noneScratch(none);
-        QCOMPARE(none.eval(bare, w.data(), noneScratch), 0.0);
+        QCOMPARE(none.eval(w.data(), noneScratch), 0.0);
     }
 
     // The method never leaves the limits: on scenes whose plan without limits leaves them (two-link and case1
@@ -333,7 +333,7 @@ private slots:
                   qPrintable(name), P, outside, free.path.size(), r.lo, r.hi, within.reason.c_str());
         }
         if (!tune) return;
-        s.planner.limitRepulsion = PlannerSettings::kDefaultLimitRepulsion;
+        s.planner.limitRepulsion = PlannerSettings{}.limitRepulsion;
         tune::TuneOptions o;
         o.seed = 1;
         o.budgetSeconds = 300;  // deterministic per seed: the budget only guards against a hang
@@ -358,7 +358,7 @@ private slots:
         QCOMPARE(io::toJson(*b.scenario), j);
         for (int k = 0; k < s.dof(); ++k) QCOMPARE(b.scenario->arm.link(k).limits, s.arm.link(k).limits);
         Scenario c = s;
-        c.planner.limitRepulsion = PlannerSettings::kDefaultLimitRepulsion;
+        c.planner.limitRepulsion = PlannerSettings{}.limitRepulsion;
         QVERIFY(!io::toJson(c).contains("limit_repulsion"));
         Scenario d = s;
         d.arm = withLimits(s.arm, {JointRange{-1, 1}});

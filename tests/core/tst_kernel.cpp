@@ -1,5 +1,7 @@
-// The field kernel's building blocks: the inline sin/cos, the pair values the step guard compares, and the
-// Lipschitz bound that lets the guard reuse the corrector's last evaluation.
+// The field kernel against eq. (23) written out plainly in the test (tests/support/PlainField.h: the paper's
+// Cases 1 and 2 from case-studies.md's data, and every built-in with and without a safety margin), and its
+// building blocks: the inline sin/cos, the pair values the step guard compares, and the Lipschitz bound that
+// lets the guard reuse the corrector's last evaluation.
 
 #include <QtTest>
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <random>
 
 #include "../TestUtil.h"
+#include "../support/PlainField.h"
 #include "hppm/method/Planner.h"
 #include "hppm/model/SinCos.h"
 
@@ -75,34 +78,137 @@ private slots:
         }
     }
 
+    // W of the paper's Cases 1 and 2 from the data of case-studies.md, typed in here (not read from the
+    // built-ins): Case 1's chain of three links and two circles; Case 2's six links and two fingers on the
+    // tip of link 6, the object C1 and the bars E1, E2 as R = (x - xc)^4 / alpha + (y - yc)^4 / beta - 1.
+    void field_isThePlainSumOfEq23_onThePapersCases_data() {
+        QTest::addColumn<QString>("name");
+        QTest::newRow("case1") << "case1";
+        QTest::newRow("case2") << "case2";
+    }
+    void field_isThePlainSumOfEq23_onThePapersCases() {
+        QFETCH(QString, name);
+        const Scenario s = test::builtin(qPrintable(name));
+        const double r2 = std::sqrt(2.0), rh = std::sqrt(0.5);
+        test::PlainArm arm;
+        std::vector<test::PlainObstacle> obs;
+        // A circle (x - xc)^2 + (y - yc)^2 - r^2, a bar (x - xc)^4 / alpha + (y - yc)^4 / beta - 1 (eta = 2).
+        auto circle = [](double x, double y, double r, double P) {
+            return test::PlainObstacle{.circle = true, .xc = x, .yc = y, .r = r, .P = P};
+        };
+        auto bar = [](double x, double y, double alpha, double beta, double P) {
+            return test::PlainObstacle{
+                .circle = false, .xc = x, .yc = y, .alpha = alpha, .beta = beta, .twoEta = 4, .P = P};
+        };
+        if (name == "case1") {
+            arm.length = {std::sqrt(5.0), r2, rh};
+            arm.parent = {-1, 0, 1};
+            arm.points = {5, 5, 5};
+            obs = {circle(2.4, 2.5, 0.58, -0.1), circle(1.6, 3.5, 0.58, 0.1)};
+        } else {
+            arm.length = {r2, r2, r2, r2, r2, r2, rh, rh};
+            arm.parent = {-1, 0, 1, 2, 3, 4, 5, 5};  // both fingers on the tip of link 6
+            arm.points = {4, 4, 4, 4, 4, 4, 2, 2};   // ceil(L / 0.4), the object's diameter
+            obs = {circle(4.0, 6.5, 0.2, -0.0002), bar(4.5, 5.5, 15, 0.05, -0.8),
+                   bar(4.5, 7.5, 15, 0.05, 0.8)};
+        }
+        QCOMPARE(s.planner.pointsPerLink, arm.points);
+        const Homotopy h = segmentHomotopy(s, 0);
+        std::mt19937 rng(23);
+        std::uniform_real_distribution<double> ang(-3.1, 3.1);
+        std::vector<Vec> poses = {s.start, s.goal};
+        for (int k = 0; k < 300; ++k) {
+            Vec w(s.dof());
+            for (int i = 0; i < s.dof(); ++i) w[i] = ang(rng);
+            poses.push_back(w);
+        }
+        double worst = 0;
+        for (const Vec& w : poses) {
+            double scale = 0;
+            const double want = test::plainField(arm, obs, w, &scale);
+            worst = std::max(worst, std::abs(h.field(w) - want) / scale);
+        }
+        qInfo("%s: largest |W - plain sum| / its rounding scale = %.3g over %zu poses", qPrintable(name),
+              worst, poses.size());
+        QVERIFY2(worst < 1e-13, qPrintable(QString::number(worst)));
+        QCOMPARE(h.Q(), h.field(s.goal));
+        QVERIFY(std::abs(h.Q() - test::plainField(arm, obs, s.goal)) <= 1e-12 * std::abs(h.Q()) + 1e-15);
+    }
+
+    // The same on every built-in, from the scenario's own values, with and without a safety margin (the
+    // margin inflates r and the semi-axes).
+    void field_isThePlainSumOfEq23_onEveryBuiltin_data() {
+        QTest::addColumn<QString>("name");
+        QTest::addColumn<double>("margin");
+        for (const QString& n : io::builtinScenarioNames()) {
+            QTest::newRow(qPrintable(n)) << n << 0.0;
+            QTest::newRow(qPrintable(n + "+margin")) << n << 0.05;
+        }
+    }
+    void field_isThePlainSumOfEq23_onEveryBuiltin() {
+        QFETCH(QString, name);
+        QFETCH(double, margin);
+        Scenario s = test::builtin(qPrintable(name));
+        s.planner.safetyMargin = margin;
+        const Homotopy h = segmentHomotopy(s, 0);
+        const test::PlainArm arm = test::plainArm(s);
+        const auto obs = test::plainObstacles(s, margin);
+        std::mt19937 rng(29);
+        std::uniform_real_distribution<double> ang(-3.1, 3.1);
+        double worst = 0;
+        for (int k = 0; k < 200; ++k) {
+            Vec w(s.dof());
+            for (int i = 0; i < s.dof(); ++i) w[i] = ang(rng);
+            double scale = 0;
+            const double want = test::plainField(arm, obs, w, &scale);
+            worst = std::max(worst, scale > 0 ? std::abs(h.field(w) - want) / scale : std::abs(h.field(w)));
+        }
+        qInfo("%s: largest |W - plain sum| / its rounding scale = %.3g", qPrintable(name), worst);
+        QVERIFY2(worst < 1e-13, qPrintable(QString::number(worst)));
+    }
+
     void pairValues_data() {
         QTest::addColumn<QString>("name");
         for (const QString& n : io::builtinScenarioNames()) QTest::newRow(qPrintable(n)) << n;
     }
-    // pairValues holds the same numbers as implicitValues (another order); a field evaluation asked for them
-    // gives exactly pairValues at its angles (its explicit output); and no value moves faster than its
-    // Lipschitz bound says.
+    // implicitValues gives C_j(p_i) of every pair as the plain formulas do, point-major in the obstacles'
+    // order; pairValues holds the same numbers in the kernel's order (block j = obstacle pairSlot(j)); a
+    // field evaluation asked for them gives exactly pairValues at its angles (its explicit output); and no
+    // value moves faster than its Lipschitz bound says.
     void pairValues() {
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
         const Homotopy h = segmentHomotopy(s, 0);
+        const test::PlainArm arm = test::plainArm(s);
+        const auto obs = test::plainObstacles(s, s.planner.safetyMargin);
         const int v = h.dim();
         const auto np = static_cast<size_t>(h.pairCount());
+        const auto m = s.obstacles.size();
+        const auto points = static_cast<size_t>(h.singularPointCount());
         std::mt19937 rng(99);
         std::uniform_real_distribution<double> ang(-3.1, 3.1), nudge(-0.05, 0.05);
         std::vector<double> a(np), b(np), implicit;
-        double worstRatio = 0;
+        double worstRatio = 0, worstValue = 0;
         for (int trial = 0; trial < 50; ++trial) {
             Vec w(v), w2(v);
             for (int i = 0; i < v; ++i) w[i] = ang(rng);
             for (int i = 0; i < v; ++i) w2[i] = w[i] + (trial % 2 ? nudge(rng) : ang(rng));
             h.pairValues(w.data(), a.data());
             h.implicitValues(w, implicit);
+            const std::vector<double> want = test::plainPairValues(arm, obs, w);
+            QCOMPARE(implicit.size(), want.size());
             QCOMPARE(implicit.size(), np);
-            std::vector<double> x = a, y = implicit;
-            std::sort(x.begin(), x.end());
-            std::sort(y.begin(), y.end());
-            QVERIFY(x == y);
+            for (size_t i = 0; i < points; ++i) {
+                for (size_t j = 0; j < m; ++j) {
+                    const double x = want[i * m + j];
+                    worstValue = std::max(worstValue, std::abs(implicit[i * m + j] - x) / (1 + std::abs(x)));
+                    // pairValues' block of obstacle j, point i.
+                    size_t block = 0;
+                    while (static_cast<size_t>(h.fieldModel().pairSlot(static_cast<int>(block))) != j)
+                        ++block;
+                    QCOMPARE(a[block * points + i], implicit[i * m + j]);
+                }
+            }
 
             Vec grad(v);
             HomotopyWorkspace ws(h);
@@ -116,13 +222,14 @@ private slots:
 
             double motion = 0;
             for (int t = 0; t < v; ++t) motion += s.arm.link(t).length * std::abs(w2[t] - w[t]);
-            const int points = h.singularPointCount();
             for (size_t i = 0; i < np; ++i) {
-                const double il = h.pairInverseLipschitz()[i / static_cast<size_t>(points)];
+                const double il = h.pairInverseLipschitz()[i / points];
                 worstRatio = std::max(worstRatio, std::abs(b[i] - a[i]) * il / motion);
             }
         }
-        qInfo("%s: largest |dC| / (Lipschitz * motion) = %.3g", qPrintable(name), worstRatio);
+        qInfo("%s: largest |C - plain C| / (1 + |C|) = %.3g, |dC| / (Lipschitz * motion) = %.3g",
+              qPrintable(name), worstValue, worstRatio);
+        QVERIFY2(worstValue < 1e-12, qPrintable(QString::number(worstValue)));
         QVERIFY2(worstRatio <= 1.0, qPrintable(QString::number(worstRatio)));
     }
 };

@@ -76,10 +76,8 @@ private slots:
         QFETCH(QString, name);
         const Scenario s = test::builtin(qPrintable(name));
         PlanOverrides b, n;
-        b.corrector = Corrector::Broyden;
-        n.corrector = Corrector::Newton;
-        b.planeTracker = false;  // the correctors belong to the full tracker (the default is the plane one)
-        n.planeTracker = false;
+        b.tracking = Tracking::FullBroyden;  // the correctors belong to the full tracker (the default is the
+        n.tracking = Tracking::FullNewton;   // plane one)
         setPaperMode(
             b);  // the same spheres: at a fixed radius (adaptive radii follow each corrector's points)
         setPaperMode(n);
@@ -305,8 +303,8 @@ private slots:
         QCOMPARE(applied(s.planner, o).adaptiveRadius, s.planner.adaptiveRadius);
         o.sphereRadius = 0.05;
         o.adaptiveRadius = !s.planner.adaptiveRadius;
-        o.planeTracker = !s.planner.planeTracker;
-        o.corrector = Corrector::Newton;
+        QVERIFY(s.planner.tracking != Tracking::FullNewton);
+        o.tracking = Tracking::FullNewton;
         o.maxSteps = 77;
         o.maxCrossings = 3;
         o.lambdaMin = -0.5;
@@ -315,8 +313,7 @@ private slots:
         const PlannerSettings a = applied(s.planner, o);
         QCOMPARE(a.sphereRadius, 0.05);
         QCOMPARE(a.adaptiveRadius, !s.planner.adaptiveRadius);
-        QCOMPARE(a.planeTracker, !s.planner.planeTracker);
-        QVERIFY(a.corrector == Corrector::Newton);
+        QVERIFY(a.tracking == Tracking::FullNewton);
         QCOMPARE(a.maxSteps, 77);
         QCOMPARE(a.maxCrossings, 3);
         QCOMPARE(a.lambdaMin, -0.5);

@@ -129,12 +129,12 @@ private slots:
     // than the band) load with the default and save byte for byte as before.
     void lambdaMin_roundTrips_andIsWrittenOnlyWhenSet() {
         Scenario a = test::builtin("case2");
-        QCOMPARE(a.planner.lambdaMin, PlannerSettings::kDefaultLambdaMin);
+        QCOMPARE(a.planner.lambdaMin, PlannerSettings{}.lambdaMin);
         QVERIFY(!io::toJson(a).contains("lambda_min"));
         for (double x : {-0.375, -10.0, 0.0, -1e-3}) {
             a.planner.lambdaMin = x;
             const QByteArray j = io::toJson(a);
-            QCOMPARE(j.contains("\"lambda_min\""), x != PlannerSettings::kDefaultLambdaMin);
+            QCOMPARE(j.contains("\"lambda_min\""), x != PlannerSettings{}.lambdaMin);
             const auto b = io::parseScenario(j, "rt");
             QVERIFY2(b.ok(), b.error.c_str());
             QCOMPARE(b.scenario->planner.lambdaMin, x);

@@ -455,7 +455,7 @@ private slots:
             FieldScratch sc;
             sc.resize(f);
             double c = 0;
-            f.pairValues(arm, w.data(), sc, &c);
+            f.pairValues(w.data(), sc, &c);
             return c;
         };
         for (const double gap : {0.2, 0.6, 0.95}) {

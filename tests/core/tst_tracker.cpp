@@ -1,6 +1,7 @@
 // The tracker's contract after the performance work: the same curve as before (recorded reference points),
 // the plane tracker traces the same points as the full tracker, and the loop allocates nothing per step.
 
+#include <Eigen/Cholesky>
 #include <QJsonArray>
 #include <QtTest>
 #include <limits>
@@ -43,6 +44,15 @@ class TestTracker : public QObject {
         }
         return r;
     }
+    // How far x = (w, lambda) is from the curve H = 0: the length of the least-norm Newton step
+    // J^T (J J^T)^-1 H (first order), inf-norm.
+    static double distanceToCurve(const Homotopy& h, const Vec& x) {
+        Vec hv;
+        Mat J(h.dim(), h.dim() + 1);
+        h.HJ(x, hv, J);
+        const Mat JJt = J * J.transpose();
+        return (J.transpose() * JJt.ldlt().solve(hv)).lpNorm<Eigen::Infinity>();
+    }
     static double worstDifference(const PlanResult& r, const io::PathTable& t) {
         if (r.path.size() != t.rows.size()) return -1;
         double worst = 0;
@@ -70,8 +80,9 @@ private slots:
         const Scenario s = test::builtin(qPrintable(name));
         PlanOverrides o;
         QString file = name + "-broyden.csv";
-        o.planeTracker = mode == "plane";  // the other modes are the full tracker's
-        if (mode == "newton") o.corrector = Corrector::Newton;
+        o.tracking = mode == "plane"    ? Tracking::Plane
+                     : mode == "newton" ? Tracking::FullNewton
+                                        : Tracking::FullBroyden;  // the other modes are the full tracker's
         const bool adaptive = mode == "adaptive";
         if (adaptive) {
             o.adaptiveRadius = true;
@@ -99,7 +110,15 @@ private slots:
     }
 
     // Plane tracker vs full tracker directly, with and without the step guard and the adaptive radius, on
-    // every built-in.
+    // every built-in, segment by segment. Every point either run takes is a point of the full system's curve
+    // (|H| < 1e-9: the plane reduction tracks the same curve). At the fixed radius both take the same
+    // spheres: the same status, the same points to 1e-8. With the adaptive radius both correctors are held to
+    // the fixed radius's tolerance (1e-11; at the adaptive default, 1e-7, their points differ by about 2e-7
+    // and the radius rule, which reads them, may take another radius). Then they take the same spheres too,
+    // up to where a large sphere (up to 0.2) is rejected by one corrector and solved by the other (Broyden
+    // from the chord fails to converge where Newton from the plane's quadratic predictor does): from there
+    // they may part, and only there. That point must be a sphere of the same centre whose radius one run
+    // halved.
     void planeTracker_tracesTheSamePoints_data() {
         QTest::addColumn<QString>("name");
         QTest::addColumn<bool>("guard");
@@ -117,63 +136,82 @@ private slots:
         QFETCH(bool, guard);
         QFETCH(bool, adaptive);
         const Scenario s = test::builtin(qPrintable(name));
-        PlanOverrides full, pl;
-        full.stepGuard = guard;
-        pl.stepGuard = guard;
-        full.adaptiveRadius = adaptive;
-        pl.adaptiveRadius = adaptive;
-        full.planeTracker = false;
-        pl.planeTracker = true;
-        const PlanResult a = plan(s, full), b = plan(s, pl);
-        double worst = a.path.size() == b.path.size() ? 0.0 : 1.0;
-        for (size_t i = 0; i < a.path.size() && a.path.size() == b.path.size(); ++i) {
-            worst = std::max(worst, (a.path[i] - b.path[i]).lpNorm<Eigen::Infinity>());
-            worst = std::max(worst, std::abs(a.lambda[i] - b.lambda[i]));
+        PlanOverrides o;
+        o.stepGuard = guard;
+        o.adaptiveRadius = adaptive;
+        PlannerSettings full = applied(s.planner, o);
+        if (adaptive) full.adaptiveTolerance = full.tolerance;
+        PlannerSettings pl = full;
+        full.tracking = Tracking::FullBroyden;
+        pl.tracking = Tracking::Plane;
+        double worst = 0, worstH = 0;
+        size_t compared = 0;
+        for (int k = 0; k < s.segmentCount(); ++k) {
+            const Homotopy h = segmentHomotopy(s, k);
+            const TrackResult a = track(h, full), b = track(h, pl);
+            for (const TrackResult* t : {&a, &b}) {
+                for (const Vec& x : t->points) worstH = std::max(worstH, distanceToCurve(h, x));
+            }
+            const size_t n = std::min(a.points.size(), b.points.size());
+            size_t i = 0;
+            for (; i < n && (a.points[i] - b.points[i]).lpNorm<Eigen::Infinity>() < 1e-8; ++i)
+                worst = std::max(worst, (a.points[i] - b.points[i]).lpNorm<Eigen::Infinity>());
+            compared += i;
+            if (i == a.points.size() && i == b.points.size()) {  // the same spheres throughout
+                QCOMPARE(statusName(b.status), statusName(a.status));
+                QCOMPARE(b.stats.steps, a.stats.steps);
+                QCOMPARE(b.crossings.size(), a.crossings.size());
+                if (a.status != Status::ReachedGoal) break;
+                continue;
+            }
+            // They part at point i: only with the adaptive radius, and only where one run halved the radius
+            // of the same sphere (around point i - 1) that the other took.
+            QVERIFY2(adaptive,
+                     qPrintable(QStringLiteral("segment %1: the trackers part at point %2").arg(k).arg(i)));
+            QVERIFY(i >= 1 && i < n);
+            const double ra = (a.points[i] - a.points[i - 1]).norm(),
+                         rb = (b.points[i] - b.points[i - 1]).norm();
+            const double ratio = std::max(ra, rb) / std::min(ra, rb);
+            const double halvings = std::log2(ratio);
+            qInfo(
+                "%s segment %d: the trackers part at point %zu (lambda %.4g): radius %.4g (full) vs %.4g "
+                "(plane)",
+                qPrintable(name), k, i, a.points[i - 1][h.dim()], ra, rb);
+            // Either one run halved the radius of the sphere the other took, or the same sphere meets the
+            // curve at two points and the two correctors found different ones (both on the curve, above).
+            const bool halved = halvings > 0.5 && std::abs(halvings - std::round(halvings)) < 1e-6;
+            const bool otherIntersection = ratio < 1 + 1e-6 && (a.points[i] - b.points[i]).norm() > 0.1 * ra;
+            QVERIFY2(halved || otherIntersection, qPrintable(QStringLiteral("radius ratio %1").arg(ratio)));
+            break;
         }
-        if (adaptive && !(worst < 1e-8)) {
-            // Known: with the adaptive radius (up to 0.2) a sphere can meet the curve more than once, and the
-            // two correctors (Broyden from the chord, Newton from the quadratic predictor) may then take
-            // different intersections (case3-tuned, crs-two-goals). Both runs must still end with a verified
-            // path or a named failure; the fixed-radius rows (every built-in's own settings) must agree.
-            qInfo("%s: adaptive radii diverge: full %s in %d spheres, plane %s in %d", qPrintable(name),
-                  statusName(a.status), a.totals.steps, statusName(b.status), b.totals.steps);
-            QVERIFY(a.status != Status::ReachedGoal || a.verify.ok);
-            QVERIFY(b.status != Status::ReachedGoal || b.verify.ok);
-            return;
-        }
-        QCOMPARE(statusName(b.status), statusName(a.status));
-        QCOMPARE(b.totals.steps, a.totals.steps);
-        QCOMPARE(b.crossings, a.crossings);
-        QCOMPARE(b.path.size(), a.path.size());
-        qInfo("%s: plane vs full, worst difference %.3g over %zu points", qPrintable(name), worst,
-              a.path.size());
+        qInfo(
+            "%s: plane vs full, worst difference %.3g over %zu common points, distance to the curve <= %.3g",
+            qPrintable(name), worst, compared, worstH);
         QVERIFY2(worst < 1e-8, qPrintable(QString::number(worst)));
+        QVERIFY2(worstH < 1e-9, qPrintable(QString::number(worstH)));
     }
 
     // Allocations of a run do not grow with its number of steps (the output buffer is reserved up front).
     void trackingLoop_allocatesNothingPerStep_data() {
         QTest::addColumn<QString>("name");
-        QTest::addColumn<bool>("plane");
-        QTest::addColumn<int>("corrector");
+        QTest::addColumn<int>("tracking");
         for (const char* c : {"case1", "case2"}) {
-            QTest::newRow(qPrintable(QString(c) + "-broyden")) << c << false << int(Corrector::Broyden);
-            QTest::newRow(qPrintable(QString(c) + "-newton")) << c << false << int(Corrector::Newton);
-            QTest::newRow(qPrintable(QString(c) + "-plane")) << c << true << int(Corrector::Newton);
+            QTest::newRow(qPrintable(QString(c) + "-broyden")) << c << int(Tracking::FullBroyden);
+            QTest::newRow(qPrintable(QString(c) + "-newton")) << c << int(Tracking::FullNewton);
+            QTest::newRow(qPrintable(QString(c) + "-plane")) << c << int(Tracking::Plane);
         }
     }
     void trackingLoop_allocatesNothingPerStep() {
         if (!bench::allocHookActive()) QSKIP("sanitizer build: ASan owns malloc, no allocation counts");
         QFETCH(QString, name);
-        QFETCH(bool, plane);
-        QFETCH(int, corrector);
+        QFETCH(int, tracking);
         const Scenario s = test::builtin(qPrintable(name));
         const Homotopy h = segmentHomotopy(s, 0);
         std::vector<double> flat;
         flat.reserve(100000);
         auto allocations = [&](int steps) {
             PlannerSettings o = s.planner;
-            o.planeTracker = plane;
-            o.corrector = static_cast<Corrector>(corrector);
+            o.tracking = static_cast<Tracking>(tracking);
             o.maxSteps = steps;
             o.adaptiveRadius = false;  // the paper's fixed radius: 100 spheres stay short of the goal
             bench::allocStart();
@@ -211,8 +249,7 @@ private slots:
         PlanOverrides o;
         o.adaptiveRadius = false;
         o.sphereRadius = 0.02;
-        o.planeTracker = plane;
-        o.corrector = Corrector::Broyden;
+        o.tracking = plane ? Tracking::Plane : Tracking::FullBroyden;
         const PlanResult r = plan(s, o);
         QVERIFY2(r.ok(), r.reason.c_str());
         QCOMPARE(r.totals.steps, spheres);
@@ -252,7 +289,7 @@ private slots:
         const Scenario s = test::builtin(qPrintable(name));
         const Homotopy h = segmentHomotopy(s, 0);
         PlannerSettings o = s.planner;
-        o.planeTracker = plane;
+        o.tracking = plane ? Tracking::Plane : Tracking::FullBroyden;
         o.adaptiveRadius = adaptive;
         TrackWorkspace ws(h, o);
         std::vector<double> flat;
@@ -298,7 +335,7 @@ private slots:
         QFETCH(long long, limit);
         const Scenario s = test::builtin(qPrintable(name));
         PlannerSettings o = s.planner;
-        o.planeTracker = plane;
+        o.tracking = plane ? Tracking::Plane : Tracking::FullBroyden;
         bench::allocStart();
         const Homotopy h = segmentHomotopy(s, 0);
         const long long model = bench::allocStop().peak;
@@ -331,8 +368,8 @@ private slots:
     // verifies; the rows below zero are poses like any other (the verifier checks them all).
     void dipBelowZero_reachesTheGoal_withTheDefaultBand() {
         const Scenario s = fixture("dip-below-zero.json");
-        QVERIFY(PlannerSettings::kDefaultLambdaMin < -0.044);
-        QCOMPARE(s.planner.lambdaMin, PlannerSettings::kDefaultLambdaMin);
+        QVERIFY(PlannerSettings{}.lambdaMin < -0.044);
+        QCOMPARE(s.planner.lambdaMin, PlannerSettings{}.lambdaMin);
         const PlanResult r = plan(s);
         QVERIFY2(r.ok(), r.reason.c_str());
         QVERIFY(r.verify.ok);
@@ -409,7 +446,7 @@ private slots:
         QFETCH(bool, planeTracker);
         const Scenario s = fixture("closes-at-start.json");
         PlanOverrides o;
-        o.planeTracker = planeTracker;
+        o.tracking = planeTracker ? Tracking::Plane : Tracking::FullBroyden;
         const PlanResult r = plan(s, o);
         QCOMPARE(statusName(r.status), "returned_below_zero");
         QVERIFY2(QString::fromStdString(r.reason).contains("came back to the start and closed"),

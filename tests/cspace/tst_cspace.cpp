@@ -1,4 +1,4 @@
-// C-space grids: the mask is the exact verifier's answer, the field is the homotopy's field, the zero set is
+// C-space grids: the mask is the exact verifier's answer, the field is eq. (23)'s plain sum, the zero set is
 // the tracked curve, cancelling stops between rows, and the flood fill finds the printed planes of Cases 1-2.
 
 #include <QtTest>
@@ -6,6 +6,7 @@
 #include <random>
 
 #include "../TestUtil.h"
+#include "../support/PlainField.h"
 #include "hppm/method/Planner.h"
 #include "hppm/tools/CSpace.h"
 
@@ -78,27 +79,50 @@ private slots:
                  qPrintable(QStringLiteral("%1 hits, %2 free").arg(hits).arg(frees)));
     }
 
-    void fieldAndG_matchTheHomotopy() {
+    // The grid's g and field layers against eq. (23) written out in the test (tests/support/PlainField.h):
+    // g(s, lambda) = c s + W(w) - Q - (1 - lambda) (W(start) - Q) at w = the slice's point, with W, Q =
+    // W(goal) and W(start) the plain sums, c from the homotopy's plane. With and without a safety margin.
+    void fieldAndG_matchThePlainSum() {
         for (const char* n : {"case1", "case2", "case3"}) {
-            const Scenario s = test::builtin(n);
-            const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
-            const Homotopy h = segmentHomotopy(s, 0);
-            const CSpaceSlice slice = CSpaceSlice::homotopyPlane(h);
-            GridSpec spec;
-            spec.nx = spec.ny = 9;
-            spec.x0 = -2;
-            spec.x1 = 2;
-            spec.y0 = -0.2;
-            spec.y1 = 1.2;
-            CSpaceGrid grid;
-            QCOMPARE(computeGrid(sampler, slice, spec, kLayerAll, grid, 1), spec.ny);
-            for (int y = 0; y < spec.ny; ++y) {
-                for (int x = 0; x < spec.nx; ++x) {
-                    const double want = h.g(spec.x(x), spec.y(y));
-                    const double got = grid.g[grid.index(x, y)];
-                    QVERIFY2(std::abs(got - want) <= 1e-9 * (1 + std::abs(want)), n);
-                    const double W = h.field(slice.point(spec.x(x), spec.y(y)));
-                    QVERIFY(std::abs(grid.logField[grid.index(x, y)] - std::log10(std::abs(W))) < 1e-4);
+            for (const double margin : {0.0, 0.05}) {
+                Scenario s = test::builtin(n);
+                s.planner.safetyMargin = margin;
+                const CSpaceSampler sampler = CSpaceSampler::forScenario(s);
+                const Homotopy h = segmentHomotopy(s, 0);
+                const CSpaceSlice slice = CSpaceSlice::homotopyPlane(h);
+                const test::PlainArm arm = test::plainArm(s);
+                const auto obs = test::plainObstacles(s, margin);
+                double eQ = 0, eW0 = 0;
+                const double Q = test::plainField(arm, obs, s.goal, &eQ);
+                const double W0 = test::plainField(arm, obs, s.start, &eW0);
+                GridSpec spec;
+                spec.nx = spec.ny = 9;
+                spec.x0 = -2;
+                spec.x1 = 2;
+                spec.y0 = -0.2;
+                spec.y1 = 1.2;
+                CSpaceGrid grid;
+                QCOMPARE(computeGrid(sampler, slice, spec, kLayerAll, grid, 1), spec.ny);
+                for (int y = 0; y < spec.ny; ++y) {
+                    for (int x = 0; x < spec.nx; ++x) {
+                        const double sx = spec.x(x), lambda = spec.y(y);
+                        double scale = 0;
+                        const double W = test::plainField(arm, obs, slice.point(sx, lambda), &scale);
+                        const double want = h.plane().c * sx + W - Q - (1 - lambda) * (W0 - Q);
+                        const double got = grid.g[grid.index(x, y)];
+                        const double tol =
+                            1e-13 * (scale + eQ + eW0) +
+                            1e-14 * (1 + std::abs(h.plane().c * sx) + std::abs(Q) + std::abs(W0));
+                        QVERIFY2(std::abs(got - want) <= tol,
+                                 qPrintable(QStringLiteral("%1 margin %2 (%3, %4): g %5, plain %6")
+                                                .arg(n)
+                                                .arg(margin)
+                                                .arg(x)
+                                                .arg(y)
+                                                .arg(got)
+                                                .arg(want)));
+                        QVERIFY(std::abs(grid.logField[grid.index(x, y)] - std::log10(std::abs(W))) < 1e-4);
+                    }
                 }
             }
         }

@@ -221,7 +221,7 @@ private slots:
     // The plane view shades the band lambda_min <= lambda < 0 the tracker passes through and draws its floor;
     // a deep band widens the window to show it whole; without a band nothing is drawn.
     void planeView_drawsTheBandBelowZero() {
-        for (double band : {PlannerSettings::kDefaultLambdaMin, -2.0, 0.0}) {
+        for (double band : {PlannerSettings{}.lambdaMin, -2.0, 0.0}) {
             ui::CSpaceView view;
             view.setResolution(48);
             QSignalSpy shown(&view, &ui::CSpaceView::sceneShown);

@@ -22,9 +22,11 @@
 #include <QToolBar>
 #include <QUndoStack>
 #include <QtTest>
+#include <random>
 
 #include "../TestUtil.h"
 #include "../support/TinyDisk.h"
+#include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/SafeWrite.h"
 #include "hppm/model/Ik.h"
@@ -655,6 +657,33 @@ private slots:
         QVERIFY2(e.what.contains(QString::fromStdString(s.arm.link(2).name)), qPrintable(e.what));
     }
 
+    // The obstacle an explanation names is the one collision rule's nearest: the least certified distance
+    // minus the safety margin (Validity::clearance: these scenes have no joint limits), on poses near the
+    // obstacles of scenes with and without a margin.
+    void nearestObstacle_isTheCollisionRulesNearest() {
+        for (const char* name : {"case2", "case3-tuned", "crs-two-goals"}) {
+            for (const double margin : {0.0, 0.15}) {
+                Scenario s = test::builtin(name);
+                s.planner.safetyMargin = margin;
+                const Validity checker = Validity::forScenario(s);
+                std::mt19937 rng(5);
+                std::normal_distribution<double> nudge(0, 0.4);
+                int differentFromFirst = 0;
+                for (int k = 0; k < 300; ++k) {
+                    Vec w = (k % 2 ? s.goal : s.start);
+                    for (int i = 0; i < w.size(); ++i) w[i] += nudge(rng);
+                    const int want = checker.clearance(w).obstacle;
+                    QCOMPARE(nearestObstacle(s, w), want);
+                    differentFromFirst += want != 0;
+                }
+                QVERIFY(differentFromFirst > 0);  // more than one obstacle is named
+            }
+        }
+        Scenario none = test::builtin("two-link");
+        none.obstacles.clear();
+        QCOMPARE(nearestObstacle(none, none.start), -1);
+    }
+
     void newScenario_clearsTheObstacleProperties() {
         openAndPlan("case2");
         m_w->workspace()->setSelectedObstacle(0);
@@ -666,14 +695,26 @@ private slots:
             if (a->shortcut() == QKeySequence(QKeySequence::New)) newAction = a;
         }
         QVERIFY(newAction);
+        QSignalSpy shown(m_w.get(), &MainWindow::planShown);
         newAction->trigger();
-        QVERIFY(m_w->document()->scenario().obstacles.empty());
+        const Scenario& fresh = m_w->document()->scenario();
+        QVERIFY(fresh.obstacles.empty());
         QCOMPARE(m_w->propertyPanel()->obstacle(), -1);
         QVERIFY(name->text().isEmpty());
         for (QDoubleSpinBox* b : m_w->propertyPanel()->findChildren<QDoubleSpinBox*>())
             QVERIFY2(b->text().isEmpty(), qPrintable(b->text()));
-        QVERIFY(!m_w->workspace()->hasResult() || m_w->lastResult().ok());  // nothing of case2 is kept
-        QVERIFY(!m_w->lastVerified() || m_w->lastVerified()->path.front().size() == 3);
+        // Nothing of case2 is kept: every result the window holds or draws is a plan of the new scenario (its
+        // rows start at its start pose), before its first plan arrives and after.
+        auto ofFresh = [&](const PlanResult& r) {
+            return !r.path.empty() && r.path.front().size() == fresh.dof() && r.path.front() == fresh.start;
+        };
+        QVERIFY(!m_w->workspace()->hasResult() || ofFresh(m_w->workspace()->result()));
+        QVERIFY(!m_w->lastVerified() || ofFresh(*m_w->lastVerified()));
+        QTRY_VERIFY_WITH_TIMEOUT(shown.count() >= 1, 30000);
+        m_w->planController()->waitForIdle();
+        QCoreApplication::processEvents();
+        QVERIFY2(m_w->lastResult().ok() && ofFresh(m_w->lastResult()), m_w->lastResult().reason.c_str());
+        QVERIFY(m_w->workspace()->hasResult() && ofFresh(m_w->workspace()->result()));
     }
 
     void helpMenu_andSaveAsShortcut() {

@@ -1,3 +1,6 @@
+// The reader of the hppm-scenario format (hppm/io/ScenarioJson.h): typed accessors that name the JSON path
+// of a bad value, then validation. The writer, the save and identical() are ScenarioJsonWrite.cpp.
+
 #include "hppm/io/ScenarioJson.h"
 
 // A table of shape operations (hppm/model/Shape.h): a switch that misses a shape is an error, default or not.
@@ -10,13 +13,10 @@
 #include <QJsonObject>
 #include <QtGlobal>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <set>
 
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/Builtins.h"
-#include "hppm/io/Save.h"
 #include "hppm/method/Planner.h"
 #include "hppm/model/Shape.h"
 
@@ -88,6 +88,10 @@ public:
     }
     static void onlyKeys(const QJsonObject& o, const std::string& path,
                          std::initializer_list<const char*> allowed) {
+        onlyKeys(o, path, std::vector<const char*>(allowed));
+    }
+    static void onlyKeys(const QJsonObject& o, const std::string& path,
+                         const std::vector<const char*>& allowed) {
         for (auto it = o.begin(); it != o.end(); ++it) {
             const QString k = it.key();
             if (k.startsWith(QLatin1String("x-"))) continue;
@@ -374,80 +378,76 @@ std::vector<Obstacle> parseObstacles(const QJsonObject& root) {
     return out;
 }
 
+// One value of a planner setting (the table's rows, hppm/model/PlannerSettings.h). The reader checks the
+// type; the range is validate()'s, which validateStructure calls on what was read. An integer is checked
+// against its range here too, before it is cast (the same rule and the same message).
+void readSetting(const QJsonValue& value, const std::string& path, double& out,
+                 const setting::Range<double>&) {
+    out = Reader::number(value, path);
+}
+void readSetting(const QJsonValue& value, const std::string& path, int& out, const setting::Range<int>& r) {
+    const double d = Reader::number(value, path);
+    if (d != std::floor(d)) Reader::fail(path, "must be an integer");
+    if (auto issue = checkRange(path, d, setting::Range<double>{double(r.lo), double(r.hi), r.openLo}))
+        Reader::fail(path, issue->message);
+    out = static_cast<int>(d);
+}
+void readSetting(const QJsonValue& value, const std::string& path, bool& out, setting::Any) {
+    out = Reader::boolean(value, path);
+}
+
+// "tracker" ("plane" or "full"; absent = plane) and "corrector" ("broyden" or "newton"; absent = broyden)
+// are one Tracking. The corrector is checked whenever it is there but means something only with "full":
+// files written before the one setting carry it with the plane tracker too, and still load.
+Tracking readTracking(const QJsonObject& po) {
+    using R = Reader;
+    bool newton = false;
+    if (po.contains(QLatin1String("corrector"))) {
+        const std::string c = R::string(po.value(QLatin1String("corrector")), "planner.corrector");
+        if (c != "broyden" && c != "newton")
+            R::fail("planner.corrector", "must be \"broyden\" or \"newton\", is \"" + c + "\"");
+        newton = c == "newton";
+    }
+    if (!po.contains(QLatin1String("tracker"))) return Tracking::Plane;
+    const std::string t = R::string(po.value(QLatin1String("tracker")), "planner.tracker");
+    if (t == "plane") return Tracking::Plane;
+    if (t != "full") R::fail("planner.tracker", "must be \"plane\" or \"full\", is \"" + t + "\"");
+    return newton ? Tracking::FullNewton : Tracking::FullBroyden;
+}
+
+// The keys of "planner": the per-link values, the table's file settings and the full tracker's corrector.
+const std::vector<const char*>& plannerKeys() {
+    static const std::vector<const char*> keys = [] {
+        std::vector<const char*> k{"aux", "points_per_link", "corrector"};
+        forEachFileSetting([&](const auto& row) { k.push_back(row.key); });
+        return k;
+    }();
+    return keys;
+}
+
 // "planner" (points per link default to the paper's rule for these obstacles).
 void parsePlanner(const QJsonObject& root, Scenario& s, qsizetype v) {
     using R = Reader;
     auto& pl = s.planner;
     pl.pointsPerLink = defaultPointsPerLink(s.arm, s.obstacles);
-    if (root.contains(QLatin1String("planner"))) {
-        const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
-        R::onlyKeys(po, "planner",
-                    {"aux", "points_per_link", "sphere_radius", "safety_margin", "max_steps", "corrector",
-                     "tracker", "adaptive_radius", "step_guard", "first_crossing", "max_crossings",
-                     "lambda_min", "limit_repulsion"});
-        if (po.contains(QLatin1String("aux")))
-            pl.aux = parseAux(po.value(QLatin1String("aux")), "planner.aux", v);
-        if (po.contains(QLatin1String("points_per_link"))) {
-            pl.pointsPerLink =
-                parsePoints(po.value(QLatin1String("points_per_link")), "planner.points_per_link", v);
-        }
-        if (po.contains(QLatin1String("sphere_radius"))) {
-            pl.sphereRadius = R::number(po.value(QLatin1String("sphere_radius")), "planner.sphere_radius");
-        }
-        if (po.contains(QLatin1String("safety_margin"))) {
-            pl.safetyMargin = R::number(po.value(QLatin1String("safety_margin")), "planner.safety_margin");
-        }
-        if (po.contains(QLatin1String("max_steps"))) {
-            pl.maxSteps =
-                R::integer(po.value(QLatin1String("max_steps")), "planner.max_steps", 1, Limits::kMaxSteps);
-        }
-        if (po.contains(QLatin1String("max_crossings"))) {
-            pl.maxCrossings =
-                R::integer(po.value(QLatin1String("max_crossings")), "planner.max_crossings", 1, 1000);
-        }
-        if (po.contains(QLatin1String("corrector"))) {
-            const std::string c = R::string(po.value(QLatin1String("corrector")), "planner.corrector");
-            if (c == "broyden") {
-                pl.corrector = Corrector::Broyden;
-            } else if (c == "newton") {
-                pl.corrector = Corrector::Newton;
-            } else {
-                R::fail("planner.corrector", "must be \"broyden\" or \"newton\", is \"" + c + "\"");
-            }
-        }
-        if (po.contains(QLatin1String("tracker"))) {
-            const std::string t = R::string(po.value(QLatin1String("tracker")), "planner.tracker");
-            if (t == "plane") {
-                pl.planeTracker = true;
-            } else if (t == "full") {
-                pl.planeTracker = false;
-            } else {
-                R::fail("planner.tracker", "must be \"plane\" or \"full\", is \"" + t + "\"");
-            }
-        }
-        if (po.contains(QLatin1String("adaptive_radius"))) {
-            pl.adaptiveRadius =
-                R::boolean(po.value(QLatin1String("adaptive_radius")), "planner.adaptive_radius");
-        }
-        if (po.contains(QLatin1String("step_guard"))) {
-            pl.stepGuard = R::boolean(po.value(QLatin1String("step_guard")), "planner.step_guard");
-        }
-        if (po.contains(QLatin1String("first_crossing"))) {
-            pl.firstCrossing =
-                R::boolean(po.value(QLatin1String("first_crossing")), "planner.first_crossing");
-        }
-        if (po.contains(QLatin1String("lambda_min"))) {
-            pl.lambdaMin = R::number(po.value(QLatin1String("lambda_min")), "planner.lambda_min");
-            if (const std::string bad = lambdaMinIssue(pl.lambdaMin); !bad.empty())
-                R::fail("planner.lambda_min", bad);
-        }
-        if (po.contains(QLatin1String("limit_repulsion"))) {
-            pl.limitRepulsion =
-                R::number(po.value(QLatin1String("limit_repulsion")), "planner.limit_repulsion");
-            if (std::abs(pl.limitRepulsion) > 1e6)
-                R::fail("planner.limit_repulsion", "must be within [-1e6, 1e6]");
-        }
+    if (!root.contains(QLatin1String("planner"))) return;
+    const QJsonObject po = R::object(root.value(QLatin1String("planner")), "planner");
+    R::onlyKeys(po, "planner", plannerKeys());
+    if (po.contains(QLatin1String("aux")))
+        pl.aux = parseAux(po.value(QLatin1String("aux")), "planner.aux", v);
+    if (po.contains(QLatin1String("points_per_link"))) {
+        pl.pointsPerLink =
+            parsePoints(po.value(QLatin1String("points_per_link")), "planner.points_per_link", v);
     }
+    forEachFileSetting([&](const auto& row) {
+        using T = typename std::decay_t<decltype(row)>::Type;
+        if constexpr (std::is_same_v<T, Tracking>) {
+            pl.*row.member = readTracking(po);
+        } else if (po.contains(QLatin1String(row.key))) {
+            readSetting(po.value(QLatin1String(row.key)), "planner." + std::string(row.key), pl.*row.member,
+                        row.rule);
+        }
+    });
 }
 
 Scenario parseObject(const QJsonObject& root) {
@@ -480,59 +480,6 @@ Scenario parseObject(const QJsonObject& root) {
             parseSegments(root.value(QLatin1String("segments")), v, s.via.size(), s.obstacles.size());
     }
     return s;
-}
-
-// ---- writer -------------------------------------------------------------------------------------------
-
-void num(QByteArray& out, double d) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, d);
-    out.append(buf, static_cast<qsizetype>(r.ptr - buf));
-}
-
-void str(QByteArray& out, const std::string& s) {
-    // QJsonValue does the escaping; strip the array brackets it adds around a single string.
-    const QByteArray j = QJsonDocument(QJsonArray{QString::fromStdString(s)}).toJson(QJsonDocument::Compact);
-    out.append(j.mid(1, j.size() - 2));
-}
-
-void vec(QByteArray& out, const Vec& v) {
-    out.append('[');
-    for (Eigen::Index i = 0; i < v.size(); ++i) {
-        if (i) out.append(", ");
-        num(out, v[i]);
-    }
-    out.append(']');
-}
-
-// Rows of an aux matrix, one per line after `indent`.
-void auxRows(QByteArray& out, const Mat& A, const char* indent) {
-    out.append('[');
-    for (Eigen::Index i = 0; i < A.rows(); ++i) {
-        if (i) {
-            out.append(',');
-            out.append(indent);
-        }
-        vec(out, A.row(i).transpose());
-    }
-    out.append(']');
-}
-
-void pt(QByteArray& out, const Vec2& p) {
-    out.append('[');
-    num(out, p.x());
-    out.append(", ");
-    num(out, p.y());
-    out.append(']');
-}
-
-void points(QByteArray& out, const std::vector<Vec2>& v) {
-    out.append("[");
-    for (size_t k = 0; k < v.size(); ++k) {
-        if (k) out.append(", ");
-        pt(out, v[k]);
-    }
-    out.append("]");
 }
 
 }  // namespace
@@ -602,267 +549,6 @@ ScenarioLoad loadScenario(const QString& pathOrName, bool checkCollisions) {
         return r;
     }
     return parseScenario(f.readAll(), pathOrName.toStdString(), checkCollisions);
-}
-
-namespace {
-
-void writeArm(QByteArray& o, const Arm& arm) {
-    o.append(",\n  \"arm\": {\n    \"base\": ");
-    pt(o, arm.base());
-    o.append(",\n    \"links\": [\n");
-    for (int i = 0; i < arm.size(); ++i) {
-        const auto& l = arm.link(i);
-        o.append("      {\"name\": ");
-        str(o, l.name);
-        o.append(", \"length\": ");
-        num(o, l.length);
-        if (l.parent != i - 1) {
-            o.append(", \"parent\": ");
-            if (l.parent < 0) {
-                o.append("null");
-            } else {
-                str(o, arm.link(l.parent).name);
-            }
-        }
-        if (l.limits) {
-            o.append(", \"limits\": [");
-            num(o, l.limits->lo);
-            o.append(", ");
-            num(o, l.limits->hi);
-            o.append("]");
-        }
-        o.append(i + 1 < arm.size() ? "},\n" : "}\n");
-    }
-}
-
-void writePoses(QByteArray& o, const Scenario& s) {
-    o.append("    ]\n  },\n  \"start\": ");
-    vec(o, s.start);
-    o.append(",\n  \"goal\": ");
-    vec(o, s.goal);
-    o.append(",\n  \"via\": [");
-    for (size_t i = 0; i < s.via.size(); ++i) {
-        o.append(i ? ",\n    " : "\n    ");
-        vec(o, s.via[i]);
-    }
-    o.append(s.via.empty() ? "],\n" : "\n  ],\n");
-}
-
-void writeObstacles(QByteArray& o, const std::vector<Obstacle>& obstacles) {
-    o.append("  \"obstacles\": [");
-    for (size_t i = 0; i < obstacles.size(); ++i) {
-        const auto& ob = obstacles[i];
-        o.append(i ? ",\n    {\"name\": " : "\n    {\"name\": ");
-        str(o, ob.name);
-        o.append(", \"shape\": \"");
-        o.append(shapeName(ob.shape));
-        o.append("\"");
-        switch (ob.shape) {
-            case Shape::Circle:
-                o.append(", \"center\": ");
-                pt(o, ob.center);
-                o.append(", \"radius\": ");
-                num(o, ob.radius);
-                break;
-            case Shape::Superellipse:
-                o.append(", \"center\": ");
-                pt(o, ob.center);
-                o.append(", \"semi_axes\": ");
-                pt(o, ob.semiAxes);
-                o.append(", \"exponent\": ");
-                o.append(QByteArray::number(ob.exponent));
-                if (ob.angle != 0) {  // files from before the angle existed are written as they were
-                    o.append(", \"angle\": ");
-                    num(o, ob.angle);
-                }
-                break;
-            case Shape::Wall:
-                o.append(", \"ends\": ");
-                points(o, ob.vertices);
-                o.append(", \"thickness\": ");
-                num(o, ob.thickness);
-                break;
-            case Shape::Polygon:
-                o.append(", \"vertices\": ");
-                points(o, ob.vertices);
-                break;
-        }
-        o.append(", \"repulsion\": ");
-        num(o, ob.repulsion);
-        o.append("}");
-    }
-    o.append(obstacles.empty() ? "],\n" : "\n  ],\n");
-}
-
-void writePlanner(QByteArray& o, const PlannerSettings& p) {
-    o.append("  \"planner\": {\n");
-    if (p.aux) {
-        o.append("    \"aux\": ");
-        auxRows(o, *p.aux, "\n            ");
-        o.append(",\n");
-    }
-    o.append("    \"points_per_link\": [");
-    for (size_t i = 0; i < p.pointsPerLink.size(); ++i) {
-        if (i) o.append(", ");
-        o.append(QByteArray::number(p.pointsPerLink[i]));
-    }
-    o.append("],\n    \"sphere_radius\": ");
-    num(o, p.sphereRadius);
-    o.append(",\n    \"safety_margin\": ");
-    num(o, p.safetyMargin);
-    o.append(",\n    \"max_steps\": ");
-    o.append(QByteArray::number(p.maxSteps));
-    o.append(",\n    \"max_crossings\": ");
-    o.append(QByteArray::number(p.maxCrossings));
-    o.append(",\n    \"corrector\": ");
-    o.append(p.corrector == Corrector::Newton ? "\"newton\"" : "\"broyden\"");
-    o.append(",\n    \"tracker\": ");
-    o.append(p.planeTracker ? "\"plane\"" : "\"full\"");
-    o.append(",\n    \"adaptive_radius\": ");
-    o.append(p.adaptiveRadius ? "true" : "false");
-    o.append(",\n    \"step_guard\": ");
-    o.append(p.stepGuard ? "true" : "false");
-    o.append(",\n    \"first_crossing\": ");
-    o.append(p.firstCrossing ? "true" : "false");
-    if (p.lambdaMin != PlannerSettings::kDefaultLambdaMin) {  // absent = the default: old files round-trip
-        o.append(",\n    \"lambda_min\": ");
-        num(o, p.lambdaMin);
-    }
-    if (p.limitRepulsion != PlannerSettings::kDefaultLimitRepulsion) {  // absent = the default
-        o.append(",\n    \"limit_repulsion\": ");
-        num(o, p.limitRepulsion);
-    }
-}
-
-void writeSegments(QByteArray& o, const std::vector<SegmentSettings>& segments) {
-    o.append("  \"segments\": [");
-    for (size_t k = 0; k < segments.size(); ++k) {
-        const SegmentSettings& g = segments[k];
-        o.append(k ? ",\n    {" : "\n    {");
-        const char* sep = "";
-        if (g.aux) {
-            o.append("\"aux\": ");
-            auxRows(o, *g.aux, "\n             ");
-            sep = ",\n     ";
-        }
-        if (!g.repulsion.empty()) {
-            o.append(sep);
-            o.append("\"repulsion\": ");
-            vec(o, Eigen::Map<const Vec>(g.repulsion.data(), static_cast<Eigen::Index>(g.repulsion.size())));
-            sep = ",\n     ";
-        }
-        if (!g.pointsPerLink.empty()) {
-            o.append(sep);
-            o.append("\"points_per_link\": [");
-            for (size_t i = 0; i < g.pointsPerLink.size(); ++i) {
-                if (i) o.append(", ");
-                o.append(QByteArray::number(g.pointsPerLink[i]));
-            }
-            o.append("]");
-        }
-        o.append("}");
-    }
-    o.append("\n  ]\n");
-}
-}  // namespace
-
-QByteArray toJson(const Scenario& s) {
-    QByteArray o;
-    // Version 1 unless some segment has its own settings, so that every v1 file round-trips byte for byte.
-    const bool v2 = s.hasSegmentSettings();
-    o.append(v2 ? "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 2,\n  \"name\": "
-                : "{\n  \"format\": \"hppm-scenario\",\n  \"version\": 1,\n  \"name\": ");
-    str(o, s.name);
-    if (!s.description.empty()) {
-        o.append(",\n  \"description\": ");
-        str(o, s.description);
-    }
-    writeArm(o, s.arm);
-    writePoses(o, s);
-    writeObstacles(o, s.obstacles);
-    writePlanner(o, s.planner);
-    o.append(v2 ? "\n  },\n" : "\n  }\n");
-    if (v2) writeSegments(o, s.segments);
-    o.append("}\n");
-    return o;
-}
-
-QString backupPath(const QString& path) {
-    return QString::fromStdString(backupPathOf(path.toStdString()));
-}
-
-std::string saveScenario(const Scenario& s, const QString& path) {
-    SafeWriteOptions o;
-    o.keepBackup = true;
-    // The saved file must load again (structure and values; a start that collides may be saved).
-    o.check = [&path](std::string_view back) -> std::string {
-        const ScenarioLoad l = parseScenario(QByteArray(back.data(), static_cast<qsizetype>(back.size())),
-                                             path.toStdString(), false);
-        return l.ok() ? std::string() : l.error;
-    };
-    const WriteOutcome r = saveFile(toJson(s), path, o);
-    if (!r.warning.empty()) qWarning("%s", r.warning.c_str());
-    return r.message;
-}
-
-bool identical(const Scenario& a, const Scenario& b) {
-    auto sameVec = [](const Vec& x, const Vec& y) {
-        return x.size() == y.size() && (x.array() == y.array()).all();
-    };
-    if (a.name != b.name || a.description != b.description) return false;
-    if (a.arm.size() != b.arm.size() || a.arm.base() != b.arm.base()) return false;
-    for (int i = 0; i < a.arm.size(); ++i) {
-        const auto &la = a.arm.link(i), &lb = b.arm.link(i);
-        if (la.name != lb.name || la.length != lb.length || la.parent != lb.parent || la.limits != lb.limits)
-            return false;
-    }
-    if (!sameVec(a.start, b.start) || !sameVec(a.goal, b.goal) || a.via.size() != b.via.size()) return false;
-    for (size_t i = 0; i < a.via.size(); ++i) {
-        if (!sameVec(a.via[i], b.via[i])) return false;
-    }
-    if (a.obstacles.size() != b.obstacles.size()) return false;
-    for (size_t i = 0; i < a.obstacles.size(); ++i) {
-        const auto &x = a.obstacles[i], &y = b.obstacles[i];
-        if (x.name != y.name || x.shape != y.shape || x.center != y.center || x.repulsion != y.repulsion)
-            return false;
-        switch (x.shape) {
-            case Shape::Circle:
-                if (x.radius != y.radius) return false;
-                break;
-            case Shape::Superellipse:
-                if (x.semiAxes != y.semiAxes || x.exponent != y.exponent || x.angle != y.angle) return false;
-                break;
-            case Shape::Wall:
-                if (x.vertices != y.vertices || x.thickness != y.thickness) return false;
-                break;
-            case Shape::Polygon:
-                if (x.vertices != y.vertices) return false;
-                break;
-        }
-    }
-    auto sameAux = [](const std::optional<Mat>& x, const std::optional<Mat>& y) {
-        if (x.has_value() != y.has_value()) return false;
-        return !x || (x->rows() == y->rows() && x->cols() == y->cols() && (x->array() == y->array()).all());
-    };
-    // Per-segment settings: a missing entry means the same as an empty one.
-    const SegmentSettings none;
-    for (size_t k = 0; k < std::max(a.segments.size(), b.segments.size()); ++k) {
-        const SegmentSettings& x = k < a.segments.size() ? a.segments[k] : none;
-        const SegmentSettings& y = k < b.segments.size() ? b.segments[k] : none;
-        if (!sameAux(x.aux, y.aux) || x.pointsPerLink != y.pointsPerLink) return false;
-        if (x.repulsion.size() != y.repulsion.size() ||
-            !std::equal(x.repulsion.begin(), x.repulsion.end(), y.repulsion.begin())) {
-            return false;
-        }
-    }
-    const auto &p = a.planner, &q = b.planner;
-    if (!sameAux(p.aux, q.aux)) return false;
-    return p.pointsPerLink == q.pointsPerLink && p.sphereRadius == q.sphereRadius &&
-           p.safetyMargin == q.safetyMargin && p.maxSteps == q.maxSteps && p.maxCrossings == q.maxCrossings &&
-           p.corrector == q.corrector && p.planeTracker == q.planeTracker &&
-           p.adaptiveRadius == q.adaptiveRadius && p.stepGuard == q.stepGuard &&
-           p.firstCrossing == q.firstCrossing && p.lambdaMin == q.lambdaMin &&
-           p.limitRepulsion == q.limitRepulsion;
 }
 
 }  // namespace hppm::io

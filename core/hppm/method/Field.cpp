@@ -293,7 +293,14 @@ void FieldScratch::carve() {
 FieldModel::FieldModel(const Arm& arm, const std::vector<Obstacle>& obstacles,
                        const std::vector<int>& pointsPerLink, double margin,
                        const std::vector<double>& repulsion, double limitRepulsion)
-    : m_v(arm.size()), m_limitP(limitRepulsion) {
+    : m_v(arm.size()), m_x0(arm.base().x()), m_y0(arm.base().y()), m_limitP(limitRepulsion) {
+    m_chain.reserve(static_cast<std::size_t>(m_v));
+    m_length.reserve(static_cast<std::size_t>(m_v));
+    for (const Link& l : arm.links()) m_length.push_back(l.length);
+    for (const int t : arm.order()) {
+        const int p = arm.link(t).parent;
+        m_chain.push_back({t, p, arm.link(t).length, p < 0 ? 0.0 : arm.link(p).length});
+    }
     if (arm.hasLimits()) {
         for (int t = 0; t < m_v; ++t) {
             const Link& l = arm.link(t);
@@ -351,29 +358,25 @@ int FieldModel::pointsOnLink(int t) const {
     return m_linkFirst[ti + 1] - m_linkFirst[ti];
 }
 
-void FieldModel::placePoints(const Arm& arm, const double* w, FieldScratch& sc) const {
+void FieldModel::placePoints(const double* w, FieldScratch& sc) const {
     double* const cs = sc.cos;
     double* const sn = sc.sin;
     double* const bxs = sc.bx;
     double* const bys = sc.by;
     double* const px = sc.px;
     double* const py = sc.py;
-    const Link* const links = arm.links().data();
     const double* const ql = m_ptQL.data();
-    const double x0 = arm.base().x(), y0 = arm.base().y();
     sinCos(w, sn, cs, m_v);
-    for (const int t : arm.order()) {
-        const auto ti = static_cast<std::size_t>(t);
-        const int p = links[ti].parent;
+    for (const Joint& j : m_chain) {
+        const auto ti = static_cast<std::size_t>(j.link);
         double bx, by;
-        if (p < 0) {
-            bx = x0;
-            by = y0;
+        if (j.parent < 0) {
+            bx = m_x0;
+            by = m_y0;
         } else {
-            const auto pi = static_cast<std::size_t>(p);
-            const double L = links[pi].length;
-            bx = bxs[pi] + L * cs[pi];
-            by = bys[pi] + L * sn[pi];
+            const auto pi = static_cast<std::size_t>(j.parent);
+            bx = bxs[pi] + j.parentLength * cs[pi];
+            by = bys[pi] + j.parentLength * sn[pi];
         }
         bxs[ti] = bx;
         bys[ti] = by;
@@ -433,7 +436,7 @@ double FieldModel::sweepAll(FieldScratch& sc, const FieldOut& out) const {
     return W;
 }
 
-void FieldModel::chainGradient(const Arm& arm, FieldScratch& sc, double* grad) const {
+void FieldModel::chainGradient(FieldScratch& sc, double* grad) const {
     const double* gx = sc.pgx;
     const double* gy = sc.pgy;
     double* const Gx = sc.gx;
@@ -442,7 +445,6 @@ void FieldModel::chainGradient(const Arm& arm, FieldScratch& sc, double* grad) c
     double* const Hy = sc.hy;
     const double* cs = sc.cos;
     const double* sn = sc.sin;
-    const Link* const links = arm.links().data();
     const int* const first = m_linkFirst.data();
     const double* const q = m_ptQ.data();
     // Per link: the sum of its points' gradients (Gx) and of q times them (Hx).
@@ -464,13 +466,12 @@ void FieldModel::chainGradient(const Arm& arm, FieldScratch& sc, double* grad) c
     // Reverse pass: a link's angle moves its own points (weighted by k/n) and every point of its subtree.
     // Gx/Gy: subtree sum of t (own points + descendants), complete once all children are done. Hx/Hy: own
     // weighted sum + descendants' sums (children add their subtree sums into it).
-    const auto& order = arm.order();
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-        const int t = *it;
+    for (auto it = m_chain.rbegin(); it != m_chain.rend(); ++it) {
+        const int t = it->link;
         const auto ti = static_cast<std::size_t>(t);
-        const double L = links[ti].length;
+        const double L = it->length;
         grad[t] = -sn[ti] * L * Hx[ti] + cs[ti] * L * Hy[ti];
-        const int p = links[ti].parent;
+        const int p = it->parent;
         if (p >= 0) {
             const auto pi = static_cast<std::size_t>(p);
             Gx[pi] += Gx[ti];
@@ -502,22 +503,18 @@ double FieldModel::addLimits(const double* w, const FieldOut& out) const {
 }
 
 template <bool WithGrad, bool WithPairs>
-double FieldModel::evalT(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out) const {
-    placePoints(arm, w, sc);
+double FieldModel::evalT(const double* w, FieldScratch& sc, const FieldOut& out) const {
+    placePoints(w, sc);
     double W = sweepAll<WithGrad, WithPairs>(sc, out);
-    if constexpr (WithGrad) chainGradient(arm, sc, out.grad);
+    if constexpr (WithGrad) chainGradient(sc, out.grad);
     if (!m_limits.empty() && (m_limitP != 0 || out.limits)) W += addLimits<WithGrad>(w, out);
     return W;
 }
 
-template double FieldModel::evalT<true, true>(const Arm&, const double*, FieldScratch&,
-                                              const FieldOut&) const;
-template double FieldModel::evalT<true, false>(const Arm&, const double*, FieldScratch&,
-                                               const FieldOut&) const;
-template double FieldModel::evalT<false, true>(const Arm&, const double*, FieldScratch&,
-                                               const FieldOut&) const;
-template double FieldModel::evalT<false, false>(const Arm&, const double*, FieldScratch&,
-                                                const FieldOut&) const;
+template double FieldModel::evalT<true, true>(const double*, FieldScratch&, const FieldOut&) const;
+template double FieldModel::evalT<true, false>(const double*, FieldScratch&, const FieldOut&) const;
+template double FieldModel::evalT<false, true>(const double*, FieldScratch&, const FieldOut&) const;
+template double FieldModel::evalT<false, false>(const double*, FieldScratch&, const FieldOut&) const;
 
 namespace {
 
@@ -540,8 +537,8 @@ void valuesOf(const Op op, const double* __restrict px, const double* __restrict
 
 }  // namespace
 
-void FieldModel::pairValues(const Arm& arm, const double* w, FieldScratch& sc, double* out) const {
-    placePoints(arm, w, sc);
+void FieldModel::pairValues(const double* w, FieldScratch& sc, double* out) const {
+    placePoints(w, sc);
     const std::size_t np = m_ptQ.size();
     const double* __restrict px = sc.px;
     const double* __restrict py = sc.py;

@@ -5,6 +5,7 @@
 // guard's numbers and the C-space's pole keys), and W split per obstacle (the tuner's LP is linear in P).
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -61,9 +62,10 @@ struct FieldOut {
         nullptr;  // the joint-limit terms without their repulsion: sum of 1/(r - lo) + 1/(hi - r)
 };
 
-/// The obstacles (inflated by the margin) and the singular points of an arm, laid out for the kernel.
-/// Immutable and shareable between threads: all scratch is the caller's FieldScratch. It holds no arm:
-/// every evaluation takes the arm the model was built for (its order, base and links).
+/// The obstacles (inflated by the margin), the arm's kinematics and the singular points, laid out for the
+/// kernel. The model owns everything it reads (its own copy of the base, the parents, the link lengths and
+/// the order in which a pose is placed; nothing of the arm it was built from is referred to), is immutable
+/// and shareable between threads; its one data type is FieldScratch, the caller's, one per thread.
 class FieldModel {
 public:
     FieldModel() = default;
@@ -95,31 +97,49 @@ public:
     const std::vector<LimitTerm>& limitTerms() const { return m_limits; }
     double limitRepulsion() const { return m_limitP; }
 
+    /// The length of link t.
+    double linkLength(int t) const { return m_length[static_cast<std::size_t>(t)]; }
+    /// A bound on how far any singular point (any point of the arm) moves from angles a to b (dim v), along
+    /// the joint-space line: sum over links of L_t |b_t - a_t|.
+    double motionBound(const double* a, const double* b) const {
+        double motion = 0;
+        for (int t = 0; t < m_v; ++t) motion += m_length[static_cast<std::size_t>(t)] * std::abs(b[t] - a[t]);
+        return motion;
+    }
+
     /// W at angles w (dim v), and whatever `out` asks for. Allocates nothing (sc sized for this model).
-    double eval(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out = {}) const {
-        if (out.grad) {
-            return out.pairs ? evalT<true, true>(arm, w, sc, out) : evalT<true, false>(arm, w, sc, out);
-        }
-        return out.pairs ? evalT<false, true>(arm, w, sc, out) : evalT<false, false>(arm, w, sc, out);
+    double eval(const double* w, FieldScratch& sc, const FieldOut& out = {}) const {
+        if (out.grad) return out.pairs ? evalT<true, true>(w, sc, out) : evalT<true, false>(w, sc, out);
+        return out.pairs ? evalT<false, true>(w, sc, out) : evalT<false, false>(w, sc, out);
     }
     /// The implicit values of every pair at w into out (pairCount() values, pair order); no division.
-    void pairValues(const Arm& arm, const double* w, FieldScratch& sc, double* out) const;
+    void pairValues(const double* w, FieldScratch& sc, double* out) const;
     /// The pair values of pairValues' order rearranged point-major in the obstacles' own order:
     /// values[i * obstacleCount() + j] for point i, obstacle j.
     void toPointMajor(const double* pairs, std::vector<double>& values) const;
 
 private:
     template <bool WithGrad, bool WithPairs>  // instantiated in Field.cpp for all four
-    double evalT(const Arm& arm, const double* w, FieldScratch& sc, const FieldOut& out) const;
+    double evalT(const double* w, FieldScratch& sc, const FieldOut& out) const;
     // The steps of one evaluation, inlined into it (one function, as the kernel was before it was split).
     template <bool WithGrad, bool WithPairs>
     [[gnu::always_inline]] inline double sweepAll(FieldScratch& sc, const FieldOut& out) const;
-    [[gnu::always_inline]] inline void placePoints(const Arm& arm, const double* w, FieldScratch& sc) const;
-    [[gnu::always_inline]] inline void chainGradient(const Arm& arm, FieldScratch& sc, double* grad) const;
+    [[gnu::always_inline]] inline void placePoints(const double* w, FieldScratch& sc) const;
+    [[gnu::always_inline]] inline void chainGradient(FieldScratch& sc, double* grad) const;
     template <bool WithGrad>
     double addLimits(const double* w, const FieldOut& out) const;
 
+    // The arm's kinematics, the model's own: a link's base is its parent's tip (the base point for a root).
+    struct Joint {
+        int link;             // placed in this order: every parent before its children
+        int parent;           // -1: on the base
+        double length;        // the link's
+        double parentLength;  // the parent's (0 for a root)
+    };
     int m_v = 0;
+    double m_x0 = 0, m_y0 = 0;     // the arm's base
+    std::vector<Joint> m_chain;    // the links in placing order
+    std::vector<double> m_length;  // per link, in link order
     std::vector<ImplicitObstacle> m_obs;
     // The obstacles grouped by kind (FieldKernel), so that the inner loop has no shape branch and no exponent
     // loop: the slots (indices into m_obs) of the circles, then of the superellipses of exponent 4 (the

@@ -74,52 +74,20 @@ std::size_t HomotopyWorkspace::bytes() const {
 }
 
 Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
-                   const std::vector<int>& pointsPerLink, double margin, const Mat& aux, const Vec& start,
-                   const Vec& goal, const std::vector<double>& repulsion, double limitRepulsion)
-    : m_arm(&arm),
-      m_v(arm.size()),
+                   const std::vector<int>& pointsPerLink, double margin, Mat aux, Vec start, const Vec& goal,
+                   const std::vector<double>& repulsion, double limitRepulsion)
+    : m_v(arm.size()),
       m_field(arm, obstacles, pointsPerLink, margin, repulsion, limitRepulsion),
       m_limits(arm),
-      m_aux(&aux),
-      m_start(&start),
-      m_goal(&goal) {
-    derive();
+      m_aux(std::move(aux)),
+      m_start(std::move(start)) {
+    derive(goal);
 }
 
-Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
-                   const std::vector<int>& pointsPerLink, double margin, Mat&& aux, const Vec& start,
-                   const Vec& goal, const std::vector<double>& repulsion, double limitRepulsion)
-    : m_arm(&arm),
-      m_v(arm.size()),
-      m_field(arm, obstacles, pointsPerLink, margin, repulsion, limitRepulsion),
-      m_limits(arm),
-      m_ownAux(std::move(aux)),
-      m_aux(&*m_ownAux),
-      m_start(&start),
-      m_goal(&goal) {
-    derive();
-}
-
-Homotopy::Homotopy(const Homotopy& o)
-    : m_arm(o.m_arm),
-      m_v(o.m_v),
-      m_field(o.m_field),
-      m_limits(o.m_limits),
-      m_ownAux(o.m_ownAux),
-      m_aux(m_ownAux ? &*m_ownAux : o.m_aux),
-      m_start(o.m_start),
-      m_goal(o.m_goal),
-      m_a0(o.m_a0),
-      m_Q(o.m_Q),
-      m_Wstart(o.m_Wstart),
-      m_fStart(o.m_fStart),
-      m_plane(o.m_plane) {}
-
-// a0, Q, W(start), f(start) and the plane: everything the model derives from the inputs it refers to.
-void Homotopy::derive() {
-    const Mat& A = *m_aux;
-    const Vec& goal = *m_goal;
-    const Vec& start = *m_start;
+// a0, Q, W(start), f(start) and the plane (with the goal): everything the model derives from its inputs.
+void Homotopy::derive(const Vec& goal) {
+    const Mat& A = m_aux;
+    const Vec& start = m_start;
     HomotopyWorkspace ws(*this);
     m_a0 = -(A * goal);  // l_k(goal) = 0: a0_k = -sum_j a_kj goal_j (Algorithm 2 overwrites instead)
     m_Q = field(goal, ws);
@@ -153,7 +121,7 @@ double Homotopy::evalField(const double* w, HomotopyWorkspace& ws, double* grad,
         out.pairs = pairs->values.data();
         std::copy_n(w, m_v, pairs->angles.data());
     }
-    return m_field.eval(*m_arm, w, ws.field, out);
+    return m_field.eval(w, ws.field, out);
 }
 
 double Homotopy::field(const Eigen::Ref<const Vec>& w, HomotopyWorkspace& ws) const {
@@ -207,7 +175,7 @@ double Homotopy::gGrad(double s, double lambda, double& dgds, double& dgdlambda,
 }
 
 void Homotopy::pairValues(const double* w, double* out, HomotopyWorkspace& ws) const {
-    m_field.pairValues(*m_arm, w, ws.field, out);
+    m_field.pairValues(w, ws.field, out);
 }
 
 double Homotopy::field(const Eigen::Ref<const Vec>& w) const {

@@ -61,31 +61,26 @@ public:
     Vec w;     // the plane point w(s, lambda) of the last g / gGrad (dim v)
 };
 
-/// The system of one segment: a const model, shareable between threads (all scratch lives in the caller's
-/// HomotopyWorkspace). It refers to the arm, the start and goal poses and the aux rows it was built from,
-/// which must outlive it (a scenario's own members: nothing the scenario holds is copied); it holds only
-/// what it derives: the field kernel's layout, a0, Q, f(start) and the plane.
+/// The system of one segment: a const model that owns everything it reads (the rule of every model in the
+/// method, Pinocchio's Model/Data split: docs/architecture.md). It holds its own aux rows and start pose,
+/// the field kernel (which holds its own copy of the arm's kinematics and the inflated obstacles) and what it
+/// derives: a0, Q, f(start) and the plane (which holds the goal). A copy is a full, independent copy; nothing
+/// of the caller's (the scenario it was built from) is referred to. Its one data type is HomotopyWorkspace,
+/// the scratch of its evaluations: one per thread, so one model is shared by any number of threads.
 class Homotopy {
 public:
-    /// `aux` is referred to (it must outlive the homotopy). `repulsion`: one P per obstacle replacing the
-    /// obstacles' own (a segment's values), or empty. `limitRepulsion`: the P of the singular terms on the
-    /// joint-limit hyperplanes of the arm's limited links (FieldModel).
+    /// `repulsion`: one P per obstacle replacing the obstacles' own (a segment's values), or empty. Pass a
+    /// derived aux (defaultAux) and start by std::move: the homotopy keeps them. `limitRepulsion`: the P of
+    /// the singular terms on the joint-limit hyperplanes of the arm's limited links (FieldModel).
     Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<int>& pointsPerLink,
-             double margin, const Mat& aux, const Vec& start, const Vec& goal,
-             const std::vector<double>& repulsion = {}, double limitRepulsion = 0.0);
-    /// `aux` is derived (defaultAux): the homotopy keeps it.
-    Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles, const std::vector<int>& pointsPerLink,
-             double margin, Mat&& aux, const Vec& start, const Vec& goal,
-             const std::vector<double>& repulsion = {}, double limitRepulsion = 0.0);
-    Homotopy(const Homotopy& o);
-    Homotopy& operator=(const Homotopy&) = delete;
+             double margin, Mat aux, Vec start, const Vec& goal, const std::vector<double>& repulsion = {},
+             double limitRepulsion = 0.0);
 
     int dim() const { return m_v; }
-    const Arm& arm() const { return *m_arm; }
-    const Mat& aux() const { return *m_aux; }
+    const Mat& aux() const { return m_aux; }
     const Vec& a0() const { return m_a0; }
-    const Vec& start() const { return *m_start; }
-    const Vec& goal() const { return *m_goal; }
+    const Vec& start() const { return m_start; }
+    const Vec& goal() const { return m_plane.goal; }
     double Q() const { return m_Q; }
     const Vec& fStart() const { return m_fStart; }
     const HomotopyPlane& plane() const { return m_plane; }
@@ -141,23 +136,20 @@ public:
     void implicitValues(const Eigen::Ref<const Vec>& w, std::vector<double>& values) const;
 
 private:
-    void derive();
+    void derive(const Vec& goal);
     [[gnu::always_inline]] inline double evalField(const double* w, HomotopyWorkspace& ws, double* grad,
                                                    PairSample* pairs) const;
 
-    const Arm* m_arm;
     int m_v;
     FieldModel m_field;
     JointLimitConstraint m_limits;
-    std::optional<Mat> m_ownAux;  // a derived aux (defaultAux), else empty and m_aux is the caller's
-    const Mat* m_aux;
-    const Vec* m_start;
-    const Vec* m_goal;
+    Mat m_aux;
+    Vec m_start;
     Vec m_a0;
     double m_Q = 0;
     double m_Wstart = 0;
     Vec m_fStart;
-    HomotopyPlane m_plane;
+    HomotopyPlane m_plane;  // holds the goal
 };
 
 }  // namespace hppm

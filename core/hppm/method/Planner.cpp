@@ -27,34 +27,6 @@ std::vector<int> defaultPointsPerLink(const Arm& arm, const std::vector<Obstacle
     return n;
 }
 
-PlannerSettings applied(const PlannerSettings& s, const PlanOverrides& o) {
-    PlannerSettings r = s;
-    auto set = [](auto& field, const auto& value) {
-        if (value) field = *value;
-    };
-    set(r.sphereRadius, o.sphereRadius);
-    set(r.maxSteps, o.maxSteps);
-    set(r.corrector, o.corrector);
-    set(r.adaptiveRadius, o.adaptiveRadius);
-    set(r.stepGuard, o.stepGuard);
-    set(r.firstCrossing, o.firstCrossing);
-    set(r.maxCrossings, o.maxCrossings);
-    set(r.planeTracker, o.planeTracker);
-    set(r.lambdaMin, o.lambdaMin);
-    return r;
-}
-
-std::string lambdaMinIssue(double lambdaMin) {
-    if (!std::isfinite(lambdaMin)) return "must be finite";
-    if (lambdaMin > 0) return "must be <= 0 (the band lies below lambda = 0)";
-    if (lambdaMin < kLambdaMinFloor) {
-        std::ostringstream why;
-        why << "must be >= " << kLambdaMinFloor;
-        return why.str();
-    }
-    return {};
-}
-
 Mat effectiveAux(const Scenario& s) {
     return s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal);
 }
@@ -108,8 +80,8 @@ const Vec& waypoint(const Scenario& s, int i) {
 }  // namespace
 
 Homotopy segmentHomotopy(const Scenario& s, int k) {
-    // The model refers to the scenario's arm, poses and aux rows (nothing it holds is copied); only a derived
-    // default aux is kept by the homotopy.
+    // The model copies what it reads (its aux rows, the segment's start and goal, the arm's kinematics and
+    // the obstacles): it outlives `s` safely.
     const SegmentSettings* g = segmentSettings(s, k);
     const std::vector<double> none;
     const std::vector<double>& repulsion =
@@ -118,12 +90,8 @@ Homotopy segmentHomotopy(const Scenario& s, int k) {
     const Vec& from = waypoint(s, k);
     const Vec& to = waypoint(s, k + 1);
     const Mat* aux = g && g->aux ? &*g->aux : (s.planner.aux ? &*s.planner.aux : nullptr);
-    const double limitP = s.planner.limitRepulsion;
-    if (aux)
-        return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, *aux, from, to, repulsion,
-                        limitP);
-    return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin, defaultAux(s.start, s.goal), from, to,
-                    repulsion, limitP);
+    return Homotopy(s.arm, s.obstacles, points, s.planner.safetyMargin,
+                    aux ? *aux : defaultAux(s.start, s.goal), from, to, repulsion, s.planner.limitRepulsion);
 }
 
 namespace {
@@ -132,27 +100,23 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The problem with the tracker's tunables (set in code only, never read from a file), or "".
-std::string tunablesIssue(const PlannerSettings& p) {
-    auto positive = [](double x) { return std::isfinite(x) && x > 0; };
-    if (!positive(p.goalTolerance)) return "goalTolerance: must be finite and > 0";
-    if (!positive(p.tolerance)) return "tolerance: must be finite and > 0";
-    if (!positive(p.adaptiveTolerance)) return "adaptiveTolerance: must be finite and > 0";
-    if (!positive(p.divergenceBound)) return "divergenceBound: must be finite and > 0";
-    if (p.maxCorrectorIterations < 1) return "maxCorrectorIterations: must be >= 1";
-    if (p.progressEvery < 1) return "progressEvery: must be >= 1";
-    if (p.bandSteps < 0) return "bandSteps: must be >= 0 (0 = no limit)";
-    return {};
+// The settings the run's tracker and verification read: the table's values of the scenario's planner with
+// the overrides applied (applied() without copying the per-link values, which the homotopy takes from the
+// scenario itself).
+PlannerSettings runSettings(const PlannerSettings& p, const PlanOverrides& o) {
+    PlannerSettings r;
+    forEachSetting([&](const auto& row) { r.*row.member = p.*row.member; });
+    applyOverrides(r, o);
+    return r;
 }
 
-// The first issue that stops a run before it starts (poses, band floor, tunables; the structure is checked
-// before `val`, the scenario's validity seam, is built), or "". `run` is the scenario's settings with the
-// run's overrides applied.
+// The first issue that stops a run before it starts (the poses, then the run's settings: the scenario's
+// with the overrides applied; the structure is checked before `val`, the scenario's validity seam, is
+// built), or "".
 std::string inputIssue(const Scenario& s, const Validity& val, const PlannerSettings& run) {
     if (auto issue = validatePoses(s, val)) return issue->text();
-    if (const std::string bad = lambdaMinIssue(run.lambdaMin); !bad.empty())
-        return "planner.lambda_min: " + bad;
-    return tunablesIssue(run);
+    if (auto issue = validate(run)) return issue->text();
+    return {};
 }
 
 // Appends a segment's tracked points (row-major, stride v + 1) to the path. The first point of a later
@@ -270,7 +234,7 @@ void verifyAndConclude(const Scenario& s, const Validity& val, const PlanOverrid
 PlanResult plan(const Scenario& s, const PlanOverrides& o, const StopFn& stop, const ProgressFn& progress) {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult res;
-    const PlannerSettings settings = applied(s.planner, o);
+    const PlannerSettings settings = runSettings(s.planner, o);
     if (auto issue = validateStructure(s)) {
         res.status = Status::InvalidInput;
         res.reason = issue->text();

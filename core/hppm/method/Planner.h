@@ -41,20 +41,10 @@ struct PlanResult {
     bool ok() const { return status == Status::ReachedGoal; }
 };
 
-/// What one run changes: settings that replace the scenario's planner settings of the same name (unset =
-/// the scenario's value; applied() makes the run's settings), and how the run is verified.
-struct PlanOverrides {
-    // PlannerSettings fields, same names.
-    std::optional<double> sphereRadius;
-    std::optional<int> maxSteps;
-    std::optional<Corrector> corrector;
-    std::optional<bool> adaptiveRadius;
-    std::optional<bool> stepGuard;
-    std::optional<bool> firstCrossing;
-    std::optional<int> maxCrossings;
-    std::optional<bool> planeTracker;
-    std::optional<double> lambdaMin;
-    // The run's verification.
+/// What one run changes: the planner settings one run may override (SettingOverrides: the table's Run rows,
+/// hppm/model/PlannerSettings.h; unset = the scenario's value; applied() makes the run's settings), and how
+/// the run is verified.
+struct PlanOverrides : SettingOverrides {
     /// VerifyOptions::sweptCheckBudget for this run's verification (the tuner caps it: a candidate whose
     /// path nearly touches an obstacle is of no use, and certifying it can take most of a budget).
     std::optional<long long> verifyBudget;
@@ -63,20 +53,12 @@ struct PlanOverrides {
     bool verifyFailed = true;
 };
 
-/// The settings a run uses: `s` with every set field of `o` in place of its own.
-PlannerSettings applied(const PlannerSettings& s, const PlanOverrides& o);
-
 /// The paper's fixed-radius mode for one run (`--paper`, the studio's Plan > Paper mode): spheres of the
 /// scenario's planner.sphere_radius (0.02 in the paper), no adaptive radius. Cases 1 and 2 reach their goals
 /// in 146 and 325 spheres there. Everything else (tracker, corrector, guard) stays the scenario's.
 inline void setPaperMode(PlanOverrides& o) {
     o.adaptiveRadius = false;
 }
-
-/// The problem with a band floor lambda_min (PlannerSettings::lambdaMin), or "" when it is valid: finite,
-/// <= 0 and >= kLambdaMinFloor.
-std::string lambdaMinIssue(double lambdaMin);
-constexpr double kLambdaMinFloor = -10.0;
 
 /// The paper's rule for the number of singular points: ceil(L / d_min) per link, with d_min the smallest
 /// obstacle diameter (circles 2r, superellipses 2 min(a, b)); at least 1. 5 per link without obstacles.

@@ -113,7 +113,7 @@ public:
     /// `last` is the corrector's explicit output (the pair values of its last evaluation and their angles);
     /// `prev` holds the last accepted configuration's values. Both live in the workspace.
     StepGuard(const Homotopy& h, HomotopyWorkspace& ws, PairSample& last, std::vector<double>& prev)
-        : m_h(h), m_arm(h.arm()), m_ws(ws), m_last(last), m_prev(prev) {}
+        : m_h(h), m_ws(ws), m_last(last), m_prev(prev) {}
 
     void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data(), m_ws); }
 
@@ -128,9 +128,7 @@ public:
         // The new configuration first, while the field's last values are still those of the corrector.
         const double* last = m_last.values.data();
         const double* lastW = m_last.angles.data();
-        double motion = 0;
-        for (int t = 0; t < m_arm.size(); ++t) motion += m_arm.link(t).length * std::abs(next[t] - lastW[t]);
-        motion = motion * (1 + 1e-9) + 1e-300;
+        const double motion = m_h.fieldModel().motionBound(lastW, next.data()) * (1 + 1e-9) + 1e-300;
         if (nearestBoundary(last) > motion) {
             if (flips(last)) return true;
             std::copy(last, last + m_prev.size(), m_prev.begin());
@@ -186,7 +184,6 @@ private:
     }
 
     const Homotopy& m_h;
-    const Arm& m_arm;
     HomotopyWorkspace& m_ws;
     PairSample& m_last;
     std::vector<double>& m_prev;
@@ -252,8 +249,8 @@ public:
     }
 
     bool correct(const Vec& center, double r, Vec& x, int& iters, TrackStats& st) {
-        return m_o.corrector == Corrector::Newton ? newton(center, r, x, iters, st)
-                                                  : broyden(center, r, x, iters, st);
+        return m_o.tracking == Tracking::FullNewton ? newton(center, r, x, iters, st)
+                                                    : broyden(center, r, x, iters, st);
     }
 
 private:
@@ -846,7 +843,7 @@ void TrackBuffers::prepare(const Homotopy& h, const PlannerSettings& o) {
         last.resize(h);
         prev.resize(static_cast<std::size_t>(h.pairCount()));
     }
-    if (!o.planeTracker) {
+    if (o.fullTracker()) {
         if (!full) full = std::make_unique<FullBuffers>();
         full->scratch.resize(v);
         RunState<Vec>& q = full->state;
@@ -905,7 +902,7 @@ void trackInto(const Homotopy& h, TrackWorkspace& ws, const PlannerSettings& o, 
     ws.prepare(h, o);
     detail::TrackBuffers& b = ws.buffers();
     PairSample* pairs = o.stepGuard ? &b.last : nullptr;
-    if (o.planeTracker) {
+    if (!o.fullTracker()) {
         PlaneSystem sys(h, o, b.hw, pairs);
         RunState<PlaneSystem::State> rs;
         Run<PlaneSystem>(h, sys, o, b, rs, flat, out, stop, progress, segment).run();

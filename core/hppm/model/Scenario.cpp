@@ -1,6 +1,5 @@
 #include "hppm/model/Scenario.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <sstream>
 
@@ -78,34 +77,6 @@ bool finite2(const Vec2& p) {
     return std::isfinite(p.x()) && std::isfinite(p.y());
 }
 
-std::optional<ScenarioIssue> checkAux(const std::string& field, const Mat& A, int v) {
-    if (A.rows() != v || A.cols() != v) {
-        return ScenarioIssue{
-            field, "must be " + std::to_string(v) + " rows of " + std::to_string(v) + " coefficients"};
-    }
-    if (!A.allFinite()) return ScenarioIssue{field, "coefficients must be finite"};
-    Eigen::JacobiSVD<Mat> svd(A);
-    const auto& sv = svd.singularValues();
-    if (sv[0] == 0 || sv[v - 1] / sv[0] < 1e-12) {
-        return ScenarioIssue{field, "the aux matrix is singular (its rows must be linearly independent)"};
-    }
-    return std::nullopt;
-}
-
-std::optional<ScenarioIssue> checkPoints(const std::string& field, const std::vector<int>& n, int v) {
-    if (static_cast<int>(n.size()) != v) {
-        return ScenarioIssue{field, "must give one count per link (" + std::to_string(v) + ")"};
-    }
-    for (size_t i = 0; i < n.size(); ++i) {
-        if (n[i] < 1) return ScenarioIssue{idx(field, i), "must be >= 1"};
-        if (n[i] > Limits::kMaxPointsPerLink) {
-            return ScenarioIssue{idx(field, i),
-                                 "is too large (cap " + std::to_string(Limits::kMaxPointsPerLink) + ")"};
-        }
-    }
-    return std::nullopt;
-}
-
 // Per-segment overrides (format version 2): one entry per segment, each value shaped like its
 // scenario-wide counterpart.
 std::optional<ScenarioIssue> checkSegments(const Scenario& s) {
@@ -135,26 +106,25 @@ std::optional<ScenarioIssue> checkSegments(const Scenario& s) {
             }
         }
         if (!g.pointsPerLink.empty()) {
-            if (auto e = checkPoints(f + ".points_per_link", g.pointsPerLink, v)) return e;
+            if (auto e = checkPointsPerLink(f + ".points_per_link", g.pointsPerLink, v)) return e;
         }
     }
     return std::nullopt;
 }
 
-}  // namespace
-
-std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
-    const int v = s.arm.size();
+// "arm": the links (lengths, parents without cycles, unique names) and the base.
+std::optional<ScenarioIssue> checkArm(const Arm& arm) {
+    const int v = arm.size();
     if (v == 0) return ScenarioIssue{"arm.links", "the arm has no links"};
     if (v > Limits::kMaxLinks) {
         return ScenarioIssue{"arm.links", "too many links (" + std::to_string(v) + "; the cap is " +
                                               std::to_string(Limits::kMaxLinks) + ")"};
     }
-    if (!finite2(s.arm.base()) || s.arm.base().cwiseAbs().maxCoeff() > Limits::kMaxCoordinate) {
+    if (!finite2(arm.base()) || arm.base().cwiseAbs().maxCoeff() > Limits::kMaxCoordinate) {
         return ScenarioIssue{"arm.base", "must be two finite coordinates within 1e6"};
     }
     for (int i = 0; i < v; ++i) {
-        const auto& l = s.arm.link(i);
+        const auto& l = arm.link(i);
         const std::string f = idx("arm.links", static_cast<size_t>(i));
         if (!std::isfinite(l.length) || l.length <= 0) return ScenarioIssue{f + ".length", "must be > 0"};
         if (l.length > Limits::kMaxCoordinate)
@@ -165,12 +135,12 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
         // Cycle: walking up from i must reach the base within v steps.
         int p = l.parent, n = 0;
         while (p >= 0 && n <= v) {
-            p = s.arm.link(p).parent;
+            p = arm.link(p).parent;
             ++n;
         }
         if (p >= 0) return ScenarioIssue{f + ".parent", "the parent links form a cycle"};
         for (int j = 0; j < i; ++j) {
-            if (s.arm.link(j).name == l.name)
+            if (arm.link(j).name == l.name)
                 return ScenarioIssue{f + ".name", "duplicate link name '" + l.name + "'"};
         }
         if (l.limits) {
@@ -186,20 +156,38 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
             }
         }
     }
-    if (static_cast<int>(s.obstacles.size()) > Limits::kMaxObstacles) {
+    return std::nullopt;
+}
+
+// One obstacle: its repulsion finite, its shape by the shape table's rule (hppm/model/Shape.h).
+std::optional<ScenarioIssue> checkObstacle(const std::string& f, const Obstacle& o) {
+    if (!std::isfinite(o.repulsion)) return ScenarioIssue{f + ".repulsion", "must be finite"};
+    return checkShape(o, f);
+}
+
+// "obstacles": each shape, unique names, within the cap.
+std::optional<ScenarioIssue> checkObstacles(const std::vector<Obstacle>& obstacles) {
+    if (static_cast<int>(obstacles.size()) > Limits::kMaxObstacles) {
         return ScenarioIssue{"obstacles",
                              "too many obstacles (cap " + std::to_string(Limits::kMaxObstacles) + ")"};
     }
-    for (size_t j = 0; j < s.obstacles.size(); ++j) {
-        const auto& o = s.obstacles[j];
+    for (size_t j = 0; j < obstacles.size(); ++j) {
         const std::string f = idx("obstacles", j);
-        if (!std::isfinite(o.repulsion)) return ScenarioIssue{f + ".repulsion", "must be finite"};
-        if (auto e = checkShape(o, f)) return e;
+        if (auto e = checkObstacle(f, obstacles[j])) return e;
         for (size_t k = 0; k < j; ++k) {
-            if (s.obstacles[k].name == o.name)
-                return ScenarioIssue{f + ".name", "duplicate obstacle name '" + o.name + "'"};
+            if (obstacles[k].name == obstacles[j].name)
+                return ScenarioIssue{f + ".name", "duplicate obstacle name '" + obstacles[j].name + "'"};
         }
     }
+    return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
+    const int v = s.arm.size();
+    if (auto e = checkArm(s.arm)) return e;
+    if (auto e = checkObstacles(s.obstacles)) return e;
     if (auto e = checkPose("start", s.start, v)) return e;
     if (auto e = checkPose("goal", s.goal, v)) return e;
     if (static_cast<int>(s.via.size()) > Limits::kMaxVia) {
@@ -208,26 +196,8 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
     for (size_t i = 0; i < s.via.size(); ++i) {
         if (auto e = checkPose(idx("via", i), s.via[i], v)) return e;
     }
-    const auto& p = s.planner;
-    if (auto e = checkPoints("planner.points_per_link", p.pointsPerLink, v)) return e;
-    if (!std::isfinite(p.sphereRadius) || p.sphereRadius <= 0)
-        return ScenarioIssue{"planner.sphere_radius", "must be > 0"};
-    if (p.sphereRadius > 1.0) return ScenarioIssue{"planner.sphere_radius", "must be <= 1 (radians)"};
-    if (!std::isfinite(p.safetyMargin) || p.safetyMargin < 0)
-        return ScenarioIssue{"planner.safety_margin", "must be >= 0"};
-    if (p.maxSteps < 1) return ScenarioIssue{"planner.max_steps", "must be >= 1"};
-    if (p.maxSteps > Limits::kMaxSteps) {
-        return ScenarioIssue{"planner.max_steps",
-                             "is too large (cap " + std::to_string(Limits::kMaxSteps) + ")"};
-    }
-    if (p.maxCrossings < 1) return ScenarioIssue{"planner.max_crossings", "must be >= 1"};
-    if (!std::isfinite(p.limitRepulsion) || std::abs(p.limitRepulsion) > 1e6)
-        return ScenarioIssue{"planner.limit_repulsion", "must be finite, within [-1e6, 1e6]"};
-    if (p.aux) {
-        if (auto e = checkAux("planner.aux", *p.aux, v)) return e;
-    }
-    if (auto e = checkSegments(s)) return e;
-    return std::nullopt;
+    if (auto e = validate(s.planner, v)) return e;
+    return checkSegments(s);
 }
 
 }  // namespace hppm

@@ -1,8 +1,9 @@
 #pragma once
 // Sampling-based planners (OMPL) behind a small interface, so that everything builds with or without OMPL
-// (-DHPPM_WITH_OMPL=OFF, and the sanitizer build, which links the stub). The validity checker is the exact
-// clearance of Verifier.h and every motion is checked by the exact swept verifier. Two users: the benchmark's
-// baselines (`hppm bench`, `hppm tune-suite`) and the auto-tuner's guide paths (tune/Guide.h).
+// (-DHPPM_WITH_OMPL=OFF, and the sanitizer build, which links the stub). The state validity checker is the
+// validity seam (Validity::isValid) and every motion is checked by its exact swept check
+// (Validity::motionValid). Two users: the benchmark's baselines (`hppm bench`, `hppm tune-suite`) and the
+// auto-tuner's guide paths (tune/Guide.h).
 
 #include <cstdint>
 #include <functional>

@@ -86,7 +86,7 @@ CSpaceSampler CSpaceSampler::forScenario(const Scenario& s) {
 double CSpaceSampler::fieldAndPoles(Scratch& sc, std::uint64_t* poles) const {
     FieldOut out;
     if (poles) out.pairs = sc.pairs.data();
-    const double W = m_field.eval(m_validity.arm(), sc.w.data(), sc.field, out);
+    const double W = m_field.eval(sc.w.data(), sc.field, out);
     if (!poles) return W;
     // A pole key: the XOR of the keys of the pairs inside their obstacle (C < 0) whose P is not zero.
     std::uint64_t key = 0;

@@ -122,7 +122,8 @@ bool gridConnects(const CSpaceGrid& grid, const Vec2& from, const Vec2& to);
 
 /// Screens a homotopy plane: rasterises the exact collision mask of `h`'s plane over `spec` and flood-fills
 /// from the start (s = 0, lambda = 0) to the goal (s = 0, lambda = 1). The spec's lambda range must contain
-/// [0, 1]. What the auto-tuner calls for each candidate direction.
+/// [0, 1]. The whole-grid screen of one plane (the tests check the printed planes of Cases 1 and 2 with it);
+/// the auto-tuner screens its candidate planes with its own lazy raster instead (hppm/tune).
 bool planeConnects(const CSpaceSampler& sampler, const Homotopy& h, const GridSpec& spec, int threads = 1,
                    const StopFn& stop = {});
 

@@ -16,8 +16,7 @@ namespace {
 class PerObstacleField {
 public:
     PerObstacleField(const Scenario& s, const std::vector<int>& points)
-        : m_arm(s.arm),
-          m_model(s.arm, s.obstacles, points, s.planner.safetyMargin,
+        : m_model(s.arm, s.obstacles, points, s.planner.safetyMargin,
                   std::vector<double>(s.obstacles.size(), 1.0)),
           m_scratch(m_model) {}
     void operator()(const Vec& w, std::vector<double>& out, double& limits) {
@@ -26,11 +25,10 @@ public:
         o.perObstacle = out.data();
         limits = 0;
         o.limits = &limits;
-        m_model.eval(m_arm, w.data(), m_scratch, o);
+        m_model.eval(w.data(), m_scratch, o);
     }
 
 private:
-    const Arm& m_arm;
     FieldModel m_model;
     FieldScratch m_scratch;
 };

@@ -16,6 +16,8 @@
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <type_traits>
 
 #include "hppm/method/Homotopy.h"
 #include "hppm/ui/RepulsionSlider.h"
@@ -60,29 +62,7 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
     m_points->setKeyboardTracking(false);
     m_points->setToolTip(tr("Singular points on every link (sets all links)"));
     form->addRow(tr("Points per link"), m_points);
-    m_radius = new NumberBox(pl);
-    m_radius->setRange(0.0005, 1.0);
-    form->addRow(tr("Sphere radius"), m_radius);
-    m_corrector = new QComboBox(pl);
-    m_corrector->addItems({tr("Plane (2 unknowns)"), tr("Full, Broyden"), tr("Full, Newton")});
-    m_corrector->setToolTip(
-        tr("Plane: g(s, lambda) = 0 in the homotopy plane, the same curve at about half "
-           "the cost. Full: the paper's tracker on [H; S] in v + 1 unknowns."));
-    form->addRow(tr("Tracker"), m_corrector);
-    m_adaptive = new QCheckBox(tr("Adaptive radius"), pl);
-    m_guard = new QCheckBox(tr("Step guard"), pl);
-    auto* checks = new QHBoxLayout;
-    checks->addWidget(m_adaptive);
-    checks->addWidget(m_guard);
-    form->addRow(checks);
-    m_margin = new NumberBox(pl);
-    m_margin->setRange(0, 100);
-    m_margin->setSuffix(tr(" units"));
-    form->addRow(tr("Safety margin"), m_margin);
-    m_maxSteps = new StepSpinBox(pl);
-    m_maxSteps->setRange(1, Limits::kMaxSteps);
-    m_maxSteps->setKeyboardTracking(false);
-    form->addRow(tr("Max spheres"), m_maxSteps);
+    addSettingEditors(pl, form);
     lay->addWidget(pl);
 
     auto* aux = new QGroupBox(tr("Aux rows a_kj (eq. 24)"), this);
@@ -101,17 +81,12 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
     lay->addStretch(1);
 
     // A run of steps (arrows, buttons, wheel) of one box is one undo step; a typed value is its own.
-    connect(m_points, &QSpinBox::valueChanged, this,
-            [this] { applyPlanner(tr("Points per link"), m_points->isStepping() ? m_points : nullptr); });
-    connect(m_radius, &QDoubleSpinBox::valueChanged, this,
-            [this] { applyPlanner(tr("Sphere radius"), m_radius->isStepping() ? m_radius : nullptr); });
-    connect(m_corrector, &QComboBox::currentIndexChanged, this, [this] { applyPlanner(tr("Tracker")); });
-    connect(m_adaptive, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Adaptive radius")); });
-    connect(m_guard, &QCheckBox::toggled, this, [this] { applyPlanner(tr("Step guard")); });
-    connect(m_margin, &QDoubleSpinBox::valueChanged, this,
-            [this] { applyPlanner(tr("Safety margin"), m_margin->isStepping() ? m_margin : nullptr); });
-    connect(m_maxSteps, &QSpinBox::valueChanged, this,
-            [this] { applyPlanner(tr("Max spheres"), m_maxSteps->isStepping() ? m_maxSteps : nullptr); });
+    connect(m_points, &QSpinBox::valueChanged, this, [this](int n) {
+        // Every link gets the count (links may have had different counts).
+        const auto links = static_cast<size_t>(m_doc->scenario().dof());
+        editPlanner([links, n](PlannerSettings& p) { p.pointsPerLink.assign(links, n); },
+                    tr("Points per link"), m_points->isStepping() ? m_points : nullptr);
+    });
     connect(m_aux, &QTableWidget::cellChanged, this, [this](int r, int c) {
         bool ok = false;
         const double val = m_aux->item(r, c)->text().toDouble(&ok);
@@ -156,20 +131,100 @@ void ParameterPanel::setRepulsionLocked(int i, bool locked) {
     if (QCheckBox* b = lockBox(i)) b->setChecked(locked);
 }
 
-void ParameterPanel::applyPlanner(const QString& text, const QObject* stepper) {
+namespace {
+
+// The tracker's choices as the panel names them.
+struct TrackingItem {
+    Tracking tracking;
+    const char* label;
+};
+constexpr TrackingItem kTrackingItems[] = {
+    {Tracking::Plane, QT_TRANSLATE_NOOP("hppm::ui::ParameterPanel", "Plane (2 unknowns)")},
+    {Tracking::FullBroyden, QT_TRANSLATE_NOOP("hppm::ui::ParameterPanel", "Full, Broyden")},
+    {Tracking::FullNewton, QT_TRANSLATE_NOOP("hppm::ui::ParameterPanel", "Full, Newton")}};
+
+// An editor's smallest value: the range's lower end, or above an open one the smallest value the row's
+// `decimals` write (a sphere radius of 0.0001).
+double spinMinimum(const setting::Range<double>& r) {
+    return r.openLo ? r.lo + std::pow(10.0, -r.decimals) : r.lo;
+}
+
+}  // namespace
+
+void ParameterPanel::addSettingEditors(QWidget* parent, QFormLayout* form) {
+    auto* checks = new QGridLayout;  // the switches, two to a row, below the values
+    int nChecks = 0;
+    forEachFileSetting([&](const auto& row) {
+        using T = typename std::decay_t<decltype(row)>::Type;
+        const QString label = tr(row.label);
+        const auto member = row.member;
+        QWidget* w = nullptr;
+        std::function<void(const PlannerSettings&)> show;
+        if constexpr (std::is_same_v<T, double>) {
+            auto* b = new NumberBox(parent);  // steps by a tenth of the value's decade
+            b->setRange(spinMinimum(row.rule), row.rule.hi);
+            connect(b, &QDoubleSpinBox::valueChanged, this, [this, b, member, label](double x) {
+                editPlanner([&](PlannerSettings& p) { p.*member = x; }, label, b->isStepping() ? b : nullptr);
+            });
+            show = [b, member](const PlannerSettings& p) { b->setValue(p.*member); };
+            w = b;
+        } else if constexpr (std::is_same_v<T, int>) {
+            auto* b = new StepSpinBox(parent);
+            b->setRange(row.rule.lo, row.rule.hi);
+            b->setKeyboardTracking(false);
+            connect(b, &QSpinBox::valueChanged, this, [this, b, member, label](int x) {
+                editPlanner([&](PlannerSettings& p) { p.*member = x; }, label, b->isStepping() ? b : nullptr);
+            });
+            show = [b, member](const PlannerSettings& p) { b->setValue(p.*member); };
+            w = b;
+        } else if constexpr (std::is_same_v<T, bool>) {
+            auto* b = new QCheckBox(label, parent);
+            connect(b, &QCheckBox::toggled, this, [this, member, label](bool x) {
+                editPlanner([&](PlannerSettings& p) { p.*member = x; }, label);
+            });
+            show = [b, member](const PlannerSettings& p) { b->setChecked(p.*member); };
+            w = b;
+        } else {
+            auto* b = new QComboBox(parent);
+            for (const TrackingItem& it : kTrackingItems) b->addItem(tr(it.label));
+            connect(b, &QComboBox::currentIndexChanged, this, [this, member, label](int i) {
+                if (i < 0 || i >= static_cast<int>(std::size(kTrackingItems))) return;
+                const Tracking t = kTrackingItems[i].tracking;
+                editPlanner([&](PlannerSettings& p) { p.*member = t; }, label);
+            });
+            show = [b, member](const PlannerSettings& p) {
+                for (int i = 0; i < static_cast<int>(std::size(kTrackingItems)); ++i)
+                    if (kTrackingItems[i].tracking == p.*member) b->setCurrentIndex(i);
+            };
+            w = b;
+        }
+        w->setObjectName(QString::fromLatin1(row.key));
+        w->setToolTip(QString::fromUtf8(row.help));
+        if constexpr (std::is_same_v<T, bool>) {
+            checks->addWidget(w, nChecks / 2, nChecks % 2);
+            ++nChecks;
+        } else {
+            form->addRow(label, w);
+        }
+        m_settings.push_back({row.key, w, std::move(show)});
+    });
+    form->addRow(checks);
+}
+
+QWidget* ParameterPanel::settingEditor(const std::string& key) const {
+    for (const SettingEditor& e : m_settings)
+        if (e.key == key) return e.widget;
+    return nullptr;
+}
+
+QDoubleSpinBox* ParameterPanel::radiusSpin() const {
+    return qobject_cast<QDoubleSpinBox*>(settingEditor("sphere_radius"));
+}
+
+void ParameterPanel::editPlanner(const std::function<void(PlannerSettings&)>& set, const QString& text,
+                                 const QObject* stepper) {
     PlannerSettings p = m_doc->scenario().planner;
-    p.pointsPerLink.assign(static_cast<size_t>(m_doc->scenario().dof()), m_points->value());
-    p.sphereRadius = m_radius->value();
-    p.planeTracker = m_corrector->currentIndex() == 0;
-    if (!p.planeTracker)
-        p.corrector = m_corrector->currentIndex() == 2 ? Corrector::Newton : Corrector::Broyden;
-    p.adaptiveRadius = m_adaptive->isChecked();
-    p.stepGuard = m_guard->isChecked();
-    p.safetyMargin = m_margin->value();
-    p.maxSteps = m_maxSteps->value();
-    // Re-apply a points value only when the user changed it (links may have different counts).
-    const auto& old = m_doc->scenario().planner.pointsPerLink;
-    if (!old.empty() && text != tr("Points per link")) p.pointsPerLink = old;
+    set(p);
     m_doc->setPlanner(p, text, stepper ? m_doc->stepMergeKey(stepper) : 0);
 }
 
@@ -275,15 +330,14 @@ void ParameterPanel::refresh() {
         }
     }
     const PlannerSettings& p = s.planner;
-    const QSignalBlocker b1(m_points), b2(m_radius), b3(m_corrector), b4(m_adaptive), b5(m_guard),
-        b6(m_margin), b7(m_maxSteps);
-    m_points->setValue(p.pointsPerLink.empty() ? 1 : p.pointsPerLink.front());
-    m_radius->setValue(p.sphereRadius);
-    m_corrector->setCurrentIndex(p.planeTracker ? 0 : (p.corrector == Corrector::Newton ? 2 : 1));
-    m_adaptive->setChecked(p.adaptiveRadius);
-    m_guard->setChecked(p.stepGuard);
-    m_margin->setValue(p.safetyMargin);
-    m_maxSteps->setValue(p.maxSteps);
+    {
+        const QSignalBlocker b(m_points);
+        m_points->setValue(p.pointsPerLink.empty() ? 1 : p.pointsPerLink.front());
+    }
+    for (const SettingEditor& e : m_settings) {
+        const QSignalBlocker b(e.widget);
+        e.show(p);
+    }
     rebuildAux();
 }
 

@@ -1,8 +1,12 @@
 #pragma once
 // Live tuning: every obstacle's repulsion on a signed logarithmic slider plus a spin box, and the planner
-// settings. Every change is an undoable edit of the document (which triggers a re-plan).
+// settings: one editor per setting of the scenario file, made from the settings table
+// (hppm/model/PlannerSettings.h: its label, help, range and step). Every change is an undoable edit of the
+// document (which triggers a re-plan) of the one value edited.
 
 #include <QWidget>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "hppm/ui/ScenarioDocument.h"
@@ -16,6 +20,7 @@ class QCheckBox;
 class QTableWidget;
 class QVBoxLayout;
 class QGridLayout;
+class QFormLayout;
 
 namespace hppm::ui {
 
@@ -41,7 +46,10 @@ public:
     std::vector<bool> repulsionLocks() const;
     void setRepulsionLocked(int obstacle, bool locked);
     QSpinBox* pointsPerLinkSpin() const { return m_points; }
-    QDoubleSpinBox* radiusSpin() const { return m_radius; }
+    /// The editor of the planner setting with file key `key` ("sphere_radius"): a QDoubleSpinBox, QSpinBox,
+    /// QCheckBox or (the tracker) QComboBox; null for another key.
+    QWidget* settingEditor(const std::string& key) const;
+    QDoubleSpinBox* radiusSpin() const;
 
 signals:
     /// A lock box was checked or unchecked.
@@ -60,11 +68,20 @@ private:
         QCheckBox* lock;
         int mergeKey = 0;
     };
+    // One planner setting's editor: its widget and how it shows the document's value.
+    struct SettingEditor {
+        std::string key;
+        QWidget* widget;
+        std::function<void(const PlannerSettings&)> show;
+    };
     void rebuildRows();
     void connectRow(int idx);
     void rebuildAux();
-    /// `stepper`: the box whose step run this change belongs to (merged into one undo step), or null.
-    void applyPlanner(const QString& text, const QObject* stepper = nullptr);
+    void addSettingEditors(QWidget* parent, QFormLayout* form);
+    /// Sets one planner value (an editor's edit) as an undo step named `text`. `stepper`: the box whose run
+    /// of steps this edit belongs to (merged into one undo step), or null.
+    void editPlanner(const std::function<void(PlannerSettings&)>& set, const QString& text,
+                     const QObject* stepper = nullptr);
 
     ScenarioDocument* m_doc;
     QGridLayout* m_rowsLayout;
@@ -72,12 +89,7 @@ private:
     std::vector<Row> m_rows;
     std::vector<std::string> m_rowNames;
     StepSpinBox* m_points;
-    NumberBox* m_radius;
-    QComboBox* m_corrector;
-    QCheckBox* m_adaptive;
-    QCheckBox* m_guard;
-    NumberBox* m_margin;
-    StepSpinBox* m_maxSteps;
+    std::vector<SettingEditor> m_settings;  // the table's file settings, in its order
     QTableWidget* m_aux;
 };
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hppm/geometry/ObstacleConstraint.h"
+
 namespace hppm::ui {
 
 namespace {
@@ -101,23 +103,13 @@ PlanExplanation explainCurveFailure(const Scenario& s, const PlanResult& r) {
 }  // namespace
 
 int nearestObstacle(const Scenario& s, const Vec& w) {
-    if (w.size() != s.dof() || !w.allFinite()) return -1;
+    if (w.size() != s.dof() || !w.allFinite() || s.obstacles.empty()) return -1;
+    // The validity seam's obstacle part: the pair with the least certified distance - safety margin (only
+    // obstacles: a joint limit that binds first does not hide the nearest obstacle).
     std::vector<Vec2> bases, tips;
     s.arm.linkEnds(w, bases, tips);
-    int best = -1;
-    double bestD = std::numeric_limits<double>::infinity();
-    for (size_t o = 0; o < s.obstacles.size(); ++o) {
-        for (int l = 0; l < s.dof(); ++l) {
-            const SegmentDistance d =
-                segmentDistance(s.obstacles[o], bases[static_cast<size_t>(l)], tips[static_cast<size_t>(l)]);
-            const double dist = d.intersects ? -1.0 : d.lower;
-            if (dist < bestD) {
-                bestD = dist;
-                best = static_cast<int>(o);
-            }
-        }
-    }
-    return best;
+    const ObstacleConstraint part(s.obstacles, s.planner.safetyMargin);
+    return part.clearance(bases.data(), tips.data(), s.dof()).obstacle;
 }
 
 int failureRow(const PlanResult& r) {

@@ -21,8 +21,9 @@ struct PlanExplanation {
 /// obstacle it hits.
 PlanExplanation explainPlan(const Scenario& s, const PlanResult& r);
 
-/// The obstacle nearest to any link of the arm at pose w (dim s.dof()), -1 without obstacles or for a
-/// pose of another dimension or with non-finite angles.
+/// The obstacle nearest to any link of the arm at pose w (dim s.dof()) under the one collision rule: the
+/// least certified distance minus the scenario's safety margin (ObstacleConstraint::clearance). -1 without
+/// obstacles or for a pose of another dimension or with non-finite angles.
 int nearestObstacle(const Scenario& s, const Vec& w);
 
 /// The path row where the curve of a failed plan failed: the highest-λ row for a curve that turned back
