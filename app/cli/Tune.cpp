@@ -5,6 +5,7 @@
 #include <QJsonDocument>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "Cli.h"
 #include "RobotPath.h"
@@ -13,7 +14,17 @@
 
 namespace hppm::cli {
 
-int cmdTune(const QStringList& args) {
+namespace {
+
+struct TuneArgs {
+    QString scenario, out;  // out empty: not asked for
+    QString profile;        // empty: the scenario's own limits
+    bool scramble = false, verbose = false;
+    tune::TuneOptions options;
+};
+
+// Parses and checks the options; an exit code when the command must stop here.
+std::optional<int> parseTuneArgs(const QStringList& args, TuneArgs& a) {
     QCommandLineParser p;
     addHelp(
         p,
@@ -63,40 +74,60 @@ int cmdTune(const QStringList& args) {
     p.process(args);
     if (p.positionalArguments().size() != 1) return usageError(p, QStringLiteral("tune takes one SCENARIO"));
     Options opt(p);
-    const double b = opt.number(budget, leftOpen(0, 86400));
-    const auto sd = opt.number(seed, atLeast<qulonglong>(0));
-    const int rowCap = opt.number(lpRows, atLeast(0));
-    const double gs = opt.number(guideS, closed(0.0, 3600.0));
+    tune::TuneOptions& o = a.options;
+    o.budgetSeconds = opt.number(budget, leftOpen(0, 86400));
+    o.seed = opt.number(seed, atLeast<qulonglong>(0));
+    o.lpMaxRows = opt.number(lpRows, atLeast(0));
+    o.guideSeconds = opt.number(guideS, closed(0.0, 3600.0));
     if (!opt.ok()) return opt.fail();
-    const auto load = io::loadScenario(p.positionalArguments()[0]);
+    o.keepWorkingSettings = p.isSet(keep);
+    o.insertVias = !p.isSet(noSplit);
+    o.useGuide = !p.isSet(noGuide);
+    o.guidePlanner = p.value(guidePlanner).toStdString();
+    a.scenario = p.positionalArguments()[0];
+    a.out = p.value(out);
+    a.profile = p.value(profile);
+    a.scramble = p.isSet(scramble);
+    a.verbose = p.isSet(verbose);
+    return std::nullopt;
+}
+
+// The tuned scenario, described, into a.out.
+int writeTuned(const TuneArgs& a, const tune::TuneResult& res) {
+    Scenario t = res.scenario;
+    t.description = (t.description.empty() ? std::string() : t.description + " ") +
+                    "Tuned by `hppm tune` (seed " + std::to_string(a.options.seed) + "): " + res.reason;
+    const std::string err = io::saveScenario(t, a.out);
+    if (!err.empty()) return inputError(err);
+    std::printf("wrote %s\n", qPrintable(a.out));
+    return kOk;
+}
+
+}  // namespace
+
+int cmdTune(const QStringList& args) {
+    TuneArgs a;
+    if (const auto code = parseTuneArgs(args, a)) return *code;
+    const auto load = io::loadScenario(a.scenario);
     if (!load.ok()) return inputError(load.error);
     Scenario s = *load.scenario;
-    if (p.isSet(profile)) {
-        const std::string bad = applyProfileFile(p.value(profile), p.positionalArguments()[0], s);
+    if (!a.profile.isEmpty()) {
+        const std::string bad = applyProfileFile(a.profile, a.scenario, s);
         if (!bad.empty()) return inputError(bad);
     }
-    if (p.isSet(scramble)) {
+    if (a.scramble) {
         for (auto& o : s.obstacles) o.repulsion = 0.01;
         s.planner.aux.reset();
         s.segments.clear();  // per-segment settings too
     }
-    tune::TuneOptions o;
-    o.budgetSeconds = b;
-    o.seed = sd;
-    o.keepWorkingSettings = p.isSet(keep);
-    o.lpMaxRows = rowCap;
-    o.insertVias = !p.isSet(noSplit);
-    o.useGuide = !p.isSet(noGuide);
-    o.guideSeconds = gs;
-    o.guidePlanner = p.value(guidePlanner).toStdString();
     const bool tty = isatty(fileno(stderr));
-    const auto res = tune::autoTune(s, o, {}, [&](const tune::TuneProgress& pr) {
+    const auto res = tune::autoTune(s, a.options, {}, [&](const tune::TuneProgress& pr) {
         std::fprintf(stderr, "%s%.1f s  planes %d (connected %d)  candidates %d  vias %zu  %s%s",
                      tty ? "\r\033[K" : "", pr.seconds, pr.planesTried, pr.planesConnected,
                      pr.candidatesTracked, pr.vias.size(), pr.stage.c_str(), tty ? "" : "\n");
     });
     if (tty) std::fprintf(stderr, "\n");
-    if (p.isSet(verbose)) {
+    if (a.verbose) {
         for (const auto& l : res.log) std::printf("  %s\n", l.c_str());
         std::printf("where the time went (wall seconds):\n%s", res.stages.table().c_str());
     }
@@ -105,15 +136,7 @@ int cmdTune(const QStringList& args) {
         return kFailed;
     }
     std::printf("tuned: %s\n", res.reason.c_str());
-    if (p.isSet(out)) {
-        Scenario t = res.scenario;
-        t.description = (t.description.empty() ? std::string() : t.description + " ") +
-                        "Tuned by `hppm tune` (seed " + std::to_string(sd) + "): " + res.reason;
-        const std::string err = io::saveScenario(t, p.value(out));
-        if (!err.empty()) return inputError(err);
-        std::printf("wrote %s\n", qPrintable(p.value(out)));
-    }
-    return kOk;
+    return a.out.isEmpty() ? kOk : writeTuned(a, res);
 }
 
 }  // namespace hppm::cli
