@@ -2,6 +2,9 @@
 
 #include <QTemporaryDir>
 #include <QtTest>
+#include <limits>
+#include <type_traits>
+#include <vector>
 
 #include "../TestUtil.h"
 #include "BadInputs.h"
@@ -99,6 +102,82 @@ private slots:
         QVERIFY2(b.ok(), b.error.c_str());
         QVERIFY(io::identical(a, *b.scenario));
         QCOMPARE(io::toJson(*b.scenario), j);
+    }
+
+    // One rule for every planner setting of the file: a value validate() accepts saves and loads back
+    // exactly; one it refuses, the reader refuses with the same message. (max_crossings was >= 1 in the
+    // core but 1..1000 in the reader: 5000 validated and saved, and the saved file did not load.)
+    void plannerSettings_validateAndTheReaderAreOneRule() {
+        const Scenario base = test::builtin("case1");
+        int values = 0;
+        forEachFileSetting([&](const auto& row) {
+            using T = typename std::decay_t<decltype(row)>::Type;
+            if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+                const T step = std::is_integral_v<T> ? T(1) : T(row.rule.step);
+                const T below = row.rule.openLo ? row.rule.lo : T(row.rule.lo - step);
+                std::vector<T> xs = {below, row.rule.hi, row.def};
+                if (!row.rule.openLo) xs.push_back(row.rule.lo);
+                if (row.rule.hi < std::numeric_limits<T>::max() / 2) xs.push_back(T(row.rule.hi + step));
+                for (const T x : xs) {
+                    Scenario s = base;
+                    s.planner.*row.member = x;
+                    const auto issue = validate(s.planner);
+                    const auto load = io::parseScenario(io::toJson(s), "f.json", false);
+                    ++values;
+                    QVERIFY2(load.ok() == !issue, qPrintable(QStringLiteral("%1 = %2: %3")
+                                                                 .arg(QLatin1String(row.key))
+                                                                 .arg(static_cast<double>(x))
+                                                                 .arg(QString::fromStdString(load.error))));
+                    if (issue) {
+                        QVERIFY2(QString::fromStdString(load.error)
+                                     .contains(QString::fromStdString(issue->text())),
+                                 load.error.c_str());
+                    } else {
+                        QVERIFY(io::identical(*load.scenario, s));
+                    }
+                }
+            }
+        });
+        QVERIFY(values >= 20);  // five number settings, four or five values each
+        Scenario s = base;
+        s.planner.maxCrossings = 5000;
+        QCOMPARE(QString::fromStdString(validate(s.planner)->text()),
+                 QStringLiteral("planner.max_crossings: must be <= 1000, is 5000"));
+        QVERIFY(!io::parseScenario(io::toJson(s), "f.json").ok());
+    }
+
+    // "tracker" and "corrector" are one setting; old files load (a plane tracker's corrector meant nothing),
+    // the writer writes the corrector only with the full tracker, and every file round-trips.
+    void tracking_readsBothKeys_writesTheCorrectorOnlyWhenItMeansSomething() {
+        struct Case {
+            const char *tracker, *corrector;
+            Tracking want;
+        };
+        for (const Case& c :
+             {Case{nullptr, nullptr, Tracking::Plane}, Case{nullptr, "newton", Tracking::Plane},
+              Case{"plane", "newton", Tracking::Plane}, Case{"plane", "broyden", Tracking::Plane},
+              Case{"full", nullptr, Tracking::FullBroyden}, Case{"full", "broyden", Tracking::FullBroyden},
+              Case{"full", "newton", Tracking::FullNewton}}) {
+            QJsonObject o = test::case1Object();
+            QJsonObject pl = o["planner"].toObject();
+            pl.remove("tracker");
+            pl.remove("corrector");
+            if (c.tracker) pl["tracker"] = c.tracker;
+            if (c.corrector) pl["corrector"] = c.corrector;
+            o["planner"] = pl;
+            const auto r = io::parseScenario(test::dump(o), "t.json");
+            QVERIFY2(r.ok(), r.error.c_str());
+            QVERIFY2(r.scenario->planner.tracking == c.want, trackingName(r.scenario->planner.tracking));
+            const QByteArray j = io::toJson(*r.scenario);
+            QCOMPARE(j.contains("\"corrector\""), c.want != Tracking::Plane);
+            QCOMPARE(j.contains("\"corrector\": \"newton\""), c.want == Tracking::FullNewton);
+            QCOMPARE(
+                j.contains(c.want == Tracking::Plane ? "\"tracker\": \"plane\"" : "\"tracker\": \"full\""),
+                true);
+            const auto back = io::parseScenario(j, "rt");
+            QVERIFY2(back.ok(), back.error.c_str());
+            QVERIFY(io::identical(*back.scenario, *r.scenario));
+        }
     }
 
     // A file that says nothing about the radius mode gets the default planner (the adaptive radius); one that

@@ -1,8 +1,13 @@
 // The studio's model layer: document edits and undo, IK, the repulsion slider scale, animation, re-planning.
 
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QSignalSpy>
+#include <QSpinBox>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <type_traits>
 
 #include "../TestUtil.h"
 #include "hppm/io/SafeWrite.h"
@@ -216,6 +221,69 @@ private slots:
             QCOMPARE(back > 0, p > 0);
         }
         for (int s = -999; s < 1000; ++s) QVERIFY(sliderToRepulsion(s) <= sliderToRepulsion(s + 1));
+    }
+
+    // The Planner panel is the settings table's: one editor per setting of the file (named by its key) with
+    // the table's range, showing the scenario's value; an edit changes that one value, as one undo step. A
+    // value outside an editor's old range (a safety margin of 150 showed as the old cap of 100) survives an
+    // edit of another setting, and what the editors cannot enter validate() refuses too.
+    void parameterPanel_isTheSettingsTable_andEditsOneValue() {
+        ScenarioDocument doc;
+        Scenario s = test::builtin("case1");
+        s.planner.safetyMargin = 150;  // valid structure (the poses then collide, which an editor may show)
+        doc.reset(s, QString());
+        ParameterPanel panel(&doc);
+        int editors = 0;
+        forEachFileSetting([&](const auto& row) {
+            using T = typename std::decay_t<decltype(row)>::Type;
+            QWidget* w = panel.settingEditor(row.key);
+            QVERIFY2(w, row.key);
+            QCOMPARE(w->toolTip(), QString::fromUtf8(row.help));
+            ++editors;
+            const T& value = doc.scenario().planner.*row.member;
+            if constexpr (std::is_same_v<T, double>) {
+                auto* b = qobject_cast<QDoubleSpinBox*>(w);
+                QVERIFY2(b, row.key);
+                QCOMPARE(b->maximum(), row.rule.hi);
+                QVERIFY(row.rule.openLo ? b->minimum() > row.rule.lo : b->minimum() == row.rule.lo);
+                QCOMPARE(b->value(), value);
+            } else if constexpr (std::is_same_v<T, int>) {
+                auto* b = qobject_cast<QSpinBox*>(w);
+                QVERIFY2(b, row.key);
+                QCOMPARE(b->minimum(), row.rule.lo);
+                QCOMPARE(b->maximum(), row.rule.hi);
+                QCOMPARE(b->value(), value);
+            } else if constexpr (std::is_same_v<T, bool>) {
+                auto* b = qobject_cast<QCheckBox*>(w);
+                QVERIFY2(b, row.key);
+                QCOMPARE(b->isChecked(), value);
+            } else {
+                QVERIFY2(qobject_cast<QComboBox*>(w), row.key);
+            }
+        });
+        QCOMPARE(editors, 10);  // the file's 10 one-value settings, sphere_radius .. limit_repulsion
+        QVERIFY(!panel.settingEditor("aux") && !panel.settingEditor("goalTolerance"));
+
+        const int before = doc.undoStack()->count();
+        panel.radiusSpin()->setValue(0.03);
+        QCOMPARE(doc.scenario().planner.sphereRadius, 0.03);
+        QCOMPARE(doc.scenario().planner.safetyMargin, 150.0);
+        QCOMPARE(doc.undoStack()->count(), before + 1);
+        auto* tracker = qobject_cast<QComboBox*>(panel.settingEditor("tracker"));
+        tracker->setCurrentIndex(2);
+        QVERIFY(doc.scenario().planner.tracking == Tracking::FullNewton);
+        QCOMPARE(doc.scenario().planner.safetyMargin, 150.0);
+        doc.undoStack()->undo();
+        QVERIFY(doc.scenario().planner.tracking == Tracking::Plane);
+        QCOMPARE(tracker->currentIndex(), 0);
+
+        auto* crossings = qobject_cast<QSpinBox*>(panel.settingEditor("max_crossings"));
+        QCOMPARE(crossings->maximum(), Limits::kMaxCrossings);
+        PlannerSettings p = doc.scenario().planner;
+        p.maxCrossings = 5000;
+        QVERIFY(!doc.setPlanner(p, QStringLiteral("too many")));
+        QVERIFY2(doc.lastError().contains(QStringLiteral("planner.max_crossings: must be <= 1000")),
+                 qPrintable(doc.lastError()));
     }
 
     void ik_dragTip_reachesTargetAndKeepsLengths() {

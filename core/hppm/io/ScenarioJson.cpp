@@ -388,8 +388,7 @@ void readSetting(const QJsonValue& value, const std::string& path, double& out,
 void readSetting(const QJsonValue& value, const std::string& path, int& out, const setting::Range<int>& r) {
     const double d = Reader::number(value, path);
     if (d != std::floor(d)) Reader::fail(path, "must be an integer");
-    if (auto issue = checkRange(path, d, setting::Range<double>{double(r.lo), double(r.hi), r.openLo}))
-        Reader::fail(path, issue->message);
+    if (auto issue = checkRange(path, d, r)) Reader::fail(path, issue->message);
     out = static_cast<int>(d);
 }
 void readSetting(const QJsonValue& value, const std::string& path, bool& out, setting::Any) {

@@ -49,18 +49,32 @@ std::string indexed(const std::string& base, std::size_t i) {
 
 }  // namespace
 
-template <typename T>
-std::optional<ScenarioIssue> checkRange(const std::string& what, T value, const setting::Range<T>& r) {
-    if (r.contains(value)) return std::nullopt;
-    if constexpr (std::is_floating_point_v<T>) {
+namespace {
+
+// The issue of `value` against r, the bounds written as T is, the value as V is.
+template <typename T, typename V>
+std::optional<ScenarioIssue> rangeIssue(const std::string& what, V value, const setting::Range<T>& r) {
+    if constexpr (std::is_floating_point_v<V>) {
         if (!std::isfinite(value)) return ScenarioIssue{what, "must be finite"};
     }
     const std::string is = ", is " + numberText(value);
     if (value > r.hi) return ScenarioIssue{what, "must be <= " + numberText(r.hi) + is};
+    if (r.openLo ? value > r.lo : value >= r.lo) return std::nullopt;
     return ScenarioIssue{what, (r.openLo ? "must be > " : "must be >= ") + numberText(r.lo) + is};
+}
+
+}  // namespace
+
+template <typename T>
+std::optional<ScenarioIssue> checkRange(const std::string& what, T value, const setting::Range<T>& r) {
+    return rangeIssue(what, value, r);
 }
 template std::optional<ScenarioIssue> checkRange(const std::string&, double, const setting::Range<double>&);
 template std::optional<ScenarioIssue> checkRange(const std::string&, int, const setting::Range<int>&);
+
+std::optional<ScenarioIssue> checkRange(const std::string& what, double value, const setting::Range<int>& r) {
+    return rangeIssue(what, value, r);
+}
 
 std::optional<ScenarioIssue> checkAux(const std::string& field, const Mat& aux, int links) {
     if (aux.rows() != links || aux.cols() != links) {

@@ -256,6 +256,9 @@ std::optional<ScenarioIssue> validate(const PlannerSettings& p, int links = -1);
 /// The problem with one value of a number setting (`what` names it), or nullopt: "must be > 0, is -1".
 template <typename T>
 std::optional<ScenarioIssue> checkRange(const std::string& what, T value, const setting::Range<T>& r);
+/// The same for an integer setting's value read as a number (the reader's, before it is cast): the same
+/// message as validate() gives for that integer.
+std::optional<ScenarioIssue> checkRange(const std::string& what, double value, const setting::Range<int>& r);
 
 /// Aux rows for `links` links: links x links, finite, non-singular. `field` names them in the issue.
 std::optional<ScenarioIssue> checkAux(const std::string& field, const Mat& aux, int links);
