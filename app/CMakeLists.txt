@@ -7,7 +7,7 @@ set_target_properties(hppm_cli_support PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORC
 # The hppm command-line tool: one file per subcommand under cli/, listed in cli/main.cpp.
 add_executable(hppm
   cli/main.cpp cli/Cli.h
-  cli/Plan.cpp cli/RunOptions.cpp cli/RunOptions.h
+  cli/Plan.cpp cli/RunOptions.cpp cli/RunOptions.h cli/Settings.cpp
   cli/Verify.cpp
   cli/ListCat.cpp
   cli/CSpace.cpp cli/CSpacePng.h

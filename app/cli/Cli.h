@@ -217,6 +217,7 @@ private:
 int cmdPlan(const QStringList& args);
 int cmdVerify(const QStringList& args);
 int cmdList(const QStringList& args);
+int cmdSettings(const QStringList& args);  // the planner settings table (docs/scenario-format.md)
 int cmdCat(const QStringList& args);
 int cmdSim(const QStringList& args);
 int cmdSend(const QStringList& args);

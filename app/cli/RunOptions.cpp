@@ -10,24 +10,27 @@ QString optionName(const char* key) {
     return QString::fromLatin1(key).replace(QLatin1Char('_'), QLatin1Char('-'));
 }
 
-// The names the command line had before the settings table come first (messages name an option by its
-// first name).
-QStringList valueNames(const char* key) {
+}  // namespace
+
+QStringList runOptionValueNames(const char* key) {
     const QString n = optionName(key);
     if (n == QLatin1String("sphere-radius")) return {QStringLiteral("radius"), n};
     return {n};
 }
-QStringList onNames(const char* key) {
+QStringList runOptionOnNames(const char* key) {
     const QString n = optionName(key);
     if (n == QLatin1String("adaptive-radius")) return {QStringLiteral("adaptive"), n};
     return {n};
 }
-QStringList offNames(const char* key) {
+QStringList runOptionOffNames(const char* key) {
     const QString n = QStringLiteral("no-") + optionName(key);
     if (n == QLatin1String("no-adaptive-radius")) return {QStringLiteral("paper"), n};
     if (n == QLatin1String("no-step-guard")) return {QStringLiteral("no-guard"), n};
     return {n};
 }
+
+namespace {
+
 QString offHelp(const char* key, const QString& on) {
     if (QLatin1String(key) == QLatin1String("adaptive_radius")) {
         return QStringLiteral(
@@ -35,11 +38,6 @@ QString offHelp(const char* key, const QString& on) {
             "spheres, Case 2: 325)");
     }
     return QStringLiteral("the opposite of --") + on;
-}
-
-template <typename T>
-Range<T> cliRange(const setting::Range<T>& r) {
-    return {r.lo, r.hi, r.openLo, false};
 }
 
 template <typename T>
@@ -72,13 +70,14 @@ RunOptions::RunOptions(QCommandLineParser& p, const SettingOverrides& fallback)
         const QString help = QString::fromUtf8(row.help);
         const auto& given = fallback.*row.override;
         if constexpr (std::is_same_v<T, bool>) {
-            const QStringList on = onNames(row.key);
-            m_switches.push_back({QCommandLineOption(on, help + QStringLiteral(" (default: ") +
-                                                             defaultText(given) + QStringLiteral(")")),
-                                  QCommandLineOption(offNames(row.key), offHelp(row.key, on.constLast()))});
+            const QStringList on = runOptionOnNames(row.key);
+            m_switches.push_back(
+                {QCommandLineOption(
+                     on, help + QStringLiteral(" (default: ") + defaultText(given) + QStringLiteral(")")),
+                 QCommandLineOption(runOptionOffNames(row.key), offHelp(row.key, on.constLast()))});
         } else if constexpr (!std::is_same_v<T, Tracking>) {
-            const std::string range = cliRange(row.rule).text();
-            m_values.emplace_back(valueNames(row.key),
+            const std::string range = runOptionRange(row.rule).text();
+            m_values.emplace_back(runOptionValueNames(row.key),
                                   help + QStringLiteral(" (") + QString::fromStdString(range) +
                                       QStringLiteral("; default: ") + defaultText(given) +
                                       QStringLiteral(")"),
@@ -117,7 +116,7 @@ void RunOptions::read(Options& o, SettingOverrides& out) const {
                 target = *full ? Tracking::FullBroyden : Tracking::Plane;
             }
         } else {
-            if (auto x = o.maybe<T>(m_values[value++], cliRange(row.rule))) target = *x;
+            if (auto x = o.maybe<T>(m_values[value++], runOptionRange(row.rule))) target = *x;
         }
     });
 }

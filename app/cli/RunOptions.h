@@ -16,6 +16,19 @@
 
 namespace hppm::cli {
 
+/// The option names of a Run setting, by its file key ("sphere_radius"): the value option's names (a number
+/// setting), a switch's on and off names (a bool setting). The names the command line had before the settings
+/// table come first (messages name an option by its first name), the key's own name last.
+QStringList runOptionValueNames(const char* key);
+QStringList runOptionOnNames(const char* key);
+QStringList runOptionOffNames(const char* key);
+
+/// A setting's range as the command line checks it (and as its help and `hppm settings` print it).
+template <typename T>
+Range<T> runOptionRange(const setting::Range<T>& r) {
+    return {r.lo, r.hi, r.openLo, false};
+}
+
 class RunOptions {
 public:
     /// Declares the options on `p`. `fallback` holds what the subcommand uses when an option is absent (its

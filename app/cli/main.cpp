@@ -19,6 +19,8 @@ const std::array kCommands{
     Command{"plan", "plan SCENARIO            plan a path (file or built-in name) and verify it",
             hppm::cli::cmdPlan},
     Command{"verify", "verify SCENARIO PATH.csv  check a path with the exact verifier", hppm::cli::cmdVerify},
+    Command{"settings", "settings                 the scenario file's planner settings as a Markdown table",
+            hppm::cli::cmdSettings},
     Command{"list", "list                     list the built-in scenarios", hppm::cli::cmdList},
     Command{"cat", "cat NAME                 print a built-in scenario's JSON", hppm::cli::cmdCat},
     Command{"cspace", "cspace SCENARIO --plane|--joints i,j  draw a C-space slice (PNG, CSV, --bench)",

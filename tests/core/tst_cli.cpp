@@ -6,6 +6,7 @@
 
 #include "../CliRun.h"
 #include "BadInputs.h"
+#include "hppm/model/PlannerSettings.h"
 
 class TestCli : public QObject {
     Q_OBJECT
@@ -209,6 +210,34 @@ private slots:
         const Run c = hppm({"cat", "case1"});
         QCOMPARE(c.code, 0);
         QVERIFY(QJsonDocument::fromJson(c.out.toUtf8()).object()["format"].toString() == "hppm-scenario");
+    }
+
+    // docs/scenario-format.md holds `hppm settings` verbatim between its markers, and that output has one row
+    // per setting of the table, each named by its file key or member: the format's documentation cannot
+    // drift from the reader (regenerate the block with build/app/hppm settings).
+    void settings_isTheTable_andTheDocsHoldIt() {
+        const Run r = hppm({"settings"});
+        QCOMPARE(r.code, 0);
+        int rows = 0;
+        hppm::forEachSetting([&](const auto& row) {
+            const QString name = *row.key ? QStringLiteral("`planner.") + QString::fromLatin1(row.key)
+                                          : QStringLiteral("`") + QString::fromLatin1(row.name);
+            QVERIFY2(r.out.contains(QStringLiteral("| ") + name + QStringLiteral("` |")), qPrintable(name));
+            ++rows;
+        });
+        QCOMPARE(r.out.count(QStringLiteral("\n| `")), rows);
+
+        QFile doc(QStringLiteral(HPPM_SOURCE_DIR "/docs/scenario-format.md"));
+        QVERIFY(doc.open(QIODevice::ReadOnly));
+        const QString text = QString::fromUtf8(doc.readAll());
+        const QString begin = QStringLiteral("<!-- hppm settings: begin -->\n");
+        const qsizetype from = text.indexOf(begin),
+                        to = text.indexOf(QStringLiteral("<!-- hppm settings: end -->"));
+        QVERIFY2(from >= 0 && to > from, "docs/scenario-format.md has no hppm settings block");
+        const QString block = text.mid(from + begin.size(), to - from - begin.size());
+        QVERIFY2(block == r.out,
+                 "docs/scenario-format.md's settings block is not `hppm settings`'s output: "
+                 "regenerate it");
     }
 };
 
