@@ -8,8 +8,8 @@
 
 #include "hppm/io/SafeWrite.h"
 #include "hppm/io/Save.h"
-#include "hppm/model/Shape.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/model/Shape.h"
 
 // A table of shape operations (hppm/model/Shape.h): a switch that misses a shape is an error, default or not.
 #pragma GCC diagnostic error "-Wswitch-enum"
