@@ -334,8 +334,10 @@ class TestCollision : public QObject {
 private slots:
     void everyPredicateAgreesNearTheBoundary_data() {
         QTest::addColumn<Scenario>("scenario");
-        for (const QString& name : io::builtinScenarioNames())
-            QTest::newRow(qPrintable(name)) << test::builtin(qPrintable(name));
+        for (const QString& name : io::builtinScenarioNames()) {
+            const Scenario s = test::builtin(qPrintable(name));
+            if (test::plainShapesOnly(s)) QTest::newRow(qPrintable(name)) << s;  // the reference's shapes
+        }
         // Superellipses with a safety margin (no built-in has both).
         QTest::newRow("case2+margin") << withMargin("case2", 0.05);
         QTest::newRow("case3-tuned+margin") << withMargin("case3-tuned", 0.05);

@@ -169,7 +169,9 @@ private slots:
 
     void pairValues_data() {
         QTest::addColumn<QString>("name");
-        for (const QString& n : io::builtinScenarioNames()) QTest::newRow(qPrintable(n)) << n;
+        for (const QString& n : io::builtinScenarioNames()) {
+            if (test::plainShapesOnly(test::builtin(qPrintable(n)))) QTest::newRow(qPrintable(n)) << n;
+        }
     }
     // implicitValues gives C_j(p_i) of every pair as the plain formulas do, point-major in the obstacles'
     // order; pairValues holds the same numbers in the kernel's order (block j = obstacle pairSlot(j)); a

@@ -11,6 +11,7 @@
 // beta - 1 (case-studies.md: the form that fits the paper's tables, eta = 2 there). The safety margin
 // inflates r, and the semi-axes a = alpha^(1 / 2 eta), b = beta^(1 / 2 eta).
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -54,6 +55,15 @@ inline PlainArm plainArm(const Scenario& s) {
         a.points.push_back(s.planner.pointsPerLink[static_cast<size_t>(t)]);
     }
     return a;
+}
+
+/// True when the plain formulas here cover every obstacle of s: circles and unturned superellipses (the
+/// paper's shapes). Walls, polygons and turned superellipses are checked against their own plain rules in
+/// tst_shapes.
+inline bool plainShapesOnly(const Scenario& s) {
+    return std::all_of(s.obstacles.begin(), s.obstacles.end(), [](const Obstacle& o) {
+        return o.shape == Shape::Circle || (o.shape == Shape::Superellipse && o.angle == 0);
+    });
 }
 
 /// The scenario's obstacles, inflated by `margin`; a superellipse's alpha, beta from its semi-axes.
