@@ -42,6 +42,7 @@ hppm_core_library(model PUBLIC Eigen3::Eigen SOURCES
 hppm_core_library(geometry PUBLIC hppm_model SOURCES
   hppm/geometry/Constraint.h hppm/geometry/PairBounds.h hppm/geometry/Shapes.h
   hppm/geometry/JointLimits.cpp hppm/geometry/JointLimits.h
+  hppm/geometry/SelfCollision.cpp hppm/geometry/SelfCollision.h
   hppm/geometry/ObstacleConstraint.cpp hppm/geometry/ObstacleConstraint.h
   hppm/geometry/Verifier.cpp hppm/geometry/Verifier.h
   hppm/geometry/Validity.cpp hppm/geometry/Validity.h

@@ -34,6 +34,7 @@ hppm_add_test(tst_kernel SOURCES core/tst_kernel.cpp LIBS hppm::core hppm::io LA
 hppm_add_test(bench_field SOURCES core/bench_field.cpp LIBS hppm::core hppm::io LABELS bench)
 hppm_add_test(bench_collision SOURCES core/bench_collision.cpp LIBS hppm::core hppm::io LABELS bench)
 hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::core hppm::io LABELS core)
+hppm_add_test(tst_self_collision SOURCES core/tst_self_collision.cpp LIBS hppm::core hppm::io hppm::tune LABELS core)
 hppm_add_test(tst_joint_limits SOURCES core/tst_joint_limits.cpp LIBS hppm::core hppm::io hppm::tune LABELS core tune)
 hppm_add_test(tst_shapes SOURCES core/tst_shapes.cpp LIBS hppm::core hppm::io LABELS core)
 # Its brute-force references run ~3.5 CPU-minutes under ASan (fewer trials there, see the file); QtTest's

@@ -290,6 +290,26 @@ inline std::vector<BadInput> badInputs() {
                      return dump(withArmLink(0, "limits", QJsonArray{0, 1}));
                  },
                  "goal: joint L1 = 1.10715 rad (relative to +x) is above its maximum 1 rad"});
+    b.push_back({"self_collision not a bool",
+                 [] {
+                     auto o = case1Object();
+                     auto arm = o["arm"].toObject();
+                     arm["self_collision"] = "yes";
+                     o["arm"] = arm;
+                     return dump(o);
+                 },
+                 "arm.self_collision: must be true or false"});
+    // L2 folded back over L1, L3 hanging down across L1 at x = 0.885.
+    b.push_back({"start in self-collision",
+                 [] {
+                     auto o = case1Object();
+                     auto arm = o["arm"].toObject();
+                     arm["self_collision"] = true;
+                     o["arm"] = arm;
+                     o["start"] = QJsonArray{0.0, 3.14159265358979 - 0.3, -1.5707963267949};
+                     return dump(o);
+                 },
+                 "start: links L1 and L3 intersect"});
     b.push_back({"text limit_repulsion", [] { return dump(withPlanner("limit_repulsion", "high")); },
                  "planner.limit_repulsion: must be a number"});
     return b;

@@ -22,7 +22,7 @@ constexpr int kStackLinks = 64;
 }  // namespace
 
 Validity::Validity(const Arm& arm, const std::vector<Obstacle>& obstacles, double margin)
-    : m_arm(arm), m_limits(arm), m_obstacles(obstacles, margin) {
+    : m_arm(arm), m_limits(arm), m_obstacles(obstacles, margin), m_self(arm, margin) {
     const auto v = static_cast<size_t>(arm.size());
     m_order = arm.order();
     m_parent.resize(v);
@@ -74,13 +74,15 @@ auto Validity::withEnds(const Vec& w, Fn&& fn) const {
 bool Validity::isValid(const Vec& w) const {
     checkDim(w);
     if (!m_limits.contains(w.data())) return false;  // cheap, and no link ends needed
-    return withEnds(w,
-                    [&](const Vec2* b, const Vec2* t) { return m_obstacles.scan(b, t, dim(), false) < 0; });
+    return withEnds(w, [&](const Vec2* b, const Vec2* t) {
+        return m_obstacles.scan(b, t, dim(), false) < 0 && (m_self.empty() || m_self.scan(b, t) < 0);
+    });
 }
 
 bool Validity::isValid(const Vec& w, const Vec2* bases, const Vec2* tips) const {
     checkDim(w);
-    return m_limits.contains(w.data()) && m_obstacles.scan(bases, tips, m_arm.size(), false) < 0;
+    return m_limits.contains(w.data()) && m_obstacles.scan(bases, tips, m_arm.size(), false) < 0 &&
+           (m_self.empty() || m_self.scan(bases, tips) < 0);
 }
 
 Violation Validity::firstViolation(const Vec& w) const {
@@ -97,6 +99,11 @@ Violation Validity::firstViolation(const Vec& w, const Vec2* bases, const Vec2* 
         out.kind = Constraint::Obstacle;
         out.link = p / m;
         out.obstacle = p % m;
+        return out;
+    }
+    if (const int q = m_self.empty() ? -1 : m_self.scan(bases, tips); q >= 0) {
+        const SelfCollisionConstraint::Pair& pair = m_self.pairs()[static_cast<size_t>(q)];
+        out = {Constraint::Links, pair.i, -1, pair.j};
     }
     return out;
 }
@@ -106,6 +113,11 @@ std::vector<char> Validity::violatingLinks(const Vec& w) const {
     withEnds(w, [&](const Vec2* bases, const Vec2* tips) {
         for (int t = 0; t < dim(); ++t)
             out[static_cast<size_t>(t)] = m_obstacles.segmentBlocking(bases[t], tips[t]) >= 0 ? 1 : 0;
+        for (int p = 0; p < static_cast<int>(m_self.pairs().size()); ++p) {
+            if (m_self.pairClearance(p, bases, tips) > 0) continue;
+            const SelfCollisionConstraint::Pair& pair = m_self.pairs()[static_cast<size_t>(p)];
+            out[static_cast<size_t>(pair.i)] = out[static_cast<size_t>(pair.j)] = 1;
+        }
         return 0;
     });
     for (const JointLimitConstraint::Joint& j : m_limits.joints()) {
@@ -120,8 +132,12 @@ int Validity::blockingObstacle(const Vec& w) const {
 }
 
 ClearanceAt Validity::clearance(const Vec& w) const {
-    const ClearanceAt obstacles =
-        withEnds(w, [&](const Vec2* b, const Vec2* t) { return m_obstacles.clearance(b, t, m_arm.size()); });
+    const ClearanceAt obstacles = withEnds(w, [&](const Vec2* b, const Vec2* t) {
+        ClearanceAt o = m_obstacles.clearance(b, t, m_arm.size());
+        if (m_self.empty()) return o;
+        const ClearanceAt links = m_self.clearance(b, t);
+        return links.clearance < o.clearance ? links : o;
+    });
     if (m_limits.empty()) return obstacles;
     const ClearanceAt joints = m_limits.clearance(w.data());
     return joints.clearance <= obstacles.clearance ? joints : obstacles;
@@ -215,7 +231,9 @@ std::optional<ScenarioIssue> validatePoses(const Scenario& s, const Validity& v)
                 break;
             }
             case Constraint::Links:
-                m << v.describe(c) << " (clearance " << c.clearance << ")";
+                m << v.describe(c)
+                  << (c.clearance + v.selfCollision().margin() > 0 ? " come within the margin" : " intersect")
+                  << " (clearance " << c.clearance << ")";
                 break;
         }
         return ScenarioIssue{field, m.str()};

@@ -1,8 +1,9 @@
 #pragma once
 // The one validity seam of HPPM Studio (in the spirit of OMPL's SpaceInformation with its
 // StateValidityChecker and MotionValidator): one immutable object per scenario revision, built from
-// constraint parts — the joint limits of the arm's links (JointLimitConstraint) and the obstacles with the
-// safety margin (ObstacleConstraint) — that answers
+// constraint parts — the joint limits of the arm's links (JointLimitConstraint), the obstacles with the
+// safety margin (ObstacleConstraint) and, when the arm asks for it, its links against each other
+// (SelfCollisionConstraint) — that answers
 // "is this pose valid", "how much clearance does it have and what binds", and "is this joint-space-linear
 // motion valid" for every part of the program: scenario validation, the planner's verification, the C-space
 // masks, the auto-tuner's raster, the OMPL baselines and guide paths, the studio's colouring and the robot
@@ -19,6 +20,7 @@
 #include "hppm/geometry/Constraint.h"
 #include "hppm/geometry/JointLimits.h"
 #include "hppm/geometry/ObstacleConstraint.h"
+#include "hppm/geometry/SelfCollision.h"
 #include "hppm/geometry/Verifier.h"
 #include "hppm/model/Scenario.h"
 
@@ -44,6 +46,8 @@ public:
     const JointLimitConstraint& limits() const { return m_limits; }
     /// The obstacle part.
     const ObstacleConstraint& obstacleConstraint() const { return m_obstacles; }
+    /// The self-collision part (empty unless the arm's selfCollision()).
+    const SelfCollisionConstraint& selfCollision() const { return m_self; }
     const std::vector<Obstacle>& obstacles() const { return m_obstacles.obstacles(); }
     double margin() const { return m_obstacles.margin(); }
 
@@ -53,7 +57,8 @@ public:
     /// The same with the link ends of w already computed (Arm::linkEnds of this arm: dim() each).
     bool isValid(const Vec& w, const Vec2* bases, const Vec2* tips) const;
     /// The first violated constraint in a fixed order (kind None when w is valid): joints in link order, then
-    /// obstacle pairs link by link in link order, obstacles in obstacle order within a link.
+    /// obstacle pairs link by link in link order, obstacles in obstacle order within a link, then the
+    /// self-collision pairs (i, then j).
     Violation firstViolation(const Vec& w) const;
     /// The same with the link ends already computed.
     Violation firstViolation(const Vec& w, const Vec2* bases, const Vec2* tips) const;
@@ -95,6 +100,7 @@ private:
     std::vector<double> m_len;
     JointLimitConstraint m_limits;
     ObstacleConstraint m_obstacles;
+    SelfCollisionConstraint m_self;
 };
 
 /// Checks everything the planner relies on: sizes, finiteness, signs, tree structure, a non-singular aux

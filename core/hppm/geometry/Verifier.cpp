@@ -538,6 +538,114 @@ void limitRows(const JointLimitConstraint& limits, const std::vector<Vec>& rows,
     }
 }
 
+// Where a place comes in the order the passes report the first violation in: row 0, row 1, the motion 0 -> 1,
+// row 2, the motion 1 -> 2, ... (a row before the motion that ends at it, as the obstacle pass checks them).
+long long placeRank(const ClearanceAt& c) {
+    return c.tau > 0 ? 2LL * (c.row + 1) + 1 : 2LL * c.row;
+}
+
+// Every row and every motion against the self-collision pairs (hppm/geometry/SelfCollision.h). A row: each
+// pair's exact segment distance. A motion: pair by pair, bisection (left half first) until the pair's
+// Lipschitz bound along the motion (SelfCollisionConstraint::pairRate) certifies each piece clear from the
+// distances at its ends, a sample is within the margin (a violation), or a piece is below the resolution
+// (resolved, as the obstacle pass resolves its pieces). A motion with a gap is not swept (counted unchecked
+// when `countGaps`, i.e. when no obstacle pass counted it). Stops at the first violation in place order, and
+// at the first violation the other passes found (a later one would not be reported).
+void selfCollisionPass(const Validity& val, const std::vector<Vec>& rows, const VerifyOptions& opt,
+                       bool countGaps, VerifyResult& r) {
+    const SelfCollisionConstraint& self = val.selfCollision();
+    const std::vector<SelfCollisionConstraint::Pair>& pairs = self.pairs();
+    const int np = static_cast<int>(pairs.size());
+    const Arm& arm = val.arm();
+    const long long stopAt =
+        r.firstCollision ? placeRank(*r.firstCollision) : std::numeric_limits<long long>::max();
+    const long long budget = sweptBudget(opt, rows.size(), pairs.size());
+    long long used = 0, nextPoll = 4096;
+    std::vector<Vec2> bases, tips;
+    std::vector<double> here(static_cast<size_t>(np)), next(static_cast<size_t>(np));
+    std::optional<ClearanceAt> first;
+    // Records pair p's clearance c at a place; true when it is a violation.
+    auto seen = [&](double c, int p, int row, double tau) {
+        ++r.distanceChecks;
+        ClearanceAt a;
+        a.clearance = std::isnan(c) ? -kInf : c;
+        a.row = row;
+        a.tau = tau;
+        a.link = pairs[static_cast<size_t>(p)].i;
+        a.otherLink = pairs[static_cast<size_t>(p)].j;
+        a.kind = Constraint::Links;
+        if (a.clearance < r.minClearance.clearance) r.minClearance = a;
+        if (a.clearance > 0) return false;
+        if (!first || a.tau < first->tau) first = a;  // within one place or one motion: the earliest
+        return true;
+    };
+    auto evalRow = [&](size_t i, std::vector<double>& out) {
+        arm.linkEnds(rows[i], bases, tips);
+        bool bad = false;
+        for (int p = 0; p < np; ++p) {
+            out[static_cast<size_t>(p)] = self.pairClearance(p, bases.data(), tips.data());
+            bad = seen(out[static_cast<size_t>(p)], p, static_cast<int>(i), 0.0) || bad;
+        }
+        return bad;
+    };
+    struct Piece {
+        double t0, t1, c0, c1;
+    };
+    std::vector<Piece> stack;
+    Vec w(arm.size());
+    // The motion row i -> i + 1 (its rows' clearances in `ca` and `cb`); false when it stopped the pass.
+    auto motion = [&](size_t i, const std::vector<double>& ca, const std::vector<double>& cb) {
+        const Vec& a = rows[i];
+        const Vec& b = rows[i + 1];
+        const int row = static_cast<int>(i);
+        const double step = (b - a).lpNorm<Eigen::Infinity>();
+        if (!(step <= opt.maxJointStep)) {
+            if (countGaps && r.uncheckedMotions++ == 0) r.firstUncheckedRow = row;
+            return true;
+        }
+        for (int p = 0; p < np; ++p) {
+            const double rate = self.pairRate(p, a, b);
+            stack.assign(1, {0.0, 1.0, ca[static_cast<size_t>(p)], cb[static_cast<size_t>(p)]});
+            while (!stack.empty()) {
+                const Piece q = stack.back();
+                stack.pop_back();
+                if (first && first->tau <= q.t0) break;  // the pieces left lie right of a violation
+                const double len = q.t1 - q.t0;
+                if (0.5 * (q.c0 + q.c1 - rate * len) > 0) continue;  // certified clear
+                if (0.5 * rate * len < opt.resolution) continue;     // resolved to the resolution
+                if (++used > budget) {
+                    r.budgetExhausted = true;
+                    if (r.budgetRow < 0 || row < r.budgetRow) r.budgetRow = row;
+                    return false;
+                }
+                if (opt.stop && used >= nextPoll) {
+                    nextPoll = used + 4096;
+                    if (opt.stop()) {
+                        r.cancelled = true;
+                        return false;
+                    }
+                }
+                const double tm = 0.5 * (q.t0 + q.t1);
+                w = a + tm * (b - a);
+                arm.linkEnds(w, bases, tips);
+                const double cm = self.pairClearance(p, bases.data(), tips.data());
+                if (!seen(cm, p, row, tm)) stack.push_back({tm, q.t1, cm, q.c1});
+                stack.push_back({q.t0, tm, q.c0, cm});
+            }
+        }
+        return !first;
+    };
+    if (stopAt > 0 && !evalRow(0, here)) {
+        for (size_t i = 1; i < rows.size(); ++i) {
+            if (2LL * static_cast<long long>(i) >= stopAt || evalRow(i, next)) break;
+            if (2LL * static_cast<long long>(i) + 1 >= stopAt || !motion(i - 1, here, next)) break;
+            std::swap(here, next);
+        }
+    }
+    if (first && (!r.firstCollision || placeRank(*first) < placeRank(*r.firstCollision)))
+        r.firstCollision = first;
+}
+
 }  // namespace
 
 std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c) {
@@ -581,6 +689,11 @@ VerifyResult verifyPath(const Validity& val, const std::vector<Vec>& rows, const
         PathVerifier(val, rows, opt, r).run();  // the largest joint step comes with it
         r.collisionFree = !r.firstCollision && !r.cancelled && r.uncheckedMotions == 0 && !r.budgetExhausted;
     }
+    if (!val.selfCollision().empty() && !r.cancelled) {
+        selfCollisionPass(val, rows, opt, obstacles.empty(), r);
+        r.collisionFree = r.collisionFree && !r.firstCollision && !r.cancelled && !r.budgetExhausted &&
+                          r.uncheckedMotions == 0;
+    }
     if (!val.limits().empty() && !r.cancelled) {
         limitRows(val.limits(), rows, r);
         r.collisionFree = r.collisionFree && !r.firstCollision;
@@ -595,6 +708,7 @@ VerifyResult verifyPath(const Validity& val, const std::vector<Vec>& rows, const
     } else if (r.firstCollision) {
         const Constraint k = r.firstCollision->kind;
         why << (k == Constraint::JointMin || k == Constraint::JointMax ? "outside a joint limit at "
+                : k == Constraint::Links                               ? "self-collision at "
                                                                        : "collision at ")
             << val.describe(*r.firstCollision) << " (clearance " << r.firstCollision->clearance << ")";
     } else if (!r.gapFree) {

@@ -185,7 +185,7 @@ std::vector<SegmentSettings> parseSegments(const QJsonValue& value, qsizetype v,
 Arm parseArm(const QJsonObject& root) {
     using R = Reader;
     const QJsonObject arm = R::object(R::required(root, "", "arm"), "arm");
-    R::onlyKeys(arm, "arm", {"base", "links"});
+    R::onlyKeys(arm, "arm", {"base", "links", "self_collision"});
     const Vec2 base = arm.contains(QLatin1String("base"))
                           ? R::point(arm.value(QLatin1String("base")), "arm.base")
                           : Vec2::Zero();
@@ -245,7 +245,9 @@ Arm parseArm(const QJsonObject& root) {
         }
         if (q >= 0) R::fail(parents[i].first, "the parent links form a cycle");
     }
-    return Arm(base, ls);
+    const bool self = arm.contains(QLatin1String("self_collision")) &&
+                      R::boolean(arm.value(QLatin1String("self_collision")), "arm.self_collision");
+    return Arm(base, ls, self);
 }
 
 // "start", "goal" and "via".

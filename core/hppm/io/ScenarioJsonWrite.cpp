@@ -72,6 +72,7 @@ void points(QByteArray& out, const std::vector<Vec2>& v) {
 void writeArm(QByteArray& o, const Arm& arm) {
     o.append(",\n  \"arm\": {\n    \"base\": ");
     pt(o, arm.base());
+    if (arm.selfCollision()) o.append(",\n    \"self_collision\": true");  // absent = off
     o.append(",\n    \"links\": [\n");
     for (int i = 0; i < arm.size(); ++i) {
         const auto& l = arm.link(i);
@@ -282,7 +283,9 @@ bool identical(const Scenario& a, const Scenario& b) {
         return x.size() == y.size() && (x.array() == y.array()).all();
     };
     if (a.name != b.name || a.description != b.description) return false;
-    if (a.arm.size() != b.arm.size() || a.arm.base() != b.arm.base()) return false;
+    if (a.arm.size() != b.arm.size() || a.arm.base() != b.arm.base() ||
+        a.arm.selfCollision() != b.arm.selfCollision())
+        return false;
     for (int i = 0; i < a.arm.size(); ++i) {
         const auto &la = a.arm.link(i), &lb = b.arm.link(i);
         if (la.name != lb.name || la.length != lb.length || la.parent != lb.parent || la.limits != lb.limits)

@@ -79,6 +79,8 @@ Homotopy::Homotopy(const Arm& arm, const std::vector<Obstacle>& obstacles,
     : m_v(arm.size()),
       m_field(arm, obstacles, pointsPerLink, margin, repulsion, limitRepulsion),
       m_limits(arm),
+      m_self(arm, margin),
+      m_arm(arm),
       m_aux(std::move(aux)),
       m_start(std::move(start)) {
     derive(goal);

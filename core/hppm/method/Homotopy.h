@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hppm/geometry/JointLimits.h"
+#include "hppm/geometry/SelfCollision.h"
 #include "hppm/method/Field.h"
 #include "hppm/model/Scenario.h"
 
@@ -87,6 +88,10 @@ public:
     const FieldModel& fieldModel() const { return m_field; }
     /// The arm's joint limits, the validity seam's part (the step guard keeps every step inside them).
     const JointLimitConstraint& limits() const { return m_limits; }
+    /// The arm the model was built from (its own copy).
+    const Arm& arm() const { return m_arm; }
+    /// The arm's self-collision pairs with the margin (empty unless Arm::selfCollision): the step guard's.
+    const SelfCollisionConstraint& selfCollision() const { return m_self; }
     int pointsOnLink(int t) const { return m_field.pointsOnLink(t); }
     int singularPointCount() const { return m_field.pointCount(); }
     const std::vector<ImplicitObstacle>& implicitObstacles() const { return m_field.obstacles(); }
@@ -143,6 +148,8 @@ private:
     int m_v;
     FieldModel m_field;
     JointLimitConstraint m_limits;
+    SelfCollisionConstraint m_self;
+    Arm m_arm;  // its own copy: the step guard's self-collision check reads the link ends
     Mat m_aux;
     Vec m_start;
     Vec m_a0;

@@ -113,7 +113,12 @@ public:
     /// `last` is the corrector's explicit output (the pair values of its last evaluation and their angles);
     /// `prev` holds the last accepted configuration's values. Both live in the workspace.
     StepGuard(const Homotopy& h, HomotopyWorkspace& ws, PairSample& last, std::vector<double>& prev)
-        : m_h(h), m_ws(ws), m_last(last), m_prev(prev) {}
+        : m_h(h), m_arm(h.arm()), m_ws(ws), m_last(last), m_prev(prev) {
+        if (!h.selfCollision().empty()) {  // sized once: a step allocates nothing
+            m_bases.resize(static_cast<size_t>(m_arm.size()));
+            m_tips.resize(static_cast<size_t>(m_arm.size()));
+        }
+    }
 
     void reset(const Vec& w) { m_h.pairValues(w.data(), m_prev.data(), m_ws); }
 
@@ -125,6 +130,10 @@ public:
         // field's limit poles; the accepted configurations are inside, so leaving is crossing).
         const JointLimitConstraint& limits = m_h.limits();
         if (!limits.empty() && (!limits.contains(next.data()) || !limits.contains(mid.data()))) return true;
+        // Self-collision (when the arm asks for it): the field has no terms for it, so the guard refuses a
+        // step whose end or chord midpoint brings two links within the margin; the verifier certifies the
+        // motions.
+        if (!m_h.selfCollision().empty() && (!clearOfItself(next) || !clearOfItself(mid))) return true;
         // The new configuration first, while the field's last values are still those of the corrector.
         const double* last = m_last.values.data();
         const double* lastW = m_last.angles.data();
@@ -145,6 +154,10 @@ public:
     }
 
 private:
+    bool clearOfItself(const Vec& w) {
+        m_arm.linkEnds(w, m_bases, m_tips);
+        return m_h.selfCollision().scan(m_bases.data(), m_tips.data()) < 0;
+    }
     // Two lanes at a time (hppm/model/Numeric.h: the comparisons and the minimum compile to branch-free
     // vector code). Whether some value of c has another sign (> 0 or not) than the last accepted
     // configuration's.
@@ -187,6 +200,7 @@ private:
     HomotopyWorkspace& m_ws;
     PairSample& m_last;
     std::vector<double>& m_prev;
+    std::vector<Vec2> m_bases, m_tips;  // link ends for the self-collision test (sized only when it is on)
 };
 
 // The full system [H; S] in x = (w, lambda), v + 1 unknowns. All its scratch is the workspace's FullScratch

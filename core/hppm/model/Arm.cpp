@@ -6,7 +6,8 @@
 
 namespace hppm {
 
-Arm::Arm(Vec2 base, std::vector<Link> links) : m_base(base), m_links(std::move(links)) {
+Arm::Arm(Vec2 base, std::vector<Link> links, bool selfCollision)
+    : m_base(base), m_links(std::move(links)), m_selfCollision(selfCollision) {
     const int n = size();
     m_ancestors.assign(static_cast<size_t>(n), {});
     // Topological order by repeated passes; validated input is a forest, so this terminates in n passes.

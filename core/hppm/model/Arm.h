@@ -37,7 +37,10 @@ class Arm {
 public:
     Arm() = default;
     /// Links must form a forest rooted at the base (validated by validateScenario); order() is topological.
-    Arm(Vec2 base, std::vector<Link> links);
+    /// `selfCollision`: links that share no joint may not touch (the file's arm.self_collision).
+    Arm(Vec2 base, std::vector<Link> links, bool selfCollision = false);
+    /// The same arm (base, self-collision rule) with other links.
+    Arm withLinks(std::vector<Link> links) const { return Arm(m_base, std::move(links), m_selfCollision); }
 
     int size() const { return static_cast<int>(m_links.size()); }
     const Vec2& base() const { return m_base; }
@@ -51,6 +54,8 @@ public:
     double totalLength() const;
     /// True when some link has joint limits.
     bool hasLimits() const;
+    /// True when the links must keep clear of each other (SelfCollisionConstraint); off by default.
+    bool selfCollision() const { return m_selfCollision; }
     /// Link i's angle relative to its parent's (the first link's: w[i] itself), radians. w dim size().
     double relativeAngle(const Vec& w, int i) const {
         const int p = m_links[static_cast<size_t>(i)].parent;
@@ -65,6 +70,7 @@ private:
     std::vector<Link> m_links;
     std::vector<int> m_order;
     std::vector<std::vector<int>> m_ancestors;
+    bool m_selfCollision = false;
 };
 
 /// Absolute link angles from joint positions: atan2 of each link's vector (never arccos, which loses the

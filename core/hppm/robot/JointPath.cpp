@@ -109,7 +109,7 @@ std::string applyProfileLimits(const RobotProfile& p, Arm& arm) {
         }
         links[k].limits = JointRange{lo, hi};
     }
-    arm = Arm(arm.base(), std::move(links));
+    arm = arm.withLinks(std::move(links));
     return {};
 }
 

@@ -54,7 +54,9 @@ void MainWindow::buildFileMenu(QMenu* file, QToolBar* tb) {
         if (!maybeDiscard()) return;
         Scenario s;
         s.name = "untitled";
-        s.arm = Arm(Vec2::Zero(), {Link{"L1", 1.5, -1}, Link{"L2", 1.0, 0}, Link{"L3", 0.5, 1}});
+        // A new arm is a real one: its links may not pass through each other (arm.self_collision; a file
+        // without the key keeps the paper's model, where they may).
+        s.arm = Arm(Vec2::Zero(), {Link{"L1", 1.5, -1}, Link{"L2", 1.0, 0}, Link{"L3", 0.5, 1}}, true);
         // Nearly stretched out along +x, then nearly straight up; the elbow slightly bent downwards in both:
         // both poses well inside the CataLyst-5's limits (shoulder 0..110, elbow -130..0, wrist -110..110
         // deg, relative angles), so Apply the robot's joint limits keeps them valid.

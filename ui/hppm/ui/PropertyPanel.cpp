@@ -129,6 +129,11 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     m_degrees = new QCheckBox(tr("Angles in degrees"), arm);
     m_degrees->setChecked(true);
     armLay->addWidget(m_degrees);
+    m_selfCollision = new QCheckBox(tr("Links may not cross each other (self-collision)"), arm);
+    m_selfCollision->setToolTip(
+        tr("Links that share no joint must stay more than the safety margin apart: "
+           "validation, planning, verification and the C-space views all check it"));
+    armLay->addWidget(m_selfCollision);
     m_links = new QTableWidget(0, kCols, arm);
     m_links->setHorizontalHeaderLabels({tr("name"), tr("length"), tr("parent"), tr("start"), tr("goal")});
     m_links->horizontalHeader()->setDefaultSectionSize(62);
@@ -156,6 +161,12 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
             [this] { applyObstacle(m_exp->isStepping() ? m_exp : nullptr); });
     connect(m_links, &QTableWidget::cellChanged, this, &PropertyPanel::applyLinkCell);
     connect(m_degrees, &QCheckBox::toggled, this, &PropertyPanel::refresh);
+    connect(m_selfCollision, &QCheckBox::toggled, this, [this](bool on) {
+        Scenario s = m_doc->scenario();
+        if (s.arm.selfCollision() == on) return;
+        s.arm = Arm(s.arm.base(), s.arm.links(), on);
+        if (!m_doc->edit(s, on ? tr("Links may not cross") : tr("Links may cross"))) refresh();
+    });
     connect(add, &QPushButton::clicked, this, [this] {
         const int row = m_links->currentRow();
         const int at = row >= 0 ? row : m_doc->scenario().dof() - 1;
@@ -194,6 +205,10 @@ void PropertyPanel::refresh() {
                 b->clear();
             m_shapeFields->setCurrentIndex(0);
         }
+    }
+    {
+        const QSignalBlocker bs(m_selfCollision);
+        m_selfCollision->setChecked(s.arm.selfCollision());
     }
     const QSignalBlocker bl(m_links);
     const bool degrees = m_degrees->isChecked();
@@ -329,12 +344,12 @@ void PropertyPanel::applyLinkCell(int row, int column) {
     if (ok && (column == kName || column == kLength || column == kParent)) {
         if (validateStructure([&] {
                 Scenario t = s;
-                t.arm = Arm(t.arm.base(), links);
+                t.arm = t.arm.withLinks(links);
                 return t;
             }())) {
             ok = false;  // e.g. a parent cycle: Arm's constructor expects a valid forest
         } else {
-            s.arm = Arm(s.arm.base(), links);
+            s.arm = s.arm.withLinks(links);
         }
     }
     if (!ok || !m_doc->edit(

@@ -52,6 +52,7 @@ private:
     StepSpinBox* m_exp;
     QTableWidget* m_links;
     QCheckBox* m_degrees;
+    QCheckBox* m_selfCollision;  // the arm's self-collision rule (arm.self_collision)
 };
 
 }  // namespace hppm::ui

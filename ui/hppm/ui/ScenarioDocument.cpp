@@ -236,7 +236,7 @@ bool ScenarioDocument::addLink(int parent, double length) {
         }
     }
     links.push_back(l);
-    s.arm = Arm(s.arm.base(), links);
+    s.arm = s.arm.withLinks(links);
     resizeForLinks(s, old);
     return edit(s, tr("Add link %1").arg(QString::fromStdString(l.name)));
 }
@@ -268,7 +268,7 @@ bool ScenarioDocument::removeLink(int index) {
     if (static_cast<int>(s.planner.pointsPerLink.size()) == old) {
         s.planner.pointsPerLink.erase(s.planner.pointsPerLink.begin() + index);
     }
-    s.arm = Arm(s.arm.base(), links);
+    s.arm = s.arm.withLinks(links);
     resizeForLinks(s, old);
     return edit(s, tr("Delete link %1").arg(name));
 }
@@ -278,7 +278,7 @@ bool ScenarioDocument::setLinkLength(int index, double length, int mergeKey) {
     Scenario s = m_scenario;
     std::vector<Link> links = s.arm.links();
     links[static_cast<size_t>(index)].length = length;
-    s.arm = Arm(s.arm.base(), links);
+    s.arm = s.arm.withLinks(links);
     return edit(s, tr("Length of %1").arg(QString::fromStdString(links[static_cast<size_t>(index)].name)),
                 mergeKey);
 }

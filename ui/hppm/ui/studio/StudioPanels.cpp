@@ -56,7 +56,7 @@ void addLimitActions(MainWindow& w, SerialPanel* rp) {
         Scenario s = doc->scenario();
         std::vector<Link> links = s.arm.links();
         for (Link& l : links) l.limits.reset();
-        s.arm = Arm(s.arm.base(), std::move(links));
+        s.arm = s.arm.withLinks(std::move(links));  // keeps the self-collision rule
         doc->edit(s, QObject::tr("Remove the joint limits"));
     });
     auto enable = [doc, remove] { remove->setEnabled(doc->scenario().arm.hasLimits()); };
