@@ -5,22 +5,11 @@
 #include <iterator>
 #include <limits>
 
-#include "hppm/model/Obstacle.h"
-
 namespace hppm {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Twice the signed area of the triangle o, a, b: > 0 when b is left of o -> a.
-double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-bool opposite(double u, double v) {
-    return (u > 0 && v < 0) || (u < 0 && v > 0);
-}
 
 // Link t and its strict ancestors, sorted.
 std::vector<int> chainOf(const Arm& arm, int t) {
@@ -31,16 +20,6 @@ std::vector<int> chainOf(const Arm& arm, int t) {
 }
 
 }  // namespace
-
-double segmentSegmentDistance(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
-    // A proper crossing: each segment's ends strictly on opposite sides of the other's line.
-    if (opposite(cross(b0, b1, a0), cross(b0, b1, a1)) && opposite(cross(a0, a1, b0), cross(a0, a1, b1)))
-        return 0.0;
-    // Otherwise two segments of the plane are closest at an end of one of them (touching and collinear
-    // overlaps give 0 here).
-    return std::min(std::min(pointSegmentDistance(a0, b0, b1), pointSegmentDistance(a1, b0, b1)),
-                    std::min(pointSegmentDistance(b0, a0, a1), pointSegmentDistance(b1, a0, a1)));
-}
 
 SelfCollisionConstraint::SelfCollisionConstraint(const Arm& arm, double margin)
     : m_margin(std::isfinite(margin) && margin > 0 ? margin : 0.0) {

@@ -10,11 +10,9 @@
 
 #include "hppm/geometry/Constraint.h"
 #include "hppm/model/Arm.h"
+#include "hppm/model/Obstacle.h"  // segmentSegmentDistance: the exact distance of two segments (the walls' too)
 
 namespace hppm {
-
-/// Exact distance between the segments [a0, a1] and [b0, b1] (0 when they cross or touch).
-double segmentSegmentDistance(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1);
 
 /// Immutable after construction and thread-safe (nothing is written by a query).
 class SelfCollisionConstraint {
