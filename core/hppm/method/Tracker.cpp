@@ -197,6 +197,7 @@ private:
     }
 
     const Homotopy& m_h;
+    const Arm& m_arm;  // the homotopy's own copy
     HomotopyWorkspace& m_ws;
     PairSample& m_last;
     std::vector<double>& m_prev;
