@@ -45,6 +45,7 @@ hppm_core_library(geometry PUBLIC hppm_model SOURCES
   hppm/geometry/SelfCollision.cpp hppm/geometry/SelfCollision.h
   hppm/geometry/ObstacleConstraint.cpp hppm/geometry/ObstacleConstraint.h
   hppm/geometry/Verifier.cpp hppm/geometry/Verifier.h
+  hppm/geometry/VerifierPasses.cpp hppm/geometry/VerifierPasses.h
   hppm/geometry/Validity.cpp hppm/geometry/Validity.h
 )
 hppm_core_library(method PUBLIC hppm_geometry SOURCES

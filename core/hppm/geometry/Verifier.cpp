@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 
 #include "hppm/geometry/PairBounds.h"
 #include "hppm/geometry/Shapes.h"
 #include "hppm/geometry/Validity.h"
+#include "hppm/geometry/VerifierPasses.h"
 #include "hppm/model/SinCos.h"
 
 namespace hppm {
@@ -18,18 +18,12 @@ namespace {
 
 using detail::segDist;
 using detail::SupportTable;
+using verify::limitRows;
+using verify::reason;
+using verify::selfCollisionPass;
+using verify::sweptBudget;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// The bisection's budget (VerifyOptions::sweptCheckBudget). The automatic one is far above what real paths
-// need (the most seen: 4.2 million checks in one motion of a planner soak path whose goal touches an
-// obstacle) and ends a motion of 1e300 rad within a second.
-long long sweptBudget(const VerifyOptions& opt, size_t rows, size_t pairs) {
-    if (opt.sweptCheckBudget > 0) return opt.sweptCheckBudget;
-    const double motions = rows > 1 ? static_cast<double>(rows - 1) : 1.0;
-    const double automatic = std::max(16777216.0, 1024.0 * motions * static_cast<double>(pairs));
-    return static_cast<long long>(std::min(automatic, 1e18));
-}
 
 // The verification of one path. The state lives here so that the row, motion and candidate steps share it;
 // everything is sized by links x obstacles, never by the path length.
@@ -523,129 +517,6 @@ void PathVerifier::run() {
     pass();
 }
 
-// Every row against the joint limits. A motion between two rows inside its limits is inside all along (the
-// relative angles are linear in the absolute ones), so the rows certify the motions. The first violation is
-// reported unless the obstacle pass found an earlier one (a row comes after the motion that ends at it and
-// before the motion that leaves it); the minimum is taken over every row.
-void limitRows(const JointLimitConstraint& limits, const std::vector<Vec>& rows, VerifyResult& r) {
-    for (size_t i = 0; i < rows.size(); ++i) {
-        ClearanceAt c = limits.clearance(rows[i].data());
-        c.row = static_cast<int>(i);
-        if (c.clearance < r.minClearance.clearance) r.minClearance = c;
-        if (c.clearance > 0) continue;
-        const ClearanceAt* f = r.firstCollision ? &*r.firstCollision : nullptr;
-        if (!f || c.row <= (f->tau > 0 ? f->row + 1 : f->row)) r.firstCollision = c;
-    }
-}
-
-// Where a place comes in the order the passes report the first violation in: row 0, row 1, the motion 0 -> 1,
-// row 2, the motion 1 -> 2, ... (a row before the motion that ends at it, as the obstacle pass checks them).
-long long placeRank(const ClearanceAt& c) {
-    return c.tau > 0 ? 2LL * (c.row + 1) + 1 : 2LL * c.row;
-}
-
-// Every row and every motion against the self-collision pairs (hppm/geometry/SelfCollision.h). A row: each
-// pair's exact segment distance. A motion: pair by pair, bisection (left half first) until the pair's
-// Lipschitz bound along the motion (SelfCollisionConstraint::pairRate) certifies each piece clear from the
-// distances at its ends, a sample is within the margin (a violation), or a piece is below the resolution
-// (resolved, as the obstacle pass resolves its pieces). A motion with a gap is not swept (counted unchecked
-// when `countGaps`, i.e. when no obstacle pass counted it). Stops at the first violation in place order, and
-// at the first violation the other passes found (a later one would not be reported).
-void selfCollisionPass(const Validity& val, const std::vector<Vec>& rows, const VerifyOptions& opt,
-                       bool countGaps, VerifyResult& r) {
-    const SelfCollisionConstraint& self = val.selfCollision();
-    const std::vector<SelfCollisionConstraint::Pair>& pairs = self.pairs();
-    const int np = static_cast<int>(pairs.size());
-    const Arm& arm = val.arm();
-    const long long stopAt =
-        r.firstCollision ? placeRank(*r.firstCollision) : std::numeric_limits<long long>::max();
-    const long long budget = sweptBudget(opt, rows.size(), pairs.size());
-    long long used = 0, nextPoll = 4096;
-    std::vector<Vec2> bases, tips;
-    std::vector<double> here(static_cast<size_t>(np)), next(static_cast<size_t>(np));
-    std::optional<ClearanceAt> first;
-    // Records pair p's clearance c at a place; true when it is a violation.
-    auto seen = [&](double c, int p, int row, double tau) {
-        ++r.distanceChecks;
-        ClearanceAt a;
-        a.clearance = std::isnan(c) ? -kInf : c;
-        a.row = row;
-        a.tau = tau;
-        a.link = pairs[static_cast<size_t>(p)].i;
-        a.otherLink = pairs[static_cast<size_t>(p)].j;
-        a.kind = Constraint::Links;
-        if (a.clearance < r.minClearance.clearance) r.minClearance = a;
-        if (a.clearance > 0) return false;
-        if (!first || a.tau < first->tau) first = a;  // within one place or one motion: the earliest
-        return true;
-    };
-    auto evalRow = [&](size_t i, std::vector<double>& out) {
-        arm.linkEnds(rows[i], bases, tips);
-        bool bad = false;
-        for (int p = 0; p < np; ++p) {
-            out[static_cast<size_t>(p)] = self.pairClearance(p, bases.data(), tips.data());
-            bad = seen(out[static_cast<size_t>(p)], p, static_cast<int>(i), 0.0) || bad;
-        }
-        return bad;
-    };
-    struct Piece {
-        double t0, t1, c0, c1;
-    };
-    std::vector<Piece> stack;
-    Vec w(arm.size());
-    // The motion row i -> i + 1 (its rows' clearances in `ca` and `cb`); false when it stopped the pass.
-    auto motion = [&](size_t i, const std::vector<double>& ca, const std::vector<double>& cb) {
-        const Vec& a = rows[i];
-        const Vec& b = rows[i + 1];
-        const int row = static_cast<int>(i);
-        const double step = (b - a).lpNorm<Eigen::Infinity>();
-        if (!(step <= opt.maxJointStep)) {
-            if (countGaps && r.uncheckedMotions++ == 0) r.firstUncheckedRow = row;
-            return true;
-        }
-        for (int p = 0; p < np; ++p) {
-            const double rate = self.pairRate(p, a, b);
-            stack.assign(1, {0.0, 1.0, ca[static_cast<size_t>(p)], cb[static_cast<size_t>(p)]});
-            while (!stack.empty()) {
-                const Piece q = stack.back();
-                stack.pop_back();
-                if (first && first->tau <= q.t0) break;  // the pieces left lie right of a violation
-                const double len = q.t1 - q.t0;
-                if (0.5 * (q.c0 + q.c1 - rate * len) > 0) continue;  // certified clear
-                if (0.5 * rate * len < opt.resolution) continue;     // resolved to the resolution
-                if (++used > budget) {
-                    r.budgetExhausted = true;
-                    if (r.budgetRow < 0 || row < r.budgetRow) r.budgetRow = row;
-                    return false;
-                }
-                if (opt.stop && used >= nextPoll) {
-                    nextPoll = used + 4096;
-                    if (opt.stop()) {
-                        r.cancelled = true;
-                        return false;
-                    }
-                }
-                const double tm = 0.5 * (q.t0 + q.t1);
-                w = a + tm * (b - a);
-                arm.linkEnds(w, bases, tips);
-                const double cm = self.pairClearance(p, bases.data(), tips.data());
-                if (!seen(cm, p, row, tm)) stack.push_back({tm, q.t1, cm, q.c1});
-                stack.push_back({q.t0, tm, q.c0, cm});
-            }
-        }
-        return !first;
-    };
-    if (stopAt > 0 && !evalRow(0, here)) {
-        for (size_t i = 1; i < rows.size(); ++i) {
-            if (2LL * static_cast<long long>(i) >= stopAt || evalRow(i, next)) break;
-            if (2LL * static_cast<long long>(i) + 1 >= stopAt || !motion(i - 1, here, next)) break;
-            std::swap(here, next);
-        }
-    }
-    if (first && (!r.firstCollision || placeRank(*first) < placeRank(*r.firstCollision)))
-        r.firstCollision = first;
-}
-
 }  // namespace
 
 std::string describe(const Arm& arm, const std::vector<Obstacle>& obstacles, const ClearanceAt& c) {
@@ -702,36 +573,7 @@ VerifyResult verifyPath(const Validity& val, const std::vector<Vec>& rows, const
 
     r.ok = r.collisionFree && r.gapFree && r.startsAtStart && r.endsAtGoal;
     if (r.ok) return r;  // nothing to explain (a stream costs thousands of instructions)
-    std::ostringstream why;
-    if (r.cancelled) {
-        why << "verification cancelled by the caller after " << r.distanceChecks << " distance checks";
-    } else if (r.firstCollision) {
-        const Constraint k = r.firstCollision->kind;
-        why << (k == Constraint::JointMin || k == Constraint::JointMax ? "outside a joint limit at "
-                : k == Constraint::Links                               ? "self-collision at "
-                                                                       : "collision at ")
-            << val.describe(*r.firstCollision) << " (clearance " << r.firstCollision->clearance << ")";
-    } else if (!r.gapFree) {
-        why << "gap after row " << r.maxJointStepRow << ": a joint moves " << r.maxJointStep << " rad (limit "
-            << opt.maxJointStep << ")";
-        if (r.uncheckedMotions > 0) {
-            why << "; " << r.uncheckedMotions << (r.uncheckedMotions == 1 ? " motion" : " motions")
-                << " with a gap not checked for collisions, the first after row " << r.firstUncheckedRow;
-        }
-    } else if (r.budgetExhausted) {
-        why << "not certified: verification budget exhausted ("
-            << sweptBudget(opt, rows.size(), static_cast<size_t>(v) * obstacles.size())
-            << " swept-motion distance checks) in the motion after row " << r.budgetRow
-            << "; that motion and the later ones are not checked for collisions";
-    } else if (!r.collisionFree) {
-        why << "the motion after row " << r.firstUncheckedRow
-            << " is not checked for collisions: its swept bound is not finite";
-    } else if (!r.startsAtStart) {
-        why << "the first row is not the start pose";
-    } else if (!r.endsAtGoal) {
-        why << "the last row is not the goal pose";
-    }
-    r.reason = why.str();
+    r.reason = reason(val, rows, opt, r);
     return r;
 }
 
