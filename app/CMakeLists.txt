@@ -18,6 +18,8 @@ add_executable(hppm
   cli/SendPlan.cpp
   cli/SerialSoak.cpp
   cli/TuneSuite.cpp
+  cli/TuneSuite.h
+  cli/TuneSuiteReport.cpp
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm::serial hppm::tune hppm::scene hppm_cli_support hppm_warnings)
@@ -46,7 +48,8 @@ target_link_libraries(hppm_allochook PRIVATE hppm_warnings)
 target_link_libraries(hppm PRIVATE hppm::sampling)  # hppm tune-suite compares with OMPL RRTConnect
 
 # hppm-bench: the benchmark (hppm bench execs it). Carries the allocation hook; --plot uses QCustomPlot.
-add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchScenarios.cpp cli/BenchScenarios.h)
+add_executable(hppm-bench cli/BenchMain.cpp cli/Bench.cpp cli/BenchRun.cpp cli/BenchRun.h cli/BenchReport.cpp
+  cli/BenchReport.h cli/BenchScenarios.cpp cli/BenchScenarios.h)
 target_link_libraries(hppm-bench PRIVATE hppm::io hppm::sampling hppm::tune hppm_allochook hppm_cli_support hppm_warnings)
 target_compile_definitions(hppm-bench PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 if(HPPM_BUILD_GUI)
