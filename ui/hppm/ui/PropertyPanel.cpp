@@ -50,8 +50,17 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     auto* lay = new QVBoxLayout(this);
     lay->setContentsMargins(4, 4, 4, 4);
     m_obsBox = new QGroupBox(tr("Obstacle"), this);
-    auto* form = new QFormLayout(m_obsBox);
-    m_form = form;
+    makeObstacleFields();
+    layOutObstacle();
+    lay->addWidget(m_obsBox);
+    lay->addWidget(makeArmBox(), 1);
+    connectObstacleEdits();
+    connect(m_doc, &ScenarioDocument::changed, this, &PropertyPanel::refresh);
+    refresh();
+}
+
+// The obstacle box's editors (every shape's; layOutObstacle puts them on the shape's page).
+void PropertyPanel::makeObstacleFields() {
     m_name = new QLineEdit(m_obsBox);
     m_name->setObjectName(QStringLiteral("obstacleName"));
     m_shape = new QComboBox(m_obsBox);
@@ -81,6 +90,12 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     m_corners = new QLabel(m_obsBox);
     m_corners->setWordWrap(true);
     m_rep = number(m_obsBox, -1e3, 1e3);
+}
+
+// The obstacle box's form: name, shape, centre, the shape's own page, repulsion; one label column.
+void PropertyPanel::layOutObstacle() {
+    auto* form = new QFormLayout(m_obsBox);
+    m_form = form;
     form->addRow(tr("Name"), m_name);
     form->addRow(tr("Shape"), m_shape);
     form->addRow(tr("Centre x"), m_cx);
@@ -122,8 +137,10 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
             }
         }
     }
-    lay->addWidget(m_obsBox);
+}
 
+// The links-and-poses box: degrees, self-collision, the links table and its buttons.
+QGroupBox* PropertyPanel::makeArmBox() {
     auto* arm = new QGroupBox(tr("Links and poses"), this);
     auto* armLay = new QVBoxLayout(arm);
     m_degrees = new QCheckBox(tr("Angles in degrees"), arm);
@@ -147,18 +164,6 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
     buttons->addWidget(add);
     buttons->addWidget(del);
     armLay->addLayout(buttons);
-    lay->addWidget(arm, 1);
-
-    connect(m_name, &QLineEdit::editingFinished, this, [this] { applyObstacle(); });
-    connect(m_shape, &QComboBox::currentIndexChanged, this, [this] { applyObstacle(); });
-    // A run of steps (arrows, buttons, wheel) of one box is one undo step; a typed value is its own.
-    for (NumberBox* b :
-         {m_cx, m_cy, m_radius, m_a, m_b, m_angle, m_wallLength, m_wallAngle, m_thickness, m_rep}) {
-        connect(b, &QDoubleSpinBox::valueChanged, this,
-                [this, b] { applyObstacle(b->isStepping() ? b : nullptr); });
-    }
-    connect(m_exp, &QSpinBox::valueChanged, this,
-            [this] { applyObstacle(m_exp->isStepping() ? m_exp : nullptr); });
     connect(m_links, &QTableWidget::cellChanged, this, &PropertyPanel::applyLinkCell);
     connect(m_degrees, &QCheckBox::toggled, this, &PropertyPanel::refresh);
     connect(m_selfCollision, &QCheckBox::toggled, this, [this](bool on) {
@@ -176,8 +181,21 @@ PropertyPanel::PropertyPanel(ScenarioDocument* doc, QWidget* parent) : QWidget(p
         const int row = m_links->currentRow();
         m_doc->removeLink(row >= 0 ? row : m_doc->scenario().dof() - 1);
     });
-    connect(m_doc, &ScenarioDocument::changed, this, &PropertyPanel::refresh);
-    refresh();
+    return arm;
+}
+
+// Every obstacle editor applies its value (a run of steps of one box is one undo step).
+void PropertyPanel::connectObstacleEdits() {
+    connect(m_name, &QLineEdit::editingFinished, this, [this] { applyObstacle(); });
+    connect(m_shape, &QComboBox::currentIndexChanged, this, [this] { applyObstacle(); });
+    // A run of steps (arrows, buttons, wheel) of one box is one undo step; a typed value is its own.
+    for (NumberBox* b :
+         {m_cx, m_cy, m_radius, m_a, m_b, m_angle, m_wallLength, m_wallAngle, m_thickness, m_rep}) {
+        connect(b, &QDoubleSpinBox::valueChanged, this,
+                [this, b] { applyObstacle(b->isStepping() ? b : nullptr); });
+    }
+    connect(m_exp, &QSpinBox::valueChanged, this,
+            [this] { applyObstacle(m_exp->isStepping() ? m_exp : nullptr); });
 }
 
 void PropertyPanel::setObstacle(int index) {

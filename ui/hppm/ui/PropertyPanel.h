@@ -33,6 +33,10 @@ public slots:
 
 private:
     /// `stepper`: the box whose run of steps this change belongs to (one undo step), or null.
+    void makeObstacleFields();
+    void layOutObstacle();
+    QGroupBox* makeArmBox();
+    void connectObstacleEdits();
     void applyObstacle(const QObject* stepper = nullptr);
     void showObstacle(const Obstacle& o);
     void applyLinkCell(int row, int column);

@@ -480,30 +480,11 @@ void CSpacePlot::placeLegend(bool shown) {
     legend->setVisible(true);
 }
 
-void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
+// The heatmap (log10 |W| or the sign of g) and its colour scale, when the layers ask for one.
+void CSpacePlot::drawHeat(const CSpaceScene& scene, const CSpaceLayers& layers) {
     QCustomPlot* p = m_plot;
-    p->clearPlottables();
-    p->clearItems();
-    m_frame = nullptr;
-    if (m_scale) {
-        p->plotLayout()->remove(m_scale);
-        m_scale = nullptr;
-    }
-    p->plotLayout()->simplify();
-    QString title = scene.title;
-    if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
-    if (!scene.note.isEmpty() && layers.noteInTitle) title += QLatin1Char('\n') + scene.note;
-    m_title->setText(title);
     const CSpaceGrid& g = scene.grid;
     const GridSpec& sp = g.spec;
-    p->xAxis->setLabel(scene.xLabel);
-    p->yAxis->setLabel(scene.yLabel);
-    p->xAxis->setRange(sp.x0 - 0.5 * sp.dx(), sp.x1 + 0.5 * sp.dx());
-    p->yAxis->setRange(sp.y0 - 0.5 * sp.dy(), sp.y1 + 0.5 * sp.dy());
-    placeLegend(layers.legend);
-
-    const bool complete = scene.rowsDone == sp.ny;
-    // Heatmap and colour scale.
     const bool field = layers.heat == Heat::Field && !g.logField.empty();
     const bool sign = layers.heat == Heat::GSign && !g.g.empty();
     if (field || sign) {
@@ -530,6 +511,32 @@ void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
         p->axisRect()->setMarginGroup(QCP::msBottom | QCP::msTop, group);
         m_scale->setMarginGroup(QCP::msBottom | QCP::msTop, group);
     }
+}
+
+void CSpacePlot::show(const CSpaceScene& scene, const CSpaceLayers& layers) {
+    QCustomPlot* p = m_plot;
+    p->clearPlottables();
+    p->clearItems();
+    m_frame = nullptr;
+    if (m_scale) {
+        p->plotLayout()->remove(m_scale);
+        m_scale = nullptr;
+    }
+    p->plotLayout()->simplify();
+    QString title = scene.title;
+    if (scene.rowsDone < scene.grid.spec.ny) title += QStringLiteral("  (computing…)");
+    if (!scene.note.isEmpty() && layers.noteInTitle) title += QLatin1Char('\n') + scene.note;
+    m_title->setText(title);
+    const CSpaceGrid& g = scene.grid;
+    const GridSpec& sp = g.spec;
+    p->xAxis->setLabel(scene.xLabel);
+    p->yAxis->setLabel(scene.yLabel);
+    p->xAxis->setRange(sp.x0 - 0.5 * sp.dx(), sp.x1 + 0.5 * sp.dx());
+    p->yAxis->setRange(sp.y0 - 0.5 * sp.dy(), sp.y1 + 0.5 * sp.dy());
+    placeLegend(layers.legend);
+
+    const bool complete = scene.rowsDone == sp.ny;
+    drawHeat(scene, layers);
     if (layers.mask && !scene.grid.mask.empty()) drawMask(p, scene);
     if (layers.mask && scene.channel.size() == static_cast<size_t>(sp.nx) * static_cast<size_t>(sp.ny)) {
         drawChannel(p, scene);

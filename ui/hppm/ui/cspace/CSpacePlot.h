@@ -57,6 +57,7 @@ private:
     void fitLegend();
     /// The legend below the axes (two columns), or out of the layout when hidden.
     void placeLegend(bool shown);
+    void drawHeat(const CSpaceScene& scene, const CSpaceLayers& layers);
 };
 
 }  // namespace hppm::ui

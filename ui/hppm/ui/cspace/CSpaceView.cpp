@@ -14,6 +14,16 @@
 namespace hppm::ui {
 
 CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
+    auto* lay = new QVBoxLayout(this);
+    lay->setContentsMargins(4, 4, 4, 4);
+    makeControls(lay);
+    makePlot(lay);
+    connectControls();
+    rebuildControls();
+}
+
+// The two rows of controls (mode, segment, angles; the layers), into `lay`.
+void CSpaceView::makeControls(QVBoxLayout* lay) {
     auto* top = new QHBoxLayout;
     m_mode = new QComboBox(this);
     m_mode->addItem(tr("Homotopy plane"));
@@ -55,7 +65,12 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     layersRow->addWidget(m_heat);
     for (auto* c : {m_maskBox, m_zeroBox, m_pathBox, m_auxBox, m_legendBox}) layersRow->addWidget(c);
     layersRow->addStretch(1);
+    lay->addLayout(top);
+    lay->addLayout(layersRow);
+}
 
+// The plot and its status line below, into `lay`.
+void CSpaceView::makePlot(QVBoxLayout* lay) {
     m_plot = new QCustomPlot(this);
     // Room for the title, the legend below the axes and a plane at least ~240 px tall.
     m_plot->setMinimumSize(320, 370);
@@ -69,13 +84,12 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
     m_status->setFixedHeight(2 * m_status->fontMetrics().lineSpacing() + 4);
     m_status->setAlignment(Qt::AlignLeft | Qt::AlignTop);
 
-    auto* lay = new QVBoxLayout(this);
-    lay->setContentsMargins(4, 4, 4, 4);
-    lay->addLayout(top);
-    lay->addLayout(layersRow);
     lay->addWidget(m_plot, 1);
     lay->addWidget(m_status);
+}
 
+// The controls' signals, the background pass's watcher and the frame timer.
+void CSpaceView::connectControls() {
     m_watcher = new QFutureWatcher<CSpaceScene>(this);
     connect(m_watcher, &QFutureWatcher<CSpaceScene>::finished, this, &CSpaceView::passFinished);
     m_frameTimer = new QTimer(this);
@@ -126,7 +140,6 @@ CSpaceView::CSpaceView(QWidget* parent) : QWidget(parent) {
             [this] { m_lastReplotMs = static_cast<double>(m_replotClock.nsecsElapsed()) * 1e-6; });
     connect(m_plot, &QCustomPlot::mouseMove, this, &CSpaceView::onMouseMove);
     connect(m_plot, &QCustomPlot::mousePress, this, &CSpaceView::onMousePress);
-    rebuildControls();
 }
 
 CSpaceView::~CSpaceView() {

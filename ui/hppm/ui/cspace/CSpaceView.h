@@ -18,6 +18,7 @@ class QComboBox;
 class QLabel;
 class QMouseEvent;
 class QTimer;
+class QVBoxLayout;
 
 namespace hppm::ui {
 
@@ -88,6 +89,9 @@ protected:
 
 private:
     void adoptScenario(const hppm::Scenario& s);
+    void makeControls(QVBoxLayout* lay);
+    void makePlot(QVBoxLayout* lay);
+    void connectControls();
     void rebuildControls();
     bool controlsMatch(const hppm::Scenario& s) const;
     void requestCompute();

@@ -64,50 +64,11 @@ void addLimitActions(MainWindow& w, SerialPanel* rp) {
     enable();
 }
 
-}  // namespace
-
-QString applyRobotLimits(ScenarioDocument& doc, const robot::RobotProfile& profile) {
-    Scenario s = doc.scenario();
-    const QString name = QString::fromStdString(profile.name);
-    if (const std::string why = robot::applyProfileLimits(profile, s.arm); !why.empty())
-        return QObject::tr("The joint limits of %1 do not fit this arm: %2")
-            .arg(name, QString::fromStdString(why));
-    QStringList ranges;
-    for (const Link& l : s.arm.links()) {
-        if (l.limits) {
-            ranges << QObject::tr("%1 %2…%3°")
-                          .arg(QString::fromStdString(l.name), degrees(l.limits->lo), degrees(l.limits->hi));
-        }
-    }
-    if (ranges.isEmpty())
-        return QObject::tr("%1 drives none of this arm's links: no limits to apply").arg(name);
-    QString text;
-    bool same = true;
-    for (int k = 0; k < s.dof(); ++k)
-        same = same && s.arm.link(k).limits == doc.scenario().arm.link(k).limits;
-    if (same) {
-        text = QObject::tr("Already within the joint limits of %1: %2")
-                   .arg(name, ranges.join(QStringLiteral(", ")));
-    } else if (doc.edit(s, QObject::tr("Apply the joint limits of %1").arg(name))) {
-        text = QObject::tr("Joint limits of %1: %2").arg(name, ranges.join(QStringLiteral(", ")));
-    } else {
-        return doc.lastError();
-    }
-    if (const auto issue = validateScenario(s))
-        text += QObject::tr(" — %1: move it inside the limits").arg(QString::fromStdString(issue->text()));
-    return text;
-}
-
-StudioPanels attachStudioPanels(MainWindow& w) {
-    StudioPanels p;
-    auto* dock = new QDockWidget(QObject::tr("C-space"), &w);
-    dock->setObjectName(QStringLiteral("cspaceDock"));
-    p.cspace = new CSpaceView(dock);
-    dock->setWidget(p.cspace);
-    w.addPanel(dock, Qt::RightDockWidgetArea);
-
+// The C-space dock follows the document and the plan results; hovering shows a ghost pose, a click adds a
+// via.
+void wireCSpace(MainWindow& w, CSpaceView* cspace) {
     ScenarioDocument* doc = w.document();
-    CSpaceView* cs = p.cspace;
+    CSpaceView* cs = cspace;
     cs->setScenario(doc->scenario());
     // Off the critical path: an edit only stops the running grid pass (the cores go to the planner); the grid
     // of the new scenario is computed, coarse then refined, once its path is drawn. The newest result pairs
@@ -149,14 +110,14 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         s.via.push_back(pose);
         doc->edit(s, QObject::tr("Add via pose from C-space"));
     });
+}
 
-    // The robot panel: it always sends the path of the scenario on screen.
-    p.robot = new SerialPanel(&w);
-    p.robot->setObjectName(QStringLiteral("robotDock"));
-    w.addPanel(p.robot, Qt::BottomDockWidgetArea);
+// Where the docks go: the robot panel tabbed with the plots; on a short screen the C-space view tabbed with
+// the parameters.
+void arrangeDocks(MainWindow& w, SerialPanel* robotDock, QDockWidget* dock) {
     // The robot panel shares the plots' place as a tab (its bars with HALT and Send never scroll away).
     if (auto* plots = w.findChild<QDockWidget*>(QStringLiteral("plotsDock"))) {
-        w.tabifyDockWidget(plots, p.robot);
+        w.tabifyDockWidget(plots, robotDock);
         plots->raise();
     }
     // On a short screen (a laptop) the C-space view shares the right column with the parameters as a tab:
@@ -176,7 +137,12 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         if (auto* params = w.findChild<QDockWidget*>(QStringLiteral("parametersDock")))
             w.resizeDocks({params, dock}, {40, 60}, Qt::Vertical);
     }
-    SerialPanel* rp = p.robot;
+}
+
+// The robot panel follows the plan history and draws its approach and pose in the workspace; Teach sets a
+// pose; RAPL-3 export; the playback timed as the robot would move.
+void wireRobot(MainWindow& w, SerialPanel* rp) {
+    ScenarioDocument* doc = w.document();
     // The panel follows the plan history (a new result, or nothing after File > New), after the path is
     // drawn: mapping the path for the robot is not on the way to the screen.
     PlanHistory* history = w.history();
@@ -206,7 +172,58 @@ StudioPanels attachStudioPanels(MainWindow& w) {
         },
         QObject::tr("the robot panel's profile at its speed"));
     QObject::connect(rp, &SerialPanel::pathPrepared, &w, &MainWindow::retimePlayback);
-    addLimitActions(w, rp);
+}
+
+}  // namespace
+
+QString applyRobotLimits(ScenarioDocument& doc, const robot::RobotProfile& profile) {
+    Scenario s = doc.scenario();
+    const QString name = QString::fromStdString(profile.name);
+    if (const std::string why = robot::applyProfileLimits(profile, s.arm); !why.empty())
+        return QObject::tr("The joint limits of %1 do not fit this arm: %2")
+            .arg(name, QString::fromStdString(why));
+    QStringList ranges;
+    for (const Link& l : s.arm.links()) {
+        if (l.limits) {
+            ranges << QObject::tr("%1 %2…%3°")
+                          .arg(QString::fromStdString(l.name), degrees(l.limits->lo), degrees(l.limits->hi));
+        }
+    }
+    if (ranges.isEmpty())
+        return QObject::tr("%1 drives none of this arm's links: no limits to apply").arg(name);
+    QString text;
+    bool same = true;
+    for (int k = 0; k < s.dof(); ++k)
+        same = same && s.arm.link(k).limits == doc.scenario().arm.link(k).limits;
+    if (same) {
+        text = QObject::tr("Already within the joint limits of %1: %2")
+                   .arg(name, ranges.join(QStringLiteral(", ")));
+    } else if (doc.edit(s, QObject::tr("Apply the joint limits of %1").arg(name))) {
+        text = QObject::tr("Joint limits of %1: %2").arg(name, ranges.join(QStringLiteral(", ")));
+    } else {
+        return doc.lastError();
+    }
+    if (const auto issue = validateScenario(s))
+        text += QObject::tr(" — %1: move it inside the limits").arg(QString::fromStdString(issue->text()));
+    return text;
+}
+
+StudioPanels attachStudioPanels(MainWindow& w) {
+    StudioPanels p;
+    auto* dock = new QDockWidget(QObject::tr("C-space"), &w);
+    dock->setObjectName(QStringLiteral("cspaceDock"));
+    p.cspace = new CSpaceView(dock);
+    dock->setWidget(p.cspace);
+    w.addPanel(dock, Qt::RightDockWidgetArea);
+    wireCSpace(w, p.cspace);
+
+    // The robot panel: it always sends the path of the scenario on screen.
+    p.robot = new SerialPanel(&w);
+    p.robot->setObjectName(QStringLiteral("robotDock"));
+    w.addPanel(p.robot, Qt::BottomDockWidgetArea);
+    arrangeDocks(w, p.robot, dock);
+    wireRobot(w, p.robot);
+    addLimitActions(w, p.robot);
     p.tuner = new StudioTuner(w, p.cspace);
     w.setAutoTuneAction(p.tuner->action());  // the Result box offers it when a plan fails
     return p;
