@@ -4,6 +4,7 @@
 #include <QTimer>
 #include <atomic>
 #include <csignal>
+#include <optional>
 
 #include "Cli.h"
 #include "hppm/io/AppendFile.h"
@@ -17,9 +18,16 @@ std::atomic<bool> g_stop{false};
 extern "C" void onSignal(int) {
     g_stop = true;
 }
-}  // namespace
 
-int cmdSim(const QStringList& args) {
+struct SimArgs {
+    robot::SimOptions so;
+    double delayMs = 0;
+    QString profile, link;
+    std::optional<QString> log;  // --log FILE
+};
+
+// Parses and checks the options; an exit code when the command must stop here.
+std::optional<int> parseSimArgs(const QStringList& args, SimArgs& a) {
     QCommandLineParser p;
     addHelp(
         p,
@@ -57,38 +65,24 @@ int cmdSim(const QStringList& args) {
     if (!p.positionalArguments().isEmpty()) return usageError(p, QStringLiteral("sim takes no arguments"));
 
     Options o(p);
-    robot::SimOptions so;
-    so.timeScale = o.number(scale, closed(1e-4, 100.0), 1.0);
-    so.dropAfter = o.number(drop, atLeast(0), -1);
-    so.garbageRate = o.number(garbage, closed(0.0, 1.0), 0.0);
-    const double delayMs = o.number(delay, closed(0.0, 60000.0), 0.0);
-    so.failCommand = o.number(fail, atLeast(1), -1);
-    so.powerOffAfter = o.number(power, atLeast(0), -1);
-    so.seed = o.number(seed, atLeast(0u), 1u);
-    so.homed = !o.flag(unhomed);
+    a.so.timeScale = o.number(scale, closed(1e-4, 100.0), 1.0);
+    a.so.dropAfter = o.number(drop, atLeast(0), -1);
+    a.so.garbageRate = o.number(garbage, closed(0.0, 1.0), 0.0);
+    a.delayMs = o.number(delay, closed(0.0, 60000.0), 0.0);
+    a.so.failCommand = o.number(fail, atLeast(1), -1);
+    a.so.powerOffAfter = o.number(power, atLeast(0), -1);
+    a.so.seed = o.number(seed, atLeast(0u), 1u);
+    a.so.homed = !o.flag(unhomed);
     if (!o.ok()) return o.fail();
+    a.profile = p.value(profile);
+    a.link = p.value(link);
+    a.log = p.isSet(log) ? std::optional<QString>(p.value(log)) : std::nullopt;
+    return std::nullopt;
+}
 
-    const auto prof = robot::loadProfile(p.value(profile));
-    if (!prof.ok()) return inputError(prof.error);
-
-    robot::SimSession session(*prof.profile, so, static_cast<int>(delayMs));
-    // The executed log is the ground truth of the tests: a line it could not take (a full disk) is said at
-    // once and makes the exit code 1, never a silently shorter log.
-    io::AppendFile logFile;
-    bool logFailed = false;
-    if (p.isSet(log)) {
-        if (const io::WriteOutcome r = logFile.open(QFile::encodeName(p.value(log)).toStdString()); !r.ok())
-            return inputError(r.message);
-        session.robot().onExecuted = [&logFile, &logFailed](const std::string& line) {
-            // One write per line, unbuffered: a test reads it while the simulator runs.
-            const io::WriteOutcome r = logFile.append(line + "\n");
-            if (!r.ok() && !logFailed) {
-                logFailed = true;
-                std::fprintf(stderr, "hppm: --log: %s\n", r.message.c_str());
-            }
-        };
-    }
-    robot::PtyServer server(&session, p.value(link));
+// Serves `session` on a pseudo-terminal (and `link`) until SIGINT/SIGTERM; an exit code.
+int serve(robot::SimSession& session, const QString& link) {
+    robot::PtyServer server(&session, link);
     QObject::connect(&server, &robot::PtyServer::serving, [](const QString& dev) {
         std::printf("serving %s\n", qPrintable(dev));
         std::fflush(stdout);
@@ -110,7 +104,36 @@ int cmdSim(const QStringList& args) {
     });
     stopPoll.start(50);
     QCoreApplication::exec();
-    return logFailed ? kFailed : kOk;
+    return kOk;
+}
+
+}  // namespace
+
+int cmdSim(const QStringList& args) {
+    SimArgs a;
+    if (const auto exit = parseSimArgs(args, a)) return *exit;
+    const auto prof = robot::loadProfile(a.profile);
+    if (!prof.ok()) return inputError(prof.error);
+
+    robot::SimSession session(*prof.profile, a.so, static_cast<int>(a.delayMs));
+    // The executed log is the ground truth of the tests: a line it could not take (a full disk) is said at
+    // once and makes the exit code 1, never a silently shorter log.
+    io::AppendFile logFile;
+    bool logFailed = false;
+    if (a.log) {
+        if (const io::WriteOutcome r = logFile.open(QFile::encodeName(*a.log).toStdString()); !r.ok())
+            return inputError(r.message);
+        session.robot().onExecuted = [&logFile, &logFailed](const std::string& line) {
+            // One write per line, unbuffered: a test reads it while the simulator runs.
+            const io::WriteOutcome r = logFile.append(line + "\n");
+            if (!r.ok() && !logFailed) {
+                logFailed = true;
+                std::fprintf(stderr, "hppm: --log: %s\n", r.message.c_str());
+            }
+        };
+    }
+    const int rc = serve(session, a.link);
+    return rc != kOk ? rc : logFailed ? kFailed : kOk;
 }
 
 }  // namespace hppm::cli

@@ -196,6 +196,8 @@ private:
     std::optional<Failed> writeTemporary(Attempt& a, bool allowUnnamed);
     std::optional<Failed> nameTemporary(Attempt& a, bool& retryNamed);
     WriteOutcome plainWrite();  // targets that are not regular files (a FIFO, /dev/stdout)
+    std::optional<WriteOutcome> inspectTarget();
+    int syncFolder() const;
 
     std::string m_shown, m_target, m_dir, m_base;
     std::string_view m_bytes;
@@ -352,7 +354,9 @@ std::optional<WriteOutcome> folderProblem(const std::string& shown, const std::s
     return std::nullopt;
 }
 
-WriteOutcome Writer::run() {
+// The folder and what is at the path now: an outcome when the save ends here (a missing folder, a folder at
+// the path, or a target that is no regular file, written plainly); m_exists and m_mode otherwise.
+std::optional<WriteOutcome> Writer::inspectTarget() {
     if (auto problem = folderProblem(m_shown, m_dir)) return *problem;
     struct stat st {};
     if (::stat(m_target.c_str(), &st) == 0) {
@@ -367,6 +371,24 @@ WriteOutcome Writer::run() {
         m_exists = true;
         m_mode = st.st_mode;
     }
+    return std::nullopt;
+}
+
+// The folder synced, so that the rename survives a power loss: its error number, or 0.
+int Writer::syncFolder() const {
+    int dirErr = injected(fault::Step::DirSync);
+    if (dirErr == 0) {
+        const int dfd = ::open(m_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        if (dfd >= 0) {
+            if (::fsync(dfd) != 0 && errno != EINVAL && errno != EROFS) dirErr = errno;
+            ::close(dfd);
+        }
+    }
+    return dirErr;
+}
+
+WriteOutcome Writer::run() {
+    if (auto end = inspectTarget()) return *end;
 
     removeStaleTemporaries(m_dir, m_base);
     std::optional<std::string> previous;
@@ -427,15 +449,7 @@ WriteOutcome Writer::run() {
         r.warning = m_shown + ": saved, but the previous version could not be kept as " + bak + " (" +
                     describeOsError(errno) + "); it is in " + bakNew;
     }
-    int dirErr = injected(fault::Step::DirSync);
-    if (dirErr == 0) {
-        const int dfd = ::open(m_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-        if (dfd >= 0) {
-            if (::fsync(dfd) != 0 && errno != EINVAL && errno != EROFS) dirErr = errno;
-            ::close(dfd);
-        }
-    }
-    if (dirErr != 0) return fromErrno(fault::Step::DirSync, dirErr);
+    if (const int dirErr = syncFolder(); dirErr != 0) return fromErrno(fault::Step::DirSync, dirErr);
     return r;
 }
 
