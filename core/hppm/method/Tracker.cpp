@@ -42,11 +42,11 @@ const char* statusName(Status s) {
 
 namespace {
 
-using track::FullSystem;
-using track::planeRoot;
-using track::PlaneSystem;
-using track::StepGuard;
-using track::Why;
+using tracker::FullSystem;
+using tracker::planeRoot;
+using tracker::PlaneSystem;
+using tracker::StepGuard;
+using tracker::Why;
 
 // The band below lambda = 0 (lambdaMin <= lambda < 0). Each row there is a pose like any other, so the
 // branch is tracked on through it; it stops (returned_below_zero) when it leaves the band, when it comes

@@ -12,7 +12,7 @@
 #include "hppm/method/Homotopy.h"
 #include "hppm/model/Numeric.h"
 
-namespace hppm::track {
+namespace hppm::tracker {
 
 // A reason text built without the heap (snprintf into a fixed buffer, the numbers as an ostream writes
 // them: %g), so that a run on a reused workspace and result allocates nothing, not even at its end.
@@ -142,4 +142,4 @@ private:
     std::vector<Vec2> m_bases, m_tips;  // link ends for the self-collision test (sized only when it is on)
 };
 
-}  // namespace hppm::track
+}  // namespace hppm::tracker

@@ -48,7 +48,7 @@ struct TrackBuffers {
 
 }  // namespace detail
 
-namespace track {
+namespace tracker {
 
 // The full system [H; S] in x = (w, lambda), v + 1 unknowns. All its scratch is the workspace's FullScratch
 // (sized once), so that a step allocates nothing.
@@ -319,5 +319,5 @@ inline bool planeRoot(const Homotopy& h, HomotopyWorkspace& ws, Vec& w, double l
     return converged;
 }
 
-}  // namespace track
+}  // namespace tracker
 }  // namespace hppm
