@@ -20,6 +20,7 @@ add_executable(hppm
   cli/TuneSuite.cpp
   cli/TuneSuite.h
   cli/TuneSuiteReport.cpp
+  cli/PlainChecks.cpp cli/PlainChecks.h
 )
 target_compile_definitions(hppm PRIVATE HPPM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hppm PRIVATE hppm::io hppm::serial hppm::tune hppm::scene hppm_cli_support hppm_warnings)

@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "Cli.h"
+#include "PlainChecks.h"
 #include "Progress.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/Save.h"
@@ -40,6 +41,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Joint-space length (sum of 2-norms of the steps) and largest single-angle step of a path, radians.
+std::pair<double, double> pathMeasures(const std::vector<Vec>& rows) {
+    double len = 0, step = 0;
+    for (size_t i = 0; i + 1 < rows.size(); ++i) {
+        len += (rows[i + 1] - rows[i]).norm();
+        step = std::max(step, (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>());
+    }
+    return {len, step};
 }
 
 // Parses and checks the options; an exit code when the command must stop here.
@@ -82,8 +93,9 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
             "connected (plane-certified, the default), user (user-like scenes kept when OMPL\n"
             "RRTConnect solves them within --solvable-s), maze (10-20 link mazes built around a\n"
             "verified detour), clutter (the harder user family: 5-10 links, 5-9 obstacles, boxed-in\n"
-            "start and goal; kept when OMPL solves them) or limits (3 links within the CataLyst-5\n"
-            "profile's joint limits; kept when OMPL, with the same limits, solves them)"),
+            "start and goal; kept when OMPL solves them), limits (3 links within the CataLyst-5\n"
+            "profile's joint limits; kept when OMPL, with the same limits, solves them) or self (4-8\n"
+            "folded links with self-collision on; kept when OMPL, with the same rule, solves them)"),
         QStringLiteral("F"), QStringLiteral("connected"));
     QCommandLineOption solvable(
         QStringLiteral("solvable-s"),
@@ -111,7 +123,8 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
                       {"user", tune::SuiteFamily::UserLike},
                       {"maze", tune::SuiteFamily::Maze},
                       {"clutter", tune::SuiteFamily::Clutter},
-                      {"limits", tune::SuiteFamily::Limits}},
+                      {"limits", tune::SuiteFamily::Limits},
+                      {"self", tune::SuiteFamily::SelfCollision}},
                      tune::SuiteFamily::Connected);
     a.fo.omplSeconds = o.number(solvable, leftOpen(0, 3600));
     if (!o.ok()) return o.fail();
@@ -124,25 +137,6 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
     return std::nullopt;
 }
 
-// Rows outside the file's joint limits, by plain arithmetic (the relative angle w[k] - w[parent] against
-// Link::limits, no validity seam). Rows inside certify the motions between them (the limits are linear in
-// the angles).
-int rowsOutsideLimits(const Scenario& s, const std::vector<Vec>& rows) {
-    int n = 0;
-    for (const Vec& w : rows) {
-        for (int k = 0; k < s.dof(); ++k) {
-            const Link& l = s.arm.link(k);
-            if (!l.limits) continue;
-            const double r = w[k] - (l.parent < 0 ? 0.0 : w[l.parent]);
-            if (!(r > l.limits->lo && r < l.limits->hi)) {
-                ++n;
-                break;
-            }
-        }
-    }
-    return n;
-}
-
 // Plain planning with the scenario's own (untuned) settings, within the plain time limit.
 void runPlain(const Scenario& s, const SuiteArgs& a, Entry& e) {
     const auto tp = Clock::now();
@@ -150,7 +144,10 @@ void runPlain(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.plainSeconds = since(tp);
     e.plainOk = pr.ok();
     e.plainStatus = since(tp) > a.pl && !pr.ok() ? "time_limit" : statusName(pr.status);
-    if (pr.ok()) e.outside += rowsOutsideLimits(s, pr.path);
+    if (pr.ok()) {
+        e.outside += rowsOutsideLimits(s, pr.path);
+        e.crossing += placesWhereLinksCross(s, pr.path);
+    }
 }
 
 // hppm tune within the budget.
@@ -172,7 +169,10 @@ void runTune(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.vias = tr.viasInserted;
     e.stages = tr.stages;
     if (tr.ok) std::tie(e.tuneLength, e.tuneMaxStep) = pathMeasures(tr.plan.path);
-    if (tr.ok) e.outside += rowsOutsideLimits(s, tr.plan.path);  // the suite's limits, not the tuned copy's
+    if (tr.ok) {  // the suite's limits and rule, not the tuned copy's
+        e.outside += rowsOutsideLimits(s, tr.plan.path);
+        e.crossing += placesWhereLinksCross(s, tr.plan.path);
+    }
 }
 
 // OMPL RRTConnect, its path checked by the same exact verifier.
@@ -193,7 +193,10 @@ void runOmpl(const Scenario& s, const SuiteArgs& a, Entry& e) {
     e.omplOk = verified;
     e.omplStatus = verified ? "verified" : (br.solved ? "unsafe" : "not_solved");
     if (verified) std::tie(e.omplLength, e.omplMaxStep) = pathMeasures(br.path);
-    if (verified) e.outside += rowsOutsideLimits(s, br.path);
+    if (verified) {
+        e.outside += rowsOutsideLimits(s, br.path);
+        e.crossing += placesWhereLinksCross(s, br.path);
+    }
 }
 
 }  // namespace

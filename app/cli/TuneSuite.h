@@ -41,7 +41,8 @@ struct Entry {
     double tuneLength = 0, tuneMaxStep = 0;  // the tuned path: joint-space length, largest joint step (rad)
     bool omplRun = false, omplOk = false;
     double omplSeconds = 0;
-    int outside = 0;  // rows of the verified paths (plain, tuned, OMPL) outside the file's joint limits
+    int outside = 0;   // rows of the verified paths (plain, tuned, OMPL) outside the file's joint limits
+    int crossing = 0;  // places of those paths where links that share no joint cross (self-collision on)
     double omplLength = 0, omplMaxStep = 0;
     std::string omplStatus;
     tune::TuneStages stages;  // where the tuning time went
@@ -49,7 +50,7 @@ struct Entry {
 /// Counts over the suite.
 struct Totals {
     int m = 0, missing = 0, plainOk = 0, tuneOk = 0, omplOk = 0, lineFree = 0, rescued = 0, either = 0;
-    int outside = 0;
+    int outside = 0, crossing = 0;
     std::vector<double> tuneAll, tuneOkTimes;
 };
 

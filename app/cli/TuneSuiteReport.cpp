@@ -20,16 +20,6 @@ double percentile(std::vector<double> v, double q) {
 
 namespace {
 
-// Joint-space length (sum of 2-norms of the steps) and largest single-angle step of a path, radians.
-std::pair<double, double> pathMeasures(const std::vector<Vec>& rows) {
-    double len = 0, step = 0;
-    for (size_t i = 0; i + 1 < rows.size(); ++i) {
-        len += (rows[i + 1] - rows[i]).norm();
-        step = std::max(step, (rows[i + 1] - rows[i]).lpNorm<Eigen::Infinity>());
-    }
-    return {len, step};
-}
-
 QJsonObject timeStats(const std::vector<double>& t) {
     QJsonObject o;
     o["n"] = static_cast<int>(t.size());
@@ -200,6 +190,7 @@ Totals tally(const std::vector<Entry>& entries, int missing) {
         t.rescued += e.tuneOk && !e.plainOk;
         t.either += e.tuneOk || e.plainOk;
         t.outside += e.outside;
+        t.crossing += e.crossing;
         t.tuneAll.push_back(e.tuneSeconds);
         if (e.tuneOk) t.tuneOkTimes.push_back(e.tuneSeconds);
     }
@@ -233,6 +224,10 @@ void printSummary(const SuiteArgs& a, const std::vector<Entry>& entries, const T
         "independent limit check (plain arithmetic on the file's limits): %d rows outside, in the "
         "verified paths\n",
         t.outside);
+    std::printf(
+        "independent self-collision check (plain geometry, rows and 16 poses per motion): %d places where "
+        "links cross, in the verified paths\n",
+        t.crossing);
     std::printf("total %.1f s\n", seconds);
 }
 
@@ -259,6 +254,7 @@ QJsonObject entryJson(const Entry& e) {
     r["tune_path_length"] = e.tuneLength;
     r["tune_max_joint_step"] = e.tuneMaxStep;
     r["rows_outside_limits"] = e.outside;
+    r["places_links_cross"] = e.crossing;
     QJsonObject st;
     for (const auto& row : e.stages.rows())
         st[QString::fromLatin1(row.key) + QStringLiteral("_s")] = row.seconds;
@@ -294,6 +290,7 @@ int writeJson(const SuiteArgs& a, const std::vector<Entry>& entries, const Total
     sum["tune_rescued"] = t.rescued;
     sum["plain_or_tune_ok"] = t.either;
     sum["rows_outside_limits"] = t.outside;
+    sum["places_links_cross"] = t.crossing;
     sum["tune_time_tuned"] = timeStats(t.tuneOkTimes);
     sum["tune_time_all"] = timeStats(t.tuneAll);
     if (ompl) sum["ompl_ok"] = t.omplOk;

@@ -16,6 +16,7 @@
 #include "hppm/sampling/Sampling.h"
 #include "hppm/tools/CSpace.h"
 #include "hppm/tune/Raster.h"
+#include "hppm/tune/Suite.h"
 
 using namespace hppm;
 
@@ -438,6 +439,32 @@ private slots:
         const auto e = io::parseScenario(bad, "bad");
         QVERIFY(!e.ok());
         QVERIFY2(e.error.find("arm.self_collision") != std::string::npos, e.error.c_str());
+    }
+
+    // The self-collision family of hppm tune-suite: every scene has the rule on, its start and goal are free
+    // of self-collision by plain geometry, its straight motion is blocked, and the OMPL path that keeps it
+    // in the suite keeps the links apart (plain geometry over a dense sampling). In some scenes the links
+    // themselves block the straight motion: the rule binds (not only the obstacles).
+    void selfFamily_scenesAreFoldedAndOmplKeepsTheLinksApart() {
+        if (!sampling::baselinesAvailable()) QSKIP("OMPL is not built in");
+        tune::FamilyOptions fo;
+        fo.omplSeconds = 5;
+        int bindingScenes = 0;
+        for (int i = 0; i < 4; ++i) {
+            const auto e = tune::familyScenario(tune::SuiteFamily::SelfCollision, 1, i, fo);
+            QVERIFY(e);
+            const Scenario& s = e->scenario;
+            const double margin = s.planner.safetyMargin;
+            QVERIFY(s.arm.selfCollision());
+            QVERIFY(s.dof() >= 4 && s.dof() <= 8);
+            QVERIFY(plainClearance(s.arm, s.start, margin) > 0);
+            QVERIFY(plainClearance(s.arm, s.goal, margin) > 0);
+            QVERIFY(!Validity::forScenario(s).motionValid(s.start, s.goal));
+            bindingScenes += plainPathClearance(s.arm, {s.start, s.goal}, margin) < 1e-9;  // touching counts
+            QVERIFY(e->certificate.size() >= 2);
+            QVERIFY(plainPathClearance(s.arm, e->certificate, margin) > 0);
+        }
+        QVERIFY(bindingScenes > 0);
     }
 };
 

@@ -88,6 +88,40 @@ private slots:
         QVERIFY(bad.err.contains("--count"));
     }
 
+    // --family self: every saved scene has self_collision on (read back from the file), and the independent
+    // plain-geometry check of the verified paths is reported, per scene and in total, with no place where
+    // links cross.
+    void cli_selfFamily_keepsTheLinksApart() {
+        if (!sampling::baselinesAvailable()) QSKIP("OMPL is not built in");
+        QTemporaryDir dir;
+        const QString json = dir.filePath("suite.json");
+        const CliRun r = runHppm(
+            {"tune-suite", "--family", "self", "--count", "3", "--seed", "2", "--budget-s", "3", "--plan-s",
+             "1", "--ompl-s", "1", "--solvable-s", "3", "--json", json, "--save", dir.filePath("scen")},
+            600000);
+        QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
+        QVERIFY2(r.out.contains("independent self-collision check (plain geometry, rows and 16 poses per "
+                                "motion): 0 places where links cross"),
+                 qPrintable(r.out));
+        QFile f(json);
+        QVERIFY(f.open(QIODevice::ReadOnly));
+        const QJsonObject root = QJsonDocument::fromJson(f.readAll()).object();
+        const QJsonArray rows = root["scenarios"].toArray();
+        QCOMPARE(rows.size(), 3);
+        int crossing = 0, ok = 0;
+        for (const auto& v : rows) {
+            const QJsonObject e = v.toObject();
+            crossing += e["places_links_cross"].toInt();
+            ok += e["plain_ok"].toBool() || e["tune_ok"].toBool() || e["ompl_ok"].toBool();
+            const auto load = io::loadScenario(dir.filePath("scen/" + e["name"].toString() + ".json"), true);
+            QVERIFY2(load.ok(), load.error.c_str());
+            QVERIFY(load.scenario->arm.selfCollision());
+        }
+        QCOMPARE(root["summary"].toObject()["places_links_cross"].toInt(), crossing);
+        QCOMPARE(crossing, 0);
+        QVERIFY(ok > 0);  // some path was checked
+    }
+
     // --family limits: every saved scene carries the CataLyst-5 limits on its three links with start and goal
     // inside (read back from the file, checked by plain arithmetic), and the independent check of the
     // verified paths is reported, per scene and in total, with no row outside.

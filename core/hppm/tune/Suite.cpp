@@ -268,6 +268,52 @@ std::optional<Scenario> limitsCandidate(GenRng& rng) {
     return s;
 }
 
+// A folded pose: the first link at a random heading, each next one turned 0.9-2.4 rad (either way) from its
+// parent, so that the links come close to each other.
+Vec foldedPose(GenRng& rng, int n) {
+    Vec w(n);
+    double a = rng.uniform(-kPi, kPi);
+    for (int i = 0; i < n; ++i) {
+        w[i] = a;
+        a += (rng.chance(0.5) ? 1.0 : -1.0) * rng.uniform(0.9, 2.4);
+    }
+    return w;
+}
+
+// A candidate where self-collision binds: 4-8 links with the rule on, the start folded (free of
+// self-collision: the scenario's validation checks it). In two of three, the goal is the start with every
+// joint turned a little (within 0.6 rad) and the last joint turned the long way round (its relative angle r
+// to the mirror image through pi, +-2 pi - r): the straight motion folds the last link back over its parent,
+// where it meets the link before (they share no joint) unless the arm opens that joint on the way. Else the goal is folded independently and 2-3 obstacles
+// sit on the straight motion. The family keeps it only when that motion is blocked and OMPL, with the same
+// rule, finds a path.
+std::optional<Scenario> selfCandidate(GenRng& rng) {
+    const int n = rng.integer(4, 8);
+    Scenario s;
+    std::vector<Link> links = randomArm(rng, n).links();
+    const bool longWay = rng.chance(2.0 / 3.0);
+    // Only the last link can pass through pi (a link after it would start on its parent) and only when it
+    // is shorter than its parent (else it sweeps over the joint before its parent): half as long.
+    if (longWay) links[static_cast<size_t>(n - 1)].length = 0.5 * links[static_cast<size_t>(n - 2)].length;
+    s.arm = Arm(Vec2::Zero(), std::move(links), true);
+    s.start = foldedPose(rng, n);
+    if (longWay) {
+        Vec rel(n);
+        for (int i = 0; i < n; ++i) rel[i] = s.start[i] - (i ? s.start[i - 1] : 0.0) + rng.uniform(-0.6, 0.6);
+        const int k = n - 1;
+        const double r = rel[k];
+        rel[k] = r - (r > 0 ? -1.0 : 1.0) * (2 * kPi - 2 * std::abs(r));
+        s.goal = Vec(n);
+        double a = 0;
+        for (int i = 0; i < n; ++i) s.goal[i] = a += rel[i];
+    } else {
+        s.goal = foldedPose(rng, n);
+        if (!blockTheMotion(rng, s, rng.integer(2, 3))) return std::nullopt;
+    }
+    plainSettings(s);
+    return s;
+}
+
 // A cluttered candidate (the harder user family): 5-10 links, 5-9 circles and superellipses, most of them on
 // the arm along its straight motion (so the line is blocked), the rest near the arm at the start or the goal
 // (clear of both poses by 0.01): the start and goal are boxed in, not only the middle of the motion.
@@ -357,6 +403,8 @@ const char* familyName(SuiteFamily f) {
             return "clutter";
         case SuiteFamily::Limits:
             return "limits";
+        case SuiteFamily::SelfCollision:
+            return "self";
     }
     return "?";
 }
@@ -365,19 +413,21 @@ std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t se
                                             const FamilyOptions& o, const StopFn& stop) {
     if (family == SuiteFamily::Connected) return suiteScenario(seed, index, {}, stop);
     GenRng seeds(seed * 0xA24BAED4963EE407ULL + static_cast<std::uint64_t>(index) * 0x9FB21C651E98DF25ULL +
-                 (family == SuiteFamily::Maze      ? 11
-                  : family == SuiteFamily::Clutter ? 17
-                  : family == SuiteFamily::Limits  ? 19
-                                                   : 13));
+                 (family == SuiteFamily::Maze            ? 11
+                  : family == SuiteFamily::Clutter       ? 17
+                  : family == SuiteFamily::Limits        ? 19
+                  : family == SuiteFamily::SelfCollision ? 23
+                                                         : 13));
     for (int a = 0; a < o.maxAttempts; ++a) {
         if (stop && stop()) return std::nullopt;
         const std::uint64_t gs = seeds.next();
         GenRng rng(gs);
         std::vector<Vec> detour;
-        auto cand = family == SuiteFamily::Maze      ? mazeCandidate(rng, detour)
-                    : family == SuiteFamily::Clutter ? clutteredCandidate(rng)
-                    : family == SuiteFamily::Limits  ? limitsCandidate(rng)
-                                                     : userLikeCandidate(rng);
+        auto cand = family == SuiteFamily::Maze            ? mazeCandidate(rng, detour)
+                    : family == SuiteFamily::Clutter       ? clutteredCandidate(rng)
+                    : family == SuiteFamily::Limits        ? limitsCandidate(rng)
+                    : family == SuiteFamily::SelfCollision ? selfCandidate(rng)
+                                                           : userLikeCandidate(rng);
         if (!cand || validateScenario(*cand)) continue;
         Scenario& s = *cand;
         if (verifyRows(s, {s.start, s.goal}, stop).ok) continue;  // the straight line must be blocked

@@ -63,6 +63,12 @@ enum class SuiteFamily {
     /// when OMPL RRTConnect, with the same validity (the limits included) and state-space bounds, finds a
     /// verified path.
     Limits,
+    /// Self-collision binds: 4-8 links with arm.self_collision on, the start folded (each link turned
+    /// 0.9-2.4 rad from its parent); in two of three the goal turns one joint the long way round (through pi:
+    /// the straight motion folds a link back over its parent, where the links cross), else it is folded too
+    /// and 2-3 obstacles sit on the straight motion; the straight motion blocked. Kept, as UserLike, only when
+    /// OMPL RRTConnect, with the same validity (self-collision included), finds a verified path.
+    SelfCollision,
 };
 const char* familyName(SuiteFamily f);
 
@@ -72,8 +78,9 @@ struct FamilyOptions {
 };
 
 /// Entry `index` of a family's suite of `seed` (deterministic up to OMPL's time limit for UserLike). Names:
-/// "user-<seed>-<index>", "maze-<seed>-<index>", "clutter-<seed>-<index>", "limits-<seed>-<index>". The
-/// certificate is OMPL's path (UserLike) or the detour (Maze). Connected delegates to suiteScenario.
+/// "user-<seed>-<index>", "maze-<seed>-<index>", "clutter-<seed>-<index>", "limits-<seed>-<index>",
+/// "self-<seed>-<index>". The certificate is OMPL's path (UserLike) or the detour (Maze). Connected delegates
+/// to suiteScenario.
 std::optional<SuiteScenario> familyScenario(SuiteFamily family, std::uint64_t seed, int index,
                                             const FamilyOptions& o = {}, const StopFn& stop = {});
 
