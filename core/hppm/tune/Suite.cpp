@@ -284,9 +284,9 @@ Vec foldedPose(GenRng& rng, int n) {
 // self-collision: the scenario's validation checks it). In two of three, the goal is the start with every
 // joint turned a little (within 0.6 rad) and the last joint turned the long way round (its relative angle r
 // to the mirror image through pi, +-2 pi - r): the straight motion folds the last link back over its parent,
-// where it meets the link before (they share no joint) unless the arm opens that joint on the way. Else the goal is folded independently and 2-3 obstacles
-// sit on the straight motion. The family keeps it only when that motion is blocked and OMPL, with the same
-// rule, finds a path.
+// where it meets the link before (they share no joint) unless the arm opens that joint on the way. Else the
+// goal is folded independently and 2-3 obstacles sit on the straight motion. The family keeps it only when
+// that motion is blocked and OMPL, with the same rule, finds a path.
 std::optional<Scenario> selfCandidate(GenRng& rng) {
     const int n = rng.integer(4, 8);
     Scenario s;

@@ -66,7 +66,8 @@ enum class SuiteFamily {
     /// Self-collision binds: 4-8 links with arm.self_collision on, the start folded (each link turned
     /// 0.9-2.4 rad from its parent); in two of three the goal turns one joint the long way round (through pi:
     /// the straight motion folds a link back over its parent, where the links cross), else it is folded too
-    /// and 2-3 obstacles sit on the straight motion; the straight motion blocked. Kept, as UserLike, only when
+    /// and 2-3 obstacles sit on the straight motion; the straight motion blocked. Kept, as UserLike, only
+    /// when
     /// OMPL RRTConnect, with the same validity (self-collision included), finds a verified path.
     SelfCollision,
 };
