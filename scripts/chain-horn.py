@@ -8,8 +8,9 @@ origin; two walls of N - 1 zero-thickness segments, the outer starting at (1/N, 
 (1 + pi eps) / N and the inner's (1 - pi eps) / N. Start [0, pi/N, ..., pi/N] and goal [pi - 0.001, 0, ..., 0]
 in OMPL's relative joint angles; hppm's are absolute (link i's angle is the sum of the first i + 1). OMPL's
 validity checker also tests a 0.001-long stub beyond the tip, collinear with the last link: here it is part
-of the last link (length 1/N + 0.001). tests/core/tst_chain_horn.cpp rebuilds the scene from these facts and
-compares.
+of the last link (length 1/N + 0.001). OMPL's checker also refuses self-intersecting chains: here
+arm.self_collision is on (links that share no joint may not touch). tests/core/tst_shapes.cpp
+(chainHorn_isOmplsBenchmark) rebuilds the scene from these facts and compares.
 
 Usage: scripts/chain-horn.py N [N ...]   (run from the repository root)
 """
@@ -43,10 +44,10 @@ def horn(n):
             "OMPL's planar kinematic-chain benchmark (demos/KinematicChainBenchmark.cpp, Gipson and Moll, Rice "
             "University): %d links of length 1/%d curled inside a horn of two walls of %d zero-thickness "
             "pieces each (eps = ln N / N = %.6g), to be pulled out and laid straight along the negative x "
-            "axis. OMPL's 0.001 tip stub is part of the last link. OMPL also forbids self-collision; hppm's "
-            "validity has no link-link constraint yet, so a path here may let two links cross."
+            "axis. OMPL's 0.001 tip stub is part of the last link. As in OMPL's demo the chain may not cross "
+            "itself (arm.self_collision)."
             % (n, n, n - 1, eps)),
-        "arm": {"base": [0.0, 0.0], "links": links},
+        "arm": {"base": [0.0, 0.0], "links": links, "self_collision": True},
         "start": absolute(rel_start),
         "goal": absolute(rel_goal),
         "via": [],

@@ -441,6 +441,18 @@ private slots:
         QVERIFY(v.isValid(s.goal));
         // The horn is in the way: the straight joint-space motion from start to goal hits a wall.
         QVERIFY(!v.motionValid(s.start, s.goal));
+        // OMPL's checker refuses a chain that crosses itself, and so does the built-in: left of the horn (no
+        // wall there), link 3 crosses link 0 at (-0.058, 0) (links 1 up, 2 and 3 down, the rest left), valid
+        // only without the rule.
+        QVERIFY(s.arm.selfCollision());
+        Vec folded = Vec::Constant(n, kPi);
+        folded[1] = kPi / 2;
+        folded[2] = -kPi / 3;
+        folded[3] = -2 * kPi / 3;
+        QVERIFY(!v.isValid(folded));
+        Scenario free = s;
+        free.arm = Arm(s.arm.base(), s.arm.links(), false);
+        QVERIFY(Validity::forScenario(free).isValid(folded));
     }
 
     // A zero-width wall with no margin (OMPL's benchmarks) has no inside of its own (C = d^2 >= 0), so the
