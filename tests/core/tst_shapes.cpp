@@ -389,6 +389,55 @@ private slots:
             QCOMPARE(inside, 0);  // C = d^2
     }
 
+    void fieldKernelIsTheImplicitFunction_data() { addShapes(); }
+    // The field's kernels (FieldModel, two singular points at a time plus an odd last one) compute each
+    // shape's implicit function C and its gradient as the obstacle's own scalar valueGrad does: the pair
+    // values and dW/dw of a one-link arm with 3 points (k / 3 of the link) against the sum of -P / C^2 grad C
+    // . dp/dw over the points, from valueGrad at the points, at 2000 random poses near the shape.
+    void fieldKernelIsTheImplicitFunction() {
+        QFETCH(Obstacle, obstacle);
+        QFETCH(double, margin);
+        obstacle.repulsion = 0.3;
+        std::mt19937 rng(17);
+        std::uniform_real_distribution<double> u(0, 1);
+        const Box2 box = extents(obstacle, 0.4);
+        const Vec2 size = box.hi - box.lo;
+        int compared = 0;
+        double worst = 0;
+        for (int trial = 0; trial < 2000; ++trial) {
+            const Vec2 base = box.lo + Vec2(u(rng) * size.x(), u(rng) * size.y());
+            const double len = 0.2 + 0.6 * u(rng), th = 2 * kPi * u(rng);
+            const FieldModel f(oneLink(base, len), {obstacle}, {3}, margin);
+            const ImplicitObstacle& o = f.obstacles()[0];  // with the field's floor for thin walls
+            FieldScratch sc(f);
+            double grad = 0, pairs[3];
+            FieldOut out;
+            out.grad = &grad;
+            out.pairs = pairs;
+            f.eval(&th, sc, out);
+            double want = 0, scale = 0;
+            bool nearPole = false;
+            for (int k = 1; k <= 3; ++k) {
+                const double r = k * len / 3;
+                const Vec2 p = base + r * Vec2(std::cos(th), std::sin(th));
+                double gx, gy;
+                const double c = o.valueGrad(p.x(), p.y(), gx, gy);
+                nearPole = nearPole || std::abs(c) < 1e-6;
+                QVERIFY2(std::abs(pairs[k - 1] - c) <= 1e-12 * (1 + std::abs(c)),
+                         qPrintable(QStringLiteral("C %1, want %2").arg(pairs[k - 1]).arg(c)));
+                const double term = -o.P / (c * c) * (gx * -r * std::sin(th) + gy * r * std::cos(th));
+                want += term;
+                scale += std::abs(term);
+            }
+            if (nearPole) continue;
+            ++compared;
+            worst = std::max(worst, std::abs(grad - want) / scale);
+        }
+        qInfo("%d poses compared, largest relative gradient difference %.3g", compared, worst);
+        QVERIFY(compared > 1000);
+        QVERIFY2(worst < 1e-9, qPrintable(QString::number(worst)));
+    }
+
     void chainHorn_isOmplsBenchmark_data() {
         QTest::addColumn<int>("n");
         for (const int n : {10, 15, 20})
