@@ -70,6 +70,7 @@ if(HPPM_BUILD_GUI)
   hppm_add_test(tst_ui_document SOURCES ui/tst_ui_document.cpp LIBS hppm::ui LABELS ui)
   hppm_add_test(tst_ui_window SOURCES ui/tst_ui_window.cpp LIBS hppm::ui LABELS ui)
   hppm_add_test(tst_autosave SOURCES ui/tst_autosave.cpp LIBS hppm::ui LABELS ui)
+  hppm_add_test(tst_repulsion_table SOURCES ui/tst_repulsion_table.cpp LIBS hppm::ui LABELS ui)
   # The studio binary's start: a bad file on its command line, recovery with --autosave 0.
   hppm_add_test(tst_studio_startup SOURCES ui/tst_studio_startup.cpp LIBS hppm::ui LABELS ui)
   target_compile_definitions(tst_studio_startup PRIVATE HPPM_STUDIO="$<TARGET_FILE:hppm-studio>")

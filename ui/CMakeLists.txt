@@ -25,6 +25,7 @@ add_library(hppm_ui STATIC
   hppm/ui/WorkspaceStyle.h
   hppm/ui/ParameterPanel.cpp hppm/ui/ParameterPanel.h
   hppm/ui/RepulsionSlider.cpp hppm/ui/RepulsionSlider.h
+  hppm/ui/RepulsionTable.cpp hppm/ui/RepulsionTable.h
   hppm/ui/PropertyPanel.cpp hppm/ui/PropertyPanel.h
   hppm/ui/PlotPanel.cpp hppm/ui/PlotPanel.h
   hppm/ui/MainWindow.cpp hppm/ui/MainWindowMenus.cpp hppm/ui/MainWindowFiles.cpp hppm/ui/MainWindow.h

@@ -20,8 +20,7 @@
 #include <type_traits>
 
 #include "hppm/method/Homotopy.h"
-#include "hppm/ui/RepulsionSlider.h"
-#include "hppm/ui/WorkspaceStyle.h"
+#include "hppm/ui/RepulsionTable.h"
 #include "hppm/ui/widgets/NumberBox.h"
 
 namespace hppm::ui {
@@ -49,11 +48,11 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
 
     auto* rep = new QGroupBox(tr("Repulsion P per obstacle (signed, log scale)"), this);
     auto* repLay = new QVBoxLayout(rep);
-    m_rowsHost = new QWidget(rep);
-    m_rowsLayout = new QGridLayout(m_rowsHost);
-    m_rowsLayout->setContentsMargins(0, 0, 0, 0);
-    repLay->addWidget(m_rowsHost);
+    m_repulsion = new RepulsionTable(doc, rep);
+    repLay->addWidget(m_repulsion);
     lay->addWidget(rep);
+    connect(m_repulsion, &RepulsionTable::locksChanged, this, &ParameterPanel::locksChanged);
+    connect(m_repulsion, &RepulsionTable::sliderDragged, this, &ParameterPanel::sliderDragged);
 
     auto* pl = new QGroupBox(tr("Planner"), this);
     auto* form = new QFormLayout(pl);
@@ -110,25 +109,23 @@ ParameterPanel::ParameterPanel(ScenarioDocument* doc, QWidget* parent) : QWidget
 }
 
 QSlider* ParameterPanel::repulsionSlider(int i) const {
-    return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].slider : nullptr;
+    return m_repulsion->slider(i);
 }
 
 QDoubleSpinBox* ParameterPanel::repulsionSpin(int i) const {
-    return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].spin : nullptr;
+    return m_repulsion->spin(i);
 }
 
 QCheckBox* ParameterPanel::lockBox(int i) const {
-    return i >= 0 && i < static_cast<int>(m_rows.size()) ? m_rows[static_cast<size_t>(i)].lock : nullptr;
+    return m_repulsion->lockBox(i);
 }
 
 std::vector<bool> ParameterPanel::repulsionLocks() const {
-    std::vector<bool> locks;
-    for (const Row& r : m_rows) locks.push_back(r.lock->isChecked());
-    return locks;
+    return m_repulsion->locks();
 }
 
 void ParameterPanel::setRepulsionLocked(int i, bool locked) {
-    if (QCheckBox* b = lockBox(i)) b->setChecked(locked);
+    m_repulsion->setLocked(i, locked);
 }
 
 namespace {
@@ -228,69 +225,6 @@ void ParameterPanel::editPlanner(const std::function<void(PlannerSettings&)>& se
     m_doc->setPlanner(p, text, stepper ? m_doc->stepMergeKey(stepper) : 0);
 }
 
-void ParameterPanel::rebuildRows() {
-    std::vector<std::string> lockedNames;  // locks follow their obstacle across the rebuild
-    for (size_t i = 0; i < m_rows.size() && i < m_rowNames.size(); ++i) {
-        if (m_rows[i].lock->isChecked()) lockedNames.push_back(m_rowNames[i]);
-    }
-    // A held slider is deleted below without a release: end its drag.
-    for (const Row& r : m_rows)
-        if (r.slider->isSliderDown()) emit sliderDragged(false);
-    while (QLayoutItem* it = m_rowsLayout->takeAt(0)) {
-        delete it->widget();
-        delete it;
-    }
-    m_rows.clear();
-    m_rowNames.clear();
-    const auto& obs = m_doc->scenario().obstacles;
-    for (size_t i = 0; i < obs.size(); ++i) {
-        const int idx = static_cast<int>(i);
-        auto* name = new QLabel(QString::fromStdString(obs[i].name), m_rowsHost);
-        const QColor ink = obs[i].shape == Shape::Superellipse ? QColor(90, 90, 90)  // darker than its fill
-                                                               : workspace::shapeColor(obs[i].shape);
-        name->setStyleSheet(QStringLiteral("color: %1; font-weight: bold").arg(ink.name()));
-        auto* slider = new RepulsionSlider(m_rowsHost);
-        slider->setMinimumWidth(110);
-        auto* spin = new NumberBox(m_rowsHost);
-        spin->setRange(-1000, 1000);
-        spin->setMinimumWidth(95);
-        spin->setToolTip(tr("Repulsion P: any value from -1000 to 1000, e.g. 1e-7 or -3.1e-6"));
-        m_rowsLayout->addWidget(name, idx, 0);
-        m_rowsLayout->addWidget(slider, idx, 1);
-        auto* lock = new QCheckBox(tr("lock"), m_rowsHost);
-        lock->setToolTip(tr("Auto-tune keeps this P (it tunes only the unlocked obstacles)"));
-        lock->setChecked(std::find(lockedNames.begin(), lockedNames.end(), obs[i].name) != lockedNames.end());
-        m_rowsLayout->addWidget(spin, idx, 2);
-        m_rowsLayout->addWidget(lock, idx, 3);
-        m_rows.push_back({slider, spin, lock, 0});
-        connect(lock, &QCheckBox::toggled, this, &ParameterPanel::locksChanged);
-        m_rowNames.push_back(obs[i].name);
-        connectRow(idx);
-    }
-    m_rowsLayout->setColumnStretch(1, 1);
-}
-
-void ParameterPanel::connectRow(int idx) {
-    const Row& row = m_rows[static_cast<size_t>(idx)];
-    RepulsionSlider* slider = row.slider;
-    NumberBox* spin = row.spin;
-    connect(slider, &QSlider::sliderPressed, this, [this, idx] {
-        m_rows[static_cast<size_t>(idx)].mergeKey = m_doc->newMergeKey();
-        emit sliderDragged(true);
-    });
-    connect(slider, &QSlider::sliderReleased, this, [this] { emit sliderDragged(false); });
-    connect(slider, &RepulsionSlider::edited, this, [this, idx, slider](double p, bool step) {
-        // One slider drag = one undo step, and so is a run of key or wheel steps; a set value is its own.
-        const int key = slider->isSliderDown() ? m_rows[static_cast<size_t>(idx)].mergeKey
-                        : step                 ? m_doc->stepMergeKey(slider)
-                                               : 0;
-        m_doc->setRepulsion(idx, p, key);
-    });
-    connect(spin, &QDoubleSpinBox::valueChanged, this, [this, idx, spin](double v) {
-        m_doc->setRepulsion(idx, v, spin->isStepping() ? m_doc->stepMergeKey(spin) : 0);
-    });
-}
-
 void ParameterPanel::rebuildAux() {
     const Scenario& s = m_doc->scenario();
     const Mat a = s.planner.aux ? *s.planner.aux : defaultAux(s.start, s.goal);
@@ -315,21 +249,8 @@ void ParameterPanel::rebuildAux() {
 }
 
 void ParameterPanel::refresh() {
-    const Scenario& s = m_doc->scenario();
-    bool same = m_rowNames.size() == s.obstacles.size();
-    for (size_t i = 0; same && i < s.obstacles.size(); ++i) same = m_rowNames[i] == s.obstacles[i].name;
-    if (!same) rebuildRows();
-    for (size_t i = 0; i < s.obstacles.size(); ++i) {
-        Row& r = m_rows[i];
-        const double p = s.obstacles[i].repulsion;
-        if (sliderToRepulsion(r.slider->value()) != p && !r.slider->isSliderDown())
-            r.slider->showRepulsion(p);
-        if (r.spin->value() != p) {
-            const QSignalBlocker b(r.spin);
-            r.spin->setValue(p);
-        }
-    }
-    const PlannerSettings& p = s.planner;
+    m_repulsion->refresh();
+    const PlannerSettings& p = m_doc->scenario().planner;
     {
         const QSignalBlocker b(m_points);
         m_points->setValue(p.pointsPerLink.empty() ? 1 : p.pointsPerLink.front());

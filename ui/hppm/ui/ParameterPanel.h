@@ -1,5 +1,6 @@
 #pragma once
-// Live tuning: every obstacle's repulsion on a signed logarithmic slider plus a spin box, and the planner
+// Live tuning: every obstacle's repulsion on a signed logarithmic slider plus a spin box (RepulsionTable: a
+// filterable table, one value for a selection), and the planner
 // settings: one editor per setting of the scenario file, made from the settings table
 // (hppm/model/PlannerSettings.h: its label, help, range and step). Every change is an undoable edit of the
 // document (which triggers a re-plan) of the one value edited.
@@ -24,7 +25,7 @@ class QFormLayout;
 
 namespace hppm::ui {
 
-class RepulsionSlider;
+class RepulsionTable;
 
 /// Slider position (-1000 .. 1000) of a repulsion P: sign(P) * (1 + 999 (log10|P| + 7) / 10), so the useful
 /// range 1e-7 .. 1e3 spans each half (one tick = 2.3 %); 0 is P = 0.
@@ -45,6 +46,8 @@ public:
     /// follows its obstacle by name when obstacles are added or removed.
     std::vector<bool> repulsionLocks() const;
     void setRepulsionLocked(int obstacle, bool locked);
+    /// The obstacle rows (filter, selection, one P for a selection).
+    RepulsionTable* repulsionTable() const { return m_repulsion; }
     QSpinBox* pointsPerLinkSpin() const { return m_points; }
     /// The editor of the planner setting with file key `key` ("sphere_radius"): a QDoubleSpinBox, QSpinBox,
     /// QCheckBox or (the tracker) QComboBox; null for another key.
@@ -58,24 +61,16 @@ signals:
     void sliderDragged(bool down);
 
 public slots:
-    /// Re-reads the document (rebuilds the obstacle rows only when obstacles were added or removed).
+    /// Re-reads the document (rebuilds the obstacle rows only when obstacles were added, removed or renamed).
     void refresh();
 
 private:
-    struct Row {
-        RepulsionSlider* slider;
-        NumberBox* spin;
-        QCheckBox* lock;
-        int mergeKey = 0;
-    };
     // One planner setting's editor: its widget and how it shows the document's value.
     struct SettingEditor {
         std::string key;
         QWidget* widget;
         std::function<void(const PlannerSettings&)> show;
     };
-    void rebuildRows();
-    void connectRow(int idx);
     void rebuildAux();
     void addSettingEditors(QWidget* parent, QFormLayout* form);
     /// Sets one planner value (an editor's edit) as an undo step named `text`. `stepper`: the box whose run
@@ -84,10 +79,7 @@ private:
                      const QObject* stepper = nullptr);
 
     ScenarioDocument* m_doc;
-    QGridLayout* m_rowsLayout;
-    QWidget* m_rowsHost;
-    std::vector<Row> m_rows;
-    std::vector<std::string> m_rowNames;
+    RepulsionTable* m_repulsion;
     StepSpinBox* m_points;
     std::vector<SettingEditor> m_settings;  // the table's file settings, in its order
     QTableWidget* m_aux;
