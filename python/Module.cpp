@@ -27,6 +27,7 @@
 #include "hppm/io/Report.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/method/Planner.h"
+#include "hppm/model/JointRangeCheck.h"
 #include "hppm/model/Shape.h"
 #include "hppm/scene/CSpaceScene.h"
 #include "hppm/tune/AutoTune.h"
@@ -88,8 +89,41 @@ void setArm(Scenario& s, const Vec2& base, std::vector<Link> links) {
     for (size_t i = 0; i < links.size(); ++i) {
         if (links[i].parent == kPreviousLink) links[i].parent = static_cast<int>(i) - 1;
     }
-    s.arm = Arm(base, std::move(links));
+    s.arm = Arm(base, std::move(links), s.arm.selfCollision());  // the arm keeps its rule
     reconcileSegments(s);
+}
+
+/// A joint's range from Python: None (the joint turns freely) or two numbers (lo, hi), radians, checked by
+/// the scenario's own rule under `field` (the file reader's words: "arm.links[1].limits: lo must be < hi").
+std::optional<JointRange> jointRangeFrom(const pyb::handle& value, const std::string& field) {
+    if (value.is_none()) return std::nullopt;
+    std::vector<double> v;
+    try {
+        v = value.cast<std::vector<double>>();
+    } catch (const pyb::cast_error&) {
+        v.clear();
+    }
+    if (v.size() != 2) throw pyb::value_error(field + ": must be [lo, hi] (radians)");
+    const JointRange r{v[0], v[1]};
+    if (const auto issue = checkJointRange(field, r)) raiseScenarioError(issue->text(), issue->field);
+    return r;
+}
+
+pyb::object jointRangeTo(const std::optional<JointRange>& r) {
+    return r ? pyb::object(pyb::make_tuple(r->lo, r->hi)) : pyb::object(pyb::none());
+}
+
+/// Scenario.limits = [...]: one entry per link, each checked (arm.links[k].limits); all or nothing.
+void setLimits(Scenario& s, const pyb::sequence& limits) {
+    const auto n = static_cast<std::size_t>(s.dof());
+    if (limits.size() != n) {
+        throw pyb::value_error("limits: expected " + std::to_string(n) + " entries (one per link), got " +
+                               std::to_string(limits.size()));
+    }
+    std::vector<Link> links = s.arm.links();
+    for (std::size_t k = 0; k < n; ++k)
+        links[k].limits = jointRangeFrom(limits[k], "arm.links[" + std::to_string(k) + "].limits");
+    s.arm = s.arm.withLinks(std::move(links));
 }
 
 /// Raises ScenarioError with the field when the scenario cannot be planned (structure and poses).
@@ -475,14 +509,16 @@ PYBIND11_MODULE(hppm, m) {
         m, "Link",
         "One rigid link: name, length (> 0) and parent: the index of the link whose tip is its\n"
         "base, -1 = the arm's base, None (the default) = the link before it in the list (a chain).")
-        .def(pyb::init([](double length, std::string name, std::optional<int> parent) {
-                 Link l;
-                 l.length = length;
-                 l.name = std::move(name);
-                 l.parent = parent.value_or(kPreviousLink);
-                 return l;
-             }),
-             "length"_a = 1.0, "name"_a = "", "parent"_a = pyb::none())
+        .def(pyb::init(
+                 [](double length, std::string name, std::optional<int> parent, const pyb::object& limits) {
+                     Link l;
+                     l.length = length;
+                     l.name = std::move(name);
+                     l.parent = parent.value_or(kPreviousLink);
+                     l.limits = jointRangeFrom(limits, "limits");
+                     return l;
+                 }),
+             "length"_a = 1.0, "name"_a = "", "parent"_a = pyb::none(), "limits"_a = pyb::none())
         .def_readwrite("name", &Link::name)
         .def_readwrite("length", &Link::length)
         .def_property(
@@ -492,9 +528,19 @@ PYBIND11_MODULE(hppm, m) {
             },
             [](Link& l, std::optional<int> p) { l.parent = p.value_or(kPreviousLink); },
             "Index of the link whose tip is this link's base; -1 = the base; None = the previous link.")
+        .def_property(
+            "limits", [](const Link& l) { return jointRangeTo(l.limits); },
+            [](Link& l, const pyb::object& r) { l.limits = jointRangeFrom(r, "limits"); },
+            "The joint's range (lo, hi) in radians on the link's angle relative to its parent's (the first\n"
+            "link's: relative to +x), or None (turns freely). A pose is inside iff lo < angle < hi. Checked\n"
+            "when set, with the scenario file's rule and words (ScenarioError).")
         .def("__repr__", [](const Link& l) {
+            const std::string limits =
+                l.limits ? "(" + std::to_string(l.limits->lo) + ", " + std::to_string(l.limits->hi) + ")"
+                         : "None";
             return "Link(length=" + std::to_string(l.length) + ", name='" + l.name + "', parent=" +
-                   (l.parent == kPreviousLink ? std::string("None") : std::to_string(l.parent)) + ")";
+                   (l.parent == kPreviousLink ? std::string("None") : std::to_string(l.parent)) +
+                   ", limits=" + limits + ")";
         });
 
     pyb::class_<Obstacle>(
@@ -683,6 +729,24 @@ PYBIND11_MODULE(hppm, m) {
             "links", [](const Scenario& s) { return s.arm.links(); },
             [](Scenario& s, const std::vector<Link>& l) { setArm(s, s.arm.base(), l); },
             "The links (a list of copies; assign a list to change the arm).")
+        .def_property(
+            "self_collision", [](const Scenario& s) { return s.arm.selfCollision(); },
+            [](Scenario& s, bool on) { s.arm = Arm(s.arm.base(), s.arm.links(), on); },
+            "The file's arm.self_collision: True = links that share no joint must stay more than the safety\n"
+            "margin apart (validation, plan, tune, verify and the C-space grids all check it; a report "
+            "names\n"
+            "the two links). False (the default, the paper's model) = links may pass through each other.")
+        .def_property(
+            "limits",
+            [](const Scenario& s) {
+                pyb::list out;
+                for (const Link& l : s.arm.links()) out.append(jointRangeTo(l.limits));
+                return out;
+            },
+            &setLimits,
+            "Every link's joint range, (lo, hi) radians relative to its parent's, or None: a list with one\n"
+            "entry per link (assign a list; the file's arm.links[k].limits). A bad entry raises\n"
+            "ScenarioError with the file reader's field and words and changes nothing.")
         .def_readwrite("start", &Scenario::start, "Start pose: absolute link angles (radians).")
         .def_readwrite("goal", &Scenario::goal, "Goal pose: absolute link angles (radians).")
         .def_property(

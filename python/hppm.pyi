@@ -38,7 +38,14 @@ class Link:
     name: str
     length: float
     parent: Optional[int]
-    def __init__(self, length: float = 1.0, name: str = "", parent: Optional[int] = None) -> None: ...
+    limits: Optional[tuple[float, float]]  # (lo, hi) rad on the angle relative to the parent's; None = free
+    def __init__(
+        self,
+        length: float = 1.0,
+        name: str = "",
+        parent: Optional[int] = None,
+        limits: Optional[tuple[float, float]] = None,
+    ) -> None: ...
 
 class Obstacle:
     """A circle or a superellipse ((x/a)^e + (y/b)^e <= 1) with its signed repulsion P."""
@@ -93,6 +100,8 @@ class Scenario:
     goal: FloatArray
     base: FloatArray
     links: list[Link]
+    limits: list[Optional[tuple[float, float]]]  # every link's joint range (a list; assign a list)
+    self_collision: bool  # arm.self_collision: links that share no joint may not come within the margin
     via: list[FloatArray]
     obstacles: list[Obstacle]
     planner: PlannerSettings

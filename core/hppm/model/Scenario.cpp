@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "hppm/model/JointRangeCheck.h"
 #include "hppm/model/Shape.h"
 
 namespace hppm {
@@ -112,6 +113,22 @@ std::optional<ScenarioIssue> checkSegments(const Scenario& s) {
     return std::nullopt;
 }
 
+}  // namespace
+
+std::optional<ScenarioIssue> checkJointRange(const std::string& field, const JointRange& r) {
+    if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || std::abs(r.lo) > kMaxLimit ||
+        std::abs(r.hi) > kMaxLimit)
+        return ScenarioIssue{field, "must be two finite angles within [-4 pi, 4 pi] radians"};
+    if (!(r.lo < r.hi)) {
+        std::ostringstream m;
+        m << "lo must be < hi (is [" << r.lo << ", " << r.hi << "])";
+        return ScenarioIssue{field, m.str()};
+    }
+    return std::nullopt;
+}
+
+namespace {
+
 // "arm": the links (lengths, parents without cycles, unique names) and the base.
 std::optional<ScenarioIssue> checkArm(const Arm& arm) {
     const int v = arm.size();
@@ -144,16 +161,7 @@ std::optional<ScenarioIssue> checkArm(const Arm& arm) {
                 return ScenarioIssue{f + ".name", "duplicate link name '" + l.name + "'"};
         }
         if (l.limits) {
-            const JointRange& r = *l.limits;
-            if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || std::abs(r.lo) > kMaxLimit ||
-                std::abs(r.hi) > kMaxLimit) {
-                return ScenarioIssue{f + ".limits", "must be two finite angles within [-4 pi, 4 pi] radians"};
-            }
-            if (!(r.lo < r.hi)) {
-                std::ostringstream m;
-                m << "lo must be < hi (is [" << r.lo << ", " << r.hi << "])";
-                return ScenarioIssue{f + ".limits", m.str()};
-            }
+            if (auto e = checkJointRange(f + ".limits", *l.limits)) return e;
         }
     }
     return std::nullopt;
