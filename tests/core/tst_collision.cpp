@@ -336,7 +336,11 @@ private slots:
         QTest::addColumn<Scenario>("scenario");
         for (const QString& name : io::builtinScenarioNames()) {
             const Scenario s = test::builtin(qPrintable(name));
-            if (test::plainShapesOnly(s)) QTest::newRow(qPrintable(name)) << s;  // the reference's shapes
+            // The reference's shapes, and obstacles only: the seam's limit and link-pair parts have their own
+            // plain references (tst_joint_limits, tst_self_collision).
+            if (test::plainShapesOnly(s) && !s.arm.hasLimits() && !s.arm.selfCollision() &&
+                !s.obstacles.empty())
+                QTest::newRow(qPrintable(name)) << s;
         }
         // Superellipses with a safety margin (no built-in has both).
         QTest::newRow("case2+margin") << withMargin("case2", 0.05);

@@ -160,7 +160,7 @@ private slots:
             Vec w(s.dof());
             for (int i = 0; i < s.dof(); ++i) w[i] = ang(rng);
             double scale = 0;
-            const double want = test::plainField(arm, obs, w, &scale);
+            const double want = test::plainField(arm, obs, w, &scale) + test::plainLimitField(s, w, &scale);
             worst = std::max(worst, scale > 0 ? std::abs(h.field(w) - want) / scale : std::abs(h.field(w)));
         }
         qInfo("%s: largest |W - plain sum| / its rounding scale = %.3g", qPrintable(name), worst);

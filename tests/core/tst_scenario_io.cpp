@@ -259,10 +259,15 @@ private slots:
     }
 
     void version1_savesAsVersion1_withoutSegments() {
+        int v1 = 0;
         for (const QString& n : io::builtinScenarioNames()) {
-            const QByteArray j = io::toJson(test::builtin(qPrintable(n)));
+            const Scenario b = test::builtin(qPrintable(n));
+            if (b.hasSegmentSettings()) continue;  // a version-2 built-in (folded-chain: a tuned via pose)
+            ++v1;
+            const QByteArray j = io::toJson(b);
             QVERIFY2(j.contains("\"version\": 1,") && !j.contains("segments"), qPrintable(n));
         }
+        QVERIFY(v1 >= 10);
         // Entries that override nothing are the same scenario as no entries: still version 1.
         const auto r = io::parseScenario(test::dump(twoGoals(QJsonArray{QJsonObject{}, QJsonObject{}})), "e");
         QVERIFY2(r.ok(), r.error.c_str());

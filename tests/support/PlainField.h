@@ -128,6 +128,25 @@ inline double plainField(const PlainArm& a, const std::vector<PlainObstacle>& ob
     return W;
 }
 
+/// The joint-limit terms of the field (docs/scenario-format.md#joint-limits): for every link with limits,
+/// P_lim (1 / (r - lo) + 1 / (hi - r)), r its angle relative to its parent's (the first link's to +x).
+/// `scale` (if given) gets their rounding scale added.
+inline double plainLimitField(const Scenario& s, const Vec& w, double* scale = nullptr) {
+    const double P = s.planner.limitRepulsion;
+    double W = 0;
+    for (int k = 0; k < s.dof(); ++k) {
+        const Link& l = s.arm.link(k);
+        if (!l.limits) continue;
+        const double r = w[k] - (l.parent < 0 ? 0.0 : w[l.parent]);
+        const double a = r - l.limits->lo, b = l.limits->hi - r;
+        W += P / a + P / b;
+        if (scale)
+            *scale += std::abs(P) * (std::abs(r) + std::abs(l.limits->lo)) / (a * a) +
+                      std::abs(P) * (std::abs(r) + std::abs(l.limits->hi)) / (b * b);
+    }
+    return W;
+}
+
 /// C_j(p_i) of every pair, point-major: values[i * obstacles + j].
 inline std::vector<double> plainPairValues(const PlainArm& a, const std::vector<PlainObstacle>& obs,
                                            const Vec& w) {
