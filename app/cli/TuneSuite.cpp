@@ -53,6 +53,17 @@ std::pair<double, double> pathMeasures(const std::vector<Vec>& rows) {
     return {len, step};
 }
 
+// --family's help: the families of scenes (tune::SuiteFamily).
+QString familyHelp() {
+    return QStringLiteral(
+        "connected (plane-certified, the default), user (user-like scenes kept when OMPL\n"
+        "RRTConnect solves them within --solvable-s), maze (10-20 link mazes built around a\n"
+        "verified detour), clutter (the harder user family: 5-10 links, 5-9 obstacles, boxed-in\n"
+        "start and goal; kept when OMPL solves them), limits (3 links within the CataLyst-5\n"
+        "profile's joint limits; kept when OMPL, with the same limits, solves them) or self (4-8\n"
+        "folded links with self-collision on; kept when OMPL, with the same rule, solves them)");
+}
+
 // Parses and checks the options; an exit code when the command must stop here.
 std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
     QCommandLineParser p;
@@ -87,16 +98,8 @@ std::optional<int> parseSuiteArgs(const QStringList& args, SuiteArgs& a) {
                                QStringLiteral("tune without inserting via poses (hppm tune --no-split)"));
     QCommandLineOption noGuide(QStringLiteral("no-guide"),
                                QStringLiteral("tune without OMPL guide paths (hppm tune --no-guide)"));
-    QCommandLineOption family(
-        QStringLiteral("family"),
-        QStringLiteral(
-            "connected (plane-certified, the default), user (user-like scenes kept when OMPL\n"
-            "RRTConnect solves them within --solvable-s), maze (10-20 link mazes built around a\n"
-            "verified detour), clutter (the harder user family: 5-10 links, 5-9 obstacles, boxed-in\n"
-            "start and goal; kept when OMPL solves them), limits (3 links within the CataLyst-5\n"
-            "profile's joint limits; kept when OMPL, with the same limits, solves them) or self (4-8\n"
-            "folded links with self-collision on; kept when OMPL, with the same rule, solves them)"),
-        QStringLiteral("F"), QStringLiteral("connected"));
+    QCommandLineOption family(QStringLiteral("family"), familyHelp(), QStringLiteral("F"),
+                              QStringLiteral("connected"));
     QCommandLineOption solvable(
         QStringLiteral("solvable-s"),
         QStringLiteral("user, clutter and limits: OMPL's time limit for keeping a scene (default 10)"),
