@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <sstream>
 
 #include "hppm/geometry/Validity.h"
@@ -19,6 +20,23 @@ std::string fmt(double x) {
     std::ostringstream s;
     s << x;
     return s.str();
+}
+
+ThreadTimes threadTimes() {
+    ThreadTimes t;
+    auto seconds = [](clockid_t id) {
+        timespec ts{};
+        return clock_gettime(id, &ts) == 0 ? static_cast<double>(ts.tv_sec) + 1e-9 * ts.tv_nsec : 0.0;
+    };
+    t.processCpu = seconds(CLOCK_PROCESS_CPUTIME_ID);
+    t.threadCpu = seconds(CLOCK_THREAD_CPUTIME_ID);
+    // Linux: "time on a cpu, time waiting on a run queue, timeslices", in nanoseconds.
+    if (std::FILE* f = std::fopen("/proc/thread-self/schedstat", "r")) {
+        unsigned long long run = 0, wait = 0;
+        if (std::fscanf(f, "%llu %llu", &run, &wait) == 2) t.runQueue = 1e-9 * static_cast<double>(wait);
+        std::fclose(f);
+    }
+    return t;
 }
 
 }  // namespace detail
@@ -159,6 +177,10 @@ TuneResult finish(Run& run, bool ok, const std::string& why) {
     run.res.ok = ok;
     run.res.reason = s.str();
     run.res.stages.total = run.elapsed();
+    const ThreadTimes now = threadTimes();
+    run.res.stages.cpu = now.processCpu - run.times0.processCpu;
+    run.res.stages.threadCpu = now.threadCpu - run.times0.threadCpu;
+    run.res.stages.runQueue = now.runQueue - run.times0.runQueue;
     run.report(ok ? "done" : "failed");
     return std::move(run.res);
 }
@@ -238,7 +260,20 @@ std::vector<TuneStages::Row> TuneStages::rows() const {
         {"track", "  lanes: tracking candidates", track, candidates, "candidates", false},
         {"verify", "  lanes: verifying candidates", verify, -1, "", false},
         {"guide", "  guide planner (its own thread)", guide, -1, "", false},
+        {"cpu", "  CPU time of the process (every thread)", cpu, -1, "", false},
+        {"thread_cpu", "  CPU time of the calling thread", threadCpu, -1, "", false},
+        {"run_queue", "  calling thread ready, waiting for a core", runQueue, -1, "", false},
     };
+}
+
+TuneStages& TuneStages::operator+=(const TuneStages& o) {
+    check += o.check, screen += o.screen, fill += o.fill, channel += o.channel;
+    lpBuild += o.lpBuild, lpSolve += o.lpSolve, candidateWait += o.candidateWait, split += o.split;
+    guideWait += o.guideWait, track += o.track, verify += o.verify, guide += o.guide, total += o.total;
+    cpu += o.cpu, threadCpu += o.threadCpu, runQueue += o.runQueue;
+    planes += o.planes, connected += o.connected, lps += o.lps, lpRows += o.lpRows;
+    lpFailed += o.lpFailed, candidates += o.candidates, splits += o.splits;
+    return *this;
 }
 
 std::string TuneStages::table() const {

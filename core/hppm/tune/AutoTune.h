@@ -59,6 +59,11 @@ struct TuneStages {
     double verify = 0;         // candidates' exact verification
     double guide = 0;          // the guide planner
     double total = 0;          // the whole run
+    /// Where the wall time of the calling thread went besides its stages: the CPU time of the whole process
+    /// during the run (every thread), the calling thread's own CPU time, and the time it was ready to run
+    /// but waited for a core (Linux schedstat; 0 where unavailable). total - threadCpu - runQueue is the
+    /// time it was blocked (waiting for a candidate or the guide).
+    double cpu = 0, threadCpu = 0, runQueue = 0;
     int planes = 0, connected = 0, lps = 0, lpRows = 0, lpFailed = 0, candidates = 0, splits = 0;
 
     struct Row {
@@ -71,6 +76,8 @@ struct TuneStages {
     };
     /// Every stage in pipeline order.
     std::vector<Row> rows() const;
+    /// Adds another run's stages (a sum over runs: a suite, a bench).
+    TuneStages& operator+=(const TuneStages& o);
     /// The stages as an aligned text table (stage, seconds, share of the total, count).
     std::string table() const;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 
 namespace hppm::tune::detail {
 
@@ -15,7 +16,10 @@ GuideJob::GuideJob(const Scenario& seg, std::uint64_t seed, Run& run, double sec
                                                  : std::min(1.0, run.o.budgetSeconds / 8);
     go.seconds = std::max(0.01, std::min(want, 0.9 * left));
     go.seed = static_cast<std::uint32_t>(seed % 0x7fffffffu) + 1u;
-    go.stop = [this] { return m_stop.load(); };
+    go.stop = [this] {
+        ++m_polls;
+        return m_stop.load();
+    };
     go.planner = run.o.guidePlanner;
     m_planner = go.planner;
     m_future = std::async(std::launch::async, [go, this] { return guidePath(m_seg, go); });
@@ -40,7 +44,7 @@ std::vector<Vec> GuideJob::get() {
     m_run.res.guideSeconds += g.seconds;
     m_run.res.stages.guide += g.seconds;
     if (!g.found) {
-        m_run.log("no guide path: " + g.reason);
+        m_run.log("no guide path: " + g.reason + " (" + std::to_string(polls()) + " polls)");
         return {};
     }
     m_run.res.guideFound = true;
@@ -48,7 +52,7 @@ std::vector<Vec> GuideJob::get() {
     m_run.res.guide.insert(m_run.res.guide.end(), g.vertices.begin(), g.vertices.end());
     m_run.res.counts.guide = std::make_shared<const std::vector<Vec>>(m_run.res.guide);
     m_run.log("guide path (" + m_planner + "): " + std::to_string(g.vertices.size()) + " vertices in " +
-              fmt(g.seconds) + " s");
+              fmt(g.seconds) + " s, " + std::to_string(polls()) + " polls");
     m_run.report("guide path found");
     return g.vertices;
 }

@@ -29,12 +29,16 @@ public:
         return m_future.valid() && m_future.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
     }
     std::vector<Vec> get();
+    // How often the planner has polled its stop flag so far (OMPL's RRTConnect: once per iteration): a
+    // clock of its work that does not depend on the machine's load.
+    long long polls() const { return m_polls.load(); }
 
 private:
     const Scenario m_seg;
     Run& m_run;
     std::string m_planner;
     std::atomic<bool> m_stop{false};
+    std::atomic<long long> m_polls{0};
     std::future<Guide> m_future;
 };
 

@@ -33,12 +33,20 @@ using Clock = std::chrono::steady_clock;
 
 std::string fmt(double x);
 
+// The CPU clocks of the process and the calling thread, and the time the calling thread waited for a core
+// (seconds since they started; AutoTune.cpp).
+struct ThreadTimes {
+    double processCpu = 0, threadCpu = 0, runQueue = 0;
+};
+ThreadTimes threadTimes();
+
 // One tuning run's shared state: the clock and budget, the counts and the log, the LP solver, the locks.
 struct Run {
     const TuneOptions& o;
     const StopFn& stop;
     const TuneProgressFn& progress;
     Clock::time_point t0 = Clock::now();
+    ThreadTimes times0 = threadTimes();
     TuneResult res;
     std::unique_ptr<LpSolver> solver = makeClpSolver();
     std::vector<bool> locked;

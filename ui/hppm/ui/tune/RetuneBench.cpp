@@ -58,6 +58,7 @@ struct Bench {
     enum class Phase { First, Edited, Retuning, RetunedPlan, Restoring } phase = Phase::First;
     std::vector<double> heldMs, retunedMs, tunerMs;
     std::vector<std::string> why;  // the reasons of re-tunes that were not applied
+    tune::TuneStages stages;       // where the re-tunes' time went, summed
 
     void next() {
         if (edit >= n) {
@@ -108,6 +109,7 @@ struct Bench {
     void onRetuned(bool ok, const QString& reason, double ms) {
         if (phase != Phase::Retuning) return;
         tunerMs.push_back(ms);
+        stages += rt.lastResult().stages;
         if (ok) {
             ++applied;
             phase = Phase::RetunedPlan;  // the applied settings are planned and drawn next
@@ -149,6 +151,7 @@ int benchRetune(MainWindow& w, StudioTuner& tuner, int n) {
     line("edit -> re-tuned verified path drawn", b.retunedMs);
     line("  re-tune (worker, start -> result)", b.tunerMs);
     for (const std::string& reason : b.why) std::printf("  not applied: %s\n", reason.c_str());
+    std::printf("where the re-tunes' time went (wall seconds, summed over them):\n%s", b.stages.table().c_str());
     return rc;
 }
 
