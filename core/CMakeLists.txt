@@ -138,7 +138,7 @@ hppm_core_library(tune PUBLIC hppm_tools hppm_sampling PRIVATE hppm_robot ${CLP_
   hppm/tune/Raster.cpp hppm/tune/Raster.h
   hppm/tune/Channel.cpp
   hppm/tune/RepulsionLp.cpp
-  hppm/tune/PlaneFit.cpp
+  hppm/tune/PlaneFit.cpp hppm/tune/LanePool.cpp hppm/tune/LanePool.h
   hppm/tune/PlaneSearch.cpp
   hppm/tune/GuideJob.cpp hppm/tune/GuideJob.h
   hppm/tune/Split.cpp

@@ -1,10 +1,17 @@
 // The tuner's pipeline stages (core/hppm/tune/Pipeline.h): the repulsion LP solved through its dual has the
-// primal's optimum; the candidates tracked on two lanes give what one lane gives; random planes tried ahead
+// primal's optimum; the lane pool runs every candidate once on threads made once; the candidates tracked on
+// two lanes give what one lane gives, and a cancel stops a candidate on its lane; random planes tried ahead
 // of their turn do not change the result; a warm start re-tunes a broken plan; the stage table counts what
 // the run did.
 
 #include <QtTest>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
 
 #include "../TestUtil.h"
 #include "hppm/geometry/Validity.h"
@@ -109,6 +116,95 @@ private slots:
             if (pr.locked[j]) QCOMPARE(dual.P[j], 0.0);
             if (pr.vote[j] > 0) QVERIFY(dual.P[j] >= 0);
             if (pr.vote[j] < 0) QVERIFY(dual.P[j] <= 0);
+        }
+    }
+
+    void lanePool_runsEveryJobOnce_onItsOwnThreads() {
+        std::atomic<int> running{0}, most{0};
+        std::mutex m;
+        std::set<std::thread::id> ids;
+        std::vector<std::future<int>> done;
+        {
+            td::LanePool pool(2);
+            QCOMPARE(pool.threads(), 2);
+            for (int i = 0; i < 64; ++i) {
+                done.push_back(pool.submit([&, i] {
+                    const int now = ++running;
+                    int seen = most.load();
+                    while (now > seen && !most.compare_exchange_weak(seen, now)) {
+                    }
+                    {
+                        const std::lock_guard<std::mutex> lock(m);
+                        ids.insert(std::this_thread::get_id());
+                    }
+                    std::this_thread::yield();
+                    --running;
+                    return i * i;
+                }));
+            }
+            auto thrown = pool.submit([]() -> int { throw std::runtime_error("lane job failed"); });
+            bool caught = false;
+            try {
+                thrown.get();
+            } catch (const std::runtime_error& e) {
+                caught = QString::fromLatin1(e.what()) == QStringLiteral("lane job failed");
+            }
+            QVERIFY2(caught, "a job's exception must come back through its future");
+        }  // the pool's end runs what is still queued
+        for (int i = 0; i < 64; ++i) QCOMPARE(done[static_cast<size_t>(i)].get(), i * i);
+        QVERIFY2(most.load() <= 2, qPrintable(QStringLiteral("%1 jobs at once on 2 lanes").arg(most.load())));
+        QVERIFY2(ids.size() <= 2, qPrintable(QStringLiteral("%1 threads for 2 lanes").arg(ids.size())));
+        QVERIFY(ids.count(std::this_thread::get_id()) == 0);
+        // Jobs still queued when the pool ends are run, not dropped: the first blocks its only lane until
+        // the pool is being destroyed.
+        std::vector<std::future<int>> queued;
+        std::atomic<bool> release{false};
+        std::thread releaser;
+        {
+            td::LanePool one(1);
+            queued.push_back(one.submit([&] {
+                while (!release) std::this_thread::yield();
+                return 0;
+            }));
+            for (int i = 1; i < 8; ++i) queued.push_back(one.submit([i] { return i; }));
+            releaser = std::thread([&] {
+                std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                release = true;
+            });
+        }
+        releaser.join();
+        for (int i = 0; i < 8; ++i) {
+            bool ran = false;
+            try {
+                ran = queued[static_cast<size_t>(i)].get() == i;
+            } catch (const std::future_error&) {
+            }
+            QVERIFY2(ran, qPrintable(QStringLiteral("queued job %1 was dropped").arg(i)));
+        }
+    }
+
+    void cancel_stopsTheCandidateOnItsLane() {
+        // The cancel comes as the first candidate is about to start: its plan on the pool's lane must see it
+        // (the candidate ends "cancelled", not tracked and verified to its end), and so must the run.
+        for (int threads : {1, 2}) {
+            std::atomic<bool> cancel{false};
+            TuneOptions o;
+            o.seed = 11;
+            o.budgetSeconds = 600;
+            o.useGuide = false;
+            o.threads = threads;
+            const TuneResult r = autoTune(
+                scrambled("case1"), o, [&] { return cancel.load(); },
+                [&](const TuneProgress& p) {
+                    if (p.stage == "tracking a candidate") cancel = true;
+                });
+            QVERIFY(!r.ok);
+            QVERIFY2(QString::fromStdString(r.reason).startsWith("cancelled"), r.reason.c_str());
+            int cancelled = 0;
+            for (const auto& l : r.log)
+                cancelled +=
+                    l.find(", plan ") != std::string::npos && l.find(": cancelled (") != std::string::npos;
+            QVERIFY2(cancelled >= 1, "no candidate's plan was cancelled on its lane");
         }
     }
 

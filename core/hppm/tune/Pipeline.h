@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "hppm/tune/AutoTune.h"
+#include "hppm/tune/LanePool.h"
 
 namespace hppm::tune::detail {
 
@@ -51,6 +52,7 @@ struct Run {
     std::unique_ptr<LpSolver> solver = makeClpSolver();
     std::vector<bool> locked;
     double deadline = kInf;  // the current piece's own limit (seconds since t0)
+    std::unique_ptr<LanePool> pool;  // the candidates' threads, made with the run's first candidate
 
     Run(const TuneOptions& opt, const StopFn& st, const TuneProgressFn& pr, int obstacles)
         : o(opt), stop(st), progress(pr), locked(opt.lockRepulsion) {
@@ -66,6 +68,10 @@ struct Run {
         if (progress) progress(res.counts);
     }
     void log(const std::string& l) { res.log.push_back(l); }
+    /// Candidates tracked at once: TuneOptions::threads, 0 = every core (at most 2).
+    int laneCount() const;
+    /// The run's lane pool (made on first use, laneCount() threads, joined when the run ends).
+    LanePool& lanes();
     /// plan() on the calling thread, its time added to one stage (the checks, a straight piece).
     PlanResult timedPlan(const Scenario& s, const PlanOverrides& po, const StopFn& st, double& stage) {
         const auto t = Clock::now();

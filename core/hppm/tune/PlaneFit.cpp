@@ -74,8 +74,8 @@ Outcome trackCandidate(Scenario cand, double pmax, const std::string& tag, const
     return out;
 }
 
-// The candidates in flight: at most `lanes` tracked at once, each on its own thread, taken in the order they
-// were started. The first verified one in that order wins, and the later ones are stopped.
+// The candidates in flight: at most one per lane of the run's pool, taken in the order they were started.
+// The first verified one in that order wins, and the later ones are stopped.
 class Lanes {
 public:
     Lanes(Run& run, double planeDeadline) : m_run(run), m_deadline(planeDeadline) {}
@@ -91,13 +91,13 @@ public:
         const Run* run = &m_run;
         const std::atomic<bool>* stop = &m_stop;
         const double deadline = std::min(limit, m_deadline);
-        m_flight.push_back(std::async(std::launch::async, [=, c = std::move(cand), t = std::move(tag)] {
+        m_flight.push_back(m_run.lanes().submit([=, c = std::move(cand), t = std::move(tag)] {
             return trackCandidate(c, pmax, t, run->locked, [=] {
                 return stop->load() || run->expired() || run->elapsed() > deadline;
             });
         }));
     }
-    bool full() const { return static_cast<int>(m_flight.size()) >= lanes(m_run.o); }
+    bool full() const { return static_cast<int>(m_flight.size()) >= m_run.laneCount(); }
     bool empty() const { return m_flight.empty(); }
     // Waits for the oldest candidate and joins its outcome to the run; its result when it verified.
     Hit takeOldest() {
@@ -118,10 +118,6 @@ public:
     }
 
 private:
-    static int lanes(const TuneOptions& o) {
-        const int hw = static_cast<int>(std::thread::hardware_concurrency());
-        return std::max(1, o.threads > 0 ? o.threads : std::min(2, std::max(1, hw)));
-    }
     static double candidateShare(const TuneOptions& o) {
         return std::max(0.05, o.candidateShare * o.budgetSeconds);
     }
@@ -207,6 +203,16 @@ Hit fitPlane(const Scenario& s, const PlaneRaster& r, const Vec& d, int plane, i
 }
 
 }  // namespace
+
+int Run::laneCount() const {
+    const int hw = static_cast<int>(std::thread::hardware_concurrency());
+    return std::max(1, o.threads > 0 ? o.threads : std::min(2, std::max(1, hw)));
+}
+
+LanePool& Run::lanes() {
+    if (!pool) pool = std::make_unique<LanePool>(laneCount());
+    return *pool;
+}
 
 // Screens one direction and, when its plane connects start and goal, fills its raster and fits it.
 Hit trackAndRepair(Scenario cand, const std::string& tag, Run& run) {

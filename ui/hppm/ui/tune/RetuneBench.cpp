@@ -151,7 +151,8 @@ int benchRetune(MainWindow& w, StudioTuner& tuner, int n) {
     line("edit -> re-tuned verified path drawn", b.retunedMs);
     line("  re-tune (worker, start -> result)", b.tunerMs);
     for (const std::string& reason : b.why) std::printf("  not applied: %s\n", reason.c_str());
-    std::printf("where the re-tunes' time went (wall seconds, summed over them):\n%s", b.stages.table().c_str());
+    std::printf("where the re-tunes' time went (wall seconds, summed over them):\n%s",
+                b.stages.table().c_str());
     return rc;
 }
 
