@@ -247,6 +247,32 @@ private slots:
         QVERIFY2(QString::fromStdString(r.reason).contains("cancelled"), r.reason.c_str());
     }
 
+    void guideRace_aVerifyingRandomPlaneDoesNotWaitForTheGuide() {
+#ifdef HPPM_SANITIZED
+        QSKIP("no OMPL guide paths in the sanitizer build");
+#endif
+        // Case 3, seed 4: random plane 6 verifies (tried beside the guide) while OMPL's guide, which needs
+        // far longer, is still at work. The guide's polls, not the clock, decide that plane 6 comes before
+        // the guide's planes: the run ends without waiting out the guide's 30 s, the same way every time and
+        // with either lane count.
+        tune::TuneOptions o;
+        o.seed = 4;
+        o.budgetSeconds = 600;
+        o.guideSeconds = 30;
+        const Scenario s = test::builtin("case3");
+        const auto a = tune::autoTune(s, o);
+        QVERIFY2(a.ok, a.reason.c_str());
+        QVERIFY(!a.guideFound);
+        bool raced = false;
+        for (const auto& l : a.log)
+            raced = raced || l.find("comes before the guide's planes") != std::string::npos;
+        QVERIFY2(raced, "the run waited for the guide");
+        o.threads = 1;
+        const auto b = tune::autoTune(s, o);
+        QVERIFY2(b.ok, b.reason.c_str());
+        QVERIFY(io::identical(a.scenario, b.scenario));
+    }
+
     void isCancellable() {
         int calls = 0;
         tune::TuneOptions o;

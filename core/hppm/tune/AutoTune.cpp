@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <sstream>
 
 #include "hppm/geometry/Validity.h"
@@ -54,33 +55,37 @@ SegmentSettings settingsOf(const Scenario& t) {
 }
 
 // One segment: the guide path is planned on a second thread while the default plane and the first few random
-// planes (TuneOptions::planesBeforeGuide) are tried; then the guide's planes, the random ones after them
-// (those tried ahead while the guide was still being planned come first) and via poses (tunePiece).
+// planes (TuneOptions::planesBeforeGuide) are tried; then the random planes tried beside the guide that come
+// before its planes (raceGuide: by the guide's work, not by time), the guide's planes, the random ones after
+// them and via poses (tunePiece).
 bool tuneSegment(const Scenario& seg, std::uint64_t seed, Run& run, std::vector<Piece>& out) {
+    auto done = [&](Hit& hit) {
+        out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
+        return true;
+    };
     GuideJob guide(seg, seed, run);
     RandomPlanes randoms(seg, seed);
     if (auto hit = searchPlanes(seg, {}, seed, 1 + run.o.planesBeforeGuide, run, randoms)) {
         guide.cancel();
-        out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
-        return true;
+        return done(hit);
     }
-    bool aheadHit = false;
-    while (!aheadHit && guide.running() && !run.pieceExpired()) aheadHit = randoms.tryAhead(seg, run);
+    const bool secondChance = run.o.useGuide && run.o.guideSeconds <= 0;
+    std::vector<Vec> g;
+    if (auto hit = raceGuide(seg, guide, randoms, run,
+                             secondChance ? run.o.secondGuideAfter : std::numeric_limits<int>::max(), g))
+        return done(hit);
     if (run.pieceExpired()) return false;
-    std::vector<Vec> g = guide.get();
-    if (g.empty() && run.o.useGuide && run.o.guideSeconds <= 0) {
+    if (g.empty() && secondChance) {
         // A second chance for the guide with a longer limit (min(6 s, budget / 4)), planned beside the next
         // random planes (secondGuideAfter of them, in order); its planes come after those.
         GuideJob longer(seg, seed, run, std::min(6.0, run.o.budgetSeconds / 4));
         if (auto hit = searchPlanes(seg, {}, seed, run.o.secondGuideAfter, run, randoms, false)) {
             longer.cancel();
-            out.push_back(Piece{std::move(hit->first), std::move(hit->second)});
-            return true;
+            return done(hit);
         }
-        aheadHit = false;
-        while (!aheadHit && longer.running() && !run.pieceExpired()) aheadHit = randoms.tryAhead(seg, run);
+        if (auto hit = raceGuide(seg, longer, randoms, run, std::numeric_limits<int>::max(), g))
+            return done(hit);
         if (run.pieceExpired()) return false;
-        g = longer.get();
     }
     return tunePiece(seg, g, seed ^ 0x9E3779B97F4A7C15ULL, run, out, &randoms, true);
 }

@@ -57,4 +57,39 @@ std::vector<Vec> GuideJob::get() {
     return g.vertices;
 }
 
+Hit raceGuide(const Scenario& seg, GuideJob& job, RandomPlanes& randoms, Run& run, int horizon,
+              std::vector<Vec>& guide) {
+    const int first = randoms.next;
+    const long long per = std::max(1, run.o.guidePollsPerPlane);
+    auto share = [&](int k) { return per * (k - first + 1); };  // the guide's polls before random plane k
+    int hitAt = randoms.keptHit();
+    while (!run.pieceExpired() && job.running()) {
+        if (hitAt >= 0 && hitAt - first < horizon && job.polls() > share(hitAt)) break;  // it comes first
+        if (hitAt >= 0) {
+            StageTimer wait(run.res.stages.guideWait);
+            job.waitFor(std::chrono::microseconds(500));
+        } else if (randoms.tryAhead(seg, run)) {
+            hitAt = randoms.keptHit();
+        }
+    }
+    if (hitAt >= 0 && hitAt - first < horizon && job.running() && !run.pieceExpired()) {
+        job.cancel();
+        run.log("random plane " + std::to_string(hitAt) + " comes before the guide's planes (the guide had " +
+                std::to_string(job.polls()) + " polls, more than its share " + std::to_string(share(hitAt)) +
+                ")");
+        while (randoms.next <= hitAt) {
+            if (auto hit = randoms.tryNext(seg, run)) return hit;
+        }
+        return std::nullopt;  // (not reached: plane hitAt verifies)
+    }
+    guide = job.get();
+    if (guide.empty()) return std::nullopt;
+    const long long used = job.polls();
+    // The random planes whose share of the guide's work had passed when it found its path come first.
+    while (!run.pieceExpired() && share(randoms.next) < used) {
+        if (auto hit = randoms.tryNext(seg, run)) return hit;
+    }
+    return std::nullopt;
+}
+
 }  // namespace hppm::tune::detail

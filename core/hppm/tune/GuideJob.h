@@ -28,6 +28,10 @@ public:
     bool running() const {
         return m_future.valid() && m_future.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
     }
+    // Waits at most `t` for the planner to end.
+    void waitFor(std::chrono::microseconds t) const {
+        if (m_future.valid()) m_future.wait_for(t);
+    }
     std::vector<Vec> get();
     // How often the planner has polled its stop flag so far (OMPL's RRTConnect: once per iteration): a
     // clock of its work that does not depend on the machine's load.
@@ -41,5 +45,16 @@ private:
     std::atomic<long long> m_polls{0};
     std::future<Guide> m_future;
 };
+
+// The random planes a segment tries while its guide is planned, ordered against the guide by the guide's work
+// (its polls, not time, so that the order depends on the seed only): random plane k (k >= randoms.next, the
+// first tried beside the guide) comes before the guide's planes iff the guide has not found its path within
+// TuneOptions::guidePollsPerPlane x (k - randoms.next + 1) polls. Tries them ahead while the guide works and
+// returns the hit of one that comes before the guide's planes (the guide then cancelled). Else nothing, with
+// `guide` = the guide path (empty when none) and, when there is one, every random plane that comes before it
+// tried in order. A random plane `horizon` or more after the first waits for the guide's end (a guide that
+// finds nothing gets a second chance whose planes come after that many).
+Hit raceGuide(const Scenario& seg, GuideJob& job, RandomPlanes& randoms, Run& run, int horizon,
+              std::vector<Vec>& guide);
 
 }  // namespace hppm::tune::detail

@@ -51,7 +51,7 @@ struct Run {
     TuneResult res;
     std::unique_ptr<LpSolver> solver = makeClpSolver();
     std::vector<bool> locked;
-    double deadline = kInf;  // the current piece's own limit (seconds since t0)
+    double deadline = kInf;          // the current piece's own limit (seconds since t0)
     std::unique_ptr<LanePool> pool;  // the candidates' threads, made with the run's first candidate
 
     Run(const TuneOptions& opt, const StopFn& st, const TuneProgressFn& pr, int obstacles)
@@ -216,6 +216,8 @@ public:
     bool tryAhead(const Scenario& s, Run& run);
     // The next plane in order: its kept outcome, or a try now.
     Hit tryNext(const Scenario& s, Run& run);
+    // The first plane at or after `next` whose kept outcome verifies, -1 when none.
+    int keptHit() const;
     int next = 0;  // the next plane in order
 
 private:

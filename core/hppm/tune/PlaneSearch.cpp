@@ -44,6 +44,13 @@ Hit RandomPlanes::tryNext(const Scenario& s, Run& run) {
     return tryDirection(s, direction(k), run);
 }
 
+int RandomPlanes::keptHit() const {
+    for (size_t k = static_cast<size_t>(std::max(0, next)); k < m_ahead.size(); ++k) {
+        if (m_ahead[k] && m_ahead[k]->has_value()) return static_cast<int>(k);
+    }
+    return -1;
+}
+
 namespace {
 
 // The directions a segment tries before random ones: the plane that best holds its guide path, then

@@ -52,6 +52,12 @@ struct TuneOptions {
     /// When the guide finds nothing within its limit, it gets a second chance with min(6 s, budget / 4),
     /// planned while this many more random planes are tried (in order, before the second guide's planes).
     int secondGuideAfter = 64;
+    /// The guide's work, in polls of its stop flag (OMPL's RRTConnect polls once per iteration), that one
+    /// random plane tried beside it is worth: random plane k (counted from the first tried beside the guide)
+    /// comes before the guide's planes iff the guide has not found its path within
+    /// guidePollsPerPlane x (k + 1) polls. A clock of work, not time: the order depends on the seed only,
+    /// and a random plane that verifies while the guide is still at work does not wait for its time limit.
+    int guidePollsPerPlane = 10;
     std::string guidePlanner = "RRTConnect";  // an OMPL planner name (sampling::baselinePlanners())
     /// When no plane of a segment serves, split it at the guide path's vertex farthest from the segment's
     /// best plane and tune the halves, recursively (the result has via poses and format version 2).
