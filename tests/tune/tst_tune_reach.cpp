@@ -1,5 +1,6 @@
-// Reach: the tuner plans Case 3 from the paper's printed rows for several seeds, and a scene that no single
-// plane connects gets via poses from its guide path. Every success is a plan the exact verifier accepts.
+// Reach: the tuner plans Case 3 from the paper's printed rows for several seeds, a candidate that nearly
+// touches an obstacle is repaired there, and a scene that no single plane connects gets via poses from its
+// guide path. Every success is a plan the exact verifier accepts.
 
 #include <QtTest>
 
@@ -41,6 +42,33 @@ private slots:
         const PlanResult p = plan(r.scenario);
         QVERIFY2(p.ok(), p.reason.c_str());
         QVERIFY(p.verify.ok && p.verify.collisionFree);
+    }
+
+    void nearTouchingCandidate_isRepairedAtItsNearestObstacle() {
+        // A user-like scene (tune-suite --family user, seed 1, entry 20) whose first connected plane gives
+        // LP fits that nearly touch obstacle O1: the quick check (20 000 swept checks) cannot certify them.
+        // Such a candidate is repaired like a graze, at its nearest obstacle and within the quick check,
+        // instead of getting the full check at once (200 000 checks, about a second of CPU each here).
+        const Scenario s = fixture("near-touch-candidates.json");
+        tune::TuneOptions o;
+        o.seed = 1;
+        o.budgetSeconds = 300;  // a guard against a hang
+        o.lpMaxRows = 3000;
+        o.useGuide = false;
+        const auto r = tune::autoTune(s, o);
+        QVERIFY2(r.ok, r.reason.c_str());
+        bool ranOut = false, repaired = false;
+        for (const auto& l : r.log) {
+            if (l.find("plan ") != std::string::npos && l.find("budget exhausted") != std::string::npos)
+                ranOut = true;
+            else if (ranOut && l.find(" P = ") != std::string::npos &&
+                     l.find(": reached_goal") != std::string::npos)
+                repaired = true;
+        }
+        QVERIFY2(ranOut, "no candidate ran out of the quick check: the fixture no longer shows the case");
+        QVERIFY2(repaired, "the near-touching candidate was not repaired at its nearest obstacle");
+        const PlanResult p = plan(r.scenario);
+        QVERIFY2(p.ok(), p.reason.c_str());
     }
 
     void noSinglePlaneConnects_viaPosesFromTheGuide() {

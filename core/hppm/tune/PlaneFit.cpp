@@ -14,13 +14,28 @@ namespace hppm::tune::detail {
 
 namespace {
 
-// A candidate's plan: its verification may use 200 000 swept distance checks (Case 3-tuned needs 2 117;
-// a path that nearly touches an obstacle can need billions, and is of no use anyway).
-PlanOverrides candidateOverrides() {
+// A candidate's plan: its verification may use `checks` swept distance checks.
+PlanOverrides candidateOverrides(long long checks) {
     PlanOverrides po;
-    po.verifyBudget = 200'000;
+    po.verifyBudget = checks;
     po.verifyFailed = false;
     return po;
+}
+
+// A candidate's path is first verified within kQuickChecks swept distance checks: plenty for a path with
+// any real clearance (Case 3-tuned needs 2 117), a small part of what one that nearly touches an obstacle
+// can take (up to a second of CPU for the 200 000 that were every candidate's). A path the quick check
+// cannot certify is repaired like a graze, at its nearest obstacle; only when that fails does the candidate
+// get the full check. Either check is the exact verifier's: a candidate is verified only when it certifies.
+constexpr long long kQuickChecks = 20'000, kFullChecks = 200'000;
+
+// The obstacle a failed candidate's repair strengthens: the one its path collides with or, when the check
+// ran out before it certified the path, the nearest it found (the path nearly touches it); -1 for none.
+int repairTarget(const PlanResult& pr) {
+    if (pr.status != Status::Unsafe) return -1;
+    if (pr.verify.firstCollision) return pr.verify.firstCollision->obstacle;
+    const ClearanceAt& near = pr.verify.minClearance;
+    return pr.verify.budgetExhausted && near.kind == Constraint::Obstacle ? near.obstacle : -1;
 }
 
 // One candidate's outcome, kept apart from the run while it is tracked on a lane of its own: its log lines,
@@ -35,25 +50,31 @@ struct Outcome {
 };
 
 // Tracks and verifies one candidate and repairs a graze: a candidate whose curve reached the goal but grazes
-// an obstacle gets that pole strengthened, keeping its sign (flipping it loses the branch: the sign came from
-// the side its cells lie on). Touches nothing of the run but what it reads; `stop` ends it.
+// an obstacle (or nearly touches it: repairTarget) gets that pole strengthened, keeping its sign (flipping it
+// loses the branch: the sign came from the side its cells lie on); when that fails and the quick check was
+// what ran out, the candidate as it came gets the full check. Touches nothing of the run but what it reads;
+// `stop` ends it.
 Outcome trackCandidate(Scenario cand, double pmax, const std::string& tag, const std::vector<bool>& locked,
                        const StopFn& stop) {
     Outcome out;
-    auto track = [&](const Scenario& c) {
+    auto track = [&](const Scenario& c, long long checks) {
         ++out.tracked;
         const auto t = Clock::now();
-        PlanResult pr = plan(c, candidateOverrides(), stop);
+        PlanResult pr = plan(c, candidateOverrides(checks), stop);
         out.verify += pr.verifySeconds;
         out.track +=
             std::max(0.0, std::chrono::duration<double>(Clock::now() - t).count() - pr.verifySeconds);
         return pr;
     };
-    out.plan = track(cand);
+    auto line = [](const PlanResult& pr) {
+        return std::string(statusName(pr.status)) + " (" + pr.reason + ")";
+    };
+    out.plan = track(cand, kQuickChecks);
     out.log.push_back(tag + ", plan " + fmt(out.plan.trackSeconds + out.plan.verifySeconds) +
-                      " s: " + statusName(out.plan.status) + " (" + out.plan.reason + ")");
-    const auto& hit = out.plan.verify.firstCollision;
-    const int j = out.plan.status == Status::Unsafe && hit ? hit->obstacle : -1;
+                      " s: " + line(out.plan));
+    const bool quickRanOut = out.plan.status == Status::Unsafe && out.plan.verify.budgetExhausted &&
+                             !out.plan.verify.firstCollision;
+    const int j = repairTarget(out.plan);
     if (j >= 0 && !locked[static_cast<size_t>(j)]) {
         auto& P = cand.obstacles[static_cast<size_t>(j)].repulsion;
         const double P0 = P;
@@ -61,14 +82,18 @@ Outcome trackCandidate(Scenario cand, double pmax, const std::string& tag, const
         for (double f : {1.6, 2.5, 4.0, 6.4}) {
             if (stop && stop()) break;
             P = f * base;
-            PlanResult tr = track(cand);
+            PlanResult tr = track(cand, kQuickChecks);
             out.log.push_back("    " + cand.obstacles[static_cast<size_t>(j)].name + " P = " + fmt(P) + ": " +
-                              statusName(tr.status) + " (" + tr.reason + ")");
+                              line(tr));
             const bool lost = !tr.ok() && tr.status != Status::Unsafe;  // stronger will not help
             out.plan = std::move(tr);
             if (out.plan.ok() || lost) break;
         }
         if (!out.plan.ok()) P = P0;
+    }
+    if (quickRanOut && !out.plan.ok() && !(stop && stop())) {
+        out.plan = track(cand, kFullChecks);
+        out.log.push_back("    the full check: " + line(out.plan));
     }
     out.cand = std::move(cand);
     return out;
