@@ -47,6 +47,7 @@ hppm_core_library(geometry PUBLIC hppm_model SOURCES
   hppm/geometry/Verifier.cpp hppm/geometry/Verifier.h
   hppm/geometry/VerifierPasses.cpp hppm/geometry/VerifierPasses.h
   hppm/geometry/Validity.cpp hppm/geometry/Validity.h
+  hppm/geometry/TipGoal.cpp hppm/geometry/TipGoal.h
 )
 hppm_core_library(method PUBLIC hppm_geometry SOURCES
   hppm/method/Field.cpp hppm/method/Field.h hppm/method/FieldFloor.h

@@ -37,6 +37,7 @@ hppm_add_test(tst_verifier SOURCES core/tst_verifier.cpp LIBS hppm::core hppm::i
 hppm_add_test(tst_self_collision SOURCES core/tst_self_collision.cpp LIBS hppm::core hppm::io hppm::tune LABELS core)
 hppm_add_test(tst_joint_limits SOURCES core/tst_joint_limits.cpp LIBS hppm::core hppm::io hppm::tune LABELS core tune)
 hppm_add_test(tst_shapes SOURCES core/tst_shapes.cpp LIBS hppm::core hppm::io LABELS core)
+hppm_add_test(tst_tip_goal SOURCES core/tst_tip_goal.cpp LIBS hppm::core hppm::io LABELS core io)
 # Its brute-force references run ~3.5 CPU-minutes under ASan (fewer trials there, see the file); QtTest's
 # 300 s watchdog per function would abort it on a loaded machine.
 set_tests_properties(tst_shapes PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen;QTEST_FUNCTION_TIMEOUT=900000")

@@ -36,6 +36,7 @@ void printSummary(const Scenario& s, const PlanResult& r) {
     if (!r.path.empty()) {
         std::printf("  goal error    %.3g rad\n", (r.path.back() - s.goal).lpNorm<Eigen::Infinity>());
     }
+    printTipChoices(s);
 }
 }  // namespace
 

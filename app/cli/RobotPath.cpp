@@ -1,5 +1,8 @@
 #include "RobotPath.h"
 
+#include <cstdio>
+
+#include "hppm/geometry/TipGoal.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/PathCsv.h"
 #include "hppm/io/ProfileJson.h"
@@ -13,6 +16,9 @@ std::string applyProfile(const robot::RobotProfile& profile, const QString& name
     const std::string from = "profile '" + profile.name + "'";
     if (const std::string why = robot::applyProfileLimits(profile, s.arm); !why.empty())
         return from + ": " + why;
+    // Tip targets: their poses chosen again, inside the robot's limits.
+    if (const auto issue = resolveTipTargets(s))
+        return name.toStdString() + " within the joint limits of " + from + ": " + issue->text();
     if (const auto issue = validateScenario(s))
         return name.toStdString() + " within the joint limits of " + from + ": " + issue->text();
     return {};
@@ -22,6 +28,13 @@ std::string applyProfileFile(const QString& profilePath, const QString& name, Sc
     const auto prof = robot::loadProfile(profilePath);
     if (!prof.ok()) return prof.error;
     return applyProfile(*prof.profile, name, s);
+}
+
+void printTipChoices(const Scenario& s) {
+    for (size_t k = 0; k <= s.via.size(); ++k) {
+        if (const std::string tip = describeTipChoice(s, k); !tip.empty())
+            std::printf("  tip target    %s\n", tip.c_str());
+    }
 }
 
 bool isPathCsv(const QString& arg) {
@@ -87,6 +100,9 @@ RobotPathInput loadRobotPath(const QString& arg, const QString& scenario,
     in.source = s.name + " (" + arg.toStdString() + "), planned" +
                 (profile ? " within the profile's joint limits" : "") + ": " + std::to_string(r.path.size()) +
                 " rows, verified";
+    for (size_t k = 0; k <= s.via.size(); ++k) {
+        if (const std::string tip = describeTipChoice(s, k); !tip.empty()) in.source += "; " + tip;
+    }
     return in;
 }
 

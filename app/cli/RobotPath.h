@@ -31,6 +31,11 @@ std::string applyProfile(const robot::RobotProfile& profile, const QString& name
 /// applyProfile with the profile read from `profilePath` (its own load error names the file and field).
 std::string applyProfileFile(const QString& profilePath, const QString& name, Scenario& s);
 
+/// One line per tip target of `s` (hppm plan's summary, hppm tune): which pose the IK chose and how far it is
+/// from the pose before it, "  tip target    goal: tip of L3 at [2.5, 1] -> pose [...] deg, 0.83 rad from
+/// ...".
+void printTipChoices(const Scenario& s);
+
 /// True when `arg` names a path CSV rather than a scenario.
 bool isPathCsv(const QString& arg);
 

@@ -115,6 +115,7 @@ int cmdTune(const QStringList& args) {
         const std::string bad = applyProfileFile(a.profile, a.scenario, s);
         if (!bad.empty()) return inputError(bad);
     }
+    printTipChoices(s);
     if (a.scramble) {
         for (auto& o : s.obstacles) o.repulsion = 0.01;
         s.planner.aux.reset();

@@ -65,6 +65,53 @@ inline QJsonObject withPlanner(const char* key, const QJsonValue& v) {
     return o;
 }
 
+// Tip targets (a goal or via given as a place for the tip): reach, collision, heading, link, keys.
+inline void addTipTargetInputs(std::vector<BadInput>& b) {
+    auto tipGoal = [](const QJsonObject& target) {
+        auto o = case1Object();
+        o["goal"] = target;
+        return dump(o);
+    };
+    b.push_back(
+        {"tip out of reach",
+         [=] {
+             return tipGoal({{"tip", QJsonArray{10, 0}}});
+         },
+         "goal.tip: [10, 0] is out of reach: the tip of L3 reaches 0.1147 to 4.357 from the arm's base"});
+    b.push_back({"tip inside the inner rim",
+                 [=] {
+                     return tipGoal({{"tip", QJsonArray{0.05, 0}}});
+                 },
+                 "goal.tip: [0.05, 0] is out of reach: the tip of L3 reaches 0.1147 to 4.357"});
+    b.push_back({"tip only in collision",
+                 [=] {
+                     return tipGoal({{"tip", QJsonArray{2.4, 2.5}}});
+                 },
+                 "goal.tip: [2.4, 2.5] is reachable only in collision: the nearest such pose"});
+    b.push_back({"tip heading not a number",
+                 [=] {
+                     return tipGoal({{"tip", QJsonArray{2.5, 3.5}}, {"heading", "up"}});
+                 },
+                 "goal.heading: must be a number"});
+    b.push_back({"tip link unknown",
+                 [=] {
+                     return tipGoal({{"tip", QJsonArray{2.5, 3.5}}, {"link", "L9"}});
+                 },
+                 "goal.link: no link is named 'L9'"});
+    b.push_back({"tip unknown key",
+                 [=] {
+                     return tipGoal({{"tip", QJsonArray{2.5, 3.5}}, {"angle", 1}});
+                 },
+                 "goal.angle: unknown key"});
+    b.push_back({"via tip out of reach",
+                 [] {
+                     auto o = case1Object();
+                     o["via"] = QJsonArray{QJsonObject{{"tip", QJsonArray{0, 9}}}};
+                     return dump(o);
+                 },
+                 "via[0].tip: [0, 9] is out of reach"});
+}
+
 inline std::vector<BadInput> badInputs() {
     std::vector<BadInput> b;
     b.push_back({"malformed",
@@ -310,6 +357,7 @@ inline std::vector<BadInput> badInputs() {
                      return dump(o);
                  },
                  "start: links L1 and L3 intersect"});
+    addTipTargetInputs(b);
     b.push_back({"text limit_repulsion", [] { return dump(withPlanner("limit_repulsion", "high")); },
                  "planner.limit_repulsion: must be a number"});
     return b;

@@ -47,6 +47,36 @@ private slots:
         QVERIFY2(both.err.contains("--paper"), qPrintable(both.err));
     }
 
+    // A goal given as a tip target: hppm plan says which pose the IK chose (degrees, distance to the start)
+    // in one line, and the report holds it.
+    void plan_tipTarget_saysWhichPoseItChose() {
+        QJsonObject o = QJsonDocument::fromJson(*hppm::io::builtinScenarioJson("case1")).object();
+        o["goal"] = QJsonObject{{"tip", QJsonArray{2.5, 3.5}}};
+        const QString path = m_dir.filePath("tip.json"), rep = m_dir.filePath("tip-report.json");
+        QFile f(path);
+        QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        f.write(QJsonDocument(o).toJson());
+        f.close();
+        const Run r = hppm({"plan", path, "--report", rep});
+        QVERIFY2(r.code == 0 || r.code == 1, qPrintable(r.err));
+        const QStringList lines = r.out.split('\n').filter(QStringLiteral("tip target"));
+        QCOMPARE(lines.size(), 1);
+        QVERIFY2(lines[0].contains("goal: tip of L3 at [2.5, 3.5] -> pose [") &&
+                     lines[0].contains("] deg, ") && lines[0].endsWith(" rad from the start"),
+                 qPrintable(lines[0]));
+        QFile g(rep);
+        QVERIFY(g.open(QIODevice::ReadOnly));
+        const QJsonArray tips = QJsonDocument::fromJson(g.readAll()).object()["tip_targets"].toArray();
+        QCOMPARE(tips.size(), 1);
+        const QJsonObject t = tips[0].toObject();
+        QCOMPARE(t["waypoint"].toString(), QStringLiteral("goal"));
+        QCOMPARE(t["link"].toString(), QStringLiteral("L3"));
+        QCOMPARE(t["pose"].toArray().size(), 3);
+        QVERIFY(qFuzzyCompare(t["pose_deg"].toArray()[0].toDouble(),
+                              t["pose"].toArray()[0].toDouble() * 180 / std::numbers::pi));
+        QVERIFY(t["distance"].toDouble() > 0);
+    }
+
     void verify_rejectsAPathWithAGap() {
         const QString csv = m_dir.filePath("c1.csv");
         QCOMPARE(hppm({"plan", "case1", "--out", csv, "--quiet"}).code, 0);

@@ -1,6 +1,9 @@
 #include "hppm/io/Report.h"
 
 #include <QJsonArray>
+#include <numbers>
+
+#include "hppm/geometry/TipGoal.h"
 
 namespace hppm::io {
 
@@ -16,6 +19,32 @@ QJsonObject place(const Scenario& s, const ClearanceAt& c) {
                         ? QString::fromStdString(s.obstacles[static_cast<size_t>(c.obstacle)].name)
                         : QString();
     return o;
+}
+// The tip targets and the poses the IK chose for them (hppm/geometry/TipGoal.h).
+QJsonArray tipTargets(const Scenario& s) {
+    QJsonArray out;
+    const std::vector<Vec> wp = s.waypoints();
+    for (size_t k = 0; k <= s.via.size(); ++k) {
+        const TipTarget* t = s.tipTarget(k);
+        if (t == nullptr) continue;
+        QJsonObject j;
+        j["waypoint"] = k < s.via.size() ? QStringLiteral("via[%1]").arg(k) : QStringLiteral("goal");
+        j["link"] = QString::fromStdString(s.arm.link(targetLink(s.arm, *t)).name);
+        j["tip"] = QJsonArray{t->tip.x(), t->tip.y()};
+        if (t->heading) j["heading"] = *t->heading;
+        QJsonArray pose, degrees;
+        for (Eigen::Index i = 0; i < wp[k + 1].size(); ++i) {
+            pose.append(wp[k + 1][i]);
+            degrees.append(wp[k + 1][i] * 180 / std::numbers::pi);
+        }
+        j["pose"] = pose;
+        j["pose_deg"] = degrees;
+        j["distance"] = (wp[k + 1] - wp[k]).norm();  // radians, from the pose before it
+        j["from"] = k == 0 ? QStringLiteral("start") : QStringLiteral("via[%1]").arg(k - 1);
+        j["text"] = QString::fromStdString(describeTipChoice(s, k));
+        out.append(j);
+    }
+    return out;
 }
 }  // namespace
 
@@ -79,6 +108,7 @@ QJsonObject planReport(const Scenario& s, const PlanResult& r) {
         segs.append(j);
     }
     o["segments"] = segs;
+    if (s.hasTipTargets()) o["tip_targets"] = tipTargets(s);
     o["verify"] = verifyReport(s, r.verify);
     return o;
 }

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hppm/geometry/TipGoal.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/method/Planner.h"
@@ -250,19 +251,45 @@ Arm parseArm(const QJsonObject& root) {
     return Arm(base, ls, self);
 }
 
-// "start", "goal" and "via".
+// A goal or via given as a tip target: {"tip": [x, y], "heading": RAD, "link": NAME} (link by name).
+TipTarget parseTip(const QJsonObject& o, const std::string& p, const Arm& arm) {
+    using R = Reader;
+    R::onlyKeys(o, p, {"tip", "heading", "link"});
+    TipTarget t;
+    t.tip = R::point(R::required(o, p, "tip"), p + ".tip");
+    if (o.contains(QLatin1String("heading")))
+        t.heading = R::number(o.value(QLatin1String("heading")), p + ".heading");
+    if (o.contains(QLatin1String("link"))) {
+        const std::string name = R::string(o.value(QLatin1String("link")), p + ".link");
+        for (int i = 0; i < arm.size() && !t.link; ++i) {
+            if (arm.link(i).name == name) t.link = i;
+        }
+        if (!t.link) R::fail(p + ".link", "no link is named '" + name + "'");
+    }
+    return t;
+}
+
+// "start", "goal" and "via"; a tip target's pose is the start's until resolveTipTargets chooses it.
 void parsePoses(const QJsonObject& root, Scenario& s) {
     using R = Reader;
 
     s.start = R::vector(R::required(root, "", "start"), "start", Limits::kMaxLinks);
-    s.goal = R::vector(R::required(root, "", "goal"), "goal", Limits::kMaxLinks);
+    std::vector<std::optional<TipTarget>> tips;
+    auto pose = [&](const QJsonValue& v, const std::string& p) {
+        tips.emplace_back();
+        if (!v.isObject()) return R::vector(v, p, Limits::kMaxLinks);
+        tips.back() = parseTip(v.toObject(), p, s.arm);
+        return Vec(s.start);
+    };
+    s.goal = pose(R::required(root, "", "goal"), "goal");
     if (root.contains(QLatin1String("via"))) {
         const QJsonArray via = R::array(root.value(QLatin1String("via")), "via");
         if (via.size() > Limits::kMaxVia)
             R::fail("via", "too many via poses (cap " + std::to_string(Limits::kMaxVia) + ")");
-        for (qsizetype i = 0; i < via.size(); ++i)
-            s.via.push_back(R::vector(via[i], R::at("via", i), Limits::kMaxLinks));
+        for (qsizetype i = 0; i < via.size(); ++i) s.via.push_back(pose(via[i], R::at("via", i)));
     }
+    std::rotate(tips.begin(), tips.begin() + 1, tips.end());  // via..., goal
+    if (std::any_of(tips.begin(), tips.end(), [](const auto& t) { return t.has_value(); })) s.tips = tips;
 }
 
 // The file format's part of the table of shapes: the keys each shape reads (the others must be absent).
@@ -515,7 +542,10 @@ ScenarioLoad parseScenario(const QByteArray& json, const std::string& source, bo
     }
     try {
         Scenario s = parseObject(doc.object());
-        const auto issue = checkCollisions ? validateScenario(s) : validateStructure(s);
+        auto issue = validateStructure(s);
+        // Tip targets get their poses (an editor keeps the pose to draw when none is valid).
+        if (auto tip = issue ? std::nullopt : resolveTipTargets(s); tip && checkCollisions) issue = tip;
+        if (!issue && checkCollisions) issue = validatePoses(s, Validity::forScenario(s));
         if (issue) {
             r.error = prefix + issue->text();
             return r;

@@ -99,15 +99,35 @@ void writeArm(QByteArray& o, const Arm& arm) {
     }
 }
 
+// Segment end k: its tip target as given ({"tip": [x, y], "heading": h, "link": name}), else the pose.
+void poseOrTip(QByteArray& o, const Scenario& s, size_t k, const Vec& pose) {
+    const TipTarget* t = s.tipTarget(k);
+    if (t == nullptr) {
+        vec(o, pose);
+        return;
+    }
+    o.append("{\"tip\": ");
+    pt(o, t->tip);
+    if (t->heading) {
+        o.append(", \"heading\": ");
+        num(o, *t->heading);
+    }
+    if (t->link) {
+        o.append(", \"link\": ");
+        str(o, s.arm.link(*t->link).name);
+    }
+    o.append("}");
+}
+
 void writePoses(QByteArray& o, const Scenario& s) {
     o.append("    ]\n  },\n  \"start\": ");
     vec(o, s.start);
     o.append(",\n  \"goal\": ");
-    vec(o, s.goal);
+    poseOrTip(o, s, s.via.size(), s.goal);
     o.append(",\n  \"via\": [");
     for (size_t i = 0; i < s.via.size(); ++i) {
         o.append(i ? ",\n    " : "\n    ");
-        vec(o, s.via[i]);
+        poseOrTip(o, s, i, s.via[i]);
     }
     o.append(s.via.empty() ? "],\n" : "\n  ],\n");
 }
@@ -292,8 +312,10 @@ bool identical(const Scenario& a, const Scenario& b) {
             return false;
     }
     if (!sameVec(a.start, b.start) || !sameVec(a.goal, b.goal) || a.via.size() != b.via.size()) return false;
-    for (size_t i = 0; i < a.via.size(); ++i) {
-        if (!sameVec(a.via[i], b.via[i])) return false;
+    for (size_t i = 0; i <= a.via.size(); ++i) {
+        if (i < a.via.size() && !sameVec(a.via[i], b.via[i])) return false;
+        const TipTarget *x = a.tipTarget(i), *y = b.tipTarget(i);
+        if ((x == nullptr) != (y == nullptr) || (x && !(*x == *y))) return false;
     }
     if (a.obstacles.size() != b.obstacles.size()) return false;
     for (size_t i = 0; i < a.obstacles.size(); ++i) {

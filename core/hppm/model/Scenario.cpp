@@ -28,13 +28,43 @@ bool Scenario::hasSegmentSettings() const {
     return false;
 }
 
+bool Scenario::hasTipTargets() const {
+    for (size_t k = 0; k < tips.size(); ++k) {
+        if (tipTarget(k)) return true;
+    }
+    return false;
+}
+
+namespace {
+// Tip targets after an edit: the goal's kept when the via count changed, none naming a missing link.
+bool reconcileTips(Scenario& s) {
+    if (s.tips.empty()) return false;
+    bool dropped = false;
+    if (s.tips.size() != s.via.size() + 1) {
+        const std::optional<TipTarget> goal = s.tips.back();
+        for (size_t k = 0; k + 1 < s.tips.size(); ++k) dropped = dropped || s.tips[k].has_value();
+        s.tips.assign(s.via.size() + 1, std::nullopt);
+        s.tips.back() = goal;
+    }
+    for (auto& t : s.tips) {
+        if (t && t->link && *t->link >= s.arm.size()) {
+            t.reset();
+            dropped = true;
+        }
+    }
+    if (!s.hasTipTargets()) s.tips.clear();
+    return dropped;
+}
+}  // namespace
+
 bool reconcileSegments(Scenario& s) {
-    if (s.segments.empty()) return false;
+    const bool tipsDropped = reconcileTips(s);
+    if (s.segments.empty()) return tipsDropped;
     if (s.segments.size() != s.via.size() + 1) {
         s.segments.clear();
         return true;
     }
-    bool dropped = false;
+    bool dropped = tipsDropped;
     const auto v = static_cast<Eigen::Index>(s.arm.size());
     for (auto& g : s.segments) {
         if (g.aux && (g.aux->rows() != v || g.aux->cols() != v)) {
@@ -51,7 +81,7 @@ bool reconcileSegments(Scenario& s) {
         }
     }
     if (!s.hasSegmentSettings()) s.segments.clear();
-    return dropped;
+    return dropped || tipsDropped;
 }
 
 namespace {
@@ -129,6 +159,21 @@ std::optional<ScenarioIssue> checkJointRange(const std::string& field, const Joi
 
 namespace {
 
+// "tips" (when they apply): each a finite place, a finite heading and a link of the arm.
+std::optional<ScenarioIssue> checkTips(const Scenario& s) {
+    for (size_t k = 0; k < s.tips.size(); ++k) {
+        if (!s.tipTarget(k)) continue;
+        const TipTarget& t = *s.tipTarget(k);
+        const std::string f = k < s.via.size() ? idx("via", k) : std::string("goal");
+        if (!finite2(t.tip) || t.tip.cwiseAbs().maxCoeff() > Limits::kMaxCoordinate)
+            return ScenarioIssue{f + ".tip", "must be two finite coordinates within 1e6"};
+        if (t.heading && !std::isfinite(*t.heading)) return ScenarioIssue{f + ".heading", "must be finite"};
+        if (t.link && (*t.link < 0 || *t.link >= s.arm.size()))
+            return ScenarioIssue{f + ".link", "names no link of the arm"};
+    }
+    return std::nullopt;
+}
+
 // "arm": the links (lengths, parents without cycles, unique names) and the base.
 std::optional<ScenarioIssue> checkArm(const Arm& arm) {
     const int v = arm.size();
@@ -204,6 +249,7 @@ std::optional<ScenarioIssue> validateStructure(const Scenario& s) {
     for (size_t i = 0; i < s.via.size(); ++i) {
         if (auto e = checkPose(idx("via", i), s.via[i], v)) return e;
     }
+    if (auto e = checkTips(s)) return e;
     if (auto e = validate(s.planner, v)) return e;
     return checkSegments(s);
 }
