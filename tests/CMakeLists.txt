@@ -70,6 +70,7 @@ add_dependencies(tst_bench hppm hppm-bench)
 if(HPPM_BUILD_GUI)
   hppm_add_test(tst_ui_document SOURCES ui/tst_ui_document.cpp LIBS hppm::ui LABELS ui)
   hppm_add_test(tst_ui_window SOURCES ui/tst_ui_window.cpp LIBS hppm::ui LABELS ui)
+  hppm_add_test(tst_tip_target_ui SOURCES ui/tst_tip_target_ui.cpp LIBS hppm::ui LABELS ui)
   hppm_add_test(tst_autosave SOURCES ui/tst_autosave.cpp LIBS hppm::ui LABELS ui)
   hppm_add_test(tst_repulsion_table SOURCES ui/tst_repulsion_table.cpp LIBS hppm::ui LABELS ui)
   # The studio binary's start: a bad file on its command line, recovery with --autosave 0.

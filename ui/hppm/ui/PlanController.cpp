@@ -5,6 +5,8 @@
 #include <chrono>
 #include <string>
 
+#include "hppm/geometry/TipGoal.h"
+
 namespace hppm::ui {
 
 const char* earlyStopName(EarlyStop e) {
@@ -96,6 +98,15 @@ void PlanController::start(Job job) {
             }
             return false;
         };
+        // A tip target without a valid pose (the document holds the pose to draw) is refused, not planned to.
+        const auto tip = job.scenario.hasTipTargets()
+                             ? checkTipTargets(job.scenario, Validity::forScenario(job.scenario))
+                             : std::nullopt;
+        if (tip) {
+            out.result.status = Status::InvalidInput;
+            out.result.reason = tip->text();
+            return out;
+        }
         out.result = hppm::plan(job.scenario, job.overrides, stopFn);
         // Capped only if the run did end on the stop (the cap may trip just as the run ends anyway).
         out.timeCapped = out.timeCapped && out.result.status == Status::Cancelled;

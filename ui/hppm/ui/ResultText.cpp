@@ -3,6 +3,7 @@
 #include <QCoreApplication>
 #include <cmath>
 
+#include "hppm/geometry/TipGoal.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/ui/PlanExplain.h"
 #include "hppm/ui/PlanHistory.h"
@@ -12,6 +13,17 @@ namespace hppm::ui {
 namespace {
 QString tr(const char* text) {
     return QCoreApplication::translate("ResultText", text);
+}
+
+// Which pose the IK chose for each tip target, one line each ("" without tip targets).
+QString tipChoices(const Scenario& s) {
+    QString t;
+    for (size_t k = 0; k <= s.via.size(); ++k) {
+        if (const std::string tip = describeTipChoice(s, k); !tip.empty())
+            t += QStringLiteral("<br>") +
+                 tr("Tip target: %1").arg(QString::fromStdString(tip).toHtmlEscaped());
+    }
+    return t;
 }
 
 QString failureSummary(const Scenario& s, const PlanHistory& h) {
@@ -33,7 +45,7 @@ QString failureSummary(const Scenario& s, const PlanHistory& h) {
              .arg(r.totals.guardRejections)
              .arg(r.path.size())
              .arg(r.seconds * 1e3, 0, 'f', 2);
-    return t;
+    return t + tipChoices(s);
 }
 // A drag's preview that stopped early: nothing failed yet, the release plans in full.
 QString previewSummary(const PlanHistory& h, const QString& stop) {
@@ -81,7 +93,7 @@ QString resultSummaryHtml(const Scenario& s, const PlanHistory& h, const ResultC
                                       : tr("Max joint step: %1 rad (row %2)")
                                             .arg(r.verify.maxJointStep, 0, 'g', 4)
                                             .arg(r.verify.maxJointStepRow);
-    return t;
+    return t + tipChoices(s);
 }
 
 }  // namespace hppm::ui

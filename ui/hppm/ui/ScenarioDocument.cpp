@@ -3,6 +3,7 @@
 #include <QFileInfo>
 #include <QUndoCommand>
 
+#include "hppm/geometry/TipGoal.h"
 #include "hppm/io/Builtins.h"
 #include "hppm/io/ScenarioJson.h"
 #include "hppm/model/Shape.h"
@@ -100,6 +101,9 @@ bool ScenarioDocument::edit(const Scenario& edited, const QString& text, int mer
         m_lastError = QString::fromStdString(issue->text());
         return false;
     }
+    // The tip targets' poses follow the edit (the start, an obstacle, a limit or the target moved); a target
+    // without a valid pose keeps the pose to draw, and the plan says why (checkTipTargets).
+    resolveTipTargets(after);
     m_lastError.clear();
     if (io::identical(after, m_scenario)) return true;  // e.g. focus left an unchanged field: no undo step
     m_undo.push(new ScenarioEdit(this, m_scenario, after, text, mergeKey));
@@ -194,21 +198,34 @@ bool ScenarioDocument::setPose(PoseKind kind, const Vec& w, int viaIndex, int me
     Scenario s = m_scenario;
     if (w.size() != s.dof()) return false;
     QString text;
+    size_t end = 0;  // the segment end whose tip target the pose replaces
     switch (kind) {
         case PoseKind::Start:
             s.start = w;
             text = tr("Set start pose");
-            break;
+            return edit(s, text, mergeKey);
         case PoseKind::Goal:
             s.goal = w;
+            end = s.via.size();
             text = tr("Set goal pose");
             break;
         case PoseKind::Via:
             if (viaIndex < 0 || viaIndex >= static_cast<int>(s.via.size())) return false;
             s.via[static_cast<size_t>(viaIndex)] = w;
+            end = static_cast<size_t>(viaIndex);
             text = tr("Set via pose %1").arg(viaIndex + 1);
             break;
     }
+    if (s.tipTarget(end)) s.tips[end].reset();
+    return edit(s, text, mergeKey);
+}
+
+bool ScenarioDocument::setTipTarget(size_t end, const std::optional<TipTarget>& target, const QString& text,
+                                    int mergeKey) {
+    Scenario s = m_scenario;
+    if (end > s.via.size()) return false;
+    if (s.tips.size() != s.via.size() + 1) s.tips.assign(s.via.size() + 1, std::nullopt);
+    s.tips[end] = target;
     return edit(s, text, mergeKey);
 }
 
@@ -254,6 +271,14 @@ bool ScenarioDocument::removeLink(int index) {
     links.erase(links.begin() + index);
     for (auto& l : links) {
         if (l.parent > index) --l.parent;
+    }
+    // A tip target on the removed link places its parent's tip (or the default link's); later links move up.
+    for (auto& t : s.tips) {
+        if (!t || !t->link) continue;
+        if (*t->link == index)
+            t->link = p >= 0 ? std::optional<int>(p > index ? p - 1 : p) : std::nullopt;
+        else if (*t->link > index)
+            --*t->link;
     }
     auto drop = [&](Vec& w) {
         Vec n(old - 1);

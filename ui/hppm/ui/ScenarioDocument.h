@@ -60,8 +60,14 @@ public:
     bool moveObstacle(int index, const Vec2& center, int mergeKey = 0);
     /// Sets obstacle `index`'s repulsion P (the signed strength of its poles).
     bool setRepulsion(int index, double repulsion, int mergeKey = 0);
-    /// Sets a pose (absolute link angles, radians); viaIndex only for PoseKind::Via.
+    /// Sets a pose (absolute link angles, radians); viaIndex only for PoseKind::Via. A goal or via given as a
+    /// tip target becomes this pose (the target is dropped: the user set the pose).
     bool setPose(PoseKind kind, const Vec& w, int viaIndex = 0, int mergeKey = 0);
+    /// Gives segment end `end` (via[end], or the goal at end == via.size()) a tip target, or none (it keeps
+    /// its pose). Every edit solves the tip targets again (hppm/geometry/TipGoal.h): the pose is the IK's
+    /// choice.
+    bool setTipTarget(size_t end, const std::optional<TipTarget>& target, const QString& text,
+                      int mergeKey = 0);
     bool setPlanner(const PlannerSettings& p, const QString& text, int mergeKey = 0);
     /// Appends a link (length in scenario units) at the tip of link `parent` (-1 = base); in every pose it
     /// takes its parent's angle, so it continues straight. Resets custom aux rows (their size changes).

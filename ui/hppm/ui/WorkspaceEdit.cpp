@@ -5,6 +5,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "hppm/geometry/TipGoal.h"
 #include "hppm/model/Ik.h"
 #include "hppm/model/Shape.h"
 #include "hppm/ui/WorkspaceStyle.h"
@@ -68,26 +69,8 @@ void WorkspaceView::mousePressEvent(QMouseEvent* e) {
             return;
         }
     }
-    // 2. Joints of the start, via and goal poses (dragging moves the chain by inverse kinematics).
-    auto pickJoint = [&](const Vec& w, PoseKind kind, int via) {
-        if (w.size() != s.dof()) return false;
-        const auto tips = linkTips(s.arm, w);
-        for (int l = s.dof() - 1; l >= 0; --l) {
-            if (QLineF(toScreen(tips[static_cast<size_t>(l)]), e->position()).length() <= kJointPickPx) {
-                m_drag = Drag::Pose;
-                m_dragPose = kind;
-                m_dragVia = via;
-                m_dragLink = l;
-                m_mergeKey = m_doc->newMergeKey();
-                return true;
-            }
-        }
-        return false;
-    };
-    if (pickJoint(s.goal, PoseKind::Goal, 0) || pickJoint(s.start, PoseKind::Start, 0)) return;
-    for (size_t i = 0; i < s.via.size(); ++i) {
-        if (pickJoint(s.via[i], PoseKind::Via, static_cast<int>(i))) return;
-    }
+    // 2. The goal's tip target and the joints of the poses.
+    if (startPoseDrag(e->position())) return;
     // 3. An obstacle body: select it and move it. The topmost (last drawn) wins.
     if (const int i = obstacleAt(m_pressWorld); i >= 0) {
         setSelectedObstacle(i);
@@ -100,6 +83,37 @@ void WorkspaceView::mousePressEvent(QMouseEvent* e) {
     setSelectedObstacle(-1);
     m_drag = Drag::Pan;
     m_pressCenter = m_center;
+}
+
+bool WorkspaceView::startPoseDrag(const QPointF& pos) {
+    const Scenario& s = m_doc->scenario();
+    // The goal's tip target: dragging it moves the target, the goal pose re-solved by the IK.
+    if (const TipTarget* t = s.goalTip(); t && QLineF(toScreen(t->tip), pos).length() <= kJointPickPx) {
+        m_drag = Drag::Tip;
+        m_mergeKey = m_doc->newMergeKey();
+        return true;
+    }
+    // Joints of the start, via and goal poses (dragging moves the chain by inverse kinematics).
+    auto pickJoint = [&](const Vec& w, PoseKind kind, int via) {
+        if (w.size() != s.dof()) return false;
+        const auto tips = linkTips(s.arm, w);
+        for (int l = s.dof() - 1; l >= 0; --l) {
+            if (QLineF(toScreen(tips[static_cast<size_t>(l)]), pos).length() <= kJointPickPx) {
+                m_drag = Drag::Pose;
+                m_dragPose = kind;
+                m_dragVia = via;
+                m_dragLink = l;
+                m_mergeKey = m_doc->newMergeKey();
+                return true;
+            }
+        }
+        return false;
+    };
+    if (pickJoint(s.goal, PoseKind::Goal, 0) || pickJoint(s.start, PoseKind::Start, 0)) return true;
+    for (size_t i = 0; i < s.via.size(); ++i) {
+        if (pickJoint(s.via[i], PoseKind::Via, static_cast<int>(i))) return true;
+    }
+    return false;
 }
 
 void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
@@ -135,6 +149,14 @@ void WorkspaceView::mouseMoveEvent(QMouseEvent* e) {
                                  : m_dragHandle.kind == HandleKind::Vertex ? tr("Move a corner of %1")
                                                                            : tr("Resize %1");
             m_doc->setObstacle(m_selected, *o, what.arg(QString::fromStdString(o->name)), m_mergeKey);
+            return;
+        }
+        case Drag::Tip: {
+            const TipTarget* t = s.goalTip();
+            if (t == nullptr) return;
+            TipTarget moved = *t;
+            moved.tip = w;
+            m_doc->setTipTarget(s.via.size(), moved, tr("Move the goal's tip target"), m_mergeKey);
             return;
         }
         case Drag::Pose: {
@@ -239,9 +261,42 @@ QMenu* WorkspaceView::contextMenu(const QPointF& pos) {
             menu->addAction(tr("Add a %1 here").arg(tr(shapeName(k))), this,
                             [this, w, k] { addObstacleAt(k, w); });
     }
+    addGoalActions(menu);
     menu->addSeparator();
     menu->addAction(tr("Fit to view"), this, &WorkspaceView::fitToView);
     return menu;
+}
+
+void WorkspaceView::addGoalActions(QMenu* menu) {
+    const Scenario& s = m_doc->scenario();
+    const size_t end = s.via.size();
+    menu->addSeparator();
+    const TipTarget* t = s.goalTip();
+    if (t == nullptr) {
+        menu->addAction(
+            tr("Make the goal a tip target (drag its marker; the IK picks the pose)"), this, [this, end] {
+                const Scenario& now = m_doc->scenario();
+                TipTarget target;
+                target.tip = linkTips(now.arm, now.goal)[static_cast<size_t>(mainChainTip(now.arm))];
+                m_doc->setTipTarget(end, target, tr("Make the goal a tip target"));
+            });
+        return;
+    }
+    menu->addAction(tr("Make the goal a pose again (keep this one)"), this,
+                    [this, end] { m_doc->setTipTarget(end, std::nullopt, tr("Make the goal a pose")); });
+    const int link = targetLink(s.arm, *t);
+    TipTarget flipped = *t;
+    if (t->heading) {
+        flipped.heading.reset();
+    } else {
+        flipped.heading = s.goal[link];
+    }
+    menu->addAction(t->heading ? tr("Free the goal's heading")
+                               : tr("Keep the goal's heading (%1's angle now)")
+                                     .arg(QString::fromStdString(s.arm.link(link).name)),
+                    this, [this, end, flipped] {
+                        m_doc->setTipTarget(end, flipped, tr("Heading of the goal's tip target"));
+                    });
 }
 
 void WorkspaceView::showContextMenu(const QPointF& pos) {

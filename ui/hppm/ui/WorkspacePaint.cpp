@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hppm/geometry/TipGoal.h"
 #include "hppm/geometry/Validity.h"
 #include "hppm/model/Ik.h"
 #include "hppm/model/Shape.h"
@@ -156,6 +157,7 @@ void WorkspaceView::paintScene(QPainter& p, const QSize& size) const {
     drawOverlays(p);
     drawJointLimits(p);
     drawPosesAndFrame(p);
+    drawTipTarget(p);
     drawAddShape(p);
     if (m_showLegend) drawLegend(p, size);
 }
@@ -304,6 +306,32 @@ void WorkspaceView::drawPosesAndFrame(QPainter& p) const {
     if (m_ghost) drawArm(p, *m_ghost, QColor(0, 160, 200, 160), 2.5, false, false);
 }
 
+void WorkspaceView::drawTipTarget(QPainter& p) const {
+    const Scenario& s = m_doc->scenario();
+    const TipTarget* t = s.goalTip();
+    if (t == nullptr || s.goal.size() != s.dof()) return;
+    const QPointF at = toScreen(t->tip);
+    const int link = targetLink(s.arm, *t);
+    const QPointF reached = toScreen(linkTips(s.arm, s.goal)[static_cast<size_t>(link)]);
+    const bool met = QLineF(at, reached).length() < 1.0;
+    if (!met) {  // out of reach: the goal pose points at it
+        p.setPen(QPen(kCollisionColor, 1.5, Qt::DashLine));
+        p.drawLine(reached, at);
+    }
+    const QColor c = met ? kGoalColor : kCollisionColor;
+    p.setPen(QPen(c, 2));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(at, 7, 7);
+    p.drawLine(at - QPointF(11, 0), at - QPointF(4, 0));
+    p.drawLine(at + QPointF(4, 0), at + QPointF(11, 0));
+    p.drawLine(at - QPointF(0, 11), at - QPointF(0, 4));
+    p.drawLine(at + QPointF(0, 4), at + QPointF(0, 11));
+    if (t->heading) {  // the fixed heading: a short arrow along the link's angle
+        const QPointF d(std::cos(*t->heading), -std::sin(*t->heading));
+        p.drawLine(at, at + 18 * d);
+    }
+}
+
 void WorkspaceView::drawAddShape(QPainter& p) const {
     // The shape being added.
     if (m_tool == Tool::AddPolygon && !m_polygonClicks.empty()) {
@@ -331,14 +359,16 @@ void WorkspaceView::drawAddShape(QPainter& p) const {
 }
 
 std::vector<WorkspaceView::LegendItem> WorkspaceView::legendItems() const {
-    std::vector<LegendItem> items{{kCircleColor, tr("circle obstacle"), true, false},
-                                  {kSuperColor, tr("superellipse obstacle"), true, false},
-                                  {kStartColor, tr("start pose"), false, false},
-                                  {kGoalColor, tr("goal pose"), false, false},
-                                  {kPathColor, tr("arm at frame / path"), false, false},
-                                  {kGripperColor, tr("gripper"), false, false},
-                                  {QColor(0, 150, 60), tr("singular points"), true, false},
-                                  {kCollisionColor, tr("collision (dashed)"), false, true}};
+    std::vector<LegendItem> items{
+        {kCircleColor, tr("circle obstacle"), true, false},
+        {kSuperColor, tr("superellipse obstacle"), true, false},
+        {kStartColor, tr("start pose"), false, false},
+        {kGoalColor, m_doc->scenario().goalTip() ? tr("goal pose (⊕ tip target)") : tr("goal pose"), false,
+         false},
+        {kPathColor, tr("arm at frame / path"), false, false},
+        {kGripperColor, tr("gripper"), false, false},
+        {QColor(0, 150, 60), tr("singular points"), true, false},
+        {kCollisionColor, tr("collision (dashed)"), false, true}};
     // Walls and polygons only when the scene has some (the paper's scenes keep the paper's legend).
     const auto& obs = m_doc->scenario().obstacles;
     auto has = [&](Shape k) {

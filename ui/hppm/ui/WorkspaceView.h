@@ -81,7 +81,8 @@ public:
 
     /// The context menu at `pos` (widget coordinates) for what is there: an obstacle (duplicate, change
     /// shape, properties, delete), a link of a pose (add a link after it, remove it), or empty space (add a
-    /// circle or a superellipse there); a right click or the Menu key opens it. The caller owns the menu.
+    /// circle or a superellipse there); then the goal's tip target (make the goal one, whose marker a drag
+    /// moves, or a pose again). A right click or the Menu key opens it. The caller owns the menu.
     QMenu* contextMenu(const QPointF& pos);
 
     /// Draws the whole scene into any painter (exports use it for PDF and SVG).
@@ -114,7 +115,7 @@ protected:
     void keyPressEvent(QKeyEvent* e) override;
 
 private:
-    enum class Drag { None, Pan, MoveObstacle, Handle, Pose, Add, Legend };
+    enum class Drag { None, Pan, MoveObstacle, Handle, Pose, Tip, Add, Legend };
     struct LegendItem {
         QColor color;
         QString text;
@@ -124,6 +125,8 @@ private:
     void onDocumentChanged();
     int obstacleAt(const Vec2& world) const;
     int linkAt(const QPointF& pos) const;
+    /// A press at `pos` on the goal's tip target or a joint of a pose starts that drag (true).
+    bool startPoseDrag(const QPointF& pos);
     void showContextMenu(const QPointF& pos);
     /// A new obstacle centred at `center`, sized by a drag to `corner` or of a default size; selected.
     void addObstacleAt(Shape shape, const Vec2& center, std::optional<Vec2> corner = std::nullopt);
@@ -147,6 +150,12 @@ private:
     /// The joint limits' arcs at the pose the user works on: the one being dragged, else the frame's.
     void drawJointLimits(QPainter& p) const;
     void drawAddShape(QPainter& p) const;
+    /// The goal's tip target (when it has one): a cross-hair ring, and a dashed line from the goal's tip
+    /// to it when the goal pose does not reach it.
+    void drawTipTarget(QPainter& p) const;
+    /// The context menu's goal items: make the goal a tip target (at its tip), or a pose again; fix or free
+    /// the heading.
+    void addGoalActions(QMenu* menu);
     void drawLegend(QPainter& p, const QSize& size) const;
     std::vector<LegendItem> legendItems() const;
     QFont legendFont() const;
