@@ -374,6 +374,17 @@ private slots:
         QVERIFY2(back.ok(), back.error.c_str());
         QVERIFY(io::identical(*back.scenario, s));
         QCOMPARE(io::toJson(*back.scenario), json);
+        // The targets are part of the scenario: the same poses without them, or with one moved, are another
+        // (the studio's "modified" and the autosave compare with identical()).
+        Scenario noTargets = s;
+        noTargets.tips.clear();
+        QVERIFY(!io::identical(noTargets, s));
+        Scenario moved = s;
+        moved.tips.back()->tip.x() += 0.1;
+        QVERIFY(!io::identical(moved, s));
+        Scenario turned = s;
+        turned.tips.back()->heading.reset();
+        QVERIFY(!io::identical(turned, s));
     }
 
     void oldFiles_areWrittenAsBefore() {
