@@ -78,7 +78,7 @@ endforeach()
 
 hppm_core_library(io PUBLIC hppm_method hppm_robot Qt6::Core SOURCES
   hppm/io/ScenarioJson.cpp hppm/io/ScenarioJsonWrite.cpp hppm/io/ScenarioJson.h
-  hppm/io/PathCsv.cpp hppm/io/PathCsv.h
+  hppm/io/PathCsv.cpp hppm/io/PathCsv.h hppm/io/Shortest.h
   hppm/io/Report.cpp hppm/io/Report.h
   hppm/io/ProfileJson.cpp hppm/io/ProfileJson.h
   hppm/io/Builtins.cpp hppm/io/Builtins.h

@@ -4,15 +4,9 @@
 #include <charconv>
 #include <cmath>
 
-namespace hppm::io {
+#include "hppm/io/Shortest.h"
 
-namespace {
-void num(QByteArray& out, double d) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, d);
-    out.append(buf, static_cast<qsizetype>(r.ptr - buf));
-}
-}  // namespace
+namespace hppm::io {
 
 QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vector<double>& lambda,
                    const std::string& comment) {
@@ -26,10 +20,10 @@ QByteArray pathCsv(const Arm& arm, const std::vector<Vec>& rows, const std::vect
     for (const auto& l : arm.links()) out.append(',').append(QByteArray::fromStdString(l.name));
     out.append('\n');
     for (size_t i = 0; i < rows.size(); ++i) {
-        num(out, i < lambda.size() ? lambda[i] : 0.0);
+        appendShortest(out, i < lambda.size() ? lambda[i] : 0.0);
         for (Eigen::Index j = 0; j < rows[i].size(); ++j) {
             out.append(',');
-            num(out, rows[i][j]);
+            appendShortest(out, rows[i][j]);
         }
         out.append('\n');
     }

@@ -9,6 +9,7 @@
 #include "hppm/io/SafeWrite.h"
 #include "hppm/io/Save.h"
 #include "hppm/io/ScenarioJson.h"
+#include "hppm/io/Shortest.h"
 #include "hppm/model/Shape.h"
 
 // A table of shape operations (hppm/model/Shape.h): a switch that misses a shape is an error, default or not.
@@ -17,12 +18,6 @@
 namespace hppm::io {
 
 namespace {
-
-void num(QByteArray& out, double d) {
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, d);
-    out.append(buf, static_cast<qsizetype>(r.ptr - buf));
-}
 
 void str(QByteArray& out, const std::string& s) {
     // QJsonValue does the escaping; strip the array brackets it adds around a single string.
@@ -34,7 +29,7 @@ void vec(QByteArray& out, const Vec& v) {
     out.append('[');
     for (Eigen::Index i = 0; i < v.size(); ++i) {
         if (i) out.append(", ");
-        num(out, v[i]);
+        appendShortest(out, v[i]);
     }
     out.append(']');
 }
@@ -54,9 +49,9 @@ void auxRows(QByteArray& out, const Mat& A, const char* indent) {
 
 void pt(QByteArray& out, const Vec2& p) {
     out.append('[');
-    num(out, p.x());
+    appendShortest(out, p.x());
     out.append(", ");
-    num(out, p.y());
+    appendShortest(out, p.y());
     out.append(']');
 }
 
@@ -79,7 +74,7 @@ void writeArm(QByteArray& o, const Arm& arm) {
         o.append("      {\"name\": ");
         str(o, l.name);
         o.append(", \"length\": ");
-        num(o, l.length);
+        appendShortest(o, l.length);
         if (l.parent != i - 1) {
             o.append(", \"parent\": ");
             if (l.parent < 0) {
@@ -90,9 +85,9 @@ void writeArm(QByteArray& o, const Arm& arm) {
         }
         if (l.limits) {
             o.append(", \"limits\": [");
-            num(o, l.limits->lo);
+            appendShortest(o, l.limits->lo);
             o.append(", ");
-            num(o, l.limits->hi);
+            appendShortest(o, l.limits->hi);
             o.append("]");
         }
         o.append(i + 1 < arm.size() ? "},\n" : "}\n");
@@ -110,7 +105,7 @@ void poseOrTip(QByteArray& o, const Scenario& s, size_t k, const Vec& pose) {
     pt(o, t->tip);
     if (t->heading) {
         o.append(", \"heading\": ");
-        num(o, *t->heading);
+        appendShortest(o, *t->heading);
     }
     if (t->link) {
         o.append(", \"link\": ");
@@ -146,7 +141,7 @@ void writeObstacles(QByteArray& o, const std::vector<Obstacle>& obstacles) {
                 o.append(", \"center\": ");
                 pt(o, ob.center);
                 o.append(", \"radius\": ");
-                num(o, ob.radius);
+                appendShortest(o, ob.radius);
                 break;
             case Shape::Superellipse:
                 o.append(", \"center\": ");
@@ -157,14 +152,14 @@ void writeObstacles(QByteArray& o, const std::vector<Obstacle>& obstacles) {
                 o.append(QByteArray::number(ob.exponent));
                 if (ob.angle != 0) {  // files from before the angle existed are written as they were
                     o.append(", \"angle\": ");
-                    num(o, ob.angle);
+                    appendShortest(o, ob.angle);
                 }
                 break;
             case Shape::Wall:
                 o.append(", \"ends\": ");
                 points(o, ob.vertices);
                 o.append(", \"thickness\": ");
-                num(o, ob.thickness);
+                appendShortest(o, ob.thickness);
                 break;
             case Shape::Polygon:
                 o.append(", \"vertices\": ");
@@ -172,7 +167,7 @@ void writeObstacles(QByteArray& o, const std::vector<Obstacle>& obstacles) {
                 break;
         }
         o.append(", \"repulsion\": ");
-        num(o, ob.repulsion);
+        appendShortest(o, ob.repulsion);
         o.append("}");
     }
     o.append(obstacles.empty() ? "],\n" : "\n  ],\n");
@@ -186,7 +181,7 @@ void writeKey(QByteArray& o, const char* key) {
 }
 void writeSetting(QByteArray& o, const char* key, double x) {
     writeKey(o, key);
-    num(o, x);
+    appendShortest(o, x);
 }
 void writeSetting(QByteArray& o, const char* key, int x) {
     writeKey(o, key);
