@@ -17,6 +17,26 @@
 
 using namespace hppm;
 
+namespace {
+
+// hppm tune-suite on 3 scenes of `family` (seed 2, short budgets): the scenes saved in DIR/scen, the JSON in
+// DIR/suite.json.
+CliRun runSmallFamily(const char* family, const QTemporaryDir& dir) {
+    return runHppm({"tune-suite", "--family", family, "--count", "3", "--seed", "2", "--budget-s", "3",
+                    "--plan-s", "1", "--ompl-s", "1", "--solvable-s", "3", "--json",
+                    dir.filePath("suite.json"), "--save", dir.filePath("scen")},
+                   600000);
+}
+
+// The JSON object in `path`; empty when the file cannot be read.
+QJsonObject readJson(const QString& path) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly)) return {};
+    return QJsonDocument::fromJson(f.readAll()).object();
+}
+
+}  // namespace
+
 class TestTuneSuite : public QObject {
     Q_OBJECT
 private slots:
@@ -94,18 +114,13 @@ private slots:
     void cli_selfFamily_keepsTheLinksApart() {
         if (!sampling::baselinesAvailable()) QSKIP("OMPL is not built in");
         QTemporaryDir dir;
-        const QString json = dir.filePath("suite.json");
-        const CliRun r = runHppm(
-            {"tune-suite", "--family", "self", "--count", "3", "--seed", "2", "--budget-s", "3", "--plan-s",
-             "1", "--ompl-s", "1", "--solvable-s", "3", "--json", json, "--save", dir.filePath("scen")},
-            600000);
+        const CliRun r = runSmallFamily("self", dir);
         QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
         QVERIFY2(r.out.contains("independent self-collision check (plain geometry, rows and 16 poses per "
                                 "motion): 0 places where links cross"),
                  qPrintable(r.out));
-        QFile f(json);
-        QVERIFY(f.open(QIODevice::ReadOnly));
-        const QJsonObject root = QJsonDocument::fromJson(f.readAll()).object();
+        const QJsonObject root = readJson(dir.filePath("suite.json"));
+        QVERIFY(!root.isEmpty());
         const QJsonArray rows = root["scenarios"].toArray();
         QCOMPARE(rows.size(), 3);
         int crossing = 0, ok = 0;
@@ -128,18 +143,13 @@ private slots:
     void cli_limitsFamily_keepsEveryPathInside() {
         if (!sampling::baselinesAvailable()) QSKIP("OMPL is not built in");
         QTemporaryDir dir;
-        const QString json = dir.filePath("suite.json");
-        const CliRun r = runHppm(
-            {"tune-suite", "--family", "limits", "--count", "3", "--seed", "2", "--budget-s", "3", "--plan-s",
-             "1", "--ompl-s", "1", "--solvable-s", "3", "--json", json, "--save", dir.filePath("scen")},
-            600000);
+        const CliRun r = runSmallFamily("limits", dir);
         QVERIFY2(r.code == 0, qPrintable(r.out + r.err));
         QVERIFY2(
             r.out.contains("independent limit check (plain arithmetic on the file's limits): 0 rows outside"),
             qPrintable(r.out));
-        QFile f(json);
-        QVERIFY(f.open(QIODevice::ReadOnly));
-        const QJsonObject root = QJsonDocument::fromJson(f.readAll()).object();
+        const QJsonObject root = readJson(dir.filePath("suite.json"));
+        QVERIFY(!root.isEmpty());
         const QJsonArray rows = root["scenarios"].toArray();
         QCOMPARE(rows.size(), 3);
         int outside = 0, ok = 0;
